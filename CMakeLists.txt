@@ -1,0 +1,72 @@
+cmake_minimum_required(VERSION 3.16)
+project(lanterne CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(LANTERNE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(LANTERNE_WERROR "Treat warnings as errors" OFF)
+
+add_compile_options(-Wall -Wextra)
+if(LANTERNE_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(LANTERNE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(OpenGL REQUIRED)
+find_package(GLEW REQUIRED)
+find_package(glfw3 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(tinyobjloader REQUIRED)
+find_package(glm REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+find_package(Threads REQUIRED)
+
+# Context-free part of the engine: scene description, assets, animation.
+add_library(lanterne_core STATIC
+  engine/core/diagnostics.cpp
+  engine/animation/animation.cpp
+  engine/assets/image.cpp
+  engine/assets/obj.cpp
+  engine/assets/tangents.cpp
+  engine/scene/scene_parse.cpp
+  engine/scene/scene_assets.cpp
+  engine/scene/capture_script.cpp
+)
+target_include_directories(lanterne_core PUBLIC engine)
+target_link_libraries(lanterne_core PUBLIC glm::glm nlohmann_json::nlohmann_json
+  PRIVATE tinyobjloader::tinyobjloader PkgConfig::STB)
+
+# The GL side: RAII wrappers, ARB program loader, the lighting passes.
+add_library(lanterne_gl STATIC
+  engine/gl/gl.cpp
+  engine/lighting/programs.cpp
+  engine/lighting/renderer.cpp
+  engine/lighting/offscreen.cpp
+)
+target_include_directories(lanterne_gl PUBLIC engine)
+target_link_libraries(lanterne_gl PUBLIC lanterne_core GLEW::GLEW OpenGL::GL PRIVATE PkgConfig::STB)
+
+add_executable(lanterne
+  programs/lanterne/main.cpp
+  programs/lanterne/cli.cpp
+  programs/lanterne/play.cpp
+  programs/lanterne/capture.cpp
+)
+target_link_libraries(lanterne PRIVATE lanterne_gl glfw PkgConfig::STB)
+
+add_executable(make_content programs/make_content/main.cpp)
+target_link_libraries(make_content PRIVATE glm::glm PkgConfig::STB)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

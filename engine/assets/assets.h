@@ -1,0 +1,100 @@
+// Asset loading: images (stb_image) and OBJ meshes (tinyobjloader) into plain
+// CPU-side structs, plus the geometry processing the lighting needs (normals,
+// tangent frames). No GL here.
+#pragma once
+
+#include "core/diagnostics.h"
+
+#include <glm/glm.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace lanterne {
+
+// Always 8-bit RGBA, rows top to bottom as in the file.
+struct Image {
+    int width = 0;
+    int height = 0;
+    std::vector<std::uint8_t> rgba; // width * height * 4
+
+    bool empty() const { return rgba.empty(); }
+    glm::vec4 texel(int x, int y) const; // [0,1] per channel, coordinates clamped
+};
+
+// Loads PNG/JPEG/TGA/BMP. On failure (missing, unreadable, unsupported, truncated)
+// reports to `diag` under `file`/`json_path` and returns an empty image.
+Image load_image(const std::string& path, const std::string& file, const std::string& json_path,
+                 Diagnostics& diag);
+// Flips the green channel (DirectX-convention normal maps to OpenGL convention).
+void flip_green(Image& image);
+// A tangent-space normal map derived from a height map (red channel as height),
+// by central differences with wrap-around; `strength` scales the slopes.
+Image normal_map_from_height(const Image& height, float strength = 2.0f);
+// Writes a PNG atomically: to "<path>.tmp" first, then renamed over `path`.
+// Returns false and sets `error` on failure.
+bool write_png_atomic(const std::string& path, int width, int height, int channels,
+                      const std::uint8_t* pixels, std::string* error);
+
+struct Vertex {
+    glm::vec3 position{0.0f};
+    glm::vec3 normal{0.0f, 0.0f, 1.0f};
+    glm::vec2 uv{0.0f};
+    // xyz: unit tangent orthogonal to the normal; w: +1 or -1, the handedness,
+    // so that bitangent = w * cross(normal, tangent.xyz).
+    glm::vec4 tangent{1.0f, 0.0f, 0.0f, 1.0f};
+};
+
+// A run of triangles sharing one material of the OBJ's MTL file.
+struct Submesh {
+    std::uint32_t first_index = 0;
+    std::uint32_t index_count = 0;
+    int mtl_material = -1; // index into ObjModel::materials, -1 when none
+};
+
+struct Mesh {
+    std::vector<Vertex> vertices;
+    std::vector<std::uint32_t> indices; // triangles
+    std::vector<Submesh> submeshes;
+    glm::vec3 bounds_min{0.0f};
+    glm::vec3 bounds_max{0.0f};
+
+    std::size_t triangle_count() const { return indices.size() / 3; }
+};
+
+// What an MTL material says, texture paths already resolved relative to the OBJ.
+struct MtlMaterial {
+    std::string name;
+    glm::vec3 diffuse{0.8f};  // Kd
+    glm::vec3 specular{0.0f}; // Ks
+    glm::vec3 emissive{0.0f}; // Ke
+    float shininess = 8.0f;   // Ns
+    std::string diffuse_map;  // map_Kd
+    std::string normal_map;   // norm, or map_bump / bump
+    std::string specular_map; // map_Ks
+    std::string emissive_map; // map_Ke
+    std::string height_map;   // disp
+};
+
+struct ObjModel {
+    Mesh mesh;
+    std::vector<MtlMaterial> materials;
+};
+
+// Loads an OBJ (polygons triangulated, all shapes and groups merged into one mesh,
+// split into submeshes by material), generates smooth area-weighted normals where
+// the file has none, and computes tangent frames. Errors go to `diag` under
+// `file`/`json_path`; returns false on failure.
+bool load_obj(const std::string& path, const std::string& file, const std::string& json_path,
+              ObjModel& out, Diagnostics& diag);
+
+// Smooth, area-weighted vertex normals from the triangles (replaces existing ones).
+void generate_normals(Mesh& mesh);
+// Per-vertex tangent frames from UVs: accumulated per triangle, Gram-Schmidt
+// orthogonalized against the normal, handedness in w. Degenerate UVs or
+// zero-area triangles still yield a valid unit frame, never NaN.
+void compute_tangents(Mesh& mesh);
+void compute_bounds(Mesh& mesh);
+
+} // namespace lanterne

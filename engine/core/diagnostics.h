@@ -1,0 +1,39 @@
+// Errors for the person who wrote the input: every message names the file and,
+// where there is one, the JSON pointer of the offending value. Loaders collect
+// every error of a file and the caller fails once, at one boundary.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace lanterne {
+
+struct Diagnostic {
+    std::string file;    // as the user named it (scene path, asset path)
+    std::string path;    // JSON pointer ("/lights/1/radius"), empty for whole-file errors
+    std::string message; // "must be a positive number, got -2"
+
+    // "scene.json: /lights/1/radius: must be a positive number, got -2"
+    std::string to_string() const;
+};
+
+class Diagnostics {
+  public:
+    void error(std::string file, std::string path, std::string message);
+    bool empty() const { return items_.empty(); }
+    std::size_t size() const { return items_.size(); }
+    const std::vector<Diagnostic>& items() const { return items_; }
+    // One line per error, in the order they were found.
+    std::string to_string() const;
+    // True when some message contains `text` (tests and callers that branch on a cause).
+    bool contains(const std::string& text) const;
+
+  private:
+    std::vector<Diagnostic> items_;
+};
+
+// The candidate closest to `word` by edit distance, or "" when none is close enough
+// to be a plausible typo (more than a third of the word would have to change).
+std::string closest_match(const std::string& word, const std::vector<std::string>& candidates);
+
+} // namespace lanterne

@@ -1,0 +1,140 @@
+// The scene: plain structs, loaded in two phases.
+//   1. parse_scene: JSON to structs, every key validated, names resolved
+//      (an undefined material is an error). No other file is opened.
+//   2. load_scene_assets: OBJ meshes, MTL materials, images, custom ARB program
+//      text, all relative to the scene file.
+// Both phases report every error of the input to `diag` before returning;
+// the caller fails once. The renderer takes the result as `const Scene&`.
+#pragma once
+
+#include "animation/animation.h"
+#include "assets/assets.h"
+#include "core/diagnostics.h"
+
+#include <glm/glm.hpp>
+
+#include <string>
+#include <vector>
+
+namespace lanterne {
+
+struct Camera {
+    glm::dvec3 position{0.0, 1.6, 4.0};
+    glm::dvec3 target{0.0, 1.0, 0.0};
+    glm::dvec3 up{0.0, 1.0, 0.0};
+    double fov_y_deg = 60.0;
+    double near = 0.05;
+    double far = 100.0;
+    Motion motion; // camera "animation": orbit (center defaults to target) or path
+};
+
+// A texture loaded once however many materials use it.
+struct Texture {
+    std::string path;        // resolved, relative to the working directory
+    bool flip_green = false; // DirectX-convention normal map
+    bool from_height = false; // normal map derived from the height map at `path`
+    Image image;             // filled by phase 2
+};
+
+// A material slot: absent, a texture, or a constant linear-RGB color.
+struct Slot {
+    enum class Kind { None, Texture, Constant };
+    Kind kind = Kind::None;
+    int texture = -1; // index into Scene::textures when Kind::Texture
+    glm::vec3 constant{0.0f};
+
+    bool present() const { return kind != Kind::None; }
+    bool is_texture() const { return kind == Kind::Texture; }
+};
+
+struct CustomProgram {
+    std::string vertex_path, fragment_path; // resolved
+    std::string vertex_source, fragment_source; // filled by phase 2
+};
+
+struct Material {
+    std::string name;
+    Slot diffuse, normal, height, gloss, emissive;
+    float specular_power = 8.0f;
+    float parallax_scale = 0.04f;
+    float parallax_bias = -0.02f;
+    bool has_program = false;
+    CustomProgram program;
+};
+
+struct Object {
+    std::string name;            // "objects[i]" when the JSON gives none
+    std::string mesh_path;       // resolved
+    int mesh = -1;               // index into Scene::meshes (meshes are shared)
+    int material = -1;           // -1: per-submesh materials from the OBJ's MTL file
+    std::vector<int> submesh_materials; // phase 2: material of each submesh (index into materials)
+    glm::dvec3 position{0.0};
+    glm::dvec3 rotation_deg{0.0}; // Euler XYZ: x applied first
+    glm::dvec3 scale{1.0};
+    glm::vec2 uv_scale{1.0f};
+};
+
+struct Light {
+    std::string name;
+    glm::dvec3 position{0.0};
+    glm::dvec3 color{1.0};
+    double intensity = 1.0;
+    double radius = 5.0; // world units, whatever the scale of the lit object
+    Motion motion;
+    std::optional<Pulse> pulse;
+    std::optional<Path> color_path; // "animation": {"color": {"keys": [[t, r, g, b], ...]}}
+};
+
+struct Scene {
+    std::string file; // the scene file as named by the user
+    std::string directory;
+    Camera camera;
+    glm::vec3 ambient{0.08f, 0.08f, 0.1f};
+    std::vector<Material> materials;
+    std::vector<Object> objects;
+    std::vector<Light> lights;
+    std::vector<Texture> textures; // phase 2 fills Texture::image
+    std::vector<std::string> mesh_paths;
+    std::vector<Mesh> meshes; // phase 2, parallel to mesh_paths
+};
+
+// Phase 1. Malformed JSON is reported with line and column.
+Scene parse_scene(const std::string& path, Diagnostics& diag);
+// Phase 2. Loads into `scene` everything phase 1 named.
+void load_scene_assets(Scene& scene, Diagnostics& diag);
+// Both phases; stops after phase 1 when it has errors.
+Scene load_scene(const std::string& path, Diagnostics& diag);
+
+// The world-space state of a light or camera at a scene time.
+struct LightState {
+    glm::dvec3 position{0.0};
+    glm::dvec3 color{1.0};
+    double intensity = 1.0;
+    double radius = 1.0;
+};
+struct CameraState {
+    glm::dvec3 position{0.0}, target{0.0, 0.0, -1.0}, up{0.0, 1.0, 0.0};
+    double fov_y_deg = 60.0, near = 0.05, far = 100.0;
+};
+LightState light_at(const Light& light, double time);
+CameraState camera_at(const Camera& camera, double time);
+// The object's model matrix: translate * rotate(Z) * rotate(Y) * rotate(X) * scale.
+glm::dmat4 object_transform(const Object& object);
+
+// A scripted capture: {"size": [640, 480], "frames": [{"time": 0, "name": "start",
+// "camera": {"position": ..., "target": ..., "up": ..., "fov_y_deg": ...}}]}
+struct CaptureFrame {
+    double time = 0.0;
+    std::string name; // output file stem; "frame_NNNN" when absent
+    bool has_camera = false;
+    Camera camera; // when has_camera: replaces the scene camera for this frame (keys not given keep the scene's)
+};
+struct CaptureScript {
+    int width = 640, height = 480;
+    std::vector<CaptureFrame> frames;
+};
+// `scene_camera` supplies the values a frame's camera override leaves out.
+CaptureScript parse_capture_script(const std::string& path, const Camera& scene_camera,
+                                   Diagnostics& diag);
+
+} // namespace lanterne

@@ -1,0 +1,35 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Context-free tests: parsing, math, animation, tangents. Run anywhere, no GL.
+file(GLOB UNIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+add_executable(unit_tests ${UNIT_SOURCES})
+target_link_libraries(unit_tests PRIVATE lanterne_core GTest::gtest_main)
+target_compile_definitions(unit_tests PRIVATE
+  LANTERNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  LANTERNE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+gtest_discover_tests(unit_tests PROPERTIES LABELS unit)
+
+# Command-line tests: run the `lanterne` binary on bad input and check exit status
+# and message. `check` needs no GL; those that do are labelled gl as well.
+file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_executable(cli_tests ${CLI_SOURCES})
+target_link_libraries(cli_tests PRIVATE GTest::gtest_main)
+add_dependencies(cli_tests lanterne)
+target_compile_definitions(cli_tests PRIVATE
+  LANTERNE_BINARY="$<TARGET_FILE:lanterne>"
+  LANTERNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  LANTERNE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+gtest_discover_tests(cli_tests PROPERTIES LABELS cli)
+
+# GL tests: need an OpenGL context (a display or Xvfb). Golden images live in
+# tests/golden; failures write actual and diff images to the build tree.
+file(GLOB GL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gl/*.cpp)
+add_executable(gl_tests ${GL_SOURCES})
+target_link_libraries(gl_tests PRIVATE lanterne_gl glfw PkgConfig::STB GTest::gtest_main)
+target_compile_definitions(gl_tests PRIVATE
+  LANTERNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  LANTERNE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  LANTERNE_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
+  LANTERNE_TEST_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}/output")
+gtest_discover_tests(gl_tests PROPERTIES LABELS gl DISCOVERY_MODE PRE_TEST)
