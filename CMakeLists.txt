@@ -50,7 +50,7 @@ add_library(lanterne_gl STATIC
   engine/gl/gl.cpp
   engine/lighting/programs.cpp
   engine/lighting/renderer.cpp
-  engine/lighting/offscreen.cpp
+  engine/lighting/overlay.cpp
 )
 target_include_directories(lanterne_gl PUBLIC engine)
 target_link_libraries(lanterne_gl PUBLIC lanterne_core GLEW::GLEW OpenGL::GL PRIVATE PkgConfig::STB)
@@ -60,8 +60,10 @@ add_executable(lanterne
   programs/lanterne/cli.cpp
   programs/lanterne/play.cpp
   programs/lanterne/capture.cpp
+  programs/lanterne/window.cpp
 )
 target_link_libraries(lanterne PRIVATE lanterne_gl glfw PkgConfig::STB)
+target_compile_definitions(lanterne PRIVATE LANTERNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(make_content programs/make_content/main.cpp)
 target_link_libraries(make_content PRIVATE glm::glm PkgConfig::STB)

@@ -1,0 +1,222 @@
+#include "gl/gl.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+
+namespace lanterne::gl {
+
+void delete_buffer(GLuint id) { glDeleteBuffers(1, &id); }
+void delete_texture(GLuint id) { glDeleteTextures(1, &id); }
+void delete_framebuffer(GLuint id) { glDeleteFramebuffers(1, &id); }
+void delete_renderbuffer(GLuint id) { glDeleteRenderbuffers(1, &id); }
+void delete_query(GLuint id) { glDeleteQueries(1, &id); }
+void delete_arb_program(GLuint id) { glDeleteProgramsARB(1, &id); }
+
+Buffer make_buffer(GLenum target, const void* data, std::size_t bytes) {
+    GLuint id = 0;
+    glGenBuffers(1, &id);
+    glBindBuffer(target, id);
+    glBufferData(target, static_cast<GLsizeiptr>(bytes), data, GL_STATIC_DRAW);
+    glBindBuffer(target, 0);
+    return Buffer(id);
+}
+
+Query make_query() {
+    GLuint id = 0;
+    glGenQueries(1, &id);
+    return Query(id);
+}
+
+bool init_glew(std::string* error) {
+    glewExperimental = GL_TRUE;
+    GLenum status = glewInit();
+    // GLEW may raise a harmless GL error while probing; do not leave it queued.
+    take_error();
+    if (status != GLEW_OK) {
+        *error = std::string("cannot initialize GLEW: ") +
+                 reinterpret_cast<const char*>(glewGetErrorString(status));
+        return false;
+    }
+    return true;
+}
+
+const std::vector<std::string>& required_extensions() {
+    static const std::vector<std::string> names = {
+        "GL_ARB_vertex_program",   "GL_ARB_fragment_program",   "GL_ARB_multitexture",
+        "GL_ARB_vertex_buffer_object", "GL_EXT_texture3D",      "GL_ARB_framebuffer_object",
+        "GL_ARB_occlusion_query",  "GL_ARB_timer_query",
+    };
+    return names;
+}
+
+std::vector<std::string> missing_extensions() {
+    std::vector<std::string> missing;
+    for (const std::string& name : required_extensions())
+        if (!glewIsSupported(name.c_str()))
+            missing.push_back(name);
+    return missing;
+}
+
+static std::string gl_string(GLenum name) {
+    const GLubyte* s = glGetString(name);
+    return s ? reinterpret_cast<const char*>(s) : "";
+}
+std::string renderer_string() { return gl_string(GL_RENDERER); }
+std::string version_string() { return gl_string(GL_VERSION); }
+
+GLenum take_error() {
+    GLenum first = glGetError();
+    for (GLenum e = first; e != GL_NO_ERROR; e = glGetError()) {
+    }
+    return first;
+}
+
+std::string ProgramError::location() const {
+    return file + ":" + std::to_string(line) + ":" + std::to_string(column);
+}
+
+std::string ProgramError::detail() const {
+    std::string out = driver_message;
+    if (!source_line.empty()) {
+        out += "\n    " + source_line + "\n    ";
+        out += std::string(static_cast<std::size_t>(std::max(column - 1, 0)), ' ') + "^";
+    }
+    return out;
+}
+
+// Line, column and text of the line holding byte `position` of `source`.
+static void locate(const std::string& source, int position, ProgramError* error) {
+    std::size_t pos = static_cast<std::size_t>(std::clamp(position, 0, int(source.size())));
+    std::size_t line_start = source.rfind('\n', pos == 0 ? 0 : pos - 1);
+    line_start = (line_start == std::string::npos || pos == 0) ? 0 : line_start + 1;
+    if (pos > 0 && source[pos - 1] == '\n')
+        line_start = pos;
+    std::size_t line_end = source.find('\n', line_start);
+    if (line_end == std::string::npos)
+        line_end = source.size();
+    error->line = 1 + static_cast<int>(std::count(source.begin(), source.begin() + line_start, '\n'));
+    error->column = 1 + static_cast<int>(pos - line_start);
+    error->source_line = source.substr(line_start, line_end - line_start);
+    if (!error->source_line.empty() && error->source_line.back() == '\r')
+        error->source_line.pop_back();
+}
+
+ArbProgram compile_arb_program(GLenum target, const std::string& source, const std::string& file,
+                               ProgramError* error) {
+    GLuint id = 0;
+    glGenProgramsARB(1, &id);
+    ArbProgram program(id);
+    take_error();
+    glBindProgramARB(target, id);
+    glProgramStringARB(target, GL_PROGRAM_FORMAT_ASCII_ARB, static_cast<GLsizei>(source.size()),
+                       source.data());
+    GLenum status = take_error();
+    GLint position = -1;
+    glGetIntegerv(GL_PROGRAM_ERROR_POSITION_ARB, &position);
+    if (status != GL_NO_ERROR || position != -1) {
+        error->file = file;
+        const GLubyte* message = glGetString(GL_PROGRAM_ERROR_STRING_ARB);
+        error->driver_message = message ? reinterpret_cast<const char*>(message) : "";
+        while (!error->driver_message.empty() &&
+               std::strchr("\n\r ", error->driver_message.back()))
+            error->driver_message.pop_back();
+        if (error->driver_message.empty())
+            error->driver_message = "the driver rejected the program";
+        locate(source, position < 0 ? 0 : position, error);
+        glBindProgramARB(target, 0);
+        return {};
+    }
+    GLint native = 1;
+    glGetProgramivARB(target, GL_PROGRAM_UNDER_NATIVE_LIMITS_ARB, &native);
+    glBindProgramARB(target, 0);
+    if (!native) {
+        error->file = file;
+        error->line = 1;
+        error->column = 1;
+        error->driver_message = "the program exceeds the hardware's native limits";
+        error->source_line.clear();
+        return {};
+    }
+    return program;
+}
+
+int native_instruction_count(GLenum target, const ArbProgram& program) {
+    if (!program)
+        return 0;
+    glBindProgramARB(target, program.id());
+    GLint count = 0;
+    glGetProgramivARB(target, GL_PROGRAM_NATIVE_INSTRUCTIONS_ARB, &count);
+    glBindProgramARB(target, 0);
+    return count;
+}
+
+bool RenderTarget::create(int width, int height, GLenum color_format, std::string* error) {
+    width_ = width;
+    height_ = height;
+    GLuint id = 0;
+    glGenTextures(1, &id);
+    color_ = Texture(id);
+    glBindTexture(GL_TEXTURE_2D, id);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    GLenum type = color_format == GL_RGBA8 ? GL_UNSIGNED_BYTE : GL_FLOAT;
+    glTexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(color_format), width, height, 0, GL_RGBA,
+                 type, nullptr);
+    glBindTexture(GL_TEXTURE_2D, 0);
+
+    glGenRenderbuffers(1, &id);
+    depth_ = Renderbuffer(id);
+    glBindRenderbuffer(GL_RENDERBUFFER, id);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, width, height);
+    glBindRenderbuffer(GL_RENDERBUFFER, 0);
+
+    glGenFramebuffers(1, &id);
+    framebuffer_ = Framebuffer(id);
+    glBindFramebuffer(GL_FRAMEBUFFER, id);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, color_.id(), 0);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_.id());
+    GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    if (status != GL_FRAMEBUFFER_COMPLETE) {
+        *error = "cannot create a " + std::to_string(width) + "x" + std::to_string(height) +
+                 " off-screen framebuffer (status 0x" + [&] {
+                     char hex[16];
+                     std::snprintf(hex, sizeof hex, "%04X", status);
+                     return std::string(hex);
+                 }() + ")";
+        return false;
+    }
+    return true;
+}
+
+void RenderTarget::bind() const {
+    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_.id());
+    glViewport(0, 0, width_, height_);
+}
+
+void RenderTarget::bind_default() { glBindFramebuffer(GL_FRAMEBUFFER, 0); }
+
+template <typename T>
+static std::vector<T> read_flipped(GLuint framebuffer, int width, int height, GLenum type) {
+    std::vector<T> pixels(static_cast<std::size_t>(width) * height * 4);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, 0, width, height, GL_RGBA, type, pixels.data());
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+    std::size_t row = static_cast<std::size_t>(width) * 4;
+    for (int y = 0; y < height / 2; ++y)
+        std::swap_ranges(pixels.begin() + y * row, pixels.begin() + (y + 1) * row,
+                         pixels.begin() + (height - 1 - y) * row);
+    return pixels;
+}
+
+std::vector<std::uint8_t> RenderTarget::read_rgba8() const {
+    return read_flipped<std::uint8_t>(framebuffer_.id(), width_, height_, GL_UNSIGNED_BYTE);
+}
+
+std::vector<float> RenderTarget::read_rgba32f() const {
+    return read_flipped<float>(framebuffer_.id(), width_, height_, GL_FLOAT);
+}
+
+} // namespace lanterne::gl

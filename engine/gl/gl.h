@@ -1,0 +1,118 @@
+// OpenGL plumbing: move-only owners of GL names, the capability check, the ARB
+// program loader and an off-screen render target. Include this instead of GL/gl.h.
+#pragma once
+
+#include <GL/glew.h>
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace lanterne::gl {
+
+// Owns one GL name. The empty state (0) needs no context, so owners can be
+// declared, moved and destroyed anywhere; only a non-zero name is deleted.
+template <void (*Delete)(GLuint)> class Handle {
+  public:
+    Handle() = default;
+    explicit Handle(GLuint id) : id_(id) {}
+    Handle(const Handle&) = delete;
+    Handle& operator=(const Handle&) = delete;
+    Handle(Handle&& other) noexcept : id_(std::exchange(other.id_, 0)) {}
+    Handle& operator=(Handle&& other) noexcept {
+        if (this != &other) {
+            reset();
+            id_ = std::exchange(other.id_, 0);
+        }
+        return *this;
+    }
+    ~Handle() { reset(); }
+
+    GLuint id() const { return id_; }
+    explicit operator bool() const { return id_ != 0; }
+    void reset() {
+        if (id_ != 0)
+            Delete(id_);
+        id_ = 0;
+    }
+
+  private:
+    GLuint id_ = 0;
+};
+
+void delete_buffer(GLuint id);
+void delete_texture(GLuint id);
+void delete_framebuffer(GLuint id);
+void delete_renderbuffer(GLuint id);
+void delete_query(GLuint id);
+void delete_arb_program(GLuint id);
+
+using Buffer = Handle<delete_buffer>;
+using Texture = Handle<delete_texture>;
+using Framebuffer = Handle<delete_framebuffer>;
+using Renderbuffer = Handle<delete_renderbuffer>;
+using Query = Handle<delete_query>;
+using ArbProgram = Handle<delete_arb_program>;
+
+Buffer make_buffer(GLenum target, const void* data, std::size_t bytes);
+Query make_query();
+
+// Initializes GLEW on the current context. False (with a message) when it fails.
+bool init_glew(std::string* error);
+// The extensions the pipeline cannot run without.
+const std::vector<std::string>& required_extensions();
+// Those of them the current context lacks (all of them, not just the first).
+std::vector<std::string> missing_extensions();
+std::string renderer_string();
+std::string version_string();
+
+// Why an ARB program did not load: where (from GL_PROGRAM_ERROR_POSITION_ARB),
+// the driver's message and the offending line.
+struct ProgramError {
+    std::string file;
+    int line = 0;   // 1-based
+    int column = 0; // 1-based
+    std::string driver_message;
+    std::string source_line;
+    std::string location() const; // "my.fp:12:5"
+    std::string detail() const;   // "<driver message>\n    <line>\n    ^"
+    std::string to_string() const { return location() + ": " + detail(); }
+};
+
+// Compiles `source` for GL_VERTEX_PROGRAM_ARB or GL_FRAGMENT_PROGRAM_ARB. On
+// failure returns an empty program and fills `error` (`file` names the source
+// in messages). Also rejects programs the driver accepts but would run in
+// software or beyond native limits (GL_PROGRAM_UNDER_NATIVE_LIMITS_ARB).
+ArbProgram compile_arb_program(GLenum target, const std::string& source, const std::string& file,
+                               ProgramError* error);
+// The driver's native instruction count of a loaded program.
+int native_instruction_count(GLenum target, const ArbProgram& program);
+
+// A framebuffer object with one color attachment and a depth buffer: the
+// off-screen target of captures and tests. Formats: GL_RGBA8, GL_RGBA16F, GL_RGBA32F.
+class RenderTarget {
+  public:
+    RenderTarget() = default;
+    // False (with a message) when the driver cannot make it complete.
+    bool create(int width, int height, GLenum color_format, std::string* error);
+    void bind() const;
+    static void bind_default();
+    int width() const { return width_; }
+    int height() const { return height_; }
+    GLuint color_texture() const { return color_.id(); }
+    // Bottom-up GL rows turned top-down, as image files store them.
+    std::vector<std::uint8_t> read_rgba8() const;
+    std::vector<float> read_rgba32f() const;
+
+  private:
+    int width_ = 0, height_ = 0;
+    Framebuffer framebuffer_;
+    Texture color_;
+    Renderbuffer depth_;
+};
+
+// Drains the GL error queue; returns the first error or GL_NO_ERROR.
+GLenum take_error();
+
+} // namespace lanterne::gl

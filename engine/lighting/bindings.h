@@ -1,0 +1,42 @@
+// Every texture unit, vertex array and program parameter slot the lighting
+// passes use, in one place. The program text is generated from these numbers,
+// so the C++ side and the ARB side cannot disagree.
+#pragma once
+
+namespace lanterne::binding {
+
+// Texture units: the tutorial's binding, which custom programs rely on.
+constexpr int unit_normal = 0;
+constexpr int unit_diffuse = 1;
+constexpr int unit_height = 2;
+constexpr int unit_gloss = 3;
+constexpr int unit_attenuation = 4;
+constexpr int unit_emissive = 5; // ambient pass only
+
+// Conventional vertex arrays, read as vertex.texcoord[n].
+constexpr int texcoord_uv = 0;
+constexpr int texcoord_light = 1; // constant per draw: light position (object space), w = 0.5 / radius
+constexpr int texcoord_tangent = 2;
+constexpr int texcoord_bitangent = 3;
+constexpr int texcoord_normal = 4;
+
+// Environment parameters of the engine's vertex programs (program.env[n]).
+constexpr int vp_model_row = 0;  // 0..2: object-to-world rows
+constexpr int vp_normal_row = 3; // 3..5: rows of the inverse transpose (normals to world)
+constexpr int vp_light = 6;      // world position, w = 0.5 / radius
+constexpr int vp_eye = 7;        // world camera position
+constexpr int vp_uv_scale = 8;   // xy
+
+// Environment parameters of the engine's fragment programs.
+constexpr int fp_light_color = 0; // color * intensity
+constexpr int fp_ambient = 1;
+
+// Local parameters of the engine's fragment programs: per-material constants.
+constexpr int fp_material = 0; // x specular power, y parallax scale, z parallax bias
+constexpr int fp_diffuse = 1;  // constant diffuse color
+constexpr int fp_gloss = 2;    // constant gloss color
+constexpr int fp_emissive = 3; // constant emissive color
+constexpr int fp_normal = 4;   // constant tangent-space normal
+constexpr int fp_height = 5;   // x: constant height
+
+} // namespace lanterne::binding

@@ -1,0 +1,79 @@
+// The multipass lighting pipeline. A front end turns a scene at a time into a
+// plain list of what to draw (the ambient draws, then one interaction per
+// light and surface: light, object, program variant, scissor); a back end only
+// binds and draws that list. The renderer never opens a file.
+#pragma once
+
+#include "core/diagnostics.h"
+#include "scene/scene.h"
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace lanterne {
+
+// Parts of the equation a frame may leave out: the player's toggles, and the
+// tests that show each part changes the image where it should.
+struct RenderToggles {
+    bool specular = true;
+    bool parallax = true;
+    bool attenuation = true;
+    bool emissive = true;
+    bool normal_maps = true;
+    bool light_markers = false;
+};
+
+struct FrameView {
+    CameraState camera;
+    int width = 0;
+    int height = 0;
+    double time = 0.0;
+};
+
+struct FrameStats {
+    int passes = 0; // the ambient pass plus each light pass drawn
+    int draws = 0;
+    std::uint64_t triangles = 0;
+};
+
+struct ProgramReport {
+    std::string name; // what the variant computes
+    std::string target; // "vertex" or "fragment"
+    int native_instructions = 0;
+};
+
+class Renderer {
+  public:
+    // Uploads the scene's meshes and textures and builds every program variant
+    // its materials need. A custom program that does not compile is reported to
+    // `diag` with its file, line and column; then the result is null.
+    // `scene` must outlive the renderer.
+    static std::unique_ptr<Renderer> create(const Scene& scene, Diagnostics& diag);
+    ~Renderer();
+    Renderer(const Renderer&) = delete;
+    Renderer& operator=(const Renderer&) = delete;
+
+    // Draws the frame into the bound framebuffer (viewport set by the caller).
+    FrameStats render(const FrameView& view, const RenderToggles& toggles = {});
+    // Every program built, with the driver's native instruction count.
+    std::vector<ProgramReport> programs() const;
+    const Scene& scene() const;
+
+  private:
+    Renderer();
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+// Text in the top-left corner of the bound framebuffer (the player's status and
+// errors), drawn over whatever is there. `width`/`height`: the viewport in pixels.
+void draw_text_overlay(const std::vector<std::string>& lines, int width, int height,
+                       glm::vec3 color = glm::vec3(1.0f));
+
+// The projection and view matrices of a camera for a viewport's aspect ratio.
+glm::dmat4 projection_matrix(const CameraState& camera, double aspect);
+glm::dmat4 view_matrix(const CameraState& camera);
+
+} // namespace lanterne

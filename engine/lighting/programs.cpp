@@ -1,0 +1,214 @@
+#include "lighting/programs.h"
+
+#include "lighting/bindings.h"
+
+#include <sstream>
+
+namespace lanterne {
+
+namespace {
+
+const char* source_name(Source s) {
+    switch (s) {
+    case Source::None: return "none";
+    case Source::Texture: return "texture";
+    case Source::Constant: return "constant";
+    }
+    return "?";
+}
+
+std::string env(int slot) { return "program.env[" + std::to_string(slot) + "]"; }
+std::string local(int slot) { return "program.local[" + std::to_string(slot) + "]"; }
+std::string texcoord(int set) { return "vertex.texcoord[" + std::to_string(set) + "]"; }
+std::string texture(int unit) { return "texture[" + std::to_string(unit) + "]"; }
+
+// dst.xyz = normalize(src.xyz). The MAX keeps a zero vector at zero instead of
+// turning it into NaN (0 * inf), whatever the geometry.
+void normalize(std::ostringstream& p, const std::string& dst, const std::string& src) {
+    p << "DP3 len.x, " << src << ", " << src << ";\n"
+      << "MAX len.x, len.x, 1e-30;\n"
+      << "RSQ len.x, len.x;\n"
+      << "MUL " << dst << ".xyz, " << src << ", len.x;\n";
+}
+
+} // namespace
+
+std::string LightFeatures::describe() const {
+    std::string s = std::string("normal=") + source_name(normal) + " diffuse=" +
+                    source_name(diffuse) + " height=" + source_name(height) +
+                    " gloss=" + source_name(gloss);
+    if (attenuation)
+        s += " attenuation";
+    return s;
+}
+
+std::string AmbientFeatures::describe() const {
+    return std::string("ambient diffuse=") + source_name(diffuse) +
+           " emissive=" + source_name(emissive);
+}
+
+// Outputs: texcoord[0] uv, [1] vertex-to-eye and [2] vertex-to-light in tangent
+// space, [3] the attenuation texture coordinate 0.5 + (light - p) * 0.5 / r.
+// The vectors are built in world space so the radius stays in world units on a
+// scaled object; the tangent frame is normalized per vertex and the vectors are
+// left unnormalized, so they interpolate linearly and the fragment program
+// normalizes them exactly.
+std::string light_vertex_program() {
+    using namespace binding;
+    std::ostringstream p;
+    p << "!!ARBvp1.0\n"
+         "OPTION ARB_position_invariant;\n"
+      << "PARAM model[3] = { program.env[" << vp_model_row << ".." << vp_model_row + 2 << "] };\n"
+      << "PARAM normalToWorld[3] = { program.env[" << vp_normal_row << ".." << vp_normal_row + 2
+      << "] };\n"
+      << "PARAM light = " << env(vp_light) << ";\n"
+      << "PARAM eye = " << env(vp_eye) << ";\n"
+      << "PARAM uvScale = " << env(vp_uv_scale) << ";\n"
+      << "TEMP world, t, b, n, toLight, toEye, len;\n"
+      << "DP4 world.x, model[0], vertex.position;\n"
+         "DP4 world.y, model[1], vertex.position;\n"
+         "DP4 world.z, model[2], vertex.position;\n"
+      << "DP3 t.x, model[0], " << texcoord(texcoord_tangent) << ";\n"
+      << "DP3 t.y, model[1], " << texcoord(texcoord_tangent) << ";\n"
+      << "DP3 t.z, model[2], " << texcoord(texcoord_tangent) << ";\n"
+      << "DP3 b.x, model[0], " << texcoord(texcoord_bitangent) << ";\n"
+      << "DP3 b.y, model[1], " << texcoord(texcoord_bitangent) << ";\n"
+      << "DP3 b.z, model[2], " << texcoord(texcoord_bitangent) << ";\n"
+      << "DP3 n.x, normalToWorld[0], " << texcoord(texcoord_normal) << ";\n"
+      << "DP3 n.y, normalToWorld[1], " << texcoord(texcoord_normal) << ";\n"
+      << "DP3 n.z, normalToWorld[2], " << texcoord(texcoord_normal) << ";\n";
+    normalize(p, "t", "t");
+    normalize(p, "b", "b");
+    normalize(p, "n", "n");
+    p << "SUB toLight.xyz, light, world;\n"
+         "MAD result.texcoord[3].xyz, toLight, light.w, 0.5;\n"
+         "MOV result.texcoord[3].w, 1;\n"
+         "DP3 result.texcoord[2].x, toLight, t;\n"
+         "DP3 result.texcoord[2].y, toLight, b;\n"
+         "DP3 result.texcoord[2].z, toLight, n;\n"
+         "MOV result.texcoord[2].w, 1;\n"
+         "SUB toEye.xyz, eye, world;\n"
+         "DP3 result.texcoord[1].x, toEye, t;\n"
+         "DP3 result.texcoord[1].y, toEye, b;\n"
+         "DP3 result.texcoord[1].z, toEye, n;\n"
+         "MOV result.texcoord[1].w, 1;\n"
+      << "MUL result.texcoord[0], " << texcoord(texcoord_uv) << ", uvScale;\n"
+      << "END\n";
+    return p.str();
+}
+
+// light_color * intensity * attenuation * (max(N.L, 0) * diffuse + max(N.H, 0)^power * gloss)
+std::string light_fragment_program(const LightFeatures& f) {
+    using namespace binding;
+    std::ostringstream p;
+    p << "!!ARBfp1.0\n"
+      << "# " << f.describe() << "\n"
+      << "PARAM lightColor = " << env(fp_light_color) << ";\n"
+      << "PARAM material = " << local(fp_material) << ";\n"
+      << "TEMP uv, toEye, toLight, n, halfway, len, terms, color, sample;\n";
+    normalize(p, "toLight", "fragment.texcoord[2]");
+    bool needs_eye = f.height != Source::None || f.gloss != Source::None;
+    if (needs_eye)
+        normalize(p, "toEye", "fragment.texcoord[1]");
+
+    if (f.height == Source::Texture) {
+        p << "TEX sample, fragment.texcoord[0], " << texture(unit_height) << ", 2D;\n"
+          << "MAD sample.x, sample.x, material.y, material.z;\n"
+          << "MAD uv, sample.x, toEye, fragment.texcoord[0];\n";
+    } else if (f.height == Source::Constant) {
+        p << "MAD sample.x, " << local(fp_height) << ".x, material.y, material.z;\n"
+          << "MAD uv, sample.x, toEye, fragment.texcoord[0];\n";
+    } else {
+        p << "MOV uv, fragment.texcoord[0];\n";
+    }
+
+    if (f.normal == Source::Texture) {
+        p << "TEX sample, uv, " << texture(unit_normal) << ", 2D;\n"
+          << "MAD sample.xyz, sample, 2, -1;\n";
+        normalize(p, "n", "sample");
+    } else if (f.normal == Source::Constant) {
+        p << "MOV n, " << local(fp_normal) << ";\n";
+    } else {
+        p << "MOV n, {0, 0, 1, 0};\n";
+    }
+
+    p << "DP3 terms.x, n, toLight;\n"
+         "MAX terms.x, terms.x, 0;\n";
+    if (f.diffuse == Source::Texture)
+        p << "TEX color, uv, " << texture(unit_diffuse) << ", 2D;\n";
+    else
+        p << "MOV color, " << local(fp_diffuse) << ";\n";
+    p << "MUL color.xyz, color, terms.x;\n";
+
+    if (f.gloss != Source::None) {
+        p << "ADD halfway.xyz, toLight, toEye;\n";
+        normalize(p, "halfway", "halfway");
+        p << "DP3 terms.y, n, halfway;\n"
+             "MAX terms.y, terms.y, 0;\n"
+             "POW terms.y, terms.y, material.x;\n";
+        if (f.gloss == Source::Texture)
+            p << "TEX sample, uv, " << texture(unit_gloss) << ", 2D;\n";
+        else
+            p << "MOV sample, " << local(fp_gloss) << ";\n";
+        p << "MAD color.xyz, sample, terms.y, color;\n";
+    }
+
+    p << "MUL color.xyz, color, lightColor;\n";
+    if (f.attenuation) {
+        p << "TEX sample, fragment.texcoord[3], " << texture(unit_attenuation) << ", 3D;\n"
+          << "MUL color.xyz, color, sample.x;\n";
+    }
+    p << "MOV result.color.xyz, color;\n"
+         "MOV result.color.w, 1;\n"
+         "END\n";
+    return p.str();
+}
+
+std::string ambient_vertex_program() {
+    using namespace binding;
+    std::ostringstream p;
+    p << "!!ARBvp1.0\n"
+         "OPTION ARB_position_invariant;\n"
+      << "MUL result.texcoord[0], " << texcoord(texcoord_uv) << ", " << env(vp_uv_scale) << ";\n"
+      << "END\n";
+    return p.str();
+}
+
+// ambient * diffuse + emissive
+std::string ambient_fragment_program(const AmbientFeatures& f) {
+    using namespace binding;
+    std::ostringstream p;
+    p << "!!ARBfp1.0\n"
+      << "# " << f.describe() << "\n"
+      << "TEMP color, emissive;\n";
+    if (f.diffuse == Source::Texture)
+        p << "TEX color, fragment.texcoord[0], " << texture(unit_diffuse) << ", 2D;\n";
+    else
+        p << "MOV color, " << local(fp_diffuse) << ";\n";
+    p << "MUL color.xyz, color, " << env(fp_ambient) << ";\n";
+    if (f.emissive == Source::Texture) {
+        p << "TEX emissive, fragment.texcoord[0], " << texture(unit_emissive) << ", 2D;\n"
+          << "ADD color.xyz, color, emissive;\n";
+    } else if (f.emissive == Source::Constant) {
+        p << "ADD color.xyz, color, " << local(fp_emissive) << ";\n";
+    }
+    p << "MOV result.color.xyz, color;\n"
+         "MOV result.color.w, 1;\n"
+         "END\n";
+    return p.str();
+}
+
+std::string marker_vertex_program() {
+    return "!!ARBvp1.0\n"
+           "OPTION ARB_position_invariant;\n"
+           "MOV result.color, vertex.color;\n"
+           "END\n";
+}
+
+std::string marker_fragment_program() {
+    return "!!ARBfp1.0\n"
+           "MOV result.color, fragment.color;\n"
+           "END\n";
+}
+
+} // namespace lanterne

@@ -1,0 +1,45 @@
+// The engine's ARB programs, generated per feature set so a material pays only
+// for what it uses: no height map, no parallax instructions; no gloss, no
+// specular; constants are program parameters, not texture fetches.
+#pragma once
+
+#include <string>
+#include <tuple>
+
+namespace lanterne {
+
+enum class Source { None, Texture, Constant };
+
+struct LightFeatures {
+    Source normal = Source::None;
+    Source diffuse = Source::Constant;
+    Source height = Source::None;
+    Source gloss = Source::None;
+    bool attenuation = true;
+
+    auto key() const { return std::make_tuple(normal, diffuse, height, gloss, attenuation); }
+    bool operator<(const LightFeatures& o) const { return key() < o.key(); }
+    bool operator==(const LightFeatures& o) const { return key() == o.key(); }
+    // "normal=texture diffuse=texture height=texture gloss=constant attenuation"
+    std::string describe() const;
+};
+
+struct AmbientFeatures {
+    Source diffuse = Source::Constant;
+    Source emissive = Source::None;
+
+    bool operator<(const AmbientFeatures& o) const {
+        return std::tie(diffuse, emissive) < std::tie(o.diffuse, o.emissive);
+    }
+    std::string describe() const;
+};
+
+std::string light_vertex_program();
+std::string light_fragment_program(const LightFeatures& features);
+std::string ambient_vertex_program();
+std::string ambient_fragment_program(const AmbientFeatures& features);
+// Fixed-color points for the light markers.
+std::string marker_vertex_program();
+std::string marker_fragment_program();
+
+} // namespace lanterne

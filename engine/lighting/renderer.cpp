@@ -1,0 +1,631 @@
+#include "lighting/lighting.h"
+
+#include "gl/gl.h"
+#include "lighting/bindings.h"
+#include "lighting/programs.h"
+
+#include <glm/gtc/matrix_inverse.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+#include <algorithm>
+#include <cstddef>
+#include <map>
+#include <stdexcept>
+
+namespace lanterne {
+
+glm::dmat4 projection_matrix(const CameraState& camera, double aspect) {
+    return glm::perspective(glm::radians(camera.fov_y_deg), aspect, camera.near, camera.far);
+}
+
+glm::dmat4 view_matrix(const CameraState& camera) {
+    return glm::lookAt(camera.position, camera.target, camera.up);
+}
+
+namespace {
+
+// The layout the light passes read: texcoord sets as in bindings.h.
+struct GpuVertex {
+    float position[3];
+    float uv[2];
+    float tangent[3];
+    float bitangent[3];
+    float normal[3];
+};
+
+struct GpuMesh {
+    gl::Buffer vertices;
+    gl::Buffer indices;
+};
+
+struct Scissor {
+    int x = 0, y = 0, width = 0, height = 0;
+};
+
+// One draw of the ambient pass.
+struct AmbientDraw {
+    int object = 0;
+    int submesh = 0;
+    int material = 0;
+};
+
+// One light on one surface: everything the back end needs to draw it.
+struct Interaction {
+    int object = 0;
+    int submesh = 0;
+    int material = 0;
+    LightFeatures features; // the program variant (ignored for custom programs)
+};
+
+struct LightPass {
+    int light = 0;
+    LightState state;
+    Scissor scissor;
+    std::vector<Interaction> interactions;
+};
+
+struct FramePlan {
+    glm::dmat4 projection{1.0};
+    glm::dmat4 view{1.0};
+    glm::dvec3 eye{0.0};
+    Scissor viewport;
+    std::vector<AmbientDraw> ambient;
+    std::vector<LightPass> lights;
+    bool markers = false;
+    bool emissive = true;
+};
+
+Source source_of(const Slot& slot) {
+    switch (slot.kind) {
+    case Slot::Kind::None: return Source::None;
+    case Slot::Kind::Texture: return Source::Texture;
+    case Slot::Kind::Constant: return Source::Constant;
+    }
+    return Source::None;
+}
+
+glm::vec4 constant_of(const Slot& slot, glm::vec3 fallback) {
+    return glm::vec4(slot.kind == Slot::Kind::Constant ? slot.constant : fallback, 1.0f);
+}
+
+void set_rows(GLenum target, int first_slot, const glm::dmat4& m, int rows) {
+    for (int r = 0; r < rows; ++r)
+        glProgramEnvParameter4fARB(target, static_cast<GLuint>(first_slot + r), float(m[0][r]),
+                                   float(m[1][r]), float(m[2][r]), float(m[3][r]));
+}
+
+void load_matrix(GLenum mode, const glm::dmat4& m) {
+    glm::mat4 f(m);
+    glMatrixMode(mode);
+    glLoadMatrixf(glm::value_ptr(f));
+}
+
+} // namespace
+
+struct Renderer::Impl {
+    const Scene* scene = nullptr;
+    std::vector<GpuMesh> meshes;
+    std::vector<gl::Texture> textures;            // parallel to scene->textures
+    std::map<std::uint32_t, gl::Texture> swatches; // 1x1 textures for custom programs
+    gl::Texture attenuation;
+    int attenuation_size = 64;
+
+    gl::ArbProgram light_vertex, ambient_vertex, marker_vertex, marker_fragment;
+    std::map<LightFeatures, gl::ArbProgram> light_fragments;
+    std::map<AmbientFeatures, gl::ArbProgram> ambient_fragments;
+    struct Custom {
+        gl::ArbProgram vertex, fragment;
+    };
+    std::map<int, Custom> custom; // by material
+    gl::Buffer marker_buffer;
+
+    void upload_meshes();
+    void upload_textures();
+    void make_attenuation_texture();
+    GLuint swatch(glm::vec3 color);
+    GLuint texture_or_swatch(const Slot& slot, glm::vec3 fallback);
+    const gl::ArbProgram& engine_program(GLenum target, const std::string& name,
+                                         const std::string& source, gl::ArbProgram& slot);
+    const gl::ArbProgram& light_fragment(const LightFeatures& f);
+    const gl::ArbProgram& ambient_fragment(const AmbientFeatures& f);
+    LightFeatures light_features(const Material& m, const RenderToggles& toggles) const;
+    AmbientFeatures ambient_features(const Material& m, bool emissive) const;
+
+    FramePlan plan(const FrameView& view, const RenderToggles& toggles) const;
+    FrameStats draw(const FramePlan& plan);
+    void bind_mesh(int mesh);
+    void bind_material_textures(const Material& m, bool custom_program);
+    void set_object_params(const FramePlan& plan, const Object& object);
+    void draw_markers(const FramePlan& plan);
+};
+
+Renderer::Renderer() : impl_(std::make_unique<Impl>()) {}
+Renderer::~Renderer() = default;
+const Scene& Renderer::scene() const { return *impl_->scene; }
+
+std::unique_ptr<Renderer> Renderer::create(const Scene& scene, Diagnostics& diag) {
+    std::unique_ptr<Renderer> renderer(new Renderer());
+    Impl& r = *renderer->impl_;
+    r.scene = &scene;
+    r.upload_meshes();
+    r.upload_textures();
+    r.make_attenuation_texture();
+
+    for (std::size_t i = 0; i < scene.materials.size(); ++i) {
+        const Material& m = scene.materials[i];
+        if (!m.has_program)
+            continue;
+        Impl::Custom c;
+        gl::ProgramError error;
+        c.vertex = gl::compile_arb_program(GL_VERTEX_PROGRAM_ARB, m.program.vertex_source,
+                                           m.program.vertex_path, &error);
+        if (!c.vertex)
+            diag.error(error.location(), "", error.detail());
+        c.fragment = gl::compile_arb_program(GL_FRAGMENT_PROGRAM_ARB, m.program.fragment_source,
+                                             m.program.fragment_path, &error);
+        if (!c.fragment)
+            diag.error(error.location(), "", error.detail());
+        r.custom[static_cast<int>(i)] = std::move(c);
+    }
+    if (!diag.empty())
+        return nullptr;
+
+    // Build the variants the scene needs with every part on, so the report lists
+    // them and the first frame does not pay for compiling.
+    RenderToggles all;
+    for (const Material& m : scene.materials) {
+        if (!m.has_program)
+            r.light_fragment(r.light_features(m, all));
+        r.ambient_fragment(r.ambient_features(m, true));
+    }
+    r.engine_program(GL_VERTEX_PROGRAM_ARB, "light vertex", light_vertex_program(), r.light_vertex);
+    r.engine_program(GL_VERTEX_PROGRAM_ARB, "ambient vertex", ambient_vertex_program(),
+                     r.ambient_vertex);
+    return renderer;
+}
+
+void Renderer::Impl::upload_meshes() {
+    meshes.clear();
+    for (const Mesh& mesh : scene->meshes) {
+        std::vector<GpuVertex> vertices;
+        vertices.reserve(mesh.vertices.size());
+        for (const Vertex& v : mesh.vertices) {
+            glm::vec3 bitangent = v.tangent.w * glm::cross(v.normal, glm::vec3(v.tangent));
+            vertices.push_back({{v.position.x, v.position.y, v.position.z},
+                                {v.uv.x, v.uv.y},
+                                {v.tangent.x, v.tangent.y, v.tangent.z},
+                                {bitangent.x, bitangent.y, bitangent.z},
+                                {v.normal.x, v.normal.y, v.normal.z}});
+        }
+        GpuMesh gpu;
+        gpu.vertices = gl::make_buffer(GL_ARRAY_BUFFER, vertices.data(),
+                                       vertices.size() * sizeof(GpuVertex));
+        gpu.indices = gl::make_buffer(GL_ELEMENT_ARRAY_BUFFER, mesh.indices.data(),
+                                      mesh.indices.size() * sizeof(std::uint32_t));
+        meshes.push_back(std::move(gpu));
+    }
+}
+
+void Renderer::Impl::upload_textures() {
+    textures.clear();
+    for (const Texture& t : scene->textures) {
+        GLuint id = 0;
+        glGenTextures(1, &id);
+        gl::Texture texture(id);
+        glBindTexture(GL_TEXTURE_2D, id);
+        const Image& image = t.image;
+        if (image.empty()) {
+            const std::uint8_t white[4] = {255, 255, 255, 255};
+            glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, 1, 1, 0, GL_RGBA, GL_UNSIGNED_BYTE, white);
+        } else {
+            // Image rows run top-down; GL's t = 0 is the bottom row, where OBJ's v = 0 is.
+            std::vector<std::uint8_t> flipped(image.rgba.size());
+            std::size_t row = static_cast<std::size_t>(image.width) * 4;
+            for (int y = 0; y < image.height; ++y)
+                std::copy_n(image.rgba.begin() + y * row, row,
+                            flipped.begin() + (image.height - 1 - y) * row);
+            glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+            glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, image.width, image.height, 0, GL_RGBA,
+                         GL_UNSIGNED_BYTE, flipped.data());
+            glGenerateMipmap(GL_TEXTURE_2D);
+        }
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER,
+                        image.empty() ? GL_NEAREST : GL_LINEAR_MIPMAP_LINEAR);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+        textures.push_back(std::move(texture));
+    }
+    glBindTexture(GL_TEXTURE_2D, 0);
+}
+
+// Texel centers hold clamp(1 - (d/r)^2, 0, 1) exactly, except the outermost
+// shell, which is zero: lookups beyond the radius clamp to the edge and so
+// give exactly no light there.
+void Renderer::Impl::make_attenuation_texture() {
+    const int n = attenuation_size;
+    std::vector<std::uint8_t> texels(static_cast<std::size_t>(n) * n * n);
+    auto axis = [n](int i) { return 2.0 * (i + 0.5) / n - 1.0; };
+    for (int z = 0; z < n; ++z)
+        for (int y = 0; y < n; ++y)
+            for (int x = 0; x < n; ++x) {
+                bool border = x == 0 || y == 0 || z == 0 || x == n - 1 || y == n - 1 || z == n - 1;
+                double d = std::sqrt(axis(x) * axis(x) + axis(y) * axis(y) + axis(z) * axis(z));
+                double a = border ? 0.0 : lanterne::attenuation(d, 1.0);
+                texels[(static_cast<std::size_t>(z) * n + y) * n + x] =
+                    static_cast<std::uint8_t>(std::lround(a * 255.0));
+            }
+    GLuint id = 0;
+    glGenTextures(1, &id);
+    attenuation = gl::Texture(id);
+    glBindTexture(GL_TEXTURE_3D, id);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTexImage3D(GL_TEXTURE_3D, 0, GL_LUMINANCE8, n, n, n, 0, GL_LUMINANCE, GL_UNSIGNED_BYTE,
+                 texels.data());
+    glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_R, GL_CLAMP_TO_EDGE);
+    glBindTexture(GL_TEXTURE_3D, 0);
+}
+
+GLuint Renderer::Impl::swatch(glm::vec3 color) {
+    auto byte = [](float v) { return static_cast<std::uint32_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); };
+    std::uint32_t key = byte(color.r) | byte(color.g) << 8 | byte(color.b) << 16;
+    auto found = swatches.find(key);
+    if (found != swatches.end())
+        return found->second.id();
+    const std::uint8_t texel[4] = {std::uint8_t(key), std::uint8_t(key >> 8),
+                                   std::uint8_t(key >> 16), 255};
+    GLuint id = 0;
+    glGenTextures(1, &id);
+    glBindTexture(GL_TEXTURE_2D, id);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, 1, 1, 0, GL_RGBA, GL_UNSIGNED_BYTE, texel);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    swatches.emplace(key, gl::Texture(id));
+    return id;
+}
+
+GLuint Renderer::Impl::texture_or_swatch(const Slot& slot, glm::vec3 fallback) {
+    if (slot.is_texture())
+        return textures[static_cast<std::size_t>(slot.texture)].id();
+    return swatch(slot.kind == Slot::Kind::Constant ? slot.constant : fallback);
+}
+
+const gl::ArbProgram& Renderer::Impl::engine_program(GLenum target, const std::string& name,
+                                                     const std::string& source,
+                                                     gl::ArbProgram& slot) {
+    if (!slot) {
+        gl::ProgramError error;
+        slot = gl::compile_arb_program(target, source, "<engine " + name + " program>", &error);
+        // The engine's own programs are generated; one that fails is a bug, not bad input.
+        if (!slot)
+            throw std::logic_error(error.to_string() + "\n" + source);
+    }
+    return slot;
+}
+
+const gl::ArbProgram& Renderer::Impl::light_fragment(const LightFeatures& f) {
+    return engine_program(GL_FRAGMENT_PROGRAM_ARB, f.describe(), light_fragment_program(f),
+                          light_fragments[f]);
+}
+
+const gl::ArbProgram& Renderer::Impl::ambient_fragment(const AmbientFeatures& f) {
+    return engine_program(GL_FRAGMENT_PROGRAM_ARB, f.describe(), ambient_fragment_program(f),
+                          ambient_fragments[f]);
+}
+
+LightFeatures Renderer::Impl::light_features(const Material& m, const RenderToggles& t) const {
+    LightFeatures f;
+    f.normal = t.normal_maps ? source_of(m.normal) : Source::None;
+    f.diffuse = m.diffuse.is_texture() ? Source::Texture : Source::Constant;
+    f.height = t.parallax ? source_of(m.height) : Source::None;
+    f.gloss = t.specular ? source_of(m.gloss) : Source::None;
+    f.attenuation = t.attenuation;
+    return f;
+}
+
+AmbientFeatures Renderer::Impl::ambient_features(const Material& m, bool emissive) const {
+    AmbientFeatures f;
+    f.diffuse = m.diffuse.is_texture() ? Source::Texture : Source::Constant;
+    f.emissive = emissive ? source_of(m.emissive) : Source::None;
+    return f;
+}
+
+// ---- front end: decide what to draw ----
+
+FramePlan Renderer::Impl::plan(const FrameView& view, const RenderToggles& toggles) const {
+    FramePlan plan;
+    double aspect = view.height > 0 ? double(view.width) / view.height : 1.0;
+    plan.projection = projection_matrix(view.camera, aspect);
+    plan.view = view_matrix(view.camera);
+    plan.eye = view.camera.position;
+    plan.viewport = {0, 0, view.width, view.height};
+    plan.markers = toggles.light_markers;
+    plan.emissive = toggles.emissive;
+
+    for (std::size_t o = 0; o < scene->objects.size(); ++o) {
+        const Object& object = scene->objects[o];
+        const Mesh& mesh = scene->meshes[static_cast<std::size_t>(object.mesh)];
+        for (std::size_t s = 0; s < mesh.submeshes.size(); ++s)
+            plan.ambient.push_back(
+                {int(o), int(s), object.submesh_materials[s]});
+    }
+    for (std::size_t l = 0; l < scene->lights.size(); ++l) {
+        LightPass pass;
+        pass.light = int(l);
+        pass.state = light_at(scene->lights[l], view.time);
+        pass.scissor = plan.viewport;
+        for (const AmbientDraw& d : plan.ambient) {
+            const Material& m = scene->materials[static_cast<std::size_t>(d.material)];
+            pass.interactions.push_back({d.object, d.submesh, d.material, light_features(m, toggles)});
+        }
+        plan.lights.push_back(std::move(pass));
+    }
+    return plan;
+}
+
+// ---- back end: bind and draw ----
+
+void Renderer::Impl::bind_mesh(int mesh) {
+    const GpuMesh& gpu = meshes[static_cast<std::size_t>(mesh)];
+    glBindBuffer(GL_ARRAY_BUFFER, gpu.vertices.id());
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, gpu.indices.id());
+    const GLsizei stride = sizeof(GpuVertex);
+    auto at = [](std::size_t offset) { return reinterpret_cast<const void*>(offset); };
+    glEnableClientState(GL_VERTEX_ARRAY);
+    glVertexPointer(3, GL_FLOAT, stride, at(offsetof(GpuVertex, position)));
+    struct Array {
+        int set, size;
+        std::size_t offset;
+    };
+    const Array arrays[] = {{binding::texcoord_uv, 2, offsetof(GpuVertex, uv)},
+                            {binding::texcoord_tangent, 3, offsetof(GpuVertex, tangent)},
+                            {binding::texcoord_bitangent, 3, offsetof(GpuVertex, bitangent)},
+                            {binding::texcoord_normal, 3, offsetof(GpuVertex, normal)}};
+    for (const Array& a : arrays) {
+        glClientActiveTexture(GL_TEXTURE0 + a.set);
+        glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+        glTexCoordPointer(a.size, GL_FLOAT, stride, at(a.offset));
+    }
+    glClientActiveTexture(GL_TEXTURE0);
+}
+
+void Renderer::Impl::bind_material_textures(const Material& m, bool custom_program) {
+    auto bind = [](int unit, GLenum target, GLuint id) {
+        glActiveTexture(GL_TEXTURE0 + unit);
+        glBindTexture(target, id);
+    };
+    if (custom_program) {
+        // A custom program may sample any unit: absent slots get neutral swatches
+        // (flat normal, a height at which the default parallax offset is zero).
+        float neutral_height = m.parallax_scale != 0.0f
+                                   ? std::clamp(-m.parallax_bias / m.parallax_scale, 0.0f, 1.0f)
+                                   : 0.0f;
+        bind(binding::unit_normal, GL_TEXTURE_2D, texture_or_swatch(m.normal, {0.5f, 0.5f, 1.0f}));
+        bind(binding::unit_diffuse, GL_TEXTURE_2D, texture_or_swatch(m.diffuse, glm::vec3(1.0f)));
+        bind(binding::unit_height, GL_TEXTURE_2D,
+             texture_or_swatch(m.height, glm::vec3(neutral_height)));
+        bind(binding::unit_gloss, GL_TEXTURE_2D, texture_or_swatch(m.gloss, glm::vec3(0.0f)));
+    } else {
+        auto bind_slot = [&](int unit, const Slot& slot) {
+            if (slot.is_texture())
+                bind(unit, GL_TEXTURE_2D, textures[static_cast<std::size_t>(slot.texture)].id());
+        };
+        bind_slot(binding::unit_normal, m.normal);
+        bind_slot(binding::unit_diffuse, m.diffuse);
+        bind_slot(binding::unit_height, m.height);
+        bind_slot(binding::unit_gloss, m.gloss);
+        bind_slot(binding::unit_emissive, m.emissive);
+    }
+    bind(binding::unit_attenuation, GL_TEXTURE_3D, attenuation.id());
+    glActiveTexture(GL_TEXTURE0);
+}
+
+void Renderer::Impl::set_object_params(const FramePlan& plan, const Object& object) {
+    glm::dmat4 model = object_transform(object);
+    glm::dmat4 normal_to_world = glm::inverseTranspose(model);
+    set_rows(GL_VERTEX_PROGRAM_ARB, binding::vp_model_row, model, 3);
+    set_rows(GL_VERTEX_PROGRAM_ARB, binding::vp_normal_row, normal_to_world, 3);
+    glProgramEnvParameter4fARB(GL_VERTEX_PROGRAM_ARB, binding::vp_uv_scale, object.uv_scale.x,
+                               object.uv_scale.y, 1.0f, 1.0f);
+    load_matrix(GL_MODELVIEW, plan.view * model);
+}
+
+static void set_material_params(const Material& m) {
+    auto local = [](int slot, glm::vec4 v) {
+        glProgramLocalParameter4fARB(GL_FRAGMENT_PROGRAM_ARB, static_cast<GLuint>(slot), v.x, v.y,
+                                     v.z, v.w);
+    };
+    local(binding::fp_material, {m.specular_power, m.parallax_scale, m.parallax_bias, 0.0f});
+    local(binding::fp_diffuse, constant_of(m.diffuse, glm::vec3(1.0f)));
+    local(binding::fp_gloss, constant_of(m.gloss, glm::vec3(0.0f)));
+    local(binding::fp_emissive, constant_of(m.emissive, glm::vec3(0.0f)));
+    glm::vec3 normal = m.normal.kind == Slot::Kind::Constant && glm::length(m.normal.constant) > 0.0f
+                           ? glm::normalize(m.normal.constant)
+                           : glm::vec3(0.0f, 0.0f, 1.0f);
+    local(binding::fp_normal, glm::vec4(normal, 0.0f));
+    local(binding::fp_height, constant_of(m.height, glm::vec3(0.0f)));
+}
+
+FrameStats Renderer::Impl::draw(const FramePlan& plan) {
+    FrameStats stats;
+    glEnable(GL_DEPTH_TEST);
+    glDepthMask(GL_TRUE);
+    glDepthFunc(GL_LESS);
+    glDisable(GL_BLEND);
+    glEnable(GL_CULL_FACE);
+    glCullFace(GL_BACK);
+    glFrontFace(GL_CCW);
+    glDisable(GL_SCISSOR_TEST);
+    glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
+    glClearDepth(1.0);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    load_matrix(GL_PROJECTION, plan.projection);
+
+    glEnable(GL_VERTEX_PROGRAM_ARB);
+    glEnable(GL_FRAGMENT_PROGRAM_ARB);
+    glProgramEnvParameter4fARB(GL_VERTEX_PROGRAM_ARB, binding::vp_eye, float(plan.eye.x),
+                               float(plan.eye.y), float(plan.eye.z), 1.0f);
+    const glm::vec3 ambient = scene->ambient;
+    glProgramEnvParameter4fARB(GL_FRAGMENT_PROGRAM_ARB, binding::fp_ambient, ambient.r, ambient.g,
+                               ambient.b, 1.0f);
+
+    auto submit = [&](const Object& object, int submesh) {
+        const Submesh& s =
+            scene->meshes[static_cast<std::size_t>(object.mesh)].submeshes[static_cast<std::size_t>(submesh)];
+        glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(s.index_count), GL_UNSIGNED_INT,
+                       reinterpret_cast<const void*>(std::size_t(s.first_index) * sizeof(std::uint32_t)));
+        stats.draws += 1;
+        stats.triangles += s.index_count / 3;
+    };
+
+    // Ambient pass: lays depth for every light pass.
+    glBindProgramARB(GL_VERTEX_PROGRAM_ARB, ambient_vertex.id());
+    for (const AmbientDraw& d : plan.ambient) {
+        const Object& object = scene->objects[static_cast<std::size_t>(d.object)];
+        const Material& m = scene->materials[static_cast<std::size_t>(d.material)];
+        glBindProgramARB(GL_FRAGMENT_PROGRAM_ARB, ambient_fragment(ambient_features(m, plan.emissive)).id());
+        set_material_params(m);
+        bind_material_textures(m, false);
+        set_object_params(plan, object);
+        bind_mesh(object.mesh);
+        submit(object, d.submesh);
+    }
+    stats.passes = 1;
+
+    // Light passes: additive, testing against the depth laid above.
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_ONE, GL_ONE);
+    glDepthMask(GL_FALSE);
+    glDepthFunc(GL_LEQUAL);
+    glEnable(GL_SCISSOR_TEST);
+    for (const LightPass& pass : plan.lights) {
+        glScissor(pass.scissor.x, pass.scissor.y, pass.scissor.width, pass.scissor.height);
+        const LightState& light = pass.state;
+        glm::dvec3 color = light.color * light.intensity;
+        glProgramEnvParameter4fARB(GL_VERTEX_PROGRAM_ARB, binding::vp_light, float(light.position.x),
+                                   float(light.position.y), float(light.position.z),
+                                   float(0.5 / light.radius));
+        glProgramEnvParameter4fARB(GL_FRAGMENT_PROGRAM_ARB, binding::fp_light_color, float(color.r),
+                                   float(color.g), float(color.b), 1.0f);
+        glColor4f(float(color.r), float(color.g), float(color.b), 1.0f);
+        for (const Interaction& in : pass.interactions) {
+            const Object& object = scene->objects[static_cast<std::size_t>(in.object)];
+            const Material& m = scene->materials[static_cast<std::size_t>(in.material)];
+            auto custom_program = custom.find(in.material);
+            bool is_custom = custom_program != custom.end();
+            if (is_custom) {
+                glBindProgramARB(GL_VERTEX_PROGRAM_ARB, custom_program->second.vertex.id());
+                glBindProgramARB(GL_FRAGMENT_PROGRAM_ARB, custom_program->second.fragment.id());
+                // The tutorial's binding: light in the object's space, 0.5 / radius in w
+                // (the radius measured in object units, so attenuation stays right on
+                // a uniformly scaled object).
+                glm::dmat4 model = object_transform(object);
+                glm::dvec3 p = glm::dvec3(glm::inverse(model) * glm::dvec4(light.position, 1.0));
+                double scale = std::cbrt(std::abs(glm::determinant(glm::dmat3(model))));
+                glMultiTexCoord4f(GL_TEXTURE0 + binding::texcoord_light, float(p.x), float(p.y),
+                                  float(p.z), float(0.5 * scale / light.radius));
+            } else {
+                glBindProgramARB(GL_VERTEX_PROGRAM_ARB, light_vertex.id());
+                glBindProgramARB(GL_FRAGMENT_PROGRAM_ARB, light_fragment(in.features).id());
+                set_material_params(m);
+            }
+            bind_material_textures(m, is_custom);
+            set_object_params(plan, object);
+            bind_mesh(object.mesh);
+            submit(object, in.submesh);
+        }
+        stats.passes += 1;
+    }
+
+    glDisable(GL_SCISSOR_TEST);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
+    if (plan.markers)
+        draw_markers(plan);
+
+    glDisable(GL_VERTEX_PROGRAM_ARB);
+    glDisable(GL_FRAGMENT_PROGRAM_ARB);
+    glDisableClientState(GL_VERTEX_ARRAY);
+    for (int set : {binding::texcoord_uv, binding::texcoord_tangent, binding::texcoord_bitangent,
+                    binding::texcoord_normal}) {
+        glClientActiveTexture(GL_TEXTURE0 + set);
+        glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+    }
+    glClientActiveTexture(GL_TEXTURE0);
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
+    return stats;
+}
+
+void Renderer::Impl::draw_markers(const FramePlan& plan) {
+    struct Point {
+        float position[3];
+        float color[4];
+    };
+    std::vector<Point> points;
+    for (const LightPass& pass : plan.lights) {
+        glm::dvec3 c = glm::clamp(pass.state.color, 0.0, 1.0);
+        points.push_back({{float(pass.state.position.x), float(pass.state.position.y),
+                           float(pass.state.position.z)},
+                          {float(c.r), float(c.g), float(c.b), 1.0f}});
+    }
+    if (points.empty())
+        return;
+    engine_program(GL_VERTEX_PROGRAM_ARB, "marker vertex", marker_vertex_program(), marker_vertex);
+    engine_program(GL_FRAGMENT_PROGRAM_ARB, "marker fragment", marker_fragment_program(),
+                   marker_fragment);
+    if (!marker_buffer) {
+        GLuint id = 0;
+        glGenBuffers(1, &id);
+        marker_buffer = gl::Buffer(id);
+    }
+    glBindBuffer(GL_ARRAY_BUFFER, marker_buffer.id());
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(points.size() * sizeof(Point)), points.data(),
+                 GL_STREAM_DRAW);
+    load_matrix(GL_MODELVIEW, plan.view);
+    glBindProgramARB(GL_VERTEX_PROGRAM_ARB, marker_vertex.id());
+    glBindProgramARB(GL_FRAGMENT_PROGRAM_ARB, marker_fragment.id());
+    glDisable(GL_DEPTH_TEST);
+    glPointSize(9.0f);
+    glEnableClientState(GL_VERTEX_ARRAY);
+    glEnableClientState(GL_COLOR_ARRAY);
+    glVertexPointer(3, GL_FLOAT, sizeof(Point), reinterpret_cast<const void*>(offsetof(Point, position)));
+    glColorPointer(4, GL_FLOAT, sizeof(Point), reinterpret_cast<const void*>(offsetof(Point, color)));
+    glDrawArrays(GL_POINTS, 0, GLsizei(points.size()));
+    glDisableClientState(GL_COLOR_ARRAY);
+    glEnable(GL_DEPTH_TEST);
+}
+
+FrameStats Renderer::render(const FrameView& view, const RenderToggles& toggles) {
+    FramePlan plan = impl_->plan(view, toggles);
+    return impl_->draw(plan);
+}
+
+std::vector<ProgramReport> Renderer::programs() const {
+    std::vector<ProgramReport> out;
+    auto add = [&](const std::string& name, GLenum target, const gl::ArbProgram& p) {
+        if (p)
+            out.push_back({name, target == GL_VERTEX_PROGRAM_ARB ? "vertex" : "fragment",
+                           gl::native_instruction_count(target, p)});
+    };
+    add("light", GL_VERTEX_PROGRAM_ARB, impl_->light_vertex);
+    for (const auto& [features, program] : impl_->light_fragments)
+        add("light " + features.describe(), GL_FRAGMENT_PROGRAM_ARB, program);
+    add("ambient", GL_VERTEX_PROGRAM_ARB, impl_->ambient_vertex);
+    for (const auto& [features, program] : impl_->ambient_fragments)
+        add(features.describe(), GL_FRAGMENT_PROGRAM_ARB, program);
+    for (const auto& [material, programs] : impl_->custom) {
+        const Material& m = impl_->scene->materials[static_cast<std::size_t>(material)];
+        add("custom " + m.program.vertex_path, GL_VERTEX_PROGRAM_ARB, programs.vertex);
+        add("custom " + m.program.fragment_path, GL_FRAGMENT_PROGRAM_ARB, programs.fragment);
+    }
+    return out;
+}
+
+} // namespace lanterne

@@ -1,0 +1,82 @@
+// The `lanterne` command: thin shells that parse arguments, load a scene, build
+// the engine and run it. Window, input and wall-clock timing live here; all
+// rendering is the engine's.
+#pragma once
+
+#include "lighting/lighting.h"
+#include "scene/scene.h"
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+struct GLFWwindow;
+
+namespace lanterne::app {
+
+enum Exit { exit_ok = 0, exit_failure = 1, exit_bad_input = 2, exit_missing_gl = 3 };
+
+struct OptionSpec {
+    std::string name; // "--size"
+    bool takes_value = false;
+    bool repeatable = false;
+    std::string help;
+};
+
+struct CommandSpec {
+    std::string name;
+    std::string usage; // "SCENE [--size WxH]"
+    std::string summary;
+    int min_positional = 0, max_positional = 1;
+    std::vector<OptionSpec> options;
+};
+
+struct Args {
+    std::vector<std::string> positional;
+    std::map<std::string, std::vector<std::string>> values; // option -> values given
+    bool help = false;
+
+    bool has(const std::string& option) const { return values.count(option) != 0; }
+    std::string value(const std::string& option, const std::string& fallback) const;
+    std::vector<std::string> all(const std::string& option) const;
+};
+
+// Parses `argv` against `spec`. Unknown options are errors that name the closest
+// known one. Returns nullopt after printing the errors to stderr.
+std::optional<Args> parse_args(const CommandSpec& spec, const std::vector<std::string>& argv);
+std::string help_text(const CommandSpec& spec);
+
+bool parse_size(const std::string& text, int* width, int* height);
+bool parse_double(const std::string& text, double* value);
+// "specular,parallax" -> toggles with those parts off; false on an unknown name.
+bool parse_disabled(const std::string& list, RenderToggles* toggles, std::string* error);
+
+// A GL context in a GLFW window; hidden for off-screen work.
+class Window {
+  public:
+    Window() = default;
+    ~Window();
+    Window(const Window&) = delete;
+    Window& operator=(const Window&) = delete;
+    // Opens the window, makes its context current and initializes GLEW.
+    bool open(int width, int height, const std::string& title, bool visible, std::string* error);
+    GLFWwindow* handle() const { return window_; }
+
+  private:
+    GLFWwindow* window_ = nullptr;
+};
+
+// Opens a hidden context and checks every required GL extension. On failure
+// prints the reason (every missing extension by name) and returns the exit status.
+int open_offscreen_context(Window& window);
+// Loads the scene (both phases); prints every error and returns false on bad input.
+bool load_scene_or_report(const std::string& path, Scene& scene);
+
+int run_check(const std::vector<std::string>& argv);
+int run_capture(const std::vector<std::string>& argv);
+int run_bench(const std::vector<std::string>& argv);
+int run_play(const std::vector<std::string>& argv);
+
+} // namespace lanterne::app

@@ -1,0 +1,168 @@
+#include "app.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+namespace lanterne::app {
+
+std::string Args::value(const std::string& option, const std::string& fallback) const {
+    auto found = values.find(option);
+    return found == values.end() || found->second.empty() ? fallback : found->second.back();
+}
+
+std::vector<std::string> Args::all(const std::string& option) const {
+    auto found = values.find(option);
+    return found == values.end() ? std::vector<std::string>{} : found->second;
+}
+
+std::string help_text(const CommandSpec& spec) {
+    std::string out = "usage: lanterne " + spec.name + " " + spec.usage + "\n\n" + spec.summary + "\n";
+    if (!spec.options.empty()) {
+        out += "\noptions:\n";
+        for (const OptionSpec& o : spec.options) {
+            std::string left = "  " + o.name + (o.takes_value ? " VALUE" : "");
+            left.resize(std::max<std::size_t>(left.size() + 2, 26), ' ');
+            out += left + o.help + "\n";
+        }
+    }
+    out += "  --help                  show this help\n";
+    return out;
+}
+
+std::optional<Args> parse_args(const CommandSpec& spec, const std::vector<std::string>& argv) {
+    Args args;
+    std::vector<std::string> errors;
+    std::vector<std::string> names;
+    for (const OptionSpec& o : spec.options)
+        names.push_back(o.name);
+    for (std::size_t i = 0; i < argv.size(); ++i) {
+        const std::string& a = argv[i];
+        if (a == "--help" || a == "-h") {
+            args.help = true;
+            continue;
+        }
+        if (a.size() > 1 && a[0] == '-') {
+            std::string name = a, inline_value;
+            bool has_inline = false;
+            if (auto eq = a.find('='); eq != std::string::npos) {
+                name = a.substr(0, eq);
+                inline_value = a.substr(eq + 1);
+                has_inline = true;
+            }
+            auto spec_it = std::find_if(spec.options.begin(), spec.options.end(),
+                                        [&](const OptionSpec& o) { return o.name == name; });
+            if (spec_it == spec.options.end()) {
+                std::string guess = closest_match(name, names);
+                errors.push_back("unknown option " + name +
+                                 (guess.empty() ? "" : "; did you mean " + guess + "?"));
+                continue;
+            }
+            std::string value;
+            if (spec_it->takes_value) {
+                if (has_inline) {
+                    value = inline_value;
+                } else if (i + 1 < argv.size()) {
+                    value = argv[++i];
+                } else {
+                    errors.push_back(name + " needs a value");
+                    continue;
+                }
+            } else if (has_inline) {
+                errors.push_back(name + " takes no value");
+                continue;
+            }
+            auto& slot = args.values[name];
+            if (!slot.empty() && !spec_it->repeatable)
+                errors.push_back(name + " given more than once");
+            slot.push_back(value);
+            continue;
+        }
+        args.positional.push_back(a);
+    }
+    if (args.help)
+        return args;
+    int n = static_cast<int>(args.positional.size());
+    if (n < spec.min_positional)
+        errors.push_back("missing argument: " + spec.usage);
+    if (n > spec.max_positional)
+        errors.push_back("unexpected argument \"" + args.positional.back() + "\"");
+    if (!errors.empty()) {
+        for (const std::string& e : errors)
+            std::fprintf(stderr, "lanterne %s: %s\n", spec.name.c_str(), e.c_str());
+        std::fprintf(stderr, "usage: lanterne %s %s (see --help)\n", spec.name.c_str(),
+                     spec.usage.c_str());
+        return std::nullopt;
+    }
+    return args;
+}
+
+bool parse_size(const std::string& text, int* width, int* height) {
+    int w = 0, h = 0;
+    char x = 0, rest = 0;
+    if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || (x != 'x' && x != 'X'))
+        return false;
+    if (w <= 0 || h <= 0 || w > 16384 || h > 16384)
+        return false;
+    *width = w;
+    *height = h;
+    return true;
+}
+
+bool parse_double(const std::string& text, double* value) {
+    if (text.empty())
+        return false;
+    char* end = nullptr;
+    errno = 0;
+    double v = std::strtod(text.c_str(), &end);
+    if (*end != '\0' || errno == ERANGE || !std::isfinite(v))
+        return false;
+    *value = v;
+    return true;
+}
+
+bool parse_disabled(const std::string& list, RenderToggles* toggles, std::string* error) {
+    std::size_t start = 0;
+    while (start <= list.size()) {
+        std::size_t comma = list.find(',', start);
+        std::string part = list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+        if (part == "specular")
+            toggles->specular = false;
+        else if (part == "parallax")
+            toggles->parallax = false;
+        else if (part == "attenuation")
+            toggles->attenuation = false;
+        else if (part == "emissive")
+            toggles->emissive = false;
+        else if (part == "normal")
+            toggles->normal_maps = false;
+        else {
+            std::string guess =
+                closest_match(part, {"specular", "parallax", "attenuation", "emissive", "normal"});
+            *error = "unknown part \"" + part + "\" to disable" +
+                     (guess.empty() ? "" : "; did you mean \"" + guess + "\"?") +
+                     " (specular, parallax, attenuation, emissive, normal)";
+            return false;
+        }
+        if (comma == std::string::npos)
+            break;
+        start = comma + 1;
+    }
+    return true;
+}
+
+bool load_scene_or_report(const std::string& path, Scene& scene) {
+    Diagnostics diag;
+    scene = load_scene(path, diag);
+    if (!diag.empty()) {
+        std::fputs(diag.to_string().c_str(), stderr);
+        std::fprintf(stderr, "lanterne: %zu error%s in %s\n", diag.size(), diag.size() == 1 ? "" : "s",
+                     path.c_str());
+        return false;
+    }
+    return true;
+}
+
+} // namespace lanterne::app

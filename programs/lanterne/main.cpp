@@ -1,0 +1,53 @@
+#include "app.h"
+
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <vector>
+
+namespace {
+
+const char* overview = R"(usage: lanterne COMMAND [ARGS]
+
+commands:
+  play [SCENE]       play a scene in a window (default: the tutorial scene)
+  capture SCENE      render frames off-screen to PNG, with a JSON report
+  check SCENE        validate a scene and its assets without opening a window
+  bench [SCENE]      print ms per frame (default: the tutorial scene at 1280x720)
+
+`lanterne COMMAND --help` describes each. Exit status: 0 ok, 1 failure,
+2 bad input, 3 missing OpenGL capability.
+)";
+
+} // namespace
+
+int main(int argc, char** argv) {
+    using namespace lanterne::app;
+    if (argc < 2) {
+        std::fputs(overview, stderr);
+        return exit_bad_input;
+    }
+    std::string command = argv[1];
+    std::vector<std::string> rest(argv + 2, argv + argc);
+    try {
+        if (command == "play")
+            return run_play(rest);
+        if (command == "capture")
+            return run_capture(rest);
+        if (command == "check")
+            return run_check(rest);
+        if (command == "bench")
+            return run_bench(rest);
+        if (command == "--help" || command == "-h" || command == "help") {
+            std::fputs(overview, stdout);
+            return exit_ok;
+        }
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "lanterne %s: internal error: %s\n", command.c_str(), e.what());
+        return exit_failure;
+    }
+    std::string guess = lanterne::closest_match(command, {"play", "capture", "check", "bench"});
+    std::fprintf(stderr, "lanterne: unknown command \"%s\"%s\n\n%s", command.c_str(),
+                 guess.empty() ? "" : ("; did you mean \"" + guess + "\"?").c_str(), overview);
+    return exit_bad_input;
+}

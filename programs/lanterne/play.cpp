@@ -1,0 +1,335 @@
+// lanterne play: a window, input and wall-clock time. The engine renders.
+#include "app.h"
+
+#include "gl/gl.h"
+
+#include <GLFW/glfw3.h>
+#include <glm/gtc/constants.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <set>
+
+namespace lanterne::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string default_scene() {
+    if (fs::exists("configs/tutorial.json"))
+        return "configs/tutorial.json";
+    return std::string(LANTERNE_SOURCE_DIR) + "/configs/tutorial.json";
+}
+
+// A free-flying camera, taken over from the scene camera on the first move.
+struct FlyCamera {
+    bool active = false;
+    glm::dvec3 position{0.0};
+    double yaw = 0.0, pitch = 0.0; // radians; yaw 0 looks down -Z
+
+    glm::dvec3 forward() const {
+        return {std::cos(pitch) * std::sin(yaw), std::sin(pitch), -std::cos(pitch) * std::cos(yaw)};
+    }
+    void take_over(const CameraState& from) {
+        active = true;
+        position = from.position;
+        glm::dvec3 d = from.target - from.position;
+        double len = glm::length(d);
+        d = len > 0.0 ? d / len : glm::dvec3(0, 0, -1);
+        yaw = std::atan2(d.x, -d.z);
+        pitch = std::asin(std::clamp(d.y, -1.0, 1.0));
+    }
+};
+
+// Every file a scene depends on, for reloading when one changes on disk.
+std::set<std::string> watched_files(const std::string& scene_path, const Scene& scene) {
+    std::set<std::string> files = {scene_path};
+    for (const Texture& t : scene.textures)
+        files.insert(t.path);
+    for (const std::string& m : scene.mesh_paths) {
+        files.insert(m);
+        fs::path mtl = fs::path(m).replace_extension(".mtl");
+        if (fs::exists(mtl))
+            files.insert(mtl.string());
+    }
+    for (const Material& m : scene.materials)
+        if (m.has_program) {
+            files.insert(m.program.vertex_path);
+            files.insert(m.program.fragment_path);
+        }
+    return files;
+}
+
+fs::file_time_type newest_change(const std::set<std::string>& files) {
+    fs::file_time_type newest{};
+    for (const std::string& f : files) {
+        std::error_code ec;
+        fs::file_time_type t = fs::last_write_time(f, ec);
+        if (!ec && t > newest)
+            newest = t;
+    }
+    return newest;
+}
+
+struct Player {
+    std::string scene_path;
+    std::unique_ptr<Scene> scene;
+    std::unique_ptr<Renderer> renderer;
+    std::set<std::string> files;
+    fs::file_time_type loaded_change{};
+    std::vector<std::string> error; // the last failed reload, shown until one succeeds
+
+    // Loads into a fresh scene and renderer; on failure keeps the last good ones.
+    bool reload() {
+        auto next = std::make_unique<Scene>();
+        Diagnostics diag;
+        *next = load_scene(scene_path, diag);
+        std::unique_ptr<Renderer> next_renderer;
+        if (diag.empty())
+            next_renderer = Renderer::create(*next, diag);
+        // Whatever happens, do not retry until something changes again.
+        files = watched_files(scene_path, scene ? *scene : *next);
+        for (const std::string& f : watched_files(scene_path, *next))
+            files.insert(f);
+        loaded_change = newest_change(files);
+        if (!diag.empty()) {
+            std::fputs(diag.to_string().c_str(), stderr);
+            error = {"scene not reloaded: " + std::to_string(diag.size()) + " error(s), keeping the last good scene"};
+            for (const Diagnostic& d : diag.items())
+                error.push_back(d.to_string());
+            return false;
+        }
+        renderer.reset(); // before the scene it points to
+        scene = std::move(next);
+        renderer = std::move(next_renderer);
+        files = watched_files(scene_path, *scene);
+        error.clear();
+        std::fprintf(stderr, "lanterne play: loaded %s\n", scene_path.c_str());
+        return true;
+    }
+};
+
+std::string screenshot_name() {
+    std::time_t now = std::time(nullptr);
+    char name[64];
+    std::strftime(name, sizeof name, "screenshot-%Y%m%d-%H%M%S.png", std::localtime(&now));
+    return name;
+}
+
+void save_screenshot(int width, int height) {
+    std::vector<std::uint8_t> pixels(std::size_t(width) * height * 4);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadBuffer(GL_BACK);
+    glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, pixels.data());
+    std::vector<std::uint8_t> flipped(pixels.size());
+    std::size_t row = std::size_t(width) * 4;
+    for (int y = 0; y < height; ++y)
+        std::copy_n(pixels.begin() + y * row, row, flipped.begin() + (height - 1 - y) * row);
+    std::string name = screenshot_name(), error;
+    if (write_png_atomic(name, width, height, 4, flipped.data(), &error))
+        std::fprintf(stderr, "lanterne play: saved %s\n", name.c_str());
+    else
+        std::fprintf(stderr, "lanterne play: %s\n", error.c_str());
+}
+
+const char* keys_help =
+    "keys: WASD move, Q/E down/up, shift faster, drag mouse to look, C scene camera,\n"
+    "      P pause, +/- time scale, 1 specular, 2 parallax, 3 attenuation, 4 emissive,\n"
+    "      5 normal maps, L light markers, H help overlay, F12 screenshot, R reload, Esc quit";
+
+} // namespace
+
+int run_play(const std::vector<std::string>& argv) {
+    const CommandSpec spec{"play", "[SCENE] [--size WxH]",
+                           std::string("Plays a scene in a window (default: configs/tutorial.json).\n"
+                                       "The scene reloads when its JSON or an asset changes on disk.\n\n") +
+                               keys_help,
+                           0,
+                           1,
+                           {{"--size", true, false, "window size (default 1280x720)"},
+                            {"--seconds", true, false, "quit after this many seconds of wall time"}}};
+    std::optional<Args> args = parse_args(spec, argv);
+    if (!args)
+        return exit_bad_input;
+    if (args->help) {
+        std::fputs(help_text(spec).c_str(), stdout);
+        return exit_ok;
+    }
+    int width = 1280, height = 720;
+    if (args->has("--size") && !parse_size(args->value("--size", ""), &width, &height)) {
+        std::fprintf(stderr, "lanterne play: --size: expected WxH such as 1280x720\n");
+        return exit_bad_input;
+    }
+    double quit_after = 0.0;
+    if (args->has("--seconds") && !parse_double(args->value("--seconds", ""), &quit_after)) {
+        std::fprintf(stderr, "lanterne play: --seconds takes a number\n");
+        return exit_bad_input;
+    }
+    Player player;
+    player.scene_path = args->positional.empty() ? default_scene() : args->positional[0];
+    {
+        // Bad input is reported before any window opens.
+        Scene probe;
+        if (!load_scene_or_report(player.scene_path, probe))
+            return exit_bad_input;
+    }
+    Window window;
+    std::string error;
+    if (!window.open(width, height, "Lanterne", true, &error)) {
+        std::fprintf(stderr, "lanterne play: %s\n", error.c_str());
+        return exit_failure;
+    }
+    if (std::vector<std::string> missing = gl::missing_extensions(); !missing.empty()) {
+        std::fprintf(stderr, "lanterne play: the OpenGL driver lacks required extensions:\n");
+        for (const std::string& name : missing)
+            std::fprintf(stderr, "  %s\n", name.c_str());
+        return exit_missing_gl;
+    }
+    if (!player.reload())
+        return exit_bad_input;
+    std::fprintf(stderr, "%s\n", keys_help);
+
+    GLFWwindow* w = window.handle();
+    glfwSwapInterval(1);
+    RenderToggles toggles;
+    FlyCamera fly;
+    double scene_time = 0.0, time_scale = 1.0;
+    bool paused = false, show_help = false, want_screenshot = false, want_reload = false;
+    double last = glfwGetTime(), started = last, title_at = last, last_poll = last;
+    double frame_ms_sum = 0.0;
+    int frames_counted = 0;
+    FrameStats stats;
+    double mouse_x = 0.0, mouse_y = 0.0;
+    glfwGetCursorPos(w, &mouse_x, &mouse_y);
+
+    struct KeyState {
+        RenderToggles* toggles;
+        bool *paused, *show_help, *screenshot, *reload;
+        double* time_scale;
+        FlyCamera* fly;
+    } key_state{&toggles, &paused, &show_help, &want_screenshot, &want_reload, &time_scale, &fly};
+    glfwSetWindowUserPointer(w, &key_state);
+    glfwSetKeyCallback(w, [](GLFWwindow* win, int key, int, int action, int) {
+        if (action != GLFW_PRESS)
+            return;
+        auto* k = static_cast<KeyState*>(glfwGetWindowUserPointer(win));
+        switch (key) {
+        case GLFW_KEY_ESCAPE: glfwSetWindowShouldClose(win, GLFW_TRUE); break;
+        case GLFW_KEY_P: *k->paused = !*k->paused; break;
+        case GLFW_KEY_EQUAL:
+        case GLFW_KEY_KP_ADD: *k->time_scale = std::min(*k->time_scale * 2.0, 64.0); break;
+        case GLFW_KEY_MINUS:
+        case GLFW_KEY_KP_SUBTRACT: *k->time_scale = std::max(*k->time_scale / 2.0, 1.0 / 64.0); break;
+        case GLFW_KEY_1: k->toggles->specular = !k->toggles->specular; break;
+        case GLFW_KEY_2: k->toggles->parallax = !k->toggles->parallax; break;
+        case GLFW_KEY_3: k->toggles->attenuation = !k->toggles->attenuation; break;
+        case GLFW_KEY_4: k->toggles->emissive = !k->toggles->emissive; break;
+        case GLFW_KEY_5: k->toggles->normal_maps = !k->toggles->normal_maps; break;
+        case GLFW_KEY_L: k->toggles->light_markers = !k->toggles->light_markers; break;
+        case GLFW_KEY_H: *k->show_help = !*k->show_help; break;
+        case GLFW_KEY_C: k->fly->active = false; break;
+        case GLFW_KEY_F12: *k->screenshot = true; break;
+        case GLFW_KEY_R: *k->reload = true; break;
+        default: break;
+        }
+    });
+
+    while (!glfwWindowShouldClose(w)) {
+        glfwPollEvents();
+        double now = glfwGetTime();
+        double dt = std::min(now - last, 0.25); // a stall must not fling the camera
+        last = now;
+        if (quit_after > 0.0 && now - started >= quit_after)
+            break;
+        if (!paused)
+            scene_time += dt * time_scale;
+
+        if (want_reload || now - last_poll > 0.5) {
+            last_poll = now;
+            if (want_reload || newest_change(player.files) != player.loaded_change)
+                player.reload();
+            want_reload = false;
+        }
+
+        const Scene& scene = *player.scene;
+        CameraState camera = camera_at(scene.camera, scene_time);
+        double mx = 0.0, my = 0.0;
+        glfwGetCursorPos(w, &mx, &my);
+        bool dragging = glfwGetMouseButton(w, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
+        auto down = [&](int key) { return glfwGetKey(w, key) == GLFW_PRESS; };
+        glm::dvec3 move(0.0);
+        if (down(GLFW_KEY_W)) move.z += 1;
+        if (down(GLFW_KEY_S)) move.z -= 1;
+        if (down(GLFW_KEY_D)) move.x += 1;
+        if (down(GLFW_KEY_A)) move.x -= 1;
+        if (down(GLFW_KEY_E)) move.y += 1;
+        if (down(GLFW_KEY_Q)) move.y -= 1;
+        if ((dragging && (mx != mouse_x || my != mouse_y)) || move != glm::dvec3(0.0)) {
+            if (!fly.active)
+                fly.take_over(camera);
+            if (dragging) {
+                fly.yaw += (mx - mouse_x) * 0.005;
+                fly.pitch = std::clamp(fly.pitch - (my - mouse_y) * 0.005, -1.55, 1.55);
+            }
+            double speed = (down(GLFW_KEY_LEFT_SHIFT) || down(GLFW_KEY_RIGHT_SHIFT)) ? 8.0 : 2.0;
+            glm::dvec3 f = fly.forward();
+            glm::dvec3 right = glm::normalize(glm::cross(f, glm::dvec3(0, 1, 0)));
+            fly.position += (f * move.z + right * move.x + glm::dvec3(0, 1, 0) * move.y) * speed * dt;
+        }
+        mouse_x = mx;
+        mouse_y = my;
+        if (fly.active) {
+            camera.position = fly.position;
+            camera.target = fly.position + fly.forward();
+            camera.up = {0, 1, 0};
+        }
+
+        int fb_width = 0, fb_height = 0;
+        glfwGetFramebufferSize(w, &fb_width, &fb_height);
+        gl::RenderTarget::bind_default();
+        glViewport(0, 0, fb_width, fb_height);
+        FrameView view{camera, fb_width, fb_height, scene_time};
+        stats = player.renderer->render(view, toggles);
+        std::vector<std::string> overlay = player.error;
+        if (show_help) {
+            overlay.push_back("");
+            std::string help = keys_help;
+            for (std::size_t start = 0; start < help.size();) {
+                std::size_t end = help.find('\n', start);
+                overlay.push_back(help.substr(start, end - start));
+                start = end == std::string::npos ? help.size() : end + 1;
+            }
+        }
+        draw_text_overlay(overlay, fb_width, fb_height,
+                          player.error.empty() ? glm::vec3(1.0f) : glm::vec3(1.0f, 0.35f, 0.3f));
+        if (want_screenshot) {
+            save_screenshot(fb_width, fb_height);
+            want_screenshot = false;
+        }
+        glfwSwapBuffers(w);
+
+        frame_ms_sum += dt * 1000.0;
+        ++frames_counted;
+        if (now - title_at > 0.5) {
+            double ms = frame_ms_sum / frames_counted;
+            char title[512];
+            std::snprintf(title, sizeof title,
+                          "Lanterne - %s - %.0f fps, %.1f ms, %d passes, %d draws - t=%.1fs x%g%s%s",
+                          player.scene_path.c_str(), 1000.0 / ms, ms, stats.passes, stats.draws,
+                          scene_time, time_scale, paused ? " (paused)" : "",
+                          player.error.empty() ? "" : " - RELOAD FAILED, see overlay");
+            glfwSetWindowTitle(w, title);
+            title_at = now;
+            frame_ms_sum = 0.0;
+            frames_counted = 0;
+        }
+    }
+    return exit_ok;
+}
+
+} // namespace lanterne::app

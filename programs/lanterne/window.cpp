@@ -1,0 +1,62 @@
+#include "app.h"
+
+#include "gl/gl.h"
+
+#include <GLFW/glfw3.h>
+
+#include <cstdio>
+
+namespace lanterne::app {
+
+static int open_windows = 0;
+
+Window::~Window() {
+    if (window_) {
+        glfwDestroyWindow(window_);
+        if (--open_windows == 0)
+            glfwTerminate();
+    }
+}
+
+bool Window::open(int width, int height, const std::string& title, bool visible,
+                  std::string* error) {
+    glfwSetErrorCallback([](int, const char* message) { std::fprintf(stderr, "glfw: %s\n", message); });
+    if (open_windows == 0 && !glfwInit()) {
+        *error = "cannot initialize GLFW (is there a display? headless: run under xvfb-run)";
+        return false;
+    }
+    glfwDefaultWindowHints();
+    glfwWindowHint(GLFW_VISIBLE, visible ? GLFW_TRUE : GLFW_FALSE);
+    // The ARB programs and fixed-function state need the compatibility profile.
+    glfwWindowHint(GLFW_CLIENT_API, GLFW_OPENGL_API);
+    glfwWindowHint(GLFW_DEPTH_BITS, 24);
+    window_ = glfwCreateWindow(width, height, title.c_str(), nullptr, nullptr);
+    if (!window_) {
+        if (open_windows == 0)
+            glfwTerminate();
+        *error = "cannot create an OpenGL window";
+        return false;
+    }
+    ++open_windows;
+    glfwMakeContextCurrent(window_);
+    return gl::init_glew(error);
+}
+
+int open_offscreen_context(Window& window) {
+    std::string error;
+    if (!window.open(64, 64, "lanterne", false, &error)) {
+        std::fprintf(stderr, "lanterne: %s\n", error.c_str());
+        return exit_failure;
+    }
+    std::vector<std::string> missing = gl::missing_extensions();
+    if (!missing.empty()) {
+        std::fprintf(stderr, "lanterne: the OpenGL driver (%s, %s) lacks required extensions:\n",
+                     gl::renderer_string().c_str(), gl::version_string().c_str());
+        for (const std::string& name : missing)
+            std::fprintf(stderr, "  %s\n", name.c_str());
+        return exit_missing_gl;
+    }
+    return exit_ok;
+}
+
+} // namespace lanterne::app
