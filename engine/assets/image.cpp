@@ -1,0 +1,179 @@
+#include "assets/assets.h"
+
+#include <stb_image.h>
+#include <stb_image_write.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <climits>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <system_error>
+
+namespace lanterne {
+
+namespace fs = std::filesystem;
+
+glm::vec4 Image::texel(int x, int y) const {
+    if (width <= 0 || height <= 0 ||
+        rgba.size() < static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4)
+        return glm::vec4(0.0f);
+    x = std::clamp(x, 0, width - 1);
+    y = std::clamp(y, 0, height - 1);
+    const std::uint8_t* p = &rgba[(static_cast<std::size_t>(y) * width + x) * 4];
+    return glm::vec4(p[0], p[1], p[2], p[3]) / 255.0f;
+}
+
+namespace {
+
+std::string quoted(const std::string& s) { return "\"" + s + "\""; }
+
+// Why `path` cannot be read, or "" when it can be opened as a regular file.
+std::string unreadable_reason(const std::string& path) {
+    std::error_code ec;
+    fs::file_status st = fs::status(path, ec);
+    if (ec || !fs::exists(st))
+        return "no such file";
+    if (fs::is_directory(st))
+        return "is a directory";
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) {
+        int e = errno;
+        return e == EACCES ? "permission denied" : std::strerror(e);
+    }
+    std::fclose(f);
+    return "";
+}
+
+} // namespace
+
+Image load_image(const std::string& path, const std::string& file, const std::string& json_path,
+                 Diagnostics& diag) {
+    std::string reason = unreadable_reason(path);
+    if (!reason.empty()) {
+        diag.error(file, json_path, "cannot read image " + quoted(path) + ": " + reason);
+        return {};
+    }
+
+    std::ifstream in(path, std::ios::binary);
+    std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
+                                     std::istreambuf_iterator<char>());
+    if (in.bad()) {
+        diag.error(file, json_path, "cannot read image " + quoted(path) + ": read error");
+        return {};
+    }
+    if (bytes.empty()) {
+        diag.error(file, json_path, "cannot decode image " + quoted(path) + ": empty file");
+        return {};
+    }
+    if (bytes.size() > static_cast<std::size_t>(INT_MAX)) {
+        diag.error(file, json_path, "cannot decode image " + quoted(path) + ": file too large");
+        return {};
+    }
+
+    int w = 0, h = 0, channels = 0;
+    stbi_uc* data = stbi_load_from_memory(bytes.data(), static_cast<int>(bytes.size()), &w, &h,
+                                          &channels, 4);
+    if (!data) {
+        const char* why = stbi_failure_reason();
+        diag.error(file, json_path,
+                   "cannot decode image " + quoted(path) + ": " +
+                       (why && *why ? why : "unknown error"));
+        return {};
+    }
+    Image image;
+    if (w > 0 && h > 0) {
+        image.width = w;
+        image.height = h;
+        image.rgba.assign(data, data + static_cast<std::size_t>(w) * h * 4);
+    }
+    stbi_image_free(data);
+    if (image.empty())
+        diag.error(file, json_path, "cannot decode image " + quoted(path) + ": empty image");
+    return image;
+}
+
+void flip_green(Image& image) {
+    for (std::size_t i = 1; i < image.rgba.size(); i += 4)
+        image.rgba[i] = static_cast<std::uint8_t>(255 - image.rgba[i]);
+}
+
+Image normal_map_from_height(const Image& height, float strength) {
+    Image out;
+    const int w = height.width;
+    const int h = height.height;
+    if (w <= 0 || h <= 0 ||
+        height.rgba.size() < static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4)
+        return out;
+    out.width = w;
+    out.height = h;
+    out.rgba.resize(static_cast<std::size_t>(w) * h * 4);
+
+    auto at = [&](int x, int y) {
+        x = ((x % w) + w) % w; // wrap-around: the texture tiles
+        y = ((y % h) + h) % h;
+        return height.rgba[(static_cast<std::size_t>(y) * w + x) * 4] / 255.0f;
+    };
+    auto encode = [](float c) {
+        float v = std::round((c * 0.5f + 0.5f) * 255.0f);
+        return static_cast<std::uint8_t>(std::clamp(v, 0.0f, 255.0f));
+    };
+
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+            // u grows to the right, v grows upward (towards lower row indices).
+            float dhdu = (at(x + 1, y) - at(x - 1, y)) * 0.5f;
+            float dhdv = (at(x, y - 1) - at(x, y + 1)) * 0.5f;
+            glm::vec3 n(-dhdu * strength, -dhdv * strength, 1.0f);
+            float len = glm::length(n);
+            n = (std::isfinite(len) && len > 0.0f) ? n / len : glm::vec3(0.0f, 0.0f, 1.0f);
+            std::uint8_t* p = &out.rgba[(static_cast<std::size_t>(y) * w + x) * 4];
+            p[0] = encode(n.x);
+            p[1] = encode(n.y);
+            p[2] = encode(n.z);
+            p[3] = 255;
+        }
+    }
+    return out;
+}
+
+bool write_png_atomic(const std::string& path, int width, int height, int channels,
+                      const std::uint8_t* pixels, std::string* error) {
+    auto fail = [&](const std::string& message) {
+        if (error)
+            *error = message;
+        return false;
+    };
+    if (width <= 0 || height <= 0 || channels < 1 || channels > 4 || !pixels)
+        return fail("cannot write PNG " + quoted(path) + ": invalid image (" +
+                    std::to_string(width) + "x" + std::to_string(height) + ", " +
+                    std::to_string(channels) + " channels)");
+    if (static_cast<long long>(width) * channels > INT_MAX)
+        return fail("cannot write PNG " + quoted(path) + ": image too wide");
+
+    const std::string tmp = path + ".tmp";
+    errno = 0;
+    if (!stbi_write_png(tmp.c_str(), width, height, channels, pixels, width * channels)) {
+        int e = errno;
+        std::error_code ec;
+        fs::remove(tmp, ec);
+        return fail("cannot write PNG " + quoted(tmp) + ": " +
+                    (e ? std::strerror(e) : "write failed"));
+    }
+    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+        int e = errno;
+        std::error_code ec;
+        fs::remove(tmp, ec);
+        return fail("cannot rename " + quoted(tmp) + " to " + quoted(path) + ": " +
+                    std::strerror(e));
+    }
+    if (error)
+        error->clear();
+    return true;
+}
+
+} // namespace lanterne
