@@ -10,22 +10,25 @@ target_compile_definitions(unit_tests PRIVATE
   LANTERNE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(unit_tests PROPERTIES LABELS unit)
 
-# Command-line tests: run the `lanterne` binary on bad input and check exit status
-# and message. `check` needs no GL; those that do are labelled gl as well.
-file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
-add_executable(cli_tests ${CLI_SOURCES})
-target_link_libraries(cli_tests PRIVATE GTest::gtest_main)
-add_dependencies(cli_tests lanterne)
-target_compile_definitions(cli_tests PRIVATE
-  LANTERNE_BINARY="$<TARGET_FILE:lanterne>"
-  LANTERNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  LANTERNE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-gtest_discover_tests(cli_tests PROPERTIES LABELS cli)
+# Command-line tests: run the `lanterne` binary and check exit status and message.
+# `check` and argument errors need no GL; the commands that render are labelled gl.
+foreach(kind check render)
+  add_executable(cli_${kind}_tests ${CMAKE_CURRENT_SOURCE_DIR}/cli/${kind}_test.cpp)
+  target_link_libraries(cli_${kind}_tests PRIVATE GTest::gtest_main Threads::Threads)
+  add_dependencies(cli_${kind}_tests lanterne)
+  target_compile_definitions(cli_${kind}_tests PRIVATE
+    LANTERNE_BINARY="$<TARGET_FILE:lanterne>"
+    LANTERNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    LANTERNE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+endforeach()
+gtest_discover_tests(cli_check_tests PROPERTIES LABELS "cli")
+gtest_discover_tests(cli_render_tests PROPERTIES LABELS "cli;gl")
 
 # GL tests: need an OpenGL context (a display or Xvfb). Golden images live in
 # tests/golden; failures write actual and diff images to the build tree.
 file(GLOB GL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gl/*.cpp)
-add_executable(gl_tests ${GL_SOURCES})
+add_executable(gl_tests ${GL_SOURCES} ${PROJECT_SOURCE_DIR}/programs/lanterne/window.cpp)
+target_include_directories(gl_tests PRIVATE ${PROJECT_SOURCE_DIR}/programs/lanterne)
 target_link_libraries(gl_tests PRIVATE lanterne_gl glfw PkgConfig::STB GTest::gtest_main)
 target_compile_definitions(gl_tests PRIVATE
   LANTERNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

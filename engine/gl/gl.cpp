@@ -1,6 +1,7 @@
 #include "gl/gl.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <cstring>
 
@@ -50,12 +51,17 @@ const std::vector<std::string>& required_extensions() {
     return names;
 }
 
-std::vector<std::string> missing_extensions() {
+std::vector<std::string> missing_extensions(bool (*supported)(const std::string& name)) {
     std::vector<std::string> missing;
     for (const std::string& name : required_extensions())
-        if (!glewIsSupported(name.c_str()))
+        if (!supported(name))
             missing.push_back(name);
     return missing;
+}
+
+std::vector<std::string> missing_extensions() {
+    return missing_extensions(
+        [](const std::string& name) { return glewIsSupported(name.c_str()) == GL_TRUE; });
 }
 
 static std::string gl_string(GLenum name) {
@@ -123,7 +129,11 @@ ArbProgram compile_arb_program(GLenum target, const std::string& source, const s
             error->driver_message.pop_back();
         if (error->driver_message.empty())
             error->driver_message = "the driver rejected the program";
-        locate(source, position < 0 ? 0 : position, error);
+        // Drivers may point just past the last good token; the error is at the next one.
+        std::size_t at = static_cast<std::size_t>(std::max(position, 0));
+        while (at < source.size() && std::isspace(static_cast<unsigned char>(source[at])))
+            ++at;
+        locate(source, static_cast<int>(at), error);
         glBindProgramARB(target, 0);
         return {};
     }

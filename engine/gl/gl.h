@@ -64,6 +64,8 @@ bool init_glew(std::string* error);
 const std::vector<std::string>& required_extensions();
 // Those of them the current context lacks (all of them, not just the first).
 std::vector<std::string> missing_extensions();
+// The same against any test of support (for tests, and drivers that lie).
+std::vector<std::string> missing_extensions(bool (*supported)(const std::string& name));
 std::string renderer_string();
 std::string version_string();
 

@@ -66,7 +66,8 @@ std::set<std::string> watched_files(const std::string& scene_path, const Scene& 
 }
 
 fs::file_time_type newest_change(const std::set<std::string>& files) {
-    fs::file_time_type newest{};
+    // Not file_time_type{}: libstdc++'s file clock counts from 2174, so today is negative.
+    fs::file_time_type newest = fs::file_time_type::min();
     for (const std::string& f : files) {
         std::error_code ec;
         fs::file_time_type t = fs::last_write_time(f, ec);
@@ -81,7 +82,7 @@ struct Player {
     std::unique_ptr<Scene> scene;
     std::unique_ptr<Renderer> renderer;
     std::set<std::string> files;
-    fs::file_time_type loaded_change{};
+    fs::file_time_type loaded_change = fs::file_time_type::min();
     std::vector<std::string> error; // the last failed reload, shown until one succeeds
 
     // Loads into a fresh scene and renderer; on failure keeps the last good ones.
@@ -99,6 +100,7 @@ struct Player {
         loaded_change = newest_change(files);
         if (!diag.empty()) {
             std::fputs(diag.to_string().c_str(), stderr);
+            std::fprintf(stderr, "lanterne play: scene not reloaded, keeping the last good one\n");
             error = {"scene not reloaded: " + std::to_string(diag.size()) + " error(s), keeping the last good scene"};
             for (const Diagnostic& d : diag.items())
                 error.push_back(d.to_string());

@@ -1,0 +1,109 @@
+// `lanterne check` and argument handling: no GL needed. Every bad-input case
+// checks the exit status and the message a person reads.
+#include "common.h"
+
+namespace lanterne::cli_test {
+namespace {
+
+TEST(Check, EveryExampleSceneIsValid) {
+    for (const auto& entry : fs::directory_iterator(source("configs"))) {
+        if (entry.path().extension() != ".json")
+            continue;
+        Result r = run("check " + entry.path().string());
+        EXPECT_EQ(r.status, 0) << entry.path() << "\n" << r.output;
+        EXPECT_CONTAINS(r.output, ": ok:");
+    }
+}
+
+TEST(Check, MalformedJsonGivesLineAndColumn) {
+    Result r = run("check " + data("scenes/malformed.json"));
+    EXPECT_EQ(r.status, 2);
+    EXPECT_CONTAINS(r.output, "malformed.json:3:");
+    EXPECT_CONTAINS(r.output, "invalid JSON");
+}
+
+TEST(Check, UnknownKeySuggestsTheClosest) {
+    Result r = run("check " + data("scenes/unknown_key.json"));
+    EXPECT_EQ(r.status, 2);
+    EXPECT_CONTAINS(r.output, "unknown_key.json: /lights/1/radus: unknown key \"radus\"; did you mean \"radius\"?");
+}
+
+TEST_F(Scratch, NegativeRadiusNamesFilePathAndValue) {
+    std::string scene = write("scene.json", R"({"lights": [{"radius": 1}, {"radius": -2}]})");
+    Result r = run("check " + scene);
+    EXPECT_EQ(r.status, 2);
+    EXPECT_CONTAINS(r.output, "scene.json: /lights/1/radius: must be a positive number, got -2");
+}
+
+TEST_F(Scratch, WrongTypesAreReportedNotCrashed) {
+    std::string scene = write("scene.json", R"({"camera": "front", "lights": {"a": 1}, "objects": [3]})");
+    Result r = run("check " + scene);
+    EXPECT_EQ(r.status, 2);
+    EXPECT_CONTAINS(r.output, "/camera: ");
+    EXPECT_CONTAINS(r.output, "/lights: ");
+    EXPECT_CONTAINS(r.output, "/objects/0: ");
+}
+
+TEST(Check, EveryErrorOfTheFileIsReportedOnce) {
+    Result r = run("check " + data("scenes/many_errors.json"));
+    EXPECT_EQ(r.status, 2);
+    for (const char* path : {"/camera/fov_y_deg", "/camera/near", "/ambient/1", "/materials/stone/diffuse",
+                             "/materials/stone/gloss", "/materials/stone/specular_power",
+                             "/materials/stone/normal_green", "/objects/0", "/objects/0/material",
+                             "/objects/1/scale/1", "/objects/1/uv_scale", "/lights/0/intensity",
+                             "/lights/1/radius", "/lights/1/color"})
+        EXPECT_CONTAINS(r.output, std::string(": ") + path + ":");
+    EXPECT_CONTAINS(r.output, "did you mean \"stone\"?");
+    EXPECT_CONTAINS(r.output, "14 errors in");
+}
+
+TEST(Check, MissingAndBrokenAssetsAreAllReported) {
+    Result r = run("check " + data("scenes/missing_assets.json"));
+    EXPECT_EQ(r.status, 2);
+    EXPECT_CONTAINS(r.output, "no_such_texture.png");
+    EXPECT_CONTAINS(r.output, "no_such_mesh.obj");
+    EXPECT_CONTAINS(r.output, "scene_garbage.obj");
+    EXPECT_CONTAINS(r.output, "cannot decode image");   // truncated PNG, text named .png
+    EXPECT_CONTAINS(r.output, "scene_not_image.png");
+    EXPECT_CONTAINS(r.output, "no_such.vp");
+    EXPECT_CONTAINS(r.output, "/materials/missing/diffuse");
+    EXPECT_CONTAINS(r.output, "/objects/0/mesh");
+}
+
+TEST(Check, MissingSceneFile) {
+    Result r = run("check /nonexistent/scene.json");
+    EXPECT_EQ(r.status, 2);
+    EXPECT_CONTAINS(r.output, "/nonexistent/scene.json");
+}
+
+TEST(Command, HelpOnEveryCommand) {
+    for (const char* command : {"play", "capture", "check", "bench"}) {
+        Result r = run(std::string(command) + " --help");
+        EXPECT_EQ(r.status, 0) << command;
+        EXPECT_CONTAINS(r.output, std::string("usage: lanterne ") + command);
+    }
+    EXPECT_EQ(run("--help").status, 0);
+}
+
+TEST(Command, UnknownOptionSuggestsTheClosest) {
+    Result r = run("capture " + source("configs/tutorial.json") + " --sise 64x64");
+    EXPECT_EQ(r.status, 2);
+    EXPECT_CONTAINS(r.output, "unknown option --sise; did you mean --size?");
+}
+
+TEST(Command, UnknownCommandSuggestsTheClosest) {
+    Result r = run("captrue x.json");
+    EXPECT_EQ(r.status, 2);
+    EXPECT_CONTAINS(r.output, "did you mean \"capture\"?");
+}
+
+TEST(Command, BadOptionValues) {
+    EXPECT_EQ(run("capture " + source("configs/tutorial.json") + " --size big").status, 2);
+    EXPECT_EQ(run("capture " + source("configs/tutorial.json") + " --time soon").status, 2);
+    Result r = run("capture " + source("configs/tutorial.json") + " --disable specularr");
+    EXPECT_EQ(r.status, 2);
+    EXPECT_CONTAINS(r.output, "did you mean \"specular\"?");
+}
+
+} // namespace
+} // namespace lanterne::cli_test

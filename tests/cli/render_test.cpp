@@ -1,0 +1,76 @@
+// The `lanterne` commands that render (in a hidden window): capture, bench, the
+// missing-extension and bad-program paths, and play's reload on change.
+#include "common.h"
+
+#include <thread>
+
+namespace lanterne::cli_test {
+namespace {
+
+
+TEST_F(Scratch, CaptureWritesFramesAndAReport) {
+    Result r = run("capture " + source("configs/tutorial.json") + " --script " +
+                   source("configs/captures/tutorial.json") + " --size 96x64 --out " +
+                   (dir_ / "frames").string() + " --report " + (dir_ / "report.json").string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    for (const char* name : {"start.png", "mid.png", "late.png"})
+        EXPECT_TRUE(fs::exists(dir_ / "frames" / name)) << name;
+    std::ifstream in(dir_ / "report.json");
+    std::string report((std::istreambuf_iterator<char>(in)), {});
+    for (const char* key : {"\"renderer\"", "\"gl_version\"", "\"gpu_ms\"", "\"cpu_ms\"", "\"passes\": 3",
+                            "\"draws\"", "\"triangles\"", "\"native_instructions\"", "\"time\": 2.5"})
+        EXPECT_CONTAINS(report, key);
+    for (const auto& entry : fs::recursive_directory_iterator(dir_))
+        EXPECT_NE(entry.path().extension(), ".tmp") << "left a temporary file: " << entry.path();
+}
+
+TEST_F(Scratch, MissingExtensionIsNamedWithStatus3) {
+    // Mesa can hide an extension from the application (of those the pipeline needs,
+    // llvmpipe lets only this one be hidden; listing all of them is a GL test).
+    Result r = run("capture " + source("configs/tutorial.json") + " --out " + dir_.string(),
+                   "MESA_EXTENSION_OVERRIDE=-GL_ARB_fragment_program");
+    EXPECT_EQ(r.status, 3) << r.output;
+    EXPECT_CONTAINS(r.output, "lacks required extensions:\n  GL_ARB_fragment_program\n");
+}
+
+TEST_F(Scratch, BrokenProgramIsReportedWithLineAndColumn) {
+    Result r = run("capture " + data("gl/broken_program.json") + " --out " + dir_.string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_CONTAINS(r.output, "broken.fp:5:");
+    EXPECT_CONTAINS(r.output, "MOVE result.color, color;");
+}
+
+TEST(Command, BenchPrintsMillisecondsPerFrame) {
+    Result r = run("bench " + source("configs/tutorial.json") + " --size 64x48 --frames 3 --warmup 0");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_CONTAINS(r.output, "ms/frame");
+    EXPECT_CONTAINS(r.output, "wall");
+    EXPECT_CONTAINS(r.output, "gpu");
+}
+
+TEST_F(Scratch, PlayReloadsOnChangeAndKeepsTheLastGoodScene) {
+    fs::copy(source("configs"), dir_ / "configs", fs::copy_options::recursive);
+    fs::copy(source("content"), dir_ / "content", fs::copy_options::recursive);
+    fs::path scene = dir_ / "configs" / "tutorial.json";
+    std::ifstream in(scene);
+    std::string good((std::istreambuf_iterator<char>(in)), {});
+    in.close();
+    std::thread editor([&] {
+        std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+        std::ofstream(scene) << R"({"lights": [{"radius": -1}]})";
+        std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+        std::ofstream(scene) << good;
+    });
+    Result r = run("play " + scene.string() + " --size 160x120 --seconds 5");
+    editor.join();
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_CONTAINS(r.output, "/lights/0/radius: must be a positive number, got -1");
+    EXPECT_CONTAINS(r.output, "scene not reloaded") ;
+    std::size_t first = r.output.find("loaded " + scene.string());
+    ASSERT_NE(first, std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("loaded " + scene.string(), first + 1), std::string::npos)
+        << "reloaded once the file was fixed:\n" << r.output;
+}
+
+} // namespace
+} // namespace lanterne::cli_test

@@ -1,0 +1,148 @@
+#include "support.h"
+
+#include "app.h"
+#include "gl/gl.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+
+namespace lanterne::test {
+
+namespace {
+
+// The context lives for the whole test binary.
+class ContextEnvironment : public ::testing::Environment {
+  public:
+    void SetUp() override {
+        std::string error;
+        ASSERT_TRUE(window_.open(64, 64, "lanterne gl tests", false, &error)) << error;
+        std::vector<std::string> missing = gl::missing_extensions();
+        ASSERT_TRUE(missing.empty()) << "missing GL extensions, first: " << missing.front();
+    }
+
+  private:
+    app::Window window_;
+};
+
+const ::testing::Environment* const context_environment =
+    ::testing::AddGlobalTestEnvironment(new ContextEnvironment);
+
+} // namespace
+
+std::string source_path(const std::string& relative) {
+    return std::string(LANTERNE_SOURCE_DIR) + "/" + relative;
+}
+
+std::string data_path(const std::string& relative) {
+    return std::string(LANTERNE_TEST_DATA) + "/" + relative;
+}
+
+Scene load(const std::string& path) {
+    Diagnostics diag;
+    Scene scene = load_scene(path, diag);
+    EXPECT_TRUE(diag.empty()) << diag.to_string();
+    return scene;
+}
+
+Picture render(const Scene& scene, double time, int width, int height,
+               const RenderToggles& toggles) {
+    Picture picture;
+    Diagnostics diag;
+    std::unique_ptr<Renderer> renderer = Renderer::create(scene, diag);
+    EXPECT_TRUE(renderer) << diag.to_string();
+    if (!renderer)
+        return picture;
+    gl::RenderTarget target;
+    std::string error;
+    EXPECT_TRUE(target.create(width, height, GL_RGBA8, &error)) << error;
+    target.bind();
+    FrameView view{camera_at(scene.camera, time), width, height, time};
+    renderer->render(view, toggles);
+    EXPECT_EQ(gl::take_error(), GLenum(GL_NO_ERROR));
+    picture.width = width;
+    picture.height = height;
+    picture.rgba = target.read_rgba8();
+    gl::RenderTarget::bind_default();
+    return picture;
+}
+
+std::vector<bool> object_mask(const Scene& scene, const std::string& object, int width,
+                              int height) {
+    Scene masked = scene;
+    masked.lights.clear();
+    masked.ambient = glm::vec3(0.0f);
+    for (Material& m : masked.materials)
+        m.emissive = {};
+    // One extra material so shared materials do not light other objects.
+    Material glow;
+    glow.name = "mask glow";
+    glow.emissive.kind = Slot::Kind::Constant;
+    glow.emissive.constant = glm::vec3(1.0f);
+    masked.materials.push_back(glow);
+    int glow_index = int(masked.materials.size()) - 1;
+    bool found = false;
+    for (Object& o : masked.objects)
+        if (o.name == object) {
+            found = true;
+            std::fill(o.submesh_materials.begin(), o.submesh_materials.end(), glow_index);
+        }
+    EXPECT_TRUE(found) << "no object named " << object;
+    Picture p = render(masked, 0.0, width, height);
+    std::vector<bool> mask(std::size_t(width) * height, false);
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x)
+            mask[std::size_t(y) * width + x] = p.at(x, y, 0) > 128;
+    return mask;
+}
+
+Difference compare(const Picture& a, const Picture& b, int over, const std::vector<bool>* mask) {
+    Difference d;
+    EXPECT_EQ(a.width, b.width);
+    EXPECT_EQ(a.height, b.height);
+    if (a.rgba.size() != b.rgba.size())
+        return d;
+    std::size_t pixels = 0, over_count = 0;
+    double sum = 0.0;
+    for (int y = 0; y < a.height; ++y)
+        for (int x = 0; x < a.width; ++x) {
+            if (mask && !(*mask)[std::size_t(y) * a.width + x])
+                continue;
+            ++pixels;
+            int worst = 0;
+            for (int c = 0; c < 3; ++c) {
+                int diff = std::abs(a.at(x, y, c) - b.at(x, y, c));
+                sum += diff;
+                worst = std::max(worst, diff);
+            }
+            d.max = std::max(d.max, worst);
+            if (worst > over)
+                ++over_count;
+            if (worst > 0)
+                ++d.pixels_changed;
+        }
+    if (pixels > 0) {
+        d.mean = sum / (3.0 * double(pixels));
+        d.fraction_over = double(over_count) / double(pixels);
+    }
+    return d;
+}
+
+std::string save(const Picture& picture, const std::string& name) {
+    std::filesystem::create_directories(LANTERNE_TEST_OUTPUT);
+    std::string path = std::string(LANTERNE_TEST_OUTPUT) + "/" + name + ".png";
+    std::string error;
+    EXPECT_TRUE(write_png_atomic(path, picture.width, picture.height, 4, picture.rgba.data(), &error))
+        << error;
+    return path;
+}
+
+Picture difference_image(const Picture& a, const Picture& b) {
+    Picture d = a;
+    for (std::size_t i = 0; i < d.rgba.size() && i < b.rgba.size(); ++i)
+        d.rgba[i] = (i % 4 == 3) ? 255
+                                 : std::uint8_t(std::min(255, 8 * std::abs(int(a.rgba[i]) - int(b.rgba[i]))));
+    return d;
+}
+
+} // namespace lanterne::test

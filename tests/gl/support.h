@@ -1,0 +1,50 @@
+// Shared pieces of the GL tests: one hidden context for the whole binary,
+// off-screen rendering of a scene, and image comparison with thresholds.
+#pragma once
+
+#include "lighting/lighting.h"
+#include "scene/scene.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace lanterne::test {
+
+struct Picture {
+    int width = 0, height = 0;
+    std::vector<std::uint8_t> rgba; // top row first
+    int at(int x, int y, int channel) const {
+        return rgba[(std::size_t(y) * width + x) * 4 + channel];
+    }
+};
+
+// Loads a scene (both phases) and fails the test on any error.
+Scene load(const std::string& path);
+std::string source_path(const std::string& relative); // relative to the repository
+std::string data_path(const std::string& relative);   // relative to tests/data
+
+// Renders `scene` at `time` off-screen into an RGBA8 target.
+Picture render(const Scene& scene, double time, int width, int height,
+               const RenderToggles& toggles = {});
+// The pixels where `object` is visible: a render with every material black,
+// that object's glowing white, and no lights.
+std::vector<bool> object_mask(const Scene& scene, const std::string& object, int width, int height);
+
+struct Difference {
+    double mean = 0.0;        // mean absolute difference over all channels, in 8-bit levels
+    int max = 0;              // largest channel difference
+    double fraction_over = 0; // fraction of pixels with a channel differing by more than `over`
+    std::size_t pixels_changed = 0;
+};
+Difference compare(const Picture& a, const Picture& b, int over = 8,
+                   const std::vector<bool>* mask = nullptr);
+// Writes a PNG under the test output directory; returns its path.
+std::string save(const Picture& picture, const std::string& name);
+// |a - b| amplified 8x, for looking at what changed.
+Picture difference_image(const Picture& a, const Picture& b);
+
+} // namespace lanterne::test
