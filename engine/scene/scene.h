@@ -63,7 +63,7 @@ struct Material {
 };
 
 struct Object {
-    std::string name;            // "objects[i]" when the JSON gives none
+    std::string name;            // the mesh file's stem when the JSON gives none
     std::string mesh_path;       // resolved
     int mesh = -1;               // index into Scene::meshes (meshes are shared)
     int material = -1;           // -1: per-submesh materials from the OBJ's MTL file

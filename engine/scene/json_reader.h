@@ -1,0 +1,547 @@
+// Private to engine/scene: reading a JSON file with errors for the person who wrote
+// it, and a small validating reader over the parsed document. Every error names the
+// file (as the user gave it) and the JSON pointer of the offending value; nothing
+// here throws or stops at the first error.
+#pragma once
+
+#include "core/diagnostics.h"
+
+#include <glm/glm.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cerrno>
+#include <cfloat>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <iterator>
+#include <sstream>
+#include <string>
+#include <system_error>
+#include <unordered_set>
+#include <utility>
+#include <vector>
+
+namespace lanterne {
+struct Camera;
+}
+
+namespace lanterne::json_reader {
+
+// Objects keep the file's key order, so errors come out in a natural order.
+using Json = nlohmann::ordered_json;
+
+// One reference token of a JSON pointer (RFC 6901): "~" -> "~0", "/" -> "~1".
+inline std::string escape_token(const std::string& key) {
+    std::string out;
+    out.reserve(key.size());
+    for (char c : key) {
+        if (c == '~')
+            out += "~0";
+        else if (c == '/')
+            out += "~1";
+        else
+            out += c;
+    }
+    return out;
+}
+
+inline std::string child(const std::string& pointer, const std::string& key) {
+    return pointer + "/" + escape_token(key);
+}
+
+inline std::string child(const std::string& pointer, std::size_t index) {
+    return pointer + "/" + std::to_string(index);
+}
+
+// A string as a JSON literal: "stone" -> "\"stone\"" (invalid UTF-8 replaced).
+inline std::string quote(const std::string& text) {
+    return Json(text).dump(-1, ' ', false, Json::error_handler_t::replace);
+}
+
+// A number the way JSON would write it, without a needless ".0": 0.05, 100, 1e+30.
+inline std::string format_number(double value) {
+    if (std::isfinite(value) && value == std::floor(value) && std::fabs(value) < 1e15)
+        return std::to_string(static_cast<long long>(value));
+    if (!std::isfinite(value))
+        return std::isnan(value) ? "nan" : (value > 0 ? "inf" : "-inf");
+    return Json(value).dump();
+}
+
+namespace detail {
+
+// Compact JSON of `value`, stopping once `out` exceeds `budget` characters (so a huge
+// or deeply nested value costs no more than the budget).
+inline void dump_limited(const Json& value, std::string& out, std::size_t budget) {
+    if (out.size() > budget)
+        return;
+    if (value.is_array()) {
+        out += '[';
+        bool first = true;
+        for (const Json& element : value) {
+            if (out.size() > budget)
+                return;
+            if (!first)
+                out += ',';
+            first = false;
+            dump_limited(element, out, budget);
+        }
+        out += ']';
+    } else if (value.is_object()) {
+        out += '{';
+        bool first = true;
+        for (auto it = value.begin(); it != value.end(); ++it) {
+            if (out.size() > budget)
+                return;
+            if (!first)
+                out += ',';
+            first = false;
+            out += quote(it.key());
+            out += ':';
+            dump_limited(it.value(), out, budget);
+        }
+        out += '}';
+    } else if (value.is_string()) {
+        std::string text = value.get<std::string>();
+        if (text.size() > budget)
+            text.resize(budget + 1); // the caller truncates; keep the dump cheap
+        out += quote(text);
+    } else if (value.is_number_float()) {
+        out += format_number(value.get<double>());
+    } else {
+        out += value.dump(-1, ' ', false, Json::error_handler_t::replace);
+    }
+}
+
+} // namespace detail
+
+// The offending value as the message shows it: compact JSON, at most ~40 characters.
+inline std::string describe(const Json& value, std::size_t limit = 40) {
+    std::string out;
+    detail::dump_limited(value, out, limit);
+    if (out.size() > limit) {
+        std::size_t cut = limit - 3;
+        // Do not split a UTF-8 sequence.
+        while (cut > 0 && (static_cast<unsigned char>(out[cut]) & 0xC0) == 0x80)
+            --cut;
+        out.resize(cut);
+        out += "...";
+    }
+    return out;
+}
+
+namespace detail {
+
+// 1-based line and column of the byte at 1-based offset `byte` of `text`.
+inline void line_column(const std::string& text, std::size_t byte, std::size_t& line,
+                        std::size_t& column) {
+    if (byte == 0)
+        byte = 1;
+    if (byte > text.size() + 1)
+        byte = text.size() + 1;
+    line = 1;
+    std::size_t line_start = 0; // 0-based offset of the first byte of the line
+    for (std::size_t i = 0; i + 1 < byte; ++i) {
+        if (text[i] == '\n') {
+            ++line;
+            line_start = i + 1;
+        }
+    }
+    column = byte - line_start;
+}
+
+// Builds the document like nlohmann's DOM parser, and in addition reports duplicate
+// object keys (with their JSON pointer) and remembers where a syntax error happened.
+class Sax {
+  public:
+    using Dom = nlohmann::detail::json_sax_dom_parser<Json>;
+    using number_integer_t = Json::number_integer_t;
+    using number_unsigned_t = Json::number_unsigned_t;
+    using number_float_t = Json::number_float_t;
+    using string_t = Json::string_t;
+    using binary_t = Json::binary_t;
+
+    // `duplicates`: (pointer, key) of each repeated key.
+    Sax(Json& root, std::vector<std::pair<std::string, std::string>>& duplicates)
+        : dom_(root, false), duplicates_(duplicates) {}
+
+    bool null() { return before_value() && dom_.null(); }
+    bool boolean(bool v) { return before_value() && dom_.boolean(v); }
+    bool number_integer(number_integer_t v) { return before_value() && dom_.number_integer(v); }
+    bool number_unsigned(number_unsigned_t v) { return before_value() && dom_.number_unsigned(v); }
+    bool number_float(number_float_t v, const string_t& s) {
+        return before_value() && dom_.number_float(v, s);
+    }
+    bool string(string_t& v) { return before_value() && dom_.string(v); }
+    bool binary(binary_t& v) { return before_value() && dom_.binary(v); }
+    bool start_object(std::size_t n) {
+        before_value();
+        frames_.push_back({true, {}, 0, 0, {}});
+        return dom_.start_object(n);
+    }
+    bool key(string_t& k) {
+        Frame& frame = frames_.back();
+        frame.key = k;
+        if (!frame.keys.insert(k).second)
+            duplicates_.push_back({pointer(), k});
+        return dom_.key(k);
+    }
+    bool end_object() {
+        frames_.pop_back();
+        return dom_.end_object();
+    }
+    bool start_array(std::size_t n) {
+        before_value();
+        frames_.push_back({false, {}, 0, 0, {}});
+        return dom_.start_array(n);
+    }
+    bool end_array() {
+        frames_.pop_back();
+        return dom_.end_array();
+    }
+    bool parse_error(std::size_t position, const std::string& last_token,
+                     const nlohmann::detail::exception& ex) {
+        failed = true;
+        error_byte = position;
+        error_message = ex.what();
+        // A number too large is reported after its last character: point at its first.
+        if (ex.id == 406 && !last_token.empty() && error_byte >= last_token.size())
+            error_byte -= last_token.size() - 1;
+        return false;
+    }
+
+    bool failed = false;
+    std::size_t error_byte = 0;
+    std::string error_message;
+
+  private:
+    struct Frame {
+        bool object;
+        std::string key;
+        std::size_t index;
+        std::size_t count;
+        std::unordered_set<std::string> keys;
+    };
+
+    bool before_value() {
+        if (!frames_.empty() && !frames_.back().object)
+            frames_.back().index = frames_.back().count++;
+        return true;
+    }
+
+    std::string pointer() const {
+        std::string out;
+        for (const Frame& frame : frames_)
+            out = frame.object ? child(out, frame.key) : child(out, frame.index);
+        return out;
+    }
+
+    Dom dom_;
+    std::vector<Frame> frames_;
+    std::vector<std::pair<std::string, std::string>>& duplicates_;
+};
+
+// "[json.exception.parse_error.101] parse error at line 1, column 5: syntax error ..."
+// -> "syntax error ..."
+inline std::string strip_exception_prefix(std::string what) {
+    if (!what.empty() && what[0] == '[') {
+        std::size_t close = what.find("] ");
+        if (close != std::string::npos)
+            what.erase(0, close + 2);
+    }
+    if (what.rfind("parse error", 0) == 0) {
+        std::size_t column = what.find("column ");
+        std::size_t colon = what.find(": ", column == std::string::npos ? 0 : column);
+        if (colon != std::string::npos)
+            what.erase(0, colon + 2);
+    }
+    return what;
+}
+
+} // namespace detail
+
+// Reads and parses `path`. A missing or unreadable file is one error naming the file;
+// malformed JSON is one error at file "<path>:<line>:<col>" with "invalid JSON: ...";
+// duplicate keys are errors at their pointer (the document is still returned).
+// Returns whether `out` holds a document.
+inline bool read_json_file(const std::string& path, const std::string& what, Json& out,
+                           Diagnostics& diag) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) {
+        diag.error(path, "", "cannot read " + what + ": it is a directory");
+        return false;
+    }
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+        diag.error(path, "", "cannot read " + what + ": " + std::strerror(errno));
+        return false;
+    }
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (in.bad()) {
+        diag.error(path, "", "cannot read " + what + ": read error");
+        return false;
+    }
+
+    Json document;
+    std::vector<std::pair<std::string, std::string>> duplicates;
+    detail::Sax sax(document, duplicates);
+    bool ok = false;
+    try {
+        ok = Json::sax_parse(text, &sax);
+    } catch (const std::exception& ex) { // e.g. excessive sizes: report, never throw
+        if (!sax.failed) {
+            sax.failed = true;
+            sax.error_byte = text.size() + 1;
+            sax.error_message = ex.what();
+        }
+    }
+    if (!ok || sax.failed) {
+        std::size_t line = 1, column = 1;
+        detail::line_column(text, sax.error_byte, line, column);
+        diag.error(path + ":" + std::to_string(line) + ":" + std::to_string(column), "",
+                   "invalid JSON: " + detail::strip_exception_prefix(sax.error_message));
+        return false;
+    }
+    for (const auto& [pointer, key] : duplicates)
+        diag.error(path, pointer,
+                   "duplicate key " + quote(key) + "; a key may appear only once in an object");
+    out = std::move(document);
+    return true;
+}
+
+// What a number must be.
+enum class Check { Any, Positive, NonNegative, NonZero };
+
+inline const char* requirement(Check check) {
+    switch (check) {
+    case Check::Positive:
+        return "must be a positive number";
+    case Check::NonNegative:
+        return "must be a non-negative number";
+    case Check::NonZero:
+        return "must be a non-zero number";
+    case Check::Any:
+        break;
+    }
+    return "must be a number";
+}
+
+inline bool passes(double value, Check check) {
+    if (!std::isfinite(value))
+        return false;
+    switch (check) {
+    case Check::Positive:
+        return value > 0.0;
+    case Check::NonNegative:
+        return value >= 0.0;
+    case Check::NonZero:
+        return value != 0.0;
+    case Check::Any:
+        break;
+    }
+    return true;
+}
+
+// Validating access to a parsed document. Each read reports its own errors and
+// returns whether the value was valid; on failure the output is left as it was,
+// so defaults stay in place and the walk goes on.
+class Reader {
+  public:
+    Reader(std::string file, Diagnostics& diag) : file_(std::move(file)), diag_(diag) {}
+
+    const std::string& file() const { return file_; }
+    std::size_t errors() const { return errors_; }
+
+    void error(const std::string& pointer, const std::string& message) {
+        diag_.error(file_, pointer, message);
+        ++errors_;
+    }
+
+    void wrong(const std::string& pointer, const std::string& requirement, const Json& value) {
+        error(pointer, requirement + ", got " + describe(value));
+    }
+
+    // `value` must be an object whose keys are all in `known`; each unknown key is an
+    // error at its own pointer with the closest known key suggested.
+    bool object(const Json& value, const std::string& pointer,
+                const std::vector<std::string>& known) {
+        if (!value.is_object()) {
+            wrong(pointer, "must be an object", value);
+            return false;
+        }
+        for (auto it = value.begin(); it != value.end(); ++it) {
+            bool found = false;
+            for (const std::string& k : known)
+                found = found || k == it.key();
+            if (found)
+                continue;
+            std::string message = "unknown key " + quote(it.key());
+            std::string suggestion = closest_match(it.key(), known);
+            if (!suggestion.empty())
+                message += "; did you mean " + quote(suggestion) + "?";
+            error(child(pointer, it.key()), message);
+        }
+        return true;
+    }
+
+    // The member `key` of an object, or nullptr when absent.
+    static const Json* find(const Json& object, const std::string& key) {
+        if (!object.is_object())
+            return nullptr;
+        auto it = object.find(key);
+        return it == object.end() ? nullptr : &*it;
+    }
+
+    const Json* required(const Json& object, const std::string& pointer, const std::string& key) {
+        const Json* member = find(object, key);
+        if (!member)
+            error(pointer, "missing required key " + quote(key));
+        return member;
+    }
+
+    // A number. `float_range`: must also fit a float.
+    bool number(const Json& value, const std::string& pointer, double& out,
+                Check check = Check::Any, bool float_range = false) {
+        if (!value.is_number()) {
+            wrong(pointer, requirement(check), value);
+            return false;
+        }
+        double v = value.get<double>();
+        if (!passes(v, check)) {
+            wrong(pointer, requirement(check), value);
+            return false;
+        }
+        if (float_range && std::fabs(v) > static_cast<double>(FLT_MAX)) {
+            wrong(pointer, "must be a number within single-precision range", value);
+            return false;
+        }
+        out = v;
+        return true;
+    }
+
+    bool number(const Json& value, const std::string& pointer, float& out,
+                Check check = Check::Any) {
+        double v = 0.0;
+        if (!number(value, pointer, v, check, true))
+            return false;
+        out = static_cast<float>(v);
+        return true;
+    }
+
+    // An array of N numbers; a component failing `check` is an error at its own pointer.
+    template <int N, typename T>
+    bool vector(const Json& value, const std::string& pointer, glm::vec<N, T, glm::defaultp>& out,
+                Check check = Check::Any) {
+        if (!is_number_array(value, N)) {
+            wrong(pointer, "must be an array of " + std::to_string(N) + " numbers", value);
+            return false;
+        }
+        glm::vec<N, T, glm::defaultp> result = out;
+        bool ok = true;
+        for (int i = 0; i < N; ++i) {
+            T component{};
+            if (number(value[static_cast<std::size_t>(i)],
+                       child(pointer, static_cast<std::size_t>(i)), component, check))
+                result[i] = component;
+            else
+                ok = false;
+        }
+        if (ok)
+            out = result;
+        return ok;
+    }
+
+    // A number v meaning [v, v, ...] or an array of N numbers.
+    template <int N, typename T>
+    bool number_or_vector(const Json& value, const std::string& pointer,
+                          glm::vec<N, T, glm::defaultp>& out, Check check = Check::Any) {
+        if (value.is_number()) {
+            T v{};
+            if (!number(value, pointer, v, check))
+                return false;
+            out = glm::vec<N, T, glm::defaultp>(v);
+            return true;
+        }
+        if (!is_number_array(value, N)) {
+            std::string what =
+                check == Check::Any ? "a number" : std::string(requirement(check)).substr(8);
+            wrong(pointer, "must be " + what + " or an array of " + std::to_string(N) + " numbers",
+                  value);
+            return false;
+        }
+        return vector(value, pointer, out, check);
+    }
+
+    bool string(const Json& value, const std::string& pointer, std::string& out,
+                const std::string& requirement = "must be a string") {
+        if (!value.is_string()) {
+            wrong(pointer, requirement, value);
+            return false;
+        }
+        out = value.get<std::string>();
+        return true;
+    }
+
+    bool non_empty_string(const Json& value, const std::string& pointer, std::string& out,
+                          const std::string& requirement = "must be a non-empty string") {
+        if (!value.is_string() || value.get_ref<const std::string&>().empty()) {
+            wrong(pointer, requirement, value);
+            return false;
+        }
+        out = value.get<std::string>();
+        return true;
+    }
+
+    bool boolean(const Json& value, const std::string& pointer, bool& out) {
+        if (!value.is_boolean()) {
+            wrong(pointer, "must be true or false", value);
+            return false;
+        }
+        out = value.get<bool>();
+        return true;
+    }
+
+    // One of `choices`; a typo gets the closest suggested. Returns the index or -1.
+    int choice(const Json& value, const std::string& pointer,
+               const std::vector<std::string>& choices) {
+        std::string list;
+        for (std::size_t i = 0; i < choices.size(); ++i)
+            list += (i ? ", " : "") + quote(choices[i]);
+        if (value.is_string()) {
+            const std::string& text = value.get_ref<const std::string&>();
+            for (std::size_t i = 0; i < choices.size(); ++i)
+                if (choices[i] == text)
+                    return static_cast<int>(i);
+            std::string message = "must be one of " + list + ", got " + describe(value);
+            std::string suggestion = closest_match(text, choices);
+            if (!suggestion.empty())
+                message += "; did you mean " + quote(suggestion) + "?";
+            error(pointer, message);
+            return -1;
+        }
+        wrong(pointer, "must be one of " + list, value);
+        return -1;
+    }
+
+    static bool is_number_array(const Json& value, std::size_t n) {
+        if (!value.is_array() || value.size() != n)
+            return false;
+        for (const Json& element : value)
+            if (!element.is_number())
+                return false;
+        return true;
+    }
+
+  private:
+    std::string file_;
+    Diagnostics& diag_;
+    std::size_t errors_ = 0;
+};
+
+// The view keys shared by a scene camera and a capture frame's camera: position,
+// target, up, fov_y_deg, near, far (the caller checks the object's key set).
+void camera_view(Reader& r, const Json& value, const std::string& pointer, Camera& camera);
+
+} // namespace lanterne::json_reader

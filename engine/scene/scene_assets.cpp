@@ -1,0 +1,261 @@
+// Phase 2 of scene loading: the meshes, MTL materials, images and custom ARB
+// program text that phase 1 named. Every failing asset is reported, under the scene
+// file and the JSON pointer that named it.
+#include "scene/json_reader.h"
+#include "scene/scene.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <tuple>
+
+namespace lanterne {
+
+namespace fs = std::filesystem;
+using json_reader::child;
+
+namespace {
+
+// Textures of `scene` by (path, flip_green, from_height), so MTL conversion shares
+// the images that JSON materials already use.
+class TextureRegistry {
+  public:
+    explicit TextureRegistry(Scene& scene) : scene_(scene) {
+        for (std::size_t i = 0; i < scene.textures.size(); ++i) {
+            const Texture& t = scene.textures[i];
+            index_.emplace(std::make_tuple(t.path, t.flip_green, t.from_height),
+                           static_cast<int>(i));
+        }
+    }
+
+    // Returns the index; `pointer` becomes the texture's JSON pointer when it is new.
+    int add(const std::string& path, bool flip_green, bool from_height, const std::string& pointer,
+            std::vector<std::string>& pointers) {
+        auto key = std::make_tuple(path, flip_green, from_height);
+        auto it = index_.find(key);
+        if (it != index_.end())
+            return it->second;
+        Texture texture;
+        texture.path = path;
+        texture.flip_green = flip_green;
+        texture.from_height = from_height;
+        scene_.textures.push_back(std::move(texture));
+        pointers.push_back(pointer);
+        int index = static_cast<int>(scene_.textures.size()) - 1;
+        index_.emplace(key, index);
+        return index;
+    }
+
+  private:
+    Scene& scene_;
+    std::map<std::tuple<std::string, bool, bool>, int> index_;
+};
+
+Slot texture_slot(int texture) {
+    Slot slot;
+    slot.kind = Slot::Kind::Texture;
+    slot.texture = texture;
+    return slot;
+}
+
+Slot constant_slot(const glm::vec3& color) {
+    Slot slot;
+    slot.kind = Slot::Kind::Constant;
+    slot.constant = color;
+    return slot;
+}
+
+bool non_zero(const glm::vec3& v) {
+    return v.x != 0.0f || v.y != 0.0f || v.z != 0.0f;
+}
+
+// The material an MTL entry describes, in the scene's terms.
+Material convert_mtl(const MtlMaterial& mtl, const std::string& name, TextureRegistry& registry,
+                     const std::string& pointer, std::vector<std::string>& pointers) {
+    Material m;
+    m.name = name;
+    auto texture = [&](const std::string& path, bool from_height = false) {
+        return texture_slot(registry.add(path, false, from_height, pointer, pointers));
+    };
+    m.diffuse = mtl.diffuse_map.empty() ? constant_slot(glm::max(mtl.diffuse, glm::vec3(0.0f)))
+                                        : texture(mtl.diffuse_map);
+    if (!mtl.normal_map.empty())
+        m.normal = texture(mtl.normal_map);
+    if (!mtl.specular_map.empty())
+        m.gloss = texture(mtl.specular_map);
+    else if (non_zero(mtl.specular))
+        m.gloss = constant_slot(glm::max(mtl.specular, glm::vec3(0.0f)));
+    if (!mtl.emissive_map.empty())
+        m.emissive = texture(mtl.emissive_map);
+    else if (non_zero(mtl.emissive))
+        m.emissive = constant_slot(glm::max(mtl.emissive, glm::vec3(0.0f)));
+    if (!mtl.height_map.empty()) {
+        m.height = texture(mtl.height_map);
+        if (mtl.normal_map.empty())
+            m.normal = texture(mtl.height_map, true);
+    }
+    if (mtl.shininess > 0.0f && std::isfinite(mtl.shininess))
+        m.specular_power = mtl.shininess;
+    return m;
+}
+
+bool read_text(const std::string& path, std::string& out, std::string& error) {
+    std::error_code ec;
+    if (fs::is_directory(path, ec)) {
+        error = "it is a directory";
+        return false;
+    }
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+        error = std::strerror(errno);
+        return false;
+    }
+    out.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    if (in.bad()) {
+        error = "read error";
+        return false;
+    }
+    return true;
+}
+
+} // namespace
+
+void load_scene_assets(Scene& scene, Diagnostics& diag) {
+    // The JSON pointer of the first slot using each texture phase 1 registered:
+    // "/materials/<name>/<slot>" (a derived normal map names its height slot).
+    std::vector<std::string> texture_pointers(scene.textures.size());
+    std::vector<bool> pointed(scene.textures.size(), false);
+    for (const Material& m : scene.materials) {
+        std::string base = child("/materials", m.name);
+        const std::pair<const char*, const Slot*> slots[] = {{"diffuse", &m.diffuse},
+                                                             {"normal", &m.normal},
+                                                             {"height", &m.height},
+                                                             {"gloss", &m.gloss},
+                                                             {"emissive", &m.emissive}};
+        for (const auto& [key, slot] : slots) {
+            if (!slot->is_texture() || slot->texture < 0 ||
+                static_cast<std::size_t>(slot->texture) >= scene.textures.size())
+                continue;
+            std::size_t t = static_cast<std::size_t>(slot->texture);
+            if (pointed[t])
+                continue;
+            pointed[t] = true;
+            bool derived = scene.textures[t].from_height && std::string(key) == "normal";
+            texture_pointers[t] = child(base, derived ? "height" : key);
+        }
+    }
+
+    // Meshes, each once, reported at the first object that uses it.
+    std::vector<std::string> mesh_pointers(scene.mesh_paths.size());
+    for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+        int mesh = scene.objects[i].mesh;
+        if (mesh >= 0 && static_cast<std::size_t>(mesh) < mesh_pointers.size() &&
+            mesh_pointers[static_cast<std::size_t>(mesh)].empty())
+            mesh_pointers[static_cast<std::size_t>(mesh)] = child(child("/objects", i), "mesh");
+    }
+    scene.meshes.assign(scene.mesh_paths.size(), Mesh{});
+    std::vector<std::vector<MtlMaterial>> mtl(scene.mesh_paths.size());
+    for (std::size_t i = 0; i < scene.mesh_paths.size(); ++i) {
+        ObjModel model;
+        if (load_obj(scene.mesh_paths[i], scene.file, mesh_pointers[i], model, diag)) {
+            scene.meshes[i] = std::move(model.mesh);
+            mtl[i] = std::move(model.materials);
+        }
+    }
+
+    // Materials from MTL files, once per mesh, for the objects that name none.
+    TextureRegistry registry(scene);
+    std::vector<std::vector<int>> mtl_to_material(scene.mesh_paths.size());
+    std::vector<bool> converted(scene.mesh_paths.size(), false);
+    int default_material = -1;
+    auto get_default = [&]() {
+        if (default_material < 0) {
+            Material m;
+            m.name = "default";
+            m.diffuse = constant_slot(glm::vec3(0.8f));
+            scene.materials.push_back(std::move(m));
+            default_material = static_cast<int>(scene.materials.size()) - 1;
+        }
+        return default_material;
+    };
+    for (Object& object : scene.objects) {
+        object.submesh_materials.clear();
+        if (object.mesh < 0 || static_cast<std::size_t>(object.mesh) >= scene.meshes.size())
+            continue;
+        std::size_t mesh = static_cast<std::size_t>(object.mesh);
+        const Mesh& m = scene.meshes[mesh];
+        if (object.material >= 0) {
+            object.submesh_materials.assign(m.submeshes.size(), object.material);
+            continue;
+        }
+        if (!converted[mesh]) {
+            converted[mesh] = true;
+            std::string stem = fs::path(scene.mesh_paths[mesh]).stem().string();
+            for (const MtlMaterial& entry : mtl[mesh]) {
+                scene.materials.push_back(convert_mtl(entry, stem + "/" + entry.name, registry,
+                                                      mesh_pointers[mesh], texture_pointers));
+                mtl_to_material[mesh].push_back(static_cast<int>(scene.materials.size()) - 1);
+            }
+        }
+        for (const Submesh& submesh : m.submeshes) {
+            int index = submesh.mtl_material;
+            if (index >= 0 && static_cast<std::size_t>(index) < mtl_to_material[mesh].size())
+                object.submesh_materials.push_back(
+                    mtl_to_material[mesh][static_cast<std::size_t>(index)]);
+            else
+                object.submesh_materials.push_back(get_default());
+        }
+    }
+
+    // Every texture; each file is read once (a height map and the normal map derived
+    // from it share the file, and a failure is reported once).
+    texture_pointers.resize(scene.textures.size());
+    std::map<std::string, Image> files;
+    for (std::size_t i = 0; i < scene.textures.size(); ++i) {
+        Texture& texture = scene.textures[i];
+        auto it = files.find(texture.path);
+        if (it == files.end())
+            it = files
+                     .emplace(texture.path,
+                              load_image(texture.path, scene.file, texture_pointers[i], diag))
+                     .first;
+        Image image = it->second;
+        if (!image.empty()) {
+            if (texture.flip_green)
+                flip_green(image);
+            if (texture.from_height)
+                image = normal_map_from_height(image);
+        }
+        texture.image = std::move(image);
+    }
+
+    // Custom light-pass programs.
+    for (Material& m : scene.materials) {
+        if (!m.has_program)
+            continue;
+        std::string base = child(child("/materials", m.name), "program");
+        std::string error;
+        if (!read_text(m.program.vertex_path, m.program.vertex_source, error))
+            diag.error(scene.file, child(base, "vertex"),
+                       "cannot read vertex program " + json_reader::quote(m.program.vertex_path) +
+                           ": " + error);
+        if (!read_text(m.program.fragment_path, m.program.fragment_source, error))
+            diag.error(scene.file, child(base, "fragment"),
+                       "cannot read fragment program " +
+                           json_reader::quote(m.program.fragment_path) + ": " + error);
+    }
+}
+
+Scene load_scene(const std::string& path, Diagnostics& diag) {
+    std::size_t before = diag.size();
+    Scene scene = parse_scene(path, diag);
+    if (diag.size() == before)
+        load_scene_assets(scene, diag);
+    return scene;
+}
+
+} // namespace lanterne
