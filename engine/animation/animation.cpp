@@ -10,7 +10,9 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kTwoPi = 2.0 * kPi;
 
-double radians(double degrees) { return degrees * (kPi / 180.0); }
+double radians(double degrees) {
+    return degrees * (kPi / 180.0);
+}
 
 // Fraction of a period in [0, 1), exact for huge `t` (fmod is exact in double), so a
 // light after a billion seconds is where it should be and never NaN. Non-finite time

@@ -30,7 +30,9 @@ glm::vec4 Image::texel(int x, int y) const {
 
 namespace {
 
-std::string quoted(const std::string& s) { return "\"" + s + "\""; }
+std::string quoted(const std::string& s) {
+    return "\"" + s + "\"";
+}
 
 // Why `path` cannot be read, or "" when it can be opened as a regular file.
 std::string unreadable_reason(const std::string& path) {
@@ -76,8 +78,8 @@ Image load_image(const std::string& path, const std::string& file, const std::st
     }
 
     int w = 0, h = 0, channels = 0;
-    stbi_uc* data = stbi_load_from_memory(bytes.data(), static_cast<int>(bytes.size()), &w, &h,
-                                          &channels, 4);
+    stbi_uc* data =
+        stbi_load_from_memory(bytes.data(), static_cast<int>(bytes.size()), &w, &h, &channels, 4);
     if (!data) {
         const char* why = stbi_failure_reason();
         diag.error(file, json_path,

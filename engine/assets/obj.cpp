@@ -33,7 +33,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string quoted(const std::string& s) { return "\"" + s + "\""; }
+std::string quoted(const std::string& s) {
+    return "\"" + s + "\"";
+}
 
 std::string unreadable_reason(const std::string& path) {
     std::error_code ec;
@@ -110,8 +112,8 @@ MtlMaterial convert_material(const tinyobj::material_t& m, const fs::path& dir,
     if (stated.count("Ns"))
         out.shininess = static_cast<float>(m.shininess);
     out.diffuse_map = resolve_texture(dir, m.diffuse_texname);
-    out.normal_map = resolve_texture(dir, !m.normal_texname.empty() ? m.normal_texname
-                                                                     : m.bump_texname);
+    out.normal_map =
+        resolve_texture(dir, !m.normal_texname.empty() ? m.normal_texname : m.bump_texname);
     out.specular_map = resolve_texture(dir, m.specular_texname);
     out.emissive_map = resolve_texture(dir, m.emissive_texname);
     out.height_map = resolve_texture(dir, m.displacement_texname);

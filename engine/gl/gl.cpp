@@ -7,12 +7,24 @@
 
 namespace lanterne::gl {
 
-void delete_buffer(GLuint id) { glDeleteBuffers(1, &id); }
-void delete_texture(GLuint id) { glDeleteTextures(1, &id); }
-void delete_framebuffer(GLuint id) { glDeleteFramebuffers(1, &id); }
-void delete_renderbuffer(GLuint id) { glDeleteRenderbuffers(1, &id); }
-void delete_query(GLuint id) { glDeleteQueries(1, &id); }
-void delete_arb_program(GLuint id) { glDeleteProgramsARB(1, &id); }
+void delete_buffer(GLuint id) {
+    glDeleteBuffers(1, &id);
+}
+void delete_texture(GLuint id) {
+    glDeleteTextures(1, &id);
+}
+void delete_framebuffer(GLuint id) {
+    glDeleteFramebuffers(1, &id);
+}
+void delete_renderbuffer(GLuint id) {
+    glDeleteRenderbuffers(1, &id);
+}
+void delete_query(GLuint id) {
+    glDeleteQueries(1, &id);
+}
+void delete_arb_program(GLuint id) {
+    glDeleteProgramsARB(1, &id);
+}
 
 Buffer make_buffer(GLenum target, const void* data, std::size_t bytes) {
     GLuint id = 0;
@@ -44,9 +56,9 @@ bool init_glew(std::string* error) {
 
 const std::vector<std::string>& required_extensions() {
     static const std::vector<std::string> names = {
-        "GL_ARB_vertex_program",   "GL_ARB_fragment_program",   "GL_ARB_multitexture",
-        "GL_ARB_vertex_buffer_object", "GL_EXT_texture3D",      "GL_ARB_framebuffer_object",
-        "GL_ARB_occlusion_query",  "GL_ARB_timer_query",
+        "GL_ARB_vertex_program",       "GL_ARB_fragment_program", "GL_ARB_multitexture",
+        "GL_ARB_vertex_buffer_object", "GL_EXT_texture3D",        "GL_ARB_framebuffer_object",
+        "GL_ARB_occlusion_query",      "GL_ARB_timer_query",
     };
     return names;
 }
@@ -68,8 +80,12 @@ static std::string gl_string(GLenum name) {
     const GLubyte* s = glGetString(name);
     return s ? reinterpret_cast<const char*>(s) : "";
 }
-std::string renderer_string() { return gl_string(GL_RENDERER); }
-std::string version_string() { return gl_string(GL_VERSION); }
+std::string renderer_string() {
+    return gl_string(GL_RENDERER);
+}
+std::string version_string() {
+    return gl_string(GL_VERSION);
+}
 
 GLenum take_error() {
     GLenum first = glGetError();
@@ -101,7 +117,8 @@ static void locate(const std::string& source, int position, ProgramError* error)
     std::size_t line_end = source.find('\n', line_start);
     if (line_end == std::string::npos)
         line_end = source.size();
-    error->line = 1 + static_cast<int>(std::count(source.begin(), source.begin() + line_start, '\n'));
+    error->line =
+        1 + static_cast<int>(std::count(source.begin(), source.begin() + line_start, '\n'));
     error->column = 1 + static_cast<int>(pos - line_start);
     error->source_line = source.substr(line_start, line_end - line_start);
     if (!error->source_line.empty() && error->source_line.back() == '\r')
@@ -124,8 +141,7 @@ ArbProgram compile_arb_program(GLenum target, const std::string& source, const s
         error->file = file;
         const GLubyte* message = glGetString(GL_PROGRAM_ERROR_STRING_ARB);
         error->driver_message = message ? reinterpret_cast<const char*>(message) : "";
-        while (!error->driver_message.empty() &&
-               std::strchr("\n\r ", error->driver_message.back()))
+        while (!error->driver_message.empty() && std::strchr("\n\r ", error->driver_message.back()))
             error->driver_message.pop_back();
         if (error->driver_message.empty())
             error->driver_message = "the driver rejected the program";
@@ -190,11 +206,13 @@ bool RenderTarget::create(int width, int height, GLenum color_format, std::strin
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     if (status != GL_FRAMEBUFFER_COMPLETE) {
         *error = "cannot create a " + std::to_string(width) + "x" + std::to_string(height) +
-                 " off-screen framebuffer (status 0x" + [&] {
+                 " off-screen framebuffer (status 0x" +
+                 [&] {
                      char hex[16];
                      std::snprintf(hex, sizeof hex, "%04X", status);
                      return std::string(hex);
-                 }() + ")";
+                 }() +
+                 ")";
         return false;
     }
     return true;
@@ -205,7 +223,9 @@ void RenderTarget::bind() const {
     glViewport(0, 0, width_, height_);
 }
 
-void RenderTarget::bind_default() { glBindFramebuffer(GL_FRAMEBUFFER, 0); }
+void RenderTarget::bind_default() {
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
 
 template <typename T>
 static std::vector<T> read_flipped(GLuint framebuffer, int width, int height, GLenum type) {

@@ -15,7 +15,8 @@ constexpr int unit_emissive = 5; // ambient pass only
 
 // Conventional vertex arrays, read as vertex.texcoord[n].
 constexpr int texcoord_uv = 0;
-constexpr int texcoord_light = 1; // constant per draw: light position (object space), w = 0.5 / radius
+constexpr int texcoord_light =
+    1; // constant per draw: light position (object space), w = 0.5 / radius
 constexpr int texcoord_tangent = 2;
 constexpr int texcoord_bitangent = 3;
 constexpr int texcoord_normal = 4;

@@ -39,7 +39,7 @@ struct FrameStats {
 };
 
 struct ProgramReport {
-    std::string name; // what the variant computes
+    std::string name;   // what the variant computes
     std::string target; // "vertex" or "fragment"
     int native_instructions = 0;
 };

@@ -10,17 +10,28 @@ namespace {
 
 const char* source_name(Source s) {
     switch (s) {
-    case Source::None: return "none";
-    case Source::Texture: return "texture";
-    case Source::Constant: return "constant";
+    case Source::None:
+        return "none";
+    case Source::Texture:
+        return "texture";
+    case Source::Constant:
+        return "constant";
     }
     return "?";
 }
 
-std::string env(int slot) { return "program.env[" + std::to_string(slot) + "]"; }
-std::string local(int slot) { return "program.local[" + std::to_string(slot) + "]"; }
-std::string texcoord(int set) { return "vertex.texcoord[" + std::to_string(set) + "]"; }
-std::string texture(int unit) { return "texture[" + std::to_string(unit) + "]"; }
+std::string env(int slot) {
+    return "program.env[" + std::to_string(slot) + "]";
+}
+std::string local(int slot) {
+    return "program.local[" + std::to_string(slot) + "]";
+}
+std::string texcoord(int set) {
+    return "vertex.texcoord[" + std::to_string(set) + "]";
+}
+std::string texture(int unit) {
+    return "texture[" + std::to_string(unit) + "]";
+}
 
 // dst.xyz = normalize(src.xyz). The MAX keeps a zero vector at zero instead of
 // turning it into NaN (0 * inf), whatever the geometry.
@@ -34,8 +45,8 @@ void normalize(std::ostringstream& p, const std::string& dst, const std::string&
 } // namespace
 
 std::string LightFeatures::describe() const {
-    std::string s = std::string("normal=") + source_name(normal) + " diffuse=" +
-                    source_name(diffuse) + " height=" + source_name(height) +
+    std::string s = std::string("normal=") + source_name(normal) +
+                    " diffuse=" + source_name(diffuse) + " height=" + source_name(height) +
                     " gloss=" + source_name(gloss);
     if (attenuation)
         s += " attenuation";

@@ -78,9 +78,12 @@ struct FramePlan {
 
 Source source_of(const Slot& slot) {
     switch (slot.kind) {
-    case Slot::Kind::None: return Source::None;
-    case Slot::Kind::Texture: return Source::Texture;
-    case Slot::Kind::Constant: return Source::Constant;
+    case Slot::Kind::None:
+        return Source::None;
+    case Slot::Kind::Texture:
+        return Source::Texture;
+    case Slot::Kind::Constant:
+        return Source::Constant;
     }
     return Source::None;
 }
@@ -106,7 +109,7 @@ void load_matrix(GLenum mode, const glm::dmat4& m) {
 struct Renderer::Impl {
     const Scene* scene = nullptr;
     std::vector<GpuMesh> meshes;
-    std::vector<gl::Texture> textures;            // parallel to scene->textures
+    std::vector<gl::Texture> textures;             // parallel to scene->textures
     std::map<std::uint32_t, gl::Texture> swatches; // 1x1 textures for custom programs
     gl::Texture attenuation;
     int attenuation_size = 64;
@@ -142,7 +145,9 @@ struct Renderer::Impl {
 
 Renderer::Renderer() : impl_(std::make_unique<Impl>()) {}
 Renderer::~Renderer() = default;
-const Scene& Renderer::scene() const { return *impl_->scene; }
+const Scene& Renderer::scene() const {
+    return *impl_->scene;
+}
 
 std::unique_ptr<Renderer> Renderer::create(const Scene& scene, Diagnostics& diag) {
     std::unique_ptr<Renderer> renderer(new Renderer());
@@ -199,8 +204,8 @@ void Renderer::Impl::upload_meshes() {
                                 {v.normal.x, v.normal.y, v.normal.z}});
         }
         GpuMesh gpu;
-        gpu.vertices = gl::make_buffer(GL_ARRAY_BUFFER, vertices.data(),
-                                       vertices.size() * sizeof(GpuVertex));
+        gpu.vertices =
+            gl::make_buffer(GL_ARRAY_BUFFER, vertices.data(), vertices.size() * sizeof(GpuVertex));
         gpu.indices = gl::make_buffer(GL_ELEMENT_ARRAY_BUFFER, mesh.indices.data(),
                                       mesh.indices.size() * sizeof(std::uint32_t));
         meshes.push_back(std::move(gpu));
@@ -272,7 +277,9 @@ void Renderer::Impl::make_attenuation_texture() {
 }
 
 GLuint Renderer::Impl::swatch(glm::vec3 color) {
-    auto byte = [](float v) { return static_cast<std::uint32_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); };
+    auto byte = [](float v) {
+        return static_cast<std::uint32_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
+    };
     std::uint32_t key = byte(color.r) | byte(color.g) << 8 | byte(color.b) << 16;
     auto found = swatches.find(key);
     if (found != swatches.end())
@@ -352,8 +359,7 @@ FramePlan Renderer::Impl::plan(const FrameView& view, const RenderToggles& toggl
         const Object& object = scene->objects[o];
         const Mesh& mesh = scene->meshes[static_cast<std::size_t>(object.mesh)];
         for (std::size_t s = 0; s < mesh.submeshes.size(); ++s)
-            plan.ambient.push_back(
-                {int(o), int(s), object.submesh_materials[s]});
+            plan.ambient.push_back({int(o), int(s), object.submesh_materials[s]});
     }
     for (std::size_t l = 0; l < scene->lights.size(); ++l) {
         LightPass pass;
@@ -362,7 +368,8 @@ FramePlan Renderer::Impl::plan(const FrameView& view, const RenderToggles& toggl
         pass.scissor = plan.viewport;
         for (const AmbientDraw& d : plan.ambient) {
             const Material& m = scene->materials[static_cast<std::size_t>(d.material)];
-            pass.interactions.push_back({d.object, d.submesh, d.material, light_features(m, toggles)});
+            pass.interactions.push_back(
+                {d.object, d.submesh, d.material, light_features(m, toggles)});
         }
         plan.lights.push_back(std::move(pass));
     }
@@ -445,9 +452,10 @@ static void set_material_params(const Material& m) {
     local(binding::fp_diffuse, constant_of(m.diffuse, glm::vec3(1.0f)));
     local(binding::fp_gloss, constant_of(m.gloss, glm::vec3(0.0f)));
     local(binding::fp_emissive, constant_of(m.emissive, glm::vec3(0.0f)));
-    glm::vec3 normal = m.normal.kind == Slot::Kind::Constant && glm::length(m.normal.constant) > 0.0f
-                           ? glm::normalize(m.normal.constant)
-                           : glm::vec3(0.0f, 0.0f, 1.0f);
+    glm::vec3 normal =
+        m.normal.kind == Slot::Kind::Constant && glm::length(m.normal.constant) > 0.0f
+            ? glm::normalize(m.normal.constant)
+            : glm::vec3(0.0f, 0.0f, 1.0f);
     local(binding::fp_normal, glm::vec4(normal, 0.0f));
     local(binding::fp_height, constant_of(m.height, glm::vec3(0.0f)));
 }
@@ -476,10 +484,11 @@ FrameStats Renderer::Impl::draw(const FramePlan& plan) {
                                ambient.b, 1.0f);
 
     auto submit = [&](const Object& object, int submesh) {
-        const Submesh& s =
-            scene->meshes[static_cast<std::size_t>(object.mesh)].submeshes[static_cast<std::size_t>(submesh)];
-        glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(s.index_count), GL_UNSIGNED_INT,
-                       reinterpret_cast<const void*>(std::size_t(s.first_index) * sizeof(std::uint32_t)));
+        const Submesh& s = scene->meshes[static_cast<std::size_t>(object.mesh)]
+                               .submeshes[static_cast<std::size_t>(submesh)];
+        glDrawElements(
+            GL_TRIANGLES, static_cast<GLsizei>(s.index_count), GL_UNSIGNED_INT,
+            reinterpret_cast<const void*>(std::size_t(s.first_index) * sizeof(std::uint32_t)));
         stats.draws += 1;
         stats.triangles += s.index_count / 3;
     };
@@ -489,7 +498,8 @@ FrameStats Renderer::Impl::draw(const FramePlan& plan) {
     for (const AmbientDraw& d : plan.ambient) {
         const Object& object = scene->objects[static_cast<std::size_t>(d.object)];
         const Material& m = scene->materials[static_cast<std::size_t>(d.material)];
-        glBindProgramARB(GL_FRAGMENT_PROGRAM_ARB, ambient_fragment(ambient_features(m, plan.emissive)).id());
+        glBindProgramARB(GL_FRAGMENT_PROGRAM_ARB,
+                         ambient_fragment(ambient_features(m, plan.emissive)).id());
         set_material_params(m);
         bind_material_textures(m, false);
         set_object_params(plan, object);
@@ -508,9 +518,9 @@ FrameStats Renderer::Impl::draw(const FramePlan& plan) {
         glScissor(pass.scissor.x, pass.scissor.y, pass.scissor.width, pass.scissor.height);
         const LightState& light = pass.state;
         glm::dvec3 color = light.color * light.intensity;
-        glProgramEnvParameter4fARB(GL_VERTEX_PROGRAM_ARB, binding::vp_light, float(light.position.x),
-                                   float(light.position.y), float(light.position.z),
-                                   float(0.5 / light.radius));
+        glProgramEnvParameter4fARB(GL_VERTEX_PROGRAM_ARB, binding::vp_light,
+                                   float(light.position.x), float(light.position.y),
+                                   float(light.position.z), float(0.5 / light.radius));
         glProgramEnvParameter4fARB(GL_FRAGMENT_PROGRAM_ARB, binding::fp_light_color, float(color.r),
                                    float(color.g), float(color.b), 1.0f);
         glColor4f(float(color.r), float(color.g), float(color.b), 1.0f);
@@ -595,8 +605,10 @@ void Renderer::Impl::draw_markers(const FramePlan& plan) {
     glPointSize(9.0f);
     glEnableClientState(GL_VERTEX_ARRAY);
     glEnableClientState(GL_COLOR_ARRAY);
-    glVertexPointer(3, GL_FLOAT, sizeof(Point), reinterpret_cast<const void*>(offsetof(Point, position)));
-    glColorPointer(4, GL_FLOAT, sizeof(Point), reinterpret_cast<const void*>(offsetof(Point, color)));
+    glVertexPointer(3, GL_FLOAT, sizeof(Point),
+                    reinterpret_cast<const void*>(offsetof(Point, position)));
+    glColorPointer(4, GL_FLOAT, sizeof(Point),
+                   reinterpret_cast<const void*>(offsetof(Point, color)));
     glDrawArrays(GL_POINTS, 0, GLsizei(points.size()));
     glDisableClientState(GL_COLOR_ARRAY);
     glEnable(GL_DEPTH_TEST);

@@ -30,10 +30,10 @@ struct Camera {
 
 // A texture loaded once however many materials use it.
 struct Texture {
-    std::string path;        // resolved, relative to the working directory
-    bool flip_green = false; // DirectX-convention normal map
+    std::string path;         // resolved, relative to the working directory
+    bool flip_green = false;  // DirectX-convention normal map
     bool from_height = false; // normal map derived from the height map at `path`
-    Image image;             // filled by phase 2
+    Image image;              // filled by phase 2
 };
 
 // A material slot: absent, a texture, or a constant linear-RGB color.
@@ -48,7 +48,7 @@ struct Slot {
 };
 
 struct CustomProgram {
-    std::string vertex_path, fragment_path; // resolved
+    std::string vertex_path, fragment_path;     // resolved
     std::string vertex_source, fragment_source; // filled by phase 2
 };
 
@@ -63,10 +63,10 @@ struct Material {
 };
 
 struct Object {
-    std::string name;            // the mesh file's stem when the JSON gives none
-    std::string mesh_path;       // resolved
-    int mesh = -1;               // index into Scene::meshes (meshes are shared)
-    int material = -1;           // -1: per-submesh materials from the OBJ's MTL file
+    std::string name;                   // the mesh file's stem when the JSON gives none
+    std::string mesh_path;              // resolved
+    int mesh = -1;                      // index into Scene::meshes (meshes are shared)
+    int material = -1;                  // -1: per-submesh materials from the OBJ's MTL file
     std::vector<int> submesh_materials; // phase 2: material of each submesh (index into materials)
     glm::dvec3 position{0.0};
     glm::dvec3 rotation_deg{0.0}; // Euler XYZ: x applied first
@@ -127,7 +127,8 @@ struct CaptureFrame {
     double time = 0.0;
     std::string name; // output file stem; "frame_NNNN" when absent
     bool has_camera = false;
-    Camera camera; // when has_camera: replaces the scene camera for this frame (keys not given keep the scene's)
+    Camera camera; // when has_camera: replaces the scene camera for this frame (keys not given keep
+                   // the scene's)
 };
 struct CaptureScript {
     int width = 640, height = 480;

@@ -78,5 +78,6 @@ int run_check(const std::vector<std::string>& argv);
 int run_capture(const std::vector<std::string>& argv);
 int run_bench(const std::vector<std::string>& argv);
 int run_play(const std::vector<std::string>& argv);
+int run_reference(const std::vector<std::string>& argv);
 
 } // namespace lanterne::app

@@ -91,10 +91,14 @@ const OptionSpec disable_option{"--disable", true, false,
 } // namespace
 
 int run_check(const std::vector<std::string>& argv) {
-    const CommandSpec spec{"check", "SCENE",
-                           "Validates a scene and every asset it names (meshes, MTL files, images,\n"
-                           "custom programs' files) without opening a window. Lists every error.",
-                           1, 1, {}};
+    const CommandSpec spec{
+        "check",
+        "SCENE",
+        "Validates a scene and every asset it names (meshes, MTL files, images,\n"
+        "custom programs' files) without opening a window. Lists every error.",
+        1,
+        1,
+        {}};
     std::optional<Args> args = parse_args(spec, argv);
     if (!args)
         return exit_bad_input;
@@ -117,7 +121,8 @@ int run_check(const std::vector<std::string>& argv) {
 
 int run_capture(const std::vector<std::string>& argv) {
     const CommandSpec spec{
-        "capture", "SCENE [--script CAPTURE.json] [--time T]... [--size WxH] [--out DIR] [--report FILE]",
+        "capture",
+        "SCENE [--script CAPTURE.json] [--time T]... [--size WxH] [--out DIR] [--report FILE]",
         "Renders the scene off-screen (a framebuffer object) at the given scene times and\n"
         "writes one PNG per frame, each written atomically. Without --script or --time,\n"
         "renders time 0. The report (JSON) gives per frame its file, time, gpu_ms, cpu_ms,\n"
@@ -210,7 +215,8 @@ int run_capture(const std::vector<std::string>& argv) {
         TimedFrame timed = render_timed(*renderer, target, view, toggles, timer);
         std::vector<std::uint8_t> pixels = target.read_rgba8();
         fs::path file = out_dir / (frame.name + ".png");
-        if (!write_png_atomic(file.string(), script.width, script.height, 4, pixels.data(), &error)) {
+        if (!write_png_atomic(file.string(), script.width, script.height, 4, pixels.data(),
+                              &error)) {
             std::fprintf(stderr, "lanterne capture: %s\n", error.c_str());
             return exit_failure;
         }
@@ -227,8 +233,9 @@ int run_capture(const std::vector<std::string>& argv) {
     }
     nlohmann::json programs = nlohmann::json::array();
     for (const ProgramReport& p : renderer->programs())
-        programs.push_back(
-            {{"name", p.name}, {"target", p.target}, {"native_instructions", p.native_instructions}});
+        programs.push_back({{"name", p.name},
+                            {"target", p.target},
+                            {"native_instructions", p.native_instructions}});
     report["programs"] = programs;
     if (args->has("--report")) {
         std::string path = args->value("--report", "");
@@ -253,7 +260,8 @@ int run_capture(const std::vector<std::string>& argv) {
 
 int run_bench(const std::vector<std::string>& argv) {
     const CommandSpec spec{
-        "bench", "[SCENE] [--size WxH] [--frames N]",
+        "bench",
+        "[SCENE] [--size WxH] [--frames N]",
         "Renders N frames spread over the scene's first 10 seconds off-screen and prints\n"
         "milliseconds per frame: median and 10th/90th percentiles of wall time (until\n"
         "glFinish) and GPU time (timer query). A benchmark, not a test: run it on a quiet\n"

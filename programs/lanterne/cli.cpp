@@ -19,7 +19,8 @@ std::vector<std::string> Args::all(const std::string& option) const {
 }
 
 std::string help_text(const CommandSpec& spec) {
-    std::string out = "usage: lanterne " + spec.name + " " + spec.usage + "\n\n" + spec.summary + "\n";
+    std::string out =
+        "usage: lanterne " + spec.name + " " + spec.usage + "\n\n" + spec.summary + "\n";
     if (!spec.options.empty()) {
         out += "\noptions:\n";
         for (const OptionSpec& o : spec.options) {
@@ -127,7 +128,8 @@ bool parse_disabled(const std::string& list, RenderToggles* toggles, std::string
     std::size_t start = 0;
     while (start <= list.size()) {
         std::size_t comma = list.find(',', start);
-        std::string part = list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+        std::string part =
+            list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
         if (part == "specular")
             toggles->specular = false;
         else if (part == "parallax")
@@ -158,8 +160,8 @@ bool load_scene_or_report(const std::string& path, Scene& scene) {
     scene = load_scene(path, diag);
     if (!diag.empty()) {
         std::fputs(diag.to_string().c_str(), stderr);
-        std::fprintf(stderr, "lanterne: %zu error%s in %s\n", diag.size(), diag.size() == 1 ? "" : "s",
-                     path.c_str());
+        std::fprintf(stderr, "lanterne: %zu error%s in %s\n", diag.size(),
+                     diag.size() == 1 ? "" : "s", path.c_str());
         return false;
     }
     return true;

@@ -14,6 +14,7 @@ commands:
   capture SCENE      render frames off-screen to PNG, with a JSON report
   check SCENE        validate a scene and its assets without opening a window
   bench [SCENE]      print ms per frame (default: the tutorial scene at 1280x720)
+  reference SCENE    render the exact answer on the CPU, in double precision
 
 `lanterne COMMAND --help` describes each. Exit status: 0 ok, 1 failure,
 2 bad input, 3 missing OpenGL capability.
@@ -38,6 +39,8 @@ int main(int argc, char** argv) {
             return run_check(rest);
         if (command == "bench")
             return run_bench(rest);
+        if (command == "reference")
+            return run_reference(rest);
         if (command == "--help" || command == "-h" || command == "help") {
             std::fputs(overview, stdout);
             return exit_ok;
@@ -46,7 +49,8 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "lanterne %s: internal error: %s\n", command.c_str(), e.what());
         return exit_failure;
     }
-    std::string guess = lanterne::closest_match(command, {"play", "capture", "check", "bench"});
+    std::string guess =
+        lanterne::closest_match(command, {"play", "capture", "check", "bench", "reference"});
     std::fprintf(stderr, "lanterne: unknown command \"%s\"%s\n\n%s", command.c_str(),
                  guess.empty() ? "" : ("; did you mean \"" + guess + "\"?").c_str(), overview);
     return exit_bad_input;

@@ -101,7 +101,8 @@ struct Player {
         if (!diag.empty()) {
             std::fputs(diag.to_string().c_str(), stderr);
             std::fprintf(stderr, "lanterne play: scene not reloaded, keeping the last good one\n");
-            error = {"scene not reloaded: " + std::to_string(diag.size()) + " error(s), keeping the last good scene"};
+            error = {"scene not reloaded: " + std::to_string(diag.size()) +
+                     " error(s), keeping the last good scene"};
             for (const Diagnostic& d : diag.items())
                 error.push_back(d.to_string());
             return false;
@@ -147,14 +148,16 @@ const char* keys_help =
 } // namespace
 
 int run_play(const std::vector<std::string>& argv) {
-    const CommandSpec spec{"play", "[SCENE] [--size WxH]",
-                           std::string("Plays a scene in a window (default: configs/tutorial.json).\n"
-                                       "The scene reloads when its JSON or an asset changes on disk.\n\n") +
-                               keys_help,
-                           0,
-                           1,
-                           {{"--size", true, false, "window size (default 1280x720)"},
-                            {"--seconds", true, false, "quit after this many seconds of wall time"}}};
+    const CommandSpec spec{
+        "play",
+        "[SCENE] [--size WxH]",
+        std::string("Plays a scene in a window (default: configs/tutorial.json).\n"
+                    "The scene reloads when its JSON or an asset changes on disk.\n\n") +
+            keys_help,
+        0,
+        1,
+        {{"--size", true, false, "window size (default 1280x720)"},
+         {"--seconds", true, false, "quit after this many seconds of wall time"}}};
     std::optional<Args> args = parse_args(spec, argv);
     if (!args)
         return exit_bad_input;
@@ -221,23 +224,52 @@ int run_play(const std::vector<std::string>& argv) {
             return;
         auto* k = static_cast<KeyState*>(glfwGetWindowUserPointer(win));
         switch (key) {
-        case GLFW_KEY_ESCAPE: glfwSetWindowShouldClose(win, GLFW_TRUE); break;
-        case GLFW_KEY_P: *k->paused = !*k->paused; break;
+        case GLFW_KEY_ESCAPE:
+            glfwSetWindowShouldClose(win, GLFW_TRUE);
+            break;
+        case GLFW_KEY_P:
+            *k->paused = !*k->paused;
+            break;
         case GLFW_KEY_EQUAL:
-        case GLFW_KEY_KP_ADD: *k->time_scale = std::min(*k->time_scale * 2.0, 64.0); break;
+        case GLFW_KEY_KP_ADD:
+            *k->time_scale = std::min(*k->time_scale * 2.0, 64.0);
+            break;
         case GLFW_KEY_MINUS:
-        case GLFW_KEY_KP_SUBTRACT: *k->time_scale = std::max(*k->time_scale / 2.0, 1.0 / 64.0); break;
-        case GLFW_KEY_1: k->toggles->specular = !k->toggles->specular; break;
-        case GLFW_KEY_2: k->toggles->parallax = !k->toggles->parallax; break;
-        case GLFW_KEY_3: k->toggles->attenuation = !k->toggles->attenuation; break;
-        case GLFW_KEY_4: k->toggles->emissive = !k->toggles->emissive; break;
-        case GLFW_KEY_5: k->toggles->normal_maps = !k->toggles->normal_maps; break;
-        case GLFW_KEY_L: k->toggles->light_markers = !k->toggles->light_markers; break;
-        case GLFW_KEY_H: *k->show_help = !*k->show_help; break;
-        case GLFW_KEY_C: k->fly->active = false; break;
-        case GLFW_KEY_F12: *k->screenshot = true; break;
-        case GLFW_KEY_R: *k->reload = true; break;
-        default: break;
+        case GLFW_KEY_KP_SUBTRACT:
+            *k->time_scale = std::max(*k->time_scale / 2.0, 1.0 / 64.0);
+            break;
+        case GLFW_KEY_1:
+            k->toggles->specular = !k->toggles->specular;
+            break;
+        case GLFW_KEY_2:
+            k->toggles->parallax = !k->toggles->parallax;
+            break;
+        case GLFW_KEY_3:
+            k->toggles->attenuation = !k->toggles->attenuation;
+            break;
+        case GLFW_KEY_4:
+            k->toggles->emissive = !k->toggles->emissive;
+            break;
+        case GLFW_KEY_5:
+            k->toggles->normal_maps = !k->toggles->normal_maps;
+            break;
+        case GLFW_KEY_L:
+            k->toggles->light_markers = !k->toggles->light_markers;
+            break;
+        case GLFW_KEY_H:
+            *k->show_help = !*k->show_help;
+            break;
+        case GLFW_KEY_C:
+            k->fly->active = false;
+            break;
+        case GLFW_KEY_F12:
+            *k->screenshot = true;
+            break;
+        case GLFW_KEY_R:
+            *k->reload = true;
+            break;
+        default:
+            break;
         }
     });
 
@@ -265,12 +297,18 @@ int run_play(const std::vector<std::string>& argv) {
         bool dragging = glfwGetMouseButton(w, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
         auto down = [&](int key) { return glfwGetKey(w, key) == GLFW_PRESS; };
         glm::dvec3 move(0.0);
-        if (down(GLFW_KEY_W)) move.z += 1;
-        if (down(GLFW_KEY_S)) move.z -= 1;
-        if (down(GLFW_KEY_D)) move.x += 1;
-        if (down(GLFW_KEY_A)) move.x -= 1;
-        if (down(GLFW_KEY_E)) move.y += 1;
-        if (down(GLFW_KEY_Q)) move.y -= 1;
+        if (down(GLFW_KEY_W))
+            move.z += 1;
+        if (down(GLFW_KEY_S))
+            move.z -= 1;
+        if (down(GLFW_KEY_D))
+            move.x += 1;
+        if (down(GLFW_KEY_A))
+            move.x -= 1;
+        if (down(GLFW_KEY_E))
+            move.y += 1;
+        if (down(GLFW_KEY_Q))
+            move.y -= 1;
         if ((dragging && (mx != mouse_x || my != mouse_y)) || move != glm::dvec3(0.0)) {
             if (!fly.active)
                 fly.take_over(camera);
@@ -281,7 +319,8 @@ int run_play(const std::vector<std::string>& argv) {
             double speed = (down(GLFW_KEY_LEFT_SHIFT) || down(GLFW_KEY_RIGHT_SHIFT)) ? 8.0 : 2.0;
             glm::dvec3 f = fly.forward();
             glm::dvec3 right = glm::normalize(glm::cross(f, glm::dvec3(0, 1, 0)));
-            fly.position += (f * move.z + right * move.x + glm::dvec3(0, 1, 0) * move.y) * speed * dt;
+            fly.position +=
+                (f * move.z + right * move.x + glm::dvec3(0, 1, 0) * move.y) * speed * dt;
         }
         mouse_x = mx;
         mouse_y = my;
@@ -320,11 +359,12 @@ int run_play(const std::vector<std::string>& argv) {
         if (now - title_at > 0.5) {
             double ms = frame_ms_sum / frames_counted;
             char title[512];
-            std::snprintf(title, sizeof title,
-                          "Lanterne - %s - %.0f fps, %.1f ms, %d passes, %d draws - t=%.1fs x%g%s%s",
-                          player.scene_path.c_str(), 1000.0 / ms, ms, stats.passes, stats.draws,
-                          scene_time, time_scale, paused ? " (paused)" : "",
-                          player.error.empty() ? "" : " - RELOAD FAILED, see overlay");
+            std::snprintf(
+                title, sizeof title,
+                "Lanterne - %s - %.0f fps, %.1f ms, %d passes, %d draws - t=%.1fs x%g%s%s",
+                player.scene_path.c_str(), 1000.0 / ms, ms, stats.passes, stats.draws, scene_time,
+                time_scale, paused ? " (paused)" : "",
+                player.error.empty() ? "" : " - RELOAD FAILED, see overlay");
             glfwSetWindowTitle(w, title);
             title_at = now;
             frame_ms_sum = 0.0;

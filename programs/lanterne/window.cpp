@@ -20,7 +20,8 @@ Window::~Window() {
 
 bool Window::open(int width, int height, const std::string& title, bool visible,
                   std::string* error) {
-    glfwSetErrorCallback([](int, const char* message) { std::fprintf(stderr, "glfw: %s\n", message); });
+    glfwSetErrorCallback(
+        [](int, const char* message) { std::fprintf(stderr, "glfw: %s\n", message); });
     if (open_windows == 0 && !glfwInit()) {
         *error = "cannot initialize GLFW (is there a display? headless: run under xvfb-run)";
         return false;

@@ -65,13 +65,19 @@ double wrapd(double v, double n) {
     return r < 0.0 ? r + n : r;
 }
 
-double fade(double t) { return t * t * t * (t * (t * 6.0 - 15.0) + 10.0); }
-double clamp01(double v) { return std::min(1.0, std::max(0.0, v)); }
+double fade(double t) {
+    return t * t * t * (t * (t * 6.0 - 15.0) + 10.0);
+}
+double clamp01(double v) {
+    return std::min(1.0, std::max(0.0, v));
+}
 double smoothstep(double e0, double e1, double x) {
     double t = clamp01((x - e0) / (e1 - e0));
     return t * t * (3.0 - 2.0 * t);
 }
-double mix(double a, double b, double t) { return a + (b - a) * t; }
+double mix(double a, double b, double t) {
+    return a + (b - a) * t;
+}
 
 // Value noise on a lattice of `period` x `period` cells that wraps; x, y in cells.
 double value_noise(double x, double y, int period, std::uint32_t seed) {
@@ -115,8 +121,8 @@ double fbm_aniso(double px, double py, int size, int cx, int cy, int octaves, st
         double tx = fade(x - fx), ty = fade(y - fy);
         std::uint32_t sd = seed + 131U * static_cast<std::uint32_t>(o);
         auto at = [&](int i, int j) {
-            return rnd(static_cast<std::uint32_t>(wrapi(i, cx)), static_cast<std::uint32_t>(wrapi(j, cy)),
-                       sd);
+            return rnd(static_cast<std::uint32_t>(wrapi(i, cx)),
+                       static_cast<std::uint32_t>(wrapi(j, cy)), sd);
         };
         double a = mix(at(ix, iy), at(ix + 1, iy), tx);
         double b = mix(at(ix, iy + 1), at(ix + 1, iy + 1), tx);
@@ -136,7 +142,8 @@ double fbm_aniso(double px, double py, int size, int cx, int cy, int octaves, st
 struct Img {
     int w = 0, h = 0;
     std::vector<double> px; // 3 channels, rows top to bottom
-    Img(int width, int height) : w(width), h(height), px(static_cast<std::size_t>(width) * height * 3, 0.0) {}
+    Img(int width, int height)
+        : w(width), h(height), px(static_cast<std::size_t>(width) * height * 3, 0.0) {}
     double* at(int x, int y) { return &px[(static_cast<std::size_t>(y) * w + x) * 3]; }
     void set(int x, int y, double r, double g, double b) {
         double* p = at(x, y);
@@ -149,9 +156,12 @@ struct Img {
 struct Field { // one channel, wraps
     int w = 0, h = 0;
     std::vector<double> v;
-    Field(int width, int height) : w(width), h(height), v(static_cast<std::size_t>(width) * height, 0.0) {}
+    Field(int width, int height)
+        : w(width), h(height), v(static_cast<std::size_t>(width) * height, 0.0) {}
     double& at(int x, int y) { return v[static_cast<std::size_t>(y) * w + x]; }
-    double get(int x, int y) const { return v[static_cast<std::size_t>(wrapi(y, h)) * w + wrapi(x, w)]; }
+    double get(int x, int y) const {
+        return v[static_cast<std::size_t>(wrapi(y, h)) * w + wrapi(x, w)];
+    }
 };
 
 std::vector<std::string> g_written;
@@ -206,7 +216,7 @@ Img normal_from_height(const Field& h, double k) {
 constexpr int kSize = 256;
 
 struct Stone {
-    int id = -1;      // unique per stone, -1 in mortar
+    int id = -1;       // unique per stone, -1 in mortar
     double inside = 0; // distance inside the stone's rounded outline (pixels), < 0 in mortar
     double cx = 0, cy = 0, hw = 1, hh = 1; // center and half extent, in the warped frame
 };
@@ -214,7 +224,7 @@ struct Stone {
 struct StoneLayout {
     std::vector<int> row_start; // kSize-periodic, row_start[0] == 0, size rows + 1
     std::vector<int> row_offset;
-    std::vector<std::vector<int>> block_start; // per row, block boundaries from 0 to kSize
+    std::vector<std::vector<int>> block_start;  // per row, block boundaries from 0 to kSize
     std::vector<std::vector<bool>> block_split; // per row, block split in two stacked stones
 };
 
@@ -237,12 +247,14 @@ StoneLayout make_stone_layout() {
     }
     L.row_start.back() = kSize;
     for (int r = 0; r < rows; ++r) {
-        L.row_offset.push_back(static_cast<int>(rnd(static_cast<std::uint32_t>(r), 1, seed) * kSize));
+        L.row_offset.push_back(
+            static_cast<int>(rnd(static_cast<std::uint32_t>(r), 1, seed) * kSize));
         int n = 3 + static_cast<int>(rnd(static_cast<std::uint32_t>(r), 2, seed) * 2.0); // 3 or 4
         std::vector<double> bw;
         double bt = 0;
         for (int b = 0; b < n; ++b) {
-            double w = 0.6 + 0.8 * rnd(static_cast<std::uint32_t>(r), 10U + static_cast<std::uint32_t>(b), seed);
+            double w = 0.6 + 0.8 * rnd(static_cast<std::uint32_t>(r),
+                                       10U + static_cast<std::uint32_t>(b), seed);
             bw.push_back(w);
             bt += w;
         }
@@ -254,8 +266,8 @@ StoneLayout make_stone_layout() {
             starts.push_back(static_cast<int>(std::lround(a / bt * kSize)));
             // Wide blocks are sometimes two stacked stones.
             double width = bw[b] / bt * kSize;
-            split.push_back(width > 70.0 &&
-                            rnd(static_cast<std::uint32_t>(r), 30U + static_cast<std::uint32_t>(b), seed) < 0.45);
+            split.push_back(width > 70.0 && rnd(static_cast<std::uint32_t>(r),
+                                                30U + static_cast<std::uint32_t>(b), seed) < 0.45);
         }
         starts.back() = kSize;
         L.block_start.push_back(starts);
@@ -268,7 +280,8 @@ double rounded_box_inside(double px, double py, double hx, double hy, double rad
     // Signed distance to a rounded box centered at the origin, negated (inside > 0).
     radius = std::min(radius, std::min(hx, hy));
     double qx = std::fabs(px) - (hx - radius), qy = std::fabs(py) - (hy - radius);
-    double outside = std::sqrt(std::max(qx, 0.0) * std::max(qx, 0.0) + std::max(qy, 0.0) * std::max(qy, 0.0));
+    double outside =
+        std::sqrt(std::max(qx, 0.0) * std::max(qx, 0.0) + std::max(qy, 0.0) * std::max(qy, 0.0));
     double inner = std::min(std::max(qx, qy), 0.0);
     return -(outside + inner - radius);
 }
@@ -278,17 +291,20 @@ Stone stone_at(const StoneLayout& L, double x, double y) {
     y = wrapd(y, kSize);
     int rows = static_cast<int>(L.row_start.size()) - 1;
     int r = 0;
-    while (r + 1 < rows && y >= L.row_start[r + 1]) ++r;
+    while (r + 1 < rows && y >= L.row_start[r + 1])
+        ++r;
     double y0 = L.row_start[r], y1 = L.row_start[r + 1];
     double xl = wrapd(x - L.row_offset[r], kSize);
     const auto& bs = L.block_start[r];
     int b = 0;
-    while (b + 2 < static_cast<int>(bs.size()) && xl >= bs[b + 1]) ++b;
+    while (b + 2 < static_cast<int>(bs.size()) && xl >= bs[b + 1])
+        ++b;
     double x0 = bs[b], x1 = bs[b + 1];
     int sub = 0;
     if (L.block_split[r][b]) {
         // Split horizontally (two stacked stones) at a hashed height.
-        double t = 0.4 + 0.2 * rnd(static_cast<std::uint32_t>(r), static_cast<std::uint32_t>(b), 91);
+        double t =
+            0.4 + 0.2 * rnd(static_cast<std::uint32_t>(r), static_cast<std::uint32_t>(b), 91);
         double ym = y0 + (y1 - y0) * t;
         if (y < ym) {
             y1 = ym;
@@ -337,8 +353,9 @@ StoneMaps make_stone() {
             double mortar_h = 0.08 + 0.06 * fbm(x, y, kSize, 64, 2, 404);
             double tilt_x = (rnd(sid, 3, 7) - 0.5) * 0.10 / std::max(1.0, s.hw);
             double tilt_y = (rnd(sid, 4, 7) - 0.5) * 0.10 / std::max(1.0, s.hh);
-            double surf = 0.80 + 0.10 * (rnd(sid, 5, 7) - 0.5) + 0.14 * (fbm(x, y, kSize, 16, 4, 505 + sid) - 0.5) +
-                          tilt_x * s.cx + tilt_y * s.cy + 0.03 * (fbm(x, y, kSize, 128, 1, 606) - 0.5);
+            double surf = 0.80 + 0.10 * (rnd(sid, 5, 7) - 0.5) +
+                          0.14 * (fbm(x, y, kSize, 16, 4, 505 + sid) - 0.5) + tilt_x * s.cx +
+                          tilt_y * s.cy + 0.03 * (fbm(x, y, kSize, 128, 1, 606) - 0.5);
             // Small pits in the stone surface.
             double pit = smoothstep(0.75, 0.87, fbm(x, y, kSize, 32, 2, 707));
             surf -= 0.10 * pit;
@@ -372,14 +389,16 @@ StoneMaps make_stone() {
 
             // --- gloss (RGB specular color) ---
             double wet = smoothstep(0.45, 0.72, fbm(x, y, kSize, 8, 4, 1313));
-            double level = (0.22 + 0.55 * wet + 0.15 * rnd(sid, 9, 7)) * (0.6 + 0.4 * profile) * (1.0 - 0.7 * pit);
+            double level = (0.22 + 0.55 * wet + 0.15 * rnd(sid, 9, 7)) * (0.6 + 0.4 * profile) *
+                           (1.0 - 0.7 * pit);
             double hue = fbm(x, y, kSize, 4, 2, 1414);
             double warm = rnd(sid, 10, 7);
             double gr = level * (0.85 + 0.15 * warm + 0.10 * hue);
             double gg = level * (0.88 + 0.06 * hue);
             double gb = level * (1.0 - 0.20 * warm + 0.10 * (1.0 - hue));
             double mortar_gloss = 0.04;
-            m.gloss.set(x, y, mix(mortar_gloss, gr, t), mix(mortar_gloss, gg, t), mix(mortar_gloss * 0.9, gb, t));
+            m.gloss.set(x, y, mix(mortar_gloss, gr, t), mix(mortar_gloss, gg, t),
+                        mix(mortar_gloss * 0.9, gb, t));
         }
     }
     return m;
@@ -410,8 +429,8 @@ double rune_dist(double lx, double ly, double size, std::uint32_t id) {
     int n = 3 + static_cast<int>(hash3(id, 0, 77) % 3);
     for (int i = 0; i < n; ++i) {
         const int* s = strokes[hash3(id, static_cast<std::uint32_t>(i + 1), 77) % count];
-        d = std::min(d, seg_dist(lx, ly, margin + s[0] * step, margin + s[1] * step, margin + s[2] * step,
-                                 margin + s[3] * step));
+        d = std::min(d, seg_dist(lx, ly, margin + s[0] * step, margin + s[1] * step,
+                                 margin + s[2] * step, margin + s[3] * step));
     }
     return d;
 }
@@ -429,7 +448,7 @@ PanelMaps make_panel() {
     for (int y = 0; y < kSize; ++y) {
         for (int x = 0; x < kSize; ++x) {
             double px = x + 0.5, py = y + 0.5;
-            int qx = x / 128, qy = y / 128; // plate index
+            int qx = x / 128, qy = y / 128;                    // plate index
             double lx = px - qx * plate, ly = py - qy * plate; // in-plate coordinates
             // Seam: distance to the plate border.
             double border = std::min(std::min(lx, plate - lx), std::min(ly, plate - ly));
@@ -439,7 +458,8 @@ PanelMaps make_panel() {
             // Brushed dark metal.
             double brush = fbm_aniso(px, py, kSize, 2, 128, 3, 2001);
             double blotch = fbm(px, py, kSize, 4, 4, 2002);
-            double plate_tone = 0.9 + 0.2 * rnd(static_cast<std::uint32_t>(qx), static_cast<std::uint32_t>(qy), 2003);
+            double plate_tone = 0.9 + 0.2 * rnd(static_cast<std::uint32_t>(qx),
+                                                static_cast<std::uint32_t>(qy), 2003);
             double metal = (0.17 + 0.06 * brush + 0.05 * blotch) * plate_tone;
             double dr = metal * 0.95, dg = metal * 1.0, db = metal * 1.10;
             double h = 0.1 + 0.6 * bevel;
@@ -485,11 +505,13 @@ PanelMaps make_panel() {
                         int line = static_cast<int>((ly - sy0 - 6.0) / 9.0);
                         double fy = (ly - sy0 - 6.0) - line * 9.0;
                         double len = 20.0 + 60.0 * rnd(static_cast<std::uint32_t>(line), 0, 2101);
-                        bool on = line >= 0 && line < 8 && fy > 2.0 && fy < 5.0 && lx - sx0 - 6.0 < len;
+                        bool on =
+                            line >= 0 && line < 8 && fy > 2.0 && fy < 5.0 && lx - sx0 - 6.0 < len;
                         // Word gaps.
                         double word = std::fmod(lx - sx0 - 6.0, 14.0);
-                        bool gap = word > 11.0 && rnd(static_cast<std::uint32_t>(line),
-                                                      static_cast<std::uint32_t>((lx - sx0) / 14.0), 2102) < 0.6;
+                        bool gap = word > 11.0 &&
+                                   rnd(static_cast<std::uint32_t>(line),
+                                       static_cast<std::uint32_t>((lx - sx0) / 14.0), 2102) < 0.6;
                         double scan = 0.06 + 0.03 * (static_cast<int>(ly) % 2); // faint backlight
                         er = 0.02 * scan * 10;
                         eg = 0.10 * scan * 10 * 0.5;
@@ -511,7 +533,8 @@ PanelMaps make_panel() {
                     double d = rune_dist(lx - ox - cxi * cell, ly - oy - cyi * cell, cell,
                                          static_cast<std::uint32_t>(cyi * 3 + cxi));
                     double core = smoothstep(2.2, 1.2, d);
-                    double halo = std::exp(-std::max(0.0, d - 1.2) * 0.9) * 0.35 * (d < 5.0 ? 1.0 : 0.0);
+                    double halo =
+                        std::exp(-std::max(0.0, d - 1.2) * 0.9) * 0.35 * (d < 5.0 ? 1.0 : 0.0);
                     double e = std::max(core, halo);
                     er = 0.15 * e;
                     eg = 0.85 * e;
@@ -527,12 +550,14 @@ PanelMaps make_panel() {
                         double d = std::hypot(lx - cx, ly - cy);
                         if (d < 12.0) {
                             std::uint32_t id = static_cast<std::uint32_t>(by * 4 + bx);
-                            static const int states[8] = {0, 1, 2, 0, 1, 0, 2, 1}; // orange, cyan, off
+                            static const int states[8] = {0, 1, 2, 0,
+                                                          1, 0, 2, 1}; // orange, cyan, off
                             int state = states[id];
                             double ring = smoothstep(12.0, 11.0, d);
                             h = std::max(h, mix(h, 0.55, ring));
                             double cap = smoothstep(9.0, 8.0, d);
-                            h = mix(h, 0.75 + 0.15 * std::sqrt(std::max(0.0, 1.0 - d * d / 81.0)), cap);
+                            h = mix(h, 0.75 + 0.15 * std::sqrt(std::max(0.0, 1.0 - d * d / 81.0)),
+                                    cap);
                             glass(cap);
                             double glow = cap * (0.75 + 0.25 * (1.0 - d / 9.0));
                             if (state == 0) {
@@ -551,7 +576,8 @@ PanelMaps make_panel() {
                         }
                     }
                 // A glowing orange status bar under the buttons.
-                double bar = std::min(std::min(lx - 14.0, 114.0 - lx), std::min(ly - 112.0, 117.0 - ly));
+                double bar =
+                    std::min(std::min(lx - 14.0, 114.0 - lx), std::min(ly - 112.0, 117.0 - ly));
                 if (bar > -1.0) {
                     double t = smoothstep(-0.5, 0.5, bar);
                     glass(t);
@@ -577,7 +603,8 @@ PanelMaps make_panel() {
                     gg *= 1.0 - 0.9 * slot;
                     gb *= 1.0 - 0.9 * slot;
                 }
-                double line = std::min(std::min(lx - 20.0, 108.0 - lx), std::min(ly - 100.0, 103.0 - ly));
+                double line =
+                    std::min(std::min(lx - 20.0, 108.0 - lx), std::min(ly - 100.0, 103.0 - ly));
                 if (line > -1.0) {
                     double t = smoothstep(-0.5, 0.5, line);
                     glass(t);
@@ -616,8 +643,10 @@ Field make_tiles_height() {
             double lx = std::fmod(px, tile), ly = std::fmod(py, tile);
             double border = std::min(std::min(lx, tile - lx), std::min(ly, tile - ly));
             int tx = x / 64, ty = y / 64;
-            double top = 0.82 + 0.06 * rnd(static_cast<std::uint32_t>(tx), static_cast<std::uint32_t>(ty), 3001) +
-                         0.05 * (fbm(px, py, kSize, 32, 3, 3002) - 0.5);
+            double top =
+                0.82 +
+                0.06 * rnd(static_cast<std::uint32_t>(tx), static_cast<std::uint32_t>(ty), 3001) +
+                0.05 * (fbm(px, py, kSize, 32, 3, 3002) - 0.5);
             double grout = 0.1 + 0.03 * fbm(px, py, kSize, 64, 2, 3003);
             double e = clamp01((border - 2.5) / 6.0); // 2.5 px grout half-width, 6 px bevel
             double profile = e * e * (3.0 - 2.0 * e);
@@ -658,7 +687,8 @@ struct Obj {
     }
     void face(std::initializer_list<int> idx) {
         Face f;
-        for (int i : idx) f.c.push_back({i, i, i});
+        for (int i : idx)
+            f.c.push_back({i, i, i});
         f.group = group;
         f.material = material;
         faces.push_back(f);
@@ -678,7 +708,8 @@ void add_grid(Obj& o, glm::dvec3 origin, glm::dvec3 a, glm::dvec3 b, int na, int
         }
     auto at = [&](int i, int j) { return idx[static_cast<std::size_t>(j) * (na + 1) + i]; };
     for (int j = 0; j < nb; ++j)
-        for (int i = 0; i < na; ++i) o.face({at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)});
+        for (int i = 0; i < na; ++i)
+            o.face({at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)});
 }
 
 double snap(double x) {
@@ -695,15 +726,20 @@ void check_winding(const Obj& o, const std::string& name,
         for (std::size_t i = 0; i < f.c.size(); ++i) {
             const glm::dvec3& p = o.v[f.c[i].v];
             const glm::dvec3& q = o.v[f.c[(i + 1) % f.c.size()].v];
-            newell += glm::dvec3((p.y - q.y) * (p.z + q.z), (p.z - q.z) * (p.x + q.x), (p.x - q.x) * (p.y + q.y));
+            newell += glm::dvec3((p.y - q.y) * (p.z + q.z), (p.z - q.z) * (p.x + q.x),
+                                 (p.x - q.x) * (p.y + q.y));
             centroid += p;
-            if (f.c[i].n >= 0) ref += o.vn[f.c[i].n];
+            if (f.c[i].n >= 0)
+                ref += o.vn[f.c[i].n];
         }
         centroid /= static_cast<double>(f.c.size());
-        if (f.c[0].n < 0) ref = outward(centroid);
-        if (glm::length(newell) < 1e-12) continue; // degenerate polygon (none expected)
+        if (f.c[0].n < 0)
+            ref = outward(centroid);
+        if (glm::length(newell) < 1e-12)
+            continue; // degenerate polygon (none expected)
         if (glm::dot(newell, ref) <= 0.0) {
-            std::fprintf(stderr, "make_content: %s: a face is wound against its normal\n", name.c_str());
+            std::fprintf(stderr, "make_content: %s: a face is wound against its normal\n",
+                         name.c_str());
             std::exit(1);
         }
     }
@@ -712,7 +748,8 @@ void check_winding(const Obj& o, const std::string& name,
 void write_obj(const fs::path& path, const Obj& o) {
     std::string s = o.header;
     char buf[160];
-    if (!o.mtllib.empty()) s += "mtllib " + o.mtllib + "\n";
+    if (!o.mtllib.empty())
+        s += "mtllib " + o.mtllib + "\n";
     for (const auto& p : o.v) {
         std::snprintf(buf, sizeof buf, "v %.6f %.6f %.6f\n", snap(p.x), snap(p.y), snap(p.z));
         s += buf;
@@ -729,11 +766,13 @@ void write_obj(const fs::path& path, const Obj& o) {
     for (const Face& f : o.faces) {
         if (f.group != group) {
             group = f.group;
-            if (!group.empty()) s += "g " + group + "\n";
+            if (!group.empty())
+                s += "g " + group + "\n";
         }
         if (f.material != material) {
             material = f.material;
-            if (!material.empty()) s += "usemtl " + material + "\n";
+            if (!material.empty())
+                s += "usemtl " + material + "\n";
         }
         s += "f";
         for (const Corner& c : f.c) {
@@ -768,7 +807,8 @@ void write_text(const fs::path& path, const std::string& text) {
 // so the stone texture repeats every 2 m.
 Obj make_room() {
     Obj o;
-    o.header = "# Lanterne room: 10 x 10 x 4 m, seen from inside (normals inward), UV = meters / 2\no room\n";
+    o.header = "# Lanterne room: 10 x 10 x 4 m, seen from inside (normals inward), UV = meters / "
+               "2\no room\n";
     const int n = 8;
     using V = glm::dvec3;
     using T = glm::dvec2;
@@ -806,7 +846,8 @@ Obj make_cube(int subdiv, const std::function<std::string(int)>& material_of = {
         const CubeFace& cf = kCubeFaces[f];
         o.group = cf.name;
         o.material = material_of ? material_of(f) : std::string();
-        add_grid(o, cf.n * 0.5 - cf.a * 0.5 - cf.b * 0.5, cf.a, cf.b, subdiv, subdiv, {0, 0}, {1, 0}, {0, 1});
+        add_grid(o, cf.n * 0.5 - cf.a * 0.5 - cf.b * 0.5, cf.a, cf.b, subdiv, subdiv, {0, 0},
+                 {1, 0}, {0, 1});
     }
     check_winding(o, "cube", [](const glm::dvec3& c) { return c; });
     return o;
@@ -823,9 +864,12 @@ Obj make_sphere(int seg, int rings) {
         for (int j = 0; j <= seg; ++j) {
             double u = static_cast<double>(j) / seg;
             double phi = 2.0 * kPi * u;
-            glm::dvec3 n(std::cos(lat) * std::sin(phi), std::sin(lat), std::cos(lat) * std::cos(phi));
-            if (i == 0) n = {0, -1, 0};
-            if (i == rings) n = {0, 1, 0};
+            glm::dvec3 n(std::cos(lat) * std::sin(phi), std::sin(lat),
+                         std::cos(lat) * std::cos(phi));
+            if (i == 0)
+                n = {0, -1, 0};
+            if (i == rings)
+                n = {0, 1, 0};
             double pu = (i == 0 || i == rings) ? (j + 0.5) / seg : u; // pole vertices centered
             idx.push_back(o.vertex(n * 0.5, {pu, v}, n));
         }
@@ -863,13 +907,16 @@ Obj make_pillar(int seg, int stacks) {
     auto at = [&](int i, int j) { return idx[static_cast<std::size_t>(i) * (seg + 1) + j]; };
     o.group = "side";
     for (int i = 0; i < stacks; ++i)
-        for (int j = 0; j < seg; ++j) o.face({at(i, j), at(i, j + 1), at(i + 1, j + 1), at(i + 1, j)});
+        for (int j = 0; j < seg; ++j)
+            o.face({at(i, j), at(i, j + 1), at(i + 1, j + 1), at(i + 1, j)});
     for (int cap = 0; cap < 2; ++cap) {
         double y = cap ? height : 0.0;
         glm::dvec3 n(0, cap ? 1 : -1, 0);
         o.group = cap ? "top" : "bottom";
         // Top: u = x, v = -z (as the floor); bottom: u = x, v = z. Meters / 2, centered.
-        auto uv = [&](double x, double z) { return glm::dvec2(0.5 + x / 2.0, 0.5 + (cap ? -z : z) / 2.0); };
+        auto uv = [&](double x, double z) {
+            return glm::dvec2(0.5 + x / 2.0, 0.5 + (cap ? -z : z) / 2.0);
+        };
         int c = o.vertex({0, y, 0}, uv(0, 0), n);
         std::vector<int> ring;
         for (int j = 0; j <= seg; ++j) {
@@ -908,7 +955,8 @@ Obj make_torus(int seg, int sides) {
     auto at = [&](int i, int j) { return idx[static_cast<std::size_t>(i) * (seg + 1) + j]; };
     o.group = "torus";
     for (int i = 0; i < sides; ++i)
-        for (int j = 0; j < seg; ++j) o.face({at(i, j), at(i, j + 1), at(i + 1, j + 1), at(i + 1, j)});
+        for (int j = 0; j < seg; ++j)
+            o.face({at(i, j), at(i, j + 1), at(i + 1, j + 1), at(i + 1, j)});
     check_winding(o, "torus", [&](const glm::dvec3& c) {
         glm::dvec3 radial = glm::normalize(glm::dvec3(c.x, 0, c.z));
         return c - radial * R;
@@ -949,8 +997,10 @@ Obj make_blob() {
     auto position = [&](int ix, int iy, int iz) {
         auto key = std::make_tuple(ix, iy, iz);
         auto it = shared.find(key);
-        if (it != shared.end()) return it->second;
-        glm::dvec3 c(ix / double(n) * 2.0 - 1.0, iy / double(n) * 2.0 - 1.0, iz / double(n) * 2.0 - 1.0);
+        if (it != shared.end())
+            return it->second;
+        glm::dvec3 c(ix / double(n) * 2.0 - 1.0, iy / double(n) * 2.0 - 1.0,
+                     iz / double(n) * 2.0 - 1.0);
         glm::dvec3 d = glm::normalize(c);
         double radius = 0.5 * (0.8 + 0.45 * noise3(d));
         glm::dvec3 p = d * radius;
@@ -971,10 +1021,12 @@ Obj make_blob() {
                 int ci[4][2] = {{i, j}, {i + 1, j}, {i + 1, j + 1}, {i, j + 1}};
                 for (auto& c : ci) {
                     // Integer lattice point of the cube surface, so edge vertices are shared.
-                    glm::dvec3 lp = (cf.n * 0.5 - cf.a * 0.5 - cf.b * 0.5 + cf.a * (c[0] / double(n)) +
-                                     cf.b * (c[1] / double(n)) + glm::dvec3(0.5)) *
-                                    double(n);
-                    int vi = position(static_cast<int>(std::lround(lp.x)), static_cast<int>(std::lround(lp.y)),
+                    glm::dvec3 lp =
+                        (cf.n * 0.5 - cf.a * 0.5 - cf.b * 0.5 + cf.a * (c[0] / double(n)) +
+                         cf.b * (c[1] / double(n)) + glm::dvec3(0.5)) *
+                        double(n);
+                    int vi = position(static_cast<int>(std::lround(lp.x)),
+                                      static_cast<int>(std::lround(lp.y)),
                                       static_cast<int>(std::lround(lp.z)));
                     o.vt.push_back({c[0] / double(n), c[1] / double(n)});
                     face.c.push_back({vi, static_cast<int>(o.vt.size()) - 1, -1});
@@ -996,7 +1048,8 @@ Obj make_blob() {
             glm::dvec3 lp = (cf.n * 0.5 - cf.a * 0.5 - cf.b * 0.5 + cf.a * (c[0] / double(n)) +
                              cf.b * (c[1] / double(n)) + glm::dvec3(0.5)) *
                             double(n);
-            int vi = shared.at(std::make_tuple(static_cast<int>(std::lround(lp.x)), static_cast<int>(std::lround(lp.y)),
+            int vi = shared.at(std::make_tuple(static_cast<int>(std::lround(lp.x)),
+                                               static_cast<int>(std::lround(lp.y)),
                                                static_cast<int>(std::lround(lp.z))));
             o.vt.push_back({c[0] / double(n), c[1] / double(n)});
             poly.c.push_back({vi, static_cast<int>(o.vt.size()) - 1, -1});
@@ -1005,7 +1058,8 @@ Obj make_blob() {
             int fi = k / (n * n), rest = k % (n * n);
             int j = rest / n, i = rest % n;
             if (fi == 0 && (i == 2 || i == 3) && (j == 2 || j == 3)) {
-                if (i == 2 && j == 2) kept.push_back(poly);
+                if (i == 2 && j == 2)
+                    kept.push_back(poly);
                 continue;
             }
             kept.push_back(o.faces[k]);
@@ -1016,35 +1070,35 @@ Obj make_blob() {
     return o;
 }
 
-const char* kCrateMtl =
-    "# Lanterne crate materials (paths relative to this file)\n"
-    "newmtl crate_stone\n"
-    "Kd 1 1 1\n"
-    "Ks 1 1 1\n"
-    "Ns 8\n"
-    "map_Kd ../textures/stone_diffuse.png\n"
-    "map_bump ../textures/stone_normal.png\n"
-    "map_Ks ../textures/stone_gloss.png\n"
-    "disp ../textures/stone_height.png\n"
-    "\n"
-    "newmtl crate_lid\n"
-    "Kd 0.55 0.38 0.2\n"
-    "Ks 0.6 0.55 0.45\n"
-    "Ns 32\n"
-    "\n"
-    "newmtl crate_panel\n"
-    "Kd 1 1 1\n"
-    "Ks 1 1 1\n"
-    "Ns 24\n"
-    "map_Kd ../textures/panel_diffuse.png\n"
-    "map_Ks ../textures/panel_gloss.png\n"
-    "map_Ke ../textures/panel_emissive.png\n"
-    "disp ../textures/panel_height.png\n";
+const char* kCrateMtl = "# Lanterne crate materials (paths relative to this file)\n"
+                        "newmtl crate_stone\n"
+                        "Kd 1 1 1\n"
+                        "Ks 1 1 1\n"
+                        "Ns 8\n"
+                        "map_Kd ../textures/stone_diffuse.png\n"
+                        "map_bump ../textures/stone_normal.png\n"
+                        "map_Ks ../textures/stone_gloss.png\n"
+                        "disp ../textures/stone_height.png\n"
+                        "\n"
+                        "newmtl crate_lid\n"
+                        "Kd 0.55 0.38 0.2\n"
+                        "Ks 0.6 0.55 0.45\n"
+                        "Ns 32\n"
+                        "\n"
+                        "newmtl crate_panel\n"
+                        "Kd 1 1 1\n"
+                        "Ks 1 1 1\n"
+                        "Ns 24\n"
+                        "map_Kd ../textures/panel_diffuse.png\n"
+                        "map_Ks ../textures/panel_gloss.png\n"
+                        "map_Ke ../textures/panel_emissive.png\n"
+                        "disp ../textures/panel_height.png\n";
 
 } // namespace
 
 int main(int argc, char** argv) {
-    if (argc > 2 || (argc == 2 && (std::string(argv[1]) == "-h" || std::string(argv[1]) == "--help"))) {
+    if (argc > 2 ||
+        (argc == 2 && (std::string(argv[1]) == "-h" || std::string(argv[1]) == "--help"))) {
         std::fprintf(stderr, "usage: make_content [output-directory]   (default: content)\n");
         return argc > 2 ? 2 : 0;
     }
@@ -1068,7 +1122,8 @@ int main(int argc, char** argv) {
     write_png(tex / "stone_gloss.png", stone.gloss);
     Img normal_dx = normal;
     for (int y = 0; y < normal_dx.h; ++y)
-        for (int x = 0; x < normal_dx.w; ++x) normal_dx.at(x, y)[1] = 1.0 - normal_dx.at(x, y)[1];
+        for (int x = 0; x < normal_dx.w; ++x)
+            normal_dx.at(x, y)[1] = 1.0 - normal_dx.at(x, y)[1];
     write_png(tex / "stone_normal_dx.png", normal_dx);
 
     // Emissive panel.

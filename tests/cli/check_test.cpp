@@ -25,7 +25,9 @@ TEST(Check, MalformedJsonGivesLineAndColumn) {
 TEST(Check, UnknownKeySuggestsTheClosest) {
     Result r = run("check " + data("scenes/unknown_key.json"));
     EXPECT_EQ(r.status, 2);
-    EXPECT_CONTAINS(r.output, "unknown_key.json: /lights/1/radus: unknown key \"radus\"; did you mean \"radius\"?");
+    EXPECT_CONTAINS(
+        r.output,
+        "unknown_key.json: /lights/1/radus: unknown key \"radus\"; did you mean \"radius\"?");
 }
 
 TEST_F(Scratch, NegativeRadiusNamesFilePathAndValue) {
@@ -36,7 +38,8 @@ TEST_F(Scratch, NegativeRadiusNamesFilePathAndValue) {
 }
 
 TEST_F(Scratch, WrongTypesAreReportedNotCrashed) {
-    std::string scene = write("scene.json", R"({"camera": "front", "lights": {"a": 1}, "objects": [3]})");
+    std::string scene =
+        write("scene.json", R"({"camera": "front", "lights": {"a": 1}, "objects": [3]})");
     Result r = run("check " + scene);
     EXPECT_EQ(r.status, 2);
     EXPECT_CONTAINS(r.output, "/camera: ");
@@ -47,11 +50,12 @@ TEST_F(Scratch, WrongTypesAreReportedNotCrashed) {
 TEST(Check, EveryErrorOfTheFileIsReportedOnce) {
     Result r = run("check " + data("scenes/many_errors.json"));
     EXPECT_EQ(r.status, 2);
-    for (const char* path : {"/camera/fov_y_deg", "/camera/near", "/ambient/1", "/materials/stone/diffuse",
-                             "/materials/stone/gloss", "/materials/stone/specular_power",
-                             "/materials/stone/normal_green", "/objects/0", "/objects/0/material",
-                             "/objects/1/scale/1", "/objects/1/uv_scale", "/lights/0/intensity",
-                             "/lights/1/radius", "/lights/1/color"})
+    for (const char* path :
+         {"/camera/fov_y_deg", "/camera/near", "/ambient/1", "/materials/stone/diffuse",
+          "/materials/stone/gloss", "/materials/stone/specular_power",
+          "/materials/stone/normal_green", "/objects/0", "/objects/0/material",
+          "/objects/1/scale/1", "/objects/1/uv_scale", "/lights/0/intensity", "/lights/1/radius",
+          "/lights/1/color"})
         EXPECT_CONTAINS(r.output, std::string(": ") + path + ":");
     EXPECT_CONTAINS(r.output, "did you mean \"stone\"?");
     EXPECT_CONTAINS(r.output, "14 errors in");
@@ -63,7 +67,7 @@ TEST(Check, MissingAndBrokenAssetsAreAllReported) {
     EXPECT_CONTAINS(r.output, "no_such_texture.png");
     EXPECT_CONTAINS(r.output, "no_such_mesh.obj");
     EXPECT_CONTAINS(r.output, "scene_garbage.obj");
-    EXPECT_CONTAINS(r.output, "cannot decode image");   // truncated PNG, text named .png
+    EXPECT_CONTAINS(r.output, "cannot decode image"); // truncated PNG, text named .png
     EXPECT_CONTAINS(r.output, "scene_not_image.png");
     EXPECT_CONTAINS(r.output, "no_such.vp");
     EXPECT_CONTAINS(r.output, "/materials/missing/diffuse");

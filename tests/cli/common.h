@@ -49,8 +49,9 @@ class Scratch : public ::testing::Test {
   protected:
     void SetUp() override {
         dir_ = fs::temp_directory_path() /
-               ("lanterne-cli-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
-                "-" + std::to_string(::getpid()));
+               ("lanterne-cli-" +
+                std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "-" +
+                std::to_string(::getpid()));
         fs::remove_all(dir_);
         fs::create_directories(dir_);
     }
@@ -64,7 +65,8 @@ class Scratch : public ::testing::Test {
 };
 
 #define EXPECT_CONTAINS(haystack, needle)                                                          \
-    EXPECT_NE((haystack).find(needle), std::string::npos) << "expected \"" << (needle)             \
-                                                          << "\" in:\n" << (haystack)
+    EXPECT_NE((haystack).find(needle), std::string::npos)                                          \
+        << "expected \"" << (needle) << "\" in:\n"                                                 \
+        << (haystack)
 
 } // namespace lanterne::cli_test

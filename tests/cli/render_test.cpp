@@ -7,7 +7,6 @@
 namespace lanterne::cli_test {
 namespace {
 
-
 TEST_F(Scratch, CaptureWritesFramesAndAReport) {
     Result r = run("capture " + source("configs/tutorial.json") + " --script " +
                    source("configs/captures/tutorial.json") + " --size 96x64 --out " +
@@ -17,8 +16,9 @@ TEST_F(Scratch, CaptureWritesFramesAndAReport) {
         EXPECT_TRUE(fs::exists(dir_ / "frames" / name)) << name;
     std::ifstream in(dir_ / "report.json");
     std::string report((std::istreambuf_iterator<char>(in)), {});
-    for (const char* key : {"\"renderer\"", "\"gl_version\"", "\"gpu_ms\"", "\"cpu_ms\"", "\"passes\": 3",
-                            "\"draws\"", "\"triangles\"", "\"native_instructions\"", "\"time\": 2.5"})
+    for (const char* key :
+         {"\"renderer\"", "\"gl_version\"", "\"gpu_ms\"", "\"cpu_ms\"", "\"passes\": 3",
+          "\"draws\"", "\"triangles\"", "\"native_instructions\"", "\"time\": 2.5"})
         EXPECT_CONTAINS(report, key);
     for (const auto& entry : fs::recursive_directory_iterator(dir_))
         EXPECT_NE(entry.path().extension(), ".tmp") << "left a temporary file: " << entry.path();
@@ -41,7 +41,8 @@ TEST_F(Scratch, BrokenProgramIsReportedWithLineAndColumn) {
 }
 
 TEST(Command, BenchPrintsMillisecondsPerFrame) {
-    Result r = run("bench " + source("configs/tutorial.json") + " --size 64x48 --frames 3 --warmup 0");
+    Result r =
+        run("bench " + source("configs/tutorial.json") + " --size 64x48 --frames 3 --warmup 0");
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_CONTAINS(r.output, "ms/frame");
     EXPECT_CONTAINS(r.output, "wall");
@@ -65,11 +66,12 @@ TEST_F(Scratch, PlayReloadsOnChangeAndKeepsTheLastGoodScene) {
     editor.join();
     EXPECT_EQ(r.status, 0) << r.output;
     EXPECT_CONTAINS(r.output, "/lights/0/radius: must be a positive number, got -1");
-    EXPECT_CONTAINS(r.output, "scene not reloaded") ;
+    EXPECT_CONTAINS(r.output, "scene not reloaded");
     std::size_t first = r.output.find("loaded " + scene.string());
     ASSERT_NE(first, std::string::npos) << r.output;
     EXPECT_NE(r.output.find("loaded " + scene.string(), first + 1), std::string::npos)
-        << "reloaded once the file was fixed:\n" << r.output;
+        << "reloaded once the file was fixed:\n"
+        << r.output;
 }
 
 } // namespace

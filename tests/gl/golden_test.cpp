@@ -52,8 +52,8 @@ TEST_P(Golden, MatchesCommittedImage) {
 
     if (std::getenv("LANTERNE_UPDATE_GOLDEN")) {
         std::string error;
-        ASSERT_TRUE(write_png_atomic(golden_path, actual.width, actual.height, 4, actual.rgba.data(),
-                                     &error))
+        ASSERT_TRUE(write_png_atomic(golden_path, actual.width, actual.height, 4,
+                                     actual.rgba.data(), &error))
             << error;
         GTEST_SKIP() << "rewrote " << golden_path;
     }
@@ -63,32 +63,28 @@ TEST_P(Golden, MatchesCommittedImage) {
                               << "(run with LANTERNE_UPDATE_GOLDEN=1 to create it)";
     Picture golden{golden_image.width, golden_image.height, golden_image.rgba};
     Difference d = compare(actual, golden);
-    bool ok = d.mean <= max_mean && d.fraction_over <= max_fraction_over_8 && d.max <= max_difference;
+    bool ok =
+        d.mean <= max_mean && d.fraction_over <= max_fraction_over_8 && d.max <= max_difference;
     if (!ok) {
         std::string actual_path = save(actual, name + "_actual");
         std::string diff_path = save(difference_image(actual, golden), name + "_diff");
         ADD_FAILURE() << name << ": mean " << d.mean << " (limit " << max_mean << "), "
                       << d.fraction_over * 100 << "% of pixels over 8 levels (limit "
                       << max_fraction_over_8 * 100 << "%), max " << d.max << " (limit "
-                      << max_difference << ")\n  actual: " << actual_path << "\n  diff:   " << diff_path;
+                      << max_difference << ")\n  actual: " << actual_path
+                      << "\n  diff:   " << diff_path;
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(ExampleScenes, Golden,
-                         ::testing::Values(GoldenCase{"tutorial.json", 0.0},
-                                           GoldenCase{"tutorial.json", 2.5},
-                                           GoldenCase{"tutorial.json", 5.0},
-                                           GoldenCase{"gold.json", 1.0},
-                                           GoldenCase{"emissive.json", 1.0},
-                                           GoldenCase{"mtl.json", 1.0},
-                                           GoldenCase{"normal_dx.json", 1.0},
-                                           GoldenCase{"height_only.json", 1.0},
-                                           GoldenCase{"orbit_camera.json", 3.0},
-                                           GoldenCase{"nonormals.json", 1.0},
-                                           GoldenCase{"custom_program.json", 2.5}),
-                         [](const ::testing::TestParamInfo<GoldenCase>& info) {
-                             return case_name(info.param);
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    ExampleScenes, Golden,
+    ::testing::Values(GoldenCase{"tutorial.json", 0.0}, GoldenCase{"tutorial.json", 2.5},
+                      GoldenCase{"tutorial.json", 5.0}, GoldenCase{"gold.json", 1.0},
+                      GoldenCase{"emissive.json", 1.0}, GoldenCase{"mtl.json", 1.0},
+                      GoldenCase{"normal_dx.json", 1.0}, GoldenCase{"height_only.json", 1.0},
+                      GoldenCase{"orbit_camera.json", 3.0}, GoldenCase{"nonormals.json", 1.0},
+                      GoldenCase{"custom_program.json", 2.5}),
+    [](const ::testing::TestParamInfo<GoldenCase>& info) { return case_name(info.param); });
 
 } // namespace
 } // namespace lanterne::test

@@ -136,7 +136,8 @@ void expect_lit_only_within_radius(const Scene& scene) {
             int gain = lit.at(x, y, 0) - unlit.at(x, y, 0);
             if (d > lamp.radius + std::sqrt(3.0) * texel) {
                 ++outside;
-                ASSERT_EQ(gain, 0) << "lit at " << d << " m, beyond the " << lamp.radius << " m radius";
+                ASSERT_EQ(gain, 0)
+                    << "lit at " << d << " m, beyond the " << lamp.radius << " m radius";
             } else if (d < 0.75 * lamp.radius) {
                 ++inside;
                 ASSERT_GT(gain, 0) << "dark at " << d << " m, within the radius";
@@ -154,8 +155,8 @@ TEST(Attenuation, RadiusIsInWorldUnitsOnScaledObjects) {
     Scene scaled = load(data_path("gl/scaled_floor.json"));
     ASSERT_EQ(scaled.objects.at(0).scale, glm::dvec3(10.0));
     expect_lit_only_within_radius(scaled);
-    Difference d = compare(render(scaled, 0.0, W, H),
-                           render(load(data_path("gl/floor.json")), 0.0, W, H));
+    Difference d =
+        compare(render(scaled, 0.0, W, H), render(load(data_path("gl/floor.json")), 0.0, W, H));
     EXPECT_LE(d.max, 2) << "a 1 m floor scaled by 10 lights like a 10 m floor";
 }
 
@@ -206,8 +207,8 @@ std::vector<float> render_float(const Scene& scene, double time) {
 }
 
 std::size_t non_finite(const std::vector<float>& pixels) {
-    return std::size_t(std::count_if(pixels.begin(), pixels.end(),
-                                     [](float v) { return !std::isfinite(v); }));
+    return std::size_t(
+        std::count_if(pixels.begin(), pixels.end(), [](float v) { return !std::isfinite(v); }));
 }
 
 TEST(Stability, LightOnTheSurfaceAndOnAVertexGivesNoNaN) {
@@ -265,7 +266,8 @@ TEST(Capabilities, EveryMissingExtensionIsListed) {
 
 int native_instructions(const std::string& source) {
     gl::ProgramError error;
-    gl::ArbProgram program = gl::compile_arb_program(GL_FRAGMENT_PROGRAM_ARB, source, "test", &error);
+    gl::ArbProgram program =
+        gl::compile_arb_program(GL_FRAGMENT_PROGRAM_ARB, source, "test", &error);
     EXPECT_TRUE(program) << error.to_string();
     return gl::native_instruction_count(GL_FRAGMENT_PROGRAM_ARB, program);
 }

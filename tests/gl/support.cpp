@@ -132,7 +132,8 @@ std::string save(const Picture& picture, const std::string& name) {
     std::filesystem::create_directories(LANTERNE_TEST_OUTPUT);
     std::string path = std::string(LANTERNE_TEST_OUTPUT) + "/" + name + ".png";
     std::string error;
-    EXPECT_TRUE(write_png_atomic(path, picture.width, picture.height, 4, picture.rgba.data(), &error))
+    EXPECT_TRUE(
+        write_png_atomic(path, picture.width, picture.height, 4, picture.rgba.data(), &error))
         << error;
     return path;
 }
@@ -140,8 +141,10 @@ std::string save(const Picture& picture, const std::string& name) {
 Picture difference_image(const Picture& a, const Picture& b) {
     Picture d = a;
     for (std::size_t i = 0; i < d.rgba.size() && i < b.rgba.size(); ++i)
-        d.rgba[i] = (i % 4 == 3) ? 255
-                                 : std::uint8_t(std::min(255, 8 * std::abs(int(a.rgba[i]) - int(b.rgba[i]))));
+        d.rgba[i] =
+            (i % 4 == 3)
+                ? 255
+                : std::uint8_t(std::min(255, 8 * std::abs(int(a.rgba[i]) - int(b.rgba[i]))));
     return d;
 }
 

@@ -103,7 +103,8 @@ TEST(AnimationPath, EmptyAndSingleKey) {
     Path p;
     expect_near(path_value(p, 1.0), {0, 0, 0});
     p.keys = {{2.0, {1, 2, 3}}};
-    for (Interpolation i : {Interpolation::Step, Interpolation::Linear, Interpolation::CatmullRom}) {
+    for (Interpolation i :
+         {Interpolation::Step, Interpolation::Linear, Interpolation::CatmullRom}) {
         p.interpolation = i;
         for (bool loop : {false, true}) {
             p.loop = loop;
@@ -115,7 +116,8 @@ TEST(AnimationPath, EmptyAndSingleKey) {
 }
 
 TEST(AnimationPath, ClampsOutsideKeys) {
-    for (Interpolation i : {Interpolation::Step, Interpolation::Linear, Interpolation::CatmullRom}) {
+    for (Interpolation i :
+         {Interpolation::Step, Interpolation::Linear, Interpolation::CatmullRom}) {
         Path p = make_path(i);
         expect_near(path_value(p, -1.0), {0, 0, 0});
         expect_near(path_value(p, 10.0), {0, 2, 4});
@@ -123,7 +125,8 @@ TEST(AnimationPath, ClampsOutsideKeys) {
 }
 
 TEST(AnimationPath, ExactAtKeys) {
-    for (Interpolation i : {Interpolation::Step, Interpolation::Linear, Interpolation::CatmullRom}) {
+    for (Interpolation i :
+         {Interpolation::Step, Interpolation::Linear, Interpolation::CatmullRom}) {
         Path p = make_path(i);
         for (const PathKey& k : p.keys) {
             glm::dvec3 v = path_value(p, k.time);
@@ -156,16 +159,18 @@ TEST(AnimationPath, CatmullRomMatchesHermiteWithTimeAwareTangents) {
     glm::dvec3 m1 = (glm::dvec3{1, 2, 0} - glm::dvec3{0, 0, 0}) / 3.0;
     glm::dvec3 m2 = (glm::dvec3{0, 2, 4} - glm::dvec3{1, 0, 0}) / 3.0;
     double h = 2.0, s = 0.5;
-    glm::dvec3 expected = (2 * s * s * s - 3 * s * s + 1) * p1 + (s * s * s - 2 * s * s + s) * h * m1 +
-                          (-2 * s * s * s + 3 * s * s) * p2 + (s * s * s - s * s) * h * m2;
+    glm::dvec3 expected = (2 * s * s * s - 3 * s * s + 1) * p1 +
+                          (s * s * s - 2 * s * s + s) * h * m1 + (-2 * s * s * s + 3 * s * s) * p2 +
+                          (s * s * s - s * s) * h * m2;
     expect_near(path_value(p, 2.0), expected);
 
     // First segment uses the one-sided end tangent (p1 - p0) / (t1 - t0).
     glm::dvec3 m0{1, 0, 0};
     h = 1.0;
     s = 0.5;
-    expected = (2 * s * s * s - 3 * s * s + 1) * glm::dvec3{0, 0, 0} + (s * s * s - 2 * s * s + s) * h * m0 +
-               (-2 * s * s * s + 3 * s * s) * p1 + (s * s * s - s * s) * h * m1;
+    expected = (2 * s * s * s - 3 * s * s + 1) * glm::dvec3{0, 0, 0} +
+               (s * s * s - 2 * s * s + s) * h * m0 + (-2 * s * s * s + 3 * s * s) * p1 +
+               (s * s * s - s * s) * h * m1;
     expect_near(path_value(p, 0.5), expected);
 }
 
@@ -200,8 +205,8 @@ TEST(AnimationPath, LoopingCatmullRomIsC1AcrossTheWrap) {
     Path p;
     p.loop = true;
     p.interpolation = Interpolation::CatmullRom;
-    p.keys = {{0.0, {1, 0, 0}}, {1.0, {0, 1, 0}}, {3.0, {-1, 0, 0}}, {4.0, {0, -1, 0}},
-              {5.0, {1, 0, 0}}};
+    p.keys = {
+        {0.0, {1, 0, 0}}, {1.0, {0, 1, 0}}, {3.0, {-1, 0, 0}}, {4.0, {0, -1, 0}}, {5.0, {1, 0, 0}}};
     for (const PathKey& k : p.keys)
         expect_near(path_value(p, k.time), k.value, 1e-12);
     // Position and velocity match on both sides of t = 5 (== t = 0).

@@ -26,9 +26,8 @@ class AssetsTemp : public ::testing::Test {
   protected:
     void SetUp() override {
         const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        dir_ = fs::temp_directory_path() /
-               ("lanterne_assets_" + std::to_string(::getpid()) + "_" + info->test_suite_name() +
-                "_" + info->name());
+        dir_ = fs::temp_directory_path() / ("lanterne_assets_" + std::to_string(::getpid()) + "_" +
+                                            info->test_suite_name() + "_" + info->name());
         fs::remove_all(dir_);
         fs::create_directories(dir_);
     }
@@ -46,7 +45,8 @@ class AssetsTemp : public ::testing::Test {
 
 std::vector<char> read_bytes(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
-    return std::vector<char>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    return std::vector<char>((std::istreambuf_iterator<char>(in)),
+                             std::istreambuf_iterator<char>());
 }
 
 void expect_vec(const glm::vec3& actual, const glm::vec3& expected, float eps = 1e-5f) {
@@ -74,8 +74,8 @@ glm::vec3 decode_normal(const Image& img, int x, int y) {
 using ImageTest = AssetsTemp;
 
 TEST_F(ImageTest, LoadsRgbPngAsRgbaTopRowFirst) {
-    const std::uint8_t rgb[] = {255, 0, 0, 0, 255, 0, 0, 0, 255, // top row
-                                10, 20, 30, 40, 50, 60, 70, 80, 90};
+    const std::uint8_t rgb[] = {255, 0,  0,  0,  255, 0,  0,  0,  255, // top row
+                                10,  20, 30, 40, 50,  60, 70, 80, 90};
     ASSERT_TRUE(stbi_write_png(path("rgb.png").c_str(), 3, 2, 3, rgb, 9));
     Diagnostics diag;
     Image img = load_image(path("rgb.png"), "scene.json", "/materials/a/diffuse", diag);
@@ -83,8 +83,9 @@ TEST_F(ImageTest, LoadsRgbPngAsRgbaTopRowFirst) {
     ASSERT_EQ(img.width, 3);
     ASSERT_EQ(img.height, 2);
     ASSERT_EQ(img.rgba.size(), 24u);
-    const std::vector<std::uint8_t> expected = {255, 0,  0,  255, 0,  255, 0,  255, 0,  0,  255, 255,
-                                                10,  20, 30, 255, 40, 50,  60, 255, 70, 80, 90,  255};
+    const std::vector<std::uint8_t> expected = {255, 0,  0,   255, 0,  255, 0,  255,
+                                                0,   0,  255, 255, 10, 20,  30, 255,
+                                                40,  50, 60,  255, 70, 80,  90, 255};
     EXPECT_EQ(img.rgba, expected);
     EXPECT_EQ(img.texel(0, 0), glm::vec4(1, 0, 0, 1));
     EXPECT_EQ(img.texel(2, 0), glm::vec4(0, 0, 1, 1));
@@ -299,7 +300,9 @@ TEST(Obj, MtlFieldsAndResolvedPaths) {
     ASSERT_TRUE(load_obj((kAssets / "asset_shapes.obj").string(), "s", "", model, diag))
         << diag.to_string();
     ASSERT_EQ(model.materials.size(), 2u);
-    auto resolved = [](const std::string& rel) { return (kAssets / rel).lexically_normal().string(); };
+    auto resolved = [](const std::string& rel) {
+        return (kAssets / rel).lexically_normal().string();
+    };
 
     const MtlMaterial& stone = model.materials[0];
     expect_vec(stone.diffuse, {0.5f, 0.4f, 0.3f});
@@ -319,7 +322,7 @@ TEST(Obj, MtlFieldsAndResolvedPaths) {
     EXPECT_FLOAT_EQ(brass.shininess, 64.0f);
     EXPECT_EQ(brass.diffuse_map, "");
     EXPECT_EQ(brass.normal_map, resolved("textures/brass_normal.png")); // from `bump`
-    EXPECT_EQ(brass.emissive_map, resolved("textures/brass_glow.png"));  // backslash
+    EXPECT_EQ(brass.emissive_map, resolved("textures/brass_glow.png")); // backslash
     EXPECT_EQ(brass.height_map, "");
 }
 
@@ -420,8 +423,8 @@ TEST_F(ObjTest, OtherBadIndicesAreErrors) {
         SCOPED_TRACE(text);
         ObjModel model;
         Diagnostics diag;
-        EXPECT_FALSE(load_obj(write_text("bad" + std::to_string(i++) + ".obj", text), "s", "",
-                              model, diag));
+        EXPECT_FALSE(
+            load_obj(write_text("bad" + std::to_string(i++) + ".obj", text), "s", "", model, diag));
         EXPECT_TRUE(diag.contains("out of range") || diag.contains("cannot parse"))
             << diag.to_string();
     }
@@ -448,7 +451,8 @@ TEST_F(ObjTest, GarbageAndEmptyFilesAreErrors) {
     ObjModel model;
     Diagnostics diag;
     EXPECT_FALSE(load_obj(path("points.obj"), "s", "", model, diag));
-    EXPECT_TRUE(diag.contains("OBJ \"" + path("points.obj") + "\" has no faces")) << diag.to_string();
+    EXPECT_TRUE(diag.contains("OBJ \"" + path("points.obj") + "\" has no faces"))
+        << diag.to_string();
 }
 
 TEST_F(ObjTest, NonFiniteCoordinatesAreErrors) {

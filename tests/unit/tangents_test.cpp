@@ -42,8 +42,7 @@ glm::vec3 bitangent(const Vertex& v) {
 }
 
 // Unit quad in the XY plane facing +Z; `uv(x, y)` gives each corner's UVs.
-template <typename F>
-Mesh quad(F uv) {
+template <typename F> Mesh quad(F uv) {
     Mesh m;
     const glm::vec2 corners[4] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
     for (const glm::vec2& c : corners) {
