@@ -1,0 +1,407 @@
+// The reference renderer: rays through pixel centers, a BVH over every
+// world-space triangle of the scene, and at the nearest front-facing hit the
+// equation of the GPU programs (engine/lighting/programs.cpp) evaluated in
+// double precision without their approximations: the tangent frame and the
+// light and eye vectors are exact at the hit instead of interpolated from the
+// vertices, normalizations are exact, textures are sampled bilinearly (GL_LINEAR,
+// GL_REPEAT, no mipmaps) from the 8-bit texels, and attenuation is analytic
+// instead of read from the 64^3 texture.
+#include "reference/reference.h"
+
+#include "reference/bvh.h"
+#include "reference/sampling.h"
+
+#include <glm/gtc/matrix_inverse.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+namespace lanterne {
+
+namespace reference {
+
+namespace {
+
+// Wraps a texel index, given as a whole double, into [0, size) (GL_REPEAT).
+int wrap(double index, int size) {
+    double m = index - double(size) * std::floor(index / double(size));
+    int i = static_cast<int>(m);
+    return i >= size ? 0 : (i < 0 ? 0 : i);
+}
+
+} // namespace
+
+glm::dvec4 sample_texture(const Image* image, glm::dvec2 uv) {
+    if (image == nullptr || image->empty() || image->width <= 0 || image->height <= 0)
+        return glm::dvec4(1.0);
+    if (!std::isfinite(uv.x) || !std::isfinite(uv.y))
+        return glm::dvec4(0.0);
+    const int w = image->width, h = image->height;
+    const double x = uv.x * w - 0.5, y = uv.y * h - 0.5;
+    const double fx0 = std::floor(x), fy0 = std::floor(y);
+    const double ax = x - fx0, ay = y - fy0;
+    const int i0 = wrap(fx0, w), i1 = (i0 + 1) % w;
+    const int j0 = wrap(fy0, h), j1 = (j0 + 1) % h;
+    auto texel = [&](int i, int j) {
+        const std::uint8_t* p =
+            &image->rgba[(static_cast<std::size_t>(h - 1 - j) * w + static_cast<std::size_t>(i)) *
+                         4];
+        return glm::dvec4(p[0], p[1], p[2], p[3]) / 255.0;
+    };
+    return (1.0 - ax) * (1.0 - ay) * texel(i0, j0) + ax * (1.0 - ay) * texel(i1, j0) +
+           (1.0 - ax) * ay * texel(i0, j1) + ax * ay * texel(i1, j1);
+}
+
+} // namespace reference
+
+namespace {
+
+using reference::Bvh;
+using reference::BvhTriangle;
+using reference::Ray;
+using reference::RayHit;
+
+// normalize(v), except that a zero vector stays zero (never NaN), as the GPU
+// programs' MAX(len^2, 1e-30) keeps it.
+glm::dvec3 normalize_or_zero(const glm::dvec3& v) {
+    double len2 = glm::dot(v, v);
+    if (!(len2 > 0.0))
+        return glm::dvec3(0.0);
+    return v / std::sqrt(len2);
+}
+
+struct ObjectFrame {
+    glm::dmat4 model{1.0};
+    glm::dmat3 m3{1.0}, normal{1.0}; // upper 3x3 and its inverse transpose
+};
+
+// Everything a ray needs: the BVH and, per scene-wide triangle id, its object,
+// its triangle in that object's mesh and its material.
+struct Prepared {
+    Bvh bvh;
+    std::vector<ObjectFrame> frames; // per object
+    std::vector<std::int32_t> tri_object, tri_local, tri_material;
+};
+
+Prepared prepare(const Scene& scene) {
+    Prepared out;
+    std::vector<BvhTriangle> triangles;
+    out.frames.resize(scene.objects.size());
+    std::size_t total = 0;
+    for (const Object& object : scene.objects)
+        if (object.mesh >= 0 && static_cast<std::size_t>(object.mesh) < scene.meshes.size())
+            total += scene.meshes[static_cast<std::size_t>(object.mesh)].triangle_count();
+    out.tri_object.assign(total, -1);
+    out.tri_local.assign(total, -1);
+    out.tri_material.assign(total, -1);
+    triangles.reserve(total);
+
+    std::size_t offset = 0;
+    for (std::size_t o = 0; o < scene.objects.size(); ++o) {
+        const Object& object = scene.objects[o];
+        if (object.mesh < 0 || static_cast<std::size_t>(object.mesh) >= scene.meshes.size())
+            continue;
+        const Mesh& mesh = scene.meshes[static_cast<std::size_t>(object.mesh)];
+        ObjectFrame& f = out.frames[o];
+        f.model = object_transform(object);
+        f.m3 = glm::dmat3(f.model);
+        f.normal = glm::inverseTranspose(f.m3);
+        const std::size_t count = mesh.triangle_count();
+        // Only the triangles a submesh draws exist for the GPU; each gets the
+        // material of the first submesh that covers it.
+        for (std::size_t s = 0; s < mesh.submeshes.size(); ++s) {
+            int material =
+                s < object.submesh_materials.size() ? object.submesh_materials[s] : object.material;
+            if (material < 0 || static_cast<std::size_t>(material) >= scene.materials.size())
+                continue;
+            const Submesh& sub = mesh.submeshes[s];
+            std::size_t first = sub.first_index / 3;
+            std::size_t last =
+                std::min<std::size_t>(count, (std::size_t(sub.first_index) + sub.index_count) / 3);
+            for (std::size_t k = first; k < last; ++k)
+                if (out.tri_material[offset + k] < 0)
+                    out.tri_material[offset + k] = material;
+        }
+        for (std::size_t k = 0; k < count; ++k) {
+            std::size_t id = offset + k;
+            out.tri_object[id] = static_cast<std::int32_t>(o);
+            out.tri_local[id] = static_cast<std::int32_t>(k);
+            if (out.tri_material[id] < 0)
+                continue;
+            BvhTriangle t;
+            glm::dvec3 p[3];
+            bool valid = true;
+            for (int c = 0; c < 3; ++c) {
+                std::uint32_t index = mesh.indices[3 * k + static_cast<std::size_t>(c)];
+                if (index >= mesh.vertices.size()) {
+                    valid = false;
+                    break;
+                }
+                p[c] = glm::dvec3(f.model *
+                                  glm::dvec4(glm::dvec3(mesh.vertices[index].position), 1.0));
+            }
+            if (!valid)
+                continue;
+            t.p0 = p[0];
+            t.p1 = p[1];
+            t.p2 = p[2];
+            t.id = static_cast<std::int32_t>(id);
+            triangles.push_back(t);
+        }
+        offset += count;
+    }
+    out.bvh.build(std::move(triangles));
+    return out;
+}
+
+struct Shader {
+    const Scene& scene;
+    const Prepared& prepared;
+    const CameraState& camera;
+    const ReferenceOptions& options;
+    std::vector<LightState> lights;
+
+    const Image* image(const Slot& slot) const {
+        if (slot.texture < 0 || static_cast<std::size_t>(slot.texture) >= scene.textures.size())
+            return nullptr; // the renderer's white stand-in
+        return &scene.textures[static_cast<std::size_t>(slot.texture)].image;
+    }
+    // The slot's value at uv, `fallback` when absent.
+    glm::dvec3 value(const Slot& slot, glm::dvec2 uv, glm::dvec3 fallback) const {
+        switch (slot.kind) {
+        case Slot::Kind::Texture:
+            return glm::dvec3(reference::sample_texture(image(slot), uv));
+        case Slot::Kind::Constant:
+            return glm::dvec3(slot.constant);
+        case Slot::Kind::None:
+            break;
+        }
+        return fallback;
+    }
+
+    glm::dvec3 shade(const RayHit& hit) const {
+        const std::size_t id = static_cast<std::size_t>(hit.id);
+        const std::size_t o = static_cast<std::size_t>(prepared.tri_object[id]);
+        const Object& object = scene.objects[o];
+        const Mesh& mesh = scene.meshes[static_cast<std::size_t>(object.mesh)];
+        const Material& m = scene.materials[static_cast<std::size_t>(prepared.tri_material[id])];
+        const ObjectFrame& f = prepared.frames[o];
+        const std::size_t k = static_cast<std::size_t>(prepared.tri_local[id]);
+
+        const double w[3] = {1.0 - hit.u - hit.v, hit.u, hit.v};
+        glm::dvec3 p(0.0), t(0.0), b(0.0), n(0.0);
+        glm::dvec2 uv(0.0);
+        for (int c = 0; c < 3; ++c) {
+            const Vertex& v = mesh.vertices[mesh.indices[3 * k + static_cast<std::size_t>(c)]];
+            const glm::dvec3 normal(v.normal), tangent(glm::vec3(v.tangent));
+            const glm::dvec3 bitangent = double(v.tangent.w) * glm::cross(normal, tangent);
+            p += w[c] * glm::dvec3(f.model * glm::dvec4(glm::dvec3(v.position), 1.0));
+            uv += w[c] * glm::dvec2(v.uv);
+            t += w[c] * normalize_or_zero(f.m3 * tangent);
+            b += w[c] * normalize_or_zero(f.m3 * bitangent);
+            n += w[c] * normalize_or_zero(f.normal * normal);
+        }
+        t = normalize_or_zero(t);
+        b = normalize_or_zero(b);
+        n = normalize_or_zero(n);
+        uv *= glm::dvec2(object.uv_scale);
+
+        // Ambient pass: ambient * diffuse + emissive, at the unshifted uv.
+        glm::dvec3 color = glm::dvec3(scene.ambient) * value(m.diffuse, uv, glm::dvec3(1.0));
+        if (options.emissive)
+            color += value(m.emissive, uv, glm::dvec3(0.0));
+
+        const glm::dvec3 to_eye = camera.position - p;
+        const glm::dvec3 v_ts =
+            normalize_or_zero({glm::dot(to_eye, t), glm::dot(to_eye, b), glm::dot(to_eye, n)});
+        // Parallax and the normal do not depend on the light.
+        glm::dvec2 uv_shifted = uv;
+        if (options.parallax && m.height.present()) {
+            double h = m.height.is_texture() ? reference::sample_texture(image(m.height), uv).r
+                                             : double(m.height.constant.x);
+            double shift = h * double(m.parallax_scale) + double(m.parallax_bias);
+            uv_shifted = uv + shift * glm::dvec2(v_ts);
+        }
+        glm::dvec3 normal_ts(0.0, 0.0, 1.0);
+        if (options.normal_maps) {
+            if (m.normal.is_texture())
+                normal_ts = normalize_or_zero(
+                    glm::dvec3(reference::sample_texture(image(m.normal), uv_shifted)) * 2.0 - 1.0);
+            else if (m.normal.kind == Slot::Kind::Constant && glm::length(m.normal.constant) > 0.0f)
+                normal_ts = normalize_or_zero(glm::dvec3(m.normal.constant));
+        }
+        const glm::dvec3 diffuse = value(m.diffuse, uv_shifted, glm::dvec3(1.0));
+        const bool specular = options.specular && m.gloss.present();
+        const glm::dvec3 gloss =
+            specular ? value(m.gloss, uv_shifted, glm::dvec3(0.0)) : glm::dvec3(0.0);
+
+        for (const LightState& s : lights) {
+            const glm::dvec3 to_light = s.position - p;
+            const glm::dvec3 l_ts = normalize_or_zero(
+                {glm::dot(to_light, t), glm::dot(to_light, b), glm::dot(to_light, n)});
+            double ndl = std::max(glm::dot(normal_ts, l_ts), 0.0);
+            glm::dvec3 term = ndl * diffuse;
+            if (specular) {
+                glm::dvec3 halfway = normalize_or_zero(l_ts + v_ts);
+                double ndh = std::max(glm::dot(normal_ts, halfway), 0.0);
+                term += std::pow(ndh, double(m.specular_power)) * gloss;
+            }
+            double att = 1.0;
+            if (options.attenuation) {
+                if (s.radius > 0.0) {
+                    double q = glm::length(to_light) / s.radius;
+                    att = std::clamp(1.0 - q * q, 0.0, 1.0);
+                } else {
+                    att = 0.0;
+                }
+            }
+            color += s.color * s.intensity * att * term;
+        }
+        return glm::clamp(color, 0.0, 1.0);
+    }
+};
+
+} // namespace
+
+ReferenceImage render_reference(const Scene& scene, const CameraState& camera, double time,
+                                int width, int height, const ReferenceOptions& options) {
+    const auto start = std::chrono::steady_clock::now();
+    ReferenceImage image;
+    image.width = std::max(width, 0);
+    image.height = std::max(height, 0);
+    const std::size_t pixels = static_cast<std::size_t>(image.width) * image.height;
+    image.rgb.assign(pixels * 3, 0.0);
+    image.object.assign(pixels, -1);
+    image.triangle.assign(pixels, -1);
+    image.depth.assign(pixels, 0.0);
+
+    int threads = options.threads;
+    if (threads <= 0)
+        threads = static_cast<int>(std::thread::hardware_concurrency());
+    threads = std::max(1, std::min(threads, std::max(image.height, 1)));
+    image.threads_used = threads;
+    if (pixels == 0) {
+        image.seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        return image;
+    }
+
+    const Prepared prepared = prepare(scene);
+    Shader shader{scene, prepared, camera, options, {}};
+    for (const Light& light : scene.lights)
+        shader.lights.push_back(light_at(light, time));
+
+    // The camera as the GPU sees it (view_matrix in lighting/renderer.cpp).
+    const glm::dmat4 view = glm::lookAt(camera.position, camera.target, camera.up);
+    const glm::dmat3 view_to_world = glm::dmat3(glm::inverse(view));
+    const double tan_half = std::tan(glm::radians(camera.fov_y_deg) * 0.5);
+    const double aspect = double(image.width) / double(image.height);
+
+    auto render_rows = [&](int first_row) {
+        for (int y = first_row; y < image.height; y += threads) {
+            const double ndc_y = 1.0 - (y + 0.5) / image.height * 2.0;
+            for (int x = 0; x < image.width; ++x) {
+                const double ndc_x = (x + 0.5) / image.width * 2.0 - 1.0;
+                // View direction with z = -1, so the ray parameter is the view depth.
+                const glm::dvec3 dir_view(ndc_x * tan_half * aspect, ndc_y * tan_half, -1.0);
+                Ray ray;
+                ray.origin = camera.position;
+                ray.direction = view_to_world * dir_view;
+                RayHit hit = prepared.bvh.intersect(ray, camera.near, camera.far);
+                if (!hit.hit())
+                    continue;
+                const std::size_t i = static_cast<std::size_t>(y) * image.width + x;
+                glm::dvec3 c = shader.shade(hit);
+                image.rgb[3 * i + 0] = c.r;
+                image.rgb[3 * i + 1] = c.g;
+                image.rgb[3 * i + 2] = c.b;
+                image.object[i] = prepared.tri_object[static_cast<std::size_t>(hit.id)];
+                image.triangle[i] = hit.id;
+                image.depth[i] = hit.t;
+            }
+        }
+    };
+    if (threads == 1) {
+        render_rows(0);
+    } else {
+        std::vector<std::thread> workers;
+        workers.reserve(static_cast<std::size_t>(threads));
+        for (int k = 0; k < threads; ++k)
+            workers.emplace_back(render_rows, k);
+        for (std::thread& t : workers)
+            t.join();
+    }
+    image.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return image;
+}
+
+bool write_pfm(const std::string& path, const ReferenceImage& image, std::string* error) {
+    auto fail = [&](const std::string& message) {
+        if (error)
+            *error = message;
+        return false;
+    };
+    if (image.width <= 0 || image.height <= 0 ||
+        image.rgb.size() != static_cast<std::size_t>(image.width) * image.height * 3)
+        return fail("cannot write " + path + ": the image is empty or inconsistent");
+    std::string header =
+        "PF\n" + std::to_string(image.width) + " " + std::to_string(image.height) + "\n-1.0\n";
+    std::vector<char> data;
+    data.reserve(header.size() + image.rgb.size() * 4);
+    data.insert(data.end(), header.begin(), header.end());
+    for (int y = image.height - 1; y >= 0; --y) {
+        for (int x = 0; x < image.width; ++x) {
+            for (int c = 0; c < 3; ++c) {
+                float f = static_cast<float>(
+                    image.rgb[(static_cast<std::size_t>(y) * image.width + x) * 3 + c]);
+                std::uint32_t bits = 0;
+                std::memcpy(&bits, &f, sizeof bits);
+                for (int byte = 0; byte < 4; ++byte) // little-endian whatever the host
+                    data.push_back(static_cast<char>((bits >> (8 * byte)) & 0xffu));
+            }
+        }
+    }
+    const std::string tmp = path + ".tmp";
+    {
+        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+        if (!out)
+            return fail("cannot write " + tmp + ": " + std::strerror(errno));
+        out.write(data.data(), static_cast<std::streamsize>(data.size()));
+        out.close();
+        if (!out) {
+            std::error_code ignored;
+            std::filesystem::remove(tmp, ignored);
+            return fail("cannot write " + tmp);
+        }
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp, path, ec);
+    if (ec) {
+        std::error_code ignored;
+        std::filesystem::remove(tmp, ignored);
+        return fail("cannot write " + path + ": " + ec.message());
+    }
+    return true;
+}
+
+std::vector<std::uint8_t> to_rgba8(const ReferenceImage& image) {
+    const std::size_t pixels = static_cast<std::size_t>(image.width) * image.height;
+    std::vector<std::uint8_t> out(pixels * 4, 255);
+    for (std::size_t i = 0; i < pixels && 3 * i + 2 < image.rgb.size(); ++i)
+        for (int c = 0; c < 3; ++c) {
+            double v = image.rgb[3 * i + c];
+            v = std::isfinite(v) ? std::clamp(v, 0.0, 1.0) : 0.0;
+            out[4 * i + c] = static_cast<std::uint8_t>(std::lround(v * 255.0));
+        }
+    return out;
+}
+
+} // namespace lanterne

@@ -1,0 +1,112 @@
+// lanterne reference: the exact answer, rendered on the CPU.
+#include "app.h"
+
+#include "reference/reference.h"
+
+#include <cmath>
+#include <cstdio>
+
+namespace lanterne::app {
+
+int run_reference(const std::vector<std::string>& argv) {
+    const CommandSpec spec{
+        "reference",
+        "SCENE [--time T] [--size WxH] --out FILE.png [--pfm FILE.pfm] [--threads N] "
+        "[--disable PARTS]",
+        "Renders the scene at one time on the CPU by ray casting, computing the lighting\n"
+        "equation of the GPU programs in double precision: exact tangent frames, light\n"
+        "and eye vectors at every pixel, exact normalization, analytic attenuation and\n"
+        "bilinear texture sampling without mipmaps. No GL needed. Writes an 8-bit PNG\n"
+        "(written atomically) and, with --pfm, the linear float image.",
+        1,
+        1,
+        {{"--time", true, false, "the scene time in seconds (default 0)"},
+         {"--size", true, false, "WxH (default 640x480)"},
+         {"--out", true, false, "the PNG to write (required)"},
+         {"--pfm", true, false, "also write the float image as PFM (little-endian RGB)"},
+         {"--threads", true, false, "worker threads (default 0: one per hardware thread)"},
+         {"--disable", true, false,
+          "leave parts out: specular,parallax,attenuation,emissive,normal"}}};
+    std::optional<Args> args = parse_args(spec, argv);
+    if (!args)
+        return exit_bad_input;
+    if (args->help) {
+        std::fputs(help_text(spec).c_str(), stdout);
+        return exit_ok;
+    }
+    if (!args->has("--out")) {
+        std::fprintf(stderr,
+                     "lanterne reference: --out FILE.png is required\n"
+                     "usage: lanterne reference %s (see --help)\n",
+                     spec.usage.c_str());
+        return exit_bad_input;
+    }
+    const std::string out = args->value("--out", "");
+    if (out.empty()) {
+        std::fprintf(stderr, "lanterne reference: --out: expected a file name\n");
+        return exit_bad_input;
+    }
+    double time = 0.0;
+    if (args->has("--time") && !parse_double(args->value("--time", ""), &time)) {
+        std::fprintf(stderr, "lanterne reference: --time: \"%s\" is not a number of seconds\n",
+                     args->value("--time", "").c_str());
+        return exit_bad_input;
+    }
+    int width = 640, height = 480;
+    if (args->has("--size") && !parse_size(args->value("--size", ""), &width, &height)) {
+        std::fprintf(stderr,
+                     "lanterne reference: --size: expected WxH such as 640x480, got \"%s\"\n",
+                     args->value("--size", "").c_str());
+        return exit_bad_input;
+    }
+    ReferenceOptions options;
+    if (args->has("--threads")) {
+        double threads = -1.0;
+        if (!parse_double(args->value("--threads", ""), &threads) || threads < 0 ||
+            threads != std::floor(threads) || threads > 4096) {
+            std::fprintf(stderr,
+                         "lanterne reference: --threads: expected a whole number (0: one per "
+                         "hardware thread), got \"%s\"\n",
+                         args->value("--threads", "").c_str());
+            return exit_bad_input;
+        }
+        options.threads = static_cast<int>(threads);
+    }
+    if (args->has("--disable")) {
+        RenderToggles toggles;
+        std::string error;
+        if (!parse_disabled(args->value("--disable", ""), &toggles, &error)) {
+            std::fprintf(stderr, "lanterne reference: --disable: %s\n", error.c_str());
+            return exit_bad_input;
+        }
+        options.specular = toggles.specular;
+        options.parallax = toggles.parallax;
+        options.attenuation = toggles.attenuation;
+        options.emissive = toggles.emissive;
+        options.normal_maps = toggles.normal_maps;
+    }
+
+    Scene scene;
+    if (!load_scene_or_report(args->positional[0], scene))
+        return exit_bad_input;
+
+    const CameraState camera = camera_at(scene.camera, time);
+    const ReferenceImage image = render_reference(scene, camera, time, width, height, options);
+    const std::vector<std::uint8_t> pixels = to_rgba8(image);
+    std::string error;
+    if (!write_png_atomic(out, width, height, 4, pixels.data(), &error)) {
+        std::fprintf(stderr, "lanterne reference: %s\n", error.c_str());
+        return exit_failure;
+    }
+    if (args->has("--pfm") && !write_pfm(args->value("--pfm", ""), image, &error)) {
+        std::fprintf(stderr, "lanterne reference: %s\n", error.c_str());
+        return exit_failure;
+    }
+    std::printf("%s  %dx%d  t=%.3f  %.3f s on %d thread%s\n", out.c_str(), width, height, time,
+                image.seconds, image.threads_used, image.threads_used == 1 ? "" : "s");
+    if (args->has("--pfm"))
+        std::printf("%s\n", args->value("--pfm", "").c_str());
+    return exit_ok;
+}
+
+} // namespace lanterne::app
