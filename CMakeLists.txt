@@ -40,9 +40,12 @@ add_library(lanterne_core STATIC
   engine/scene/scene_parse.cpp
   engine/scene/scene_assets.cpp
   engine/scene/capture_script.cpp
+  engine/reference/bvh.cpp
+  engine/reference/reference.cpp
+  engine/reference/compare.cpp
 )
 target_include_directories(lanterne_core PUBLIC engine)
-target_link_libraries(lanterne_core PUBLIC glm::glm nlohmann_json::nlohmann_json
+target_link_libraries(lanterne_core PUBLIC glm::glm nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE tinyobjloader::tinyobjloader PkgConfig::STB)
 
 # The GL side: RAII wrappers, ARB program loader, the lighting passes.
@@ -61,6 +64,9 @@ add_executable(lanterne
   programs/lanterne/play.cpp
   programs/lanterne/capture.cpp
   programs/lanterne/window.cpp
+  programs/lanterne/reference.cpp
+  programs/lanterne/offscreen.cpp
+  programs/lanterne/bench.cpp
 )
 target_link_libraries(lanterne PRIVATE lanterne_gl glfw PkgConfig::STB)
 target_compile_definitions(lanterne PRIVATE LANTERNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

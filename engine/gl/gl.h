@@ -103,6 +103,7 @@ class RenderTarget {
     int width() const { return width_; }
     int height() const { return height_; }
     GLuint color_texture() const { return color_.id(); }
+    GLuint framebuffer() const { return framebuffer_.id(); }
     // Bottom-up GL rows turned top-down, as image files store them.
     std::vector<std::uint8_t> read_rgba8() const;
     std::vector<float> read_rgba32f() const;

@@ -25,6 +25,19 @@ struct RenderToggles {
     bool light_markers = false;
 };
 
+// How the renderer computes the frame; fixed for a renderer's lifetime.
+struct RenderSettings {
+    Quality quality = Quality::Tutorial;
+    int attenuation_size = 0; // 16..128 per side; 0: the tier's default
+    // Off for comparisons with the reference, which samples without mipmaps, so
+    // the error measures the lighting and not a filtering mismatch.
+    bool mipmaps = true;
+};
+// The scene's own settings ("quality", "attenuation_size").
+RenderSettings settings_of(const Scene& scene);
+// The attenuation texture's size a tier uses, or 0 when it needs none.
+int attenuation_texture_size(const RenderSettings& settings);
+
 struct FrameView {
     CameraState camera;
     int width = 0;
@@ -51,15 +64,20 @@ class Renderer {
     // `diag` with its file, line and column; then the result is null.
     // `scene` must outlive the renderer.
     static std::unique_ptr<Renderer> create(const Scene& scene, Diagnostics& diag);
+    static std::unique_ptr<Renderer> create(const Scene& scene, const RenderSettings& settings,
+                                            Diagnostics& diag);
     ~Renderer();
     Renderer(const Renderer&) = delete;
     Renderer& operator=(const Renderer&) = delete;
 
-    // Draws the frame into the bound framebuffer (viewport set by the caller).
+    // Draws the frame into the bound framebuffer (viewport set by the caller). The
+    // precise tier accumulates in its own half-float target and resolves into the
+    // bound framebuffer once at the end.
     FrameStats render(const FrameView& view, const RenderToggles& toggles = {});
     // Every program built, with the driver's native instruction count.
     std::vector<ProgramReport> programs() const;
     const Scene& scene() const;
+    const RenderSettings& settings() const;
 
   private:
     Renderer();

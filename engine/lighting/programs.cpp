@@ -45,7 +45,7 @@ void normalize(std::ostringstream& p, const std::string& dst, const std::string&
 } // namespace
 
 std::string LightFeatures::describe() const {
-    std::string s = std::string("normal=") + source_name(normal) +
+    std::string s = std::string(quality_name(quality)) + " normal=" + source_name(normal) +
                     " diffuse=" + source_name(diffuse) + " height=" + source_name(height) +
                     " gloss=" + source_name(gloss);
     if (attenuation)
@@ -61,21 +61,23 @@ std::string AmbientFeatures::describe() const {
 // Outputs: texcoord[0] uv, [1] vertex-to-eye and [2] vertex-to-light in tangent
 // space, [3] the attenuation texture coordinate 0.5 + (light - p) * 0.5 / r.
 // The vectors are built in world space so the radius stays in world units on a
-// scaled object; the tangent frame is normalized per vertex and the vectors are
-// left unnormalized, so they interpolate linearly and the fragment program
-// normalizes them exactly.
-std::string light_vertex_program() {
+// scaled object; the tangent frame is normalized per vertex. The tutorial and
+// precise tiers leave the vectors unnormalized, so they interpolate linearly and
+// the fragment program normalizes them exactly; the fast tier normalizes them
+// here and also passes the half vector in texcoord[4].
+std::string light_vertex_program(Quality quality) {
     using namespace binding;
     std::ostringstream p;
     p << "!!ARBvp1.0\n"
          "OPTION ARB_position_invariant;\n"
+      << "# " << quality_name(quality) << "\n"
       << "PARAM model[3] = { program.env[" << vp_model_row << ".." << vp_model_row + 2 << "] };\n"
       << "PARAM normalToWorld[3] = { program.env[" << vp_normal_row << ".." << vp_normal_row + 2
       << "] };\n"
       << "PARAM light = " << env(vp_light) << ";\n"
       << "PARAM eye = " << env(vp_eye) << ";\n"
       << "PARAM uvScale = " << env(vp_uv_scale) << ";\n"
-      << "TEMP world, t, b, n, toLight, toEye, len;\n"
+      << "TEMP world, t, b, n, toLight, toEye, lightTs, eyeTs, len;\n"
       << "DP4 world.x, model[0], vertex.position;\n"
          "DP4 world.y, model[1], vertex.position;\n"
          "DP4 world.z, model[2], vertex.position;\n"
@@ -94,14 +96,24 @@ std::string light_vertex_program() {
     p << "SUB toLight.xyz, light, world;\n"
          "MAD result.texcoord[3].xyz, toLight, light.w, 0.5;\n"
          "MOV result.texcoord[3].w, 1;\n"
-         "DP3 result.texcoord[2].x, toLight, t;\n"
-         "DP3 result.texcoord[2].y, toLight, b;\n"
-         "DP3 result.texcoord[2].z, toLight, n;\n"
-         "MOV result.texcoord[2].w, 1;\n"
+         "DP3 lightTs.x, toLight, t;\n"
+         "DP3 lightTs.y, toLight, b;\n"
+         "DP3 lightTs.z, toLight, n;\n"
          "SUB toEye.xyz, eye, world;\n"
-         "DP3 result.texcoord[1].x, toEye, t;\n"
-         "DP3 result.texcoord[1].y, toEye, b;\n"
-         "DP3 result.texcoord[1].z, toEye, n;\n"
+         "DP3 eyeTs.x, toEye, t;\n"
+         "DP3 eyeTs.y, toEye, b;\n"
+         "DP3 eyeTs.z, toEye, n;\n";
+    if (quality == Quality::Fast) {
+        normalize(p, "lightTs", "lightTs");
+        normalize(p, "eyeTs", "eyeTs");
+        p << "ADD t.xyz, lightTs, eyeTs;\n";
+        normalize(p, "t", "t");
+        p << "MOV result.texcoord[4].xyz, t;\n"
+             "MOV result.texcoord[4].w, 1;\n";
+    }
+    p << "MOV result.texcoord[2].xyz, lightTs;\n"
+         "MOV result.texcoord[2].w, 1;\n"
+         "MOV result.texcoord[1].xyz, eyeTs;\n"
          "MOV result.texcoord[1].w, 1;\n"
       << "MUL result.texcoord[0], " << texcoord(texcoord_uv) << ", uvScale;\n"
       << "END\n";
@@ -112,15 +124,25 @@ std::string light_vertex_program() {
 std::string light_fragment_program(const LightFeatures& f) {
     using namespace binding;
     std::ostringstream p;
+    const bool fast = f.quality == Quality::Fast;
     p << "!!ARBfp1.0\n"
+      << (f.quality == Quality::Precise ? "OPTION ARB_precision_hint_nicest;\n"
+                                        : "OPTION ARB_precision_hint_fastest;\n")
       << "# " << f.describe() << "\n"
       << "PARAM lightColor = " << env(fp_light_color) << ";\n"
       << "PARAM material = " << local(fp_material) << ";\n"
       << "TEMP uv, toEye, toLight, n, halfway, len, terms, color, sample;\n";
-    normalize(p, "toLight", "fragment.texcoord[2]");
     bool needs_eye = f.height != Source::None || f.gloss != Source::None;
-    if (needs_eye)
-        normalize(p, "toEye", "fragment.texcoord[1]");
+    if (fast) {
+        // Normalized per vertex; interpolation shortens them a little.
+        p << "MOV toLight, fragment.texcoord[2];\n";
+        if (needs_eye)
+            p << "MOV toEye, fragment.texcoord[1];\n";
+    } else {
+        normalize(p, "toLight", "fragment.texcoord[2]");
+        if (needs_eye)
+            normalize(p, "toEye", "fragment.texcoord[1]");
+    }
 
     if (f.height == Source::Texture) {
         p << "TEX sample, fragment.texcoord[0], " << texture(unit_height) << ", 2D;\n"
@@ -134,9 +156,13 @@ std::string light_fragment_program(const LightFeatures& f) {
     }
 
     if (f.normal == Source::Texture) {
-        p << "TEX sample, uv, " << texture(unit_normal) << ", 2D;\n"
-          << "MAD sample.xyz, sample, 2, -1;\n";
-        normalize(p, "n", "sample");
+        p << "TEX sample, uv, " << texture(unit_normal) << ", 2D;\n";
+        if (fast) {
+            p << "MAD n.xyz, sample, 2, -1;\n";
+        } else {
+            p << "MAD sample.xyz, sample, 2, -1;\n";
+            normalize(p, "n", "sample");
+        }
     } else if (f.normal == Source::Constant) {
         p << "MOV n, " << local(fp_normal) << ";\n";
     } else {
@@ -152,8 +178,12 @@ std::string light_fragment_program(const LightFeatures& f) {
     p << "MUL color.xyz, color, terms.x;\n";
 
     if (f.gloss != Source::None) {
-        p << "ADD halfway.xyz, toLight, toEye;\n";
-        normalize(p, "halfway", "halfway");
+        if (fast) {
+            p << "MOV halfway, fragment.texcoord[4];\n";
+        } else {
+            p << "ADD halfway.xyz, toLight, toEye;\n";
+            normalize(p, "halfway", "halfway");
+        }
         p << "DP3 terms.y, n, halfway;\n"
              "MAX terms.y, terms.y, 0;\n"
              "POW terms.y, terms.y, material.x;\n";
@@ -165,7 +195,13 @@ std::string light_fragment_program(const LightFeatures& f) {
     }
 
     p << "MUL color.xyz, color, lightColor;\n";
-    if (f.attenuation) {
+    if (f.attenuation && f.quality == Quality::Precise) {
+        // (texcoord[3] - 0.5) * 2 is the light vector in radius units: 1 - (d/r)^2.
+        p << "SUB sample.xyz, fragment.texcoord[3], 0.5;\n"
+             "DP3 sample.x, sample, sample;\n"
+             "MAD_SAT sample.x, sample.x, -4, 1;\n"
+             "MUL color.xyz, color, sample.x;\n";
+    } else if (f.attenuation) {
         p << "TEX sample, fragment.texcoord[3], " << texture(unit_attenuation) << ", 3D;\n"
           << "MUL color.xyz, color, sample.x;\n";
     }

@@ -3,6 +3,8 @@
 // specular; constants are program parameters, not texture fetches.
 #pragma once
 
+#include "scene/scene.h"
+
 #include <string>
 #include <tuple>
 
@@ -16,8 +18,13 @@ struct LightFeatures {
     Source height = Source::None;
     Source gloss = Source::None;
     bool attenuation = true;
+    // fast: vectors normalized per vertex, the normal map not renormalized;
+    // precise: attenuation computed analytically instead of read from the texture.
+    Quality quality = Quality::Tutorial;
 
-    auto key() const { return std::make_tuple(normal, diffuse, height, gloss, attenuation); }
+    auto key() const {
+        return std::make_tuple(quality, normal, diffuse, height, gloss, attenuation);
+    }
     bool operator<(const LightFeatures& o) const { return key() < o.key(); }
     bool operator==(const LightFeatures& o) const { return key() == o.key(); }
     // "normal=texture diffuse=texture height=texture gloss=constant attenuation"
@@ -34,7 +41,7 @@ struct AmbientFeatures {
     std::string describe() const;
 };
 
-std::string light_vertex_program();
+std::string light_vertex_program(Quality quality);
 std::string light_fragment_program(const LightFeatures& features);
 std::string ambient_vertex_program();
 std::string ambient_fragment_program(const AmbientFeatures& features);

@@ -106,13 +106,35 @@ void load_matrix(GLenum mode, const glm::dmat4& m) {
 
 } // namespace
 
+RenderSettings settings_of(const Scene& scene) {
+    RenderSettings settings;
+    settings.quality = scene.quality;
+    settings.attenuation_size = scene.attenuation_size;
+    return settings;
+}
+
+int attenuation_texture_size(const RenderSettings& settings) {
+    if (settings.attenuation_size > 0)
+        return std::clamp(settings.attenuation_size, 16, 128);
+    switch (settings.quality) {
+    case Quality::Fast:
+        return 16;
+    case Quality::Tutorial:
+        return 64;
+    case Quality::Precise:
+        return 64; // only custom programs read it
+    }
+    return 64;
+}
+
 struct Renderer::Impl {
     const Scene* scene = nullptr;
+    RenderSettings settings;
+    gl::RenderTarget accumulation; // precise tier
     std::vector<GpuMesh> meshes;
     std::vector<gl::Texture> textures;             // parallel to scene->textures
     std::map<std::uint32_t, gl::Texture> swatches; // 1x1 textures for custom programs
     gl::Texture attenuation;
-    int attenuation_size = 64;
 
     gl::ArbProgram light_vertex, ambient_vertex, marker_vertex, marker_fragment;
     std::map<LightFeatures, gl::ArbProgram> light_fragments;
@@ -148,11 +170,20 @@ Renderer::~Renderer() = default;
 const Scene& Renderer::scene() const {
     return *impl_->scene;
 }
+const RenderSettings& Renderer::settings() const {
+    return impl_->settings;
+}
 
 std::unique_ptr<Renderer> Renderer::create(const Scene& scene, Diagnostics& diag) {
+    return create(scene, settings_of(scene), diag);
+}
+
+std::unique_ptr<Renderer> Renderer::create(const Scene& scene, const RenderSettings& settings,
+                                           Diagnostics& diag) {
     std::unique_ptr<Renderer> renderer(new Renderer());
     Impl& r = *renderer->impl_;
     r.scene = &scene;
+    r.settings = settings;
     r.upload_meshes();
     r.upload_textures();
     r.make_attenuation_texture();
@@ -184,7 +215,8 @@ std::unique_ptr<Renderer> Renderer::create(const Scene& scene, Diagnostics& diag
             r.light_fragment(r.light_features(m, all));
         r.ambient_fragment(r.ambient_features(m, true));
     }
-    r.engine_program(GL_VERTEX_PROGRAM_ARB, "light vertex", light_vertex_program(), r.light_vertex);
+    r.engine_program(GL_VERTEX_PROGRAM_ARB, "light vertex",
+                     light_vertex_program(r.settings.quality), r.light_vertex);
     r.engine_program(GL_VERTEX_PROGRAM_ARB, "ambient vertex", ambient_vertex_program(),
                      r.ambient_vertex);
     return renderer;
@@ -233,10 +265,13 @@ void Renderer::Impl::upload_textures() {
             glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
             glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, image.width, image.height, 0, GL_RGBA,
                          GL_UNSIGNED_BYTE, flipped.data());
-            glGenerateMipmap(GL_TEXTURE_2D);
+            if (settings.mipmaps)
+                glGenerateMipmap(GL_TEXTURE_2D);
         }
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER,
-                        image.empty() ? GL_NEAREST : GL_LINEAR_MIPMAP_LINEAR);
+                        image.empty()      ? GL_NEAREST
+                        : settings.mipmaps ? GL_LINEAR_MIPMAP_LINEAR
+                                           : GL_LINEAR);
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
@@ -249,7 +284,7 @@ void Renderer::Impl::upload_textures() {
 // shell, which is zero: lookups beyond the radius clamp to the edge and so
 // give exactly no light there.
 void Renderer::Impl::make_attenuation_texture() {
-    const int n = attenuation_size;
+    const int n = attenuation_texture_size(settings);
     std::vector<std::uint8_t> texels(static_cast<std::size_t>(n) * n * n);
     auto axis = [n](int i) { return 2.0 * (i + 0.5) / n - 1.0; };
     for (int z = 0; z < n; ++z)
@@ -333,6 +368,7 @@ LightFeatures Renderer::Impl::light_features(const Material& m, const RenderTogg
     f.height = t.parallax ? source_of(m.height) : Source::None;
     f.gloss = t.specular ? source_of(m.gloss) : Source::None;
     f.attenuation = t.attenuation;
+    f.quality = settings.quality;
     return f;
 }
 
@@ -616,7 +652,29 @@ void Renderer::Impl::draw_markers(const FramePlan& plan) {
 
 FrameStats Renderer::render(const FrameView& view, const RenderToggles& toggles) {
     FramePlan plan = impl_->plan(view, toggles);
-    return impl_->draw(plan);
+    if (impl_->settings.quality != Quality::Precise)
+        return impl_->draw(plan);
+
+    GLint target = 0, viewport[4] = {0, 0, 0, 0};
+    glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target);
+    glGetIntegerv(GL_VIEWPORT, viewport);
+    gl::RenderTarget& accumulation = impl_->accumulation;
+    if (accumulation.width() != view.width || accumulation.height() != view.height) {
+        std::string error;
+        if (!accumulation.create(view.width, view.height, GL_RGBA16F, &error))
+            throw std::runtime_error(error);
+    }
+    accumulation.bind();
+    FrameStats stats = impl_->draw(plan);
+    // The one conversion to the output's 8 bits.
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, accumulation.framebuffer());
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(target));
+    glBlitFramebuffer(0, 0, view.width, view.height, viewport[0], viewport[1],
+                      viewport[0] + viewport[2], viewport[1] + viewport[3], GL_COLOR_BUFFER_BIT,
+                      GL_NEAREST);
+    glBindFramebuffer(GL_FRAMEBUFFER, static_cast<GLuint>(target));
+    glViewport(viewport[0], viewport[1], viewport[2], viewport[3]);
+    return stats;
 }
 
 std::vector<ProgramReport> Renderer::programs() const {

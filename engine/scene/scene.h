@@ -85,11 +85,25 @@ struct Light {
     std::optional<Path> color_path; // "animation": {"color": {"keys": [[t, r, g, b], ...]}}
 };
 
+// How exactly the pipeline computes the equation, and what that costs.
+//   fast:     light and eye vectors normalized per vertex, the normal map not
+//             renormalized, a coarse (16^3) attenuation texture;
+//   tutorial: the tutorial's method: per-fragment normalization, attenuation
+//             from a 3D texture, 8-bit accumulation in the framebuffer;
+//   precise:  per-fragment normalization, attenuation computed analytically,
+//             accumulation in a half-float target resolved to 8 bits once.
+enum class Quality { Fast, Tutorial, Precise };
+const std::vector<std::string>& quality_names(); // "fast", "tutorial", "precise"
+const char* quality_name(Quality quality);
+bool parse_quality(const std::string& name, Quality* quality);
+
 struct Scene {
     std::string file; // the scene file as named by the user
     std::string directory;
     Camera camera;
     glm::vec3 ambient{0.08f, 0.08f, 0.1f};
+    Quality quality = Quality::Tutorial;
+    int attenuation_size = 0; // 0: the tier's default (fast 16, tutorial 64)
     std::vector<Material> materials;
     std::vector<Object> objects;
     std::vector<Light> lights;

@@ -7,6 +7,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -90,7 +91,8 @@ struct OrbitKeys {
     bool center = false, radius = false, phase = false;
 };
 
-const std::vector<std::string> kTopKeys = {"camera", "ambient", "materials", "objects", "lights"};
+const std::vector<std::string> kTopKeys = {"camera", "ambient", "materials",       "objects",
+                                           "lights", "quality", "attenuation_size"};
 const std::vector<std::string> kCameraKeys = {"position", "target", "up",       "fov_y_deg",
                                               "near",     "far",    "animation"};
 const std::vector<std::string> kCameraAnimationKeys = {"orbit", "path"};
@@ -129,6 +131,21 @@ class SceneParser {
             objects(*v, "/objects");
         if (const Json* v = Reader::find(document, "lights"))
             lights(*v, "/lights");
+        if (const Json* v = Reader::find(document, "quality")) {
+            int index = r_.choice(*v, "/quality", quality_names());
+            if (index >= 0)
+                scene_.quality = static_cast<Quality>(index);
+        }
+        if (const Json* v = Reader::find(document, "attenuation_size")) {
+            double size = 0.0;
+            if (r_.number(*v, "/attenuation_size", size, Check::Positive)) {
+                if (size != std::floor(size) || size < 16 || size > 128)
+                    r_.error("/attenuation_size", "must be a whole number from 16 to 128, got " +
+                                                      json_reader::describe(*v));
+                else
+                    scene_.attenuation_size = static_cast<int>(size);
+            }
+        }
     }
 
   private:
@@ -659,6 +676,24 @@ glm::dmat4 object_transform(const Object& object) {
     m = glm::rotate(m, glm::radians(object.rotation_deg.y), glm::dvec3(0.0, 1.0, 0.0));
     m = glm::rotate(m, glm::radians(object.rotation_deg.x), glm::dvec3(1.0, 0.0, 0.0));
     return glm::scale(m, object.scale);
+}
+
+const std::vector<std::string>& quality_names() {
+    static const std::vector<std::string> names = {"fast", "tutorial", "precise"};
+    return names;
+}
+
+const char* quality_name(Quality quality) {
+    return quality_names()[static_cast<std::size_t>(quality)].c_str();
+}
+
+bool parse_quality(const std::string& name, Quality* quality) {
+    const std::vector<std::string>& names = quality_names();
+    auto found = std::find(names.begin(), names.end(), name);
+    if (found == names.end())
+        return false;
+    *quality = static_cast<Quality>(found - names.begin());
+    return true;
 }
 
 } // namespace lanterne

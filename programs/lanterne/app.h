@@ -3,6 +3,7 @@
 // rendering is the engine's.
 #pragma once
 
+#include "gl/gl.h"
 #include "lighting/lighting.h"
 #include "scene/scene.h"
 
@@ -53,6 +54,12 @@ bool parse_double(const std::string& text, double* value);
 // "specular,parallax" -> toggles with those parts off; false on an unknown name.
 bool parse_disabled(const std::string& list, RenderToggles* toggles, std::string* error);
 
+// --quality and --attenuation-size, over the scene's own settings.
+const OptionSpec& quality_option();
+const OptionSpec& attenuation_size_option();
+bool settings_from_args(const Args& args, const Scene& scene, RenderSettings* settings,
+                        std::string* error);
+
 // A GL context in a GLFW window; hidden for off-screen work.
 class Window {
   public:
@@ -73,6 +80,26 @@ class Window {
 int open_offscreen_context(Window& window);
 // Loads the scene (both phases); prints every error and returns false on bad input.
 bool load_scene_or_report(const std::string& path, Scene& scene);
+
+// ---- off-screen rendering, shared by capture and bench ----
+
+// configs/tutorial.json from the working directory, else from the source tree.
+std::string default_scene();
+const OptionSpec& disable_option();
+
+// One rendered frame, timed on the GPU (timer query) and on the CPU (until glFinish).
+struct TimedFrame {
+    FrameStats stats;
+    double gpu_ms = -1.0;
+    double cpu_ms = 0.0;
+};
+TimedFrame render_timed(Renderer& renderer, const gl::RenderTarget& target, const FrameView& view,
+                        const RenderToggles& toggles, const gl::Query& timer);
+FrameView view_at(const Camera& camera, double time, int width, int height);
+double median(std::vector<double> values);
+double percentile(std::vector<double> values, double p);
+// Builds the engine on the current context; prints bad custom programs' errors.
+std::unique_ptr<Renderer> build_renderer(const Scene& scene, const RenderSettings& settings);
 
 int run_check(const std::vector<std::string>& argv);
 int run_capture(const std::vector<std::string>& argv);

@@ -155,6 +155,45 @@ bool parse_disabled(const std::string& list, RenderToggles* toggles, std::string
     return true;
 }
 
+const OptionSpec& quality_option() {
+    static const OptionSpec option{
+        "--quality", true, false,
+        "fast, tutorial or precise (default: the scene's, else tutorial)"};
+    return option;
+}
+
+const OptionSpec& attenuation_size_option() {
+    static const OptionSpec option{"--attenuation-size", true, false,
+                                   "attenuation texture side, 16 to 128 (default: the tier's)"};
+    return option;
+}
+
+bool settings_from_args(const Args& args, const Scene& scene, RenderSettings* settings,
+                        std::string* error) {
+    *settings = settings_of(scene);
+    if (args.has("--quality")) {
+        std::string name = args.value("--quality", "");
+        if (!parse_quality(name, &settings->quality)) {
+            std::string guess = closest_match(name, quality_names());
+            *error = "--quality: unknown tier \"" + name + "\"" +
+                     (guess.empty() ? "" : "; did you mean \"" + guess + "\"?") +
+                     " (fast, tutorial, precise)";
+            return false;
+        }
+    }
+    if (args.has("--attenuation-size")) {
+        double size = 0;
+        if (!parse_double(args.value("--attenuation-size", ""), &size) ||
+            size != std::floor(size) || size < 16 || size > 128) {
+            *error = "--attenuation-size: expected a whole number from 16 to 128, got \"" +
+                     args.value("--attenuation-size", "") + "\"";
+            return false;
+        }
+        settings->attenuation_size = static_cast<int>(size);
+    }
+    return true;
+}
+
 bool load_scene_or_report(const std::string& path, Scene& scene) {
     Diagnostics diag;
     scene = load_scene(path, diag);

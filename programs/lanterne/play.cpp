@@ -20,12 +20,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string default_scene() {
-    if (fs::exists("configs/tutorial.json"))
-        return "configs/tutorial.json";
-    return std::string(LANTERNE_SOURCE_DIR) + "/configs/tutorial.json";
-}
-
 // A free-flying camera, taken over from the scene camera on the first move.
 struct FlyCamera {
     bool active = false;
@@ -79,6 +73,7 @@ fs::file_time_type newest_change(const std::set<std::string>& files) {
 
 struct Player {
     std::string scene_path;
+    const Args* args = nullptr; // --quality and --attenuation-size override the scene's
     std::unique_ptr<Scene> scene;
     std::unique_ptr<Renderer> renderer;
     std::set<std::string> files;
@@ -91,8 +86,12 @@ struct Player {
         Diagnostics diag;
         *next = load_scene(scene_path, diag);
         std::unique_ptr<Renderer> next_renderer;
+        RenderSettings settings;
+        std::string error_text;
+        if (diag.empty() && !settings_from_args(*args, *next, &settings, &error_text))
+            diag.error(scene_path, "", error_text);
         if (diag.empty())
-            next_renderer = Renderer::create(*next, diag);
+            next_renderer = Renderer::create(*next, settings, diag);
         // Whatever happens, do not retry until something changes again.
         files = watched_files(scene_path, scene ? *scene : *next);
         for (const std::string& f : watched_files(scene_path, *next))
@@ -170,21 +169,27 @@ int run_play(const std::vector<std::string>& argv) {
         std::fprintf(stderr, "lanterne play: --size: expected WxH such as 1280x720\n");
         return exit_bad_input;
     }
+    std::string error;
     double quit_after = 0.0;
     if (args->has("--seconds") && !parse_double(args->value("--seconds", ""), &quit_after)) {
         std::fprintf(stderr, "lanterne play: --seconds takes a number\n");
         return exit_bad_input;
     }
     Player player;
+    player.args = &*args;
     player.scene_path = args->positional.empty() ? default_scene() : args->positional[0];
     {
         // Bad input is reported before any window opens.
         Scene probe;
         if (!load_scene_or_report(player.scene_path, probe))
             return exit_bad_input;
+        RenderSettings settings;
+        if (!settings_from_args(*args, probe, &settings, &error)) {
+            std::fprintf(stderr, "lanterne play: %s\n", error.c_str());
+            return exit_bad_input;
+        }
     }
     Window window;
-    std::string error;
     if (!window.open(width, height, "Lanterne", true, &error)) {
         std::fprintf(stderr, "lanterne play: %s\n", error.c_str());
         return exit_failure;

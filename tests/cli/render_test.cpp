@@ -40,13 +40,25 @@ TEST_F(Scratch, BrokenProgramIsReportedWithLineAndColumn) {
     EXPECT_CONTAINS(r.output, "MOVE result.color, color;");
 }
 
-TEST(Command, BenchPrintsMillisecondsPerFrame) {
-    Result r =
-        run("bench " + source("configs/tutorial.json") + " --size 64x48 --frames 3 --warmup 0");
+TEST_F(Scratch, BenchPrintsEveryTierWithTimeAndError) {
+    std::string json = (dir_ / "bench.json").string(), chart = (dir_ / "bench.svg").string();
+    Result r = run("bench " + source("configs/tutorial.json") +
+                   " --size 64x48 --frames 2 --warmup 0 --error-frames 1 --json " + json +
+                   " --chart " + chart);
     ASSERT_EQ(r.status, 0) << r.output;
-    EXPECT_CONTAINS(r.output, "ms/frame");
-    EXPECT_CONTAINS(r.output, "wall");
-    EXPECT_CONTAINS(r.output, "gpu");
+    for (const char* column : {"tier", "attenuation", "gpu ms", "wall ms", "rmse", "psnr dB", "max", "p99"})
+        EXPECT_CONTAINS(r.output, column);
+    for (const char* row : {"fast ", "tutorial           16", "tutorial          128", "precise      analytic"})
+        EXPECT_CONTAINS(r.output, row);
+    std::ifstream in(json);
+    std::string text((std::istreambuf_iterator<char>(in)), {});
+    for (const char* key : {"\"rows\"", "\"tier\"", "\"attenuation_size\"", "\"gpu_ms\"", "\"wall_ms\"",
+                            "\"rmse\"", "\"psnr\"", "\"max_abs\"", "\"p99\""})
+        EXPECT_CONTAINS(text, key);
+    std::ifstream svg(chart);
+    std::string drawing((std::istreambuf_iterator<char>(svg)), {});
+    EXPECT_CONTAINS(drawing, "<svg");
+    EXPECT_CONTAINS(drawing, "Pareto front");
 }
 
 TEST_F(Scratch, PlayReloadsOnChangeAndKeepsTheLastGoodScene) {

@@ -1,0 +1,79 @@
+// Off-screen rendering shared by capture and bench: timing, views, statistics.
+#include "app.h"
+
+#include "gl/gl.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+namespace lanterne::app {
+
+std::string default_scene() {
+    if (std::filesystem::exists("configs/tutorial.json"))
+        return "configs/tutorial.json";
+    return std::string(LANTERNE_SOURCE_DIR) + "/configs/tutorial.json";
+}
+
+const OptionSpec& disable_option() {
+    static const OptionSpec option{
+        "--disable", true, false, "leave parts out: specular,parallax,attenuation,emissive,normal"};
+    return option;
+}
+
+TimedFrame render_timed(Renderer& renderer, const gl::RenderTarget& target, const FrameView& view,
+                        const RenderToggles& toggles, const gl::Query& timer) {
+    using Clock = std::chrono::steady_clock;
+    TimedFrame out;
+    target.bind();
+    glFinish();
+    auto start = Clock::now();
+    glBeginQuery(GL_TIME_ELAPSED, timer.id());
+    out.stats = renderer.render(view, toggles);
+    glEndQuery(GL_TIME_ELAPSED);
+    glFinish();
+    out.cpu_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+    GLuint64 ns = 0;
+    glGetQueryObjectui64v(timer.id(), GL_QUERY_RESULT, &ns);
+    out.gpu_ms = double(ns) / 1e6;
+    return out;
+}
+
+FrameView view_at(const Camera& camera, double time, int width, int height) {
+    FrameView view;
+    view.camera = camera_at(camera, time);
+    view.width = width;
+    view.height = height;
+    view.time = time;
+    return view;
+}
+
+double median(std::vector<double> v) {
+    if (v.empty())
+        return 0.0;
+    std::sort(v.begin(), v.end());
+    std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double percentile(std::vector<double> v, double p) {
+    if (v.empty())
+        return 0.0;
+    std::sort(v.begin(), v.end());
+    std::size_t i = std::min(v.size() - 1, std::size_t(p * double(v.size() - 1) + 0.5));
+    return v[i];
+}
+
+std::unique_ptr<Renderer> build_renderer(const Scene& scene, const RenderSettings& settings) {
+    Diagnostics diag;
+    std::unique_ptr<Renderer> renderer = Renderer::create(scene, settings, diag);
+    if (!renderer) {
+        std::fputs(diag.to_string().c_str(), stderr);
+        std::fprintf(stderr, "lanterne: %zu error%s in the programs of %s\n", diag.size(),
+                     diag.size() == 1 ? "" : "s", scene.file.c_str());
+    }
+    return renderer;
+}
+
+} // namespace lanterne::app
