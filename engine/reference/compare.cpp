@@ -77,39 +77,56 @@ ErrorReport compare(std::size_t frame_values, Value value, const ReferenceImage&
 
 } // namespace
 
-// A pixel is excluded when it lies on a silhouette, where rasterization (pixel
-// center coverage rules, float depth) and ray casting may legitimately see
-// different surfaces. With (o, d) the pixel's object (-1 for nothing) and view
-// depth, it is excluded when any of its 8 neighbours inside the image
-//   - has a different object: an object's outline, or its edge against the
-//     background (hit next to nothing, or nothing next to a hit), or
-//   - has the same object (not nothing) at a view depth differing by more than
-//     2% of d: a fold or an occlusion edge of an object over itself.
-// Nothing else is excluded; pixels where both see nothing compare as black.
+// A pixel is excluded when it lies on a silhouette, where rasterization (float
+// coverage at the pixel center) and ray casting (double) may legitimately see
+// different surfaces. With o the object a pixel sees (-1 for nothing) and d its
+// view depth, pixel p is excluded when one of its 4 neighbours q
+//   - sees a different object: an outline, or an edge against the background, or
+//   - sees the same object across a depth jump, an occlusion of the object by
+//     itself: |d_q - d_p| > 2% of d_p and more than 4 times the step on p's other
+//     side (at the image border, the step beyond q). A smooth surface, even at a grazing angle, or
+//     a fold such as a room's corner, steps alike on both sides and is compared.
+// Only a one-pixel band on each side of an edge; nothing else is excluded.
 std::vector<bool> silhouette_mask(const ReferenceImage& reference) {
     const int w = reference.width, h = reference.height;
     const std::size_t n = pixel_count(reference);
     std::vector<bool> mask(n, false);
     if (reference.object.size() != n || reference.depth.size() != n)
         return mask;
+    auto index = [w](int x, int y) { return static_cast<std::size_t>(y) * w + x; };
+    const int steps[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
     for (int y = 0; y < h; ++y) {
         for (int x = 0; x < w; ++x) {
-            const std::size_t i = static_cast<std::size_t>(y) * w + x;
+            const std::size_t i = index(x, y);
             const std::int32_t o = reference.object[i];
             const double d = reference.depth[i];
             bool edge = false;
-            for (int dy = -1; dy <= 1 && !edge; ++dy) {
-                for (int dx = -1; dx <= 1 && !edge; ++dx) {
-                    if (dx == 0 && dy == 0)
-                        continue;
-                    const int nx = x + dx, ny = y + dy;
-                    if (nx < 0 || ny < 0 || nx >= w || ny >= h)
-                        continue;
-                    const std::size_t j = static_cast<std::size_t>(ny) * w + nx;
-                    if (reference.object[j] != o)
-                        edge = true;
-                    else if (o >= 0 && std::abs(reference.depth[j] - d) > kDepthStep * d)
-                        edge = true;
+            for (const auto& step : steps) {
+                const int qx = x + step[0], qy = y + step[1];
+                if (qx < 0 || qy < 0 || qx >= w || qy >= h)
+                    continue;
+                const std::size_t q = index(qx, qy);
+                if (reference.object[q] != o) {
+                    edge = true;
+                    break;
+                }
+                if (o < 0)
+                    continue;
+                const double jump = std::abs(reference.depth[q] - d);
+                const int ox = x - step[0], oy = y - step[1];
+                const bool has_other =
+                    ox >= 0 && oy >= 0 && ox < w && oy < h && reference.object[index(ox, oy)] == o;
+                // At the image border, the step beyond q stands in for p's other side.
+                const int fx = qx + step[0], fy = qy + step[1];
+                const bool has_far =
+                    fx >= 0 && fy >= 0 && fx < w && fy < h && reference.object[index(fx, fy)] == o;
+                const double other =
+                    has_other ? std::abs(d - reference.depth[index(ox, oy)])
+                    : has_far ? std::abs(reference.depth[index(fx, fy)] - reference.depth[q])
+                              : 0.0;
+                if (jump > kDepthStep * d && jump > 4.0 * other) {
+                    edge = true;
+                    break;
                 }
             }
             mask[i] = edge;

@@ -5,6 +5,7 @@
 
 #include "gl/gl.h"
 #include "lighting/lighting.h"
+#include "reference/reference.h"
 #include "scene/scene.h"
 
 #include <map>
@@ -98,6 +99,8 @@ TimedFrame render_timed(Renderer& renderer, const gl::RenderTarget& target, cons
 FrameView view_at(const Camera& camera, double time, int width, int height);
 double median(std::vector<double> values);
 double percentile(std::vector<double> values, double p);
+// The reference leaves out the same parts of the equation as the toggles.
+ReferenceOptions reference_options(const RenderToggles& toggles);
 // Builds the engine on the current context; prints bad custom programs' errors.
 std::unique_ptr<Renderer> build_renderer(const Scene& scene, const RenderSettings& settings);
 

@@ -239,12 +239,7 @@ int run_bench(const std::vector<std::string>& argv) {
             }
         }
     }
-    ReferenceOptions options;
-    options.specular = toggles.specular;
-    options.parallax = toggles.parallax;
-    options.attenuation = toggles.attenuation;
-    options.emissive = toggles.emissive;
-    options.normal_maps = toggles.normal_maps;
+    ReferenceOptions options = reference_options(toggles);
     double reference_seconds = 0.0;
     for (int k = 0; k < error_frames; ++k) {
         double time = 10.0 * (k + 0.5) / error_frames;

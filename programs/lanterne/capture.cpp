@@ -2,11 +2,13 @@
 #include "app.h"
 
 #include "gl/gl.h"
+#include "reference/reference.h"
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -44,6 +46,64 @@ int run_check(const std::vector<std::string>& argv) {
     return exit_ok;
 }
 
+namespace {
+
+// Adds the frame's error against the reference to `entry` and writes its heat map.
+int compare_frame(const Scene& scene, Renderer& renderer, const FrameView& view,
+                  const RenderToggles& toggles, const std::vector<std::uint8_t>& pixels,
+                  const fs::path& heat_map_path, nlohmann::json& entry) {
+    ReferenceOptions options = reference_options(toggles);
+    ReferenceImage reference =
+        render_reference(scene, view.camera, view.time, view.width, view.height, options);
+    ErrorReport e = compare_with_reference(pixels, reference);
+
+    // An 8-bit framebuffer cannot hold NaN or Inf: count them on a float render of
+    // the same frame, where whatever the programs computed survives.
+    gl::RenderTarget floats;
+    std::string error;
+    if (!floats.create(view.width, view.height, GL_RGBA32F, &error)) {
+        std::fprintf(stderr, "lanterne capture: %s\n", error.c_str());
+        return exit_missing_gl;
+    }
+    floats.bind();
+    renderer.render(view, toggles);
+    std::vector<float> unclamped = floats.read_rgba32f();
+    std::size_t nan_count = 0, inf_count = 0;
+    for (std::size_t i = 0; i < unclamped.size(); ++i) {
+        if (i % 4 == 3)
+            continue;
+        nan_count += std::isnan(unclamped[i]);
+        inf_count += std::isinf(unclamped[i]);
+    }
+    std::vector<float> frame(pixels.size());
+    for (std::size_t i = 0; i < pixels.size(); ++i)
+        frame[i] = pixels[i] / 255.0f;
+    std::vector<std::uint8_t> heat = error_heat_map(frame, reference);
+    if (!write_png_atomic(heat_map_path.string(), view.width, view.height, 4, heat.data(),
+                          &error)) {
+        std::fprintf(stderr, "lanterne capture: %s\n", error.c_str());
+        return exit_failure;
+    }
+    std::printf("    error: rmse %.5f  psnr %.2f dB  max %.4f  p99 %.4f  (%zu silhouette pixels "
+                "excluded; reference %.2f s)\n",
+                e.rmse, e.psnr, e.max_abs, e.p99, e.excluded_pixels, reference.seconds);
+    entry["error"] = {{"rmse", e.rmse},
+                      {"psnr", e.psnr},
+                      {"max_abs", e.max_abs},
+                      {"p99", e.p99},
+                      {"excluded_pixels", e.excluded_pixels},
+                      {"excluded_reason",
+                       "silhouette edges, where rasterization and ray casting may legitimately "
+                       "see different surfaces (from the reference's object ids and depths)"}};
+    entry["nan_count"] = nan_count;
+    entry["inf_count"] = inf_count;
+    entry["reference_seconds"] = reference.seconds;
+    entry["heat_map"] = heat_map_path.string();
+    return exit_ok;
+}
+
+} // namespace
+
 int run_capture(const std::vector<std::string>& argv) {
     const CommandSpec spec{
         "capture",
@@ -61,6 +121,10 @@ int run_capture(const std::vector<std::string>& argv) {
          {"--report", true, false, "write the JSON report to FILE"},
          quality_option(),
          attenuation_size_option(),
+         {"--reference", false, false,
+          "compare each frame with the CPU reference: error figures in the report and a\n"
+          "                          heat map NAME_error.png (textures sampled without mipmaps, as "
+          "the reference does)"},
          disable_option()}};
     std::optional<Args> args = parse_args(spec, argv);
     if (!args)
@@ -84,6 +148,9 @@ int run_capture(const std::vector<std::string>& argv) {
         return exit_bad_input;
     }
 
+    const bool with_reference = args->has("--reference");
+    if (with_reference)
+        settings.mipmaps = false; // so the error measures the lighting, not filtering
     CaptureScript script;
     if (args->has("--script")) {
         Diagnostics diag;
@@ -136,13 +203,18 @@ int run_capture(const std::vector<std::string>& argv) {
     }
 
     gl::Query timer = gl::make_query();
-    nlohmann::json report = {{"scene", scene.file},
-                             {"renderer", gl::renderer_string()},
-                             {"gl_version", gl::version_string()},
-                             {"size", {script.width, script.height}},
-                             {"quality", quality_name(settings.quality)},
-                             {"attenuation_size", attenuation_texture_size(settings)},
-                             {"frames", nlohmann::json::array()}};
+    nlohmann::json report = {
+        {"scene", scene.file},
+        {"renderer", gl::renderer_string()},
+        {"gl_version", gl::version_string()},
+        {"size", {script.width, script.height}},
+        {"quality", quality_name(settings.quality)},
+        {"attenuation_size", attenuation_texture_size(settings)},
+        {"texture_filtering", with_reference
+                                  ? "bilinear without mipmaps, as the reference samples, so "
+                                    "the error measures the lighting and not filtering"
+                                  : "trilinear with mipmaps"},
+        {"frames", nlohmann::json::array()}};
     for (const CaptureFrame& frame : script.frames) {
         const Camera& camera = frame.has_camera ? frame.camera : scene.camera;
         FrameView view = view_at(camera, frame.time, script.width, script.height);
@@ -156,14 +228,17 @@ int run_capture(const std::vector<std::string>& argv) {
         }
         std::printf("%s  t=%.3f  %.2f ms  %d passes  %d draws\n", file.c_str(), frame.time,
                     timed.cpu_ms, timed.stats.passes, timed.stats.draws);
-        report["frames"].push_back({{"file", file.string()},
-                                    {"name", frame.name},
-                                    {"time", frame.time},
-                                    {"gpu_ms", timed.gpu_ms},
-                                    {"cpu_ms", timed.cpu_ms},
-                                    {"passes", timed.stats.passes},
-                                    {"draws", timed.stats.draws},
-                                    {"triangles", timed.stats.triangles}});
+        nlohmann::json entry = {{"file", file.string()},      {"name", frame.name},
+                                {"time", frame.time},         {"gpu_ms", timed.gpu_ms},
+                                {"cpu_ms", timed.cpu_ms},     {"passes", timed.stats.passes},
+                                {"draws", timed.stats.draws}, {"triangles", timed.stats.triangles}};
+        if (with_reference) {
+            if (int status = compare_frame(scene, *renderer, view, toggles, pixels,
+                                           out_dir / (frame.name + "_error.png"), entry);
+                status != exit_ok)
+                return status;
+        }
+        report["frames"].push_back(entry);
     }
     nlohmann::json programs = nlohmann::json::array();
     for (const ProgramReport& p : renderer->programs())

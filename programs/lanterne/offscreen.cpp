@@ -65,6 +65,16 @@ double percentile(std::vector<double> v, double p) {
     return v[i];
 }
 
+ReferenceOptions reference_options(const RenderToggles& toggles) {
+    ReferenceOptions options;
+    options.specular = toggles.specular;
+    options.parallax = toggles.parallax;
+    options.attenuation = toggles.attenuation;
+    options.emissive = toggles.emissive;
+    options.normal_maps = toggles.normal_maps;
+    return options;
+}
+
 std::unique_ptr<Renderer> build_renderer(const Scene& scene, const RenderSettings& settings) {
     Diagnostics diag;
     std::unique_ptr<Renderer> renderer = Renderer::create(scene, settings, diag);

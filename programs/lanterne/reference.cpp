@@ -79,11 +79,7 @@ int run_reference(const std::vector<std::string>& argv) {
             std::fprintf(stderr, "lanterne reference: --disable: %s\n", error.c_str());
             return exit_bad_input;
         }
-        options.specular = toggles.specular;
-        options.parallax = toggles.parallax;
-        options.attenuation = toggles.attenuation;
-        options.emissive = toggles.emissive;
-        options.normal_maps = toggles.normal_maps;
+        options = reference_options(toggles);
     }
 
     Scene scene;

@@ -24,6 +24,21 @@ TEST_F(Scratch, CaptureWritesFramesAndAReport) {
         EXPECT_NE(entry.path().extension(), ".tmp") << "left a temporary file: " << entry.path();
 }
 
+TEST_F(Scratch, CaptureAgainstTheReferenceReportsTheError) {
+    std::string report_path = (dir_ / "report.json").string();
+    Result r =
+        run("capture " + source("configs/gold.json") + " --time 1 --size 96x64 --quality precise" +
+            " --reference --out " + dir_.string() + " --report " + report_path);
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_TRUE(fs::exists(dir_ / "frame_0000_error.png"));
+    std::ifstream in(report_path);
+    std::string report((std::istreambuf_iterator<char>(in)), {});
+    for (const char* key : {"\"error\"", "\"rmse\"", "\"psnr\"", "\"max_abs\"", "\"p99\"",
+                            "\"excluded_pixels\"", "\"excluded_reason\"", "\"nan_count\": 0",
+                            "\"inf_count\": 0", "\"quality\": \"precise\"", "without mipmaps"})
+        EXPECT_CONTAINS(report, key);
+}
+
 TEST_F(Scratch, MissingExtensionIsNamedWithStatus3) {
     // Mesa can hide an extension from the application (of those the pipeline needs,
     // llvmpipe lets only this one be hidden; listing all of them is a GL test).
@@ -46,14 +61,16 @@ TEST_F(Scratch, BenchPrintsEveryTierWithTimeAndError) {
                    " --size 64x48 --frames 2 --warmup 0 --error-frames 1 --json " + json +
                    " --chart " + chart);
     ASSERT_EQ(r.status, 0) << r.output;
-    for (const char* column : {"tier", "attenuation", "gpu ms", "wall ms", "rmse", "psnr dB", "max", "p99"})
+    for (const char* column :
+         {"tier", "attenuation", "gpu ms", "wall ms", "rmse", "psnr dB", "max", "p99"})
         EXPECT_CONTAINS(r.output, column);
-    for (const char* row : {"fast ", "tutorial           16", "tutorial          128", "precise      analytic"})
+    for (const char* row :
+         {"fast ", "tutorial           16", "tutorial          128", "precise      analytic"})
         EXPECT_CONTAINS(r.output, row);
     std::ifstream in(json);
     std::string text((std::istreambuf_iterator<char>(in)), {});
-    for (const char* key : {"\"rows\"", "\"tier\"", "\"attenuation_size\"", "\"gpu_ms\"", "\"wall_ms\"",
-                            "\"rmse\"", "\"psnr\"", "\"max_abs\"", "\"p99\""})
+    for (const char* key : {"\"rows\"", "\"tier\"", "\"attenuation_size\"", "\"gpu_ms\"",
+                            "\"wall_ms\"", "\"rmse\"", "\"psnr\"", "\"max_abs\"", "\"p99\""})
         EXPECT_CONTAINS(text, key);
     std::ifstream svg(chart);
     std::string drawing((std::istreambuf_iterator<char>(svg)), {});

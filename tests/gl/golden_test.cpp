@@ -40,6 +40,10 @@ std::string case_name(const GoldenCase& c) {
     return name;
 }
 
+void PrintTo(const GoldenCase& c, std::ostream* out) {
+    *out << c.scene << " at t=" << c.time;
+}
+
 class Golden : public ::testing::TestWithParam<GoldenCase> {};
 
 TEST_P(Golden, MatchesCommittedImage) {

@@ -703,20 +703,28 @@ TEST(CompareMask, QuadOverBackgroundMarksOnlyTheBorder) {
     for (int y = 0; y < n; ++y)
         for (int x = 0; x < n; ++x) {
             bool differs = false;
-            for (int dy = -1; dy <= 1; ++dy)
-                for (int dx = -1; dx <= 1; ++dx) {
-                    int nx = x + dx, ny = y + dy;
-                    if (nx >= 0 && ny >= 0 && nx < n && ny < n &&
-                        image.object[std::size_t(ny) * n + nx] !=
-                            image.object[std::size_t(y) * n + x])
-                        differs = true;
-                }
+            for (auto [dx, dy] :
+                 {std::pair{1, 0}, std::pair{-1, 0}, std::pair{0, 1}, std::pair{0, -1}}) {
+                int nx = x + dx, ny = y + dy;
+                if (nx >= 0 && ny >= 0 && nx < n && ny < n &&
+                    image.object[std::size_t(ny) * n + nx] != image.object[std::size_t(y) * n + x])
+                    differs = true;
+            }
             EXPECT_EQ(mask[std::size_t(y) * n + x], differs) << x << "," << y;
             excluded += mask[std::size_t(y) * n + x];
         }
     EXPECT_GT(excluded, 0u);
     EXPECT_FALSE(mask[std::size_t(n / 2) * n + n / 2]); // inside
     EXPECT_FALSE(mask[0]);                              // far background
+}
+
+TEST(CompareMask, GrazingSurfacesAndFoldsAreCompared) {
+    ReferenceImage r = flat_reference(8, 4);
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 8; ++x) // steep but steady (a grazing floor), then a fold
+            r.depth[std::size_t(y) * 8 + x] = x < 4 ? 1.0 + 0.2 * x : 1.6 + 0.05 * (x - 3);
+    std::vector<bool> mask = silhouette_mask(r);
+    EXPECT_EQ(std::count(mask.begin(), mask.end(), true), 0);
 }
 
 TEST(CompareMask, DepthStepOnTheSameObject) {
