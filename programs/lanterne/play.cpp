@@ -7,8 +7,10 @@
 #include <glm/gtc/constants.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -19,6 +21,12 @@ namespace lanterne::app {
 namespace {
 
 namespace fs = std::filesystem;
+
+// Ctrl-C or a polite kill ends the loop, so the player exits cleanly with status 0.
+std::atomic<bool> stop_requested{false};
+extern "C" void request_stop(int) {
+    stop_requested = true;
+}
 
 // A free-flying camera, taken over from the scene camera on the first move.
 struct FlyCamera {
@@ -278,7 +286,9 @@ int run_play(const std::vector<std::string>& argv) {
         }
     });
 
-    while (!glfwWindowShouldClose(w)) {
+    std::signal(SIGINT, request_stop);
+    std::signal(SIGTERM, request_stop);
+    while (!glfwWindowShouldClose(w) && !stop_requested) {
         glfwPollEvents();
         double now = glfwGetTime();
         double dt = std::min(now - last, 0.25); // a stall must not fling the camera

@@ -78,29 +78,57 @@ TEST_F(Scratch, BenchPrintsEveryTierWithTimeAndError) {
     EXPECT_CONTAINS(drawing, "Pareto front");
 }
 
+// Reads `file` until it contains `text` `count` times, or `seconds` pass.
+bool wait_for(const fs::path& file, const std::string& text, int count, double seconds) {
+    auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    while (std::chrono::steady_clock::now() < deadline) {
+        std::ifstream in(file);
+        std::string log((std::istreambuf_iterator<char>(in)), {});
+        int found = 0;
+        for (std::size_t at = log.find(text); at != std::string::npos; at = log.find(text, at + 1))
+            ++found;
+        if (found >= count)
+            return true;
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    return false;
+}
+
 TEST_F(Scratch, PlayReloadsOnChangeAndKeepsTheLastGoodScene) {
     fs::copy(source("configs"), dir_ / "configs", fs::copy_options::recursive);
     fs::copy(source("content"), dir_ / "content", fs::copy_options::recursive);
-    fs::path scene = dir_ / "configs" / "tutorial.json";
+    fs::path scene = dir_ / "configs" / "tutorial.json", log = dir_ / "play.log";
     std::ifstream in(scene);
     std::string good((std::istreambuf_iterator<char>(in)), {});
     in.close();
-    std::thread editor([&] {
-        std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    // The player runs in the background; each edit waits until it saw the last one,
+    // so the test holds however slow the machine (sanitizers, llvmpipe).
+    std::string command = "sh -c '" + std::string(LANTERNE_BINARY) + " play " + scene.string() +
+                          " --size 160x120 > " + log.string() + " 2>&1 & echo $! > " +
+                          (dir_ / "pid").string() + "; wait $!; echo $? > " +
+                          (dir_ / "status").string() + "'";
+    std::thread player([&] { EXPECT_EQ(std::system(command.c_str()), 0); });
+    std::string loaded = "loaded " + scene.string();
+    bool first = wait_for(log, loaded, 1, 120);
+    if (first) {
         std::ofstream(scene) << R"({"lights": [{"radius": -1}]})";
-        std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+        EXPECT_TRUE(wait_for(log, "scene not reloaded", 1, 60));
         std::ofstream(scene) << good;
-    });
-    Result r = run("play " + scene.string() + " --size 160x120 --seconds 5");
-    editor.join();
-    EXPECT_EQ(r.status, 0) << r.output;
-    EXPECT_CONTAINS(r.output, "/lights/0/radius: must be a positive number, got -1");
-    EXPECT_CONTAINS(r.output, "scene not reloaded");
-    std::size_t first = r.output.find("loaded " + scene.string());
-    ASSERT_NE(first, std::string::npos) << r.output;
-    EXPECT_NE(r.output.find("loaded " + scene.string(), first + 1), std::string::npos)
-        << "reloaded once the file was fixed:\n"
-        << r.output;
+        EXPECT_TRUE(wait_for(log, loaded, 2, 60)) << "reloaded once the file was fixed";
+    }
+    std::ifstream pid_file(dir_ / "pid");
+    std::string pid;
+    pid_file >> pid;
+    std::system(("kill -TERM " + pid + " 2>/dev/null").c_str());
+    player.join();
+    std::ifstream status_file(dir_ / "status");
+    int status = -1;
+    status_file >> status;
+    std::ifstream log_in(log);
+    std::string output((std::istreambuf_iterator<char>(log_in)), {});
+    ASSERT_TRUE(first) << output;
+    EXPECT_EQ(status, 0) << "a polite kill ends play cleanly\n" << output;
+    EXPECT_CONTAINS(output, "/lights/0/radius: must be a positive number, got -1");
 }
 
 } // namespace
