@@ -12,6 +12,8 @@ namespace {
 // A view-depth step larger than this fraction of the pixel's own depth, between
 // neighbours on the same object, is a fold or self-occlusion edge.
 constexpr double kDepthStep = 0.02;
+// Relative change of depth slope across a triangle edge that makes it a fold.
+constexpr double kFoldBend = 0.002;
 
 std::size_t pixel_count(const ReferenceImage& r) {
     return static_cast<std::size_t>(std::max(r.width, 0)) *
@@ -91,7 +93,8 @@ std::vector<bool> silhouette_mask(const ReferenceImage& reference) {
     const int w = reference.width, h = reference.height;
     const std::size_t n = pixel_count(reference);
     std::vector<bool> mask(n, false);
-    if (reference.object.size() != n || reference.depth.size() != n)
+    if (reference.object.size() != n || reference.depth.size() != n ||
+        reference.triangle.size() != n)
         return mask;
     auto index = [w](int x, int y) { return static_cast<std::size_t>(y) * w + x; };
     const int steps[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
@@ -128,8 +131,19 @@ std::vector<bool> silhouette_mask(const ReferenceImage& reference) {
                     edge = true;
                     break;
                 }
+                // A fold: another triangle whose depth slope differs from this one's.
+                if (reference.triangle[q] != reference.triangle[i] && has_other) {
+                    const double bend = std::abs((reference.depth[q] - d) -
+                                                 (d - reference.depth[index(ox, oy)]));
+                    if (bend > kFoldBend * d) {
+                        edge = true;
+                        mask[q] = true; // the edge lies between the two: both sides
+                        break;
+                    }
+                }
             }
-            mask[i] = edge;
+            if (edge)
+                mask[i] = true;
         }
     }
     return mask;
