@@ -52,6 +52,7 @@ target_link_libraries(lanterne_core PUBLIC glm::glm nlohmann_json::nlohmann_json
 add_library(lanterne_gl STATIC
   engine/gl/gl.cpp
   engine/lighting/programs.cpp
+  engine/lighting/frontend.cpp
   engine/lighting/renderer.cpp
   engine/lighting/overlay.cpp
 )
@@ -67,6 +68,8 @@ add_executable(lanterne
   programs/lanterne/reference.cpp
   programs/lanterne/offscreen.cpp
   programs/lanterne/bench.cpp
+  programs/lanterne/hall.cpp
+  programs/lanterne/bench_scale.cpp
 )
 target_link_libraries(lanterne PRIVATE lanterne_gl glfw PkgConfig::STB)
 target_compile_definitions(lanterne PRIVATE LANTERNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -3,7 +3,9 @@ include(GoogleTest)
 
 # Context-free tests: parsing, math, animation, tangents. Run anywhere, no GL.
 file(GLOB UNIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
-add_executable(unit_tests ${UNIT_SOURCES})
+# The generated scale-benchmark hall is context-free too.
+add_executable(unit_tests ${UNIT_SOURCES} ${PROJECT_SOURCE_DIR}/programs/lanterne/hall.cpp)
+target_include_directories(unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/programs/lanterne)
 target_link_libraries(unit_tests PRIVATE lanterne_core GTest::gtest_main)
 target_compile_definitions(unit_tests PRIVATE
   LANTERNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

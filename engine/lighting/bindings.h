@@ -12,6 +12,7 @@ constexpr int unit_height = 2;
 constexpr int unit_gloss = 3;
 constexpr int unit_attenuation = 4;
 constexpr int unit_emissive = 5; // ambient pass only
+constexpr int unit_scratch = 7;  // for creating textures without disturbing the others
 
 // Conventional vertex arrays, read as vertex.texcoord[n].
 constexpr int texcoord_uv = 0;

@@ -32,6 +32,14 @@ struct RenderSettings {
     // Off for comparisons with the reference, which samples without mipmaps, so
     // the error measures the lighting and not a filtering mismatch.
     bool mipmaps = true;
+    // Leave out what the frame does not need: lights out of view or dark, objects
+    // and triangle clusters a light does not reach or faces away from, pixels
+    // outside the light's scissor rectangle, program instructions for features a
+    // material lacks. Off: the tutorial's naive cost, for measuring the saving.
+    bool economy = true;
+    // Part of the economy, apart so its saving can be measured: per light, skip
+    // clusters of triangles beyond the light's reach or facing away from it.
+    bool cull_clusters = true;
 };
 // The scene's own settings ("quality", "attenuation_size").
 RenderSettings settings_of(const Scene& scene);
@@ -43,17 +51,36 @@ struct FrameView {
     int width = 0;
     int height = 0;
     double time = 0.0;
+    // Count fragments per light pass (occlusion queries, and an extra pass per
+    // light for the useful ones). Costs time: for reports, not for play.
+    bool count_fragments = false;
+};
+
+struct LightStats {
+    std::string name;
+    const char* skipped = nullptr; // why it was not drawn: "dark", "outside the view", ...
+    int draws = 0;
+    std::uint64_t triangles = 0;
+    // With FrameView::count_fragments: fragments the light pass shaded, and those
+    // where its contribution is not zero (inside the radius, facing the light).
+    std::uint64_t fragments_shaded = 0;
+    std::uint64_t fragments_useful = 0;
+    int scissor[4] = {0, 0, 0, 0}; // x, y, width, height
 };
 
 struct FrameStats {
     int passes = 0; // the ambient pass plus each light pass drawn
     int draws = 0;
     std::uint64_t triangles = 0;
+    std::uint64_t fragments_shaded = 0; // over the light passes
+    std::uint64_t fragments_useful = 0;
+    std::vector<LightStats> lights;
 };
 
 struct ProgramReport {
-    std::string name;   // what the variant computes
-    std::string target; // "vertex" or "fragment"
+    std::string name;     // what the program is for
+    std::string features; // for generated variants: the feature set it was built for
+    std::string target;   // "vertex" or "fragment"
     int native_instructions = 0;
 };
 

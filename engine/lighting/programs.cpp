@@ -245,6 +245,21 @@ std::string ambient_fragment_program(const AmbientFeatures& f) {
     return p.str();
 }
 
+std::string useful_fragment_program() {
+    // texcoord[3] - 0.5 is half the light vector in radius units; texcoord[2].z
+    // the light vector along the surface normal.
+    return "!!ARBfp1.0\n"
+           "TEMP t;\n"
+           "SUB t.xyz, fragment.texcoord[3], 0.5;\n"
+           "DP3 t.x, t, t;\n"
+           "MAD t.x, t.x, -4, 1;\n"
+           "MOV t.y, fragment.texcoord[2].z;\n"
+           "SUB t.xy, t, 1e-6;\n"
+           "KIL t.xyyy;\n"
+           "MOV result.color, 0;\n"
+           "END\n";
+}
+
 std::string marker_vertex_program() {
     return "!!ARBvp1.0\n"
            "OPTION ARB_position_invariant;\n"

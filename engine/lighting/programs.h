@@ -45,6 +45,9 @@ std::string light_vertex_program(Quality quality);
 std::string light_fragment_program(const LightFeatures& features);
 std::string ambient_vertex_program();
 std::string ambient_fragment_program(const AmbientFeatures& features);
+// Kills the fragments a light cannot reach or does not face, for counting the
+// useful ones with an occlusion query (uses the light vertex program's outputs).
+std::string useful_fragment_program();
 // Fixed-color points for the light markers.
 std::string marker_vertex_program();
 std::string marker_fragment_program();

@@ -2,6 +2,7 @@
 
 #include "gl/gl.h"
 #include "lighting/bindings.h"
+#include "lighting/plan.h"
 #include "lighting/programs.h"
 
 #include <glm/gtc/matrix_inverse.hpp>
@@ -38,55 +39,6 @@ struct GpuMesh {
     gl::Buffer vertices;
     gl::Buffer indices;
 };
-
-struct Scissor {
-    int x = 0, y = 0, width = 0, height = 0;
-};
-
-// One draw of the ambient pass.
-struct AmbientDraw {
-    int object = 0;
-    int submesh = 0;
-    int material = 0;
-};
-
-// One light on one surface: everything the back end needs to draw it.
-struct Interaction {
-    int object = 0;
-    int submesh = 0;
-    int material = 0;
-    LightFeatures features; // the program variant (ignored for custom programs)
-};
-
-struct LightPass {
-    int light = 0;
-    LightState state;
-    Scissor scissor;
-    std::vector<Interaction> interactions;
-};
-
-struct FramePlan {
-    glm::dmat4 projection{1.0};
-    glm::dmat4 view{1.0};
-    glm::dvec3 eye{0.0};
-    Scissor viewport;
-    std::vector<AmbientDraw> ambient;
-    std::vector<LightPass> lights;
-    bool markers = false;
-    bool emissive = true;
-};
-
-Source source_of(const Slot& slot) {
-    switch (slot.kind) {
-    case Slot::Kind::None:
-        return Source::None;
-    case Slot::Kind::Texture:
-        return Source::Texture;
-    case Slot::Kind::Constant:
-        return Source::Constant;
-    }
-    return Source::None;
-}
 
 glm::vec4 constant_of(const Slot& slot, glm::vec3 fallback) {
     return glm::vec4(slot.kind == Slot::Kind::Constant ? slot.constant : fallback, 1.0f);
@@ -135,8 +87,11 @@ struct Renderer::Impl {
     std::vector<gl::Texture> textures;             // parallel to scene->textures
     std::map<std::uint32_t, gl::Texture> swatches; // 1x1 textures for custom programs
     gl::Texture attenuation;
+    CullData cull;
+    // Fragment counting: one query per light for the shaded fragments, one for the useful.
+    std::vector<gl::Query> shaded_queries, useful_queries;
 
-    gl::ArbProgram light_vertex, ambient_vertex, marker_vertex, marker_fragment;
+    gl::ArbProgram light_vertex, ambient_vertex, marker_vertex, marker_fragment, useful_fragment;
     std::map<LightFeatures, gl::ArbProgram> light_fragments;
     std::map<AmbientFeatures, gl::ArbProgram> ambient_fragments;
     struct Custom {
@@ -154,11 +109,10 @@ struct Renderer::Impl {
                                          const std::string& source, gl::ArbProgram& slot);
     const gl::ArbProgram& light_fragment(const LightFeatures& f);
     const gl::ArbProgram& ambient_fragment(const AmbientFeatures& f);
-    LightFeatures light_features(const Material& m, const RenderToggles& toggles) const;
-    AmbientFeatures ambient_features(const Material& m, bool emissive) const;
+    bool needs_attenuation_texture() const;
 
-    FramePlan plan(const FrameView& view, const RenderToggles& toggles) const;
     FrameStats draw(const FramePlan& plan);
+    void count_useful_fragments(const FramePlan& plan, FrameStats& stats);
     void bind_mesh(int mesh);
     void bind_material_textures(const Material& m, bool custom_program);
     void set_object_params(const FramePlan& plan, const Object& object);
@@ -186,7 +140,9 @@ std::unique_ptr<Renderer> Renderer::create(const Scene& scene, const RenderSetti
     r.settings = settings;
     r.upload_meshes();
     r.upload_textures();
-    r.make_attenuation_texture();
+    if (r.needs_attenuation_texture())
+        r.make_attenuation_texture();
+    r.cull = build_cull_data(scene);
 
     for (std::size_t i = 0; i < scene.materials.size(); ++i) {
         const Material& m = scene.materials[i];
@@ -212,8 +168,8 @@ std::unique_ptr<Renderer> Renderer::create(const Scene& scene, const RenderSetti
     RenderToggles all;
     for (const Material& m : scene.materials) {
         if (!m.has_program)
-            r.light_fragment(r.light_features(m, all));
-        r.ambient_fragment(r.ambient_features(m, true));
+            r.light_fragment(light_features(m, all, settings));
+        r.ambient_fragment(ambient_features(m, all, settings));
     }
     r.engine_program(GL_VERTEX_PROGRAM_ARB, "light vertex",
                      light_vertex_program(r.settings.quality), r.light_vertex);
@@ -321,6 +277,11 @@ GLuint Renderer::Impl::swatch(glm::vec3 color) {
         return found->second.id();
     const std::uint8_t texel[4] = {std::uint8_t(key), std::uint8_t(key >> 8),
                                    std::uint8_t(key >> 16), 255};
+    // Made on first use, mid-way through binding a material: on a unit of its own,
+    // so it leaves the units already bound alone.
+    GLint active = GL_TEXTURE0;
+    glGetIntegerv(GL_ACTIVE_TEXTURE, &active);
+    glActiveTexture(GL_TEXTURE0 + binding::unit_scratch);
     GLuint id = 0;
     glGenTextures(1, &id);
     glBindTexture(GL_TEXTURE_2D, id);
@@ -328,6 +289,7 @@ GLuint Renderer::Impl::swatch(glm::vec3 color) {
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     glBindTexture(GL_TEXTURE_2D, 0);
+    glActiveTexture(static_cast<GLenum>(active));
     swatches.emplace(key, gl::Texture(id));
     return id;
 }
@@ -361,55 +323,13 @@ const gl::ArbProgram& Renderer::Impl::ambient_fragment(const AmbientFeatures& f)
                           ambient_fragments[f]);
 }
 
-LightFeatures Renderer::Impl::light_features(const Material& m, const RenderToggles& t) const {
-    LightFeatures f;
-    f.normal = t.normal_maps ? source_of(m.normal) : Source::None;
-    f.diffuse = m.diffuse.is_texture() ? Source::Texture : Source::Constant;
-    f.height = t.parallax ? source_of(m.height) : Source::None;
-    f.gloss = t.specular ? source_of(m.gloss) : Source::None;
-    f.attenuation = t.attenuation;
-    f.quality = settings.quality;
-    return f;
-}
-
-AmbientFeatures Renderer::Impl::ambient_features(const Material& m, bool emissive) const {
-    AmbientFeatures f;
-    f.diffuse = m.diffuse.is_texture() ? Source::Texture : Source::Constant;
-    f.emissive = emissive ? source_of(m.emissive) : Source::None;
-    return f;
-}
-
-// ---- front end: decide what to draw ----
-
-FramePlan Renderer::Impl::plan(const FrameView& view, const RenderToggles& toggles) const {
-    FramePlan plan;
-    double aspect = view.height > 0 ? double(view.width) / view.height : 1.0;
-    plan.projection = projection_matrix(view.camera, aspect);
-    plan.view = view_matrix(view.camera);
-    plan.eye = view.camera.position;
-    plan.viewport = {0, 0, view.width, view.height};
-    plan.markers = toggles.light_markers;
-    plan.emissive = toggles.emissive;
-
-    for (std::size_t o = 0; o < scene->objects.size(); ++o) {
-        const Object& object = scene->objects[o];
-        const Mesh& mesh = scene->meshes[static_cast<std::size_t>(object.mesh)];
-        for (std::size_t s = 0; s < mesh.submeshes.size(); ++s)
-            plan.ambient.push_back({int(o), int(s), object.submesh_materials[s]});
-    }
-    for (std::size_t l = 0; l < scene->lights.size(); ++l) {
-        LightPass pass;
-        pass.light = int(l);
-        pass.state = light_at(scene->lights[l], view.time);
-        pass.scissor = plan.viewport;
-        for (const AmbientDraw& d : plan.ambient) {
-            const Material& m = scene->materials[static_cast<std::size_t>(d.material)];
-            pass.interactions.push_back(
-                {d.object, d.submesh, d.material, light_features(m, toggles)});
-        }
-        plan.lights.push_back(std::move(pass));
-    }
-    return plan;
+bool Renderer::Impl::needs_attenuation_texture() const {
+    // Custom programs and the naive path sample it whatever the tier; the
+    // precise tier's own programs compute attenuation instead.
+    if (settings.quality != Quality::Precise || !settings.economy)
+        return true;
+    return std::any_of(scene->materials.begin(), scene->materials.end(),
+                       [](const Material& m) { return m.has_program; });
 }
 
 // ---- back end: bind and draw ----
@@ -444,7 +364,8 @@ void Renderer::Impl::bind_material_textures(const Material& m, bool custom_progr
         glBindTexture(target, id);
     };
     if (custom_program) {
-        // A custom program may sample any unit: absent slots get neutral swatches
+        // A custom program (or the naive full program) may sample any unit: absent
+        // slots get neutral swatches
         // (flat normal, a height at which the default parallax offset is zero).
         float neutral_height = m.parallax_scale != 0.0f
                                    ? std::clamp(-m.parallax_bias / m.parallax_scale, 0.0f, 1.0f)
@@ -454,6 +375,7 @@ void Renderer::Impl::bind_material_textures(const Material& m, bool custom_progr
         bind(binding::unit_height, GL_TEXTURE_2D,
              texture_or_swatch(m.height, glm::vec3(neutral_height)));
         bind(binding::unit_gloss, GL_TEXTURE_2D, texture_or_swatch(m.gloss, glm::vec3(0.0f)));
+        bind(binding::unit_emissive, GL_TEXTURE_2D, texture_or_swatch(m.emissive, glm::vec3(0.0f)));
     } else {
         auto bind_slot = [&](int unit, const Slot& slot) {
             if (slot.is_texture())
@@ -519,14 +441,29 @@ FrameStats Renderer::Impl::draw(const FramePlan& plan) {
     glProgramEnvParameter4fARB(GL_FRAGMENT_PROGRAM_ARB, binding::fp_ambient, ambient.r, ambient.g,
                                ambient.b, 1.0f);
 
-    auto submit = [&](const Object& object, int submesh) {
+    // One draw call for a list of index ranges of the bound mesh.
+    std::vector<GLsizei> counts;
+    std::vector<const void*> offsets;
+    auto submit = [&](const std::vector<IndexRange>& ranges) {
+        counts.clear();
+        offsets.clear();
+        std::uint64_t indices = 0;
+        for (const IndexRange& r : ranges) {
+            counts.push_back(static_cast<GLsizei>(r.count));
+            offsets.push_back(
+                reinterpret_cast<const void*>(std::size_t(r.first) * sizeof(std::uint32_t)));
+            indices += r.count;
+        }
+        glMultiDrawElements(GL_TRIANGLES, counts.data(), GL_UNSIGNED_INT, offsets.data(),
+                            static_cast<GLsizei>(ranges.size()));
+        stats.draws += 1;
+        stats.triangles += indices / 3;
+        return indices / 3;
+    };
+    auto whole = [&](const Object& object, int submesh) {
         const Submesh& s = scene->meshes[static_cast<std::size_t>(object.mesh)]
                                .submeshes[static_cast<std::size_t>(submesh)];
-        glDrawElements(
-            GL_TRIANGLES, static_cast<GLsizei>(s.index_count), GL_UNSIGNED_INT,
-            reinterpret_cast<const void*>(std::size_t(s.first_index) * sizeof(std::uint32_t)));
-        stats.draws += 1;
-        stats.triangles += s.index_count / 3;
+        return std::vector<IndexRange>{{s.first_index, s.index_count}};
     };
 
     // Ambient pass: lays depth for every light pass.
@@ -534,15 +471,23 @@ FrameStats Renderer::Impl::draw(const FramePlan& plan) {
     for (const AmbientDraw& d : plan.ambient) {
         const Object& object = scene->objects[static_cast<std::size_t>(d.object)];
         const Material& m = scene->materials[static_cast<std::size_t>(d.material)];
-        glBindProgramARB(GL_FRAGMENT_PROGRAM_ARB,
-                         ambient_fragment(ambient_features(m, plan.emissive)).id());
+        glBindProgramARB(GL_FRAGMENT_PROGRAM_ARB, ambient_fragment(d.features).id());
         set_material_params(m);
-        bind_material_textures(m, false);
+        bind_material_textures(m, !settings.economy);
         set_object_params(plan, object);
         bind_mesh(object.mesh);
-        submit(object, d.submesh);
+        submit(whole(object, d.submesh));
     }
     stats.passes = 1;
+    const bool counting = plan.count_fragments;
+    if (counting && shaded_queries.size() < plan.lights.size()) {
+        shaded_queries.resize(plan.lights.size());
+        useful_queries.resize(plan.lights.size());
+        for (std::size_t i = 0; i < plan.lights.size(); ++i) {
+            shaded_queries[i] = gl::make_query();
+            useful_queries[i] = gl::make_query();
+        }
+    }
 
     // Light passes: additive, testing against the depth laid above.
     glEnable(GL_BLEND);
@@ -550,7 +495,23 @@ FrameStats Renderer::Impl::draw(const FramePlan& plan) {
     glDepthMask(GL_FALSE);
     glDepthFunc(GL_LEQUAL);
     glEnable(GL_SCISSOR_TEST);
-    for (const LightPass& pass : plan.lights) {
+    for (std::size_t l = 0; l < plan.lights.size(); ++l) {
+        const LightPass& pass = plan.lights[l];
+        LightStats light_stats;
+        light_stats.name = scene->lights[static_cast<std::size_t>(pass.light)].name;
+        light_stats.skipped = pass.skipped;
+        light_stats.scissor[0] = pass.scissor.x;
+        light_stats.scissor[1] = pass.scissor.y;
+        light_stats.scissor[2] = pass.scissor.width;
+        light_stats.scissor[3] = pass.scissor.height;
+        if (pass.skipped) {
+            stats.lights.push_back(light_stats);
+            continue;
+        }
+        if (counting)
+            glBeginQuery(GL_SAMPLES_PASSED, shaded_queries[l].id());
+        const int draws_before = stats.draws;
+        const std::uint64_t triangles_before = stats.triangles;
         glScissor(pass.scissor.x, pass.scissor.y, pass.scissor.width, pass.scissor.height);
         const LightState& light = pass.state;
         glm::dvec3 color = light.color * light.intensity;
@@ -581,13 +542,20 @@ FrameStats Renderer::Impl::draw(const FramePlan& plan) {
                 glBindProgramARB(GL_FRAGMENT_PROGRAM_ARB, light_fragment(in.features).id());
                 set_material_params(m);
             }
-            bind_material_textures(m, is_custom);
+            bind_material_textures(m, is_custom || !settings.economy);
             set_object_params(plan, object);
             bind_mesh(object.mesh);
-            submit(object, in.submesh);
+            submit(in.ranges);
         }
+        if (counting)
+            glEndQuery(GL_SAMPLES_PASSED);
+        light_stats.draws = stats.draws - draws_before;
+        light_stats.triangles = stats.triangles - triangles_before;
+        stats.lights.push_back(light_stats);
         stats.passes += 1;
     }
+    if (counting)
+        count_useful_fragments(plan, stats);
 
     glDisable(GL_SCISSOR_TEST);
     glDepthMask(GL_TRUE);
@@ -607,6 +575,57 @@ FrameStats Renderer::Impl::draw(const FramePlan& plan) {
     glBindBuffer(GL_ARRAY_BUFFER, 0);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
     return stats;
+}
+
+// Fragments where a light's contribution is not zero, whatever the economy:
+// every visible surface (depth equal to what the ambient pass laid) inside the
+// light's radius and facing it, over the whole screen, colour writes off.
+void Renderer::Impl::count_useful_fragments(const FramePlan& plan, FrameStats& stats) {
+    engine_program(GL_FRAGMENT_PROGRAM_ARB, "useful-fragment count", useful_fragment_program(),
+                   useful_fragment);
+    glDisable(GL_SCISSOR_TEST);
+    glDisable(GL_BLEND);
+    glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    glDepthFunc(GL_LEQUAL);
+    glBindProgramARB(GL_VERTEX_PROGRAM_ARB, light_vertex.id());
+    glBindProgramARB(GL_FRAGMENT_PROGRAM_ARB, useful_fragment.id());
+    for (std::size_t l = 0; l < plan.lights.size(); ++l) {
+        const LightState& light = plan.lights[l].state;
+        glm::dvec3 color = light.color * light.intensity;
+        if (std::max({color.r, color.g, color.b}) <= 0.0)
+            continue; // a dark light contributes nothing anywhere
+        glProgramEnvParameter4fARB(GL_VERTEX_PROGRAM_ARB, binding::vp_light,
+                                   float(light.position.x), float(light.position.y),
+                                   float(light.position.z), float(0.5 / light.radius));
+        glBeginQuery(GL_SAMPLES_PASSED, useful_queries[l].id());
+        for (const AmbientDraw& d : plan.ambient) {
+            const Object& object = scene->objects[static_cast<std::size_t>(d.object)];
+            const Submesh& s = scene->meshes[static_cast<std::size_t>(object.mesh)]
+                                   .submeshes[static_cast<std::size_t>(d.submesh)];
+            set_object_params(plan, object);
+            bind_mesh(object.mesh);
+            glDrawElements(
+                GL_TRIANGLES, static_cast<GLsizei>(s.index_count), GL_UNSIGNED_INT,
+                reinterpret_cast<const void*>(std::size_t(s.first_index) * sizeof(std::uint32_t)));
+        }
+        glEndQuery(GL_SAMPLES_PASSED);
+    }
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    for (std::size_t l = 0; l < plan.lights.size(); ++l) {
+        LightStats& light = stats.lights[l];
+        GLuint64 samples = 0;
+        if (!plan.lights[l].skipped) {
+            glGetQueryObjectui64v(shaded_queries[l].id(), GL_QUERY_RESULT, &samples);
+            light.fragments_shaded = samples;
+        }
+        glm::dvec3 color = plan.lights[l].state.color * plan.lights[l].state.intensity;
+        if (std::max({color.r, color.g, color.b}) > 0.0) {
+            glGetQueryObjectui64v(useful_queries[l].id(), GL_QUERY_RESULT, &samples);
+            light.fragments_useful = samples;
+        }
+        stats.fragments_shaded += light.fragments_shaded;
+        stats.fragments_useful += light.fragments_useful;
+    }
 }
 
 void Renderer::Impl::draw_markers(const FramePlan& plan) {
@@ -651,7 +670,7 @@ void Renderer::Impl::draw_markers(const FramePlan& plan) {
 }
 
 FrameStats Renderer::render(const FrameView& view, const RenderToggles& toggles) {
-    FramePlan plan = impl_->plan(view, toggles);
+    FramePlan plan = plan_frame(*impl_->scene, impl_->cull, impl_->settings, view, toggles);
     if (impl_->settings.quality != Quality::Precise)
         return impl_->draw(plan);
 
@@ -679,21 +698,24 @@ FrameStats Renderer::render(const FrameView& view, const RenderToggles& toggles)
 
 std::vector<ProgramReport> Renderer::programs() const {
     std::vector<ProgramReport> out;
-    auto add = [&](const std::string& name, GLenum target, const gl::ArbProgram& p) {
+    auto add = [&](const std::string& name, const std::string& features, GLenum target,
+                   const gl::ArbProgram& p) {
         if (p)
-            out.push_back({name, target == GL_VERTEX_PROGRAM_ARB ? "vertex" : "fragment",
+            out.push_back({name, features, target == GL_VERTEX_PROGRAM_ARB ? "vertex" : "fragment",
                            gl::native_instruction_count(target, p)});
     };
-    add("light", GL_VERTEX_PROGRAM_ARB, impl_->light_vertex);
+    const char* tier = quality_name(impl_->settings.quality);
+    add("light vertex", tier, GL_VERTEX_PROGRAM_ARB, impl_->light_vertex);
     for (const auto& [features, program] : impl_->light_fragments)
-        add("light " + features.describe(), GL_FRAGMENT_PROGRAM_ARB, program);
-    add("ambient", GL_VERTEX_PROGRAM_ARB, impl_->ambient_vertex);
+        add("light fragment", features.describe(), GL_FRAGMENT_PROGRAM_ARB, program);
+    add("ambient vertex", "", GL_VERTEX_PROGRAM_ARB, impl_->ambient_vertex);
     for (const auto& [features, program] : impl_->ambient_fragments)
-        add(features.describe(), GL_FRAGMENT_PROGRAM_ARB, program);
+        add("ambient fragment", features.describe(), GL_FRAGMENT_PROGRAM_ARB, program);
+    add("useful-fragment count", "", GL_FRAGMENT_PROGRAM_ARB, impl_->useful_fragment);
     for (const auto& [material, programs] : impl_->custom) {
         const Material& m = impl_->scene->materials[static_cast<std::size_t>(material)];
-        add("custom " + m.program.vertex_path, GL_VERTEX_PROGRAM_ARB, programs.vertex);
-        add("custom " + m.program.fragment_path, GL_FRAGMENT_PROGRAM_ARB, programs.fragment);
+        add("custom " + m.program.vertex_path, "", GL_VERTEX_PROGRAM_ARB, programs.vertex);
+        add("custom " + m.program.fragment_path, "", GL_FRAGMENT_PROGRAM_ARB, programs.fragment);
     }
     return out;
 }

@@ -214,9 +214,31 @@ void load_scene_assets(Scene& scene, Diagnostics& diag) {
     // Every texture; each file is read once (a height map and the normal map derived
     // from it share the file, and a failure is reported once).
     texture_pointers.resize(scene.textures.size());
+    // Only the textures of materials some object draws are decoded; the others
+    // are only checked to exist, so a typo still shows but costs no memory.
+    std::vector<bool> used(scene.textures.size(), false);
+    for (const Object& object : scene.objects) {
+        // The named material counts even when the mesh failed, so its images are checked.
+        std::vector<int> materials = object.submesh_materials;
+        if (object.material >= 0)
+            materials.push_back(object.material);
+        for (int index : materials) {
+            const Material& m = scene.materials[static_cast<std::size_t>(index)];
+            for (const Slot* slot : {&m.diffuse, &m.normal, &m.height, &m.gloss, &m.emissive})
+                if (slot->is_texture() && static_cast<std::size_t>(slot->texture) < used.size())
+                    used[static_cast<std::size_t>(slot->texture)] = true;
+        }
+    }
     std::map<std::string, Image> files;
     for (std::size_t i = 0; i < scene.textures.size(); ++i) {
         Texture& texture = scene.textures[i];
+        if (!used[i]) {
+            if (!std::ifstream(texture.path))
+                diag.error(scene.file, texture_pointers[i],
+                           "cannot read image " + json_reader::quote(texture.path) +
+                               ": no such file or not readable");
+            continue;
+        }
         auto it = files.find(texture.path);
         if (it == files.end())
             it = files

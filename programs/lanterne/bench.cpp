@@ -151,7 +151,7 @@ bool write_text_atomic(const std::string& path, const std::string& text) {
 int run_bench(const std::vector<std::string>& argv) {
     const CommandSpec spec{
         "bench",
-        "[SCENE] [--size WxH] [--frames N] [--json FILE] [--chart FILE.svg]",
+        "[SCENE] [--size WxH] [--frames N] [--json FILE] [--chart FILE.svg] | --scale [...]",
         "Renders each quality tier (and each attenuation texture size of the tutorial tier)\n"
         "over N frames of the scene's first 10 seconds, off-screen, and prints a table of\n"
         "median GPU and wall milliseconds per frame with the error against the reference\n"
@@ -167,6 +167,12 @@ int run_bench(const std::vector<std::string>& argv) {
          {"--error-frames", true, false, "frames compared with the reference (default 3)"},
          {"--json", true, false, "also write the table as JSON"},
          {"--chart", true, false, "draw error against time as an SVG"},
+         {"--scale", false, false,
+          "instead: the generated hall, frame time against the number of lights,\n"
+          "                          with and without the economy"},
+         {"--objects", true, false, "with --scale: objects on the hall's grid (default 1000)"},
+         {"--relief", true, false, "with --scale: triangles of the relief mesh (default 1000000)"},
+         {"--lights", true, false, "with --scale: light counts (default 1,4,16,64,256)"},
          disable_option()}};
     std::optional<Args> args = parse_args(spec, argv);
     if (!args)
@@ -194,6 +200,8 @@ int run_bench(const std::vector<std::string>& argv) {
         std::fprintf(stderr, "lanterne bench: --disable: %s\n", error.c_str());
         return exit_bad_input;
     }
+    if (args->has("--scale"))
+        return run_scale_bench(*args, width, height, toggles);
     std::string path = args->positional.empty() ? default_scene() : args->positional[0];
     Scene scene;
     if (!load_scene_or_report(path, scene))

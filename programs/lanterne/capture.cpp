@@ -121,6 +121,10 @@ int run_capture(const std::vector<std::string>& argv) {
          {"--report", true, false, "write the JSON report to FILE"},
          quality_option(),
          attenuation_size_option(),
+         {"--no-economy", false, false,
+          "draw every light on every object over the whole screen with the full program\n"
+          "                          (the tutorial's naive cost, to measure what the economy "
+          "saves)"},
          {"--reference", false, false,
           "compare each frame with the CPU reference: error figures in the report and a\n"
           "                          heat map NAME_error.png (textures sampled without mipmaps, as "
@@ -148,6 +152,7 @@ int run_capture(const std::vector<std::string>& argv) {
         return exit_bad_input;
     }
 
+    settings.economy = !args->has("--no-economy");
     const bool with_reference = args->has("--reference");
     if (with_reference)
         settings.mipmaps = false; // so the error measures the lighting, not filtering
@@ -209,6 +214,7 @@ int run_capture(const std::vector<std::string>& argv) {
         {"gl_version", gl::version_string()},
         {"size", {script.width, script.height}},
         {"quality", quality_name(settings.quality)},
+        {"economy", settings.economy},
         {"attenuation_size", attenuation_texture_size(settings)},
         {"texture_filtering", with_reference
                                   ? "bilinear without mipmaps, as the reference samples, so "
@@ -228,10 +234,35 @@ int run_capture(const std::vector<std::string>& argv) {
         }
         std::printf("%s  t=%.3f  %.2f ms  %d passes  %d draws\n", file.c_str(), frame.time,
                     timed.cpu_ms, timed.stats.passes, timed.stats.draws);
-        nlohmann::json entry = {{"file", file.string()},      {"name", frame.name},
-                                {"time", frame.time},         {"gpu_ms", timed.gpu_ms},
-                                {"cpu_ms", timed.cpu_ms},     {"passes", timed.stats.passes},
-                                {"draws", timed.stats.draws}, {"triangles", timed.stats.triangles}};
+        // The counters need occlusion queries and an extra pass per light: a second
+        // render of the same frame, so the timing above is not disturbed.
+        FrameView counting = view;
+        counting.count_fragments = true;
+        target.bind();
+        FrameStats work = renderer->render(counting, toggles);
+        nlohmann::json lights = nlohmann::json::array();
+        for (const LightStats& light : work.lights)
+            lights.push_back(
+                {{"name", light.name},
+                 {"skipped", light.skipped != nullptr},
+                 {"skip_reason", light.skipped ? light.skipped : ""},
+                 {"draws", light.draws},
+                 {"triangles", light.triangles},
+                 {"fragments_shaded", light.fragments_shaded},
+                 {"fragments_useful", light.fragments_useful},
+                 {"scissor",
+                  {light.scissor[0], light.scissor[1], light.scissor[2], light.scissor[3]}}});
+        nlohmann::json entry = {{"file", file.string()},
+                                {"name", frame.name},
+                                {"time", frame.time},
+                                {"gpu_ms", timed.gpu_ms},
+                                {"cpu_ms", timed.cpu_ms},
+                                {"passes", timed.stats.passes},
+                                {"draws", timed.stats.draws},
+                                {"triangles", timed.stats.triangles},
+                                {"fragments_shaded", work.fragments_shaded},
+                                {"fragments_useful", work.fragments_useful},
+                                {"lights", lights}};
         if (with_reference) {
             if (int status = compare_frame(scene, *renderer, view, toggles, pixels,
                                            out_dir / (frame.name + "_error.png"), entry);
@@ -243,6 +274,7 @@ int run_capture(const std::vector<std::string>& argv) {
     nlohmann::json programs = nlohmann::json::array();
     for (const ProgramReport& p : renderer->programs())
         programs.push_back({{"name", p.name},
+                            {"features", p.features},
                             {"target", p.target},
                             {"native_instructions", p.native_instructions}});
     report["programs"] = programs;

@@ -22,9 +22,9 @@ namespace {
 
 constexpr int golden_width = 256;
 constexpr int golden_height = 192;
-constexpr double max_mean = 0.5;
-constexpr double max_fraction_over_8 = 0.005;
-constexpr int max_difference = 64;
+constexpr double max_mean = golden_max_mean;
+constexpr double max_fraction_over_8 = golden_max_fraction_over_8;
+constexpr int max_difference = golden_max_difference;
 
 struct GoldenCase {
     std::string scene; // under configs/

@@ -232,10 +232,12 @@ TEST(Stability, HugeSceneTimesRenderFinite) {
     EXPECT_GT(sum, 0.0);
 }
 
-TEST(Stats, OnePassPerLightAndOneDrawPerSubmeshAndPass) {
+TEST(Stats, WithoutEconomyEveryLightDrawsEverySubmesh) {
     Scene scene = load(source_path("configs/tutorial.json"));
     Diagnostics diag;
-    std::unique_ptr<Renderer> renderer = Renderer::create(scene, diag);
+    RenderSettings naive;
+    naive.economy = false;
+    std::unique_ptr<Renderer> renderer = Renderer::create(scene, naive, diag);
     ASSERT_TRUE(renderer);
     gl::RenderTarget target;
     std::string error;

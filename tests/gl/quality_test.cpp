@@ -18,19 +18,8 @@ ErrorReport error_of(const Scene& gpu_scene, const Scene& reference_scene, Quali
     RenderSettings settings;
     settings.quality = quality;
     settings.mipmaps = false;
-    Diagnostics diag;
-    std::unique_ptr<Renderer> renderer = Renderer::create(gpu_scene, settings, diag);
-    EXPECT_TRUE(renderer) << diag.to_string();
-    if (!renderer)
-        return {};
-    gl::RenderTarget target;
-    std::string error;
-    EXPECT_TRUE(target.create(W, H, GL_RGBA8, &error)) << error;
-    target.bind();
     FrameView view{camera_at(reference_scene.camera, time), W, H, time};
-    renderer->render(view);
-    std::vector<std::uint8_t> pixels = target.read_rgba8();
-    gl::RenderTarget::bind_default();
+    std::vector<std::uint8_t> pixels = render_frame(gpu_scene, settings, view).rgba;
     ReferenceImage reference = render_reference(reference_scene, view.camera, time, W, H);
     return compare_with_reference(pixels, reference);
 }

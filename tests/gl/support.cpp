@@ -4,6 +4,7 @@
 #include "gl/gl.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 
@@ -14,11 +15,19 @@ namespace {
 // The context lives for the whole test binary.
 class ContextEnvironment : public ::testing::Environment {
   public:
+    // Without a context every test would be skipped, and a skipped test passes:
+    // fail the whole binary instead.
     void SetUp() override {
         std::string error;
-        ASSERT_TRUE(window_.open(64, 64, "lanterne gl tests", false, &error)) << error;
+        if (!window_.open(64, 64, "lanterne gl tests", false, &error)) {
+            std::fprintf(stderr, "gl tests: no OpenGL context: %s\n", error.c_str());
+            std::exit(1);
+        }
         std::vector<std::string> missing = gl::missing_extensions();
-        ASSERT_TRUE(missing.empty()) << "missing GL extensions, first: " << missing.front();
+        if (!missing.empty()) {
+            std::fprintf(stderr, "gl tests: the driver lacks %s\n", missing.front().c_str());
+            std::exit(1);
+        }
     }
 
   private:
@@ -45,26 +54,33 @@ Scene load(const std::string& path) {
     return scene;
 }
 
-Picture render(const Scene& scene, double time, int width, int height,
-               const RenderToggles& toggles) {
+Picture render_frame(const Scene& scene, const RenderSettings& settings, const FrameView& view,
+                     const RenderToggles& toggles, FrameStats* stats) {
     Picture picture;
     Diagnostics diag;
-    std::unique_ptr<Renderer> renderer = Renderer::create(scene, diag);
+    std::unique_ptr<Renderer> renderer = Renderer::create(scene, settings, diag);
     EXPECT_TRUE(renderer) << diag.to_string();
     if (!renderer)
         return picture;
     gl::RenderTarget target;
     std::string error;
-    EXPECT_TRUE(target.create(width, height, GL_RGBA8, &error)) << error;
+    EXPECT_TRUE(target.create(view.width, view.height, GL_RGBA8, &error)) << error;
     target.bind();
-    FrameView view{camera_at(scene.camera, time), width, height, time};
-    renderer->render(view, toggles);
+    FrameStats frame = renderer->render(view, toggles);
+    if (stats)
+        *stats = frame;
     EXPECT_EQ(gl::take_error(), GLenum(GL_NO_ERROR));
-    picture.width = width;
-    picture.height = height;
+    picture.width = view.width;
+    picture.height = view.height;
     picture.rgba = target.read_rgba8();
     gl::RenderTarget::bind_default();
     return picture;
+}
+
+Picture render(const Scene& scene, double time, int width, int height,
+               const RenderToggles& toggles) {
+    return render_frame(scene, settings_of(scene),
+                        {camera_at(scene.camera, time), width, height, time}, toggles);
 }
 
 std::vector<bool> object_mask(const Scene& scene, const std::string& object, int width,

@@ -27,12 +27,21 @@ Scene load(const std::string& path);
 std::string source_path(const std::string& relative); // relative to the repository
 std::string data_path(const std::string& relative);   // relative to tests/data
 
-// Renders `scene` at `time` off-screen into an RGBA8 target.
+// Renders one frame off-screen into an RGBA8 target with the given settings;
+// `stats`, when given, receives the renderer's counters.
+Picture render_frame(const Scene& scene, const RenderSettings& settings, const FrameView& view,
+                     const RenderToggles& toggles = {}, FrameStats* stats = nullptr);
+// Renders `scene` at `time` off-screen into an RGBA8 target, with the scene's settings.
 Picture render(const Scene& scene, double time, int width, int height,
                const RenderToggles& toggles = {});
 // The pixels where `object` is visible: a render with every material black,
 // that object's glowing white, and no lights.
 std::vector<bool> object_mask(const Scene& scene, const std::string& object, int width, int height);
+
+// Thresholds for images that must look the same (see golden_test.cpp for why).
+constexpr double golden_max_mean = 0.5;
+constexpr double golden_max_fraction_over_8 = 0.005;
+constexpr int golden_max_difference = 64;
 
 struct Difference {
     double mean = 0.0;        // mean absolute difference over all channels, in 8-bit levels

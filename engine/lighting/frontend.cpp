@@ -1,0 +1,264 @@
+// The front end: from the scene at a time to the plan of the frame. With the
+// economy on (the default) a light the camera cannot see, or that is dark, is
+// skipped; a light pass draws only the objects and triangle clusters its sphere
+// reaches and faces, inside the scissor rectangle of the sphere. With it off,
+// every light draws every object over the whole screen with the full program,
+// the tutorial's naive cost, so the saving can be measured on the same binary.
+#include "lighting/plan.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace lanterne {
+
+namespace {
+
+Source source_of(const Slot& slot) {
+    switch (slot.kind) {
+    case Slot::Kind::None:
+        return Source::None;
+    case Slot::Kind::Texture:
+        return Source::Texture;
+    case Slot::Kind::Constant:
+        return Source::Constant;
+    }
+    return Source::None;
+}
+
+// Gribb-Hartmann: the six planes (a, b, c, d), inside where a x + b y + c z + d >= 0.
+std::vector<glm::dvec4> frustum_planes(const glm::dmat4& clip) {
+    auto row = [&](int r) { return glm::dvec4(clip[0][r], clip[1][r], clip[2][r], clip[3][r]); };
+    return {row(3) + row(0), row(3) - row(0), row(3) + row(1),
+            row(3) - row(1), row(3) + row(2), row(3) - row(2)};
+}
+
+bool sphere_in_frustum(const std::vector<glm::dvec4>& planes, const glm::dvec3& c, double r) {
+    for (const glm::dvec4& p : planes) {
+        double length = glm::length(glm::dvec3(p));
+        if (glm::dot(glm::dvec3(p), c) + p.w < -r * length)
+            return false;
+    }
+    return true;
+}
+
+glm::dvec3 world_point(const glm::dmat4& model, const glm::vec3& p) {
+    return glm::dvec3(model * glm::dvec4(glm::dvec3(p), 1.0));
+}
+
+} // namespace
+
+bool sphere_touches_box(const glm::dvec3& center, double radius, const glm::dvec3& min,
+                        const glm::dvec3& max) {
+    glm::dvec3 nearest = glm::clamp(center, min, max);
+    glm::dvec3 d = nearest - center;
+    return glm::dot(d, d) < radius * radius;
+}
+
+Scissor sphere_scissor(const glm::dvec3& center, double radius, const glm::dmat4& view,
+                       const glm::dmat4& projection, double near, const Scissor& viewport) {
+    glm::dvec3 c = glm::dvec3(view * glm::dvec4(center, 1.0));
+    // The sphere reaches the near plane: its projection is unbounded.
+    if (-c.z - radius <= near)
+        return viewport;
+    // Per screen axis, the two planes through the eye tangent to the sphere bound
+    // its projection exactly: in the plane of that axis and the view direction,
+    // the tangents from the eye leave at +-asin(r / d) around the direction of c.
+    auto bounds = [&](double along, double scale, double shift, double& lo, double& hi) {
+        double depth = -c.z;
+        double d = std::sqrt(along * along + depth * depth);
+        double center = std::atan2(along, depth), spread = std::asin(std::min(1.0, radius / d));
+        lo = scale * std::tan(center - spread) - shift;
+        hi = scale * std::tan(center + spread) - shift;
+    };
+    double x0, x1, y0, y1;
+    bounds(c.x, projection[0][0], projection[2][0], x0, x1);
+    bounds(c.y, projection[1][1], projection[2][1], y0, y1);
+    auto to_pixels = [](double ndc, int origin, int size) {
+        return origin + (std::clamp(ndc, -1.0, 1.0) * 0.5 + 0.5) * size;
+    };
+    int left = int(std::floor(to_pixels(x0, viewport.x, viewport.width)));
+    int right = int(std::ceil(to_pixels(x1, viewport.x, viewport.width)));
+    int bottom = int(std::floor(to_pixels(y0, viewport.y, viewport.height)));
+    int top = int(std::ceil(to_pixels(y1, viewport.y, viewport.height)));
+    return {left, bottom, std::max(0, right - left), std::max(0, top - bottom)};
+}
+
+CullData build_cull_data(const Scene& scene) {
+    CullData cull;
+    for (const Object& object : scene.objects) {
+        CullData::PerObject out;
+        const Mesh& mesh = scene.meshes[static_cast<std::size_t>(object.mesh)];
+        glm::dmat4 model = object_transform(object);
+        // A mirroring transform flips which side of a triangle is its front.
+        double handedness = glm::determinant(glm::dmat3(model)) < 0.0 ? -1.0 : 1.0;
+        out.min = glm::dvec3(1e300);
+        out.max = glm::dvec3(-1e300);
+        for (const Submesh& submesh : mesh.submeshes) {
+            std::vector<Cluster> clusters;
+            for (std::uint32_t t0 = 0; t0 * 3 < submesh.index_count; t0 += cluster_triangles) {
+                Cluster cluster;
+                std::uint32_t triangles = std::min(cluster_triangles, submesh.index_count / 3 - t0);
+                cluster.range = {submesh.first_index + t0 * 3, triangles * 3};
+                cluster.min = glm::dvec3(1e300);
+                cluster.max = glm::dvec3(-1e300);
+                cluster.flat = true;
+                for (std::uint32_t t = 0; t < triangles; ++t) {
+                    glm::dvec3 p[3];
+                    for (int k = 0; k < 3; ++k) {
+                        std::uint32_t index = mesh.indices[cluster.range.first + t * 3 + k];
+                        p[k] = world_point(model, mesh.vertices[index].position);
+                        cluster.min = glm::min(cluster.min, p[k]);
+                        cluster.max = glm::max(cluster.max, p[k]);
+                    }
+                    glm::dvec3 n = glm::cross(p[1] - p[0], p[2] - p[0]) * handedness;
+                    double length = glm::length(n);
+                    if (length <= 0.0)
+                        continue; // degenerate: no plane of its own, draws nothing
+                    n /= length;
+                    double offset = glm::dot(n, p[0]);
+                    if (glm::dot(cluster.normal, cluster.normal) == 0.0) {
+                        cluster.normal = n;
+                        cluster.offset = offset;
+                    } else if (glm::dot(n, cluster.normal) < 1.0 - 1e-9 ||
+                               std::abs(offset - cluster.offset) >
+                                   1e-6 * (1.0 + std::abs(cluster.offset))) {
+                        cluster.flat = false;
+                    }
+                }
+                if (glm::dot(cluster.normal, cluster.normal) == 0.0)
+                    cluster.flat = false;
+                out.min = glm::min(out.min, cluster.min);
+                out.max = glm::max(out.max, cluster.max);
+                clusters.push_back(cluster);
+            }
+            out.submeshes.push_back(std::move(clusters));
+        }
+        cull.objects.push_back(std::move(out));
+    }
+    return cull;
+}
+
+LightFeatures light_features(const Material& m, const RenderToggles& t,
+                             const RenderSettings& settings) {
+    LightFeatures f;
+    if (settings.economy) {
+        f.normal = source_of(m.normal);
+        f.diffuse = m.diffuse.is_texture() ? Source::Texture : Source::Constant;
+        f.height = source_of(m.height);
+        f.gloss = source_of(m.gloss);
+    } else {
+        // The tutorial's one program for everything: every map fetched, absent
+        // ones bound as neutral 1x1 textures.
+        f.normal = f.diffuse = f.height = f.gloss = Source::Texture;
+    }
+    if (!t.normal_maps)
+        f.normal = Source::None;
+    if (!t.parallax)
+        f.height = Source::None;
+    if (!t.specular)
+        f.gloss = Source::None;
+    f.attenuation = t.attenuation;
+    f.quality = settings.quality;
+    return f;
+}
+
+AmbientFeatures ambient_features(const Material& m, const RenderToggles& t,
+                                 const RenderSettings& settings) {
+    AmbientFeatures f;
+    if (settings.economy) {
+        f.diffuse = m.diffuse.is_texture() ? Source::Texture : Source::Constant;
+        f.emissive = source_of(m.emissive);
+    } else {
+        f.diffuse = f.emissive = Source::Texture;
+    }
+    if (!t.emissive)
+        f.emissive = Source::None;
+    return f;
+}
+
+FramePlan plan_frame(const Scene& scene, const CullData& cull, const RenderSettings& settings,
+                     const FrameView& view, const RenderToggles& toggles) {
+    FramePlan plan;
+    double aspect = view.height > 0 ? double(view.width) / view.height : 1.0;
+    plan.projection = projection_matrix(view.camera, aspect);
+    plan.view = view_matrix(view.camera);
+    plan.eye = view.camera.position;
+    plan.viewport = {0, 0, view.width, view.height};
+    plan.markers = toggles.light_markers;
+    plan.count_fragments = view.count_fragments;
+    const std::vector<glm::dvec4> frustum = frustum_planes(plan.projection * plan.view);
+
+    for (std::size_t o = 0; o < scene.objects.size(); ++o) {
+        const Object& object = scene.objects[o];
+        const Mesh& mesh = scene.meshes[static_cast<std::size_t>(object.mesh)];
+        for (std::size_t s = 0; s < mesh.submeshes.size(); ++s) {
+            int material = object.submesh_materials[s];
+            const Material& m = scene.materials[static_cast<std::size_t>(material)];
+            plan.ambient.push_back(
+                {int(o), int(s), material, ambient_features(m, toggles, settings)});
+        }
+    }
+
+    for (std::size_t l = 0; l < scene.lights.size(); ++l) {
+        LightPass pass;
+        pass.light = int(l);
+        pass.state = light_at(scene.lights[l], view.time);
+        pass.scissor = plan.viewport;
+        const LightState& light = pass.state;
+        const bool economy = settings.economy;
+        // Without attenuation a light reaches everything in front of it.
+        const double reach = toggles.attenuation ? light.radius : HUGE_VAL;
+        if (economy) {
+            glm::dvec3 c = light.color * light.intensity;
+            if (std::max({c.r, c.g, c.b}) <= 0.0)
+                pass.skipped = "dark";
+            else if (!sphere_in_frustum(frustum, light.position, reach))
+                pass.skipped = "outside the view";
+            else {
+                pass.scissor = sphere_scissor(light.position, reach, plan.view, plan.projection,
+                                              view.camera.near, plan.viewport);
+                if (pass.scissor.area() == 0)
+                    pass.skipped = "off screen";
+            }
+        }
+        if (!pass.skipped) {
+            for (const AmbientDraw& d : plan.ambient) {
+                const CullData::PerObject& bounds = cull.objects[std::size_t(d.object)];
+                if (economy && !sphere_touches_box(light.position, reach, bounds.min, bounds.max))
+                    continue;
+                Interaction in{
+                    d.object,
+                    d.submesh,
+                    d.material,
+                    light_features(scene.materials[std::size_t(d.material)], toggles, settings),
+                    {}};
+                for (const Cluster& cluster : bounds.submeshes[std::size_t(d.submesh)]) {
+                    if (economy && settings.cull_clusters) {
+                        if (!sphere_touches_box(light.position, reach, cluster.min, cluster.max))
+                            continue;
+                        if (cluster.flat) {
+                            // Behind the plane the surface faces away; beyond the
+                            // radius from it, nothing of it is reached.
+                            double side = glm::dot(cluster.normal, light.position) - cluster.offset;
+                            if (side <= 0.0 || side >= reach)
+                                continue;
+                        }
+                    }
+                    if (!in.ranges.empty() &&
+                        in.ranges.back().first + in.ranges.back().count == cluster.range.first)
+                        in.ranges.back().count += cluster.range.count;
+                    else
+                        in.ranges.push_back(cluster.range);
+                }
+                if (!in.ranges.empty())
+                    pass.interactions.push_back(std::move(in));
+            }
+            if (economy && pass.interactions.empty())
+                pass.skipped = "reaches nothing visible";
+        }
+        plan.lights.push_back(std::move(pass));
+    }
+    return plan;
+}
+
+} // namespace lanterne

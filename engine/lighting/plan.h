@@ -1,0 +1,99 @@
+// The front end's output: a plain description of a frame, one entry per draw,
+// which the back end binds and draws without deciding anything. Private to
+// engine/lighting.
+#pragma once
+
+#include "lighting/lighting.h"
+#include "lighting/programs.h"
+
+#include <glm/glm.hpp>
+
+#include <cstdint>
+#include <vector>
+
+namespace lanterne {
+
+struct Scissor {
+    int x = 0, y = 0, width = 0, height = 0;
+    std::uint64_t area() const { return std::uint64_t(width) * std::uint64_t(height); }
+};
+
+// A run of a submesh's index buffer.
+struct IndexRange {
+    std::uint32_t first = 0; // in indices
+    std::uint32_t count = 0;
+};
+
+struct AmbientDraw {
+    int object = 0;
+    int submesh = 0;
+    int material = 0;
+    AmbientFeatures features;
+};
+
+// One light on one surface: the light pass draws `ranges` of the submesh
+// with the program variant `features` (ignored for custom programs).
+struct Interaction {
+    int object = 0;
+    int submesh = 0;
+    int material = 0;
+    LightFeatures features;
+    std::vector<IndexRange> ranges;
+};
+
+struct LightPass {
+    int light = 0;
+    LightState state;
+    const char* skipped = nullptr; // why the light is not drawn, or null
+    Scissor scissor;
+    std::vector<Interaction> interactions;
+};
+
+struct FramePlan {
+    glm::dmat4 projection{1.0};
+    glm::dmat4 view{1.0};
+    glm::dvec3 eye{0.0};
+    Scissor viewport;
+    std::vector<AmbientDraw> ambient;
+    std::vector<LightPass> lights;
+    bool markers = false;
+    bool count_fragments = false;
+};
+
+// What the front end knows of the static scene to cull against: world bounds
+// of each object and, per submesh, clusters of triangles with their bounds and,
+// where the cluster is flat, its plane.
+struct Cluster {
+    IndexRange range;
+    glm::dvec3 min{0.0}, max{0.0}; // world space
+    bool flat = false;
+    glm::dvec3 normal{0.0}; // when flat: the front side's unit normal, world space
+    double offset = 0.0;    // when flat: dot(normal, p) for p on the plane
+};
+struct CullData {
+    struct PerObject {
+        glm::dvec3 min{0.0}, max{0.0};
+        std::vector<std::vector<Cluster>> submeshes;
+    };
+    std::vector<PerObject> objects;
+};
+
+constexpr std::uint32_t cluster_triangles = 256;
+
+CullData build_cull_data(const Scene& scene);
+LightFeatures light_features(const Material& m, const RenderToggles& toggles,
+                             const RenderSettings& settings);
+AmbientFeatures ambient_features(const Material& m, const RenderToggles& toggles,
+                                 const RenderSettings& settings);
+FramePlan plan_frame(const Scene& scene, const CullData& cull, const RenderSettings& settings,
+                     const FrameView& view, const RenderToggles& toggles);
+
+// Geometry of the front end, exposed for tests.
+bool sphere_touches_box(const glm::dvec3& center, double radius, const glm::dvec3& min,
+                        const glm::dvec3& max);
+// The pixel rectangle covering the sphere, clipped to the viewport; the whole
+// viewport when the sphere reaches the near plane (the camera inside it).
+Scissor sphere_scissor(const glm::dvec3& center, double radius, const glm::dmat4& view,
+                       const glm::dmat4& projection, double near, const Scissor& viewport);
+
+} // namespace lanterne
