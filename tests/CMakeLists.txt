@@ -29,7 +29,8 @@ gtest_discover_tests(cli_render_tests PROPERTIES LABELS "cli;gl")
 # GL tests: need an OpenGL context (a display or Xvfb). Golden images live in
 # tests/golden; failures write actual and diff images to the build tree.
 file(GLOB GL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gl/*.cpp)
-add_executable(gl_tests ${GL_SOURCES} ${PROJECT_SOURCE_DIR}/programs/lanterne/window.cpp)
+add_executable(gl_tests ${GL_SOURCES} ${PROJECT_SOURCE_DIR}/programs/lanterne/window.cpp
+  ${PROJECT_SOURCE_DIR}/programs/lanterne/hall.cpp)
 target_include_directories(gl_tests PRIVATE ${PROJECT_SOURCE_DIR}/programs/lanterne)
 target_link_libraries(gl_tests PRIVATE lanterne_gl glfw PkgConfig::STB GTest::gtest_main)
 target_compile_definitions(gl_tests PRIVATE

@@ -50,6 +50,14 @@ void set_rows(GLenum target, int first_slot, const glm::dmat4& m, int rows) {
                                    float(m[1][r]), float(m[2][r]), float(m[3][r]));
 }
 
+// llvmpipe (Mesa 22.3) over-counts a GL_SAMPLES_PASSED query begun while earlier
+// draws are still binned (seen: 7806 samples in a 48x45 scissor). Finishing the
+// queued work first makes the count exact; it is only paid when counting.
+void begin_sample_count(const gl::Query& query) {
+    glFinish();
+    glBeginQuery(GL_SAMPLES_PASSED, query.id());
+}
+
 void load_matrix(GLenum mode, const glm::dmat4& m) {
     glm::mat4 f(m);
     glMatrixMode(mode);
@@ -454,8 +462,8 @@ FrameStats Renderer::Impl::draw(const FramePlan& plan) {
                 reinterpret_cast<const void*>(std::size_t(r.first) * sizeof(std::uint32_t)));
             indices += r.count;
         }
-        glMultiDrawElements(GL_TRIANGLES, counts.data(), GL_UNSIGNED_INT, offsets.data(),
-                            static_cast<GLsizei>(ranges.size()));
+        for (std::size_t i = 0; i < counts.size(); ++i)
+            glDrawElements(GL_TRIANGLES, counts[i], GL_UNSIGNED_INT, offsets[i]);
         stats.draws += 1;
         stats.triangles += indices / 3;
         return indices / 3;
@@ -509,7 +517,7 @@ FrameStats Renderer::Impl::draw(const FramePlan& plan) {
             continue;
         }
         if (counting)
-            glBeginQuery(GL_SAMPLES_PASSED, shaded_queries[l].id());
+            begin_sample_count(shaded_queries[l]);
         const int draws_before = stats.draws;
         const std::uint64_t triangles_before = stats.triangles;
         glScissor(pass.scissor.x, pass.scissor.y, pass.scissor.width, pass.scissor.height);
@@ -597,7 +605,7 @@ void Renderer::Impl::count_useful_fragments(const FramePlan& plan, FrameStats& s
         glProgramEnvParameter4fARB(GL_VERTEX_PROGRAM_ARB, binding::vp_light,
                                    float(light.position.x), float(light.position.y),
                                    float(light.position.z), float(0.5 / light.radius));
-        glBeginQuery(GL_SAMPLES_PASSED, useful_queries[l].id());
+        begin_sample_count(useful_queries[l]);
         for (const AmbientDraw& d : plan.ambient) {
             const Object& object = scene->objects[static_cast<std::size_t>(d.object)];
             const Submesh& s = scene->meshes[static_cast<std::size_t>(object.mesh)]

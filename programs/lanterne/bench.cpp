@@ -22,6 +22,7 @@ struct Row {
     std::unique_ptr<Renderer> comparable; // without mipmaps, as the reference samples
     std::vector<double> gpu_ms, wall_ms;
     std::vector<ErrorReport> errors;
+    FrameStats work; // counters of one frame (time 0)
 
     std::string tier() const { return quality_name(settings.quality); }
     // The attenuation texture's side, or 0 when computed in the program.
@@ -247,6 +248,12 @@ int run_bench(const std::vector<std::string>& argv) {
             }
         }
     }
+    for (Row& row : rows) {
+        FrameView view = view_at(scene.camera, 0.0, width, height);
+        view.count_fragments = true;
+        target.bind();
+        row.work = row.timed->render(view, toggles);
+    }
     ReferenceOptions options = reference_options(toggles);
     double reference_seconds = 0.0;
     for (int k = 0; k < error_frames; ++k) {
@@ -285,8 +292,22 @@ int run_bench(const std::vector<std::string>& argv) {
              {"psnr", e.psnr},
              {"max_abs", e.max_abs},
              {"p99", e.p99},
-             {"excluded_pixels", e.excluded_pixels}});
+             {"excluded_pixels", e.excluded_pixels},
+             {"passes", row.work.passes},
+             {"draws", row.work.draws},
+             {"triangles", row.work.triangles},
+             {"fragments_shaded", row.work.fragments_shaded},
+             {"fragments_useful", row.work.fragments_useful}});
     }
+    const FrameStats& work = rows.front().work;
+    std::printf(
+        "\nwork      %d passes, %d draws, %llu triangles, %llu fragments shaded by the "
+        "light\n          passes, %llu of them useful (%.2f shaded per useful), at time 0\n",
+        work.passes, work.draws, static_cast<unsigned long long>(work.triangles),
+        static_cast<unsigned long long>(work.fragments_shaded),
+        static_cast<unsigned long long>(work.fragments_useful),
+        work.fragments_useful ? double(work.fragments_shaded) / double(work.fragments_useful)
+                              : 0.0);
     std::printf("\nattenuation: the 3D texture's side, or computed in the program (precise).\n"
                 "Errors on [0,1] per channel, silhouette pixels excluded; frames compared without\n"
                 "mipmaps since the reference samples bilinearly without them.\n");

@@ -109,5 +109,26 @@ TEST(Command, BadOptionValues) {
     EXPECT_CONTAINS(r.output, "did you mean \"specular\"?");
 }
 
+// The reference renders on the CPU: no GL needed.
+TEST_F(Scratch, ReferenceWritesPngAndPfm) {
+    std::string png = (dir_ / "ref.png").string(), pfm = (dir_ / "ref.pfm").string();
+    Result r = run("reference " + source("configs/gold.json") + " --time 1 --size 64x48 --out " +
+                   png + " --pfm " + pfm + " --threads 2");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_CONTAINS(r.output, "64x48");
+    ASSERT_TRUE(fs::exists(png));
+    std::ifstream in(pfm, std::ios::binary);
+    std::string header;
+    std::getline(in, header);
+    EXPECT_EQ(header, "PF");
+    EXPECT_EQ(fs::file_size(pfm), std::uintmax_t(3 + 6 + 5 + 64 * 48 * 3 * 4));
+}
+
+TEST(Command, ReferenceNeedsAnOutput) {
+    Result r = run("reference " + source("configs/gold.json"));
+    EXPECT_EQ(r.status, 2);
+    EXPECT_CONTAINS(r.output, "--out");
+}
+
 } // namespace
 } // namespace lanterne::cli_test

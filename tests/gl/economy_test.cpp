@@ -3,6 +3,7 @@
 #include "support.h"
 
 #include "gl/gl.h"
+#include "hall.h"
 #include "lighting/plan.h"
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -130,6 +131,44 @@ INSTANTIATE_TEST_SUITE_P(ExampleScenes, Economy,
                          [](const ::testing::TestParamInfo<std::string>& info) {
                              return info.param.substr(0, info.param.find('.'));
                          });
+
+// The scale benchmark's hall: many objects, a dense mesh split into many
+// clusters, many small lights. Each saving on its own leaves the image alone and
+// shades no more than without it. (At 1280x720 with the full hall, this caught
+// llvmpipe over-counting samples; see begin_sample_count.)
+TEST(Economy, IsInvisibleInTheGeneratedHall) {
+    app::HallOptions options;
+    options.objects = 60;
+    options.lights = 24;
+    options.big_mesh_triangles = 20000;
+    options.content_dir = source_path("content");
+    Diagnostics diag;
+    Scene hall = app::make_hall(options, diag);
+    ASSERT_TRUE(diag.empty()) << diag.to_string();
+    RenderSettings economy, no_clusters, naive;
+    no_clusters.cull_clusters = false;
+    naive.economy = false;
+    FrameView view{camera_at(hall.camera, 1.0), W, H, 1.0};
+    view.count_fragments = true;
+    FrameStats with, without_clusters, without;
+    Picture a = render_frame(hall, economy, view, {}, &with);
+    Picture b = render_frame(hall, no_clusters, view, {}, &without_clusters);
+    Picture c = render_frame(hall, naive, view, {}, &without);
+    for (const Picture* other : {&b, &c}) {
+        Difference d = compare(a, *other);
+        EXPECT_LE(d.mean, golden_max_mean);
+        EXPECT_LE(d.fraction_over, golden_max_fraction_over_8);
+        EXPECT_LE(d.max, golden_max_difference);
+    }
+    EXPECT_LE(with.fragments_shaded, without_clusters.fragments_shaded);
+    EXPECT_LE(without_clusters.fragments_shaded, without.fragments_shaded);
+    EXPECT_LT(with.triangles, without_clusters.triangles);
+    EXPECT_EQ(with.fragments_useful, without.fragments_useful);
+    EXPECT_GT(with.fragments_useful, 0u);
+    for (std::size_t l = 0; l < with.lights.size(); ++l)
+        EXPECT_LE(with.lights[l].fragments_shaded, without_clusters.lights[l].fragments_shaded)
+            << with.lights[l].name;
+}
 
 } // namespace
 } // namespace lanterne::test

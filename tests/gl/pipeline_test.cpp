@@ -258,6 +258,23 @@ TEST(Stats, WithoutEconomyEveryLightDrawsEverySubmesh) {
     gl::RenderTarget::bind_default();
 }
 
+TEST(Markers, ShowEachLightInItsColor) {
+    // floor.json looks straight down on the lamp at the floor's center.
+    Scene scene = load(data_path("gl/floor.json"));
+    scene.lights[0].color = {0.0, 1.0, 0.0};
+    RenderToggles markers;
+    markers.light_markers = true;
+    Picture with = render(scene, 0.0, W, H, markers);
+    Picture without = render(scene, 0.0, W, H);
+    // The lamp projects to the center; its marker is pure green there.
+    EXPECT_EQ(with.at(W / 2, H / 2, 0), 0);
+    EXPECT_EQ(with.at(W / 2, H / 2, 1), 255);
+    EXPECT_EQ(with.at(W / 2, H / 2, 2), 0);
+    EXPECT_NE(without.at(W / 2, H / 2, 0), 0);
+    // A marker is a few pixels, not a change to the lighting.
+    EXPECT_LT(compare(with, without).pixels_changed, 200u);
+}
+
 TEST(Capabilities, EveryMissingExtensionIsListed) {
     EXPECT_TRUE(gl::missing_extensions().empty());
     std::vector<std::string> missing = gl::missing_extensions([](const std::string& name) {
