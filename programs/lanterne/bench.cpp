@@ -279,19 +279,27 @@ int run_bench(const std::vector<std::string>& argv) {
         ErrorReport e = row.pooled();
         std::string size =
             row.attenuation_size() ? std::to_string(row.attenuation_size()) : "analytic";
-        std::printf("%-9s %11s %9.2f %9.2f %9.5f %8.2f %8.4f %8.4f\n", row.tier().c_str(),
-                    size.c_str(), median(row.gpu_ms), median(row.wall_ms), e.rmse, e.psnr,
-                    e.max_abs, e.p99);
+        // No error figure without frames compared (--error-frames 0): null, not 0.
+        auto measured = [&](double v) {
+            return row.errors.empty() ? nlohmann::json(nullptr) : nlohmann::json(v);
+        };
+        if (row.errors.empty())
+            std::printf("%-9s %11s %9.2f %9.2f %9s %8s %8s %8s\n", row.tier().c_str(), size.c_str(),
+                        median(row.gpu_ms), median(row.wall_ms), "-", "-", "-", "-");
+        else
+            std::printf("%-9s %11s %9.2f %9.2f %9.5f %8.2f %8.4f %8.4f\n", row.tier().c_str(),
+                        size.c_str(), median(row.gpu_ms), median(row.wall_ms), e.rmse, e.psnr,
+                        e.max_abs, e.p99);
         json_rows.push_back(
             {{"tier", row.tier()},
              {"attenuation_size", row.attenuation_size() ? nlohmann::json(row.attenuation_size())
                                                          : nlohmann::json(nullptr)},
              {"gpu_ms", median(row.gpu_ms)},
              {"wall_ms", median(row.wall_ms)},
-             {"rmse", e.rmse},
-             {"psnr", e.psnr},
-             {"max_abs", e.max_abs},
-             {"p99", e.p99},
+             {"rmse", measured(e.rmse)},
+             {"psnr", measured(e.psnr)},
+             {"max_abs", measured(e.max_abs)},
+             {"p99", measured(e.p99)},
              {"excluded_pixels", e.excluded_pixels},
              {"passes", row.work.passes},
              {"draws", row.work.draws},
