@@ -147,10 +147,10 @@ void save_screenshot(int width, int height) {
         std::fprintf(stderr, "lanterne play: %s\n", error.c_str());
 }
 
-const char* keys_help =
-    "keys: WASD move, Q/E down/up, shift faster, drag mouse to look, C scene camera,\n"
-    "      P pause, +/- time scale, 1 specular, 2 parallax, 3 attenuation, 4 emissive,\n"
-    "      5 normal maps, L light markers, H help overlay, F12 screenshot, R reload, Esc quit";
+const char* keys_help = "keys: WASD move, Q/E down/up, shift faster, drag mouse to look,\n"
+                        "      C scene camera, P pause, +/- time scale,\n"
+                        "      1 specular, 2 parallax, 3 attenuation, 4 emissive, 5 normal maps,\n"
+                        "      L light markers, H help, F12 screenshot, R reload, Esc quit";
 
 } // namespace
 
@@ -376,9 +376,10 @@ int run_play(const std::vector<std::string>& argv) {
             char title[512];
             std::snprintf(
                 title, sizeof title,
-                "Lanterne - %s - %.0f fps, %.1f ms, %d passes, %d draws - t=%.1fs x%g%s%s",
-                player.scene_path.c_str(), 1000.0 / ms, ms, stats.passes, stats.draws, scene_time,
-                time_scale, paused ? " (paused)" : "",
+                "Lanterne - %s - %s - %.0f fps, %.1f ms, %d passes, %d draws - t=%.1fs x%g%s%s",
+                player.scene_path.c_str(), quality_name(player.renderer->settings().quality),
+                1000.0 / ms, ms, stats.passes, stats.draws, scene_time, time_scale,
+                paused ? " (paused)" : "",
                 player.error.empty() ? "" : " - RELOAD FAILED, see overlay");
             glfwSetWindowTitle(w, title);
             title_at = now;
