@@ -28,31 +28,6 @@ glm::vec4 Image::texel(int x, int y) const {
     return glm::vec4(p[0], p[1], p[2], p[3]) / 255.0f;
 }
 
-namespace {
-
-std::string quoted(const std::string& s) {
-    return "\"" + s + "\"";
-}
-
-// Why `path` cannot be read, or "" when it can be opened as a regular file.
-std::string unreadable_reason(const std::string& path) {
-    std::error_code ec;
-    fs::file_status st = fs::status(path, ec);
-    if (ec || !fs::exists(st))
-        return "no such file";
-    if (fs::is_directory(st))
-        return "is a directory";
-    std::FILE* f = std::fopen(path.c_str(), "rb");
-    if (!f) {
-        int e = errno;
-        return e == EACCES ? "permission denied" : std::strerror(e);
-    }
-    std::fclose(f);
-    return "";
-}
-
-} // namespace
-
 Image load_image(const std::string& path, const std::string& file, const std::string& json_path,
                  Diagnostics& diag) {
     std::string reason = unreadable_reason(path);

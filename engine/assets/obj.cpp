@@ -33,26 +33,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string quoted(const std::string& s) {
-    return "\"" + s + "\"";
-}
-
-std::string unreadable_reason(const std::string& path) {
-    std::error_code ec;
-    fs::file_status st = fs::status(path, ec);
-    if (ec || !fs::exists(st))
-        return "no such file";
-    if (fs::is_directory(st))
-        return "is a directory";
-    std::FILE* f = std::fopen(path.c_str(), "rb");
-    if (!f) {
-        int e = errno;
-        return e == EACCES ? "permission denied" : std::strerror(e);
-    }
-    std::fclose(f);
-    return "";
-}
-
 std::string trim(std::string s) {
     while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back())))
         s.pop_back();

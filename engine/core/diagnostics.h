@@ -32,6 +32,12 @@ class Diagnostics {
     std::vector<Diagnostic> items_;
 };
 
+// `text` in double quotes, for naming a file or a value in a message.
+std::string quoted(const std::string& text);
+// Why `path` cannot be read ("no such file", "is a directory", "permission
+// denied", ...), or "" when it opens as a file.
+std::string unreadable_reason(const std::string& path);
+
 // The candidate closest to `word` by edit distance, or "" when none is close enough
 // to be a plausible typo (more than a third of the word would have to change).
 std::string closest_match(const std::string& word, const std::vector<std::string>& candidates);

@@ -46,11 +46,16 @@ struct Args {
 };
 
 // Parses `argv` against `spec`. Unknown options are errors that name the closest
-// known one. Returns nullopt after printing the errors to stderr.
-std::optional<Args> parse_args(const CommandSpec& spec, const std::vector<std::string>& argv);
+// known one. Returns nullopt when the command is done: after printing the errors
+// to stderr (`exit_status` = exit_bad_input) or the help to stdout (exit_ok).
+std::optional<Args> parse_args(const CommandSpec& spec, const std::vector<std::string>& argv,
+                               int* exit_status);
 std::string help_text(const CommandSpec& spec);
 
 bool parse_size(const std::string& text, int* width, int* height);
+// --size WxH into width and height, which keep their defaults when it is absent;
+// false after printing what is wrong with it.
+bool size_from_args(const Args& args, const char* command, int* width, int* height);
 bool parse_double(const std::string& text, double* value);
 // "specular,parallax" -> toggles with those parts off; false on an unknown name.
 bool parse_disabled(const std::string& list, RenderToggles* toggles, std::string* error);

@@ -175,18 +175,13 @@ int run_bench(const std::vector<std::string>& argv) {
          {"--relief", true, false, "with --scale: triangles of the relief mesh (default 1000000)"},
          {"--lights", true, false, "with --scale: light counts (default 1,4,16,64,256)"},
          disable_option()}};
-    std::optional<Args> args = parse_args(spec, argv);
+    int status = exit_ok;
+    std::optional<Args> args = parse_args(spec, argv, &status);
     if (!args)
-        return exit_bad_input;
-    if (args->help) {
-        std::fputs(help_text(spec).c_str(), stdout);
-        return exit_ok;
-    }
+        return status;
     int width = 1280, height = 720;
-    if (args->has("--size") && !parse_size(args->value("--size", ""), &width, &height)) {
-        std::fprintf(stderr, "lanterne bench: --size: expected WxH such as 1280x720\n");
+    if (!size_from_args(*args, "bench", &width, &height))
         return exit_bad_input;
-    }
     double frames_d = 30, warmup_d = 3, error_frames_d = 3;
     if (!parse_double(args->value("--frames", "30"), &frames_d) || frames_d < 1 ||
         !parse_double(args->value("--warmup", "3"), &warmup_d) || warmup_d < 0 ||

@@ -26,13 +26,10 @@ int run_check(const std::vector<std::string>& argv) {
         1,
         1,
         {}};
-    std::optional<Args> args = parse_args(spec, argv);
+    int status = exit_ok;
+    std::optional<Args> args = parse_args(spec, argv, &status);
     if (!args)
-        return exit_bad_input;
-    if (args->help) {
-        std::fputs(help_text(spec).c_str(), stdout);
-        return exit_ok;
-    }
+        return status;
     Scene scene;
     if (!load_scene_or_report(args->positional[0], scene))
         return exit_bad_input;
@@ -130,13 +127,10 @@ int run_capture(const std::vector<std::string>& argv) {
           "                          heat map NAME_error.png (textures sampled without mipmaps, as "
           "the reference does)"},
          disable_option()}};
-    std::optional<Args> args = parse_args(spec, argv);
+    int status = exit_ok;
+    std::optional<Args> args = parse_args(spec, argv, &status);
     if (!args)
-        return exit_bad_input;
-    if (args->help) {
-        std::fputs(help_text(spec).c_str(), stdout);
-        return exit_ok;
-    }
+        return status;
     RenderToggles toggles;
     std::string error;
     if (args->has("--disable") && !parse_disabled(args->value("--disable", ""), &toggles, &error)) {
@@ -180,12 +174,8 @@ int run_capture(const std::vector<std::string>& argv) {
     }
     if (script.frames.empty())
         script.frames.push_back({0.0, "frame_0000", false, {}});
-    if (args->has("--size") &&
-        !parse_size(args->value("--size", ""), &script.width, &script.height)) {
-        std::fprintf(stderr, "lanterne capture: --size: expected WxH such as 640x480, got \"%s\"\n",
-                     args->value("--size", "").c_str());
+    if (!size_from_args(*args, "capture", &script.width, &script.height))
         return exit_bad_input;
-    }
 
     Window window;
     if (int status = open_offscreen_context(window); status != exit_ok)

@@ -33,7 +33,9 @@ std::string help_text(const CommandSpec& spec) {
     return out;
 }
 
-std::optional<Args> parse_args(const CommandSpec& spec, const std::vector<std::string>& argv) {
+std::optional<Args> parse_args(const CommandSpec& spec, const std::vector<std::string>& argv,
+                               int* exit_status) {
+    *exit_status = exit_bad_input;
     Args args;
     std::vector<std::string> errors;
     std::vector<std::string> names;
@@ -83,8 +85,11 @@ std::optional<Args> parse_args(const CommandSpec& spec, const std::vector<std::s
         }
         args.positional.push_back(a);
     }
-    if (args.help)
-        return args;
+    if (args.help) {
+        std::fputs(help_text(spec).c_str(), stdout);
+        *exit_status = exit_ok;
+        return std::nullopt;
+    }
     int n = static_cast<int>(args.positional.size());
     if (n < spec.min_positional)
         errors.push_back("missing argument: " + spec.usage);
@@ -110,6 +115,14 @@ bool parse_size(const std::string& text, int* width, int* height) {
     *width = w;
     *height = h;
     return true;
+}
+
+bool size_from_args(const Args& args, const char* command, int* width, int* height) {
+    if (!args.has("--size") || parse_size(args.value("--size", ""), width, height))
+        return true;
+    std::fprintf(stderr, "lanterne %s: --size: expected WxH such as 640x480, got \"%s\"\n", command,
+                 args.value("--size", "").c_str());
+    return false;
 }
 
 bool parse_double(const std::string& text, double* value) {

@@ -165,18 +165,13 @@ int run_play(const std::vector<std::string>& argv) {
         1,
         {{"--size", true, false, "window size (default 1280x720)"},
          {"--seconds", true, false, "quit after this many seconds of wall time"}}};
-    std::optional<Args> args = parse_args(spec, argv);
+    int status = exit_ok;
+    std::optional<Args> args = parse_args(spec, argv, &status);
     if (!args)
-        return exit_bad_input;
-    if (args->help) {
-        std::fputs(help_text(spec).c_str(), stdout);
-        return exit_ok;
-    }
+        return status;
     int width = 1280, height = 720;
-    if (args->has("--size") && !parse_size(args->value("--size", ""), &width, &height)) {
-        std::fprintf(stderr, "lanterne play: --size: expected WxH such as 1280x720\n");
+    if (!size_from_args(*args, "play", &width, &height))
         return exit_bad_input;
-    }
     std::string error;
     double quit_after = 0.0;
     if (args->has("--seconds") && !parse_double(args->value("--seconds", ""), &quit_after)) {

@@ -27,13 +27,10 @@ int run_reference(const std::vector<std::string>& argv) {
          {"--threads", true, false, "worker threads (default 0: one per hardware thread)"},
          {"--disable", true, false,
           "leave parts out: specular,parallax,attenuation,emissive,normal"}}};
-    std::optional<Args> args = parse_args(spec, argv);
+    int status = exit_ok;
+    std::optional<Args> args = parse_args(spec, argv, &status);
     if (!args)
-        return exit_bad_input;
-    if (args->help) {
-        std::fputs(help_text(spec).c_str(), stdout);
-        return exit_ok;
-    }
+        return status;
     if (!args->has("--out")) {
         std::fprintf(stderr,
                      "lanterne reference: --out FILE.png is required\n"
@@ -53,10 +50,7 @@ int run_reference(const std::vector<std::string>& argv) {
         return exit_bad_input;
     }
     int width = 640, height = 480;
-    if (args->has("--size") && !parse_size(args->value("--size", ""), &width, &height)) {
-        std::fprintf(stderr,
-                     "lanterne reference: --size: expected WxH such as 640x480, got \"%s\"\n",
-                     args->value("--size", "").c_str());
+    if (!size_from_args(*args, "reference", &width, &height)) {
         return exit_bad_input;
     }
     ReferenceOptions options;

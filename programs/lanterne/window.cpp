@@ -4,7 +4,10 @@
 
 #include <GLFW/glfw3.h>
 
+#include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <thread>
 
 namespace lanterne::app {
 
@@ -20,10 +23,19 @@ Window::~Window() {
 
 bool Window::open(int width, int height, const std::string& title, bool visible,
                   std::string* error) {
-    glfwSetErrorCallback(
-        [](int, const char* message) { std::fprintf(stderr, "glfw: %s\n", message); });
-    if (open_windows == 0 && !glfwInit()) {
-        *error = "cannot initialize GLFW (is there a display? headless: run under xvfb-run)";
+    // GLFW's last complaint goes into our error message, once, not once per try.
+    static std::string last_glfw_error;
+    glfwSetErrorCallback([](int, const char* message) { last_glfw_error = message; });
+    // A display that is named but refuses a connection now and then (a busy Xvfb
+    // under a parallel test run) gets a few more tries before we give up.
+    bool initialized = open_windows > 0 || glfwInit();
+    for (int attempt = 0; !initialized && std::getenv("DISPLAY") && attempt < 10; ++attempt) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        initialized = glfwInit();
+    }
+    if (!initialized) {
+        *error = "cannot initialize GLFW: " + last_glfw_error +
+                 " (is there a display? headless: run under xvfb-run)";
         return false;
     }
     glfwDefaultWindowHints();
@@ -35,7 +47,7 @@ bool Window::open(int width, int height, const std::string& title, bool visible,
     if (!window_) {
         if (open_windows == 0)
             glfwTerminate();
-        *error = "cannot create an OpenGL window";
+        *error = "cannot create an OpenGL window: " + last_glfw_error;
         return false;
     }
     ++open_windows;
