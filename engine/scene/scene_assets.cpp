@@ -3,6 +3,7 @@
 // file and the JSON pointer that named it.
 #include "scene/json_reader.h"
 #include "scene/scene.h"
+#include "scene/texture_registry.h"
 
 #include <cerrno>
 #include <cmath>
@@ -22,39 +23,6 @@ namespace {
 
 // Textures of `scene` by (path, flip_green, from_height), so MTL conversion shares
 // the images that JSON materials already use.
-class TextureRegistry {
-  public:
-    explicit TextureRegistry(Scene& scene) : scene_(scene) {
-        for (std::size_t i = 0; i < scene.textures.size(); ++i) {
-            const Texture& t = scene.textures[i];
-            index_.emplace(std::make_tuple(t.path, t.flip_green, t.from_height),
-                           static_cast<int>(i));
-        }
-    }
-
-    // Returns the index; `pointer` becomes the texture's JSON pointer when it is new.
-    int add(const std::string& path, bool flip_green, bool from_height, const std::string& pointer,
-            std::vector<std::string>& pointers) {
-        auto key = std::make_tuple(path, flip_green, from_height);
-        auto it = index_.find(key);
-        if (it != index_.end())
-            return it->second;
-        Texture texture;
-        texture.path = path;
-        texture.flip_green = flip_green;
-        texture.from_height = from_height;
-        scene_.textures.push_back(std::move(texture));
-        pointers.push_back(pointer);
-        int index = static_cast<int>(scene_.textures.size()) - 1;
-        index_.emplace(key, index);
-        return index;
-    }
-
-  private:
-    Scene& scene_;
-    std::map<std::tuple<std::string, bool, bool>, int> index_;
-};
-
 Slot texture_slot(int texture) {
     Slot slot;
     slot.kind = Slot::Kind::Texture;
@@ -79,7 +47,11 @@ Material convert_mtl(const MtlMaterial& mtl, const std::string& name, TextureReg
     Material m;
     m.name = name;
     auto texture = [&](const std::string& path, bool from_height = false) {
-        return texture_slot(registry.add(path, false, from_height, pointer, pointers));
+        bool added = false;
+        int index = registry.add(path, false, from_height, &added);
+        if (added)
+            pointers.push_back(pointer);
+        return texture_slot(index);
     };
     m.diffuse = mtl.diffuse_map.empty() ? constant_slot(glm::max(mtl.diffuse, glm::vec3(0.0f)))
                                         : texture(mtl.diffuse_map);

@@ -4,6 +4,7 @@
 // object_transform).
 #include "scene/json_reader.h"
 #include "scene/scene.h"
+#include "scene/texture_registry.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -153,19 +154,21 @@ class SceneParser {
         return (directory_ / fs::path(relative)).lexically_normal().string();
     }
 
+    // A "name": a non-empty string no other entry of its kind has (`names` maps
+    // the names seen to their pointers). True when it was read.
+    bool unique_name(const Json& value, const std::string& pointer, const char* kind,
+                     std::string& name, std::map<std::string, std::string>& names) {
+        if (!r_.non_empty_string(value, pointer, name))
+            return false;
+        auto [it, inserted] = names.emplace(name, pointer);
+        if (!inserted)
+            r_.error(pointer, std::string("duplicate ") + kind + " name " + quote(name) +
+                                  " (also at " + it->second + ")");
+        return true;
+    }
+
     int texture(const std::string& path, bool flip_green, bool from_height) {
-        auto key = std::make_tuple(path, flip_green, from_height);
-        auto it = textures_.find(key);
-        if (it != textures_.end())
-            return it->second;
-        Texture texture;
-        texture.path = path;
-        texture.flip_green = flip_green;
-        texture.from_height = from_height;
-        scene_.textures.push_back(std::move(texture));
-        int index = static_cast<int>(scene_.textures.size()) - 1;
-        textures_.emplace(key, index);
-        return index;
+        return textures_.add(path, flip_green, from_height);
     }
 
     // ---- animation ----
@@ -479,16 +482,9 @@ class SceneParser {
                 }
                 if (const Json* v = Reader::find(o, "material"))
                     object.material = material_reference(*v, child(object_pointer, "material"));
-                if (const Json* v = Reader::find(o, "name")) {
-                    std::string name_pointer = child(object_pointer, "name");
-                    if (r_.non_empty_string(*v, name_pointer, object.name)) {
-                        has_name = true;
-                        auto [it, inserted] = explicit_names.emplace(object.name, name_pointer);
-                        if (!inserted)
-                            r_.error(name_pointer, "duplicate object name " + quote(object.name) +
-                                                       " (also at " + it->second + ")");
-                    }
-                }
+                if (const Json* v = Reader::find(o, "name"))
+                    has_name = unique_name(*v, child(object_pointer, "name"), "object", object.name,
+                                           explicit_names);
                 if (const Json* v = Reader::find(o, "position"))
                     r_.vector(*v, child(object_pointer, "position"), object.position);
                 if (const Json* v = Reader::find(o, "rotation_deg"))
@@ -559,16 +555,9 @@ class SceneParser {
             Light light;
             bool has_name = false;
             if (r_.object(l, light_pointer, kLightKeys)) {
-                if (const Json* v = Reader::find(l, "name")) {
-                    std::string name_pointer = child(light_pointer, "name");
-                    if (r_.non_empty_string(*v, name_pointer, light.name)) {
-                        has_name = true;
-                        auto [it, inserted] = explicit_names.emplace(light.name, name_pointer);
-                        if (!inserted)
-                            r_.error(name_pointer, "duplicate light name " + quote(light.name) +
-                                                       " (also at " + it->second + ")");
-                    }
-                }
+                if (const Json* v = Reader::find(l, "name"))
+                    has_name = unique_name(*v, child(light_pointer, "name"), "light", light.name,
+                                           explicit_names);
                 if (const Json* v = Reader::find(l, "position"))
                     r_.vector(*v, child(light_pointer, "position"), light.position);
                 if (const Json* v = Reader::find(l, "color"))
@@ -625,7 +614,7 @@ class SceneParser {
     Scene& scene_;
     fs::path directory_;
     std::vector<std::string> material_names_;
-    std::map<std::tuple<std::string, bool, bool>, int> textures_;
+    TextureRegistry textures_{scene_};
 };
 
 } // namespace
