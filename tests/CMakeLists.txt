@@ -13,7 +13,8 @@ target_compile_definitions(unit_tests PRIVATE
 gtest_discover_tests(unit_tests PROPERTIES LABELS unit)
 
 # Command-line tests: run the `lanterne` binary and check exit status and message.
-# `check` and argument errors need no GL; the commands that render are labelled gl.
+# `check`, `reference` and argument errors need no GL (label cli); the commands
+# that render need a context and are labelled gl with the other GL tests.
 foreach(kind check render)
   add_executable(cli_${kind}_tests ${CMAKE_CURRENT_SOURCE_DIR}/cli/${kind}_test.cpp)
   target_link_libraries(cli_${kind}_tests PRIVATE GTest::gtest_main Threads::Threads)
@@ -24,7 +25,7 @@ foreach(kind check render)
     LANTERNE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 endforeach()
 gtest_discover_tests(cli_check_tests PROPERTIES LABELS "cli")
-gtest_discover_tests(cli_render_tests PROPERTIES LABELS "cli;gl")
+gtest_discover_tests(cli_render_tests PROPERTIES LABELS gl)
 
 # GL tests: need an OpenGL context (a display or Xvfb). Golden images live in
 # tests/golden; failures write actual and diff images to the build tree.
