@@ -145,11 +145,28 @@ ArbProgram compile_arb_program(GLenum target, const std::string& source, const s
             error->driver_message.pop_back();
         if (error->driver_message.empty())
             error->driver_message = "the driver rejected the program";
-        // Drivers may point just past the last good token; the error is at the next one.
-        std::size_t at = static_cast<std::size_t>(std::max(position, 0));
-        while (at < source.size() && std::isspace(static_cast<unsigned char>(source[at])))
-            ++at;
-        locate(source, static_cast<int>(at), error);
+        // Mesa's GL_PROGRAM_ERROR_POSITION_ARB points into the last good token, but
+        // its message says "line N, char M" of the offending one: trust that when
+        // it is there. Otherwise the error is at the next token after the position.
+        int line = 0, column = 0;
+        std::size_t said = error->driver_message.find("line ");
+        if (said != std::string::npos &&
+            std::sscanf(error->driver_message.c_str() + said, "line %d, char %d", &line, &column) ==
+                2 &&
+            line >= 1 && column >= 1) {
+            std::size_t at = 0;
+            for (int l = 1; l < line && at < source.size(); ++l) {
+                at = source.find('\n', at);
+                at = at == std::string::npos ? source.size() : at + 1;
+            }
+            locate(source, static_cast<int>(std::min(source.size(), at + std::size_t(column - 1))),
+                   error);
+        } else {
+            std::size_t at = static_cast<std::size_t>(std::max(position, 0));
+            while (at < source.size() && std::isspace(static_cast<unsigned char>(source[at])))
+                ++at;
+            locate(source, static_cast<int>(at), error);
+        }
         glBindProgramARB(target, 0);
         return {};
     }

@@ -462,8 +462,8 @@ FrameStats Renderer::Impl::draw(const FramePlan& plan) {
                 reinterpret_cast<const void*>(std::size_t(r.first) * sizeof(std::uint32_t)));
             indices += r.count;
         }
-        for (std::size_t i = 0; i < counts.size(); ++i)
-            glDrawElements(GL_TRIANGLES, counts[i], GL_UNSIGNED_INT, offsets[i]);
+        glMultiDrawElements(GL_TRIANGLES, counts.data(), GL_UNSIGNED_INT, offsets.data(),
+                            static_cast<GLsizei>(ranges.size()));
         stats.draws += 1;
         stats.triangles += indices / 3;
         return indices / 3;

@@ -10,10 +10,8 @@ namespace lanterne {
 namespace {
 
 // A view-depth step larger than this fraction of the pixel's own depth, between
-// neighbours on the same object, is a fold or self-occlusion edge.
+// neighbours on the same object, is a self-occlusion edge.
 constexpr double kDepthStep = 0.02;
-// Relative change of depth slope across a triangle edge that makes it a fold.
-constexpr double kFoldBend = 0.002;
 
 std::size_t pixel_count(const ReferenceImage& r) {
     return static_cast<std::size_t>(std::max(r.width, 0)) *
@@ -88,7 +86,9 @@ ErrorReport compare(std::size_t frame_values, Value value, const ReferenceImage&
 //     itself: |d_q - d_p| > 2% of d_p and more than 4 times the step on p's other
 //     side (at the image border, the step beyond q). A smooth surface, even at a grazing angle, or
 //     a fold such as a room's corner, steps alike on both sides and is compared.
-// Only a one-pixel band on each side of an edge; nothing else is excluded.
+// Folds (a room's corner, a box's edge) are compared like any other pixel: the
+// issue allows silhouettes alone. Only a one-pixel band on each side of an
+// edge; nothing else is excluded.
 std::vector<bool> silhouette_mask(const ReferenceImage& reference) {
     const int w = reference.width, h = reference.height;
     const std::size_t n = pixel_count(reference);
@@ -130,16 +130,6 @@ std::vector<bool> silhouette_mask(const ReferenceImage& reference) {
                 if (jump > kDepthStep * d && jump > 4.0 * other) {
                     edge = true;
                     break;
-                }
-                // A fold: another triangle whose depth slope differs from this one's.
-                if (reference.triangle[q] != reference.triangle[i] && has_other) {
-                    const double bend = std::abs((reference.depth[q] - d) -
-                                                 (d - reference.depth[index(ox, oy)]));
-                    if (bend > kFoldBend * d) {
-                        edge = true;
-                        mask[q] = true; // the edge lies between the two: both sides
-                        break;
-                    }
                 }
             }
             if (edge)

@@ -67,8 +67,15 @@ void camera_view(Reader& r, const Json& value, const std::string& pointer, Camer
                                             json_reader::format_number(camera.far) + "), got " +
                                             json_reader::format_number(camera.near));
     }
-    if (camera.position == camera.target)
+    if (camera.position == camera.target) {
         r.error(pointer, "position and target must differ");
+    } else {
+        glm::dvec3 forward = glm::normalize(camera.target - camera.position);
+        if (glm::length(glm::cross(forward, glm::normalize(camera.up))) < 1e-6)
+            r.error(child(pointer, "up"),
+                    "must not point along the view direction (position to target); for a camera "
+                    "looking straight down, give \"up\": [0, 0, -1]");
+    }
 }
 
 } // namespace json_reader
@@ -653,6 +660,13 @@ CameraState camera_at(const Camera& camera, double time) {
     state.position = motion_position(camera.motion, camera.position, time);
     state.target = camera.target;
     state.up = camera.up;
+    // An animated camera may pass where up lines up with the view: turn up a
+    // little rather than lose the view (lookAt would divide by zero).
+    glm::dvec3 forward = state.target - state.position;
+    if (glm::length(forward) > 0.0 &&
+        glm::length(glm::cross(glm::normalize(forward), glm::normalize(state.up))) < 1e-6)
+        state.up = std::abs(forward.z) < 0.9 * glm::length(forward) ? glm::dvec3(0, 0, -1)
+                                                                    : glm::dvec3(0, 1, 0);
     state.fov_y_deg = camera.fov_y_deg;
     state.near = camera.near;
     state.far = camera.far;

@@ -182,12 +182,27 @@ int run_bench(const std::vector<std::string>& argv) {
     int width = 1280, height = 720;
     if (!size_from_args(*args, "bench", &width, &height))
         return exit_bad_input;
+    if (!args->has("--scale"))
+        for (const char* option : {"--objects", "--relief", "--lights"})
+            if (args->has(option)) {
+                std::fprintf(stderr, "lanterne bench: %s goes with --scale\n", option);
+                return exit_bad_input;
+            }
     double frames_d = 30, warmup_d = 3, error_frames_d = 3;
-    if (!parse_double(args->value("--frames", "30"), &frames_d) || frames_d < 1 ||
-        !parse_double(args->value("--warmup", "3"), &warmup_d) || warmup_d < 0 ||
-        !parse_double(args->value("--error-frames", "3"), &error_frames_d) || error_frames_d < 0) {
+    auto whole = [](double v, double lo, double hi) {
+        return v == std::floor(v) && v >= lo && v <= hi;
+    };
+    if (!parse_double(args->value("--frames", "30"), &frames_d) || !whole(frames_d, 1, 100000) ||
+        !parse_double(args->value("--warmup", "3"), &warmup_d) || !whole(warmup_d, 0, 100000) ||
+        !parse_double(args->value("--error-frames", "3"), &error_frames_d) ||
+        !whole(error_frames_d, 0, 1000)) {
         std::fprintf(stderr,
                      "lanterne bench: --frames, --warmup and --error-frames take whole numbers\n");
+        return exit_bad_input;
+    }
+    if (args->has("--chart") && error_frames_d == 0) {
+        std::fprintf(stderr, "lanterne bench: --chart plots error against time: it needs "
+                             "--error-frames of 1 or more\n");
         return exit_bad_input;
     }
     RenderToggles toggles;

@@ -52,10 +52,15 @@ std::string ratio(const FrameStats& w) {
 
 int run_scale_bench(const Args& args, int width, int height, const RenderToggles& toggles) {
     double objects = 1000, relief = 1000000, frames_d = 3, warmup_d = 1;
-    if (!parse_double(args.value("--objects", "1000"), &objects) || objects < 0 ||
-        objects > hall_max_objects || !parse_double(args.value("--relief", "1000000"), &relief) ||
-        relief < 0 || !parse_double(args.value("--frames", "3"), &frames_d) || frames_d < 1 ||
-        !parse_double(args.value("--warmup", "1"), &warmup_d) || warmup_d < 0) {
+    auto whole = [](double v, double lo, double hi) {
+        return v == std::floor(v) && v >= lo && v <= hi;
+    };
+    if (!parse_double(args.value("--objects", "1000"), &objects) ||
+        !whole(objects, 0, hall_max_objects) ||
+        !parse_double(args.value("--relief", "1000000"), &relief) ||
+        !whole(relief, 0, hall_max_big_mesh_triangles) ||
+        !parse_double(args.value("--frames", "3"), &frames_d) || !whole(frames_d, 1, 100000) ||
+        !parse_double(args.value("--warmup", "1"), &warmup_d) || !whole(warmup_d, 0, 100000)) {
         std::fprintf(stderr,
                      "lanterne bench --scale: --objects (0 to 1000), --relief, --frames and "
                      "--warmup take whole numbers\n");

@@ -22,7 +22,9 @@ int run_check(const std::vector<std::string>& argv) {
         "check",
         "SCENE",
         "Validates a scene and every asset it names (meshes, MTL files, images,\n"
-        "custom programs' files) without opening a window. Lists every error.",
+        "custom programs' files) without opening a window. Lists every error.\n"
+        "Custom ARB programs are read, not compiled: that needs a GL context,\n"
+        "and capture and play report their errors.",
         1,
         1,
         {}};
@@ -188,6 +190,14 @@ int run_capture(const std::vector<std::string>& argv) {
         std::fprintf(stderr, "lanterne capture: %s\n", error.c_str());
         return exit_missing_gl;
     }
+    // A report that cannot be written is found out before any frame is rendered.
+    if (args->has("--report")) {
+        fs::path dir = fs::path(args->value("--report", "")).parent_path();
+        if (!dir.empty() && !fs::is_directory(dir)) {
+            std::fprintf(stderr, "lanterne capture: --report: no directory %s\n", dir.c_str());
+            return exit_bad_input;
+        }
+    }
     fs::path out_dir = args->value("--out", "out");
     std::error_code ec;
     fs::create_directories(out_dir, ec);
@@ -205,7 +215,10 @@ int run_capture(const std::vector<std::string>& argv) {
         {"size", {script.width, script.height}},
         {"quality", quality_name(settings.quality)},
         {"economy", settings.economy},
-        {"attenuation_size", attenuation_texture_size(settings)},
+        // null where the tier computes attenuation in its program
+        {"attenuation_size", settings.quality == Quality::Precise
+                                 ? nlohmann::json(nullptr)
+                                 : nlohmann::json(attenuation_texture_size(settings))},
         {"texture_filtering", with_reference
                                   ? "bilinear without mipmaps, as the reference samples, so "
                                     "the error measures the lighting and not filtering"
@@ -275,12 +288,14 @@ int run_capture(const std::vector<std::string>& argv) {
             std::ofstream out(tmp);
             out << report.dump(2) << "\n";
             if (!out) {
+                fs::remove(tmp, ec);
                 std::fprintf(stderr, "lanterne capture: cannot write %s\n", path.c_str());
                 return exit_failure;
             }
         }
         fs::rename(tmp, path, ec);
         if (ec) {
+            fs::remove(tmp, ec);
             std::fprintf(stderr, "lanterne capture: cannot write %s: %s\n", path.c_str(),
                          ec.message().c_str());
             return exit_failure;

@@ -164,6 +164,8 @@ int run_play(const std::vector<std::string>& argv) {
         0,
         1,
         {{"--size", true, false, "window size (default 1280x720)"},
+         quality_option(),
+         attenuation_size_option(),
          {"--seconds", true, false, "quit after this many seconds of wall time"}}};
     int status = exit_ok;
     std::optional<Args> args = parse_args(spec, argv, &status);

@@ -73,7 +73,9 @@ int run_reference(const std::vector<std::string>& argv) {
             std::fprintf(stderr, "lanterne reference: --disable: %s\n", error.c_str());
             return exit_bad_input;
         }
+        int threads = options.threads;
         options = reference_options(toggles);
+        options.threads = threads; // --threads given before or after --disable
     }
 
     Scene scene;

@@ -130,5 +130,39 @@ TEST(Command, ReferenceNeedsAnOutput) {
     EXPECT_CONTAINS(r.output, "--out");
 }
 
+TEST_F(Scratch, ACameraLookingAlongItsUpIsAnError) {
+    std::string scene =
+        write("scene.json", R"({"camera": {"position": [0, 5, 0], "target": [0, 0, 0]}})");
+    Result r = run("check " + scene);
+    EXPECT_EQ(r.status, 2);
+    EXPECT_CONTAINS(r.output, "scene.json: /camera/up: must not point along the view direction");
+}
+
+TEST(Command, ScaleOptionsNeedScale) {
+    Result r = run("bench " + source("configs/gold.json") + " --objects 5");
+    EXPECT_EQ(r.status, 2);
+    EXPECT_CONTAINS(r.output, "--objects goes with --scale");
+    r = run("bench " + source("configs/gold.json") + " --frames 2.5");
+    EXPECT_EQ(r.status, 2);
+    r = run("bench " + source("configs/gold.json") + " --error-frames 0 --chart /tmp/x.svg");
+    EXPECT_EQ(r.status, 2);
+    EXPECT_CONTAINS(r.output, "--chart");
+}
+
+TEST(Command, PlayTakesAQualityTier) {
+    // Checked before any window opens.
+    Result r = run("play " + source("configs/gold.json") + " --quality precisee");
+    EXPECT_EQ(r.status, 2);
+    EXPECT_CONTAINS(r.output, "did you mean \"precise\"?");
+}
+
+TEST_F(Scratch, ReferenceKeepsItsThreadCountWithDisable) {
+    Result r =
+        run("reference " + source("configs/gold.json") +
+            " --size 32x24 --threads 1 --disable specular --out " + (dir_ / "r.png").string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_CONTAINS(r.output, "on 1 thread");
+}
+
 } // namespace
 } // namespace lanterne::cli_test

@@ -727,7 +727,7 @@ TEST(CompareMask, GrazingSurfacesAndFoldsAreCompared) {
     EXPECT_EQ(std::count(mask.begin(), mask.end(), true), 0);
 }
 
-TEST(CompareMask, FoldsBetweenTrianglesAreExcluded) {
+TEST(CompareMask, FoldsBetweenTrianglesAreCompared) {
     ReferenceImage r = flat_reference(8, 4);
     for (int y = 0; y < 4; ++y)
         for (int x = 0; x < 8; ++x) {
@@ -736,13 +736,7 @@ TEST(CompareMask, FoldsBetweenTrianglesAreExcluded) {
             r.triangle[i] = x < 4 ? 1 : 2;
         }
     std::vector<bool> mask = silhouette_mask(r);
-    for (int y = 0; y < 4; ++y)
-        for (int x = 0; x < 8; ++x)
-            EXPECT_EQ(mask[std::size_t(y) * 8 + x], x == 3 || x == 4) << x << "," << y;
-    // The same bend inside one triangle (a curved surface) is compared.
-    std::fill(r.triangle.begin(), r.triangle.end(), 1);
-    mask = silhouette_mask(r);
-    EXPECT_EQ(std::count(mask.begin(), mask.end(), true), 0);
+    EXPECT_EQ(std::count(mask.begin(), mask.end(), true), 0) << "only silhouettes are left out";
 }
 
 TEST(CompareMask, DepthStepOnTheSameObject) {

@@ -1204,4 +1204,14 @@ TEST(SceneState, ObjectTransformOrder) {
     expect_vec(glm::dvec3(object_transform(mirror) * glm::dvec4(3, 4, 5, 1)), {-3, 4, 5});
 }
 
+TEST(SceneState, AnAnimatedCameraPassingAlongItsUpStillHasAView) {
+    Camera camera;
+    camera.position = {0, 5, 0};
+    camera.target = {0, 0, 0};
+    camera.up = {0, 1, 0}; // the parser rejects this at rest; a path may reach it
+    CameraState state = camera_at(camera, 0.0);
+    glm::dvec3 forward = glm::normalize(state.target - state.position);
+    EXPECT_GT(glm::length(glm::cross(forward, glm::normalize(state.up))), 0.5);
+}
+
 } // namespace
