@@ -303,6 +303,34 @@ class SceneParser {
     void camera_animation(const Json& value, const std::string& pointer, Camera& camera) {
         if (!r_.object(value, pointer, kCameraAnimationKeys))
             return;
+        // A camera orbit's center, radius and phase default to where the camera rests.
+        motion(value, pointer, camera.motion,
+               [&](Orbit& o, const OrbitKeys& given, const std::string& orbit_pointer) {
+                   glm::dvec3 a, u, v;
+                   orbit_basis(o.axis, a, u, v);
+                   if (!given.center)
+                       o.center = camera.target + a * glm::dot(camera.position - camera.target, a);
+                   glm::dvec3 offset = camera.position - o.center;
+                   glm::dvec3 in_plane = offset - a * glm::dot(offset, a);
+                   double distance = glm::length(in_plane);
+                   if (!std::isfinite(distance) || !std::isfinite(glm::length(o.center))) {
+                       r_.error(orbit_pointer, "the camera is too far from the orbit axis");
+                       return false;
+                   }
+                   if (!given.radius)
+                       o.radius = distance;
+                   if (!given.phase && distance > 0.0)
+                       o.phase_deg =
+                           std::atan2(glm::dot(in_plane, v), glm::dot(in_plane, u)) * 180.0 / kPi;
+                   return true;
+               });
+    }
+
+    // The "orbit" or "path" of an animation (not both) into `out`. `complete`
+    // fills an orbit's defaults and may reject it; it runs only on a valid orbit.
+    template <typename CompleteOrbit>
+    void motion(const Json& value, const std::string& pointer, Motion& out,
+                CompleteOrbit complete) {
         const Json* orbit_json = Reader::find(value, "orbit");
         const Json* path_json = Reader::find(value, "path");
         if (orbit_json && path_json)
@@ -313,31 +341,13 @@ class SceneParser {
             Orbit o;
             OrbitKeys given;
             orbit(*orbit_json, orbit_pointer, o, given);
-            if (r_.errors() == errors) {
-                glm::dvec3 a, u, v;
-                orbit_basis(o.axis, a, u, v);
-                if (!given.center)
-                    o.center = camera.target + a * glm::dot(camera.position - camera.target, a);
-                glm::dvec3 offset = camera.position - o.center;
-                glm::dvec3 in_plane = offset - a * glm::dot(offset, a);
-                double distance = glm::length(in_plane);
-                if (!std::isfinite(distance) || !std::isfinite(glm::length(o.center))) {
-                    r_.error(orbit_pointer, "the camera is too far from the orbit axis");
-                } else {
-                    if (!given.radius)
-                        o.radius = distance;
-                    if (!given.phase && distance > 0.0)
-                        o.phase_deg =
-                            std::atan2(glm::dot(in_plane, v), glm::dot(in_plane, u)) * 180.0 / kPi;
-                    if (!path_json)
-                        camera.motion.orbit = o;
-                }
-            }
+            if (r_.errors() == errors && complete(o, given, orbit_pointer) && !path_json)
+                out.orbit = o;
         }
         if (path_json) {
             Path p;
             if (path(*path_json, child(pointer, "path"), p, "x, y, z", Check::Any) && !orbit_json)
-                camera.motion.path = std::move(p);
+                out.path = std::move(p);
         }
     }
 
@@ -591,23 +601,8 @@ class SceneParser {
     void light_animation(const Json& value, const std::string& pointer, Light& light) {
         if (!r_.object(value, pointer, kLightAnimationKeys))
             return;
-        const Json* orbit_json = Reader::find(value, "orbit");
-        const Json* path_json = Reader::find(value, "path");
-        if (orbit_json && path_json)
-            r_.error(pointer, "may have \"orbit\" or \"path\", not both");
-        if (orbit_json) {
-            std::size_t errors = r_.errors();
-            Orbit o;
-            OrbitKeys given;
-            orbit(*orbit_json, child(pointer, "orbit"), o, given);
-            if (r_.errors() == errors && !path_json)
-                light.motion.orbit = o;
-        }
-        if (path_json) {
-            Path p;
-            if (path(*path_json, child(pointer, "path"), p, "x, y, z", Check::Any) && !orbit_json)
-                light.motion.path = std::move(p);
-        }
+        motion(value, pointer, light.motion,
+               [](Orbit&, const OrbitKeys&, const std::string&) { return true; });
         if (const Json* v = Reader::find(value, "pulse"))
             pulse(*v, child(pointer, "pulse"), light.pulse);
         if (const Json* v = Reader::find(value, "color")) {

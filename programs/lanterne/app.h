@@ -103,7 +103,6 @@ TimedFrame render_timed(Renderer& renderer, const gl::RenderTarget& target, cons
                         const RenderToggles& toggles, const gl::Query& timer);
 FrameView view_at(const Camera& camera, double time, int width, int height);
 double median(std::vector<double> values);
-double percentile(std::vector<double> values, double p);
 // The reference leaves out the same parts of the equation as the toggles.
 ReferenceOptions reference_options(const RenderToggles& toggles);
 // Builds the engine on the current context; prints bad custom programs' errors.
