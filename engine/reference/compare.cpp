@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace lanterne {
@@ -29,6 +30,47 @@ void check_sizes(std::size_t frame_values, const ReferenceImage& r) {
                                     "x" + std::to_string(r.height) + ")");
 }
 
+// Half an 8-bit level: below it a channel is stored as 0.
+constexpr double kBlack = 0.5 / 255.0;
+
+// The larger, where a NaN is never dropped (std::max keeps its first argument
+// when either is NaN).
+double nan_max(double a, double b) {
+    return std::isnan(a) || std::isnan(b) ? std::numeric_limits<double>::quiet_NaN()
+                                          : std::max(a, b);
+}
+
+std::string non_finite(const char* image, std::size_t nan, std::size_t inf) {
+    std::string s = std::string(image) + " has ";
+    if (nan)
+        s += std::to_string(nan) + " NaN";
+    if (nan && inf)
+        s += " and ";
+    if (inf)
+        s += std::to_string(inf) + " Inf";
+    return s + " colour value" + (nan + inf == 1 ? "" : "s");
+}
+
+// Sets `invalid_reason` from the counts and, when invalid, withdraws the figures.
+void settle_validity(ErrorReport& report) {
+    std::string reason;
+    auto add = [&](const std::string& part) { reason += (reason.empty() ? "" : "; ") + part; };
+    if (report.reference_nan_count + report.reference_inf_count)
+        add(non_finite("the reference", report.reference_nan_count, report.reference_inf_count));
+    if (report.nan_count + report.inf_count)
+        add(non_finite("the frame", report.nan_count, report.inf_count));
+    if (report.compared_pixels == 0)
+        add(report.excluded_pixels
+                ? "no pixel compared: all " + std::to_string(report.excluded_pixels) +
+                      " are silhouette pixels"
+                : std::string("no pixel compared: the image is empty"));
+    report.invalid_reason = reason;
+    if (!report.valid()) {
+        const double none = std::numeric_limits<double>::quiet_NaN();
+        report.rmse = report.psnr = report.max_abs = report.p99 = none;
+    }
+}
+
 // `value(i)`: channel value i of the frame (RGBA, top row first) on [0, 1].
 template <typename Value>
 ErrorReport compare(std::size_t frame_values, Value value, const ReferenceImage& reference) {
@@ -39,39 +81,52 @@ ErrorReport compare(std::size_t frame_values, Value value, const ReferenceImage&
     std::vector<double> errors;
     errors.reserve(n * 3);
     double sum_sq = 0.0;
+    bool identical = true; // not sum_sq == 0, which tiny errors' squares underflow to
     for (std::size_t i = 0; i < n; ++i) {
+        double frame_max = 0.0, reference_max = 0.0;
+        bool finite = true;
         for (int c = 0; c < 3; ++c) {
             const double v = value(4 * i + static_cast<std::size_t>(c));
-            if (std::isnan(v))
-                report.nan_count += 1;
-            else if (std::isinf(v))
-                report.inf_count += 1;
+            const double r = reference.rgb[3 * i + static_cast<std::size_t>(c)];
+            report.nan_count += std::isnan(v);
+            report.inf_count += std::isinf(v);
+            report.reference_nan_count += std::isnan(r);
+            report.reference_inf_count += std::isinf(r);
+            finite = finite && std::isfinite(v) && std::isfinite(r);
             if (excluded[i])
                 continue;
-            const double e = std::isfinite(v)
-                                 ? std::abs(v - reference.rgb[3 * i + static_cast<std::size_t>(c)])
-                                 : 1.0;
+            // A non-finite value withdraws the figures (settle_validity); 1 keeps
+            // NaN out of nth_element, whose ordering it would break.
+            const double e = std::isfinite(v) && std::isfinite(r) ? std::abs(v - r) : 1.0;
+            identical = identical && e == 0.0;
             errors.push_back(e);
             sum_sq += e * e;
-            report.max_abs = std::max(report.max_abs, e);
+            report.max_abs = nan_max(report.max_abs, e);
+            frame_max = nan_max(frame_max, v);
+            reference_max = nan_max(reference_max, r);
         }
-        if (excluded[i])
+        if (excluded[i]) {
             report.excluded_pixels += 1;
-        else
-            report.compared_pixels += 1;
+            continue;
+        }
+        report.compared_pixels += 1;
+        if (finite && ((frame_max < kBlack && reference_max > kBlackMismatchLit) ||
+                       (reference_max < kBlack && frame_max > kBlackMismatchLit)))
+            report.black_mismatch_pixels += 1;
     }
-    if (errors.empty()) {
-        report.psnr = 100.0;
-        return report;
+    if (!errors.empty()) {
+        report.rmse = std::sqrt(sum_sq / double(errors.size()));
+        // 100 dB is kept for identical images: a tiny but nonzero error (which
+        // the formula would put above 100 dB) scores just below.
+        report.psnr = identical ? 100.0 : std::min(99.99, -20.0 * std::log10(report.rmse));
+        // Nearest rank: the smallest error that at least 99% of the errors do not exceed.
+        std::size_t rank = static_cast<std::size_t>(std::ceil(0.99 * double(errors.size())));
+        rank = std::clamp<std::size_t>(rank, 1, errors.size()) - 1;
+        std::nth_element(errors.begin(), errors.begin() + static_cast<std::ptrdiff_t>(rank),
+                         errors.end());
+        report.p99 = errors[rank];
     }
-    report.rmse = std::sqrt(sum_sq / double(errors.size()));
-    report.psnr = report.rmse > 0.0 ? std::min(100.0, 20.0 * std::log10(1.0 / report.rmse)) : 100.0;
-    // Nearest rank: the smallest error that at least 99% of the errors do not exceed.
-    std::size_t rank = static_cast<std::size_t>(std::ceil(0.99 * double(errors.size())));
-    rank = std::clamp<std::size_t>(rank, 1, errors.size()) - 1;
-    std::nth_element(errors.begin(), errors.begin() + static_cast<std::ptrdiff_t>(rank),
-                     errors.end());
-    report.p99 = errors[rank];
+    settle_validity(report);
     return report;
 }
 
@@ -139,6 +194,10 @@ std::vector<bool> silhouette_mask(const ReferenceImage& reference) {
     return mask;
 }
 
+bool within_bounds(const ErrorReport& report, double min_psnr) {
+    return report.valid() && report.black_mismatch_pixels == 0 && report.psnr >= min_psnr;
+}
+
 ErrorReport compare_with_reference(const std::vector<float>& rgba,
                                    const ReferenceImage& reference) {
     return compare(
@@ -149,6 +208,24 @@ ErrorReport compare_with_reference(const std::vector<std::uint8_t>& rgba,
                                    const ReferenceImage& reference) {
     return compare(
         rgba.size(), [&](std::size_t i) { return double(rgba[i]) / 255.0; }, reference);
+}
+
+ErrorReport compare_with_reference(const std::vector<std::uint8_t>& rgba,
+                                   const std::vector<float>& unclamped,
+                                   const ReferenceImage& reference) {
+    if (unclamped.size() != rgba.size())
+        throw std::invalid_argument("compare_with_reference: the float render has " +
+                                    std::to_string(unclamped.size()) + " values, the frame " +
+                                    std::to_string(rgba.size()));
+    ErrorReport report = compare_with_reference(rgba, reference);
+    for (std::size_t i = 0; i < unclamped.size(); ++i) {
+        if (i % 4 == 3)
+            continue; // alpha is not a colour
+        report.nan_count += std::isnan(unclamped[i]);
+        report.inf_count += std::isinf(unclamped[i]);
+    }
+    settle_validity(report);
+    return report;
 }
 
 std::vector<std::uint8_t> error_heat_map(const std::vector<float>& rgba,
@@ -171,9 +248,9 @@ std::vector<std::uint8_t> error_heat_map(const std::vector<float>& rgba,
         double e = 0.0;
         for (int c = 0; c < 3; ++c) {
             const double v = rgba[4 * i + static_cast<std::size_t>(c)];
-            e = std::max(e, std::isfinite(v)
-                                ? std::abs(v - reference.rgb[3 * i + static_cast<std::size_t>(c)])
-                                : 1.0);
+            const double r = reference.rgb[3 * i + static_cast<std::size_t>(c)];
+            // A NaN in either image shows as full error, never as none.
+            e = std::max(e, std::isfinite(v) && std::isfinite(r) ? std::abs(v - r) : 1.0);
         }
         // 0 black, 1/3 red, 2/3 yellow, 1 (full scale and beyond) white.
         const double s =

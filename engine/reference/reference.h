@@ -40,19 +40,54 @@ std::vector<std::uint8_t> to_rgba8(const ReferenceImage& image);
 
 // Error of a rendered frame (RGBA8 or float RGBA, top row first) against the
 // reference, on [0, 1] values per channel, over the pixels not excluded.
+//
+// A comparison is invalid, and has no error figures, when either image holds a
+// NaN or Inf colour value (in any pixel, excluded or not: a non-finite value is
+// a bug of whichever renderer produced it, never a small error) or when no pixel
+// was compared (an empty image, or every pixel a silhouette). An invalid report
+// names why in `invalid_reason` and holds NaN in rmse, psnr, max_abs and p99, so
+// that no comparison with a bound holds; gate on within_bounds(), not on psnr.
 struct ErrorReport {
     double rmse = 0.0;
-    double psnr = 0.0; // dB; capped at 100 for identical images
+    // dB: exactly 100 only when every compared value is equal (rmse exactly 0);
+    // any other image scores 20 log10(1 / rmse), capped at 99.99.
+    double psnr = 0.0;
     double max_abs = 0.0;
     double p99 = 0.0; // 99th percentile of the per-channel absolute error
     std::size_t compared_pixels = 0;
     // Silhouette pixels, where rasterization and ray casting may legitimately
     // see different surfaces; the only exclusion.
     std::size_t excluded_pixels = 0;
-    std::size_t nan_count = 0, inf_count = 0; // channel values of the frame
+    std::size_t nan_count = 0, inf_count = 0;                     // colour values of the frame
+    std::size_t reference_nan_count = 0, reference_inf_count = 0; // and of the reference
+    // Compared pixels black in one image (every channel below 0.5/255, 0 in 8
+    // bits) and lit in the other (a channel above kBlackMismatchLit): a missing
+    // or spurious light or surface, which no averaged figure may hide.
+    std::size_t black_mismatch_pixels = 0;
+    std::string invalid_reason; // empty when valid
+
+    bool valid() const { return invalid_reason.empty(); }
 };
+// Twice the most any tier legitimately lights a pixel the reference sees black:
+// past a light's reach, a 3D attenuation texture interpolates toward texels
+// still inside it, up to 13 levels of the light's power with a 16-side texture
+// (7 with 32, 4 with 64; 14 measured for a light of intensity 2 over a white
+// floor without ambient light). 8-bit rounding is half a level. A light bright
+// enough to cross it makes a halo that is a visible error.
+constexpr double kBlackMismatchLit = 32.0 / 255.0;
+
+// True only when the report is valid, has no black mismatch and reaches `min_psnr`.
+bool within_bounds(const ErrorReport& report, double min_psnr);
+
 ErrorReport compare_with_reference(const std::vector<float>& rgba, const ReferenceImage& reference);
 ErrorReport compare_with_reference(const std::vector<std::uint8_t>& rgba,
+                                   const ReferenceImage& reference);
+// An 8-bit frame cannot hold NaN or Inf: `unclamped` is a float render of the same
+// frame (RGBA, same size), where whatever the programs computed survives. Its
+// NaN and Inf go in nan_count and inf_count (and make the report invalid); the
+// figures are those of `rgba`, the frame as displayed.
+ErrorReport compare_with_reference(const std::vector<std::uint8_t>& rgba,
+                                   const std::vector<float>& unclamped,
                                    const ReferenceImage& reference);
 // Which pixels compare_with_reference leaves out (true = excluded).
 std::vector<bool> silhouette_mask(const ReferenceImage& reference);

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 namespace lanterne::app {
@@ -22,7 +23,8 @@ struct Row {
     std::unique_ptr<Renderer> comparable; // without mipmaps, as the reference samples
     std::vector<double> gpu_ms, wall_ms;
     std::vector<ErrorReport> errors;
-    FrameStats work; // counters of one frame (time 0)
+    std::vector<double> error_times; // scene time of each of `errors`
+    FrameStats work;                 // counters of one frame (time 0)
 
     std::string tier() const { return quality_name(settings.quality); }
     // The attenuation texture's side, or 0 when computed in the program.
@@ -33,21 +35,41 @@ struct Row {
         return attenuation_size() ? tier() + " " + std::to_string(attenuation_size()) : tier();
     }
     // Errors pooled over the compared frames: RMSE from the mean squared error,
-    // max and p99 as the worst frame's.
+    // max and p99 as the worst frame's, counts summed. Invalid when any frame's
+    // comparison is (its reason, with the frame's time), with no figures then.
     ErrorReport pooled() const {
         ErrorReport p;
         double squares = 0.0;
-        for (const ErrorReport& e : errors) {
+        bool identical = true;
+        for (std::size_t k = 0; k < errors.size(); ++k) {
+            const ErrorReport& e = errors[k];
+            if (!e.valid() && p.valid())
+                p.invalid_reason = "at t=" + format_time(error_times[k]) + ": " + e.invalid_reason;
             squares += e.rmse * e.rmse;
+            identical = identical && e.psnr == 100.0;
             p.max_abs = std::max(p.max_abs, e.max_abs);
             p.p99 = std::max(p.p99, e.p99);
+            p.compared_pixels += e.compared_pixels;
             p.excluded_pixels += e.excluded_pixels;
+            p.black_mismatch_pixels += e.black_mismatch_pixels;
             p.nan_count += e.nan_count;
             p.inf_count += e.inf_count;
+            p.reference_nan_count += e.reference_nan_count;
+            p.reference_inf_count += e.reference_inf_count;
+        }
+        if (!p.valid()) {
+            p.rmse = p.psnr = p.max_abs = p.p99 = std::numeric_limits<double>::quiet_NaN();
+            return p;
         }
         p.rmse = errors.empty() ? 0.0 : std::sqrt(squares / double(errors.size()));
-        p.psnr = p.rmse > 0.0 ? std::min(100.0, -20.0 * std::log10(p.rmse)) : 100.0;
+        // As compare_with_reference: 100 dB for identical images alone.
+        p.psnr = identical ? 100.0 : std::min(99.99, -20.0 * std::log10(p.rmse));
         return p;
+    }
+    static std::string format_time(double t) {
+        char s[32];
+        std::snprintf(s, sizeof s, "%.3f", t);
+        return s;
     }
 };
 
@@ -62,11 +84,12 @@ std::vector<bool> pareto_front(const std::vector<double>& time, const std::vecto
     return front;
 }
 
-std::string chart_svg(const std::vector<Row>& rows, const std::string& title) {
+// Rows with an invalid comparison have no error to plot and are left out.
+std::string chart_svg(const std::vector<const Row*>& rows, const std::string& title) {
     std::vector<double> time, error;
-    for (const Row& r : rows) {
-        time.push_back(median(r.wall_ms));
-        error.push_back(r.pooled().rmse);
+    for (const Row* r : rows) {
+        time.push_back(median(r->wall_ms));
+        error.push_back(r->pooled().rmse);
     }
     std::vector<bool> front = pareto_front(time, error);
     const double W = 720, H = 460, left = 80, right = 30, top = 50, bottom = 60;
@@ -127,7 +150,7 @@ std::string chart_svg(const std::vector<Row>& rows, const std::string& title) {
           << "\"/>\n"
           // Alternate labels above and below: settings of similar cost sit close.
           << "<text x=\"" << x(time[i]) + 8 << "\" y=\"" << y(error[i]) + (i % 2 ? 16 : -8) << "\">"
-          << rows[i].label() << "</text>\n";
+          << rows[i]->label() << "</text>\n";
     }
     s << "<text x=\"" << W - right << "\" y=\"" << top - 8
       << "\" text-anchor=\"end\" fill=\"#d33\">red: Pareto front (nothing both faster and "
@@ -266,6 +289,11 @@ int run_bench(const std::vector<std::string>& argv) {
     }
     ReferenceOptions options = reference_options(toggles);
     double reference_seconds = 0.0;
+    gl::RenderTarget floats;
+    if (error_frames > 0 && !floats.create(width, height, GL_RGBA32F, &error)) {
+        std::fprintf(stderr, "lanterne bench: %s\n", error.c_str());
+        return exit_missing_gl;
+    }
     for (int k = 0; k < error_frames; ++k) {
         double time = 10.0 * (k + 0.5) / error_frames;
         FrameView view = view_at(scene.camera, time, width, height);
@@ -274,7 +302,12 @@ int run_bench(const std::vector<std::string>& argv) {
         reference_seconds += reference.seconds;
         for (Row& row : rows) {
             render_timed(*row.comparable, target, view, toggles, timer);
-            row.errors.push_back(compare_with_reference(target.read_rgba8(), reference));
+            std::vector<std::uint8_t> pixels = target.read_rgba8();
+            // As capture: NaN and Inf only survive in a float render of the frame.
+            floats.bind();
+            row.comparable->render(view, toggles);
+            row.errors.push_back(compare_with_reference(pixels, floats.read_rgba32f(), reference));
+            row.error_times.push_back(time);
         }
     }
 
@@ -285,37 +318,64 @@ int run_bench(const std::vector<std::string>& argv) {
     std::printf("%-9s %11s %9s %9s %9s %8s %8s %8s\n", "tier", "attenuation", "gpu ms", "wall ms",
                 "rmse", "psnr dB", "max", "p99");
     nlohmann::json json_rows = nlohmann::json::array();
+    bool all_valid = true;
+    std::vector<std::string> mismatches;
     for (const Row& row : rows) {
         ErrorReport e = row.pooled();
         std::string size =
             row.attenuation_size() ? std::to_string(row.attenuation_size()) : "analytic";
-        // No error figure without frames compared (--error-frames 0): null, not 0.
+        // No error figure without frames compared (--error-frames 0), nor for an
+        // invalid comparison: null, not a number that reads as a score.
+        const bool measured_ok = !row.errors.empty() && e.valid();
         auto measured = [&](double v) {
-            return row.errors.empty() ? nlohmann::json(nullptr) : nlohmann::json(v);
+            return measured_ok ? nlohmann::json(v) : nlohmann::json(nullptr);
         };
-        if (row.errors.empty())
-            std::printf("%-9s %11s %9.2f %9.2f %9s %8s %8s %8s\n", row.tier().c_str(), size.c_str(),
-                        median(row.gpu_ms), median(row.wall_ms), "-", "-", "-", "-");
-        else
+        if (measured_ok)
             std::printf("%-9s %11s %9.2f %9.2f %9.5f %8.2f %8.4f %8.4f\n", row.tier().c_str(),
                         size.c_str(), median(row.gpu_ms), median(row.wall_ms), e.rmse, e.psnr,
                         e.max_abs, e.p99);
+        else
+            std::printf("%-9s %11s %9.2f %9.2f %9s %8s %8s %8s\n", row.tier().c_str(), size.c_str(),
+                        median(row.gpu_ms), median(row.wall_ms), "-", "-", "-",
+                        row.errors.empty() ? "-" : "invalid");
+        if (!row.errors.empty() && !e.valid()) {
+            std::fprintf(stderr, "lanterne bench: %s: invalid comparison with the reference %s\n",
+                         row.label().c_str(), e.invalid_reason.c_str());
+            all_valid = false;
+        }
+        if (e.black_mismatch_pixels)
+            mismatches.push_back(row.label() + ": " + std::to_string(e.black_mismatch_pixels));
         json_rows.push_back(
             {{"tier", row.tier()},
              {"attenuation_size", row.attenuation_size() ? nlohmann::json(row.attenuation_size())
                                                          : nlohmann::json(nullptr)},
              {"gpu_ms", median(row.gpu_ms)},
              {"wall_ms", median(row.wall_ms)},
+             {"valid", row.errors.empty() ? nlohmann::json(nullptr) : nlohmann::json(e.valid())},
+             {"invalid_reason",
+              e.valid() ? nlohmann::json(nullptr) : nlohmann::json(e.invalid_reason)},
              {"rmse", measured(e.rmse)},
              {"psnr", measured(e.psnr)},
              {"max_abs", measured(e.max_abs)},
              {"p99", measured(e.p99)},
              {"excluded_pixels", e.excluded_pixels},
+             {"black_mismatch_pixels", row.errors.empty()
+                                           ? nlohmann::json(nullptr)
+                                           : nlohmann::json(e.black_mismatch_pixels)},
              {"passes", row.work.passes},
              {"draws", row.work.draws},
              {"triangles", row.work.triangles},
              {"fragments_shaded", row.work.fragments_shaded},
              {"fragments_useful", row.work.fragments_useful}});
+    }
+    if (error_frames > 0) {
+        // Summed over the compared frames: a pixel that no averaged figure may hide.
+        std::string line = "no compared pixel is black in one image and lit in the other";
+        for (std::size_t i = 0; i < mismatches.size(); ++i)
+            line = (i ? line + ", "
+                      : "pixels black in one image and lit in the other, so out of any bound: ") +
+                   mismatches[i];
+        std::printf("\nblack     %s\n", line.c_str());
     }
     const FrameStats& work = rows.front().work;
     std::printf(
@@ -349,13 +409,21 @@ int run_bench(const std::vector<std::string>& argv) {
     if (args->has("--chart")) {
         std::string title = "Error against time: " + scene.file + ", " + std::to_string(width) +
                             "x" + std::to_string(height) + ", " + gl::renderer_string();
-        if (!write_text_atomic(args->value("--chart", ""), chart_svg(rows, title))) {
+        std::vector<const Row*> plotted;
+        for (const Row& row : rows)
+            if (row.pooled().valid())
+                plotted.push_back(&row);
+        if (plotted.empty()) {
+            std::fprintf(stderr, "lanterne bench: no chart: no row has a valid comparison\n");
+            return exit_failure;
+        }
+        if (!write_text_atomic(args->value("--chart", ""), chart_svg(plotted, title))) {
             std::fprintf(stderr, "lanterne bench: cannot write %s\n",
                          args->value("--chart", "").c_str());
             return exit_failure;
         }
     }
-    return exit_ok;
+    return all_valid ? exit_ok : exit_failure;
 }
 
 } // namespace lanterne::app

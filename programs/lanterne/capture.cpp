@@ -47,17 +47,27 @@ int run_check(const std::vector<std::string>& argv) {
 
 namespace {
 
+std::string black_mismatch_rule() {
+    char rule[160];
+    std::snprintf(rule, sizeof rule,
+                  "compared pixels black (every channel below 0.5/255) in one image and lit (a "
+                  "channel above %.0f/255) in the other",
+                  kBlackMismatchLit * 255.0);
+    return rule;
+}
+
 // Adds the frame's error against the reference to `entry` and writes its heat map.
+// `*valid` is cleared when the comparison is invalid (a NaN or Inf in either
+// image, no pixel compared): capture then fails once everything is written.
 int compare_frame(const Scene& scene, Renderer& renderer, const FrameView& view,
                   const RenderToggles& toggles, const std::vector<std::uint8_t>& pixels,
-                  const fs::path& heat_map_path, nlohmann::json& entry) {
+                  const fs::path& heat_map_path, nlohmann::json& entry, bool* valid) {
     ReferenceOptions options = reference_options(toggles);
     ReferenceImage reference =
         render_reference(scene, view.camera, view.time, view.width, view.height, options);
-    ErrorReport e = compare_with_reference(pixels, reference);
 
-    // An 8-bit framebuffer cannot hold NaN or Inf: count them on a float render of
-    // the same frame, where whatever the programs computed survives.
+    // An 8-bit framebuffer cannot hold NaN or Inf: they are counted on a float
+    // render of the same frame, where whatever the programs computed survives.
     gl::RenderTarget floats;
     std::string error;
     if (!floats.create(view.width, view.height, GL_RGBA32F, &error)) {
@@ -67,35 +77,52 @@ int compare_frame(const Scene& scene, Renderer& renderer, const FrameView& view,
     floats.bind();
     renderer.render(view, toggles);
     std::vector<float> unclamped = floats.read_rgba32f();
-    std::size_t nan_count = 0, inf_count = 0;
-    for (std::size_t i = 0; i < unclamped.size(); ++i) {
-        if (i % 4 == 3)
-            continue;
-        nan_count += std::isnan(unclamped[i]);
-        inf_count += std::isinf(unclamped[i]);
-    }
+    ErrorReport e = compare_with_reference(pixels, unclamped, reference);
+
+    // The heat map is of the float render, so that a NaN shows as full error
+    // where the 8-bit frame would have hidden it.
     std::vector<float> frame(pixels.size());
     for (std::size_t i = 0; i < pixels.size(); ++i)
-        frame[i] = pixels[i] / 255.0f;
+        frame[i] = std::isfinite(unclamped[i]) ? pixels[i] / 255.0f : unclamped[i];
     std::vector<std::uint8_t> heat = error_heat_map(frame, reference);
     if (!write_png_atomic(heat_map_path.string(), view.width, view.height, 4, heat.data(),
                           &error)) {
         std::fprintf(stderr, "lanterne capture: %s\n", error.c_str());
         return exit_failure;
     }
-    std::printf("    error: rmse %.5f  psnr %.2f dB  max %.4f  p99 %.4f  (%zu silhouette pixels "
-                "excluded; reference %.2f s)\n",
-                e.rmse, e.psnr, e.max_abs, e.p99, e.excluded_pixels, reference.seconds);
-    entry["error"] = {{"rmse", e.rmse},
-                      {"psnr", e.psnr},
-                      {"max_abs", e.max_abs},
-                      {"p99", e.p99},
-                      {"excluded_pixels", e.excluded_pixels},
-                      {"excluded_reason",
-                       "silhouette edges, where rasterization and ray casting may legitimately "
-                       "see different surfaces (from the reference's object ids and depths)"}};
-    entry["nan_count"] = nan_count;
-    entry["inf_count"] = inf_count;
+    if (e.valid())
+        std::printf("    error: rmse %.5f  psnr %.2f dB  max %.4f  p99 %.4f  %zu black "
+                    "mismatches  (%zu silhouette pixels excluded; reference %.2f s)\n",
+                    e.rmse, e.psnr, e.max_abs, e.p99, e.black_mismatch_pixels, e.excluded_pixels,
+                    reference.seconds);
+    else {
+        std::printf("    error: invalid comparison: %s\n", e.invalid_reason.c_str());
+        std::fprintf(stderr,
+                     "lanterne capture: %s (t=%.3f): invalid comparison with the "
+                     "reference: %s\n",
+                     entry.value("name", "").c_str(), view.time, e.invalid_reason.c_str());
+        *valid = false;
+    }
+    // No figure for an invalid comparison: null, not a number that reads as a score.
+    auto figure = [&](double v) { return e.valid() ? nlohmann::json(v) : nlohmann::json(nullptr); };
+    entry["error"] = {
+        {"valid", e.valid()},
+        {"invalid_reason", e.valid() ? nlohmann::json(nullptr) : nlohmann::json(e.invalid_reason)},
+        {"rmse", figure(e.rmse)},
+        {"psnr", figure(e.psnr)},
+        {"max_abs", figure(e.max_abs)},
+        {"p99", figure(e.p99)},
+        {"compared_pixels", e.compared_pixels},
+        {"excluded_pixels", e.excluded_pixels},
+        {"excluded_reason",
+         "silhouette edges, where rasterization and ray casting may legitimately "
+         "see different surfaces (from the reference's object ids and depths)"},
+        {"black_mismatch_pixels", e.black_mismatch_pixels},
+        {"black_mismatch_rule", black_mismatch_rule()}};
+    entry["nan_count"] = e.nan_count;
+    entry["inf_count"] = e.inf_count;
+    entry["reference_nan_count"] = e.reference_nan_count;
+    entry["reference_inf_count"] = e.reference_inf_count;
     entry["reference_seconds"] = reference.seconds;
     entry["heat_map"] = heat_map_path.string();
     return exit_ok;
@@ -127,7 +154,9 @@ int run_capture(const std::vector<std::string>& argv) {
          {"--reference", false, false,
           "compare each frame with the CPU reference: error figures in the report and a\n"
           "                          heat map NAME_error.png (textures sampled without mipmaps, as "
-          "the reference does)"},
+          "the reference does);\n"
+          "                          exits 1 when a comparison is invalid (NaN or Inf in either "
+          "image)"},
          disable_option()}};
     int status = exit_ok;
     std::optional<Args> args = parse_args(spec, argv, &status);
@@ -224,6 +253,7 @@ int run_capture(const std::vector<std::string>& argv) {
                                     "the error measures the lighting and not filtering"
                                   : "trilinear with mipmaps"},
         {"frames", nlohmann::json::array()}};
+    bool comparisons_valid = true;
     for (const CaptureFrame& frame : script.frames) {
         const Camera& camera = frame.has_camera ? frame.camera : scene.camera;
         FrameView view = view_at(camera, frame.time, script.width, script.height);
@@ -267,8 +297,9 @@ int run_capture(const std::vector<std::string>& argv) {
                                 {"fragments_useful", work.fragments_useful},
                                 {"lights", lights}};
         if (with_reference) {
-            if (int status = compare_frame(scene, *renderer, view, toggles, pixels,
-                                           out_dir / (frame.name + "_error.png"), entry);
+            if (int status =
+                    compare_frame(scene, *renderer, view, toggles, pixels,
+                                  out_dir / (frame.name + "_error.png"), entry, &comparisons_valid);
                 status != exit_ok)
                 return status;
         }
@@ -300,6 +331,11 @@ int run_capture(const std::vector<std::string>& argv) {
                          ec.message().c_str());
             return exit_failure;
         }
+    }
+    if (!comparisons_valid) {
+        std::fprintf(stderr, "lanterne capture: a comparison with the reference is invalid (see "
+                             "above): no error figure for it\n");
+        return exit_failure;
     }
     return exit_ok;
 }

@@ -98,6 +98,20 @@ int run_reference(const std::vector<std::string>& argv) {
                 image.seconds, image.threads_used, image.threads_used == 1 ? "" : "s");
     if (args->has("--pfm"))
         std::printf("%s\n", args->value("--pfm", "").c_str());
+    // The PNG shows a NaN as black: a reference that is not a number anywhere is
+    // no answer, and says so rather than pass for a dark pixel.
+    std::size_t nan_count = 0, inf_count = 0;
+    for (double v : image.rgb) {
+        nan_count += std::isnan(v);
+        inf_count += std::isinf(v);
+    }
+    if (nan_count + inf_count) {
+        std::fprintf(stderr,
+                     "lanterne reference: the image has %zu NaN and %zu Inf colour values (written "
+                     "black in the PNG): an error of the reference or the scene\n",
+                     nan_count, inf_count);
+        return exit_failure;
+    }
     return exit_ok;
 }
 
