@@ -29,17 +29,34 @@ double period_fraction(double t, double period) {
 
 } // namespace
 
-glm::dvec3 orbit_position(const Orbit& orbit, double time) {
-    glm::dvec3 a = orbit.axis;
-    double len = glm::length(a);
-    a = (std::isfinite(len) && len > 0.0) ? a / len : glm::dvec3(0.0, 1.0, 0.0);
+bool normalize_direction(const glm::dvec3& v, glm::dvec3& unit) {
+    if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
+        return false;
+    // Dividing by the largest component first brings it to 1, so the length squared
+    // lies in [1, 3] whatever the scale of v.
+    const double largest = std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+    if (!(largest > 0.0))
+        return false;
+    unit = glm::normalize(v / largest);
+    return true;
+}
 
+bool orbit_basis(const glm::dvec3& axis, glm::dvec3& a, glm::dvec3& u, glm::dvec3& v) {
+    const bool ok = normalize_direction(axis, a);
+    if (!ok)
+        a = glm::dvec3(0.0, 1.0, 0.0);
     // Reference direction for angle 0: +X projected onto the orbit plane, or +Z when
-    // the axis is within ~25 degrees of X (|cos| > 0.9).
-    glm::dvec3 ref = std::abs(a.x) > 0.9 ? glm::dvec3(0.0, 0.0, 1.0) : glm::dvec3(1.0, 0.0, 0.0);
-    glm::dvec3 u = glm::normalize(ref - a * glm::dot(ref, a));
-    glm::dvec3 v = glm::cross(a, u); // right-handed: u -> v turns positively about a
+    // the axis is within ~25 degrees of X (|cos| > 0.9), where +X would project short.
+    const glm::dvec3 ref =
+        std::abs(a.x) > 0.9 ? glm::dvec3(0.0, 0.0, 1.0) : glm::dvec3(1.0, 0.0, 0.0);
+    u = glm::normalize(ref - a * glm::dot(ref, a));
+    v = glm::cross(a, u); // right-handed: u -> v turns positively about a
+    return ok;
+}
 
+glm::dvec3 orbit_position(const Orbit& orbit, double time) {
+    glm::dvec3 a, u, v;
+    orbit_basis(orbit.axis, a, u, v);
     double theta = kTwoPi * period_fraction(time, orbit.period_s) + radians(orbit.phase_deg);
     return orbit.center + orbit.radius * (std::cos(theta) * u + std::sin(theta) * v);
 }
@@ -121,15 +138,27 @@ glm::dvec3 path_value(const Path& path, double time) {
     std::size_t i = static_cast<std::size_t>(it - keys.begin());
     i = std::clamp<std::size_t>(i == 0 ? 0 : i - 1, 0, n - 2);
 
+    const double h = keys[i + 1].time - keys[i].time;
+    if (!(h > 0.0))
+        return keys[i].value;
+    return path_segment_value(path, i, (t - keys[i].time) / h);
+}
+
+glm::dvec3 path_segment_value(const Path& path, std::size_t i, double s) {
+    const std::vector<PathKey>& keys = path.keys;
+    if (keys.empty())
+        return glm::dvec3(0.0);
+    if (i + 1 >= keys.size())
+        return keys.back().value;
     const PathKey& k0 = keys[i];
     const PathKey& k1 = keys[i + 1];
     if (path.interpolation == Interpolation::Step)
         return k0.value;
 
     const double h = k1.time - k0.time;
-    if (!(h > 0.0))
+    if (!(h > 0.0) || std::isnan(s))
         return k0.value;
-    const double s = std::clamp((t - k0.time) / h, 0.0, 1.0);
+    s = std::clamp(s, 0.0, 1.0);
 
     if (path.interpolation == Interpolation::Linear)
         return k0.value + (k1.value - k0.value) * s;

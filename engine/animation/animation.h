@@ -4,6 +4,7 @@
 
 #include <glm/glm.hpp>
 
+#include <cstddef>
 #include <optional>
 #include <vector>
 
@@ -49,8 +50,22 @@ struct Motion {
     std::optional<Path> path;
 };
 
+// `unit` = v / |v|, computed without squaring v's components, so that any non-zero
+// finite vector has a direction (|v|^2 underflows to 0 for [1e-200, 0, 0] and
+// overflows for [1e200, 0, 0]). False, and `unit` unchanged, when v is zero or not
+// finite.
+bool normalize_direction(const glm::dvec3& v, glm::dvec3& unit);
+
+// The frame of an orbit about `axis` (see Orbit): `a` the unit axis, `u` the direction
+// at angle 0, v = a x u. False when the axis has no direction (zero or not finite);
+// the frame is then the one of +Y, which the parser never lets through.
+bool orbit_basis(const glm::dvec3& axis, glm::dvec3& a, glm::dvec3& u, glm::dvec3& v);
+
 glm::dvec3 orbit_position(const Orbit& orbit, double time);
 glm::dvec3 path_value(const Path& path, double time);
+// Segment `i` (from keys[i] to keys[i + 1], i + 1 < keys.size()) of the path at
+// s in [0, 1] of it; path_value is this at the segment and fraction its time falls in.
+glm::dvec3 path_segment_value(const Path& path, std::size_t i, double s);
 double pulse_factor(const Pulse& pulse, double time);
 // `rest` when nothing moves it, else the orbit or path position.
 glm::dvec3 motion_position(const Motion& motion, const glm::dvec3& rest, double time);

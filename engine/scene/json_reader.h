@@ -311,8 +311,57 @@ inline bool read_json_file(const std::string& path, const std::string& what, Jso
     return true;
 }
 
+// Limits on what a scene may ask of the GPU. The light passes compute in single
+// precision (largest float 3.4e38, smallest normal float 1.18e-38), and the fragment
+// programs square lengths (attenuation (d/r)^2, normalization) and multiply a light's
+// power by factors of at most 2 before a float accumulation of up to a million passes.
+// A value past these limits would give inf, NaN or a silent 0 on the GPU while the
+// double-precision reference still gives an answer, so it is refused at load instead.
+//
+// Lengths and coordinates: (1e18)^2 = 1e36 stays below FLT_MAX, with room for the sums
+// and the derived values (an orbit's default radius) a few times larger.
+inline constexpr double kMaxCoordinate = 1e18;
+// Positive lengths (a light's radius, the near plane): (1e-18)^2 = 1e-36 stays above
+// FLT_MIN, so squares and reciprocals stay normal floats.
+inline constexpr double kMinLength = 1e-18;
+// Color x intensity x the pulse's peak: 1e30 times factors of at most 2, summed over a
+// million lights, stays below FLT_MAX.
+inline constexpr double kMaxLightPower = 1e30;
+// The perspective scale 1/tan(fov_y/2), so the projected coordinates stay finite.
+inline constexpr double kMaxProjectionScale = 1e18;
+// A camera closer to its target than this, at rest or at any time of its motion,
+// relative to the magnitudes involved (max(|target|, the largest distance from the
+// origin the camera reaches)), has no view direction: lookAt normalizes
+// target - position, which is then rounding noise or 0.
+inline constexpr double kMinViewDistance = 1e-9;
+
 // What a number must be.
 enum class Check { Any, Positive, NonNegative, NonZero };
+
+// Magnitude limits a number must meet besides its sign (`Check`, which alone judges a
+// zero). `*_why` says what the limit protects, for the message.
+struct Bounds {
+    double min = 0.0;     // the smallest magnitude of a non-zero value
+    double max = DBL_MAX; // the largest magnitude
+    const char* min_why = "";
+    const char* max_why = "";
+};
+
+// Bounds of the values the GPU squares: positions, targets, centers, path keys.
+inline constexpr Bounds kCoordinate{0.0, kMaxCoordinate, "",
+                                    "so that its square stays finite in single precision"};
+// Bounds of positive lengths and of scale factors.
+inline constexpr Bounds kLength{kMinLength, kMaxCoordinate,
+                                "so that its square stays a normal single-precision number",
+                                "so that its square stays finite in single precision"};
+// Bounds of parallax_scale and parallax_bias: (height * scale + bias) * V.xy stays finite.
+inline constexpr Bounds kParallax{0.0, kMaxCoordinate, "",
+                                  "so that the parallax offset stays finite in single precision"};
+// Bounds of a value the GPU uses as given, where 0 is invalid: a subnormal float is
+// flushed to 0 by many GPUs (and 1e-50 becomes 0 as a float).
+inline constexpr Bounds kNormalFloat{
+    FLT_MIN, FLT_MAX, "the smallest normal single-precision number; smaller becomes 0 on the GPU",
+    "the largest single-precision number"};
 
 inline const char* requirement(Check check) {
     switch (check) {
@@ -401,30 +450,17 @@ class Reader {
         return member;
     }
 
-    // A number. `float_range`: must also fit a float.
+    // A number meeting `check` and `bounds`.
     bool number(const Json& value, const std::string& pointer, double& out,
-                Check check = Check::Any, bool float_range = false) {
-        if (!value.is_number()) {
-            wrong(pointer, requirement(check), value);
-            return false;
-        }
-        double v = value.get<double>();
-        if (!passes(v, check)) {
-            wrong(pointer, requirement(check), value);
-            return false;
-        }
-        if (float_range && std::fabs(v) > static_cast<double>(FLT_MAX)) {
-            wrong(pointer, "must be a number within single-precision range", value);
-            return false;
-        }
-        out = v;
-        return true;
+                Check check = Check::Any, const Bounds& bounds = {}) {
+        return number_(value, pointer, out, check, bounds, false);
     }
 
-    bool number(const Json& value, const std::string& pointer, float& out,
-                Check check = Check::Any) {
+    // A number that must also fit a float.
+    bool number(const Json& value, const std::string& pointer, float& out, Check check = Check::Any,
+                const Bounds& bounds = {}) {
         double v = 0.0;
-        if (!number(value, pointer, v, check, true))
+        if (!number_(value, pointer, v, check, bounds, true))
             return false;
         out = static_cast<float>(v);
         return true;
@@ -433,7 +469,7 @@ class Reader {
     // An array of N numbers; a component failing `check` is an error at its own pointer.
     template <int N, typename T>
     bool vector(const Json& value, const std::string& pointer, glm::vec<N, T, glm::defaultp>& out,
-                Check check = Check::Any) {
+                Check check = Check::Any, const Bounds& bounds = {}) {
         if (!is_number_array(value, N)) {
             wrong(pointer, "must be an array of " + std::to_string(N) + " numbers", value);
             return false;
@@ -443,7 +479,7 @@ class Reader {
         for (int i = 0; i < N; ++i) {
             T component{};
             if (number(value[static_cast<std::size_t>(i)],
-                       child(pointer, static_cast<std::size_t>(i)), component, check))
+                       child(pointer, static_cast<std::size_t>(i)), component, check, bounds))
                 result[i] = component;
             else
                 ok = false;
@@ -456,10 +492,11 @@ class Reader {
     // A number v meaning [v, v, ...] or an array of N numbers.
     template <int N, typename T>
     bool number_or_vector(const Json& value, const std::string& pointer,
-                          glm::vec<N, T, glm::defaultp>& out, Check check = Check::Any) {
+                          glm::vec<N, T, glm::defaultp>& out, Check check = Check::Any,
+                          const Bounds& bounds = {}) {
         if (value.is_number()) {
             T v{};
-            if (!number(value, pointer, v, check))
+            if (!number(value, pointer, v, check, bounds))
                 return false;
             out = glm::vec<N, T, glm::defaultp>(v);
             return true;
@@ -471,7 +508,7 @@ class Reader {
                   value);
             return false;
         }
-        return vector(value, pointer, out, check);
+        return vector(value, pointer, out, check, bounds);
     }
 
     bool string(const Json& value, const std::string& pointer, std::string& out,
@@ -535,13 +572,57 @@ class Reader {
     }
 
   private:
+    static std::string because(const char* why) {
+        return why && *why ? std::string(" (") + why + ")" : std::string();
+    }
+
+    bool number_(const Json& value, const std::string& pointer, double& out, Check check,
+                 const Bounds& bounds, bool float_range) {
+        if (!value.is_number()) {
+            wrong(pointer, requirement(check), value);
+            return false;
+        }
+        double v = value.get<double>();
+        if (!passes(v, check)) {
+            wrong(pointer, requirement(check), value);
+            return false;
+        }
+        double magnitude = std::fabs(v);
+        if (float_range && magnitude > static_cast<double>(FLT_MAX)) {
+            wrong(pointer, "must be a number within single-precision range", value);
+            return false;
+        }
+        // A value that cannot be negative reads better as "at most" than as a magnitude.
+        const bool signed_value = check == Check::Any || check == Check::NonZero;
+        if (magnitude > bounds.max) {
+            wrong(pointer,
+                  std::string(signed_value ? "must have a magnitude of at most "
+                                           : "must be at most ") +
+                      format_number(bounds.max) + because(bounds.max_why),
+                  value);
+            return false;
+        }
+        if (v != 0.0 && magnitude < bounds.min) {
+            std::string what = signed_value ? "have a magnitude of at least " : "be at least ";
+            if (check == Check::Any || check == Check::NonNegative)
+                what = "be 0 or " + what;
+            wrong(pointer, "must " + what + format_number(bounds.min) + because(bounds.min_why),
+                  value);
+            return false;
+        }
+        out = v;
+        return true;
+    }
+
     std::string file_;
     Diagnostics& diag_;
     std::size_t errors_ = 0;
 };
 
 // The view keys shared by a scene camera and a capture frame's camera: position,
-// target, up, fov_y_deg, near, far (the caller checks the object's key set).
-void camera_view(Reader& r, const Json& value, const std::string& pointer, Camera& camera);
+// target, up, fov_y_deg, near, far (the caller checks the object's key set). Returns
+// whether `position` and `target` hold valid values (read, or left at their defaults),
+// so that checks which depend on them may run.
+bool camera_view(Reader& r, const Json& value, const std::string& pointer, Camera& camera);
 
 } // namespace lanterne::json_reader

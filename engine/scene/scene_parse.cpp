@@ -9,11 +9,15 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <set>
 #include <tuple>
+#include <utility>
 
 namespace lanterne {
 
@@ -27,15 +31,47 @@ namespace fs = std::filesystem;
 
 namespace json_reader {
 
-void camera_view(Reader& r, const Json& value, const std::string& pointer, Camera& camera) {
+namespace {
+
+// A number for a message about a computed value: 9 significant digits, so a time
+// computed as 2.0000000000000004 reads "2".
+std::string short_number(double value) {
+    if (!std::isfinite(value))
+        return format_number(value);
+    char text[32];
+    std::snprintf(text, sizeof text, "%.9g", value);
+    return text;
+}
+
+// |v| without underflow: the length of [1e-200, 0, 0] is 1e-200, not 0.
+double magnitude(const glm::dvec3& v) {
+    const double largest = std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)});
+    if (!(largest > 0.0) || !std::isfinite(largest))
+        return largest;
+    return largest * glm::length(v / largest);
+}
+
+// Whether `value` as a float is finite, non-zero and not subnormal.
+bool normal_float(double value) {
+    const float f = static_cast<float>(value);
+    return std::isfinite(f) && std::fabs(f) >= FLT_MIN;
+}
+
+} // namespace
+
+bool camera_view(Reader& r, const Json& value, const std::string& pointer, Camera& camera) {
+    bool placed = true;
     if (const Json* v = Reader::find(value, "position"))
-        r.vector(*v, child(pointer, "position"), camera.position);
+        placed =
+            r.vector(*v, child(pointer, "position"), camera.position, Check::Any, kCoordinate) &&
+            placed;
     if (const Json* v = Reader::find(value, "target"))
-        r.vector(*v, child(pointer, "target"), camera.target);
+        placed = r.vector(*v, child(pointer, "target"), camera.target, Check::Any, kCoordinate) &&
+                 placed;
     if (const Json* v = Reader::find(value, "up")) {
-        glm::dvec3 up = camera.up;
+        glm::dvec3 up = camera.up, unit;
         if (r.vector(*v, child(pointer, "up"), up)) {
-            if (up == glm::dvec3(0.0))
+            if (!normalize_direction(up, unit))
                 r.wrong(child(pointer, "up"), "must be a non-zero vector", *v);
             else
                 camera.up = up;
@@ -43,39 +79,85 @@ void camera_view(Reader& r, const Json& value, const std::string& pointer, Camer
     }
     if (const Json* v = Reader::find(value, "fov_y_deg")) {
         double fov = v->is_number() ? v->get<double>() : std::nan("");
-        if (fov > 0.0 && fov < 180.0)
-            camera.fov_y_deg = fov;
-        else
+        if (!(fov > 0.0 && fov < 180.0)) {
             r.wrong(child(pointer, "fov_y_deg"), "must be a number in (0, 180)", *v);
+        } else {
+            // The projection's scale; near 180 degrees it stays above 2e-16, so only a
+            // tiny field of view can push it out of single precision.
+            const double scale = 1.0 / std::tan(glm::radians(fov) * 0.5);
+            if (!(scale < kMaxProjectionScale)) {
+                const double least = glm::degrees(2.0 * std::atan(1.0 / kMaxProjectionScale));
+                char hint[32];
+                std::snprintf(hint, sizeof hint, "%.2g", least * 1.01);
+                r.error(child(pointer, "fov_y_deg"),
+                        "is too small: the projection scale 1/tan(fov_y_deg / 2) = " +
+                            short_number(scale) + " must be below " +
+                            format_number(kMaxProjectionScale) +
+                            " to fit single precision; use at least " + hint + " degrees, got " +
+                            describe(*v));
+            } else {
+                camera.fov_y_deg = fov;
+            }
+        }
     }
-    bool near_ok = true;
+    bool near_ok = true, far_ok = true;
     if (const Json* v = Reader::find(value, "near"))
-        near_ok = r.number(*v, child(pointer, "near"), camera.near, Check::Positive);
-    if (const Json* v = Reader::find(value, "far")) {
+        near_ok = r.number(*v, child(pointer, "near"), camera.near, Check::Positive, kLength);
+    const Json* far_json = Reader::find(value, "far");
+    if (far_json) {
         double far = camera.far;
-        if (r.number(*v, child(pointer, "far"), far)) {
-            if (near_ok && !(far > camera.near))
+        far_ok = r.number(*far_json, child(pointer, "far"), far, Check::Any, kCoordinate);
+        if (far_ok) {
+            if (near_ok && !(far > camera.near)) {
                 r.wrong(child(pointer, "far"),
-                        "must be greater than near (" + json_reader::format_number(camera.near) +
-                            ")",
-                        *v);
-            else
+                        "must be greater than near (" + format_number(camera.near) + ")",
+                        *far_json);
+                far_ok = false;
+            } else {
                 camera.far = far;
+            }
         }
     } else if (near_ok && !(camera.far > camera.near)) {
-        r.error(child(pointer, "near"), "must be less than far (" +
-                                            json_reader::format_number(camera.far) + "), got " +
-                                            json_reader::format_number(camera.near));
+        r.error(child(pointer, "near"), "must be less than far (" + format_number(camera.far) +
+                                            "), got " + format_number(camera.near));
+        near_ok = false;
     }
+    if (near_ok && far_ok) {
+        // The depth terms of the projection matrix. Within kLength they always fit;
+        // this states the requirement where the projection is built from them.
+        const double depth = camera.near - camera.far;
+        const double a = (camera.far + camera.near) / depth;
+        const double b = 2.0 * camera.far * camera.near / depth;
+        if (!normal_float(a) || !normal_float(b)) {
+            std::string message = "with near " + format_number(camera.near) + " and far " +
+                                  format_number(camera.far) + ", the projection's depth terms ";
+            message += "(far + near) / (near - far) = " + short_number(a);
+            message += " and 2 * far * near / (near - far) = " + short_number(b);
+            message += " must be non-zero normal single-precision numbers";
+            r.error(child(pointer, far_json ? "far" : "near"), message);
+        }
+    }
+
+    const glm::dvec3 offset = camera.target - camera.position;
+    glm::dvec3 forward;
+    const double distance = magnitude(offset);
+    const double limit =
+        kMinViewDistance * std::max(magnitude(camera.position), magnitude(camera.target));
     if (camera.position == camera.target) {
         r.error(pointer, "position and target must differ");
+    } else if (!normalize_direction(offset, forward) || !(distance > limit)) {
+        r.error(pointer, "position and target are only " + short_number(distance) +
+                             " apart, too close for a view direction; they must be more than " +
+                             short_number(limit) + " apart");
     } else {
-        glm::dvec3 forward = glm::normalize(camera.target - camera.position);
-        if (glm::length(glm::cross(forward, glm::normalize(camera.up))) < 1e-6)
+        glm::dvec3 up;
+        normalize_direction(camera.up, up);
+        if (glm::length(glm::cross(forward, up)) < 1e-6)
             r.error(child(pointer, "up"),
                     "must not point along the view direction (position to target); for a camera "
                     "looking straight down, give \"up\": [0, 0, -1]");
     }
+    return placed;
 }
 
 } // namespace json_reader
@@ -84,14 +166,126 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// The reference frame of an orbit, as animation.h defines it: `u` is +X projected on
-// the orbit plane (+Z when the axis is within ~25 degrees of X), v = axis x u.
-void orbit_basis(const glm::dvec3& axis, glm::dvec3& a, glm::dvec3& u, glm::dvec3& v) {
-    a = glm::normalize(axis);
-    glm::dvec3 reference =
-        std::fabs(a.x) > 0.9 ? glm::dvec3(0.0, 0.0, 1.0) : glm::dvec3(1.0, 0.0, 0.0);
-    u = glm::normalize(reference - a * glm::dot(reference, a));
-    v = glm::cross(a, u);
+using json_reader::kCoordinate;
+using json_reader::kLength;
+using json_reader::kMaxLightPower;
+using json_reader::kMinViewDistance;
+using json_reader::magnitude;
+using json_reader::short_number;
+
+// The least distance of an animated camera from its target over its motion, and the
+// first time it is reached.
+struct Approach {
+    double time = 0.0;
+    double distance = 0.0;
+    std::size_t key = 0; // paths: the key, or the first key of the segment
+    bool segment = false;
+};
+
+// An orbit's closest approach to `point`, in closed form. With d = point - center split
+// into h along the axis and w in the orbit plane, the distance at angle theta is
+// sqrt(h^2 + |w|^2 + r^2 - 2 r |w| cos(theta - angle of w)): least, sqrt(h^2 + (|w| - r)^2),
+// where theta is the angle of w, first reached at the time below.
+Approach orbit_approach(const Orbit& o, const glm::dvec3& point) {
+    glm::dvec3 a, u, v;
+    orbit_basis(o.axis, a, u, v);
+    const glm::dvec3 d = point - o.center;
+    const double h = glm::dot(d, a);
+    const double wu = glm::dot(d, u), wv = glm::dot(d, v);
+    const double in_plane = std::hypot(wu, wv);
+    Approach out;
+    out.distance = std::hypot(h, in_plane - o.radius);
+    // On the axis, or on an orbit of radius 0, every time is as close: the first is 0.
+    if (in_plane > 0.0 && o.radius > 0.0) {
+        const double phase = std::fmod(o.phase_deg, 360.0) * (kPi / 180.0);
+        double turns = (std::atan2(wv, wu) - phase) / (2.0 * kPi);
+        turns -= std::floor(turns);
+        out.time = turns < 1.0 ? turns * o.period_s : 0.0;
+    }
+    return out;
+}
+
+// The least of `f` on [lo, hi], where it has one minimum (golden-section search).
+template <typename F> std::pair<double, double> golden_minimum(F f, double lo, double hi) {
+    const double g = 0.6180339887498949; // (sqrt(5) - 1) / 2
+    double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
+    double f1 = f(x1), f2 = f(x2);
+    for (int i = 0; i < 200 && x1 < x2; ++i) {
+        if (f1 <= f2) {
+            hi = x2;
+            x2 = x1;
+            f2 = f1;
+            x1 = hi - g * (hi - lo);
+            f1 = f(x1);
+        } else {
+            lo = x1;
+            x1 = x2;
+            f1 = f2;
+            x2 = lo + g * (hi - lo);
+            f2 = f(x2);
+        }
+    }
+    return f1 <= f2 ? std::make_pair(x1, f1) : std::make_pair(x2, f2);
+}
+
+// The first time (in key order) at which `path` comes within `limit` of `point`. Step
+// paths take only their keys' values; a linear segment is closest to the point at its
+// projection; a Catmull-Rom segment is a cubic whose distance may have several local
+// minima, so 256 samples bracket each and a golden-section search refines it.
+std::optional<Approach> path_approach(const Path& path, const glm::dvec3& point, double limit) {
+    const std::vector<PathKey>& keys = path.keys;
+    if (path.interpolation == Interpolation::Step || keys.size() == 1) {
+        for (std::size_t i = 0; i < keys.size(); ++i) {
+            const double distance = magnitude(keys[i].value - point);
+            if (distance <= limit)
+                return Approach{keys[i].time, distance, i, false};
+        }
+        return std::nullopt;
+    }
+    for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
+        const double t0 = keys[i].time, h = keys[i + 1].time - t0;
+        auto found = [&](double s, double distance) {
+            return Approach{t0 + s * h, distance, i, true};
+        };
+        if (path.interpolation == Interpolation::Linear) {
+            const glm::dvec3 p0 = keys[i].value, d = keys[i + 1].value - p0;
+            const double length2 = glm::dot(d, d);
+            const double s =
+                length2 > 0.0 ? std::clamp(glm::dot(point - p0, d) / length2, 0.0, 1.0) : 0.0;
+            const double distance = magnitude(path_segment_value(path, i, s) - point);
+            if (distance <= limit)
+                return found(s, distance);
+            continue;
+        }
+        constexpr int kSamples = 256;
+        auto distance_at = [&](double s) {
+            return magnitude(path_segment_value(path, i, s) - point);
+        };
+        double samples[kSamples + 1];
+        for (int k = 0; k <= kSamples; ++k)
+            samples[k] = distance_at(static_cast<double>(k) / kSamples);
+        for (int k = 0; k <= kSamples; ++k) {
+            // The first sample of each local minimum (of a plateau, its first).
+            if ((k > 0 && !(samples[k] < samples[k - 1])) ||
+                (k < kSamples && samples[k] > samples[k + 1]))
+                continue;
+            double s = static_cast<double>(k) / kSamples, distance = samples[k];
+            auto [refined, least] =
+                golden_minimum(distance_at, std::max(0, k - 1) / double(kSamples),
+                               std::min(kSamples, k + 1) / double(kSamples));
+            if (least < distance) {
+                s = refined;
+                distance = least;
+            }
+            if (distance <= limit)
+                return found(s, distance);
+        }
+    }
+    return std::nullopt;
+}
+
+std::string format_vector(const glm::dvec3& v) {
+    return "[" + short_number(v.x) + ", " + short_number(v.y) + ", " + short_number(v.z) + "]";
 }
 
 // Which keys of an ORBIT were given (the camera derives the others).
@@ -185,23 +379,22 @@ class SceneParser {
             return;
         Orbit o = out;
         if (const Json* v = Reader::find(value, "center"))
-            given.center = r_.vector(*v, child(pointer, "center"), o.center);
+            given.center =
+                r_.vector(*v, child(pointer, "center"), o.center, Check::Any, kCoordinate);
         if (const Json* v = Reader::find(value, "axis")) {
-            glm::dvec3 axis = o.axis;
+            // Only the direction matters, and orbit_basis finds one for any non-zero
+            // finite axis, however small or large its components.
+            glm::dvec3 axis = o.axis, unit;
             if (r_.vector(*v, child(pointer, "axis"), axis)) {
-                // Only the direction matters; keep huge components from overflowing.
-                double largest =
-                    glm::max(glm::abs(axis.x), glm::max(glm::abs(axis.y), glm::abs(axis.z)));
-                if (largest > 0.0 && !std::isfinite(glm::length(axis)))
-                    axis /= largest;
-                if (axis == glm::dvec3(0.0))
+                if (!normalize_direction(axis, unit))
                     r_.wrong(child(pointer, "axis"), "must be a non-zero vector", *v);
                 else
                     o.axis = axis;
             }
         }
         if (const Json* v = Reader::find(value, "radius"))
-            given.radius = r_.number(*v, child(pointer, "radius"), o.radius, Check::NonNegative);
+            given.radius =
+                r_.number(*v, child(pointer, "radius"), o.radius, Check::NonNegative, kCoordinate);
         if (const Json* v = Reader::find(value, "period_s"))
             r_.number(*v, child(pointer, "period_s"), o.period_s, Check::Positive);
         if (const Json* v = Reader::find(value, "phase_deg"))
@@ -210,9 +403,9 @@ class SceneParser {
     }
 
     // A PATH of [t, a, b, c] keys; `names` is "x, y, z" or "r, g, b" for messages,
-    // `check` applies to the three values.
+    // `check` and `bounds` apply to the three values.
     bool path(const Json& value, const std::string& pointer, Path& out, const std::string& names,
-              Check check) {
+              Check check, const json_reader::Bounds& bounds = {}) {
         if (!r_.object(value, pointer, kPathKeys))
             return false;
         std::size_t errors = r_.errors();
@@ -239,7 +432,7 @@ class SceneParser {
                     for (int c = 0; c < 3; ++c)
                         ok = r_.number(key[static_cast<std::size_t>(c + 1)],
                                        child(key_pointer, static_cast<std::size_t>(c + 1)),
-                                       k.value[c], check) &&
+                                       k.value[c], check, bounds) &&
                              ok;
                     if (std::isfinite(k.time)) {
                         if (have_previous && !(k.time > previous)) {
@@ -295,9 +488,55 @@ class SceneParser {
     void camera(const Json& value, const std::string& pointer, Camera& camera) {
         if (!r_.object(value, pointer, kCameraKeys))
             return;
-        json_reader::camera_view(r_, value, pointer, camera);
-        if (const Json* v = Reader::find(value, "animation"))
-            camera_animation(*v, child(pointer, "animation"), camera);
+        const bool placed = json_reader::camera_view(r_, value, pointer, camera);
+        if (const Json* v = Reader::find(value, "animation")) {
+            std::string animation_pointer = child(pointer, "animation");
+            camera_animation(*v, animation_pointer, camera);
+            if (placed)
+                camera_keeps_off_target(camera, animation_pointer);
+        }
+    }
+
+    // camera_view checks the camera at rest; a moving camera must keep off its target
+    // at every time too, or that frame has no view direction (lookAt of a zero vector:
+    // a black frame, and a reference that casts every ray from one point). "Off" is
+    // further than kMinViewDistance * max(|target|, the largest coordinate the
+    // motion reaches), a distance that rounding of those coordinates cannot fake.
+    void camera_keeps_off_target(Camera& camera, const std::string& pointer) {
+        const glm::dvec3& target = camera.target;
+        std::optional<Approach> approach;
+        std::string motion_pointer, where, remedy;
+        double extent = 0.0;
+        if (camera.motion.orbit) {
+            const Orbit& o = *camera.motion.orbit;
+            extent = magnitude(o.center) + o.radius;
+            approach = orbit_approach(o, target);
+            motion_pointer = child(pointer, "orbit");
+            remedy = "move the orbit's center, axis or radius, or the target";
+        } else if (camera.motion.path) {
+            for (const PathKey& key : camera.motion.path->keys)
+                extent = std::max(extent, magnitude(key.value));
+            motion_pointer = child(pointer, "path");
+            remedy = "move the path's keys or the target";
+        } else {
+            return;
+        }
+        const double limit = kMinViewDistance * std::max(magnitude(target), extent);
+        if (camera.motion.path) {
+            approach = path_approach(*camera.motion.path, target, limit);
+            if (approach)
+                where = approach->segment ? " (between keys " + std::to_string(approach->key) +
+                                                " and " + std::to_string(approach->key + 1) + ")"
+                                          : " (key " + std::to_string(approach->key) + ")";
+        }
+        if (!approach || approach->distance > limit)
+            return;
+        r_.error(motion_pointer, "the camera comes within " + short_number(approach->distance) +
+                                     " of its target " + format_vector(target) +
+                                     " at t = " + short_number(approach->time) + " s" + where +
+                                     ", too close for a view direction (it must stay more than " +
+                                     short_number(limit) + " away); " + remedy);
+        camera.motion = Motion{};
     }
 
     void camera_animation(const Json& value, const std::string& pointer, Camera& camera) {
@@ -313,6 +552,8 @@ class SceneParser {
                    glm::dvec3 offset = camera.position - o.center;
                    glm::dvec3 in_plane = offset - a * glm::dot(offset, a);
                    double distance = glm::length(in_plane);
+                   // Coordinates within kCoordinate keep these finite; the defaults may
+                   // reach a few times kMaxCoordinate, which single precision still squares.
                    if (!std::isfinite(distance) || !std::isfinite(glm::length(o.center))) {
                        r_.error(orbit_pointer, "the camera is too far from the orbit axis");
                        return false;
@@ -346,7 +587,8 @@ class SceneParser {
         }
         if (path_json) {
             Path p;
-            if (path(*path_json, child(pointer, "path"), p, "x, y, z", Check::Any) && !orbit_json)
+            if (path(*path_json, child(pointer, "path"), p, "x, y, z", Check::Any, kCoordinate) &&
+                !orbit_json)
                 out.path = std::move(p);
         }
     }
@@ -424,11 +666,14 @@ class SceneParser {
             flip_green = index == 1;
         }
         if (const Json* v = Reader::find(value, "specular_power"))
-            r_.number(*v, child(pointer, "specular_power"), m.specular_power, Check::Positive);
+            r_.number(*v, child(pointer, "specular_power"), m.specular_power, Check::Positive,
+                      json_reader::kNormalFloat);
         if (const Json* v = Reader::find(value, "parallax_scale"))
-            r_.number(*v, child(pointer, "parallax_scale"), m.parallax_scale);
+            r_.number(*v, child(pointer, "parallax_scale"), m.parallax_scale, Check::Any,
+                      json_reader::kParallax);
         if (const Json* v = Reader::find(value, "parallax_bias"))
-            r_.number(*v, child(pointer, "parallax_bias"), m.parallax_bias);
+            r_.number(*v, child(pointer, "parallax_bias"), m.parallax_bias, Check::Any,
+                      json_reader::kParallax);
         if (const Json* v = Reader::find(value, "program"))
             program(*v, child(pointer, "program"), m);
 
@@ -503,15 +748,16 @@ class SceneParser {
                     has_name = unique_name(*v, child(object_pointer, "name"), "object", object.name,
                                            explicit_names);
                 if (const Json* v = Reader::find(o, "position"))
-                    r_.vector(*v, child(object_pointer, "position"), object.position);
+                    r_.vector(*v, child(object_pointer, "position"), object.position, Check::Any,
+                              kCoordinate);
                 if (const Json* v = Reader::find(o, "rotation_deg"))
                     r_.vector(*v, child(object_pointer, "rotation_deg"), object.rotation_deg);
                 if (const Json* v = Reader::find(o, "scale"))
                     r_.number_or_vector(*v, child(object_pointer, "scale"), object.scale,
-                                        Check::NonZero);
+                                        Check::NonZero, kLength);
                 if (const Json* v = Reader::find(o, "uv_scale"))
                     r_.number_or_vector(*v, child(object_pointer, "uv_scale"), object.uv_scale,
-                                        Check::NonZero);
+                                        Check::NonZero, json_reader::kNormalFloat);
             }
             named.push_back(has_name);
             scene_.objects.push_back(std::move(object));
@@ -576,16 +822,19 @@ class SceneParser {
                     has_name = unique_name(*v, child(light_pointer, "name"), "light", light.name,
                                            explicit_names);
                 if (const Json* v = Reader::find(l, "position"))
-                    r_.vector(*v, child(light_pointer, "position"), light.position);
+                    r_.vector(*v, child(light_pointer, "position"), light.position, Check::Any,
+                              kCoordinate);
                 if (const Json* v = Reader::find(l, "color"))
                     r_.vector(*v, child(light_pointer, "color"), light.color, Check::NonNegative);
                 if (const Json* v = Reader::find(l, "intensity"))
                     r_.number(*v, child(light_pointer, "intensity"), light.intensity,
                               Check::NonNegative);
                 if (const Json* v = Reader::find(l, "radius"))
-                    r_.number(*v, child(light_pointer, "radius"), light.radius, Check::Positive);
+                    r_.number(*v, child(light_pointer, "radius"), light.radius, Check::Positive,
+                              kLength);
                 if (const Json* v = Reader::find(l, "animation"))
                     light_animation(*v, child(light_pointer, "animation"), light);
+                light_power(light, light_pointer, Reader::find(l, "color") != nullptr);
             }
             named.push_back(has_name);
             scene_.lights.push_back(std::move(light));
@@ -596,6 +845,45 @@ class SceneParser {
         for (std::size_t i = 0; i < scene_.lights.size(); ++i)
             if (!named[i])
                 scene_.lights[i].name = unique_name("light" + std::to_string(i), i, used);
+    }
+
+    // The most a light sends to the GPU, its largest color component (at rest or a key
+    // of its color path; a Catmull-Rom overshoot stays below 1.3 times the largest key,
+    // inside kMaxLightPower's margin) x intensity x the pulse's peak, must stay within
+    // kMaxLightPower, however fine each factor is alone. Judged on the values read, so
+    // a factor already reported wrong counts at its default.
+    void light_power(const Light& light, const std::string& pointer, bool color_given) {
+        double color = -1.0;
+        std::string source;
+        // `first`: the index of the red component in the JSON array at `where`.
+        auto consider = [&](const glm::dvec3& value, const std::string& where, std::size_t first) {
+            for (int c = 0; c < 3; ++c)
+                if (value[c] > color) {
+                    color = value[c];
+                    source = child(where, first + static_cast<std::size_t>(c));
+                }
+        };
+        consider(light.color, child(pointer, "color"), 0);
+        if (!color_given)
+            source = "the default color";
+        if (light.color_path) {
+            const std::string keys = child(child(child(pointer, "animation"), "color"), "keys");
+            for (std::size_t k = 0; k < light.color_path->keys.size(); ++k)
+                consider(light.color_path->keys[k].value, child(keys, k), 1);
+        }
+        const double peak = light.pulse ? 1.0 + std::fabs(light.pulse->amplitude) : 1.0;
+        const double power = color * light.intensity * peak;
+        if (power <= kMaxLightPower)
+            return;
+        std::string message = "light power too large: color * intensity * pulse peak ";
+        message += "(1 + |amplitude|) = " + json_reader::format_number(color) + " (" + source +
+                   ") * " + json_reader::format_number(light.intensity) + " * " +
+                   short_number(peak) + " = ";
+        message += std::isfinite(power) ? short_number(power) : std::string("more than 1e+308");
+        message += "; it must be at most " + json_reader::format_number(kMaxLightPower) +
+                   " so that the light passes stay finite in single precision; lower the "
+                   "intensity or the color";
+        r_.error(pointer, message);
     }
 
     void light_animation(const Json& value, const std::string& pointer, Light& light) {
@@ -655,13 +943,31 @@ CameraState camera_at(const Camera& camera, double time) {
     state.position = motion_position(camera.motion, camera.position, time);
     state.target = camera.target;
     state.up = camera.up;
+    // lookAt normalizes target - position by the square root of its squared length,
+    // which underflows below ~1e-154 and overflows above ~1e154: such a view direction
+    // is kept but given a unit length, and none at all (zero, not finite) becomes -Z,
+    // so that a frame is never NaN or black. Unreachable for a loaded scene: the parser
+    // keeps every camera state of its motion away from the target, within kCoordinate.
+    glm::dvec3 forward = state.target - state.position;
+    double length = glm::length(forward);
+    if (!(length >= 1e-150 && length <= 1e150)) {
+        glm::dvec3 unit(0.0, 0.0, -1.0);
+        normalize_direction(forward, unit);
+        // Far enough that adding it to a large position is not lost to rounding.
+        const double reach = std::max(1.0, glm::length(state.position));
+        state.target = state.position + unit * (std::isfinite(reach) ? reach : 1.0);
+        forward = unit;
+        length = 1.0;
+    }
+    glm::dvec3 up(0.0, 1.0, 0.0);
+    if (!normalize_direction(state.up, up))
+        state.up = up;
+    else if (!(glm::length(state.up) >= 1e-150 && glm::length(state.up) <= 1e150))
+        state.up = up;
     // An animated camera may pass where up lines up with the view: turn up a
     // little rather than lose the view (lookAt would divide by zero).
-    glm::dvec3 forward = state.target - state.position;
-    if (glm::length(forward) > 0.0 &&
-        glm::length(glm::cross(glm::normalize(forward), glm::normalize(state.up))) < 1e-6)
-        state.up = std::abs(forward.z) < 0.9 * glm::length(forward) ? glm::dvec3(0, 0, -1)
-                                                                    : glm::dvec3(0, 1, 0);
+    if (glm::length(glm::cross(forward / length, up)) < 1e-6)
+        state.up = std::abs(forward.z) < 0.9 * length ? glm::dvec3(0, 0, -1) : glm::dvec3(0, 1, 0);
     state.fov_y_deg = camera.fov_y_deg;
     state.near = camera.near;
     state.far = camera.far;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 using namespace lanterne;
 
@@ -97,6 +98,70 @@ TEST(AnimationOrbit, NegativeTimeRunsBackwards) {
     Orbit o;
     o.period_s = 8.0;
     expect_near(orbit_position(o, -2.0), {0, 0, 1});
+}
+
+TEST(AnimationOrbit, DirectionOfAnyNonZeroScale) {
+    // |v|^2 underflows to 0 for these, or overflows: the direction must not.
+    for (const glm::dvec3& v : {glm::dvec3(1e-200, 0, 0), glm::dvec3(5e-324, 0, 0),
+                                glm::dvec3(1e200, 0, 0), glm::dvec3(1.7e308, 0, 0)}) {
+        glm::dvec3 unit(7.0);
+        ASSERT_TRUE(normalize_direction(v, unit)) << v.x;
+        EXPECT_EQ(unit, glm::dvec3(1, 0, 0)) << v.x;
+    }
+    glm::dvec3 unit;
+    ASSERT_TRUE(normalize_direction({3e-200, -4e-200, 0}, unit));
+    expect_near(unit, {0.6, -0.8, 0}, 1e-15);
+    ASSERT_TRUE(normalize_direction({1e300, 1e300, 1e300}, unit));
+    expect_near(unit, glm::dvec3(1.0 / std::sqrt(3.0)), 1e-15);
+
+    // No direction: unchanged and false.
+    const double inf = std::numeric_limits<double>::infinity();
+    for (const glm::dvec3& v : {glm::dvec3(0.0), glm::dvec3(-0.0, 0.0, -0.0), glm::dvec3(inf, 0, 0),
+                                glm::dvec3(std::nan(""), 1, 0)}) {
+        glm::dvec3 kept(7.0);
+        EXPECT_FALSE(normalize_direction(v, kept));
+        EXPECT_EQ(kept, glm::dvec3(7.0));
+    }
+}
+
+TEST(AnimationOrbit, BasisIsScaleInvariant) {
+    glm::dvec3 a1, u1, v1;
+    ASSERT_TRUE(orbit_basis({1, 0, 0}, a1, u1, v1));
+    EXPECT_EQ(a1, glm::dvec3(1, 0, 0));
+    EXPECT_EQ(u1, glm::dvec3(0, 0, 1)); // +Z reference near X
+    EXPECT_EQ(v1, glm::dvec3(0, -1, 0));
+    for (double scale : {1e-200, 5e-324, 1e-310, 1e200}) {
+        glm::dvec3 a, u, v;
+        ASSERT_TRUE(orbit_basis({scale, 0, 0}, a, u, v)) << scale;
+        EXPECT_EQ(a, a1) << scale;
+        EXPECT_EQ(u, u1) << scale;
+        EXPECT_EQ(v, v1) << scale;
+    }
+    // A zero axis has no frame: false, and the frame of +Y.
+    glm::dvec3 a, u, v;
+    EXPECT_FALSE(orbit_basis({0, 0, 0}, a, u, v));
+    EXPECT_EQ(a, glm::dvec3(0, 1, 0));
+    EXPECT_EQ(u, glm::dvec3(1, 0, 0));
+    EXPECT_EQ(v, glm::dvec3(0, 0, -1));
+}
+
+TEST(AnimationOrbit, TinyAxisMovesLikeAUnitAxis) {
+    Orbit unit, tiny, tilted_unit, tilted_tiny;
+    unit.axis = {1, 0, 0};
+    tiny.axis = {1e-200, 0, 0};
+    tilted_unit.axis = {0.3, 1, -0.2};
+    tilted_tiny.axis = {0.3e-250, 1e-250, -0.2e-250};
+    for (Orbit* o : {&unit, &tiny, &tilted_unit, &tilted_tiny}) {
+        o->center = {1, 2, 3};
+        o->radius = 2.5;
+        o->period_s = 6.0;
+        o->phase_deg = 20.0;
+    }
+    for (double t : {0.0, 0.4, 1.5, 3.0, 5.99, -2.0, 1e6}) {
+        EXPECT_EQ(orbit_position(tiny, t), orbit_position(unit, t)) << t;
+        EXPECT_EQ(orbit_position(tiny, t).x, 1.0) << "about X, in the plane x = 1: " << t;
+        expect_near(orbit_position(tilted_tiny, t), orbit_position(tilted_unit, t), 1e-12);
+    }
 }
 
 TEST(AnimationPath, EmptyAndSingleKey) {
@@ -233,6 +298,32 @@ TEST(AnimationPath, NeverNaN) {
     p.keys = {{1.0, {0, 0, 0}}, {1.0, {1, 1, 1}}, {1.0, {2, 2, 2}}};
     for (double t : {0.0, 1.0, 2.0})
         EXPECT_TRUE(finite(path_value(p, t)));
+}
+
+TEST(AnimationPath, SegmentValueIsPathValueWithinTheSegment) {
+    for (Interpolation interpolation :
+         {Interpolation::Step, Interpolation::Linear, Interpolation::CatmullRom}) {
+        for (bool loop : {false, true}) {
+            Path p = make_path(interpolation, loop);
+            for (std::size_t i = 0; i + 1 < p.keys.size(); ++i) {
+                const double t0 = p.keys[i].time, h = p.keys[i + 1].time - t0;
+                for (double s : {0.0, 0.125, 0.5, 0.9}) {
+                    SCOPED_TRACE(testing::Message() << static_cast<int>(interpolation) << " loop "
+                                                    << loop << " segment " << i << " s " << s);
+                    expect_near(path_segment_value(p, i, s), path_value(p, t0 + s * h), 1e-12);
+                }
+                // The segment's end is the next key.
+                if (interpolation != Interpolation::Step)
+                    expect_near(path_segment_value(p, i, 1.0), p.keys[i + 1].value, 1e-12);
+            }
+        }
+    }
+    // Out of range: clamped, never NaN.
+    Path p = make_path(Interpolation::CatmullRom);
+    expect_near(path_segment_value(p, 0, -1.0), p.keys[0].value);
+    expect_near(path_segment_value(p, 0, 2.0), p.keys[1].value);
+    EXPECT_TRUE(finite(path_segment_value(p, 0, std::nan(""))));
+    expect_near(path_segment_value(p, 9, 0.5), p.keys.back().value);
 }
 
 TEST(AnimationPulse, Values) {

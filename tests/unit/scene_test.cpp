@@ -815,14 +815,22 @@ TEST(SceneParse, NeverThrowsOnOddInput) {
         parse_text(
             R"({"lights": [{"radius": 18446744073709551616, "intensity": -9223372036854775809}]})")
             .errors,
-        (std::vector<std::string>{"/lights/0/intensity: must be a non-negative number, got "
-                                  "-9.223372036854776e+18"}));
+        (std::vector<std::string>{
+            "/lights/0/intensity: must be a non-negative number, got "
+            "-9.223372036854776e+18",
+            "/lights/0/radius: must be at most 1e+18 (so that its square "
+            "stays finite in single precision), got 1.8446744073709552e+19"}));
+    // Coordinates beyond kMaxCoordinate are refused where they are written, before an
+    // orbit could derive an infinite radius from them.
     EXPECT_EQ(
         parse_text(
             R"({"camera": {"position": [1e308, 0, 0], "target": [-1e308, 0, 0], "animation": {"orbit": {}}}})")
             .errors,
         (std::vector<std::string>{
-            "/camera/animation/orbit: the camera is too far from the orbit axis"}));
+            "/camera/position/0: must have a magnitude of at most 1e+18 (so that its square stays "
+            "finite in single precision), got 1e+308",
+            "/camera/target/0: must have a magnitude of at most 1e+18 (so that its square stays "
+            "finite in single precision), got -1e+308"}));
 }
 
 // ---------------------------------------------------------------------------
