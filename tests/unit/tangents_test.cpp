@@ -56,7 +56,89 @@ template <typename F> Mesh quad(F uv) {
     return m;
 }
 
-Mesh uv_sphere(int slices, int stacks) {
+// dP/du of triangle `t` and the sign of its UV determinant, or false when the
+// triangle has an index out of range, (nearly) zero area or degenerate UVs.
+bool triangle_dpdu(const Mesh& m, std::size_t t, glm::vec3& dpdu, float& sign) {
+    const std::uint32_t* idx = &m.indices[3 * t];
+    for (int k = 0; k < 3; ++k)
+        if (idx[k] >= m.vertices.size())
+            return false;
+    const Vertex &v0 = m.vertices[idx[0]], &v1 = m.vertices[idx[1]], &v2 = m.vertices[idx[2]];
+    const glm::vec3 e1 = v1.position - v0.position, e2 = v2.position - v0.position;
+    const glm::vec2 d1 = v1.uv - v0.uv, d2 = v2.uv - v0.uv;
+    const float det = d1.x * d2.y - d2.x * d1.y;
+    if (glm::length(glm::cross(e1, e2)) < 1e-6f || std::abs(det) < 1e-6f)
+        return false;
+    dpdu = glm::normalize((e1 * d2.y - e2 * d1.y) / det);
+    sign = det < 0.0f ? -1.0f : 1.0f;
+    return true;
+}
+
+// Every corner of every triangle with usable UVs has a tangent along that
+// triangle's own dP/du and the handedness of its UV determinant; triangles for
+// which `skip` is true are not checked.
+template <typename Skip>
+void expect_tangents_follow_triangles(const Mesh& m, float min_dot, Skip skip) {
+    for (std::size_t t = 0; t < m.triangle_count(); ++t) {
+        glm::vec3 dpdu;
+        float sign;
+        if (!triangle_dpdu(m, t, dpdu, sign) || skip(t))
+            continue;
+        for (int k = 0; k < 3; ++k) {
+            SCOPED_TRACE("triangle " + std::to_string(t) + " corner " + std::to_string(k));
+            const Vertex& v = m.vertices[m.indices[3 * t + k]];
+            EXPECT_GT(glm::dot(glm::vec3(v.tangent), dpdu), min_dot);
+            EXPECT_EQ(v.tangent.w, sign);
+        }
+    }
+}
+
+void expect_tangents_follow_triangles(const Mesh& m, float min_dot) {
+    expect_tangents_follow_triangles(m, min_dot, [](std::size_t) { return false; });
+}
+
+// The vertex of each triangle corner, so that a test can check that splitting
+// vertices changed nothing that is drawn but the tangents.
+std::vector<Vertex> corners(const Mesh& m) {
+    std::vector<Vertex> out;
+    for (std::uint32_t i : m.indices)
+        out.push_back(i < m.vertices.size() ? m.vertices[i] : Vertex{});
+    return out;
+}
+
+void expect_same_corners(const std::vector<Vertex>& before, const std::vector<Vertex>& after) {
+    ASSERT_EQ(before.size(), after.size());
+    for (std::size_t c = 0; c < before.size(); ++c) {
+        SCOPED_TRACE("corner " + std::to_string(c));
+        expect_vec(after[c].position, before[c].position, 0.0f);
+        expect_vec(after[c].normal, before[c].normal, 1e-6f);
+        EXPECT_EQ(after[c].uv, before[c].uv);
+    }
+}
+
+// Two unit quads side by side in the XY plane facing +Z, sharing the middle column
+// (vertices 1 and 4). u runs 0..1..0 across them: the right quad's UVs are the
+// left's mirrored, so its triangles have the opposite handedness.
+Mesh mirrored_strip() {
+    Mesh m;
+    for (int y = 0; y <= 1; ++y)
+        for (int x = 0; x <= 2; ++x) {
+            Vertex v;
+            v.position = {float(x), float(y), 0.0f};
+            v.normal = {0, 0, 1};
+            v.uv = {x <= 1 ? float(x) : 2.0f - x, float(y)};
+            m.vertices.push_back(v);
+        }
+    for (std::uint32_t x = 0; x < 2; ++x) {
+        std::uint32_t a = x, b = x + 1, c = x + 4, d = x + 3;
+        m.indices.insert(m.indices.end(), {a, b, c, a, c, d});
+    }
+    return m;
+}
+
+// `mirrored`: u runs 0..1 over the first half of the slices and back to 0 over the
+// second, so the column at phi = pi is a mirrored-UV seam.
+Mesh uv_sphere(int slices, int stacks, bool mirrored = false) {
     const float pi = 3.14159265358979f;
     Mesh m;
     for (int j = 0; j <= stacks; ++j) {
@@ -67,7 +149,8 @@ Mesh uv_sphere(int slices, int stacks) {
             v.position = {std::sin(theta) * std::cos(phi), std::cos(theta),
                           -std::sin(theta) * std::sin(phi)};
             v.normal = v.position;
-            v.uv = {float(i) / slices, 1.0f - float(j) / stacks};
+            float u = float(i) / slices;
+            v.uv = {mirrored ? 1.0f - std::abs(2.0f * u - 1.0f) : u, 1.0f - float(j) / stacks};
             m.vertices.push_back(v);
         }
     }
@@ -230,6 +313,96 @@ TEST(Tangents, IndicesOutOfRangeAreIgnored) {
     compute_tangents(m);
     generate_normals(m);
     expect_valid_frames(m);
+}
+
+TEST(Tangents, MirroredSeamIsSplit) {
+    Mesh m = mirrored_strip();
+    const std::vector<Vertex> before = corners(m);
+    const std::size_t vertex_count = m.vertices.size();
+    compute_tangents(m);
+    // Averaging +X and -X at the seam would leave no tangent there: the two seam
+    // vertices are duplicated instead, one copy per side.
+    EXPECT_EQ(m.vertices.size(), vertex_count + 2);
+    expect_same_corners(before, corners(m));
+    expect_tangents_follow_triangles(m, 0.99f);
+    for (std::size_t t = 0; t < m.triangle_count(); ++t) {
+        const float w = t < 2 ? 1.0f : -1.0f;
+        for (int k = 0; k < 3; ++k) {
+            const Vertex& v = m.vertices[m.indices[3 * t + k]];
+            expect_vec(glm::vec3(v.tangent), {w, 0, 0});
+            EXPECT_EQ(v.tangent.w, w);
+            expect_vec(bitangent(v), {0, 1, 0});
+        }
+    }
+}
+
+TEST(Tangents, NoMirroredSeamKeepsVertices) {
+    Mesh sphere = uv_sphere(24, 12);
+    const std::vector<std::uint32_t> indices = sphere.indices;
+    const std::size_t vertex_count = sphere.vertices.size();
+    compute_tangents(sphere);
+    EXPECT_EQ(sphere.vertices.size(), vertex_count);
+    EXPECT_EQ(sphere.indices, indices);
+
+    // All triangles of negative handedness: nothing to split either.
+    Mesh mirrored = quad([](float x, float y) { return glm::vec2(1.0f - x, y); });
+    compute_tangents(mirrored);
+    EXPECT_EQ(mirrored.vertices.size(), 4u);
+    EXPECT_EQ(mirrored.indices, std::vector<std::uint32_t>({0, 1, 2, 0, 2, 3}));
+}
+
+TEST(Tangents, MirroredSphereSeamGivesValidFrames) {
+    const int slices = 24, stacks = 12;
+    Mesh m = uv_sphere(slices, stacks, true);
+    const std::vector<Vertex> before = corners(m);
+    const std::size_t vertex_count = m.vertices.size();
+    compute_tangents(m);
+    expect_valid_frames(m);
+    expect_same_corners(before, corners(m));
+    // At least the seam column between the poles is split.
+    EXPECT_GE(m.vertices.size(), vertex_count + stacks - 1);
+    // Triangles at the poles are skipped: any frame is fine there.
+    expect_tangents_follow_triangles(m, 0.95f, [&](std::size_t t) {
+        for (int k = 0; k < 3; ++k)
+            if (std::abs(m.vertices[m.indices[3 * t + k]].normal.y) > 0.99f)
+                return true;
+        return false;
+    });
+}
+
+TEST(Tangents, DegenerateUVTriangleDoesNotSplit) {
+    Mesh m = mirrored_strip();
+    // Triangles with constant or (nearly) collinear UVs, no handedness, on a corner of each
+    // side of the seam: vertex 0 (the other triangles there are right-handed) and
+    // vertex 2 (left-handed).
+    auto add_vertex = [&](glm::vec3 p, glm::vec2 uv) {
+        Vertex v;
+        v.position = p;
+        v.normal = {0, 0, 1};
+        v.uv = uv;
+        m.vertices.push_back(v);
+        return static_cast<std::uint32_t>(m.vertices.size() - 1);
+    };
+    std::uint32_t a = add_vertex({-1, 0, 0}, m.vertices[0].uv);
+    std::uint32_t b = add_vertex({0, -1, 0}, m.vertices[0].uv);
+    // A determinant of +2^-26, far below the UVs' scale: degenerate, though positive.
+    std::uint32_t c = add_vertex({3, 0, 0}, {0.5f, std::nextafter(0.5f, 0.0f)});
+    std::uint32_t d = add_vertex({2, -1, 0}, {-0.5f, -0.5f});
+    m.indices.insert(m.indices.end(), {0, a, b, 2, d, c});
+    m.indices.insert(m.indices.end(), {2, 5, 99}); // out of range: ignored, left as is
+    const std::vector<std::uint32_t> tail(m.indices.end() - 9, m.indices.end());
+    const std::size_t vertex_count = m.vertices.size();
+
+    compute_tangents(m);
+    // Only the two seam vertices are split.
+    EXPECT_EQ(m.vertices.size(), vertex_count + 2);
+    EXPECT_EQ(std::vector<std::uint32_t>(m.indices.end() - 9, m.indices.end()), tail);
+    expect_valid_frames(m);
+    expect_tangents_follow_triangles(m, 0.99f);
+    expect_vec(glm::vec3(m.vertices[0].tangent), {1, 0, 0});
+    EXPECT_EQ(m.vertices[0].tangent.w, 1.0f);
+    expect_vec(glm::vec3(m.vertices[2].tangent), {-1, 0, 0});
+    EXPECT_EQ(m.vertices[2].tangent.w, -1.0f);
 }
 
 TEST(Normals, CubeNormalsPointOutward) {
