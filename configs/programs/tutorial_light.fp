@@ -33,11 +33,18 @@ DP3 len.x, halfway, halfway;
 RSQ len.x, len.x;
 MUL halfway.xyz, halfway, len.x;
 
+# A light behind the surface (by the interpolated normal, toLight.z, or by the
+# bumped one) lights none of it, as in the engine's programs: without the gate
+# a light under a glossy floor would put a highlight on its top.
 DP3 terms.x, normal, toLight;
-MAX terms.x, terms.x, 0;
+SLT terms.z, 0, toLight.z;
+SLT terms.w, 0, terms.x;
+MUL terms.w, terms.w, terms.z;
+MUL terms.x, terms.x, terms.w;
 DP3 terms.y, normal, halfway;
 MAX terms.y, terms.y, 0;
 POW terms.y, terms.y, power.x;
+MUL terms.y, terms.y, terms.w;
 
 TEX diffuse, uv, texture[1], 2D;
 TEX gloss, uv, texture[3], 2D;

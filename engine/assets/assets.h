@@ -32,6 +32,9 @@ void flip_green(Image& image);
 // A tangent-space normal map derived from a height map (red channel as height),
 // by central differences with wrap-around; `strength` scales the slopes.
 Image normal_map_from_height(const Image& height, float strength = 2.0f);
+// The image box-filtered by halves until neither side exceeds `max_side` (a
+// GPU's GL_MAX_TEXTURE_SIZE); the image itself when it already fits.
+Image downscaled_to_fit(const Image& image, int max_side);
 // Writes a PNG atomically: to "<path>.tmp" first, then renamed over `path`.
 // Returns false and sets `error` on failure.
 bool write_png_atomic(const std::string& path, int width, int height, int channels,
@@ -92,8 +95,11 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
 // Smooth, area-weighted vertex normals from the triangles (replaces existing ones).
 void generate_normals(Mesh& mesh);
 // Per-vertex tangent frames from UVs: accumulated per triangle, Gram-Schmidt
-// orthogonalized against the normal, handedness in w. Degenerate UVs or
-// zero-area triangles still yield a valid unit frame, never NaN.
+// orthogonalized against the normal, handedness in w. A vertex shared by
+// triangles of opposite handedness (a mirrored-UV seam) is duplicated so that
+// each side keeps its own frame: the vertex count may grow and index values
+// change, but not the index count or order. Degenerate UVs or zero-area
+// triangles still yield a valid unit frame, never NaN.
 void compute_tangents(Mesh& mesh);
 void compute_bounds(Mesh& mesh);
 

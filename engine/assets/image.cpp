@@ -153,4 +153,36 @@ bool write_png_atomic(const std::string& path, int width, int height, int channe
     return true;
 }
 
+Image downscaled_to_fit(const Image& image, int max_side) {
+    Image out = image;
+    if (max_side < 1)
+        return out;
+    while (out.width > max_side || out.height > max_side) {
+        // Halve only the axes that are too long, so a 32768x4 strip keeps its 4 rows.
+        const int sx = out.width > max_side ? 2 : 1, sy = out.height > max_side ? 2 : 1;
+        Image half;
+        half.width = (out.width + sx - 1) / sx;
+        half.height = (out.height + sy - 1) / sy;
+        half.rgba.resize(static_cast<std::size_t>(half.width) * half.height * 4);
+        for (int y = 0; y < half.height; ++y)
+            for (int x = 0; x < half.width; ++x)
+                for (int c = 0; c < 4; ++c) {
+                    int sum = 0, count = 0;
+                    for (int j = 0; j < sy; ++j)
+                        for (int i = 0; i < sx; ++i) {
+                            const int px = std::min(x * sx + i, out.width - 1);
+                            const int py = std::min(y * sy + j, out.height - 1);
+                            sum += out.rgba[(static_cast<std::size_t>(py) * out.width + px) * 4 +
+                                            static_cast<std::size_t>(c)];
+                            ++count;
+                        }
+                    half.rgba[(static_cast<std::size_t>(y) * half.width + x) * 4 +
+                              static_cast<std::size_t>(c)] =
+                        static_cast<std::uint8_t>((sum + count / 2) / count);
+                }
+        out = std::move(half);
+    }
+    return out;
+}
+
 } // namespace lanterne

@@ -27,6 +27,17 @@ std::string Diagnostics::to_string() const {
     return out;
 }
 
+void Diagnostics::warning(std::string file, std::string path, std::string message) {
+    warnings_.push_back({std::move(file), std::move(path), std::move(message)});
+}
+
+std::string Diagnostics::warnings_to_string() const {
+    std::string out;
+    for (const Diagnostic& d : warnings_)
+        out += "warning: " + d.to_string() + "\n";
+    return out;
+}
+
 bool Diagnostics::contains(const std::string& text) const {
     return std::any_of(items_.begin(), items_.end(), [&](const Diagnostic& d) {
         return d.to_string().find(text) != std::string::npos;

@@ -28,8 +28,16 @@ class Diagnostics {
     // True when some message contains `text` (tests and callers that branch on a cause).
     bool contains(const std::string& text) const;
 
+    // Something the input asked for that was adapted rather than refused (a
+    // texture larger than the GPU allows, downscaled). Warnings never fail a load.
+    void warning(std::string file, std::string path, std::string message);
+    const std::vector<Diagnostic>& warnings() const { return warnings_; }
+    // "warning: " and one line per warning.
+    std::string warnings_to_string() const;
+
   private:
     std::vector<Diagnostic> items_;
+    std::vector<Diagnostic> warnings_;
 };
 
 // `text` in double quotes, for naming a file or a value in a message.

@@ -87,6 +87,12 @@ std::string version_string() {
     return gl_string(GL_VERSION);
 }
 
+std::string hex(GLenum value) {
+    char text[16];
+    std::snprintf(text, sizeof text, "%04X", static_cast<unsigned>(value));
+    return text;
+}
+
 GLenum take_error() {
     GLenum first = glGetError();
     for (GLenum e = first; e != GL_NO_ERROR; e = glGetError()) {
@@ -211,14 +217,17 @@ bool RenderTarget::create(int width, int height, GLenum color_format, std::strin
     glGenRenderbuffers(1, &id);
     depth_ = Renderbuffer(id);
     glBindRenderbuffer(GL_RENDERBUFFER, id);
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, width, height);
+    // Stencil: the light passes shade each pixel once even where coplanar
+    // surfaces share its depth (see the light passes in lighting/renderer.cpp).
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH24_STENCIL8, width, height);
     glBindRenderbuffer(GL_RENDERBUFFER, 0);
 
     glGenFramebuffers(1, &id);
     framebuffer_ = Framebuffer(id);
     glBindFramebuffer(GL_FRAMEBUFFER, id);
     glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, color_.id(), 0);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_.id());
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
+                              depth_.id());
     GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     if (status != GL_FRAMEBUFFER_COMPLETE) {

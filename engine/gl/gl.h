@@ -117,5 +117,7 @@ class RenderTarget {
 
 // Drains the GL error queue; returns the first error or GL_NO_ERROR.
 GLenum take_error();
+// A GL enum as four hex digits ("0505" for GL_OUT_OF_MEMORY), for messages.
+std::string hex(GLenum value);
 
 } // namespace lanterne::gl

@@ -23,11 +23,13 @@ constexpr int texcoord_bitangent = 3;
 constexpr int texcoord_normal = 4;
 
 // Environment parameters of the engine's vertex programs (program.env[n]).
-constexpr int vp_model_row = 0;  // 0..2: object-to-world rows
-constexpr int vp_normal_row = 3; // 3..5: rows of the inverse transpose (normals to world)
-constexpr int vp_light = 6;      // world position, w = 0.5 / radius
-constexpr int vp_eye = 7;        // world camera position
-constexpr int vp_uv_scale = 8;   // xy
+// Positions are camera-relative (subtracted in double on the CPU), so a scene
+// far from the origin keeps its precision (stability: "far from the origin").
+constexpr int vp_model_row = 0;     // 0..2: object-to-world rows, translation minus the eye
+constexpr int vp_normal_row = 3;    // 3..5: inverse transpose, scaled to a largest element of 1
+constexpr int vp_light = 6;         // camera-relative position, w = 0.5 / radius
+constexpr int vp_uv_scale = 7;      // xy scale, zw its signs (which flip the tangent frame)
+constexpr int vp_direction_row = 8; // 8..10: the model's 3x3 scaled to a largest element of 1
 
 // Environment parameters of the engine's fragment programs.
 constexpr int fp_light_color = 0; // color * intensity

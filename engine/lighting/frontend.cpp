@@ -191,11 +191,14 @@ FramePlan plan_frame(const Scene& scene, const CullData& cull, const RenderSetti
     for (std::size_t o = 0; o < scene.objects.size(); ++o) {
         const Object& object = scene.objects[o];
         const Mesh& mesh = scene.meshes[static_cast<std::size_t>(object.mesh)];
+        // Mirrored transforms (negative scale on one or three axes) turn the
+        // winding over: without this the object renders inside out.
+        const bool mirrored = glm::determinant(glm::dmat3(object_transform(object))) < 0.0;
         for (std::size_t s = 0; s < mesh.submeshes.size(); ++s) {
             int material = object.submesh_materials[s];
             const Material& m = scene.materials[static_cast<std::size_t>(material)];
             plan.ambient.push_back(
-                {int(o), int(s), material, ambient_features(m, toggles, settings)});
+                {int(o), int(s), material, ambient_features(m, toggles, settings), mirrored});
         }
     }
 
@@ -222,7 +225,9 @@ FramePlan plan_frame(const Scene& scene, const CullData& cull, const RenderSetti
             }
         }
         if (!pass.skipped) {
-            for (const AmbientDraw& d : plan.ambient) {
+            // Last to first: see LightPass.
+            for (auto it = plan.ambient.rbegin(); it != plan.ambient.rend(); ++it) {
+                const AmbientDraw& d = *it;
                 const CullData::PerObject& bounds = cull.objects[std::size_t(d.object)];
                 if (economy && !sphere_touches_box(light.position, reach, bounds.min, bounds.max))
                     continue;
@@ -231,7 +236,8 @@ FramePlan plan_frame(const Scene& scene, const CullData& cull, const RenderSetti
                     d.submesh,
                     d.material,
                     light_features(scene.materials[std::size_t(d.material)], toggles, settings),
-                    {}};
+                    {},
+                    d.mirrored};
                 for (const Cluster& cluster : bounds.submeshes[std::size_t(d.submesh)]) {
                     if (economy && settings.cull_clusters) {
                         if (!sphere_touches_box(light.position, reach, cluster.min, cluster.max))

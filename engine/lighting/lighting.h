@@ -40,6 +40,10 @@ struct RenderSettings {
     // Part of the economy, apart so its saving can be measured: per light, skip
     // clusters of triangles beyond the light's reach or facing away from it.
     bool cull_clusters = true;
+    // Largest texture side to upload, below the device's GL_MAX_TEXTURE_SIZE (0:
+    // the device's). Larger images are downscaled with a warning; tests lower it
+    // to exercise that path without gigantic images.
+    int max_texture_size = 0;
 };
 // The scene's own settings ("quality", "attenuation_size").
 RenderSettings settings_of(const Scene& scene);
@@ -98,7 +102,7 @@ class Renderer {
     Renderer& operator=(const Renderer&) = delete;
 
     // Draws the frame into the bound framebuffer (viewport set by the caller). The
-    // precise tier accumulates in its own half-float target and resolves into the
+    // precise tier accumulates in its own 32-bit float target and resolves into the
     // bound framebuffer once at the end.
     FrameStats render(const FrameView& view, const RenderToggles& toggles = {});
     // Every program built, with the driver's native instruction count.
@@ -111,6 +115,12 @@ class Renderer {
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };
+
+// What the current context lacks for the pipeline, one line each, all of them:
+// the required extensions, then every device limit the passes rely on (program
+// parameter slots, texture units and coordinate sets from bindings.h) that it
+// does not meet. Empty when the pipeline can run.
+std::vector<std::string> missing_gl_capabilities();
 
 // Text in the top-left corner of the bound framebuffer (the player's status and
 // errors), drawn over whatever is there. `width`/`height`: the viewport in pixels.

@@ -29,6 +29,7 @@ struct AmbientDraw {
     int submesh = 0;
     int material = 0;
     AmbientFeatures features;
+    bool mirrored = false; // the transform's determinant is negative: clockwise fronts
 };
 
 // One light on one surface: the light pass draws `ranges` of the submesh
@@ -39,8 +40,12 @@ struct Interaction {
     int material = 0;
     LightFeatures features;
     std::vector<IndexRange> ranges;
+    bool mirrored = false; // as AmbientDraw::mirrored
 };
 
+// Interactions come in the reverse of the ambient pass's order: with the
+// stencil test that lets one fragment per pixel through, the surface that
+// shows (the last drawn at equal depth, under GL_LEQUAL) is the one lit.
 struct LightPass {
     int light = 0;
     LightState state;

@@ -34,7 +34,10 @@ std::string texture(int unit) {
 }
 
 // dst.xyz = normalize(src.xyz). The MAX keeps a zero vector at zero instead of
-// turning it into NaN (0 * inf), whatever the geometry.
+// turning it into NaN (0 * inf), whatever the geometry (a light on a surface).
+// The vertex program hands over vectors in light radii and frame rows scaled to
+// a largest element of 1, so the floor is relative to the scene's own scale
+// (uniform scale over 24 orders of magnitude) rather than to meters.
 void normalize(std::ostringstream& p, const std::string& dst, const std::string& src) {
     p << "DP3 len.x, " << src << ", " << src << ";\n"
       << "MAX len.x, len.x, 1e-30;\n"
@@ -65,6 +68,15 @@ std::string AmbientFeatures::describe() const {
 // precise tiers leave the vectors unnormalized, so they interpolate linearly and
 // the fragment program normalizes them exactly; the fast tier normalizes them
 // here and also passes the half vector in texcoord[4].
+//
+// Guards, each named after the stiff case that needs it:
+// - far from the origin: every position is camera-relative (the CPU subtracts
+//   the eye in double), so a scene 1e7 m out keeps float's precision near the eye;
+// - uniform scale: the frame's rows are scaled to a largest element of 1 and the
+//   light and eye vectors are measured in light radii (times 0.5 / r), so the
+//   fragment program sees the same magnitudes at any scale and its normalization
+//   guard is relative, not absolute;
+// - negative uv_scale: mirroring a texture axis mirrors the tangent frame.
 std::string light_vertex_program(Quality quality) {
     using namespace binding;
     std::ostringstream p;
@@ -72,34 +84,41 @@ std::string light_vertex_program(Quality quality) {
          "OPTION ARB_position_invariant;\n"
       << "# " << quality_name(quality) << "\n"
       << "PARAM model[3] = { program.env[" << vp_model_row << ".." << vp_model_row + 2 << "] };\n"
+      << "PARAM direction[3] = { program.env[" << vp_direction_row << ".." << vp_direction_row + 2
+      << "] };\n"
       << "PARAM normalToWorld[3] = { program.env[" << vp_normal_row << ".." << vp_normal_row + 2
       << "] };\n"
       << "PARAM light = " << env(vp_light) << ";\n"
-      << "PARAM eye = " << env(vp_eye) << ";\n"
       << "PARAM uvScale = " << env(vp_uv_scale) << ";\n"
       << "TEMP world, t, b, n, toLight, toEye, lightTs, eyeTs, len;\n"
       << "DP4 world.x, model[0], vertex.position;\n"
          "DP4 world.y, model[1], vertex.position;\n"
          "DP4 world.z, model[2], vertex.position;\n"
-      << "DP3 t.x, model[0], " << texcoord(texcoord_tangent) << ";\n"
-      << "DP3 t.y, model[1], " << texcoord(texcoord_tangent) << ";\n"
-      << "DP3 t.z, model[2], " << texcoord(texcoord_tangent) << ";\n"
-      << "DP3 b.x, model[0], " << texcoord(texcoord_bitangent) << ";\n"
-      << "DP3 b.y, model[1], " << texcoord(texcoord_bitangent) << ";\n"
-      << "DP3 b.z, model[2], " << texcoord(texcoord_bitangent) << ";\n"
+      << "DP3 t.x, direction[0], " << texcoord(texcoord_tangent) << ";\n"
+      << "DP3 t.y, direction[1], " << texcoord(texcoord_tangent) << ";\n"
+      << "DP3 t.z, direction[2], " << texcoord(texcoord_tangent) << ";\n"
+      << "DP3 b.x, direction[0], " << texcoord(texcoord_bitangent) << ";\n"
+      << "DP3 b.y, direction[1], " << texcoord(texcoord_bitangent) << ";\n"
+      << "DP3 b.z, direction[2], " << texcoord(texcoord_bitangent) << ";\n"
       << "DP3 n.x, normalToWorld[0], " << texcoord(texcoord_normal) << ";\n"
       << "DP3 n.y, normalToWorld[1], " << texcoord(texcoord_normal) << ";\n"
       << "DP3 n.z, normalToWorld[2], " << texcoord(texcoord_normal) << ";\n";
     normalize(p, "t", "t");
     normalize(p, "b", "b");
     normalize(p, "n", "n");
-    p << "SUB toLight.xyz, light, world;\n"
+    // negative uv_scale: the tangent and bitangent follow the scaled UVs.
+    p << "MUL t.xyz, t, uvScale.z;\n"
+         "MUL b.xyz, b, uvScale.w;\n"
+         "SUB toLight.xyz, light, world;\n"
          "MAD result.texcoord[3].xyz, toLight, light.w, 0.5;\n"
          "MOV result.texcoord[3].w, 1;\n"
+         // uniform scale: in units of the light's radius (any positive factor
+         // leaves the normalized vectors unchanged).
+         "MUL toLight.xyz, toLight, light.w;\n"
+         "MUL toEye.xyz, world, -light.w;\n"
          "DP3 lightTs.x, toLight, t;\n"
          "DP3 lightTs.y, toLight, b;\n"
          "DP3 lightTs.z, toLight, n;\n"
-         "SUB toEye.xyz, eye, world;\n"
          "DP3 eyeTs.x, toEye, t;\n"
          "DP3 eyeTs.y, toEye, b;\n"
          "DP3 eyeTs.z, toEye, n;\n";
@@ -169,8 +188,15 @@ std::string light_fragment_program(const LightFeatures& f) {
         p << "MOV n, {0, 0, 1, 0};\n";
     }
 
+    // Specular through a surface: a light behind the surface, by its geometric
+    // (interpolated vertex) normal or by the bumped normal, lights none of it,
+    // neither diffuse nor specular. The reference applies the same gate, and it
+    // is what lets the economy drop the faces a light is behind without a trace.
     p << "DP3 terms.x, n, toLight;\n"
-         "MAX terms.x, terms.x, 0;\n";
+         "SLT terms.z, 0, toLight.z;\n"
+         "SLT terms.w, 0, terms.x;\n"
+         "MUL terms.w, terms.w, terms.z;\n"
+         "MUL terms.x, terms.x, terms.w;\n";
     if (f.diffuse == Source::Texture)
         p << "TEX color, uv, " << texture(unit_diffuse) << ", 2D;\n";
     else
@@ -186,7 +212,8 @@ std::string light_fragment_program(const LightFeatures& f) {
         }
         p << "DP3 terms.y, n, halfway;\n"
              "MAX terms.y, terms.y, 0;\n"
-             "POW terms.y, terms.y, material.x;\n";
+             "POW terms.y, terms.y, material.x;\n"
+             "MUL terms.y, terms.y, terms.w;\n";
         if (f.gloss == Source::Texture)
             p << "TEX sample, uv, " << texture(unit_gloss) << ", 2D;\n";
         else

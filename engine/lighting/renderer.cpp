@@ -66,6 +66,48 @@ void load_matrix(GLenum mode, const glm::dmat4& m) {
 
 } // namespace
 
+std::vector<std::string> missing_gl_capabilities() {
+    std::vector<std::string> missing = gl::missing_extensions();
+    if (!missing.empty())
+        return missing; // the limits below cannot be queried without them
+    using namespace binding;
+    struct Limit {
+        const char* name;
+        GLint value;
+        int needed;
+    };
+    auto program_limit = [](GLenum target, GLenum name) {
+        GLint v = 0;
+        glGetProgramivARB(target, name, &v);
+        return v;
+    };
+    auto integer = [](GLenum name) {
+        GLint v = 0;
+        glGetIntegerv(name, &v);
+        return v;
+    };
+    const Limit limits[] = {
+        {"vertex program GL_MAX_PROGRAM_ENV_PARAMETERS_ARB",
+         program_limit(GL_VERTEX_PROGRAM_ARB, GL_MAX_PROGRAM_ENV_PARAMETERS_ARB),
+         std::max({vp_model_row, vp_normal_row, vp_direction_row}) + 3},
+        {"fragment program GL_MAX_PROGRAM_ENV_PARAMETERS_ARB",
+         program_limit(GL_FRAGMENT_PROGRAM_ARB, GL_MAX_PROGRAM_ENV_PARAMETERS_ARB),
+         std::max(fp_light_color, fp_ambient) + 1},
+        {"fragment program GL_MAX_PROGRAM_LOCAL_PARAMETERS_ARB",
+         program_limit(GL_FRAGMENT_PROGRAM_ARB, GL_MAX_PROGRAM_LOCAL_PARAMETERS_ARB),
+         fp_height + 1},
+        {"GL_MAX_TEXTURE_IMAGE_UNITS_ARB", integer(GL_MAX_TEXTURE_IMAGE_UNITS_ARB),
+         unit_scratch + 1},
+        {"GL_MAX_TEXTURE_COORDS_ARB", integer(GL_MAX_TEXTURE_COORDS_ARB), texcoord_normal + 1},
+    };
+    for (const Limit& l : limits)
+        if (l.value < l.needed)
+            missing.push_back(std::string(l.name) + " is " + std::to_string(l.value) + ", needs " +
+                              std::to_string(l.needed));
+    gl::take_error();
+    return missing;
+}
+
 RenderSettings settings_of(const Scene& scene) {
     RenderSettings settings;
     settings.quality = scene.quality;
@@ -108,9 +150,9 @@ struct Renderer::Impl {
     std::map<int, Custom> custom; // by material
     gl::Buffer marker_buffer;
 
-    void upload_meshes();
-    void upload_textures();
-    void make_attenuation_texture();
+    void upload_meshes(Diagnostics& diag);
+    void upload_textures(Diagnostics& diag);
+    void make_attenuation_texture(Diagnostics& diag);
     GLuint swatch(glm::vec3 color);
     GLuint texture_or_swatch(const Slot& slot, glm::vec3 fallback);
     const gl::ArbProgram& engine_program(GLenum target, const std::string& name,
@@ -146,10 +188,10 @@ std::unique_ptr<Renderer> Renderer::create(const Scene& scene, const RenderSetti
     Impl& r = *renderer->impl_;
     r.scene = &scene;
     r.settings = settings;
-    r.upload_meshes();
-    r.upload_textures();
+    r.upload_meshes(diag);
+    r.upload_textures(diag);
     if (r.needs_attenuation_texture())
-        r.make_attenuation_texture();
+        r.make_attenuation_texture(diag);
     r.cull = build_cull_data(scene);
 
     for (std::size_t i = 0; i < scene.materials.size(); ++i) {
@@ -186,9 +228,10 @@ std::unique_ptr<Renderer> Renderer::create(const Scene& scene, const RenderSetti
     return renderer;
 }
 
-void Renderer::Impl::upload_meshes() {
+void Renderer::Impl::upload_meshes(Diagnostics& diag) {
     meshes.clear();
-    for (const Mesh& mesh : scene->meshes) {
+    for (std::size_t m = 0; m < scene->meshes.size(); ++m) {
+        const Mesh& mesh = scene->meshes[m];
         std::vector<GpuVertex> vertices;
         vertices.reserve(mesh.vertices.size());
         for (const Vertex& v : mesh.vertices) {
@@ -204,18 +247,37 @@ void Renderer::Impl::upload_meshes() {
             gl::make_buffer(GL_ARRAY_BUFFER, vertices.data(), vertices.size() * sizeof(GpuVertex));
         gpu.indices = gl::make_buffer(GL_ELEMENT_ARRAY_BUFFER, mesh.indices.data(),
                                       mesh.indices.size() * sizeof(std::uint32_t));
+        if (GLenum e = gl::take_error(); e != GL_NO_ERROR)
+            diag.error(m < scene->mesh_paths.size() ? scene->mesh_paths[m] : scene->file, "",
+                       "the GPU refused this mesh's buffers (GL error 0x" + gl::hex(e) + ")");
         meshes.push_back(std::move(gpu));
     }
 }
 
-void Renderer::Impl::upload_textures() {
+void Renderer::Impl::upload_textures(Diagnostics& diag) {
     textures.clear();
+    // Limits of the device: a texture beyond GL_MAX_TEXTURE_SIZE is not stored at
+    // all (it samples black); downscaled, it still shows, and the user is told.
+    GLint device_max = 0;
+    glGetIntegerv(GL_MAX_TEXTURE_SIZE, &device_max);
+    const int max_side = settings.max_texture_size > 0
+                             ? std::min<int>(settings.max_texture_size, device_max)
+                             : int(device_max);
     for (const Texture& t : scene->textures) {
         GLuint id = 0;
         glGenTextures(1, &id);
         gl::Texture texture(id);
         glBindTexture(GL_TEXTURE_2D, id);
-        const Image& image = t.image;
+        Image fitted;
+        if (t.image.width > max_side || t.image.height > max_side) {
+            fitted = downscaled_to_fit(t.image, max_side);
+            diag.warning(t.path, "",
+                         std::to_string(t.image.width) + "x" + std::to_string(t.image.height) +
+                             " is larger than this GPU's largest texture (" +
+                             std::to_string(max_side) + "); downscaled to " +
+                             std::to_string(fitted.width) + "x" + std::to_string(fitted.height));
+        }
+        const Image& image = fitted.empty() ? t.image : fitted;
         if (image.empty()) {
             const std::uint8_t white[4] = {255, 255, 255, 255};
             glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, 1, 1, 0, GL_RGBA, GL_UNSIGNED_BYTE, white);
@@ -239,6 +301,8 @@ void Renderer::Impl::upload_textures() {
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+        if (GLenum e = gl::take_error(); e != GL_NO_ERROR)
+            diag.error(t.path, "", "the GPU refused this texture (GL error 0x" + gl::hex(e) + ")");
         textures.push_back(std::move(texture));
     }
     glBindTexture(GL_TEXTURE_2D, 0);
@@ -247,8 +311,17 @@ void Renderer::Impl::upload_textures() {
 // Texel centers hold clamp(1 - (d/r)^2, 0, 1) exactly, except the outermost
 // shell, which is zero: lookups beyond the radius clamp to the edge and so
 // give exactly no light there.
-void Renderer::Impl::make_attenuation_texture() {
-    const int n = attenuation_texture_size(settings);
+void Renderer::Impl::make_attenuation_texture(Diagnostics& diag) {
+    int n = attenuation_texture_size(settings);
+    // Limits of the device: GL requires 3D textures of 256 per side, but check.
+    GLint device_max = 0;
+    glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &device_max);
+    if (n > device_max) {
+        diag.warning(scene->file, "/attenuation_size",
+                     std::to_string(n) + " is larger than this GPU's largest 3D texture (" +
+                         std::to_string(device_max) + "); using " + std::to_string(device_max));
+        n = int(device_max);
+    }
     std::vector<std::uint8_t> texels(static_cast<std::size_t>(n) * n * n);
     auto axis = [n](int i) { return 2.0 * (i + 0.5) / n - 1.0; };
     for (int z = 0; z < n; ++z)
@@ -273,6 +346,10 @@ void Renderer::Impl::make_attenuation_texture() {
     glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
     glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_R, GL_CLAMP_TO_EDGE);
     glBindTexture(GL_TEXTURE_3D, 0);
+    if (GLenum e = gl::take_error(); e != GL_NO_ERROR)
+        diag.error(scene->file, "/attenuation_size",
+                   "the GPU refused the " + std::to_string(n) +
+                       "^3 attenuation texture (GL error 0x" + gl::hex(e) + ")");
 }
 
 GLuint Renderer::Impl::swatch(glm::vec3 color) {
@@ -399,14 +476,47 @@ void Renderer::Impl::bind_material_textures(const Material& m, bool custom_progr
     glActiveTexture(GL_TEXTURE0);
 }
 
+namespace {
+
+// `m` divided by its largest absolute element: only directions are read from
+// it, and a scale of 1e-30 would otherwise square to nothing in float (and its
+// inverse transpose overflow).
+glm::dmat4 unit_scaled(const glm::dmat4& m) {
+    double largest = 0.0;
+    for (int c = 0; c < 3; ++c)
+        for (int r = 0; r < 3; ++r)
+            largest = std::max(largest, std::abs(m[c][r]));
+    return largest > 0.0 && std::isfinite(largest) ? m / largest : m;
+}
+
+float sign_of(float v) {
+    return v < 0.0f ? -1.0f : 1.0f;
+}
+
+} // namespace
+
 void Renderer::Impl::set_object_params(const FramePlan& plan, const Object& object) {
-    glm::dmat4 model = object_transform(object);
-    glm::dmat4 normal_to_world = glm::inverseTranspose(model);
-    set_rows(GL_VERTEX_PROGRAM_ARB, binding::vp_model_row, model, 3);
-    set_rows(GL_VERTEX_PROGRAM_ARB, binding::vp_normal_row, normal_to_world, 3);
+    const glm::dmat4 model = object_transform(object);
+    // Far from the origin: the object's translation relative to the eye,
+    // subtracted in double, so float keeps its precision where the camera is.
+    glm::dmat4 relative = model;
+    relative[3] = glm::dvec4(glm::dvec3(model[3]) - plan.eye, 1.0);
+    set_rows(GL_VERTEX_PROGRAM_ARB, binding::vp_model_row, relative, 3);
+    set_rows(GL_VERTEX_PROGRAM_ARB, binding::vp_direction_row, unit_scaled(model), 3);
+    set_rows(GL_VERTEX_PROGRAM_ARB, binding::vp_normal_row,
+             unit_scaled(glm::dmat4(glm::inverseTranspose(glm::dmat3(model)))), 3);
     glProgramEnvParameter4fARB(GL_VERTEX_PROGRAM_ARB, binding::vp_uv_scale, object.uv_scale.x,
-                               object.uv_scale.y, 1.0f, 1.0f);
+                               object.uv_scale.y, sign_of(object.uv_scale.x),
+                               sign_of(object.uv_scale.y));
     load_matrix(GL_MODELVIEW, plan.view * model);
+}
+
+// The light's camera-relative position and 0.5 / radius, as the light vertex
+// program reads them.
+static void set_light_params(const FramePlan& plan, const LightState& light) {
+    const glm::dvec3 p = light.position - plan.eye;
+    glProgramEnvParameter4fARB(GL_VERTEX_PROGRAM_ARB, binding::vp_light, float(p.x), float(p.y),
+                               float(p.z), float(0.5 / light.radius));
 }
 
 static void set_material_params(const Material& m) {
@@ -430,21 +540,24 @@ FrameStats Renderer::Impl::draw(const FramePlan& plan) {
     FrameStats stats;
     glEnable(GL_DEPTH_TEST);
     glDepthMask(GL_TRUE);
-    glDepthFunc(GL_LESS);
+    // LEQUAL: of coplanar surfaces at equal depth the last drawn shows (a decal
+    // listed after the floor it lies on), and the light passes light that one.
+    glDepthFunc(GL_LEQUAL);
     glDisable(GL_BLEND);
+    glDisable(GL_STENCIL_TEST);
     glEnable(GL_CULL_FACE);
     glCullFace(GL_BACK);
     glFrontFace(GL_CCW);
     glDisable(GL_SCISSOR_TEST);
     glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
     glClearDepth(1.0);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glClearStencil(0);
+    glStencilMask(0xFF);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
     load_matrix(GL_PROJECTION, plan.projection);
 
     glEnable(GL_VERTEX_PROGRAM_ARB);
     glEnable(GL_FRAGMENT_PROGRAM_ARB);
-    glProgramEnvParameter4fARB(GL_VERTEX_PROGRAM_ARB, binding::vp_eye, float(plan.eye.x),
-                               float(plan.eye.y), float(plan.eye.z), 1.0f);
     const glm::vec3 ambient = scene->ambient;
     glProgramEnvParameter4fARB(GL_FRAGMENT_PROGRAM_ARB, binding::fp_ambient, ambient.r, ambient.g,
                                ambient.b, 1.0f);
@@ -483,6 +596,7 @@ FrameStats Renderer::Impl::draw(const FramePlan& plan) {
         set_material_params(m);
         bind_material_textures(m, !settings.economy);
         set_object_params(plan, object);
+        glFrontFace(d.mirrored ? GL_CW : GL_CCW);
         bind_mesh(object.mesh);
         submit(whole(object, d.submesh));
     }
@@ -503,6 +617,13 @@ FrameStats Renderer::Impl::draw(const FramePlan& plan) {
     glDepthMask(GL_FALSE);
     glDepthFunc(GL_LEQUAL);
     glEnable(GL_SCISSOR_TEST);
+    // Coplanar duplicates (a duplicated object, faces repeated in a mesh, a
+    // decal) all pass LEQUAL at the depth laid above, and each would add the
+    // light again. The stencil lets the first fragment per pixel through: pass
+    // k marks what it shades with k, so a clear is needed only every 255 passes.
+    glEnable(GL_STENCIL_TEST);
+    glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+    int stencil_pass = 0;
     for (std::size_t l = 0; l < plan.lights.size(); ++l) {
         const LightPass& pass = plan.lights[l];
         LightStats light_stats;
@@ -520,12 +641,18 @@ FrameStats Renderer::Impl::draw(const FramePlan& plan) {
             begin_sample_count(shaded_queries[l]);
         const int draws_before = stats.draws;
         const std::uint64_t triangles_before = stats.triangles;
+        stencil_pass = stencil_pass % 255 + 1;
+        if (stencil_pass == 1 && l > 0) {
+            // The whole screen: later passes reuse every mark value, anywhere.
+            glDisable(GL_SCISSOR_TEST);
+            glClear(GL_STENCIL_BUFFER_BIT);
+            glEnable(GL_SCISSOR_TEST);
+        }
+        glStencilFunc(GL_NOTEQUAL, stencil_pass, 0xFF);
         glScissor(pass.scissor.x, pass.scissor.y, pass.scissor.width, pass.scissor.height);
         const LightState& light = pass.state;
         glm::dvec3 color = light.color * light.intensity;
-        glProgramEnvParameter4fARB(GL_VERTEX_PROGRAM_ARB, binding::vp_light,
-                                   float(light.position.x), float(light.position.y),
-                                   float(light.position.z), float(0.5 / light.radius));
+        set_light_params(plan, light);
         glProgramEnvParameter4fARB(GL_FRAGMENT_PROGRAM_ARB, binding::fp_light_color, float(color.r),
                                    float(color.g), float(color.b), 1.0f);
         glColor4f(float(color.r), float(color.g), float(color.b), 1.0f);
@@ -552,6 +679,7 @@ FrameStats Renderer::Impl::draw(const FramePlan& plan) {
             }
             bind_material_textures(m, is_custom || !settings.economy);
             set_object_params(plan, object);
+            glFrontFace(in.mirrored ? GL_CW : GL_CCW);
             bind_mesh(object.mesh);
             submit(in.ranges);
         }
@@ -562,10 +690,12 @@ FrameStats Renderer::Impl::draw(const FramePlan& plan) {
         stats.lights.push_back(light_stats);
         stats.passes += 1;
     }
+    glDisable(GL_STENCIL_TEST);
     if (counting)
         count_useful_fragments(plan, stats);
 
     glDisable(GL_SCISSOR_TEST);
+    glFrontFace(GL_CCW);
     glDepthMask(GL_TRUE);
     glDisable(GL_BLEND);
     if (plan.markers)
@@ -602,15 +732,14 @@ void Renderer::Impl::count_useful_fragments(const FramePlan& plan, FrameStats& s
         glm::dvec3 color = light.color * light.intensity;
         if (std::max({color.r, color.g, color.b}) <= 0.0)
             continue; // a dark light contributes nothing anywhere
-        glProgramEnvParameter4fARB(GL_VERTEX_PROGRAM_ARB, binding::vp_light,
-                                   float(light.position.x), float(light.position.y),
-                                   float(light.position.z), float(0.5 / light.radius));
+        set_light_params(plan, light);
         begin_sample_count(useful_queries[l]);
         for (const AmbientDraw& d : plan.ambient) {
             const Object& object = scene->objects[static_cast<std::size_t>(d.object)];
             const Submesh& s = scene->meshes[static_cast<std::size_t>(object.mesh)]
                                    .submeshes[static_cast<std::size_t>(d.submesh)];
             set_object_params(plan, object);
+            glFrontFace(d.mirrored ? GL_CW : GL_CCW);
             bind_mesh(object.mesh);
             glDrawElements(
                 GL_TRIANGLES, static_cast<GLsizei>(s.index_count), GL_UNSIGNED_INT,
@@ -644,9 +773,9 @@ void Renderer::Impl::draw_markers(const FramePlan& plan) {
     std::vector<Point> points;
     for (const LightPass& pass : plan.lights) {
         glm::dvec3 c = glm::clamp(pass.state.color, 0.0, 1.0);
-        points.push_back({{float(pass.state.position.x), float(pass.state.position.y),
-                           float(pass.state.position.z)},
-                          {float(c.r), float(c.g), float(c.b), 1.0f}});
+        const glm::dvec3 p = pass.state.position - plan.eye; // far from the origin
+        points.push_back(
+            {{float(p.x), float(p.y), float(p.z)}, {float(c.r), float(c.g), float(c.b), 1.0f}});
     }
     if (points.empty())
         return;
@@ -661,7 +790,7 @@ void Renderer::Impl::draw_markers(const FramePlan& plan) {
     glBindBuffer(GL_ARRAY_BUFFER, marker_buffer.id());
     glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(points.size() * sizeof(Point)), points.data(),
                  GL_STREAM_DRAW);
-    load_matrix(GL_MODELVIEW, plan.view);
+    load_matrix(GL_MODELVIEW, glm::translate(plan.view, plan.eye));
     glBindProgramARB(GL_VERTEX_PROGRAM_ARB, marker_vertex.id());
     glBindProgramARB(GL_FRAGMENT_PROGRAM_ARB, marker_fragment.id());
     glDisable(GL_DEPTH_TEST);
@@ -688,7 +817,10 @@ FrameStats Renderer::render(const FrameView& view, const RenderToggles& toggles)
     gl::RenderTarget& accumulation = impl_->accumulation;
     if (accumulation.width() != view.width || accumulation.height() != view.height) {
         std::string error;
-        if (!accumulation.create(view.width, view.height, GL_RGBA16F, &error))
+        // Half floats stall: with hundreds of dim lights on one spot the sum's
+        // 11-bit mantissa stops taking each light's share. 32-bit floats keep
+        // adding (stability: many lights in the precise tier).
+        if (!accumulation.create(view.width, view.height, GL_RGBA32F, &error))
             throw std::runtime_error(error);
     }
     accumulation.bind();

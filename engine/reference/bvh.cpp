@@ -81,19 +81,21 @@ bool intersect_triangle(const BvhTriangle& tri, const Ray& ray, double t_min, do
     const glm::dvec3 e1 = tri.p1 - tri.p0;
     const glm::dvec3 e2 = tri.p2 - tri.p0;
     const glm::dvec3 pv = glm::cross(ray.direction, e2);
-    // det = -dot(dir, cross(e1, e2)): positive exactly for front faces.
-    const double det = glm::dot(e1, pv);
+    // det = -dot(dir, cross(e1, e2)): positive exactly for front faces (negative
+    // for a mirrored triangle's fronts; `facing` turns those positive).
+    const double facing = tri.mirrored ? -1.0 : 1.0;
+    const double det = facing * glm::dot(e1, pv);
     if (!(det > 0.0))
         return false; // back-facing, edge-on or degenerate
     const glm::dvec3 tv = ray.origin - tri.p0;
-    const double u = glm::dot(tv, pv);
+    const double u = facing * glm::dot(tv, pv);
     if (u < 0.0 || u > det)
         return false;
     const glm::dvec3 qv = glm::cross(tv, e1);
-    const double v = glm::dot(ray.direction, qv);
+    const double v = facing * glm::dot(ray.direction, qv);
     if (v < 0.0 || u + v > det)
         return false;
-    const double t = glm::dot(e2, qv) / det;
+    const double t = facing * glm::dot(e2, qv) / det;
     if (!(t >= t_min && t <= t_max))
         return false;
     hit->t = t;

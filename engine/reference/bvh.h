@@ -15,6 +15,9 @@ namespace lanterne::reference {
 struct BvhTriangle {
     glm::dvec3 p0, p1, p2;
     std::int32_t id = -1; // the caller's id, reported by a hit
+    // From an object with a mirroring transform: its front is clockwise, as the
+    // GPU path's glFrontFace(GL_CW) for such objects.
+    bool mirrored = false;
 };
 
 struct Ray {
@@ -29,15 +32,17 @@ struct RayHit {
     bool hit() const { return id >= 0; }
 };
 
-// Möller-Trumbore in double. Only front faces (dot(cross(p1 - p0, p2 - p0), dir) < 0)
-// hit; the edges are inclusive; `t` must lie in [t_min, t_max].
+// Möller-Trumbore in double. Only front faces (dot(cross(p1 - p0, p2 - p0), dir) < 0,
+// or > 0 for a mirrored triangle) hit; the edges are inclusive; `t` must lie in
+// [t_min, t_max].
 bool intersect_triangle(const BvhTriangle& tri, const Ray& ray, double t_min, double t_max,
                         RayHit* hit);
 
-// Of two hits, the one a ray keeps: the nearer, and on a tie the lower id, so the
-// answer never depends on traversal order.
+// Of two hits, the one a ray keeps: the nearer, and on a tie the higher id (the
+// later in scene order, which the GPU path shows and lights: GL_LEQUAL in its
+// ambient pass), so the answer never depends on traversal order.
 inline bool closer(const RayHit& a, const RayHit& b) {
-    return a.t < b.t || (a.t == b.t && a.id < b.id);
+    return a.t < b.t || (a.t == b.t && a.id > b.id);
 }
 
 class Bvh {

@@ -114,6 +114,7 @@ Prepared prepare(const Scene& scene) {
         f.model = object_transform(object);
         f.m3 = glm::dmat3(f.model);
         f.normal = glm::inverseTranspose(f.m3);
+        const bool mirrored = glm::determinant(f.m3) < 0.0;
         const std::size_t count = mesh.triangle_count();
         // Only the triangles a submesh draws exist for the GPU; each gets the
         // material of the first submesh that covers it.
@@ -154,6 +155,7 @@ Prepared prepare(const Scene& scene) {
             t.p1 = p[1];
             t.p2 = p[2];
             t.id = static_cast<std::int32_t>(id);
+            t.mirrored = mirrored;
             triangles.push_back(t);
         }
         offset += count;
@@ -209,8 +211,9 @@ struct Shader {
             b += w[c] * normalize_or_zero(f.m3 * bitangent);
             n += w[c] * normalize_or_zero(f.normal * normal);
         }
-        t = normalize_or_zero(t);
-        b = normalize_or_zero(b);
+        // A negative uv_scale mirrors that texture axis, and the frame with it.
+        t = normalize_or_zero(t) * (object.uv_scale.x < 0.0f ? -1.0 : 1.0);
+        b = normalize_or_zero(b) * (object.uv_scale.y < 0.0f ? -1.0 : 1.0);
         n = normalize_or_zero(n);
         uv *= glm::dvec2(object.uv_scale);
 
@@ -247,7 +250,11 @@ struct Shader {
             const glm::dvec3 to_light = s.position - p;
             const glm::dvec3 l_ts = normalize_or_zero(
                 {glm::dot(to_light, t), glm::dot(to_light, b), glm::dot(to_light, n)});
-            double ndl = std::max(glm::dot(normal_ts, l_ts), 0.0);
+            // A light behind the surface, by the interpolated normal (l_ts.z) or
+            // the bumped one, lights none of it: the GPU programs' gate.
+            const double ndl = glm::dot(normal_ts, l_ts);
+            if (!(ndl > 0.0 && l_ts.z > 0.0))
+                continue;
             glm::dvec3 term = ndl * diffuse;
             if (specular) {
                 glm::dvec3 halfway = normalize_or_zero(l_ts + v_ts);

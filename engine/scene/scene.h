@@ -91,7 +91,7 @@ struct Light {
 //   tutorial: the tutorial's method: per-fragment normalization, attenuation
 //             from a 3D texture, 8-bit accumulation in the framebuffer;
 //   precise:  per-fragment normalization, attenuation computed analytically,
-//             accumulation in a half-float target resolved to 8 bits once.
+//             accumulation in a 32-bit float target resolved to 8 bits once.
 enum class Quality { Fast, Tutorial, Precise };
 const std::vector<std::string>& quality_names(); // "fast", "tutorial", "precise"
 const char* quality_name(Quality quality);

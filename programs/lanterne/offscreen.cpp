@@ -70,6 +70,7 @@ ReferenceOptions reference_options(const RenderToggles& toggles) {
 std::unique_ptr<Renderer> build_renderer(const Scene& scene, const RenderSettings& settings) {
     Diagnostics diag;
     std::unique_ptr<Renderer> renderer = Renderer::create(scene, settings, diag);
+    std::fputs(diag.warnings_to_string().c_str(), stderr);
     if (!renderer) {
         std::fputs(diag.to_string().c_str(), stderr);
         std::fprintf(stderr, "lanterne: %zu error%s in the programs of %s\n", diag.size(),

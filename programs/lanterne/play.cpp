@@ -105,6 +105,7 @@ struct Player {
         for (const std::string& f : watched_files(scene_path, *next))
             files.insert(f);
         loaded_change = newest_change(files);
+        std::fputs(diag.warnings_to_string().c_str(), stderr);
         if (!diag.empty()) {
             std::fputs(diag.to_string().c_str(), stderr);
             std::fprintf(stderr, "lanterne play: scene not reloaded, keeping the last good one\n");
@@ -199,8 +200,8 @@ int run_play(const std::vector<std::string>& argv) {
         std::fprintf(stderr, "lanterne play: %s\n", error.c_str());
         return exit_failure;
     }
-    if (std::vector<std::string> missing = gl::missing_extensions(); !missing.empty()) {
-        std::fprintf(stderr, "lanterne play: the OpenGL driver lacks required extensions:\n");
+    if (std::vector<std::string> missing = missing_gl_capabilities(); !missing.empty()) {
+        std::fprintf(stderr, "lanterne play: the OpenGL driver lacks what the pipeline needs:\n");
         for (const std::string& name : missing)
             std::fprintf(stderr, "  %s\n", name.c_str());
         return exit_missing_gl;

@@ -43,6 +43,7 @@ bool Window::open(int width, int height, const std::string& title, bool visible,
     // The ARB programs and fixed-function state need the compatibility profile.
     glfwWindowHint(GLFW_CLIENT_API, GLFW_OPENGL_API);
     glfwWindowHint(GLFW_DEPTH_BITS, 24);
+    glfwWindowHint(GLFW_STENCIL_BITS, 8); // the light passes shade each pixel once
     window_ = glfwCreateWindow(width, height, title.c_str(), nullptr, nullptr);
     if (!window_) {
         if (open_windows == 0)
@@ -61,9 +62,10 @@ int open_offscreen_context(Window& window) {
         std::fprintf(stderr, "lanterne: %s\n", error.c_str());
         return exit_failure;
     }
-    std::vector<std::string> missing = gl::missing_extensions();
+    std::vector<std::string> missing = missing_gl_capabilities();
     if (!missing.empty()) {
-        std::fprintf(stderr, "lanterne: the OpenGL driver (%s, %s) lacks required extensions:\n",
+        std::fprintf(stderr,
+                     "lanterne: the OpenGL driver (%s, %s) lacks what the pipeline needs:\n",
                      gl::renderer_string().c_str(), gl::version_string().c_str());
         for (const std::string& name : missing)
             std::fprintf(stderr, "  %s\n", name.c_str());

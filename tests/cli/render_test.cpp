@@ -33,10 +33,70 @@ TEST_F(Scratch, CaptureAgainstTheReferenceReportsTheError) {
     EXPECT_TRUE(fs::exists(dir_ / "frame_0000_error.png"));
     std::ifstream in(report_path);
     std::string report((std::istreambuf_iterator<char>(in)), {});
-    for (const char* key : {"\"error\"", "\"rmse\"", "\"psnr\"", "\"max_abs\"", "\"p99\"",
-                            "\"excluded_pixels\"", "\"excluded_reason\"", "\"nan_count\": 0",
-                            "\"inf_count\": 0", "\"quality\": \"precise\"", "without mipmaps"})
+    for (const char* key :
+         {"\"error\"", "\"rmse\"", "\"psnr\"", "\"max_abs\"", "\"p99\"", "\"excluded_pixels\"",
+          "\"excluded_reason\"", "\"nan_count\": 0", "\"inf_count\": 0",
+          "\"reference_nan_count\": 0", "\"reference_inf_count\": 0", "\"valid\": true",
+          "\"invalid_reason\": null", "\"black_mismatch_pixels\": 0", "\"black_mismatch_rule\"",
+          "\"compared_pixels\"", "\"quality\": \"precise\"", "without mipmaps"})
         EXPECT_CONTAINS(report, key);
+    EXPECT_CONTAINS(r.output, "0 black mismatches");
+}
+
+// A light pass that computes 1/0 and inf - inf: the 8-bit frame shows white and
+// black, the float render Inf and NaN. (A light's power can no longer overflow:
+// the loader refuses it, so a custom program is the way to get there.)
+class NanScene : public Scratch {
+  protected:
+    std::string nan_scene() {
+        fs::copy(source("configs/programs/tutorial_light.vp"), dir_ / "light.vp");
+        write("nan.fp", "!!ARBfp1.0\n"
+                        "TEMP value;\n"
+                        "RCP value.x, {0, 0, 0, 0}.x;\n"
+                        "SUB value.y, value.x, value.x;\n"
+                        "MOV result.color.xyz, value.yxyy;\n"
+                        "MOV result.color.w, 1;\n"
+                        "END\n");
+        return write("nan.json", R"({"camera": {"position": [0, 2, 3], "target": [0, 0, 0]},
+          "materials": {"nan": {"program": {"vertex": "light.vp", "fragment": "nan.fp"}}},
+          "objects": [{"mesh": ")" + source("content/models/cube.obj") +
+                                     R"(", "material": "nan", "scale": [4, 0.1, 4]}],
+          "lights": [{"position": [0, 1, 0], "radius": 4}]})");
+    }
+};
+
+TEST_F(NanScene, CaptureFailsOnANanFrameWithoutAScore) {
+    std::string scene = nan_scene();
+    std::string report_path = (dir_ / "report.json").string();
+    Result r = run("capture " + scene + " --size 48x32 --reference --out " + dir_.string() +
+                   " --report " + report_path);
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_CONTAINS(r.output, "invalid comparison with the reference: the frame has");
+    EXPECT_CONTAINS(r.output, "NaN");
+    // Everything else is still written, the figures as null.
+    EXPECT_TRUE(fs::exists(dir_ / "frame_0000.png"));
+    EXPECT_TRUE(fs::exists(dir_ / "frame_0000_error.png"));
+    std::ifstream in(report_path);
+    std::string report((std::istreambuf_iterator<char>(in)), {});
+    for (const char* key :
+         {"\"valid\": false", "\"rmse\": null", "\"psnr\": null", "\"max_abs\": null",
+          "\"p99\": null", "\"invalid_reason\": \"the frame has"})
+        EXPECT_CONTAINS(report, key);
+    EXPECT_EQ(report.find("\"nan_count\": 0,"), std::string::npos) << report;
+}
+
+TEST_F(NanScene, BenchMarksANanFrameInvalid) {
+    std::string json = (dir_ / "bench.json").string();
+    Result r = run("bench " + nan_scene() +
+                   " --size 48x32 --frames 1 --warmup 0 --error-frames 1 --json " + json);
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_CONTAINS(r.output, "invalid comparison with the reference at t=");
+    EXPECT_CONTAINS(r.output, "invalid");
+    std::ifstream in(json);
+    std::string text((std::istreambuf_iterator<char>(in)), {});
+    EXPECT_CONTAINS(text, "\"valid\": false");
+    EXPECT_CONTAINS(text, "\"psnr\": null");
+    EXPECT_EQ(text.find("\"valid\": true"), std::string::npos) << text;
 }
 
 TEST_F(Scratch, MissingExtensionIsNamedWithStatus3) {
@@ -45,7 +105,7 @@ TEST_F(Scratch, MissingExtensionIsNamedWithStatus3) {
     Result r = run("capture " + source("configs/tutorial.json") + " --out " + dir_.string(),
                    "MESA_EXTENSION_OVERRIDE=-GL_ARB_fragment_program");
     EXPECT_EQ(r.status, 3) << r.output;
-    EXPECT_CONTAINS(r.output, "lacks required extensions:\n  GL_ARB_fragment_program\n");
+    EXPECT_CONTAINS(r.output, "lacks what the pipeline needs:\n  GL_ARB_fragment_program\n");
 }
 
 TEST_F(Scratch, BrokenProgramIsReportedWithLineAndColumn) {
@@ -69,8 +129,10 @@ TEST_F(Scratch, BenchPrintsEveryTierWithTimeAndError) {
         EXPECT_CONTAINS(r.output, row);
     std::ifstream in(json);
     std::string text((std::istreambuf_iterator<char>(in)), {});
-    for (const char* key : {"\"rows\"", "\"tier\"", "\"attenuation_size\"", "\"gpu_ms\"",
-                            "\"wall_ms\"", "\"rmse\"", "\"psnr\"", "\"max_abs\"", "\"p99\""})
+    EXPECT_CONTAINS(r.output, "black     ");
+    for (const char* key :
+         {"\"rows\"", "\"tier\"", "\"attenuation_size\"", "\"gpu_ms\"", "\"wall_ms\"", "\"rmse\"",
+          "\"psnr\"", "\"max_abs\"", "\"p99\"", "\"valid\": true", "\"black_mismatch_pixels\""})
         EXPECT_CONTAINS(text, key);
     std::ifstream svg(chart);
     std::string drawing((std::istreambuf_iterator<char>(svg)), {});

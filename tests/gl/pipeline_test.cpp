@@ -277,6 +277,9 @@ TEST(Markers, ShowEachLightInItsColor) {
 
 TEST(Capabilities, EveryMissingExtensionIsListed) {
     EXPECT_TRUE(gl::missing_extensions().empty());
+    // Extensions and the device limits the passes rely on (parameter slots,
+    // texture units, coordinate sets): all met here.
+    EXPECT_EQ(missing_gl_capabilities(), std::vector<std::string>{});
     std::vector<std::string> missing = gl::missing_extensions([](const std::string& name) {
         return name != "GL_ARB_vertex_program" && name != "GL_EXT_texture3D";
     });

@@ -65,7 +65,9 @@ TEST_P(Tiers, PreciseIsWithinItsBoundOfTheReference) {
     ErrorReport fast = error_of(scene, Quality::Fast, b.time);
     std::printf("%-22s fast %.2f dB  tutorial %.2f dB  precise %.2f dB (bound %.1f)\n",
                 b.scene.c_str(), fast.psnr, tutorial.psnr, precise.psnr, b.precise_psnr);
-    EXPECT_GE(precise.psnr, b.precise_psnr);
+    EXPECT_TRUE(within_bounds(precise, b.precise_psnr))
+        << precise.psnr << " dB, " << precise.black_mismatch_pixels << " black mismatches "
+        << precise.invalid_reason;
     EXPECT_EQ(precise.nan_count + precise.inf_count, 0u);
     // The tiers are ordered: each costs less and is further from the answer.
     EXPECT_GE(precise.psnr + 0.5, tutorial.psnr);

@@ -23,7 +23,7 @@ class ContextEnvironment : public ::testing::Environment {
             std::fprintf(stderr, "gl tests: no OpenGL context: %s\n", error.c_str());
             std::exit(1);
         }
-        std::vector<std::string> missing = gl::missing_extensions();
+        std::vector<std::string> missing = missing_gl_capabilities();
         if (!missing.empty()) {
             std::fprintf(stderr, "gl tests: the driver lacks %s\n", missing.front().c_str());
             std::exit(1);
@@ -54,27 +54,50 @@ Scene load(const std::string& path) {
     return scene;
 }
 
-Picture render_frame(const Scene& scene, const RenderSettings& settings, const FrameView& view,
-                     const RenderToggles& toggles, FrameStats* stats) {
-    Picture picture;
+namespace {
+
+// Renders one frame into a fresh target of `format` and returns what `read`
+// takes from it; empty when the renderer cannot be built.
+template <typename Read>
+auto render_into(const Scene& scene, const RenderSettings& settings, const FrameView& view,
+                 const RenderToggles& toggles, FrameStats* stats, GLenum format, Read read)
+    -> decltype(read(std::declval<const gl::RenderTarget&>())) {
     Diagnostics diag;
     std::unique_ptr<Renderer> renderer = Renderer::create(scene, settings, diag);
     EXPECT_TRUE(renderer) << diag.to_string();
     if (!renderer)
-        return picture;
+        return {};
     gl::RenderTarget target;
     std::string error;
-    EXPECT_TRUE(target.create(view.width, view.height, GL_RGBA8, &error)) << error;
+    EXPECT_TRUE(target.create(view.width, view.height, format, &error)) << error;
     target.bind();
     FrameStats frame = renderer->render(view, toggles);
     if (stats)
         *stats = frame;
     EXPECT_EQ(gl::take_error(), GLenum(GL_NO_ERROR));
-    picture.width = view.width;
-    picture.height = view.height;
-    picture.rgba = target.read_rgba8();
+    auto out = read(target);
     gl::RenderTarget::bind_default();
+    return out;
+}
+
+} // namespace
+
+Picture render_frame(const Scene& scene, const RenderSettings& settings, const FrameView& view,
+                     const RenderToggles& toggles, FrameStats* stats) {
+    Picture picture;
+    picture.rgba = render_into(scene, settings, view, toggles, stats, GL_RGBA8,
+                               [](const gl::RenderTarget& t) { return t.read_rgba8(); });
+    if (!picture.rgba.empty()) {
+        picture.width = view.width;
+        picture.height = view.height;
+    }
     return picture;
+}
+
+std::vector<float> render_frame_float(const Scene& scene, const RenderSettings& settings,
+                                      const FrameView& view, const RenderToggles& toggles) {
+    return render_into(scene, settings, view, toggles, nullptr, GL_RGBA32F,
+                       [](const gl::RenderTarget& t) { return t.read_rgba32f(); });
 }
 
 Picture render(const Scene& scene, double time, int width, int height,

@@ -31,6 +31,10 @@ std::string data_path(const std::string& relative);   // relative to tests/data
 // `stats`, when given, receives the renderer's counters.
 Picture render_frame(const Scene& scene, const RenderSettings& settings, const FrameView& view,
                      const RenderToggles& toggles = {}, FrameStats* stats = nullptr);
+// The same frame into a float (RGBA32F) target, top row first: NaN and Inf
+// survive there, where an 8-bit target would have stored them as some byte.
+std::vector<float> render_frame_float(const Scene& scene, const RenderSettings& settings,
+                                      const FrameView& view, const RenderToggles& toggles = {});
 // Renders `scene` at `time` off-screen into an RGBA8 target, with the scene's settings.
 Picture render(const Scene& scene, double time, int width, int height,
                const RenderToggles& toggles = {});

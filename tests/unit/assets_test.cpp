@@ -165,6 +165,32 @@ TEST(ImageOps, FlipGreen) {
     EXPECT_EQ(img.rgba, (std::vector<std::uint8_t>{1, 253, 3, 4, 5, 0, 7, 8}));
 }
 
+TEST(ImageOps, DownscaledToFitHalvesOnlyTheLongAxes) {
+    // 5x2 texels, red = 10 * x, green = 100 * y: a device limit of 2 halves the
+    // width twice (5 -> 3 -> 2, the odd edge texel repeated) and leaves the height.
+    Image image;
+    image.width = 5;
+    image.height = 2;
+    for (int y = 0; y < 2; ++y)
+        for (int x = 0; x < 5; ++x)
+            image.rgba.insert(image.rgba.end(),
+                              {std::uint8_t(10 * x), std::uint8_t(100 * y), 7, 255});
+    Image fitted = downscaled_to_fit(image, 2);
+    ASSERT_EQ(fitted.width, 2);
+    ASSERT_EQ(fitted.height, 2);
+    // First halving: reds (0+10)/2=5, (20+30)/2=25, (40+40)/2=40; second: 15, 40.
+    EXPECT_EQ(fitted.rgba[0], 15);
+    EXPECT_EQ(fitted.rgba[4], 40);
+    EXPECT_EQ(fitted.rgba[1], 0);
+    EXPECT_EQ(fitted.rgba[8 + 1], 100); // second row keeps its own green
+    EXPECT_EQ(fitted.rgba[2], 7);
+    EXPECT_EQ(fitted.rgba[3], 255);
+    // Already within the limit: unchanged.
+    Image same = downscaled_to_fit(image, 8);
+    EXPECT_EQ(same.width, 5);
+    EXPECT_EQ(same.rgba, image.rgba);
+}
+
 TEST(ImageOps, NormalMapFromFlatHeightPointsUp) {
     Image h = make_image(4, 4);
     for (std::size_t i = 0; i < h.rgba.size(); ++i)

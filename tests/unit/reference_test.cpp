@@ -365,9 +365,10 @@ TEST(ReferenceShading, NoNanWithLightOnTheSurface) {
     ReferenceImage image = render_reference(s, camera_at_origin(), 0.0, kSize, kSize, o);
     for (double v : image.rgb)
         ASSERT_TRUE(std::isfinite(v));
-    // L = 0: L_ts stays zero, so ndl = 0 and the half vector is V_ts = n; att = 1.
-    const glm::dvec3 d(0.75, 0.5, 0.25), g(0.5, 0.25, 0.125);
-    expect_rgb(pixel(image, kCenter), ambient(s) * d + 0.5 * g);
+    // L = 0: L_ts stays zero, so the light is on neither side of the surface and
+    // the side gate leaves it out, specular included (no NaN, no highlight).
+    const glm::dvec3 d(0.75, 0.5, 0.25);
+    expect_rgb(pixel(image, kCenter), ambient(s) * d);
 
     // Every feature from textures, the light still on the surface.
     Scene t;
@@ -635,9 +636,35 @@ TEST(BvhTest, SameNearestHitAsBruteForce) {
     EXPECT_GT(hits, 300);
 }
 
-TEST(BvhTest, CoincidentTrianglesTieToTheLowestId) {
+TEST(BvhTest, AMirroredTriangleFacesTheOtherWay) {
+    // A mirroring transform turns counter-clockwise fronts clockwise: the same
+    // triangle, flagged mirrored, is hit from behind and culled from the front.
+    reference::BvhTriangle t;
+    t.p0 = {-1, -1, 0};
+    t.p1 = {1, -1, 0};
+    t.p2 = {0, 1, 0};
+    t.id = 7;
+    reference::Ray front, back;
+    front.origin = {0.2, 0.1, 1.0};
+    front.direction = {0.0, 0.0, -1.0};
+    back.origin = {0.2, 0.1, -1.0};
+    back.direction = {0.0, 0.0, 1.0};
+    reference::RayHit a, b;
+    ASSERT_TRUE(reference::intersect_triangle(t, front, 0.0, 10.0, &a));
+    EXPECT_FALSE(reference::intersect_triangle(t, back, 0.0, 10.0, &b));
+    t.mirrored = true;
+    EXPECT_FALSE(reference::intersect_triangle(t, front, 0.0, 10.0, &b));
+    ASSERT_TRUE(reference::intersect_triangle(t, back, 0.0, 10.0, &b));
+    // The same point, at the same distance and barycentrics.
+    EXPECT_DOUBLE_EQ(a.t, b.t);
+    EXPECT_NEAR(a.u, b.u, 1e-15);
+    EXPECT_NEAR(a.v, b.v, 1e-15);
+}
+
+TEST(BvhTest, CoincidentTrianglesTieToTheHighestId) {
     // Every centroid in one point: no SAH split exists; the build still terminates
-    // and the nearest hit on a tie is the lowest id.
+    // and the nearest hit on a tie is the highest id (the last in scene order,
+    // which the GPU path shows).
     std::vector<reference::BvhTriangle> tris;
     for (int i = 0; i < 100; ++i) {
         reference::BvhTriangle t;
@@ -653,7 +680,7 @@ TEST(BvhTest, CoincidentTrianglesTieToTheLowestId) {
     ray.origin = {0.0, 0.0, 1.0};
     ray.direction = {0.0, 0.0, -1.0};
     reference::RayHit hit = bvh.intersect(ray, 0.0, 10.0);
-    EXPECT_EQ(hit.id, 0);
+    EXPECT_EQ(hit.id, 99);
     EXPECT_DOUBLE_EQ(hit.t, 1.0);
     // From behind: culled.
     ray.origin = {0.0, 0.0, -1.0};
@@ -795,7 +822,7 @@ TEST(CompareReport, KnownOffset) {
     EXPECT_NEAR(e.rmse, std::sqrt(4 * 0.25 / 300.0), 1e-12);
 }
 
-TEST(CompareReport, NanAndInfCountedAsFullError) {
+TEST(CompareReport, NanAndInfInTheFrameMakeItInvalid) {
     ReferenceImage r = flat_reference(10, 10, 0.25);
     std::vector<float> f = frame_of(r);
     f[0] = std::numeric_limits<float>::quiet_NaN();
@@ -805,9 +832,203 @@ TEST(CompareReport, NanAndInfCountedAsFullError) {
     ErrorReport e = compare_with_reference(f, r);
     EXPECT_EQ(e.nan_count, 1u);
     EXPECT_EQ(e.inf_count, 2u);
-    EXPECT_EQ(e.max_abs, 1.0);
-    EXPECT_NEAR(e.rmse, std::sqrt(3.0 / 300.0), 1e-12);
-    EXPECT_TRUE(std::isfinite(e.psnr));
+    EXPECT_FALSE(e.valid());
+    EXPECT_NE(e.invalid_reason.find("the frame has 1 NaN and 2 Inf"), std::string::npos)
+        << e.invalid_reason;
+    // No figure at all, so that no bound can be met by accident.
+    EXPECT_TRUE(std::isnan(e.rmse));
+    EXPECT_TRUE(std::isnan(e.psnr));
+    EXPECT_TRUE(std::isnan(e.max_abs));
+    EXPECT_TRUE(std::isnan(e.p99));
+    EXPECT_FALSE(within_bounds(e, -1e9));
+    EXPECT_FALSE(e.psnr >= 0.0);
+}
+
+TEST(CompareReport, InfInTheFrameAloneIsInvalid) {
+    ReferenceImage r = flat_reference(64, 64, 0.5);
+    std::vector<float> f = frame_of(r);
+    f[4 * 1000 + 2] = std::numeric_limits<float>::infinity();
+    ErrorReport e = compare_with_reference(f, r);
+    EXPECT_EQ(e.inf_count, 1u);
+    EXPECT_EQ(e.nan_count, 0u);
+    EXPECT_FALSE(e.valid());
+    EXPECT_FALSE(within_bounds(e, 0.0));
+}
+
+TEST(CompareReport, NonFiniteOnAnExcludedPixelStillInvalid) {
+    ReferenceImage r = flat_reference(10, 4, 0.5);
+    r.object[0] = -1; // pixels 0, 1 and 10 are silhouette pixels
+    std::vector<float> f = frame_of(r);
+    f[0] = std::numeric_limits<float>::quiet_NaN();
+    ErrorReport e = compare_with_reference(f, r);
+    EXPECT_EQ(e.nan_count, 1u);
+    EXPECT_FALSE(e.valid());
+}
+
+TEST(CompareReport, NanInTheReferenceIsInvalidNeverPerfect) {
+    // The case: a light whose color times intensity overflows leaves NaN
+    // in the reference, which std::max and `rmse > 0` used to turn into 100 dB.
+    ReferenceImage r = flat_reference(100, 100, 0.25);
+    std::vector<float> f = frame_of(r);
+    for (std::size_t i = 0; i < 2000; ++i)
+        r.rgb[3 * i + 1] = std::numeric_limits<double>::quiet_NaN();
+    r.rgb[3 * 5000] = std::numeric_limits<double>::infinity();
+    ErrorReport e = compare_with_reference(f, r);
+    EXPECT_EQ(e.reference_nan_count, 2000u);
+    EXPECT_EQ(e.reference_inf_count, 1u);
+    EXPECT_EQ(e.nan_count + e.inf_count, 0u);
+    EXPECT_FALSE(e.valid());
+    EXPECT_NE(e.invalid_reason.find("the reference has 2000 NaN and 1 Inf"), std::string::npos)
+        << e.invalid_reason;
+    EXPECT_NE(e.psnr, 100.0);
+    EXPECT_NE(e.max_abs, 0.0);
+    EXPECT_FALSE(e.rmse == 0.0);
+    EXPECT_FALSE(within_bounds(e, 0.0));
+
+    // The 8-bit frame of the same reference: the same verdict.
+    std::vector<std::uint8_t> bytes(f.size());
+    for (std::size_t i = 0; i < f.size(); ++i)
+        bytes[i] = std::uint8_t(std::lround(f[i] * 255.0f));
+    e = compare_with_reference(bytes, r);
+    EXPECT_FALSE(e.valid());
+    EXPECT_NE(e.psnr, 100.0);
+
+    // And the heat map shows those pixels as full error (white), not as none.
+    std::vector<std::uint8_t> heat = error_heat_map(f, r, 0.1);
+    EXPECT_EQ(heat[4 * 10 + 0], 255);
+    EXPECT_EQ(heat[4 * 10 + 2], 255);
+}
+
+TEST(CompareReport, FloatRenderCountsFeedTheValidityOfAnEightBitFrame) {
+    ReferenceImage r = flat_reference(8, 8);
+    for (std::size_t i = 0; i < r.rgb.size(); ++i)
+        r.rgb[i] = double(i % 256) / 255.0;
+    std::vector<std::uint8_t> bytes = to_rgba8(r);
+    std::vector<float> unclamped = frame_of(r);
+    ErrorReport e = compare_with_reference(bytes, unclamped, r);
+    EXPECT_TRUE(e.valid()) << e.invalid_reason;
+    EXPECT_EQ(e.psnr, 100.0);
+
+    // The 8-bit frame cannot show it; the float render of the same frame can.
+    unclamped[4 * 7] = std::numeric_limits<float>::quiet_NaN();
+    unclamped[4 * 9 + 1] = std::numeric_limits<float>::infinity();
+    unclamped[4 * 9 + 3] = std::numeric_limits<float>::infinity(); // alpha: not counted
+    e = compare_with_reference(bytes, unclamped, r);
+    EXPECT_EQ(e.nan_count, 1u);
+    EXPECT_EQ(e.inf_count, 1u);
+    EXPECT_FALSE(e.valid());
+    EXPECT_TRUE(std::isnan(e.psnr));
+    EXPECT_FALSE(within_bounds(e, 0.0));
+
+    std::vector<float> short_render(4);
+    EXPECT_THROW(compare_with_reference(bytes, short_render, r), std::invalid_argument);
+}
+
+TEST(CompareReport, NothingComparedIsInvalid) {
+    ReferenceImage empty;
+    ErrorReport e = compare_with_reference(std::vector<float>{}, empty);
+    EXPECT_FALSE(e.valid());
+    EXPECT_NE(e.invalid_reason.find("empty"), std::string::npos) << e.invalid_reason;
+    EXPECT_TRUE(std::isnan(e.psnr));
+    EXPECT_FALSE(within_bounds(e, 0.0));
+
+    // A checkerboard of two objects: every pixel is on an outline.
+    ReferenceImage board = flat_reference(4, 4);
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 4; ++x)
+            board.object[std::size_t(y) * 4 + x] = (x + y) % 2;
+    e = compare_with_reference(frame_of(board), board);
+    EXPECT_EQ(e.compared_pixels, 0u);
+    EXPECT_EQ(e.excluded_pixels, 16u);
+    EXPECT_FALSE(e.valid());
+    EXPECT_NE(e.invalid_reason.find("all 16 are silhouette pixels"), std::string::npos)
+        << e.invalid_reason;
+    EXPECT_FALSE(within_bounds(e, 0.0));
+}
+
+TEST(CompareReport, BlackFrameWhereTheReferenceIsLit) {
+    ReferenceImage r = flat_reference(16, 16, 0.5);
+    std::vector<float> f = frame_of(r);
+    for (int i : {40, 41, 42}) // three pixels black in the frame
+        f[4 * i] = f[4 * i + 1] = f[4 * i + 2] = 0.0f;
+    ErrorReport e = compare_with_reference(f, r);
+    EXPECT_TRUE(e.valid());
+    EXPECT_EQ(e.black_mismatch_pixels, 3u);
+    EXPECT_GT(e.psnr, 20.0);             // the average hides them ...
+    EXPECT_FALSE(within_bounds(e, 0.0)); // ... the bound does not
+    EXPECT_FALSE(within_bounds(e, -1e9));
+
+    // The same in 8 bits.
+    std::vector<std::uint8_t> bytes(f.size());
+    for (std::size_t i = 0; i < f.size(); ++i)
+        bytes[i] = std::uint8_t(std::lround(f[i] * 255.0f));
+    e = compare_with_reference(bytes, r);
+    EXPECT_EQ(e.black_mismatch_pixels, 3u);
+    EXPECT_FALSE(within_bounds(e, 0.0));
+}
+
+TEST(CompareReport, BlackReferenceWhereTheFrameIsLit) {
+    ReferenceImage r = flat_reference(16, 16, 0.0);
+    std::vector<float> f = frame_of(r);
+    f[4 * 100 + 1] = 0.5f; // one pixel lit (one channel is enough)
+    ErrorReport e = compare_with_reference(f, r);
+    EXPECT_TRUE(e.valid());
+    EXPECT_EQ(e.black_mismatch_pixels, 1u);
+    EXPECT_FALSE(within_bounds(e, 0.0));
+}
+
+TEST(CompareReport, DimDifferencesAreNoBlackMismatch) {
+    // Black against a value under the threshold (a tier's rounding near black),
+    // or two lit pixels however different: not a black mismatch.
+    ReferenceImage r = flat_reference(16, 16, 0.0);
+    r.rgb[3 * 20] = 0.9;
+    std::vector<float> f = frame_of(r);
+    f[4 * 10] = float(kBlackMismatchLit * 0.9);
+    f[4 * 11 + 2] = 1.0f / 255.0f;
+    f[4 * 20] = 0.1f;
+    f[4 * 30] = 0.25f / 255.0f; // below half a level: black, against black
+    ErrorReport e = compare_with_reference(f, r);
+    EXPECT_TRUE(e.valid());
+    EXPECT_EQ(e.black_mismatch_pixels, 0u);
+    EXPECT_TRUE(within_bounds(e, 10.0));
+    EXPECT_FALSE(within_bounds(e, 90.0));
+}
+
+TEST(CompareReport, WithinBoundsOfIdenticalAndCloseImages) {
+    ReferenceImage r = flat_reference(10, 10, 0.25);
+    ErrorReport e = compare_with_reference(frame_of(r), r);
+    EXPECT_TRUE(within_bounds(e, 100.0));
+    e = compare_with_reference(frame_of(r, 0.125), r); // 18.06 dB
+    EXPECT_TRUE(within_bounds(e, 18.0));
+    EXPECT_FALSE(within_bounds(e, 18.1));
+}
+
+TEST(CompareReport, OneLevelOffInALargeImageIsNotAHundred) {
+    // One channel of one pixel of 2048x2048 off by one 8-bit level: the formula
+    // gives 20 log10(255 sqrt(3 * 2048^2)) = 119 dB, which must not read as identical.
+    ReferenceImage r = flat_reference(2048, 2048);
+    for (std::size_t i = 0; i < r.rgb.size(); ++i)
+        r.rgb[i] = double(i % 256) / 255.0;
+    std::vector<std::uint8_t> bytes = to_rgba8(r);
+    ErrorReport e = compare_with_reference(bytes, r);
+    EXPECT_EQ(e.psnr, 100.0);
+    EXPECT_TRUE(e.valid());
+    const std::size_t pixel = 1024 * 2048 + 1000;
+    bytes[4 * pixel + 1] = bytes[4 * pixel + 1] == 255 ? 254 : bytes[4 * pixel + 1] + 1;
+    e = compare_with_reference(bytes, r);
+    EXPECT_TRUE(e.valid());
+    EXPECT_GT(e.rmse, 0.0);
+    EXPECT_LT(e.psnr, 100.0);
+    EXPECT_EQ(e.psnr, 99.99);
+    EXPECT_FALSE(within_bounds(e, 100.0));
+    EXPECT_TRUE(within_bounds(e, 99.0));
+
+    // A float frame off by far less than a level: below 100 too.
+    ReferenceImage small = flat_reference(10, 10, 0.25);
+    std::vector<float> f = frame_of(small);
+    f[4 * 3] = std::nextafter(0.25f, 1.0f);
+    e = compare_with_reference(f, small);
+    EXPECT_LT(e.psnr, 100.0);
 }
 
 TEST(CompareReport, SilhouettesExcluded) {
