@@ -1,5 +1,6 @@
 // Capture scripts: size, frames, names, camera overrides, and their errors.
 #include "scene/scene.h"
+#include "temp_file.h"
 
 #include <gtest/gtest.h>
 
@@ -21,29 +22,7 @@ std::string data(const std::string& relative) {
     return (fs::path(LANTERNE_TEST_DATA) / relative).lexically_normal().string();
 }
 
-class TempFile {
-  public:
-    explicit TempFile(const std::string& text) {
-        static std::atomic<int> counter{0};
-        std::random_device rd;
-        path_ = (fs::temp_directory_path() /
-                 ("lanterne_capture_test_" + std::to_string(::getpid()) + "_" +
-                  std::to_string(counter++) + "_" + std::to_string(rd()) + ".json"))
-                    .string();
-        std::ofstream out(path_, std::ios::binary);
-        out << text;
-    }
-    ~TempFile() {
-        std::error_code ec;
-        fs::remove(path_, ec);
-    }
-    TempFile(const TempFile&) = delete;
-    TempFile& operator=(const TempFile&) = delete;
-    const std::string& path() const { return path_; }
-
-  private:
-    std::string path_;
-};
+using test::TempFile;
 
 Camera scene_camera() {
     Camera c;

@@ -3,6 +3,7 @@
 // keep off its target at every time; an orbit axis of any non-zero scale has a
 // direction.
 #include "scene/scene.h"
+#include "temp_file.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
@@ -23,30 +24,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A scene or capture script written to a fresh temporary file, removed afterwards.
-class TempFile {
-  public:
-    explicit TempFile(const std::string& text) {
-        static std::atomic<int> counter{0};
-        std::random_device rd;
-        path_ = (fs::temp_directory_path() /
-                 ("lanterne_limits_test_" + std::to_string(::getpid()) + "_" +
-                  std::to_string(counter++) + "_" + std::to_string(rd()) + ".json"))
-                    .string();
-        std::ofstream out(path_, std::ios::binary);
-        out << text;
-    }
-    ~TempFile() {
-        std::error_code ec;
-        fs::remove(path_, ec);
-    }
-    TempFile(const TempFile&) = delete;
-    TempFile& operator=(const TempFile&) = delete;
-    const std::string& path() const { return path_; }
-
-  private:
-    std::string path_;
-};
+using test::TempFile;
 
 struct Parsed {
     Scene scene;
