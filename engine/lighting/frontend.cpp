@@ -243,8 +243,9 @@ FramePlan plan_frame(const Scene& scene, const CullData& cull, const RenderSetti
                         if (!sphere_touches_box(light.position, reach, cluster.min, cluster.max))
                             continue;
                         if (cluster.flat) {
-                            // Behind the plane the surface faces away; beyond the
-                            // radius from it, nothing of it is reached.
+                            // Behind the plane the programs' side gate lights
+                            // nothing (exactly, where the vertex normals are the
+                            // plane's); beyond the radius from it, nothing is reached.
                             double side = glm::dot(cluster.normal, light.position) - cluster.offset;
                             if (side <= 0.0 || side >= reach)
                                 continue;
