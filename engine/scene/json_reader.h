@@ -152,11 +152,12 @@ inline void line_column(const std::string& text, std::size_t byte, std::size_t& 
     column = byte - line_start;
 }
 
-// Builds the document like nlohmann's DOM parser, and in addition reports duplicate
-// object keys (with their JSON pointer) and remembers where a syntax error happened.
+// Builds the document through nlohmann's public SAX interface (sax_parse), and
+// in addition reports duplicate object keys (with their JSON pointer) and
+// remembers where a syntax error happened. A repeated key keeps its last value,
+// as nlohmann's own parser does.
 class Sax {
   public:
-    using Dom = nlohmann::detail::json_sax_dom_parser<Json>;
     using number_integer_t = Json::number_integer_t;
     using number_unsigned_t = Json::number_unsigned_t;
     using number_float_t = Json::number_float_t;
@@ -165,44 +166,38 @@ class Sax {
 
     // `duplicates`: (pointer, key) of each repeated key.
     Sax(Json& root, std::vector<std::pair<std::string, std::string>>& duplicates)
-        : dom_(root, false), duplicates_(duplicates) {}
+        : root_(root), duplicates_(duplicates) {}
 
-    bool null() { return before_value() && dom_.null(); }
-    bool boolean(bool v) { return before_value() && dom_.boolean(v); }
-    bool number_integer(number_integer_t v) { return before_value() && dom_.number_integer(v); }
-    bool number_unsigned(number_unsigned_t v) { return before_value() && dom_.number_unsigned(v); }
-    bool number_float(number_float_t v, const string_t& s) {
-        return before_value() && dom_.number_float(v, s);
-    }
-    bool string(string_t& v) { return before_value() && dom_.string(v); }
-    bool binary(binary_t& v) { return before_value() && dom_.binary(v); }
-    bool start_object(std::size_t n) {
+    bool null() { return value(nullptr); }
+    bool boolean(bool v) { return value(v); }
+    bool number_integer(number_integer_t v) { return value(v); }
+    bool number_unsigned(number_unsigned_t v) { return value(v); }
+    bool number_float(number_float_t v, const string_t&) { return value(v); }
+    bool string(string_t& v) { return value(std::move(v)); }
+    bool binary(binary_t& v) { return value(Json::binary(std::move(v))); } // never in JSON text
+    bool start_object(std::size_t) {
         before_value();
+        open_.push_back(place(Json::object()));
         frames_.push_back({true, {}, 0, 0, {}});
-        return dom_.start_object(n);
+        return true;
     }
     bool key(string_t& k) {
         Frame& frame = frames_.back();
         frame.key = k;
         if (!frame.keys.insert(k).second)
             duplicates_.push_back({pointer(), k});
-        return dom_.key(k);
+        return true;
     }
-    bool end_object() {
-        frames_.pop_back();
-        return dom_.end_object();
-    }
-    bool start_array(std::size_t n) {
+    bool end_object() { return close(); }
+    bool start_array(std::size_t) {
         before_value();
+        open_.push_back(place(Json::array()));
         frames_.push_back({false, {}, 0, 0, {}});
-        return dom_.start_array(n);
+        return true;
     }
-    bool end_array() {
-        frames_.pop_back();
-        return dom_.end_array();
-    }
+    bool end_array() { return close(); }
     bool parse_error(std::size_t position, const std::string& last_token,
-                     const nlohmann::detail::exception& ex) {
+                     const Json::exception& ex) {
         failed = true;
         error_byte = position;
         error_message = ex.what();
@@ -238,7 +233,36 @@ class Sax {
         return out;
     }
 
-    Dom dom_;
+    // `v` where the parse stands: the root, the next element of the open array, or
+    // the member under the open object's last key. Pointers to the open containers
+    // stay valid: only the innermost one grows.
+    Json* place(Json&& v) {
+        if (open_.empty()) {
+            root_ = std::move(v);
+            return &root_;
+        }
+        Json& parent = *open_.back();
+        if (parent.is_array()) {
+            parent.push_back(std::move(v));
+            return &parent.back();
+        }
+        Json& member = parent[frames_.back().key];
+        member = std::move(v);
+        return &member;
+    }
+    bool value(Json&& v) {
+        before_value();
+        place(std::move(v));
+        return true;
+    }
+    bool close() {
+        frames_.pop_back();
+        open_.pop_back();
+        return true;
+    }
+
+    Json& root_;
+    std::vector<Json*> open_;
     std::vector<Frame> frames_;
     std::vector<std::pair<std::string, std::string>>& duplicates_;
 };
