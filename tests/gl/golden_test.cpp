@@ -10,12 +10,21 @@
 //   - at most 0.5% of pixels off by more than 8 levels (silhouette flips),
 //   - a largest difference of 64 levels: beyond that a pixel is not a rounding
 //     or a flip between two similar surfaces but a different result.
+// Those loose thresholds are only for other renderers: where the renderer and
+// GL version equal the ones the goldens were made with (tests/golden/RENDERER),
+// the rendering is deterministic and every channel must match within one level,
+// so that a change of a few levels over a whole surface (a tier made darker, a
+// bound off by 10%) fails here too.
 // On failure the actual image and an 8x amplified difference are written next
-// to the test binary (tests/output/). LANTERNE_UPDATE_GOLDEN=1 rewrites goldens.
+// to the test binary (tests/output/). LANTERNE_UPDATE_GOLDEN=1 rewrites goldens
+// and the renderer they were made with.
 #include "support.h"
+
+#include "gl/gl.h"
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 
 namespace lanterne::test {
 namespace {
@@ -25,6 +34,23 @@ constexpr int golden_height = 192;
 constexpr double max_mean = golden_max_mean;
 constexpr double max_fraction_over_8 = golden_max_fraction_over_8;
 constexpr int max_difference = golden_max_difference;
+
+// Within one level of the goldens made on this very renderer.
+constexpr int same_renderer_max_difference = 1;
+
+std::string renderer_file() {
+    return std::string(LANTERNE_GOLDEN_DIR) + "/RENDERER";
+}
+
+std::string this_renderer() {
+    return gl::renderer_string() + " | " + gl::version_string();
+}
+
+bool made_on_this_renderer() {
+    std::ifstream in(renderer_file());
+    std::string line;
+    return std::getline(in, line) && line == this_renderer();
+}
 
 struct GoldenCase {
     std::string scene; // under configs/
@@ -59,6 +85,7 @@ TEST_P(Golden, MatchesCommittedImage) {
         ASSERT_TRUE(write_png_atomic(golden_path, actual.width, actual.height, 4,
                                      actual.rgba.data(), &error))
             << error;
+        std::ofstream(renderer_file()) << this_renderer() << "\n";
         GTEST_SKIP() << "rewrote " << golden_path;
     }
     Diagnostics diag;
@@ -67,9 +94,19 @@ TEST_P(Golden, MatchesCommittedImage) {
                               << "(run with LANTERNE_UPDATE_GOLDEN=1 to create it)";
     Picture golden{golden_image.width, golden_image.height, golden_image.rgba};
     Difference d = compare(actual, golden);
-    bool ok =
-        d.mean <= max_mean && d.fraction_over <= max_fraction_over_8 && d.max <= max_difference;
-    if (!ok) {
+    const bool exact = made_on_this_renderer();
+    bool ok = exact ? d.max <= same_renderer_max_difference
+                    : d.mean <= max_mean && d.fraction_over <= max_fraction_over_8 &&
+                          d.max <= max_difference;
+    if (!ok && exact) {
+        std::string actual_path = save(actual, name + "_actual");
+        std::string diff_path = save(difference_image(actual, golden), name + "_diff");
+        ADD_FAILURE() << name << ": made on this renderer (" << this_renderer()
+                      << "), so every channel must be within " << same_renderer_max_difference
+                      << " level; max " << d.max << ", mean " << d.mean << ", " << d.pixels_changed
+                      << " pixels changed\n  actual: " << actual_path
+                      << "\n  diff:   " << diff_path;
+    } else if (!ok) {
         std::string actual_path = save(actual, name + "_actual");
         std::string diff_path = save(difference_image(actual, golden), name + "_diff");
         ADD_FAILURE() << name << ": mean " << d.mean << " (limit " << max_mean << "), "
