@@ -31,24 +31,26 @@ ErrorReport error_of(const Scene& scene, Quality quality, double time) {
 struct Bound {
     std::string scene;
     double time;
-    // Lowest PSNR (dB) the precise tier may reach, a margin of about 3 dB under
-    // the value measured on llvmpipe (Mesa 22.3.6, x86-64) when the bound was set.
-    double precise_psnr;
+    // Lowest PSNR (dB) each tier may reach, about 3 dB under the value measured on
+    // llvmpipe (Mesa 22.3.6, x86-64) when the bound was set: a floor under every
+    // tier, so a tier made darker or noisier fails, not only a worse precise one.
+    double fast_psnr, tutorial_psnr, precise_psnr;
 };
 
-// Measured precise PSNR in the comments: the bound leaves ~3 dB for other
-// drivers' rounding; an error in the equation costs 10 dB or more (below).
+// Measured fast / tutorial / precise in the comments: the bounds leave ~3 dB for
+// other drivers' rounding; an error in the equation costs 10 dB or more (below).
 const Bound bounds[] = {
-    {"tutorial.json", 2.5, 52.5},       // measured 55.59 dB
-    {"gold.json", 1.0, 58.5},           // measured 61.49 dB
-    {"emissive.json", 1.0, 56.5},       // measured 59.67 dB
-    {"mtl.json", 1.0, 57.5},            // measured 60.79 dB
-    {"normal_dx.json", 1.0, 53.0},      // measured 55.96 dB
-    {"height_only.json", 1.0, 57.5},    // measured 60.73 dB
-    {"orbit_camera.json", 3.0, 51.5},   // measured 54.52 dB
-    {"nonormals.json", 1.0, 62.0},      // measured 65.34 dB
-    {"custom_program.json", 2.5, 51.5}, // measured 54.47 dB: the custom program keeps
-                                        // its own texture attenuation in every tier
+    {"tutorial.json", 2.5, 30.0, 49.0, 50.5},       // 33.42 / 51.89 / 53.81
+    {"gold.json", 1.0, 41.0, 54.5, 58.5},           // 43.84 / 57.57 / 61.50
+    {"emissive.json", 1.0, 41.0, 55.0, 56.5},       // 43.90 / 57.96 / 59.70
+    {"mtl.json", 1.0, 40.5, 53.5, 57.5},            // 43.68 / 56.58 / 60.83
+    {"normal_dx.json", 1.0, 38.0, 51.5, 53.0},      // 40.96 / 54.35 / 55.98
+    {"height_only.json", 1.0, 34.0, 55.5, 57.5},    // 36.98 / 58.63 / 60.70
+    {"orbit_camera.json", 3.0, 30.5, 49.5, 51.5},   // 33.82 / 52.47 / 54.61
+    {"nonormals.json", 1.0, 49.0, 62.0, 62.0},      // 51.96 / 65.39 / 65.23
+    {"custom_program.json", 2.5, 38.0, 49.0, 50.0}, // 40.89 / 51.89 / 53.14: the custom
+                                                    // program keeps its own texture
+                                                    // attenuation in every tier
 };
 
 void PrintTo(const Bound& b, std::ostream* out) {
@@ -57,17 +59,21 @@ void PrintTo(const Bound& b, std::ostream* out) {
 
 class Tiers : public ::testing::TestWithParam<Bound> {};
 
-TEST_P(Tiers, PreciseIsWithinItsBoundOfTheReference) {
+TEST_P(Tiers, EveryTierIsWithinItsBoundOfTheReference) {
     const Bound& b = GetParam();
     Scene scene = load(source_path("configs/" + b.scene));
     ErrorReport precise = error_of(scene, Quality::Precise, b.time);
     ErrorReport tutorial = error_of(scene, Quality::Tutorial, b.time);
     ErrorReport fast = error_of(scene, Quality::Fast, b.time);
-    std::printf("%-22s fast %.2f dB  tutorial %.2f dB  precise %.2f dB (bound %.1f)\n",
-                b.scene.c_str(), fast.psnr, tutorial.psnr, precise.psnr, b.precise_psnr);
-    EXPECT_TRUE(within_bounds(precise, b.precise_psnr))
-        << precise.psnr << " dB, " << precise.black_mismatch_pixels << " black mismatches "
-        << precise.invalid_reason;
+    std::printf("%-22s fast %.2f dB  tutorial %.2f dB  precise %.2f dB (bounds %.1f %.1f %.1f)\n",
+                b.scene.c_str(), fast.psnr, tutorial.psnr, precise.psnr, b.fast_psnr,
+                b.tutorial_psnr, b.precise_psnr);
+    const std::pair<const ErrorReport*, double> tiers[] = {
+        {&fast, b.fast_psnr}, {&tutorial, b.tutorial_psnr}, {&precise, b.precise_psnr}};
+    for (const auto& [e, bound] : tiers)
+        EXPECT_TRUE(within_bounds(*e, bound))
+            << e->psnr << " dB (bound " << bound << "), " << e->black_mismatch_pixels
+            << " black mismatches " << e->invalid_reason;
     EXPECT_EQ(precise.nan_count + precise.inf_count, 0u);
     // The tiers are ordered: each costs less and is further from the answer.
     EXPECT_GE(precise.psnr + 0.5, tutorial.psnr);
