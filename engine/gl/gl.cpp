@@ -201,6 +201,18 @@ int native_instruction_count(GLenum target, const ArbProgram& program) {
 }
 
 bool RenderTarget::create(int width, int height, GLenum color_format, std::string* error) {
+    // A failed creation leaves the empty target, never a half-made one.
+    *this = RenderTarget();
+    auto fail = [&](const std::string& why) {
+        *this = RenderTarget();
+        take_error();
+        if (error)
+            *error = "cannot create a " + std::to_string(width) + "x" + std::to_string(height) +
+                     " off-screen framebuffer (" + why + ")";
+        return false;
+    };
+    if (width <= 0 || height <= 0)
+        return fail("the size must be positive");
     width_ = width;
     height_ = height;
     GLuint id = 0;
@@ -230,17 +242,10 @@ bool RenderTarget::create(int width, int height, GLenum color_format, std::strin
                               depth_.id());
     GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
-    if (status != GL_FRAMEBUFFER_COMPLETE) {
-        *error = "cannot create a " + std::to_string(width) + "x" + std::to_string(height) +
-                 " off-screen framebuffer (status 0x" +
-                 [&] {
-                     char hex[16];
-                     std::snprintf(hex, sizeof hex, "%04X", status);
-                     return std::string(hex);
-                 }() +
-                 ")";
-        return false;
-    }
+    if (GLenum e = take_error(); e != GL_NO_ERROR)
+        return fail("GL error 0x" + hex(e));
+    if (status != GL_FRAMEBUFFER_COMPLETE)
+        return fail("status 0x" + hex(status));
     return true;
 }
 

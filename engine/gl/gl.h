@@ -96,7 +96,8 @@ int native_instruction_count(GLenum target, const ArbProgram& program);
 class RenderTarget {
   public:
     RenderTarget() = default;
-    // False (with a message) when the driver cannot make it complete.
+    // False (with a message) when the driver cannot make it complete; the target
+    // is then empty, as a default-constructed one (no half-made object).
     bool create(int width, int height, GLenum color_format, std::string* error);
     void bind() const;
     static void bind_default();
