@@ -22,6 +22,14 @@ constexpr int texcoord_tangent = 2;
 constexpr int texcoord_bitangent = 3;
 constexpr int texcoord_normal = 4;
 
+// Interpolants: what the light vertex program hands the fragment programs
+// (result.texcoord[n] there, fragment.texcoord[n] here); the ambient pass uses uv.
+constexpr int interpolant_uv = 0;          // UV times uv_scale
+constexpr int interpolant_eye = 1;         // vertex to eye, tangent space
+constexpr int interpolant_light = 2;       // vertex to light, tangent space
+constexpr int interpolant_attenuation = 3; // 0.5 + (light - p) * 0.5 / r
+constexpr int interpolant_halfway = 4;     // fast tier: the half vector, normalized per vertex
+
 // Environment parameters of the engine's vertex programs (program.env[n]).
 // Positions are camera-relative (subtracted in double on the CPU), so a scene
 // far from the origin keeps its precision (stability: "far from the origin").

@@ -6,6 +6,8 @@
 // the tutorial's naive cost, so the saving can be measured on the same binary.
 #include "lighting/plan.h"
 
+#include "camera/camera.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -46,6 +48,43 @@ glm::dvec3 world_point(const glm::dmat4& model, const glm::vec3& p) {
 }
 
 } // namespace
+
+const char* skip_reason_text(SkipReason reason) {
+    switch (reason) {
+    case SkipReason::None:
+        return nullptr;
+    case SkipReason::Dark:
+        return "dark";
+    case SkipReason::OutsideView:
+        return "outside the view";
+    case SkipReason::OffScreen:
+        return "off screen";
+    case SkipReason::ReachesNothing:
+        return "reaches nothing visible";
+    }
+    return nullptr;
+}
+
+RenderSettings settings_of(const Scene& scene) {
+    RenderSettings settings;
+    settings.quality = scene.quality;
+    settings.attenuation_size = scene.attenuation_size;
+    return settings;
+}
+
+int attenuation_texture_size(const RenderSettings& settings) {
+    if (settings.attenuation_size > 0)
+        return std::clamp(settings.attenuation_size, attenuation_size_min, attenuation_size_max);
+    switch (settings.quality) {
+    case Quality::Fast:
+        return 16;
+    case Quality::Tutorial:
+        return 64;
+    case Quality::Precise:
+        return 64; // only custom programs read it
+    }
+    return 64;
+}
 
 bool sphere_touches_box(const glm::dvec3& center, double radius, const glm::dvec3& min,
                         const glm::dvec3& max) {
@@ -187,18 +226,30 @@ FramePlan plan_frame(const Scene& scene, const CullData& cull, const RenderSetti
     plan.markers = toggles.light_markers;
     plan.count_fragments = view.count_fragments;
     const std::vector<glm::dvec4> frustum = frustum_planes(plan.projection * plan.view);
+    const bool economy = settings.economy;
+    // Without the economy every draw uses the one full program (see light_features).
+    const TextureBinding engine_textures =
+        economy ? TextureBinding::MaterialTextures : TextureBinding::EveryUnit;
 
+    plan.models.reserve(scene.objects.size());
     for (std::size_t o = 0; o < scene.objects.size(); ++o) {
         const Object& object = scene.objects[o];
         const Mesh& mesh = scene.meshes[static_cast<std::size_t>(object.mesh)];
+        plan.models.push_back(object_transform(object));
         // Mirrored transforms (negative scale on one or three axes) turn the
         // winding over: without this the object renders inside out.
-        const bool mirrored = glm::determinant(glm::dmat3(object_transform(object))) < 0.0;
+        const bool mirrored = glm::determinant(glm::dmat3(plan.models.back())) < 0.0;
         for (std::size_t s = 0; s < mesh.submeshes.size(); ++s) {
             int material = object.submesh_materials[s];
             const Material& m = scene.materials[static_cast<std::size_t>(material)];
-            plan.ambient.push_back(
-                {int(o), int(s), material, ambient_features(m, toggles, settings), mirrored});
+            const Submesh& submesh = mesh.submeshes[s];
+            plan.ambient.push_back({int(o),
+                                    int(s),
+                                    material,
+                                    ambient_features(m, toggles, settings),
+                                    engine_textures,
+                                    {submesh.first_index, submesh.index_count},
+                                    mirrored});
         }
     }
 
@@ -208,36 +259,47 @@ FramePlan plan_frame(const Scene& scene, const CullData& cull, const RenderSetti
         pass.state = light_at(scene.lights[l], view.time);
         pass.scissor = plan.viewport;
         const LightState& light = pass.state;
-        const bool economy = settings.economy;
         // Without attenuation a light reaches everything in front of it.
         const double reach = toggles.attenuation ? light.radius : HUGE_VAL;
+        const glm::dvec3 c = light.color * light.intensity;
+        pass.dark = std::max({c.r, c.g, c.b}) <= 0.0;
         if (economy) {
-            glm::dvec3 c = light.color * light.intensity;
-            if (std::max({c.r, c.g, c.b}) <= 0.0)
-                pass.skipped = "dark";
+            if (pass.dark)
+                pass.skip = SkipReason::Dark;
             else if (!sphere_in_frustum(frustum, light.position, reach))
-                pass.skipped = "outside the view";
+                pass.skip = SkipReason::OutsideView;
             else {
                 pass.scissor = sphere_scissor(light.position, reach, plan.view, plan.projection,
                                               view.camera.near, plan.viewport);
                 if (pass.scissor.area() == 0)
-                    pass.skipped = "off screen";
+                    pass.skip = SkipReason::OffScreen;
             }
         }
-        if (!pass.skipped) {
+        if (pass.skip == SkipReason::None) {
             // Last to first: see LightPass.
             for (auto it = plan.ambient.rbegin(); it != plan.ambient.rend(); ++it) {
                 const AmbientDraw& d = *it;
                 const CullData::PerObject& bounds = cull.objects[std::size_t(d.object)];
                 if (economy && !sphere_touches_box(light.position, reach, bounds.min, bounds.max))
                     continue;
-                Interaction in{
-                    d.object,
-                    d.submesh,
-                    d.material,
-                    light_features(scene.materials[std::size_t(d.material)], toggles, settings),
-                    {},
-                    d.mirrored};
+                const Material& m = scene.materials[std::size_t(d.material)];
+                Interaction in;
+                in.object = d.object;
+                in.submesh = d.submesh;
+                in.material = d.material;
+                in.mirrored = d.mirrored;
+                if (m.has_program) {
+                    in.program = CustomLightProgram{d.material};
+                    in.textures = TextureBinding::EveryUnit;
+                    const glm::dmat4& model = plan.models[std::size_t(d.object)];
+                    const glm::dvec3 p =
+                        glm::dvec3(glm::inverse(model) * glm::dvec4(light.position, 1.0));
+                    const double scale = std::cbrt(std::abs(glm::determinant(glm::dmat3(model))));
+                    in.object_light = glm::dvec4(p, 0.5 * scale / light.radius);
+                } else {
+                    in.program = light_features(m, toggles, settings);
+                    in.textures = engine_textures;
+                }
                 for (const Cluster& cluster : bounds.submeshes[std::size_t(d.submesh)]) {
                     if (economy && settings.cull_clusters) {
                         if (!sphere_touches_box(light.position, reach, cluster.min, cluster.max))
@@ -261,7 +323,7 @@ FramePlan plan_frame(const Scene& scene, const CullData& cull, const RenderSetti
                     pass.interactions.push_back(std::move(in));
             }
             if (economy && pass.interactions.empty())
-                pass.skipped = "reaches nothing visible";
+                pass.skip = SkipReason::ReachesNothing;
         }
         plan.lights.push_back(std::move(pass));
     }

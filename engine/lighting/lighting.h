@@ -4,6 +4,7 @@
 // binds and draws that list. The renderer never opens a file.
 #pragma once
 
+#include "camera/camera.h" // projection_matrix, view_matrix: callers of the renderer use them
 #include "core/diagnostics.h"
 #include "scene/scene.h"
 
@@ -28,7 +29,7 @@ struct RenderToggles {
 // How the renderer computes the frame; fixed for a renderer's lifetime.
 struct RenderSettings {
     Quality quality = Quality::Tutorial;
-    int attenuation_size = 0; // 16..128 per side; 0: the tier's default
+    int attenuation_size = 0; // attenuation_size_min..max per side; 0: the tier's default
     // Off for comparisons with the reference, which samples without mipmaps, so
     // the error measures the lighting and not a filtering mismatch.
     bool mipmaps = true;
@@ -60,9 +61,16 @@ struct FrameView {
     bool count_fragments = false;
 };
 
+// Why the front end leaves a light out of the frame (only with the economy on).
+enum class SkipReason { None, Dark, OutsideView, OffScreen, ReachesNothing };
+// The capture report's "skip_reason": "dark", "outside the view", "off screen",
+// "reaches nothing visible"; null for None, so a pointer tells whether it was skipped.
+const char* skip_reason_text(SkipReason reason);
+
 struct LightStats {
     std::string name;
-    const char* skipped = nullptr; // why it was not drawn: "dark", "outside the view", ...
+    SkipReason skip = SkipReason::None;
+    const char* skipped = nullptr; // skip_reason_text(skip)
     int draws = 0;
     std::uint64_t triangles = 0;
     // With FrameView::count_fragments: fragments the light pass shaded, and those
@@ -126,9 +134,5 @@ std::vector<std::string> missing_gl_capabilities();
 // errors), drawn over whatever is there. `width`/`height`: the viewport in pixels.
 void draw_text_overlay(const std::vector<std::string>& lines, int width, int height,
                        glm::vec3 color = glm::vec3(1.0f));
-
-// The projection and view matrices of a camera for a viewport's aspect ratio.
-glm::dmat4 projection_matrix(const CameraState& camera, double aspect);
-glm::dmat4 view_matrix(const CameraState& camera);
 
 } // namespace lanterne

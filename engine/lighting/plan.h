@@ -1,6 +1,6 @@
 // The front end's output: a plain description of a frame, one entry per draw,
-// which the back end binds and draws without deciding anything. Private to
-// engine/lighting.
+// which the back end binds and draws without deciding anything (Doom 3's
+// drawInteraction_t). Context-free: the front end is built and tested without GL.
 #pragma once
 
 #include "lighting/lighting.h"
@@ -9,6 +9,7 @@
 #include <glm/glm.hpp>
 
 #include <cstdint>
+#include <variant>
 #include <vector>
 
 namespace lanterne {
@@ -24,21 +25,42 @@ struct IndexRange {
     std::uint32_t count = 0;
 };
 
+// Which texture units a draw binds. A program generated for the material's
+// features fetches only its textures; a custom program, or the naive full
+// program with the economy off, may sample any unit, so absent slots get
+// neutral 1x1 swatches (flat normal, white diffuse, a height where the default
+// parallax offset is zero, black gloss and emissive).
+enum class TextureBinding { MaterialTextures, EveryUnit };
+
 struct AmbientDraw {
     int object = 0;
     int submesh = 0;
     int material = 0;
     AmbientFeatures features;
+    TextureBinding textures = TextureBinding::MaterialTextures;
+    IndexRange range;      // the whole submesh
     bool mirrored = false; // the transform's determinant is negative: clockwise fronts
 };
 
+// A material's own "program" (README: your own ARB programs), by material index.
+struct CustomLightProgram {
+    int material = 0;
+};
+// The light-pass programs an interaction binds: an engine variant, or custom.
+using LightProgram = std::variant<LightFeatures, CustomLightProgram>;
+
 // One light on one surface: the light pass draws `ranges` of the submesh
-// with the program variant `features` (ignored for custom programs).
+// with `program`.
 struct Interaction {
     int object = 0;
     int submesh = 0;
     int material = 0;
-    LightFeatures features;
+    LightProgram program;
+    // For custom programs (the tutorial's binding): the light in the object's
+    // space, 0.5 / radius in w with the radius in object units, so attenuation
+    // stays right on a uniformly scaled object. Unused by the engine's programs.
+    glm::dvec4 object_light{0.0};
+    TextureBinding textures = TextureBinding::MaterialTextures;
     std::vector<IndexRange> ranges;
     bool mirrored = false; // as AmbientDraw::mirrored
 };
@@ -49,7 +71,10 @@ struct Interaction {
 struct LightPass {
     int light = 0;
     LightState state;
-    const char* skipped = nullptr; // why the light is not drawn, or null
+    SkipReason skip = SkipReason::None; // None: the pass is drawn
+    // Color times intensity is zero: the light adds nothing anywhere, so the
+    // useful-fragment count leaves it out, economy or not.
+    bool dark = false;
     Scissor scissor;
     std::vector<Interaction> interactions;
 };
@@ -59,6 +84,7 @@ struct FramePlan {
     glm::dmat4 view{1.0};
     glm::dvec3 eye{0.0};
     Scissor viewport;
+    std::vector<glm::dmat4> models; // per object: object_transform at this frame
     std::vector<AmbientDraw> ambient;
     std::vector<LightPass> lights;
     bool markers = false;

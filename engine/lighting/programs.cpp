@@ -29,6 +29,13 @@ std::string local(int slot) {
 std::string texcoord(int set) {
     return "vertex.texcoord[" + std::to_string(set) + "]";
 }
+// Interpolants (bindings.h): written by the vertex program, read by the fragment one.
+std::string out(int slot) {
+    return "result.texcoord[" + std::to_string(slot) + "]";
+}
+std::string in(int slot) {
+    return "fragment.texcoord[" + std::to_string(slot) + "]";
+}
 std::string texture(int unit) {
     return "texture[" + std::to_string(unit) + "]";
 }
@@ -61,13 +68,13 @@ std::string AmbientFeatures::describe() const {
            " emissive=" + source_name(emissive);
 }
 
-// Outputs: texcoord[0] uv, [1] vertex-to-eye and [2] vertex-to-light in tangent
-// space, [3] the attenuation texture coordinate 0.5 + (light - p) * 0.5 / r.
+// Outputs, the interpolants of bindings.h: uv, vertex-to-eye and vertex-to-light
+// in tangent space, the attenuation texture coordinate 0.5 + (light - p) * 0.5 / r.
 // The vectors are built in world space so the radius stays in world units on a
 // scaled object; the tangent frame is normalized per vertex. The tutorial and
 // precise tiers leave the vectors unnormalized, so they interpolate linearly and
 // the fragment program normalizes them exactly; the fast tier normalizes them
-// here and also passes the half vector in texcoord[4].
+// here and also passes the half vector (interpolant_halfway).
 //
 // Guards, each named after the stiff case that needs it:
 // - far from the origin: every position is camera-relative (the CPU subtracts
@@ -110,8 +117,12 @@ std::string light_vertex_program(Quality quality) {
     p << "MUL t.xyz, t, uvScale.z;\n"
          "MUL b.xyz, b, uvScale.w;\n"
          "SUB toLight.xyz, light, world;\n"
-         "MAD result.texcoord[3].xyz, toLight, light.w, 0.5;\n"
-         "MOV result.texcoord[3].w, 1;\n"
+         "MAD "
+      << out(interpolant_attenuation)
+      << ".xyz, toLight, light.w, 0.5;\n"
+         "MOV "
+      << out(interpolant_attenuation)
+      << ".w, 1;\n"
          // uniform scale: in units of the light's radius (any positive factor
          // leaves the normalized vectors unchanged).
          "MUL toLight.xyz, toLight, light.w;\n"
@@ -127,14 +138,22 @@ std::string light_vertex_program(Quality quality) {
         normalize(p, "eyeTs", "eyeTs");
         p << "ADD t.xyz, lightTs, eyeTs;\n";
         normalize(p, "t", "t");
-        p << "MOV result.texcoord[4].xyz, t;\n"
-             "MOV result.texcoord[4].w, 1;\n";
+        p << "MOV " << out(interpolant_halfway)
+          << ".xyz, t;\n"
+             "MOV "
+          << out(interpolant_halfway) << ".w, 1;\n";
     }
-    p << "MOV result.texcoord[2].xyz, lightTs;\n"
-         "MOV result.texcoord[2].w, 1;\n"
-         "MOV result.texcoord[1].xyz, eyeTs;\n"
-         "MOV result.texcoord[1].w, 1;\n"
-      << "MUL result.texcoord[0], " << texcoord(texcoord_uv) << ", uvScale;\n"
+    p << "MOV " << out(interpolant_light)
+      << ".xyz, lightTs;\n"
+         "MOV "
+      << out(interpolant_light)
+      << ".w, 1;\n"
+         "MOV "
+      << out(interpolant_eye)
+      << ".xyz, eyeTs;\n"
+         "MOV "
+      << out(interpolant_eye) << ".w, 1;\n"
+      << "MUL " << out(interpolant_uv) << ", " << texcoord(texcoord_uv) << ", uvScale;\n"
       << "END\n";
     return p.str();
 }
@@ -154,24 +173,24 @@ std::string light_fragment_program(const LightFeatures& f) {
     bool needs_eye = f.height != Source::None || f.gloss != Source::None;
     if (fast) {
         // Normalized per vertex; interpolation shortens them a little.
-        p << "MOV toLight, fragment.texcoord[2];\n";
+        p << "MOV toLight, " << in(interpolant_light) << ";\n";
         if (needs_eye)
-            p << "MOV toEye, fragment.texcoord[1];\n";
+            p << "MOV toEye, " << in(interpolant_eye) << ";\n";
     } else {
-        normalize(p, "toLight", "fragment.texcoord[2]");
+        normalize(p, "toLight", in(interpolant_light));
         if (needs_eye)
-            normalize(p, "toEye", "fragment.texcoord[1]");
+            normalize(p, "toEye", in(interpolant_eye));
     }
 
     if (f.height == Source::Texture) {
-        p << "TEX sample, fragment.texcoord[0], " << texture(unit_height) << ", 2D;\n"
+        p << "TEX sample, " << in(interpolant_uv) << ", " << texture(unit_height) << ", 2D;\n"
           << "MAD sample.x, sample.x, material.y, material.z;\n"
-          << "MAD uv, sample.x, toEye, fragment.texcoord[0];\n";
+          << "MAD uv, sample.x, toEye, " << in(interpolant_uv) << ";\n";
     } else if (f.height == Source::Constant) {
         p << "MAD sample.x, " << local(fp_height) << ".x, material.y, material.z;\n"
-          << "MAD uv, sample.x, toEye, fragment.texcoord[0];\n";
+          << "MAD uv, sample.x, toEye, " << in(interpolant_uv) << ";\n";
     } else {
-        p << "MOV uv, fragment.texcoord[0];\n";
+        p << "MOV uv, " << in(interpolant_uv) << ";\n";
     }
 
     if (f.normal == Source::Texture) {
@@ -205,7 +224,7 @@ std::string light_fragment_program(const LightFeatures& f) {
 
     if (f.gloss != Source::None) {
         if (fast) {
-            p << "MOV halfway, fragment.texcoord[4];\n";
+            p << "MOV halfway, " << in(interpolant_halfway) << ";\n";
         } else {
             p << "ADD halfway.xyz, toLight, toEye;\n";
             normalize(p, "halfway", "halfway");
@@ -223,13 +242,15 @@ std::string light_fragment_program(const LightFeatures& f) {
 
     p << "MUL color.xyz, color, lightColor;\n";
     if (f.attenuation && f.quality == Quality::Precise) {
-        // (texcoord[3] - 0.5) * 2 is the light vector in radius units: 1 - (d/r)^2.
-        p << "SUB sample.xyz, fragment.texcoord[3], 0.5;\n"
+        // (attenuation interpolant - 0.5) * 2 is the light vector in radius units: 1 - (d/r)^2.
+        p << "SUB sample.xyz, " << in(interpolant_attenuation)
+          << ", 0.5;\n"
              "DP3 sample.x, sample, sample;\n"
              "MAD_SAT sample.x, sample.x, -4, 1;\n"
              "MUL color.xyz, color, sample.x;\n";
     } else if (f.attenuation) {
-        p << "TEX sample, fragment.texcoord[3], " << texture(unit_attenuation) << ", 3D;\n"
+        p << "TEX sample, " << in(interpolant_attenuation) << ", " << texture(unit_attenuation)
+          << ", 3D;\n"
           << "MUL color.xyz, color, sample.x;\n";
     }
     p << "MOV result.color.xyz, color;\n"
@@ -243,7 +264,8 @@ std::string ambient_vertex_program() {
     std::ostringstream p;
     p << "!!ARBvp1.0\n"
          "OPTION ARB_position_invariant;\n"
-      << "MUL result.texcoord[0], " << texcoord(texcoord_uv) << ", " << env(vp_uv_scale) << ";\n"
+      << "MUL " << out(interpolant_uv) << ", " << texcoord(texcoord_uv) << ", " << env(vp_uv_scale)
+      << ";\n"
       << "END\n";
     return p.str();
 }
@@ -256,12 +278,12 @@ std::string ambient_fragment_program(const AmbientFeatures& f) {
       << "# " << f.describe() << "\n"
       << "TEMP color, emissive;\n";
     if (f.diffuse == Source::Texture)
-        p << "TEX color, fragment.texcoord[0], " << texture(unit_diffuse) << ", 2D;\n";
+        p << "TEX color, " << in(interpolant_uv) << ", " << texture(unit_diffuse) << ", 2D;\n";
     else
         p << "MOV color, " << local(fp_diffuse) << ";\n";
     p << "MUL color.xyz, color, " << env(fp_ambient) << ";\n";
     if (f.emissive == Source::Texture) {
-        p << "TEX emissive, fragment.texcoord[0], " << texture(unit_emissive) << ", 2D;\n"
+        p << "TEX emissive, " << in(interpolant_uv) << ", " << texture(unit_emissive) << ", 2D;\n"
           << "ADD color.xyz, color, emissive;\n";
     } else if (f.emissive == Source::Constant) {
         p << "ADD color.xyz, color, " << local(fp_emissive) << ";\n";
@@ -273,14 +295,19 @@ std::string ambient_fragment_program(const AmbientFeatures& f) {
 }
 
 std::string useful_fragment_program() {
-    // texcoord[3] - 0.5 is half the light vector in radius units; texcoord[2].z
-    // the light vector along the surface normal.
+    using namespace binding;
+    // The attenuation interpolant minus 0.5 is half the light vector in radius
+    // units; the light interpolant's z, the light vector along the surface normal.
     return "!!ARBfp1.0\n"
            "TEMP t;\n"
-           "SUB t.xyz, fragment.texcoord[3], 0.5;\n"
+           "SUB t.xyz, " +
+           in(interpolant_attenuation) +
+           ", 0.5;\n"
            "DP3 t.x, t, t;\n"
            "MAD t.x, t.x, -4, 1;\n"
-           "MOV t.y, fragment.texcoord[2].z;\n"
+           "MOV t.y, " +
+           in(interpolant_light) +
+           ".z;\n"
            "SUB t.xy, t, 1e-6;\n"
            "KIL t.xyyy;\n"
            "MOV result.color, 0;\n"

@@ -13,16 +13,9 @@
 #include <cstddef>
 #include <map>
 #include <stdexcept>
+#include <variant>
 
 namespace lanterne {
-
-glm::dmat4 projection_matrix(const CameraState& camera, double aspect) {
-    return glm::perspective(glm::radians(camera.fov_y_deg), aspect, camera.near, camera.far);
-}
-
-glm::dmat4 view_matrix(const CameraState& camera) {
-    return glm::lookAt(camera.position, camera.target, camera.up);
-}
 
 namespace {
 
@@ -98,7 +91,8 @@ std::vector<std::string> missing_gl_capabilities() {
          fp_height + 1},
         {"GL_MAX_TEXTURE_IMAGE_UNITS_ARB", integer(GL_MAX_TEXTURE_IMAGE_UNITS_ARB),
          unit_scratch + 1},
-        {"GL_MAX_TEXTURE_COORDS_ARB", integer(GL_MAX_TEXTURE_COORDS_ARB), texcoord_normal + 1},
+        {"GL_MAX_TEXTURE_COORDS_ARB", integer(GL_MAX_TEXTURE_COORDS_ARB),
+         std::max(texcoord_normal, interpolant_halfway) + 1},
     };
     for (const Limit& l : limits)
         if (l.value < l.needed)
@@ -106,27 +100,6 @@ std::vector<std::string> missing_gl_capabilities() {
                               std::to_string(l.needed));
     gl::take_error();
     return missing;
-}
-
-RenderSettings settings_of(const Scene& scene) {
-    RenderSettings settings;
-    settings.quality = scene.quality;
-    settings.attenuation_size = scene.attenuation_size;
-    return settings;
-}
-
-int attenuation_texture_size(const RenderSettings& settings) {
-    if (settings.attenuation_size > 0)
-        return std::clamp(settings.attenuation_size, 16, 128);
-    switch (settings.quality) {
-    case Quality::Fast:
-        return 16;
-    case Quality::Tutorial:
-        return 64;
-    case Quality::Precise:
-        return 64; // only custom programs read it
-    }
-    return 64;
 }
 
 struct Renderer::Impl {
@@ -164,8 +137,8 @@ struct Renderer::Impl {
     FrameStats draw(const FramePlan& plan);
     void count_useful_fragments(const FramePlan& plan, FrameStats& stats);
     void bind_mesh(int mesh);
-    void bind_material_textures(const Material& m, bool custom_program);
-    void set_object_params(const FramePlan& plan, const Object& object);
+    void bind_material_textures(const Material& m, TextureBinding policy);
+    void set_object_params(const FramePlan& plan, int object);
     void draw_markers(const FramePlan& plan);
 };
 
@@ -203,11 +176,11 @@ std::unique_ptr<Renderer> Renderer::create(const Scene& scene, const RenderSetti
         c.vertex = gl::compile_arb_program(GL_VERTEX_PROGRAM_ARB, m.program.vertex_source,
                                            m.program.vertex_path, &error);
         if (!c.vertex)
-            diag.error(error.location(), "", error.detail());
+            diag.error(FileLocation{error.file, error.line, error.column}, error.detail());
         c.fragment = gl::compile_arb_program(GL_FRAGMENT_PROGRAM_ARB, m.program.fragment_source,
                                              m.program.fragment_path, &error);
         if (!c.fragment)
-            diag.error(error.location(), "", error.detail());
+            diag.error(FileLocation{error.file, error.line, error.column}, error.detail());
         r.custom[static_cast<int>(i)] = std::move(c);
     }
     if (!diag.empty())
@@ -443,15 +416,13 @@ void Renderer::Impl::bind_mesh(int mesh) {
     glClientActiveTexture(GL_TEXTURE0);
 }
 
-void Renderer::Impl::bind_material_textures(const Material& m, bool custom_program) {
+void Renderer::Impl::bind_material_textures(const Material& m, TextureBinding policy) {
     auto bind = [](int unit, GLenum target, GLuint id) {
         glActiveTexture(GL_TEXTURE0 + unit);
         glBindTexture(target, id);
     };
-    if (custom_program) {
-        // A custom program (or the naive full program) may sample any unit: absent
-        // slots get neutral swatches
-        // (flat normal, a height at which the default parallax offset is zero).
+    if (policy == TextureBinding::EveryUnit) {
+        // Absent slots: the neutral swatches of TextureBinding (plan.h).
         float neutral_height = m.parallax_scale != 0.0f
                                    ? std::clamp(-m.parallax_bias / m.parallax_scale, 0.0f, 1.0f)
                                    : 0.0f;
@@ -495,8 +466,9 @@ float sign_of(float v) {
 
 } // namespace
 
-void Renderer::Impl::set_object_params(const FramePlan& plan, const Object& object) {
-    const glm::dmat4 model = object_transform(object);
+void Renderer::Impl::set_object_params(const FramePlan& plan, int object_index) {
+    const Object& object = scene->objects[static_cast<std::size_t>(object_index)];
+    const glm::dmat4& model = plan.models[static_cast<std::size_t>(object_index)];
     // Far from the origin: the object's translation relative to the eye,
     // subtracted in double, so float keeps its precision where the camera is.
     glm::dmat4 relative = model;
@@ -581,24 +553,21 @@ FrameStats Renderer::Impl::draw(const FramePlan& plan) {
         stats.triangles += indices / 3;
         return indices / 3;
     };
-    auto whole = [&](const Object& object, int submesh) {
-        const Submesh& s = scene->meshes[static_cast<std::size_t>(object.mesh)]
-                               .submeshes[static_cast<std::size_t>(submesh)];
-        return std::vector<IndexRange>{{s.first_index, s.index_count}};
-    };
 
     // Ambient pass: lays depth for every light pass.
     glBindProgramARB(GL_VERTEX_PROGRAM_ARB, ambient_vertex.id());
+    std::vector<IndexRange> whole(1);
     for (const AmbientDraw& d : plan.ambient) {
         const Object& object = scene->objects[static_cast<std::size_t>(d.object)];
         const Material& m = scene->materials[static_cast<std::size_t>(d.material)];
         glBindProgramARB(GL_FRAGMENT_PROGRAM_ARB, ambient_fragment(d.features).id());
         set_material_params(m);
-        bind_material_textures(m, !settings.economy);
-        set_object_params(plan, object);
+        bind_material_textures(m, d.textures);
+        set_object_params(plan, d.object);
         glFrontFace(d.mirrored ? GL_CW : GL_CCW);
         bind_mesh(object.mesh);
-        submit(whole(object, d.submesh));
+        whole[0] = d.range;
+        submit(whole);
     }
     stats.passes = 1;
     const bool counting = plan.count_fragments;
@@ -628,12 +597,13 @@ FrameStats Renderer::Impl::draw(const FramePlan& plan) {
         const LightPass& pass = plan.lights[l];
         LightStats light_stats;
         light_stats.name = scene->lights[static_cast<std::size_t>(pass.light)].name;
-        light_stats.skipped = pass.skipped;
+        light_stats.skip = pass.skip;
+        light_stats.skipped = skip_reason_text(pass.skip);
         light_stats.scissor[0] = pass.scissor.x;
         light_stats.scissor[1] = pass.scissor.y;
         light_stats.scissor[2] = pass.scissor.width;
         light_stats.scissor[3] = pass.scissor.height;
-        if (pass.skipped) {
+        if (pass.skip != SkipReason::None) {
             stats.lights.push_back(light_stats);
             continue;
         }
@@ -659,26 +629,21 @@ FrameStats Renderer::Impl::draw(const FramePlan& plan) {
         for (const Interaction& in : pass.interactions) {
             const Object& object = scene->objects[static_cast<std::size_t>(in.object)];
             const Material& m = scene->materials[static_cast<std::size_t>(in.material)];
-            auto custom_program = custom.find(in.material);
-            bool is_custom = custom_program != custom.end();
-            if (is_custom) {
-                glBindProgramARB(GL_VERTEX_PROGRAM_ARB, custom_program->second.vertex.id());
-                glBindProgramARB(GL_FRAGMENT_PROGRAM_ARB, custom_program->second.fragment.id());
-                // The tutorial's binding: light in the object's space, 0.5 / radius in w
-                // (the radius measured in object units, so attenuation stays right on
-                // a uniformly scaled object).
-                glm::dmat4 model = object_transform(object);
-                glm::dvec3 p = glm::dvec3(glm::inverse(model) * glm::dvec4(light.position, 1.0));
-                double scale = std::cbrt(std::abs(glm::determinant(glm::dmat3(model))));
+            if (const auto* own = std::get_if<CustomLightProgram>(&in.program)) {
+                const Custom& programs = custom.at(own->material);
+                glBindProgramARB(GL_VERTEX_PROGRAM_ARB, programs.vertex.id());
+                glBindProgramARB(GL_FRAGMENT_PROGRAM_ARB, programs.fragment.id());
+                const glm::dvec4& p = in.object_light;
                 glMultiTexCoord4f(GL_TEXTURE0 + binding::texcoord_light, float(p.x), float(p.y),
-                                  float(p.z), float(0.5 * scale / light.radius));
+                                  float(p.z), float(p.w));
             } else {
                 glBindProgramARB(GL_VERTEX_PROGRAM_ARB, light_vertex.id());
-                glBindProgramARB(GL_FRAGMENT_PROGRAM_ARB, light_fragment(in.features).id());
+                glBindProgramARB(GL_FRAGMENT_PROGRAM_ARB,
+                                 light_fragment(std::get<LightFeatures>(in.program)).id());
                 set_material_params(m);
             }
-            bind_material_textures(m, is_custom || !settings.economy);
-            set_object_params(plan, object);
+            bind_material_textures(m, in.textures);
+            set_object_params(plan, in.object);
             glFrontFace(in.mirrored ? GL_CW : GL_CCW);
             bind_mesh(object.mesh);
             submit(in.ranges);
@@ -728,22 +693,19 @@ void Renderer::Impl::count_useful_fragments(const FramePlan& plan, FrameStats& s
     glBindProgramARB(GL_VERTEX_PROGRAM_ARB, light_vertex.id());
     glBindProgramARB(GL_FRAGMENT_PROGRAM_ARB, useful_fragment.id());
     for (std::size_t l = 0; l < plan.lights.size(); ++l) {
-        const LightState& light = plan.lights[l].state;
-        glm::dvec3 color = light.color * light.intensity;
-        if (std::max({color.r, color.g, color.b}) <= 0.0)
-            continue; // a dark light contributes nothing anywhere
-        set_light_params(plan, light);
+        const LightPass& pass = plan.lights[l];
+        if (pass.dark)
+            continue;
+        set_light_params(plan, pass.state);
         begin_sample_count(useful_queries[l]);
         for (const AmbientDraw& d : plan.ambient) {
             const Object& object = scene->objects[static_cast<std::size_t>(d.object)];
-            const Submesh& s = scene->meshes[static_cast<std::size_t>(object.mesh)]
-                                   .submeshes[static_cast<std::size_t>(d.submesh)];
-            set_object_params(plan, object);
+            set_object_params(plan, d.object);
             glFrontFace(d.mirrored ? GL_CW : GL_CCW);
             bind_mesh(object.mesh);
             glDrawElements(
-                GL_TRIANGLES, static_cast<GLsizei>(s.index_count), GL_UNSIGNED_INT,
-                reinterpret_cast<const void*>(std::size_t(s.first_index) * sizeof(std::uint32_t)));
+                GL_TRIANGLES, static_cast<GLsizei>(d.range.count), GL_UNSIGNED_INT,
+                reinterpret_cast<const void*>(std::size_t(d.range.first) * sizeof(std::uint32_t)));
         }
         glEndQuery(GL_SAMPLES_PASSED);
     }
@@ -751,12 +713,11 @@ void Renderer::Impl::count_useful_fragments(const FramePlan& plan, FrameStats& s
     for (std::size_t l = 0; l < plan.lights.size(); ++l) {
         LightStats& light = stats.lights[l];
         GLuint64 samples = 0;
-        if (!plan.lights[l].skipped) {
+        if (plan.lights[l].skip == SkipReason::None) {
             glGetQueryObjectui64v(shaded_queries[l].id(), GL_QUERY_RESULT, &samples);
             light.fragments_shaded = samples;
         }
-        glm::dvec3 color = plan.lights[l].state.color * plan.lights[l].state.intensity;
-        if (std::max({color.r, color.g, color.b}) > 0.0) {
+        if (!plan.lights[l].dark) {
             glGetQueryObjectui64v(useful_queries[l].id(), GL_QUERY_RESULT, &samples);
             light.fragments_useful = samples;
         }

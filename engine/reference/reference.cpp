@@ -8,6 +8,9 @@
 // instead of read from the 64^3 texture.
 #include "reference/reference.h"
 
+#include "camera/camera.h"
+#include "core/files.h"
+
 #include "reference/bvh.h"
 #include "reference/sampling.h"
 
@@ -306,22 +309,16 @@ ReferenceImage render_reference(const Scene& scene, const CameraState& camera, d
     for (const Light& light : scene.lights)
         shader.lights.push_back(light_at(light, time));
 
-    // The camera as the GPU sees it (view_matrix in lighting/renderer.cpp).
-    const glm::dmat4 view = glm::lookAt(camera.position, camera.target, camera.up);
-    const glm::dmat3 view_to_world = glm::dmat3(glm::inverse(view));
-    const double tan_half = std::tan(glm::radians(camera.fov_y_deg) * 0.5);
-    const double aspect = double(image.width) / double(image.height);
+    // The camera as the GPU sees it: the same code gives its matrices.
+    const PixelRays rays(camera, image.width, image.height);
 
     auto render_rows = [&](int first_row) {
         for (int y = first_row; y < image.height; y += threads) {
-            const double ndc_y = 1.0 - (y + 0.5) / image.height * 2.0;
             for (int x = 0; x < image.width; ++x) {
-                const double ndc_x = (x + 0.5) / image.width * 2.0 - 1.0;
-                // View direction with z = -1, so the ray parameter is the view depth.
-                const glm::dvec3 dir_view(ndc_x * tan_half * aspect, ndc_y * tan_half, -1.0);
+                const CameraRay through = rays.through(x, y);
                 Ray ray;
-                ray.origin = camera.position;
-                ray.direction = view_to_world * dir_view;
+                ray.origin = through.origin;
+                ray.direction = through.direction;
                 RayHit hit = prepared.bvh.intersect(ray, camera.near, camera.far);
                 if (!hit.hit())
                     continue;
@@ -376,27 +373,7 @@ bool write_pfm(const std::string& path, const ReferenceImage& image, std::string
             }
         }
     }
-    const std::string tmp = path + ".tmp";
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        if (!out)
-            return fail("cannot write " + tmp + ": " + std::strerror(errno));
-        out.write(data.data(), static_cast<std::streamsize>(data.size()));
-        out.close();
-        if (!out) {
-            std::error_code ignored;
-            std::filesystem::remove(tmp, ignored);
-            return fail("cannot write " + tmp);
-        }
-    }
-    std::error_code ec;
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) {
-        std::error_code ignored;
-        std::filesystem::remove(tmp, ignored);
-        return fail("cannot write " + path + ": " + ec.message());
-    }
-    return true;
+    return write_file_atomic(path, data.data(), data.size(), error);
 }
 
 std::vector<std::uint8_t> to_rgba8(const ReferenceImage& image) {

@@ -8,6 +8,7 @@
 #pragma once
 
 #include "animation/animation.h"
+#include "animation/state.h" // light_at, camera_at, object_transform: callers of the scene use them
 #include "assets/assets.h"
 #include "core/diagnostics.h"
 
@@ -97,6 +98,12 @@ const std::vector<std::string>& quality_names(); // "fast", "tutorial", "precise
 const char* quality_name(Quality quality);
 bool parse_quality(const std::string& name, Quality* quality);
 
+// The range of the attenuation texture's side (scene "attenuation_size", the
+// --attenuation-size option), checked where either is read; a byte per texel,
+// so the largest is 2 MiB.
+constexpr int attenuation_size_min = 16;
+constexpr int attenuation_size_max = 128;
+
 struct Scene {
     std::string file; // the scene file as named by the user
     std::string directory;
@@ -118,22 +125,6 @@ Scene parse_scene(const std::string& path, Diagnostics& diag);
 void load_scene_assets(Scene& scene, Diagnostics& diag);
 // Both phases; stops after phase 1 when it has errors.
 Scene load_scene(const std::string& path, Diagnostics& diag);
-
-// The world-space state of a light or camera at a scene time.
-struct LightState {
-    glm::dvec3 position{0.0};
-    glm::dvec3 color{1.0};
-    double intensity = 1.0;
-    double radius = 1.0;
-};
-struct CameraState {
-    glm::dvec3 position{0.0}, target{0.0, 0.0, -1.0}, up{0.0, 1.0, 0.0};
-    double fov_y_deg = 60.0, near = 0.05, far = 100.0;
-};
-LightState light_at(const Light& light, double time);
-CameraState camera_at(const Camera& camera, double time);
-// The object's model matrix: translate * rotate(Z) * rotate(Y) * rotate(X) * scale.
-glm::dmat4 object_transform(const Object& object);
 
 // A scripted capture: {"size": [640, 480], "frames": [{"time": 0, "name": "start",
 // "camera": {"position": ..., "target": ..., "up": ..., "fov_y_deg": ...}}]}

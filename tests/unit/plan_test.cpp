@@ -1,0 +1,267 @@
+// The lighting front end (engine/lighting/plan.h) without a GL context: which
+// lights a frame skips and why, which objects each light pass draws, the
+// scissor rectangles, mirrored transforms, the economy switched off, and the
+// decisions the back end only reads (program, texture binding, the light in
+// object space for custom programs).
+#include "lighting/plan.h"
+
+#include <gtest/gtest.h>
+
+#include <variant>
+
+using namespace lanterne;
+
+namespace {
+
+constexpr int kWidth = 200, kHeight = 100;
+
+// A quad in z = 0 spanning [-1, 1]^2, counter-clockwise seen from +Z: two
+// triangles, one flat cluster.
+Mesh quad_mesh() {
+    Mesh mesh;
+    const glm::vec2 corners[4] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+    for (const glm::vec2& c : corners) {
+        Vertex v;
+        v.position = glm::vec3(c, 0.0f);
+        v.uv = (c + 1.0f) * 0.5f;
+        mesh.vertices.push_back(v);
+    }
+    mesh.indices = {0, 1, 2, 0, 2, 3};
+    mesh.submeshes.push_back({0, 6, -1});
+    mesh.bounds_min = {-1.0f, -1.0f, 0.0f};
+    mesh.bounds_max = {1.0f, 1.0f, 0.0f};
+    return mesh;
+}
+
+// One quad mesh and one material; objects and lights are added by each test.
+// The camera at (0, 0, 5) looks down -Z.
+Scene quad_scene() {
+    Scene scene;
+    scene.file = "plan_test.json";
+    scene.mesh_paths.push_back("quad.obj");
+    scene.meshes.push_back(quad_mesh());
+    Material m;
+    m.name = "plain";
+    m.diffuse.kind = Slot::Kind::Constant;
+    m.diffuse.constant = glm::vec3(0.8f);
+    scene.materials.push_back(m);
+    scene.camera.position = {0.0, 0.0, 5.0};
+    scene.camera.target = {0.0, 0.0, 0.0};
+    return scene;
+}
+
+Object& add_quad(Scene& scene, glm::dvec3 position, glm::dvec3 scale = glm::dvec3(1.0),
+                 int material = 0) {
+    Object o;
+    o.name = "quad" + std::to_string(scene.objects.size());
+    o.mesh = 0;
+    o.material = material;
+    o.submesh_materials = {material};
+    o.position = position;
+    o.scale = scale;
+    scene.objects.push_back(o);
+    return scene.objects.back();
+}
+
+Light& add_light(Scene& scene, glm::dvec3 position, double radius) {
+    Light l;
+    l.name = "light" + std::to_string(scene.lights.size());
+    l.position = position;
+    l.radius = radius;
+    scene.lights.push_back(l);
+    return scene.lights.back();
+}
+
+FramePlan plan(const Scene& scene, RenderSettings settings = {}) {
+    FrameView view;
+    view.camera = camera_at(scene.camera, 0.0);
+    view.width = kWidth;
+    view.height = kHeight;
+    return plan_frame(scene, build_cull_data(scene), settings, view, RenderToggles{});
+}
+
+void expect_scissor(const Scissor& s, int x, int y, int width, int height) {
+    EXPECT_EQ(s.x, x);
+    EXPECT_EQ(s.y, y);
+    EXPECT_EQ(s.width, width);
+    EXPECT_EQ(s.height, height);
+}
+
+} // namespace
+
+TEST(Plan, SkipReasonsHaveTheReportText) {
+    EXPECT_EQ(skip_reason_text(SkipReason::None), nullptr);
+    EXPECT_STREQ(skip_reason_text(SkipReason::Dark), "dark");
+    EXPECT_STREQ(skip_reason_text(SkipReason::OutsideView), "outside the view");
+    EXPECT_STREQ(skip_reason_text(SkipReason::OffScreen), "off screen");
+    EXPECT_STREQ(skip_reason_text(SkipReason::ReachesNothing), "reaches nothing visible");
+}
+
+TEST(Plan, LightBehindTheCameraIsOutsideTheView) {
+    Scene scene = quad_scene();
+    add_quad(scene, {0.0, 0.0, 0.0});
+    add_light(scene, {0.0, 0.0, 20.0}, 2.0); // the camera is at z = 5, looking at -Z
+    FramePlan p = plan(scene);
+    ASSERT_EQ(p.lights.size(), 1u);
+    EXPECT_EQ(p.lights[0].skip, SkipReason::OutsideView);
+    EXPECT_TRUE(p.lights[0].interactions.empty());
+    EXPECT_FALSE(p.lights[0].dark);
+    // The ambient pass draws the object anyway.
+    ASSERT_EQ(p.ambient.size(), 1u);
+    EXPECT_EQ(p.ambient[0].range.first, 0u);
+    EXPECT_EQ(p.ambient[0].range.count, 6u);
+}
+
+TEST(Plan, LightTouchingOneObjectOfTwoDrawsOnlyThatOne) {
+    Scene scene = quad_scene();
+    add_quad(scene, {-3.0, 0.0, 0.0});
+    add_quad(scene, {3.0, 0.0, 0.0});
+    add_light(scene, {3.0, 0.0, 1.0}, 1.5); // 1 from the right quad, ~6.1 from the left
+    FramePlan p = plan(scene);
+    ASSERT_EQ(p.lights.size(), 1u);
+    const LightPass& pass = p.lights[0];
+    EXPECT_EQ(pass.skip, SkipReason::None);
+    ASSERT_EQ(pass.interactions.size(), 1u);
+    const Interaction& in = pass.interactions[0];
+    EXPECT_EQ(in.object, 1);
+    EXPECT_EQ(in.material, 0);
+    EXPECT_FALSE(in.mirrored);
+    ASSERT_EQ(in.ranges.size(), 1u);
+    EXPECT_EQ(in.ranges[0].first, 0u);
+    EXPECT_EQ(in.ranges[0].count, 6u);
+    // An engine variant for the material's features, which fetches only its textures.
+    ASSERT_TRUE(std::holds_alternative<LightFeatures>(in.program));
+    EXPECT_EQ(std::get<LightFeatures>(in.program).diffuse, Source::Constant);
+    EXPECT_EQ(in.textures, TextureBinding::MaterialTextures);
+    EXPECT_EQ(p.ambient[1].textures, TextureBinding::MaterialTextures);
+}
+
+TEST(Plan, ScissorAtTheScreenEdgeIsClippedToTheViewport) {
+    // fov 90 and aspect 2: projection[0][0] = 0.5, projection[1][1] = 1. A sphere
+    // of radius 6 at depth 10 and x = 10: vertically tan(asin(0.6)) = 0.75 either
+    // side, pixels 12.5 and 87.5; horizontally from 0.5 * tan(45 deg - asin(0.6 /
+    // sqrt(2))) = 0.180958 (pixel 118.096) past the right edge.
+    Scene scene = quad_scene();
+    scene.camera.position = {0.0, 0.0, 0.0};
+    scene.camera.target = {0.0, 0.0, -1.0};
+    scene.camera.fov_y_deg = 90.0;
+    add_quad(scene, {10.0, 0.0, -12.0});
+    add_light(scene, {10.0, 0.0, -10.0}, 6.0);
+    FramePlan p = plan(scene);
+    const LightPass& pass = p.lights[0];
+    EXPECT_EQ(pass.skip, SkipReason::None);
+    expect_scissor(pass.scissor, 118, 12, 82, 76);
+    EXPECT_EQ(pass.scissor.x + pass.scissor.width, kWidth);
+    EXPECT_EQ(pass.interactions.size(), 1u);
+}
+
+TEST(Plan, CameraInsideTheLightsSphereScissorsTheWholeViewport) {
+    Scene scene = quad_scene();
+    add_quad(scene, {0.0, 0.0, 0.0});
+    add_light(scene, {0.0, 0.0, 2.5}, 3.0); // 2.5 from the camera and from the quad
+    FramePlan p = plan(scene);
+    const LightPass& pass = p.lights[0];
+    EXPECT_EQ(pass.skip, SkipReason::None);
+    expect_scissor(pass.scissor, 0, 0, kWidth, kHeight);
+    EXPECT_EQ(pass.interactions.size(), 1u);
+}
+
+TEST(Plan, MirroredObjectIsFlaggedAndCulledByItsFlippedNormal) {
+    // Mirrored in x, the quad's triangles wind clockwise seen from +Z, yet its
+    // front still faces +Z (the GPU draws it with clockwise fronts).
+    Scene scene = quad_scene();
+    add_quad(scene, {0.0, 0.0, 0.0}, {-1.0, 1.0, 1.0});
+    add_light(scene, {0.0, 0.0, 1.0}, 2.0);
+    const CullData cull = build_cull_data(scene);
+    const Cluster& cluster = cull.objects[0].submeshes[0][0];
+    EXPECT_TRUE(cluster.flat);
+    EXPECT_NEAR(cluster.normal.z, 1.0, 1e-12);
+
+    FramePlan p = plan(scene);
+    ASSERT_EQ(p.ambient.size(), 1u);
+    EXPECT_TRUE(p.ambient[0].mirrored);
+    ASSERT_EQ(p.lights[0].interactions.size(), 1u);
+    EXPECT_TRUE(p.lights[0].interactions[0].mirrored);
+
+    // Behind its front side the light reaches nothing visible.
+    scene.lights[0].position = {0.0, 0.0, -1.0};
+    p = plan(scene);
+    EXPECT_EQ(p.lights[0].skip, SkipReason::ReachesNothing);
+    EXPECT_TRUE(p.lights[0].interactions.empty());
+}
+
+TEST(Plan, DarkLightIsSkipped) {
+    Scene scene = quad_scene();
+    add_quad(scene, {0.0, 0.0, 0.0});
+    add_light(scene, {0.0, 0.0, 1.0}, 2.0).color = glm::dvec3(0.0);
+    add_light(scene, {0.0, 0.0, 1.0}, 2.0).intensity = 0.0;
+    FramePlan p = plan(scene);
+    for (const LightPass& pass : p.lights) {
+        EXPECT_EQ(pass.skip, SkipReason::Dark);
+        EXPECT_TRUE(pass.dark);
+        EXPECT_TRUE(pass.interactions.empty());
+    }
+}
+
+TEST(Plan, WithoutTheEconomyEveryLightDrawsEveryObjectOverTheWholeViewport) {
+    Scene scene = quad_scene();
+    add_quad(scene, {-3.0, 0.0, 0.0});
+    add_quad(scene, {3.0, 0.0, 0.0});
+    add_light(scene, {3.0, 0.0, 1.0}, 1.5);  // reaches one object
+    add_light(scene, {0.0, 0.0, 20.0}, 2.0); // behind the camera
+    add_light(scene, {0.0, 0.0, 1.0}, 2.0).color = glm::dvec3(0.0);
+    RenderSettings settings;
+    settings.economy = false;
+    FramePlan p = plan(scene, settings);
+    ASSERT_EQ(p.lights.size(), 3u);
+    for (const LightPass& pass : p.lights) {
+        EXPECT_EQ(pass.skip, SkipReason::None);
+        expect_scissor(pass.scissor, 0, 0, kWidth, kHeight);
+        ASSERT_EQ(pass.interactions.size(), 2u);
+        // Last to first (see LightPass).
+        EXPECT_EQ(pass.interactions[0].object, 1);
+        EXPECT_EQ(pass.interactions[1].object, 0);
+        for (const Interaction& in : pass.interactions) {
+            EXPECT_EQ(in.textures, TextureBinding::EveryUnit);
+            ASSERT_TRUE(std::holds_alternative<LightFeatures>(in.program));
+            EXPECT_EQ(std::get<LightFeatures>(in.program).normal, Source::Texture);
+        }
+    }
+    // Dark all the same: the useful-fragment count leaves it out.
+    EXPECT_FALSE(p.lights[0].dark);
+    EXPECT_TRUE(p.lights[2].dark);
+    for (const AmbientDraw& d : p.ambient)
+        EXPECT_EQ(d.textures, TextureBinding::EveryUnit);
+}
+
+TEST(Plan, CustomProgramGetsTheLightInObjectSpace) {
+    Scene scene = quad_scene();
+    Material custom = scene.materials[0];
+    custom.name = "custom";
+    custom.has_program = true;
+    scene.materials.push_back(custom);
+    add_quad(scene, {1.0, 2.0, 3.0}, glm::dvec3(2.0), 1);
+    add_light(scene, {3.0, 2.0, 4.0}, 3.0);
+    FramePlan p = plan(scene);
+    ASSERT_EQ(p.lights[0].interactions.size(), 1u);
+    const Interaction& in = p.lights[0].interactions[0];
+    ASSERT_TRUE(std::holds_alternative<CustomLightProgram>(in.program));
+    EXPECT_EQ(std::get<CustomLightProgram>(in.program).material, 1);
+    EXPECT_EQ(in.textures, TextureBinding::EveryUnit);
+    // (light - position) / scale, and 0.5 / radius with the radius in object units.
+    EXPECT_NEAR(in.object_light.x, 1.0, 1e-12);
+    EXPECT_NEAR(in.object_light.y, 0.0, 1e-12);
+    EXPECT_NEAR(in.object_light.z, 0.5, 1e-12);
+    EXPECT_NEAR(in.object_light.w, 0.5 * 2.0 / 3.0, 1e-12);
+    // The ambient pass stays the engine's.
+    EXPECT_EQ(p.ambient[0].textures, TextureBinding::MaterialTextures);
+}
+
+TEST(Plan, ModelsAreTheObjectTransforms) {
+    Scene scene = quad_scene();
+    Object& o = add_quad(scene, {1.0, -2.0, 0.5}, {2.0, 1.0, -1.0});
+    o.rotation_deg = {10.0, 20.0, 30.0};
+    FramePlan p = plan(scene);
+    ASSERT_EQ(p.models.size(), 1u);
+    EXPECT_EQ(p.models[0], object_transform(scene.objects[0]));
+}
