@@ -35,8 +35,8 @@ Image normal_map_from_height(const Image& height, float strength = 2.0f);
 // The image box-filtered by halves until neither side exceeds `max_side` (a
 // GPU's GL_MAX_TEXTURE_SIZE); the image itself when it already fits.
 Image downscaled_to_fit(const Image& image, int max_side);
-// Writes a PNG atomically: to "<path>.tmp" first, then renamed over `path`.
-// Returns false and sets `error` on failure.
+// Writes a PNG atomically (core/files.h: a temporary beside it, renamed over
+// `path`, removed on failure). Returns false and sets `error` on failure.
 bool write_png_atomic(const std::string& path, int width, int height, int channels,
                       const std::uint8_t* pixels, std::string* error);
 

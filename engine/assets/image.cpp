@@ -1,5 +1,7 @@
 #include "assets/assets.h"
 
+#include "core/files.h"
+
 #include <stb_image.h>
 #include <stb_image_write.h>
 
@@ -132,25 +134,16 @@ bool write_png_atomic(const std::string& path, int width, int height, int channe
     if (static_cast<long long>(width) * channels > INT_MAX)
         return fail("cannot write PNG " + quoted(path) + ": image too wide");
 
-    const std::string tmp = path + ".tmp";
-    errno = 0;
-    if (!stbi_write_png(tmp.c_str(), width, height, channels, pixels, width * channels)) {
-        int e = errno;
-        std::error_code ec;
-        fs::remove(tmp, ec);
-        return fail("cannot write PNG " + quoted(tmp) + ": " +
-                    (e ? std::strerror(e) : "write failed"));
-    }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-        int e = errno;
-        std::error_code ec;
-        fs::remove(tmp, ec);
-        return fail("cannot rename " + quoted(tmp) + " to " + quoted(path) + ": " +
-                    std::strerror(e));
-    }
-    if (error)
-        error->clear();
-    return true;
+    // Encoded in memory, so that the one atomic writer does the file work.
+    std::vector<std::uint8_t> png;
+    auto append = [](void* context, void* data, int size) {
+        auto* bytes = static_cast<std::vector<std::uint8_t>*>(context);
+        bytes->insert(bytes->end(), static_cast<std::uint8_t*>(data),
+                      static_cast<std::uint8_t*>(data) + size);
+    };
+    if (!stbi_write_png_to_func(append, &png, width, height, channels, pixels, width * channels))
+        return fail("cannot write PNG " + quoted(path) + ": encoding failed");
+    return write_file_atomic(path, png.data(), png.size(), error);
 }
 
 Image downscaled_to_fit(const Image& image, int max_side) {

@@ -57,6 +57,11 @@ bool parse_size(const std::string& text, int* width, int* height);
 // false after printing what is wrong with it.
 bool size_from_args(const Args& args, const char* command, int* width, int* height);
 bool parse_double(const std::string& text, double* value);
+// A whole number in [lo, hi] ("3", "3.0", "3e0"); false, `value` untouched, otherwise.
+bool parse_whole(const std::string& text, double lo, double hi, int* value);
+// `option`'s value through parse_whole; true, `value` keeping its default, when
+// the option is absent. Every whole-number option is checked here.
+bool whole_option(const Args& args, const std::string& option, double lo, double hi, int* value);
 // "specular,parallax" -> toggles with those parts off; false on an unknown name.
 bool parse_disabled(const std::string& list, RenderToggles* toggles, std::string* error);
 
@@ -89,7 +94,14 @@ bool load_scene_or_report(const std::string& path, Scene& scene);
 
 // ---- off-screen rendering, shared by capture and bench ----
 
-// configs/tutorial.json from the working directory, else from the source tree.
+// A file or folder the program ships with (`relative` to the source tree's root:
+// "configs/tutorial.json", "content"): from the working directory first when
+// `working_directory_first`, then beside the executable (<exe dir>/../, as
+// build/lanterne sees the tree) and in the installed layout
+// (<exe dir>/../share/lanterne/). The first candidate when none exists, so
+// that the error names a path the user knows.
+std::string resource_path(const std::string& relative, bool working_directory_first);
+// configs/tutorial.json, through resource_path.
 std::string default_scene();
 const OptionSpec& disable_option();
 
@@ -102,7 +114,6 @@ struct TimedFrame {
 TimedFrame render_timed(Renderer& renderer, const gl::RenderTarget& target, const FrameView& view,
                         const RenderToggles& toggles, const gl::Query& timer);
 FrameView view_at(const Camera& camera, double time, int width, int height);
-double median(std::vector<double> values);
 // The reference leaves out the same parts of the equation as the toggles.
 ReferenceOptions reference_options(const RenderToggles& toggles);
 // Builds the engine on the current context; prints bad custom programs' errors.

@@ -3,15 +3,12 @@
 
 #include "gl/gl.h"
 #include "reference/reference.h"
+#include "report/report.h"
 
 #include <nlohmann/json.hpp>
 
-#include <algorithm>
-#include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 
 namespace lanterne::app {
 
@@ -47,91 +44,8 @@ int run_check(const std::vector<std::string>& argv) {
 
 namespace {
 
-std::string black_mismatch_rule() {
-    char rule[160];
-    std::snprintf(rule, sizeof rule,
-                  "compared pixels black (every channel below 0.5/255) in one image and lit (a "
-                  "channel above %.0f/255) in the other",
-                  kBlackMismatchLit * 255.0);
-    return rule;
-}
-
-// Adds the frame's error against the reference to `entry` and writes its heat map.
-// `*valid` is cleared when the comparison is invalid (a NaN or Inf in either
-// image, no pixel compared): capture then fails once everything is written.
-int compare_frame(const Scene& scene, Renderer& renderer, const FrameView& view,
-                  const RenderToggles& toggles, const std::vector<std::uint8_t>& pixels,
-                  const fs::path& heat_map_path, nlohmann::json& entry, bool* valid) {
-    ReferenceOptions options = reference_options(toggles);
-    ReferenceImage reference =
-        render_reference(scene, view.camera, view.time, view.width, view.height, options);
-
-    // An 8-bit framebuffer cannot hold NaN or Inf: they are counted on a float
-    // render of the same frame, where whatever the programs computed survives.
-    gl::RenderTarget floats;
-    std::string error;
-    if (!floats.create(view.width, view.height, GL_RGBA32F, &error)) {
-        std::fprintf(stderr, "lanterne capture: %s\n", error.c_str());
-        return exit_missing_gl;
-    }
-    floats.bind();
-    renderer.render(view, toggles);
-    std::vector<float> unclamped = floats.read_rgba32f();
-    ErrorReport e = compare_with_reference(pixels, unclamped, reference);
-
-    // The heat map is of the float render, so that a NaN shows as full error
-    // where the 8-bit frame would have hidden it.
-    std::vector<float> frame(pixels.size());
-    for (std::size_t i = 0; i < pixels.size(); ++i)
-        frame[i] = std::isfinite(unclamped[i]) ? pixels[i] / 255.0f : unclamped[i];
-    std::vector<std::uint8_t> heat = error_heat_map(frame, reference);
-    if (!write_png_atomic(heat_map_path.string(), view.width, view.height, 4, heat.data(),
-                          &error)) {
-        std::fprintf(stderr, "lanterne capture: %s\n", error.c_str());
-        return exit_failure;
-    }
-    if (e.valid())
-        std::printf("    error: rmse %.5f  psnr %.2f dB  max %.4f  p99 %.4f  %zu black "
-                    "mismatches  (%zu silhouette pixels excluded; reference %.2f s)\n",
-                    e.rmse, e.psnr, e.max_abs, e.p99, e.black_mismatch_pixels, e.excluded_pixels,
-                    reference.seconds);
-    else {
-        std::printf("    error: invalid comparison: %s\n", e.invalid_reason.c_str());
-        std::fprintf(stderr,
-                     "lanterne capture: %s (t=%.3f): invalid comparison with the "
-                     "reference: %s\n",
-                     entry.value("name", "").c_str(), view.time, e.invalid_reason.c_str());
-        *valid = false;
-    }
-    // No figure for an invalid comparison: null, not a number that reads as a score.
-    auto figure = [&](double v) { return e.valid() ? nlohmann::json(v) : nlohmann::json(nullptr); };
-    entry["error"] = {
-        {"valid", e.valid()},
-        {"invalid_reason", e.valid() ? nlohmann::json(nullptr) : nlohmann::json(e.invalid_reason)},
-        {"rmse", figure(e.rmse)},
-        {"psnr", figure(e.psnr)},
-        {"max_abs", figure(e.max_abs)},
-        {"p99", figure(e.p99)},
-        {"compared_pixels", e.compared_pixels},
-        {"excluded_pixels", e.excluded_pixels},
-        {"excluded_reason",
-         "silhouette edges, where rasterization and ray casting may legitimately "
-         "see different surfaces (from the reference's object ids and depths)"},
-        {"black_mismatch_pixels", e.black_mismatch_pixels},
-        {"black_mismatch_rule", black_mismatch_rule()}};
-    entry["nan_count"] = e.nan_count;
-    entry["inf_count"] = e.inf_count;
-    entry["reference_nan_count"] = e.reference_nan_count;
-    entry["reference_inf_count"] = e.reference_inf_count;
-    entry["reference_seconds"] = reference.seconds;
-    entry["heat_map"] = heat_map_path.string();
-    return exit_ok;
-}
-
-} // namespace
-
-int run_capture(const std::vector<std::string>& argv) {
-    const CommandSpec spec{
+const CommandSpec& capture_spec() {
+    static const CommandSpec spec{
         "capture",
         "SCENE [--script CAPTURE.json] [--time T]... [--size WxH] [--out DIR] [--report FILE]",
         "Renders the scene off-screen (a framebuffer object) at the given scene times and\n"
@@ -158,183 +72,226 @@ int run_capture(const std::vector<std::string>& argv) {
           "                          exits 1 when a comparison is invalid (NaN or Inf in either "
           "image)"},
          disable_option()}};
-    int status = exit_ok;
-    std::optional<Args> args = parse_args(spec, argv, &status);
-    if (!args)
-        return status;
-    RenderToggles toggles;
-    std::string error;
-    if (args->has("--disable") && !parse_disabled(args->value("--disable", ""), &toggles, &error)) {
-        std::fprintf(stderr, "lanterne capture: --disable: %s\n", error.c_str());
-        return exit_bad_input;
-    }
-    Scene scene;
-    if (!load_scene_or_report(args->positional[0], scene))
-        return exit_bad_input;
-    RenderSettings settings;
-    if (!settings_from_args(*args, scene, &settings, &error)) {
-        std::fprintf(stderr, "lanterne capture: %s\n", error.c_str());
-        return exit_bad_input;
-    }
+    return spec;
+}
 
-    settings.economy = !args->has("--no-economy");
-    const bool with_reference = args->has("--reference");
-    if (with_reference)
-        settings.mipmaps = false; // so the error measures the lighting, not filtering
+// Everything a capture needs, checked before a window opens.
+struct Capture {
+    Scene scene;
+    RenderSettings settings;
+    RenderToggles toggles;
     CaptureScript script;
-    if (args->has("--script")) {
+    bool with_reference = false;
+    fs::path out_dir;
+    bool comparisons_valid = true;
+};
+
+void fail(const std::string& message) {
+    std::fprintf(stderr, "lanterne capture: %s\n", message.c_str());
+}
+
+// The script's frames, then one per --time.
+int read_frames(const Args& args, Capture& c) {
+    if (args.has("--script")) {
         Diagnostics diag;
-        script = parse_capture_script(args->value("--script", ""), scene.camera, diag);
+        c.script = parse_capture_script(args.value("--script", ""), c.scene.camera, diag);
         if (!diag.empty()) {
             std::fputs(diag.to_string().c_str(), stderr);
             return exit_bad_input;
         }
     }
-    std::vector<std::string> times = args->all("--time");
-    for (std::size_t i = 0; i < times.size(); ++i) {
+    for (const std::string& time : args.all("--time")) {
         CaptureFrame frame;
-        if (!parse_double(times[i], &frame.time)) {
-            std::fprintf(stderr, "lanterne capture: --time: \"%s\" is not a number of seconds\n",
-                         times[i].c_str());
+        if (!parse_double(time, &frame.time)) {
+            fail("--time: \"" + time + "\" is not a number of seconds");
             return exit_bad_input;
         }
         char name[32];
-        std::snprintf(name, sizeof name, "frame_%04zu", script.frames.size());
+        std::snprintf(name, sizeof name, "frame_%04zu", c.script.frames.size());
         frame.name = name;
-        script.frames.push_back(frame);
+        c.script.frames.push_back(frame);
     }
-    if (script.frames.empty())
-        script.frames.push_back({0.0, "frame_0000", false, {}});
-    if (!size_from_args(*args, "capture", &script.width, &script.height))
-        return exit_bad_input;
+    if (c.script.frames.empty())
+        c.script.frames.push_back({0.0, "frame_0000", false, {}});
+    return size_from_args(args, "capture", &c.script.width, &c.script.height) ? exit_ok
+                                                                              : exit_bad_input;
+}
 
-    Window window;
-    if (int status = open_offscreen_context(window); status != exit_ok)
-        return status;
-    std::unique_ptr<Renderer> renderer = build_renderer(scene, settings);
-    if (!renderer)
+int prepare(const Args& args, Capture& c) {
+    std::string error;
+    if (args.has("--disable") && !parse_disabled(args.value("--disable", ""), &c.toggles, &error)) {
+        fail("--disable: " + error);
         return exit_bad_input;
-    gl::RenderTarget target;
-    if (!target.create(script.width, script.height, GL_RGBA8, &error)) {
-        std::fprintf(stderr, "lanterne capture: %s\n", error.c_str());
-        return exit_missing_gl;
     }
-    // A report that cannot be written is found out before any frame is rendered.
-    if (args->has("--report")) {
-        fs::path dir = fs::path(args->value("--report", "")).parent_path();
+    if (!load_scene_or_report(args.positional[0], c.scene))
+        return exit_bad_input;
+    if (!settings_from_args(args, c.scene, &c.settings, &error)) {
+        fail(error);
+        return exit_bad_input;
+    }
+    c.settings.economy = !args.has("--no-economy");
+    c.with_reference = args.has("--reference");
+    if (c.with_reference)
+        c.settings.mipmaps = false; // so the error measures the lighting, not filtering
+    return read_frames(args, c);
+}
+
+// A report that cannot be written is found out before any frame is rendered.
+int prepare_outputs(const Args& args, Capture& c) {
+    if (args.has("--report")) {
+        fs::path dir = fs::path(args.value("--report", "")).parent_path();
         if (!dir.empty() && !fs::is_directory(dir)) {
-            std::fprintf(stderr, "lanterne capture: --report: no directory %s\n", dir.c_str());
+            fail("--report: no directory " + dir.string());
             return exit_bad_input;
         }
     }
-    fs::path out_dir = args->value("--out", "out");
+    c.out_dir = args.value("--out", "out");
     std::error_code ec;
-    fs::create_directories(out_dir, ec);
+    fs::create_directories(c.out_dir, ec);
     if (ec) {
-        std::fprintf(stderr, "lanterne capture: cannot create %s: %s\n", out_dir.c_str(),
-                     ec.message().c_str());
+        fail("cannot create " + c.out_dir.string() + ": " + ec.message());
         return exit_failure;
     }
+    return exit_ok;
+}
+
+nlohmann::json report_header(const Capture& c) {
+    return {{"scene", c.scene.file},
+            {"renderer", gl::renderer_string()},
+            {"gl_version", gl::version_string()},
+            {"size", {c.script.width, c.script.height}},
+            {"quality", quality_name(c.settings.quality)},
+            {"economy", c.settings.economy},
+            // null where the tier computes attenuation in its program
+            {"attenuation_size", c.settings.quality == Quality::Precise
+                                     ? nlohmann::json(nullptr)
+                                     : nlohmann::json(attenuation_texture_size(c.settings))},
+            {"texture_filtering", c.with_reference
+                                      ? "bilinear without mipmaps, as the reference samples, so "
+                                        "the error measures the lighting and not filtering"
+                                      : "trilinear with mipmaps"},
+            {"frames", nlohmann::json::array()}};
+}
+
+// Adds the frame's error against the reference to `entry` and writes its heat
+// map. An invalid comparison (a NaN or Inf in either image, no pixel compared)
+// clears `comparisons_valid`: capture then fails once everything is written.
+int compare_frame(Capture& c, Renderer& renderer, const FrameView& view,
+                  const std::vector<std::uint8_t>& pixels, const std::string& name,
+                  nlohmann::json& entry) {
+    ReferenceImage reference = render_reference(c.scene, view.camera, view.time, view.width,
+                                                view.height, reference_options(c.toggles));
+    // An 8-bit framebuffer cannot hold NaN or Inf: they are counted on a float
+    // render of the same frame, where whatever the programs computed survives.
+    gl::RenderTarget floats;
+    std::string error;
+    if (!floats.create(view.width, view.height, GL_RGBA32F, &error)) {
+        fail(error);
+        return exit_missing_gl;
+    }
+    floats.bind();
+    renderer.render(view, c.toggles);
+    report::FrameComparison compared =
+        report::compare_frame(pixels, floats.read_rgba32f(), reference);
+    const fs::path heat_map = c.out_dir / (name + "_error.png");
+    if (!write_png_atomic(heat_map.string(), view.width, view.height, 4, compared.heat_map.data(),
+                          &error)) {
+        fail(error);
+        return exit_failure;
+    }
+    const ErrorReport& e = compared.error;
+    if (e.valid()) {
+        std::printf("    error: rmse %.5f  psnr %.2f dB  max %.4f  p99 %.4f  %zu black "
+                    "mismatches  (%zu silhouette pixels excluded; reference %.2f s)\n",
+                    e.rmse, e.psnr, e.max_abs, e.p99, e.black_mismatch_pixels, e.excluded_pixels,
+                    reference.seconds);
+    } else {
+        std::printf("    error: invalid comparison: %s\n", e.invalid_reason.c_str());
+        std::fprintf(stderr,
+                     "lanterne capture: %s (t=%.3f): invalid comparison with the "
+                     "reference: %s\n",
+                     name.c_str(), view.time, e.invalid_reason.c_str());
+        c.comparisons_valid = false;
+    }
+    report::add_comparison(entry, e, reference.seconds, heat_map.string());
+    return exit_ok;
+}
+
+// Renders, writes and reports one frame (and its comparison with --reference).
+int capture_frame(Capture& c, Renderer& renderer, const gl::RenderTarget& target,
+                  const gl::Query& timer, const CaptureFrame& frame, nlohmann::json& frames) {
+    const Camera& camera = frame.has_camera ? frame.camera : c.scene.camera;
+    FrameView view = view_at(camera, frame.time, c.script.width, c.script.height);
+    TimedFrame timed = render_timed(renderer, target, view, c.toggles, timer);
+    std::vector<std::uint8_t> pixels = target.read_rgba8();
+    fs::path file = c.out_dir / (frame.name + ".png");
+    std::string error;
+    if (!write_png_atomic(file.string(), c.script.width, c.script.height, 4, pixels.data(),
+                          &error)) {
+        fail(error);
+        return exit_failure;
+    }
+    std::printf("%s  t=%.3f  %.2f ms  %d passes  %d draws\n", file.c_str(), frame.time,
+                timed.cpu_ms, timed.stats.passes, timed.stats.draws);
+    // The counters need occlusion queries and an extra pass per light: a second
+    // render of the same frame, so the timing above is not disturbed.
+    FrameView counting = view;
+    counting.count_fragments = true;
+    target.bind();
+    report::CapturedFrame captured{file.string(),
+                                   frame.name,
+                                   frame.time,
+                                   timed.gpu_ms,
+                                   timed.cpu_ms,
+                                   timed.stats,
+                                   renderer.render(counting, c.toggles)};
+    nlohmann::json entry = report::captured_frame_json(captured);
+    if (c.with_reference)
+        if (int status = compare_frame(c, renderer, view, pixels, frame.name, entry);
+            status != exit_ok)
+            return status;
+    frames.push_back(entry);
+    return exit_ok;
+}
+
+} // namespace
+
+int run_capture(const std::vector<std::string>& argv) {
+    int status = exit_ok;
+    std::optional<Args> args = parse_args(capture_spec(), argv, &status);
+    if (!args)
+        return status;
+    Capture c;
+    if ((status = prepare(*args, c)) != exit_ok)
+        return status;
+    Window window;
+    if ((status = open_offscreen_context(window)) != exit_ok)
+        return status;
+    std::unique_ptr<Renderer> renderer = build_renderer(c.scene, c.settings);
+    if (!renderer)
+        return exit_bad_input;
+    gl::RenderTarget target;
+    std::string error;
+    if (!target.create(c.script.width, c.script.height, GL_RGBA8, &error)) {
+        fail(error);
+        return exit_missing_gl;
+    }
+    if ((status = prepare_outputs(*args, c)) != exit_ok)
+        return status;
 
     gl::Query timer = gl::make_query();
-    nlohmann::json report = {
-        {"scene", scene.file},
-        {"renderer", gl::renderer_string()},
-        {"gl_version", gl::version_string()},
-        {"size", {script.width, script.height}},
-        {"quality", quality_name(settings.quality)},
-        {"economy", settings.economy},
-        // null where the tier computes attenuation in its program
-        {"attenuation_size", settings.quality == Quality::Precise
-                                 ? nlohmann::json(nullptr)
-                                 : nlohmann::json(attenuation_texture_size(settings))},
-        {"texture_filtering", with_reference
-                                  ? "bilinear without mipmaps, as the reference samples, so "
-                                    "the error measures the lighting and not filtering"
-                                  : "trilinear with mipmaps"},
-        {"frames", nlohmann::json::array()}};
-    bool comparisons_valid = true;
-    for (const CaptureFrame& frame : script.frames) {
-        const Camera& camera = frame.has_camera ? frame.camera : scene.camera;
-        FrameView view = view_at(camera, frame.time, script.width, script.height);
-        TimedFrame timed = render_timed(*renderer, target, view, toggles, timer);
-        std::vector<std::uint8_t> pixels = target.read_rgba8();
-        fs::path file = out_dir / (frame.name + ".png");
-        if (!write_png_atomic(file.string(), script.width, script.height, 4, pixels.data(),
-                              &error)) {
-            std::fprintf(stderr, "lanterne capture: %s\n", error.c_str());
-            return exit_failure;
-        }
-        std::printf("%s  t=%.3f  %.2f ms  %d passes  %d draws\n", file.c_str(), frame.time,
-                    timed.cpu_ms, timed.stats.passes, timed.stats.draws);
-        // The counters need occlusion queries and an extra pass per light: a second
-        // render of the same frame, so the timing above is not disturbed.
-        FrameView counting = view;
-        counting.count_fragments = true;
-        target.bind();
-        FrameStats work = renderer->render(counting, toggles);
-        nlohmann::json lights = nlohmann::json::array();
-        for (const LightStats& light : work.lights)
-            lights.push_back(
-                {{"name", light.name},
-                 {"skipped", light.skipped != nullptr},
-                 {"skip_reason", light.skipped ? light.skipped : ""},
-                 {"draws", light.draws},
-                 {"triangles", light.triangles},
-                 {"fragments_shaded", light.fragments_shaded},
-                 {"fragments_useful", light.fragments_useful},
-                 {"scissor",
-                  {light.scissor[0], light.scissor[1], light.scissor[2], light.scissor[3]}}});
-        nlohmann::json entry = {{"file", file.string()},
-                                {"name", frame.name},
-                                {"time", frame.time},
-                                {"gpu_ms", timed.gpu_ms},
-                                {"cpu_ms", timed.cpu_ms},
-                                {"passes", timed.stats.passes},
-                                {"draws", timed.stats.draws},
-                                {"triangles", timed.stats.triangles},
-                                {"fragments_shaded", work.fragments_shaded},
-                                {"fragments_useful", work.fragments_useful},
-                                {"lights", lights}};
-        if (with_reference) {
-            if (int status =
-                    compare_frame(scene, *renderer, view, toggles, pixels,
-                                  out_dir / (frame.name + "_error.png"), entry, &comparisons_valid);
-                status != exit_ok)
-                return status;
-        }
-        report["frames"].push_back(entry);
+    nlohmann::json report = report_header(c);
+    for (const CaptureFrame& frame : c.script.frames)
+        if ((status = capture_frame(c, *renderer, target, timer, frame, report["frames"])) !=
+            exit_ok)
+            return status;
+    report["programs"] = report::programs_json(renderer->programs());
+    if (args->has("--report") && !report::write_json(args->value("--report", ""), report, &error)) {
+        fail(error);
+        return exit_failure;
     }
-    nlohmann::json programs = nlohmann::json::array();
-    for (const ProgramReport& p : renderer->programs())
-        programs.push_back({{"name", p.name},
-                            {"features", p.features},
-                            {"target", p.target},
-                            {"native_instructions", p.native_instructions}});
-    report["programs"] = programs;
-    if (args->has("--report")) {
-        std::string path = args->value("--report", "");
-        std::string tmp = path + ".tmp";
-        {
-            std::ofstream out(tmp);
-            out << report.dump(2) << "\n";
-            if (!out) {
-                fs::remove(tmp, ec);
-                std::fprintf(stderr, "lanterne capture: cannot write %s\n", path.c_str());
-                return exit_failure;
-            }
-        }
-        fs::rename(tmp, path, ec);
-        if (ec) {
-            fs::remove(tmp, ec);
-            std::fprintf(stderr, "lanterne capture: cannot write %s: %s\n", path.c_str(),
-                         ec.message().c_str());
-            return exit_failure;
-        }
-    }
-    if (!comparisons_valid) {
-        std::fprintf(stderr, "lanterne capture: a comparison with the reference is invalid (see "
-                             "above): no error figure for it\n");
+    if (!c.comparisons_valid) {
+        fail("a comparison with the reference is invalid (see above): no error figure for it");
         return exit_failure;
     }
     return exit_ok;

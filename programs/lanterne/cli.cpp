@@ -106,11 +106,10 @@ std::optional<Args> parse_args(const CommandSpec& spec, const std::vector<std::s
 }
 
 bool parse_size(const std::string& text, int* width, int* height) {
+    std::size_t x = text.find_first_of("xX");
     int w = 0, h = 0;
-    char x = 0, rest = 0;
-    if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || (x != 'x' && x != 'X'))
-        return false;
-    if (w <= 0 || h <= 0 || w > 16384 || h > 16384)
+    if (x == std::string::npos || !parse_whole(text.substr(0, x), 1, 16384, &w) ||
+        !parse_whole(text.substr(x + 1), 1, 16384, &h))
         return false;
     *width = w;
     *height = h;
@@ -135,6 +134,18 @@ bool parse_double(const std::string& text, double* value) {
         return false;
     *value = v;
     return true;
+}
+
+bool parse_whole(const std::string& text, double lo, double hi, int* value) {
+    double v = 0;
+    if (!parse_double(text, &v) || v != std::floor(v) || v < lo || v > hi)
+        return false;
+    *value = static_cast<int>(v);
+    return true;
+}
+
+bool whole_option(const Args& args, const std::string& option, double lo, double hi, int* value) {
+    return !args.has(option) || parse_whole(args.value(option, ""), lo, hi, value);
 }
 
 bool parse_disabled(const std::string& list, RenderToggles* toggles, std::string* error) {
@@ -195,14 +206,12 @@ bool settings_from_args(const Args& args, const Scene& scene, RenderSettings* se
         }
     }
     if (args.has("--attenuation-size")) {
-        double size = 0;
-        if (!parse_double(args.value("--attenuation-size", ""), &size) ||
-            size != std::floor(size) || size < 16 || size > 128) {
+        if (!whole_option(args, "--attenuation-size", attenuation_size_min, attenuation_size_max,
+                          &settings->attenuation_size)) {
             *error = "--attenuation-size: expected a whole number from 16 to 128, got \"" +
                      args.value("--attenuation-size", "") + "\"";
             return false;
         }
-        settings->attenuation_size = static_cast<int>(size);
     }
     return true;
 }

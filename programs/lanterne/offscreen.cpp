@@ -10,10 +10,28 @@
 
 namespace lanterne::app {
 
+namespace fs = std::filesystem;
+
+std::string resource_path(const std::string& relative, bool working_directory_first) {
+    std::vector<fs::path> candidates;
+    if (working_directory_first)
+        candidates.push_back(relative);
+    // Not argv[0]: it need not be a path (a binary found through PATH).
+    std::error_code ec;
+    fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec) {
+        fs::path prefix = exe.parent_path().parent_path();
+        candidates.push_back(prefix / relative);
+        candidates.push_back(prefix / "share" / "lanterne" / relative);
+    }
+    for (const fs::path& candidate : candidates)
+        if (fs::exists(candidate, ec))
+            return candidate.lexically_normal().string();
+    return candidates.empty() ? relative : candidates.front().lexically_normal().string();
+}
+
 std::string default_scene() {
-    if (std::filesystem::exists("configs/tutorial.json"))
-        return "configs/tutorial.json";
-    return std::string(LANTERNE_SOURCE_DIR) + "/configs/tutorial.json";
+    return resource_path("configs/tutorial.json", true);
 }
 
 const OptionSpec& disable_option() {
@@ -47,14 +65,6 @@ FrameView view_at(const Camera& camera, double time, int width, int height) {
     view.height = height;
     view.time = time;
     return view;
-}
-
-double median(std::vector<double> v) {
-    if (v.empty())
-        return 0.0;
-    std::sort(v.begin(), v.end());
-    std::size_t n = v.size();
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 ReferenceOptions reference_options(const RenderToggles& toggles) {

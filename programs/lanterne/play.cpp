@@ -153,10 +153,8 @@ const char* keys_help = "keys: WASD move, Q/E down/up, shift faster, drag mouse 
                         "      1 specular, 2 parallax, 3 attenuation, 4 emissive, 5 normal maps,\n"
                         "      L light markers, H help, F12 screenshot, R reload, Esc quit";
 
-} // namespace
-
-int run_play(const std::vector<std::string>& argv) {
-    const CommandSpec spec{
+const CommandSpec& play_spec() {
+    static const CommandSpec spec{
         "play",
         "[SCENE] [--size WxH]",
         std::string("Plays a scene in a window (default: configs/tutorial.json).\n"
@@ -168,34 +166,157 @@ int run_play(const std::vector<std::string>& argv) {
          quality_option(),
          attenuation_size_option(),
          {"--seconds", true, false, "quit after this many seconds of wall time"}}};
-    int status = exit_ok;
-    std::optional<Args> args = parse_args(spec, argv, &status);
-    if (!args)
-        return status;
-    int width = 1280, height = 720;
-    if (!size_from_args(*args, "play", &width, &height))
+    return spec;
+}
+
+// What the keys change, read by the loop.
+struct Controls {
+    RenderToggles toggles;
+    FlyCamera fly;
+    double time_scale = 1.0;
+    bool paused = false, show_help = false, want_screenshot = false, want_reload = false;
+    double mouse_x = 0.0, mouse_y = 0.0; // the cursor at the last frame
+};
+
+void on_key(GLFWwindow* window, int key, int, int action, int) {
+    if (action != GLFW_PRESS)
+        return;
+    auto* c = static_cast<Controls*>(glfwGetWindowUserPointer(window));
+    RenderToggles& t = c->toggles;
+    switch (key) {
+    case GLFW_KEY_ESCAPE:
+        glfwSetWindowShouldClose(window, GLFW_TRUE);
+        break;
+    case GLFW_KEY_P:
+        c->paused = !c->paused;
+        break;
+    case GLFW_KEY_EQUAL:
+    case GLFW_KEY_KP_ADD:
+        c->time_scale = std::min(c->time_scale * 2.0, 64.0);
+        break;
+    case GLFW_KEY_MINUS:
+    case GLFW_KEY_KP_SUBTRACT:
+        c->time_scale = std::max(c->time_scale / 2.0, 1.0 / 64.0);
+        break;
+    case GLFW_KEY_1:
+        t.specular = !t.specular;
+        break;
+    case GLFW_KEY_2:
+        t.parallax = !t.parallax;
+        break;
+    case GLFW_KEY_3:
+        t.attenuation = !t.attenuation;
+        break;
+    case GLFW_KEY_4:
+        t.emissive = !t.emissive;
+        break;
+    case GLFW_KEY_5:
+        t.normal_maps = !t.normal_maps;
+        break;
+    case GLFW_KEY_L:
+        t.light_markers = !t.light_markers;
+        break;
+    case GLFW_KEY_H:
+        c->show_help = !c->show_help;
+        break;
+    case GLFW_KEY_C:
+        c->fly.active = false;
+        break;
+    case GLFW_KEY_F12:
+        c->want_screenshot = true;
+        break;
+    case GLFW_KEY_R:
+        c->want_reload = true;
+        break;
+    default:
+        break;
+    }
+}
+
+// The scene camera, or the fly camera once a move or a drag took over from it.
+CameraState steer(GLFWwindow* w, Controls& c, CameraState camera, double dt) {
+    double mx = 0.0, my = 0.0;
+    glfwGetCursorPos(w, &mx, &my);
+    bool dragging = glfwGetMouseButton(w, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
+    auto down = [&](int key) { return glfwGetKey(w, key) == GLFW_PRESS; };
+    glm::dvec3 move(double(down(GLFW_KEY_D)) - double(down(GLFW_KEY_A)),
+                    double(down(GLFW_KEY_E)) - double(down(GLFW_KEY_Q)),
+                    double(down(GLFW_KEY_W)) - double(down(GLFW_KEY_S)));
+    FlyCamera& fly = c.fly;
+    if ((dragging && (mx != c.mouse_x || my != c.mouse_y)) || move != glm::dvec3(0.0)) {
+        if (!fly.active)
+            fly.take_over(camera);
+        if (dragging) {
+            fly.yaw += (mx - c.mouse_x) * 0.005;
+            fly.pitch = std::clamp(fly.pitch - (my - c.mouse_y) * 0.005, -1.55, 1.55);
+        }
+        double speed = (down(GLFW_KEY_LEFT_SHIFT) || down(GLFW_KEY_RIGHT_SHIFT)) ? 8.0 : 2.0;
+        glm::dvec3 f = fly.forward();
+        glm::dvec3 right = glm::normalize(glm::cross(f, glm::dvec3(0, 1, 0)));
+        fly.position += (f * move.z + right * move.x + glm::dvec3(0, 1, 0) * move.y) * speed * dt;
+    }
+    c.mouse_x = mx;
+    c.mouse_y = my;
+    if (fly.active) {
+        camera.position = fly.position;
+        camera.target = fly.position + fly.forward();
+        camera.up = {0, 1, 0};
+    }
+    return camera;
+}
+
+// The last failed reload's errors, and the keys when asked for.
+void draw_overlay(const Player& player, const Controls& c, int width, int height) {
+    std::vector<std::string> overlay = player.error;
+    if (c.show_help) {
+        overlay.push_back("");
+        std::string help = keys_help;
+        for (std::size_t start = 0; start < help.size();) {
+            std::size_t end = help.find('\n', start);
+            overlay.push_back(help.substr(start, end - start));
+            start = end == std::string::npos ? help.size() : end + 1;
+        }
+    }
+    draw_text_overlay(overlay, width, height,
+                      player.error.empty() ? glm::vec3(1.0f) : glm::vec3(1.0f, 0.35f, 0.3f));
+}
+
+void show_title(GLFWwindow* w, const Player& player, const Controls& c, const FrameStats& stats,
+                double ms, double scene_time) {
+    char title[512];
+    std::snprintf(title, sizeof title,
+                  "Lanterne - %s - %s - %.0f fps, %.1f ms, %d passes, %d draws - t=%.1fs x%g%s%s",
+                  player.scene_path.c_str(), quality_name(player.renderer->settings().quality),
+                  1000.0 / ms, ms, stats.passes, stats.draws, scene_time, c.time_scale,
+                  c.paused ? " (paused)" : "",
+                  player.error.empty() ? "" : " - RELOAD FAILED, see overlay");
+    glfwSetWindowTitle(w, title);
+}
+
+// Bad input is reported before any window opens.
+int check_input(const Args& args, Player& player, int* width, int* height, double* quit_after) {
+    if (!size_from_args(args, "play", width, height))
         return exit_bad_input;
-    std::string error;
-    double quit_after = 0.0;
-    if (args->has("--seconds") && !parse_double(args->value("--seconds", ""), &quit_after)) {
+    if (args.has("--seconds") && !parse_double(args.value("--seconds", ""), quit_after)) {
         std::fprintf(stderr, "lanterne play: --seconds takes a number\n");
         return exit_bad_input;
     }
-    Player player;
-    player.args = &*args;
-    player.scene_path = args->positional.empty() ? default_scene() : args->positional[0];
-    {
-        // Bad input is reported before any window opens.
-        Scene probe;
-        if (!load_scene_or_report(player.scene_path, probe))
-            return exit_bad_input;
-        RenderSettings settings;
-        if (!settings_from_args(*args, probe, &settings, &error)) {
-            std::fprintf(stderr, "lanterne play: %s\n", error.c_str());
-            return exit_bad_input;
-        }
+    player.args = &args;
+    player.scene_path = args.positional.empty() ? default_scene() : args.positional[0];
+    Scene probe;
+    if (!load_scene_or_report(player.scene_path, probe))
+        return exit_bad_input;
+    RenderSettings settings;
+    std::string error;
+    if (!settings_from_args(args, probe, &settings, &error)) {
+        std::fprintf(stderr, "lanterne play: %s\n", error.c_str());
+        return exit_bad_input;
     }
-    Window window;
+    return exit_ok;
+}
+
+int open_player_window(Window& window, int width, int height) {
+    std::string error;
     if (!window.open(width, height, "Lanterne", true, &error)) {
         std::fprintf(stderr, "lanterne play: %s\n", error.c_str());
         return exit_failure;
@@ -206,86 +327,21 @@ int run_play(const std::vector<std::string>& argv) {
             std::fprintf(stderr, "  %s\n", name.c_str());
         return exit_missing_gl;
     }
-    if (!player.reload())
-        return exit_bad_input;
-    std::fprintf(stderr, "%s\n", keys_help);
+    return exit_ok;
+}
 
-    GLFWwindow* w = window.handle();
+// Until Esc, the window closes, a signal, or `quit_after` seconds (0: never).
+void play_loop(GLFWwindow* w, Player& player, double quit_after) {
     glfwSwapInterval(1);
-    RenderToggles toggles;
-    FlyCamera fly;
-    double scene_time = 0.0, time_scale = 1.0;
-    bool paused = false, show_help = false, want_screenshot = false, want_reload = false;
-    double last = glfwGetTime(), started = last, title_at = last, last_poll = last;
-    double frame_ms_sum = 0.0;
-    int frames_counted = 0;
-    FrameStats stats;
-    double mouse_x = 0.0, mouse_y = 0.0;
-    glfwGetCursorPos(w, &mouse_x, &mouse_y);
-
-    struct KeyState {
-        RenderToggles* toggles;
-        bool *paused, *show_help, *screenshot, *reload;
-        double* time_scale;
-        FlyCamera* fly;
-    } key_state{&toggles, &paused, &show_help, &want_screenshot, &want_reload, &time_scale, &fly};
-    glfwSetWindowUserPointer(w, &key_state);
-    glfwSetKeyCallback(w, [](GLFWwindow* win, int key, int, int action, int) {
-        if (action != GLFW_PRESS)
-            return;
-        auto* k = static_cast<KeyState*>(glfwGetWindowUserPointer(win));
-        switch (key) {
-        case GLFW_KEY_ESCAPE:
-            glfwSetWindowShouldClose(win, GLFW_TRUE);
-            break;
-        case GLFW_KEY_P:
-            *k->paused = !*k->paused;
-            break;
-        case GLFW_KEY_EQUAL:
-        case GLFW_KEY_KP_ADD:
-            *k->time_scale = std::min(*k->time_scale * 2.0, 64.0);
-            break;
-        case GLFW_KEY_MINUS:
-        case GLFW_KEY_KP_SUBTRACT:
-            *k->time_scale = std::max(*k->time_scale / 2.0, 1.0 / 64.0);
-            break;
-        case GLFW_KEY_1:
-            k->toggles->specular = !k->toggles->specular;
-            break;
-        case GLFW_KEY_2:
-            k->toggles->parallax = !k->toggles->parallax;
-            break;
-        case GLFW_KEY_3:
-            k->toggles->attenuation = !k->toggles->attenuation;
-            break;
-        case GLFW_KEY_4:
-            k->toggles->emissive = !k->toggles->emissive;
-            break;
-        case GLFW_KEY_5:
-            k->toggles->normal_maps = !k->toggles->normal_maps;
-            break;
-        case GLFW_KEY_L:
-            k->toggles->light_markers = !k->toggles->light_markers;
-            break;
-        case GLFW_KEY_H:
-            *k->show_help = !*k->show_help;
-            break;
-        case GLFW_KEY_C:
-            k->fly->active = false;
-            break;
-        case GLFW_KEY_F12:
-            *k->screenshot = true;
-            break;
-        case GLFW_KEY_R:
-            *k->reload = true;
-            break;
-        default:
-            break;
-        }
-    });
-
+    Controls c;
+    glfwGetCursorPos(w, &c.mouse_x, &c.mouse_y);
+    glfwSetWindowUserPointer(w, &c);
+    glfwSetKeyCallback(w, on_key);
     std::signal(SIGINT, request_stop);
     std::signal(SIGTERM, request_stop);
+    double scene_time = 0.0, frame_ms_sum = 0.0;
+    double last = glfwGetTime(), started = last, title_at = last, last_poll = last;
+    int frames_counted = 0;
     while (!glfwWindowShouldClose(w) && !stop_requested) {
         glfwPollEvents();
         double now = glfwGetTime();
@@ -293,98 +349,57 @@ int run_play(const std::vector<std::string>& argv) {
         last = now;
         if (quit_after > 0.0 && now - started >= quit_after)
             break;
-        if (!paused)
-            scene_time += dt * time_scale;
-
-        if (want_reload || now - last_poll > 0.5) {
+        if (!c.paused)
+            scene_time += dt * c.time_scale;
+        if (c.want_reload || now - last_poll > 0.5) {
             last_poll = now;
-            if (want_reload || newest_change(player.files) != player.loaded_change)
+            if (c.want_reload || newest_change(player.files) != player.loaded_change)
                 player.reload();
-            want_reload = false;
+            c.want_reload = false;
         }
-
-        const Scene& scene = *player.scene;
-        CameraState camera = camera_at(scene.camera, scene_time);
-        double mx = 0.0, my = 0.0;
-        glfwGetCursorPos(w, &mx, &my);
-        bool dragging = glfwGetMouseButton(w, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
-        auto down = [&](int key) { return glfwGetKey(w, key) == GLFW_PRESS; };
-        glm::dvec3 move(0.0);
-        if (down(GLFW_KEY_W))
-            move.z += 1;
-        if (down(GLFW_KEY_S))
-            move.z -= 1;
-        if (down(GLFW_KEY_D))
-            move.x += 1;
-        if (down(GLFW_KEY_A))
-            move.x -= 1;
-        if (down(GLFW_KEY_E))
-            move.y += 1;
-        if (down(GLFW_KEY_Q))
-            move.y -= 1;
-        if ((dragging && (mx != mouse_x || my != mouse_y)) || move != glm::dvec3(0.0)) {
-            if (!fly.active)
-                fly.take_over(camera);
-            if (dragging) {
-                fly.yaw += (mx - mouse_x) * 0.005;
-                fly.pitch = std::clamp(fly.pitch - (my - mouse_y) * 0.005, -1.55, 1.55);
-            }
-            double speed = (down(GLFW_KEY_LEFT_SHIFT) || down(GLFW_KEY_RIGHT_SHIFT)) ? 8.0 : 2.0;
-            glm::dvec3 f = fly.forward();
-            glm::dvec3 right = glm::normalize(glm::cross(f, glm::dvec3(0, 1, 0)));
-            fly.position +=
-                (f * move.z + right * move.x + glm::dvec3(0, 1, 0) * move.y) * speed * dt;
-        }
-        mouse_x = mx;
-        mouse_y = my;
-        if (fly.active) {
-            camera.position = fly.position;
-            camera.target = fly.position + fly.forward();
-            camera.up = {0, 1, 0};
-        }
-
+        CameraState camera = steer(w, c, camera_at(player.scene->camera, scene_time), dt);
         int fb_width = 0, fb_height = 0;
         glfwGetFramebufferSize(w, &fb_width, &fb_height);
         gl::RenderTarget::bind_default();
         glViewport(0, 0, fb_width, fb_height);
-        FrameView view{camera, fb_width, fb_height, scene_time};
-        stats = player.renderer->render(view, toggles);
-        std::vector<std::string> overlay = player.error;
-        if (show_help) {
-            overlay.push_back("");
-            std::string help = keys_help;
-            for (std::size_t start = 0; start < help.size();) {
-                std::size_t end = help.find('\n', start);
-                overlay.push_back(help.substr(start, end - start));
-                start = end == std::string::npos ? help.size() : end + 1;
-            }
-        }
-        draw_text_overlay(overlay, fb_width, fb_height,
-                          player.error.empty() ? glm::vec3(1.0f) : glm::vec3(1.0f, 0.35f, 0.3f));
-        if (want_screenshot) {
+        FrameStats stats =
+            player.renderer->render({camera, fb_width, fb_height, scene_time}, c.toggles);
+        draw_overlay(player, c, fb_width, fb_height);
+        if (c.want_screenshot) {
             save_screenshot(fb_width, fb_height);
-            want_screenshot = false;
+            c.want_screenshot = false;
         }
         glfwSwapBuffers(w);
-
         frame_ms_sum += dt * 1000.0;
         ++frames_counted;
         if (now - title_at > 0.5) {
-            double ms = frame_ms_sum / frames_counted;
-            char title[512];
-            std::snprintf(
-                title, sizeof title,
-                "Lanterne - %s - %s - %.0f fps, %.1f ms, %d passes, %d draws - t=%.1fs x%g%s%s",
-                player.scene_path.c_str(), quality_name(player.renderer->settings().quality),
-                1000.0 / ms, ms, stats.passes, stats.draws, scene_time, time_scale,
-                paused ? " (paused)" : "",
-                player.error.empty() ? "" : " - RELOAD FAILED, see overlay");
-            glfwSetWindowTitle(w, title);
+            show_title(w, player, c, stats, frame_ms_sum / frames_counted, scene_time);
             title_at = now;
             frame_ms_sum = 0.0;
             frames_counted = 0;
         }
     }
+}
+
+} // namespace
+
+int run_play(const std::vector<std::string>& argv) {
+    int status = exit_ok;
+    std::optional<Args> args = parse_args(play_spec(), argv, &status);
+    if (!args)
+        return status;
+    int width = 1280, height = 720;
+    double quit_after = 0.0;
+    Player player;
+    if ((status = check_input(*args, player, &width, &height, &quit_after)) != exit_ok)
+        return status;
+    Window window;
+    if ((status = open_player_window(window, width, height)) != exit_ok)
+        return status;
+    if (!player.reload())
+        return exit_bad_input;
+    std::fprintf(stderr, "%s\n", keys_help);
+    play_loop(window.handle(), player, quit_after);
     return exit_ok;
 }
 

@@ -54,17 +54,12 @@ int run_reference(const std::vector<std::string>& argv) {
         return exit_bad_input;
     }
     ReferenceOptions options;
-    if (args->has("--threads")) {
-        double threads = -1.0;
-        if (!parse_double(args->value("--threads", ""), &threads) || threads < 0 ||
-            threads != std::floor(threads) || threads > 4096) {
-            std::fprintf(stderr,
-                         "lanterne reference: --threads: expected a whole number (0: one per "
-                         "hardware thread), got \"%s\"\n",
-                         args->value("--threads", "").c_str());
-            return exit_bad_input;
-        }
-        options.threads = static_cast<int>(threads);
+    if (!whole_option(*args, "--threads", 0, 4096, &options.threads)) {
+        std::fprintf(stderr,
+                     "lanterne reference: --threads: expected a whole number (0: one per "
+                     "hardware thread), got \"%s\"\n",
+                     args->value("--threads", "").c_str());
+        return exit_bad_input;
     }
     if (args->has("--disable")) {
         RenderToggles toggles;

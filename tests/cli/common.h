@@ -22,8 +22,9 @@ struct Result {
     std::string output; // stdout and stderr together
 };
 
-inline Result run(const std::string& arguments, const std::string& environment = "") {
-    std::string command = environment + " " + LANTERNE_BINARY + " " + arguments + " 2>&1";
+// A shell command line, its stderr with its stdout.
+inline Result run_command(const std::string& command_line) {
+    std::string command = command_line + " 2>&1";
     Result result;
     FILE* pipe = popen(command.c_str(), "r");
     if (!pipe)
@@ -34,6 +35,10 @@ inline Result run(const std::string& arguments, const std::string& environment =
     int status = pclose(pipe);
     result.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     return result;
+}
+
+inline Result run(const std::string& arguments, const std::string& environment = "") {
+    return run_command(environment + " " + LANTERNE_BINARY + " " + arguments);
 }
 
 inline std::string data(const std::string& relative) {

@@ -2,6 +2,9 @@
 // missing-extension and bad-program paths, and play's reload on change.
 #include "common.h"
 
+#include <nlohmann/json.hpp>
+
+#include <set>
 #include <thread>
 
 namespace lanterne::cli_test {
@@ -138,6 +141,108 @@ TEST_F(Scratch, BenchPrintsEveryTierWithTimeAndError) {
     std::string drawing((std::istreambuf_iterator<char>(svg)), {});
     EXPECT_CONTAINS(drawing, "<svg");
     EXPECT_CONTAINS(drawing, "Pareto front");
+}
+
+std::set<std::string> keys_of(const nlohmann::json& object) {
+    std::set<std::string> keys;
+    for (const auto& item : object.items())
+        keys.insert(item.key());
+    return keys;
+}
+
+std::vector<std::string> temporaries_in(const fs::path& dir) {
+    std::vector<std::string> found;
+    for (const auto& entry : fs::recursive_directory_iterator(dir))
+        if (entry.path().filename().string().find(".tmp") != std::string::npos)
+            found.push_back(entry.path().string());
+    return found;
+}
+
+TEST_F(Scratch, CaptureReportHasEveryKeyOfEachFrameAndLight) {
+    std::string report_path = (dir_ / "report.json").string();
+    Result r = run("capture " + source("configs/tutorial.json") +
+                   " --time 0.5 --size 64x48 --reference --out " + dir_.string() + " --report " +
+                   report_path);
+    ASSERT_EQ(r.status, 0) << r.output;
+    std::ifstream in(report_path);
+    nlohmann::json report = nlohmann::json::parse(in);
+    EXPECT_EQ(keys_of(report), (std::set<std::string>{"scene", "renderer", "gl_version", "size",
+                                                      "quality", "economy", "attenuation_size",
+                                                      "texture_filtering", "frames", "programs"}));
+    ASSERT_EQ(report["frames"].size(), 1u);
+    const nlohmann::json& frame = report["frames"][0];
+    EXPECT_EQ(keys_of(frame),
+              (std::set<std::string>{"file", "name", "time", "gpu_ms", "cpu_ms", "passes", "draws",
+                                     "triangles", "fragments_shaded", "fragments_useful", "lights",
+                                     "error", "nan_count", "inf_count", "reference_nan_count",
+                                     "reference_inf_count", "reference_seconds", "heat_map"}));
+    EXPECT_EQ(frame["name"], "frame_0000");
+    EXPECT_EQ(frame["time"], 0.5);
+    EXPECT_EQ(frame["passes"], 3);
+    EXPECT_EQ(frame["heat_map"], (dir_ / "frame_0000_error.png").string());
+    EXPECT_EQ(keys_of(frame["error"]),
+              (std::set<std::string>{"valid", "invalid_reason", "rmse", "psnr", "max_abs", "p99",
+                                     "compared_pixels", "excluded_pixels", "excluded_reason",
+                                     "black_mismatch_pixels", "black_mismatch_rule"}));
+    EXPECT_GT(frame["error"]["psnr"].get<double>(), 30.0);
+    ASSERT_EQ(frame["lights"].size(), 2u);
+    EXPECT_EQ(keys_of(frame["lights"][0]),
+              (std::set<std::string>{"name", "skipped", "skip_reason", "draws", "triangles",
+                                     "fragments_shaded", "fragments_useful", "scissor"}));
+    EXPECT_EQ(keys_of(report["programs"][0]),
+              (std::set<std::string>{"name", "features", "target", "native_instructions"}));
+}
+
+TEST_F(Scratch, ReportThatCannotBeWrittenLeavesNoTemporary) {
+    // A directory where the report should go: everything is rendered, the rename fails.
+    fs::create_directories(dir_ / "report.json" / "inside");
+    Result r = run("capture " + source("configs/gold.json") + " --size 32x24 --out " +
+                   dir_.string() + " --report " + (dir_ / "report.json").string());
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_CONTAINS(r.output, "lanterne capture: cannot write " + (dir_ / "report.json").string());
+    r = run("bench " + source("configs/gold.json") +
+            " --size 32x24 --frames 1 --warmup 0 --error-frames 0 --json " +
+            (dir_ / "report.json").string());
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_CONTAINS(r.output, "lanterne bench: cannot write " + (dir_ / "report.json").string());
+    EXPECT_TRUE(fs::is_directory(dir_ / "report.json" / "inside"));
+    EXPECT_EQ(temporaries_in(dir_), std::vector<std::string>{});
+}
+
+TEST_F(Scratch, BenchChartOfAnyFileNameIsValidXml) {
+    std::string scene =
+        write("R&D <test>.json", R"({"objects": [{"mesh": ")" + source("content/models/cube.obj") +
+                                     R"("}], "lights": [{"position": [0, 1, 2]}]})");
+    std::string chart = (dir_ / "chart.svg").string();
+    Result r = run("bench '" + scene +
+                   "' --size 32x24 --frames 1 --warmup 0 --error-frames 1 --chart " + chart);
+    ASSERT_EQ(r.status, 0) << r.output;
+    Result xml = run_command("python3 -c 'import sys, xml.etree.ElementTree as E; "
+                             "print(E.parse(sys.argv[1]).getroot()[1].text)' " +
+                             chart);
+    EXPECT_EQ(xml.status, 0) << xml.output;
+    EXPECT_CONTAINS(xml.output, "R&D <test>.json");
+}
+
+// An installed binary (<prefix>/bin) finds its default scene and the hall's
+// content in <prefix>/share/lanterne, run from a folder without configs/.
+TEST_F(Scratch, InstalledBinaryFindsItsSceneAndContent) {
+    fs::path prefix = dir_ / "prefix", share = prefix / "share" / "lanterne";
+    fs::create_directories(prefix / "bin");
+    fs::create_directories(share);
+    fs::copy_file(LANTERNE_BINARY, prefix / "bin" / "lanterne");
+    fs::copy(source("configs"), share / "configs", fs::copy_options::recursive);
+    fs::copy(source("content"), share / "content", fs::copy_options::recursive);
+    fs::create_directories(dir_ / "elsewhere");
+    std::string binary =
+        "cd " + (dir_ / "elsewhere").string() + " && " + (prefix / "bin" / "lanterne").string();
+    Result r = run_command(binary + " bench --size 32x24 --frames 1 --warmup 0 --error-frames 0");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_CONTAINS(r.output, "scene     " + (share / "configs" / "tutorial.json").string());
+    r = run_command(binary + " bench --scale --objects 3 --relief 0 --lights 1 --frames 1 "
+                             "--warmup 0 --size 32x24");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_CONTAINS(r.output, "generated hall: 8 objects (3 on the grid)");
 }
 
 // Reads `file` until it contains `text` `count` times, or `seconds` pass.

@@ -1,0 +1,321 @@
+#include "report/report.h"
+
+#include "core/files.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+
+namespace lanterne::report {
+
+using nlohmann::json;
+
+double median(std::vector<double> v) {
+    if (v.empty())
+        return 0.0;
+    std::sort(v.begin(), v.end());
+    std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::string shaded_per_useful(const FrameStats& w) {
+    char text[32];
+    if (w.fragments_useful == 0)
+        std::snprintf(text, sizeof text, "%s", w.fragments_shaded ? "inf" : "-");
+    else
+        std::snprintf(text, sizeof text, "%.2f",
+                      double(w.fragments_shaded) / double(w.fragments_useful));
+    return text;
+}
+
+json work_json(const FrameStats& work) {
+    return {{"passes", work.passes},
+            {"draws", work.draws},
+            {"triangles", work.triangles},
+            {"fragments_shaded", work.fragments_shaded},
+            {"fragments_useful", work.fragments_useful}};
+}
+
+json light_json(const LightStats& light) {
+    return {{"name", light.name},
+            {"skipped", light.skipped != nullptr},
+            {"skip_reason", light.skipped ? light.skipped : ""},
+            {"draws", light.draws},
+            {"triangles", light.triangles},
+            {"fragments_shaded", light.fragments_shaded},
+            {"fragments_useful", light.fragments_useful},
+            {"scissor", {light.scissor[0], light.scissor[1], light.scissor[2], light.scissor[3]}}};
+}
+
+json programs_json(const std::vector<ProgramReport>& programs) {
+    json out = json::array();
+    for (const ProgramReport& p : programs)
+        out.push_back({{"name", p.name},
+                       {"features", p.features},
+                       {"target", p.target},
+                       {"native_instructions", p.native_instructions}});
+    return out;
+}
+
+std::string black_mismatch_rule() {
+    char rule[160];
+    std::snprintf(rule, sizeof rule,
+                  "compared pixels black (every channel below 0.5/255) in one image and lit (a "
+                  "channel above %.0f/255) in the other",
+                  kBlackMismatchLit * 255.0);
+    return rule;
+}
+
+json error_json(const ErrorReport& e) {
+    auto figure = [&](double v) { return e.valid() ? json(v) : json(nullptr); };
+    return {{"valid", e.valid()},
+            {"invalid_reason", e.valid() ? json(nullptr) : json(e.invalid_reason)},
+            {"rmse", figure(e.rmse)},
+            {"psnr", figure(e.psnr)},
+            {"max_abs", figure(e.max_abs)},
+            {"p99", figure(e.p99)},
+            {"compared_pixels", e.compared_pixels},
+            {"excluded_pixels", e.excluded_pixels},
+            {"excluded_reason",
+             "silhouette edges, where rasterization and ray casting may legitimately "
+             "see different surfaces (from the reference's object ids and depths)"},
+            {"black_mismatch_pixels", e.black_mismatch_pixels},
+            {"black_mismatch_rule", black_mismatch_rule()}};
+}
+
+ErrorReport pool_errors(const std::vector<ErrorReport>& errors, const std::vector<double>& times) {
+    ErrorReport p;
+    double squares = 0.0;
+    bool identical = true;
+    for (std::size_t k = 0; k < errors.size(); ++k) {
+        const ErrorReport& e = errors[k];
+        if (!e.valid() && p.valid()) {
+            char at[48];
+            std::snprintf(at, sizeof at, "at t=%.3f: ", k < times.size() ? times[k] : 0.0);
+            p.invalid_reason = at + e.invalid_reason;
+        }
+        squares += e.rmse * e.rmse;
+        identical = identical && e.psnr == 100.0;
+        p.max_abs = std::max(p.max_abs, e.max_abs);
+        p.p99 = std::max(p.p99, e.p99);
+        p.compared_pixels += e.compared_pixels;
+        p.excluded_pixels += e.excluded_pixels;
+        p.black_mismatch_pixels += e.black_mismatch_pixels;
+        p.nan_count += e.nan_count;
+        p.inf_count += e.inf_count;
+        p.reference_nan_count += e.reference_nan_count;
+        p.reference_inf_count += e.reference_inf_count;
+    }
+    if (!p.valid()) {
+        p.rmse = p.psnr = p.max_abs = p.p99 = std::numeric_limits<double>::quiet_NaN();
+        return p;
+    }
+    p.rmse = errors.empty() ? 0.0 : std::sqrt(squares / double(errors.size()));
+    // The single-frame PSNR's rule (compare_with_reference): 100 dB for
+    // identical images alone, so a pooled score never claims more than its frames.
+    p.psnr = identical ? 100.0 : std::min(99.99, -20.0 * std::log10(p.rmse));
+    return p;
+}
+
+FrameComparison compare_frame(const std::vector<std::uint8_t>& pixels,
+                              const std::vector<float>& unclamped,
+                              const ReferenceImage& reference) {
+    FrameComparison out;
+    out.error = compare_with_reference(pixels, unclamped, reference);
+    std::vector<float> frame(pixels.size());
+    for (std::size_t i = 0; i < pixels.size(); ++i)
+        frame[i] = i < unclamped.size() && !std::isfinite(unclamped[i]) ? unclamped[i]
+                                                                        : pixels[i] / 255.0f;
+    out.heat_map = error_heat_map(frame, reference);
+    return out;
+}
+
+json captured_frame_json(const CapturedFrame& frame) {
+    json lights = json::array();
+    for (const LightStats& light : frame.work.lights)
+        lights.push_back(light_json(light));
+    return {{"file", frame.file},
+            {"name", frame.name},
+            {"time", frame.time},
+            {"gpu_ms", frame.gpu_ms},
+            {"cpu_ms", frame.cpu_ms},
+            {"passes", frame.timed.passes},
+            {"draws", frame.timed.draws},
+            {"triangles", frame.timed.triangles},
+            {"fragments_shaded", frame.work.fragments_shaded},
+            {"fragments_useful", frame.work.fragments_useful},
+            {"lights", lights}};
+}
+
+void add_comparison(json& entry, const ErrorReport& e, double reference_seconds,
+                    const std::string& heat_map_file) {
+    entry["error"] = error_json(e);
+    entry["nan_count"] = e.nan_count;
+    entry["inf_count"] = e.inf_count;
+    entry["reference_nan_count"] = e.reference_nan_count;
+    entry["reference_inf_count"] = e.reference_inf_count;
+    entry["reference_seconds"] = reference_seconds;
+    entry["heat_map"] = heat_map_file;
+}
+
+std::string BenchRow::label() const {
+    return attenuation_size ? tier + " " + std::to_string(attenuation_size) : tier;
+}
+
+bool BenchRow::measured() const {
+    return !errors.empty() && pooled().valid();
+}
+
+json bench_row_json(const BenchRow& row) {
+    ErrorReport e = row.pooled();
+    // No error figure without frames compared (--error-frames 0), nor for an
+    // invalid comparison: null, not a number that reads as a score.
+    const bool measured = row.measured();
+    auto figure = [&](double v) { return measured ? json(v) : json(nullptr); };
+    json out = work_json(row.work);
+    out.update(
+        {{"tier", row.tier},
+         {"attenuation_size", row.attenuation_size ? json(row.attenuation_size) : json(nullptr)},
+         {"gpu_ms", median(row.gpu_ms)},
+         {"wall_ms", median(row.wall_ms)},
+         {"valid", row.errors.empty() ? json(nullptr) : json(e.valid())},
+         {"invalid_reason", e.valid() ? json(nullptr) : json(e.invalid_reason)},
+         {"rmse", figure(e.rmse)},
+         {"psnr", figure(e.psnr)},
+         {"max_abs", figure(e.max_abs)},
+         {"p99", figure(e.p99)},
+         {"excluded_pixels", e.excluded_pixels},
+         {"black_mismatch_pixels",
+          row.errors.empty() ? json(nullptr) : json(e.black_mismatch_pixels)}});
+    return out;
+}
+
+std::string xml_escape(const std::string& text) {
+    std::string out;
+    out.reserve(text.size());
+    for (char c : text) {
+        switch (c) {
+        case '&':
+            out += "&amp;";
+            break;
+        case '<':
+            out += "&lt;";
+            break;
+        case '>':
+            out += "&gt;";
+            break;
+        case '"':
+            out += "&quot;";
+            break;
+        case '\'':
+            out += "&apos;";
+            break;
+        default:
+            // XML 1.0 allows no control characters but tab, newline and return.
+            if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n' && c != '\r')
+                out += ' ';
+            else
+                out += c;
+        }
+    }
+    return out;
+}
+
+namespace {
+
+// Points no other row beats on both time and error.
+std::vector<bool> pareto_front(const std::vector<double>& time, const std::vector<double>& error) {
+    std::vector<bool> front(time.size(), true);
+    for (std::size_t i = 0; i < time.size(); ++i)
+        for (std::size_t j = 0; j < time.size(); ++j)
+            if (j != i && time[j] <= time[i] && error[j] <= error[i] &&
+                (time[j] < time[i] || error[j] < error[i]))
+                front[i] = false;
+    return front;
+}
+
+} // namespace
+
+std::string bench_chart_svg(const std::vector<const BenchRow*>& rows, const std::string& title) {
+    if (rows.empty())
+        return {};
+    std::vector<double> time, error;
+    for (const BenchRow* r : rows) {
+        time.push_back(median(r->wall_ms));
+        error.push_back(r->pooled().rmse);
+    }
+    std::vector<bool> front = pareto_front(time, error);
+    const double W = 720, H = 460, left = 80, right = 30, top = 50, bottom = 60;
+    // Time spans the rows' range (differences are what matter), error starts at 0.
+    double t_lo = *std::min_element(time.begin(), time.end());
+    double t_hi = *std::max_element(time.begin(), time.end());
+    double pad = std::max((t_hi - t_lo) * 0.15, t_hi * 0.02 + 1e-3);
+    t_lo = std::max(0.0, t_lo - pad);
+    t_hi += pad;
+    double e_max = *std::max_element(error.begin(), error.end()) * 1.15;
+    if (e_max <= 0)
+        e_max = 1;
+    auto x = [&](double t) { return left + (t - t_lo) / (t_hi - t_lo) * (W - left - right); };
+    auto y = [&](double e) { return H - bottom - e / e_max * (H - top - bottom); };
+    std::ostringstream s;
+    s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H
+      << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
+      << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+      << "<text x=\"" << W / 2 << "\" y=\"24\" text-anchor=\"middle\" font-size=\"15\">"
+      << xml_escape(title) << "</text>\n";
+    // Axes and ticks.
+    s << "<line x1=\"" << left << "\" y1=\"" << H - bottom << "\" x2=\"" << W - right << "\" y2=\""
+      << H - bottom << "\" stroke=\"black\"/>\n"
+      << "<line x1=\"" << left << "\" y1=\"" << top << "\" x2=\"" << left << "\" y2=\""
+      << H - bottom << "\" stroke=\"black\"/>\n";
+    for (int i = 0; i <= 5; ++i) {
+        double t = t_lo + (t_hi - t_lo) * i / 5, e = e_max * i / 5;
+        char label[32];
+        std::snprintf(label, sizeof label, "%.2f", t);
+        s << "<text x=\"" << x(t) << "\" y=\"" << H - bottom + 18 << "\" text-anchor=\"middle\">"
+          << label << "</text>\n";
+        std::snprintf(label, sizeof label, "%.4f", e);
+        s << "<text x=\"" << left - 6 << "\" y=\"" << y(e) + 4 << "\" text-anchor=\"end\">" << label
+          << "</text>\n"
+          << "<line x1=\"" << left << "\" y1=\"" << y(e) << "\" x2=\"" << W - right << "\" y2=\""
+          << y(e) << "\" stroke=\"#eee\"/>\n";
+    }
+    s << "<text x=\"" << (left + W - right) / 2 << "\" y=\"" << H - 16
+      << "\" text-anchor=\"middle\">wall ms per frame (median)</text>\n"
+      << "<text x=\"18\" y=\"" << (top + H - bottom) / 2
+      << "\" text-anchor=\"middle\" transform=\"rotate(-90 18 " << (top + H - bottom) / 2
+      << ")\">RMSE against the reference</text>\n";
+    // The Pareto front, joined in order of time.
+    std::vector<std::size_t> order;
+    for (std::size_t i = 0; i < rows.size(); ++i)
+        if (front[i])
+            order.push_back(i);
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t a, std::size_t b) { return time[a] < time[b]; });
+    s << "<polyline fill=\"none\" stroke=\"#d33\" stroke-width=\"2\" stroke-dasharray=\"6 4\" "
+         "points=\"";
+    for (std::size_t i : order)
+        s << x(time[i]) << "," << y(error[i]) << " ";
+    s << "\"/>\n";
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+        s << "<circle cx=\"" << x(time[i]) << "\" cy=\"" << y(error[i]) << "\" r=\"5\" fill=\""
+          << (front[i] ? "#d33" : "#777")
+          << "\"/>\n"
+          // Alternate labels above and below: settings of similar cost sit close.
+          << "<text x=\"" << x(time[i]) + 8 << "\" y=\"" << y(error[i]) + (i % 2 ? 16 : -8) << "\">"
+          << xml_escape(rows[i]->label()) << "</text>\n";
+    }
+    s << "<text x=\"" << W - right << "\" y=\"" << top - 8
+      << "\" text-anchor=\"end\" fill=\"#d33\">red: Pareto front (nothing both faster and "
+         "closer)</text>\n"
+      << "</svg>\n";
+    return s.str();
+}
+
+bool write_json(const std::string& path, const json& j, std::string* error) {
+    return write_file_atomic(path, j.dump(2) + "\n", error);
+}
+
+} // namespace lanterne::report

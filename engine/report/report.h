@@ -1,0 +1,96 @@
+// What the programs report, written in one place: frame statistics, error
+// figures against the reference, bench statistics and the bench chart, as JSON
+// (keys fixed: tests and scripts read them) and SVG. No GL: it reads the plain
+// structs the renderer and the comparison return.
+#pragma once
+
+#include "lighting/lighting.h"
+#include "reference/reference.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace lanterne::report {
+
+// ---- statistics ----
+
+double median(std::vector<double> values);
+// "12.34" shaded per useful fragment, "inf" when none was useful but some shaded,
+// "-" when none was shaded.
+std::string shaded_per_useful(const FrameStats& work);
+
+// passes, draws, triangles, fragments_shaded, fragments_useful.
+nlohmann::json work_json(const FrameStats& work);
+// name, skipped, skip_reason, draws, triangles, fragments_shaded, fragments_useful, scissor.
+nlohmann::json light_json(const LightStats& light);
+nlohmann::json programs_json(const std::vector<ProgramReport>& programs);
+
+// ---- error figures ----
+
+std::string black_mismatch_rule();
+// Capture's "error" object: the figures null when the comparison is invalid, so
+// that no number reads as a score.
+nlohmann::json error_json(const ErrorReport& error);
+// Errors of several frames of one setting as one: RMSE from the mean squared
+// error, PSNR from it (100 only when every frame is identical), max and p99 the
+// worst frame's, counts summed. Invalid when any frame is, with the first
+// invalid frame's reason and time ("at t=1.250: ..."), and no figures then.
+ErrorReport pool_errors(const std::vector<ErrorReport>& errors, const std::vector<double>& times);
+
+// ---- capture ----
+
+// A frame compared with the reference: the figures, and the heat map of the
+// float render (a NaN shows there as full error where the 8-bit frame hides it).
+struct FrameComparison {
+    ErrorReport error;
+    std::vector<std::uint8_t> heat_map; // RGBA8, top row first
+};
+// `pixels`: the frame as displayed (RGBA8); `unclamped`: a float render of it.
+FrameComparison compare_frame(const std::vector<std::uint8_t>& pixels,
+                              const std::vector<float>& unclamped, const ReferenceImage& reference);
+
+// One frame of the capture report.
+struct CapturedFrame {
+    std::string file, name;
+    double time = 0.0, gpu_ms = -1.0, cpu_ms = 0.0;
+    FrameStats timed; // the timed render: passes, draws, triangles
+    FrameStats work;  // the counting render: fragments and lights
+};
+nlohmann::json captured_frame_json(const CapturedFrame& frame);
+// Adds the comparison to a frame's entry: "error", the NaN and Inf counts of
+// both images, the reference's seconds and the heat map's file.
+void add_comparison(nlohmann::json& entry, const ErrorReport& error, double reference_seconds,
+                    const std::string& heat_map_file);
+
+// ---- bench ----
+
+// One setting of `lanterne bench`, measured.
+struct BenchRow {
+    std::string tier;
+    int attenuation_size = 0; // 0: computed in the program
+    std::vector<double> gpu_ms, wall_ms;
+    std::vector<ErrorReport> errors;
+    std::vector<double> error_times; // the scene time of each of `errors`
+    FrameStats work;                 // counters of one frame
+
+    std::string label() const; // "tutorial 64", "precise"
+    ErrorReport pooled() const { return pool_errors(errors, error_times); }
+    // Error figures exist: frames were compared and every comparison is valid.
+    bool measured() const;
+};
+nlohmann::json bench_row_json(const BenchRow& row);
+// Error against time of the rows with a valid comparison, their Pareto front
+// drawn; text escaped, so any scene name gives a valid document.
+std::string bench_chart_svg(const std::vector<const BenchRow*>& rows, const std::string& title);
+// Text safe inside SVG/XML elements and attribute values.
+std::string xml_escape(const std::string& text);
+
+// ---- files ----
+
+// The JSON as the reports write it (two-space indent, a final newline), atomically.
+bool write_json(const std::string& path, const nlohmann::json& json, std::string* error);
+
+} // namespace lanterne::report
