@@ -33,12 +33,16 @@ find_package(Threads REQUIRED)
 # Context-free part of the engine: scene description, assets, animation.
 add_library(lanterne_core STATIC
   engine/core/diagnostics.cpp
+  engine/core/files.cpp
   engine/animation/animation.cpp
+  engine/animation/state.cpp
+  engine/camera/camera.cpp
   engine/assets/image.cpp
   engine/assets/obj.cpp
   engine/assets/tangents.cpp
   engine/scene/scene_parse.cpp
   engine/scene/scene_assets.cpp
+  engine/scene/scene_builder.cpp
   engine/scene/capture_script.cpp
   engine/reference/bvh.cpp
   engine/reference/reference.cpp
@@ -48,16 +52,37 @@ target_include_directories(lanterne_core PUBLIC engine)
 target_link_libraries(lanterne_core PUBLIC glm::glm nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE tinyobjloader::tinyobjloader PkgConfig::STB)
 
-# The GL side: RAII wrappers, ARB program loader, the lighting passes.
-add_library(lanterne_gl STATIC
-  engine/gl/gl.cpp
+# Procedural content, context-free: the mesh generators make_content writes into
+# content/ and the generated hall of the scale benchmark.
+add_library(lanterne_content STATIC
+  engine/content/shapes.cpp
+  engine/content/hall.cpp
+)
+target_include_directories(lanterne_content PUBLIC engine)
+target_link_libraries(lanterne_content PUBLIC lanterne_core)
+
+# The lighting front end, context-free: frame planning, culling, scissors, and
+# the text of the ARB program variants. Unit-tested without a GL context.
+add_library(lanterne_frontend STATIC
   engine/lighting/programs.cpp
   engine/lighting/frontend.cpp
+)
+target_include_directories(lanterne_frontend PUBLIC engine)
+target_link_libraries(lanterne_frontend PUBLIC lanterne_core)
+
+# The GL side: RAII wrappers, ARB program loader, the back end of the lighting passes.
+add_library(lanterne_gl STATIC
+  engine/gl/gl.cpp
   engine/lighting/renderer.cpp
   engine/lighting/overlay.cpp
 )
 target_include_directories(lanterne_gl PUBLIC engine)
-target_link_libraries(lanterne_gl PUBLIC lanterne_core GLEW::GLEW OpenGL::GL PRIVATE PkgConfig::STB)
+target_link_libraries(lanterne_gl PUBLIC lanterne_frontend GLEW::GLEW OpenGL::GL PRIVATE PkgConfig::STB)
+
+# Reports: frame statistics, error figures, bench statistics and charts, from
+# the plain structs of lighting.h and reference.h (no GL call).
+add_library(lanterne_report STATIC engine/report/report.cpp)
+target_link_libraries(lanterne_report PUBLIC lanterne_core)
 
 add_executable(lanterne
   programs/lanterne/main.cpp
@@ -68,14 +93,16 @@ add_executable(lanterne
   programs/lanterne/reference.cpp
   programs/lanterne/offscreen.cpp
   programs/lanterne/bench.cpp
-  programs/lanterne/hall.cpp
   programs/lanterne/bench_scale.cpp
 )
-target_link_libraries(lanterne PRIVATE lanterne_gl glfw PkgConfig::STB)
-target_compile_definitions(lanterne PRIVATE LANTERNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(lanterne PRIVATE lanterne_gl lanterne_report lanterne_content glfw PkgConfig::STB)
+# The binary finds its default scene and content next to itself (build/../configs)
+# or in this layout (<prefix>/share/lanterne/configs), never through the source tree.
+install(TARGETS lanterne RUNTIME DESTINATION bin)
+install(DIRECTORY configs content DESTINATION share/lanterne)
 
 add_executable(make_content programs/make_content/main.cpp)
-target_link_libraries(make_content PRIVATE glm::glm PkgConfig::STB)
+target_link_libraries(make_content PRIVATE lanterne_content PkgConfig::STB)
 
 include(CTest)
 if(BUILD_TESTING)

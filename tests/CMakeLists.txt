@@ -3,10 +3,10 @@ include(GoogleTest)
 
 # Context-free tests: parsing, math, animation, tangents. Run anywhere, no GL.
 file(GLOB UNIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
-# The generated scale-benchmark hall is context-free too.
-add_executable(unit_tests ${UNIT_SOURCES} ${PROJECT_SOURCE_DIR}/programs/lanterne/hall.cpp)
-target_include_directories(unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/programs/lanterne)
-target_link_libraries(unit_tests PRIVATE lanterne_core GTest::gtest_main)
+# The generated scale-benchmark hall (engine/content) is context-free too.
+add_executable(unit_tests ${UNIT_SOURCES})
+target_link_libraries(unit_tests PRIVATE lanterne_frontend lanterne_content lanterne_report
+  GTest::gtest_main)
 target_compile_definitions(unit_tests PRIVATE
   LANTERNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   LANTERNE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
@@ -30,10 +30,9 @@ gtest_discover_tests(cli_render_tests PROPERTIES LABELS gl)
 # GL tests: need an OpenGL context (a display or Xvfb). Golden images live in
 # tests/golden; failures write actual and diff images to the build tree.
 file(GLOB GL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gl/*.cpp)
-add_executable(gl_tests ${GL_SOURCES} ${PROJECT_SOURCE_DIR}/programs/lanterne/window.cpp
-  ${PROJECT_SOURCE_DIR}/programs/lanterne/hall.cpp)
-target_include_directories(gl_tests PRIVATE ${PROJECT_SOURCE_DIR}/programs/lanterne)
-target_link_libraries(gl_tests PRIVATE lanterne_gl glfw PkgConfig::STB GTest::gtest_main)
+add_executable(gl_tests ${GL_SOURCES})
+target_link_libraries(gl_tests PRIVATE lanterne_gl lanterne_content glfw PkgConfig::STB
+  GTest::gtest_main)
 target_compile_definitions(gl_tests PRIVATE
   LANTERNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   LANTERNE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"

@@ -3,7 +3,7 @@
 // file and the JSON pointer that named it.
 #include "scene/json_reader.h"
 #include "scene/scene.h"
-#include "scene/texture_registry.h"
+#include "scene/scene_builder.h"
 
 #include <cerrno>
 #include <cmath>
@@ -21,8 +21,6 @@ using json_reader::child;
 
 namespace {
 
-// Textures of `scene` by (path, flip_green, from_height), so MTL conversion shares
-// the images that JSON materials already use.
 Slot texture_slot(int texture) {
     Slot slot;
     slot.kind = Slot::Kind::Texture;
@@ -41,14 +39,16 @@ bool non_zero(const glm::vec3& v) {
     return v.x != 0.0f || v.y != 0.0f || v.z != 0.0f;
 }
 
-// The material an MTL entry describes, in the scene's terms.
-Material convert_mtl(const MtlMaterial& mtl, const std::string& name, TextureRegistry& registry,
+// The material an MTL entry describes, in the scene's terms; its textures are
+// registered by (path, flip_green, from_height), so MTL conversion shares the
+// images that JSON materials already use.
+Material convert_mtl(const MtlMaterial& mtl, const std::string& name, SceneBuilder& builder,
                      const std::string& pointer, std::vector<std::string>& pointers) {
     Material m;
     m.name = name;
     auto texture = [&](const std::string& path, bool from_height = false) {
         bool added = false;
-        int index = registry.add(path, false, from_height, &added);
+        int index = builder.add_texture(path, false, from_height, &added);
         if (added)
             pointers.push_back(pointer);
         return texture_slot(index);
@@ -130,48 +130,34 @@ void load_scene_assets(Scene& scene, Diagnostics& diag) {
             mesh_pointers[static_cast<std::size_t>(mesh)] = child(child("/objects", i), "mesh");
     }
     scene.meshes.assign(scene.mesh_paths.size(), Mesh{});
+    SceneBuilder builder(scene);
     std::vector<std::vector<MtlMaterial>> mtl(scene.mesh_paths.size());
     for (std::size_t i = 0; i < scene.mesh_paths.size(); ++i) {
         ObjModel model;
         if (load_obj(scene.mesh_paths[i], scene.file, mesh_pointers[i], model, diag)) {
-            scene.meshes[i] = std::move(model.mesh);
+            builder.set_mesh(static_cast<int>(i), std::move(model.mesh));
             mtl[i] = std::move(model.materials);
         }
     }
 
-    // Materials from MTL files, once per mesh, for the objects that name none.
-    TextureRegistry registry(scene);
+    // Materials from MTL files, once per mesh, for the objects that name none, in
+    // the order the objects first need them (the builder resolves the others).
     std::vector<std::vector<int>> mtl_to_material(scene.mesh_paths.size());
     std::vector<bool> converted(scene.mesh_paths.size(), false);
-    int default_material = -1;
-    auto get_default = [&]() {
-        if (default_material < 0) {
-            Material m;
-            m.name = "default";
-            m.diffuse = constant_slot(glm::vec3(0.8f));
-            scene.materials.push_back(std::move(m));
-            default_material = static_cast<int>(scene.materials.size()) - 1;
-        }
-        return default_material;
-    };
     for (Object& object : scene.objects) {
         object.submesh_materials.clear();
-        if (object.mesh < 0 || static_cast<std::size_t>(object.mesh) >= scene.meshes.size())
+        if (object.material >= 0 || object.mesh < 0 ||
+            static_cast<std::size_t>(object.mesh) >= scene.meshes.size())
             continue;
         std::size_t mesh = static_cast<std::size_t>(object.mesh);
         const Mesh& m = scene.meshes[mesh];
-        if (object.material >= 0) {
-            object.submesh_materials.assign(m.submeshes.size(), object.material);
-            continue;
-        }
         if (!converted[mesh]) {
             converted[mesh] = true;
             std::string stem = fs::path(scene.mesh_paths[mesh]).stem().string();
-            for (const MtlMaterial& entry : mtl[mesh]) {
-                scene.materials.push_back(convert_mtl(entry, stem + "/" + entry.name, registry,
-                                                      mesh_pointers[mesh], texture_pointers));
-                mtl_to_material[mesh].push_back(static_cast<int>(scene.materials.size()) - 1);
-            }
+            for (const MtlMaterial& entry : mtl[mesh])
+                mtl_to_material[mesh].push_back(
+                    builder.add_material(convert_mtl(entry, stem + "/" + entry.name, builder,
+                                                     mesh_pointers[mesh], texture_pointers)));
         }
         for (const Submesh& submesh : m.submeshes) {
             int index = submesh.mtl_material;
@@ -179,9 +165,10 @@ void load_scene_assets(Scene& scene, Diagnostics& diag) {
                 object.submesh_materials.push_back(
                     mtl_to_material[mesh][static_cast<std::size_t>(index)]);
             else
-                object.submesh_materials.push_back(get_default());
+                object.submesh_materials.push_back(builder.default_material());
         }
     }
+    builder.finish();
 
     // Every texture; each file is read once (a height map and the normal map derived
     // from it share the file, and a failure is reported once).

@@ -1,6 +1,7 @@
 // Scene textures, each registered once per (file, green flip, derived from a
-// height map), however many slots use it. Shared by both loading phases:
-// material slots in phase 1, MTL materials in phase 2. Private to engine/scene.
+// height map), however many slots use it. Used by phase 1 for material slots
+// and, through SceneBuilder, by phase 2 for MTL materials and by scenes built in
+// code. Private to engine/scene.
 #pragma once
 
 #include "scene/scene.h"

@@ -8,7 +8,12 @@
 //
 // Writes textures/ (stone material, DirectX-convention stone normal map, emissive
 // panel material, a floor-tile height map) and models/ (room, cube, sphere, pillar,
-// torus, crate + MTL, a blob without normals).
+// torus, crate + MTL, a blob without normals). The models' geometry comes from
+// engine/content, which the generated hall shares; the blob and the textures are
+// made only here.
+
+#include "content/content.h"
+#include "core/files.h"
 
 #include <glm/glm.hpp>
 
@@ -20,7 +25,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <map>
 #include <string>
@@ -30,6 +34,7 @@
 namespace {
 
 namespace fs = std::filesystem;
+namespace content = lanterne::content;
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -171,6 +176,16 @@ void report(const std::string& path) {
     g_written.push_back(path);
 }
 
+// Every file through the engine's one atomic write.
+void write_text(const fs::path& path, const std::string& text) {
+    std::string error;
+    if (!lanterne::write_file_atomic(path.string(), text, &error)) {
+        std::fprintf(stderr, "make_content: %s\n", error.c_str());
+        std::exit(1);
+    }
+    report(path.string());
+}
+
 void write_png(const fs::path& path, const Img& img) {
     std::vector<std::uint8_t> bytes(static_cast<std::size_t>(img.w) * img.h * 3);
     for (std::size_t i = 0; i < bytes.size(); ++i) {
@@ -178,11 +193,16 @@ void write_png(const fs::path& path, const Img& img) {
         bytes[i] = static_cast<std::uint8_t>(std::lround(v * 255.0));
     }
     stbi_write_png_compression_level = 9;
-    if (!stbi_write_png(path.string().c_str(), img.w, img.h, 3, bytes.data(), img.w * 3)) {
-        std::fprintf(stderr, "make_content: cannot write %s\n", path.string().c_str());
+    std::string png;
+    auto append = [](void* context, void* data, int size) {
+        static_cast<std::string*>(context)->append(static_cast<const char*>(data),
+                                                   static_cast<std::size_t>(size));
+    };
+    if (!stbi_write_png_to_func(append, &png, img.w, img.h, 3, bytes.data(), img.w * 3)) {
+        std::fprintf(stderr, "make_content: cannot encode %s\n", path.string().c_str());
         std::exit(1);
     }
-    report(path.string());
+    write_text(path, png);
 }
 
 Img gray(const Field& f) {
@@ -659,58 +679,13 @@ Field make_tiles_height() {
 // OBJ models
 // ---------------------------------------------------------------------------
 
-struct Corner {
-    int v = 0, t = 0, n = -1; // 0-based; n == -1: no normal
-};
-
-struct Face {
-    std::vector<Corner> c;
-    std::string group;
-    std::string material;
-};
-
+// An OBJ file: the polygons of one of engine/content's generators (or the blob's),
+// with the file's header comment and material library.
 struct Obj {
     std::string header;
     std::string mtllib;
-    std::vector<glm::dvec3> v;
-    std::vector<glm::dvec2> vt;
-    std::vector<glm::dvec3> vn;
-    std::vector<Face> faces;
-    std::string group, material;
-
-    // One vertex with its own position, uv and normal (same index in each array).
-    int vertex(const glm::dvec3& p, const glm::dvec2& uv, const glm::dvec3& n) {
-        v.push_back(p);
-        vt.push_back(uv);
-        vn.push_back(glm::normalize(n));
-        return static_cast<int>(v.size()) - 1;
-    }
-    void face(std::initializer_list<int> idx) {
-        Face f;
-        for (int i : idx)
-            f.c.push_back({i, i, i});
-        f.group = group;
-        f.material = material;
-        faces.push_back(f);
-    }
+    content::PolyMesh mesh;
 };
-
-// A grid of quads: position = origin + a*s + b*t, s, t in [0, 1]; uv = uv0 + ua*s + ub*t.
-// The normal is a x b; quads go a then b, so they are counter-clockwise seen from it.
-void add_grid(Obj& o, glm::dvec3 origin, glm::dvec3 a, glm::dvec3 b, int na, int nb, glm::dvec2 uv0,
-              glm::dvec2 ua, glm::dvec2 ub) {
-    glm::dvec3 n = glm::normalize(glm::cross(a, b));
-    std::vector<int> idx;
-    for (int j = 0; j <= nb; ++j)
-        for (int i = 0; i <= na; ++i) {
-            double s = static_cast<double>(i) / na, t = static_cast<double>(j) / nb;
-            idx.push_back(o.vertex(origin + a * s + b * t, uv0 + ua * s + ub * t, n));
-        }
-    auto at = [&](int i, int j) { return idx[static_cast<std::size_t>(j) * (na + 1) + i]; };
-    for (int j = 0; j < nb; ++j)
-        for (int i = 0; i < na; ++i)
-            o.face({at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)});
-}
 
 double snap(double x) {
     double r = std::round(x * 1e6) / 1e6;
@@ -719,29 +694,12 @@ double snap(double x) {
 
 // Every polygon's winding must agree with its normals (or with `outward` when the
 // file has none): catches mistakes in the generators.
-void check_winding(const Obj& o, const std::string& name,
+void check_winding(const content::PolyMesh& mesh, const std::string& name,
                    const std::function<glm::dvec3(const glm::dvec3&)>& outward) {
-    for (const Face& f : o.faces) {
-        glm::dvec3 newell(0.0), centroid(0.0), ref(0.0);
-        for (std::size_t i = 0; i < f.c.size(); ++i) {
-            const glm::dvec3& p = o.v[f.c[i].v];
-            const glm::dvec3& q = o.v[f.c[(i + 1) % f.c.size()].v];
-            newell += glm::dvec3((p.y - q.y) * (p.z + q.z), (p.z - q.z) * (p.x + q.x),
-                                 (p.x - q.x) * (p.y + q.y));
-            centroid += p;
-            if (f.c[i].n >= 0)
-                ref += o.vn[f.c[i].n];
-        }
-        centroid /= static_cast<double>(f.c.size());
-        if (f.c[0].n < 0)
-            ref = outward(centroid);
-        if (glm::length(newell) < 1e-12)
-            continue; // degenerate polygon (none expected)
-        if (glm::dot(newell, ref) <= 0.0) {
-            std::fprintf(stderr, "make_content: %s: a face is wound against its normal\n",
-                         name.c_str());
-            std::exit(1);
-        }
+    if (!content::winding_agrees(mesh, outward)) {
+        std::fprintf(stderr, "make_content: %s: a face is wound against its normal\n",
+                     name.c_str());
+        std::exit(1);
     }
 }
 
@@ -750,20 +708,20 @@ void write_obj(const fs::path& path, const Obj& o) {
     char buf[160];
     if (!o.mtllib.empty())
         s += "mtllib " + o.mtllib + "\n";
-    for (const auto& p : o.v) {
+    for (const auto& p : o.mesh.positions) {
         std::snprintf(buf, sizeof buf, "v %.6f %.6f %.6f\n", snap(p.x), snap(p.y), snap(p.z));
         s += buf;
     }
-    for (const auto& t : o.vt) {
+    for (const auto& t : o.mesh.uvs) {
         std::snprintf(buf, sizeof buf, "vt %.6f %.6f\n", snap(t.x), snap(t.y));
         s += buf;
     }
-    for (const auto& n : o.vn) {
+    for (const auto& n : o.mesh.normals) {
         std::snprintf(buf, sizeof buf, "vn %.6f %.6f %.6f\n", snap(n.x), snap(n.y), snap(n.z));
         s += buf;
     }
     std::string group = "\x01", material = "\x01";
-    for (const Face& f : o.faces) {
+    for (const content::Polygon& f : o.mesh.polygons) {
         if (f.group != group) {
             group = f.group;
             if (!group.empty())
@@ -775,7 +733,7 @@ void write_obj(const fs::path& path, const Obj& o) {
                 s += "usemtl " + material + "\n";
         }
         s += "f";
-        for (const Corner& c : f.c) {
+        for (const content::Corner& c : f.corners) {
             if (c.n >= 0)
                 std::snprintf(buf, sizeof buf, " %d/%d/%d", c.v + 1, c.t + 1, c.n + 1);
             else
@@ -784,191 +742,15 @@ void write_obj(const fs::path& path, const Obj& o) {
         }
         s += "\n";
     }
-    std::ofstream out(path, std::ios::binary);
-    out << s;
-    if (!out) {
-        std::fprintf(stderr, "make_content: cannot write %s\n", path.string().c_str());
-        std::exit(1);
-    }
-    report(path.string());
-}
-
-void write_text(const fs::path& path, const std::string& text) {
-    std::ofstream out(path, std::ios::binary);
-    out << text;
-    if (!out) {
-        std::fprintf(stderr, "make_content: cannot write %s\n", path.string().c_str());
-        std::exit(1);
-    }
-    report(path.string());
-}
-
-// The room, seen from inside: 10 m x 10 m, 4 m high, floor at y = 0. UVs in meters / 2
-// so the stone texture repeats every 2 m.
-Obj make_room() {
-    Obj o;
-    o.header = "# Lanterne room: 10 x 10 x 4 m, seen from inside (normals inward), UV = meters / "
-               "2\no room\n";
-    const int n = 8;
-    using V = glm::dvec3;
-    using T = glm::dvec2;
-    o.group = "floor"; // normal +y, u = x, v = -z
-    add_grid(o, V(-5, 0, 5), V(10, 0, 0), V(0, 0, -10), n, n, T(0, 0), T(5, 0), T(0, 5));
-    o.group = "ceiling"; // normal -y
-    add_grid(o, V(-5, 4, -5), V(10, 0, 0), V(0, 0, 10), n, n, T(0, 0), T(5, 0), T(0, 5));
-    o.group = "wall_back"; // z = -5, normal +z
-    add_grid(o, V(-5, 0, -5), V(10, 0, 0), V(0, 4, 0), n, n, T(0, 0), T(5, 0), T(0, 2));
-    o.group = "wall_front"; // z = +5, normal -z
-    add_grid(o, V(5, 0, 5), V(-10, 0, 0), V(0, 4, 0), n, n, T(0, 0), T(5, 0), T(0, 2));
-    o.group = "wall_left"; // x = -5, normal +x
-    add_grid(o, V(-5, 0, 5), V(0, 0, -10), V(0, 4, 0), n, n, T(0, 0), T(5, 0), T(0, 2));
-    o.group = "wall_right"; // x = +5, normal -x
-    add_grid(o, V(5, 0, -5), V(0, 0, 10), V(0, 4, 0), n, n, T(0, 0), T(5, 0), T(0, 2));
-    check_winding(o, "room", [](const glm::dvec3& c) { return glm::dvec3(0, 2, 0) - c; });
-    return o;
-}
-
-struct CubeFace {
-    const char* name;
-    glm::dvec3 n, a, b;
-};
-const CubeFace kCubeFaces[6] = {
-    {"px", {1, 0, 0}, {0, 0, -1}, {0, 1, 0}}, {"nx", {-1, 0, 0}, {0, 0, 1}, {0, 1, 0}},
-    {"py", {0, 1, 0}, {1, 0, 0}, {0, 0, -1}}, {"ny", {0, -1, 0}, {1, 0, 0}, {0, 0, 1}},
-    {"pz", {0, 0, 1}, {1, 0, 0}, {0, 1, 0}},  {"nz", {0, 0, -1}, {-1, 0, 0}, {0, 1, 0}},
-};
-
-// Unit cube centered at the origin, 0..1 UVs per face; faces subdivided so that
-// per-vertex quantities interpolate well when the cube is scaled into a wall.
-Obj make_cube(int subdiv, const std::function<std::string(int)>& material_of = {}) {
-    Obj o;
-    for (int f = 0; f < 6; ++f) {
-        const CubeFace& cf = kCubeFaces[f];
-        o.group = cf.name;
-        o.material = material_of ? material_of(f) : std::string();
-        add_grid(o, cf.n * 0.5 - cf.a * 0.5 - cf.b * 0.5, cf.a, cf.b, subdiv, subdiv, {0, 0},
-                 {1, 0}, {0, 1});
-    }
-    check_winding(o, "cube", [](const glm::dvec3& c) { return c; });
-    return o;
-}
-
-// UV sphere, radius 0.5; u around (seam duplicated), v from the south pole up.
-Obj make_sphere(int seg, int rings) {
-    Obj o;
-    o.header = "# Lanterne UV sphere, radius 0.5\no sphere\n";
-    std::vector<int> idx;
-    for (int i = 0; i <= rings; ++i) {
-        double v = static_cast<double>(i) / rings;
-        double lat = -kPi / 2 + v * kPi;
-        for (int j = 0; j <= seg; ++j) {
-            double u = static_cast<double>(j) / seg;
-            double phi = 2.0 * kPi * u;
-            glm::dvec3 n(std::cos(lat) * std::sin(phi), std::sin(lat),
-                         std::cos(lat) * std::cos(phi));
-            if (i == 0)
-                n = {0, -1, 0};
-            if (i == rings)
-                n = {0, 1, 0};
-            double pu = (i == 0 || i == rings) ? (j + 0.5) / seg : u; // pole vertices centered
-            idx.push_back(o.vertex(n * 0.5, {pu, v}, n));
-        }
-    }
-    auto at = [&](int i, int j) { return idx[static_cast<std::size_t>(i) * (seg + 1) + j]; };
-    o.group = "sphere";
-    for (int i = 0; i < rings; ++i)
-        for (int j = 0; j < seg; ++j) {
-            if (i == 0)
-                o.face({at(i, j), at(i + 1, j + 1), at(i + 1, j)});
-            else if (i == rings - 1)
-                o.face({at(i, j), at(i, j + 1), at(i + 1, j)});
-            else
-                o.face({at(i, j), at(i, j + 1), at(i + 1, j + 1), at(i + 1, j)});
-        }
-    check_winding(o, "sphere", [](const glm::dvec3& c) { return c; });
-    return o;
-}
-
-// Column: radius 0.3, height 3 from y = 0, with caps. u once around, v = y / 2.
-Obj make_pillar(int seg, int stacks) {
-    Obj o;
-    o.header = "# Lanterne pillar: cylinder radius 0.3, height 3, base at y = 0\no pillar\n";
-    const double r = 0.3, height = 3.0;
-    std::vector<int> idx;
-    for (int i = 0; i <= stacks; ++i) {
-        double y = height * i / stacks;
-        for (int j = 0; j <= seg; ++j) {
-            double u = static_cast<double>(j) / seg;
-            double phi = 2.0 * kPi * u;
-            glm::dvec3 n(std::sin(phi), 0, std::cos(phi));
-            idx.push_back(o.vertex({n.x * r, y, n.z * r}, {u, y / 2.0}, n));
-        }
-    }
-    auto at = [&](int i, int j) { return idx[static_cast<std::size_t>(i) * (seg + 1) + j]; };
-    o.group = "side";
-    for (int i = 0; i < stacks; ++i)
-        for (int j = 0; j < seg; ++j)
-            o.face({at(i, j), at(i, j + 1), at(i + 1, j + 1), at(i + 1, j)});
-    for (int cap = 0; cap < 2; ++cap) {
-        double y = cap ? height : 0.0;
-        glm::dvec3 n(0, cap ? 1 : -1, 0);
-        o.group = cap ? "top" : "bottom";
-        // Top: u = x, v = -z (as the floor); bottom: u = x, v = z. Meters / 2, centered.
-        auto uv = [&](double x, double z) {
-            return glm::dvec2(0.5 + x / 2.0, 0.5 + (cap ? -z : z) / 2.0);
-        };
-        int c = o.vertex({0, y, 0}, uv(0, 0), n);
-        std::vector<int> ring;
-        for (int j = 0; j <= seg; ++j) {
-            double phi = 2.0 * kPi * j / seg;
-            double x = std::sin(phi) * r, z = std::cos(phi) * r;
-            ring.push_back(o.vertex({x, y, z}, uv(x, z), n));
-        }
-        for (int j = 0; j < seg; ++j) {
-            if (cap)
-                o.face({c, ring[j], ring[j + 1]});
-            else
-                o.face({c, ring[j + 1], ring[j]});
-        }
-    }
-    check_winding(o, "pillar", [](const glm::dvec3& c) { return glm::dvec3(c.x, c.y - 1.5, c.z); });
-    return o;
-}
-
-// Torus around the Y axis: major radius 0.4, minor 0.15.
-Obj make_torus(int seg, int sides) {
-    Obj o;
-    o.header = "# Lanterne torus: major radius 0.4, minor radius 0.15, around Y\no torus\n";
-    const double R = 0.4, r = 0.15;
-    std::vector<int> idx;
-    for (int i = 0; i <= sides; ++i) {
-        double v = static_cast<double>(i) / sides;
-        double th = 2.0 * kPi * v; // around the tube, 0 = outer equator
-        for (int j = 0; j <= seg; ++j) {
-            double u = static_cast<double>(j) / seg;
-            double phi = 2.0 * kPi * u;
-            glm::dvec3 radial(std::sin(phi), 0, std::cos(phi));
-            glm::dvec3 n = radial * std::cos(th) + glm::dvec3(0, std::sin(th), 0);
-            idx.push_back(o.vertex(radial * R + n * r, {u * 3.0, v}, n));
-        }
-    }
-    auto at = [&](int i, int j) { return idx[static_cast<std::size_t>(i) * (seg + 1) + j]; };
-    o.group = "torus";
-    for (int i = 0; i < sides; ++i)
-        for (int j = 0; j < seg; ++j)
-            o.face({at(i, j), at(i, j + 1), at(i + 1, j + 1), at(i + 1, j)});
-    check_winding(o, "torus", [&](const glm::dvec3& c) {
-        glm::dvec3 radial = glm::normalize(glm::dvec3(c.x, 0, c.z));
-        return c - radial * R;
-    });
-    return o;
+    write_text(path, s);
 }
 
 // A lumpy rock without normals: a cube-sphere of quads (positions shared along the
 // cube edges), displaced by noise, its bottom flattened, one face an 8-gon.
 Obj make_blob() {
-    Obj o;
-    o.header = "# Lanterne blob: no normals (generated at load), quads and one polygon\no blob\n";
+    Obj obj;
+    content::PolyMesh& o = obj.mesh;
+    obj.header = "# Lanterne blob: no normals (generated at load), quads and one polygon\no blob\n";
     const int n = 6;
     std::map<std::tuple<int, int, int>, int> shared;
     auto noise3 = [](const glm::dvec3& p) {
@@ -1006,17 +788,17 @@ Obj make_blob() {
         glm::dvec3 p = d * radius;
         p.y = std::max(p.y, -0.3); // flattened base
         p.y += 0.3;                // resting on y = 0
-        o.v.push_back(p);
-        int id = static_cast<int>(o.v.size()) - 1;
+        o.positions.push_back(p);
+        int id = static_cast<int>(o.positions.size()) - 1;
         shared[key] = id;
         return id;
     };
     for (int f = 0; f < 6; ++f) {
-        const CubeFace& cf = kCubeFaces[f];
+        const content::CubeFace& cf = content::cube_faces[f];
         o.group = cf.name;
         for (int j = 0; j < n; ++j)
             for (int i = 0; i < n; ++i) {
-                Face face;
+                content::Polygon face;
                 face.group = o.group;
                 int ci[4][2] = {{i, j}, {i + 1, j}, {i + 1, j + 1}, {i, j + 1}};
                 for (auto& c : ci) {
@@ -1028,10 +810,10 @@ Obj make_blob() {
                     int vi = position(static_cast<int>(std::lround(lp.x)),
                                       static_cast<int>(std::lround(lp.y)),
                                       static_cast<int>(std::lround(lp.z)));
-                    o.vt.push_back({c[0] / double(n), c[1] / double(n)});
-                    face.c.push_back({vi, static_cast<int>(o.vt.size()) - 1, -1});
+                    o.uvs.push_back({c[0] / double(n), c[1] / double(n)});
+                    face.corners.push_back({vi, static_cast<int>(o.uvs.size()) - 1, -1});
                 }
-                o.faces.push_back(face);
+                o.polygons.push_back(face);
             }
     }
     // Triangulation is exercised by the non-planar quads above and by one 8-vertex
@@ -1039,10 +821,10 @@ Obj make_blob() {
     {
         // The +x face is faces [0, n*n). Its quads (i, j) with i, j in {2, 3} form a
         // 2x2 block: replace them by one 8-vertex polygon around the block border.
-        std::vector<Face> kept;
-        Face poly;
+        std::vector<content::Polygon> kept;
+        content::Polygon poly;
         poly.group = "px_chip";
-        const CubeFace& cf = kCubeFaces[0];
+        const content::CubeFace& cf = content::cube_faces[0];
         int ring[8][2] = {{2, 2}, {3, 2}, {4, 2}, {4, 3}, {4, 4}, {3, 4}, {2, 4}, {2, 3}};
         for (auto& c : ring) {
             glm::dvec3 lp = (cf.n * 0.5 - cf.a * 0.5 - cf.b * 0.5 + cf.a * (c[0] / double(n)) +
@@ -1051,10 +833,10 @@ Obj make_blob() {
             int vi = shared.at(std::make_tuple(static_cast<int>(std::lround(lp.x)),
                                                static_cast<int>(std::lround(lp.y)),
                                                static_cast<int>(std::lround(lp.z))));
-            o.vt.push_back({c[0] / double(n), c[1] / double(n)});
-            poly.c.push_back({vi, static_cast<int>(o.vt.size()) - 1, -1});
+            o.uvs.push_back({c[0] / double(n), c[1] / double(n)});
+            poly.corners.push_back({vi, static_cast<int>(o.uvs.size()) - 1, -1});
         }
-        for (int k = 0; k < static_cast<int>(o.faces.size()); ++k) {
+        for (int k = 0; k < static_cast<int>(o.polygons.size()); ++k) {
             int fi = k / (n * n), rest = k % (n * n);
             int j = rest / n, i = rest % n;
             if (fi == 0 && (i == 2 || i == 3) && (j == 2 || j == 3)) {
@@ -1062,12 +844,12 @@ Obj make_blob() {
                     kept.push_back(poly);
                 continue;
             }
-            kept.push_back(o.faces[k]);
+            kept.push_back(o.polygons[k]);
         }
-        o.faces = kept;
+        o.polygons = kept;
     }
     check_winding(o, "blob", [](const glm::dvec3& c) { return c - glm::dvec3(0, 0.3, 0); });
-    return o;
+    return obj;
 }
 
 const char* kCrateMtl = "# Lanterne crate materials (paths relative to this file)\n"
@@ -1137,24 +919,65 @@ int main(int argc, char** argv) {
     write_png(tex / "tiles_height.png", gray(make_tiles_height()));
 
     // Models.
-    write_obj(models / "room.obj", make_room());
+    auto model = [](const char* header, content::PolyMesh mesh, const std::string& mtllib = {}) {
+        Obj o;
+        o.header = header;
+        o.mtllib = mtllib;
+        o.mesh = std::move(mesh);
+        return o;
+    };
     {
-        Obj cube = make_cube(8);
-        cube.header = "# Lanterne unit cube centered at the origin, 0..1 UVs per face\no cube\n";
-        write_obj(models / "cube.obj", cube);
+        content::PolyMesh room = content::room();
+        check_winding(room, "room", [](const glm::dvec3& c) { return glm::dvec3(0, 2, 0) - c; });
+        write_obj(models / "room.obj",
+                  model("# Lanterne room: 10 x 10 x 4 m, seen from inside (normals inward), UV = "
+                        "meters / 2\no room\n",
+                        std::move(room)));
     }
-    write_obj(models / "sphere.obj", make_sphere(32, 16));
-    write_obj(models / "pillar.obj", make_pillar(24, 6));
-    write_obj(models / "torus.obj", make_torus(32, 16));
+    const auto from_center = [](const glm::dvec3& c) { return c; };
+    {
+        content::PolyMesh cube = content::cube(8);
+        check_winding(cube, "cube", from_center);
+        write_obj(models / "cube.obj",
+                  model("# Lanterne unit cube centered at the origin, 0..1 UVs per face\no cube\n",
+                        std::move(cube)));
+    }
+    {
+        content::PolyMesh sphere = content::sphere(32, 16);
+        check_winding(sphere, "sphere", from_center);
+        write_obj(models / "sphere.obj",
+                  model("# Lanterne UV sphere, radius 0.5\no sphere\n", std::move(sphere)));
+    }
+    {
+        content::PolyMesh pillar = content::pillar(24, 6);
+        check_winding(pillar, "pillar",
+                      [](const glm::dvec3& c) { return glm::dvec3(c.x, c.y - 1.5, c.z); });
+        write_obj(models / "pillar.obj",
+                  model("# Lanterne pillar: cylinder radius 0.3, height 3, base at y = 0\no "
+                        "pillar\n",
+                        std::move(pillar)));
+    }
+    {
+        content::PolyMesh torus = content::torus(32, 16);
+        check_winding(torus, "torus", [](const glm::dvec3& c) {
+            glm::dvec3 radial = glm::normalize(glm::dvec3(c.x, 0, c.z));
+            return c - radial * 0.4;
+        });
+        write_obj(models / "torus.obj",
+                  model("# Lanterne torus: major radius 0.4, minor radius 0.15, around Y\no "
+                        "torus\n",
+                        std::move(torus)));
+    }
     write_text(models / "crate.mtl", kCrateMtl);
     {
         // Front (+z) is the glowing panel, top the plain lid, the rest stone.
-        Obj crate = make_cube(4, [](int f) {
+        content::PolyMesh crate = content::cube(4, [](int f) {
             return std::string(f == 4 ? "crate_panel" : f == 2 ? "crate_lid" : "crate_stone");
         });
-        crate.header = "# Lanterne crate: unit cube with three MTL materials\n";
-        crate.mtllib = "crate.mtl\no crate";
-        write_obj(models / "crate.obj", crate);
+        check_winding(crate, "cube", from_center);
+        write_obj(models / "crate.obj",
+                  model("# Lanterne crate: unit cube with three MTL materials\n", std::move(crate),
+                        "crate.mtl\no crate"));
     }
     write_obj(models / "blob_nonormals.obj", make_blob());
     return 0;

@@ -2,8 +2,8 @@
 // known answers, and no economy changes the image.
 #include "support.h"
 
+#include "content/content.h"
 #include "gl/gl.h"
-#include "hall.h"
 #include "lighting/plan.h"
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -137,13 +137,13 @@ INSTANTIATE_TEST_SUITE_P(ExampleScenes, Economy,
 // shades no more than without it. (At 1280x720 with the full hall, this caught
 // llvmpipe over-counting samples; see begin_sample_count.)
 TEST(Economy, IsInvisibleInTheGeneratedHall) {
-    app::HallOptions options;
+    content::HallOptions options;
     options.objects = 60;
     options.lights = 24;
     options.big_mesh_triangles = 20000;
     options.content_dir = source_path("content");
     Diagnostics diag;
-    Scene hall = app::make_hall(options, diag);
+    Scene hall = content::make_hall(options, diag);
     ASSERT_TRUE(diag.empty()) << diag.to_string();
     RenderSettings economy, no_clusters, naive;
     no_clusters.cull_clusters = false;

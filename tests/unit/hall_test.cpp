@@ -1,6 +1,6 @@
-// The generated scale-benchmark hall (programs/lanterne/hall.h): counts, valid
+// The generated scale-benchmark hall (engine/content/content.h): counts, valid
 // references, lights inside the hall, unit tangent frames, winding, determinism.
-#include "hall.h"
+#include "content/content.h"
 
 #include <gtest/gtest.h>
 
@@ -12,7 +12,7 @@
 #include <string>
 
 using namespace lanterne;
-using namespace lanterne::app;
+using namespace lanterne::content;
 
 namespace {
 

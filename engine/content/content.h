@@ -1,0 +1,156 @@
+// Procedural content: the meshes make_content writes as OBJ files into content/,
+// and the generated hall of the scale benchmark, built in memory from the same
+// generators. Context-free and deterministic: plain arithmetic and a fixed
+// integer hash, so the same arguments give the same result, bit for bit, on
+// every machine.
+#pragma once
+
+#include "assets/assets.h"
+#include "core/diagnostics.h"
+#include "scene/scene.h"
+
+#include <glm/glm.hpp>
+
+#include <functional>
+#include <initializer_list>
+#include <string>
+#include <vector>
+
+namespace lanterne::content {
+
+// ---- polygon meshes ----
+
+// A polygon corner: indices into PolyMesh's arrays, as an OBJ face gives them
+// (0-based; n == -1: no normal, generated at load).
+struct Corner {
+    int v = 0, t = 0, n = -1;
+};
+
+struct Polygon {
+    std::vector<Corner> corners; // counter-clockwise seen from the front
+    std::string group, material; // empty: none
+};
+
+// Polygons with OBJ's separate position, UV and normal arrays, so that one
+// generator serves both the OBJ files (quads, groups, materials kept) and the
+// in-memory meshes (triangulated by to_mesh).
+struct PolyMesh {
+    std::vector<glm::dvec3> positions;
+    std::vector<glm::dvec2> uvs;
+    std::vector<glm::dvec3> normals;
+    std::vector<Polygon> polygons;
+    std::string group, material; // given to the polygons added next
+
+    // One vertex with its own position, UV and (normalized) normal, at the same
+    // index in each array.
+    int vertex(const glm::dvec3& position, const glm::dvec2& uv, const glm::dvec3& normal);
+    // A polygon of vertices made by vertex(), in the current group and material.
+    void polygon(std::initializer_list<int> vertices);
+};
+
+// A grid of na x nb quads: position = origin + a * s + b * t for s, t in [0, 1],
+// UV = uv0 + ua * s + ub * t, facing cross(a, b).
+void add_grid(PolyMesh& mesh, const glm::dvec3& origin, const glm::dvec3& a, const glm::dvec3& b,
+              int na, int nb, const glm::dvec2& uv0, const glm::dvec2& ua, const glm::dvec2& ub);
+
+// Faces of the unit cube: name, outward normal, and the face's u and v directions.
+struct CubeFace {
+    const char* name;
+    glm::dvec3 n, a, b;
+};
+extern const CubeFace cube_faces[6]; // px, nx, py, ny, pz, nz
+
+// The room seen from inside: 10 x 10 m, 4 m high, floor at y = 0, 8 x 8 quads per
+// side, UV = meters / 2; groups floor, ceiling, wall_back/front/left/right.
+PolyMesh room();
+// Unit cube centered at the origin, `subdiv` x `subdiv` quads per face, 0..1 UVs
+// per face; groups px..nz, materials from `material_of(face index)` when given.
+// 12 * subdiv^2 triangles.
+PolyMesh cube(int subdiv, const std::function<std::string(int)>& material_of = {});
+// UV sphere, radius 0.5: u around (seam duplicated), v from the south pole up;
+// 2 * seg * (rings - 1) triangles.
+PolyMesh sphere(int seg, int rings);
+// Column of radius 0.3 and height 3 from y = 0, with caps; u once around, v = y / 2;
+// groups side, bottom, top. 2 * seg * (stacks + 1) triangles.
+PolyMesh pillar(int seg, int stacks);
+// Torus around Y: major radius 0.4, minor 0.15; 2 * seg * sides triangles.
+PolyMesh torus(int seg, int sides);
+
+// Whether every polygon's winding agrees with its normals (or, for corners without
+// one, with `outward(centroid)`): catches mistakes in a generator.
+bool winding_agrees(const PolyMesh& mesh,
+                    const std::function<glm::dvec3(const glm::dvec3&)>& outward);
+
+// The engine mesh of a polygon mesh whose corners use one index for position,
+// UV and normal (what vertex() and polygon() make): vertices in the same order,
+// polygons split into fans as the OBJ loader splits quads, one submesh without
+// an MTL material, tangent frames and bounds computed (what load_obj gives).
+Mesh to_mesh(const PolyMesh& mesh);
+
+// ---- the generated hall ----
+//
+// A large stone hall with K objects on a grid, a height-field relief of about N
+// triangles in the middle and L small orbiting lights, built through
+// SceneBuilder, so the renderer and the CPU reference take it as a loaded scene
+// (textures loaded, meshes with tangent frames and bounds, submesh materials
+// resolved). The same options give the same scene, bit for bit.
+//
+// Layout (right-handed, Y up, meters):
+//   - the hall: x and z in [-40, 40], floor at y = 0, walls 8 m high, no ceiling;
+//   - objects, in order: "floor", "wall_north" (z = -40), "wall_south" (z = +40),
+//     "wall_west" (x = -40), "wall_east" (x = +40), "relief" (only when
+//     big_mesh_triangles > 0), then the K grid objects "cube_<i>", "sphere_<i>",
+//     "pillar_<i>" (i = 0..K-1; kinds cycle cube, sphere, pillar; materials cycle
+//     stone, gold, red so that each kind gets each material);
+//   - the grid: 34 x 34 cells of 2.2 m; the 8 x 8 cells under the relief
+//     (x, z in [-8.8, 8.8]) stay empty; the K cells nearest the center are used.
+//     Cubes 0.7 to 1.2 m and spheres 0.6 to 1.2 m across stand on the floor,
+//     pillars (radius 0.3 m) are 2.1 to 3 m high; yaw varies;
+//   - the relief: a regular grid height field over x, z in [-8, 8], up to about
+//     2 m high, sinking 5 cm under the floor at its border;
+//   - meshes, shared, in order of first use: floor (80 x 80 cells, 12800
+//     triangles), wall (80 x 8 cells, 1280), relief (2 * nx * nz, within 2% of the
+//     request from 1250 triangles up), cube (192), sphere (528), pillar (224);
+//     stone UVs repeat every 2 m (UVs in meters / 2, or through uv_scale);
+//   - materials: "stone" (the four stone maps), "gold", "red" (constants);
+//   - lights "light_<j>": radius 2.3 to 2.7 m, orbiting (0.5 to 1 m, 5 to 15 s,
+//     axis tilted up to 12 degrees) about centers on grid corners (so at least
+//     1.55 m from every object's center), spread as a near-square lattice over
+//     the part of the hall the objects use, each on the nearest free corner next
+//     to an object or over the raised part of the relief; 1.5 to 2 m high (above
+//     the cubes and spheres), and 0.6 m above the relief wherever the orbit
+//     passes over it. Each light's sphere stays within the walls and below their
+//     tops at all times; its center stays above the floor, which it lights;
+//   - the camera: at (0, 18, 38) looking toward (0, 1, -12), fov 60, near 0.1,
+//     far 200.
+
+struct HallOptions {
+    int objects = 1000;               // K, 0 to 1000
+    int lights = 256;                 // L, 0 to 256
+    int big_mesh_triangles = 1000000; // about (within 2% from 1250 up); 0 for none
+    std::string content_dir;          // the content directory: textures/stone_*.png are loaded
+                                      // from content_dir/textures ("" = the working directory)
+};
+
+inline constexpr double hall_half_size = 40.0;  // interior: x, z in [-40, 40]
+inline constexpr double hall_wall_height = 8.0; // floor at y = 0
+inline constexpr int hall_max_objects = 1000;
+inline constexpr int hall_max_lights = 256;
+inline constexpr int hall_max_big_mesh_triangles = 8000000;
+
+// The hall's meshes (UVs in meters / 2): the 80 x 80 m floor at y = 0 facing up;
+// a wall 80 m wide and 8 m high in the plane z = 0 facing +z; the relief of about
+// `triangles` triangles.
+PolyMesh hall_floor();
+PolyMesh hall_wall();
+PolyMesh relief(int triangles);
+
+// The objects that are not on the grid: floor, four walls, and the relief when
+// `options.big_mesh_triangles > 0`. The scene has K plus this many objects.
+int hall_fixed_object_count(const HallOptions& options);
+
+// Options out of range are reported to `diag` and clamped; a stone texture that
+// does not load is reported to `diag` (its image stays empty), as load_scene does.
+Scene make_hall(const HallOptions& options, Diagnostics& diag);
+
+} // namespace lanterne::content
