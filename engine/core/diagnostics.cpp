@@ -8,8 +8,18 @@
 
 namespace lanterne {
 
-std::string Diagnostic::to_string() const {
+std::string FileLocation::to_string() const {
     std::string out = file;
+    if (line > 0) {
+        out += ":" + std::to_string(line);
+        if (column > 0)
+            out += ":" + std::to_string(column);
+    }
+    return out;
+}
+
+std::string Diagnostic::to_string() const {
+    std::string out = location().to_string();
     if (!path.empty())
         out += ": " + path;
     out += ": " + message;
@@ -17,7 +27,11 @@ std::string Diagnostic::to_string() const {
 }
 
 void Diagnostics::error(std::string file, std::string path, std::string message) {
-    items_.push_back({std::move(file), std::move(path), std::move(message)});
+    items_.push_back({std::move(file), 0, 0, std::move(path), std::move(message)});
+}
+
+void Diagnostics::error(const FileLocation& where, std::string message) {
+    items_.push_back({where.file, where.line, where.column, "", std::move(message)});
 }
 
 std::string Diagnostics::to_string() const {
@@ -28,7 +42,7 @@ std::string Diagnostics::to_string() const {
 }
 
 void Diagnostics::warning(std::string file, std::string path, std::string message) {
-    warnings_.push_back({std::move(file), std::move(path), std::move(message)});
+    warnings_.push_back({std::move(file), 0, 0, std::move(path), std::move(message)});
 }
 
 std::string Diagnostics::warnings_to_string() const {

@@ -8,18 +8,35 @@
 
 namespace lanterne {
 
+// Where in a file, as pbrt-v4's FileLoc: kept as fields, so a caller can sort,
+// group or point an editor at it without parsing a message.
+struct FileLocation {
+    std::string file; // as the user named it (scene path, asset path)
+    int line = 0;     // 1-based; 0 when the error is about the whole file or a value
+    int column = 0;   // 1-based; 0 when unknown
+
+    // "scene.json", "broken.fp:5", "scene.json:3:18"
+    std::string to_string() const;
+};
+
 struct Diagnostic {
     std::string file;    // as the user named it (scene path, asset path)
+    int line = 0;        // 1-based, 0: none (see FileLocation)
+    int column = 0;      // 1-based, 0: none
     std::string path;    // JSON pointer ("/lights/1/radius"), empty for whole-file errors
     std::string message; // "must be a positive number, got -2"
 
-    // "scene.json: /lights/1/radius: must be a positive number, got -2"
+    FileLocation location() const { return {file, line, column}; }
+    // "scene.json: /lights/1/radius: must be a positive number, got -2",
+    // "scene.json:3:18: invalid JSON: ..."
     std::string to_string() const;
 };
 
 class Diagnostics {
   public:
     void error(std::string file, std::string path, std::string message);
+    // An error at a line and column of a text file (malformed JSON, an ARB program).
+    void error(const FileLocation& where, std::string message);
     bool empty() const { return items_.empty(); }
     std::size_t size() const { return items_.size(); }
     const std::vector<Diagnostic>& items() const { return items_; }

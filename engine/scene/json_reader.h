@@ -324,7 +324,7 @@ inline bool read_json_file(const std::string& path, const std::string& what, Jso
     if (!ok || sax.failed) {
         std::size_t line = 1, column = 1;
         detail::line_column(text, sax.error_byte, line, column);
-        diag.error(path + ":" + std::to_string(line) + ":" + std::to_string(column), "",
+        diag.error(FileLocation{path, int(line), int(column)},
                    "invalid JSON: " + detail::strip_exception_prefix(sax.error_message));
         return false;
     }

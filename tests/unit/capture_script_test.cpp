@@ -205,7 +205,9 @@ TEST(CaptureScript, MalformedAndMissingFiles) {
     Diagnostics diag;
     parse_capture_script(bad.path(), scene_camera(), diag);
     ASSERT_EQ(diag.size(), 1u);
-    EXPECT_EQ(diag.items()[0].file, bad.path() + ":2:14");
+    EXPECT_EQ(diag.items()[0].file, bad.path());
+    EXPECT_EQ(diag.items()[0].line, 2);
+    EXPECT_EQ(diag.items()[0].column, 14);
     EXPECT_EQ(diag.items()[0].path, "");
     EXPECT_EQ(diag.items()[0].message.rfind("invalid JSON: syntax error", 0), 0u)
         << diag.items()[0].message;

@@ -436,7 +436,10 @@ TEST(SceneParse, MalformedJsonReportsLineAndColumn) {
     ASSERT_EQ(diag.size(), 1u) << diag.to_string();
     const Diagnostic& d = diag.items()[0];
     // Line 3 is `    {"radius": 2,}`: the '}' at column 18 is where a key was expected.
-    EXPECT_EQ(d.file, file + ":3:18");
+    EXPECT_EQ(d.file, file);
+    EXPECT_EQ(d.line, 3);
+    EXPECT_EQ(d.column, 18);
+    EXPECT_EQ(d.location().to_string(), file + ":3:18");
     EXPECT_EQ(d.path, "");
     EXPECT_EQ(d.message,
               "invalid JSON: syntax error while parsing object key - unexpected '}'; expected "
@@ -472,7 +475,8 @@ TEST(SceneParse, MalformedJsonReportsLineAndColumn) {
             bad.scene = parse_scene(bad.file, bad.diag);
         }
         ASSERT_EQ(bad.diag.size(), 1u) << bad.diag.to_string();
-        EXPECT_EQ(bad.diag.items()[0].file, bad.file + c.where);
+        EXPECT_EQ(bad.diag.items()[0].file, bad.file);
+        EXPECT_EQ(bad.diag.items()[0].location().to_string(), bad.file + c.where);
         EXPECT_EQ(bad.diag.items()[0].path, "");
         EXPECT_TRUE(starts_with(bad.diag.items()[0].message, c.message))
             << bad.diag.items()[0].message;
