@@ -118,7 +118,7 @@ ErrorReport compare(std::size_t frame_values, Value value, const ReferenceImage&
         report.rmse = std::sqrt(sum_sq / double(errors.size()));
         // 100 dB is kept for identical images: a tiny but nonzero error (which
         // the formula would put above 100 dB) scores just below.
-        report.psnr = identical ? 100.0 : std::min(99.99, -20.0 * std::log10(report.rmse));
+        report.psnr = psnr_of(report.rmse, identical);
         // Nearest rank: the smallest error that at least 99% of the errors do not exceed.
         std::size_t rank = static_cast<std::size_t>(std::ceil(0.99 * double(errors.size())));
         rank = std::clamp<std::size_t>(rank, 1, errors.size()) - 1;
@@ -260,6 +260,10 @@ std::vector<std::uint8_t> error_heat_map(const std::vector<float>& rgba,
         p[2] = byte(3.0 * s - 2.0);
     }
     return out;
+}
+
+double psnr_of(double rmse, bool identical) {
+    return identical ? 100.0 : std::min(99.99, -20.0 * std::log10(rmse));
 }
 
 } // namespace lanterne

@@ -78,6 +78,9 @@ constexpr double kBlackMismatchLit = 32.0 / 255.0;
 
 // True only when the report is valid, has no black mismatch and reaches `min_psnr`.
 bool within_bounds(const ErrorReport& report, double min_psnr);
+// PSNR of an RMSE on [0, 1] values: 100 dB for identical images alone (every
+// compared error exactly 0), anything else 20 log10(1 / rmse) capped at 99.99.
+double psnr_of(double rmse, bool identical);
 
 ErrorReport compare_with_reference(const std::vector<float>& rgba, const ReferenceImage& reference);
 ErrorReport compare_with_reference(const std::vector<std::uint8_t>& rgba,

@@ -115,7 +115,7 @@ ErrorReport pool_errors(const std::vector<ErrorReport>& errors, const std::vecto
     p.rmse = errors.empty() ? 0.0 : std::sqrt(squares / double(errors.size()));
     // The single-frame PSNR's rule (compare_with_reference): 100 dB for
     // identical images alone, so a pooled score never claims more than its frames.
-    p.psnr = identical ? 100.0 : std::min(99.99, -20.0 * std::log10(p.rmse));
+    p.psnr = psnr_of(p.rmse, identical);
     return p;
 }
 

@@ -34,7 +34,10 @@ struct Texture {
     std::string path;         // resolved, relative to the working directory
     bool flip_green = false;  // DirectX-convention normal map
     bool from_height = false; // normal map derived from the height map at `path`
-    Image image;              // filled by phase 2
+    // Where the scene first names it ("/materials/stone/diffuse"), so phase 2
+    // reports a failing image there; empty for textures an OBJ's MTL file names.
+    std::string json_path;
+    Image image; // filled by phase 2
 };
 
 // A material slot: absent, a texture, or a constant linear-RGB color.
@@ -55,6 +58,7 @@ struct CustomProgram {
 
 struct Material {
     std::string name;
+    std::string json_path; // "/materials/<name>"; empty for materials from an MTL file
     Slot diffuse, normal, height, gloss, emissive;
     float specular_power = 8.0f;
     float parallax_scale = 0.04f;
@@ -116,6 +120,9 @@ struct Scene {
     std::vector<Light> lights;
     std::vector<Texture> textures; // phase 2 fills Texture::image
     std::vector<std::string> mesh_paths;
+    // Parallel to mesh_paths: where the scene first names each ("/objects/2/mesh"),
+    // so phase 2 reports a failing OBJ there; empty for meshes built in code.
+    std::vector<std::string> mesh_json_paths;
     std::vector<Mesh> meshes; // phase 2, parallel to mesh_paths
 };
 

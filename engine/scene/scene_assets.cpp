@@ -97,38 +97,12 @@ bool read_text(const std::string& path, std::string& out, std::string& error) {
 } // namespace
 
 void load_scene_assets(Scene& scene, Diagnostics& diag) {
-    // The JSON pointer of the first slot using each texture phase 1 registered:
-    // "/materials/<name>/<slot>" (a derived normal map names its height slot).
+    // Where phase 1 found each texture and mesh: failing files are reported there.
     std::vector<std::string> texture_pointers(scene.textures.size());
-    std::vector<bool> pointed(scene.textures.size(), false);
-    for (const Material& m : scene.materials) {
-        std::string base = child("/materials", m.name);
-        const std::pair<const char*, const Slot*> slots[] = {{"diffuse", &m.diffuse},
-                                                             {"normal", &m.normal},
-                                                             {"height", &m.height},
-                                                             {"gloss", &m.gloss},
-                                                             {"emissive", &m.emissive}};
-        for (const auto& [key, slot] : slots) {
-            if (!slot->is_texture() || slot->texture < 0 ||
-                static_cast<std::size_t>(slot->texture) >= scene.textures.size())
-                continue;
-            std::size_t t = static_cast<std::size_t>(slot->texture);
-            if (pointed[t])
-                continue;
-            pointed[t] = true;
-            bool derived = scene.textures[t].from_height && std::string(key) == "normal";
-            texture_pointers[t] = child(base, derived ? "height" : key);
-        }
-    }
-
-    // Meshes, each once, reported at the first object that uses it.
-    std::vector<std::string> mesh_pointers(scene.mesh_paths.size());
-    for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-        int mesh = scene.objects[i].mesh;
-        if (mesh >= 0 && static_cast<std::size_t>(mesh) < mesh_pointers.size() &&
-            mesh_pointers[static_cast<std::size_t>(mesh)].empty())
-            mesh_pointers[static_cast<std::size_t>(mesh)] = child(child("/objects", i), "mesh");
-    }
+    for (std::size_t t = 0; t < scene.textures.size(); ++t)
+        texture_pointers[t] = scene.textures[t].json_path;
+    std::vector<std::string> mesh_pointers = scene.mesh_json_paths;
+    mesh_pointers.resize(scene.mesh_paths.size());
     scene.meshes.assign(scene.mesh_paths.size(), Mesh{});
     SceneBuilder builder(scene);
     std::vector<std::vector<MtlMaterial>> mtl(scene.mesh_paths.size());
@@ -218,7 +192,7 @@ void load_scene_assets(Scene& scene, Diagnostics& diag) {
     for (Material& m : scene.materials) {
         if (!m.has_program)
             continue;
-        std::string base = child(child("/materials", m.name), "program");
+        std::string base = child(m.json_path, "program");
         std::string error;
         if (!read_text(m.program.vertex_path, m.program.vertex_source, error))
             diag.error(scene.file, child(base, "vertex"),

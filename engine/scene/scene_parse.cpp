@@ -368,8 +368,9 @@ class SceneParser {
         return true;
     }
 
-    int texture(const std::string& path, bool flip_green, bool from_height) {
-        return textures_.add(path, flip_green, from_height);
+    int texture(const std::string& path, bool flip_green, bool from_height,
+                const std::string& json_path) {
+        return textures_.add(path, flip_green, from_height, nullptr, json_path);
     }
 
     // ---- animation ----
@@ -637,7 +638,8 @@ class SceneParser {
             material.name = it.key();
             material.diffuse.kind = Slot::Kind::Constant;
             material.diffuse.constant = glm::vec3(1.0f);
-            material_(it.value(), child(pointer, it.key()), material);
+            material.json_path = child(pointer, it.key());
+            material_(it.value(), material.json_path, material);
             material_names_.push_back(material.name);
             scene_.materials.push_back(std::move(material));
         }
@@ -682,14 +684,15 @@ class SceneParser {
             if (s.slot->kind != Slot::Kind::Texture)
                 continue;
             bool flip = s.slot == &m.normal && flip_green;
-            s.slot->texture = texture(s.path, flip, false);
+            s.slot->texture = texture(s.path, flip, false, child(pointer, s.key));
         }
         // A height map and no normal map (absent or null): derive the normal map from it.
         if (m.normal.kind == Slot::Kind::None && m.height.kind == Slot::Kind::Texture) {
             m.normal = Slot{};
             m.normal.kind = Slot::Kind::Texture;
-            m.normal.texture = texture(
-                scene_.textures[static_cast<std::size_t>(m.height.texture)].path, false, true);
+            m.normal.texture =
+                texture(scene_.textures[static_cast<std::size_t>(m.height.texture)].path, false,
+                        true, child(pointer, "height"));
         }
     }
 
@@ -737,8 +740,10 @@ class SceneParser {
                         object.mesh_path = resolve(mesh);
                         auto [it, inserted] = mesh_index.emplace(
                             object.mesh_path, static_cast<int>(scene_.mesh_paths.size()));
-                        if (inserted)
+                        if (inserted) {
                             scene_.mesh_paths.push_back(object.mesh_path);
+                            scene_.mesh_json_paths.push_back(child(object_pointer, "mesh"));
+                        }
                         object.mesh = it->second;
                     }
                 }

@@ -23,7 +23,9 @@ class TextureRegistry {
     }
 
     // The texture's index in Scene::textures; `added` tells whether it is new.
-    int add(const std::string& path, bool flip_green, bool from_height, bool* added = nullptr) {
+    // `json_path`: where the scene names it, kept when the texture is new.
+    int add(const std::string& path, bool flip_green, bool from_height, bool* added = nullptr,
+            const std::string& json_path = "") {
         auto key = std::make_tuple(path, flip_green, from_height);
         auto found = index_.find(key);
         if (added)
@@ -34,6 +36,7 @@ class TextureRegistry {
         texture.path = path;
         texture.flip_green = flip_green;
         texture.from_height = from_height;
+        texture.json_path = json_path;
         scene_.textures.push_back(std::move(texture));
         int index = int(scene_.textures.size()) - 1;
         index_.emplace(key, index);
