@@ -30,7 +30,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_package(Threads REQUIRED)
 
-# Context-free part of the engine: scene description, assets, animation.
+# Context-free part of the engine: diagnostics and files, animation and the camera,
+# assets, the scene and its loader, the CPU reference and the error figures.
 add_library(lanterne_core STATIC
   engine/core/diagnostics.cpp
   engine/core/files.cpp
