@@ -187,8 +187,10 @@ const OptionSpec& quality_option() {
 }
 
 const OptionSpec& attenuation_size_option() {
-    static const OptionSpec option{"--attenuation-size", true, false,
-                                   "attenuation texture side, 16 to 128 (default: the tier's)"};
+    static const OptionSpec option{
+        "--attenuation-size", true, false,
+        "attenuation texture side, " + std::to_string(attenuation_size_min) + " to " +
+            std::to_string(attenuation_size_max) + " (default: the tier's)"};
     return option;
 }
 
@@ -208,7 +210,9 @@ bool settings_from_args(const Args& args, const Scene& scene, RenderSettings* se
     if (args.has("--attenuation-size")) {
         if (!whole_option(args, "--attenuation-size", attenuation_size_min, attenuation_size_max,
                           &settings->attenuation_size)) {
-            *error = "--attenuation-size: expected a whole number from 16 to 128, got \"" +
+            *error = "--attenuation-size: expected a whole number from " +
+                     std::to_string(attenuation_size_min) + " to " +
+                     std::to_string(attenuation_size_max) + ", got \"" +
                      args.value("--attenuation-size", "") + "\"";
             return false;
         }
