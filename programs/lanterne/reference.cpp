@@ -8,8 +8,10 @@
 
 namespace lanterne::app {
 
-int run_reference(const std::vector<std::string>& argv) {
-    const CommandSpec spec{
+namespace {
+
+const CommandSpec& reference_spec() {
+    static const CommandSpec spec{
         "reference",
         "SCENE [--time T] [--size WxH] --out FILE.png [--pfm FILE.pfm] [--threads N] "
         "[--disable PARTS]",
@@ -27,87 +29,104 @@ int run_reference(const std::vector<std::string>& argv) {
          {"--threads", true, false, "worker threads (default 0: one per hardware thread)"},
          {"--disable", true, false,
           "leave parts out: specular,parallax,attenuation,emissive,normal"}}};
-    int status = exit_ok;
-    std::optional<Args> args = parse_args(spec, argv, &status);
-    if (!args)
-        return status;
-    if (!args->has("--out")) {
+    return spec;
+}
+
+struct ReferenceRequest {
+    std::string out;
+    double time = 0.0;
+    int width = 640, height = 480;
+    ReferenceOptions options;
+};
+
+// The options besides the scene; false after printing what is wrong.
+bool request_from_args(const Args& args, ReferenceRequest* r) {
+    if (!args.has("--out")) {
         std::fprintf(stderr,
                      "lanterne reference: --out FILE.png is required\n"
                      "usage: lanterne reference %s (see --help)\n",
-                     spec.usage.c_str());
-        return exit_bad_input;
+                     reference_spec().usage.c_str());
+        return false;
     }
-    const std::string out = args->value("--out", "");
-    if (out.empty()) {
+    r->out = args.value("--out", "");
+    if (r->out.empty()) {
         std::fprintf(stderr, "lanterne reference: --out: expected a file name\n");
-        return exit_bad_input;
+        return false;
     }
-    double time = 0.0;
-    if (args->has("--time") && !parse_double(args->value("--time", ""), &time)) {
+    if (args.has("--time") && !parse_double(args.value("--time", ""), &r->time)) {
         std::fprintf(stderr, "lanterne reference: --time: \"%s\" is not a number of seconds\n",
-                     args->value("--time", "").c_str());
-        return exit_bad_input;
+                     args.value("--time", "").c_str());
+        return false;
     }
-    int width = 640, height = 480;
-    if (!size_from_args(*args, "reference", &width, &height)) {
-        return exit_bad_input;
-    }
-    ReferenceOptions options;
-    if (!whole_option(*args, "--threads", 0, 4096, &options.threads)) {
+    if (!size_from_args(args, "reference", &r->width, &r->height))
+        return false;
+    if (!whole_option(args, "--threads", 0, 4096, &r->options.threads)) {
         std::fprintf(stderr,
                      "lanterne reference: --threads: expected a whole number (0: one per "
                      "hardware thread), got \"%s\"\n",
-                     args->value("--threads", "").c_str());
-        return exit_bad_input;
+                     args.value("--threads", "").c_str());
+        return false;
     }
-    if (args->has("--disable")) {
+    if (args.has("--disable")) {
         RenderToggles toggles;
         std::string error;
-        if (!parse_disabled(args->value("--disable", ""), &toggles, &error)) {
+        if (!parse_disabled(args.value("--disable", ""), &toggles, &error)) {
             std::fprintf(stderr, "lanterne reference: --disable: %s\n", error.c_str());
-            return exit_bad_input;
+            return false;
         }
-        int threads = options.threads;
-        options = reference_options(toggles);
-        options.threads = threads; // --threads given before or after --disable
+        const int threads = r->options.threads;
+        r->options = reference_options(toggles);
+        r->options.threads = threads; // --threads given before or after --disable
     }
+    return true;
+}
 
-    Scene scene;
-    if (!load_scene_or_report(args->positional[0], scene))
-        return exit_bad_input;
-
-    const CameraState camera = camera_at(scene.camera, time);
-    const ReferenceImage image = render_reference(scene, camera, time, width, height, options);
-    const std::vector<std::uint8_t> pixels = to_rgba8(image);
-    std::string error;
-    if (!write_png_atomic(out, width, height, 4, pixels.data(), &error)) {
-        std::fprintf(stderr, "lanterne reference: %s\n", error.c_str());
-        return exit_failure;
-    }
-    if (args->has("--pfm") && !write_pfm(args->value("--pfm", ""), image, &error)) {
-        std::fprintf(stderr, "lanterne reference: %s\n", error.c_str());
-        return exit_failure;
-    }
-    std::printf("%s  %dx%d  t=%.3f  %.3f s on %d thread%s\n", out.c_str(), width, height, time,
-                image.seconds, image.threads_used, image.threads_used == 1 ? "" : "s");
-    if (args->has("--pfm"))
-        std::printf("%s\n", args->value("--pfm", "").c_str());
-    // The PNG shows a NaN as black: a reference that is not a number anywhere is
-    // no answer, and says so rather than pass for a dark pixel.
+// The PNG shows a NaN as black: a reference that is not a number anywhere is no
+// answer, and says so rather than pass for a dark pixel.
+bool report_non_finite(const ReferenceImage& image) {
     std::size_t nan_count = 0, inf_count = 0;
     for (double v : image.rgb) {
         nan_count += std::isnan(v);
         inf_count += std::isinf(v);
     }
-    if (nan_count + inf_count) {
-        std::fprintf(stderr,
-                     "lanterne reference: the image has %zu NaN and %zu Inf colour values (written "
-                     "black in the PNG): an error of the reference or the scene\n",
-                     nan_count, inf_count);
+    if (nan_count + inf_count == 0)
+        return false;
+    std::fprintf(stderr,
+                 "lanterne reference: the image has %zu NaN and %zu Inf colour values (written "
+                 "black in the PNG): an error of the reference or the scene\n",
+                 nan_count, inf_count);
+    return true;
+}
+
+} // namespace
+
+int run_reference(const std::vector<std::string>& argv) {
+    int status = exit_ok;
+    std::optional<Args> args = parse_args(reference_spec(), argv, &status);
+    if (!args)
+        return status;
+    ReferenceRequest r;
+    if (!request_from_args(*args, &r))
+        return exit_bad_input;
+    Scene scene;
+    if (!load_scene_or_report(args->positional[0], scene))
+        return exit_bad_input;
+
+    const CameraState camera = camera_at(scene.camera, r.time);
+    const ReferenceImage image =
+        render_reference(scene, camera, r.time, r.width, r.height, r.options);
+    const std::vector<std::uint8_t> pixels = to_rgba8(image);
+    std::string error;
+    if (!write_png_atomic(r.out, r.width, r.height, 4, pixels.data(), &error) ||
+        (args->has("--pfm") && !write_pfm(args->value("--pfm", ""), image, &error))) {
+        std::fprintf(stderr, "lanterne reference: %s\n", error.c_str());
         return exit_failure;
     }
-    return exit_ok;
+    std::printf("%s  %dx%d  t=%.3f  %.3f s on %d thread%s\n", r.out.c_str(), r.width, r.height,
+                r.time, image.seconds, image.threads_used, image.threads_used == 1 ? "" : "s");
+    if (args->has("--pfm"))
+        std::printf("%s\n", args->value("--pfm", "").c_str());
+    return report_non_finite(image) ? exit_failure : exit_ok;
 }
 
 } // namespace lanterne::app
