@@ -29,6 +29,8 @@ Image load_image(const std::string& path, const std::string& file, const std::st
                  Diagnostics& diag);
 // Flips the green channel (DirectX-convention normal maps to OpenGL convention).
 void flip_green(Image& image);
+// 255 - v in red, green and blue (a depth map, white deep, to a height map).
+void invert_colors(Image& image);
 // A tangent-space normal map derived from a height map (red channel as height),
 // by central differences with wrap-around; `strength` scales the slopes.
 Image normal_map_from_height(const Image& height, float strength = 2.0f);

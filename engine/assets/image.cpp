@@ -146,6 +146,12 @@ bool write_png_atomic(const std::string& path, int width, int height, int channe
     return write_file_atomic(path, png.data(), png.size(), error);
 }
 
+void invert_colors(Image& image) {
+    for (std::size_t i = 0; i < image.rgba.size(); ++i)
+        if (i % 4 != 3)
+            image.rgba[i] = static_cast<std::uint8_t>(255 - image.rgba[i]);
+}
+
 Image downscaled_to_fit(const Image& image, int max_side) {
     Image out = image;
     if (max_side < 1)

@@ -34,6 +34,7 @@ struct Texture {
     std::string path;         // resolved, relative to the working directory
     bool flip_green = false;  // DirectX-convention normal map
     bool from_height = false; // normal map derived from the height map at `path`
+    bool depth = false;       // the file is a depth map (white is deep): inverted at load
     // Where the scene first names it ("/materials/stone/diffuse"), so phase 2
     // reports a failing image there; empty for textures an OBJ's MTL file names.
     std::string json_path;

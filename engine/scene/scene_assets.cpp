@@ -180,6 +180,8 @@ void load_scene_assets(Scene& scene, Diagnostics& diag) {
                      .first;
         Image image = it->second;
         if (!image.empty()) {
+            if (texture.depth)
+                invert_colors(image);
             if (texture.flip_green)
                 flip_green(image);
             if (texture.from_height)

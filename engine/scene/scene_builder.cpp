@@ -22,7 +22,11 @@ SceneBuilder::SceneBuilder(Scene& scene) : scene_(scene), textures_(scene) {
 
 int SceneBuilder::add_texture(const std::string& path, bool flip_green, bool from_height,
                               bool* added) {
-    return textures_.add(path, flip_green, from_height, added);
+    Texture wanted;
+    wanted.path = path;
+    wanted.flip_green = flip_green;
+    wanted.from_height = from_height;
+    return textures_.add(std::move(wanted), added);
 }
 
 int SceneBuilder::add_material(Material material) {

@@ -300,7 +300,7 @@ const std::vector<std::string> kPathKeys = {"keys", "interpolation", "loop"};
 const std::vector<std::string> kInterpolations = {"step", "linear", "catmull-rom"};
 const std::vector<std::string> kPulseKeys = {"amplitude", "period_s", "phase_deg"};
 const std::vector<std::string> kMaterialKeys = {
-    "diffuse",  "normal",         "normal_green",   "height",        "gloss",
+    "diffuse",  "normal",         "normal_green",   "height",        "height_is_depth", "gloss",
     "emissive", "specular_power", "parallax_scale", "parallax_bias", "program"};
 const std::vector<std::string> kProgramKeys = {"vertex", "fragment"};
 const std::vector<std::string> kObjectKeys = {"mesh",         "material", "name",    "position",
@@ -368,9 +368,15 @@ class SceneParser {
         return true;
     }
 
-    int texture(const std::string& path, bool flip_green, bool from_height,
+    int texture(const std::string& path, bool flip_green, bool from_height, bool depth,
                 const std::string& json_path) {
-        return textures_.add(path, flip_green, from_height, nullptr, json_path);
+        Texture wanted;
+        wanted.path = path;
+        wanted.flip_green = flip_green;
+        wanted.from_height = from_height;
+        wanted.depth = depth;
+        wanted.json_path = json_path;
+        return textures_.add(std::move(wanted));
     }
 
     // ---- animation ----
@@ -663,6 +669,14 @@ class SceneParser {
                 slot(*v, child(pointer, s.key), *s.slot, s.path);
 
         bool flip_green = false;
+        bool height_is_depth = false;
+        if (const Json* v = Reader::find(value, "height_is_depth"))
+            r_.boolean(*v, child(pointer, "height_is_depth"), height_is_depth);
+        // A depth map's white is deep: a constant height is inverted here, a
+        // texture at load (Texture::depth), so parallax and a derived normal map
+        // both see heights.
+        if (height_is_depth && m.height.kind == Slot::Kind::Constant)
+            m.height.constant = glm::vec3(1.0f) - m.height.constant;
         if (const Json* v = Reader::find(value, "normal_green")) {
             int index = r_.choice(*v, child(pointer, "normal_green"), {"up", "down"});
             flip_green = index == 1;
@@ -684,7 +698,8 @@ class SceneParser {
             if (s.slot->kind != Slot::Kind::Texture)
                 continue;
             bool flip = s.slot == &m.normal && flip_green;
-            s.slot->texture = texture(s.path, flip, false, child(pointer, s.key));
+            bool depth = s.slot == &m.height && height_is_depth;
+            s.slot->texture = texture(s.path, flip, false, depth, child(pointer, s.key));
         }
         // A height map and no normal map (absent or null): derive the normal map from it.
         if (m.normal.kind == Slot::Kind::None && m.height.kind == Slot::Kind::Texture) {
@@ -692,7 +707,7 @@ class SceneParser {
             m.normal.kind = Slot::Kind::Texture;
             m.normal.texture =
                 texture(scene_.textures[static_cast<std::size_t>(m.height.texture)].path, false,
-                        true, child(pointer, "height"));
+                        true, height_is_depth, child(pointer, "height"));
         }
     }
 

@@ -425,6 +425,68 @@ TEST(SceneParse, TexturesDeduplicatedByPathAndFlags) {
     EXPECT_FALSE(s.textures[0].flip_green || s.textures[0].from_height);
 }
 
+TEST(SceneParse, HeightIsDepthMarksTheHeightMapAndItsDerivedNormalMap) {
+    Parsed p = parse_text(R"({"materials": {
+        "depth": {"height": "d.png", "height_is_depth": true},
+        "height": {"height": "d.png", "height_is_depth": false},
+        "constant": {"height": 0.25, "height_is_depth": true}}})");
+    ASSERT_TRUE(p.errors.empty()) << p.diag.to_string();
+    const Scene& s = p.scene;
+    const Texture& depth = s.textures[std::size_t(s.materials[0].height.texture)];
+    const Texture& derived = s.textures[std::size_t(s.materials[0].normal.texture)];
+    EXPECT_TRUE(depth.depth);
+    EXPECT_TRUE(derived.depth && derived.from_height);
+    // The same file read as heights is another texture, not the inverted one.
+    EXPECT_NE(s.materials[1].height.texture, s.materials[0].height.texture);
+    EXPECT_FALSE(s.textures[std::size_t(s.materials[1].height.texture)].depth);
+    // A constant depth of 0.25 is a height of 0.75.
+    EXPECT_FLOAT_EQ(s.materials[2].height.constant.x, 0.75f);
+
+    Parsed bad = parse_text(R"({"materials": {"m": {"height_is_depth": "yes",
+        "height_is_dept": true}}})");
+    EXPECT_EQ(bad.errors,
+              (std::vector<std::string>{
+                  "/materials/m/height_is_dept: unknown key \"height_is_dept\"; did you mean "
+                  "\"height_is_depth\"?",
+                  "/materials/m/height_is_depth: must be true or false, got \"yes\""}));
+}
+
+TEST(SceneAssets, ADepthMapIsLoadedAsHeights) {
+    TempDir dir;
+    // A 4x4 ramp: red 0, 60, 120, 180 across; white is deep in a depth map.
+    std::vector<std::uint8_t> pixels;
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 4; ++x)
+            pixels.insert(pixels.end(),
+                          {std::uint8_t(60 * x), std::uint8_t(60 * x), std::uint8_t(60 * x), 255});
+    std::string error;
+    ASSERT_TRUE(write_png_atomic(dir.path("d.png"), 4, 4, 4, pixels.data(), &error)) << error;
+    dir.write("m.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/3\n");
+    auto load_with = [&](bool is_depth) {
+        const std::string file = dir.write(
+            "scene.json",
+            std::string(R"({"materials": {"m": {"height": "d.png", "height_is_depth": )") +
+                (is_depth ? "true" : "false") +
+                R"(}}, "objects": [{"mesh": "m.obj", "material": "m"}]})");
+        Diagnostics diag;
+        Scene s = load_scene(file, diag);
+        EXPECT_TRUE(diag.empty()) << diag.to_string();
+        return s;
+    };
+    const Scene depth = load_with(true), height = load_with(false);
+    const Image& d = depth.textures[std::size_t(depth.materials[0].height.texture)].image;
+    const Image& h = height.textures[std::size_t(height.materials[0].height.texture)].image;
+    ASSERT_EQ(d.rgba.size(), h.rgba.size());
+    for (std::size_t i = 0; i < d.rgba.size(); ++i)
+        EXPECT_EQ(int(d.rgba[i]), i % 4 == 3 ? 255 : 255 - int(h.rgba[i])) << i;
+    // The derived normal maps tilt opposite ways along the ramp (x of the normal).
+    const Image& nd = depth.textures[std::size_t(depth.materials[0].normal.texture)].image;
+    const Image& nh = height.textures[std::size_t(height.materials[0].normal.texture)].image;
+    const std::size_t texel = (1 * 4 + 1) * 4; // (1, 1): inside the ramp
+    EXPECT_LT(int(nh.rgba[texel]), 128);
+    EXPECT_GT(int(nd.rgba[texel]), 128);
+}
+
 // ---------------------------------------------------------------------------
 // Phase 1: errors
 // ---------------------------------------------------------------------------
