@@ -2,17 +2,59 @@
 #include "app.h"
 
 #include "gl/gl.h"
+#include "lighting/plan.h"
 #include "reference/reference.h"
 #include "report/report.h"
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
 namespace lanterne::app {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+// Real models come in any unit (a chair 7.5 tall, a box 560 wide): the world
+// bounds of the scene and of each object, as the front end culls with them,
+// tell where to put the camera and how large to make the lights.
+void print_world_bounds(const Scene& scene) {
+    const CullData cull = build_cull_data(scene);
+    glm::dvec3 lo(HUGE_VAL), hi(-HUGE_VAL);
+    for (const CullData::PerObject& o : cull.objects)
+        if (o.min.x <= o.max.x) {
+            lo = glm::min(lo, o.min);
+            hi = glm::max(hi, o.max);
+        }
+    auto vec = [](const glm::dvec3& v) {
+        char text[96];
+        std::snprintf(text, sizeof text, "[%.4g, %.4g, %.4g]", v.x, v.y, v.z);
+        return std::string(text);
+    };
+    if (!(lo.x <= hi.x)) {
+        std::printf("  bounds: nothing to draw\n");
+        return;
+    }
+    const glm::dvec3 size = hi - lo;
+    std::printf("  bounds: %s to %s (%.4g x %.4g x %.4g)\n", vec(lo).c_str(), vec(hi).c_str(),
+                size.x, size.y, size.z);
+    constexpr std::size_t listed = 20;
+    for (std::size_t i = 0; i < cull.objects.size() && i < listed; ++i) {
+        const CullData::PerObject& o = cull.objects[i];
+        if (o.min.x <= o.max.x)
+            std::printf("    %s: %s to %s\n", scene.objects[i].name.c_str(), vec(o.min).c_str(),
+                        vec(o.max).c_str());
+        else
+            std::printf("    %s: no triangles\n", scene.objects[i].name.c_str());
+    }
+    if (cull.objects.size() > listed)
+        std::printf("    ... and %zu more objects\n", cull.objects.size() - listed);
+}
+
+} // namespace
 
 int run_check(const std::vector<std::string>& argv) {
     const CommandSpec spec{
@@ -39,6 +81,7 @@ int run_check(const std::vector<std::string>& argv) {
                 "(%zu triangles)\n",
                 scene.file.c_str(), scene.objects.size(), scene.lights.size(),
                 scene.materials.size(), scene.textures.size(), scene.meshes.size(), triangles);
+    print_world_bounds(scene);
     return exit_ok;
 }
 

@@ -15,6 +15,16 @@ TEST(Check, EveryExampleSceneIsValid) {
     }
 }
 
+TEST(Check, PrintsTheWorldBoundsOfTheSceneAndEachObject) {
+    // floor.json: a 10 m floor; scaled_floor.json: a 1 m floor scaled by 10.
+    for (const char* scene : {"gl/floor.json", "gl/scaled_floor.json"}) {
+        Result r = run("check " + data(scene));
+        EXPECT_EQ(r.status, 0) << r.output;
+        EXPECT_CONTAINS(r.output, "  bounds: [-5, 0, -5] to [5, 0, 5] (10 x 0 x 10)\n");
+        EXPECT_CONTAINS(r.output, "    floor: [-5, 0, -5] to [5, 0, 5]\n");
+    }
+}
+
 TEST(Check, MalformedJsonGivesLineAndColumn) {
     Result r = run("check " + data("scenes/malformed.json"));
     EXPECT_EQ(r.status, 2);
