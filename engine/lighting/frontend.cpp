@@ -127,9 +127,13 @@ CullData build_cull_data(const Scene& scene) {
     for (const Object& object : scene.objects) {
         CullData::PerObject out;
         const Mesh& mesh = scene.meshes[static_cast<std::size_t>(object.mesh)];
-        glm::dmat4 model = object_transform(object);
-        // A mirroring transform flips which side of a triangle is its front.
-        double handedness = glm::determinant(glm::dmat3(model)) < 0.0 ? -1.0 : 1.0;
+        out.model = object_transform(object);
+        const glm::dmat4& model = out.model;
+        // Mirrored transforms (negative scale on one or three axes) turn the
+        // winding over: without this the object renders inside out, and a
+        // triangle's front is on the other side of its plane.
+        out.mirrored = glm::determinant(glm::dmat3(model)) < 0.0;
+        const double handedness = out.mirrored ? -1.0 : 1.0;
         out.min = glm::dvec3(1e300);
         out.max = glm::dvec3(-1e300);
         for (const Submesh& submesh : mesh.submeshes) {
@@ -235,10 +239,8 @@ FramePlan plan_frame(const Scene& scene, const CullData& cull, const RenderSetti
     for (std::size_t o = 0; o < scene.objects.size(); ++o) {
         const Object& object = scene.objects[o];
         const Mesh& mesh = scene.meshes[static_cast<std::size_t>(object.mesh)];
-        plan.models.push_back(object_transform(object));
-        // Mirrored transforms (negative scale on one or three axes) turn the
-        // winding over: without this the object renders inside out.
-        const bool mirrored = glm::determinant(glm::dmat3(plan.models.back())) < 0.0;
+        plan.models.push_back(cull.objects[o].model);
+        const bool mirrored = cull.objects[o].mirrored;
         for (std::size_t s = 0; s < mesh.submeshes.size(); ++s) {
             int material = object.submesh_materials[s];
             const Material& m = scene.materials[static_cast<std::size_t>(material)];

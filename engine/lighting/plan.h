@@ -84,7 +84,7 @@ struct FramePlan {
     glm::dmat4 view{1.0};
     glm::dvec3 eye{0.0};
     Scissor viewport;
-    std::vector<glm::dmat4> models; // per object: object_transform at this frame
+    std::vector<glm::dmat4> models; // per object: object_transform (from CullData)
     std::vector<AmbientDraw> ambient;
     std::vector<LightPass> lights;
     bool markers = false;
@@ -103,6 +103,8 @@ struct Cluster {
 };
 struct CullData {
     struct PerObject {
+        glm::dmat4 model{1.0}; // object_transform: objects do not move
+        bool mirrored = false; // negative determinant: clockwise fronts
         glm::dvec3 min{0.0}, max{0.0};
         std::vector<std::vector<Cluster>> submeshes;
     };
