@@ -113,20 +113,6 @@ Picture render_tier(const Scene& scene, Quality quality, bool economy = true) {
     return render_frame(scene, settings, {camera_at(scene.camera, 0.0), W, H, 0.0});
 }
 
-std::size_t non_finite(const std::vector<float>& rgba) {
-    std::size_t n = 0;
-    for (std::size_t i = 0; i < rgba.size(); ++i)
-        n += i % 4 != 3 && !std::isfinite(rgba[i]);
-    return n;
-}
-
-std::size_t non_finite(const ReferenceImage& reference) {
-    std::size_t n = 0;
-    for (double v : reference.rgb)
-        n += !std::isfinite(v);
-    return n;
-}
-
 // ---- each case in each tier against the reference ----
 
 struct Case {
@@ -191,17 +177,16 @@ TEST_P(StiffCase, EveryTierIsFiniteAndWithinItsBound) {
     const Scene scene = c.make();
     const FrameView view{camera_at(scene.camera, 0.0), W, H, 0.0};
     const ReferenceImage reference = render_reference(scene, view.camera, 0.0, W, H);
-    EXPECT_EQ(non_finite(reference), 0u) << "the reference";
     const Quality tiers[] = {Quality::Fast, Quality::Tutorial, Quality::Precise};
     for (int t = 0; t < 3; ++t) {
         SCOPED_TRACE(quality_name(tiers[t]));
         const RenderSettings settings = tier(tiers[t]);
-        // NaN and Inf are counted on a float render of the same frame: the
-        // 8-bit one cannot hold them.
+        // NaN and Inf are counted on a float render of the same frame (the
+        // 8-bit one cannot hold them), and in the reference, by the comparison.
         const std::vector<float> unclamped = render_frame_float(scene, settings, view);
-        EXPECT_EQ(non_finite(unclamped), 0u);
         Picture frame = render_frame(scene, settings, view);
         ErrorReport e = compare_with_reference(frame.rgba, unclamped, reference);
+        EXPECT_EQ(e.nan_count + e.inf_count, 0u) << "the frame";
         std::printf("%-18s %-8s %6.2f dB (bound %.1f), %zu black mismatches\n", c.name,
                     quality_name(tiers[t]), e.psnr, c.bound[t], e.black_mismatch_pixels);
         EXPECT_TRUE(e.valid()) << e.invalid_reason;
