@@ -1,5 +1,6 @@
 // The one atomic writer: every output file goes through write_file_atomic.
 #include "core/files.h"
+#include "temp_file.h"
 
 #include <gtest/gtest.h>
 
@@ -21,18 +22,7 @@ namespace fs = std::filesystem;
 
 class FilesTest : public ::testing::Test {
   protected:
-    void SetUp() override {
-        std::random_device rd;
-        dir_ = fs::temp_directory_path() /
-               ("lanterne_files_" + std::to_string(::getpid()) + "_" + std::to_string(rd()));
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-    }
-    void TearDown() override {
-        std::error_code ec;
-        fs::remove_all(dir_, ec);
-    }
-    std::string path(const std::string& name) const { return (dir_ / name).string(); }
+    std::string path(const std::string& name) const { return scratch_.path(name); }
     // Every entry of the folder, so a stray temporary shows whatever its name.
     std::vector<std::string> entries() const {
         std::vector<std::string> names;
@@ -45,7 +35,8 @@ class FilesTest : public ::testing::Test {
         std::ifstream in(file, std::ios::binary);
         return std::string((std::istreambuf_iterator<char>(in)), {});
     }
-    fs::path dir_;
+    test::TempDir scratch_;
+    const fs::path& dir_ = scratch_.root();
 };
 
 TEST_F(FilesTest, WritesAndReplacesLeavingNoTemporary) {

@@ -1,6 +1,7 @@
 // Scene loading: phase 1 (JSON to structs, validation, errors with file and JSON
 // pointer), phase 2 (meshes, MTL materials, images, programs), and the state queries.
 #include "scene/scene.h"
+#include "temp_file.h"
 
 #include <gtest/gtest.h>
 
@@ -25,37 +26,7 @@ std::string data(const std::string& relative) {
     return (fs::path(LANTERNE_TEST_DATA) / relative).lexically_normal().string();
 }
 
-// A fresh directory under the system temp dir, removed with everything in it.
-class TempDir {
-  public:
-    TempDir() {
-        static std::atomic<int> counter{0};
-        std::random_device rd;
-        path_ =
-            fs::temp_directory_path() / ("lanterne_scene_test_" + std::to_string(::getpid()) + "_" +
-                                         std::to_string(counter++) + "_" + std::to_string(rd()));
-        fs::create_directories(path_);
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path_, ec);
-    }
-    TempDir(const TempDir&) = delete;
-    TempDir& operator=(const TempDir&) = delete;
-
-    std::string path(const std::string& relative) const { return (path_ / relative).string(); }
-
-    std::string write(const std::string& relative, const std::string& text) const {
-        fs::path p = path_ / relative;
-        fs::create_directories(p.parent_path());
-        std::ofstream out(p, std::ios::binary);
-        out << text;
-        return p.string();
-    }
-
-  private:
-    fs::path path_;
-};
+using test::TempDir;
 
 // Runs the body with the working directory set to `dir`, restoring it after.
 class ScopedCwd {
