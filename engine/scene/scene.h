@@ -35,6 +35,12 @@ struct Texture {
     bool flip_green = false;  // DirectX-convention normal map
     bool from_height = false; // normal map derived from the height map at `path`
     bool depth = false;       // the file is a depth map (white is deep): inverted at load
+    // Color data stored sRGB-encoded (decoded to linear by the texture unit, before
+    // filtering); false for linear data, and always for normal and height maps.
+    bool srgb = false;
+    bool clamp = false; // UVs clamp to the edge instead of repeating (MTL -clamp on)
+    // Slope scale of a normal map derived from a height map (MTL -bm); 2 is the default.
+    float height_strength = 2.0f;
     // Where the scene first names it ("/materials/stone/diffuse"), so phase 2
     // reports a failing image there; empty for textures an OBJ's MTL file names.
     std::string json_path;
@@ -109,10 +115,28 @@ bool parse_quality(const std::string& name, Quality* quality);
 constexpr int attenuation_size_min = 16;
 constexpr int attenuation_size_max = 128;
 
+// The scene's color pipeline (top-level "color"): how color textures are encoded,
+// how the output is encoded, the exposure and the curve that maps the linear sum of
+// the lights to the displayable range. The defaults are the tutorial's: everything
+// linear, a hard clamp.
+enum class ColorEncoding { Linear, Srgb };
+enum class ToneCurve { Clamp, Reinhard, Aces };
+struct ColorPipeline {
+    ColorEncoding textures = ColorEncoding::Linear; // diffuse, gloss and emissive maps
+    ColorEncoding output = ColorEncoding::Linear;
+    double exposure_ev = 0.0; // the linear result is scaled by 2^exposure_ev
+    ToneCurve tone = ToneCurve::Clamp;
+};
+
 struct Scene {
     std::string file; // the scene file as named by the user
     std::string directory;
     Camera camera;
+    // False when the JSON has no "camera": phase 2 then frames the scene's bounds.
+    bool camera_given = true;
+    // True when the scene had no lights and phase 2 added one at the camera.
+    bool default_light = false;
+    ColorPipeline color;
     glm::vec3 ambient{0.08f, 0.08f, 0.1f};
     Quality quality = Quality::Tutorial;
     int attenuation_size = 0; // 0: the tier's default (fast 16, tutorial 64)

@@ -26,6 +26,11 @@ int SceneBuilder::add_texture(const std::string& path, bool flip_green, bool fro
     wanted.path = path;
     wanted.flip_green = flip_green;
     wanted.from_height = from_height;
+    return add_texture(std::move(wanted), added);
+}
+
+int SceneBuilder::add_texture(Texture wanted, bool* added) {
+    wanted.image = Image{};
     return textures_.add(std::move(wanted), added);
 }
 

@@ -1,6 +1,6 @@
 // The one writer of a loaded scene's invariants, for the JSON loader's asset
 // phase and for scenes built in code (engine/content's hall):
-//   - every texture registered once per (path, green flip, derived from height);
+//   - every texture registered once per (path and the flags of Texture);
 //   - meshes parallel to Scene::mesh_paths, in order of first use by the objects;
 //   - every object's mesh, material, submesh materials and every slot's texture
 //     in range, each object with one material per submesh of its mesh.
@@ -27,6 +27,8 @@ class SceneBuilder {
     // The texture's index; `added` tells whether it is new. Images are the caller's.
     int add_texture(const std::string& path, bool flip_green = false, bool from_height = false,
                     bool* added = nullptr);
+    // The same for a texture with any of Texture's flags (its image is left empty).
+    int add_texture(Texture wanted, bool* added = nullptr);
     int add_material(Material material);
     // The "default" material (0.8 gray diffuse) for submeshes without one, made on
     // first use.

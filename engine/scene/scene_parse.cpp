@@ -322,6 +322,8 @@ class SceneParser {
         r_.object(document, "", kTopKeys);
         if (const Json* v = Reader::find(document, "camera"))
             camera(*v, "/camera", scene_.camera);
+        else
+            scene_.camera_given = false;
         if (const Json* v = Reader::find(document, "ambient"))
             r_.vector(*v, "/ambient", scene_.ambient, Check::NonNegative);
         if (const Json* v = Reader::find(document, "materials"))

@@ -1,7 +1,7 @@
-// Scene textures, each registered once per (file, green flip, derived from a
-// height map, depth map), however many slots use it. Used by phase 1 for material slots
-// and, through SceneBuilder, by phase 2 for MTL materials and by scenes built in
-// code. Private to engine/scene.
+// Scene textures, each registered once per file and per flag of Texture that
+// changes the decoded image or its sampling, however many slots use it. Used by
+// phase 1 for material slots and, through SceneBuilder, by phase 2 for MTL
+// materials and by scenes built in code. Private to engine/scene.
 #pragma once
 
 #include "scene/scene.h"
@@ -37,8 +37,10 @@ class TextureRegistry {
 
   private:
     Scene& scene_;
-    using Key = std::tuple<std::string, bool, bool, bool>;
-    static Key key_of(const Texture& t) { return {t.path, t.flip_green, t.from_height, t.depth}; }
+    using Key = std::tuple<std::string, bool, bool, bool, bool, bool, float>;
+    static Key key_of(const Texture& t) {
+        return {t.path, t.flip_green, t.from_height, t.depth, t.srgb, t.clamp, t.height_strength};
+    }
     std::map<Key, int> index_;
 };
 
