@@ -1,6 +1,7 @@
 // Phase 2 of scene loading: the meshes, MTL materials, images and custom ARB
 // program text that phase 1 named. Every failing asset is reported, under the scene
 // file and the JSON pointer that named it.
+#include "scene/framing.h"
 #include "scene/json_reader.h"
 #include "scene/scene.h"
 #include "scene/scene_builder.h"
@@ -205,6 +206,10 @@ void load_scene_assets(Scene& scene, Diagnostics& diag) {
                        "cannot read fragment program " +
                            json_reader::quote(m.program.fragment_path) + ": " + error);
     }
+
+    // Framed only once the meshes are in; a failed load has nothing worth framing.
+    if (diag.empty())
+        apply_default_view(scene, diag);
 }
 
 Scene load_scene(const std::string& path, Diagnostics& diag) {

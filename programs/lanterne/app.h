@@ -90,7 +90,9 @@ class Window {
 // prints the reason (every missing extension by name) and returns the exit status.
 int open_offscreen_context(Window& window);
 // Loads the scene (both phases); prints every error and returns false on bad input.
-bool load_scene_or_report(const std::string& path, Scene& scene);
+// Prints the warnings too (a camera or light the scene did not name, and what was
+// chosen) unless the caller prints them itself.
+bool load_scene_or_report(const std::string& path, Scene& scene, bool print_warnings = true);
 
 // ---- off-screen rendering, shared by capture and bench ----
 

@@ -2,9 +2,9 @@
 #include "app.h"
 
 #include "gl/gl.h"
-#include "lighting/plan.h"
 #include "reference/reference.h"
 #include "report/report.h"
+#include "scene/framing.h"
 
 #include <nlohmann/json.hpp>
 
@@ -19,39 +19,33 @@ namespace fs = std::filesystem;
 namespace {
 
 // Real models come in any unit (a chair 7.5 tall, a box 560 wide): the world
-// bounds of the scene and of each object, as the front end culls with them,
-// tell where to put the camera and how large to make the lights.
+// bounds of the scene and of each object, as a scene without a camera is framed
+// with them, tell where to put the camera and how large to make the lights.
 void print_world_bounds(const Scene& scene) {
-    const CullData cull = build_cull_data(scene);
-    glm::dvec3 lo(HUGE_VAL), hi(-HUGE_VAL);
-    for (const CullData::PerObject& o : cull.objects)
-        if (o.min.x <= o.max.x) {
-            lo = glm::min(lo, o.min);
-            hi = glm::max(hi, o.max);
-        }
+    const SceneBounds bounds = world_bounds(scene);
     auto vec = [](const glm::dvec3& v) {
         char text[96];
         std::snprintf(text, sizeof text, "[%.4g, %.4g, %.4g]", v.x, v.y, v.z);
         return std::string(text);
     };
-    if (!(lo.x <= hi.x)) {
+    if (bounds.scene.empty()) {
         std::printf("  bounds: nothing to draw\n");
         return;
     }
-    const glm::dvec3 size = hi - lo;
-    std::printf("  bounds: %s to %s (%.4g x %.4g x %.4g)\n", vec(lo).c_str(), vec(hi).c_str(),
-                size.x, size.y, size.z);
+    const glm::dvec3 size = bounds.scene.max - bounds.scene.min;
+    std::printf("  bounds: %s to %s (%.4g x %.4g x %.4g)\n", vec(bounds.scene.min).c_str(),
+                vec(bounds.scene.max).c_str(), size.x, size.y, size.z);
     constexpr std::size_t listed = 20;
-    for (std::size_t i = 0; i < cull.objects.size() && i < listed; ++i) {
-        const CullData::PerObject& o = cull.objects[i];
-        if (o.min.x <= o.max.x)
+    for (std::size_t i = 0; i < bounds.objects.size() && i < listed; ++i) {
+        const WorldBox& o = bounds.objects[i];
+        if (!o.empty())
             std::printf("    %s: %s to %s\n", scene.objects[i].name.c_str(), vec(o.min).c_str(),
                         vec(o.max).c_str());
         else
             std::printf("    %s: no triangles\n", scene.objects[i].name.c_str());
     }
-    if (cull.objects.size() > listed)
-        std::printf("    ... and %zu more objects\n", cull.objects.size() - listed);
+    if (bounds.objects.size() > listed)
+        std::printf("    ... and %zu more objects\n", bounds.objects.size() - listed);
 }
 
 } // namespace

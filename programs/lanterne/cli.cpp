@@ -220,9 +220,11 @@ bool settings_from_args(const Args& args, const Scene& scene, RenderSettings* se
     return true;
 }
 
-bool load_scene_or_report(const std::string& path, Scene& scene) {
+bool load_scene_or_report(const std::string& path, Scene& scene, bool print_warnings) {
     Diagnostics diag;
     scene = load_scene(path, diag);
+    if (print_warnings)
+        std::fputs(diag.warnings_to_string().c_str(), stderr);
     if (!diag.empty()) {
         std::fputs(diag.to_string().c_str(), stderr);
         std::fprintf(stderr, "lanterne: %zu error%s in %s\n", diag.size(),

@@ -2,6 +2,7 @@
 #include "app.h"
 
 #include "gl/gl.h"
+#include "scene/framing.h"
 
 #include <GLFW/glfw3.h>
 #include <glm/gtc/constants.hpp>
@@ -33,6 +34,9 @@ struct FlyCamera {
     bool active = false;
     glm::dvec3 position{0.0};
     double yaw = 0.0, pitch = 0.0; // radians; yaw 0 looks down -Z
+    // Orbiting turns about the point this far ahead: the scene camera's target when
+    // taken over, carried along as the camera flies.
+    double orbit_distance = 1.0;
 
     glm::dvec3 forward() const {
         return {std::cos(pitch) * std::sin(yaw), std::sin(pitch), -std::cos(pitch) * std::cos(yaw)};
@@ -43,6 +47,7 @@ struct FlyCamera {
         glm::dvec3 d = from.target - from.position;
         double len = glm::length(d);
         d = len > 0.0 ? d / len : glm::dvec3(0, 0, -1);
+        orbit_distance = len > 0.0 ? len : 1.0;
         yaw = std::atan2(d.x, -d.z);
         pitch = std::asin(std::clamp(d.y, -1.0, 1.0));
     }
@@ -87,6 +92,9 @@ struct Player {
     std::set<std::string> files;
     fs::file_time_type loaded_change = fs::file_time_type::min();
     std::vector<std::string> error; // the last failed reload, shown until one succeeds
+    // Half the diagonal of the scene's world bounds: flying speed follows the scene's
+    // size, whatever its unit.
+    double scene_radius = 4.0;
 
     // Loads into a fresh scene and renderer; on failure keeps the last good ones.
     bool reload() {
@@ -120,6 +128,9 @@ struct Player {
         renderer = std::move(next_renderer);
         files = watched_files(scene_path, *scene);
         error.clear();
+        const WorldBox bounds = world_bounds(*scene).scene;
+        const double radius = bounds.empty() ? 0.0 : glm::length(bounds.max - bounds.min) * 0.5;
+        scene_radius = radius > 0.0 && std::isfinite(radius) ? radius : 4.0;
         std::fprintf(stderr, "lanterne play: loaded %s\n", scene_path.c_str());
         return true;
     }
@@ -148,10 +159,12 @@ void save_screenshot(int width, int height) {
         std::fprintf(stderr, "lanterne play: %s\n", error.c_str());
 }
 
-const char* keys_help = "keys: WASD move, Q/E down/up, shift faster, drag mouse to look,\n"
-                        "      C scene camera, P pause, +/- time scale,\n"
-                        "      1 specular, 2 parallax, 3 attenuation, 4 emissive, 5 normal maps,\n"
-                        "      L light markers, H help, F12 screenshot, R reload, Esc quit";
+const char* keys_help =
+    "keys: WASD move, Q/E down/up, shift faster, wheel speed,\n"
+    "      left drag look, right drag (or Alt + left) orbit the target,\n"
+    "      C scene camera, V print the camera as JSON, P pause, +/- time scale,\n"
+    "      1 specular, 2 parallax, 3 attenuation, 4 emissive, 5 normal maps,\n"
+    "      L light markers, H help, F12 screenshot, R reload, Esc quit";
 
 const CommandSpec& play_spec() {
     static const CommandSpec spec{
@@ -174,7 +187,10 @@ struct Controls {
     RenderToggles toggles;
     FlyCamera fly;
     double time_scale = 1.0;
+    // Flying speed in scene radii per second: half a radius, times the wheel's steps.
+    double speed_radii = 0.5;
     bool paused = false, show_help = false, want_screenshot = false, want_reload = false;
+    bool want_camera_printed = false;
     double mouse_x = 0.0, mouse_y = 0.0; // the cursor at the last frame
 };
 
@@ -222,6 +238,9 @@ void on_key(GLFWwindow* window, int key, int, int action, int) {
     case GLFW_KEY_C:
         c->fly.active = false;
         break;
+    case GLFW_KEY_V:
+        c->want_camera_printed = true;
+        break;
     case GLFW_KEY_F12:
         c->want_screenshot = true;
         break;
@@ -233,12 +252,25 @@ void on_key(GLFWwindow* window, int key, int, int action, int) {
     }
 }
 
+// Each wheel notch multiplies the speed by this (or divides by it).
+constexpr double speed_step = 1.25;
+
+void on_scroll(GLFWwindow* window, double, double notches) {
+    auto* c = static_cast<Controls*>(glfwGetWindowUserPointer(window));
+    c->speed_radii = std::clamp(c->speed_radii * std::pow(speed_step, notches), 1e-4, 1e4);
+}
+
 // The scene camera, or the fly camera once a move or a drag took over from it.
-CameraState steer(GLFWwindow* w, Controls& c, CameraState camera, double dt) {
+CameraState steer(GLFWwindow* w, Controls& c, CameraState camera, double scene_radius, double dt) {
     double mx = 0.0, my = 0.0;
     glfwGetCursorPos(w, &mx, &my);
-    bool dragging = glfwGetMouseButton(w, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
     auto down = [&](int key) { return glfwGetKey(w, key) == GLFW_PRESS; };
+    const bool left = glfwGetMouseButton(w, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
+    const bool alt = down(GLFW_KEY_LEFT_ALT) || down(GLFW_KEY_RIGHT_ALT);
+    // Alt + left for a touchpad without a right button.
+    const bool orbiting =
+        glfwGetMouseButton(w, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS || (left && alt);
+    const bool dragging = left || orbiting;
     glm::dvec3 move(double(down(GLFW_KEY_D)) - double(down(GLFW_KEY_A)),
                     double(down(GLFW_KEY_E)) - double(down(GLFW_KEY_Q)),
                     double(down(GLFW_KEY_W)) - double(down(GLFW_KEY_S)));
@@ -247,10 +279,16 @@ CameraState steer(GLFWwindow* w, Controls& c, CameraState camera, double dt) {
         if (!fly.active)
             fly.take_over(camera);
         if (dragging) {
-            fly.yaw += (mx - c.mouse_x) * 0.005;
-            fly.pitch = std::clamp(fly.pitch - (my - c.mouse_y) * 0.005, -1.55, 1.55);
+            const glm::dvec3 pivot = fly.position + fly.forward() * fly.orbit_distance;
+            // Orbiting turns the view against the drag, so the scene follows the cursor.
+            const double turn = orbiting ? -1.0 : 1.0;
+            fly.yaw += turn * (mx - c.mouse_x) * 0.005;
+            fly.pitch = std::clamp(fly.pitch - turn * (my - c.mouse_y) * 0.005, -1.55, 1.55);
+            if (orbiting)
+                fly.position = pivot - fly.forward() * fly.orbit_distance;
         }
-        double speed = (down(GLFW_KEY_LEFT_SHIFT) || down(GLFW_KEY_RIGHT_SHIFT)) ? 8.0 : 2.0;
+        const bool fast = down(GLFW_KEY_LEFT_SHIFT) || down(GLFW_KEY_RIGHT_SHIFT);
+        const double speed = c.speed_radii * scene_radius * (fast ? 4.0 : 1.0);
         glm::dvec3 f = fly.forward();
         glm::dvec3 right = glm::normalize(glm::cross(f, glm::dvec3(0, 1, 0)));
         fly.position += (f * move.z + right * move.x + glm::dvec3(0, 1, 0) * move.y) * speed * dt;
@@ -285,10 +323,11 @@ void show_title(GLFWwindow* w, const Player& player, const Controls& c, const Fr
                 double ms, double scene_time) {
     char title[512];
     std::snprintf(title, sizeof title,
-                  "Lanterne - %s - %s - %.0f fps, %.1f ms, %d passes, %d draws - t=%.1fs x%g%s%s",
+                  "Lanterne - %s - %s - %.0f fps, %.1f ms, %d passes, %d draws - t=%.1fs x%g%s - "
+                  "speed %.3g/s%s",
                   player.scene_path.c_str(), quality_name(player.renderer->settings().quality),
                   1000.0 / ms, ms, stats.passes, stats.draws, scene_time, c.time_scale,
-                  c.paused ? " (paused)" : "",
+                  c.paused ? " (paused)" : "", c.speed_radii * player.scene_radius,
                   player.error.empty() ? "" : " - RELOAD FAILED, see overlay");
     glfwSetWindowTitle(w, title);
 }
@@ -304,7 +343,8 @@ int check_input(const Args& args, Player& player, int* width, int* height, doubl
     player.args = &args;
     player.scene_path = args.positional.empty() ? default_scene() : args.positional[0];
     Scene probe;
-    if (!load_scene_or_report(player.scene_path, probe))
+    // Its warnings are printed once, by the first load of the loop.
+    if (!load_scene_or_report(player.scene_path, probe, false))
         return exit_bad_input;
     RenderSettings settings;
     std::string error;
@@ -337,6 +377,7 @@ void play_loop(GLFWwindow* w, Player& player, double quit_after) {
     glfwGetCursorPos(w, &c.mouse_x, &c.mouse_y);
     glfwSetWindowUserPointer(w, &c);
     glfwSetKeyCallback(w, on_key);
+    glfwSetScrollCallback(w, on_scroll);
     std::signal(SIGINT, request_stop);
     std::signal(SIGTERM, request_stop);
     double scene_time = 0.0, frame_ms_sum = 0.0;
@@ -357,7 +398,19 @@ void play_loop(GLFWwindow* w, Player& player, double quit_after) {
                 player.reload();
             c.want_reload = false;
         }
-        CameraState camera = steer(w, c, camera_at(player.scene->camera, scene_time), dt);
+        CameraState camera =
+            steer(w, c, camera_at(player.scene->camera, scene_time), player.scene_radius, dt);
+        if (player.scene->default_light) {
+            // The default light is a headlight: it goes where the user flies too.
+            Light& headlight = player.scene->lights.front();
+            headlight.motion = {};
+            headlight.position = camera.position;
+        }
+        if (c.want_camera_printed) {
+            std::printf("%s\n", camera_json(camera).c_str());
+            std::fflush(stdout);
+            c.want_camera_printed = false;
+        }
         int fb_width = 0, fb_height = 0;
         glfwGetFramebufferSize(w, &fb_width, &fb_height);
         gl::RenderTarget::bind_default();

@@ -25,6 +25,29 @@ TEST(Check, PrintsTheWorldBoundsOfTheSceneAndEachObject) {
     }
 }
 
+TEST_F(Scratch, ABareSceneIsFramedAndLitWithTwoWarningsAndAPastableCamera) {
+    fs::copy_file(data("assets/asset_cube_uv.obj"), dir_ / "x.obj");
+    Result r = run("check " + write("scene.json", R"({"objects": [{"mesh": "x.obj"}]})"));
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_CONTAINS(r.output, "warning: " + (dir_ / "scene.json").string() +
+                                  ": /lights: no lights: a default light at the camera is used");
+    EXPECT_CONTAINS(r.output, "scene.json: /camera: no camera: the view frames the scene's bounds");
+    EXPECT_CONTAINS(r.output, ": ok: 1 objects, 1 lights");
+
+    // The camera it prints, pasted into the scene, is a camera check takes as given.
+    const std::string key = "\"camera\": {";
+    const std::size_t start = r.output.find(key);
+    ASSERT_NE(start, std::string::npos) << r.output;
+    const std::size_t end = r.output.find('}', start);
+    ASSERT_NE(end, std::string::npos) << r.output;
+    const std::string camera = r.output.substr(start, end + 1 - start);
+    Result pasted =
+        run("check " + write("pasted.json", "{" + camera + R"(, "objects": [{"mesh": "x.obj"}]})"));
+    EXPECT_EQ(pasted.status, 0) << camera << "\n" << pasted.output;
+    EXPECT_EQ(pasted.output.find("/camera"), std::string::npos) << pasted.output;
+    EXPECT_CONTAINS(pasted.output, "no lights: a default light at the camera is used");
+}
+
 TEST(Check, MalformedJsonGivesLineAndColumn) {
     Result r = run("check " + data("scenes/malformed.json"));
     EXPECT_EQ(r.status, 2);
