@@ -11,8 +11,8 @@ constexpr int W = 160, H = 120;
 
 TEST(DefaultView, ABareSceneShowsTheWholeModelLit) {
     const Scene scene = load(data_path("gl/bare.json"));
-    ASSERT_FALSE(scene.camera_given);
-    ASSERT_TRUE(scene.default_light);
+    EXPECT_FALSE(scene.camera_given);
+    EXPECT_TRUE(scene.default_light);
 
     const std::vector<bool> mask = object_mask(scene, "bare_box", W, H);
     std::size_t covered = 0, on_border = 0;

@@ -55,19 +55,26 @@ CameraState framed(const glm::dvec3& lo, const glm::dvec3& hi) {
 
 const glm::dvec3 chair_lo(-1.9, 0.0, -2.2), chair_hi(2.1, 7.5, 1.8);
 
+// The README documents the fit as for a square view (aspect 1).
+constexpr double documented_aspect = 1.0;
+
 TEST(Framing, EveryCornerIsInsideTheViewAtTheDocumentedAspectAndWider) {
-    const CameraState camera = framed(chair_lo, chair_hi);
-    expect_finite(camera);
-    for (double aspect : {framing_aspect, 4.0 / 3.0, 16.0 / 9.0})
-        expect_in_view(camera, chair_lo, chair_hi, aspect);
-    // As close as the fit allows: some corner reaches the (margin-shrunk) edge.
-    const glm::dmat4 clip = projection_matrix(camera, framing_aspect) * view_matrix(camera);
-    double widest = 0.0;
-    for (const glm::dvec3& p : corners(chair_lo, chair_hi)) {
-        const glm::dvec4 q = clip * glm::dvec4(p, 1.0);
-        widest = std::max({widest, std::abs(q.x / q.w), std::abs(q.y / q.w)});
+    // A tall model (the height binds) and a long one (the width binds).
+    const glm::dvec3 long_lo(-12.0, 0.0, -1.0), long_hi(8.0, 1.5, 2.0);
+    for (auto [lo, hi] : {std::pair{chair_lo, chair_hi}, std::pair{long_lo, long_hi}}) {
+        const CameraState camera = framed(lo, hi);
+        expect_finite(camera);
+        for (double aspect : {documented_aspect, 4.0 / 3.0, 16.0 / 9.0})
+            expect_in_view(camera, lo, hi, aspect);
+        // As close as the fit allows: some corner reaches the margin-shrunk edge.
+        const glm::dmat4 clip = projection_matrix(camera, documented_aspect) * view_matrix(camera);
+        double widest = 0.0;
+        for (const glm::dvec3& p : corners(lo, hi)) {
+            const glm::dvec4 q = clip * glm::dvec4(p, 1.0);
+            widest = std::max({widest, std::abs(q.x / q.w), std::abs(q.y / q.w)});
+        }
+        EXPECT_NEAR(widest, 1.0 / framing_margin, 1e-9);
     }
-    EXPECT_NEAR(widest, 1.0 / framing_margin, 1e-9);
 }
 
 TEST(Framing, LooksAtTheCenterFromTheFrontRightAndAbove) {
@@ -114,7 +121,7 @@ TEST(Framing, TinyAndHugeScenesStayFiniteAndFramed) {
         const CameraState camera = framed(lo, hi);
         SCOPED_TRACE(scale);
         expect_finite(camera);
-        expect_in_view(camera, lo, hi, framing_aspect);
+        expect_in_view(camera, lo, hi, documented_aspect);
     }
 }
 
@@ -126,15 +133,15 @@ TEST(Framing, AFlatObjectASegmentAndAPointAreFramed) {
     for (auto [lo, hi] : {std::pair{floor_lo, floor_hi}, std::pair{wall_lo, wall_hi}}) {
         const CameraState camera = framed(lo, hi);
         expect_finite(camera);
-        expect_in_view(camera, lo, hi, framing_aspect);
+        expect_in_view(camera, lo, hi, documented_aspect);
     }
     const CameraState segment = framed(glm::min(-along, along), glm::max(-along, along));
     expect_finite(segment);
-    expect_in_view(segment, glm::min(-along, along), glm::max(-along, along), framing_aspect);
+    expect_in_view(segment, glm::min(-along, along), glm::max(-along, along), documented_aspect);
     for (const glm::dvec3& point : {glm::dvec3(0.0), glm::dvec3(2.0, -1.0, 4e6)}) {
         const CameraState camera = framed(point, point);
         expect_finite(camera);
-        expect_in_view(camera, point, point, framing_aspect);
+        expect_in_view(camera, point, point, documented_aspect);
         EXPECT_EQ(camera.target, point);
     }
 }
@@ -144,6 +151,7 @@ TEST(Framing, AnEmptyOrInfiniteBoxLeavesTheCameraAlone) {
     camera.position = {1.0, 2.0, 3.0};
     EXPECT_FALSE(frame_box(glm::dvec3(HUGE_VAL), glm::dvec3(-HUGE_VAL), 60.0, &camera));
     EXPECT_FALSE(frame_box(glm::dvec3(0.0), glm::dvec3(HUGE_VAL), 60.0, &camera));
+    EXPECT_FALSE(frame_box(glm::dvec3(1.0), glm::dvec3(0.0), 60.0, &camera));
     EXPECT_EQ(camera.position, glm::dvec3(1.0, 2.0, 3.0));
 }
 
@@ -169,7 +177,7 @@ TEST(DefaultView, AOneLineSceneGetsAFramedCameraAndADefaultLight) {
     const glm::dvec3 lo(1.0, 0.0, -1.0), hi(3.0, 7.5, 1.0);
     const CameraState camera = camera_at(scene.camera, 0.0);
     EXPECT_LT(glm::length(camera.target - (lo + hi) * 0.5), 1e-9);
-    expect_in_view(camera, lo, hi, framing_aspect);
+    expect_in_view(camera, lo, hi, documented_aspect);
 
     ASSERT_EQ(scene.lights.size(), 1u);
     EXPECT_TRUE(scene.default_light);
