@@ -297,7 +297,8 @@ CameraState steer(GLFWwindow* w, Controls& c, CameraState camera, double scene_r
     c.mouse_y = my;
     if (fly.active) {
         camera.position = fly.position;
-        camera.target = fly.position + fly.forward();
+        // The orbit pivot, so a printed camera keeps the point it turns about.
+        camera.target = fly.position + fly.forward() * fly.orbit_distance;
         camera.up = {0, 1, 0};
     }
     return camera;
