@@ -68,6 +68,20 @@ struct Mesh {
     std::size_t triangle_count() const { return indices.size() / 3; }
 };
 
+// One texture statement of an MTL file, e.g. `map_Kd -clamp on -s 2 2 wood.png`.
+struct MtlMap {
+    std::string path;     // resolved relative to the OBJ; empty when the material has none
+    std::string key;      // as written: "map_bump" or "bump", "norm" or "map_Kn", ...
+    std::string name;     // the file name as written
+    std::string mtl_file; // the MTL file (as opened) and the statement's line
+    int line = 0;
+    bool clamp = false;           // -clamp on
+    float bump_multiplier = 1.0f; // -bm
+    glm::vec2 uv_scale{1.0f};     // -s u v
+    glm::vec2 uv_offset{0.0f};    // -o u v
+    bool empty() const { return path.empty(); }
+};
+
 // What an MTL material says, texture paths already resolved relative to the OBJ.
 struct MtlMaterial {
     std::string name;
@@ -75,22 +89,38 @@ struct MtlMaterial {
     glm::vec3 specular{0.0f}; // Ks
     glm::vec3 emissive{0.0f}; // Ke
     float shininess = 8.0f;   // Ns
-    std::string diffuse_map;  // map_Kd
-    std::string normal_map;   // norm, or map_bump / bump
-    std::string specular_map; // map_Ks
-    std::string emissive_map; // map_Ke
-    std::string height_map;   // disp
+    MtlMap diffuse_map;       // map_Kd
+    MtlMap normal_map;        // norm or map_Kn: a tangent-space normal map
+    // bump or map_bump: a height map per the MTL spec; phase 2 reads it as a normal
+    // map instead when its image looks like one (see the README, "OBJ and MTL").
+    MtlMap bump_map;
+    MtlMap specular_map; // map_Ks
+    MtlMap emissive_map; // map_Ke
+    MtlMap height_map;   // disp
+    // The -s / -o of the material's maps (the diffuse map's when they disagree),
+    // already baked into the UVs of the submeshes that use the material.
+    glm::vec2 uv_scale{1.0f};
+    glm::vec2 uv_offset{0.0f};
 };
 
 struct ObjModel {
     Mesh mesh;
     std::vector<MtlMaterial> materials;
+    // What the MTL files say that Lanterne does not use (Ka, d, illum, PBR keys, ...):
+    // one note per key per MTL file, at its first line, with the count in the message.
+    // Not problems: `lanterne check` lists them.
+    std::vector<Diagnostic> notes;
 };
 
-// Loads an OBJ (polygons triangulated, all shapes and groups merged into one mesh,
-// split into submeshes by material), generates smooth area-weighted normals where
-// the file has none, and computes tangent frames. Errors go to `diag` under
-// `file`/`json_path`; returns false on failure.
+// The mean of each channel over the image, in [0, 1]; zero for an empty image.
+glm::vec4 mean_color(const Image& image);
+
+// Loads an OBJ (polygons triangulated by ear clipping in their own winding, all
+// shapes and groups merged into one mesh, split into submeshes by material, MTL -s/-o
+// baked into the UVs), generates smooth area-weighted normals where the file has
+// none, and computes tangent frames. Errors go to `diag` under `file`/`json_path`,
+// or at the OBJ's line where one is to blame; returns false on failure. A missing
+// MTL file, an unknown texture option or disagreeing -s/-o are warnings.
 bool load_obj(const std::string& path, const std::string& file, const std::string& json_path,
               ObjModel& out, Diagnostics& diag);
 

@@ -81,6 +81,16 @@ void flip_green(Image& image) {
         image.rgba[i] = static_cast<std::uint8_t>(255 - image.rgba[i]);
 }
 
+glm::vec4 mean_color(const Image& image) {
+    if (image.empty())
+        return glm::vec4(0.0f);
+    // Sums in double: a 4096^2 image would lose whole texels in a float sum.
+    glm::dvec4 sum(0.0);
+    for (std::size_t i = 0; i + 3 < image.rgba.size(); i += 4)
+        sum += glm::dvec4(image.rgba[i], image.rgba[i + 1], image.rgba[i + 2], image.rgba[i + 3]);
+    return glm::vec4(sum / (255.0 * double(image.rgba.size() / 4)));
+}
+
 Image normal_map_from_height(const Image& height, float strength) {
     Image out;
     const int w = height.width;

@@ -3,18 +3,23 @@
 //
 // Policy:
 //  - Every problem that makes the mesh unusable is an error: unreadable file, parse
-//    error, no faces, a face index out of range, a non-finite coordinate.
-//  - tinyobj's warnings are not errors, with two exceptions: the warnings that say a
-//    face referenced a missing vertex (tinyobj then drops the face silently), and
-//    `usemtl` naming a material that no loaded MTL defines. A missing MTL file alone
-//    (mtllib names it but no face uses its materials) is tolerated: nothing in the
-//    mesh depends on it. When faces do use its materials, the error names the missing
-//    library: `cannot read material library "dir/x.mtl" of OBJ "x.obj"`.
+//    error, no faces, a face index out of range (at its line), a non-finite coordinate,
+//    `usemtl` naming a material that the (all present) MTL files do not define.
+//  - A missing MTL file is a warning at its `mtllib` line: the faces that use its
+//    materials get the default material (0.8 gray), so the model still renders. A
+//    missing image is phase 2's warning (scene_assets.cpp), for the same reason.
+//  - What exporters write and tinyobj refuses is read: lines continued with `\` and
+//    face corners with a trailing slash (`f 2/2/`). The text is mended before parsing,
+//    line for line, so tinyobj's line numbers stay the file's.
+//  - MTL statements are scanned here (tinyobj knows neither their lines nor `map_Kn`,
+//    and takes an unknown texture option for the start of the file name): unknown or
+//    unsupported texture options are warnings; keys Lanterne does not use are notes.
 #include "assets/assets.h"
 
 #include <tiny_obj_loader.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -22,6 +27,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <set>
 #include <sstream>
@@ -56,20 +62,6 @@ std::vector<std::string> lines_of(const std::string& text) {
 }
 
 // The text between `open` and `close` in `line` after `prefix`, or "" when absent.
-std::string between(const std::string& line, const std::string& prefix, const std::string& open,
-                    const std::string& close) {
-    if (line.compare(0, prefix.size(), prefix) != 0)
-        return "";
-    std::size_t b = line.find(open, prefix.size());
-    if (b == std::string::npos)
-        return "";
-    b += open.size();
-    std::size_t e = line.find(close, b);
-    if (e == std::string::npos)
-        return "";
-    return line.substr(b, e - b);
-}
-
 std::string resolve_texture(const fs::path& dir, std::string name) {
     if (name.empty())
         return "";
@@ -77,12 +69,389 @@ std::string resolve_texture(const fs::path& dir, std::string name) {
     return (dir / fs::path(name)).lexically_normal().string();
 }
 
-// `stated`: the keys the MTL gives for this material; the others keep MtlMaterial's
-// defaults.
-MtlMaterial convert_material(const tinyobj::material_t& m, const fs::path& dir,
-                             const std::set<std::string>& stated) {
+std::vector<std::string> words_of(const std::string& line) {
+    std::vector<std::string> out;
+    std::istringstream in(line);
+    std::string word;
+    while (in >> word)
+        out.push_back(word);
+    return out;
+}
+
+bool read_file(const std::string& path, std::string& text) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in)
+        return false;
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    return !in.bad();
+}
+
+// The OBJ text as tinyobj can read it, with as many lines as the file: a line
+// continued with `\` is joined and followed by blank lines in place of its
+// continuations; `f` corners lose a trailing slash (`2/2/` is `2/2`).
+std::string mended_obj_text(const std::string& raw) {
+    std::vector<std::string> lines;
+    {
+        std::istringstream in(raw);
+        std::string line;
+        while (std::getline(in, line))
+            lines.push_back(line);
+    }
+    std::string out;
+    out.reserve(raw.size() + 16);
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+        std::string logical = lines[i];
+        std::size_t continuations = 0;
+        auto continued = [](std::string& l) {
+            std::string t = trim(l);
+            if (t.empty() || t.back() != '\\')
+                return false;
+            t.pop_back();
+            l = t + " ";
+            return true;
+        };
+        while (i + 1 < lines.size() && continued(logical)) {
+            logical += lines[++i];
+            ++continuations;
+        }
+        std::vector<std::string> words = words_of(logical);
+        if (!words.empty() && words[0] == "f") {
+            bool slashed = false;
+            for (std::string& w : words)
+                while (w.size() > 1 && w.back() == '/') {
+                    w.pop_back();
+                    slashed = true;
+                }
+            if (slashed) {
+                logical.clear();
+                for (const std::string& w : words)
+                    logical += (logical.empty() ? "" : " ") + w;
+            }
+        }
+        out += logical;
+        out += '\n';
+        out.append(continuations, '\n');
+    }
+    return out;
+}
+
+struct Statement {
+    std::string value;
+    int line = 0;
+};
+
+// What load_obj needs from the OBJ text beyond tinyobj's result.
+struct ObjStatements {
+    std::vector<Statement> libraries; // mtllib, one per named file
+    std::vector<Statement> uses;      // usemtl
+};
+
+ObjStatements scan_obj(const std::string& text) {
+    ObjStatements out;
+    std::istringstream in(text);
+    std::string line;
+    for (int number = 1; std::getline(in, line); ++number) {
+        std::vector<std::string> words = words_of(line);
+        if (words.size() < 2)
+            continue;
+        if (words[0] == "mtllib") {
+            for (std::size_t k = 1; k < words.size(); ++k)
+                out.libraries.push_back({words[k], number});
+        } else if (words[0] == "usemtl") {
+            std::string name = trim(line.substr(line.find("usemtl") + 6));
+            out.uses.push_back({name, number});
+        }
+    }
+    return out;
+}
+
+// The first `f` line with an index out of range (as tinyobj resolves them: relative
+// indices against the count so far, absolute ones against the file's), and how many
+// such lines there are.
+std::pair<int, int> faces_out_of_range(const std::string& text, int nv, int nt, int nn) {
+    int first = 0, count = 0;
+    int v = 0, vt = 0, vn = 0;
+    std::istringstream in(text);
+    std::string line;
+    for (int number = 1; std::getline(in, line); ++number) {
+        std::vector<std::string> words = words_of(line);
+        if (words.empty())
+            continue;
+        if (words[0] == "v")
+            ++v;
+        else if (words[0] == "vt")
+            ++vt;
+        else if (words[0] == "vn")
+            ++vn;
+        if (words[0] != "f")
+            continue;
+        auto valid = [](const std::string& part, int so_far, int total, bool optional) {
+            if (part.empty())
+                return optional;
+            int index = std::atoi(part.c_str());
+            int resolved = index > 0 ? index - 1 : so_far + index;
+            return index != 0 && resolved >= 0 && resolved < total;
+        };
+        bool bad = false;
+        for (std::size_t k = 1; k < words.size() && !bad; ++k) {
+            std::string parts[3];
+            std::istringstream corner(words[k]);
+            for (std::string& part : parts)
+                if (!std::getline(corner, part, '/'))
+                    break;
+            bad = !valid(parts[0], v, nv, false) || !valid(parts[1], vt, nt, true) ||
+                  !valid(parts[2], vn, nn, true);
+        }
+        if (bad) {
+            if (count++ == 0)
+                first = number;
+        }
+    }
+    return {first, count};
+}
+
+// ---------------------------------------------------------------- MTL scan
+
+enum class MapSlot { Diffuse, Specular, Emissive, Normal, Bump, Height };
+
+bool map_slot_of(const std::string& key, MapSlot* slot) {
+    static const std::map<std::string, MapSlot> slots = {
+        {"map_Kd", MapSlot::Diffuse}, {"map_Ks", MapSlot::Specular}, {"map_Ke", MapSlot::Emissive},
+        {"norm", MapSlot::Normal},    {"map_Kn", MapSlot::Normal},   {"bump", MapSlot::Bump},
+        {"map_bump", MapSlot::Bump},  {"map_Bump", MapSlot::Bump},   {"disp", MapSlot::Height},
+    };
+    auto it = slots.find(key);
+    if (it == slots.end())
+        return false;
+    *slot = it->second;
+    return true;
+}
+
+MtlMap& map_in(MtlMaterial& m, MapSlot slot) {
+    switch (slot) {
+    case MapSlot::Diffuse:
+        return m.diffuse_map;
+    case MapSlot::Specular:
+        return m.specular_map;
+    case MapSlot::Emissive:
+        return m.emissive_map;
+    case MapSlot::Normal:
+        return m.normal_map;
+    case MapSlot::Bump:
+        return m.bump_map;
+    case MapSlot::Height:
+        break;
+    }
+    return m.height_map;
+}
+
+bool parse_number(const std::string& word, float* value) {
+    char* end = nullptr;
+    errno = 0;
+    double d = std::strtod(word.c_str(), &end);
+    if (end == word.c_str() || *end != '\0' || errno == ERANGE || !std::isfinite(d))
+        return false;
+    *value = static_cast<float>(d);
+    return true;
+}
+
+// A grouped message: the first place something was seen and how often.
+struct Seen {
+    int first_line = 0;
+    int count = 0;
+};
+
+struct MtlScan {
+    // Per material name, first definition only (as tinyobj's name lookup).
+    std::map<std::string, std::set<std::string>> stated;
+    std::map<std::string, MtlMaterial> maps; // only the MtlMap fields are filled
+    std::vector<Diagnostic> notes;
+};
+
+// Texture options: how many arguments each takes (the most; numbers may stop early).
+struct OptionShape {
+    int words;
+    bool numbers;
+    bool supported;
+};
+const std::map<std::string, OptionShape>& texture_options() {
+    static const std::map<std::string, OptionShape> options = {
+        {"-clamp", {1, false, true}},   {"-bm", {1, true, true}},
+        {"-s", {3, true, true}},        {"-o", {3, true, true}},
+        {"-blendu", {1, false, false}}, {"-blendv", {1, false, false}},
+        {"-cc", {1, false, false}},     {"-boost", {1, true, false}},
+        {"-mm", {2, true, false}},      {"-t", {3, true, false}},
+        {"-texres", {1, true, false}},  {"-imfchan", {1, false, false}},
+        {"-type", {1, false, false}},   {"-colorspace", {1, false, false}},
+    };
+    return options;
+}
+
+// One texture statement: its options, then the file name (the rest of the line, so
+// names with spaces work). Warnings are grouped per option by the caller.
+MtlMap parse_map_statement(const std::string& key, const std::string& rest, const fs::path& dir,
+                           const std::string& mtl_file, int line,
+                           std::map<std::string, Seen>& unsupported,
+                           std::map<std::string, Seen>& unknown, Diagnostics& diag) {
+    MtlMap map;
+    map.key = key;
+    map.mtl_file = mtl_file;
+    map.line = line;
+    std::vector<std::string> words = words_of(rest);
+    std::size_t k = 0;
+    auto note = [&](std::map<std::string, Seen>& where, const std::string& option) {
+        Seen& seen = where[option];
+        if (seen.count++ == 0)
+            seen.first_line = line;
+    };
+    while (k < words.size() && words[k].size() > 1 && words[k][0] == '-') {
+        const std::string option = words[k++];
+        auto known = texture_options().find(option);
+        std::vector<float> numbers;
+        std::string word;
+        if (known == texture_options().end()) {
+            note(unknown, option);
+            // Its arguments are unknown too: skip what reads as numbers.
+            float ignored;
+            while (k + 1 < words.size() && parse_number(words[k], &ignored))
+                ++k;
+            continue;
+        }
+        const OptionShape& shape = known->second;
+        for (int a = 0; a < shape.words && k + 1 < words.size(); ++a) {
+            float value;
+            if (shape.numbers) {
+                if (!parse_number(words[k], &value))
+                    break;
+                numbers.push_back(value);
+            } else {
+                word = words[k];
+            }
+            ++k;
+        }
+        if (!shape.supported) {
+            note(unsupported, option);
+            continue;
+        }
+        if (option == "-clamp") {
+            map.clamp = word == "on";
+            if (word != "on" && word != "off")
+                diag.warning({mtl_file, line, 0}, "-clamp takes on or off, got " +
+                                                      lanterne::quoted(word) + "; read as off");
+        } else if (numbers.empty()) {
+            diag.warning({mtl_file, line, 0}, option + " needs a number; ignored");
+        } else if (option == "-bm") {
+            map.bump_multiplier = numbers[0];
+        } else if (option == "-s") {
+            map.uv_scale = glm::vec2(numbers[0], numbers.size() > 1 ? numbers[1] : 1.0f);
+        } else if (option == "-o") {
+            map.uv_offset = glm::vec2(numbers[0], numbers.size() > 1 ? numbers[1] : 0.0f);
+        }
+    }
+    std::string name;
+    for (; k < words.size(); ++k)
+        name += (name.empty() ? "" : " ") + words[k];
+    map.name = name;
+    map.path = resolve_texture(dir, name);
+    if (name.empty())
+        diag.warning({mtl_file, line, 0}, key + " names no file; ignored");
+    return map;
+}
+
+// Keys that only name, or that feed what Lanterne reads.
+bool read_key(const std::string& key) {
+    return key == "newmtl" || key == "Kd" || key == "Ks" || key == "Ke" || key == "Ns";
+}
+
+void scan_mtl(const std::string& text, const std::string& mtl_file, const fs::path& dir,
+              MtlScan& scan, Diagnostics& diag) {
+    std::map<std::string, Seen> ignored, unsupported, unknown;
+    std::set<std::string>* stated = nullptr;
+    MtlMaterial* maps = nullptr;
+    std::istringstream in(text);
+    std::string line;
+    for (int number = 1; std::getline(in, line); ++number) {
+        std::istringstream words(line);
+        std::string key;
+        if (!(words >> key) || key[0] == '#')
+            continue;
+        std::string rest;
+        std::getline(words, rest);
+        if (key == "newmtl") {
+            std::string name = trim(rest);
+            const bool first_definition = scan.stated.count(name) == 0;
+            stated = first_definition ? &scan.stated[name] : nullptr;
+            maps = first_definition ? &scan.maps[name] : nullptr;
+            continue;
+        }
+        MapSlot slot;
+        if (map_slot_of(key, &slot)) {
+            MtlMap map =
+                parse_map_statement(key, rest, dir, mtl_file, number, unsupported, unknown, diag);
+            if (maps && !map.empty())
+                map_in(*maps, slot) = map;
+        } else if (read_key(key)) {
+            if (stated)
+                stated->insert(key);
+        } else {
+            Seen& seen = ignored[key];
+            if (seen.count++ == 0)
+                seen.first_line = number;
+        }
+    }
+    auto times = [](int count) {
+        return count == 1 ? std::string() : " (" + std::to_string(count) + " times)";
+    };
+    for (const auto& [option, seen] : unsupported)
+        diag.warning({mtl_file, seen.first_line, 0},
+                     "texture option " + option + " is not supported; ignored" + times(seen.count));
+    for (const auto& [option, seen] : unknown)
+        diag.warning({mtl_file, seen.first_line, 0},
+                     "unknown texture option " + option + "; ignored" + times(seen.count));
+    for (const auto& [key, seen] : ignored)
+        scan.notes.push_back({mtl_file, seen.first_line, 0, "",
+                              key + " is not used by Lanterne; ignored" + times(seen.count)});
+}
+
+// The material's one UV transform: its diffuse map's, else its first map's that sets
+// one. A map that disagrees is warned about: the mesh has one set of UVs.
+void choose_uv_transform(MtlMaterial& m, Diagnostics& diag) {
+    std::vector<const MtlMap*> maps;
+    for (const MtlMap* map : {&m.diffuse_map, &m.specular_map, &m.emissive_map, &m.normal_map,
+                              &m.bump_map, &m.height_map})
+        if (!map->empty())
+            maps.push_back(map);
+    if (maps.empty())
+        return;
+    const MtlMap* chosen = maps.front();
+    if (m.diffuse_map.empty())
+        for (const MtlMap* map : maps)
+            if (map->uv_scale != glm::vec2(1.0f) || map->uv_offset != glm::vec2(0.0f)) {
+                chosen = map;
+                break;
+            }
+    m.uv_scale = chosen->uv_scale;
+    m.uv_offset = chosen->uv_offset;
+    for (const MtlMap* map : maps)
+        if (map->uv_scale != chosen->uv_scale || map->uv_offset != chosen->uv_offset)
+            diag.warning({map->mtl_file, map->line, 0},
+                         "the -s/-o of " + map->key + " differ from those of " + chosen->key +
+                             " (line " + std::to_string(chosen->line) +
+                             "): a material has one UV transform, so " + chosen->key +
+                             "'s is used");
+}
+
+MtlMaterial convert_material(const tinyobj::material_t& m, const MtlScan& scan, Diagnostics& diag) {
     MtlMaterial out;
+    auto found_maps = scan.maps.find(m.name);
+    if (found_maps != scan.maps.end())
+        out = found_maps->second;
     out.name = m.name;
+    auto found_stated = scan.stated.find(m.name);
+    const std::set<std::string> none;
+    const std::set<std::string>& stated =
+        found_stated != scan.stated.end() ? found_stated->second : none;
+    // tinyobj fills absent values with 0 (and Ns with 1), where MtlMaterial has defaults.
     if (stated.count("Kd"))
         out.diffuse = glm::vec3(m.diffuse[0], m.diffuse[1], m.diffuse[2]);
     if (stated.count("Ks"))
@@ -91,53 +460,118 @@ MtlMaterial convert_material(const tinyobj::material_t& m, const fs::path& dir,
         out.emissive = glm::vec3(m.emission[0], m.emission[1], m.emission[2]);
     if (stated.count("Ns"))
         out.shininess = static_cast<float>(m.shininess);
-    out.diffuse_map = resolve_texture(dir, m.diffuse_texname);
-    out.normal_map =
-        resolve_texture(dir, !m.normal_texname.empty() ? m.normal_texname : m.bump_texname);
-    out.specular_map = resolve_texture(dir, m.specular_texname);
-    out.emissive_map = resolve_texture(dir, m.emissive_texname);
-    out.height_map = resolve_texture(dir, m.displacement_texname);
+    choose_uv_transform(out, diag);
     return out;
 }
 
-// Which of Kd / Ks / Ke / Ns each material of the OBJ's MTL files states, by name:
-// tinyobj fills absent ones with 0 (and Ns with 1), where MtlMaterial has defaults.
-using StatedKeys = std::map<std::string, std::set<std::string>>;
+// ---------------------------------------------------------------- triangulation
 
-StatedKeys stated_material_keys(const std::string& obj_path, const fs::path& dir) {
-    StatedKeys stated;
-    std::ifstream obj(obj_path);
-    std::string line;
-    std::vector<std::string> libraries;
-    while (std::getline(obj, line)) {
-        std::istringstream words(line);
-        std::string word;
-        if (words >> word && word == "mtllib")
-            while (words >> word)
-                libraries.push_back(word);
+using Triangle3 = std::array<std::size_t, 3>;
+
+// A simple polygon's triangles, as indices into `points`, each wound as the polygon
+// is: ear clipping in the plane of its Newell normal. A convex quad is split along
+// its shorter diagonal (as tinyobj did, so existing models triangulate as before).
+// Degenerate or self-intersecting input still yields triangles (a fan of what is
+// left), never a hang.
+std::vector<Triangle3> triangulate_polygon(const std::vector<glm::dvec3>& points) {
+    const std::size_t n = points.size();
+    std::vector<Triangle3> out;
+    if (n < 3)
+        return out;
+    if (n == 3)
+        return {{0, 1, 2}};
+    glm::dvec3 center(0.0);
+    for (const glm::dvec3& p : points)
+        center += p / double(n);
+    glm::dvec3 normal(0.0);
+    for (std::size_t i = 0; i < n; ++i)
+        normal += glm::cross(points[i] - center, points[(i + 1) % n] - center);
+    const double length = glm::length(normal);
+    auto fan = [&](std::vector<std::size_t> ring) {
+        for (std::size_t k = 1; k + 1 < ring.size(); ++k)
+            out.push_back({ring[0], ring[k], ring[k + 1]});
+        return out;
+    };
+    std::vector<std::size_t> all(n);
+    for (std::size_t i = 0; i < n; ++i)
+        all[i] = i;
+    if (!(length > 0.0) || !std::isfinite(length))
+        return fan(all);
+    // u, v, w right-handed with w the normal: the polygon runs counter-clockwise in (u, v).
+    const glm::dvec3 w = normal / length;
+    const glm::dvec3 u = glm::normalize(
+        glm::cross(std::abs(w.x) > 0.9 ? glm::dvec3(0, 1, 0) : glm::dvec3(1, 0, 0), w));
+    const glm::dvec3 v = glm::cross(w, u);
+    std::vector<glm::dvec2> q(n);
+    double extent = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const glm::dvec3 d = points[i] - center;
+        q[i] = {glm::dot(d, u), glm::dot(d, v)};
+        extent = std::max({extent, std::abs(q[i].x), std::abs(q[i].y)});
     }
-    for (const std::string& lib : libraries) {
-        std::ifstream mtl(dir.empty() ? fs::path(lib) : dir / lib);
-        std::set<std::string>* current = nullptr;
-        bool first_definition = false;
-        while (std::getline(mtl, line)) {
-            std::istringstream words(line);
-            std::string key;
-            if (!(words >> key))
-                continue;
-            if (key == "newmtl") {
-                std::string name;
-                std::getline(words >> std::ws, name);
-                name = trim(name);
-                first_definition = stated.count(name) == 0;
-                current = &stated[name];
-            } else if (current && first_definition &&
-                       (key == "Kd" || key == "Ks" || key == "Ke" || key == "Ns")) {
-                current->insert(key);
-            }
+    // Twice the signed area of (a, b, c); below `flat` counts as collinear.
+    auto turn = [&](std::size_t a, std::size_t b, std::size_t c) {
+        const glm::dvec2 ab = q[b] - q[a], ac = q[c] - q[a];
+        return ab.x * ac.y - ab.y * ac.x;
+    };
+    const double flat = 1e-12 * extent * extent;
+
+    if (n == 4) {
+        bool convex = true;
+        for (std::size_t i = 0; i < 4; ++i)
+            convex = convex && turn(i, (i + 1) % 4, (i + 2) % 4) > flat;
+        if (convex) {
+            const double d02 = glm::length(points[2] - points[0]);
+            const double d13 = glm::length(points[3] - points[1]);
+            if (d02 < d13)
+                return {{0, 1, 2}, {0, 2, 3}};
+            return {{0, 1, 3}, {1, 2, 3}};
         }
     }
-    return stated;
+
+    std::vector<std::size_t> prev(n), next(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        prev[i] = (i + n - 1) % n;
+        next[i] = (i + 1) % n;
+    }
+    auto inside = [&](std::size_t p, std::size_t a, std::size_t b, std::size_t c) {
+        if (q[p] == q[a] || q[p] == q[b] || q[p] == q[c])
+            return false; // a repeated point, not one inside
+        return turn(a, b, p) >= 0.0 && turn(b, c, p) >= 0.0 && turn(c, a, p) >= 0.0;
+    };
+    auto is_ear = [&](std::size_t i) {
+        const std::size_t a = prev[i], c = next[i];
+        if (turn(a, i, c) <= flat)
+            return false;
+        for (std::size_t j = next[c]; j != a; j = next[j])
+            if (turn(prev[j], j, next[j]) <= flat && inside(j, a, i, c))
+                return false; // only a reflex (or flat) vertex can lie inside an ear
+        return true;
+    };
+    std::size_t left = n, i = 0, tried = 0;
+    while (left > 3) {
+        if (is_ear(i)) {
+            out.push_back({prev[i], i, next[i]});
+        } else if (++tried <= left) {
+            i = next[i];
+            continue;
+        } else if (std::abs(turn(prev[i], i, next[i])) > flat) {
+            // No ear anywhere (self-intersecting): the rest as a fan.
+            std::vector<std::size_t> ring{i};
+            for (std::size_t j = next[i]; j != i; j = next[j])
+                ring.push_back(j);
+            return fan(ring);
+        }
+        // An ear cut off, or a flat vertex dropped (its triangle has no area).
+        next[prev[i]] = next[i];
+        prev[next[i]] = prev[i];
+        i = prev[i];
+        --left;
+        tried = 0;
+    }
+    if (turn(prev[i], i, next[i]) > flat)
+        out.push_back({prev[i], i, next[i]});
+    return out;
 }
 
 bool finite3(const tinyobj::real_t* p) {
@@ -151,12 +585,63 @@ struct Corner {
     }
 };
 
+// MTL -s / -o applied to the UVs of each submesh, so that sampling pays nothing for
+// them. A vertex shared by submeshes with different transforms is duplicated.
+void bake_uv_transforms(const std::vector<MtlMaterial>& materials, Mesh& mesh) {
+    auto transform_of = [&](const Submesh& sub) {
+        if (sub.mtl_material < 0 || static_cast<std::size_t>(sub.mtl_material) >= materials.size())
+            return std::make_pair(glm::vec2(1.0f), glm::vec2(0.0f));
+        const MtlMaterial& m = materials[static_cast<std::size_t>(sub.mtl_material)];
+        return std::make_pair(m.uv_scale, m.uv_offset);
+    };
+    bool any = false;
+    for (const Submesh& sub : mesh.submeshes) {
+        auto [scale, offset] = transform_of(sub);
+        any = any || scale != glm::vec2(1.0f) || offset != glm::vec2(0.0f);
+    }
+    if (!any)
+        return;
+    const std::size_t original = mesh.vertices.size();
+    // The submesh that claimed each original vertex first, and the copies made for others.
+    std::vector<int> owner(original, -1);
+    std::vector<glm::vec2> original_uv(original);
+    for (std::size_t i = 0; i < original; ++i)
+        original_uv[i] = mesh.vertices[i].uv;
+    std::map<std::pair<std::uint32_t, int>, std::uint32_t> copies;
+    for (std::size_t s = 0; s < mesh.submeshes.size(); ++s) {
+        const Submesh& sub = mesh.submeshes[s];
+        auto [scale, offset] = transform_of(sub);
+        auto transformed = [&, scale = scale, offset = offset](std::uint32_t index) {
+            Vertex v = mesh.vertices[index];
+            v.uv = original_uv[index] * scale + offset;
+            return v;
+        };
+        for (std::uint32_t k = sub.first_index; k < sub.first_index + sub.index_count; ++k) {
+            std::uint32_t& index = mesh.indices[k];
+            int& first = owner[index];
+            if (first >= 0 &&
+                transform_of(mesh.submeshes[std::size_t(first)]) == std::make_pair(scale, offset))
+                continue;
+            if (first < 0) {
+                first = int(s);
+                mesh.vertices[index] = transformed(index);
+                continue;
+            }
+            auto [it, inserted] =
+                copies.emplace(std::make_pair(index, int(s)), std::uint32_t(mesh.vertices.size()));
+            if (inserted)
+                mesh.vertices.push_back(transformed(index));
+            index = it->second;
+        }
+    }
+}
+
 } // namespace
 
 bool load_obj(const std::string& path, const std::string& file, const std::string& json_path,
               ObjModel& out, Diagnostics& diag) {
     out = ObjModel{};
-    const std::string obj = "OBJ " + quoted(path);
+    const std::string obj = "OBJ " + lanterne::quoted(path);
     auto error = [&](const std::string& message) { diag.error(file, json_path, message); };
 
     std::string reason = unreadable_reason(path);
@@ -166,61 +651,74 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
     }
 
     const fs::path dir = fs::path(path).parent_path();
-    tinyobj::ObjReaderConfig config;
-    config.triangulate = true;
-    config.vertex_color = false;
-    config.mtl_search_path = dir.empty() ? std::string(".") : dir.string();
+    std::string raw;
+    if (!read_file(path, raw)) {
+        error("cannot read " + obj + ": read error");
+        return false;
+    }
+    const std::string text = mended_obj_text(raw);
+    const ObjStatements statements = scan_obj(text);
 
-    tinyobj::ObjReader reader;
-    bool parsed = reader.ParseFromFile(path, config);
-    std::string err = trim(reader.Error());
+    // The MTL files, scanned for what tinyobj does not keep (lines, map_Kn, options);
+    // a missing one is a warning (see the policy at the top).
+    MtlScan scan;
+    bool library_missing = false;
+    {
+        std::set<std::string> seen;
+        for (const Statement& lib : statements.libraries) {
+            if (!seen.insert(lib.value).second)
+                continue;
+            const std::string mtl_path = (dir / lib.value).lexically_normal().string();
+            std::string mtl_text;
+            if (!unreadable_reason(mtl_path).empty() || !read_file(mtl_path, mtl_text)) {
+                library_missing = true;
+                diag.warning({path, lib.line, 0},
+                             "cannot read material library " + lanterne::quoted(mtl_path) + " (" +
+                                 (unreadable_reason(mtl_path).empty()
+                                      ? std::string("read error")
+                                      : unreadable_reason(mtl_path)) +
+                                 "): the faces that use its materials get the default material");
+                continue;
+            }
+            scan_mtl(mtl_text, mtl_path, dir, scan, diag);
+        }
+    }
+
+    tinyobj::attrib_t attrib;
+    std::vector<tinyobj::shape_t> shapes;
+    std::vector<tinyobj::material_t> materials;
+    std::string warn, err;
+    std::string base = dir.empty() ? std::string() : dir.string() + "/";
+    tinyobj::MaterialFileReader mtl_reader(base);
+    std::istringstream stream(text);
+    // Not tinyobj's triangulation: it loses triangles of concave polygons (see
+    // triangulate_polygon).
+    bool parsed = tinyobj::LoadObj(&attrib, &shapes, &materials, &warn, &err, &stream, &mtl_reader,
+                                   /*triangulate=*/false,
+                                   /*default_vcols_fallback=*/false);
+    err = trim(err);
     if (!parsed || !err.empty()) {
         std::vector<std::string> lines = lines_of(err);
-        std::string text;
+        std::string message;
         for (const std::string& l : lines)
-            text += (text.empty() ? "" : "; ") + l;
-        error("cannot parse " + obj + (text.empty() ? std::string() : ": " + text));
+            message += (message.empty() ? "" : "; ") + l;
+        error("cannot parse " + obj + (message.empty() ? std::string() : ": " + message));
         return false;
     }
 
-    const tinyobj::attrib_t& attrib = reader.GetAttrib();
-    const std::vector<tinyobj::shape_t>& shapes = reader.GetShapes();
-    const std::vector<tinyobj::material_t>& materials = reader.GetMaterials();
-
     // Warnings that are errors here (see the policy at the top).
     bool ok = true;
-    std::vector<std::string> missing_libraries;
-    std::vector<std::string> missing_materials;
-    bool dropped_faces = false;
-    for (const std::string& line : lines_of(reader.Warning())) {
-        std::string lib = between(line, "Material file", "[ ", " ]");
-        if (!lib.empty())
-            missing_libraries.push_back(lib);
-        std::string name = between(line, "material [", "'", "' ]");
-        if (!name.empty() && line.find("not found") != std::string::npos)
-            missing_materials.push_back(name);
-        if (line.find("out of bounds") != std::string::npos ||
-            line.find("invalid vertex index") != std::string::npos)
-            dropped_faces = true;
-    }
-    if (!missing_materials.empty()) {
-        std::set<std::string> seen;
-        if (!missing_libraries.empty()) {
-            for (const std::string& lib : missing_libraries)
-                if (seen.insert(lib).second)
-                    error("cannot read material library " +
-                          quoted((dir / lib).lexically_normal().string()) + " of " + obj);
-        } else {
-            for (const std::string& name : missing_materials)
-                if (seen.insert(name).second)
-                    error(obj + " uses material " + quoted(name) +
-                          ", which its material library does not define");
-        }
-        ok = false;
-    }
-    if (dropped_faces) {
-        error(obj + " has a face index out of range");
-        ok = false;
+    if (!library_missing) {
+        std::set<std::string> defined;
+        for (const tinyobj::material_t& m : materials)
+            defined.insert(m.name);
+        std::set<std::string> reported;
+        for (const Statement& use : statements.uses)
+            if (!defined.count(use.value) && reported.insert(use.value).second) {
+                error(obj + " uses material " + lanterne::quoted(use.value) + " at line " +
+                      std::to_string(use.line) + ", which its material library does not define");
+                ok = false;
+            }
     }
 
     const int nv = static_cast<int>(attrib.vertices.size() / 3);
@@ -262,22 +760,30 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
                 poly.push_back(c);
             }
             offset += count;
-            if (poly.size() != count)
+            if (poly.size() != count || bad_value)
                 continue;
-            // Already triangles (triangulate = true); a fan covers anything else.
-            for (std::size_t k = 1; k + 1 < poly.size(); ++k)
-                triangles.push_back({{poly[0], poly[k], poly[k + 1]}, material});
+            std::vector<glm::dvec3> points;
+            for (const Corner& c : poly)
+                points.emplace_back(attrib.vertices[3 * c.v], attrib.vertices[3 * c.v + 1],
+                                    attrib.vertices[3 * c.v + 2]);
+            for (const Triangle3& t : triangulate_polygon(points))
+                triangles.push_back({{poly[t[0]], poly[t[1]], poly[t[2]]}, material});
         }
     }
-    if (bad_index && !dropped_faces) {
-        error(obj + " has a face index out of range");
+    if (bad_index) {
+        auto [line, count] = faces_out_of_range(text, nv, nt, nn);
+        std::string where;
+        if (line > 0)
+            where = " at line " + std::to_string(line) +
+                    (count > 1 ? " (and " + std::to_string(count - 1) + " more lines)" : "");
+        error(obj + " has a face index out of range" + where);
         ok = false;
     }
     if (bad_value) {
         error(obj + " has a coordinate that is not a finite number");
         ok = false;
     }
-    if (triangles.empty() && !bad_index && !dropped_faces) {
+    if (triangles.empty() && !bad_index) {
         error(obj + " has no faces");
         ok = false;
     }
@@ -354,11 +860,10 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
         mesh.submeshes.push_back(sub);
     }
 
-    if (!materials.empty()) {
-        StatedKeys stated = stated_material_keys(path, dir);
-        for (const tinyobj::material_t& m : materials)
-            out.materials.push_back(convert_material(m, dir, stated[m.name]));
-    }
+    for (const tinyobj::material_t& m : materials)
+        out.materials.push_back(convert_material(m, scan, diag));
+    out.notes = std::move(scan.notes);
+    bake_uv_transforms(out.materials, mesh);
 
     compute_tangents(mesh);
     compute_bounds(mesh);

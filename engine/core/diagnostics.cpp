@@ -45,6 +45,10 @@ void Diagnostics::warning(std::string file, std::string path, std::string messag
     warnings_.push_back({std::move(file), 0, 0, std::move(path), std::move(message)});
 }
 
+void Diagnostics::warning(const FileLocation& where, std::string message) {
+    warnings_.push_back({where.file, where.line, where.column, "", std::move(message)});
+}
+
 std::string Diagnostics::warnings_to_string() const {
     std::string out;
     for (const Diagnostic& d : warnings_)

@@ -48,6 +48,8 @@ class Diagnostics {
     // Something the input asked for that was adapted rather than refused (a
     // texture larger than the GPU allows, downscaled). Warnings never fail a load.
     void warning(std::string file, std::string path, std::string message);
+    // A warning at a line of a text file (an OBJ or MTL statement).
+    void warning(const FileLocation& where, std::string message);
     const std::vector<Diagnostic>& warnings() const { return warnings_; }
     // "warning: " and one line per warning.
     std::string warnings_to_string() const;

@@ -272,8 +272,9 @@ void Renderer::Impl::upload_textures(Diagnostics& diag) {
                         : settings.mipmaps ? GL_LINEAR_MIPMAP_LINEAR
                                            : GL_LINEAR);
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+        const GLint wrap = t.clamp ? GL_CLAMP_TO_EDGE : GL_REPEAT;
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrap);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, wrap);
         if (GLenum e = gl::take_error(); e != GL_NO_ERROR)
             diag.error(t.path, "", "the GPU refused this texture (GL error 0x" + gl::hex(e) + ")");
         textures.push_back(std::move(texture));

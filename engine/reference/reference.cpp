@@ -42,7 +42,7 @@ int wrap(double index, int size) {
 
 } // namespace
 
-glm::dvec4 sample_texture(const Image* image, glm::dvec2 uv) {
+glm::dvec4 sample_texture(const Image* image, glm::dvec2 uv, bool clamp) {
     if (image == nullptr || image->empty() || image->width <= 0 || image->height <= 0)
         return glm::dvec4(1.0);
     if (!std::isfinite(uv.x) || !std::isfinite(uv.y))
@@ -51,8 +51,13 @@ glm::dvec4 sample_texture(const Image* image, glm::dvec2 uv) {
     const double x = uv.x * w - 0.5, y = uv.y * h - 0.5;
     const double fx0 = std::floor(x), fy0 = std::floor(y);
     const double ax = x - fx0, ay = y - fy0;
-    const int i0 = wrap(fx0, w), i1 = (i0 + 1) % w;
-    const int j0 = wrap(fy0, h), j1 = (j0 + 1) % h;
+    auto edge = [](double index, int size) {
+        return static_cast<int>(std::clamp(index, 0.0, double(size - 1)));
+    };
+    const int i0 = clamp ? edge(fx0, w) : wrap(fx0, w);
+    const int i1 = clamp ? edge(fx0 + 1.0, w) : (i0 + 1) % w;
+    const int j0 = clamp ? edge(fy0, h) : wrap(fy0, h);
+    const int j1 = clamp ? edge(fy0 + 1.0, h) : (j0 + 1) % h;
     auto texel = [&](int i, int j) {
         const std::uint8_t* p =
             &image->rgba[(static_cast<std::size_t>(h - 1 - j) * w + static_cast<std::size_t>(i)) *
@@ -179,11 +184,17 @@ struct Shader {
             return nullptr; // the renderer's white stand-in
         return &scene.textures[static_cast<std::size_t>(slot.texture)].image;
     }
+    glm::dvec4 sample(const Slot& slot, glm::dvec2 uv) const {
+        const bool clamp = slot.texture >= 0 &&
+                           static_cast<std::size_t>(slot.texture) < scene.textures.size() &&
+                           scene.textures[static_cast<std::size_t>(slot.texture)].clamp;
+        return reference::sample_texture(image(slot), uv, clamp);
+    }
     // The slot's value at uv, `fallback` when absent.
     glm::dvec3 value(const Slot& slot, glm::dvec2 uv, glm::dvec3 fallback) const {
         switch (slot.kind) {
         case Slot::Kind::Texture:
-            return glm::dvec3(reference::sample_texture(image(slot), uv));
+            return glm::dvec3(sample(slot, uv));
         case Slot::Kind::Constant:
             return glm::dvec3(slot.constant);
         case Slot::Kind::None:
@@ -231,16 +242,14 @@ struct Shader {
         // Parallax and the normal do not depend on the light.
         glm::dvec2 uv_shifted = uv;
         if (options.parallax && m.height.present()) {
-            double h = m.height.is_texture() ? reference::sample_texture(image(m.height), uv).r
-                                             : double(m.height.constant.x);
+            double h = m.height.is_texture() ? sample(m.height, uv).r : double(m.height.constant.x);
             double shift = h * double(m.parallax_scale) + double(m.parallax_bias);
             uv_shifted = uv + shift * glm::dvec2(v_ts);
         }
         glm::dvec3 normal_ts(0.0, 0.0, 1.0);
         if (options.normal_maps) {
             if (m.normal.is_texture())
-                normal_ts = normalize_or_zero(
-                    glm::dvec3(reference::sample_texture(image(m.normal), uv_shifted)) * 2.0 - 1.0);
+                normal_ts = normalize_or_zero(glm::dvec3(sample(m.normal, uv_shifted)) * 2.0 - 1.0);
             else if (m.normal.kind == Slot::Kind::Constant && glm::length(m.normal.constant) > 0.0f)
                 normal_ts = normalize_or_zero(glm::dvec3(m.normal.constant));
         }

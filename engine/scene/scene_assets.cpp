@@ -7,11 +7,13 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <set>
 #include <tuple>
 
 namespace lanterne {
@@ -39,41 +41,163 @@ bool non_zero(const glm::vec3& v) {
     return v.x != 0.0f || v.y != 0.0f || v.z != 0.0f;
 }
 
-// The material an MTL entry describes, in the scene's terms; its textures are
-// registered by (path, flip_green, from_height), so MTL conversion shares the
-// images that JSON materials already use.
-Material convert_mtl(const MtlMaterial& mtl, const std::string& name, SceneBuilder& builder,
-                     const std::string& pointer, std::vector<std::string>& pointers) {
-    Material m;
-    m.name = name;
-    auto texture = [&](const std::string& path, bool from_height = false) {
-        bool added = false;
-        int index = builder.add_texture(path, false, from_height, &added);
-        if (added)
-            pointers.push_back(pointer);
-        return texture_slot(index);
-    };
-    m.diffuse = mtl.diffuse_map.empty() ? constant_slot(glm::max(mtl.diffuse, glm::vec3(0.0f)))
-                                        : texture(mtl.diffuse_map);
-    if (!mtl.normal_map.empty())
-        m.normal = texture(mtl.normal_map);
-    if (!mtl.specular_map.empty())
-        m.gloss = texture(mtl.specular_map);
-    else if (non_zero(mtl.specular))
-        m.gloss = constant_slot(glm::max(mtl.specular, glm::vec3(0.0f)));
-    if (!mtl.emissive_map.empty())
-        m.emissive = texture(mtl.emissive_map);
-    else if (non_zero(mtl.emissive))
-        m.emissive = constant_slot(glm::max(mtl.emissive, glm::vec3(0.0f)));
-    if (!mtl.height_map.empty()) {
-        m.height = texture(mtl.height_map);
-        if (mtl.normal_map.empty())
-            m.normal = texture(mtl.height_map, true);
+// Images decoded once for the whole of phase 2, whoever needs one first: the MTL
+// conversion reads a bump map's image to decide what it holds, and the texture
+// loop then finds it decoded.
+class DecodedImages {
+  public:
+    // The image at `path`; empty, with `failure` saying why, when it cannot be read.
+    const Image& get(const std::string& path, std::string* failure) {
+        auto it = images_.find(path);
+        if (it == images_.end()) {
+            Diagnostics diag;
+            Entry entry;
+            entry.image = load_image(path, "", "", diag);
+            if (!diag.empty())
+                entry.failure = diag.items()[0].message;
+            it = images_.emplace(path, std::move(entry)).first;
+        }
+        *failure = it->second.failure;
+        return it->second.image;
     }
-    if (mtl.shininess > 0.0f && std::isfinite(mtl.shininess))
-        m.specular_power = mtl.shininess;
-    return m;
+
+  private:
+    struct Entry {
+        Image image;
+        std::string failure;
+    };
+    std::map<std::string, Entry> images_;
+};
+
+// An RGB tangent-space normal map stored under map_bump (exporters do write them
+// there) averages near (0.5, 0.5, 1): flat, and every texel's blue high. Height maps
+// are gray (r = g = b) or, in color, far from that point. The thresholds come from
+// the measurements in the README ("OBJ and MTL").
+bool looks_like_normal_map(const glm::vec4& mean) {
+    return mean.b > 0.75f && std::abs(mean.r - 0.5f) < 0.1f && std::abs(mean.g - 0.5f) < 0.1f;
 }
+
+std::string mean_text(const glm::vec4& mean) {
+    char text[64];
+    std::snprintf(text, sizeof text, "(%.2f, %.2f, %.2f)", mean.r, mean.g, mean.b);
+    return text;
+}
+
+// The materials of an OBJ's MTL files in the scene's terms. Textures are registered
+// with the flags of Texture, so MTL conversion shares the images that JSON materials
+// already use. A map whose image cannot be read is a warning at its MTL line and
+// leaves the slot as if the map were absent, so the model still renders.
+class MtlConverter {
+  public:
+    MtlConverter(SceneBuilder& builder, DecodedImages& images, bool srgb_colors,
+                 std::vector<std::string>& texture_pointers, std::vector<Diagnostic>& notes,
+                 Diagnostics& diag)
+        : builder_(builder), images_(images), srgb_colors_(srgb_colors),
+          texture_pointers_(texture_pointers), notes_(notes), diag_(diag) {}
+
+    // `pointer`: where the scene names the mesh, for the textures this adds.
+    Material convert(const MtlMaterial& mtl, const std::string& name, const std::string& pointer) {
+        pointer_ = pointer;
+        Material m;
+        m.name = name;
+        m.diffuse = readable(mtl.diffuse_map)
+                        ? color(mtl.diffuse_map)
+                        : constant_slot(glm::max(mtl.diffuse, glm::vec3(0.0f)));
+        if (readable(mtl.normal_map))
+            m.normal = data(mtl.normal_map);
+        if (readable(mtl.specular_map))
+            m.gloss = color(mtl.specular_map);
+        else if (non_zero(mtl.specular))
+            m.gloss = constant_slot(glm::max(mtl.specular, glm::vec3(0.0f)));
+        if (readable(mtl.emissive_map))
+            m.emissive = color(mtl.emissive_map);
+        else if (non_zero(mtl.emissive))
+            m.emissive = constant_slot(glm::max(mtl.emissive, glm::vec3(0.0f)));
+
+        const MtlMap& bump = mtl.bump_map;
+        if (readable(bump)) {
+            std::string failure;
+            const glm::vec4 mean = mean_color(images_.get(bump.path, &failure));
+            const std::string what = bump.key + " " + lanterne::quoted(bump.name) + " read as ";
+            if (looks_like_normal_map(mean)) {
+                const bool used = !m.normal.present();
+                note(bump,
+                     what + "a normal map (its mean color is " + mean_text(mean) + ")" +
+                         (used ? "" : "; unused: " + mtl.normal_map.key + " gives the normal map"));
+                if (used)
+                    m.normal = data(bump);
+            } else {
+                note(bump, what + "a height map");
+                m.height = data(bump);
+                // -bm scales the relief: the parallax shift and the derived slopes.
+                m.parallax_scale *= bump.bump_multiplier;
+                m.parallax_bias *= bump.bump_multiplier;
+                if (!m.normal.present())
+                    m.normal = derived_normal(bump, 2.0f * bump.bump_multiplier);
+            }
+        }
+        const MtlMap& disp = mtl.height_map;
+        if (readable(disp)) {
+            if (m.height.present()) {
+                note(disp, disp.key + " " + lanterne::quoted(disp.name) + " unused: " + bump.key +
+                               " gives the height");
+            } else {
+                m.height = data(disp);
+                if (!m.normal.present())
+                    m.normal = derived_normal(disp, 2.0f);
+            }
+        }
+        if (mtl.shininess > 0.0f && std::isfinite(mtl.shininess))
+            m.specular_power = mtl.shininess;
+        return m;
+    }
+
+  private:
+    bool readable(const MtlMap& map) {
+        if (map.empty())
+            return false;
+        std::string failure;
+        if (!images_.get(map.path, &failure).empty())
+            return true;
+        if (warned_.insert(map.path).second)
+            diag_.warning({map.mtl_file, map.line, 0},
+                          map.key + ": " + failure + "; the material is drawn without it");
+        return false;
+    }
+    void note(const MtlMap& map, const std::string& message) {
+        notes_.push_back({map.mtl_file, map.line, 0, "", message});
+    }
+    Slot add(const MtlMap& map, Texture wanted) {
+        wanted.path = map.path;
+        wanted.clamp = map.clamp;
+        bool added = false;
+        int index = builder_.add_texture(std::move(wanted), &added);
+        if (added)
+            texture_pointers_.push_back(pointer_);
+        return texture_slot(index);
+    }
+    Slot color(const MtlMap& map) {
+        Texture wanted;
+        wanted.srgb = srgb_colors_;
+        return add(map, wanted);
+    }
+    Slot data(const MtlMap& map) { return add(map, Texture{}); }
+    Slot derived_normal(const MtlMap& height, float strength) {
+        Texture wanted;
+        wanted.from_height = true;
+        wanted.height_strength = strength;
+        return add(height, wanted);
+    }
+
+    SceneBuilder& builder_;
+    DecodedImages& images_;
+    const bool srgb_colors_;
+    std::vector<std::string>& texture_pointers_;
+    std::vector<Diagnostic>& notes_;
+    Diagnostics& diag_;
+    std::string pointer_;
+    std::set<std::string> warned_; // a missing image is reported once
+};
 
 bool read_text(const std::string& path, std::string& out, std::string& error) {
     std::error_code ec;
@@ -106,16 +230,22 @@ void load_scene_assets(Scene& scene, Diagnostics& diag) {
     scene.meshes.assign(scene.mesh_paths.size(), Mesh{});
     SceneBuilder builder(scene);
     std::vector<std::vector<MtlMaterial>> mtl(scene.mesh_paths.size());
+    std::vector<std::vector<Diagnostic>> mtl_notes(scene.mesh_paths.size());
     for (std::size_t i = 0; i < scene.mesh_paths.size(); ++i) {
         ObjModel model;
         if (load_obj(scene.mesh_paths[i], scene.file, mesh_pointers[i], model, diag)) {
             builder.set_mesh(static_cast<int>(i), std::move(model.mesh));
             mtl[i] = std::move(model.materials);
+            mtl_notes[i] = std::move(model.notes);
         }
     }
 
     // Materials from MTL files, once per mesh, for the objects that name none, in
     // the order the objects first need them (the builder resolves the others).
+    DecodedImages images;
+    std::vector<Diagnostic> notes;
+    MtlConverter converter(builder, images, scene.color.textures == ColorEncoding::Srgb,
+                           texture_pointers, notes, diag);
     std::vector<std::vector<int>> mtl_to_material(scene.mesh_paths.size());
     std::vector<bool> converted(scene.mesh_paths.size(), false);
     for (Object& object : scene.objects) {
@@ -127,11 +257,11 @@ void load_scene_assets(Scene& scene, Diagnostics& diag) {
         const Mesh& m = scene.meshes[mesh];
         if (!converted[mesh]) {
             converted[mesh] = true;
+            notes.insert(notes.end(), mtl_notes[mesh].begin(), mtl_notes[mesh].end());
             std::string stem = fs::path(scene.mesh_paths[mesh]).stem().string();
             for (const MtlMaterial& entry : mtl[mesh])
-                mtl_to_material[mesh].push_back(
-                    builder.add_material(convert_mtl(entry, stem + "/" + entry.name, builder,
-                                                     mesh_pointers[mesh], texture_pointers)));
+                mtl_to_material[mesh].push_back(builder.add_material(
+                    converter.convert(entry, stem + "/" + entry.name, mesh_pointers[mesh])));
         }
         for (const Submesh& submesh : m.submeshes) {
             int index = submesh.mtl_material;
@@ -143,6 +273,11 @@ void load_scene_assets(Scene& scene, Diagnostics& diag) {
         }
     }
     builder.finish();
+    // Two OBJs may share an MTL file: its notes once.
+    std::set<std::tuple<std::string, int, std::string>> noted;
+    for (Diagnostic& n : notes)
+        if (noted.emplace(n.file, n.line, n.message).second)
+            scene.notes.push_back(std::move(n));
 
     // Every texture; each file is read once (a height map and the normal map derived
     // from it share the file, and a failure is reported once).
@@ -162,7 +297,7 @@ void load_scene_assets(Scene& scene, Diagnostics& diag) {
                     used[static_cast<std::size_t>(slot->texture)] = true;
         }
     }
-    std::map<std::string, Image> files;
+    std::set<std::string> failed;
     for (std::size_t i = 0; i < scene.textures.size(); ++i) {
         Texture& texture = scene.textures[i];
         if (!used[i]) {
@@ -172,20 +307,17 @@ void load_scene_assets(Scene& scene, Diagnostics& diag) {
                                ": no such file or not readable");
             continue;
         }
-        auto it = files.find(texture.path);
-        if (it == files.end())
-            it = files
-                     .emplace(texture.path,
-                              load_image(texture.path, scene.file, texture_pointers[i], diag))
-                     .first;
-        Image image = it->second;
+        std::string failure;
+        Image image = images.get(texture.path, &failure);
+        if (!failure.empty() && failed.insert(texture.path).second)
+            diag.error(scene.file, texture_pointers[i], failure);
         if (!image.empty()) {
             if (texture.depth)
                 invert_colors(image);
             if (texture.flip_green)
                 flip_green(image);
             if (texture.from_height)
-                image = normal_map_from_height(image);
+                image = normal_map_from_height(image, texture.height_strength);
         }
         texture.image = std::move(image);
     }

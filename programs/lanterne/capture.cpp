@@ -82,6 +82,9 @@ int run_check(const std::vector<std::string>& argv) {
                 scene.file.c_str(), scene.objects.size(), scene.lights.size(),
                 scene.materials.size(), scene.textures.size(), scene.meshes.size(), triangles);
     print_world_bounds(scene);
+    // How the MTL files were read: only here, so that capture and play stay quiet.
+    for (const Diagnostic& note : scene.notes)
+        std::printf("  %s\n", note.to_string().c_str());
     return exit_ok;
 }
 

@@ -223,6 +223,7 @@ bool settings_from_args(const Args& args, const Scene& scene, RenderSettings* se
 bool load_scene_or_report(const std::string& path, Scene& scene) {
     Diagnostics diag;
     scene = load_scene(path, diag);
+    std::fputs(diag.warnings_to_string().c_str(), stderr);
     if (!diag.empty()) {
         std::fputs(diag.to_string().c_str(), stderr);
         std::fprintf(stderr, "lanterne: %zu error%s in %s\n", diag.size(),

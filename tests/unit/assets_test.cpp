@@ -335,21 +335,27 @@ TEST(Obj, MtlFieldsAndResolvedPaths) {
     expect_vec(stone.specular, {0.1f, 0.2f, 0.3f});
     expect_vec(stone.emissive, {0, 0, 0});
     EXPECT_FLOAT_EQ(stone.shininess, 32.0f);
-    EXPECT_EQ(stone.diffuse_map, resolved("textures/stone_diffuse.png"));
-    EXPECT_EQ(stone.normal_map, resolved("textures/stone_normal.png")); // norm wins over bump
-    EXPECT_EQ(stone.specular_map, resolved("textures/stone_gloss.png"));
-    EXPECT_EQ(stone.emissive_map, "");
-    EXPECT_EQ(stone.height_map, resolved("textures/stone_height.png"));
+    EXPECT_EQ(stone.diffuse_map.path, resolved("textures/stone_diffuse.png"));
+    EXPECT_EQ(stone.normal_map.path, resolved("textures/stone_normal.png")); // norm
+    EXPECT_EQ(stone.bump_map.path, resolved("textures/stone_bump.png"));     // a height map
+    EXPECT_EQ(stone.bump_map.key, "map_bump");
+    EXPECT_EQ(stone.bump_map.line, 7);
+    EXPECT_EQ(stone.specular_map.path, resolved("textures/stone_gloss.png"));
+    EXPECT_TRUE(stone.emissive_map.empty());
+    EXPECT_EQ(stone.height_map.path, resolved("textures/stone_height.png"));
 
     const MtlMaterial& brass = model.materials[1];
     expect_vec(brass.diffuse, {0.8f, 0.6f, 0.2f});
     expect_vec(brass.specular, {1.0f, 0.9f, 0.5f});
     expect_vec(brass.emissive, {0.1f, 0.05f, 0.0f});
     EXPECT_FLOAT_EQ(brass.shininess, 64.0f);
-    EXPECT_EQ(brass.diffuse_map, "");
-    EXPECT_EQ(brass.normal_map, resolved("textures/brass_normal.png")); // from `bump`
-    EXPECT_EQ(brass.emissive_map, resolved("textures/brass_glow.png")); // backslash
-    EXPECT_EQ(brass.height_map, "");
+    EXPECT_TRUE(brass.diffuse_map.empty());
+    // `bump` is a height map by the MTL spec; phase 2 decides from the image.
+    EXPECT_TRUE(brass.normal_map.empty());
+    EXPECT_EQ(brass.bump_map.path, resolved("textures/brass_normal.png"));
+    EXPECT_EQ(brass.bump_map.key, "bump");
+    EXPECT_EQ(brass.emissive_map.path, resolved("textures/brass_glow.png")); // backslash
+    EXPECT_TRUE(brass.height_map.empty());
 }
 
 TEST(Obj, CubeWithoutNormalsGetsSmoothNormalsSharedByPosition) {
@@ -432,8 +438,22 @@ TEST(Obj, IndexOutOfRangeIsAnError) {
     Diagnostics diag;
     std::string obj = (kAssets / "asset_bad_index.obj").string();
     EXPECT_FALSE(load_obj(obj, "s", "", model, diag));
-    EXPECT_TRUE(diag.contains("OBJ \"" + obj + "\" has a face index out of range"))
+    EXPECT_TRUE(diag.contains("OBJ \"" + obj + "\" has a face index out of range at line "))
         << diag.to_string();
+}
+
+// The line of the first bad face, counted in the file as written (continuation lines
+// included), and how many more there are.
+TEST_F(ObjTest, IndexOutOfRangeNamesTheLine) {
+    std::string obj = write_text("lines.obj", "v 0 0 0\nv 1 0 0\\\n\nv 0 1 0\nf 1 2 3\n"
+                                              "f 1 \\\n 2 7\nf 1 2 3\nf -4 1 2\n");
+    ObjModel model;
+    Diagnostics diag;
+    EXPECT_FALSE(load_obj(obj, "scene.json", "/objects/0/mesh", model, diag));
+    ASSERT_EQ(diag.size(), 1u) << diag.to_string();
+    EXPECT_EQ(diag.items()[0].to_string(), "scene.json: /objects/0/mesh: OBJ \"" + obj +
+                                               "\" has a face index out of range at line 6 "
+                                               "(and 1 more lines)");
 }
 
 TEST_F(ObjTest, OtherBadIndicesAreErrors) {
@@ -496,27 +516,29 @@ TEST_F(ObjTest, DirectoryIsAnError) {
     EXPECT_TRUE(diag.contains("cannot read OBJ")) << diag.to_string();
 }
 
+// A missing MTL file is a warning at its mtllib line, no longer an error: the faces
+// that use its materials get the default material, so the model still renders.
 TEST_F(ObjTest, MissingMaterialLibrary) {
-    // Named but unused: tolerated (nothing depends on it).
-    {
+    for (const char* faces : {"f 1 2 3\n", "usemtl rock\nf 1 2 3\n"}) {
+        SCOPED_TRACE(faces);
         ObjModel model;
         Diagnostics diag;
-        std::string obj = write_text("unused.obj", "mtllib gone.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\n"
-                                                   "f 1 2 3\n");
-        EXPECT_TRUE(load_obj(obj, "s", "", model, diag)) << diag.to_string();
-        EXPECT_TRUE(diag.empty());
+        std::string obj = write_text("gone.obj", std::string("v 0 0 0\nmtllib gone.mtl\nv 1 0 0\n"
+                                                             "v 0 1 0\n") +
+                                                     faces);
+        EXPECT_TRUE(load_obj(obj, "s", "/objects/0/mesh", model, diag)) << diag.to_string();
+        EXPECT_TRUE(diag.empty()) << diag.to_string();
+        ASSERT_EQ(diag.warnings().size(), 1u) << diag.warnings_to_string();
+        const Diagnostic& w = diag.warnings()[0];
+        EXPECT_EQ(w.file, obj);
+        EXPECT_EQ(w.line, 2);
+        EXPECT_NE(w.message.find("cannot read material library \"" + path("gone.mtl") + "\""),
+                  std::string::npos)
+            << w.message;
+        ASSERT_EQ(model.mesh.submeshes.size(), 1u);
+        EXPECT_EQ(model.mesh.submeshes[0].mtl_material, -1); // the default material
     }
-    // Used by faces: an error naming the library.
-    {
-        ObjModel model;
-        Diagnostics diag;
-        std::string obj = write_text("used.obj", "mtllib gone.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\n"
-                                                 "usemtl rock\nf 1 2 3\n");
-        EXPECT_FALSE(load_obj(obj, "s", "/objects/0/mesh", model, diag));
-        EXPECT_TRUE(diag.contains("cannot read material library \"" + path("gone.mtl") + "\""))
-            << diag.to_string();
-    }
-    // Library present, material not in it.
+    // Library present, material not in it: the OBJ is wrong, an error at the usemtl line.
     {
         write_text("lib.mtl", "newmtl rock\nKd 1 0 0\n");
         ObjModel model;
@@ -524,7 +546,7 @@ TEST_F(ObjTest, MissingMaterialLibrary) {
         std::string obj = write_text("typo.obj", "mtllib lib.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\n"
                                                  "usemtl rok\nf 1 2 3\n");
         EXPECT_FALSE(load_obj(obj, "s", "", model, diag));
-        EXPECT_TRUE(diag.contains("material \"rok\"")) << diag.to_string();
+        EXPECT_TRUE(diag.contains("material \"rok\" at line 5")) << diag.to_string();
     }
 }
 
@@ -539,7 +561,7 @@ TEST_F(ObjTest, ObjWithoutDirectoryFindsItsMtl) {
     fs::current_path(old);
     ASSERT_TRUE(ok) << diag.to_string();
     ASSERT_EQ(model.materials.size(), 1u);
-    EXPECT_EQ(model.materials[0].diffuse_map, "red.png");
+    EXPECT_EQ(model.materials[0].diffuse_map.path, "red.png");
     ASSERT_EQ(model.mesh.submeshes.size(), 1u);
     EXPECT_EQ(model.mesh.submeshes[0].mtl_material, 0);
 }
@@ -557,7 +579,7 @@ TEST_F(ObjTest, UnstatedMtlValuesKeepDefaults) {
     expect_vec(model.materials[0].diffuse, defaults.diffuse);
     expect_vec(model.materials[0].specular, defaults.specular);
     EXPECT_EQ(model.materials[0].shininess, defaults.shininess);
-    EXPECT_EQ(model.materials[0].diffuse_map, path("a.png"));
+    EXPECT_EQ(model.materials[0].diffuse_map.path, path("a.png"));
     EXPECT_EQ(model.materials[1].name, "black");
     expect_vec(model.materials[1].diffuse, {0, 0, 0});
     EXPECT_FLOAT_EQ(model.materials[1].shininess, 0.5f);

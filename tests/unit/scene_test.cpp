@@ -1061,19 +1061,42 @@ TEST(SceneAssets, FailingAssetsReportedAtTheirJsonPointer) {
     EXPECT_FALSE(programmed->program.fragment_source.empty()); // the readable one is still read
 }
 
-TEST(SceneAssets, MtlTextureErrorsNameTheObjectsMesh) {
+// An image an MTL file names is the OBJ's business, not the scene's: a missing one
+// is a warning at its MTL line and the slot is left as if absent (the diffuse falls
+// back to Kd), so a model with one missing image still renders.
+TEST(SceneAssets, MissingMtlImageIsAWarningAtItsLine) {
     TempDir dir;
-    dir.write("m.mtl", "newmtl a\nmap_Kd missing.png\n");
+    const std::string mtl = dir.write("m.mtl", "newmtl a\nmap_Kd missing.png\nKd 0.5 0.25 1\n");
     dir.write("m.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n");
     const std::string file = dir.write(
         "scene.json", R"({"objects": [{"mesh": "q.obj"}, {"mesh": "m.obj"}, {"mesh": "m.obj"}]})");
     dir.write("q.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
     Diagnostics diag;
+    Scene s = load_scene(file, diag);
+    EXPECT_TRUE(diag.empty()) << diag.to_string();
+    ASSERT_EQ(diag.warnings().size(), 1u) << diag.warnings_to_string();
+    EXPECT_EQ(diag.warnings()[0].file, mtl);
+    EXPECT_EQ(diag.warnings()[0].line, 2);
+    EXPECT_NE(diag.warnings()[0].message.find("missing.png"), std::string::npos);
+    const Material* a = find_material(s, "m/a");
+    ASSERT_TRUE(a);
+    EXPECT_EQ(a->diffuse.kind, Slot::Kind::Constant);
+    EXPECT_EQ(a->diffuse.constant, glm::vec3(0.5f, 0.25f, 1.0f));
+    EXPECT_TRUE(s.textures.empty());
+}
+
+// A texture the scene JSON names stays an error, even when an MTL names it too.
+TEST(SceneAssets, MissingJsonImageStaysAnError) {
+    TempDir dir;
+    dir.write("m.mtl", "newmtl a\nmap_Kd missing.png\n");
+    dir.write("m.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n");
+    const std::string file = dir.write("scene.json",
+                                       R"({"materials": {"j": {"diffuse": "missing.png"}},
+            "objects": [{"mesh": "m.obj"}, {"mesh": "m.obj", "material": "j"}]})");
+    Diagnostics diag;
     load_scene(file, diag);
     ASSERT_EQ(diag.size(), 1u) << diag.to_string();
-    EXPECT_EQ(diag.items()[0].file, file);
-    EXPECT_EQ(diag.items()[0].path, "/objects/1/mesh");
-    EXPECT_NE(diag.items()[0].message.find("missing.png"), std::string::npos);
+    EXPECT_EQ(diag.items()[0].path, "/materials/j/diffuse");
 }
 
 TEST(SceneAssets, HeightFileFailureReportedOnce) {
