@@ -4,7 +4,8 @@
 // Policy:
 //  - Every problem that makes the mesh unusable is an error: unreadable file, parse
 //    error, no faces, a face index out of range (at its line), a non-finite coordinate,
-//    `usemtl` naming a material that the (all present) MTL files do not define.
+//    `usemtl` naming a material that the (all present) MTL files do not define. With
+//    no `mtllib` at all, `usemtl` is a warning (exporters write `usemtl Default`).
 //  - A missing MTL file is a warning at its `mtllib` line: the faces that use its
 //    materials get the default material (0.8 gray), so the model still renders. A
 //    missing image is phase 2's warning (scene_assets.cpp), for the same reason.
@@ -708,7 +709,12 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
 
     // Warnings that are errors here (see the policy at the top).
     bool ok = true;
-    if (!library_missing) {
+    if (statements.libraries.empty()) {
+        // Exporters write `usemtl Default` without any library: nothing to misspell.
+        if (!statements.uses.empty())
+            diag.warning({path, statements.uses.front().line, 0},
+                         "usemtl without any mtllib: the faces get the default material");
+    } else if (!library_missing) {
         std::set<std::string> defined;
         for (const tinyobj::material_t& m : materials)
             defined.insert(m.name);

@@ -57,6 +57,24 @@ TEST_F(Scratch, WrongTypesAreReportedNotCrashed) {
     EXPECT_CONTAINS(r.output, "/objects/0: ");
 }
 
+// How each MTL bump map was read and the keys Lanterne ignores, at their MTL line;
+// a missing MTL image is a warning, and the scene still checks.
+TEST_F(Scratch, PrintsMtlReadingsIgnoredKeysAndWarnings) {
+    write("m.mtl", "newmtl a\nKa 1 1 1\nmap_bump -bm 2 source.png\nmap_Kd gone.png\n");
+    // A gray image: a height map, as the MTL spec means bump maps.
+    fs::copy_file(data("assets/scene_height.png"), dir_ / "source.png");
+    write("m.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n");
+    std::string scene = write("scene.json", R"({"objects": [{"mesh": "m.obj"}]})");
+    Result r = run("check " + scene);
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_CONTAINS(r.output, "  " + (dir_ / "m.mtl").string() +
+                                  ":3: map_bump \"source.png\" read as a height map\n");
+    EXPECT_CONTAINS(r.output,
+                    "  " + (dir_ / "m.mtl").string() + ":2: Ka is not used by Lanterne; ignored\n");
+    EXPECT_CONTAINS(r.output,
+                    "warning: " + (dir_ / "m.mtl").string() + ":4: map_Kd: cannot read image");
+}
+
 TEST(Check, EveryErrorOfTheFileIsReportedOnce) {
     Result r = run("check " + data("scenes/many_errors.json"));
     EXPECT_EQ(r.status, 2);

@@ -538,6 +538,17 @@ TEST_F(ObjTest, MissingMaterialLibrary) {
         ASSERT_EQ(model.mesh.submeshes.size(), 1u);
         EXPECT_EQ(model.mesh.submeshes[0].mtl_material, -1); // the default material
     }
+    // No library at all (exporters write `usemtl Default`): a warning, the default material.
+    {
+        ObjModel model;
+        Diagnostics diag;
+        std::string obj =
+            write_text("none.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl Default\nf 1 2 3\n");
+        EXPECT_TRUE(load_obj(obj, "s", "", model, diag)) << diag.to_string();
+        ASSERT_EQ(diag.warnings().size(), 1u);
+        EXPECT_EQ(diag.warnings()[0].line, 4);
+        EXPECT_EQ(model.mesh.submeshes[0].mtl_material, -1);
+    }
     // Library present, material not in it: the OBJ is wrong, an error at the usemtl line.
     {
         write_text("lib.mtl", "newmtl rock\nKd 1 0 0\n");
