@@ -1,11 +1,13 @@
 // Phase 1 of scene loading: the JSON document to plain structs. Every key is
 // validated against the README's tables, every error of the file is reported, and
 // no other file is opened.
+#include "scene/color.h"
 #include "scene/json_reader.h"
 #include "scene/scene.h"
 #include "scene/texture_registry.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cfloat>
 #include <cmath>
 #include <cstdio>
@@ -290,8 +292,11 @@ struct OrbitKeys {
     bool center = false, radius = false, phase = false;
 };
 
-const std::vector<std::string> kTopKeys = {"camera", "ambient", "materials",       "objects",
-                                           "lights", "quality", "attenuation_size"};
+const std::vector<std::string> kTopKeys = {"camera", "ambient", "materials",        "objects",
+                                           "lights", "quality", "attenuation_size", "color"};
+const std::vector<std::string> kColorKeys = {"textures", "output", "exposure_ev", "tone"};
+// The slots whose textures hold colors; normal and height maps are always linear data.
+const std::vector<std::string> kEncodedSlots = {"diffuse", "gloss", "emissive"};
 const std::vector<std::string> kCameraKeys = {"position", "target", "up",       "fov_y_deg",
                                               "near",     "far",    "animation"};
 const std::vector<std::string> kCameraAnimationKeys = {"orbit", "path"};
@@ -301,7 +306,7 @@ const std::vector<std::string> kInterpolations = {"step", "linear", "catmull-rom
 const std::vector<std::string> kPulseKeys = {"amplitude", "period_s", "phase_deg"};
 const std::vector<std::string> kMaterialKeys = {
     "diffuse",  "normal",         "normal_green",   "height",        "height_is_depth", "gloss",
-    "emissive", "specular_power", "parallax_scale", "parallax_bias", "program"};
+    "emissive", "specular_power", "parallax_scale", "parallax_bias", "program",         "encoding"};
 const std::vector<std::string> kProgramKeys = {"vertex", "fragment"};
 const std::vector<std::string> kObjectKeys = {"mesh",         "material", "name",    "position",
                                               "rotation_deg", "scale",    "uv_scale"};
@@ -320,6 +325,9 @@ class SceneParser {
             return;
         }
         r_.object(document, "", kTopKeys);
+        // Before the materials: their color textures take its encoding.
+        if (const Json* v = Reader::find(document, "color"))
+            color(*v, "/color", scene_.color);
         if (const Json* v = Reader::find(document, "camera"))
             camera(*v, "/camera", scene_.camera);
         else
@@ -371,14 +379,100 @@ class SceneParser {
     }
 
     int texture(const std::string& path, bool flip_green, bool from_height, bool depth,
-                const std::string& json_path) {
+                const std::string& json_path, bool srgb = false) {
         Texture wanted;
+        wanted.srgb = srgb;
         wanted.path = path;
         wanted.flip_green = flip_green;
         wanted.from_height = from_height;
         wanted.depth = depth;
         wanted.json_path = json_path;
         return textures_.add(std::move(wanted));
+    }
+
+    // ---- color ----
+
+    void color(const Json& value, const std::string& pointer, ColorPipeline& out) {
+        if (!r_.object(value, pointer, kColorKeys))
+            return;
+        auto encoding = [&](const char* key, ColorEncoding& encoding_out) {
+            if (const Json* v = Reader::find(value, key)) {
+                int index = encoding_choice(*v, child(pointer, key));
+                if (index >= 0)
+                    encoding_out = static_cast<ColorEncoding>(index);
+            }
+        };
+        encoding("textures", out.textures);
+        encoding("output", out.output);
+        if (const Json* v = Reader::find(value, "exposure_ev")) {
+            double ev = 0.0;
+            if (r_.number(*v, child(pointer, "exposure_ev"), ev)) {
+                if (std::fabs(ev) > exposure_ev_limit)
+                    r_.wrong(child(pointer, "exposure_ev"),
+                             "must be from -" + json_reader::format_number(exposure_ev_limit) +
+                                 " to " + json_reader::format_number(exposure_ev_limit) +
+                                 " (stops: each doubles or halves the light)",
+                             *v);
+                else
+                    out.exposure_ev = ev;
+            }
+        }
+        if (const Json* v = Reader::find(value, "tone")) {
+            int index = r_.choice(*v, child(pointer, "tone"), tone_curve_names());
+            if (index >= 0)
+                out.tone = static_cast<ToneCurve>(index);
+        }
+    }
+
+    // "srgb" or "linear". Writers spell it "sRGB" as often as not, and that is too
+    // far from "srgb" for the closest-key suggestion: named here.
+    int encoding_choice(const Json& value, const std::string& pointer) {
+        const std::vector<std::string>& names = color_encoding_names();
+        if (value.is_string()) {
+            std::string lower = value.get<std::string>();
+            for (char& c : lower)
+                c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+            auto found = std::find(names.begin(), names.end(), lower);
+            if (found != names.end() && *found != value.get<std::string>()) {
+                r_.error(pointer, "must be one of \"linear\", \"srgb\", got " +
+                                      json_reader::describe(value) + "; did you mean " +
+                                      quote(lower) + "? (the names are lower case)");
+                return -1;
+            }
+        }
+        return r_.choice(value, pointer, names);
+    }
+
+    // A material's "encoding": {"diffuse": "linear"} overrides the scene's
+    // "color"/"textures" for one color slot's texture (a texture set that mixes
+    // sRGB and linear maps). Returns the encoding of each of kEncodedSlots.
+    std::vector<ColorEncoding> slot_encodings(const Json* value, const std::string& pointer) {
+        std::vector<ColorEncoding> encodings(kEncodedSlots.size(), scene_.color.textures);
+        if (!value)
+            return encodings;
+        if (!value->is_object()) {
+            r_.wrong(pointer, "must be an object of slot -> \"srgb\" or \"linear\"", *value);
+            return encodings;
+        }
+        // Normal and height maps hold vectors and heights, never colors: a
+        // dedicated message rather than "unknown key".
+        Json color_slots = Json::object();
+        for (auto it = value->begin(); it != value->end(); ++it) {
+            if (it.key() == "normal" || it.key() == "height")
+                r_.error(child(pointer, it.key()),
+                         it.key() + " maps are always linear data; only diffuse, gloss and "
+                                    "emissive textures take an encoding");
+            else
+                color_slots[it.key()] = it.value();
+        }
+        r_.object(color_slots, pointer, kEncodedSlots);
+        for (std::size_t i = 0; i < kEncodedSlots.size(); ++i)
+            if (const Json* v = Reader::find(color_slots, kEncodedSlots[i])) {
+                int index = encoding_choice(*v, child(pointer, kEncodedSlots[i]));
+                if (index >= 0)
+                    encodings[i] = static_cast<ColorEncoding>(index);
+            }
+        return encodings;
     }
 
     // ---- animation ----
@@ -695,13 +789,23 @@ class SceneParser {
         if (const Json* v = Reader::find(value, "program"))
             program(*v, child(pointer, "program"), m);
 
+        const std::vector<ColorEncoding> encodings =
+            slot_encodings(Reader::find(value, "encoding"), child(pointer, "encoding"));
+        auto srgb_slot = [&](const char* key) {
+            for (std::size_t i = 0; i < kEncodedSlots.size(); ++i)
+                if (kEncodedSlots[i] == key)
+                    return encodings[i] == ColorEncoding::Srgb;
+            return false; // normal and height maps: linear data
+        };
+
         // Register textures in slot order; the normal map may be flipped.
         for (SlotRead& s : slots) {
             if (s.slot->kind != Slot::Kind::Texture)
                 continue;
             bool flip = s.slot == &m.normal && flip_green;
             bool depth = s.slot == &m.height && height_is_depth;
-            s.slot->texture = texture(s.path, flip, false, depth, child(pointer, s.key));
+            s.slot->texture =
+                texture(s.path, flip, false, depth, child(pointer, s.key), srgb_slot(s.key));
         }
         // A height map and no normal map (absent or null): derive the normal map from it.
         if (m.normal.kind == Slot::Kind::None && m.height.kind == Slot::Kind::Texture) {
