@@ -221,7 +221,8 @@ bool RenderTarget::create(int width, int height, GLenum color_format, std::strin
     glBindTexture(GL_TEXTURE_2D, id);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    GLenum type = color_format == GL_RGBA8 ? GL_UNSIGNED_BYTE : GL_FLOAT;
+    GLenum type =
+        color_format == GL_RGBA8 || color_format == GL_SRGB8_ALPHA8 ? GL_UNSIGNED_BYTE : GL_FLOAT;
     glTexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(color_format), width, height, 0, GL_RGBA,
                  type, nullptr);
     glBindTexture(GL_TEXTURE_2D, 0);

@@ -92,7 +92,14 @@ ArbProgram compile_arb_program(GLenum target, const std::string& source, const s
 int native_instruction_count(GLenum target, const ArbProgram& program);
 
 // A framebuffer object with one color attachment and a depth buffer: the
-// off-screen target of captures and tests. Formats: GL_RGBA8, GL_RGBA16F, GL_RGBA32F.
+// off-screen target of captures and tests. Formats: GL_RGBA8, GL_SRGB8_ALPHA8 (an
+// sRGB output: with GL_FRAMEBUFFER_SRGB writes are encoded and blending decodes
+// first; reading back gives the stored, encoded bytes), GL_RGBA16F, GL_RGBA32F.
+// The 8-bit format of a scene's output: GL_SRGB8_ALPHA8 when `srgb_output`.
+inline GLenum output_color_format(bool srgb_output) {
+    return srgb_output ? GL_SRGB8_ALPHA8 : GL_RGBA8;
+}
+
 class RenderTarget {
   public:
     RenderTarget() = default;

@@ -42,6 +42,10 @@ constexpr int vp_direction_row = 8; // 8..10: the model's 3x3 scaled to a larges
 // Environment parameters of the engine's fragment programs.
 constexpr int fp_light_color = 0; // color * intensity
 constexpr int fp_ambient = 1;
+// x: 2^exposure_ev. Light colors, ambient and constant emissive colors come
+// already exposed; only an emissive texture is scaled in the program, by a MAD
+// where the unexposed program had an ADD.
+constexpr int fp_exposure = 2;
 
 // Local parameters of the engine's fragment programs: per-material constants.
 constexpr int fp_material = 0; // x specular power, y parallax scale, z parallax bias

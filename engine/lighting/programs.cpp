@@ -1,5 +1,7 @@
 #include "lighting/programs.h"
 
+#include "scene/color.h"
+
 #include "lighting/bindings.h"
 
 #include <sstream>
@@ -284,13 +286,63 @@ std::string ambient_fragment_program(const AmbientFeatures& f) {
     p << "MUL color.xyz, color, " << env(fp_ambient) << ";\n";
     if (f.emissive == Source::Texture) {
         p << "TEX emissive, " << in(interpolant_uv) << ", " << texture(unit_emissive) << ", 2D;\n"
-          << "ADD color.xyz, color, emissive;\n";
+          << "MAD color.xyz, emissive, " << env(fp_exposure) << ".x, color;\n";
     } else if (f.emissive == Source::Constant) {
         p << "ADD color.xyz, color, " << local(fp_emissive) << ";\n";
     }
     p << "MOV result.color.xyz, color;\n"
          "MOV result.color.w, 1;\n"
          "END\n";
+    return p.str();
+}
+
+std::string resolve_vertex_program() {
+    return "!!ARBvp1.0\n"
+           "MOV result.position, vertex.position;\n"
+           "MOV result.texcoord[0], vertex.texcoord[0];\n"
+           "END\n";
+}
+
+// The float sum, already exposed, through the tone curve, then encoded. Only
+// the curve in use is generated; "clamp" is the saturation of the last MOV.
+std::string resolve_fragment_program(ToneCurve tone, ColorEncoding output) {
+    std::ostringstream p;
+    p.precision(9); // the curves' constants and 1 / 2.4 to float precision
+    p << "!!ARBfp1.0\n"
+      << "# resolve: tone " << tone_curve_names()[static_cast<std::size_t>(tone)] << ", output "
+      << color_encoding_names()[static_cast<std::size_t>(output)] << "\n"
+      << "TEMP c, n, d, e;\n"
+      << "TEX c, fragment.texcoord[0], texture[0], 2D;\n"
+      << "MAX c.xyz, c, 0;\n";
+    auto divide = [&p](const char* by) { // c.xyz = n.xyz / by.xyz; RCP is scalar
+        for (char axis : {'x', 'y', 'z'})
+            p << "RCP d." << axis << ", " << by << "." << axis << ";\n";
+        p << "MUL c.xyz, n, d;\n";
+    };
+    if (tone == ToneCurve::Reinhard) { // x / (1 + x)
+        p << "MOV n.xyz, c;\n"
+          << "ADD e.xyz, c, 1;\n";
+        divide("e");
+    } else if (tone == ToneCurve::Aces) { // x (a x + b) / (x (c x + d) + e)
+        p << "MAD n.xyz, c, " << aces_a << ", " << aces_b << ";\n"
+          << "MUL n.xyz, n, c;\n"
+          << "MAD e.xyz, c, " << aces_c << ", " << aces_d << ";\n"
+          << "MAD e.xyz, e, c, " << aces_e << ";\n";
+        divide("e");
+    }
+    if (output == ColorEncoding::Srgb) {
+        // 12.92 x below 0.0031308, else 1.055 x^(1/2.4) - 0.055 (POW is scalar).
+        p << "MIN c.xyz, c, 1;\n"
+          << "MUL n.xyz, c, 12.92;\n";
+        for (char axis : {'x', 'y', 'z'})
+            p << "POW e." << axis << ", c." << axis << ", {" << 1.0 / 2.4 << "}.x;\n";
+        p << "MAD e.xyz, e, 1.055, -0.055;\n"
+          << "SUB d.xyz, c, 0.0031308;\n"
+          << "CMP c.xyz, d, n, e;\n";
+    }
+    p << "MOV_SAT result.color.xyz, c;\n"
+      << "MOV result.color.w, c.w;\n"
+      << "END\n";
     return p.str();
 }
 

@@ -48,6 +48,11 @@ std::string ambient_fragment_program(const AmbientFeatures& features);
 // Kills the fragments a light cannot reach or does not face, for counting the
 // useful ones with an occlusion query (uses the light vertex program's outputs).
 std::string useful_fragment_program();
+// The resolve of the float accumulation target into the output when the
+// scene's tone curve or output encoding needs a program (a full-screen quad in
+// clip space; the target bound on unit 0).
+std::string resolve_vertex_program();
+std::string resolve_fragment_program(ToneCurve tone, ColorEncoding output);
 // Fixed-color points for the light markers.
 std::string marker_vertex_program();
 std::string marker_fragment_program();

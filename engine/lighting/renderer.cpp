@@ -4,6 +4,7 @@
 #include "lighting/bindings.h"
 #include "lighting/plan.h"
 #include "lighting/programs.h"
+#include "scene/color.h"
 
 #include <glm/gtc/matrix_inverse.hpp>
 #include <glm/gtc/matrix_transform.hpp>
@@ -85,7 +86,7 @@ std::vector<std::string> missing_gl_capabilities() {
          std::max({vp_model_row, vp_normal_row, vp_direction_row}) + 3},
         {"fragment program GL_MAX_PROGRAM_ENV_PARAMETERS_ARB",
          program_limit(GL_FRAGMENT_PROGRAM_ARB, GL_MAX_PROGRAM_ENV_PARAMETERS_ARB),
-         std::max(fp_light_color, fp_ambient) + 1},
+         std::max({fp_light_color, fp_ambient, fp_exposure}) + 1},
         {"fragment program GL_MAX_PROGRAM_LOCAL_PARAMETERS_ARB",
          program_limit(GL_FRAGMENT_PROGRAM_ARB, GL_MAX_PROGRAM_LOCAL_PARAMETERS_ARB),
          fp_height + 1},
@@ -115,6 +116,7 @@ struct Renderer::Impl {
     std::vector<gl::Query> shaded_queries, useful_queries;
 
     gl::ArbProgram light_vertex, ambient_vertex, marker_vertex, marker_fragment, useful_fragment;
+    gl::ArbProgram resolve_vertex, resolve_fragment;
     std::map<LightFeatures, gl::ArbProgram> light_fragments;
     std::map<AmbientFeatures, gl::ArbProgram> ambient_fragments;
     struct Custom {
@@ -140,6 +142,7 @@ struct Renderer::Impl {
     void bind_material_textures(const Material& m, TextureBinding policy);
     void set_object_params(const FramePlan& plan, int object);
     void draw_markers(const FramePlan& plan);
+    void resolve(const gl::RenderTarget& sum);
 };
 
 Renderer::Renderer() : impl_(std::make_unique<Impl>()) {}
@@ -262,7 +265,10 @@ void Renderer::Impl::upload_textures(Diagnostics& diag) {
                 std::copy_n(image.rgba.begin() + y * row, row,
                             flipped.begin() + (image.height - 1 - y) * row);
             glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-            glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, image.width, image.height, 0, GL_RGBA,
+            // sRGB color data is decoded by the texture unit, before filtering,
+            // so texels are blended (and mipmaps averaged) in linear.
+            const GLint format = t.srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8;
+            glTexImage2D(GL_TEXTURE_2D, 0, format, image.width, image.height, 0, GL_RGBA,
                          GL_UNSIGNED_BYTE, flipped.data());
             if (settings.mipmaps)
                 glGenerateMipmap(GL_TEXTURE_2D);
@@ -491,7 +497,9 @@ static void set_light_params(const FramePlan& plan, const LightState& light) {
                                float(p.z), float(0.5 / light.radius));
 }
 
-static void set_material_params(const Material& m) {
+// `exposure`: 2^exposure_ev, applied to the constant emissive color here (the
+// light colors and the ambient color are exposed where they are set).
+static void set_material_params(const Material& m, float exposure) {
     auto local = [](int slot, glm::vec4 v) {
         glProgramLocalParameter4fARB(GL_FRAGMENT_PROGRAM_ARB, static_cast<GLuint>(slot), v.x, v.y,
                                      v.z, v.w);
@@ -499,7 +507,8 @@ static void set_material_params(const Material& m) {
     local(binding::fp_material, {m.specular_power, m.parallax_scale, m.parallax_bias, 0.0f});
     local(binding::fp_diffuse, constant_of(m.diffuse, glm::vec3(1.0f)));
     local(binding::fp_gloss, constant_of(m.gloss, glm::vec3(0.0f)));
-    local(binding::fp_emissive, constant_of(m.emissive, glm::vec3(0.0f)));
+    local(binding::fp_emissive,
+          constant_of(m.emissive, glm::vec3(0.0f)) * glm::vec4(glm::vec3(exposure), 1.0f));
     glm::vec3 normal =
         m.normal.kind == Slot::Kind::Constant && glm::length(m.normal.constant) > 0.0f
             ? glm::normalize(m.normal.constant)
@@ -530,9 +539,15 @@ FrameStats Renderer::Impl::draw(const FramePlan& plan) {
 
     glEnable(GL_VERTEX_PROGRAM_ARB);
     glEnable(GL_FRAGMENT_PROGRAM_ARB);
-    const glm::vec3 ambient = scene->ambient;
+    // Exposure: everything is linear and the equation is a sum of products with
+    // the light colors, the ambient color or the emissive color, so scaling those
+    // by 2^ev scales the result exactly, with no instruction in the programs.
+    const float exposure = float(exposure_scale(scene->color.exposure_ev));
+    const glm::vec3 ambient = scene->ambient * exposure;
     glProgramEnvParameter4fARB(GL_FRAGMENT_PROGRAM_ARB, binding::fp_ambient, ambient.r, ambient.g,
                                ambient.b, 1.0f);
+    glProgramEnvParameter4fARB(GL_FRAGMENT_PROGRAM_ARB, binding::fp_exposure, exposure, exposure,
+                               exposure, 1.0f);
 
     // One draw call for a list of index ranges of the bound mesh.
     std::vector<GLsizei> counts;
@@ -561,7 +576,7 @@ FrameStats Renderer::Impl::draw(const FramePlan& plan) {
         const Object& object = scene->objects[static_cast<std::size_t>(d.object)];
         const Material& m = scene->materials[static_cast<std::size_t>(d.material)];
         glBindProgramARB(GL_FRAGMENT_PROGRAM_ARB, ambient_fragment(d.features).id());
-        set_material_params(m);
+        set_material_params(m, exposure);
         bind_material_textures(m, d.textures);
         set_object_params(plan, d.object);
         glFrontFace(d.mirrored ? GL_CW : GL_CCW);
@@ -621,7 +636,7 @@ FrameStats Renderer::Impl::draw(const FramePlan& plan) {
         glStencilFunc(GL_NOTEQUAL, stencil_pass, 0xFF);
         glScissor(pass.scissor.x, pass.scissor.y, pass.scissor.width, pass.scissor.height);
         const LightState& light = pass.state;
-        glm::dvec3 color = light.color * light.intensity;
+        glm::dvec3 color = light.color * light.intensity * double(exposure);
         set_light_params(plan, light);
         glProgramEnvParameter4fARB(GL_FRAGMENT_PROGRAM_ARB, binding::fp_light_color, float(color.r),
                                    float(color.g), float(color.b), 1.0f);
@@ -640,7 +655,7 @@ FrameStats Renderer::Impl::draw(const FramePlan& plan) {
                 glBindProgramARB(GL_VERTEX_PROGRAM_ARB, light_vertex.id());
                 glBindProgramARB(GL_FRAGMENT_PROGRAM_ARB,
                                  light_fragment(std::get<LightFeatures>(in.program)).id());
-                set_material_params(m);
+                set_material_params(m, exposure);
             }
             bind_material_textures(m, in.textures);
             set_object_params(plan, in.object);
@@ -767,15 +782,55 @@ void Renderer::Impl::draw_markers(const FramePlan& plan) {
     glEnable(GL_DEPTH_TEST);
 }
 
+namespace {
+
+// Whether the bound draw framebuffer stores sRGB (GL_SRGB8_ALPHA8 attachment, or a
+// default framebuffer made sRGB-capable), so GL_FRAMEBUFFER_SRGB encodes writes
+// and decodes the destination of blending.
+bool draw_framebuffer_is_srgb() {
+    GLint buffer = GL_NONE;
+    glGetIntegerv(GL_DRAW_BUFFER, &buffer);
+    // The default framebuffer's attachments are named by side.
+    if (buffer == GL_BACK)
+        buffer = GL_BACK_LEFT;
+    else if (buffer == GL_FRONT)
+        buffer = GL_FRONT_LEFT;
+    GLint encoding = GL_LINEAR;
+    glGetFramebufferAttachmentParameteriv(GL_DRAW_FRAMEBUFFER, static_cast<GLenum>(buffer),
+                                          GL_FRAMEBUFFER_ATTACHMENT_COLOR_ENCODING, &encoding);
+    // A driver that cannot answer gets the path that encodes in the resolve program.
+    if (gl::take_error() != GL_NO_ERROR)
+        return false;
+    return encoding == GL_SRGB;
+}
+
+} // namespace
+
 FrameStats Renderer::render(const FrameView& view, const RenderToggles& toggles) {
-    FramePlan plan = plan_frame(*impl_->scene, impl_->cull, impl_->settings, view, toggles);
-    if (impl_->settings.quality != Quality::Precise)
-        return impl_->draw(plan);
+    Impl& r = *impl_;
+    FramePlan plan = plan_frame(*r.scene, r.cull, r.settings, view, toggles);
+    const ColorPipeline& color = r.scene->color;
+    const bool srgb_output = color.output == ColorEncoding::Srgb;
+    const bool srgb_destination = srgb_output && draw_framebuffer_is_srgb();
+    // A tone curve needs the whole linear sum, which 8 bits clamp at 1: such a
+    // scene accumulates in the float target in every tier. So does sRGB output
+    // into a destination that cannot encode (the resolve program encodes).
+    const bool float_sum = r.settings.quality == Quality::Precise ||
+                           color.tone != ToneCurve::Clamp || (srgb_output && !srgb_destination);
+    if (!float_sum) {
+        // 8-bit tiers: the framebuffer encodes each write and decodes the
+        // destination before blending, so the lights add in linear.
+        if (srgb_destination)
+            glEnable(GL_FRAMEBUFFER_SRGB);
+        FrameStats stats = r.draw(plan);
+        glDisable(GL_FRAMEBUFFER_SRGB);
+        return stats;
+    }
 
     GLint target = 0, viewport[4] = {0, 0, 0, 0};
     glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target);
     glGetIntegerv(GL_VIEWPORT, viewport);
-    gl::RenderTarget& accumulation = impl_->accumulation;
+    gl::RenderTarget& accumulation = r.accumulation;
     if (accumulation.width() != view.width || accumulation.height() != view.height) {
         std::string error;
         // Half floats stall: with hundreds of dim lights on one spot the sum's
@@ -785,16 +840,55 @@ FrameStats Renderer::render(const FrameView& view, const RenderToggles& toggles)
             throw std::runtime_error(error);
     }
     accumulation.bind();
-    FrameStats stats = impl_->draw(plan);
-    // The one conversion to the output's 8 bits.
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, accumulation.framebuffer());
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(target));
-    glBlitFramebuffer(0, 0, view.width, view.height, viewport[0], viewport[1],
-                      viewport[0] + viewport[2], viewport[1] + viewport[3], GL_COLOR_BUFFER_BIT,
-                      GL_NEAREST);
+    FrameStats stats = r.draw(plan);
     glBindFramebuffer(GL_FRAMEBUFFER, static_cast<GLuint>(target));
     glViewport(viewport[0], viewport[1], viewport[2], viewport[3]);
+    if (!srgb_output && color.tone == ToneCurve::Clamp) {
+        // The one conversion to the output's 8 bits: the default pipeline's.
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, accumulation.framebuffer());
+        glBlitFramebuffer(0, 0, view.width, view.height, viewport[0], viewport[1],
+                          viewport[0] + viewport[2], viewport[1] + viewport[3], GL_COLOR_BUFFER_BIT,
+                          GL_NEAREST);
+        glBindFramebuffer(GL_FRAMEBUFFER, static_cast<GLuint>(target));
+    } else {
+        r.resolve(accumulation);
+    }
     return stats;
+}
+
+// The float sum through the tone curve and the output encoding, into the bound
+// framebuffer: a full-screen quad. The encoding is the program's whatever the
+// destination, so GL_FRAMEBUFFER_SRGB stays off.
+void Renderer::Impl::resolve(const gl::RenderTarget& sum) {
+    const ColorPipeline& color = scene->color;
+    engine_program(GL_VERTEX_PROGRAM_ARB, "resolve vertex", resolve_vertex_program(),
+                   resolve_vertex);
+    engine_program(GL_FRAGMENT_PROGRAM_ARB, "resolve fragment",
+                   resolve_fragment_program(color.tone, color.output), resolve_fragment);
+    glDisable(GL_FRAMEBUFFER_SRGB);
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_STENCIL_TEST);
+    glDisable(GL_SCISSOR_TEST);
+    glDisable(GL_BLEND);
+    glDisable(GL_CULL_FACE);
+    glEnable(GL_VERTEX_PROGRAM_ARB);
+    glEnable(GL_FRAGMENT_PROGRAM_ARB);
+    glBindProgramARB(GL_VERTEX_PROGRAM_ARB, resolve_vertex.id());
+    glBindProgramARB(GL_FRAGMENT_PROGRAM_ARB, resolve_fragment.id());
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, sum.color_texture());
+    glBegin(GL_TRIANGLE_STRIP);
+    const float corners[4][2] = {{0, 0}, {1, 0}, {0, 1}, {1, 1}};
+    for (const auto& uv : corners) {
+        glTexCoord2f(uv[0], uv[1]);
+        glVertex2f(2.0f * uv[0] - 1.0f, 2.0f * uv[1] - 1.0f);
+    }
+    glEnd();
+    glBindTexture(GL_TEXTURE_2D, 0);
+    glDisable(GL_VERTEX_PROGRAM_ARB);
+    glDisable(GL_FRAGMENT_PROGRAM_ARB);
+    glEnable(GL_DEPTH_TEST);
+    glEnable(GL_CULL_FACE);
 }
 
 std::vector<ProgramReport> Renderer::programs() const {
@@ -813,6 +907,9 @@ std::vector<ProgramReport> Renderer::programs() const {
     for (const auto& [features, program] : impl_->ambient_fragments)
         add("ambient fragment", features.describe(), GL_FRAGMENT_PROGRAM_ARB, program);
     add("useful-fragment count", "", GL_FRAGMENT_PROGRAM_ARB, impl_->useful_fragment);
+    add("resolve vertex", "", GL_VERTEX_PROGRAM_ARB, impl_->resolve_vertex);
+    add("resolve fragment", describe(impl_->scene->color), GL_FRAGMENT_PROGRAM_ARB,
+        impl_->resolve_fragment);
     for (const auto& [material, programs] : impl_->custom) {
         const Material& m = impl_->scene->materials[static_cast<std::size_t>(material)];
         add("custom " + m.program.vertex_path, "", GL_VERTEX_PROGRAM_ARB, programs.vertex);

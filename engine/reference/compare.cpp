@@ -76,6 +76,7 @@ template <typename Value>
 ErrorReport compare(std::size_t frame_values, Value value, const ReferenceImage& reference) {
     check_sizes(frame_values, reference);
     ErrorReport report;
+    report.space = reference.encoding;
     const std::size_t n = pixel_count(reference);
     const std::vector<bool> excluded = silhouette_mask(reference);
     std::vector<double> errors;

@@ -4,8 +4,9 @@
 // double precision without their approximations: the tangent frame and the
 // light and eye vectors are exact at the hit instead of interpolated from the
 // vertices, normalizations are exact, textures are sampled bilinearly (GL_LINEAR,
-// GL_REPEAT, no mipmaps) from the 8-bit texels, and attenuation is analytic
-// instead of read from the 64^3 texture.
+// GL_REPEAT, no mipmaps) from the 8-bit texels (sRGB ones decoded per texel
+// first), attenuation is analytic instead of read from the 64^3 texture, and
+// the scene's color pipeline (exposure, tone, output encoding) maps the sum.
 #include "reference/reference.h"
 
 #include "camera/camera.h"
@@ -13,6 +14,7 @@
 
 #include "reference/bvh.h"
 #include "reference/sampling.h"
+#include "scene/color.h"
 
 #include <glm/gtc/matrix_inverse.hpp>
 #include <glm/gtc/matrix_transform.hpp>
@@ -42,7 +44,7 @@ int wrap(double index, int size) {
 
 } // namespace
 
-glm::dvec4 sample_texture(const Image* image, glm::dvec2 uv) {
+glm::dvec4 sample_texture(const Image* image, glm::dvec2 uv, bool srgb) {
     if (image == nullptr || image->empty() || image->width <= 0 || image->height <= 0)
         return glm::dvec4(1.0);
     if (!std::isfinite(uv.x) || !std::isfinite(uv.y))
@@ -57,7 +59,12 @@ glm::dvec4 sample_texture(const Image* image, glm::dvec2 uv) {
         const std::uint8_t* p =
             &image->rgba[(static_cast<std::size_t>(h - 1 - j) * w + static_cast<std::size_t>(i)) *
                          4];
-        return glm::dvec4(p[0], p[1], p[2], p[3]) / 255.0;
+        glm::dvec4 value = glm::dvec4(p[0], p[1], p[2], p[3]) / 255.0;
+        // As GL_SRGB8_ALPHA8 does: each texel decoded before the blend, alpha linear.
+        if (srgb)
+            for (int c = 0; c < 3; ++c)
+                value[c] = srgb_to_linear(value[c]);
+        return value;
     };
     return (1.0 - ax) * (1.0 - ay) * texel(i0, j0) + ax * (1.0 - ay) * texel(i1, j0) +
            (1.0 - ax) * ay * texel(i0, j1) + ax * ay * texel(i1, j1);
@@ -179,11 +186,16 @@ struct Shader {
             return nullptr; // the renderer's white stand-in
         return &scene.textures[static_cast<std::size_t>(slot.texture)].image;
     }
+    bool srgb(const Slot& slot) const {
+        return slot.texture >= 0 &&
+               static_cast<std::size_t>(slot.texture) < scene.textures.size() &&
+               scene.textures[static_cast<std::size_t>(slot.texture)].srgb;
+    }
     // The slot's value at uv, `fallback` when absent.
     glm::dvec3 value(const Slot& slot, glm::dvec2 uv, glm::dvec3 fallback) const {
         switch (slot.kind) {
         case Slot::Kind::Texture:
-            return glm::dvec3(reference::sample_texture(image(slot), uv));
+            return glm::dvec3(reference::sample_texture(image(slot), uv, srgb(slot)));
         case Slot::Kind::Constant:
             return glm::dvec3(slot.constant);
         case Slot::Kind::None:
@@ -275,7 +287,10 @@ struct Shader {
             }
             color += s.color * s.intensity * att * term;
         }
-        return glm::clamp(color, 0.0, 1.0);
+        // The scene's color pipeline on the whole sum, as the GPU's output does.
+        for (int c = 0; c < 3; ++c)
+            color[c] = display_value(scene.color, color[c]);
+        return color;
     }
 };
 
@@ -287,6 +302,7 @@ ReferenceImage render_reference(const Scene& scene, const CameraState& camera, d
     ReferenceImage image;
     image.width = std::max(width, 0);
     image.height = std::max(height, 0);
+    image.encoding = scene.color.output;
     const std::size_t pixels = static_cast<std::size_t>(image.width) * image.height;
     image.rgb.assign(pixels * 3, 0.0);
     image.object.assign(pixels, -1);

@@ -19,9 +19,12 @@ struct ReferenceOptions {
 
 struct ReferenceImage {
     int width = 0, height = 0;
-    // Linear RGB per pixel, top row first, already clamped once to [0, 1]
-    // (the sum over lights is accumulated unclamped).
+    // RGB per pixel, top row first, as the output shows it: the sum over lights,
+    // accumulated unclamped, through the scene's color pipeline (exposure, tone
+    // curve or a clamp to [0, 1], output encoding). With the default pipeline
+    // that is linear RGB clamped once; with "output": "srgb" it is sRGB-encoded.
     std::vector<double> rgb;
+    ColorEncoding encoding = ColorEncoding::Linear; // of `rgb`: the scene's "color"/"output"
     // Per pixel: the surface hit, -1 for none. `object` indexes Scene::objects;
     // `triangle` is a scene-wide triangle id; `depth` the view-space distance.
     std::vector<std::int32_t> object, triangle;
@@ -65,6 +68,9 @@ struct ErrorReport {
     // or spurious light or surface, which no averaged figure may hide.
     std::size_t black_mismatch_pixels = 0;
     std::string invalid_reason; // empty when valid
+    // The space the figures are measured in: that of the output values a user
+    // sees (the 8-bit values, sRGB-encoded when the scene's output is sRGB).
+    ColorEncoding space = ColorEncoding::Linear;
 
     bool valid() const { return invalid_reason.empty(); }
 };

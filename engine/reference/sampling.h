@@ -13,7 +13,8 @@ namespace lanterne::reference {
 // is the image's last row). x = u * W - 0.5, y = v * H - 0.5 in GL rows counted
 // from the bottom; the four texels around (x, y), indices wrapped, blended by
 // the fractional parts. A null or empty image is the renderer's 1x1 white
-// stand-in; non-finite coordinates give 0.
-glm::dvec4 sample_texture(const Image* image, glm::dvec2 uv);
+// stand-in; non-finite coordinates give 0. `srgb`: the texture is
+// GL_SRGB8_ALPHA8, whose texels are decoded to linear before the blend.
+glm::dvec4 sample_texture(const Image* image, glm::dvec2 uv, bool srgb = false);
 
 } // namespace lanterne::reference

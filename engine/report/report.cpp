@@ -82,7 +82,9 @@ json error_json(const ErrorReport& e) {
              "silhouette edges, where rasterization and ray casting may legitimately "
              "see different surfaces (from the reference's object ids and depths)"},
             {"black_mismatch_pixels", e.black_mismatch_pixels},
-            {"black_mismatch_rule", black_mismatch_rule()}};
+            {"black_mismatch_rule", black_mismatch_rule()},
+            // The output values as displayed: encoded when the scene's output is sRGB.
+            {"space", e.space == ColorEncoding::Srgb ? "srgb output" : "linear output"}};
 }
 
 ErrorReport pool_errors(const std::vector<ErrorReport>& errors, const std::vector<double>& times) {

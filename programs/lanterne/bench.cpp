@@ -281,7 +281,9 @@ int run_bench(const std::vector<std::string>& argv) {
         return exit_bad_input;
     gl::RenderTarget target;
     std::string error;
-    if (!target.create(b.width, b.height, GL_RGBA8, &error)) {
+    if (!target.create(b.width, b.height,
+                       gl::output_color_format(scene.color.output == ColorEncoding::Srgb),
+                       &error)) {
         std::fprintf(stderr, "lanterne bench: %s\n", error.c_str());
         return exit_missing_gl;
     }

@@ -5,6 +5,7 @@
 #include "lighting/plan.h"
 #include "reference/reference.h"
 #include "report/report.h"
+#include "scene/color.h"
 
 #include <nlohmann/json.hpp>
 
@@ -82,6 +83,7 @@ int run_check(const std::vector<std::string>& argv) {
                 scene.file.c_str(), scene.objects.size(), scene.lights.size(),
                 scene.materials.size(), scene.textures.size(), scene.meshes.size(), triangles);
     print_world_bounds(scene);
+    std::printf("color: %s\n", describe(scene.color).c_str());
     return exit_ok;
 }
 
@@ -315,7 +317,9 @@ int run_capture(const std::vector<std::string>& argv) {
         return exit_bad_input;
     gl::RenderTarget target;
     std::string error;
-    if (!target.create(c.script.width, c.script.height, GL_RGBA8, &error)) {
+    if (!target.create(c.script.width, c.script.height,
+                       gl::output_color_format(c.scene.color.output == ColorEncoding::Srgb),
+                       &error)) {
         fail(error);
         return exit_missing_gl;
     }

@@ -44,6 +44,9 @@ bool Window::open(int width, int height, const std::string& title, bool visible,
     glfwWindowHint(GLFW_CLIENT_API, GLFW_OPENGL_API);
     glfwWindowHint(GLFW_DEPTH_BITS, 24);
     glfwWindowHint(GLFW_STENCIL_BITS, 8); // the light passes shade each pixel once
+    // A scene with sRGB output then blends in linear in play as in capture; the
+    // renderer checks what it got and encodes in a resolve pass where it is not.
+    glfwWindowHint(GLFW_SRGB_CAPABLE, GLFW_TRUE);
     window_ = glfwCreateWindow(width, height, title.c_str(), nullptr, nullptr);
     if (!window_) {
         if (open_windows == 0)

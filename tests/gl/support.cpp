@@ -136,7 +136,8 @@ auto render_into(const Scene& scene, const RenderSettings& settings, const Frame
 Picture render_frame(const Scene& scene, const RenderSettings& settings, const FrameView& view,
                      const RenderToggles& toggles, FrameStats* stats) {
     Picture picture;
-    picture.rgba = render_into(scene, settings, view, toggles, stats, GL_RGBA8,
+    picture.rgba = render_into(scene, settings, view, toggles, stats,
+                               gl::output_color_format(scene.color.output == ColorEncoding::Srgb),
                                [](const gl::RenderTarget& t) { return t.read_rgba8(); });
     if (!picture.rgba.empty()) {
         picture.width = view.width;

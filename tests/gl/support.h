@@ -27,7 +27,8 @@ Scene load(const std::string& path);
 std::string source_path(const std::string& relative); // relative to the repository
 std::string data_path(const std::string& relative);   // relative to tests/data
 
-// Renders one frame off-screen into an RGBA8 target with the given settings;
+// Renders one frame off-screen into an 8-bit target (GL_SRGB8_ALPHA8 when the
+// scene's output is sRGB, else GL_RGBA8) with the given settings;
 // `stats`, when given, receives the renderer's counters.
 Picture render_frame(const Scene& scene, const RenderSettings& settings, const FrameView& view,
                      const RenderToggles& toggles = {}, FrameStats* stats = nullptr);

@@ -79,11 +79,15 @@ TEST(Report, ErrorJsonHasNullFiguresWhenInvalid) {
     EXPECT_EQ(valid["rmse"], 0.01);
     EXPECT_EQ(valid["compared_pixels"], 10);
     EXPECT_EQ(valid["black_mismatch_rule"], report::black_mismatch_rule());
-    for (const char* key :
-         {"valid", "invalid_reason", "rmse", "psnr", "max_abs", "p99", "compared_pixels",
-          "excluded_pixels", "excluded_reason", "black_mismatch_pixels", "black_mismatch_rule"})
+    for (const char* key : {"valid", "invalid_reason", "rmse", "psnr", "max_abs", "p99",
+                            "compared_pixels", "excluded_pixels", "excluded_reason",
+                            "black_mismatch_pixels", "black_mismatch_rule", "space"})
         EXPECT_TRUE(valid.contains(key)) << key;
-    EXPECT_EQ(valid.size(), 11u);
+    EXPECT_EQ(valid.size(), 12u);
+    EXPECT_EQ(valid["space"], "linear output");
+    ErrorReport srgb = figures(0.01, 40, 0.1, 0.02);
+    srgb.space = ColorEncoding::Srgb;
+    EXPECT_EQ(report::error_json(srgb)["space"], "srgb output");
     ErrorReport bad;
     bad.invalid_reason = "no pixel compared";
     nlohmann::json invalid = report::error_json(bad);
