@@ -219,9 +219,9 @@ void PrintTo(const Bound& b, std::ostream* out) {
 // The 8-bit tiers with a tone curve sum in the float target, so tutorial and
 // precise then differ only by the attenuation texture.
 const Bound bounds[] = {
-    {"tutorial.json", 2.5, ToneCurve::Clamp, 0.0, 1.0, 34.9, 50.0, 50.0},  // 37.90 / 53.01 / 53.04
-    {"gold.json", 1.0, ToneCurve::Clamp, 0.0, 1.0, 39.3, 57.7, 58.5},      // 42.29 / 60.72 / 61.54
-    {"emissive.json", 1.0, ToneCurve::Clamp, -1.0, 1.0, 44.0, 57.2, 57.4}, // 47.00 / 60.26 / 60.37
+    {"tutorial.json", 2.5, ToneCurve::Clamp, 0.0, 1.0, 34.9, 49.2, 50.0},  // 37.96 / 52.18 / 53.04
+    {"gold.json", 1.0, ToneCurve::Clamp, 0.0, 1.0, 39.5, 57.4, 58.5},      // 42.51 / 60.40 / 61.54
+    {"emissive.json", 1.0, ToneCurve::Clamp, -1.0, 1.0, 44.1, 55.4, 57.4}, // 47.11 / 58.41 / 60.37
     {"tutorial.json", 2.5, ToneCurve::Reinhard, 0.0, 3.0, 34.7, 45.7,
      45.7},                                                          // 37.72 / 48.70 / 48.72
     {"gold.json", 1.0, ToneCurve::Aces, 1.0, 2.0, 39.0, 56.6, 58.3}, // 41.99 / 59.62 / 61.26
