@@ -183,7 +183,8 @@ TEST_F(Scratch, CaptureReportHasEveryKeyOfEachFrameAndLight) {
     EXPECT_EQ(keys_of(frame["error"]),
               (std::set<std::string>{"valid", "invalid_reason", "rmse", "psnr", "max_abs", "p99",
                                      "compared_pixels", "excluded_pixels", "excluded_reason",
-                                     "black_mismatch_pixels", "black_mismatch_rule"}));
+                                     "black_mismatch_pixels", "black_mismatch_rule", "space"}));
+    EXPECT_EQ(frame["error"]["space"], "linear output");
     EXPECT_GT(frame["error"]["psnr"].get<double>(), 30.0);
     ASSERT_EQ(frame["lights"].size(), 2u);
     EXPECT_EQ(keys_of(frame["lights"][0]),
