@@ -4,6 +4,7 @@
 #include "gl/gl.h"
 #include "reference/reference.h"
 #include "report/report.h"
+#include "scene/color.h"
 #include "scene/framing.h"
 
 #include <nlohmann/json.hpp>
@@ -76,6 +77,7 @@ int run_check(const std::vector<std::string>& argv) {
                 scene.file.c_str(), scene.objects.size(), scene.lights.size(),
                 scene.materials.size(), scene.textures.size(), scene.meshes.size(), triangles);
     print_world_bounds(scene);
+    std::printf("color: %s\n", describe(scene.color).c_str());
     // How the MTL files were read: only here, so that capture and play stay quiet.
     for (const Diagnostic& note : scene.notes)
         std::printf("  %s\n", note.to_string().c_str());
@@ -312,7 +314,9 @@ int run_capture(const std::vector<std::string>& argv) {
         return exit_bad_input;
     gl::RenderTarget target;
     std::string error;
-    if (!target.create(c.script.width, c.script.height, GL_RGBA8, &error)) {
+    if (!target.create(c.script.width, c.script.height,
+                       gl::output_color_format(c.scene.color.output == ColorEncoding::Srgb),
+                       &error)) {
         fail(error);
         return exit_missing_gl;
     }

@@ -203,8 +203,8 @@ TEST(MtlOptions, ClampReachesTheTextureAndTheReferenceClamps) {
     image.height = 1;
     image.rgba = {0, 0, 0, 255, 255, 255, 255, 255};
     EXPECT_NEAR(reference::sample_texture(&image, {0.0, 0.5}).r, 0.5, 1e-9);
-    EXPECT_NEAR(reference::sample_texture(&image, {0.0, 0.5}, true).r, 0.0, 1e-9);
-    EXPECT_NEAR(reference::sample_texture(&image, {1.0, 0.5}, true).r, 1.0, 1e-9);
+    EXPECT_NEAR(reference::sample_texture(&image, {0.0, 0.5}, {false, true}).r, 0.0, 1e-9);
+    EXPECT_NEAR(reference::sample_texture(&image, {1.0, 0.5}, {false, true}).r, 1.0, 1e-9);
 }
 
 // ---------------------------------------------------------------- ear clipping
