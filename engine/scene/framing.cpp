@@ -28,17 +28,65 @@ double farthest_reach(const Camera& camera, const WorldBox& box) {
     return reach + radius;
 }
 
-} // namespace
-
-glm::dvec3 framing_direction() {
-    const double azimuth = glm::radians(framing_azimuth_deg);
-    const double elevation = glm::radians(framing_elevation_deg);
+glm::dvec3 direction(double azimuth_deg, double elevation_deg) {
+    const double azimuth = glm::radians(azimuth_deg);
+    const double elevation = glm::radians(elevation_deg);
     return {std::sin(azimuth) * std::cos(elevation), std::sin(elevation),
             std::cos(azimuth) * std::cos(elevation)};
 }
 
-bool frame_box(const glm::dvec3& min, const glm::dvec3& max, double fov_y_deg,
-               CameraState* camera) {
+// Twice the area of the triangles facing `to_eye`, each weighted by how squarely it
+// faces it: the projected area the view sees before depth testing.
+double front_facing_area(const Scene& scene, const glm::dvec3& to_eye) {
+    double area = 0.0;
+    for (const Object& object : scene.objects) {
+        if (object.mesh < 0 || std::size_t(object.mesh) >= scene.meshes.size())
+            continue;
+        const Mesh& mesh = scene.meshes[std::size_t(object.mesh)];
+        const glm::dmat4 model = object_transform(object);
+        // A mirroring transform reverses the winding; the renderer flips the front
+        // face to match, and so does this.
+        const double facing = glm::determinant(glm::dmat3(model)) < 0.0 ? -1.0 : 1.0;
+        auto world = [&](std::uint32_t index) {
+            return glm::dvec3(model * glm::dvec4(glm::dvec3(mesh.vertices[index].position), 1.0));
+        };
+        for (std::size_t i = 0; i + 2 < mesh.indices.size(); i += 3) {
+            const glm::dvec3 p0 = world(mesh.indices[i]);
+            const glm::dvec3 n =
+                glm::cross(world(mesh.indices[i + 1]) - p0, world(mesh.indices[i + 2]) - p0);
+            const double seen = facing * glm::dot(n, to_eye);
+            if (seen > 0.0 && std::isfinite(seen))
+                area += seen;
+        }
+    }
+    return area;
+}
+
+} // namespace
+
+glm::dvec3 framing_direction() {
+    return direction(framing_azimuth_deg, framing_elevation_deg);
+}
+
+glm::dvec3 framing_direction(const Scene& scene) {
+    const glm::dvec3 preferred = framing_direction();
+    const double preferred_area = front_facing_area(scene, preferred);
+    glm::dvec3 best = preferred;
+    double best_area = 1.25 * preferred_area;
+    for (double elevation : {framing_elevation_deg, 65.0, -framing_elevation_deg, -65.0})
+        for (int quarter = 0; quarter < 4; ++quarter) {
+            const glm::dvec3 to_eye = direction(framing_azimuth_deg + 90.0 * quarter, elevation);
+            const double area = front_facing_area(scene, to_eye);
+            if (area > best_area) {
+                best = to_eye;
+                best_area = area;
+            }
+        }
+    return best;
+}
+
+bool frame_box(const glm::dvec3& min, const glm::dvec3& max, double fov_y_deg, CameraState* camera,
+               const glm::dvec3& to_eye) {
     for (int axis = 0; axis < 3; ++axis)
         if (!std::isfinite(min[axis]) || !std::isfinite(max[axis]) || min[axis] > max[axis])
             return false;
@@ -54,7 +102,6 @@ bool frame_box(const glm::dvec3& min, const glm::dvec3& max, double fov_y_deg,
     if (!std::isfinite(radius))
         return false;
 
-    const glm::dvec3 to_eye = framing_direction();
     const glm::dvec3 forward = -to_eye;
     const glm::dvec3 right = glm::normalize(glm::cross(forward, glm::dvec3(0.0, 1.0, 0.0)));
     const glm::dvec3 up = glm::cross(right, forward);
@@ -119,7 +166,8 @@ void apply_default_view(Scene& scene, Diagnostics& diag) {
         return; // nothing to see: the default camera, and nothing to light
     if (!scene.camera_given) {
         CameraState framed;
-        if (frame_box(box.min, box.max, scene.camera.fov_y_deg, &framed)) {
+        if (frame_box(box.min, box.max, scene.camera.fov_y_deg, &framed,
+                      framing_direction(scene))) {
             scene.camera.position = framed.position;
             scene.camera.target = framed.target;
             scene.camera.up = framed.up;

@@ -27,6 +27,14 @@ constexpr double framing_margin = 1.1;
 
 // Unit vector from the target to the eye.
 glm::dvec3 framing_direction();
+// The direction a scene is framed from: framing_direction(), unless the scene's
+// faces mostly turn away from it (a floor, a sign, a lone polygon seen from behind,
+// where back faces are culled). Then, of the sixteen views that turn it by quarter
+// turns about +Y and raise it 25 or 65 degrees above or below the horizon, the one
+// that sees the largest front-facing area, when that area is 1.25 times or more
+// what framing_direction() sees. A closed model sees about the same area from
+// everywhere and keeps the preferred view.
+glm::dvec3 framing_direction(const Scene& scene);
 
 // A camera (up +Y, the given vertical field of view) looking at the center of the
 // box [min, max] from framing_direction(), as close as it can be with each of the
@@ -35,7 +43,9 @@ glm::dvec3 framing_direction();
 // that of the farthest (room to fly back). A flat box or a point is framed too: a
 // point as a box of a thousandth of its distance from the origin (1 when at it).
 // False, and `camera` unchanged, when the box is empty (min above max) or not finite.
-bool frame_box(const glm::dvec3& min, const glm::dvec3& max, double fov_y_deg, CameraState* camera);
+// `to_eye` (unit) replaces framing_direction() when given.
+bool frame_box(const glm::dvec3& min, const glm::dvec3& max, double fov_y_deg, CameraState* camera,
+               const glm::dvec3& to_eye = framing_direction());
 
 // An axis-aligned box in world space; empty until something grows it.
 struct WorldBox {

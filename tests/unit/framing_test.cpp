@@ -167,6 +167,66 @@ bool warned(const Diagnostics& diag, const std::string& text) {
     return false;
 }
 
+// A scene of one triangle facing `normal` (unit), drawn through `scale`.
+Scene one_face(const glm::dvec3& normal, const glm::dvec3& scale = glm::dvec3(1.0)) {
+    const glm::dvec3 helper = std::abs(normal.y) < 0.9 ? glm::dvec3(0, 1, 0) : glm::dvec3(1, 0, 0);
+    const glm::dvec3 u = glm::normalize(glm::cross(helper, normal));
+    const glm::dvec3 v = glm::cross(normal, u); // (u, v, normal) right-handed: CCW seen from normal
+    Mesh mesh;
+    for (const glm::dvec3& p : {glm::dvec3(0.0), u, v}) {
+        Vertex vertex;
+        vertex.position = glm::vec3(p);
+        mesh.vertices.push_back(vertex);
+    }
+    mesh.indices = {0, 1, 2};
+    mesh.submeshes.push_back({0, 3, -1});
+    Scene scene;
+    scene.meshes.push_back(mesh);
+    Object object;
+    object.mesh = 0;
+    object.scale = scale;
+    scene.objects.push_back(object);
+    return scene;
+}
+
+TEST(Framing, ALoneFaceIsSeenFromTheSideItFaces) {
+    // assimp's regr_3429812.obj: a quad facing up and away from the preferred view,
+    // which sees only its culled back.
+    const glm::dvec3 away = glm::normalize(glm::dvec3(-0.37, 0.85, -0.30));
+    ASSERT_LT(glm::dot(away, framing_direction()), 0.0);
+    for (const glm::dvec3& normal :
+         {away, glm::dvec3(-1, 0, 0), glm::dvec3(0, 0, -1), glm::dvec3(0, -1, 0)}) {
+        const glm::dvec3 to_eye = framing_direction(one_face(normal));
+        EXPECT_GT(glm::dot(to_eye, normal), 0.5)
+            << normal.x << ", " << normal.y << ", " << normal.z;
+    }
+    // And phase 2 frames it from there.
+    Scene scene = one_face(away);
+    scene.camera_given = false;
+    Diagnostics diag;
+    apply_default_view(scene, diag);
+    EXPECT_GT(glm::dot(glm::normalize(scene.camera.position - scene.camera.target), away), 0.5);
+    // A floor is seen from well above, not at a grazing 25 degrees.
+    EXPECT_GT(framing_direction(one_face({0, 1, 0})).y, 0.9);
+    // Mirrored, the face turns the other way, and so does the view.
+    const glm::dvec3 mirrored = framing_direction(one_face({1, 0, 0}, {-1, 1, 1}));
+    EXPECT_LT(mirrored.x, -0.3);
+}
+
+TEST(Framing, AClosedModelKeepsThePreferredView) {
+    TempDir dir;
+    dir.write("box.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+                         "f 1 4 3 2\nf 5 6 7 8\nf 1 5 8 4\nf 2 3 7 6\nf 4 8 7 3\nf 1 2 6 5\n");
+    Diagnostics diag;
+    Scene scene =
+        load_scene(dir.write("scene.json", R"({"objects": [{"mesh": "box.obj"}]})"), diag);
+    ASSERT_TRUE(diag.empty()) << diag.to_string();
+    const glm::dvec3 to_eye = framing_direction(scene);
+    EXPECT_EQ(to_eye, framing_direction());
+    EXPECT_NEAR(glm::dot(glm::normalize(scene.camera.position - scene.camera.target), to_eye), 1.0,
+                1e-12);
+}
+
 TEST(DefaultView, AOneLineSceneGetsAFramedCameraAndADefaultLight) {
     TempDir dir;
     dir.write("x.obj", chair_obj);
