@@ -3,12 +3,14 @@
 //
 // Policy:
 //  - Every problem that makes the mesh unusable is an error: unreadable file, parse
-//    error, no faces, a face index out of range (at its line), a non-finite coordinate,
-//    `usemtl` naming a material that the (all present) MTL files do not define. With
-//    no `mtllib` at all, `usemtl` is a warning (exporters write `usemtl Default`).
-//  - A missing MTL file is a warning at its `mtllib` line: the faces that use its
-//    materials get the default material (0.8 gray), so the model still renders. A
-//    missing image is phase 2's warning (scene_assets.cpp), for the same reason.
+//    error, no faces, a face index out of range (at its line), a non-finite coordinate.
+//  - What only costs a material is a warning at its line, and the faces get the
+//    default material (0.8 gray), so the model still renders: a missing MTL file, a
+//    `usemtl` naming a material no MTL file defines (with the closest name), and
+//    `usemtl` without any `mtllib` (exporters write `usemtl Default`). A missing
+//    image is phase 2's warning (scene_assets.cpp), for the same reason.
+//  - Text encodings: UTF-8 with or without a byte-order mark, and UTF-16 with one
+//    (some Windows tools write it), decoded to UTF-8 before parsing.
 //  - What exporters write and tinyobj refuses is read: lines continued with `\` and
 //    face corners with a trailing slash (`f 2/2/`). The text is mended before parsing,
 //    line for line, so tinyobj's line numbers stay the file's.
@@ -79,12 +81,65 @@ std::vector<std::string> words_of(const std::string& line) {
     return out;
 }
 
+void append_utf8(std::string& out, std::uint32_t code) {
+    if (code < 0x80) {
+        out += char(code);
+    } else if (code < 0x800) {
+        out += char(0xC0 | (code >> 6));
+        out += char(0x80 | (code & 0x3F));
+    } else if (code < 0x10000) {
+        out += char(0xE0 | (code >> 12));
+        out += char(0x80 | ((code >> 6) & 0x3F));
+        out += char(0x80 | (code & 0x3F));
+    } else {
+        out += char(0xF0 | (code >> 18));
+        out += char(0x80 | ((code >> 12) & 0x3F));
+        out += char(0x80 | ((code >> 6) & 0x3F));
+        out += char(0x80 | (code & 0x3F));
+    }
+}
+
+// The text as UTF-8: a UTF-8 byte-order mark dropped, UTF-16 with its mark (either
+// byte order) re-encoded; an unpaired surrogate becomes U+FFFD. Anything else is
+// taken as it is.
+std::string utf8_text(const std::string& raw) {
+    auto byte = [&](std::size_t i) { return static_cast<unsigned char>(raw[i]); };
+    if (raw.size() >= 3 && byte(0) == 0xEF && byte(1) == 0xBB && byte(2) == 0xBF)
+        return raw.substr(3);
+    const bool big = raw.size() >= 2 && byte(0) == 0xFE && byte(1) == 0xFF;
+    const bool little = raw.size() >= 2 && byte(0) == 0xFF && byte(1) == 0xFE;
+    if (!big && !little)
+        return raw;
+    auto unit = [&](std::size_t i) {
+        return big ? std::uint32_t(byte(i) << 8 | byte(i + 1))
+                   : std::uint32_t(byte(i + 1) << 8 | byte(i));
+    };
+    std::string out;
+    out.reserve(raw.size() / 2);
+    for (std::size_t i = 2; i + 1 < raw.size(); i += 2) {
+        std::uint32_t code = unit(i);
+        if (code >= 0xD800 && code < 0xDC00 && i + 3 < raw.size() && unit(i + 2) >= 0xDC00 &&
+            unit(i + 2) < 0xE000) {
+            code = 0x10000 + ((code - 0xD800) << 10) + (unit(i + 2) - 0xDC00);
+            i += 2;
+        } else if (code >= 0xD800 && code < 0xE000) {
+            code = 0xFFFD;
+        }
+        append_utf8(out, code);
+    }
+    return out;
+}
+
+// The file's text, as UTF-8 (utf8_text).
 bool read_file(const std::string& path, std::string& text) {
     std::ifstream in(path, std::ios::binary);
     if (!in)
         return false;
-    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    return !in.bad();
+    std::string raw((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (in.bad())
+        return false;
+    text = utf8_text(raw);
+    return true;
 }
 
 // The OBJ text as tinyobj can read it, with as many lines as the file: a line
@@ -579,6 +634,37 @@ bool finite3(const tinyobj::real_t* p) {
     return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
 }
 
+// tinyobj's MTL reader, for files read as read_file reads them (UTF-16 decoded).
+class Utf8MaterialReader : public tinyobj::MaterialReader {
+  public:
+    explicit Utf8MaterialReader(fs::path dir) : dir_(std::move(dir)) {}
+    bool operator()(const std::string& name, std::vector<tinyobj::material_t>* materials,
+                    std::map<std::string, int>* names, std::string* warn,
+                    std::string* /*err*/) override {
+        std::string text;
+        if (!read_file((dir_ / name).string(), text)) {
+            // load_obj has reported it at its mtllib line.
+            if (warn)
+                *warn += "Material file [ " + name + " ] not found.\n";
+            return false;
+        }
+        std::istringstream in(text);
+        std::string problems;
+        tinyobj::LoadMtl(names, materials, &in, warn, &problems);
+        if (warn)
+            *warn += problems;
+        return true;
+    }
+
+  private:
+    fs::path dir_;
+};
+
+// Faces that meet at a sharper angle than this keep their own normals where the
+// file gives none and no smoothing groups: between three.js's 30 and assimp's 175,
+// so that boxes are flat and coarse round shapes (a 6-sided cylinder) smooth.
+constexpr double kCreaseDegrees = 60.0;
+
 struct Corner {
     int v, vt, vn;
     bool operator<(const Corner& o) const {
@@ -689,8 +775,7 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
     std::vector<tinyobj::shape_t> shapes;
     std::vector<tinyobj::material_t> materials;
     std::string warn, err;
-    std::string base = dir.empty() ? std::string() : dir.string() + "/";
-    tinyobj::MaterialFileReader mtl_reader(base);
+    Utf8MaterialReader mtl_reader(dir);
     std::istringstream stream(text);
     // Not tinyobj's triangulation: it loses triangles of concave polygons (see
     // triangulate_polygon).
@@ -715,15 +800,20 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
             diag.warning({path, statements.uses.front().line, 0},
                          "usemtl without any mtllib: the faces get the default material");
     } else if (!library_missing) {
-        std::set<std::string> defined;
+        std::vector<std::string> defined;
         for (const tinyobj::material_t& m : materials)
-            defined.insert(m.name);
+            defined.push_back(m.name);
         std::set<std::string> reported;
         for (const Statement& use : statements.uses)
-            if (!defined.count(use.value) && reported.insert(use.value).second) {
-                error(obj + " uses material " + lanterne::quoted(use.value) + " at line " +
-                      std::to_string(use.line) + ", which its material library does not define");
-                ok = false;
+            if (std::find(defined.begin(), defined.end(), use.value) == defined.end() &&
+                reported.insert(use.value).second) {
+                const std::string near = closest_match(use.value, defined);
+                diag.warning(
+                    {path, use.line, 0},
+                    "usemtl " + lanterne::quoted(use.value) +
+                        ": no material library of this OBJ defines it" +
+                        (near.empty() ? "" : " (did you mean " + lanterne::quoted(near) + "?)") +
+                        "; its faces get the default material");
             }
     }
 
@@ -735,6 +825,7 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
     struct Triangle {
         Corner c[3];
         int material;
+        unsigned smoothing; // the face's `s` group, 0: off (or none given)
     };
     std::vector<Triangle> triangles;
     bool bad_index = false, bad_value = false;
@@ -748,6 +839,8 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
                 break;
             }
             int material = f < m.material_ids.size() ? m.material_ids[f] : -1;
+            const unsigned smoothing =
+                f < m.smoothing_group_ids.size() ? m.smoothing_group_ids[f] : 0u;
             if (material < 0 || material >= static_cast<int>(materials.size()))
                 material = -1;
             std::vector<Corner> poly;
@@ -773,7 +866,7 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
                 points.emplace_back(attrib.vertices[3 * c.v], attrib.vertices[3 * c.v + 1],
                                     attrib.vertices[3 * c.v + 2]);
             for (const Triangle3& t : triangulate_polygon(points))
-                triangles.push_back({{poly[t[0]], poly[t[1]], poly[t[2]]}, material});
+                triangles.push_back({{poly[t[0]], poly[t[1]], poly[t[2]]}, material, smoothing});
         }
     }
     if (bad_index) {
@@ -796,48 +889,81 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
     if (!ok)
         return false;
 
-    // Smooth, area-weighted normals per OBJ position, for corners without a normal:
-    // vertices that share a position share the normal even when their UVs differ.
-    // Computed for every position (cheap); used for corners without a usable normal.
+    // Normals for corners without a usable one, area-weighted over the faces that
+    // share the corner's position (whatever their UVs) and are smooth with the
+    // corner's face. Which faces are smooth together: with `s` groups in the file,
+    // as the OBJ specification says (the faces of one group; group 0 or `s off` is
+    // flat); without, those within kCreaseDegrees of the face, so that a cube
+    // exported without normals has flat sides and a sphere stays round.
     auto position = [&](int v) {
         return glm::dvec3(attrib.vertices[3 * v], attrib.vertices[3 * v + 1],
                           attrib.vertices[3 * v + 2]);
     };
-    std::vector<glm::dvec3> position_normals(static_cast<std::size_t>(nv), glm::dvec3(0.0));
-    for (const Triangle& t : triangles) {
-        glm::dvec3 p0 = position(t.c[0].v);
-        glm::dvec3 c = glm::cross(position(t.c[1].v) - p0, position(t.c[2].v) - p0);
+    const bool grouped = std::any_of(triangles.begin(), triangles.end(),
+                                     [](const Triangle& t) { return t.smoothing != 0; });
+    std::vector<glm::dvec3> face_normal(triangles.size(), glm::dvec3(0.0)); // 2 * area
+    std::vector<std::vector<std::uint32_t>> faces_at(static_cast<std::size_t>(nv));
+    for (std::size_t t = 0; t < triangles.size(); ++t) {
+        const Triangle& tri = triangles[t];
+        glm::dvec3 p0 = position(tri.c[0].v);
+        glm::dvec3 c = glm::cross(position(tri.c[1].v) - p0, position(tri.c[2].v) - p0);
         if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z))
             continue;
-        for (const Corner& k : t.c)
-            position_normals[static_cast<std::size_t>(k.v)] += c;
+        face_normal[t] = c;
+        for (const Corner& k : tri.c)
+            faces_at[static_cast<std::size_t>(k.v)].push_back(static_cast<std::uint32_t>(t));
     }
+    const double cos_crease = std::cos(glm::radians(kCreaseDegrees));
+    auto generated_normal = [&](std::size_t t, int v) {
+        if (grouped && triangles[t].smoothing == 0)
+            return face_normal[t];
+        const double own_length = glm::length(face_normal[t]);
+        glm::dvec3 sum(0.0);
+        for (std::uint32_t u : faces_at[static_cast<std::size_t>(v)]) {
+            if (grouped) {
+                if (triangles[u].smoothing != triangles[t].smoothing)
+                    continue;
+            } else if (own_length > 0.0) {
+                // A zero-area face has no direction of its own: it takes every neighbor.
+                const double length = glm::length(face_normal[u]);
+                if (!(glm::dot(face_normal[u], face_normal[t]) >= cos_crease * length * own_length))
+                    continue;
+            }
+            sum += face_normal[u];
+        }
+        return sum;
+    };
 
-    // Deduplicated vertices.
+    // Deduplicated vertices: a corner's OBJ indices and, when generated, its normal
+    // (one position on a crease is one vertex per side).
     Mesh& mesh = out.mesh;
-    std::map<Corner, std::uint32_t> vertex_of;
+    std::map<std::pair<Corner, std::array<float, 3>>, std::uint32_t> vertex_of;
     std::vector<std::uint32_t> corner_vertex(triangles.size() * 3);
     for (std::size_t t = 0; t < triangles.size(); ++t) {
         for (int k = 0; k < 3; ++k) {
             const Corner& c = triangles[t].c[k];
-            auto [it, inserted] =
-                vertex_of.emplace(c, static_cast<std::uint32_t>(mesh.vertices.size()));
+            glm::dvec3 n(0.0);
+            if (c.vn >= 0)
+                n = glm::dvec3(attrib.normals[3 * c.vn], attrib.normals[3 * c.vn + 1],
+                               attrib.normals[3 * c.vn + 2]);
+            double len = glm::length(n);
+            std::array<float, 3> generated{0.0f, 0.0f, 0.0f};
+            if (!(len > 0.0)) { // none, or a zero normal in the file
+                n = generated_normal(t, c.v);
+                len = glm::length(n);
+                // Still zero (only in zero-area triangles): compute_tangents picks the
+                // face normal or +Z.
+                n = (len > 0.0 && std::isfinite(len)) ? n / len : glm::dvec3(0.0);
+                generated = {float(n.x), float(n.y), float(n.z)};
+                len = 1.0;
+            }
+            auto [it, inserted] = vertex_of.emplace(
+                std::make_pair(c, generated), static_cast<std::uint32_t>(mesh.vertices.size()));
             if (inserted) {
                 Vertex v;
                 v.position = glm::vec3(position(c.v));
                 if (c.vt >= 0)
                     v.uv = glm::vec2(attrib.texcoords[2 * c.vt], attrib.texcoords[2 * c.vt + 1]);
-                glm::dvec3 n(0.0);
-                if (c.vn >= 0)
-                    n = glm::dvec3(attrib.normals[3 * c.vn], attrib.normals[3 * c.vn + 1],
-                                   attrib.normals[3 * c.vn + 2]);
-                double len = glm::length(n);
-                if (!(len > 0.0)) { // none, or a zero normal in the file
-                    n = position_normals[static_cast<std::size_t>(c.v)];
-                    len = glm::length(n);
-                }
-                // Still zero (only in zero-area triangles): compute_tangents picks the
-                // face normal or +Z.
                 v.normal = (len > 0.0 && std::isfinite(len)) ? glm::vec3(n / len) : glm::vec3(0.0f);
                 mesh.vertices.push_back(v);
             }

@@ -358,35 +358,89 @@ TEST(Obj, MtlFieldsAndResolvedPaths) {
     EXPECT_TRUE(brass.height_map.empty());
 }
 
-TEST(Obj, CubeWithoutNormalsGetsSmoothNormalsSharedByPosition) {
+// Without normals and without smoothing groups, faces meeting at more than the
+// crease angle (60 degrees) keep their own normals: a cube is flat-sided.
+TEST(Obj, CubeWithoutNormalsOrGroupsHasFlatSides) {
     ObjModel model;
     Diagnostics diag;
     ASSERT_TRUE(load_obj((kAssets / "asset_cube_uv.obj").string(), "s", "", model, diag))
         << diag.to_string();
     const Mesh& m = model.mesh;
     EXPECT_EQ(m.triangle_count(), 12u);
-    EXPECT_GT(m.vertices.size(), 8u); // UVs differ per face: corners are split
-    EXPECT_LE(m.vertices.size(), 24u);
+    EXPECT_EQ(m.vertices.size(), 24u); // 4 per side
     ASSERT_EQ(m.submeshes.size(), 1u);
     EXPECT_EQ(m.submeshes[0].mtl_material, -1);
     EXPECT_EQ(m.submeshes[0].index_count, 36u);
     EXPECT_TRUE(model.materials.empty());
+    for (const Vertex& v : m.vertices) {
+        // The normal is the axis of the side: the coordinate at +-1 that it points along.
+        int axis = std::abs(v.normal.x) > 0.5f ? 0 : std::abs(v.normal.y) > 0.5f ? 1 : 2;
+        glm::vec3 expected(0.0f);
+        expected[axis] = v.position[axis];
+        expect_vec(v.normal, expected, 1e-6f);
+        EXPECT_NEAR(glm::dot(glm::vec3(v.tangent), v.normal), 0.0f, 1e-5f);
+    }
+    expect_vec(m.bounds_min, {-1, -1, -1});
+    expect_vec(m.bounds_max, {1, 1, 1});
+}
 
+// With a smoothing group (`s 1`), the file says the cube is smooth: the faces that
+// share a position share its area-weighted normal, whatever the angle.
+TEST_F(ObjTest, ASmoothingGroupSmoothsAcrossAnyAngle) {
+    std::ifstream in(kAssets / "asset_cube_uv.obj");
+    std::string cube((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    ObjModel model;
+    Diagnostics diag;
+    ASSERT_TRUE(load_obj(write_text("smooth.obj", "s 1\n" + cube), "s", "", model, diag))
+        << diag.to_string();
+    const Mesh& m = model.mesh;
+    EXPECT_GT(m.vertices.size(), 8u); // UVs differ per face: corners are split
     std::map<std::tuple<float, float, float>, glm::vec3> normal_at;
     for (const Vertex& v : m.vertices) {
         EXPECT_NEAR(glm::length(v.normal), 1.0f, 1e-5f);
-        EXPECT_GT(glm::dot(v.normal, glm::normalize(v.position)), 0.9f);
         for (int k = 0; k < 3; ++k)
             EXPECT_GT(v.normal[k] * v.position[k], 0.1f);
-        EXPECT_NEAR(glm::dot(glm::vec3(v.tangent), v.normal), 0.0f, 1e-5f);
-        auto key = std::make_tuple(v.position.x, v.position.y, v.position.z);
-        auto [it, inserted] = normal_at.emplace(key, v.normal);
+        auto [it, inserted] =
+            normal_at.emplace(std::make_tuple(v.position.x, v.position.y, v.position.z), v.normal);
         if (!inserted)
             expect_vec(v.normal, it->second, 1e-6f); // same position, same normal
     }
     EXPECT_EQ(normal_at.size(), 8u);
-    expect_vec(m.bounds_min, {-1, -1, -1});
-    expect_vec(m.bounds_max, {1, 1, 1});
+
+    // `s off` (group 0) among grouped faces is flat.
+    ASSERT_TRUE(load_obj(write_text("off.obj", "s 1\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 1\n"
+                                               "f 1 2 3\ns off\nf 1 3 4\n"),
+                         "s", "", model, diag))
+        << diag.to_string();
+    EXPECT_EQ(model.mesh.vertices.size(), 6u);
+}
+
+// A coarse round shape (a 12-sided prism's sides: 30 degrees apart) without
+// normals is smooth: one normal per position, pointing out from the axis (within
+// the tilt that area weighting of the quads' two triangles gives, about 5 degrees).
+TEST_F(ObjTest, ACoarseRoundShapeWithoutNormalsIsSmooth) {
+    std::string text;
+    const int sides = 12;
+    for (int i = 0; i < sides; ++i) {
+        const double a = 2.0 * 3.14159265358979 * i / sides;
+        for (double y : {0.0, 1.0})
+            text += "v " + std::to_string(std::cos(a)) + " " + std::to_string(y) + " " +
+                    std::to_string(-std::sin(a)) + "\n";
+    }
+    for (int i = 0; i < sides; ++i) {
+        const int a = 2 * i + 1, b = 2 * ((i + 1) % sides) + 1; // bottom corners, 1-based
+        text += "f " + std::to_string(a) + " " + std::to_string(b) + " " + std::to_string(b + 1) +
+                " " + std::to_string(a + 1) + "\n";
+    }
+    ObjModel model;
+    Diagnostics diag;
+    ASSERT_TRUE(load_obj(write_text("prism.obj", text), "s", "", model, diag)) << diag.to_string();
+    EXPECT_EQ(model.mesh.vertices.size(), std::size_t(2 * sides));
+    for (const Vertex& v : model.mesh.vertices) {
+        const glm::vec3 out = glm::normalize(glm::vec3(v.position.x, 0.0f, v.position.z));
+        EXPECT_GT(glm::dot(v.normal, out), std::cos(glm::radians(6.0f)));
+        EXPECT_NEAR(v.normal.y, 0.0f, 1e-6f);
+    }
 }
 
 TEST_F(ObjTest, PolygonsAreTriangulatedAndRelativeIndicesWork) {
@@ -549,16 +603,55 @@ TEST_F(ObjTest, MissingMaterialLibrary) {
         EXPECT_EQ(diag.warnings()[0].line, 4);
         EXPECT_EQ(model.mesh.submeshes[0].mtl_material, -1);
     }
-    // Library present, material not in it: the OBJ is wrong, an error at the usemtl line.
+    // Library present, material not in it (assimp's cube_usemtl.obj names one its
+    // MTL lacks): a warning at the usemtl line with the closest name, and the faces
+    // get the default material, so the model still renders.
     {
         write_text("lib.mtl", "newmtl rock\nKd 1 0 0\n");
         ObjModel model;
         Diagnostics diag;
         std::string obj = write_text("typo.obj", "mtllib lib.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\n"
                                                  "usemtl rok\nf 1 2 3\n");
-        EXPECT_FALSE(load_obj(obj, "s", "", model, diag));
-        EXPECT_TRUE(diag.contains("material \"rok\" at line 5")) << diag.to_string();
+        EXPECT_TRUE(load_obj(obj, "s", "", model, diag)) << diag.to_string();
+        ASSERT_EQ(diag.warnings().size(), 1u);
+        EXPECT_EQ(diag.warnings()[0].file, obj);
+        EXPECT_EQ(diag.warnings()[0].line, 5);
+        EXPECT_NE(diag.warnings()[0].message.find("\"rok\""), std::string::npos);
+        EXPECT_NE(diag.warnings()[0].message.find("did you mean \"rock\"?"), std::string::npos)
+            << diag.warnings()[0].message;
+        ASSERT_EQ(model.mesh.submeshes.size(), 1u);
+        EXPECT_EQ(model.mesh.submeshes[0].mtl_material, -1);
     }
+}
+
+// Some Windows tools write OBJ and MTL files in UTF-16 (assimp's box_UTF16BE.obj):
+// both byte orders are read, and a UTF-8 byte-order mark is skipped.
+TEST_F(ObjTest, Utf16AndByteOrderMarksAreRead) {
+    auto utf16 = [](const std::string& ascii, bool big) {
+        std::string out = big ? std::string("\xFE\xFF") : std::string("\xFF\xFE");
+        for (char c : ascii) {
+            out += big ? std::string(1, '\0') + c : std::string(1, c) + '\0';
+        }
+        return out;
+    };
+    const std::string obj = "mtllib u.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl red\nf 1 2 3\n";
+    for (bool big : {true, false}) {
+        write_text("u.mtl", utf16("newmtl red\nKd 1 0 0\n", big));
+        ObjModel model;
+        Diagnostics diag;
+        ASSERT_TRUE(load_obj(write_text("u.obj", utf16(obj, big)), "s", "", model, diag))
+            << diag.to_string();
+        EXPECT_TRUE(diag.warnings().empty()) << diag.warnings_to_string();
+        EXPECT_EQ(model.mesh.triangle_count(), 1u);
+        ASSERT_EQ(model.materials.size(), 1u);
+        EXPECT_EQ(model.materials[0].diffuse, glm::vec3(1, 0, 0));
+    }
+    ObjModel model;
+    Diagnostics diag;
+    ASSERT_TRUE(load_obj(write_text("bom.obj", "\xEF\xBB\xBFv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"),
+                         "s", "", model, diag))
+        << diag.to_string();
+    EXPECT_EQ(model.mesh.triangle_count(), 1u);
 }
 
 TEST_F(ObjTest, ObjWithoutDirectoryFindsItsMtl) {
