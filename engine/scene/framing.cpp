@@ -35,10 +35,15 @@ glm::dvec3 direction(double azimuth_deg, double elevation_deg) {
             std::cos(azimuth) * std::cos(elevation)};
 }
 
-// Twice the area of the triangles facing `to_eye`, each weighted by how squarely it
-// faces it: the projected area the view sees before depth testing.
-double front_facing_area(const Scene& scene, const glm::dvec3& to_eye) {
-    double area = 0.0;
+// The sum of the scene's face normals, each as long as twice its triangle's area and
+// pointing to the side the renderer draws, and the sum of their lengths.
+struct Facing {
+    glm::dvec3 net{0.0};
+    double total = 0.0;
+};
+
+Facing scene_facing(const Scene& scene) {
+    Facing facing;
     for (const Object& object : scene.objects) {
         if (object.mesh < 0 || std::size_t(object.mesh) >= scene.meshes.size())
             continue;
@@ -46,20 +51,22 @@ double front_facing_area(const Scene& scene, const glm::dvec3& to_eye) {
         const glm::dmat4 model = object_transform(object);
         // A mirroring transform reverses the winding; the renderer flips the front
         // face to match, and so does this.
-        const double facing = glm::determinant(glm::dmat3(model)) < 0.0 ? -1.0 : 1.0;
+        const double side = glm::determinant(glm::dmat3(model)) < 0.0 ? -1.0 : 1.0;
         auto world = [&](std::uint32_t index) {
             return glm::dvec3(model * glm::dvec4(glm::dvec3(mesh.vertices[index].position), 1.0));
         };
         for (std::size_t i = 0; i + 2 < mesh.indices.size(); i += 3) {
             const glm::dvec3 p0 = world(mesh.indices[i]);
             const glm::dvec3 n =
-                glm::cross(world(mesh.indices[i + 1]) - p0, world(mesh.indices[i + 2]) - p0);
-            const double seen = facing * glm::dot(n, to_eye);
-            if (seen > 0.0 && std::isfinite(seen))
-                area += seen;
+                side * glm::cross(world(mesh.indices[i + 1]) - p0, world(mesh.indices[i + 2]) - p0);
+            const double length = glm::length(n);
+            if (!std::isfinite(length))
+                continue;
+            facing.net += n;
+            facing.total += length;
         }
     }
-    return area;
+    return facing;
 }
 
 } // namespace
@@ -70,19 +77,19 @@ glm::dvec3 framing_direction() {
 
 glm::dvec3 framing_direction(const Scene& scene) {
     const glm::dvec3 preferred = framing_direction();
-    const double preferred_area = front_facing_area(scene, preferred);
+    const Facing facing = scene_facing(scene);
+    // A closed model faces every way alike: its faces' normals cancel out.
+    if (!(glm::length(facing.net) > framing_one_sided * facing.total))
+        return preferred;
     glm::dvec3 best = preferred;
-    double best_area = 1.25 * preferred_area;
     for (double elevation : {framing_elevation_deg, 65.0, -framing_elevation_deg, -65.0})
         for (int quarter = 0; quarter < 4; ++quarter) {
             const glm::dvec3 to_eye = direction(framing_azimuth_deg + 90.0 * quarter, elevation);
-            const double area = front_facing_area(scene, to_eye);
-            if (area > best_area) {
+            if (glm::dot(facing.net, to_eye) > glm::dot(facing.net, best))
                 best = to_eye;
-                best_area = area;
-            }
         }
-    return best;
+    return glm::dot(facing.net, preferred) >= framing_keep * glm::dot(facing.net, best) ? preferred
+                                                                                        : best;
 }
 
 bool frame_box(const glm::dvec3& min, const glm::dvec3& max, double fov_y_deg, CameraState* camera,

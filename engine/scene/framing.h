@@ -27,13 +27,15 @@ constexpr double framing_margin = 1.1;
 
 // Unit vector from the target to the eye.
 glm::dvec3 framing_direction();
-// The direction a scene is framed from: framing_direction(), unless the scene's
-// faces mostly turn away from it (a floor, a sign, a lone polygon seen from behind,
-// where back faces are culled). Then, of the sixteen views that turn it by quarter
-// turns about +Y and raise it 25 or 65 degrees above or below the horizon, the one
-// that sees the largest front-facing area, when that area is 1.25 times or more
-// what framing_direction() sees. A closed model sees about the same area from
-// everywhere and keeps the preferred view.
+// The direction a scene is framed from: framing_direction(), unless the scene is
+// one-sided (a floor, a sign, a lone polygon whose culled back that view would see):
+// its faces' area-weighted normals do not cancel out, their sum being longer than
+// framing_one_sided of their total length. Then, of the sixteen views that turn the
+// preferred one by quarter turns about +Y and raise it 25 or 65 degrees above or
+// below the horizon, the one that faces the sum most squarely, unless the preferred
+// view faces it at least framing_keep as well. A closed model keeps the preferred view.
+constexpr double framing_one_sided = 0.25;
+constexpr double framing_keep = 0.8;
 glm::dvec3 framing_direction(const Scene& scene);
 
 // A camera (up +Y, the given vertical field of view) looking at the center of the

@@ -225,6 +225,17 @@ TEST(Framing, AClosedModelKeepsThePreferredView) {
     EXPECT_EQ(to_eye, framing_direction());
     EXPECT_NEAR(glm::dot(glm::normalize(scene.camera.position - scene.camera.target), to_eye), 1.0,
                 1e-12);
+
+    // Long and flat (a closed model shows more of itself from some sides, as
+    // assimp's WusonOBJ does), and with a small one-sided part turned away: still
+    // closed enough to keep the preferred view.
+    dir.write("part.obj", "v 0 0 0\nv 0 0 1\nv 0 1 0\nf 1 2 3\n"); // faces -X, area 0.5
+    scene = load_scene(dir.write("long.json", R"({"objects": [
+        {"mesh": "box.obj", "scale": [1, 0.2, 10]},
+        {"mesh": "part.obj", "position": [0, 0, 0.5]}]})"),
+                       diag);
+    ASSERT_TRUE(diag.empty()) << diag.to_string();
+    EXPECT_EQ(framing_direction(scene), framing_direction());
 }
 
 TEST(DefaultView, AOneLineSceneGetsAFramedCameraAndADefaultLight) {
