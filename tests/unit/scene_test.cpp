@@ -1068,8 +1068,8 @@ TEST(SceneAssets, MissingMtlImageIsAWarningAtItsLine) {
     TempDir dir;
     const std::string mtl = dir.write("m.mtl", "newmtl a\nmap_Kd missing.png\nKd 0.5 0.25 1\n");
     dir.write("m.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n");
-    const std::string file = dir.write(
-        "scene.json", R"({"camera": {}, "lights": [{"position": [0, 0, 1]}],
+    const std::string file =
+        dir.write("scene.json", R"({"camera": {}, "lights": [{"position": [0, 0, 1]}],
                          "objects": [{"mesh": "q.obj"}, {"mesh": "m.obj"}, {"mesh": "m.obj"}]})");
     dir.write("q.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
     Diagnostics diag;
