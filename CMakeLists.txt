@@ -83,7 +83,8 @@ target_link_libraries(lanterne_gl PUBLIC lanterne_frontend GLEW::GLEW OpenGL::GL
 
 # Reports: frame statistics, error figures, bench statistics and charts, from
 # the plain structs of lighting.h and reference.h (no GL call).
-add_library(lanterne_report STATIC engine/report/report.cpp)
+add_library(lanterne_report STATIC engine/report/report.cpp engine/report/image_diff.cpp
+  engine/report/merge.cpp)
 target_link_libraries(lanterne_report PUBLIC lanterne_core)
 
 add_executable(lanterne
@@ -96,6 +97,8 @@ add_executable(lanterne
   programs/lanterne/offscreen.cpp
   programs/lanterne/bench.cpp
   programs/lanterne/bench_scale.cpp
+  programs/lanterne/compare.cpp
+  programs/lanterne/progress.cpp
 )
 target_link_libraries(lanterne PRIVATE lanterne_gl lanterne_report lanterne_content glfw PkgConfig::STB)
 # The binary finds its default scene and content next to itself (build/../configs)

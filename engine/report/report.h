@@ -4,6 +4,7 @@
 // structs the renderer and the comparison return.
 #pragma once
 
+#include "assets/assets.h"
 #include "lighting/lighting.h"
 #include "reference/reference.h"
 
@@ -87,6 +88,52 @@ nlohmann::json bench_row_json(const BenchRow& row);
 std::string bench_chart_svg(const std::vector<const BenchRow*>& rows, const std::string& title);
 // Text safe inside SVG/XML elements and attribute values.
 std::string xml_escape(const std::string& text);
+
+// ---- golden images (lanterne compare) ----
+
+// Filament renderdiff-style limits: a pixel fails when any channel differs by
+// more than `max_diff` levels (of 255); the image fails when more than
+// `max_fraction` of its pixels fail. The defaults ask for identical images.
+struct DiffLimits {
+    int max_diff = 0;
+    double max_fraction = 0.0;
+};
+
+struct ImageDiff {
+    bool comparable = false; // false: the sizes differ, `reason` says how
+    std::string reason;
+    int max_diff = 0;       // largest channel difference, in levels
+    double mean_diff = 0.0; // mean channel difference over all channels, in levels
+    std::size_t pixels = 0, pixels_beyond = 0;
+    double fraction_beyond = 0.0;
+    bool within = false;                  // comparable and within the limits
+    std::vector<std::uint8_t> difference; // RGBA8, the expected image's size
+};
+// The difference image shows the expected image dimmed, each differing pixel
+// brightened by its difference (amplified so one level shows) and each pixel
+// beyond `max_diff` in pure red, so where and how much stand out together.
+ImageDiff diff_images(const Image& expected, const Image& actual, const DiffLimits& limits);
+// One image's entry of the summary: name, status ("pass", "fail", "missing",
+// "unexpected", "size mismatch"), the figures and the difference image's file.
+nlohmann::json image_diff_json(const std::string& name, const ImageDiff& diff,
+                               const std::string& difference_file);
+
+// ---- shards (capture --frames A-B, lanterne merge-reports) ----
+
+// The keys of a capture report that measure time: they differ between any two
+// runs, so a merge can leave them out to compare runs byte for byte.
+const std::vector<std::string>& timing_keys();
+// Joins capture reports of parts of one frame list into the report of the
+// whole: each frame entry carries its "index" in the whole list and the header
+// "frames_total"; every key but "frames" must agree across the parts (the same
+// scene, renderer, settings and programs), and the parts must hold every index
+// of the whole exactly once. Frames come out in index order, so the result
+// depends only on the frame entries and not on how the list was split.
+// `without_timing` drops timing_keys() from every frame. False with `error`
+// naming the report and the key at fault.
+bool merge_capture_reports(const std::vector<std::string>& names,
+                           const std::vector<nlohmann::json>& reports, bool without_timing,
+                           nlohmann::json* merged, std::string* error);
 
 // ---- files ----
 

@@ -6,8 +6,11 @@
 #include "gl/gl.h"
 #include "lighting/lighting.h"
 #include "reference/reference.h"
+#include "report/report.h"
 #include "scene/scene.h"
 
+#include <chrono>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <optional>
@@ -62,6 +65,9 @@ bool parse_whole(const std::string& text, double lo, double hi, int* value);
 // `option`'s value through parse_whole; true, `value` keeping its default, when
 // the option is absent. Every whole-number option is checked here.
 bool whole_option(const Args& args, const std::string& option, double lo, double hi, int* value);
+// Whether `path` ends in `extension` (".png"), in any case: outputs are written
+// in the format their name says or refused.
+bool has_extension(const std::string& path, const std::string& extension);
 // "specular,parallax" -> toggles with those parts off; false on an unknown name.
 bool parse_disabled(const std::string& list, RenderToggles* toggles, std::string* error);
 
@@ -121,7 +127,60 @@ ReferenceOptions reference_options(const RenderToggles& toggles);
 // Builds the engine on the current context; prints bad custom programs' errors.
 std::unique_ptr<Renderer> build_renderer(const Scene& scene, const RenderSettings& settings);
 
+// ---- progress ----
+
+// --quiet, for the commands that show progress.
+const OptionSpec& quiet_option();
+// "capture: frame 3 of 10, 0:12 elapsed, about 0:28 left", redrawn in place on
+// stderr. Shown only on a terminal and without --quiet: a log or a pipe gets the
+// commands' status lines alone, which main() line-buffers so that a piped log
+// shows each as it is printed.
+class Progress {
+  public:
+    Progress(const std::string& command, int total, const Args& args);
+    ~Progress() { clear(); }
+    Progress(const Progress&) = delete;
+    Progress& operator=(const Progress&) = delete;
+    // `done` of the total are finished; redraws the line.
+    void show(int done);
+    // Erases the line, so that a status line printed next starts on a clean line.
+    void clear();
+
+  private:
+    std::string command_;
+    int total_ = 0;
+    bool shown_ = false, drawn_ = false;
+    std::chrono::steady_clock::time_point start_;
+};
+
+// ---- golden images ----
+
+struct ImagePair {
+    std::string name;     // the stem, as the summary and the difference image name it
+    std::string expected; // "" when there is no expected image
+    std::string actual;   // "" when the expected image has no counterpart
+};
+struct CompareOptions {
+    report::DiffLimits limits;
+    std::filesystem::path difference_dir; // NAME_diff.png of each failing image
+    std::string summary_path;             // the JSON summary
+    std::string expected_label, actual_label;
+};
+// --max-diff and --max-fraction.
+const OptionSpec& max_diff_option();
+const OptionSpec& max_fraction_option();
+// The limits from those options; false after printing what is wrong.
+bool limits_from_args(const Args& args, const char* command, report::DiffLimits* limits);
+// Compares each pair, prints a line per image, writes each failing image's
+// difference (and removes a stale one of an image that now passes) and the
+// summary. exit_ok within the limits, exit_failure beyond them or with an image
+// missing on either side, exit_bad_input when an image cannot be read.
+int compare_images(const std::vector<ImagePair>& pairs, const CompareOptions& options,
+                   const char* command);
+
 int run_check(const std::vector<std::string>& argv);
+int run_compare(const std::vector<std::string>& argv);
+int run_merge_reports(const std::vector<std::string>& argv);
 int run_capture(const std::vector<std::string>& argv);
 int run_bench(const std::vector<std::string>& argv);
 int run_play(const std::vector<std::string>& argv);

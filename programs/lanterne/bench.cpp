@@ -40,7 +40,8 @@ const CommandSpec& bench_spec() {
          {"--objects", true, false, "with --scale: objects on the hall's grid (default 1000)"},
          {"--relief", true, false, "with --scale: triangles of the relief mesh (default 1000000)"},
          {"--lights", true, false, "with --scale: light counts (default 1,4,16,64,256)"},
-         disable_option()}};
+         disable_option(),
+         quiet_option()}};
     return spec;
 }
 
@@ -72,6 +73,13 @@ int read_options(const Args& args, Bench& b) {
         !whole_option(args, "--error-frames", 0, 1000, &b.error_frames)) {
         std::fprintf(stderr,
                      "lanterne bench: --frames, --warmup and --error-frames take whole numbers\n");
+        return exit_bad_input;
+    }
+    if (args.has("--chart") && !has_extension(args.value("--chart", ""), ".svg")) {
+        std::fprintf(stderr,
+                     "lanterne bench: --chart: \"%s\": the chart is drawn as SVG; name "
+                     "the file .svg\n",
+                     args.value("--chart", "").c_str());
         return exit_bad_input;
     }
     if (args.has("--chart") && b.error_frames == 0) {
@@ -112,8 +120,9 @@ bool build_settings(const Scene& scene, std::vector<Setting>& settings) {
 // Frames interleaved across settings, so machine noise hits all rows alike;
 // then the counters of one frame (time 0), which need queries of their own.
 void time_settings(const Bench& b, const Scene& scene, std::vector<Setting>& settings,
-                   const gl::RenderTarget& target, const gl::Query& timer) {
+                   const gl::RenderTarget& target, const gl::Query& timer, Progress& progress) {
     for (int i = -b.warmup; i < b.frames; ++i) {
+        progress.show(b.warmup + i);
         FrameView view = view_at(scene.camera, 10.0 * std::max(i, 0) / b.frames, b.width, b.height);
         for (Setting& s : settings) {
             TimedFrame t = render_timed(*s.timed, target, view, b.toggles, timer);
@@ -133,7 +142,8 @@ void time_settings(const Bench& b, const Scene& scene, std::vector<Setting>& set
 
 // Each setting's error on `error_frames` frames; the reference's CPU seconds.
 int measure_errors(const Bench& b, const Scene& scene, std::vector<Setting>& settings,
-                   const gl::RenderTarget& target, const gl::Query& timer, double* seconds) {
+                   const gl::RenderTarget& target, const gl::Query& timer, double* seconds,
+                   Progress& progress) {
     gl::RenderTarget floats;
     std::string error;
     if (b.error_frames > 0 && !floats.create(b.width, b.height, GL_RGBA32F, &error)) {
@@ -141,6 +151,7 @@ int measure_errors(const Bench& b, const Scene& scene, std::vector<Setting>& set
         return exit_missing_gl;
     }
     for (int k = 0; k < b.error_frames; ++k) {
+        progress.show(b.warmup + b.frames + k);
         double time = 10.0 * (k + 0.5) / b.error_frames;
         FrameView view = view_at(scene.camera, time, b.width, b.height);
         ReferenceImage reference = render_reference(scene, view.camera, time, b.width, b.height,
@@ -286,10 +297,15 @@ int run_bench(const std::vector<std::string>& argv) {
         return exit_missing_gl;
     }
     gl::Query timer = gl::make_query();
-    time_settings(b, scene, settings, target, timer);
     double reference_seconds = 0.0;
-    if ((status = measure_errors(b, scene, settings, target, timer, &reference_seconds)) != exit_ok)
-        return status;
+    {
+        // A frame here renders every setting; an error frame also the reference.
+        Progress progress("bench", b.warmup + b.frames + b.error_frames, *args);
+        time_settings(b, scene, settings, target, timer, progress);
+        if ((status = measure_errors(b, scene, settings, target, timer, &reference_seconds,
+                                     progress)) != exit_ok)
+            return status;
+    }
 
     std::printf("scene     %s\nrenderer  %s (%s)\nsize      %dx%d; %d timed frames per setting, "
                 "interleaved; error over %d frames (reference: %.1f s on the CPU)\n\n",

@@ -84,15 +84,24 @@ namespace {
 const CommandSpec& capture_spec() {
     static const CommandSpec spec{
         "capture",
-        "SCENE [--script CAPTURE.json] [--time T]... [--size WxH] [--out DIR] [--report FILE]",
+        "SCENE [--script CAPTURE.json] [--time T]... [--frames A-B] [--size WxH] [--out DIR]\n"
+        "       [--report FILE] [--expect DIR [--max-diff N] [--max-fraction F]]",
         "Renders the scene off-screen (a framebuffer object) at the given scene times and\n"
         "writes one PNG per frame, each written atomically. Without --script or --time,\n"
-        "renders time 0. The report (JSON) gives per frame its file, time, gpu_ms, cpu_ms,\n"
-        "passes, draws and triangles, and each program's native instruction count.",
+        "renders time 0. The report (JSON) gives per frame its index, file, time, gpu_ms,\n"
+        "cpu_ms, passes, draws and triangles, and each program's native instruction count;\n"
+        "it is rewritten (atomically) after every frame, so an interrupted capture leaves\n"
+        "the report of the frames it finished. --frames renders part of the list with the\n"
+        "names and report entries of the whole run (merge-reports joins the parts).\n"
+        "--expect compares each frame with DIR/NAME.png as `lanterne compare` does and\n"
+        "exits 1 when one is beyond the limits.",
         1,
         1,
         {{"--script", true, false, "capture script: {\"size\": [w, h], \"frames\": [...]}"},
          {"--time", true, true, "a scene time in seconds (repeatable)"},
+         {"--frames", true, false,
+          "A-B: only frames A to B (from 0, both included) of the script's, then the\n"
+          "                          --time values' list"},
          {"--size", true, false, "WxH (default: the script's, else 640x480)"},
          {"--out", true, false, "output directory (default: out)"},
          {"--report", true, false, "write the JSON report to FILE"},
@@ -108,7 +117,12 @@ const CommandSpec& capture_spec() {
           "the reference does);\n"
           "                          exits 1 when a comparison is invalid (NaN or Inf in either "
           "image)"},
-         disable_option()}};
+         disable_option(),
+         {"--expect", true, false,
+          "folder of expected images: compare each frame, differences in OUT/diff/"},
+         max_diff_option(),
+         max_fraction_option(),
+         quiet_option()}};
     return spec;
 }
 
@@ -121,6 +135,10 @@ struct Capture {
     bool with_reference = false;
     fs::path out_dir;
     bool comparisons_valid = true;
+    // The frames of the whole list, and the index in it of script.frames[0].
+    std::size_t frames_total = 0, first_index = 0;
+    std::string expect_dir;
+    report::DiffLimits limits;
 };
 
 void fail(const std::string& message) {
@@ -150,6 +168,23 @@ int read_frames(const Args& args, Capture& c) {
     }
     if (c.script.frames.empty())
         c.script.frames.push_back({0.0, "frame_0000", false, {}});
+    c.frames_total = c.script.frames.size();
+    if (args.has("--frames")) {
+        const std::string range = args.value("--frames", "");
+        const std::size_t dash = range.find('-', 1);
+        const double last = double(c.frames_total - 1);
+        int first = 0, last_frame = 0;
+        if (dash == std::string::npos || !parse_whole(range.substr(0, dash), 0, last, &first) ||
+            !parse_whole(range.substr(dash + 1), first, last, &last_frame)) {
+            fail("--frames: expected A-B with 0 <= A <= B <= " +
+                 std::to_string(c.frames_total - 1) + " (frames counted from 0 of the " +
+                 std::to_string(c.frames_total) + " in the list), got \"" + range + "\"");
+            return exit_bad_input;
+        }
+        c.first_index = std::size_t(first);
+        c.script.frames = std::vector<CaptureFrame>(c.script.frames.begin() + first,
+                                                    c.script.frames.begin() + last_frame + 1);
+    }
     return size_from_args(args, "capture", &c.script.width, &c.script.height) ? exit_ok
                                                                               : exit_bad_input;
 }
@@ -168,26 +203,39 @@ int prepare(const Args& args, Capture& c) {
     }
     c.settings.economy = !args.has("--no-economy");
     c.with_reference = args.has("--reference");
+    if (args.has("--expect")) {
+        c.expect_dir = args.value("--expect", "");
+        if (!fs::is_directory(c.expect_dir)) {
+            fail("--expect: no folder " + c.expect_dir);
+            return exit_bad_input;
+        }
+    } else if (args.has("--max-diff") || args.has("--max-fraction")) {
+        fail("--max-diff and --max-fraction go with --expect");
+        return exit_bad_input;
+    }
+    if (!limits_from_args(args, "capture", &c.limits))
+        return exit_bad_input;
     if (c.with_reference)
         c.settings.mipmaps = false; // so the error measures the lighting, not filtering
     return read_frames(args, c);
 }
 
-// A report that cannot be written is found out before any frame is rendered.
+// A report that cannot be written is found out before any frame is rendered,
+// once the output folder exists: the report may go inside it.
 int prepare_outputs(const Args& args, Capture& c) {
-    if (args.has("--report")) {
-        fs::path dir = fs::path(args.value("--report", "")).parent_path();
-        if (!dir.empty() && !fs::is_directory(dir)) {
-            fail("--report: no directory " + dir.string());
-            return exit_bad_input;
-        }
-    }
     c.out_dir = args.value("--out", "out");
     std::error_code ec;
     fs::create_directories(c.out_dir, ec);
     if (ec) {
         fail("cannot create " + c.out_dir.string() + ": " + ec.message());
         return exit_failure;
+    }
+    if (args.has("--report")) {
+        fs::path dir = fs::path(args.value("--report", "")).parent_path();
+        if (!dir.empty() && !fs::is_directory(dir)) {
+            fail("--report: no directory " + dir.string());
+            return exit_bad_input;
+        }
     }
     return exit_ok;
 }
@@ -197,6 +245,7 @@ nlohmann::json report_header(const Capture& c) {
             {"renderer", gl::renderer_string()},
             {"gl_version", gl::version_string()},
             {"size", {c.script.width, c.script.height}},
+            {"frames_total", c.frames_total},
             {"quality", quality_name(c.settings.quality)},
             {"economy", c.settings.economy},
             // null where the tier computes attenuation in its program
@@ -256,7 +305,8 @@ int compare_frame(Capture& c, Renderer& renderer, const FrameView& view,
 
 // Renders, writes and reports one frame (and its comparison with --reference).
 int capture_frame(Capture& c, Renderer& renderer, const gl::RenderTarget& target,
-                  const gl::Query& timer, const CaptureFrame& frame, nlohmann::json& frames) {
+                  const gl::Query& timer, const CaptureFrame& frame, std::size_t index,
+                  nlohmann::json& frames) {
     const Camera& camera = frame.has_camera ? frame.camera : c.scene.camera;
     FrameView view = view_at(camera, frame.time, c.script.width, c.script.height);
     TimedFrame timed = render_timed(renderer, target, view, c.toggles, timer);
@@ -283,12 +333,34 @@ int capture_frame(Capture& c, Renderer& renderer, const gl::RenderTarget& target
                                    timed.stats,
                                    renderer.render(counting, c.toggles)};
     nlohmann::json entry = report::captured_frame_json(captured);
+    // Its place in the whole list, the same in a part (--frames) as in one run.
+    entry["index"] = index;
     if (c.with_reference)
         if (int status = compare_frame(c, renderer, view, pixels, frame.name, entry);
             status != exit_ok)
             return status;
     frames.push_back(entry);
     return exit_ok;
+}
+
+// Each frame written against EXPECT/NAME.png; heat maps are derived and left out.
+int compare_with_expected(const Capture& c) {
+    std::vector<ImagePair> pairs;
+    for (const CaptureFrame& frame : c.script.frames) {
+        const fs::path expected = fs::path(c.expect_dir) / (frame.name + ".png");
+        pairs.push_back({frame.name, fs::exists(expected) ? expected.string() : "",
+                         (c.out_dir / (frame.name + ".png")).string()});
+    }
+    CompareOptions options;
+    options.limits = c.limits;
+    options.difference_dir = c.out_dir / "diff";
+    options.summary_path = (options.difference_dir / "compare.json").string();
+    options.expected_label = c.expect_dir;
+    options.actual_label = c.out_dir.string();
+    const int status = compare_images(pairs, options, "capture");
+    if (status == exit_failure)
+        fail("frames differ from the expected images in " + c.expect_dir + " (see above)");
+    return status;
 }
 
 } // namespace
@@ -318,20 +390,27 @@ int run_capture(const std::vector<std::string>& argv) {
 
     gl::Query timer = gl::make_query();
     nlohmann::json report = report_header(c);
-    for (const CaptureFrame& frame : c.script.frames)
-        if ((status = capture_frame(c, *renderer, target, timer, frame, report["frames"])) !=
-            exit_ok)
-            return status;
     report["programs"] = report::programs_json(renderer->programs());
-    if (args->has("--report") && !report::write_json(args->value("--report", ""), report, &error)) {
-        fail(error);
-        return exit_failure;
+    const int frame_count = static_cast<int>(c.script.frames.size());
+    Progress progress("capture", frame_count, *args);
+    for (int k = 0; k < frame_count; ++k) {
+        progress.clear();
+        if ((status = capture_frame(c, *renderer, target, timer, c.script.frames[k],
+                                    c.first_index + k, report["frames"])) != exit_ok)
+            return status;
+        if (args->has("--report") &&
+            !report::write_json(args->value("--report", ""), report, &error)) {
+            fail(error);
+            return exit_failure;
+        }
+        progress.show(k + 1);
     }
+    progress.clear();
     if (!c.comparisons_valid) {
         fail("a comparison with the reference is invalid (see above): no error figure for it");
         return exit_failure;
     }
-    return exit_ok;
+    return c.expect_dir.empty() ? exit_ok : compare_with_expected(c);
 }
 
 } // namespace lanterne::app

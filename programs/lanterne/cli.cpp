@@ -1,6 +1,7 @@
 #include "app.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -146,6 +147,16 @@ bool parse_whole(const std::string& text, double lo, double hi, int* value) {
 
 bool whole_option(const Args& args, const std::string& option, double lo, double hi, int* value) {
     return !args.has(option) || parse_whole(args.value(option, ""), lo, hi, value);
+}
+
+bool has_extension(const std::string& path, const std::string& extension) {
+    if (path.size() < extension.size())
+        return false;
+    return std::equal(extension.begin(), extension.end(), path.end() - extension.size(),
+                      [](char a, char b) {
+                          return std::tolower(static_cast<unsigned char>(a)) ==
+                                 std::tolower(static_cast<unsigned char>(b));
+                      });
 }
 
 bool parse_disabled(const std::string& list, RenderToggles* toggles, std::string* error) {

@@ -15,6 +15,10 @@ commands:
   check SCENE        validate a scene and its assets without opening a window
   bench [SCENE]      print ms per frame (default: the tutorial scene at 1280x720)
   reference SCENE    render the exact answer on the CPU, in double precision
+  compare EXPECTED ACTUAL
+                     compare two PNGs or two capture folders within limits
+  merge-reports REPORT.json... --out FILE
+                     join the reports of a capture spread over runs (--frames A-B)
 
 `lanterne COMMAND --help` describes each. Exit status: 0 ok, 1 failure,
 2 bad input, 3 missing OpenGL capability.
@@ -28,6 +32,8 @@ int main(int argc, char** argv) {
         std::fputs(overview, stderr);
         return exit_bad_input;
     }
+    // Status lines reach a piped log as they are printed, not when a buffer fills.
+    std::setvbuf(stdout, nullptr, _IOLBF, 0);
     std::string command = argv[1];
     std::vector<std::string> rest(argv + 2, argv + argc);
     try {
@@ -41,6 +47,10 @@ int main(int argc, char** argv) {
             return run_bench(rest);
         if (command == "reference")
             return run_reference(rest);
+        if (command == "compare")
+            return run_compare(rest);
+        if (command == "merge-reports")
+            return run_merge_reports(rest);
         if (command == "--help" || command == "-h" || command == "help") {
             std::fputs(overview, stdout);
             return exit_ok;
@@ -49,8 +59,8 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "lanterne %s: internal error: %s\n", command.c_str(), e.what());
         return exit_failure;
     }
-    std::string guess =
-        lanterne::closest_match(command, {"play", "capture", "check", "bench", "reference"});
+    std::string guess = lanterne::closest_match(
+        command, {"play", "capture", "check", "bench", "reference", "compare", "merge-reports"});
     std::fprintf(stderr, "lanterne: unknown command \"%s\"%s\n\n%s", command.c_str(),
                  guess.empty() ? "" : ("; did you mean \"" + guess + "\"?").c_str(), overview);
     return exit_bad_input;

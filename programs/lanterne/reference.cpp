@@ -53,6 +53,22 @@ bool request_from_args(const Args& args, ReferenceRequest* r) {
         std::fprintf(stderr, "lanterne reference: --out: expected a file name\n");
         return false;
     }
+    // The encoders write PNG and PFM whatever the name says: a photo.jpg that
+    // holds a PNG is refused here rather than written.
+    if (!has_extension(r->out, ".png")) {
+        std::fprintf(stderr,
+                     "lanterne reference: --out: \"%s\": the reference is written as PNG; name "
+                     "the file .png\n",
+                     r->out.c_str());
+        return false;
+    }
+    if (args.has("--pfm") && !has_extension(args.value("--pfm", ""), ".pfm")) {
+        std::fprintf(stderr,
+                     "lanterne reference: --pfm: \"%s\": the float image is written as PFM; "
+                     "name the file .pfm\n",
+                     args.value("--pfm", "").c_str());
+        return false;
+    }
     if (args.has("--time") && !parse_double(args.value("--time", ""), &r->time)) {
         std::fprintf(stderr, "lanterne reference: --time: \"%s\" is not a number of seconds\n",
                      args.value("--time", "").c_str());

@@ -1,0 +1,139 @@
+#include "report/report.h"
+
+#include <vector>
+
+namespace lanterne::report {
+
+using nlohmann::json;
+
+const std::vector<std::string>& timing_keys() {
+    static const std::vector<std::string> keys{"gpu_ms", "cpu_ms", "reference_seconds"};
+    return keys;
+}
+
+namespace {
+
+std::string clipped(const json& value) {
+    std::string text = value.dump();
+    return text.size() > 80 ? text.substr(0, 77) + "..." : text;
+}
+
+bool whole_number(const json& value, std::size_t* out) {
+    if (!value.is_number_unsigned())
+        return false;
+    *out = value.get<std::size_t>();
+    return true;
+}
+
+// Every header key of `report` agrees with the first report's.
+bool same_header(const std::string& first_name, const json& first, const std::string& name,
+                 const json& report, std::string* error) {
+    for (const auto& [key, value] : first.items()) {
+        if (key == "frames")
+            continue;
+        if (!report.contains(key)) {
+            *error = name + ": /" + key + ": missing, and " + first_name + " has it";
+            return false;
+        }
+        if (report[key] != value) {
+            *error = name + ": /" + key + ": " + clipped(report[key]) + " differs from " +
+                     first_name + "'s " + clipped(value) +
+                     ": the parts of one capture must run the same scene, settings and "
+                     "renderer";
+            return false;
+        }
+    }
+    for (const auto& [key, value] : report.items())
+        if (!first.contains(key)) {
+            *error = name + ": /" + key + ": not in " + first_name;
+            return false;
+        }
+    return true;
+}
+
+std::string index_ranges(const std::vector<std::size_t>& indices) {
+    std::string text;
+    for (std::size_t i = 0; i < indices.size();) {
+        std::size_t j = i;
+        while (j + 1 < indices.size() && indices[j + 1] == indices[j] + 1)
+            ++j;
+        if (!text.empty())
+            text += ", ";
+        text += std::to_string(indices[i]);
+        if (j > i)
+            text += "-" + std::to_string(indices[j]);
+        i = j + 1;
+    }
+    return text;
+}
+
+} // namespace
+
+bool merge_capture_reports(const std::vector<std::string>& names, const std::vector<json>& reports,
+                           bool without_timing, json* merged, std::string* error) {
+    if (reports.empty()) {
+        *error = "no report to merge";
+        return false;
+    }
+    for (std::size_t r = 0; r < reports.size(); ++r)
+        if (!reports[r].is_object() || !reports[r].contains("frames") ||
+            !reports[r]["frames"].is_array()) {
+            *error = names[r] + ": not a capture report (no \"frames\" list)";
+            return false;
+        }
+    std::size_t total = 0;
+    if (!whole_number(reports[0].value("frames_total", json()), &total)) {
+        *error = names[0] + ": /frames_total: missing; the report was written before captures "
+                            "recorded their frame count: capture it again";
+        return false;
+    }
+    std::vector<const json*> slots(total, nullptr);
+    std::vector<std::size_t> source(total, 0);
+    for (std::size_t r = 0; r < reports.size(); ++r) {
+        if (r > 0 && !same_header(names[0], reports[0], names[r], reports[r], error))
+            return false;
+        const json& frames = reports[r]["frames"];
+        for (std::size_t k = 0; k < frames.size(); ++k) {
+            std::size_t index = 0;
+            const std::string where = names[r] + ": /frames/" + std::to_string(k) + "/index";
+            if (!frames[k].is_object() || !whole_number(frames[k].value("index", json()), &index)) {
+                *error = where + ": missing or not a whole number";
+                return false;
+            }
+            if (index >= total) {
+                *error = where + ": " + std::to_string(index) + " is past the last frame (" +
+                         std::to_string(total - 1) + ")";
+                return false;
+            }
+            if (slots[index]) {
+                *error = where + ": frame " + std::to_string(index) + " is in " +
+                         names[source[index]] + " too: the parts overlap";
+                return false;
+            }
+            slots[index] = &frames[k];
+            source[index] = r;
+        }
+    }
+    std::vector<std::size_t> missing;
+    for (std::size_t i = 0; i < total; ++i)
+        if (!slots[i])
+            missing.push_back(i);
+    if (!missing.empty()) {
+        *error = "frame" + std::string(missing.size() == 1 ? " " : "s ") + index_ranges(missing) +
+                 " of " + std::to_string(total) +
+                 " in no report: a part is missing or was interrupted";
+        return false;
+    }
+    *merged = reports[0];
+    json& frames = (*merged)["frames"] = json::array();
+    for (const json* frame : slots) {
+        json entry = *frame;
+        if (without_timing)
+            for (const std::string& key : timing_keys())
+                entry.erase(key);
+        frames.push_back(std::move(entry));
+    }
+    return true;
+}
+
+} // namespace lanterne::report
