@@ -2,6 +2,8 @@
 // checks the exit status and the message a person reads.
 #include "common.h"
 
+#include <nlohmann/json.hpp>
+
 namespace lanterne::cli_test {
 namespace {
 
@@ -195,6 +197,140 @@ TEST_F(Scratch, ReferenceKeepsItsThreadCountWithDisable) {
             " --size 32x24 --threads 1 --disable specular --out " + (dir_ / "r.png").string());
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_CONTAINS(r.output, "on 1 thread");
+}
+
+// Outputs are written in the format their name says, or refused before any work.
+TEST_F(Scratch, OutputsNamedInAnotherFormatAreRefused) {
+    Result r = run("reference " + source("configs/gold.json") + " --size 8x8 --out " +
+                   (dir_ / "x.jpg").string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_CONTAINS(r.output, "x.jpg\": the reference is written as PNG; name the file .png");
+    r = run("reference " + source("configs/gold.json") + " --size 8x8 --out " +
+            (dir_ / "x.PNG").string() + " --pfm " + (dir_ / "x.png").string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_CONTAINS(r.output, "--pfm");
+    r = run("bench " + source("configs/gold.json") + " --chart " + (dir_ / "c.png").string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_CONTAINS(r.output, "c.png\": the chart is drawn as SVG; name the file .svg");
+    EXPECT_TRUE(fs::is_empty(dir_));
+}
+
+// Two reference renders (no GL): the same frame twice, and another time.
+class Golden : public Scratch {
+  protected:
+    void SetUp() override {
+        Scratch::SetUp();
+        fs::create_directories(dir_ / "expected");
+        fs::create_directories(dir_ / "actual");
+        for (const char* time : {"0", "1"}) {
+            Result r = run("reference " + source("configs/gold.json") + " --time " + time +
+                           " --size 40x30 --threads 2 --out " +
+                           (dir_ / ("t" + std::string(time) + ".png")).string());
+            ASSERT_EQ(r.status, 0) << r.output;
+        }
+    }
+    nlohmann::json summary(const fs::path& path) {
+        std::ifstream in(path);
+        return nlohmann::json::parse(in);
+    }
+};
+
+TEST_F(Golden, CompareTwoPngsWithinAndBeyondTheLimits) {
+    const std::string t0 = (dir_ / "t0.png").string(), t1 = (dir_ / "t1.png").string();
+    fs::copy(t0, dir_ / "same.png");
+    Result r = run("compare " + t0 + " " + (dir_ / "same.png").string());
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_CONTAINS(r.output, "same: pass  max 0  mean 0.0000  beyond 0 of 1200 pixels");
+    r = run("compare " + t0 + " " + t1);
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_CONTAINS(r.output, "t1: FAIL  max ");
+    ASSERT_TRUE(fs::exists(dir_ / "diff" / "t1_diff.png"));
+    nlohmann::json s = summary(dir_ / "diff" / "compare.json");
+    EXPECT_EQ(s["within_limits"], false);
+    EXPECT_EQ(s["images"][0]["status"], "fail");
+    const int max_diff = s["images"][0]["max_diff"];
+    EXPECT_GT(max_diff, 0);
+    EXPECT_GT(s["images"][0]["mean_diff"].get<double>(), 0.0);
+    EXPECT_GT(s["images"][0]["pixels_beyond"].get<int>(), 0);
+    EXPECT_EQ(s["images"][0]["difference"], (dir_ / "diff" / "t1_diff.png").string());
+    // The largest difference is within a --max-diff of itself; every pixel may
+    // fail with --max-fraction 1. A pass removes the stale difference image.
+    r = run("compare " + t0 + " " + t1 + " --max-diff " + std::to_string(max_diff));
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_FALSE(fs::exists(dir_ / "diff" / "t1_diff.png"));
+    r = run("compare " + t0 + " " + t1 + " --max-diff " + std::to_string(max_diff - 1));
+    EXPECT_EQ(r.status, 1) << r.output;
+    r = run("compare " + t0 + " " + t1 + " --max-fraction 1 --json " + (dir_ / "s.json").string());
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_EQ(summary(dir_ / "s.json")["limits"]["max_fraction"], 1.0);
+}
+
+TEST_F(Golden, CompareFoldersImageByImage) {
+    fs::copy(dir_ / "t0.png", dir_ / "expected" / "a.png");
+    fs::copy(dir_ / "t0.png", dir_ / "expected" / "b.png");
+    fs::copy(dir_ / "t0.png", dir_ / "expected" / "gone.png");
+    fs::copy(dir_ / "t0.png", dir_ / "actual" / "a.png");
+    fs::copy(dir_ / "t1.png", dir_ / "actual" / "b.png");
+    fs::copy(dir_ / "t1.png", dir_ / "actual" / "new.png");
+    Result r = run("compare " + (dir_ / "expected").string() + " " + (dir_ / "actual").string());
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_CONTAINS(r.output, "a: pass");
+    EXPECT_CONTAINS(r.output, "b: FAIL");
+    EXPECT_CONTAINS(r.output, "gone: missing");
+    EXPECT_CONTAINS(r.output, "new: unexpected");
+    EXPECT_CONTAINS(r.output, "4 images compared, 3 beyond the limits");
+    EXPECT_TRUE(fs::exists(dir_ / "actual" / "diff" / "b_diff.png"));
+    EXPECT_FALSE(fs::exists(dir_ / "actual" / "diff" / "a_diff.png"));
+    nlohmann::json s = summary(dir_ / "actual" / "diff" / "compare.json");
+    ASSERT_EQ(s["images"].size(), 4u);
+    EXPECT_EQ(s["images"][2]["name"], "gone");
+    EXPECT_EQ(s["images"][2]["status"], "missing");
+    EXPECT_EQ(s["failing"], 3);
+    // The difference images written into actual/diff are not images of the capture.
+    fs::remove(dir_ / "expected" / "gone.png");
+    fs::remove(dir_ / "actual" / "new.png");
+    fs::copy(dir_ / "t0.png", dir_ / "actual" / "b.png", fs::copy_options::overwrite_existing);
+    r = run("compare " + (dir_ / "expected").string() + " " + (dir_ / "actual").string());
+    EXPECT_EQ(r.status, 0) << r.output;
+}
+
+TEST_F(Golden, CompareBadInputIsStatus2) {
+    const std::string t0 = (dir_ / "t0.png").string();
+    std::string not_png = write("broken.png", "not an image");
+    Result r = run("compare " + t0 + " " + (dir_ / "none.png").string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_CONTAINS(r.output, "none.png: no such file or folder");
+    r = run("compare " + t0 + " " + not_png);
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_CONTAINS(r.output, "cannot decode image");
+    r = run("compare " + t0 + " " + (dir_ / "actual").string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_CONTAINS(r.output, "compare two PNGs or two capture folders");
+    r = run("compare " + (dir_ / "expected").string() + " " + (dir_ / "actual").string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_CONTAINS(r.output, "no PNG in the expected folder");
+    r = run("compare " + t0 + " " + t0 + " --max-diff 300");
+    EXPECT_EQ(r.status, 2) << r.output;
+    r = run("compare " + t0 + " " + t0 + " --max-fraction 2");
+    EXPECT_EQ(r.status, 2) << r.output;
+    r = run("compare " + t0);
+    EXPECT_EQ(r.status, 2) << r.output;
+}
+
+TEST_F(Scratch, MergeReportsRefusesPartsThatDoNotMakeAWhole) {
+    std::string a = write("a.json", R"({"frames_total": 3, "frames": [{"index": 0}]})");
+    std::string b = write("b.json", R"({"frames_total": 3, "frames": [{"index": 2}]})");
+    std::string out = (dir_ / "m.json").string();
+    Result r = run("merge-reports " + a + " " + b + " --out " + out);
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_CONTAINS(r.output, "frame 1 of 3 in no report");
+    EXPECT_FALSE(fs::exists(out));
+    r = run("merge-reports " + write("bad.json", "{") + " --out " + out);
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_CONTAINS(r.output, "bad.json: not valid JSON");
+    r = run("merge-reports " + a);
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_CONTAINS(r.output, "--out");
 }
 
 } // namespace
