@@ -5,7 +5,9 @@
 #include <nlohmann/json.hpp>
 
 #include <set>
+#include <signal.h>
 #include <thread>
+#include <unistd.h>
 
 namespace lanterne::cli_test {
 namespace {
@@ -166,16 +168,18 @@ TEST_F(Scratch, CaptureReportHasEveryKeyOfEachFrameAndLight) {
     ASSERT_EQ(r.status, 0) << r.output;
     std::ifstream in(report_path);
     nlohmann::json report = nlohmann::json::parse(in);
-    EXPECT_EQ(keys_of(report), (std::set<std::string>{"scene", "renderer", "gl_version", "size",
-                                                      "quality", "economy", "attenuation_size",
-                                                      "texture_filtering", "frames", "programs"}));
+    EXPECT_EQ(keys_of(report),
+              (std::set<std::string>{"scene", "renderer", "gl_version", "size", "quality",
+                                     "economy", "attenuation_size", "texture_filtering", "frames",
+                                     "programs", "frames_total"}));
     ASSERT_EQ(report["frames"].size(), 1u);
     const nlohmann::json& frame = report["frames"][0];
-    EXPECT_EQ(keys_of(frame),
-              (std::set<std::string>{"file", "name", "time", "gpu_ms", "cpu_ms", "passes", "draws",
-                                     "triangles", "fragments_shaded", "fragments_useful", "lights",
-                                     "error", "nan_count", "inf_count", "reference_nan_count",
-                                     "reference_inf_count", "reference_seconds", "heat_map"}));
+    EXPECT_EQ(
+        keys_of(frame),
+        (std::set<std::string>{"index", "file", "name", "time", "gpu_ms", "cpu_ms", "passes",
+                               "draws", "triangles", "fragments_shaded", "fragments_useful",
+                               "lights", "error", "nan_count", "inf_count", "reference_nan_count",
+                               "reference_inf_count", "reference_seconds", "heat_map"}));
     EXPECT_EQ(frame["name"], "frame_0000");
     EXPECT_EQ(frame["time"], 0.5);
     EXPECT_EQ(frame["passes"], 3);
@@ -296,6 +300,209 @@ TEST_F(Scratch, PlayReloadsOnChangeAndKeepsTheLastGoodScene) {
     ASSERT_TRUE(first) << output;
     EXPECT_EQ(status, 0) << "a polite kill ends play cleanly\n" << output;
     EXPECT_CONTAINS(output, "/lights/0/radius: must be a positive number, got -1");
+}
+
+// ---- captures as regression tests ----
+
+std::string gold_times(int count) {
+    std::string times;
+    for (int k = 0; k < count; ++k)
+        times += " --time " + std::to_string(0.25 * k);
+    return " " + source("configs/gold.json") + times;
+}
+
+nlohmann::json read_json(const fs::path& path) {
+    std::ifstream in(path);
+    return nlohmann::json::parse(in);
+}
+
+std::string read_text(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+TEST_F(Scratch, ReportInsideTheOutputFolderOnAFreshRun) {
+    Result r = run("capture " + source("configs/gold.json") + " --size 32x24 --out " +
+                   (dir_ / "bx").string() + " --report " + (dir_ / "bx" / "r.json").string());
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_TRUE(fs::exists(dir_ / "bx" / "r.json"));
+}
+
+// Three shards at once into one folder, as GNU parallel runs them: the same
+// images, and merged, the report of one run byte for byte (timing left out, as
+// it differs between any two runs; with it, equal to the run's but for timing).
+TEST_F(Scratch, ShardsRunInParallelMergeIntoTheSingleRun) {
+    const std::string common = gold_times(6) + " --size 48x32 --out " + (dir_ / "out").string();
+    Result r = run("capture" + common + " --report " + (dir_ / "whole.json").string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    fs::rename(dir_ / "out", dir_ / "whole");
+    std::string shards = "{ ";
+    const char* ranges[] = {"0-1", "2-3", "4-5"};
+    for (int k = 0; k < 3; ++k)
+        shards += std::string(LANTERNE_BINARY) + " capture" + common + " --frames " + ranges[k] +
+                  " --report " + (dir_ / ("shard" + std::to_string(k) + ".json")).string() +
+                  " > /dev/null & p" + std::to_string(k) + "=$!; ";
+    r = run_command(shards + "wait $p0 && wait $p1 && wait $p2; }");
+    ASSERT_EQ(r.status, 0) << r.output;
+    for (int k = 0; k < 6; ++k) {
+        std::string name = "frame_000" + std::to_string(k) + ".png";
+        ASSERT_TRUE(fs::exists(dir_ / "out" / name)) << name;
+        EXPECT_EQ(read_text(dir_ / "out" / name), read_text(dir_ / "whole" / name)) << name;
+    }
+    fs::rename(dir_ / "whole" / "frame_0000.png", dir_ / "whole" / "kept.png");
+    fs::remove_all(dir_ / "whole"); // the whole run's files named out/, as the shards'
+    const std::string s0 = (dir_ / "shard0.json").string(), s1 = (dir_ / "shard1.json").string(),
+                      s2 = (dir_ / "shard2.json").string();
+    r = run("merge-reports " + s2 + " " + s0 + " " + s1 + " --without-timing --out " +
+            (dir_ / "merged.json").string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_CONTAINS(r.output, "6 frames from 3 reports");
+    r = run("merge-reports " + (dir_ / "whole.json").string() + " --without-timing --out " +
+            (dir_ / "single.json").string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    const std::string merged = read_text(dir_ / "merged.json");
+    EXPECT_FALSE(merged.empty());
+    EXPECT_EQ(merged, read_text(dir_ / "single.json"));
+    EXPECT_EQ(merged.find("gpu_ms"), std::string::npos);
+
+    r = run("merge-reports " + s0 + " " + s1 + " " + s2 + " --out " +
+            (dir_ / "timed.json").string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    nlohmann::json timed = read_json(dir_ / "timed.json"), whole = read_json(dir_ / "whole.json");
+    ASSERT_EQ(timed["frames"].size(), 6u);
+    for (nlohmann::json* report : {&timed, &whole})
+        for (nlohmann::json& frame : (*report)["frames"]) {
+            EXPECT_TRUE(frame.contains("gpu_ms"));
+            frame.erase("gpu_ms");
+            frame.erase("cpu_ms");
+        }
+    EXPECT_EQ(timed, whole);
+    r = run("merge-reports " + s0 + " " + s2 + " --out " + (dir_ / "gap.json").string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_CONTAINS(r.output, "frames 2-3 of 6 in no report");
+}
+
+TEST_F(Scratch, FramesOutsideTheListAreBadInput) {
+    Result r = run("capture" + gold_times(3) + " --frames 1-3 --out " + dir_.string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_CONTAINS(r.output, "--frames: expected A-B with 0 <= A <= B <= 2");
+    r = run("capture" + gold_times(3) + " --frames 2 --out " + dir_.string());
+    EXPECT_EQ(r.status, 2) << r.output;
+}
+
+TEST_F(Scratch, CaptureExpectComparesWithGoldenImages) {
+    const std::string golden = (dir_ / "golden").string(), run_dir = (dir_ / "run").string();
+    Result r = run("capture " + source("configs/gold.json") + " --size 48x32 --out " + golden);
+    ASSERT_EQ(r.status, 0) << r.output;
+    r = run("capture " + source("configs/gold.json") + " --size 48x32 --out " + run_dir +
+            " --expect " + golden);
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_CONTAINS(r.output, "frame_0000: pass  max 0");
+    EXPECT_EQ(read_json(dir_ / "run" / "diff" / "compare.json")["within_limits"], true);
+    // Another time under the same name: the golden no longer holds.
+    r = run("capture " + source("configs/gold.json") + " --time 2 --size 48x32 --out " + run_dir +
+            " --expect " + golden);
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_CONTAINS(r.output, "frame_0000: FAIL");
+    EXPECT_CONTAINS(r.output, "frames differ from the expected images in " + golden);
+    EXPECT_TRUE(fs::exists(dir_ / "run" / "diff" / "frame_0000_diff.png"));
+    r = run("capture " + source("configs/gold.json") + " --time 2 --size 48x32 --out " + run_dir +
+            " --expect " + golden + " --max-diff 255");
+    EXPECT_EQ(r.status, 0) << r.output;
+    // A frame without a golden image fails until one is added.
+    r = run("capture" + gold_times(2) + " --size 48x32 --out " + run_dir + " --expect " + golden);
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_CONTAINS(r.output, "frame_0001: unexpected");
+    r = run("capture " + source("configs/gold.json") + " --out " + run_dir + " --expect " +
+            (dir_ / "none").string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    r = run("capture " + source("configs/gold.json") + " --out " + run_dir + " --max-diff 3");
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_CONTAINS(r.output, "go with --expect");
+}
+
+// `script` gives the command a terminal.
+Result on_terminal(const std::string& arguments) {
+    return run_command("script -qec '" + std::string(LANTERNE_BINARY) + " " + arguments +
+                       "' /dev/null");
+}
+
+TEST_F(Scratch, ProgressOnATerminalOnly) {
+    const std::string capture = "capture" + gold_times(3) + " --size 32x24 --out " + dir_.string();
+    Result r = on_terminal(capture);
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_CONTAINS(r.output, "capture: frame 1 of 3, 0:0");
+    EXPECT_CONTAINS(r.output, "left");
+    EXPECT_CONTAINS(r.output, "capture: frame 3 of 3, ");
+    r = on_terminal(capture + " --quiet");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_EQ(r.output.find(" of 3"), std::string::npos) << r.output;
+    r = run(capture);
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_EQ(r.output.find(" of 3"), std::string::npos) << r.output;
+    const std::string bench = "bench " + source("configs/gold.json") +
+                              " --size 32x24 --frames 1 --warmup 0 --error-frames 1";
+    r = on_terminal(bench);
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_CONTAINS(r.output, "bench: frame 1 of 2, ");
+    r = run(bench);
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_EQ(r.output.find(" of 2"), std::string::npos) << r.output;
+}
+
+// Killed as soon as its second status line arrives through a pipe: the lines came
+// while the capture ran (flushed as printed, not at exit), and the report holds
+// the frames finished, each with its image.
+TEST_F(Scratch, AnInterruptedCaptureLeavesTheReportOfItsFrames) {
+    const fs::path report = dir_ / "r.json";
+    std::vector<std::string> words{LANTERNE_BINARY, "capture", source("configs/gold.json")};
+    for (int k = 0; k < 20; ++k) {
+        words.push_back("--time");
+        words.push_back(std::to_string(0.25 * k));
+    }
+    for (const char* w : {"--size", "64x48", "--out"})
+        words.push_back(w);
+    words.push_back((dir_ / "out").string());
+    words.push_back("--report");
+    words.push_back(report.string());
+    std::vector<char*> argv;
+    for (std::string& w : words)
+        argv.push_back(w.data());
+    argv.push_back(nullptr);
+    int pipe_ends[2];
+    ASSERT_EQ(pipe(pipe_ends), 0);
+    pid_t pid = fork();
+    if (pid == 0) {
+        dup2(pipe_ends[1], 1);
+        close(pipe_ends[0]);
+        close(pipe_ends[1]);
+        execv(argv[0], argv.data());
+        _exit(127);
+    }
+    close(pipe_ends[1]);
+    // The report is rewritten after a frame's line: at the second line the first
+    // frame is in it.
+    std::string lines;
+    char c = 0;
+    for (int newlines = 0; newlines < 2 && read(pipe_ends[0], &c, 1) == 1;)
+        if ((lines += c, c == '\n'))
+            ++newlines;
+    kill(pid, SIGKILL);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    close(pipe_ends[0]);
+    EXPECT_TRUE(WIFSIGNALED(status)) << "the first line came only when the capture ended";
+    EXPECT_CONTAINS(lines, "frame_0001.png");
+    ASSERT_TRUE(fs::exists(report));
+    nlohmann::json written = read_json(report);
+    EXPECT_EQ(written["frames_total"], 20);
+    const std::size_t done = written["frames"].size();
+    EXPECT_GE(done, 1u);
+    EXPECT_LT(done, 20u);
+    for (std::size_t k = 0; k < done; ++k) {
+        EXPECT_EQ(written["frames"][k]["index"], k);
+        EXPECT_TRUE(fs::exists(written["frames"][k]["file"].get<std::string>()));
+    }
 }
 
 } // namespace
