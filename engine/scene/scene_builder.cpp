@@ -138,11 +138,10 @@ void SceneBuilder::finish() {
                 fail("a submesh runs past its mesh's indices");
     }
 
-    std::map<std::tuple<std::string, bool, bool>, std::size_t> seen;
+    std::map<TextureRegistry::Key, std::size_t> seen;
     for (std::size_t t = 0; t < scene_.textures.size(); ++t) {
         const Texture& texture = scene_.textures[t];
-        if (!seen.emplace(std::make_tuple(texture.path, texture.flip_green, texture.from_height), t)
-                 .second)
+        if (!seen.emplace(TextureRegistry::key_of(texture), t).second)
             fail("texture " + std::to_string(t) + " (\"" + texture.path +
                  "\") is registered twice");
     }

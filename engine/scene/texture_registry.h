@@ -35,12 +35,14 @@ class TextureRegistry {
         return index;
     }
 
-  private:
-    Scene& scene_;
+    // What makes two textures the same one; SceneBuilder::finish checks by it too.
     using Key = std::tuple<std::string, bool, bool, bool, bool, bool, float>;
     static Key key_of(const Texture& t) {
         return {t.path, t.flip_green, t.from_height, t.depth, t.srgb, t.clamp, t.height_strength};
     }
+
+  private:
+    Scene& scene_;
     std::map<Key, int> index_;
 };
 

@@ -50,5 +50,34 @@ TEST(UnusedAssets, AMissingImageOfAnUnusedMaterialIsStillReported) {
     EXPECT_TRUE(diag.contains("/materials/spare/gloss: cannot read image")) << diag.to_string();
 }
 
+// One image file read several ways (as color and as height, sRGB and linear, a
+// depth map) is one texture per reading, through the whole load.
+TEST(UnusedAssets, OneFileReadSeveralWaysLoads) {
+    const std::string image = asset("scene_height.png");
+    std::string scene_path = write_scene("several_ways.json",
+                                         R"({"color": {"textures": "srgb"}, "materials": {
+               "a": {"diffuse": ")" + image + R"(", "height": ")" +
+                                             image + R"("},
+               "b": {"diffuse": ")" + image + R"(", "encoding": {"diffuse": "linear"}},
+               "c": {"diffuse": ")" + image + R"(", "height": ")" +
+                                             image + R"(",
+                     "height_is_depth": true}},
+             "objects": [{"mesh": ")" + asset("scene_quad.obj") +
+                                             R"(", "material": "a"},
+                         {"mesh": ")" + asset("scene_quad.obj") +
+                                             R"(", "material": "b"},
+                         {"mesh": ")" + asset("scene_quad.obj") +
+                                             R"(", "material": "c"}]})");
+    Diagnostics diag;
+    Scene scene;
+    ASSERT_NO_THROW(scene = load_scene(scene_path, diag));
+    EXPECT_TRUE(diag.empty()) << diag.to_string();
+    // sRGB diffuse; linear diffuse, which is also a's height; its derived normal; the
+    // depth map and its derived normal.
+    EXPECT_EQ(scene.textures.size(), 5u);
+    for (const Texture& t : scene.textures)
+        EXPECT_FALSE(t.image.empty()) << t.path;
+}
+
 } // namespace
 } // namespace lanterne
