@@ -97,8 +97,8 @@ struct MtlMaterial {
     MtlMap specular_map; // map_Ks
     MtlMap emissive_map; // map_Ke
     MtlMap height_map;   // disp
-    // The -s / -o of the material's maps (the diffuse map's when they disagree),
-    // already baked into the UVs of the submeshes that use the material.
+    // The -s / -o of the material's maps (the diffuse map's when they disagree);
+    // apply_mtl_uv_transforms bakes them into a mesh's UVs.
     glm::vec2 uv_scale{1.0f};
     glm::vec2 uv_offset{0.0f};
 };
@@ -116,13 +116,19 @@ struct ObjModel {
 glm::vec4 mean_color(const Image& image);
 
 // Loads an OBJ (polygons triangulated by ear clipping in their own winding, all
-// shapes and groups merged into one mesh, split into submeshes by material, MTL -s/-o
-// baked into the UVs), generates smooth area-weighted normals where the file has
-// none, and computes tangent frames. Errors go to `diag` under `file`/`json_path`,
-// or at the OBJ's line where one is to blame; returns false on failure. A missing
-// MTL file, an unknown texture option or disagreeing -s/-o are warnings.
+// shapes and groups merged into one mesh, split into submeshes by material),
+// generates normals where the file has none (smoothing groups, else a 60-degree
+// crease), and computes tangent frames. MTL -s/-o are not applied: they belong to the
+// MTL materials, and an object with a material of its own draws the mesh without them. Errors go to
+// `diag` under `file`/`json_path`, or at the OBJ's line where one is to blame; returns false on
+// failure. A missing MTL file, an unknown texture option or disagreeing -s/-o are warnings.
 bool load_obj(const std::string& path, const std::string& file, const std::string& json_path,
               ObjModel& out, Diagnostics& diag);
+// The MTL materials' -s / -o baked into the UVs of the submeshes that use them, so
+// that sampling pays nothing for them; a vertex shared by submeshes with different
+// transforms is duplicated, and tangent frames are recomputed. False, and the mesh
+// unchanged, when no material transforms its UVs.
+bool apply_mtl_uv_transforms(const std::vector<MtlMaterial>& materials, Mesh& mesh);
 
 // Smooth, area-weighted vertex normals from the triangles (replaces existing ones).
 void generate_normals(Mesh& mesh);

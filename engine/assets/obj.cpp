@@ -672,57 +672,6 @@ struct Corner {
     }
 };
 
-// MTL -s / -o applied to the UVs of each submesh, so that sampling pays nothing for
-// them. A vertex shared by submeshes with different transforms is duplicated.
-void bake_uv_transforms(const std::vector<MtlMaterial>& materials, Mesh& mesh) {
-    auto transform_of = [&](const Submesh& sub) {
-        if (sub.mtl_material < 0 || static_cast<std::size_t>(sub.mtl_material) >= materials.size())
-            return std::make_pair(glm::vec2(1.0f), glm::vec2(0.0f));
-        const MtlMaterial& m = materials[static_cast<std::size_t>(sub.mtl_material)];
-        return std::make_pair(m.uv_scale, m.uv_offset);
-    };
-    bool any = false;
-    for (const Submesh& sub : mesh.submeshes) {
-        auto [scale, offset] = transform_of(sub);
-        any = any || scale != glm::vec2(1.0f) || offset != glm::vec2(0.0f);
-    }
-    if (!any)
-        return;
-    const std::size_t original = mesh.vertices.size();
-    // The submesh that claimed each original vertex first, and the copies made for others.
-    std::vector<int> owner(original, -1);
-    std::vector<glm::vec2> original_uv(original);
-    for (std::size_t i = 0; i < original; ++i)
-        original_uv[i] = mesh.vertices[i].uv;
-    std::map<std::pair<std::uint32_t, int>, std::uint32_t> copies;
-    for (std::size_t s = 0; s < mesh.submeshes.size(); ++s) {
-        const Submesh& sub = mesh.submeshes[s];
-        auto [scale, offset] = transform_of(sub);
-        auto transformed = [&, scale = scale, offset = offset](std::uint32_t index) {
-            Vertex v = mesh.vertices[index];
-            v.uv = original_uv[index] * scale + offset;
-            return v;
-        };
-        for (std::uint32_t k = sub.first_index; k < sub.first_index + sub.index_count; ++k) {
-            std::uint32_t& index = mesh.indices[k];
-            int& first = owner[index];
-            if (first >= 0 &&
-                transform_of(mesh.submeshes[std::size_t(first)]) == std::make_pair(scale, offset))
-                continue;
-            if (first < 0) {
-                first = int(s);
-                mesh.vertices[index] = transformed(index);
-                continue;
-            }
-            auto [it, inserted] =
-                copies.emplace(std::make_pair(index, int(s)), std::uint32_t(mesh.vertices.size()));
-            if (inserted)
-                mesh.vertices.push_back(transformed(index));
-            index = it->second;
-        }
-    }
-}
-
 } // namespace
 
 bool load_obj(const std::string& path, const std::string& file, const std::string& json_path,
@@ -995,10 +944,61 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
     for (const tinyobj::material_t& m : materials)
         out.materials.push_back(convert_material(m, scan, diag));
     out.notes = std::move(scan.notes);
-    bake_uv_transforms(out.materials, mesh);
 
     compute_tangents(mesh);
     compute_bounds(mesh);
+    return true;
+}
+
+bool apply_mtl_uv_transforms(const std::vector<MtlMaterial>& materials, Mesh& mesh) {
+    auto transform_of = [&](const Submesh& sub) {
+        if (sub.mtl_material < 0 || static_cast<std::size_t>(sub.mtl_material) >= materials.size())
+            return std::make_pair(glm::vec2(1.0f), glm::vec2(0.0f));
+        const MtlMaterial& m = materials[static_cast<std::size_t>(sub.mtl_material)];
+        return std::make_pair(m.uv_scale, m.uv_offset);
+    };
+    bool any = false;
+    for (const Submesh& sub : mesh.submeshes) {
+        auto [scale, offset] = transform_of(sub);
+        any = any || scale != glm::vec2(1.0f) || offset != glm::vec2(0.0f);
+    }
+    if (!any)
+        return false;
+    const std::size_t original = mesh.vertices.size();
+    // The submesh that claimed each original vertex first, and the copies made for others.
+    std::vector<int> owner(original, -1);
+    std::vector<glm::vec2> original_uv(original);
+    for (std::size_t i = 0; i < original; ++i)
+        original_uv[i] = mesh.vertices[i].uv;
+    std::map<std::pair<std::uint32_t, int>, std::uint32_t> copies;
+    for (std::size_t s = 0; s < mesh.submeshes.size(); ++s) {
+        const Submesh& sub = mesh.submeshes[s];
+        auto [scale, offset] = transform_of(sub);
+        auto transformed = [&, scale = scale, offset = offset](std::uint32_t index) {
+            Vertex v = mesh.vertices[index];
+            v.uv = original_uv[index] * scale + offset;
+            return v;
+        };
+        for (std::uint32_t k = sub.first_index; k < sub.first_index + sub.index_count; ++k) {
+            std::uint32_t& index = mesh.indices[k];
+            int& first = owner[index];
+            if (first >= 0 &&
+                transform_of(mesh.submeshes[std::size_t(first)]) == std::make_pair(scale, offset))
+                continue;
+            if (first < 0) {
+                first = int(s);
+                mesh.vertices[index] = transformed(index);
+                continue;
+            }
+            auto [it, inserted] =
+                copies.emplace(std::make_pair(index, int(s)), std::uint32_t(mesh.vertices.size()));
+            if (inserted)
+                mesh.vertices.push_back(transformed(index));
+            index = it->second;
+        }
+    }
+    // A negative scale turns the tangent frame around.
+    compute_tangents(mesh);
     return true;
 }
 

@@ -6,6 +6,7 @@
 #include "scene/scene.h"
 #include "scene/scene_builder.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -247,15 +248,24 @@ void load_scene_assets(Scene& scene, Diagnostics& diag) {
     std::vector<Diagnostic> notes;
     MtlConverter converter(builder, images, scene.color.textures == ColorEncoding::Srgb,
                            texture_pointers, notes, diag);
-    std::vector<std::vector<int>> mtl_to_material(scene.mesh_paths.size());
-    std::vector<bool> converted(scene.mesh_paths.size(), false);
+    const std::size_t mesh_count = scene.mesh_paths.size();
+    std::vector<std::vector<int>> mtl_to_material(mesh_count);
+    std::vector<bool> converted(mesh_count, false);
+    // MTL -s/-o belong to the MTL materials: the objects that draw them get the mesh
+    // with the transforms baked in; those with a material of their own keep the
+    // file's UVs (a copy when both kinds share the OBJ).
+    std::vector<bool> own_material(mesh_count, false);
+    for (const Object& object : scene.objects)
+        if (object.material >= 0 && object.mesh >= 0 && std::size_t(object.mesh) < mesh_count)
+            own_material[std::size_t(object.mesh)] = true;
+    std::vector<int> with_mtl_uvs(mesh_count, -1);
+    bool copied = false;
     for (Object& object : scene.objects) {
         object.submesh_materials.clear();
         if (object.material >= 0 || object.mesh < 0 ||
-            static_cast<std::size_t>(object.mesh) >= scene.meshes.size())
+            static_cast<std::size_t>(object.mesh) >= mesh_count)
             continue;
         std::size_t mesh = static_cast<std::size_t>(object.mesh);
-        const Mesh& m = scene.meshes[mesh];
         if (!converted[mesh]) {
             converted[mesh] = true;
             notes.insert(notes.end(), mtl_notes[mesh].begin(), mtl_notes[mesh].end());
@@ -263,7 +273,26 @@ void load_scene_assets(Scene& scene, Diagnostics& diag) {
             for (const MtlMaterial& entry : mtl[mesh])
                 mtl_to_material[mesh].push_back(builder.add_material(
                     converter.convert(entry, stem + "/" + entry.name, mesh_pointers[mesh])));
+            with_mtl_uvs[mesh] = int(mesh);
+            const bool transforms =
+                std::any_of(mtl[mesh].begin(), mtl[mesh].end(), [](const MtlMaterial& m) {
+                    return m.uv_scale != glm::vec2(1.0f) || m.uv_offset != glm::vec2(0.0f);
+                });
+            if (transforms) {
+                Mesh baked = scene.meshes[mesh];
+                if (apply_mtl_uv_transforms(mtl[mesh], baked)) {
+                    if (own_material[mesh]) {
+                        with_mtl_uvs[mesh] =
+                            builder.add_mesh(scene.mesh_paths[mesh], std::move(baked));
+                        copied = true;
+                    } else {
+                        builder.set_mesh(int(mesh), std::move(baked));
+                    }
+                }
+            }
         }
+        object.mesh = with_mtl_uvs[mesh];
+        const Mesh& m = scene.meshes[std::size_t(object.mesh)];
         for (const Submesh& submesh : m.submeshes) {
             int index = submesh.mtl_material;
             if (index >= 0 && static_cast<std::size_t>(index) < mtl_to_material[mesh].size())
@@ -273,6 +302,8 @@ void load_scene_assets(Scene& scene, Diagnostics& diag) {
                 object.submesh_materials.push_back(builder.default_material());
         }
     }
+    if (copied)
+        builder.order_meshes_by_first_use();
     builder.finish();
     // Two OBJs may share an MTL file: its notes once.
     std::set<std::tuple<std::string, int, std::string>> noted;

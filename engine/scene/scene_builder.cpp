@@ -62,6 +62,37 @@ void SceneBuilder::set_mesh(int index, Mesh mesh) {
     scene_.meshes[static_cast<std::size_t>(index)] = std::move(mesh);
 }
 
+void SceneBuilder::order_meshes_by_first_use() {
+    const std::size_t count = scene_.meshes.size();
+    std::vector<int> renumbered(count, -1);
+    std::vector<std::size_t> order;
+    for (const Object& object : scene_.objects)
+        if (object.mesh >= 0 && std::size_t(object.mesh) < count &&
+            renumbered[std::size_t(object.mesh)] < 0) {
+            renumbered[std::size_t(object.mesh)] = int(order.size());
+            order.push_back(std::size_t(object.mesh));
+        }
+    for (std::size_t m = 0; m < count; ++m)
+        if (renumbered[m] < 0) {
+            renumbered[m] = int(order.size());
+            order.push_back(m);
+        }
+    scene_.mesh_json_paths.resize(count);
+    std::vector<Mesh> meshes;
+    std::vector<std::string> paths, json_paths;
+    for (std::size_t m : order) {
+        meshes.push_back(std::move(scene_.meshes[m]));
+        paths.push_back(std::move(scene_.mesh_paths[m]));
+        json_paths.push_back(std::move(scene_.mesh_json_paths[m]));
+    }
+    scene_.meshes = std::move(meshes);
+    scene_.mesh_paths = std::move(paths);
+    scene_.mesh_json_paths = std::move(json_paths);
+    for (Object& object : scene_.objects)
+        if (object.mesh >= 0 && std::size_t(object.mesh) < count)
+            object.mesh = renumbered[std::size_t(object.mesh)];
+}
+
 int SceneBuilder::add_object(Object object) {
     const std::size_t index = scene_.objects.size();
     if (object.mesh < 0 || static_cast<std::size_t>(object.mesh) >= scene_.meshes.size())

@@ -37,6 +37,10 @@ class SceneBuilder {
     int add_mesh(const std::string& path, Mesh mesh);
     // Fills the mesh phase 1 named at `index`.
     void set_mesh(int index, Mesh mesh);
+    // Renumbers the meshes in the order the objects first use them, as finish()
+    // requires, after add_mesh appended one that an earlier object draws (the loader's
+    // copy of an OBJ with its MTL's UV transforms). Meshes no object draws follow.
+    void order_meshes_by_first_use();
     // Appends an object; its mesh_path is set from its mesh. With a material
     // (>= 0), finish() gives every submesh that material.
     int add_object(Object object);

@@ -134,7 +134,10 @@ TEST(MtlOptions, ClampBumpMultiplierScaleOffsetAndWarnings) {
     EXPECT_EQ(a.uv_scale, glm::vec2(2, 3)); // the diffuse map's
     EXPECT_EQ(a.uv_offset, glm::vec2(0.25f, 0.5f));
 
-    // -s/-o baked: uv * (2, 3) + (0.25, 0.5).
+    // -s/-o baked on request: uv * (2, 3) + (0.25, 0.5).
+    for (const Vertex& v : model.mesh.vertices)
+        EXPECT_EQ(v.uv, glm::vec2(v.position));
+    EXPECT_TRUE(apply_mtl_uv_transforms(model.materials, model.mesh));
     for (const Vertex& v : model.mesh.vertices) {
         const glm::vec2 original = glm::vec2(v.position); // positions equal the UVs here
         EXPECT_EQ(v.uv, original * glm::vec2(2, 3) + glm::vec2(0.25f, 0.5f));
@@ -165,6 +168,8 @@ TEST(MtlOptions, UvBakingDuplicatesSharedVertices) {
     ObjModel model;
     Diagnostics diag;
     ASSERT_TRUE(load_obj(obj, "s", "", model, diag)) << diag.to_string();
+    EXPECT_EQ(model.mesh.vertices.size(), 4u);
+    ASSERT_TRUE(apply_mtl_uv_transforms(model.materials, model.mesh));
     const Mesh& m = model.mesh;
     ASSERT_EQ(m.submeshes.size(), 2u);
     EXPECT_EQ(m.vertices.size(), 6u); // 4 corners, the 2 shared ones copied
@@ -180,6 +185,44 @@ TEST(MtlOptions, UvBakingDuplicatesSharedVertices) {
         EXPECT_EQ(uv, xy);
     for (auto [xy, uv] : uvs_of(m.submeshes[1]))
         EXPECT_EQ(uv, xy * 2.0f + glm::vec2(1, 0));
+}
+
+// The MTL's -s/-o are its materials': an object drawn with the MTL materials gets
+// them, one with a JSON material the file's UVs, whichever comes first.
+TEST(MtlOptions, UvTransformsReachOnlyTheObjectsDrawnWithTheMtl) {
+    TempDir dir;
+    write_png(dir.path("t.png"), 2, 2, {200, 100, 50});
+    dir.write("u.mtl", "newmtl tiled\nmap_Kd -s 2 2 -o 1 0 t.png\n");
+    dir.write("u.obj", std::string("mtllib u.mtl\n") + kTriangle + "usemtl tiled\nf 1/1 2/2 3/3\n");
+    for (bool mtl_first : {true, false}) {
+        const std::string mtl_object = R"({"mesh": "u.obj", "name": "mtl"})";
+        const std::string own_object = R"({"mesh": "u.obj", "name": "own", "material": "m"})";
+        const std::string file =
+            dir.write("scene.json", R"({"materials": {"m": {"diffuse": "t.png"}}, "objects": [)" +
+                                        (mtl_first ? mtl_object + ", " + own_object
+                                                   : own_object + ", " + mtl_object) +
+                                        "]}");
+        Diagnostics diag;
+        Scene s;
+        ASSERT_NO_THROW(s = load_scene(file, diag)) << "MTL object first: " << mtl_first;
+        ASSERT_TRUE(diag.empty()) << diag.to_string();
+        ASSERT_EQ(s.meshes.size(), 2u);
+        for (const Object& o : s.objects) {
+            const Mesh& mesh = s.meshes.at(std::size_t(o.mesh));
+            const bool transformed = o.name == "mtl";
+            for (const Vertex& v : mesh.vertices) {
+                const glm::vec2 file_uv(v.position); // positions equal the UVs here
+                EXPECT_EQ(v.uv, transformed ? file_uv * 2.0f + glm::vec2(1, 0) : file_uv)
+                    << o.name << ", MTL object first: " << mtl_first;
+            }
+        }
+    }
+    // With no object of its own material, the one mesh is transformed in place.
+    const std::string file = dir.write("alone.json", R"({"objects": [{"mesh": "u.obj"}]})");
+    Diagnostics diag;
+    Scene s = load_scene(file, diag);
+    ASSERT_EQ(s.meshes.size(), 1u);
+    EXPECT_EQ(s.meshes[0].vertices[1].uv, glm::vec2(3, 0));
 }
 
 // MTL -clamp on reaches the scene's Texture; the reference then clamps to the edge.
