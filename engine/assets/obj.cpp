@@ -198,8 +198,9 @@ struct Statement {
 
 // What load_obj needs from the OBJ text beyond tinyobj's result.
 struct ObjStatements {
-    std::vector<Statement> libraries; // mtllib, one per named file
-    std::vector<Statement> uses;      // usemtl
+    std::vector<Statement> libraries;      // mtllib, one per named file
+    std::vector<Statement> uses;           // usemtl
+    std::vector<std::size_t> face_corners; // per `f` line, in order: its corner count
 };
 
 ObjStatements scan_obj(const std::string& text) {
@@ -210,7 +211,9 @@ ObjStatements scan_obj(const std::string& text) {
         std::vector<std::string> words = words_of(line);
         if (words.size() < 2)
             continue;
-        if (words[0] == "mtllib") {
+        if (words[0] == "f") {
+            out.face_corners.push_back(words.size() - 1);
+        } else if (words[0] == "mtllib") {
             for (std::size_t k = 1; k < words.size(); ++k)
                 out.libraries.push_back({words[k], number});
         } else if (words[0] == "usemtl") {
@@ -778,11 +781,22 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
     };
     std::vector<Triangle> triangles;
     bool bad_index = false, bad_value = false;
+    // tinyobj keeps a face's corner count in a byte, so a polygon of 256 corners or
+    // more wraps around: the text's counts, where they agree with tinyobj's modulo 256.
+    std::vector<std::size_t> corner_counts;
+    for (const tinyobj::shape_t& shape : shapes)
+        corner_counts.insert(corner_counts.end(), shape.mesh.num_face_vertices.begin(),
+                             shape.mesh.num_face_vertices.end());
+    if (statements.face_corners.size() == corner_counts.size() &&
+        std::equal(corner_counts.begin(), corner_counts.end(), statements.face_corners.begin(),
+                   [](std::size_t stored, std::size_t text) { return stored == text % 256; }))
+        corner_counts = statements.face_corners;
+    std::size_t face = 0;
     for (const tinyobj::shape_t& shape : shapes) {
         const tinyobj::mesh_t& m = shape.mesh;
         std::size_t offset = 0;
         for (std::size_t f = 0; f < m.num_face_vertices.size(); ++f) {
-            const std::size_t count = m.num_face_vertices[f];
+            const std::size_t count = corner_counts[face++];
             if (offset + count > m.indices.size()) {
                 bad_index = true;
                 break;

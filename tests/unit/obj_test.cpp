@@ -317,6 +317,43 @@ TEST(ObjEarClipping, ConcavePolygonsAreCoveredExactlyInTheirWinding) {
 }
 
 // Debian's assimp-testmodels: a concave 66-gon from LightWave.
+// tinyobj stores a face's corner count in a byte: polygons of 256 corners and more
+// must still be read whole, and the faces after them left intact.
+TEST(ObjEarClipping, PolygonsOfMoreThan255Corners) {
+    for (int corners : {255, 256, 300}) {
+        std::string text;
+        for (int i = 0; i < corners; ++i) {
+            const double a = 2.0 * 3.14159265358979 * i / corners;
+            text += "v " + std::to_string(std::cos(a)) + " " + std::to_string(std::sin(a)) + " 0\n";
+        }
+        text += "v 5 0 0\nv 6 0 0\nv 5 1 0\nf";
+        for (int i = 1; i <= corners; ++i)
+            text += " " + std::to_string(i);
+        text += "\nf " + std::to_string(corners + 1) + " " + std::to_string(corners + 2) + " " +
+                std::to_string(corners + 3) + "\n";
+        TempDir dir;
+        ObjModel model;
+        Diagnostics diag;
+        ASSERT_TRUE(load_obj(dir.write("big.obj", text), "s", "", model, diag))
+            << corners << ": " << diag.to_string();
+        const Mesh& m = model.mesh;
+        EXPECT_EQ(m.triangle_count(), std::size_t(corners - 2 + 1)) << corners;
+        // The last triangle is the separate one, whole.
+        const std::size_t last = m.indices.size() - 3;
+        double area = 0.0;
+        for (std::size_t t = 0; t < last; t += 3) {
+            const glm::vec3 a = m.vertices[m.indices[t]].position;
+            const glm::vec3 b = m.vertices[m.indices[t + 1]].position;
+            const glm::vec3 c = m.vertices[m.indices[t + 2]].position;
+            area += 0.5 * glm::cross(b - a, c - a).z;
+        }
+        EXPECT_NEAR(area, 0.5 * corners * std::sin(2.0 * 3.14159265358979 / corners), 1e-4)
+            << corners;
+        for (int k = 0; k < 3; ++k)
+            EXPECT_GE(m.vertices[m.indices[last + k]].position.x, 5.0f) << corners;
+    }
+}
+
 TEST(ObjEarClipping, AssimpConcavePolygon) {
     const std::string path = "/usr/share/assimp/models/OBJ/concave_polygon.obj";
     if (!fs::exists(path))
