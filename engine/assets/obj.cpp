@@ -608,6 +608,32 @@ std::vector<Triangle3> triangulate_polygon(const std::vector<glm::dvec3>& points
         return true;
     };
     std::size_t left = n, i = 0, tried = 0;
+    std::vector<bool> removed(n, false);
+    auto remove = [&](std::size_t j) {
+        next[prev[j]] = next[j];
+        prev[next[j]] = prev[j];
+        removed[j] = true;
+        --left;
+    };
+    // Flat vertices (collinear, repeated, the tip of a zero-width spike) have no area
+    // to give and fool the ear test: dropped as soon as they appear, before any ear
+    // is tested, and again around every cut.
+    std::vector<std::size_t> check(all.rbegin(), all.rend());
+    auto drop_flats = [&] {
+        while (!check.empty() && left > 3) {
+            const std::size_t j = check.back();
+            check.pop_back();
+            if (removed[j] || std::abs(turn(prev[j], j, next[j])) > flat)
+                continue;
+            check.push_back(prev[j]);
+            check.push_back(next[j]);
+            if (i == j)
+                i = prev[j];
+            remove(j);
+        }
+        check.clear();
+    };
+    drop_flats();
     while (left > 3) {
         if (is_ear(i)) {
             out.push_back({prev[i], i, next[i]});
@@ -622,11 +648,12 @@ std::vector<Triangle3> triangulate_polygon(const std::vector<glm::dvec3>& points
             return fan(ring);
         }
         // An ear cut off, or a flat vertex dropped (its triangle has no area).
-        next[prev[i]] = next[i];
-        prev[next[i]] = prev[i];
-        i = prev[i];
-        --left;
+        const std::size_t before = prev[i], after = next[i];
+        remove(i);
+        i = before;
         tried = 0;
+        check = {before, after};
+        drop_flats();
     }
     if (turn(prev[i], i, next[i]) > flat)
         out.push_back({prev[i], i, next[i]});

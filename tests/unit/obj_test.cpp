@@ -281,7 +281,10 @@ void expect_exact_cover(const Mesh& m, const std::vector<glm::dvec3>& points) {
     const double expected = polygon_area(points, &normal);
     glm::dvec3 winding;
     EXPECT_NEAR(area_of(m, &winding), expected, 1e-6 * expected);
-    EXPECT_EQ(m.triangle_count(), points.size() - 2);
+    // n - 2, less one for each vertex that became flat as ears were cut (its
+    // triangle would have no area).
+    EXPECT_LE(m.triangle_count(), points.size() - 2);
+    EXPECT_GE(m.triangle_count(), 1u);
     for (std::size_t t = 0; t < m.triangle_count(); ++t) {
         glm::dvec3 p[3];
         for (int k = 0; k < 3; ++k)
@@ -316,7 +319,44 @@ TEST(ObjEarClipping, ConcavePolygonsAreCoveredExactlyInTheirWinding) {
     }
 }
 
-// Debian's assimp-testmodels: a concave 66-gon from LightWave.
+// Zero-width parts (a spike out and back along one line, a repeated corner, a
+// straight run) cover nothing: no triangle may reach outside the polygon for them.
+TEST(ObjEarClipping, ZeroWidthSpikesAndRepeatedCornersCoverNothing) {
+    const std::vector<std::vector<glm::dvec2>> polygons = {
+        {{0, 0}, {2, 0}, {2, 2}, {1, 2}, {1, 4}, {1, 2}, {0, 2}},         // an antenna
+        {{0, 0}, {2, 0}, {2, 1}, {3, 1}, {2, 1}, {2, 2}, {0, 2}},         // a spike to the side
+        {{0, 0}, {1, 0}, {2, 0}, {2, 2}, {2, 2}, {1, 1}, {0, 2}, {0, 1}}, // straight runs, a repeat
+    };
+    TempDir dir;
+    for (const std::vector<glm::dvec2>& polygon : polygons) {
+        std::string text;
+        double expected = 0.0; // shoelace
+        for (std::size_t i = 0; i < polygon.size(); ++i) {
+            const glm::dvec2 a = polygon[i], b = polygon[(i + 1) % polygon.size()];
+            expected += 0.5 * (a.x * b.y - a.y * b.x);
+            text += "v " + std::to_string(a.x) + " " + std::to_string(a.y) + " 0\n";
+        }
+        text += "f";
+        for (std::size_t i = 1; i <= polygon.size(); ++i)
+            text += " " + std::to_string(i);
+        ObjModel model;
+        Diagnostics diag;
+        ASSERT_TRUE(load_obj(dir.write("spike.obj", text + "\n"), "s", "", model, diag))
+            << diag.to_string();
+        const Mesh& m = model.mesh;
+        double covered = 0.0;
+        for (std::size_t t = 0; t < m.indices.size(); t += 3) {
+            const glm::vec3 a = m.vertices[m.indices[t]].position;
+            const glm::vec3 b = m.vertices[m.indices[t + 1]].position;
+            const glm::vec3 c = m.vertices[m.indices[t + 2]].position;
+            const double area = 0.5 * glm::cross(b - a, c - a).z;
+            EXPECT_GT(area, 0.0) << "triangle " << t / 3 << " of " << polygon.size() << "-gon";
+            covered += std::abs(area);
+        }
+        EXPECT_NEAR(covered, expected, 1e-6) << polygon.size() << "-gon";
+    }
+}
+
 // tinyobj stores a face's corner count in a byte: polygons of 256 corners and more
 // must still be read whole, and the faces after them left intact.
 TEST(ObjEarClipping, PolygonsOfMoreThan255Corners) {
@@ -354,6 +394,7 @@ TEST(ObjEarClipping, PolygonsOfMoreThan255Corners) {
     }
 }
 
+// Debian's assimp-testmodels: a concave 66-gon from LightWave.
 TEST(ObjEarClipping, AssimpConcavePolygon) {
     const std::string path = "/usr/share/assimp/models/OBJ/concave_polygon.obj";
     if (!fs::exists(path))
