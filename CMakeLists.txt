@@ -20,7 +20,8 @@ if(LANTERNE_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-find_package(OpenGL REQUIRED)
+# EGL (libegl-dev) gives off-screen commands a context with no X server.
+find_package(OpenGL REQUIRED COMPONENTS EGL)
 find_package(GLEW REQUIRED)
 find_package(glfw3 REQUIRED)
 find_package(nlohmann_json REQUIRED)
@@ -72,14 +73,17 @@ add_library(lanterne_frontend STATIC
 target_include_directories(lanterne_frontend PUBLIC engine)
 target_link_libraries(lanterne_frontend PUBLIC lanterne_core)
 
-# The GL side: RAII wrappers, ARB program loader, the back end of the lighting passes.
+# The GL side: RAII wrappers, ARB program loader, the headless (EGL) context, the
+# back end of the lighting passes.
 add_library(lanterne_gl STATIC
   engine/gl/gl.cpp
+  engine/gl/headless.cpp
   engine/lighting/renderer.cpp
   engine/lighting/overlay.cpp
 )
 target_include_directories(lanterne_gl PUBLIC engine)
-target_link_libraries(lanterne_gl PUBLIC lanterne_frontend GLEW::GLEW OpenGL::GL PRIVATE PkgConfig::STB)
+target_link_libraries(lanterne_gl PUBLIC lanterne_frontend GLEW::GLEW OpenGL::GL
+  PRIVATE OpenGL::EGL PkgConfig::STB)
 
 # Reports: frame statistics, error figures, bench statistics and charts, from
 # the plain structs of lighting.h and reference.h (no GL call).

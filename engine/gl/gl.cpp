@@ -41,11 +41,14 @@ Query make_query() {
     return Query(id);
 }
 
-bool init_glew(std::string* error) {
+bool init_glew(std::string* error, GlewWindowSystem system) {
     glewExperimental = GL_TRUE;
     GLenum status = glewInit();
     // GLEW may raise a harmless GL error while probing; do not leave it queued.
     take_error();
+    // glewContextInit, which stops before GLX, is not exported by Debian's GLEW.
+    if (system == GlewWindowSystem::None && status == GLEW_ERROR_NO_GLX_DISPLAY)
+        status = GLEW_OK;
     if (status != GLEW_OK) {
         *error = std::string("cannot initialize GLEW: ") +
                  reinterpret_cast<const char*>(glewGetErrorString(status));

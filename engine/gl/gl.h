@@ -58,8 +58,12 @@ using ArbProgram = Handle<delete_arb_program>;
 Buffer make_buffer(GLenum target, const void* data, std::size_t bytes);
 Query make_query();
 
+// Which window system's extensions GLEW loads beside OpenGL's: GLX for a GLFW
+// window under X, none for a headless (EGL) context, where Debian's GLX-built
+// GLEW finds no GLX display and says so only after loading every GL entry point.
+enum class GlewWindowSystem { Glx, None };
 // Initializes GLEW on the current context. False (with a message) when it fails.
-bool init_glew(std::string* error);
+bool init_glew(std::string* error, GlewWindowSystem system = GlewWindowSystem::Glx);
 // The extensions the pipeline cannot run without.
 const std::vector<std::string>& required_extensions();
 // Those of them the current context lacks (all of them, not just the first).

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "gl/gl.h"
+#include "gl/headless.h"
 #include "lighting/lighting.h"
 #include "reference/reference.h"
 #include "report/report.h"
@@ -92,9 +93,21 @@ class Window {
     GLFWwindow* window_ = nullptr;
 };
 
-// Opens a hidden context and checks every required GL extension. On failure
-// prints the reason (every missing extension by name) and returns the exit status.
-int open_offscreen_context(Window& window);
+// The GL context of the commands that render off-screen (capture, bench). EGL
+// with no display server where the driver offers it, so that a render node
+// without X renders too; else a hidden GLFW window (GLX under X). The environment
+// variable LANTERNE_GL=egl or glx forces one.
+struct OffscreenContext {
+    gl::HeadlessContext headless;
+    Window window;
+    std::string kind; // "EGL surfaceless" or "GLX hidden window", as reports name it
+};
+// The help's paragraph on that choice.
+const char* offscreen_context_help();
+// Opens that context and checks every required GL extension. On failure prints
+// the reason (why each kind tried could not open, every missing extension by
+// name) and returns the exit status.
+int open_offscreen_context(OffscreenContext& context);
 // Loads the scene (both phases); prints every error and returns false on bad input.
 // Prints the warnings too (a camera or light the scene did not name, and what was
 // chosen) unless the caller prints them itself.

@@ -25,7 +25,8 @@ const CommandSpec& bench_spec() {
         "(RMSE, PSNR, max and 99th percentile on [0,1] values). Frames are interleaved\n"
         "across settings so machine noise hits all rows alike. The error is measured on\n"
         "--error-frames frames rendered without mipmaps, as the reference samples.\n"
-        "A benchmark, not a test: compare rows of one run.",
+        "A benchmark, not a test: compare rows of one run.\n" +
+            std::string(offscreen_context_help()),
         0,
         1,
         {{"--size", true, false, "WxH (default 1280x720)"},
@@ -227,7 +228,7 @@ void print_summary(const Bench& b, const std::vector<Setting>& settings) {
 
 // --json and --chart.
 int write_outputs(const Args& args, const Bench& b, const Scene& scene,
-                  const std::vector<Setting>& settings) {
+                  const std::vector<Setting>& settings, const std::string& gl_context) {
     std::string error;
     if (args.has("--json")) {
         nlohmann::json rows = nlohmann::json::array();
@@ -237,6 +238,7 @@ int write_outputs(const Args& args, const Bench& b, const Scene& scene,
             {"scene", scene.file},
             {"renderer", gl::renderer_string()},
             {"gl_version", gl::version_string()},
+            {"gl_context", gl_context},
             {"size", {b.width, b.height}},
             {"frames", b.frames},
             {"error_frames", b.error_frames},
@@ -284,8 +286,8 @@ int run_bench(const std::vector<std::string>& argv) {
     if (!load_scene_or_report(args->positional.empty() ? default_scene() : args->positional[0],
                               scene))
         return exit_bad_input;
-    Window window;
-    if ((status = open_offscreen_context(window)) != exit_ok)
+    OffscreenContext context;
+    if ((status = open_offscreen_context(context)) != exit_ok)
         return status;
     std::vector<Setting> settings;
     if (!build_settings(scene, settings))
@@ -309,13 +311,14 @@ int run_bench(const std::vector<std::string>& argv) {
             return status;
     }
 
-    std::printf("scene     %s\nrenderer  %s (%s)\nsize      %dx%d; %d timed frames per setting, "
-                "interleaved; error over %d frames (reference: %.1f s on the CPU)\n\n",
+    std::printf("scene     %s\nrenderer  %s (%s), %s\nsize      %dx%d; %d timed frames per "
+                "setting, interleaved; error over %d frames (reference: %.1f s on the CPU)\n\n",
                 scene.file.c_str(), gl::renderer_string().c_str(), gl::version_string().c_str(),
-                b.width, b.height, b.frames, b.error_frames, reference_seconds);
+                context.kind.c_str(), b.width, b.height, b.frames, b.error_frames,
+                reference_seconds);
     bool all_valid = print_rows(settings);
     print_summary(b, settings);
-    if ((status = write_outputs(*args, b, scene, settings)) != exit_ok)
+    if ((status = write_outputs(*args, b, scene, settings, context.kind)) != exit_ok)
         return status;
     return all_valid ? exit_ok : exit_failure;
 }

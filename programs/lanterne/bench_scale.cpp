@@ -131,14 +131,15 @@ std::vector<Cell> measure(const ScaleBench& b, const Scene& scene, std::vector<M
 }
 
 void print_header(const ScaleBench& b, const Scene& scene, const HallOptions& options,
-                  std::uint64_t triangles, double build_s) {
+                  std::uint64_t triangles, double build_s, const std::string& gl_context) {
     std::printf("scene     generated hall: %zu objects (%d on the grid), %llu triangles, up to %d "
                 "lights of radius 2.3-2.7 m (built in %.1f s)\n",
                 scene.objects.size(), options.objects, static_cast<unsigned long long>(triangles),
                 options.lights, build_s);
     std::printf(
-        "renderer  %s (%s)\nsize      %dx%d, %d timed frames per cell, modes interleaved\n\n",
-        gl::renderer_string().c_str(), gl::version_string().c_str(), b.width, b.height, b.frames);
+        "renderer  %s (%s), %s\nsize      %dx%d, %d timed frames per cell, modes interleaved\n\n",
+        gl::renderer_string().c_str(), gl::version_string().c_str(), gl_context.c_str(), b.width,
+        b.height, b.frames);
     std::printf("%6s | %10s %8s %8s | %10s %8s | %10s %8s %8s | %7s %7s\n", "lights", "economy ms",
                 "draws", "shaded/", "no-cluster", "shaded/", "naive ms", "draws", "shaded/",
                 "growth", "growth");
@@ -185,8 +186,8 @@ int run_scale_bench(const Args& args, int width, int height, const RenderToggles
         triangles += scene.meshes[std::size_t(o.mesh)].triangle_count();
     const std::vector<Light> all_lights = scene.lights;
 
-    Window window;
-    if (int status = open_offscreen_context(window); status != exit_ok)
+    OffscreenContext context;
+    if (int status = open_offscreen_context(context); status != exit_ok)
         return status;
     std::vector<Mode> modes;
     if (!build_modes(scene, modes))
@@ -198,7 +199,7 @@ int run_scale_bench(const Args& args, int width, int height, const RenderToggles
         return exit_missing_gl;
     }
     gl::Query timer = gl::make_query();
-    print_header(b, scene, options, triangles, build_s);
+    print_header(b, scene, options, triangles, build_s, context.kind);
     nlohmann::json rows = nlohmann::json::array();
     std::vector<Cell> first;
     for (int count : b.counts) {
@@ -212,13 +213,10 @@ int run_scale_bench(const Args& args, int width, int height, const RenderToggles
         "\ngrowth: wall time relative to the first row. shaded/useful: fragments the light\n"
         "passes shaded per fragment a light actually reached and faced (1.00 is ideal).\n"
         "no-cluster: the economy without per-light culling of triangle clusters.\n");
-    nlohmann::json report = {{"scene", "generated hall"},
-                             {"objects", scene.objects.size()},
-                             {"triangles", triangles},
-                             {"renderer", gl::renderer_string()},
-                             {"size", {width, height}},
-                             {"frames", b.frames},
-                             {"rows", rows}};
+    nlohmann::json report = {{"scene", "generated hall"},  {"objects", scene.objects.size()},
+                             {"triangles", triangles},     {"renderer", gl::renderer_string()},
+                             {"gl_context", context.kind}, {"size", {width, height}},
+                             {"frames", b.frames},         {"rows", rows}};
     if (args.has("--json") && !report::write_json(args.value("--json", ""), report, &error)) {
         std::fprintf(stderr, "lanterne bench: %s\n", error.c_str());
         return exit_failure;

@@ -99,7 +99,8 @@ const CommandSpec& capture_spec() {
         "the report of the frames it finished. --frames renders part of the list with the\n"
         "names and report entries of the whole run (merge-reports joins the parts).\n"
         "--expect compares each frame with DIR/NAME.png as `lanterne compare` does and\n"
-        "exits 1 when one is beyond the limits.",
+        "exits 1 when one is beyond the limits.\n" +
+            std::string(offscreen_context_help()),
         1,
         1,
         {{"--script", true, false, "capture script: {\"size\": [w, h], \"frames\": [...]}"},
@@ -144,6 +145,7 @@ struct Capture {
     std::size_t frames_total = 0, first_index = 0;
     std::string expect_dir;
     report::DiffLimits limits;
+    std::string gl_context; // OffscreenContext::kind
 };
 
 void fail(const std::string& message) {
@@ -249,6 +251,7 @@ nlohmann::json report_header(const Capture& c) {
     return {{"scene", c.scene.file},
             {"renderer", gl::renderer_string()},
             {"gl_version", gl::version_string()},
+            {"gl_context", c.gl_context},
             {"size", {c.script.width, c.script.height}},
             {"frames_total", c.frames_total},
             {"quality", quality_name(c.settings.quality)},
@@ -378,9 +381,10 @@ int run_capture(const std::vector<std::string>& argv) {
     Capture c;
     if ((status = prepare(*args, c)) != exit_ok)
         return status;
-    Window window;
-    if ((status = open_offscreen_context(window)) != exit_ok)
+    OffscreenContext context;
+    if ((status = open_offscreen_context(context)) != exit_ok)
         return status;
+    c.gl_context = context.kind;
     std::unique_ptr<Renderer> renderer = build_renderer(c.scene, c.settings);
     if (!renderer)
         return exit_bad_input;

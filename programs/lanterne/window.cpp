@@ -59,17 +59,57 @@ bool Window::open(int width, int height, const std::string& title, bool visible,
     return gl::init_glew(error);
 }
 
-int open_offscreen_context(Window& window) {
-    std::string error;
-    if (!window.open(64, 64, "lanterne", false, &error)) {
-        std::fprintf(stderr, "lanterne: %s\n", error.c_str());
+const char* offscreen_context_help() {
+    return "Renders with EGL and no display server where the driver offers it (Mesa's\n"
+           "surfaceless platform), else in a hidden window under X. LANTERNE_GL=egl or\n"
+           "LANTERNE_GL=glx forces one; the report's \"gl_context\" says which ran.";
+}
+
+int open_offscreen_context(OffscreenContext& context) {
+    const char* forced = std::getenv("LANTERNE_GL");
+    const std::string wanted = forced ? forced : "";
+    if (!wanted.empty() && wanted != "egl" && wanted != "glx") {
+        std::fprintf(stderr,
+                     "lanterne: LANTERNE_GL=%s: expected egl (no display server) or glx (a "
+                     "hidden window under X), or leave it unset to try egl then glx\n",
+                     wanted.c_str());
+        return exit_bad_input;
+    }
+    std::string egl_error, glx_error;
+    bool egl_lacks_extensions = false;
+    if (wanted != "glx" && context.headless.create(&egl_error)) {
+        std::vector<std::string> missing = missing_gl_capabilities();
+        if (missing.empty() || wanted == "egl") {
+            context.kind = "EGL surfaceless";
+        } else {
+            // Another driver may sit behind X (a GPU's GLX where EGL is Mesa's).
+            egl_error = "its driver (" + gl::renderer_string() + ") lacks";
+            for (const std::string& name : missing)
+                egl_error += " " + name;
+            context.headless.release();
+            egl_lacks_extensions = true;
+        }
+    }
+    if (context.kind.empty() && wanted != "egl") {
+        if (context.window.open(64, 64, "lanterne", false, &glx_error))
+            context.kind = "GLX hidden window";
+        else if (egl_lacks_extensions && context.headless.create(&egl_error))
+            context.kind = "EGL surfaceless"; // its missing extensions are the news
+    }
+    if (context.kind.empty()) {
+        // Both reasons where both were tried: the fix is either one's.
+        if (wanted != "glx")
+            std::fprintf(stderr, "lanterne: no headless (EGL) OpenGL context: %s\n",
+                         egl_error.c_str());
+        if (wanted != "egl")
+            std::fprintf(stderr, "lanterne: %s\n", glx_error.c_str());
         return exit_failure;
     }
     std::vector<std::string> missing = missing_gl_capabilities();
     if (!missing.empty()) {
-        std::fprintf(stderr,
-                     "lanterne: the OpenGL driver (%s, %s) lacks what the pipeline needs:\n",
-                     gl::renderer_string().c_str(), gl::version_string().c_str());
+        std::fprintf(
+            stderr, "lanterne: the OpenGL driver (%s, %s, %s) lacks what the pipeline needs:\n",
+            gl::renderer_string().c_str(), gl::version_string().c_str(), context.kind.c_str());
         for (const std::string& name : missing)
             std::fprintf(stderr, "  %s\n", name.c_str());
         return exit_missing_gl;
