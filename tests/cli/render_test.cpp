@@ -169,9 +169,9 @@ TEST_F(Scratch, CaptureReportHasEveryKeyOfEachFrameAndLight) {
     std::ifstream in(report_path);
     nlohmann::json report = nlohmann::json::parse(in);
     EXPECT_EQ(keys_of(report),
-              (std::set<std::string>{"scene", "renderer", "gl_version", "size", "quality",
-                                     "economy", "attenuation_size", "texture_filtering", "frames",
-                                     "programs", "frames_total"}));
+              (std::set<std::string>{"scene", "renderer", "gl_version", "gl_context", "size",
+                                     "quality", "economy", "attenuation_size", "texture_filtering",
+                                     "frames", "programs", "frames_total"}));
     ASSERT_EQ(report["frames"].size(), 1u);
     const nlohmann::json& frame = report["frames"][0];
     EXPECT_EQ(
