@@ -45,6 +45,8 @@ add_library(lanterne_core STATIC
   engine/scene/scene_assets.cpp
   engine/scene/scene_builder.cpp
   engine/scene/capture_script.cpp
+  engine/scene/key_table.cpp
+  engine/scene/schema.cpp
   engine/scene/framing.cpp
   engine/reference/bvh.cpp
   engine/reference/reference.cpp

@@ -2,6 +2,7 @@
 //   {"size": [640, 480], "frames": [{"time": 0, "name": "start", "camera": {...}}]}
 // Same error style as scenes: every error, with the file and JSON pointer.
 #include "scene/json_reader.h"
+#include "scene/key_table.h"
 #include "scene/scene.h"
 
 #include <cmath>
@@ -18,13 +19,6 @@ using json_reader::Reader;
 
 namespace {
 
-constexpr int kMaxSize = 16384;
-
-const std::vector<std::string> kScriptKeys = {"size", "frames"};
-const std::vector<std::string> kFrameKeys = {"time", "name", "camera"};
-const std::vector<std::string> kCameraKeys = {"position",  "target", "up",
-                                              "fov_y_deg", "near",   "far"};
-
 bool safe_name_char(char c) {
     return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' ||
            c == '_' || c == '.';
@@ -40,9 +34,10 @@ bool safe_name(const std::string& name) {
 }
 
 void size(Reader& r, const Json& value, const std::string& pointer, CaptureScript& script) {
+    const key_table::Range& range = *key_table::capture_table()["size"].range;
+    const std::string largest = json_reader::format_number(range.hi);
     const std::string requirement =
-        "must be an array of 2 positive integers [width, height], each at most " +
-        std::to_string(kMaxSize);
+        "must be an array of 2 positive integers [width, height], each at most " + largest;
     if (!Reader::is_number_array(value, 2)) {
         r.wrong(pointer, requirement, value);
         return;
@@ -51,10 +46,8 @@ void size(Reader& r, const Json& value, const std::string& pointer, CaptureScrip
     bool ok = true;
     for (std::size_t i = 0; i < 2; ++i) {
         double v = value[i].get<double>();
-        if (!(v >= 1.0 && v <= kMaxSize && v == std::floor(v))) {
-            r.wrong(child(pointer, i),
-                    std::string("must be a positive integer at most ") + std::to_string(kMaxSize),
-                    value[i]);
+        if (!(v >= range.lo && v <= range.hi && v == std::floor(v))) {
+            r.wrong(child(pointer, i), "must be a positive integer at most " + largest, value[i]);
             ok = false;
         } else {
             dims[i] = static_cast<int>(v);
@@ -67,7 +60,7 @@ void size(Reader& r, const Json& value, const std::string& pointer, CaptureScrip
 }
 
 void camera(Reader& r, const Json& value, const std::string& pointer, Camera& camera) {
-    if (r.object(value, pointer, kCameraKeys))
+    if (key_table::object(r, value, pointer, key_table::frame_camera_table()))
         json_reader::camera_view(r, value, pointer, camera);
 }
 
@@ -86,7 +79,11 @@ CaptureScript parse_capture_script(const std::string& path, const Camera& scene_
                             json_reader::describe(document));
             return script;
         }
-        r.object(document, "", kScriptKeys);
+        key_table::object(r, document, "", key_table::capture_table());
+        if (const Json* v = Reader::find(document, "$schema")) {
+            std::string ignored;
+            r.string(*v, "/$schema", ignored, "must be the path or URL of a JSON Schema");
+        }
         if (const Json* v = Reader::find(document, "size"))
             size(r, *v, "/size", script);
         const Json* frames = r.required(document, "", "frames");
@@ -105,9 +102,8 @@ CaptureScript parse_capture_script(const std::string& path, const Camera& scene_
             std::snprintf(default_name, sizeof default_name, "frame_%04zu", i);
             frame.name = default_name;
             std::string name_pointer = pointer;
-            if (r.object(f, pointer, kFrameKeys)) {
-                if (const Json* v = Reader::find(f, "time"))
-                    r.number(*v, child(pointer, "time"), frame.time);
+            if (key_table::object(r, f, pointer, key_table::frame_table())) {
+                key_table::read(r, f, pointer, key_table::frame_table(), "time", frame.time);
                 if (const Json* v = Reader::find(f, "name")) {
                     name_pointer = child(pointer, "name");
                     if (v->is_string() && safe_name(v->get<std::string>()))

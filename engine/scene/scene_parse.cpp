@@ -3,6 +3,7 @@
 // no other file is opened.
 #include "scene/color.h"
 #include "scene/json_reader.h"
+#include "scene/key_table.h"
 #include "scene/scene.h"
 #include "scene/texture_registry.h"
 
@@ -60,13 +61,11 @@ bool normal_float(double value) {
 
 bool camera_view(Reader& r, const Json& value, const std::string& pointer, Camera& camera) {
     bool placed = true;
-    if (const Json* v = Reader::find(value, "position"))
-        placed =
-            r.vector(*v, child(pointer, "position"), camera.position, Check::Any, kCoordinate) &&
-            placed;
-    if (const Json* v = Reader::find(value, "target"))
-        placed = r.vector(*v, child(pointer, "target"), camera.target, Check::Any, kCoordinate) &&
-                 placed;
+    const key_table::Table& keys = key_table::camera_table();
+    if (Reader::find(value, "position"))
+        placed = key_table::read(r, value, pointer, keys, "position", camera.position) && placed;
+    if (Reader::find(value, "target"))
+        placed = key_table::read(r, value, pointer, keys, "target", camera.target) && placed;
     if (const Json* v = Reader::find(value, "up")) {
         glm::dvec3 up = camera.up, unit;
         if (r.vector(*v, child(pointer, "up"), up)) {
@@ -77,9 +76,10 @@ bool camera_view(Reader& r, const Json& value, const std::string& pointer, Camer
         }
     }
     if (const Json* v = Reader::find(value, "fov_y_deg")) {
+        const key_table::Key& key = keys["fov_y_deg"];
         double fov = v->is_number() ? v->get<double>() : std::nan("");
-        if (!(fov > 0.0 && fov < 180.0)) {
-            r.wrong(child(pointer, "fov_y_deg"), "must be a number in (0, 180)", *v);
+        if (!(fov > key.range->lo && fov < key.range->hi)) {
+            r.wrong(child(pointer, "fov_y_deg"), key_table::range_requirement(key), *v);
         } else {
             // The projection's scale; near 180 degrees it stays above 2e-16, so only a
             // tiny field of view can push it out of single precision.
@@ -100,12 +100,12 @@ bool camera_view(Reader& r, const Json& value, const std::string& pointer, Camer
         }
     }
     bool near_ok = true, far_ok = true;
-    if (const Json* v = Reader::find(value, "near"))
-        near_ok = r.number(*v, child(pointer, "near"), camera.near, Check::Positive, kLength);
+    if (Reader::find(value, "near"))
+        near_ok = key_table::read(r, value, pointer, keys, "near", camera.near);
     const Json* far_json = Reader::find(value, "far");
     if (far_json) {
         double far = camera.far;
-        far_ok = r.number(*far_json, child(pointer, "far"), far, Check::Any, kCoordinate);
+        far_ok = key_table::read(r, value, pointer, keys, "far", far);
         if (far_ok) {
             if (near_ok && !(far > camera.near)) {
                 r.wrong(child(pointer, "far"),
@@ -165,8 +165,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-using json_reader::kCoordinate;
-using json_reader::kLength;
 using json_reader::kMaxLightPower;
 using json_reader::kMinViewDistance;
 using json_reader::magnitude;
@@ -292,27 +290,11 @@ struct OrbitKeys {
     bool center = false, radius = false, phase = false;
 };
 
-const std::vector<std::string> kTopKeys = {"camera", "ambient", "materials",        "objects",
-                                           "lights", "quality", "attenuation_size", "color"};
-const std::vector<std::string> kColorKeys = {"textures", "output", "exposure_ev", "tone"};
 // The slots whose textures hold colors; normal and height maps are always linear data.
-const std::vector<std::string> kEncodedSlots = {"diffuse", "gloss", "emissive"};
-const std::vector<std::string> kCameraKeys = {"position", "target", "up",       "fov_y_deg",
-                                              "near",     "far",    "animation"};
-const std::vector<std::string> kCameraAnimationKeys = {"orbit", "path"};
-const std::vector<std::string> kOrbitKeys = {"center", "axis", "radius", "period_s", "phase_deg"};
-const std::vector<std::string> kPathKeys = {"keys", "interpolation", "loop"};
-const std::vector<std::string> kInterpolations = {"step", "linear", "catmull-rom"};
-const std::vector<std::string> kPulseKeys = {"amplitude", "period_s", "phase_deg"};
-const std::vector<std::string> kMaterialKeys = {
-    "diffuse",  "normal",         "normal_green",   "height",        "height_is_depth", "gloss",
-    "emissive", "specular_power", "parallax_scale", "parallax_bias", "program",         "encoding"};
-const std::vector<std::string> kProgramKeys = {"vertex", "fragment"};
-const std::vector<std::string> kObjectKeys = {"mesh",         "material", "name",    "position",
-                                              "rotation_deg", "scale",    "uv_scale"};
-const std::vector<std::string> kLightKeys = {"name",      "position", "color",
-                                             "intensity", "radius",   "animation"};
-const std::vector<std::string> kLightAnimationKeys = {"orbit", "path", "pulse", "color"};
+const std::vector<std::string>& encoded_slots() {
+    static const std::vector<std::string> slots = key_table::material_encoding_table().names();
+    return slots;
+}
 
 class SceneParser {
   public:
@@ -324,7 +306,11 @@ class SceneParser {
             r_.error("", "the scene must be a JSON object, got " + json_reader::describe(document));
             return;
         }
-        r_.object(document, "", kTopKeys);
+        key_table::object(r_, document, "", key_table::scene_table());
+        if (const Json* v = Reader::find(document, "$schema")) {
+            std::string ignored;
+            r_.string(*v, "/$schema", ignored, "must be the path or URL of a JSON Schema");
+        }
         // Before the materials: their color textures take its encoding.
         if (const Json* v = Reader::find(document, "color"))
             color(*v, "/color", scene_.color);
@@ -332,27 +318,25 @@ class SceneParser {
             camera(*v, "/camera", scene_.camera);
         else
             scene_.camera_given = false;
-        if (const Json* v = Reader::find(document, "ambient"))
-            r_.vector(*v, "/ambient", scene_.ambient, Check::NonNegative);
+        key_table::read(r_, document, "", key_table::scene_table(), "ambient", scene_.ambient);
         if (const Json* v = Reader::find(document, "materials"))
             materials(*v, "/materials");
         if (const Json* v = Reader::find(document, "objects"))
             objects(*v, "/objects");
         if (const Json* v = Reader::find(document, "lights"))
             lights(*v, "/lights");
-        if (const Json* v = Reader::find(document, "quality")) {
-            int index = r_.choice(*v, "/quality", quality_names());
-            if (index >= 0)
-                scene_.quality = static_cast<Quality>(index);
-        }
+        const int quality =
+            key_table::read_choice(r_, document, "", key_table::scene_table(), "quality");
+        if (quality >= 0)
+            scene_.quality = static_cast<Quality>(quality);
         if (const Json* v = Reader::find(document, "attenuation_size")) {
+            const key_table::Range& range = *key_table::scene_table()["attenuation_size"].range;
             double size = 0.0;
             if (r_.number(*v, "/attenuation_size", size, Check::Positive)) {
-                if (size != std::floor(size) || size < attenuation_size_min ||
-                    size > attenuation_size_max)
+                if (size != std::floor(size) || size < range.lo || size > range.hi)
                     r_.error("/attenuation_size",
-                             "must be a whole number from " + std::to_string(attenuation_size_min) +
-                                 " to " + std::to_string(attenuation_size_max) + ", got " +
+                             "must be a whole number from " + json_reader::format_number(range.lo) +
+                                 " to " + json_reader::format_number(range.hi) + ", got " +
                                  json_reader::describe(*v));
                 else
                     scene_.attenuation_size = static_cast<int>(size);
@@ -393,7 +377,7 @@ class SceneParser {
     // ---- color ----
 
     void color(const Json& value, const std::string& pointer, ColorPipeline& out) {
-        if (!r_.object(value, pointer, kColorKeys))
+        if (!key_table::object(r_, value, pointer, key_table::color_table()))
             return;
         auto encoding = [&](const char* key, ColorEncoding& encoding_out) {
             if (const Json* v = Reader::find(value, key)) {
@@ -405,23 +389,22 @@ class SceneParser {
         encoding("textures", out.textures);
         encoding("output", out.output);
         if (const Json* v = Reader::find(value, "exposure_ev")) {
+            const key_table::Key& key = key_table::color_table()["exposure_ev"];
             double ev = 0.0;
             if (r_.number(*v, child(pointer, "exposure_ev"), ev)) {
-                if (std::fabs(ev) > exposure_ev_limit)
+                if (ev < key.range->lo || ev > key.range->hi)
                     r_.wrong(child(pointer, "exposure_ev"),
-                             "must be from -" + json_reader::format_number(exposure_ev_limit) +
-                                 " to " + json_reader::format_number(exposure_ev_limit) +
+                             key_table::range_requirement(key) +
                                  " (stops: each doubles or halves the light)",
                              *v);
                 else
                     out.exposure_ev = ev;
             }
         }
-        if (const Json* v = Reader::find(value, "tone")) {
-            int index = r_.choice(*v, child(pointer, "tone"), tone_curve_names());
-            if (index >= 0)
-                out.tone = static_cast<ToneCurve>(index);
-        }
+        const int tone =
+            key_table::read_choice(r_, value, pointer, key_table::color_table(), "tone");
+        if (tone >= 0)
+            out.tone = static_cast<ToneCurve>(tone);
     }
 
     // "srgb" or "linear". Writers spell it "sRGB" as often as not, and that is too
@@ -445,9 +428,9 @@ class SceneParser {
 
     // A material's "encoding": {"diffuse": "linear"} overrides the scene's
     // "color"/"textures" for one color slot's texture (a texture set that mixes
-    // sRGB and linear maps). Returns the encoding of each of kEncodedSlots.
+    // sRGB and linear maps). Returns the encoding of each of encoded_slots().
     std::vector<ColorEncoding> slot_encodings(const Json* value, const std::string& pointer) {
-        std::vector<ColorEncoding> encodings(kEncodedSlots.size(), scene_.color.textures);
+        std::vector<ColorEncoding> encodings(encoded_slots().size(), scene_.color.textures);
         if (!value)
             return encodings;
         if (!value->is_object()) {
@@ -465,10 +448,10 @@ class SceneParser {
             else
                 color_slots[it.key()] = it.value();
         }
-        r_.object(color_slots, pointer, kEncodedSlots);
-        for (std::size_t i = 0; i < kEncodedSlots.size(); ++i)
-            if (const Json* v = Reader::find(color_slots, kEncodedSlots[i])) {
-                int index = encoding_choice(*v, child(pointer, kEncodedSlots[i]));
+        key_table::object(r_, color_slots, pointer, key_table::material_encoding_table());
+        for (std::size_t i = 0; i < encoded_slots().size(); ++i)
+            if (const Json* v = Reader::find(color_slots, encoded_slots()[i])) {
+                int index = encoding_choice(*v, child(pointer, encoded_slots()[i]));
                 if (index >= 0)
                     encodings[i] = static_cast<ColorEncoding>(index);
             }
@@ -478,12 +461,11 @@ class SceneParser {
     // ---- animation ----
 
     void orbit(const Json& value, const std::string& pointer, Orbit& out, OrbitKeys& given) {
-        if (!r_.object(value, pointer, kOrbitKeys))
+        if (!key_table::object(r_, value, pointer, key_table::orbit_table()))
             return;
         Orbit o = out;
-        if (const Json* v = Reader::find(value, "center"))
-            given.center =
-                r_.vector(*v, child(pointer, "center"), o.center, Check::Any, kCoordinate);
+        const key_table::Table& keys = key_table::orbit_table();
+        given.center = key_table::read(r_, value, pointer, keys, "center", o.center);
         if (const Json* v = Reader::find(value, "axis")) {
             // Only the direction matters, and orbit_basis finds one for any non-zero
             // finite axis, however small or large its components.
@@ -495,22 +477,20 @@ class SceneParser {
                     o.axis = axis;
             }
         }
-        if (const Json* v = Reader::find(value, "radius"))
-            given.radius =
-                r_.number(*v, child(pointer, "radius"), o.radius, Check::NonNegative, kCoordinate);
-        if (const Json* v = Reader::find(value, "period_s"))
-            r_.number(*v, child(pointer, "period_s"), o.period_s, Check::Positive);
-        if (const Json* v = Reader::find(value, "phase_deg"))
-            given.phase = r_.number(*v, child(pointer, "phase_deg"), o.phase_deg);
+        given.radius = key_table::read(r_, value, pointer, keys, "radius", o.radius);
+        key_table::read(r_, value, pointer, keys, "period_s", o.period_s);
+        given.phase = key_table::read(r_, value, pointer, keys, "phase_deg", o.phase_deg);
         out = o;
     }
 
     // A PATH of [t, a, b, c] keys; `names` is "x, y, z" or "r, g, b" for messages,
-    // `check` and `bounds` apply to the three values.
+    // the table's "keys" says what the three values must be.
     bool path(const Json& value, const std::string& pointer, Path& out, const std::string& names,
-              Check check, const json_reader::Bounds& bounds = {}) {
-        if (!r_.object(value, pointer, kPathKeys))
+              const key_table::Table& table) {
+        if (!key_table::object(r_, value, pointer, table))
             return false;
+        const Check check = table["keys"].check;
+        const json_reader::Bounds& bounds = table["keys"].bounds;
         std::size_t errors = r_.errors();
         Path p;
         if (const Json* keys = r_.required(value, pointer, "keys")) {
@@ -553,19 +533,16 @@ class SceneParser {
                 }
             }
         }
-        if (const Json* v = Reader::find(value, "interpolation")) {
-            int index = r_.choice(*v, child(pointer, "interpolation"), kInterpolations);
-            if (index >= 0)
-                p.interpolation = static_cast<Interpolation>(index);
-        }
-        if (const Json* v = Reader::find(value, "loop")) {
-            if (r_.boolean(*v, child(pointer, "loop"), p.loop) && p.loop) {
-                const Json* keys = Reader::find(value, "keys");
-                std::size_t count = keys && keys->is_array() ? keys->size() : 0;
-                if (keys && keys->is_array() && count < 2)
-                    r_.error(child(pointer, "loop"),
-                             "a looping path needs at least 2 keys, got " + std::to_string(count));
-            }
+        const int interpolation =
+            key_table::read_choice(r_, value, pointer, table, "interpolation");
+        if (interpolation >= 0)
+            p.interpolation = static_cast<Interpolation>(interpolation);
+        if (key_table::read(r_, value, pointer, table, "loop", p.loop) && p.loop) {
+            const Json* keys = Reader::find(value, "keys");
+            std::size_t count = keys && keys->is_array() ? keys->size() : 0;
+            if (keys && keys->is_array() && count < 2)
+                r_.error(child(pointer, "loop"),
+                         "a looping path needs at least 2 keys, got " + std::to_string(count));
         }
         if (r_.errors() != errors)
             return false;
@@ -574,22 +551,20 @@ class SceneParser {
     }
 
     void pulse(const Json& value, const std::string& pointer, std::optional<Pulse>& out) {
-        if (!r_.object(value, pointer, kPulseKeys))
+        if (!key_table::object(r_, value, pointer, key_table::pulse_table()))
             return;
         Pulse p;
-        if (const Json* v = Reader::find(value, "amplitude"))
-            r_.number(*v, child(pointer, "amplitude"), p.amplitude);
-        if (const Json* v = Reader::find(value, "period_s"))
-            r_.number(*v, child(pointer, "period_s"), p.period_s, Check::Positive);
-        if (const Json* v = Reader::find(value, "phase_deg"))
-            r_.number(*v, child(pointer, "phase_deg"), p.phase_deg);
+        const key_table::Table& keys = key_table::pulse_table();
+        key_table::read(r_, value, pointer, keys, "amplitude", p.amplitude);
+        key_table::read(r_, value, pointer, keys, "period_s", p.period_s);
+        key_table::read(r_, value, pointer, keys, "phase_deg", p.phase_deg);
         out = p;
     }
 
     // ---- camera ----
 
     void camera(const Json& value, const std::string& pointer, Camera& camera) {
-        if (!r_.object(value, pointer, kCameraKeys))
+        if (!key_table::object(r_, value, pointer, key_table::camera_table()))
             return;
         const bool placed = json_reader::camera_view(r_, value, pointer, camera);
         if (const Json* v = Reader::find(value, "animation")) {
@@ -643,7 +618,7 @@ class SceneParser {
     }
 
     void camera_animation(const Json& value, const std::string& pointer, Camera& camera) {
-        if (!r_.object(value, pointer, kCameraAnimationKeys))
+        if (!key_table::object(r_, value, pointer, key_table::camera_animation_table()))
             return;
         // A camera orbit's center, radius and phase default to where the camera rests.
         motion(value, pointer, camera.motion,
@@ -690,7 +665,8 @@ class SceneParser {
         }
         if (path_json) {
             Path p;
-            if (path(*path_json, child(pointer, "path"), p, "x, y, z", Check::Any, kCoordinate) &&
+            if (path(*path_json, child(pointer, "path"), p, "x, y, z",
+                     key_table::position_path_table()) &&
                 !orbit_json)
                 out.path = std::move(p);
         }
@@ -748,7 +724,7 @@ class SceneParser {
     }
 
     void material_(const Json& value, const std::string& pointer, Material& m) {
-        if (!r_.object(value, pointer, kMaterialKeys))
+        if (!key_table::object(r_, value, pointer, key_table::material_table()))
             return;
         struct SlotRead {
             const char* key;
@@ -766,34 +742,25 @@ class SceneParser {
 
         bool flip_green = false;
         bool height_is_depth = false;
-        if (const Json* v = Reader::find(value, "height_is_depth"))
-            r_.boolean(*v, child(pointer, "height_is_depth"), height_is_depth);
+        const key_table::Table& keys = key_table::material_table();
+        key_table::read(r_, value, pointer, keys, "height_is_depth", height_is_depth);
         // A depth map's white is deep: a constant height is inverted here, a
         // texture at load (Texture::depth), so parallax and a derived normal map
         // both see heights.
         if (height_is_depth && m.height.kind == Slot::Kind::Constant)
             m.height.constant = glm::vec3(1.0f) - m.height.constant;
-        if (const Json* v = Reader::find(value, "normal_green")) {
-            int index = r_.choice(*v, child(pointer, "normal_green"), {"up", "down"});
-            flip_green = index == 1;
-        }
-        if (const Json* v = Reader::find(value, "specular_power"))
-            r_.number(*v, child(pointer, "specular_power"), m.specular_power, Check::Positive,
-                      json_reader::kNormalFloat);
-        if (const Json* v = Reader::find(value, "parallax_scale"))
-            r_.number(*v, child(pointer, "parallax_scale"), m.parallax_scale, Check::Any,
-                      json_reader::kParallax);
-        if (const Json* v = Reader::find(value, "parallax_bias"))
-            r_.number(*v, child(pointer, "parallax_bias"), m.parallax_bias, Check::Any,
-                      json_reader::kParallax);
+        flip_green = key_table::read_choice(r_, value, pointer, keys, "normal_green") == 1;
+        key_table::read(r_, value, pointer, keys, "specular_power", m.specular_power);
+        key_table::read(r_, value, pointer, keys, "parallax_scale", m.parallax_scale);
+        key_table::read(r_, value, pointer, keys, "parallax_bias", m.parallax_bias);
         if (const Json* v = Reader::find(value, "program"))
             program(*v, child(pointer, "program"), m);
 
         const std::vector<ColorEncoding> encodings =
             slot_encodings(Reader::find(value, "encoding"), child(pointer, "encoding"));
         auto srgb_slot = [&](const char* key) {
-            for (std::size_t i = 0; i < kEncodedSlots.size(); ++i)
-                if (kEncodedSlots[i] == key)
+            for (std::size_t i = 0; i < encoded_slots().size(); ++i)
+                if (encoded_slots()[i] == key)
                     return encodings[i] == ColorEncoding::Srgb;
             return false; // normal and height maps: linear data
         };
@@ -818,7 +785,7 @@ class SceneParser {
     }
 
     void program(const Json& value, const std::string& pointer, Material& m) {
-        if (!r_.object(value, pointer, kProgramKeys))
+        if (!key_table::object(r_, value, pointer, key_table::program_table()))
             return;
         std::string vertex, fragment;
         bool ok = true;
@@ -853,7 +820,7 @@ class SceneParser {
             const Json& o = value[i];
             Object object;
             bool has_name = false;
-            if (r_.object(o, object_pointer, kObjectKeys)) {
+            if (key_table::object(r_, o, object_pointer, key_table::object_table())) {
                 if (const Json* v = r_.required(o, object_pointer, "mesh")) {
                     std::string mesh;
                     if (r_.non_empty_string(*v, child(object_pointer, "mesh"), mesh,
@@ -873,17 +840,11 @@ class SceneParser {
                 if (const Json* v = Reader::find(o, "name"))
                     has_name = unique_name(*v, child(object_pointer, "name"), "object", object.name,
                                            explicit_names);
-                if (const Json* v = Reader::find(o, "position"))
-                    r_.vector(*v, child(object_pointer, "position"), object.position, Check::Any,
-                              kCoordinate);
-                if (const Json* v = Reader::find(o, "rotation_deg"))
-                    r_.vector(*v, child(object_pointer, "rotation_deg"), object.rotation_deg);
-                if (const Json* v = Reader::find(o, "scale"))
-                    r_.number_or_vector(*v, child(object_pointer, "scale"), object.scale,
-                                        Check::NonZero, kLength);
-                if (const Json* v = Reader::find(o, "uv_scale"))
-                    r_.number_or_vector(*v, child(object_pointer, "uv_scale"), object.uv_scale,
-                                        Check::NonZero, json_reader::kNormalFloat);
+                const key_table::Table& keys = key_table::object_table();
+                key_table::read(r_, o, object_pointer, keys, "position", object.position);
+                key_table::read(r_, o, object_pointer, keys, "rotation_deg", object.rotation_deg);
+                key_table::read(r_, o, object_pointer, keys, "scale", object.scale);
+                key_table::read(r_, o, object_pointer, keys, "uv_scale", object.uv_scale);
             }
             named.push_back(has_name);
             scene_.objects.push_back(std::move(object));
@@ -943,21 +904,15 @@ class SceneParser {
             const Json& l = value[i];
             Light light;
             bool has_name = false;
-            if (r_.object(l, light_pointer, kLightKeys)) {
+            if (key_table::object(r_, l, light_pointer, key_table::light_table())) {
                 if (const Json* v = Reader::find(l, "name"))
                     has_name = unique_name(*v, child(light_pointer, "name"), "light", light.name,
                                            explicit_names);
-                if (const Json* v = Reader::find(l, "position"))
-                    r_.vector(*v, child(light_pointer, "position"), light.position, Check::Any,
-                              kCoordinate);
-                if (const Json* v = Reader::find(l, "color"))
-                    r_.vector(*v, child(light_pointer, "color"), light.color, Check::NonNegative);
-                if (const Json* v = Reader::find(l, "intensity"))
-                    r_.number(*v, child(light_pointer, "intensity"), light.intensity,
-                              Check::NonNegative);
-                if (const Json* v = Reader::find(l, "radius"))
-                    r_.number(*v, child(light_pointer, "radius"), light.radius, Check::Positive,
-                              kLength);
+                const key_table::Table& keys = key_table::light_table();
+                key_table::read(r_, l, light_pointer, keys, "position", light.position);
+                key_table::read(r_, l, light_pointer, keys, "color", light.color);
+                key_table::read(r_, l, light_pointer, keys, "intensity", light.intensity);
+                key_table::read(r_, l, light_pointer, keys, "radius", light.radius);
                 if (const Json* v = Reader::find(l, "animation"))
                     light_animation(*v, child(light_pointer, "animation"), light);
                 light_power(light, light_pointer, Reader::find(l, "color") != nullptr);
@@ -1013,7 +968,7 @@ class SceneParser {
     }
 
     void light_animation(const Json& value, const std::string& pointer, Light& light) {
-        if (!r_.object(value, pointer, kLightAnimationKeys))
+        if (!key_table::object(r_, value, pointer, key_table::light_animation_table()))
             return;
         motion(value, pointer, light.motion,
                [](Orbit&, const OrbitKeys&, const std::string&) { return true; });
@@ -1021,7 +976,7 @@ class SceneParser {
             pulse(*v, child(pointer, "pulse"), light.pulse);
         if (const Json* v = Reader::find(value, "color")) {
             Path p;
-            if (path(*v, child(pointer, "color"), p, "r, g, b", Check::NonNegative))
+            if (path(*v, child(pointer, "color"), p, "r, g, b", key_table::color_path_table()))
                 light.color_path = std::move(p);
         }
     }

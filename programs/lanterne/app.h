@@ -179,6 +179,7 @@ int compare_images(const std::vector<ImagePair>& pairs, const CompareOptions& op
                    const char* command);
 
 int run_check(const std::vector<std::string>& argv);
+int run_schema(const std::vector<std::string>& argv);
 int run_compare(const std::vector<std::string>& argv);
 int run_merge_reports(const std::vector<std::string>& argv);
 int run_capture(const std::vector<std::string>& argv);

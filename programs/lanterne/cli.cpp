@@ -1,5 +1,7 @@
 #include "app.h"
 
+#include "scene/schema.h"
+
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -243,6 +245,30 @@ bool load_scene_or_report(const std::string& path, Scene& scene, bool print_warn
         return false;
     }
     return true;
+}
+
+int run_schema(const std::vector<std::string>& argv) {
+    const CommandSpec spec{"schema",
+                           "scene|capture",
+                           "Print the JSON Schema (draft 2020-12) of scene files or of capture\n"
+                           "scripts, the one committed as configs/schema/scene.schema.json and\n"
+                           "configs/schema/capture.schema.json.",
+                           1,
+                           1,
+                           {}};
+    int status = exit_bad_input;
+    std::optional<Args> args = parse_args(spec, argv, &status);
+    if (!args)
+        return status;
+    const std::string& kind = args->positional[0];
+    if (kind == "scene" || kind == "capture") {
+        std::fputs((kind == "scene" ? scene_schema_text() : capture_schema_text()).c_str(), stdout);
+        return exit_ok;
+    }
+    std::string guess = closest_match(kind, {"scene", "capture"});
+    std::fprintf(stderr, "lanterne schema: unknown schema \"%s\"%s (scene, capture)\n",
+                 kind.c_str(), guess.empty() ? "" : ("; did you mean \"" + guess + "\"?").c_str());
+    return exit_bad_input;
 }
 
 } // namespace lanterne::app

@@ -19,6 +19,8 @@ commands:
                      compare two PNGs or two capture folders within limits
   merge-reports REPORT.json... --out FILE
                      join the reports of a capture spread over runs (--frames A-B)
+  schema scene|capture
+                     print the JSON Schema of scene files or capture scripts
 
 `lanterne COMMAND --help` describes each. Exit status: 0 ok, 1 failure,
 2 bad input, 3 missing OpenGL capability.
@@ -51,6 +53,8 @@ int main(int argc, char** argv) {
             return run_compare(rest);
         if (command == "merge-reports")
             return run_merge_reports(rest);
+        if (command == "schema")
+            return run_schema(rest);
         if (command == "--help" || command == "-h" || command == "help") {
             std::fputs(overview, stdout);
             return exit_ok;
@@ -59,8 +63,9 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "lanterne %s: internal error: %s\n", command.c_str(), e.what());
         return exit_failure;
     }
-    std::string guess = lanterne::closest_match(
-        command, {"play", "capture", "check", "bench", "reference", "compare", "merge-reports"});
+    std::string guess =
+        lanterne::closest_match(command, {"play", "capture", "check", "bench", "reference",
+                                          "compare", "merge-reports", "schema"});
     std::fprintf(stderr, "lanterne: unknown command \"%s\"%s\n\n%s", command.c_str(),
                  guess.empty() ? "" : ("; did you mean \"" + guess + "\"?").c_str(), overview);
     return exit_bad_input;

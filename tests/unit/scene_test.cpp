@@ -576,7 +576,7 @@ TEST(SceneParse, ReadmeExampleMessage) {
 TEST(SceneParse, WrongTypes) {
     Parsed p = parse_text(R"({
         "camera": {"position": "here", "up": [0, "1", 0], "near": "close", "animation": []},
-        "ambient": 0.5,
+        "ambient": "dim",
         "materials": {"a": null, "b": {"diffuse": {"r": 1}, "normal": true, "specular_power": "8",
                                        "program": "x.vp"},
                       "c": {"program": {"vertex": 1}}},
@@ -591,7 +591,7 @@ TEST(SceneParse, WrongTypes) {
             "/camera/up: must be an array of 3 numbers, got [0,\"1\",0]",
             "/camera/near: must be a positive number, got \"close\"",
             "/camera/animation: must be an object, got []",
-            "/ambient: must be an array of 3 numbers, got 0.5",
+            "/ambient: must be a non-negative number or an array of 3 numbers, got \"dim\"",
             "/materials/a: must be an object, got null",
             "/materials/b/diffuse: must be a texture path, a color [r, g, b], a number or "
             "null, got {\"r\":1}",
@@ -756,7 +756,7 @@ TEST(SceneParse, LongValuesAreTruncatedInMessages) {
     Parsed p = parse_text(R"({"lights": [{"color": ")" + long_string + R"("}],
         "ambient": [[1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20], 0, 0]})");
     ASSERT_EQ(p.errors.size(), 2u);
-    EXPECT_EQ(p.errors[0], "/ambient: must be an array of 3 numbers, got "
+    EXPECT_EQ(p.errors[0], "/ambient: must be a non-negative number or an array of 3 numbers, got "
                            "[[1,2,3,4,5,6,7,8,9,10,11,12,13,14,15...");
     EXPECT_EQ(p.errors[1], "/lights/0/color: must be an array of 3 numbers, got \"" +
                                std::string(36, 'x') + "...");
