@@ -286,8 +286,8 @@ inline std::string strip_exception_prefix(std::string what) {
 
 } // namespace detail
 
-// Reads and parses `path`. A missing or unreadable file is one error naming the file;
-// malformed JSON is one error at file "<path>:<line>:<col>" with "invalid JSON: ...";
+// Reads and parses `path`, comments allowed. A missing or unreadable file is one error naming the
+// file; malformed JSON is one error at file "<path>:<line>:<col>" with "invalid JSON: ...";
 // duplicate keys are errors at their pointer (the document is still returned).
 // Returns whether `out` holds a document.
 inline bool read_json_file(const std::string& path, const std::string& what, Json& out,
@@ -313,7 +313,9 @@ inline bool read_json_file(const std::string& path, const std::string& what, Jso
     detail::Sax sax(document, duplicates);
     bool ok = false;
     try {
-        ok = Json::sax_parse(text, &sax);
+        // Comments (// and /* */) let a scene say why a value is what it is; they are
+        // skipped in place, so error positions stay those of the file's text.
+        ok = Json::sax_parse(text, &sax, nlohmann::json::input_format_t::json, true, true);
     } catch (const std::exception& ex) { // e.g. excessive sizes: report, never throw
         if (!sax.failed) {
             sax.failed = true;
