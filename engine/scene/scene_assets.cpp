@@ -6,6 +6,7 @@
 #include "scene/scene.h"
 #include "scene/scene_builder.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -15,6 +16,7 @@
 #include <iterator>
 #include <map>
 #include <set>
+#include <stdexcept>
 #include <tuple>
 
 namespace lanterne {
@@ -347,8 +349,23 @@ void load_scene_assets(Scene& scene, Diagnostics& diag) {
 Scene load_scene(const std::string& path, Diagnostics& diag) {
     std::size_t before = diag.size();
     Scene scene = parse_scene(path, diag);
-    if (diag.size() == before)
+    if (diag.size() == before) {
         load_scene_assets(scene, diag);
+        return scene;
+    }
+    // The scene already failed, but its writer should see every error in one run, the
+    // missing files too: phase 2 checks what phase 1 resolved, on a copy without the
+    // objects whose mesh key was wrong (the builder requires every object to have a
+    // mesh). Meshes and textures keep the JSON pointers that named them.
+    Scene resolved = scene;
+    resolved.objects.erase(std::remove_if(resolved.objects.begin(), resolved.objects.end(),
+                                          [](const Object& o) { return o.mesh < 0; }),
+                           resolved.objects.end());
+    try {
+        load_scene_assets(resolved, diag);
+    } catch (const std::logic_error&) {
+        // An invariant phase 1's errors broke: the errors already reported stand.
+    }
     return scene;
 }
 
