@@ -39,3 +39,13 @@ target_compile_definitions(gl_tests PRIVATE
   LANTERNE_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
   LANTERNE_TEST_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}/output")
 gtest_discover_tests(gl_tests PROPERTIES LABELS gl DISCOVERY_MODE PRE_TEST)
+
+# The committed JSON Schemas against a real validator (Debian's python3-jsonschema,
+# installed by scripts/setup): the examples pass, the shape fixtures fail.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME schema_validation
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/schema/validate_examples.py
+      ${PROJECT_SOURCE_DIR})
+  set_tests_properties(schema_validation PROPERTIES LABELS unit)
+endif()

@@ -4,6 +4,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <fstream>
+#include <iterator>
+#include <string>
+
 namespace lanterne::cli_test {
 namespace {
 
@@ -349,6 +353,24 @@ TEST_F(Scratch, MergeReportsRefusesPartsThatDoNotMakeAWhole) {
     r = run("merge-reports " + a);
     EXPECT_EQ(r.status, 2) << r.output;
     EXPECT_CONTAINS(r.output, "--out");
+}
+
+TEST(Schema, PrintsTheCommittedSchemas) {
+    for (const char* kind : {"scene", "capture"}) {
+        Result r = run(std::string("schema ") + kind + " 2>/dev/null");
+        EXPECT_EQ(r.status, 0) << r.output;
+        std::ifstream in(source(std::string("configs/schema/") + kind + ".schema.json"));
+        std::string committed((std::istreambuf_iterator<char>(in)),
+                              std::istreambuf_iterator<char>());
+        EXPECT_EQ(r.output, committed) << kind;
+    }
+}
+
+TEST(Schema, UnknownKindSuggestsTheClosest) {
+    Result r = run("schema scen");
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_CONTAINS(r.output, "unknown schema \"scen\"; did you mean \"scene\"?");
+    EXPECT_EQ(run("schema").status, 2);
 }
 
 } // namespace
