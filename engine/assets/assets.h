@@ -106,6 +106,9 @@ struct MtlMaterial {
 struct ObjModel {
     Mesh mesh;
     std::vector<MtlMaterial> materials;
+    // Every MTL file its mtllib lines name, as opened, readable or not: the player
+    // watches them (a missing one may be written later).
+    std::vector<std::string> material_libraries;
     // What the MTL files say that Lanterne does not use (Ka, d, illum, PBR keys, ...):
     // one note per key per MTL file, at its first line, with the count in the message.
     // Not problems: `lanterne check` lists them.

@@ -756,6 +756,7 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
             if (!seen.insert(lib.value).second)
                 continue;
             const std::string mtl_path = (dir / lib.value).lexically_normal().string();
+            out.material_libraries.push_back(mtl_path);
             std::string mtl_text;
             if (!unreadable_reason(mtl_path).empty() || !read_file(mtl_path, mtl_text)) {
                 library_missing = true;

@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 
 namespace lanterne {
 
@@ -78,6 +79,14 @@ bool write_file_atomic(const std::string& path, const void* data, std::size_t si
 
 bool write_file_atomic(const std::string& path, const std::string& text, std::string* error) {
     return write_file_atomic(path, text.data(), text.size(), error);
+}
+
+std::string first_unused_name(const std::string& stem, const std::string& extension) {
+    std::string name = stem + extension;
+    std::error_code ec; // a folder that cannot be listed: the name is tried as is
+    for (int n = 2; std::filesystem::exists(name, ec); ++n)
+        name = stem + "-" + std::to_string(n) + extension;
+    return name;
 }
 
 } // namespace lanterne

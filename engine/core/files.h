@@ -16,4 +16,8 @@ bool write_file_atomic(const std::string& path, const void* data, std::size_t si
                        std::string* error);
 bool write_file_atomic(const std::string& path, const std::string& text, std::string* error);
 
+// `stem` + `extension` when no file has that name, else the first free of
+// `stem`-2, -3, ... (screenshots taken within one clock tick keep each their own).
+std::string first_unused_name(const std::string& stem, const std::string& extension);
+
 } // namespace lanterne

@@ -149,6 +149,10 @@ struct Scene {
     // so phase 2 reports a failing OBJ there; empty for meshes built in code.
     std::vector<std::string> mesh_json_paths;
     std::vector<Mesh> meshes; // phase 2, parallel to mesh_paths
+    // Phase 2: every MTL file the meshes' mtllib lines name, found or not, once each;
+    // with the scene file, mesh_paths, textures and custom programs, the files the
+    // scene is made of (the player reloads when one changes).
+    std::vector<std::string> material_libraries;
     // Phase 2: how MTL files were read where that is a choice or a loss, not a problem
     // (how each bump map was read, keys Lanterne ignores), at their file and line.
     // `lanterne check` prints them.

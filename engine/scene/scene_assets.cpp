@@ -6,6 +6,7 @@
 #include "scene/scene.h"
 #include "scene/scene_builder.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -234,7 +235,13 @@ void load_scene_assets(Scene& scene, Diagnostics& diag) {
     std::vector<std::vector<Diagnostic>> mtl_notes(scene.mesh_paths.size());
     for (std::size_t i = 0; i < scene.mesh_paths.size(); ++i) {
         ObjModel model;
-        if (load_obj(scene.mesh_paths[i], scene.file, mesh_pointers[i], model, diag)) {
+        const bool loaded =
+            load_obj(scene.mesh_paths[i], scene.file, mesh_pointers[i], model, diag);
+        for (const std::string& library : model.material_libraries)
+            if (std::find(scene.material_libraries.begin(), scene.material_libraries.end(),
+                          library) == scene.material_libraries.end())
+                scene.material_libraries.push_back(library);
+        if (loaded) {
             builder.set_mesh(static_cast<int>(i), std::move(model.mesh));
             mtl[i] = std::move(model.materials);
             mtl_notes[i] = std::move(model.notes);
