@@ -35,6 +35,7 @@ find_package(Threads REQUIRED)
 add_library(lanterne_core STATIC
   engine/core/diagnostics.cpp
   engine/core/files.cpp
+  engine/core/watch.cpp
   engine/animation/animation.cpp
   engine/animation/state.cpp
   engine/camera/camera.cpp
@@ -68,6 +69,7 @@ target_link_libraries(lanterne_content PUBLIC lanterne_core)
 add_library(lanterne_frontend STATIC
   engine/lighting/programs.cpp
   engine/lighting/frontend.cpp
+  engine/lighting/status.cpp
 )
 target_include_directories(lanterne_frontend PUBLIC engine)
 target_link_libraries(lanterne_frontend PUBLIC lanterne_core)

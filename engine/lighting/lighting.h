@@ -15,6 +15,13 @@
 
 namespace lanterne {
 
+// The surfaces lit, or instead each vertex's tangent frame in world space as the
+// color 0.5 + 0.5 * v (Doom 3's r_showTangentSpace): a seam, a flipped or a
+// missing frame shows at a glance, where the lit image only looks wrong.
+enum class SurfaceView { Lit, Normals, Tangents, Bitangents };
+// "lit", "normals", "tangents", "bitangents".
+const char* surface_view_name(SurfaceView view);
+
 // Parts of the equation a frame may leave out: the player's toggles, and the
 // tests that show each part changes the image where it should.
 struct RenderToggles {
@@ -23,7 +30,13 @@ struct RenderToggles {
     bool attenuation = true;
     bool emissive = true;
     bool normal_maps = true;
+    // Debug views, drawn over the frame, each off by default and costing nothing
+    // then. Markers: each light's position, name and radius sphere (Doom 3's
+    // r_showLights); scissors: each drawn light pass's scissor rectangle, in the
+    // light's color (r_showLightScissors).
     bool light_markers = false;
+    bool light_scissors = false;
+    SurfaceView surface_view = SurfaceView::Lit;
 };
 
 // How the renderer computes the frame; fixed for a renderer's lifetime.
@@ -134,5 +147,24 @@ std::vector<std::string> missing_gl_capabilities();
 // errors), drawn over whatever is there. `width`/`height`: the viewport in pixels.
 void draw_text_overlay(const std::vector<std::string>& lines, int width, int height,
                        glm::vec3 color = glm::vec3(1.0f));
+// The same at (`x`, `y`) pixels from the top-left corner (a light's name beside its
+// marker); returns the height the lines took, in pixels.
+float draw_text_at(const std::vector<std::string>& lines, float x, float y, int width, int height,
+                   glm::vec3 color = glm::vec3(1.0f));
+
+// The player's status block: the numbers the title bar shows, for the setups
+// (tiling, full screen) that hide the title.
+struct PlayerStatus {
+    double fps = 0.0, frame_ms = 0.0;
+    int passes = 0, draws = 0;
+    Quality quality = Quality::Tutorial;
+    RenderToggles toggles;
+    bool paused = false;
+    double time_scale = 1.0, scene_time = 0.0;
+    double speed = 0.0; // flying speed, scene units per second
+};
+// One line each: frame, tier and time, then the toggles (those off and the debug
+// views on). Context-free, so the unit tests read it.
+std::vector<std::string> status_lines(const PlayerStatus& status);
 
 } // namespace lanterne

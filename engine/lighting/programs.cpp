@@ -379,4 +379,34 @@ std::string marker_fragment_program() {
            "END\n";
 }
 
+std::string surface_view_vertex_program(SurfaceView view) {
+    using namespace binding;
+    // A normal transforms by the inverse transpose, the tangent and bitangent by
+    // the model's 3x3, as in the light vertex program.
+    const bool normal = view == SurfaceView::Normals;
+    const int rows = normal ? vp_normal_row : vp_direction_row;
+    const int set = normal                          ? texcoord_normal
+                    : view == SurfaceView::Tangents ? texcoord_tangent
+                                                    : texcoord_bitangent;
+    std::ostringstream p;
+    p << "!!ARBvp1.0\n"
+         "OPTION ARB_position_invariant;\n"
+      << "# " << surface_view_name(view) << "\n"
+      << "PARAM rows[3] = { program.env[" << rows << ".." << rows + 2 << "] };\n"
+      << "PARAM uvScale = " << env(vp_uv_scale) << ";\n"
+      << "TEMP v, len;\n"
+      << "DP3 v.x, rows[0], " << texcoord(set) << ";\n"
+      << "DP3 v.y, rows[1], " << texcoord(set) << ";\n"
+      << "DP3 v.z, rows[2], " << texcoord(set) << ";\n";
+    normalize(p, "v", "v");
+    if (view == SurfaceView::Tangents)
+        p << "MUL v.xyz, v, uvScale.z;\n";
+    else if (view == SurfaceView::Bitangents)
+        p << "MUL v.xyz, v, uvScale.w;\n";
+    p << "MAD result.color.xyz, v, 0.5, 0.5;\n"
+         "MOV result.color.w, 1;\n"
+         "END\n";
+    return p.str();
+}
+
 } // namespace lanterne

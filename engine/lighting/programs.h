@@ -3,6 +3,7 @@
 // specular; constants are program parameters, not texture fetches.
 #pragma once
 
+#include "lighting/lighting.h" // SurfaceView
 #include "scene/scene.h"
 
 #include <string>
@@ -56,5 +57,9 @@ std::string resolve_fragment_program(ToneCurve tone, ColorEncoding output);
 // Fixed-color points for the light markers.
 std::string marker_vertex_program();
 std::string marker_fragment_program();
+// The debug view of the tangent frames: the chosen vector of each vertex in world
+// space (following a mirrored uv_scale, as the light pass does) as the color
+// 0.5 + 0.5 * v, for the marker fragment program.
+std::string surface_view_vertex_program(SurfaceView view);
 
 } // namespace lanterne

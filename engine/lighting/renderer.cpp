@@ -11,6 +11,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <map>
 #include <stdexcept>
@@ -117,6 +118,7 @@ struct Renderer::Impl {
 
     gl::ArbProgram light_vertex, ambient_vertex, marker_vertex, marker_fragment, useful_fragment;
     gl::ArbProgram resolve_vertex, resolve_fragment;
+    std::map<SurfaceView, gl::ArbProgram> surface_vertices; // built when first shown
     std::map<LightFeatures, gl::ArbProgram> light_fragments;
     std::map<AmbientFeatures, gl::ArbProgram> ambient_fragments;
     struct Custom {
@@ -136,12 +138,17 @@ struct Renderer::Impl {
     const gl::ArbProgram& ambient_fragment(const AmbientFeatures& f);
     bool needs_attenuation_texture() const;
 
-    FrameStats draw(const FramePlan& plan);
+    // `surface`: Lit for the lighting; otherwise the debug view in place of the
+    // ambient pass, and no light pass.
+    FrameStats draw(const FramePlan& plan, SurfaceView surface = SurfaceView::Lit);
     void count_useful_fragments(const FramePlan& plan, FrameStats& stats);
     void bind_mesh(int mesh);
     void bind_material_textures(const Material& m, TextureBinding policy);
     void set_object_params(const FramePlan& plan, int object);
-    void draw_markers(const FramePlan& plan);
+    // Over the finished frame, in the bound framebuffer: only with the toggles on.
+    void draw_debug(const FramePlan& plan, const FrameView& view, const RenderToggles& toggles);
+    void draw_markers(const FramePlan& plan, const FrameView& view);
+    void draw_scissors(const FramePlan& plan, const FrameView& view);
     void resolve(const gl::RenderTarget& sum);
 };
 
@@ -518,7 +525,7 @@ static void set_material_params(const Material& m, float exposure) {
     local(binding::fp_height, constant_of(m.height, glm::vec3(0.0f)));
 }
 
-FrameStats Renderer::Impl::draw(const FramePlan& plan) {
+FrameStats Renderer::Impl::draw(const FramePlan& plan, SurfaceView surface) {
     FrameStats stats;
     glEnable(GL_DEPTH_TEST);
     glDepthMask(GL_TRUE);
@@ -571,14 +578,26 @@ FrameStats Renderer::Impl::draw(const FramePlan& plan) {
     };
 
     // Ambient pass: lays depth for every light pass.
-    glBindProgramARB(GL_VERTEX_PROGRAM_ARB, ambient_vertex.id());
+    const bool lit = surface == SurfaceView::Lit;
+    if (lit) {
+        glBindProgramARB(GL_VERTEX_PROGRAM_ARB, ambient_vertex.id());
+    } else {
+        engine_program(GL_VERTEX_PROGRAM_ARB, std::string(surface_view_name(surface)) + " view",
+                       surface_view_vertex_program(surface), surface_vertices[surface]);
+        engine_program(GL_FRAGMENT_PROGRAM_ARB, "marker fragment", marker_fragment_program(),
+                       marker_fragment);
+        glBindProgramARB(GL_VERTEX_PROGRAM_ARB, surface_vertices[surface].id());
+        glBindProgramARB(GL_FRAGMENT_PROGRAM_ARB, marker_fragment.id());
+    }
     std::vector<IndexRange> whole(1);
     for (const AmbientDraw& d : plan.ambient) {
         const Object& object = scene->objects[static_cast<std::size_t>(d.object)];
         const Material& m = scene->materials[static_cast<std::size_t>(d.material)];
-        glBindProgramARB(GL_FRAGMENT_PROGRAM_ARB, ambient_fragment(d.features).id());
-        set_material_params(m, exposure);
-        bind_material_textures(m, d.textures);
+        if (lit) {
+            glBindProgramARB(GL_FRAGMENT_PROGRAM_ARB, ambient_fragment(d.features).id());
+            set_material_params(m, exposure);
+            bind_material_textures(m, d.textures);
+        }
         set_object_params(plan, d.object);
         glFrontFace(d.mirrored ? GL_CW : GL_CCW);
         bind_mesh(object.mesh);
@@ -609,7 +628,7 @@ FrameStats Renderer::Impl::draw(const FramePlan& plan) {
     glEnable(GL_STENCIL_TEST);
     glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
     int stencil_pass = 0;
-    for (std::size_t l = 0; l < plan.lights.size(); ++l) {
+    for (std::size_t l = 0; lit && l < plan.lights.size(); ++l) {
         const LightPass& pass = plan.lights[l];
         LightStats light_stats;
         light_stats.name = scene->lights[static_cast<std::size_t>(pass.light)].name;
@@ -679,8 +698,6 @@ FrameStats Renderer::Impl::draw(const FramePlan& plan) {
     glFrontFace(GL_CCW);
     glDepthMask(GL_TRUE);
     glDisable(GL_BLEND);
-    if (plan.markers)
-        draw_markers(plan);
 
     glDisable(GL_VERTEX_PROGRAM_ARB);
     glDisable(GL_FRAGMENT_PROGRAM_ARB);
@@ -742,19 +759,23 @@ void Renderer::Impl::count_useful_fragments(const FramePlan& plan, FrameStats& s
     }
 }
 
-void Renderer::Impl::draw_markers(const FramePlan& plan) {
-    struct Point {
-        float position[3];
-        float color[4];
-    };
-    std::vector<Point> points;
-    for (const LightPass& pass : plan.lights) {
-        glm::dvec3 c = glm::clamp(pass.state.color, 0.0, 1.0);
-        const glm::dvec3 p = pass.state.position - plan.eye; // far from the origin
-        points.push_back(
-            {{float(p.x), float(p.y), float(p.z)}, {float(c.r), float(c.g), float(c.b), 1.0f}});
-    }
-    if (points.empty())
+namespace {
+
+struct ColoredPoint {
+    float position[3];
+    float color[4];
+};
+
+glm::vec4 marker_color(const LightState& light) {
+    const glm::dvec3 c = glm::clamp(light.color, 0.0, 1.0);
+    return {float(c.r), float(c.g), float(c.b), 1.0f};
+}
+
+} // namespace
+
+void Renderer::Impl::draw_debug(const FramePlan& plan, const FrameView& view,
+                                const RenderToggles& toggles) {
+    if (!toggles.light_markers && !toggles.light_scissors)
         return;
     engine_program(GL_VERTEX_PROGRAM_ARB, "marker vertex", marker_vertex_program(), marker_vertex);
     engine_program(GL_FRAGMENT_PROGRAM_ARB, "marker fragment", marker_fragment_program(),
@@ -764,23 +785,110 @@ void Renderer::Impl::draw_markers(const FramePlan& plan) {
         glGenBuffers(1, &id);
         marker_buffer = gl::Buffer(id);
     }
-    glBindBuffer(GL_ARRAY_BUFFER, marker_buffer.id());
-    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(points.size() * sizeof(Point)), points.data(),
-                 GL_STREAM_DRAW);
-    load_matrix(GL_MODELVIEW, glm::translate(plan.view, plan.eye));
+    glDisable(GL_FRAMEBUFFER_SRGB);
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_BLEND);
+    glDisable(GL_STENCIL_TEST);
+    glDisable(GL_SCISSOR_TEST);
+    glEnable(GL_VERTEX_PROGRAM_ARB);
+    glEnable(GL_FRAGMENT_PROGRAM_ARB);
     glBindProgramARB(GL_VERTEX_PROGRAM_ARB, marker_vertex.id());
     glBindProgramARB(GL_FRAGMENT_PROGRAM_ARB, marker_fragment.id());
-    glDisable(GL_DEPTH_TEST);
-    glPointSize(9.0f);
+    if (toggles.light_scissors)
+        draw_scissors(plan, view);
+    if (toggles.light_markers)
+        draw_markers(plan, view);
+    glDisable(GL_VERTEX_PROGRAM_ARB);
+    glDisable(GL_FRAGMENT_PROGRAM_ARB);
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
+    glEnable(GL_DEPTH_TEST);
+}
+
+namespace {
+
+void draw_colored(const std::vector<ColoredPoint>& points, GLenum mode) {
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(points.size() * sizeof(ColoredPoint)), points.data(),
+                 GL_STREAM_DRAW);
     glEnableClientState(GL_VERTEX_ARRAY);
     glEnableClientState(GL_COLOR_ARRAY);
-    glVertexPointer(3, GL_FLOAT, sizeof(Point),
-                    reinterpret_cast<const void*>(offsetof(Point, position)));
-    glColorPointer(4, GL_FLOAT, sizeof(Point),
-                   reinterpret_cast<const void*>(offsetof(Point, color)));
-    glDrawArrays(GL_POINTS, 0, GLsizei(points.size()));
+    glVertexPointer(3, GL_FLOAT, sizeof(ColoredPoint),
+                    reinterpret_cast<const void*>(offsetof(ColoredPoint, position)));
+    glColorPointer(4, GL_FLOAT, sizeof(ColoredPoint),
+                   reinterpret_cast<const void*>(offsetof(ColoredPoint, color)));
+    glDrawArrays(mode, 0, GLsizei(points.size()));
     glDisableClientState(GL_COLOR_ARRAY);
-    glEnable(GL_DEPTH_TEST);
+    glDisableClientState(GL_VERTEX_ARRAY);
+}
+
+} // namespace
+
+// Each light: a point, its radius sphere as three great circles, and its name.
+void Renderer::Impl::draw_markers(const FramePlan& plan, const FrameView& view) {
+    std::vector<ColoredPoint> points, circles;
+    constexpr int segments = 64;
+    for (const LightPass& pass : plan.lights) {
+        const glm::vec4 c = marker_color(pass.state);
+        const glm::dvec3 p = pass.state.position - plan.eye; // far from the origin
+        points.push_back({{float(p.x), float(p.y), float(p.z)}, {c.r, c.g, c.b, c.a}});
+        for (int axis = 0; axis < 3; ++axis)
+            for (int i = 0; i < segments; ++i)
+                for (int end = 0; end < 2; ++end) {
+                    const double a = 2.0 * 3.14159265358979323846 * (i + end) / segments;
+                    glm::dvec3 offset(0.0);
+                    offset[(axis + 1) % 3] = std::cos(a) * pass.state.radius;
+                    offset[(axis + 2) % 3] = std::sin(a) * pass.state.radius;
+                    const glm::dvec3 q = p + offset;
+                    circles.push_back({{float(q.x), float(q.y), float(q.z)}, {c.r, c.g, c.b, c.a}});
+                }
+    }
+    if (points.empty())
+        return;
+    load_matrix(GL_PROJECTION, plan.projection);
+    load_matrix(GL_MODELVIEW, glm::translate(plan.view, plan.eye));
+    glBindBuffer(GL_ARRAY_BUFFER, marker_buffer.id());
+    draw_colored(circles, GL_LINES);
+    glPointSize(9.0f);
+    draw_colored(points, GL_POINTS);
+    // The names beside the points in front of the eye.
+    const glm::dmat4 to_clip = plan.projection * glm::translate(plan.view, plan.eye);
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
+    for (const LightPass& pass : plan.lights) {
+        const glm::dvec4 clip = to_clip * glm::dvec4(pass.state.position - plan.eye, 1.0);
+        if (clip.w <= 0.0)
+            continue;
+        const double x = (clip.x / clip.w * 0.5 + 0.5) * view.width;
+        const double y = (0.5 - clip.y / clip.w * 0.5) * view.height;
+        if (!(std::abs(x) < 1e6 && std::abs(y) < 1e6))
+            continue;
+        const glm::vec4 c = marker_color(pass.state);
+        draw_text_at({scene->lights[static_cast<std::size_t>(pass.light)].name}, float(x) + 8.0f,
+                     float(y) - 6.0f, view.width, view.height, glm::vec3(c));
+    }
+}
+
+// The scissor rectangle of each light pass drawn, outlined in the light's color.
+void Renderer::Impl::draw_scissors(const FramePlan& plan, const FrameView& view) {
+    std::vector<ColoredPoint> lines;
+    for (const LightPass& pass : plan.lights) {
+        if (pass.skip != SkipReason::None)
+            continue;
+        const glm::vec4 c = marker_color(pass.state);
+        // Through the centers of the rectangle's edge pixels.
+        const float x0 = float(pass.scissor.x) + 0.5f, y0 = float(pass.scissor.y) + 0.5f;
+        const float x1 = float(pass.scissor.x + pass.scissor.width) - 0.5f;
+        const float y1 = float(pass.scissor.y + pass.scissor.height) - 0.5f;
+        const float corners[5][2] = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}, {x0, y0}};
+        for (int i = 0; i < 4; ++i)
+            for (int end = 0; end < 2; ++end)
+                lines.push_back(
+                    {{corners[i + end][0], corners[i + end][1], 0.0f}, {c.r, c.g, c.b, c.a}});
+    }
+    if (lines.empty())
+        return;
+    load_matrix(GL_PROJECTION, glm::ortho(0.0, double(view.width), 0.0, double(view.height)));
+    load_matrix(GL_MODELVIEW, glm::dmat4(1.0));
+    glBindBuffer(GL_ARRAY_BUFFER, marker_buffer.id());
+    draw_colored(lines, GL_LINES);
 }
 
 namespace {
@@ -810,6 +918,12 @@ bool draw_framebuffer_is_srgb() {
 FrameStats Renderer::render(const FrameView& view, const RenderToggles& toggles) {
     Impl& r = *impl_;
     FramePlan plan = plan_frame(*r.scene, r.cull, r.settings, view, toggles);
+    if (toggles.surface_view != SurfaceView::Lit) {
+        // Colors that are data: straight into the framebuffer, no tone curve.
+        FrameStats stats = r.draw(plan, toggles.surface_view);
+        r.draw_debug(plan, view, toggles);
+        return stats;
+    }
     const ColorPipeline& color = r.scene->color;
     const bool srgb_output = color.output == ColorEncoding::Srgb;
     const bool srgb_destination = srgb_output && draw_framebuffer_is_srgb();
@@ -825,6 +939,7 @@ FrameStats Renderer::render(const FrameView& view, const RenderToggles& toggles)
             glEnable(GL_FRAMEBUFFER_SRGB);
         FrameStats stats = r.draw(plan);
         glDisable(GL_FRAMEBUFFER_SRGB);
+        r.draw_debug(plan, view, toggles);
         return stats;
     }
 
@@ -854,6 +969,7 @@ FrameStats Renderer::render(const FrameView& view, const RenderToggles& toggles)
     } else {
         r.resolve(accumulation);
     }
+    r.draw_debug(plan, view, toggles);
     return stats;
 }
 

@@ -1,6 +1,8 @@
 // lanterne play: a window, input and wall-clock time. The engine renders.
 #include "app.h"
 
+#include "core/files.h"
+#include "core/watch.h"
 #include "gl/gl.h"
 #include "scene/framing.h"
 
@@ -15,7 +17,6 @@
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
-#include <set>
 
 namespace lanterne::app {
 
@@ -53,51 +54,41 @@ struct FlyCamera {
     }
 };
 
-// Every file a scene depends on, for reloading when one changes on disk.
-std::set<std::string> watched_files(const std::string& scene_path, const Scene& scene) {
-    std::set<std::string> files = {scene_path};
+// Every file a scene is made of: the scene, its OBJs, the MTL files their mtllib
+// lines name, its images and custom programs.
+std::vector<std::string> scene_files(const std::string& scene_path, const Scene& scene) {
+    std::vector<std::string> files = {scene_path};
+    files.insert(files.end(), scene.mesh_paths.begin(), scene.mesh_paths.end());
+    files.insert(files.end(), scene.material_libraries.begin(), scene.material_libraries.end());
     for (const Texture& t : scene.textures)
-        files.insert(t.path);
-    for (const std::string& m : scene.mesh_paths) {
-        files.insert(m);
-        fs::path mtl = fs::path(m).replace_extension(".mtl");
-        if (fs::exists(mtl))
-            files.insert(mtl.string());
-    }
+        files.push_back(t.path);
     for (const Material& m : scene.materials)
         if (m.has_program) {
-            files.insert(m.program.vertex_path);
-            files.insert(m.program.fragment_path);
+            files.push_back(m.program.vertex_path);
+            files.push_back(m.program.fragment_path);
         }
     return files;
 }
 
-fs::file_time_type newest_change(const std::set<std::string>& files) {
-    // Not file_time_type{}: libstdc++'s file clock counts from 2174, so today is negative.
-    fs::file_time_type newest = fs::file_time_type::min();
-    for (const std::string& f : files) {
-        std::error_code ec;
-        fs::file_time_type t = fs::last_write_time(f, ec);
-        if (!ec && t > newest)
-            newest = t;
-    }
-    return newest;
-}
-
 struct Player {
     std::string scene_path;
-    const Args* args = nullptr; // --quality and --attenuation-size override the scene's
-    std::unique_ptr<Scene> scene;
+    const Args* args = nullptr;   // --quality and --attenuation-size override the scene's
+    std::unique_ptr<Scene> scene; // null until a load succeeds
     std::unique_ptr<Renderer> renderer;
-    std::set<std::string> files;
-    fs::file_time_type loaded_change = fs::file_time_type::min();
-    std::vector<std::string> error; // the last failed reload, shown until one succeeds
+    FileWatcher watcher;
+    // A file the last load read before it was watched, and that may have changed
+    // since: loading once more sees it (and has every file snapshotted first).
+    bool load_again = false;
+    std::vector<std::string> error; // the last failed load, shown until one succeeds
     // Half the diagonal of the scene's world bounds: flying speed follows the scene's
     // size, whatever its unit.
     double scene_radius = 4.0;
 
     // Loads into a fresh scene and renderer; on failure keeps the last good ones.
     bool reload() {
+        // Snapshots before reading: an edit saved while this load runs is seen after it.
+        const auto started = std::chrono::system_clock::now();
+        watcher.rearm();
         auto next = std::make_unique<Scene>();
         Diagnostics diag;
         *next = load_scene(scene_path, diag);
@@ -108,17 +99,26 @@ struct Player {
             diag.error(scene_path, "", error_text);
         if (diag.empty())
             next_renderer = Renderer::create(*next, settings, diag);
-        // Whatever happens, do not retry until something changes again.
-        files = watched_files(scene_path, scene ? *scene : *next);
-        for (const std::string& f : watched_files(scene_path, *next))
-            files.insert(f);
-        loaded_change = newest_change(files);
+        // A failed load watches what it read and what the scene still shown uses.
+        std::vector<std::string> files = scene_files(scene_path, *next);
+        if (!diag.empty() && scene)
+            for (const std::string& f : scene_files(scene_path, *scene))
+                files.push_back(f);
+        load_again = false;
+        for (const std::string& f : watcher.watch(files))
+            load_again = load_again || may_have_changed_since(identify(f), started);
         std::fputs(diag.warnings_to_string().c_str(), stderr);
         if (!diag.empty()) {
             std::fputs(diag.to_string().c_str(), stderr);
-            std::fprintf(stderr, "lanterne play: scene not reloaded, keeping the last good one\n");
-            error = {"scene not reloaded: " + std::to_string(diag.size()) +
-                     " error(s), keeping the last good scene"};
+            const std::string count = std::to_string(diag.size()) + " error(s)";
+            if (scene) {
+                std::fprintf(stderr,
+                             "lanterne play: scene not reloaded, keeping the last good one\n");
+                error = {"scene not reloaded: " + count + ", keeping the last good scene"};
+            } else {
+                std::fprintf(stderr, "lanterne play: scene not loaded, waiting for a fix\n");
+                error = {"scene not loaded: " + count + "; it loads when the files are fixed"};
+            }
             for (const Diagnostic& d : diag.items())
                 error.push_back(d.to_string());
             return false;
@@ -126,7 +126,6 @@ struct Player {
         renderer.reset(); // before the scene it points to
         scene = std::move(next);
         renderer = std::move(next_renderer);
-        files = watched_files(scene_path, *scene);
         error.clear();
         const WorldBox bounds = world_bounds(*scene).scene;
         const double radius = bounds.empty() ? 0.0 : glm::length(bounds.max - bounds.min) * 0.5;
@@ -136,11 +135,19 @@ struct Player {
     }
 };
 
+// To the millisecond, and numbered when that name is taken (two in one millisecond,
+// or a clock set back).
 std::string screenshot_name() {
-    std::time_t now = std::time(nullptr);
-    char name[64];
-    std::strftime(name, sizeof name, "screenshot-%Y%m%d-%H%M%S.png", std::localtime(&now));
-    return name;
+    const auto now = std::chrono::system_clock::now();
+    const std::time_t seconds = std::chrono::system_clock::to_time_t(now);
+    const long long milliseconds =
+        std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() %
+        1000;
+    char stem[64];
+    std::strftime(stem, sizeof stem, "screenshot-%Y%m%d-%H%M%S", std::localtime(&seconds));
+    char with_ms[80];
+    std::snprintf(with_ms, sizeof with_ms, "%s-%03lld", stem, milliseconds);
+    return first_unused_name(with_ms, ".png");
 }
 
 void save_screenshot(int width, int height) {
@@ -164,21 +171,25 @@ const char* keys_help =
     "      left drag look, right drag (or Alt + left) orbit the target,\n"
     "      C scene camera, V print the camera as JSON, P pause, +/- time scale,\n"
     "      1 specular, 2 parallax, 3 attenuation, 4 emissive, 5 normal maps,\n"
-    "      L light markers, H help, F12 screenshot, R reload, Esc quit";
+    "      L light markers, K light scissors, N normals/tangents/bitangents view,\n"
+    "      O status overlay, H help, F12 screenshot, R reload, Esc quit";
 
 const CommandSpec& play_spec() {
     static const CommandSpec spec{
         "play",
         "[SCENE] [--size WxH]",
         std::string("Plays a scene in a window (default: configs/tutorial.json).\n"
-                    "The scene reloads when its JSON or an asset changes on disk.\n\n") +
+                    "The scene reloads when any file it is made of changes on disk;\n"
+                    "a broken scene opens with its errors shown, and loads once fixed.\n\n") +
             keys_help,
         0,
         1,
         {{"--size", true, false, "window size (default 1280x720)"},
          quality_option(),
          attenuation_size_option(),
-         {"--seconds", true, false, "quit after this many seconds of wall time"}}};
+         {"--seconds", true, false, "quit after this many seconds of wall time"},
+         {"--screenshots", true, false,
+          "save the first N frames as screenshots, as F12 does (for scripted checks)"}}};
     return spec;
 }
 
@@ -190,6 +201,7 @@ struct Controls {
     // Flying speed in scene radii per second: half a radius, times the wheel's steps.
     double speed_radii = 0.5;
     bool paused = false, show_help = false, want_screenshot = false, want_reload = false;
+    bool show_status = true;
     bool want_camera_printed = false;
     double mouse_x = 0.0, mouse_y = 0.0; // the cursor at the last frame
 };
@@ -231,6 +243,18 @@ void on_key(GLFWwindow* window, int key, int, int action, int) {
         break;
     case GLFW_KEY_L:
         t.light_markers = !t.light_markers;
+        break;
+    case GLFW_KEY_K:
+        t.light_scissors = !t.light_scissors;
+        break;
+    case GLFW_KEY_N:
+        t.surface_view = t.surface_view == SurfaceView::Lit        ? SurfaceView::Normals
+                         : t.surface_view == SurfaceView::Normals  ? SurfaceView::Tangents
+                         : t.surface_view == SurfaceView::Tangents ? SurfaceView::Bitangents
+                                                                   : SurfaceView::Lit;
+        break;
+    case GLFW_KEY_O:
+        c->show_status = !c->show_status;
         break;
     case GLFW_KEY_H:
         c->show_help = !c->show_help;
@@ -304,52 +328,91 @@ CameraState steer(GLFWwindow* w, Controls& c, CameraState camera, double scene_r
     return camera;
 }
 
-// The last failed reload's errors, and the keys when asked for.
-void draw_overlay(const Player& player, const Controls& c, int width, int height) {
-    std::vector<std::string> overlay = player.error;
+// What the last frame cost, averaged over the title's half second.
+struct FrameTiming {
+    double ms = 0.0;
+    FrameStats stats;
+};
+
+// The last failed load's errors (red), the status and the keys when asked for.
+void draw_overlay(const Player& player, const Controls& c, const FrameTiming& timing,
+                  double scene_time, int width, int height) {
+    float y = 12.0f;
+    if (!player.error.empty())
+        y += draw_text_at(player.error, 12.0f, y, width, height, glm::vec3(1.0f, 0.35f, 0.3f));
+    std::vector<std::string> lines;
+    if (c.show_status && player.renderer) {
+        PlayerStatus status;
+        status.frame_ms = timing.ms;
+        status.fps = timing.ms > 0.0 ? 1000.0 / timing.ms : 0.0;
+        status.passes = timing.stats.passes;
+        status.draws = timing.stats.draws;
+        status.quality = player.renderer->settings().quality;
+        status.toggles = c.toggles;
+        status.paused = c.paused;
+        status.time_scale = c.time_scale;
+        status.scene_time = scene_time;
+        status.speed = c.speed_radii * player.scene_radius;
+        lines = status_lines(status);
+    }
     if (c.show_help) {
-        overlay.push_back("");
+        lines.push_back("");
         std::string help = keys_help;
         for (std::size_t start = 0; start < help.size();) {
             std::size_t end = help.find('\n', start);
-            overlay.push_back(help.substr(start, end - start));
+            lines.push_back(help.substr(start, end - start));
             start = end == std::string::npos ? help.size() : end + 1;
         }
     }
-    draw_text_overlay(overlay, width, height,
-                      player.error.empty() ? glm::vec3(1.0f) : glm::vec3(1.0f, 0.35f, 0.3f));
+    draw_text_at(lines, 12.0f, y, width, height);
 }
 
-void show_title(GLFWwindow* w, const Player& player, const Controls& c, const FrameStats& stats,
-                double ms, double scene_time) {
+void show_title(GLFWwindow* w, const Player& player, const Controls& c, const FrameTiming& timing,
+                double scene_time) {
     char title[512];
+    if (!player.renderer) {
+        std::snprintf(title, sizeof title, "Lanterne - %s - NOT LOADED, see overlay",
+                      player.scene_path.c_str());
+        glfwSetWindowTitle(w, title);
+        return;
+    }
     std::snprintf(title, sizeof title,
                   "Lanterne - %s - %s - %.0f fps, %.1f ms, %d passes, %d draws - t=%.1fs x%g%s - "
                   "speed %.3g/s%s",
                   player.scene_path.c_str(), quality_name(player.renderer->settings().quality),
-                  1000.0 / ms, ms, stats.passes, stats.draws, scene_time, c.time_scale,
-                  c.paused ? " (paused)" : "", c.speed_radii * player.scene_radius,
+                  1000.0 / timing.ms, timing.ms, timing.stats.passes, timing.stats.draws,
+                  scene_time, c.time_scale, c.paused ? " (paused)" : "",
+                  c.speed_radii * player.scene_radius,
                   player.error.empty() ? "" : " - RELOAD FAILED, see overlay");
     glfwSetWindowTitle(w, title);
 }
 
 // Bad input is reported before any window opens.
-int check_input(const Args& args, Player& player, int* width, int* height, double* quit_after) {
+int check_input(const Args& args, Player& player, int* width, int* height, double* quit_after,
+                int* screenshots) {
     if (!size_from_args(args, "play", width, height))
         return exit_bad_input;
     if (args.has("--seconds") && !parse_double(args.value("--seconds", ""), quit_after)) {
         std::fprintf(stderr, "lanterne play: --seconds takes a number\n");
         return exit_bad_input;
     }
+    if (!whole_option(args, "--screenshots", 0, 1e6, screenshots)) {
+        std::fprintf(stderr, "lanterne play: --screenshots takes a whole number from 0\n");
+        return exit_bad_input;
+    }
     player.args = &args;
     player.scene_path = args.positional.empty() ? default_scene() : args.positional[0];
-    Scene probe;
-    // Its warnings are printed once, by the first load of the loop.
-    if (!load_scene_or_report(player.scene_path, probe, false))
+    // A scene with errors opens with them on screen and waits for the fix; a path
+    // that names nothing is a typo on the command line, not a scene being written.
+    std::error_code ec;
+    if (!fs::exists(player.scene_path, ec)) {
+        std::fprintf(stderr, "lanterne play: %s: no such file\n", player.scene_path.c_str());
         return exit_bad_input;
+    }
+    // The options alone, whatever the scene says.
     RenderSettings settings;
     std::string error;
-    if (!settings_from_args(args, probe, &settings, &error)) {
+    if (!settings_from_args(args, Scene{}, &settings, &error)) {
         std::fprintf(stderr, "lanterne play: %s\n", error.c_str());
         return exit_bad_input;
     }
@@ -372,7 +435,8 @@ int open_player_window(Window& window, int width, int height) {
 }
 
 // Until Esc, the window closes, a signal, or `quit_after` seconds (0: never).
-void play_loop(GLFWwindow* w, Player& player, double quit_after) {
+// The first `screenshots` frames are saved as F12 saves them.
+void play_loop(GLFWwindow* w, Player& player, double quit_after, int screenshots) {
     glfwSwapInterval(1);
     Controls c;
     glfwGetCursorPos(w, &c.mouse_x, &c.mouse_y);
@@ -384,6 +448,7 @@ void play_loop(GLFWwindow* w, Player& player, double quit_after) {
     double scene_time = 0.0, frame_ms_sum = 0.0;
     double last = glfwGetTime(), started = last, title_at = last, last_poll = last;
     int frames_counted = 0;
+    FrameTiming timing;
     while (!glfwWindowShouldClose(w) && !stop_requested) {
         glfwPollEvents();
         double now = glfwGetTime();
@@ -393,41 +458,50 @@ void play_loop(GLFWwindow* w, Player& player, double quit_after) {
             break;
         if (!c.paused)
             scene_time += dt * c.time_scale;
-        if (c.want_reload || now - last_poll > 0.5) {
+        // Comparing snapshots is a stat per file: four times a second costs nothing.
+        if (c.want_reload || player.load_again || now - last_poll > 0.25) {
             last_poll = now;
-            if (c.want_reload || newest_change(player.files) != player.loaded_change)
+            if (c.want_reload || player.load_again || !player.watcher.changes().empty())
                 player.reload();
             c.want_reload = false;
-        }
-        CameraState camera =
-            steer(w, c, camera_at(player.scene->camera, scene_time), player.scene_radius, dt);
-        if (player.scene->default_light) {
-            // The default light is a headlight: it goes where the user flies too.
-            Light& headlight = player.scene->lights.front();
-            headlight.motion = {};
-            headlight.position = camera.position;
-        }
-        if (c.want_camera_printed) {
-            std::printf("%s\n", camera_json(camera).c_str());
-            std::fflush(stdout);
-            c.want_camera_printed = false;
         }
         int fb_width = 0, fb_height = 0;
         glfwGetFramebufferSize(w, &fb_width, &fb_height);
         gl::RenderTarget::bind_default();
         glViewport(0, 0, fb_width, fb_height);
-        FrameStats stats =
-            player.renderer->render({camera, fb_width, fb_height, scene_time}, c.toggles);
-        draw_overlay(player, c, fb_width, fb_height);
-        if (c.want_screenshot) {
+        FrameStats stats;
+        if (player.renderer) {
+            CameraState camera =
+                steer(w, c, camera_at(player.scene->camera, scene_time), player.scene_radius, dt);
+            if (player.scene->default_light) {
+                // The default light is a headlight: it goes where the user flies too.
+                Light& headlight = player.scene->lights.front();
+                headlight.motion = {};
+                headlight.position = camera.position;
+            }
+            if (c.want_camera_printed) {
+                std::printf("%s\n", camera_json(camera).c_str());
+                std::fflush(stdout);
+                c.want_camera_printed = false;
+            }
+            stats = player.renderer->render({camera, fb_width, fb_height, scene_time}, c.toggles);
+        } else {
+            // Nothing loaded yet: the errors on black, until the files are fixed.
+            glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
+            glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        }
+        draw_overlay(player, c, timing, scene_time, fb_width, fb_height);
+        if (c.want_screenshot || screenshots > 0) {
             save_screenshot(fb_width, fb_height);
             c.want_screenshot = false;
+            screenshots = std::max(screenshots - 1, 0);
         }
         glfwSwapBuffers(w);
         frame_ms_sum += dt * 1000.0;
         ++frames_counted;
         if (now - title_at > 0.5) {
-            show_title(w, player, c, stats, frame_ms_sum / frames_counted, scene_time);
+            timing = {frame_ms_sum / frames_counted, stats};
+            show_title(w, player, c, timing, scene_time);
             title_at = now;
             frame_ms_sum = 0.0;
             frames_counted = 0;
@@ -444,16 +518,17 @@ int run_play(const std::vector<std::string>& argv) {
         return status;
     int width = 1280, height = 720;
     double quit_after = 0.0;
+    int screenshots = 0;
     Player player;
-    if ((status = check_input(*args, player, &width, &height, &quit_after)) != exit_ok)
+    if ((status = check_input(*args, player, &width, &height, &quit_after, &screenshots)) !=
+        exit_ok)
         return status;
     Window window;
     if ((status = open_player_window(window, width, height)) != exit_ok)
         return status;
-    if (!player.reload())
-        return exit_bad_input;
+    player.reload(); // a broken scene shows its errors and waits for the fix
     std::fprintf(stderr, "%s\n", keys_help);
-    play_loop(window.handle(), player, quit_after);
+    play_loop(window.handle(), player, quit_after, screenshots);
     return exit_ok;
 }
 
