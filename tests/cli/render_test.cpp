@@ -303,6 +303,84 @@ TEST_F(Scratch, PlayReloadsOnChangeAndKeepsTheLastGoodScene) {
     EXPECT_CONTAINS(output, "/lights/0/radius: must be a positive number, got -1");
 }
 
+// `lanterne play` in the background, its output in dir/play.log, ended by stop().
+struct BackgroundPlayer {
+    fs::path dir, log;
+    std::thread thread;
+    BackgroundPlayer(const fs::path& directory, const std::string& arguments)
+        : dir(directory), log(directory / "play.log") {
+        std::string command = "sh -c 'cd " + dir.string() + " && " + LANTERNE_BINARY + " play " +
+                              arguments + " --size 160x120 > " + log.string() +
+                              " 2>&1 & echo $! > " + (dir / "pid").string() +
+                              "; wait $!; echo $? > " + (dir / "status").string() + "'";
+        thread = std::thread([command] { EXPECT_EQ(std::system(command.c_str()), 0); });
+    }
+    // Ends the player; its exit status.
+    int stop() {
+        std::ifstream pid_file(dir / "pid");
+        std::string pid;
+        pid_file >> pid;
+        std::system(("kill -TERM " + pid + " 2>/dev/null").c_str());
+        thread.join();
+        std::ifstream status_file(dir / "status");
+        int status = -1;
+        status_file >> status;
+        return status;
+    }
+    std::string output() const {
+        std::ifstream in(log);
+        return std::string((std::istreambuf_iterator<char>(in)), {});
+    }
+};
+
+const char* triangle_obj = "mtllib looks.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl red\nf 1 2 3\n";
+
+TEST_F(Scratch, PlayOpensABrokenSceneAndLoadsItOnceFixed) {
+    write("tri.obj", triangle_obj);
+    write("looks.mtl", "newmtl red\nKd 1 0 0\n");
+    const std::string scene =
+        write("scene.json", R"({"objects": [{"mesh": "tri.obj"}], "lights": [{"radius": -1}]})");
+    BackgroundPlayer player(dir_, scene);
+    bool waiting = wait_for(player.log, "scene not loaded, waiting for a fix", 1, 120);
+    if (waiting)
+        write("scene.json", R"({"objects": [{"mesh": "tri.obj"}]})");
+    bool loaded = waiting && wait_for(player.log, "loaded " + scene, 1, 60);
+    int status = player.stop();
+    ASSERT_TRUE(waiting) << player.output();
+    EXPECT_TRUE(loaded) << player.output();
+    EXPECT_EQ(status, 0) << player.output();
+    EXPECT_CONTAINS(player.output(), "/lights/0/radius: must be a positive number, got -1");
+}
+
+TEST_F(Scratch, PlayReloadsWhenTheMtlFileTheObjNamesChanges) {
+    // Named unlike the mesh: the player must take it from the mtllib line.
+    write("tri.obj", triangle_obj);
+    write("looks.mtl", "newmtl red\nKd 1 0 0\n");
+    const std::string scene = write("scene.json", R"({"objects": [{"mesh": "tri.obj"}]})");
+    BackgroundPlayer player(dir_, scene);
+    const std::string loaded = "loaded " + scene;
+    bool first = wait_for(player.log, loaded, 1, 120);
+    if (first)
+        write("looks.mtl", "newmtl red\nKd 0 1 0\n");
+    bool again = first && wait_for(player.log, loaded, 2, 60);
+    int status = player.stop();
+    ASSERT_TRUE(first) << player.output();
+    EXPECT_TRUE(again) << "reloaded after the MTL edit\n" << player.output();
+    EXPECT_EQ(status, 0) << player.output();
+}
+
+TEST_F(Scratch, PlayScreenshotsNeverOverwriteOneAnother) {
+    // Three frames in a row, well within one second: names to the second would collide.
+    Result r =
+        run_command("cd " + dir_.string() + " && " + LANTERNE_BINARY + " play " +
+                    source("configs/gold.json") + " --size 64x48 --seconds 3 --screenshots 3");
+    EXPECT_EQ(r.status, 0) << r.output;
+    int screenshots = 0;
+    for (const auto& entry : fs::directory_iterator(dir_))
+        screenshots += entry.path().extension() == ".png";
+    EXPECT_EQ(screenshots, 3) << r.output;
+}
+
 // ---- captures as regression tests ----
 
 std::string gold_times(int count) {
