@@ -271,8 +271,20 @@ TEST(Markers, ShowEachLightInItsColor) {
     EXPECT_EQ(with.at(W / 2, H / 2, 1), 255);
     EXPECT_EQ(with.at(W / 2, H / 2, 2), 0);
     EXPECT_NE(without.at(W / 2, H / 2, 0), 0);
-    // A marker is a few pixels, not a change to the lighting.
-    EXPECT_LT(compare(with, without).pixels_changed, 200u);
+    // Markers (point, radius sphere, name) are drawn over the frame, not a change to
+    // the lighting: every pixel that changed is the marker's color.
+    std::size_t changed = 0, off_color = 0;
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x)
+            if (with.at(x, y, 0) != without.at(x, y, 0) ||
+                with.at(x, y, 1) != without.at(x, y, 1) ||
+                with.at(x, y, 2) != without.at(x, y, 2)) {
+                ++changed;
+                off_color +=
+                    with.at(x, y, 0) != 0 || with.at(x, y, 1) != 255 || with.at(x, y, 2) != 0;
+            }
+    EXPECT_GT(changed, 0u);
+    EXPECT_EQ(off_color, 0u);
 }
 
 TEST(Capabilities, EveryMissingExtensionIsListed) {
