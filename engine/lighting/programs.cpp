@@ -305,15 +305,23 @@ std::string resolve_vertex_program() {
 
 // The float sum, already exposed, through the tone curve, then encoded. Only
 // the curve in use is generated; "clamp" is the saturation of the last MOV.
-std::string resolve_fragment_program(ToneCurve tone, ColorEncoding output) {
+// `keep_non_finite`, for a float destination (the render that counts NaN and
+// Inf): a non-finite input stays non-finite in the output, where the clamps
+// would have made it a color.
+std::string resolve_fragment_program(ToneCurve tone, ColorEncoding output, bool keep_non_finite) {
     std::ostringstream p;
     p.precision(9); // the curves' constants and 1 / 2.4 to float precision
     p << "!!ARBfp1.0\n"
       << "# resolve: tone " << tone_curve_names()[static_cast<std::size_t>(tone)] << ", output "
       << color_encoding_names()[static_cast<std::size_t>(output)] << "\n"
-      << "TEMP c, n, d, e;\n"
-      << "TEX c, fragment.texcoord[0], texture[0], 2D;\n"
-      << "MAX c.xyz, c, 0;\n";
+      << "TEMP c, n, d, e, f, raw;\n"
+      << "TEX c, fragment.texcoord[0], texture[0], 2D;\n";
+    if (keep_non_finite) // f: 0 where finite, -1 for NaN (every comparison false) and +-Inf
+        p << "MOV raw, c;\n"
+          << "ABS f.xyz, c;\n"
+          << "SLT f.xyz, f, 3.4e38;\n"
+          << "SUB f.xyz, f, 1;\n";
+    p << "MAX c.xyz, c, 0;\n";
     auto divide = [&p](const char* by) { // c.xyz = n.xyz / by.xyz; RCP is scalar
         for (char axis : {'x', 'y', 'z'})
             p << "RCP d." << axis << ", " << by << "." << axis << ";\n";
@@ -340,8 +348,12 @@ std::string resolve_fragment_program(ToneCurve tone, ColorEncoding output) {
           << "SUB d.xyz, c, 0.0031308;\n"
           << "CMP c.xyz, d, n, e;\n";
     }
-    p << "MOV_SAT result.color.xyz, c;\n"
-      << "MOV result.color.w, c.w;\n"
+    if (keep_non_finite)
+        p << "MOV_SAT c.xyz, c;\n"
+          << "CMP result.color.xyz, f, raw, c;\n";
+    else
+        p << "MOV_SAT result.color.xyz, c;\n";
+    p << "MOV result.color.w, c.w;\n"
       << "END\n";
     return p.str();
 }

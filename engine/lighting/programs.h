@@ -53,7 +53,8 @@ std::string useful_fragment_program();
 // scene's tone curve or output encoding needs a program (a full-screen quad in
 // clip space; the target bound on unit 0).
 std::string resolve_vertex_program();
-std::string resolve_fragment_program(ToneCurve tone, ColorEncoding output);
+std::string resolve_fragment_program(ToneCurve tone, ColorEncoding output,
+                                     bool keep_non_finite = false);
 // Fixed-color points for the light markers.
 std::string marker_vertex_program();
 std::string marker_fragment_program();

@@ -118,6 +118,7 @@ struct Renderer::Impl {
 
     gl::ArbProgram light_vertex, ambient_vertex, marker_vertex, marker_fragment, useful_fragment;
     gl::ArbProgram resolve_vertex, resolve_fragment;
+    gl::ArbProgram resolve_fragment_keeping_non_finite;     // into a float destination
     std::map<SurfaceView, gl::ArbProgram> surface_vertices; // built when first shown
     std::map<LightFeatures, gl::ArbProgram> light_fragments;
     std::map<AmbientFeatures, gl::ArbProgram> ambient_fragments;
@@ -149,7 +150,8 @@ struct Renderer::Impl {
     void draw_debug(const FramePlan& plan, const FrameView& view, const RenderToggles& toggles);
     void draw_markers(const FramePlan& plan, const FrameView& view);
     void draw_scissors(const FramePlan& plan, const FrameView& view);
-    void resolve(const gl::RenderTarget& sum);
+    // `float_destination`: NaN and Inf come through (see resolve_fragment_program).
+    void resolve(const gl::RenderTarget& sum, bool float_destination);
 };
 
 Renderer::Renderer() : impl_(std::make_unique<Impl>()) {}
@@ -893,10 +895,9 @@ void Renderer::Impl::draw_scissors(const FramePlan& plan, const FrameView& view)
 
 namespace {
 
-// Whether the bound draw framebuffer stores sRGB (GL_SRGB8_ALPHA8 attachment, or a
-// default framebuffer made sRGB-capable), so GL_FRAMEBUFFER_SRGB encodes writes
-// and decodes the destination of blending.
-bool draw_framebuffer_is_srgb() {
+// A property of the bound draw framebuffer's color attachment; false when the
+// driver cannot answer.
+bool draw_attachment_parameter(GLenum parameter, GLint* value) {
     GLint buffer = GL_NONE;
     glGetIntegerv(GL_DRAW_BUFFER, &buffer);
     // The default framebuffer's attachments are named by side.
@@ -904,13 +905,26 @@ bool draw_framebuffer_is_srgb() {
         buffer = GL_BACK_LEFT;
     else if (buffer == GL_FRONT)
         buffer = GL_FRONT_LEFT;
-    GLint encoding = GL_LINEAR;
     glGetFramebufferAttachmentParameteriv(GL_DRAW_FRAMEBUFFER, static_cast<GLenum>(buffer),
-                                          GL_FRAMEBUFFER_ATTACHMENT_COLOR_ENCODING, &encoding);
-    // A driver that cannot answer gets the path that encodes in the resolve program.
-    if (gl::take_error() != GL_NO_ERROR)
-        return false;
-    return encoding == GL_SRGB;
+                                          parameter, value);
+    return gl::take_error() == GL_NO_ERROR;
+}
+
+// Whether the bound draw framebuffer stores sRGB (GL_SRGB8_ALPHA8 attachment, or a
+// default framebuffer made sRGB-capable), so GL_FRAMEBUFFER_SRGB encodes writes
+// and decodes the destination of blending. A driver that cannot answer gets the
+// path that encodes in the resolve program.
+bool draw_framebuffer_is_srgb() {
+    GLint encoding = GL_LINEAR;
+    return draw_attachment_parameter(GL_FRAMEBUFFER_ATTACHMENT_COLOR_ENCODING, &encoding) &&
+           encoding == GL_SRGB;
+}
+
+// Whether it stores floats (a render that counts NaN and Inf).
+bool draw_framebuffer_is_float() {
+    GLint type = GL_UNSIGNED_NORMALIZED;
+    return draw_attachment_parameter(GL_FRAMEBUFFER_ATTACHMENT_COMPONENT_TYPE, &type) &&
+           type == GL_FLOAT;
 }
 
 } // namespace
@@ -967,7 +981,7 @@ FrameStats Renderer::render(const FrameView& view, const RenderToggles& toggles)
                           GL_NEAREST);
         glBindFramebuffer(GL_FRAMEBUFFER, static_cast<GLuint>(target));
     } else {
-        r.resolve(accumulation);
+        r.resolve(accumulation, draw_framebuffer_is_float());
     }
     r.draw_debug(plan, view, toggles);
     return stats;
@@ -976,12 +990,14 @@ FrameStats Renderer::render(const FrameView& view, const RenderToggles& toggles)
 // The float sum through the tone curve and the output encoding, into the bound
 // framebuffer: a full-screen quad. The encoding is the program's whatever the
 // destination, so GL_FRAMEBUFFER_SRGB stays off.
-void Renderer::Impl::resolve(const gl::RenderTarget& sum) {
+void Renderer::Impl::resolve(const gl::RenderTarget& sum, bool float_destination) {
     const ColorPipeline& color = scene->color;
     engine_program(GL_VERTEX_PROGRAM_ARB, "resolve vertex", resolve_vertex_program(),
                    resolve_vertex);
+    gl::ArbProgram& fragment =
+        float_destination ? resolve_fragment_keeping_non_finite : resolve_fragment;
     engine_program(GL_FRAGMENT_PROGRAM_ARB, "resolve fragment",
-                   resolve_fragment_program(color.tone, color.output), resolve_fragment);
+                   resolve_fragment_program(color.tone, color.output, float_destination), fragment);
     glDisable(GL_FRAMEBUFFER_SRGB);
     glDisable(GL_DEPTH_TEST);
     glDisable(GL_STENCIL_TEST);
@@ -991,7 +1007,7 @@ void Renderer::Impl::resolve(const gl::RenderTarget& sum) {
     glEnable(GL_VERTEX_PROGRAM_ARB);
     glEnable(GL_FRAGMENT_PROGRAM_ARB);
     glBindProgramARB(GL_VERTEX_PROGRAM_ARB, resolve_vertex.id());
-    glBindProgramARB(GL_FRAGMENT_PROGRAM_ARB, resolve_fragment.id());
+    glBindProgramARB(GL_FRAGMENT_PROGRAM_ARB, fragment.id());
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, sum.color_texture());
     glBegin(GL_TRIANGLE_STRIP);

@@ -53,8 +53,11 @@ TEST_F(Scratch, CaptureAgainstTheReferenceReportsTheError) {
 // the loader refuses it, so a custom program is the way to get there.)
 class NanScene : public Scratch {
   protected:
-    std::string nan_scene() {
-        fs::copy(source("configs/programs/tutorial_light.vp"), dir_ / "light.vp");
+    // `color`: the scene's "color" object; a tone curve or sRGB output sends the float
+    // render through the resolve program, whose clamps must not hide the NaN.
+    std::string nan_scene(const std::string& color = "{}") {
+        fs::copy(source("configs/programs/tutorial_light.vp"), dir_ / "light.vp",
+                 fs::copy_options::overwrite_existing);
         write("nan.fp", "!!ARBfp1.0\n"
                         "TEMP value;\n"
                         "RCP value.x, {0, 0, 0, 0}.x;\n"
@@ -62,7 +65,8 @@ class NanScene : public Scratch {
                         "MOV result.color.xyz, value.yxyy;\n"
                         "MOV result.color.w, 1;\n"
                         "END\n");
-        return write("nan.json", R"({"camera": {"position": [0, 2, 3], "target": [0, 0, 0]},
+        return write("nan.json", R"({"color": )" + color + R"(,
+          "camera": {"position": [0, 2, 3], "target": [0, 0, 0]},
           "materials": {"nan": {"program": {"vertex": "light.vp", "fragment": "nan.fp"}}},
           "objects": [{"mesh": ")" + source("content/models/cube.obj") +
                                      R"(", "material": "nan", "scale": [4, 0.1, 4]}],
@@ -88,6 +92,16 @@ TEST_F(NanScene, CaptureFailsOnANanFrameWithoutAScore) {
           "\"p99\": null", "\"invalid_reason\": \"the frame has"})
         EXPECT_CONTAINS(report, key);
     EXPECT_EQ(report.find("\"nan_count\": 0,"), std::string::npos) << report;
+}
+
+TEST_F(NanScene, ANanFrameIsInvalidThroughEveryColorPipeline) {
+    for (const char* color : {R"({"output": "srgb"})", R"({"tone": "reinhard"})",
+                              R"({"tone": "aces", "output": "srgb", "exposure_ev": 1})"}) {
+        Result r = run("capture " + nan_scene(color) + " --size 48x32 --reference --out " +
+                       dir_.string() + " --report " + (dir_ / "report.json").string());
+        EXPECT_EQ(r.status, 1) << color << "\n" << r.output;
+        EXPECT_CONTAINS(r.output, "NaN");
+    }
 }
 
 TEST_F(NanScene, BenchMarksANanFrameInvalid) {
