@@ -173,8 +173,21 @@ void apply_default_view(Scene& scene, Diagnostics& diag) {
         return; // nothing to see: the default camera, and nothing to light
     if (!scene.camera_given) {
         CameraState framed;
-        if (frame_box(box.min, box.max, scene.camera.fov_y_deg, &framed,
-                      framing_direction(scene))) {
+        const bool fits =
+            frame_box(box.min, box.max, scene.camera.fov_y_deg, &framed, framing_direction(scene));
+        // A camera the scene file could not hold (json_reader's coordinate limit) is
+        // none to print for pasting, nor one the rest of the pipeline expects.
+        const double limit = json_reader::kMaxCoordinate;
+        const bool representable =
+            fits && glm::all(glm::lessThanEqual(glm::abs(framed.position), glm::dvec3(limit))) &&
+            framed.far <= limit;
+        if (fits && !representable)
+            diag.warning(scene.file, "/camera",
+                         "no camera, and the scene's bounds are too large to frame within the "
+                         "coordinate limit of " +
+                             json_reader::format_number(limit) +
+                             ": the default camera is used; add a \"camera\"");
+        if (representable) {
             scene.camera.position = framed.position;
             scene.camera.target = framed.target;
             scene.camera.up = framed.up;

@@ -42,6 +42,10 @@ TEST_P(PublicModel, LoadsFramedAndLit) {
     settings.mipmaps = false;
     FrameView view{camera_at(scene.camera, 0.0), W, H, 0.0};
     Picture lit = render_frame(scene, settings, view);
+    Scene unlit_scene = scene;
+    for (Light& light : unlit_scene.lights)
+        light.intensity = 0.0;
+    Picture unlit = render_frame(unlit_scene, settings, view);
     std::vector<bool> mask = object_mask(scene, scene.objects.front().name, W, H);
 
     // Framed: the model covers a fair part of the frame and touches no border
@@ -55,11 +59,14 @@ TEST_P(PublicModel, LoadsFramedAndLit) {
             ++covered;
             if (x == 0 || y == 0 || x == W - 1 || y == H - 1)
                 ++on_border;
-            // Lit: brighter than the ambient term alone can make a white surface
-            // (0.1 of 255), in some channel.
-            int level = std::max({lit.at(x, y, 0), lit.at(x, y, 1), lit.at(x, y, 2)});
-            if (level > 32)
-                ++bright;
+            // Lit: brighter than ambient light alone makes it, by 8 levels in some
+            // channel (sRGB output lifts the ambient term to about 75 on 0.8 gray,
+            // so a fixed level would not tell).
+            for (int c = 0; c < 3; ++c)
+                if (lit.at(x, y, c) > unlit.at(x, y, c) + 8) {
+                    ++bright;
+                    break;
+                }
         }
     const double coverage = double(covered) / (W * H);
     const double lit_fraction = covered ? double(bright) / covered : 0.0;
@@ -75,9 +82,11 @@ TEST_P(PublicModel, LoadsFramedAndLit) {
     ErrorReport error =
         compare_with_reference(lit.rgba, render_frame_float(scene, settings, view), reference);
     EXPECT_TRUE(error.valid()) << error.invalid_reason;
-    // 30 dB: far under what the tutorial tier reaches on the example scenes
-    // (49 dB and more); a material read wrongly (a bump map taken for a normal
-    // map, a texture decoded in the wrong space) costs more than that.
+    // 30 dB: far under what the tutorial tier reaches on the example scenes (49 dB
+    // and more). The reference reads the same Scene, so this catches where the
+    // pipeline and the exact answer part on real files (generated normals the
+    // tutorial's per-vertex tangent space cannot follow: a box smoothed across its
+    // edges measured 20.9 dB), not a material misread at load (MTL tests do that).
     EXPECT_TRUE(within_bounds(error, 30.0))
         << error.psnr << " dB, " << error.black_mismatch_pixels << " black mismatches";
     std::printf("%-28s coverage %.2f lit %.2f  %.2f dB\n", GetParam().c_str(), coverage,

@@ -213,6 +213,20 @@ TEST(Framing, ALoneFaceIsSeenFromTheSideItFaces) {
     EXPECT_LT(mirrored.x, -0.3);
 }
 
+// Bounds whose framing camera would sit beyond the coordinate limit (a mesh at 1e30
+// through a scale of 1e18): no camera the scene file could hold, so none is made up.
+TEST(DefaultView, BoundsTooLargeToFrameKeepTheDefaultCamera) {
+    Scene scene = one_face({0, 0, 1}, glm::dvec3(1e18));
+    scene.objects[0].position = glm::dvec3(1e17);
+    scene.camera_given = false;
+    const Camera before = scene.camera;
+    Diagnostics diag;
+    apply_default_view(scene, diag);
+    EXPECT_EQ(scene.camera.position, before.position);
+    EXPECT_NE(diag.warnings_to_string().find("too large to frame"), std::string::npos)
+        << diag.warnings_to_string();
+}
+
 TEST(Framing, AClosedModelKeepsThePreferredView) {
     TempDir dir;
     dir.write("box.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
