@@ -45,16 +45,25 @@ TimedFrame render_timed(Renderer& renderer, const gl::RenderTarget& target, cons
     using Clock = std::chrono::steady_clock;
     TimedFrame out;
     target.bind();
-    glFinish();
-    auto start = Clock::now();
-    glBeginQuery(GL_TIME_ELAPSED, timer.id());
-    out.stats = renderer.render(view, toggles);
-    glEndQuery(GL_TIME_ELAPSED);
-    glFinish();
-    out.cpu_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-    GLuint64 ns = 0;
-    glGetQueryObjectui64v(timer.id(), GL_QUERY_RESULT, &ns);
-    out.gpu_ms = double(ns) / 1e6;
+    // The GPU's interval lies within the CPU's (glFinish on both sides). Mesa's
+    // llvmpipe in an EGL surfaceless context answers the first timer query of a
+    // fresh context with the clock's absolute reading (the machine's uptime): a
+    // reading longer than the CPU's interval is not one, and the frame (drawn the
+    // same every time) is timed once more.
+    for (int attempt = 0; attempt < 2; ++attempt) {
+        glFinish();
+        auto start = Clock::now();
+        glBeginQuery(GL_TIME_ELAPSED, timer.id());
+        out.stats = renderer.render(view, toggles);
+        glEndQuery(GL_TIME_ELAPSED);
+        glFinish();
+        out.cpu_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+        GLuint64 ns = 0;
+        glGetQueryObjectui64v(timer.id(), GL_QUERY_RESULT, &ns);
+        out.gpu_ms = double(ns) / 1e6;
+        if (out.gpu_ms <= out.cpu_ms + 1.0)
+            break;
+    }
     return out;
 }
 

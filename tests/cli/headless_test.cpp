@@ -51,6 +51,12 @@ TEST_F(Scratch, CaptureWithoutADisplayRendersThroughEgl) {
     EXPECT_NE(report["renderer"], "");
     ASSERT_EQ(report["frames"].size(), 1u);
     EXPECT_EQ(report["frames"][0]["passes"], 3);
+    // The first frame's GPU time is an interval, not the clock's reading: Mesa's
+    // first timer query in a surfaceless context returned the uptime (hours, in ms).
+    // A 48x32 frame takes milliseconds; a minute is a bound no machine reaches.
+    const double gpu_ms = report["frames"][0]["gpu_ms"].get<double>();
+    EXPECT_GE(gpu_ms, 0.0);
+    EXPECT_LT(gpu_ms, 60000.0);
 }
 
 TEST_F(Scratch, BenchWithoutADisplayRendersThroughEgl) {
