@@ -87,6 +87,7 @@ int compare_images(const std::vector<ImagePair>& pairs, const CompareOptions& op
                               {"expected", path_or_null(pair.expected)},
                               {"actual", path_or_null(pair.actual)}});
             ++failing;
+            fs::remove(difference_file, ec); // an earlier run's, now out of date
             continue;
         }
         Image expected, actual;
@@ -108,10 +109,11 @@ int compare_images(const std::vector<ImagePair>& pairs, const CompareOptions& op
                 }
                 written = difference_file.string();
             }
-        } else {
-            // The folder shows the images that fail now, not those of an earlier run.
-            fs::remove(difference_file, ec);
         }
+        // The folder shows the differences of this run only: none is left from an
+        // earlier one for an image that passes now or fails without one (sizes differ).
+        if (written.empty())
+            fs::remove(difference_file, ec);
         if (diff.comparable)
             std::printf("%s: %s  max %d  mean %.4f  beyond %zu of %zu pixels (%.6f)%s%s\n",
                         pair.name.c_str(), diff.within ? "pass" : "FAIL", diff.max_diff,

@@ -311,6 +311,15 @@ TEST_F(Golden, CompareFoldersImageByImage) {
     // The difference images written into actual/diff are not images of the capture.
     fs::remove(dir_ / "expected" / "gone.png");
     fs::remove(dir_ / "actual" / "new.png");
+    // An image that now fails without a difference image (its size changed) leaves
+    // none of the earlier run's behind.
+    Result small = run("reference " + source("configs/gold.json") +
+                       " --size 20x15 --threads 2 --out " + (dir_ / "actual" / "b.png").string());
+    ASSERT_EQ(small.status, 0) << small.output;
+    r = run("compare " + (dir_ / "expected").string() + " " + (dir_ / "actual").string());
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_CONTAINS(r.output, "sizes differ");
+    EXPECT_FALSE(fs::exists(dir_ / "actual" / "diff" / "b_diff.png"));
     fs::copy(dir_ / "t0.png", dir_ / "actual" / "b.png", fs::copy_options::overwrite_existing);
     r = run("compare " + (dir_ / "expected").string() + " " + (dir_ / "actual").string());
     EXPECT_EQ(r.status, 0) << r.output;
