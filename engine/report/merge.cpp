@@ -13,6 +13,9 @@ const std::vector<std::string>& timing_keys() {
 
 namespace {
 
+// The most missing frames merge-reports lists one by one (as ranges).
+constexpr std::size_t kMaxListedGap = 1000000;
+
 std::string clipped(const json& value) {
     std::string text = value.dump();
     return text.size() > 80 ? text.substr(0, 77) + "..." : text;
@@ -85,6 +88,18 @@ bool merge_capture_reports(const std::vector<std::string>& names, const std::vec
     if (!whole_number(reports[0].value("frames_total", json()), &total)) {
         *error = names[0] + ": /frames_total: missing; the report was written before captures "
                             "recorded their frame count: capture it again";
+        return false;
+    }
+    // Every index below frames_total needs an entry. The gaps are listed from a slot
+    // per frame; a count far beyond the entries given (a damaged or hand-made report)
+    // is refused before allocating what it claims.
+    std::size_t entries = 0;
+    for (const json& report : reports)
+        entries += report["frames"].size();
+    if (total > entries && total - entries > kMaxListedGap) {
+        *error = names[0] + ": /frames_total: " + std::to_string(total) +
+                 " frames, but the reports hold " + std::to_string(entries) +
+                 " entries: some frames are missing";
         return false;
     }
     std::vector<const json*> slots(total, nullptr);

@@ -121,6 +121,11 @@ TEST(MergeReports, GapsOverlapsAndStrangersAreNamed) {
     EXPECT_FALSE(
         report::merge_capture_reports({"a"}, {capture_report(2, {0, 2})}, false, &merged, &error));
     EXPECT_EQ(error, "a: /frames/1/index: 2 is past the last frame (1)");
+    // A count far beyond the entries given is a gap, not an allocation of that size.
+    EXPECT_FALSE(report::merge_capture_reports({"a"}, {capture_report(10000000000000, {0})}, false,
+                                               &merged, &error));
+    EXPECT_EQ(error, "a: /frames_total: 10000000000000 frames, but the reports hold 1 entries: "
+                     "some frames are missing");
     json old = capture_report(1, {0});
     old.erase("frames_total");
     EXPECT_FALSE(report::merge_capture_reports({"a"}, {old}, false, &merged, &error));
