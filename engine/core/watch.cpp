@@ -115,6 +115,22 @@ std::vector<std::string> FileWatcher::watch(const std::vector<std::string>& file
         watch_folder(fs::path(location).parent_path().string());
     }
     snapshots_ = std::move(kept);
+#ifdef __linux__
+    // Folders that hold none of the files any more: their watches go, so a player
+    // switching between folders does not pile them up.
+    std::set<std::string> needed;
+    for (const auto& [location, file] : by_location_)
+        needed.insert(fs::path(location).parent_path().string());
+    for (auto it = folders_.begin(); it != folders_.end();) {
+        if (needed.count(it->second)) {
+            ++it;
+            continue;
+        }
+        if (notify_fd_ >= 0)
+            inotify_rm_watch(notify_fd_, it->first);
+        it = folders_.erase(it);
+    }
+#endif
     std::set<std::string> still;
     for (const std::string& n : notified_)
         if (snapshots_.count(n))

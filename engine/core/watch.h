@@ -54,6 +54,8 @@ class FileWatcher {
     FileWatcher& operator=(const FileWatcher&) = delete;
 
     Mode mode() const { return mode_; }
+    // How many folders inotify watches now (0 when polling).
+    std::size_t watched_folders() const { return folders_.size(); }
 
     // Watches exactly `files` from now on. A file already watched keeps its
     // snapshot (taken before the load that just read it, so an edit written while

@@ -143,5 +143,25 @@ TEST(Watch, LinuxGetsInotify) {
     EXPECT_EQ(FileWatcher(FileWatcher::Mode::Poll).mode(), FileWatcher::Mode::Poll);
 }
 
+// A player that moves its scene's files from folder to folder keeps one watch per
+// folder in use, not one per folder ever used.
+TEST(Watch, FoldersNoLongerUsedAreUnwatched) {
+    FileWatcher watcher(FileWatcher::Mode::Notify);
+    if (watcher.mode() != FileWatcher::Mode::Notify)
+        GTEST_SKIP() << "no inotify here";
+    test::TempDir dir;
+    std::vector<std::string> files;
+    for (const char* folder : {"d1", "d2", "d3"})
+        files.push_back(dir.write(std::string(folder) + "/f.txt", "x"));
+    for (const std::string& f : files) {
+        watcher.watch({f});
+        EXPECT_EQ(watcher.watched_folders(), 1u) << f;
+    }
+    watcher.watch(files);
+    EXPECT_EQ(watcher.watched_folders(), 3u);
+    watcher.watch({files[0]});
+    EXPECT_EQ(watcher.watched_folders(), 1u);
+}
+
 } // namespace
 } // namespace lanterne
