@@ -5,6 +5,7 @@
 #include "scene/color.h"
 #include "scene/scene.h"
 
+#include <cfloat>
 #include <stdexcept>
 
 namespace lanterne::key_table {
@@ -328,6 +329,10 @@ const Table& light_table() {
     return t;
 }
 
+// A color stored as float (the ambient): the schema states the single-precision
+// limit that the reader checks.
+constexpr json_reader::Bounds kSingleColor{0.0, FLT_MAX, "", "the largest single-precision number"};
+
 const Table& scene_table() {
     static const Table t{
         "scene",
@@ -336,7 +341,8 @@ const Table& scene_table() {
         {schema_key(),
          nested("camera", Shape::Object, camera_table(),
                 "the camera (default: framed to the scene)"),
-         vector("ambient", Shape::NumberOrVector, 3, Check::NonNegative, {}, "[0.08, 0.08, 0.1]",
+         vector("ambient", Shape::NumberOrVector, 3, Check::NonNegative, kSingleColor,
+                "[0.08, 0.08, 0.1]",
                 "ambient light color (a number v means [v, v, v]); the ambient pass draws "
                 "ambient * diffuse + emissive"),
          nested("materials", Shape::MapOf, material_table(), "name -> material"),
