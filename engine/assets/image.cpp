@@ -12,13 +12,17 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <system_error>
 
 namespace lanterne {
 
 namespace fs = std::filesystem;
+
+namespace {
+// 8192x8192 RGBA is 256 MiB decoded: the most one texture may cost.
+constexpr long long kMaxImageSide = 8192;
+constexpr long long kMaxImagePixels = kMaxImageSide * kMaxImageSide;
+} // namespace
 
 glm::vec4 Image::texel(int x, int y) const {
     if (width <= 0 || height <= 0 ||
@@ -30,33 +34,117 @@ glm::vec4 Image::texel(int x, int y) const {
     return glm::vec4(p[0], p[1], p[2], p[3]) / 255.0f;
 }
 
+namespace {
+
+// Debian 12's stb_image (2.27) builds a Huffman table from a DHT segment's 16
+// counts without checking they sum to at most 256, and writes past the table when
+// they do (fixed upstream in 2.28). So every JPEG stream is walked here first, the
+// way stb walks it, and any DHT that stb could overrun is refused. Returns why
+// the stream is refused, or "" when stb may see it.
+std::string jpeg_stream_problem(const unsigned char* p, std::size_t n) {
+    std::size_t pos = 0;
+    // stb accepts fill bytes (0xFF) before the SOI marker too.
+    while (pos < n && p[pos] == 0xFF)
+        ++pos;
+    if (pos == 0 || pos >= n || p[pos] != 0xD8)
+        return ""; // not a JPEG: stb's JPEG decoder will not run
+    ++pos;
+    bool in_scan = false;
+    while (pos < n) {
+        if (p[pos] != 0xFF) {
+            // Entropy-coded data, or junk between segments that stb skips byte by byte.
+            ++pos;
+            continue;
+        }
+        while (pos < n && p[pos] == 0xFF)
+            ++pos;
+        if (pos >= n)
+            break;
+        const unsigned char marker = p[pos++];
+        if (marker == 0x00 || (marker >= 0xD0 && marker <= 0xD7) || marker == 0x01) {
+            if (!in_scan && marker != 0x01)
+                return "invalid JPEG: stray marker at byte " + std::to_string(pos - 1);
+            continue; // stuffed 0xFF or restart: still in the scan data
+        }
+        if (marker == 0xD9)
+            return ""; // EOI: stb reads no further
+        if (n - pos < 2)
+            return "truncated JPEG: segment length missing at byte " + std::to_string(pos);
+        const std::size_t length = (std::size_t(p[pos]) << 8) | p[pos + 1];
+        if (length < 2)
+            return "invalid JPEG: segment length " + std::to_string(length) + " at byte " +
+                   std::to_string(pos);
+        if (length > n - pos)
+            return "truncated JPEG: segment at byte " + std::to_string(pos) + " claims " +
+                   std::to_string(length) + " bytes, " + std::to_string(n - pos) + " remain";
+        if (marker == 0xC4) {
+            std::size_t table = pos + 2;
+            const std::size_t end = pos + length;
+            while (table < end) {
+                if (end - table < 17)
+                    return "invalid JPEG: Huffman table (DHT) at byte " + std::to_string(table) +
+                           " is cut short";
+                std::size_t codes = 0;
+                for (int i = 1; i <= 16; ++i)
+                    codes += p[table + i];
+                if (codes > 256)
+                    return "invalid JPEG: Huffman table (DHT) at byte " + std::to_string(table) +
+                           " has " + std::to_string(codes) + " codes, at most 256 are allowed";
+                if (codes > end - table - 17)
+                    return "invalid JPEG: Huffman table (DHT) at byte " + std::to_string(table) +
+                           " lists " + std::to_string(codes) + " values its segment does not hold";
+                table += 17 + codes;
+            }
+        }
+        in_scan = marker == 0xDA;
+        pos += length;
+    }
+    return "";
+}
+
+} // namespace
+
 Image load_image(const std::string& path, const std::string& file, const std::string& json_path,
                  Diagnostics& diag) {
-    std::string reason = unreadable_reason(path);
-    if (!reason.empty()) {
+    std::string content, reason;
+    if (!read_regular_file(path, kMaxImageBytes, &content, &reason)) {
         diag.error(file, json_path, "cannot read image " + quoted(path) + ": " + reason);
         return {};
     }
-
-    std::ifstream in(path, std::ios::binary);
-    std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
-                                     std::istreambuf_iterator<char>());
-    if (in.bad()) {
-        diag.error(file, json_path, "cannot read image " + quoted(path) + ": read error");
-        return {};
-    }
-    if (bytes.empty()) {
+    const auto* bytes = reinterpret_cast<const unsigned char*>(content.data());
+    if (content.empty()) {
         diag.error(file, json_path, "cannot decode image " + quoted(path) + ": empty file");
         return {};
     }
-    if (bytes.size() > static_cast<std::size_t>(INT_MAX)) {
-        diag.error(file, json_path, "cannot decode image " + quoted(path) + ": file too large");
+    static_assert(kMaxImageBytes <= static_cast<std::size_t>(INT_MAX), "stb takes an int size");
+    const int size = static_cast<int>(content.size());
+    std::string problem = jpeg_stream_problem(bytes, content.size());
+    if (!problem.empty()) {
+        diag.error(file, json_path, "cannot decode image " + quoted(path) + ": " + problem);
+        return {};
+    }
+
+    // The header alone, so that a small file claiming a huge image (a decompression
+    // bomb) is refused before its pixels are allocated.
+    int claimed_w = 0, claimed_h = 0, claimed_channels = 0;
+    if (!stbi_info_from_memory(bytes, size, &claimed_w, &claimed_h, &claimed_channels)) {
+        const char* why = stbi_failure_reason();
+        diag.error(file, json_path,
+                   "cannot decode image " + quoted(path) + ": " +
+                       (why && *why ? why : "unknown error"));
+        return {};
+    }
+    if (static_cast<long long>(claimed_w) * claimed_h > kMaxImagePixels) {
+        diag.error(file, json_path,
+                   "cannot decode image " + quoted(path) + ": it is " + std::to_string(claimed_w) +
+                       "x" + std::to_string(claimed_h) + " pixels, more than the limit of " +
+                       std::to_string(kMaxImagePixels) + " pixels (" +
+                       std::to_string(kMaxImageSide) + "x" + std::to_string(kMaxImageSide) + ")");
         return {};
     }
 
     int w = 0, h = 0, channels = 0;
-    stbi_uc* data =
-        stbi_load_from_memory(bytes.data(), static_cast<int>(bytes.size()), &w, &h, &channels, 4);
+    stbi_uc* data = stbi_load_from_memory(bytes, size, &w, &h, &channels, 4);
     if (!data) {
         const char* why = stbi_failure_reason();
         diag.error(file, json_path,

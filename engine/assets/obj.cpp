@@ -18,6 +18,7 @@
 //    and takes an unknown texture option for the start of the file name): unknown or
 //    unsupported texture options are warnings; keys Lanterne does not use are notes.
 #include "assets/assets.h"
+#include "core/files.h"
 
 #include <tiny_obj_loader.h>
 
@@ -130,13 +131,10 @@ std::string utf8_text(const std::string& raw) {
     return out;
 }
 
-// The file's text, as UTF-8 (utf8_text).
-bool read_file(const std::string& path, std::string& text) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in)
-        return false;
-    std::string raw((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (in.bad())
+// The file's text, as UTF-8 (utf8_text); on failure `reason` says why.
+bool read_file(const std::string& path, std::string& text, std::string* reason = nullptr) {
+    std::string raw;
+    if (!read_regular_file(path, kMaxMeshBytes, &raw, reason))
         return false;
     text = utf8_text(raw);
     return true;
@@ -710,16 +708,10 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
     const std::string obj = "OBJ " + lanterne::quoted(path);
     auto error = [&](const std::string& message) { diag.error(file, json_path, message); };
 
-    std::string reason = unreadable_reason(path);
-    if (!reason.empty()) {
-        error("cannot read " + obj + ": " + reason);
-        return false;
-    }
-
     const fs::path dir = fs::path(path).parent_path();
-    std::string raw;
-    if (!read_file(path, raw)) {
-        error("cannot read " + obj + ": read error");
+    std::string raw, reason;
+    if (!read_file(path, raw, &reason)) {
+        error("cannot read " + obj + ": " + reason);
         return false;
     }
     const std::string text = mended_obj_text(raw);
@@ -736,14 +728,12 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
                 continue;
             const std::string mtl_path = (dir / lib.value).lexically_normal().string();
             out.material_libraries.push_back(mtl_path);
-            std::string mtl_text;
-            if (!unreadable_reason(mtl_path).empty() || !read_file(mtl_path, mtl_text)) {
+            std::string mtl_text, mtl_reason;
+            if (!read_file(mtl_path, mtl_text, &mtl_reason)) {
                 library_missing = true;
                 diag.warning({path, lib.line, 0},
                              "cannot read material library " + lanterne::quoted(mtl_path) + " (" +
-                                 (unreadable_reason(mtl_path).empty()
-                                      ? std::string("read error")
-                                      : unreadable_reason(mtl_path)) +
+                                 mtl_reason +
                                  "): the faces that use its materials get the default material");
                 continue;
             }

@@ -20,4 +20,23 @@ bool write_file_atomic(const std::string& path, const std::string& text, std::st
 // `stem`-2, -3, ... (screenshots taken within one clock tick keep each their own).
 std::string first_unused_name(const std::string& stem, const std::string& extension);
 
+// Reading input files with bounded work. A scene names its files; a FIFO there would
+// block the open forever, /dev/zero would fill memory, and a 2 GiB file would be
+// read whole before anything rejected it. So: opened without blocking, regular files
+// only, size checked against the limit before a byte is read.
+constexpr std::size_t kMiB = std::size_t(1) << 20;
+constexpr std::size_t kMaxJsonBytes = 64 * kMiB;    // scenes, capture scripts
+constexpr std::size_t kMaxProgramBytes = 64 * kMiB; // custom ARB programs
+constexpr std::size_t kMaxMeshBytes = 256 * kMiB;   // OBJ and MTL
+constexpr std::size_t kMaxImageBytes = 256 * kMiB;  // encoded texture files
+
+// Reads all of `path` into `bytes` when it is a regular file of at most `max_bytes`.
+// Otherwise returns false and `error` says why, for "cannot read PATH: why"
+// ("no such file", "is a FIFO, not a regular file", "is 300 MiB, more than the
+// 256 MiB limit", ...); never blocks on a FIFO or device.
+bool read_regular_file(const std::string& path, std::size_t max_bytes, std::string* bytes,
+                       std::string* error);
+// Whether `path` opens (without blocking) as a regular file; `error` as above.
+bool readable_regular_file(const std::string& path, std::string* error);
+
 } // namespace lanterne

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "core/diagnostics.h"
+#include "core/files.h"
 
 #include <glm/glm.hpp>
 #include <nlohmann/json.hpp>
@@ -292,19 +293,9 @@ inline std::string strip_exception_prefix(std::string what) {
 // Returns whether `out` holds a document.
 inline bool read_json_file(const std::string& path, const std::string& what, Json& out,
                            Diagnostics& diag) {
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec)) {
-        diag.error(path, "", "cannot read " + what + ": it is a directory");
-        return false;
-    }
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-        diag.error(path, "", "cannot read " + what + ": " + std::strerror(errno));
-        return false;
-    }
-    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (in.bad()) {
-        diag.error(path, "", "cannot read " + what + ": read error");
+    std::string text, reason;
+    if (!read_regular_file(path, kMaxJsonBytes, &text, &reason)) {
+        diag.error(path, "", "cannot read " + what + ": " + reason);
         return false;
     }
 

@@ -1,6 +1,7 @@
 // Phase 2 of scene loading: the meshes, MTL materials, images and custom ARB
 // program text that phase 1 named. Every failing asset is reported, under the scene
 // file and the JSON pointer that named it.
+#include "core/files.h"
 #include "scene/framing.h"
 #include "scene/json_reader.h"
 #include "scene/scene.h"
@@ -203,22 +204,7 @@ class MtlConverter {
 };
 
 bool read_text(const std::string& path, std::string& out, std::string& error) {
-    std::error_code ec;
-    if (fs::is_directory(path, ec)) {
-        error = "it is a directory";
-        return false;
-    }
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-        error = std::strerror(errno);
-        return false;
-    }
-    out.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    if (in.bad()) {
-        error = "read error";
-        return false;
-    }
-    return true;
+    return read_regular_file(path, kMaxProgramBytes, &out, &error);
 }
 
 } // namespace
@@ -340,10 +326,12 @@ void load_scene_assets(Scene& scene, Diagnostics& diag) {
     for (std::size_t i = 0; i < scene.textures.size(); ++i) {
         Texture& texture = scene.textures[i];
         if (!used[i]) {
-            if (!std::ifstream(texture.path))
+            // Opened, not read: an unused texture costs no decoding, but a FIFO there
+            // must not block the open.
+            std::string reason;
+            if (!readable_regular_file(texture.path, &reason))
                 diag.error(scene.file, texture_pointers[i],
-                           "cannot read image " + json_reader::quote(texture.path) +
-                               ": no such file or not readable");
+                           "cannot read image " + json_reader::quote(texture.path) + ": " + reason);
             continue;
         }
         std::string failure;

@@ -216,8 +216,7 @@ TEST(CaptureScript, MalformedAndMissingFiles) {
     const std::string path = data("scenes/capture/no_such_script.json");
     CaptureScript s = parse_capture_script(path, scene_camera(), missing);
     ASSERT_EQ(missing.size(), 1u);
-    EXPECT_EQ(missing.items()[0].to_string(),
-              path + ": cannot read capture script: No such file or directory");
+    EXPECT_EQ(missing.items()[0].to_string(), path + ": cannot read capture script: no such file");
     EXPECT_TRUE(s.frames.empty());
 }
 

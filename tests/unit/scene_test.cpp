@@ -522,8 +522,7 @@ TEST(SceneParse, MissingOrUnreadableSceneFile) {
     Diagnostics diag;
     EXPECT_NO_THROW(parse_scene(missing, diag));
     ASSERT_EQ(diag.size(), 1u);
-    EXPECT_EQ(diag.items()[0].to_string(),
-              missing + ": cannot read scene file: No such file or directory");
+    EXPECT_EQ(diag.items()[0].to_string(), missing + ": cannot read scene file: no such file");
 
     Diagnostics diag2;
     parse_scene(dir.path(""), diag2);
@@ -1032,9 +1031,8 @@ TEST(SceneAssets, FailingAssetsReportedAtTheirJsonPointer) {
          "cannot decode image \"" + data("assets/scene_truncated.png") + "\""},
         {"/materials/text/normal",
          "cannot decode image \"" + data("assets/scene_not_image.png") + "\""},
-        {"/materials/programmed/program/vertex", "cannot read vertex program \"" +
-                                                     data("assets/no_such.vp") +
-                                                     "\": No such file or directory"},
+        {"/materials/programmed/program/vertex",
+         "cannot read vertex program \"" + data("assets/no_such.vp") + "\": no such file"},
     };
     for (const Expected& e : expected) {
         const Diagnostic* d = find_error(diag, e.pointer);

@@ -1,0 +1,190 @@
+// Bounded work on any input: crafted images cannot corrupt memory, special files
+// cannot block or exhaust the loaders, and oversized files and images are refused
+// before they are read or decoded.
+#include "assets/assets.h"
+#include "core/files.h"
+#include "scene/scene.h"
+#include "temp_file.h"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <future>
+#include <string>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+using namespace lanterne;
+using lanterne::test::TempDir;
+
+namespace {
+
+const std::filesystem::path kCrashers = std::filesystem::path(LANTERNE_TEST_DATA) / "crashers";
+
+bool contains(const std::string& text, const std::string& part) {
+    return text.find(part) != std::string::npos;
+}
+
+std::string make_fifo(const TempDir& dir, const std::string& name) {
+    const std::string path = dir.path(name);
+    EXPECT_EQ(::mkfifo(path.c_str(), 0600), 0) << path;
+    return path;
+}
+
+// Runs `load` and says whether it returned within a few seconds. A loader that
+// blocks on the FIFO is released by opening and closing its write end, so that a
+// failing test still ends.
+template <class Load> bool returns_promptly(const std::string& fifo, Load load) {
+    auto done = std::async(std::launch::async, load);
+    if (done.wait_for(std::chrono::seconds(5)) == std::future_status::ready)
+        return true;
+    int fd = ::open(fifo.c_str(), O_WRONLY | O_NONBLOCK);
+    if (fd >= 0)
+        ::close(fd);
+    done.wait();
+    return false;
+}
+
+std::uint32_t crc32(const std::string& bytes) {
+    std::uint32_t crc = 0xFFFFFFFFu;
+    for (unsigned char b : bytes) {
+        crc ^= b;
+        for (int k = 0; k < 8; ++k)
+            crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
+    }
+    return ~crc;
+}
+
+std::string big_endian(std::uint32_t v) {
+    return {char(v >> 24), char(v >> 16), char(v >> 8), char(v)};
+}
+
+std::string png_chunk(const std::string& type, const std::string& data) {
+    return big_endian(static_cast<std::uint32_t>(data.size())) + type + data +
+           big_endian(crc32(type + data));
+}
+
+// A valid PNG header for a `side`x`side` RGBA image whose pixel data is a few
+// bytes: decoding it would allocate the whole image first.
+std::string png_claiming(std::uint32_t side) {
+    const std::string ihdr = big_endian(side) + big_endian(side) + std::string("\x08\x06\0\0\0", 5);
+    return std::string("\x89PNG\r\n\x1a\n", 8) + png_chunk("IHDR", ihdr) +
+           png_chunk("IDAT", std::string("\x78\x9c\x03\0\0\0\0\x01", 8)) + png_chunk("IEND", "");
+}
+
+} // namespace
+
+TEST(InputLimits, JpegWithHuffmanTableOverrunIsRejectedNamingTheFile) {
+    // Debian 12's stb_image writes past its Huffman table for both of these.
+    for (const char* name : {"dht_overflow.jpg", "dht_counts_over_256.jpg"}) {
+        const std::string path = (kCrashers / name).string();
+        Diagnostics diag;
+        Image image = load_image(path, "scene.json", "/materials/a/diffuse", diag);
+        EXPECT_TRUE(image.empty()) << name;
+        ASSERT_EQ(diag.size(), 1u) << diag.to_string();
+        const std::string message = diag.items()[0].to_string();
+        EXPECT_TRUE(contains(message, "scene.json: /materials/a/diffuse")) << message;
+        EXPECT_TRUE(contains(message, "\"" + path + "\"")) << message;
+        EXPECT_TRUE(contains(message, "JPEG")) << message;
+    }
+    Diagnostics diag;
+    load_image((kCrashers / "dht_counts_over_256.jpg").string(), "f", "", diag);
+    EXPECT_TRUE(contains(diag.to_string(), "has 510 codes, at most 256")) << diag.to_string();
+}
+
+TEST(InputLimits, FifoAsImageMeshOrSceneFailsWithoutBlocking) {
+    TempDir dir;
+    const std::string fifo = make_fifo(dir, "pipe");
+    Diagnostics image_diag, mesh_diag, scene_diag;
+    EXPECT_TRUE(returns_promptly(fifo, [&] { load_image(fifo, "s.json", "/x", image_diag); }));
+    EXPECT_TRUE(returns_promptly(fifo, [&] {
+        ObjModel model;
+        load_obj(fifo, "s.json", "/objects/0/mesh", model, mesh_diag);
+    }));
+    EXPECT_TRUE(returns_promptly(fifo, [&] { parse_scene(fifo, scene_diag); }));
+    for (Diagnostics* diag : {&image_diag, &mesh_diag, &scene_diag}) {
+        EXPECT_FALSE(diag->empty());
+        EXPECT_TRUE(contains(diag->to_string(), fifo)) << diag->to_string();
+        EXPECT_TRUE(contains(diag->to_string(), "is a FIFO (named pipe), not a regular file"))
+            << diag->to_string();
+    }
+}
+
+TEST(InputLimits, FifoAsProgramOrUnusedTextureFailsWithoutBlocking) {
+    TempDir dir;
+    make_fifo(dir, "unused.png");
+    make_fifo(dir, "light.vp");
+    const std::string fragment = dir.write("light.fp", "!!ARBfp1.0\nEND\n");
+    dir.write("quad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    const std::string scene = dir.write("scene.json", R"({
+  "materials": {
+    "unused": {"diffuse": "unused.png"},
+    "programmed": {"program": {"vertex": "light.vp", "fragment": "light.fp"}}
+  },
+  "objects": [{"mesh": "quad.obj", "material": "programmed"}]
+})");
+    Diagnostics diag;
+    EXPECT_TRUE(returns_promptly(dir.path("light.vp"), [&] { load_scene(scene, diag); }));
+    const std::string report = diag.to_string();
+    EXPECT_TRUE(contains(report, "/materials/unused/diffuse: cannot read image \"" +
+                                     dir.path("unused.png") + "\": is a FIFO"))
+        << report;
+    EXPECT_TRUE(contains(report, "/materials/programmed/program/vertex: cannot read vertex "
+                                 "program \"" +
+                                     dir.path("light.vp") + "\": is a FIFO"))
+        << report;
+}
+
+TEST(InputLimits, DeviceAsImageOrMeshIsRejected) {
+    Diagnostics image_diag, mesh_diag;
+    EXPECT_TRUE(load_image("/dev/zero", "s.json", "/x", image_diag).empty());
+    ObjModel model;
+    EXPECT_FALSE(load_obj("/dev/zero", "s.json", "/y", model, mesh_diag));
+    EXPECT_EQ(image_diag.items().at(0).message,
+              "cannot read image \"/dev/zero\": is a device, not a regular file");
+    EXPECT_EQ(mesh_diag.items().at(0).message,
+              "cannot read OBJ \"/dev/zero\": is a device, not a regular file");
+}
+
+TEST(InputLimits, FileOverItsLimitIsRejectedBeforeReading) {
+    TempDir dir;
+    const std::string small = dir.write("small.txt", "0123456789");
+    std::string bytes, error;
+    EXPECT_TRUE(read_regular_file(small, 10, &bytes, &error)) << error;
+    EXPECT_EQ(bytes, "0123456789");
+    EXPECT_FALSE(read_regular_file(small, 9, &bytes, &error));
+    EXPECT_EQ(error, "is 10 bytes, more than the 9 bytes limit");
+
+    // Sparse: 300 MiB claimed, no disk used. A reader that reads first and checks
+    // after would allocate all of it.
+    const std::string huge = dir.write("huge.png", "");
+    std::filesystem::resize_file(huge, 300 * kMiB);
+    Diagnostics diag;
+    EXPECT_TRUE(load_image(huge, "s.json", "/x", diag).empty());
+    EXPECT_EQ(diag.items().at(0).message,
+              "cannot read image \"" + huge + "\": is 300 MiB, more than the 256 MiB limit");
+}
+
+TEST(InputLimits, ImageClaimingTooManyPixelsIsRejectedFromItsHeader) {
+    TempDir dir;
+    const std::string bomb = dir.write("bomb.png", png_claiming(16384));
+    EXPECT_LT(std::filesystem::file_size(bomb), 100u);
+    Diagnostics diag;
+    EXPECT_TRUE(load_image(bomb, "s.json", "/materials/a/diffuse", diag).empty());
+    ASSERT_EQ(diag.size(), 1u);
+    EXPECT_EQ(diag.items()[0].message, "cannot decode image \"" + bomb +
+                                           "\": it is 16384x16384 pixels, more than the limit "
+                                           "of 67108864 pixels (8192x8192)");
+
+    // Within the budget the same header decodes as far as its data goes.
+    const std::string fine = dir.write("fine.png", png_claiming(2));
+    Diagnostics fine_diag;
+    load_image(fine, "f", "", fine_diag);
+    EXPECT_FALSE(contains(fine_diag.to_string(), "more than the limit")) << fine_diag.to_string();
+}
