@@ -15,6 +15,7 @@
 #include <fstream>
 #include <future>
 #include <string>
+#include <vector>
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -40,14 +41,16 @@ std::string make_fifo(const TempDir& dir, const std::string& name) {
 // Runs `load` and says whether it returned within a few seconds. A loader that
 // blocks on the FIFO is released by opening and closing its write end, so that a
 // failing test still ends.
-template <class Load> bool returns_promptly(const std::string& fifo, Load load) {
+template <class Load> bool returns_promptly(const std::vector<std::string>& fifos, Load load) {
     auto done = std::async(std::launch::async, load);
     if (done.wait_for(std::chrono::seconds(5)) == std::future_status::ready)
         return true;
-    int fd = ::open(fifo.c_str(), O_WRONLY | O_NONBLOCK);
-    if (fd >= 0)
-        ::close(fd);
-    done.wait();
+    while (done.wait_for(std::chrono::milliseconds(10)) != std::future_status::ready)
+        for (const std::string& fifo : fifos) {
+            int fd = ::open(fifo.c_str(), O_WRONLY | O_NONBLOCK);
+            if (fd >= 0)
+                ::close(fd);
+        }
     return false;
 }
 
@@ -102,12 +105,12 @@ TEST(InputLimits, FifoAsImageMeshOrSceneFailsWithoutBlocking) {
     TempDir dir;
     const std::string fifo = make_fifo(dir, "pipe");
     Diagnostics image_diag, mesh_diag, scene_diag;
-    EXPECT_TRUE(returns_promptly(fifo, [&] { load_image(fifo, "s.json", "/x", image_diag); }));
-    EXPECT_TRUE(returns_promptly(fifo, [&] {
+    EXPECT_TRUE(returns_promptly({fifo}, [&] { load_image(fifo, "s.json", "/x", image_diag); }));
+    EXPECT_TRUE(returns_promptly({fifo}, [&] {
         ObjModel model;
         load_obj(fifo, "s.json", "/objects/0/mesh", model, mesh_diag);
     }));
-    EXPECT_TRUE(returns_promptly(fifo, [&] { parse_scene(fifo, scene_diag); }));
+    EXPECT_TRUE(returns_promptly({fifo}, [&] { parse_scene(fifo, scene_diag); }));
     for (Diagnostics* diag : {&image_diag, &mesh_diag, &scene_diag}) {
         EXPECT_FALSE(diag->empty());
         EXPECT_TRUE(contains(diag->to_string(), fifo)) << diag->to_string();
@@ -130,7 +133,8 @@ TEST(InputLimits, FifoAsProgramOrUnusedTextureFailsWithoutBlocking) {
   "objects": [{"mesh": "quad.obj", "material": "programmed"}]
 })");
     Diagnostics diag;
-    EXPECT_TRUE(returns_promptly(dir.path("light.vp"), [&] { load_scene(scene, diag); }));
+    EXPECT_TRUE(returns_promptly({dir.path("unused.png"), dir.path("light.vp")},
+                                 [&] { load_scene(scene, diag); }));
     const std::string report = diag.to_string();
     EXPECT_TRUE(contains(report, "/materials/unused/diffuse: cannot read image \"" +
                                      dir.path("unused.png") + "\": is a FIFO"))
