@@ -1,65 +1,118 @@
 #include "core/files.h"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <vector>
 
 namespace lanterne {
 
 namespace {
 
-// Unique per process and call, so that parallel writers of one target (tests
-// run in parallel, threads) never share a temporary. Created with O_EXCL and
-// mode 0666, so the umask applies as it would to the target written directly.
+// Read once at load time, before any thread exists: umask() can only be read
+// by setting it, which would race with a thread creating a file.
+const mode_t process_umask = [] {
+    mode_t mask = ::umask(0);
+    ::umask(mask);
+    return mask;
+}();
+
+// mkstemp: a random name created with O_EXCL, so a file or symlink planted at
+// any name (frame.png.tmp) is never opened, let alone followed. It creates the
+// file 0600; the mode is widened to what a plain write under the umask gives.
 int open_temporary(const std::string& path, std::string* temporary) {
-    static std::atomic<unsigned> counter{0};
-    for (int attempt = 0; attempt < 100; ++attempt) {
-        *temporary = path + "." + std::to_string(::getpid()) + "-" +
-                     std::to_string(counter.fetch_add(1)) + ".tmp";
-        int fd = ::open(temporary->c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-        if (fd >= 0 || errno != EEXIST)
-            return fd;
+    std::vector<char> name(path.begin(), path.end());
+    // Ends in .tmp, so that a stray one is recognised as a temporary.
+    const char suffix[] = ".XXXXXX.tmp";
+    name.insert(name.end(), suffix, suffix + sizeof suffix); // with the terminating NUL
+    int fd = ::mkostemps(name.data(), 4, O_CLOEXEC);
+    if (fd < 0)
+        return -1;
+    *temporary = name.data();
+    if (::fchmod(fd, 0666 & ~process_umask) != 0) {
+        int code = errno;
+        ::close(fd);
+        ::unlink(temporary->c_str());
+        errno = code;
+        return -1;
     }
-    errno = EEXIST;
-    return -1;
+    return fd;
 }
 
-bool write_all(int fd, const char* bytes, std::size_t size) {
+// A device or FIFO named as the target (--report /dev/null) is written in
+// place: renaming over it would replace /dev/null with a regular file.
+bool is_special_file(const std::string& path) {
+    struct stat st;
+    return ::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode);
+}
+
+bool write_in_place(const std::string& path, const void* data, std::size_t size, int* code) {
+    int fd = ::open(path.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC);
+    if (fd < 0) {
+        *code = errno;
+        return false;
+    }
+    bool written = write_all(fd, data, size, code);
+    if (::close(fd) != 0 && written) {
+        *code = errno;
+        written = false;
+    }
+    return written;
+}
+
+} // namespace
+
+bool write_all(int fd, const void* data, std::size_t size, int* error_code) {
+    const char* bytes = static_cast<const char*>(data);
     while (size > 0) {
         ssize_t n = ::write(fd, bytes, size);
         if (n < 0 && errno == EINTR)
             continue;
-        if (n <= 0)
+        if (n <= 0) {
+            // write() returning 0 for a non-empty buffer: no progress is possible.
+            if (error_code)
+                *error_code = n < 0 ? errno : EIO;
             return false;
+        }
         bytes += n;
         size -= static_cast<std::size_t>(n);
     }
     return true;
 }
 
-} // namespace
-
 bool write_file_atomic(const std::string& path, const void* data, std::size_t size,
                        std::string* error) {
     auto fail = [&](int code) {
         if (error)
-            *error = "cannot write " + path + ": " + (code ? std::strerror(code) : "write failed");
+            *error = "cannot write " + path + ": " + std::strerror(code ? code : EIO);
         return false;
     };
     if (path.empty())
         return fail(ENOENT);
+    int code = 0;
+    if (is_special_file(path)) {
+        if (!write_in_place(path, data, size, &code))
+            return fail(code);
+        if (error)
+            error->clear();
+        return true;
+    }
     std::string temporary;
     int fd = open_temporary(path, &temporary);
     if (fd < 0)
         return fail(errno);
-    bool written = write_all(fd, static_cast<const char*>(data), size);
-    int code = written ? 0 : (errno ? errno : EIO);
-    // close() reports a deferred write error (NFS, a full disk) that write() did not.
+    bool written = write_all(fd, data, size, &code);
+    // Without fsync a crash after the rename can leave an empty file under the
+    // target's name; fsync and close also report a deferred error (NFS, a full disk).
+    if (written && ::fsync(fd) != 0) {
+        written = false;
+        code = errno;
+    }
     if (::close(fd) != 0 && written) {
         written = false;
         code = errno;
@@ -79,6 +132,38 @@ bool write_file_atomic(const std::string& path, const void* data, std::size_t si
 
 bool write_file_atomic(const std::string& path, const std::string& text, std::string* error) {
     return write_file_atomic(path, text.data(), text.size(), error);
+}
+
+bool check_writable(const std::string& path, std::string* error) {
+    auto fail = [&](int code) {
+        if (error)
+            *error = "cannot write " + path + ": " + std::strerror(code);
+        return false;
+    };
+    if (path.empty())
+        return fail(ENOENT);
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec))
+        return fail(EISDIR);
+    if (is_special_file(path)) {
+        // O_NONBLOCK: a FIFO without a reader yet is not waited for here.
+        int fd = ::open(path.c_str(), O_WRONLY | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+        if (fd < 0 && errno != ENXIO)
+            return fail(errno);
+        if (fd >= 0)
+            ::close(fd);
+    } else {
+        // What write_file_atomic needs: a new file in the target's folder.
+        std::string temporary;
+        int fd = open_temporary(path, &temporary);
+        if (fd < 0)
+            return fail(errno);
+        ::close(fd);
+        ::unlink(temporary.c_str());
+    }
+    if (error)
+        error->clear();
+    return true;
 }
 
 std::string first_unused_name(const std::string& stem, const std::string& extension) {

@@ -8,13 +8,25 @@
 
 namespace lanterne {
 
-// Writes `size` bytes to a new temporary file in `path`'s folder, then renames
-// it over `path`: the target holds either its old content or all of the new.
+// Writes `size` bytes to a new temporary file in `path`'s folder (mkstemp: a
+// random name, never a planted file or symlink), fsyncs it, then renames it
+// over `path`: the target holds either its old content or all of the new.
 // On any failure the temporary is removed, `path` is untouched and `error` (when
-// not null) says "cannot write PATH: why"; on success `error` is cleared.
+// not null) says "cannot write PATH: why" with the OS's reason; on success
+// `error` is cleared. A target that exists and is a device or a FIFO
+// (--report /dev/null) is written in place, and stays what it is.
 bool write_file_atomic(const std::string& path, const void* data, std::size_t size,
                        std::string* error);
 bool write_file_atomic(const std::string& path, const std::string& text, std::string* error);
+
+// Whether write_file_atomic(path) can succeed as far as can be told without
+// writing it: a folder is refused, and a temporary is created and removed in
+// the target's folder. For the outputs written at the end of a long run.
+bool check_writable(const std::string& path, std::string* error);
+
+// Writes all `size` bytes to `fd`, again after a partial write or EINTR. On
+// failure `error_code` (when not null) holds the errno (ENOSPC on a full disk).
+bool write_all(int fd, const void* data, std::size_t size, int* error_code);
 
 // `stem` + `extension` when no file has that name, else the first free of
 // `stem`-2, -3, ... (screenshots taken within one clock tick keep each their own).

@@ -4,7 +4,14 @@
 
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <csignal>
 
 #include <algorithm>
 #include <filesystem>
@@ -109,6 +116,103 @@ TEST_F(FilesTest, ParallelWritersOfOneFileNeverShareATemporary) {
     ASSERT_EQ(text.size(), 10000u);
     EXPECT_EQ(text, std::string(10000, text[0])) << "one writer's content, whole";
     EXPECT_EQ(entries(), std::vector<std::string>{"shared"});
+}
+
+TEST_F(FilesTest, WriteAllReportsAFullDevice) {
+    // /dev/full fails every write with ENOSPC, as a full disk does.
+    int fd = ::open("/dev/full", O_WRONLY | O_CLOEXEC);
+    ASSERT_GE(fd, 0);
+    const std::string data(100000, 'x');
+    int code = 0;
+    EXPECT_FALSE(write_all(fd, data.data(), data.size(), &code));
+    EXPECT_EQ(code, ENOSPC);
+    ::close(fd);
+}
+
+TEST_F(FilesTest, AWriteFailingHalfwayKeepsThePreviousFileAndNoTemporary) {
+    ASSERT_TRUE(write_file_atomic(path("frame.png"), std::string("old"), nullptr));
+    // A file size limit fails the write partway, as a disk filling up does, and
+    // binds root too (permissions would not).
+    rlimit saved{};
+    ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &saved), 0);
+    rlimit small = saved;
+    small.rlim_cur = 4096;
+    auto previous_handler = std::signal(SIGXFSZ, SIG_IGN);
+    ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
+    std::string error;
+    const bool written = write_file_atomic(path("frame.png"), std::string(100000, 'n'), &error);
+    ::setrlimit(RLIMIT_FSIZE, &saved);
+    std::signal(SIGXFSZ, previous_handler);
+    EXPECT_FALSE(written);
+    EXPECT_NE(error.find("cannot write " + path("frame.png") + ": File too large"),
+              std::string::npos)
+        << error;
+    EXPECT_EQ(read(path("frame.png")), "old");
+    EXPECT_EQ(entries(), std::vector<std::string>{"frame.png"});
+}
+
+TEST_F(FilesTest, APlantedSymlinkAtATemporaryNameIsNotFollowed) {
+    std::ofstream(path("victim")) << "precious";
+    // The names a predictable writer would use: NAME.tmp and NAME.PID-N.tmp.
+    fs::create_symlink(path("victim"), path("frame_0000.png.tmp"));
+    for (int n = 0; n < 200; ++n)
+        fs::create_symlink(path("victim"), path("frame_0000.png." + std::to_string(::getpid()) +
+                                                "-" + std::to_string(n) + ".tmp"));
+    std::string error;
+    ASSERT_TRUE(write_file_atomic(path("frame_0000.png"), std::string("frame"), &error)) << error;
+    EXPECT_EQ(read(path("victim")), "precious");
+    EXPECT_EQ(read(path("frame_0000.png")), "frame");
+    EXPECT_TRUE(fs::is_symlink(path("frame_0000.png.tmp")));
+    EXPECT_EQ(entries().size(), 203u) << "victim, frame, the symlinks: no temporary left";
+}
+
+TEST_F(FilesTest, ADeviceIsWrittenInPlaceAndStaysADevice) {
+    // Nodes of our own, like /dev/null (1, 3) and /dev/full (1, 7): a faulty
+    // writer replaces these, not the system's.
+    if (::mknod(path("null").c_str(), S_IFCHR | 0666, makedev(1, 3)) != 0 ||
+        ::mknod(path("full").c_str(), S_IFCHR | 0666, makedev(1, 7)) != 0)
+        GTEST_SKIP() << "cannot create device nodes here";
+    std::string error;
+    ASSERT_TRUE(write_file_atomic(path("null"), std::string("report"), &error)) << error;
+    EXPECT_TRUE(fs::is_character_file(path("null")));
+    EXPECT_TRUE(check_writable(path("null"), &error)) << error;
+    // A full device: its error is the write's, not a rename's.
+    EXPECT_FALSE(write_file_atomic(path("full"), std::string("report"), &error));
+    EXPECT_NE(error.find("cannot write " + path("full") + ": No space left on device"),
+              std::string::npos)
+        << error;
+    EXPECT_TRUE(fs::is_character_file(path("full")));
+    EXPECT_EQ(entries(), (std::vector<std::string>{"full", "null"}));
+}
+
+TEST_F(FilesTest, AFifoIsWrittenInPlace) {
+    ASSERT_EQ(::mkfifo(path("pipe").c_str(), 0600), 0);
+    // Opened for reading first, without blocking, so the writer finds a reader.
+    int reader = ::open(path("pipe").c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    ASSERT_GE(reader, 0);
+    std::string error;
+    EXPECT_TRUE(write_file_atomic(path("pipe"), std::string("through"), &error)) << error;
+    char received[16] = {};
+    const ssize_t n = ::read(reader, received, sizeof received);
+    ::close(reader);
+    EXPECT_EQ(std::string(received, n > 0 ? std::size_t(n) : 0), "through");
+    EXPECT_TRUE(fs::is_fifo(path("pipe")));
+    EXPECT_EQ(entries(), std::vector<std::string>{"pipe"});
+}
+
+TEST_F(FilesTest, CheckWritableRefusesAFolderAndLeavesNothingBehind) {
+    std::string error;
+    EXPECT_TRUE(check_writable(path("report.json"), &error)) << error;
+    EXPECT_TRUE(error.empty());
+    EXPECT_TRUE(entries().empty()) << "the trial temporary is removed, no report created";
+    fs::create_directories(dir_ / "folder");
+    EXPECT_FALSE(check_writable(path("folder"), &error));
+    EXPECT_NE(error.find("cannot write " + path("folder") + ": Is a directory"), std::string::npos)
+        << error;
+    std::ofstream(path("file")) << "x";
+    EXPECT_FALSE(check_writable(path("file/report.json"), &error));
+    EXPECT_NE(error.find("Not a directory"), std::string::npos) << error;
+    EXPECT_EQ(entries(), (std::vector<std::string>{"file", "folder"}));
 }
 
 } // namespace
