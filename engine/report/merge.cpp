@@ -14,7 +14,7 @@ const std::vector<std::string>& timing_keys() {
 namespace {
 
 std::string clipped(const json& value) {
-    std::string text = value.dump();
+    std::string text = value.dump(-1, ' ', false, json::error_handler_t::replace);
     return text.size() > 80 ? text.substr(0, 77) + "..." : text;
 }
 

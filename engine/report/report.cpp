@@ -317,7 +317,10 @@ std::string bench_chart_svg(const std::vector<const BenchRow*>& rows, const std:
 }
 
 bool write_json(const std::string& path, const json& j, std::string* error) {
-    return write_file_atomic(path, j.dump(2) + "\n", error);
+    // A file name that is not UTF-8 (Linux allows any bytes) would make dump()
+    // throw after every frame is rendered: such bytes are written as U+FFFD.
+    return write_file_atomic(path, j.dump(2, ' ', false, json::error_handler_t::replace) + "\n",
+                             error);
 }
 
 } // namespace lanterne::report

@@ -1,10 +1,13 @@
 // The report module: JSON of statistics and error figures, pooled errors, the
 // bench chart and its escaping.
 #include "report/report.h"
+#include "temp_file.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -20,6 +23,21 @@ ErrorReport figures(double rmse, double psnr, double max_abs, double p99) {
     e.compared_pixels = 10;
     e.excluded_pixels = 2;
     return e;
+}
+
+TEST(Report, WritesAReportNamingAFileThatIsNotUtf8) {
+    // Linux file names are bytes: "\xe9" is Latin-1 e-acute, invalid as UTF-8.
+    test::TempDir dir;
+    const std::string report_path = dir.path("report.json");
+    const nlohmann::json report = {{"scene", "sc\xe8ne.json"},
+                                   {"frames", {{{"file", "out/caf\xe9.png"}}}}};
+    std::string error;
+    ASSERT_TRUE(report::write_json(report_path, report, &error)) << error;
+    std::ifstream in(report_path, std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), {});
+    EXPECT_NE(text.find("\"sc\xef\xbf\xbdne.json\""), std::string::npos) << text;
+    EXPECT_NE(text.find("\"out/caf\xef\xbf\xbd.png\""), std::string::npos) << text;
+    EXPECT_NO_THROW(nlohmann::json::parse(text));
 }
 
 TEST(Report, MedianOfOddEvenAndNone) {
