@@ -17,7 +17,7 @@ namespace {
 constexpr std::size_t kMaxListedGap = 1000000;
 
 std::string clipped(const json& value) {
-    std::string text = value.dump();
+    std::string text = value.dump(-1, ' ', false, json::error_handler_t::replace);
     return text.size() > 80 ? text.substr(0, 77) + "..." : text;
 }
 
