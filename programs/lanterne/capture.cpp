@@ -1,6 +1,7 @@
 // lanterne check, capture and bench: everything that renders without a visible window.
 #include "app.h"
 
+#include "core/files.h"
 #include "gl/gl.h"
 #include "reference/reference.h"
 #include "report/report.h"
@@ -12,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <set>
 
 namespace lanterne::app {
 
@@ -196,6 +198,23 @@ int read_frames(const Args& args, Capture& c) {
                                                                               : exit_bad_input;
 }
 
+// Frame "a" has its heat map in a_error.png: a frame named "a_error" would be
+// overwritten by it (or overwrite it). Refused before anything is rendered, so
+// that the person renames the frame rather than finding one output missing.
+int check_heat_map_names(const CaptureScript& script) {
+    std::set<std::string> names;
+    for (const CaptureFrame& frame : script.frames)
+        names.insert(frame.name);
+    for (const CaptureFrame& frame : script.frames)
+        if (names.count(frame.name + "_error")) {
+            fail("--reference: frame \"" + frame.name + "_error\" has the name of frame \"" +
+                 frame.name + "\"'s heat map " + frame.name +
+                 "_error.png: rename one of the two frames");
+            return exit_bad_input;
+        }
+    return exit_ok;
+}
+
 int prepare(const Args& args, Capture& c) {
     std::string error;
     if (args.has("--disable") && !parse_disabled(args.value("--disable", ""), &c.toggles, &error)) {
@@ -224,7 +243,9 @@ int prepare(const Args& args, Capture& c) {
         return exit_bad_input;
     if (c.with_reference)
         c.settings.mipmaps = false; // so the error measures the lighting, not filtering
-    return read_frames(args, c);
+    if (int status = read_frames(args, c); status != exit_ok)
+        return status;
+    return c.with_reference ? check_heat_map_names(c.script) : exit_ok;
 }
 
 // A report that cannot be written is found out before any frame is rendered,
@@ -238,10 +259,16 @@ int prepare_outputs(const Args& args, Capture& c) {
         return exit_failure;
     }
     if (args.has("--report")) {
-        fs::path dir = fs::path(args.value("--report", "")).parent_path();
+        const std::string report = args.value("--report", "");
+        fs::path dir = fs::path(report).parent_path();
         if (!dir.empty() && !fs::is_directory(dir)) {
             fail("--report: no directory " + dir.string());
             return exit_bad_input;
+        }
+        std::string error;
+        if (!check_writable(report, &error)) {
+            fail(error);
+            return exit_failure;
         }
     }
     return exit_ok;

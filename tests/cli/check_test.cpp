@@ -31,6 +31,20 @@ TEST(Check, PrintsTheWorldBoundsOfTheSceneAndEachObject) {
     }
 }
 
+TEST_F(Scratch, CaptureRefusesAFrameNamedLikeAnotherFramesHeatMap) {
+    // With --reference frame "a" writes a_error.png: a frame "a_error" would
+    // overwrite it. Refused before any frame is rendered (no GL needed).
+    const std::string script = write(
+        "script.json",
+        R"({"size": [16, 16], "frames": [{"time": 0, "name": "a"}, {"time": 1, "name": "a_error"}]})");
+    Result r = run("capture " + source("configs/gold.json") + " --script " + script +
+                   " --reference --size 16x16 --out " + (dir_ / "out").string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_CONTAINS(r.output,
+                    "frame \"a_error\" has the name of frame \"a\"'s heat map a_error.png");
+    EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
 TEST_F(Scratch, ABareSceneIsFramedAndLitWithTwoWarningsAndAPastableCamera) {
     fs::copy_file(data("assets/asset_cube_uv.obj"), dir_ / "x.obj");
     Result r = run("check " + write("scene.json", R"({"objects": [{"mesh": "x.obj"}]})"));

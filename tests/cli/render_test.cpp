@@ -2,6 +2,9 @@
 // missing-extension and bad-program paths, and play's reload on change.
 #include "common.h"
 
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
+
 #include <nlohmann/json.hpp>
 
 #include <set>
@@ -213,12 +216,13 @@ TEST_F(Scratch, CaptureReportHasEveryKeyOfEachFrameAndLight) {
 }
 
 TEST_F(Scratch, ReportThatCannotBeWrittenLeavesNoTemporary) {
-    // A directory where the report should go: everything is rendered, the rename fails.
+    // A directory where the report should go: found before any frame is rendered.
     fs::create_directories(dir_ / "report.json" / "inside");
     Result r = run("capture " + source("configs/gold.json") + " --size 32x24 --out " +
                    dir_.string() + " --report " + (dir_ / "report.json").string());
     EXPECT_EQ(r.status, 1) << r.output;
     EXPECT_CONTAINS(r.output, "lanterne capture: cannot write " + (dir_ / "report.json").string());
+    EXPECT_FALSE(fs::exists(dir_ / "frame_0000.png")) << "rendered before the report was checked";
     r = run("bench " + source("configs/gold.json") +
             " --size 32x24 --frames 1 --warmup 0 --error-frames 0 --json " +
             (dir_ / "report.json").string());
@@ -226,6 +230,20 @@ TEST_F(Scratch, ReportThatCannotBeWrittenLeavesNoTemporary) {
     EXPECT_CONTAINS(r.output, "lanterne bench: cannot write " + (dir_ / "report.json").string());
     EXPECT_TRUE(fs::is_directory(dir_ / "report.json" / "inside"));
     EXPECT_EQ(temporaries_in(dir_), std::vector<std::string>{});
+}
+
+// `--report /dev/null` discards the report: the device is written in place, never
+// replaced by a regular file (as root, a rename would). A copy of the device is
+// used, so that a fault cannot replace the system's.
+TEST_F(Scratch, AReportToADeviceLeavesTheDevice) {
+    const fs::path null_copy = dir_ / "null";
+    if (::mknod(null_copy.c_str(), S_IFCHR | 0666, makedev(1, 3)) != 0)
+        GTEST_SKIP() << "cannot make a device node here (not root)";
+    Result r = run("capture " + source("configs/gold.json") + " --size 32x24 --out " +
+                   dir_.string() + " --report " + null_copy.string());
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_TRUE(fs::is_character_file(null_copy));
+    EXPECT_TRUE(fs::exists(dir_ / "frame_0000.png"));
 }
 
 TEST_F(Scratch, BenchChartOfAnyFileNameIsValidXml) {
