@@ -101,6 +101,27 @@ TEST(InputLimits, JpegWithHuffmanTableOverrunIsRejectedNamingTheFile) {
     EXPECT_TRUE(contains(diag.to_string(), "has 510 codes, at most 256")) << diag.to_string();
 }
 
+// The same files reached through an OBJ's MTL, as a downloaded model brings them:
+// a warning at the MTL line, and the model still loads without the image.
+TEST(InputLimits, JpegCrasherThroughAnMtlIsAWarningAndTheModelLoads) {
+    TempDir dir;
+    std::filesystem::copy(kCrashers / "dht_overflow.jpg", dir.path("bad.jpg"));
+    dir.write("m.mtl", "newmtl a\nKd 1 1 1\nmap_Kd bad.jpg\n");
+    dir.write("m.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n"
+                       "usemtl a\nf 1/1 2/2 3/3\n");
+    Diagnostics diag;
+    Scene scene =
+        load_scene(dir.write("s.json", R"({"camera": {}, "lights": [{"position": [0, 0, 1]}],
+                                "objects": [{"mesh": "m.obj"}]})"),
+                   diag);
+    EXPECT_TRUE(diag.empty()) << diag.to_string();
+    ASSERT_EQ(diag.warnings().size(), 1u) << diag.warnings_to_string();
+    EXPECT_EQ(diag.warnings()[0].line, 3);
+    EXPECT_TRUE(contains(diag.warnings()[0].message, "JPEG")) << diag.warnings()[0].message;
+    ASSERT_EQ(scene.meshes.size(), 1u);
+    EXPECT_EQ(scene.meshes[0].triangle_count(), 1u);
+}
+
 TEST(InputLimits, FifoAsImageMeshOrSceneFailsWithoutBlocking) {
     TempDir dir;
     const std::string fifo = make_fifo(dir, "pipe");
