@@ -3,7 +3,9 @@
 //
 // Policy:
 //  - Every problem that makes the mesh unusable is an error: unreadable file, parse
-//    error, no faces, a face index out of range (at its line), a non-finite coordinate.
+//    error, no faces, a face index out of range or beyond 32 bits (at its line), a
+//    coordinate that is not a finite number (`nan`, `inf`, at its line: tinyobj
+//    would read `nan` as 0).
 //  - What only costs a material is a warning at its line, and the faces get the
 //    default material (0.8 gray), so the model still renders: a missing MTL file, a
 //    `usemtl` naming a material no MTL file defines (with the closest name), and
@@ -199,7 +201,37 @@ struct ObjStatements {
     std::vector<Statement> libraries;      // mtllib, one per named file
     std::vector<Statement> uses;           // usemtl
     std::vector<std::size_t> face_corners; // per `f` line, in order: its corner count
+    // Numbers tinyobj would take silently for others: `v nan` reads as 0 and an index
+    // beyond 32 bits wraps to another, valid one. The first such line and its word.
+    Statement non_finite, huge_index;
 };
+
+// A coordinate word that is not a finite number: strtod reads it whole as NaN or
+// Inf. (A word it cannot read at all is tinyobj's to report.)
+bool non_finite_number(const std::string& word) {
+    char* end = nullptr;
+    const double value = std::strtod(word.c_str(), &end);
+    return end != word.c_str() && *end == '\0' && !std::isfinite(value);
+}
+
+// A face corner (`v`, `v/t`, `v//n`, `v/t/n`) with an index beyond 32 bits.
+bool huge_index(const std::string& corner) {
+    std::size_t start = 0;
+    while (start <= corner.size()) {
+        std::size_t end = corner.find('/', start);
+        if (end == std::string::npos)
+            end = corner.size();
+        std::size_t digits =
+            start + (start < end && (corner[start] == '-' || corner[start] == '+'));
+        while (digits < end && corner[digits] == '0')
+            ++digits; // leading zeros do not make a number larger
+        if (end - digits > 10 ||
+            (end - digits == 10 && corner.compare(digits, 10, "2147483647") > 0))
+            return true;
+        start = end + 1;
+    }
+    return false;
+}
 
 ObjStatements scan_obj(const std::string& text) {
     ObjStatements out;
@@ -211,6 +243,14 @@ ObjStatements scan_obj(const std::string& text) {
             continue;
         if (words[0] == "f") {
             out.face_corners.push_back(words.size() - 1);
+            for (std::size_t k = 1; k < words.size() && out.huge_index.line == 0; ++k)
+                if (huge_index(words[k]))
+                    out.huge_index = {words[k], number};
+        } else if ((words[0] == "v" || words[0] == "vt" || words[0] == "vn") &&
+                   out.non_finite.line == 0) {
+            for (std::size_t k = 1; k < words.size() && out.non_finite.line == 0; ++k)
+                if (non_finite_number(words[k]))
+                    out.non_finite = {words[k], number};
         } else if (words[0] == "mtllib") {
             for (std::size_t k = 1; k < words.size(); ++k)
                 out.libraries.push_back({words[k], number});
@@ -859,8 +899,19 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
         error(obj + " has a face index out of range" + where);
         ok = false;
     }
-    if (bad_value) {
+    if (statements.non_finite.line > 0) {
+        error(obj + " has a coordinate that is not a finite number at line " +
+              std::to_string(statements.non_finite.line) + " (" + statements.non_finite.value +
+              ")");
+        ok = false;
+    } else if (bad_value) {
         error(obj + " has a coordinate that is not a finite number");
+        ok = false;
+    }
+    if (statements.huge_index.line > 0) {
+        error(obj + " has a face index beyond 32 bits at line " +
+              std::to_string(statements.huge_index.line) + " (" + statements.huge_index.value +
+              ")");
         ok = false;
     }
     if (triangles.empty() && !bad_index) {

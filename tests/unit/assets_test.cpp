@@ -654,6 +654,34 @@ TEST_F(ObjTest, Utf16AndByteOrderMarksAreRead) {
     EXPECT_EQ(model.mesh.triangle_count(), 1u);
 }
 
+// tinyobj reads `v nan` as 0 and lets an index beyond 32 bits wrap to another,
+// valid one: both would draw a different model than the file's, so both are errors
+// at their line.
+TEST_F(ObjTest, NonFiniteCoordinatesAndIndicesBeyond32BitsAreErrorsAtTheirLine) {
+    const std::pair<std::string, std::string> cases[] = {
+        {"v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n",
+         "has a coordinate that is not a finite number at line 2 (nan)"},
+        {"v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1e400\nf 1//1 2//1 3//1\n",
+         "has a coordinate that is not a finite number at line 4 (1e400)"},
+        {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4294967299\n",
+         "has a face index beyond 32 bits at line 4 (4294967299)"},
+        {"v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/1 3/-4294967297\n",
+         "has a face index beyond 32 bits at line 5 (3/-4294967297)"},
+    };
+    for (const auto& [text, message] : cases) {
+        ObjModel model;
+        Diagnostics diag;
+        EXPECT_FALSE(load_obj(write_text("n.obj", text), "s", "", model, diag)) << text;
+        EXPECT_TRUE(diag.contains(message)) << diag.to_string();
+    }
+    // Leading zeros and the largest 32-bit index's digits are numbers like others.
+    ObjModel model;
+    Diagnostics diag;
+    EXPECT_TRUE(load_obj(write_text("z.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0000000001 2 3\n"), "s",
+                         "", model, diag))
+        << diag.to_string();
+}
+
 TEST_F(ObjTest, ObjWithoutDirectoryFindsItsMtl) {
     write_text("m.mtl", "newmtl red\nKd 1 0 0\nmap_Kd red.png\n");
     write_text("m.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl red\nf 1 2 3\n");
