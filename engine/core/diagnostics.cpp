@@ -1,10 +1,6 @@
 #include "core/diagnostics.h"
 
 #include <algorithm>
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
-#include <filesystem>
 
 namespace lanterne {
 
@@ -64,23 +60,6 @@ bool Diagnostics::contains(const std::string& text) const {
 
 std::string quoted(const std::string& text) {
     return "\"" + text + "\"";
-}
-
-std::string unreadable_reason(const std::string& path) {
-    namespace fs = std::filesystem;
-    std::error_code ec;
-    fs::file_status status = fs::status(path, ec);
-    if (ec || !fs::exists(status))
-        return "no such file";
-    if (fs::is_directory(status))
-        return "is a directory";
-    std::FILE* f = std::fopen(path.c_str(), "rb");
-    if (!f) {
-        int e = errno;
-        return e == EACCES ? "permission denied" : std::strerror(e);
-    }
-    std::fclose(f);
-    return "";
 }
 
 // Optimal string alignment distance: insertions, deletions, substitutions and

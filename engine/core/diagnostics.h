@@ -61,9 +61,6 @@ class Diagnostics {
 
 // `text` in double quotes, for naming a file or a value in a message.
 std::string quoted(const std::string& text);
-// Why `path` cannot be read ("no such file", "is a directory", "permission
-// denied", ...), or "" when it opens as a file.
-std::string unreadable_reason(const std::string& path);
 
 // The candidate closest to `word` by edit distance, or "" when none is close enough
 // to be a plausible typo (more than a third of the word would have to change).
