@@ -52,17 +52,14 @@ class DecodedImages {
   public:
     // The image at `path`; empty, with `failure` saying why, when it cannot be read.
     const Image& get(const std::string& path, std::string* failure) {
-        auto it = images_.find(path);
-        if (it == images_.end()) {
-            Diagnostics diag;
-            Entry entry;
-            entry.image = load_image(path, "", "", diag);
-            if (!diag.empty())
-                entry.failure = diag.items()[0].message;
-            it = images_.emplace(path, std::move(entry)).first;
-        }
-        *failure = it->second.failure;
-        return it->second.image;
+        return entry(path, failure).image;
+    }
+    // The same, handing the image over: for its last user, so that no decoded image
+    // is held twice (here and in a Texture) once phase 2 is done with it.
+    Image take(const std::string& path, std::string* failure) {
+        Image image = std::move(entry(path, failure).image);
+        images_.erase(path);
+        return image;
     }
 
   private:
@@ -70,6 +67,19 @@ class DecodedImages {
         Image image;
         std::string failure;
     };
+    Entry& entry(const std::string& path, std::string* failure) {
+        auto it = images_.find(path);
+        if (it == images_.end()) {
+            Diagnostics diag;
+            Entry loaded;
+            loaded.image = load_image(path, "", "", diag);
+            if (!diag.empty())
+                loaded.failure = diag.items()[0].message;
+            it = images_.emplace(path, std::move(loaded)).first;
+        }
+        *failure = it->second.failure;
+        return it->second;
+    }
     std::map<std::string, Entry> images_;
 };
 
@@ -323,6 +333,10 @@ void load_scene_assets(Scene& scene, Diagnostics& diag) {
         }
     }
     std::set<std::string> failed;
+    std::map<std::string, int> uses_left; // per file, the used textures still to fill
+    for (std::size_t i = 0; i < scene.textures.size(); ++i)
+        if (used[i])
+            ++uses_left[scene.textures[i].path];
     for (std::size_t i = 0; i < scene.textures.size(); ++i) {
         Texture& texture = scene.textures[i];
         if (!used[i]) {
@@ -335,7 +349,8 @@ void load_scene_assets(Scene& scene, Diagnostics& diag) {
             continue;
         }
         std::string failure;
-        Image image = images.get(texture.path, &failure);
+        Image image = --uses_left[texture.path] == 0 ? images.take(texture.path, &failure)
+                                                     : images.get(texture.path, &failure);
         if (!failure.empty() && failed.insert(texture.path).second)
             diag.error(scene.file, texture_pointers[i], failure);
         if (!image.empty()) {
