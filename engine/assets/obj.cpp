@@ -702,21 +702,29 @@ bool finite3(const tinyobj::real_t* p) {
     return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
 }
 
-// tinyobj's MTL reader, for files read as read_file reads them (UTF-16 decoded).
+// tinyobj's MTL reader, over the MTL texts load_obj has already read (and decoded
+// from UTF-16) for its own scan: each file is read once. A name the scan did not
+// read is read here, the same way.
 class Utf8MaterialReader : public tinyobj::MaterialReader {
   public:
-    explicit Utf8MaterialReader(fs::path dir) : dir_(std::move(dir)) {}
+    Utf8MaterialReader(fs::path dir, const std::map<std::string, std::string>& texts)
+        : dir_(std::move(dir)), texts_(texts) {}
     bool operator()(const std::string& name, std::vector<tinyobj::material_t>* materials,
                     std::map<std::string, int>* names, std::string* warn,
                     std::string* /*err*/) override {
-        std::string text;
-        if (!read_file((dir_ / name).string(), text)) {
+        const std::string path = (dir_ / name).lexically_normal().string();
+        std::string read;
+        auto found = texts_.find(path);
+        const std::string* text = found != texts_.end() ? &found->second : nullptr;
+        if (!text && read_file(path, read))
+            text = &read;
+        if (!text) {
             // load_obj has reported it at its mtllib line.
             if (warn)
                 *warn += "Material file [ " + name + " ] not found.\n";
             return false;
         }
-        std::istringstream in(text);
+        std::istringstream in(*text);
         std::string problems;
         tinyobj::LoadMtl(names, materials, &in, warn, &problems);
         if (warn)
@@ -726,6 +734,7 @@ class Utf8MaterialReader : public tinyobj::MaterialReader {
 
   private:
     fs::path dir_;
+    const std::map<std::string, std::string>& texts_;
 };
 
 // Faces that meet at a sharper angle than this keep their own normals where the
@@ -761,6 +770,7 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
     // a missing one is a warning (see the policy at the top).
     MtlScan scan;
     bool library_missing = false;
+    std::map<std::string, std::string> mtl_texts; // by resolved path, for tinyobj too
     {
         std::set<std::string> seen;
         for (const Statement& lib : statements.libraries) {
@@ -778,6 +788,7 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
                 continue;
             }
             scan_mtl(mtl_text, mtl_path, dir, scan, diag);
+            mtl_texts.emplace(mtl_path, std::move(mtl_text));
         }
     }
 
@@ -785,7 +796,7 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
     std::vector<tinyobj::shape_t> shapes;
     std::vector<tinyobj::material_t> materials;
     std::string warn, err;
-    Utf8MaterialReader mtl_reader(dir);
+    Utf8MaterialReader mtl_reader(dir, mtl_texts);
     std::istringstream stream(text);
     // Not tinyobj's triangulation: it loses triangles of concave polygons (see
     // triangulate_polygon).
