@@ -16,7 +16,7 @@ gtest_discover_tests(unit_tests PROPERTIES LABELS unit)
 # `check`, `reference` and argument errors need no GL (label cli); the commands
 # that render need a context and are labelled gl with the other GL tests
 # (headless: with DISPLAY unset, through EGL, and the GLX fallback under X).
-foreach(kind check render headless)
+foreach(kind check confine render headless)
   add_executable(cli_${kind}_tests ${CMAKE_CURRENT_SOURCE_DIR}/cli/${kind}_test.cpp)
   target_link_libraries(cli_${kind}_tests PRIVATE GTest::gtest_main Threads::Threads)
   add_dependencies(cli_${kind}_tests lanterne)
@@ -26,6 +26,7 @@ foreach(kind check render headless)
     LANTERNE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 endforeach()
 gtest_discover_tests(cli_check_tests PROPERTIES LABELS "cli")
+gtest_discover_tests(cli_confine_tests PROPERTIES LABELS "cli")
 gtest_discover_tests(cli_render_tests PROPERTIES LABELS gl)
 gtest_discover_tests(cli_headless_tests PROPERTIES LABELS gl)
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "core/diagnostics.h"
+#include "core/files.h"
 
 #include <glm/glm.hpp>
 
@@ -23,10 +24,11 @@ struct Image {
     glm::vec4 texel(int x, int y) const; // [0,1] per channel, coordinates clamped
 };
 
-// Loads PNG/JPEG/TGA/BMP. On failure (missing, unreadable, unsupported, truncated)
-// reports to `diag` under `file`/`json_path` and returns an empty image.
+// Loads PNG/JPEG/TGA/BMP. On failure (missing, unreadable, unsupported, truncated,
+// outside `confinement`) reports to `diag` under `file`/`json_path` and returns an
+// empty image.
 Image load_image(const std::string& path, const std::string& file, const std::string& json_path,
-                 Diagnostics& diag);
+                 Diagnostics& diag, const Confinement& confinement = {});
 // Flips the green channel (DirectX-convention normal maps to OpenGL convention).
 void flip_green(Image& image);
 // 255 - v in red, green and blue (a depth map, white deep, to a height map).
@@ -125,8 +127,10 @@ glm::vec4 mean_color(const Image& image);
 // MTL materials, and an object with a material of its own draws the mesh without them. Errors go to
 // `diag` under `file`/`json_path`, or at the OBJ's line where one is to blame; returns false on
 // failure. A missing MTL file, an unknown texture option or disagreeing -s/-o are warnings.
+// The OBJ, its MTL files and the images they name must be inside `confinement`'s folder:
+// an mtllib or map outside it is an error at its line, and is never opened.
 bool load_obj(const std::string& path, const std::string& file, const std::string& json_path,
-              ObjModel& out, Diagnostics& diag);
+              ObjModel& out, Diagnostics& diag, const Confinement& confinement = {});
 // The MTL materials' -s / -o baked into the UVs of the submeshes that use them, so
 // that sampling pays nothing for them; a vertex shared by submeshes with different
 // transforms is duplicated, and tangent frames are recomputed. False, and the mesh

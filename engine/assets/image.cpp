@@ -105,9 +105,9 @@ std::string jpeg_stream_problem(const unsigned char* p, std::size_t n) {
 } // namespace
 
 Image load_image(const std::string& path, const std::string& file, const std::string& json_path,
-                 Diagnostics& diag) {
+                 Diagnostics& diag, const Confinement& confinement) {
     std::string content, reason;
-    if (!read_regular_file(path, kMaxImageBytes, &content, &reason)) {
+    if (!read_regular_file(path, kMaxImageBytes, &content, &reason, confinement)) {
         diag.error(file, json_path, "cannot read image " + quoted(path) + ": " + reason);
         return {};
     }

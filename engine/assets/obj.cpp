@@ -11,6 +11,9 @@
 //    `usemtl` naming a material no MTL file defines (with the closest name), and
 //    `usemtl` without any `mtllib` (exporters write `usemtl Default`). A missing
 //    image is phase 2's warning (scene_assets.cpp), for the same reason.
+//  - A file outside the folder the load is confined to (Confinement) is an error
+//    where it is named, an mtllib or a map at its line, even where a missing one is
+//    a warning: it is never opened.
 //  - Text encodings: UTF-8 with or without a byte-order mark, and UTF-16 with one
 //    (some Windows tools write it), decoded to UTF-8 before parsing.
 //  - What exporters write and tinyobj refuses is read: lines continued with `\` and
@@ -134,9 +137,10 @@ std::string utf8_text(const std::string& raw) {
 }
 
 // The file's text, as UTF-8 (utf8_text); on failure `reason` says why.
-bool read_file(const std::string& path, std::string& text, std::string* reason = nullptr) {
+bool read_file(const std::string& path, const Confinement& confinement, std::string& text,
+               std::string* reason = nullptr) {
     std::string raw;
-    if (!read_regular_file(path, kMaxMeshBytes, &raw, reason))
+    if (!read_regular_file(path, kMaxMeshBytes, &raw, reason, confinement))
         return false;
     text = utf8_text(raw);
     return true;
@@ -387,7 +391,7 @@ const std::map<std::string, OptionShape>& texture_options() {
 // One texture statement: its options, then the file name (the rest of the line, so
 // names with spaces work). Warnings are grouped per option by the caller.
 MtlMap parse_map_statement(const std::string& key, const std::string& rest, const fs::path& dir,
-                           const std::string& mtl_file, int line,
+                           const std::string& mtl_file, int line, const Confinement& confinement,
                            std::map<std::string, Seen>& unsupported,
                            std::map<std::string, Seen>& unknown, Diagnostics& diag) {
     MtlMap map;
@@ -450,8 +454,15 @@ MtlMap parse_map_statement(const std::string& key, const std::string& rest, cons
         name += (name.empty() ? "" : " ") + words[k];
     map.name = name;
     map.path = resolve_texture(dir, name);
-    if (name.empty())
+    std::string outside;
+    if (name.empty()) {
         diag.warning({mtl_file, line, 0}, key + " names no file; ignored");
+    } else if (!confinement.admits(map.path, &outside)) {
+        // An error, where a missing image is a warning: the load is refused, not drawn
+        // without the map, so that whoever confined it learns what the MTL reached for.
+        diag.error({mtl_file, line, 0}, key + " " + lanterne::quoted(name) + " " + outside);
+        map.path.clear();
+    }
     return map;
 }
 
@@ -461,7 +472,7 @@ bool read_key(const std::string& key) {
 }
 
 void scan_mtl(const std::string& text, const std::string& mtl_file, const fs::path& dir,
-              MtlScan& scan, Diagnostics& diag) {
+              const Confinement& confinement, MtlScan& scan, Diagnostics& diag) {
     std::map<std::string, Seen> ignored, unsupported, unknown;
     std::set<std::string>* stated = nullptr;
     MtlMaterial* maps = nullptr;
@@ -483,8 +494,8 @@ void scan_mtl(const std::string& text, const std::string& mtl_file, const fs::pa
         }
         MapSlot slot;
         if (map_slot_of(key, &slot)) {
-            MtlMap map =
-                parse_map_statement(key, rest, dir, mtl_file, number, unsupported, unknown, diag);
+            MtlMap map = parse_map_statement(key, rest, dir, mtl_file, number, confinement,
+                                             unsupported, unknown, diag);
             if (maps && !map.empty())
                 map_in(*maps, slot) = map;
         } else if (read_key(key)) {
@@ -707,8 +718,9 @@ bool finite3(const tinyobj::real_t* p) {
 // read is read here, the same way.
 class Utf8MaterialReader : public tinyobj::MaterialReader {
   public:
-    Utf8MaterialReader(fs::path dir, const std::map<std::string, std::string>& texts)
-        : dir_(std::move(dir)), texts_(texts) {}
+    Utf8MaterialReader(fs::path dir, const std::map<std::string, std::string>& texts,
+                       const Confinement& confinement)
+        : dir_(std::move(dir)), texts_(texts), confinement_(confinement) {}
     bool operator()(const std::string& name, std::vector<tinyobj::material_t>* materials,
                     std::map<std::string, int>* names, std::string* warn,
                     std::string* /*err*/) override {
@@ -716,7 +728,7 @@ class Utf8MaterialReader : public tinyobj::MaterialReader {
         std::string read;
         auto found = texts_.find(path);
         const std::string* text = found != texts_.end() ? &found->second : nullptr;
-        if (!text && read_file(path, read))
+        if (!text && read_file(path, confinement_, read))
             text = &read;
         if (!text) {
             // load_obj has reported it at its mtllib line.
@@ -735,6 +747,7 @@ class Utf8MaterialReader : public tinyobj::MaterialReader {
   private:
     fs::path dir_;
     const std::map<std::string, std::string>& texts_;
+    const Confinement& confinement_;
 };
 
 // Faces that meet at a sharper angle than this keep their own normals where the
@@ -752,14 +765,14 @@ struct Corner {
 } // namespace
 
 bool load_obj(const std::string& path, const std::string& file, const std::string& json_path,
-              ObjModel& out, Diagnostics& diag) {
+              ObjModel& out, Diagnostics& diag, const Confinement& confinement) {
     out = ObjModel{};
     const std::string obj = "OBJ " + lanterne::quoted(path);
     auto error = [&](const std::string& message) { diag.error(file, json_path, message); };
 
     const fs::path dir = fs::path(path).parent_path();
     std::string raw, reason;
-    if (!read_file(path, raw, &reason)) {
+    if (!read_file(path, confinement, raw, &reason)) {
         error("cannot read " + obj + ": " + reason);
         return false;
     }
@@ -777,9 +790,16 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
             if (!seen.insert(lib.value).second)
                 continue;
             const std::string mtl_path = (dir / lib.value).lexically_normal().string();
-            out.material_libraries.push_back(mtl_path);
             std::string mtl_text, mtl_reason;
-            if (!read_file(mtl_path, mtl_text, &mtl_reason)) {
+            if (!confinement.admits(mtl_path, &mtl_reason)) {
+                // An error, where a missing library is a warning (see the policy at the top).
+                diag.error({path, lib.line, 0},
+                           "mtllib " + lanterne::quoted(lib.value) + " " + mtl_reason);
+                library_missing = true;
+                continue;
+            }
+            out.material_libraries.push_back(mtl_path);
+            if (!read_file(mtl_path, confinement, mtl_text, &mtl_reason)) {
                 library_missing = true;
                 diag.warning({path, lib.line, 0},
                              "cannot read material library " + lanterne::quoted(mtl_path) + " (" +
@@ -787,7 +807,7 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
                                  "): the faces that use its materials get the default material");
                 continue;
             }
-            scan_mtl(mtl_text, mtl_path, dir, scan, diag);
+            scan_mtl(mtl_text, mtl_path, dir, confinement, scan, diag);
             mtl_texts.emplace(mtl_path, std::move(mtl_text));
         }
     }
@@ -796,7 +816,7 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
     std::vector<tinyobj::shape_t> shapes;
     std::vector<tinyobj::material_t> materials;
     std::string warn, err;
-    Utf8MaterialReader mtl_reader(dir, mtl_texts);
+    Utf8MaterialReader mtl_reader(dir, mtl_texts, confinement);
     std::istringstream stream(text);
     // Not tinyobj's triangulation: it loses triangles of concave polygons (see
     // triangulate_polygon).

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <climits>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -232,19 +233,108 @@ int open_regular(const std::string& path, struct stat* st, std::string* why) {
     return fd;
 }
 
+// Whether the absolute, canonical `path` is `root` or lies below it. A string prefix
+// is not enough: /srv/scenes-old is not inside /srv/scenes.
+bool within(const std::string& path, const std::string& root) {
+    if (path.compare(0, root.size(), root) != 0)
+        return false;
+    return path.size() == root.size() || root.back() == '/' || path[root.size()] == '/';
+}
+
+// The confinement check, then the open, then the check of what was opened: a
+// file outside the folder is never opened, let alone read.
+int open_confined(const std::string& path, const Confinement& confinement, struct stat* st,
+                  std::string* why) {
+    if (!confinement.admits(path, why))
+        return -1;
+    int fd = open_regular(path, st, why);
+    if (fd >= 0 && !confinement.admits_opened(fd, why)) {
+        ::close(fd);
+        return -1;
+    }
+    return fd;
+}
+
 } // namespace
 
-bool readable_regular_file(const std::string& path, std::string* error) {
+bool Confinement::create(const std::string& folder, Confinement* out, std::string* error) {
+    std::error_code ec;
+    const std::filesystem::path root = std::filesystem::canonical(folder, ec);
+    if (ec) {
+        if (error)
+            *error = ec.value() == ENOENT || ec.value() == ENOTDIR ? "no such folder"
+                                                                   : std::strerror(ec.value());
+        return false;
+    }
+    if (!std::filesystem::is_directory(root, ec)) {
+        if (error)
+            *error = "not a folder";
+        return false;
+    }
+    out->folder_ = folder;
+    out->root_ = root.string();
+    return true;
+}
+
+std::string Confinement::outside() const {
+    return "is outside the folder \"" + folder_ + "\" that loading is confined to";
+}
+
+bool Confinement::admits(const std::string& path, std::string* why) const {
+    if (!active())
+        return true;
+    // Absolute first: weakly_canonical leaves a relative path whose first component
+    // is missing unresolved. The part after the last existing component is taken
+    // lexically; the open that follows cannot go through what does not exist.
+    std::error_code ec;
+    std::filesystem::path resolved = std::filesystem::absolute(path, ec);
+    if (!ec)
+        resolved = std::filesystem::weakly_canonical(resolved, ec);
+    if (ec) {
+        // A loop of symlinks, a folder that cannot be searched: where it leads is
+        // unknown, so it is not known to be inside.
+        if (why)
+            *why = "cannot be resolved (" + std::string(std::strerror(ec.value())) +
+                   "), so it is not known to be inside the folder \"" + folder_ +
+                   "\" that loading is confined to";
+        return false;
+    }
+    if (within(resolved.string(), root_))
+        return true;
+    if (why)
+        *why = outside();
+    return false;
+}
+
+bool Confinement::admits_opened(int fd, std::string* why) const {
+    if (!active())
+        return true;
+    char link[64];
+    std::snprintf(link, sizeof link, "/proc/self/fd/%d", fd);
+    std::vector<char> target(PATH_MAX + 1);
+    const ssize_t n = ::readlink(link, target.data(), target.size());
+    // Without /proc, the check of the path before the open stands alone.
+    if (n < 0)
+        return true;
+    if (std::size_t(n) < target.size() && within(std::string(target.data(), std::size_t(n)), root_))
+        return true;
+    if (why)
+        *why = outside();
+    return false;
+}
+
+bool readable_regular_file(const std::string& path, std::string* error,
+                           const Confinement& confinement) {
     struct stat st;
     std::string why;
-    FdCloser closer{open_regular(path, &st, &why)};
+    FdCloser closer{open_confined(path, confinement, &st, &why)};
     if (error)
         *error = why;
     return closer.fd >= 0;
 }
 
 bool read_regular_file(const std::string& path, std::size_t max_bytes, std::string* bytes,
-                       std::string* error) {
+                       std::string* error, const Confinement& confinement) {
     auto fail = [&](const std::string& why) {
         if (error)
             *error = why;
@@ -252,7 +342,7 @@ bool read_regular_file(const std::string& path, std::size_t max_bytes, std::stri
     };
     struct stat st;
     std::string why;
-    FdCloser closer{open_regular(path, &st, &why)};
+    FdCloser closer{open_confined(path, confinement, &st, &why)};
     const int fd = closer.fd;
     if (fd < 0)
         return fail(why);

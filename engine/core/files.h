@@ -42,13 +42,39 @@ constexpr std::size_t kMaxProgramBytes = 64 * kMiB; // custom ARB programs
 constexpr std::size_t kMaxMeshBytes = 256 * kMiB;   // OBJ and MTL
 constexpr std::size_t kMaxImageBytes = 256 * kMiB;  // encoded texture files
 
-// Reads all of `path` into `bytes` when it is a regular file of at most `max_bytes`.
+// The one folder a load may read from, for scenes written by someone else (a render
+// service, a shared folder): every input file must resolve, after symlinks, inside
+// it. A default-constructed one confines nothing: the scene's author is trusted.
+class Confinement {
+  public:
+    Confinement() = default;
+    // `folder` (any path to it, a symlink too) must be an existing directory; false,
+    // with `error` saying why, otherwise.
+    static bool create(const std::string& folder, Confinement* out, std::string* error);
+    bool active() const { return !root_.empty(); }
+    const std::string& folder() const { return folder_; } // as given
+    // Whether `path` resolves inside the folder (any path, when inactive). When not,
+    // `why` completes "cannot read PATH: why" without saying where it resolves: a
+    // symlink's target outside is none of the scene's business. Opens nothing.
+    bool admits(const std::string& path, std::string* why) const;
+    // Whether the open descriptor `fd` is a file inside the folder: what was opened,
+    // in case a symlink was swapped since admits() looked.
+    bool admits_opened(int fd, std::string* why) const;
+
+  private:
+    std::string outside() const;
+    std::string folder_, root_; // root_: canonical, absolute
+};
+
+// Reads all of `path` into `bytes` when it is a regular file of at most `max_bytes`
+// (inside `confinement`'s folder when it has one: checked before the file is opened).
 // Otherwise returns false and `error` says why, for "cannot read PATH: why"
 // ("no such file", "is a FIFO, not a regular file", "is 300 MiB, more than the
-// 256 MiB limit", ...); never blocks on a FIFO or device.
+// 256 MiB limit", "is outside ...", ...); never blocks on a FIFO or device.
 bool read_regular_file(const std::string& path, std::size_t max_bytes, std::string* bytes,
-                       std::string* error);
+                       std::string* error, const Confinement& confinement = {});
 // Whether `path` opens (without blocking) as a regular file; `error` as above.
-bool readable_regular_file(const std::string& path, std::string* error);
+bool readable_regular_file(const std::string& path, std::string* error,
+                           const Confinement& confinement = {});
 
 } // namespace lanterne

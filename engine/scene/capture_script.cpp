@@ -67,11 +67,12 @@ void camera(Reader& r, const Json& value, const std::string& pointer, Camera& ca
 } // namespace
 
 CaptureScript parse_capture_script(const std::string& path, const Camera& scene_camera,
-                                   Diagnostics& diag) {
+                                   Diagnostics& diag, const LoadOptions& options) {
     CaptureScript script;
     try {
         Json document;
-        if (!json_reader::read_json_file(path, "capture script", document, diag))
+        if (!json_reader::read_json_file(path, "capture script", document, diag,
+                                         options.confinement))
             return script;
         Reader r(path, diag);
         if (!document.is_object()) {

@@ -289,12 +289,13 @@ inline std::string strip_exception_prefix(std::string what) {
 
 // Reads and parses `path`, comments allowed. A missing or unreadable file is one error naming the
 // file; malformed JSON is one error at file "<path>:<line>:<col>" with "invalid JSON: ...";
-// duplicate keys are errors at their pointer (the document is still returned).
+// duplicate keys are errors at their pointer (the document is still returned). A file
+// outside `confinement` is never read, so no message quotes it.
 // Returns whether `out` holds a document.
 inline bool read_json_file(const std::string& path, const std::string& what, Json& out,
-                           Diagnostics& diag) {
+                           Diagnostics& diag, const Confinement& confinement = {}) {
     std::string text, reason;
-    if (!read_regular_file(path, kMaxJsonBytes, &text, &reason)) {
+    if (!read_regular_file(path, kMaxJsonBytes, &text, &reason, confinement)) {
         diag.error(path, "", "cannot read " + what + ": " + reason);
         return false;
     }

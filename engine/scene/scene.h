@@ -11,6 +11,7 @@
 #include "animation/state.h" // light_at, camera_at, object_transform: callers of the scene use them
 #include "assets/assets.h"
 #include "core/diagnostics.h"
+#include "core/files.h"
 
 #include <glm/glm.hpp>
 
@@ -131,6 +132,8 @@ struct ColorPipeline {
 struct Scene {
     std::string file; // the scene file as named by the user
     std::string directory;
+    // Where every file the scene names must be (LoadOptions): phase 2 reads through it.
+    Confinement confinement;
     Camera camera;
     // False when the JSON has no "camera": phase 2 then frames the scene's bounds.
     bool camera_given = true;
@@ -159,12 +162,20 @@ struct Scene {
     std::vector<Diagnostic> notes;
 };
 
+// What the caller decides about a load, not the scene.
+struct LoadOptions {
+    // The folder the scene file, the capture script and every file they name must
+    // resolve inside; a file outside is an error at the place that names it (even
+    // where a missing one is only a warning) and is never opened.
+    Confinement confinement;
+};
+
 // Phase 1. Malformed JSON is reported with line and column.
-Scene parse_scene(const std::string& path, Diagnostics& diag);
-// Phase 2. Loads into `scene` everything phase 1 named.
+Scene parse_scene(const std::string& path, Diagnostics& diag, const LoadOptions& options = {});
+// Phase 2. Loads into `scene` everything phase 1 named, confined as phase 1 was.
 void load_scene_assets(Scene& scene, Diagnostics& diag);
 // Both phases; stops after phase 1 when it has errors.
-Scene load_scene(const std::string& path, Diagnostics& diag);
+Scene load_scene(const std::string& path, Diagnostics& diag, const LoadOptions& options = {});
 
 // A scripted capture: {"size": [640, 480], "frames": [{"time": 0, "name": "start",
 // "camera": {"position": ..., "target": ..., "up": ..., "fov_y_deg": ...}}]}
@@ -181,6 +192,6 @@ struct CaptureScript {
 };
 // `scene_camera` supplies the values a frame's camera override leaves out.
 CaptureScript parse_capture_script(const std::string& path, const Camera& scene_camera,
-                                   Diagnostics& diag);
+                                   Diagnostics& diag, const LoadOptions& options = {});
 
 } // namespace lanterne

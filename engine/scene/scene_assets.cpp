@@ -50,6 +50,7 @@ bool non_zero(const glm::vec3& v) {
 // loop then finds it decoded.
 class DecodedImages {
   public:
+    explicit DecodedImages(const Confinement& confinement) : confinement_(confinement) {}
     // The image at `path`; empty, with `failure` saying why, when it cannot be read.
     const Image& get(const std::string& path, std::string* failure) {
         return entry(path, failure).image;
@@ -72,7 +73,7 @@ class DecodedImages {
         if (it == images_.end()) {
             Diagnostics diag;
             Entry loaded;
-            loaded.image = load_image(path, "", "", diag);
+            loaded.image = load_image(path, "", "", diag, confinement_);
             if (!diag.empty())
                 loaded.failure = diag.items()[0].message;
             it = images_.emplace(path, std::move(loaded)).first;
@@ -81,6 +82,7 @@ class DecodedImages {
         return it->second;
     }
     std::map<std::string, Entry> images_;
+    const Confinement& confinement_;
 };
 
 // An RGB tangent-space normal map stored under map_bump (exporters do write them
@@ -213,8 +215,11 @@ class MtlConverter {
     std::set<std::string> warned_; // a missing image is reported once
 };
 
-bool read_text(const std::string& path, std::string& out, std::string& error) {
-    return read_regular_file(path, kMaxProgramBytes, &out, &error);
+// A program outside the confinement is refused before it is read: the GL loader's
+// error quotes the offending line of the text.
+bool read_text(const std::string& path, const Confinement& confinement, std::string& out,
+               std::string& error) {
+    return read_regular_file(path, kMaxProgramBytes, &out, &error, confinement);
 }
 
 } // namespace
@@ -232,8 +237,8 @@ void load_scene_assets(Scene& scene, Diagnostics& diag) {
     std::vector<std::vector<Diagnostic>> mtl_notes(scene.mesh_paths.size());
     for (std::size_t i = 0; i < scene.mesh_paths.size(); ++i) {
         ObjModel model;
-        const bool loaded =
-            load_obj(scene.mesh_paths[i], scene.file, mesh_pointers[i], model, diag);
+        const bool loaded = load_obj(scene.mesh_paths[i], scene.file, mesh_pointers[i], model, diag,
+                                     scene.confinement);
         for (const std::string& library : model.material_libraries)
             if (std::find(scene.material_libraries.begin(), scene.material_libraries.end(),
                           library) == scene.material_libraries.end())
@@ -247,7 +252,7 @@ void load_scene_assets(Scene& scene, Diagnostics& diag) {
 
     // Materials from MTL files, once per mesh, for the objects that name none, in
     // the order the objects first need them (the builder resolves the others).
-    DecodedImages images;
+    DecodedImages images(scene.confinement);
     std::vector<Diagnostic> notes;
     MtlConverter converter(builder, images, scene.color.textures == ColorEncoding::Srgb,
                            texture_pointers, notes, diag);
@@ -343,7 +348,7 @@ void load_scene_assets(Scene& scene, Diagnostics& diag) {
             // Opened, not read: an unused texture costs no decoding, but a FIFO there
             // must not block the open.
             std::string reason;
-            if (!readable_regular_file(texture.path, &reason))
+            if (!readable_regular_file(texture.path, &reason, scene.confinement))
                 diag.error(scene.file, texture_pointers[i],
                            "cannot read image " + json_reader::quote(texture.path) + ": " + reason);
             continue;
@@ -370,11 +375,12 @@ void load_scene_assets(Scene& scene, Diagnostics& diag) {
             continue;
         std::string base = child(m.json_path, "program");
         std::string error;
-        if (!read_text(m.program.vertex_path, m.program.vertex_source, error))
+        if (!read_text(m.program.vertex_path, scene.confinement, m.program.vertex_source, error))
             diag.error(scene.file, child(base, "vertex"),
                        "cannot read vertex program " + json_reader::quote(m.program.vertex_path) +
                            ": " + error);
-        if (!read_text(m.program.fragment_path, m.program.fragment_source, error))
+        if (!read_text(m.program.fragment_path, scene.confinement, m.program.fragment_source,
+                       error))
             diag.error(scene.file, child(base, "fragment"),
                        "cannot read fragment program " +
                            json_reader::quote(m.program.fragment_path) + ": " + error);
@@ -385,9 +391,9 @@ void load_scene_assets(Scene& scene, Diagnostics& diag) {
         apply_default_view(scene, diag);
 }
 
-Scene load_scene(const std::string& path, Diagnostics& diag) {
+Scene load_scene(const std::string& path, Diagnostics& diag, const LoadOptions& options) {
     std::size_t before = diag.size();
-    Scene scene = parse_scene(path, diag);
+    Scene scene = parse_scene(path, diag, options);
     if (diag.size() == before) {
         load_scene_assets(scene, diag);
         return scene;

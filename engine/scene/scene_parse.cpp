@@ -990,14 +990,15 @@ class SceneParser {
 
 } // namespace
 
-Scene parse_scene(const std::string& path, Diagnostics& diag) {
+Scene parse_scene(const std::string& path, Diagnostics& diag, const LoadOptions& options) {
     Scene scene;
     scene.file = path;
+    scene.confinement = options.confinement;
     fs::path directory = fs::path(path).parent_path().lexically_normal();
     scene.directory = directory.empty() ? "." : directory.string();
     try {
         Json document;
-        if (!json_reader::read_json_file(path, "scene file", document, diag))
+        if (!json_reader::read_json_file(path, "scene file", document, diag, scene.confinement))
             return scene;
         SceneParser(path, diag, scene).parse(document);
     } catch (const std::exception& ex) { // never expected; never let one escape

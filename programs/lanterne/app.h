@@ -108,10 +108,16 @@ const char* offscreen_context_help();
 // the reason (why each kind tried could not open, every missing extension by
 // name) and returns the exit status.
 int open_offscreen_context(OffscreenContext& context);
+// --confine DIR, on every command that loads a scene or a capture script.
+const OptionSpec& confine_option();
+// The load options the arguments give (--confine); false after printing what is
+// wrong with them (a folder that does not exist).
+bool load_options_from_args(const Args& args, const char* command, LoadOptions* options);
 // Loads the scene (both phases); prints every error and returns false on bad input.
 // Prints the warnings too (a camera or light the scene did not name, and what was
 // chosen) unless the caller prints them itself.
-bool load_scene_or_report(const std::string& path, Scene& scene, bool print_warnings = true);
+bool load_scene_or_report(const std::string& path, const LoadOptions& options, Scene& scene,
+                          bool print_warnings = true);
 
 // ---- off-screen rendering, shared by capture and bench ----
 

@@ -42,6 +42,7 @@ const CommandSpec& bench_spec() {
          {"--relief", true, false, "with --scale: triangles of the relief mesh (default 1000000)"},
          {"--lights", true, false, "with --scale: light counts (default 1,4,16,64,256)"},
          disable_option(),
+         confine_option(),
          quiet_option()}};
     return spec;
 }
@@ -282,9 +283,12 @@ int run_bench(const std::vector<std::string>& argv) {
         return status;
     if (args->has("--scale"))
         return run_scale_bench(*args, b.width, b.height, b.toggles);
+    LoadOptions load_options;
+    if (!load_options_from_args(*args, "bench", &load_options))
+        return exit_bad_input;
     Scene scene;
     if (!load_scene_or_report(args->positional.empty() ? default_scene() : args->positional[0],
-                              scene))
+                              load_options, scene))
         return exit_bad_input;
     OffscreenContext context;
     if ((status = open_offscreen_context(context)) != exit_ok)

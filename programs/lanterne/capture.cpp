@@ -56,20 +56,23 @@ void print_world_bounds(const Scene& scene) {
 int run_check(const std::vector<std::string>& argv) {
     const CommandSpec spec{
         "check",
-        "SCENE",
+        "SCENE [--confine DIR]",
         "Validates a scene and every asset it names (meshes, MTL files, images,\n"
         "custom programs' files) without opening a window. Lists every error.\n"
         "Custom ARB programs are read, not compiled: that needs a GL context,\n"
         "and capture and play report their errors.",
         1,
         1,
-        {}};
+        {confine_option()}};
     int status = exit_ok;
     std::optional<Args> args = parse_args(spec, argv, &status);
     if (!args)
         return status;
+    LoadOptions load_options;
+    if (!load_options_from_args(*args, "check", &load_options))
+        return exit_bad_input;
     Scene scene;
-    if (!load_scene_or_report(args->positional[0], scene))
+    if (!load_scene_or_report(args->positional[0], load_options, scene))
         return exit_bad_input;
     std::size_t triangles = 0;
     for (const Mesh& m : scene.meshes)
@@ -92,7 +95,7 @@ const CommandSpec& capture_spec() {
     static const CommandSpec spec{
         "capture",
         "SCENE [--script CAPTURE.json] [--time T]... [--frames A-B] [--size WxH] [--out DIR]\n"
-        "       [--report FILE] [--expect DIR [--max-diff N] [--max-fraction F]]",
+        "       [--report FILE] [--expect DIR [--max-diff N] [--max-fraction F]] [--confine DIR]",
         "Renders the scene off-screen (a framebuffer object) at the given scene times and\n"
         "writes one PNG per frame, each written atomically. Without --script or --time,\n"
         "renders time 0. The report (JSON) gives per frame its index, file, time, gpu_ms,\n"
@@ -130,6 +133,7 @@ const CommandSpec& capture_spec() {
           "folder of expected images: compare each frame, differences in OUT/diff/"},
          max_diff_option(),
          max_fraction_option(),
+         confine_option(),
          quiet_option()}};
     return spec;
 }
@@ -139,6 +143,7 @@ struct Capture {
     Scene scene;
     RenderSettings settings;
     RenderToggles toggles;
+    LoadOptions load_options; // the scene's and the script's
     CaptureScript script;
     bool with_reference = false;
     fs::path out_dir;
@@ -158,7 +163,8 @@ void fail(const std::string& message) {
 int read_frames(const Args& args, Capture& c) {
     if (args.has("--script")) {
         Diagnostics diag;
-        c.script = parse_capture_script(args.value("--script", ""), c.scene.camera, diag);
+        c.script =
+            parse_capture_script(args.value("--script", ""), c.scene.camera, diag, c.load_options);
         if (!diag.empty()) {
             std::fputs(diag.to_string().c_str(), stderr);
             return exit_bad_input;
@@ -221,7 +227,8 @@ int prepare(const Args& args, Capture& c) {
         fail("--disable: " + error);
         return exit_bad_input;
     }
-    if (!load_scene_or_report(args.positional[0], c.scene))
+    if (!load_options_from_args(args, "capture", &c.load_options) ||
+        !load_scene_or_report(args.positional[0], c.load_options, c.scene))
         return exit_bad_input;
     if (!settings_from_args(args, c.scene, &c.settings, &error)) {
         fail(error);

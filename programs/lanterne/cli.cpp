@@ -233,9 +233,32 @@ bool settings_from_args(const Args& args, const Scene& scene, RenderSettings* se
     return true;
 }
 
-bool load_scene_or_report(const std::string& path, Scene& scene, bool print_warnings) {
+const OptionSpec& confine_option() {
+    static const OptionSpec option{
+        "--confine", true, false,
+        "DIR: the scene, the capture script and every file they name must be inside DIR\n"
+        "                          (after symlinks), else exit 2: for scenes from someone "
+        "else"};
+    return option;
+}
+
+bool load_options_from_args(const Args& args, const char* command, LoadOptions* options) {
+    *options = LoadOptions{};
+    if (!args.has("--confine"))
+        return true;
+    const std::string folder = args.value("--confine", "");
+    std::string error;
+    if (Confinement::create(folder, &options->confinement, &error))
+        return true;
+    std::fprintf(stderr, "lanterne %s: --confine: cannot confine to \"%s\": %s\n", command,
+                 folder.c_str(), error.c_str());
+    return false;
+}
+
+bool load_scene_or_report(const std::string& path, const LoadOptions& options, Scene& scene,
+                          bool print_warnings) {
     Diagnostics diag;
-    scene = load_scene(path, diag);
+    scene = load_scene(path, diag, options);
     if (print_warnings)
         std::fputs(diag.warnings_to_string().c_str(), stderr);
     if (!diag.empty()) {

@@ -72,6 +72,7 @@ std::vector<std::string> scene_files(const std::string& scene_path, const Scene&
 
 struct Player {
     std::string scene_path;
+    LoadOptions load_options;
     const Args* args = nullptr;   // --quality and --attenuation-size override the scene's
     std::unique_ptr<Scene> scene; // null until a load succeeds
     std::unique_ptr<Renderer> renderer;
@@ -91,7 +92,7 @@ struct Player {
         watcher.rearm();
         auto next = std::make_unique<Scene>();
         Diagnostics diag;
-        *next = load_scene(scene_path, diag);
+        *next = load_scene(scene_path, diag, load_options);
         std::unique_ptr<Renderer> next_renderer;
         RenderSettings settings;
         std::string error_text;
@@ -177,7 +178,7 @@ const char* keys_help =
 const CommandSpec& play_spec() {
     static const CommandSpec spec{
         "play",
-        "[SCENE] [--size WxH]",
+        "[SCENE] [--size WxH] [--confine DIR]",
         std::string("Plays a scene in a window (default: configs/tutorial.json).\n"
                     "The scene reloads when any file it is made of changes on disk;\n"
                     "a broken scene opens with its errors shown, and loads once fixed.\n\n") +
@@ -189,7 +190,8 @@ const CommandSpec& play_spec() {
          attenuation_size_option(),
          {"--seconds", true, false, "quit after this many seconds of wall time"},
          {"--screenshots", true, false,
-          "save the first N frames as screenshots, as F12 does (for scripted checks)"}}};
+          "save the first N frames as screenshots, as F12 does (for scripted checks)"},
+         confine_option()}};
     return spec;
 }
 
@@ -402,8 +404,16 @@ int check_input(const Args& args, Player& player, int* width, int* height, doubl
     }
     player.args = &args;
     player.scene_path = args.positional.empty() ? default_scene() : args.positional[0];
+    if (!load_options_from_args(args, "play", &player.load_options))
+        return exit_bad_input;
     // A scene with errors opens with them on screen and waits for the fix; a path
-    // that names nothing is a typo on the command line, not a scene being written.
+    // that names nothing is a typo on the command line, not a scene being written,
+    // and one outside --confine is not for this player (asked before its existence).
+    std::string outside;
+    if (!player.load_options.confinement.admits(player.scene_path, &outside)) {
+        std::fprintf(stderr, "lanterne play: %s: %s\n", player.scene_path.c_str(), outside.c_str());
+        return exit_bad_input;
+    }
     std::error_code ec;
     if (!fs::exists(player.scene_path, ec)) {
         std::fprintf(stderr, "lanterne play: %s: no such file\n", player.scene_path.c_str());

@@ -14,7 +14,7 @@ const CommandSpec& reference_spec() {
     static const CommandSpec spec{
         "reference",
         "SCENE [--time T] [--size WxH] --out FILE.png [--pfm FILE.pfm] [--threads N] "
-        "[--disable PARTS]",
+        "[--disable PARTS] [--confine DIR]",
         "Renders the scene at one time on the CPU by ray casting, computing the lighting\n"
         "equation of the GPU programs in double precision: exact tangent frames, light\n"
         "and eye vectors at every pixel, exact normalization, analytic attenuation and\n"
@@ -28,7 +28,8 @@ const CommandSpec& reference_spec() {
          {"--pfm", true, false, "also write the float image as PFM (little-endian RGB)"},
          {"--threads", true, false, "worker threads (default 0: one per hardware thread)"},
          {"--disable", true, false,
-          "leave parts out: specular,parallax,attenuation,emissive,normal"}}};
+          "leave parts out: specular,parallax,attenuation,emissive,normal"},
+         confine_option()}};
     return spec;
 }
 
@@ -124,8 +125,11 @@ int run_reference(const std::vector<std::string>& argv) {
     ReferenceRequest r;
     if (!request_from_args(*args, &r))
         return exit_bad_input;
+    LoadOptions load_options;
+    if (!load_options_from_args(*args, "reference", &load_options))
+        return exit_bad_input;
     Scene scene;
-    if (!load_scene_or_report(args->positional[0], scene))
+    if (!load_scene_or_report(args->positional[0], load_options, scene))
         return exit_bad_input;
 
     const CameraState camera = camera_at(scene.camera, r.time);
