@@ -10,6 +10,7 @@ endif()
 
 option(LANTERNE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(LANTERNE_WERROR "Treat warnings as errors" OFF)
+option(LANTERNE_FUZZ "Build the libFuzzer targets of fuzz/ (clang; scripts/fuzz)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(LANTERNE_WERROR)
@@ -17,6 +18,16 @@ if(LANTERNE_WERROR)
 endif()
 if(LANTERNE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(LANTERNE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "LANTERNE_FUZZ needs clang (libFuzzer): CXX=clang++ (scripts/fuzz)")
+  endif()
+  # Everything instrumented for coverage and the sanitizers; only the fuzz targets
+  # link libFuzzer's main (fuzz/CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -33,7 +44,11 @@ find_package(Threads REQUIRED)
 
 # Context-free part of the engine: diagnostics and files, animation and the camera,
 # assets, the scene and its loader, the CPU reference and the error figures.
-add_library(lanterne_core STATIC
+# Compiled once, archived twice: lanterne_core links Debian's libstb and
+# libtinyobjloader; lanterne_core_bundled carries their header-only implementations
+# compiled with the engine's flags, so that a sanitizer build sees into them (the fuzz
+# targets and the replay test of fuzz/ use it).
+add_library(lanterne_core_objects OBJECT
   engine/core/diagnostics.cpp
   engine/core/files.cpp
   engine/core/watch.cpp
@@ -53,10 +68,27 @@ add_library(lanterne_core STATIC
   engine/reference/bvh.cpp
   engine/reference/reference.cpp
   engine/reference/compare.cpp
+  engine/gl/program_error.cpp
 )
+target_include_directories(lanterne_core_objects PUBLIC engine)
+target_link_libraries(lanterne_core_objects PUBLIC glm::glm nlohmann_json::nlohmann_json
+  Threads::Threads PRIVATE tinyobjloader::tinyobjloader PkgConfig::STB)
+
+add_library(lanterne_core STATIC $<TARGET_OBJECTS:lanterne_core_objects>)
 target_include_directories(lanterne_core PUBLIC engine)
 target_link_libraries(lanterne_core PUBLIC glm::glm nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE tinyobjloader::tinyobjloader PkgConfig::STB)
+
+add_library(lanterne_core_bundled STATIC $<TARGET_OBJECTS:lanterne_core_objects>
+  fuzz/third_party.cpp)
+target_include_directories(lanterne_core_bundled PUBLIC engine)
+target_link_libraries(lanterne_core_bundled PUBLIC glm::glm nlohmann_json::nlohmann_json
+  Threads::Threads)
+target_include_directories(lanterne_core_bundled PRIVATE ${STB_INCLUDE_DIRS})
+target_compile_definitions(lanterne_core_bundled PRIVATE
+  $<TARGET_PROPERTY:tinyobjloader::tinyobjloader,INTERFACE_COMPILE_DEFINITIONS>)
+# Their code, their warnings: -Wextra (and LANTERNE_WERROR) stay on for ours.
+set_source_files_properties(fuzz/third_party.cpp PROPERTIES COMPILE_OPTIONS -w)
 
 # Procedural content, context-free: the mesh generators make_content writes into
 # content/ and the generated hall of the scale benchmark.
@@ -118,6 +150,7 @@ add_executable(make_content programs/make_content/main.cpp)
 target_link_libraries(make_content PRIVATE lanterne_content PkgConfig::STB)
 
 include(CTest)
+add_subdirectory(fuzz)
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()

@@ -2,6 +2,8 @@
 // program loader and an off-screen render target. Include this instead of GL/gl.h.
 #pragma once
 
+#include "gl/program_error.h"
+
 #include <GL/glew.h>
 
 #include <cstdint>
@@ -72,19 +74,6 @@ std::vector<std::string> missing_extensions();
 std::vector<std::string> missing_extensions(bool (*supported)(const std::string& name));
 std::string renderer_string();
 std::string version_string();
-
-// Why an ARB program did not load: where (from GL_PROGRAM_ERROR_POSITION_ARB),
-// the driver's message and the offending line.
-struct ProgramError {
-    std::string file;
-    int line = 0;   // 1-based
-    int column = 0; // 1-based
-    std::string driver_message;
-    std::string source_line;
-    std::string location() const; // "my.fp:12:5"
-    std::string detail() const;   // "<driver message>\n    <line>\n    ^"
-    std::string to_string() const { return location() + ": " + detail(); }
-};
 
 // Compiles `source` for GL_VERTEX_PROGRAM_ARB or GL_FRAGMENT_PROGRAM_ARB. On
 // failure returns an empty program and fills `error` (`file` names the source
