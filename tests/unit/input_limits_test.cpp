@@ -26,7 +26,9 @@ using lanterne::test::TempDir;
 
 namespace {
 
-const std::filesystem::path kCrashers = std::filesystem::path(LANTERNE_TEST_DATA) / "crashers";
+// The image crashers live with the fuzzer's findings (the replay test runs them too).
+const std::filesystem::path kCrashers =
+    std::filesystem::path(LANTERNE_SOURCE_DIR) / "fuzz" / "crashers" / "image";
 
 bool contains(const std::string& text, const std::string& part) {
     return text.find(part) != std::string::npos;
