@@ -87,8 +87,15 @@ target_link_libraries(lanterne_core_bundled PUBLIC glm::glm nlohmann_json::nlohm
 target_include_directories(lanterne_core_bundled PRIVATE ${STB_INCLUDE_DIRS})
 target_compile_definitions(lanterne_core_bundled PRIVATE
   $<TARGET_PROPERTY:tinyobjloader::tinyobjloader,INTERFACE_COMPILE_DEFINITIONS>)
-# Their code, their warnings: -Wextra (and LANTERNE_WERROR) stay on for ours.
-set_source_files_properties(fuzz/third_party.cpp PROPERTIES COMPILE_OPTIONS -w)
+# Their code, their warnings: -Wextra (and LANTERNE_WERROR) stay on for ours. Without
+# the sanitizers, an index past one of their arrays still traps (no runtime needed), so
+# the replay test catches an overrun like the JPEG crashers' in a plain build too.
+if(LANTERNE_SANITIZE OR LANTERNE_FUZZ)
+  set_source_files_properties(fuzz/third_party.cpp PROPERTIES COMPILE_OPTIONS -w)
+else()
+  set_source_files_properties(fuzz/third_party.cpp PROPERTIES COMPILE_OPTIONS
+    "-w;-fsanitize=bounds;-fsanitize-undefined-trap-on-error")
+endif()
 
 # Procedural content, context-free: the mesh generators make_content writes into
 # content/ and the generated hall of the scale benchmark.
