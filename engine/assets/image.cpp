@@ -102,6 +102,60 @@ std::string jpeg_stream_problem(const unsigned char* p, std::size_t n) {
     return "";
 }
 
+// stb_image's rarer decoders (PSD, PIC, PNM, GIF, HDR) are the least exercised code of
+// Debian's 2.27 and fuzzing found a heap overrun and an integer overflow in its PNM
+// reader; textures come as PNG, JPEG, TGA or BMP, so the others are refused by their
+// signature before stb would pick a decoder. Returns why, or "".
+std::string unsupported_format(const unsigned char* p, std::size_t n) {
+    auto starts = [&](const char* magic) {
+        const std::size_t m = std::strlen(magic);
+        return n >= m && std::memcmp(p, magic, m) == 0;
+    };
+    const char* format = nullptr;
+    if (starts("8BPS"))
+        format = "PSD";
+    else if (starts("\x53\x80\xF6\x34"))
+        format = "Softimage PIC";
+    else if (n >= 2 && p[0] == 'P' && (p[1] == '5' || p[1] == '6'))
+        format = "PNM";
+    else if (starts("GIF8"))
+        format = "GIF";
+    else if (starts("#?RADIANCE") || starts("#?RGBE"))
+        format = "Radiance HDR";
+    if (!format)
+        return "";
+    return std::string("it is a ") + format +
+           " file; textures must be PNG, JPEG, TGA or BMP (convert it, e.g. to PNG)";
+}
+
+// stb_image (2.27) grows its buffer to the length a PNG chunk claims before checking
+// that the file holds that many bytes, so a 300-byte file claiming a 4 GB IDAT costs
+// 4 GB. The chunks are walked here first and a length beyond the file is refused.
+std::string png_stream_problem(const unsigned char* p, std::size_t n) {
+    static const unsigned char signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+    if (n < 8 || std::memcmp(p, signature, 8) != 0)
+        return ""; // not a PNG: stb's PNG decoder will not run
+    std::size_t pos = 8;
+    while (pos < n) {
+        if (n - pos < 8)
+            return "truncated PNG: chunk header cut short at byte " + std::to_string(pos);
+        const std::size_t length = (std::size_t(p[pos]) << 24) | (std::size_t(p[pos + 1]) << 16) |
+                                   (std::size_t(p[pos + 2]) << 8) | p[pos + 3];
+        const bool end = std::memcmp(p + pos + 4, "IEND", 4) == 0;
+        pos += 8;
+        if (length > n - pos)
+            return "truncated PNG: chunk at byte " + std::to_string(pos - 8) + " claims " +
+                   std::to_string(length) + " bytes, " + std::to_string(n - pos) + " remain";
+        if (end)
+            return ""; // stb reads no further
+        pos += length;
+        if (n - pos < 4)
+            return "truncated PNG: chunk checksum cut short at byte " + std::to_string(pos);
+        pos += 4; // the CRC, which stb does not check either
+    }
+    return "";
+}
+
 } // namespace
 
 Image load_image(const std::string& path, const std::string& file, const std::string& json_path,
@@ -118,7 +172,11 @@ Image load_image(const std::string& path, const std::string& file, const std::st
     }
     static_assert(kMaxImageBytes <= static_cast<std::size_t>(INT_MAX), "stb takes an int size");
     const int size = static_cast<int>(content.size());
-    std::string problem = jpeg_stream_problem(bytes, content.size());
+    std::string problem = unsupported_format(bytes, content.size());
+    if (problem.empty())
+        problem = jpeg_stream_problem(bytes, content.size());
+    if (problem.empty())
+        problem = png_stream_problem(bytes, content.size());
     if (!problem.empty()) {
         diag.error(file, json_path, "cannot decode image " + quoted(path) + ": " + problem);
         return {};

@@ -103,6 +103,77 @@ TEST(InputLimits, JpegWithHuffmanTableOverrunIsRejectedNamingTheFile) {
     EXPECT_TRUE(contains(diag.to_string(), "has 510 codes, at most 256")) << diag.to_string();
 }
 
+// The fuzzer's findings in stb_image 2.27's PNM reader (a signed overflow reading a
+// header number, a heap overrun on a 16-bit file) and PNG reader (a 321-byte file
+// whose IDAT claims gigabytes, allocated before the file is checked to hold them).
+TEST(InputLimits, FuzzerImageFindingsAreRefusedBeforeStbDecodes) {
+    const struct {
+        const char* file;
+        const char* why;
+    } cases[] = {
+        {"pnm_header_number_overflow.pnm",
+         "it is a PNM file; textures must be PNG, JPEG, TGA or BMP"},
+        {"pnm_16bit_overrun.pnm", "it is a PNM file"},
+        {"png_chunk_length_beyond_file.png", "truncated PNG: chunk at byte "},
+    };
+    for (const auto& c : cases) {
+        Diagnostics diag;
+        Image image =
+            load_image((kCrashers / c.file).string(), "scene.json", "/materials/a/diffuse", diag);
+        EXPECT_TRUE(image.empty()) << c.file;
+        EXPECT_TRUE(contains(diag.to_string(), c.why)) << c.file << ": " << diag.to_string();
+    }
+}
+
+TEST(InputLimits, TheRareStbFormatsAreRefusedByTheirSignature) {
+    TempDir dir;
+    const struct {
+        const char* header;
+        std::size_t size;
+        const char* format;
+    } cases[] = {{"8BPS\0\1", 6, "PSD"},          {"\x53\x80\xF6\x34PICT", 8, "Softimage PIC"},
+                 {"P5\n1 1\n255\n\0", 12, "PNM"}, {"P6\n1 1\n255\n\0\0\0", 14, "PNM"},
+                 {"GIF89a\1\0\1\0", 10, "GIF"},   {"#?RADIANCE\n", 11, "Radiance HDR"},
+                 {"#?RGBE\n", 7, "Radiance HDR"}};
+    for (const auto& c : cases) {
+        Diagnostics diag;
+        load_image(dir.write("x.img", std::string(c.header, c.size)), "f", "", diag);
+        EXPECT_TRUE(contains(diag.to_string(), std::string("it is a ") + c.format + " file"))
+            << c.format << ": " << diag.to_string();
+    }
+}
+
+TEST(InputLimits, PngChunksAreWalkedBeforeStb) {
+    TempDir dir;
+    const std::uint8_t pixels[16] = {255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 9, 9, 9, 255};
+    const std::string ok = dir.path("ok.png");
+    std::string error;
+    ASSERT_TRUE(write_png_atomic(ok, 2, 2, 4, pixels, &error)) << error;
+    std::string good;
+    ASSERT_TRUE(read_regular_file(ok, kMaxImageBytes, &good, &error)) << error;
+    {
+        Diagnostics diag;
+        EXPECT_FALSE(load_image(ok, "f", "", diag).empty()) << diag.to_string();
+    }
+    // An IDAT claiming 4 GB in a file of a few dozen bytes.
+    const std::string header = good.substr(0, 8 + 25);
+    const std::string huge = header + big_endian(0xFFFFFFF0u) + "IDAT" + std::string(16, '\0');
+    // A chunk that stops before its checksum, and one cut inside its header.
+    const std::string no_crc = good.substr(0, good.size() - 12 - 2);
+    const std::string cut_header = good.substr(0, 8 + 25 + 5);
+    const struct {
+        std::string bytes;
+        const char* why;
+    } cases[] = {{huge, "chunk at byte 33 claims 4294967280 bytes, 16 remain"},
+                 {no_crc, "truncated PNG"},
+                 {cut_header, "truncated PNG: chunk header cut short at byte 33"}};
+    for (const auto& c : cases) {
+        Diagnostics diag;
+        load_image(dir.write("bad.png", c.bytes), "f", "", diag);
+        EXPECT_TRUE(contains(diag.to_string(), c.why)) << c.why << ": " << diag.to_string();
+    }
+}
+
 // The same files reached through an OBJ's MTL, as a downloaded model brings them:
 // a warning at the MTL line, and the model still loads without the image.
 TEST(InputLimits, JpegCrasherThroughAnMtlIsAWarningAndTheModelLoads) {
