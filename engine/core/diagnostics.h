@@ -3,10 +3,25 @@
 // every error of a file and the caller fails once, at one boundary.
 #pragma once
 
+#include <cstddef>
+#include <map>
 #include <string>
 #include <vector>
 
 namespace lanterne {
+
+// Messages stay bounded whatever the input: a file of a million bad keys must not
+// print a million lines, and a 5 MB key must not be echoed whole. After this many
+// errors (or warnings) of one file the rest are only counted, and the listing ends
+// with "... and K more errors in FILE".
+inline constexpr std::size_t kMaxErrorsPerFile = 100;
+// The most of a key, name or value a message echoes (see excerpt).
+inline constexpr std::size_t kMaxEchoBytes = 80;
+// The most of each field of a Diagnostic that is kept, whoever built it: a file name
+// (PATH_MAX is 4096), a JSON pointer, a message.
+inline constexpr std::size_t kMaxFileNameBytes = 4096;
+inline constexpr std::size_t kMaxPointerBytes = 400;
+inline constexpr std::size_t kMaxMessageBytes = 8192;
 
 // Where in a file, as pbrt-v4's FileLoc: kept as fields, so a caller can sort,
 // group or point an editor at it without parsing a message.
@@ -37,10 +52,16 @@ class Diagnostics {
     void error(std::string file, std::string path, std::string message);
     // An error at a line and column of a text file (malformed JSON, an ARB program).
     void error(const FileLocation& where, std::string message);
-    bool empty() const { return items_.empty(); }
-    std::size_t size() const { return items_.size(); }
-    const std::vector<Diagnostic>& items() const { return items_; }
-    // One line per error, in the order they were found.
+    bool empty() const { return error_count_ == 0; }
+    // Every error reported, those only counted (past kMaxErrorsPerFile) included.
+    std::size_t size() const { return error_count_; }
+    // The errors kept: at most kMaxErrorsPerFile of each file.
+    const std::vector<Diagnostic>& items() const { return errors_.kept; }
+    // Whether a further error of `file` would only be counted, so that a caller can
+    // skip the work of its message (a suggestion over thousands of names).
+    bool error_limit_reached(const std::string& file) const;
+    // One line per error kept, in the order they were found, then one line
+    // "... and K more errors in FILE" per file that had more.
     std::string to_string() const;
     // True when some message contains `text` (tests and callers that branch on a cause).
     bool contains(const std::string& text) const;
@@ -50,20 +71,38 @@ class Diagnostics {
     void warning(std::string file, std::string path, std::string message);
     // A warning at a line of a text file (an OBJ or MTL statement).
     void warning(const FileLocation& where, std::string message);
-    const std::vector<Diagnostic>& warnings() const { return warnings_; }
-    // "warning: " and one line per warning.
+    const std::vector<Diagnostic>& warnings() const { return warnings_.kept; }
+    // "warning: " and one line per warning kept, then the count of the others as above.
     std::string warnings_to_string() const;
 
   private:
-    std::vector<Diagnostic> items_;
-    std::vector<Diagnostic> warnings_;
+    // The kept and the counted entries of one kind (errors or warnings).
+    struct Listing {
+        std::vector<Diagnostic> kept;
+        std::map<std::string, std::size_t> per_file;   // every entry, kept or not
+        std::vector<std::string> files_over_the_limit; // in the order they overflowed
+    };
+    static void add(Listing& listing, Diagnostic d);
+    static std::string omitted_lines(const Listing& listing, const char* prefix, const char* what);
+
+    Listing errors_;
+    Listing warnings_;
+    std::size_t error_count_ = 0;
 };
 
-// `text` in double quotes, for naming a file or a value in a message.
+// `text` in double quotes, for naming a file or a value in a message; a text longer
+// than PATH_MAX is cut as excerpt does.
 std::string quoted(const std::string& text);
 
+// `text` when it has at most `limit` bytes; else its first `limit` bytes (never half a
+// UTF-8 sequence), "..." and its full size: "aaaa... (5242880 bytes)".
+std::string excerpt(const std::string& text, std::size_t limit = kMaxEchoBytes);
+
 // The candidate closest to `word` by edit distance, or "" when none is close enough
-// to be a plausible typo (more than a third of the word would have to change).
+// to be a plausible typo (more than a third of the word would have to change). A word
+// longer than kMaxSuggestedBytes gets none: nobody typed it, and the distance costs
+// the product of the lengths.
+inline constexpr std::size_t kMaxSuggestedBytes = 128;
 std::string closest_match(const std::string& word, const std::vector<std::string>& candidates);
 
 } // namespace lanterne

@@ -21,7 +21,7 @@
 #include <sstream>
 #include <string>
 #include <system_error>
-#include <unordered_set>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -49,17 +49,29 @@ inline std::string escape_token(const std::string& key) {
     return out;
 }
 
+// A key longer than kMaxEchoBytes is cut (see excerpt): pointers only ever name a
+// value in a message, and a 5 MB key must not make every message under it 5 MB.
 inline std::string child(const std::string& pointer, const std::string& key) {
-    return pointer + "/" + escape_token(key);
+    return pointer + "/" + escape_token(key.size() > kMaxEchoBytes ? excerpt(key) : key);
 }
 
 inline std::string child(const std::string& pointer, std::size_t index) {
     return pointer + "/" + std::to_string(index);
 }
 
-// A string as a JSON literal: "stone" -> "\"stone\"" (invalid UTF-8 replaced).
-inline std::string quote(const std::string& text) {
-    return Json(text).dump(-1, ' ', false, Json::error_handler_t::replace);
+// A string as a JSON literal: "stone" -> "\"stone\"" (invalid UTF-8 replaced). One
+// longer than `limit` is cut, with its size: "\"aaaa...\" (5242880 bytes)". Paths
+// pass kMaxFileNameBytes: a message naming a file should name all of it.
+inline std::string quote(const std::string& text, std::size_t limit = kMaxEchoBytes) {
+    auto literal = [](const std::string& t) {
+        return Json(t).dump(-1, ' ', false, Json::error_handler_t::replace);
+    };
+    if (text.size() <= limit)
+        return literal(text);
+    std::size_t cut = limit;
+    while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80)
+        --cut;
+    return literal(text.substr(0, cut) + "...") + " (" + std::to_string(text.size()) + " bytes)";
 }
 
 // A number the way JSON would write it, without a needless ".0": 0.05, 100, 1e+30.
@@ -155,8 +167,11 @@ inline void line_column(const std::string& text, std::size_t byte, std::size_t& 
 
 // Builds the document through nlohmann's public SAX interface (sax_parse), and
 // in addition reports duplicate object keys (with their JSON pointer) and
-// remembers where a syntax error happened. A repeated key keeps its last value,
-// as nlohmann's own parser does.
+// remembers where a syntax error happened. A repeated key keeps its first place
+// and its last value, as nlohmann's own parser does. Linear in the text: a new key
+// is appended without the linear search of ordered_json's operator[] (the frame's
+// key index already says whether it is new), and only the first kMaxErrorsPerFile
+// duplicates get a pointer built (Diagnostics only counts the others).
 class Sax {
   public:
     using number_integer_t = Json::number_integer_t;
@@ -165,7 +180,8 @@ class Sax {
     using string_t = Json::string_t;
     using binary_t = Json::binary_t;
 
-    // `duplicates`: (pointer, key) of each repeated key.
+    // `duplicates`: (pointer, key) of each repeated key; both empty past the
+    // first kMaxErrorsPerFile.
     Sax(Json& root, std::vector<std::pair<std::string, std::string>>& duplicates)
         : root_(root), duplicates_(duplicates) {}
 
@@ -179,21 +195,29 @@ class Sax {
     bool start_object(std::size_t) {
         before_value();
         open_.push_back(place(Json::object()));
-        frames_.push_back({true, {}, 0, 0, {}});
+        frames_.emplace_back();
+        frames_.back().object = true;
         return true;
     }
     bool key(string_t& k) {
         Frame& frame = frames_.back();
-        frame.key = k;
-        if (!frame.keys.insert(k).second)
+        const std::size_t next = frame.keys.size();
+        auto [it, inserted] = frame.keys.emplace(k, next);
+        frame.member = it->second;
+        frame.new_key = inserted;
+        if (inserted)
+            frame.key = std::move(k);
+        else if (duplicates_.size() < kMaxErrorsPerFile)
             duplicates_.push_back({pointer(), k});
+        else
+            duplicates_.emplace_back();
         return true;
     }
     bool end_object() { return close(); }
     bool start_array(std::size_t) {
         before_value();
         open_.push_back(place(Json::array()));
-        frames_.push_back({false, {}, 0, 0, {}});
+        frames_.emplace_back();
         return true;
     }
     bool end_array() { return close(); }
@@ -214,12 +238,19 @@ class Sax {
 
   private:
     struct Frame {
-        bool object;
+        bool object = false;
+        std::size_t index = 0; // arrays: the element being read
+        std::size_t count = 0; // arrays: the elements so far
+        // Objects: each key's index among the object's members, the member being
+        // read, and its key while it is new (moved into the object with its value).
+        std::unordered_map<std::string, std::size_t> keys;
+        std::size_t member = 0;
+        bool new_key = false;
         std::string key;
-        std::size_t index;
-        std::size_t count;
-        std::unordered_set<std::string> keys;
     };
+
+    // The members of an open object, in the file's order.
+    static Json::object_t& members(Json& object) { return object.get_ref<Json::object_t&>(); }
 
     bool before_value() {
         if (!frames_.empty() && !frames_.back().object)
@@ -229,8 +260,11 @@ class Sax {
 
     std::string pointer() const {
         std::string out;
-        for (const Frame& frame : frames_)
-            out = frame.object ? child(out, frame.key) : child(out, frame.index);
+        for (std::size_t i = 0; i < frames_.size(); ++i) {
+            const Frame& frame = frames_[i];
+            out = frame.object ? child(out, (members(*open_[i]).begin() + frame.member)->first)
+                               : child(out, frame.index);
+        }
         return out;
     }
 
@@ -247,7 +281,14 @@ class Sax {
             parent.push_back(std::move(v));
             return &parent.back();
         }
-        Json& member = parent[frames_.back().key];
+        Frame& frame = frames_.back();
+        Json::object_t& object = members(parent);
+        if (frame.new_key) {
+            frame.new_key = false;
+            object.emplace_back(std::move(frame.key), std::move(v));
+            return &object.back().second;
+        }
+        Json& member = (object.begin() + frame.member)->second;
         member = std::move(v);
         return &member;
     }
@@ -425,6 +466,9 @@ class Reader {
         ++errors_;
     }
 
+    // Whether a further error would only be counted (Diagnostics' kMaxErrorsPerFile).
+    bool muted() const { return diag_.error_limit_reached(file_); }
+
     void wrong(const std::string& pointer, const std::string& requirement, const Json& value) {
         error(pointer, requirement + ", got " + describe(value));
     }
@@ -443,6 +487,10 @@ class Reader {
                 found = found || k == it.key();
             if (found)
                 continue;
+            if (muted()) {
+                error("", ""); // counted, not shown: spare the suggestion
+                continue;
+            }
             std::string message = "unknown key " + quote(it.key());
             std::string suggestion = closest_match(it.key(), known);
             if (!suggestion.empty())
