@@ -4,6 +4,7 @@
 #pragma once
 
 #include "core/diagnostics.h"
+#include "core/files.h"
 
 #include <glm/glm.hpp>
 
@@ -125,8 +126,10 @@ glm::vec4 mean_color(const Image& image);
 // MTL materials, and an object with a material of its own draws the mesh without them. Errors go to
 // `diag` under `file`/`json_path`, or at the OBJ's line where one is to blame; returns false on
 // failure. A missing MTL file, an unknown texture option or disagreeing -s/-o are warnings.
+// A mesh of more than `max_triangles` triangles (after triangulation) is an error; the
+// parameter lets tests use a small limit.
 bool load_obj(const std::string& path, const std::string& file, const std::string& json_path,
-              ObjModel& out, Diagnostics& diag);
+              ObjModel& out, Diagnostics& diag, std::size_t max_triangles = kMaxMeshTriangles);
 // The MTL materials' -s / -o baked into the UVs of the submeshes that use them, so
 // that sampling pays nothing for them; a vertex shared by submeshes with different
 // transforms is duplicated, and tangent frames are recomputed. False, and the mesh

@@ -752,7 +752,7 @@ struct Corner {
 } // namespace
 
 bool load_obj(const std::string& path, const std::string& file, const std::string& json_path,
-              ObjModel& out, Diagnostics& diag) {
+              ObjModel& out, Diagnostics& diag, std::size_t max_triangles) {
     out = ObjModel{};
     const std::string obj = "OBJ " + lanterne::quoted(path);
     auto error = [&](const std::string& message) { diag.error(file, json_path, message); };
@@ -861,10 +861,11 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
                    [](std::size_t stored, std::size_t text) { return stored == text % 256; }))
         corner_counts = statements.face_corners;
     std::size_t face = 0;
+    bool too_many_triangles = false;
     for (const tinyobj::shape_t& shape : shapes) {
         const tinyobj::mesh_t& m = shape.mesh;
         std::size_t offset = 0;
-        for (std::size_t f = 0; f < m.num_face_vertices.size(); ++f) {
+        for (std::size_t f = 0; f < m.num_face_vertices.size() && !too_many_triangles; ++f) {
             const std::size_t count = corner_counts[face++];
             if (offset + count > m.indices.size()) {
                 bad_index = true;
@@ -893,13 +894,24 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
             offset += count;
             if (poly.size() != count || bad_value)
                 continue;
+            if (triangles.size() + count - 2 > max_triangles) {
+                too_many_triangles = true; // before the triangulation's own cost
+                break;
+            }
             std::vector<glm::dvec3> points;
             for (const Corner& c : poly)
                 points.emplace_back(attrib.vertices[3 * c.v], attrib.vertices[3 * c.v + 1],
                                     attrib.vertices[3 * c.v + 2]);
             for (const Triangle3& t : triangulate_polygon(points))
                 triangles.push_back({{poly[t[0]], poly[t[1]], poly[t[2]]}, material, smoothing});
+            // Stop collecting: the rest would only cost memory for a mesh refused anyway.
+            too_many_triangles = triangles.size() > max_triangles;
         }
+    }
+    if (too_many_triangles) {
+        error(obj + " has more than " + std::to_string(max_triangles) +
+              " triangles, the limit of one mesh");
+        return false;
     }
     if (bad_index) {
         auto [line, count] = faces_out_of_range(text, nv, nt, nn);

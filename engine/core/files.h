@@ -42,6 +42,29 @@ constexpr std::size_t kMaxProgramBytes = 64 * kMiB; // custom ARB programs
 constexpr std::size_t kMaxMeshBytes = 256 * kMiB;   // OBJ and MTL
 constexpr std::size_t kMaxImageBytes = 256 * kMiB;  // encoded texture files
 
+// Limits on what the files may ask for (README "Limits"), each refused at load with
+// the file and JSON path that asked.
+//
+// Triangles: each costs up to 3 vertices of 48 bytes and 12 bytes of indices in the
+// Mesh, as much again in the GPU's buffers, and more in the loader's temporaries.
+// 2^24 per mesh (about 2.5 GiB at worst) is more than a 256 MiB OBJ of ordinary
+// faces holds, so only a polygon fan ("f 1 2 3 4 ... ") reaches it; its 3 * 2^24
+// indices stay far below the 2^31 - 1 of a GLsizei draw count and of the 32-bit
+// index buffers. 2^25 per scene (about 5 GiB at worst, in memory and again on the
+// GPU) is where a load would otherwise end in an allocation failure, not a message.
+constexpr std::size_t kMaxMeshTriangles = std::size_t(1) << 24;
+constexpr std::size_t kMaxSceneTriangles = std::size_t(1) << 25;
+// Lights: kMaxLightPower (engine/scene) is chosen so that a float sum of a million
+// light passes stays finite; more lights would void that argument.
+constexpr std::size_t kMaxLights = 1000000;
+// Objects: each is at least one draw a frame, and its struct a few hundred bytes; a
+// million already takes minutes a frame under llvmpipe.
+constexpr std::size_t kMaxObjects = 1000000;
+// Frames of a capture (script and --time together): default names frame_0000 to
+// frame_9999 sort in order, and the report, rewritten after each frame, grows with
+// the square of the count.
+constexpr std::size_t kMaxCaptureFrames = 10000;
+
 // Reads all of `path` into `bytes` when it is a regular file of at most `max_bytes`.
 // Otherwise returns false and `error` says why, for "cannot read PATH: why"
 // ("no such file", "is a FIFO, not a regular file", "is 300 MiB, more than the

@@ -93,6 +93,11 @@ CaptureScript parse_capture_script(const std::string& path, const Camera& scene_
             r.wrong("/frames", "must be a non-empty array of frames", *frames);
             return script;
         }
+        if (frames->size() > kMaxCaptureFrames) {
+            r.error("/frames", std::to_string(frames->size()) + " frames, more than the limit of " +
+                                   std::to_string(kMaxCaptureFrames));
+            return script;
+        }
         std::map<std::string, std::string> names; // name -> pointer of its first use
         for (std::size_t i = 0; i < frames->size(); ++i) {
             const Json& f = (*frames)[i];

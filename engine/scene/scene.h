@@ -161,8 +161,10 @@ struct Scene {
 
 // Phase 1. Malformed JSON is reported with line and column.
 Scene parse_scene(const std::string& path, Diagnostics& diag);
-// Phase 2. Loads into `scene` everything phase 1 named.
-void load_scene_assets(Scene& scene, Diagnostics& diag);
+// Phase 2. Loads into `scene` everything phase 1 named. More triangles in all than
+// `max_scene_triangles` (a parameter for tests) is an error at the mesh that passed it.
+void load_scene_assets(Scene& scene, Diagnostics& diag,
+                       std::size_t max_scene_triangles = kMaxSceneTriangles);
 // Both phases; stops after phase 1 when it has errors.
 Scene load_scene(const std::string& path, Diagnostics& diag);
 

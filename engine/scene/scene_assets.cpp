@@ -219,7 +219,7 @@ bool read_text(const std::string& path, std::string& out, std::string& error) {
 
 } // namespace
 
-void load_scene_assets(Scene& scene, Diagnostics& diag) {
+void load_scene_assets(Scene& scene, Diagnostics& diag, std::size_t max_scene_triangles) {
     // Where phase 1 found each texture and mesh: failing files are reported there.
     std::vector<std::string> texture_pointers(scene.textures.size());
     for (std::size_t t = 0; t < scene.textures.size(); ++t)
@@ -230,10 +230,22 @@ void load_scene_assets(Scene& scene, Diagnostics& diag) {
     SceneBuilder builder(scene);
     std::vector<std::vector<MtlMaterial>> mtl(scene.mesh_paths.size());
     std::vector<std::vector<Diagnostic>> mtl_notes(scene.mesh_paths.size());
+    std::size_t scene_triangles = 0;
     for (std::size_t i = 0; i < scene.mesh_paths.size(); ++i) {
         ObjModel model;
-        const bool loaded =
-            load_obj(scene.mesh_paths[i], scene.file, mesh_pointers[i], model, diag);
+        const bool loaded = load_obj(scene.mesh_paths[i], scene.file, mesh_pointers[i], model, diag,
+                                     std::min(kMaxMeshTriangles, max_scene_triangles));
+        if (loaded) {
+            scene_triangles += model.mesh.triangle_count();
+            if (scene_triangles > max_scene_triangles) {
+                diag.error(scene.file, mesh_pointers[i],
+                           "OBJ " + lanterne::quoted(scene.mesh_paths[i]) +
+                               " brings the scene to " + std::to_string(scene_triangles) +
+                               " triangles, more than the limit of " +
+                               std::to_string(max_scene_triangles));
+                break; // the meshes after it would only cost memory
+            }
+        }
         for (const std::string& library : model.material_libraries)
             if (std::find(scene.material_libraries.begin(), scene.material_libraries.end(),
                           library) == scene.material_libraries.end())
@@ -345,7 +357,8 @@ void load_scene_assets(Scene& scene, Diagnostics& diag) {
             std::string reason;
             if (!readable_regular_file(texture.path, &reason))
                 diag.error(scene.file, texture_pointers[i],
-                           "cannot read image " + json_reader::quote(texture.path) + ": " + reason);
+                           "cannot read image " +
+                               json_reader::quote(texture.path, kMaxFileNameBytes) + ": " + reason);
             continue;
         }
         std::string failure;
@@ -372,12 +385,14 @@ void load_scene_assets(Scene& scene, Diagnostics& diag) {
         std::string error;
         if (!read_text(m.program.vertex_path, m.program.vertex_source, error))
             diag.error(scene.file, child(base, "vertex"),
-                       "cannot read vertex program " + json_reader::quote(m.program.vertex_path) +
-                           ": " + error);
+                       "cannot read vertex program " +
+                           json_reader::quote(m.program.vertex_path, kMaxFileNameBytes) + ": " +
+                           error);
         if (!read_text(m.program.fragment_path, m.program.fragment_source, error))
             diag.error(scene.file, child(base, "fragment"),
                        "cannot read fragment program " +
-                           json_reader::quote(m.program.fragment_path) + ": " + error);
+                           json_reader::quote(m.program.fragment_path, kMaxFileNameBytes) + ": " +
+                           error);
     }
 
     // Framed only once the meshes are in; a failed load has nothing worth framing.

@@ -17,6 +17,7 @@
 #include <optional>
 #include <set>
 #include <tuple>
+#include <unordered_map>
 #include <utility>
 
 namespace lanterne {
@@ -718,6 +719,7 @@ class SceneParser {
             material.diffuse.constant = glm::vec3(1.0f);
             material.json_path = child(pointer, it.key());
             material_(it.value(), material.json_path, material);
+            material_index_.emplace(material.name, static_cast<int>(material_names_.size()));
             material_names_.push_back(material.name);
             scene_.materials.push_back(std::move(material));
         }
@@ -805,6 +807,16 @@ class SceneParser {
         m.program.fragment_path = resolve(fragment);
     }
 
+    // An array of more than `limit` entries is one error, and none of them is read.
+    bool within_limit(const Json& array, const std::string& pointer, const char* what,
+                      std::size_t limit, const char* why = "") {
+        if (array.size() <= limit)
+            return true;
+        r_.error(pointer, std::to_string(array.size()) + " " + what + ", more than the limit of " +
+                              std::to_string(limit) + why);
+        return false;
+    }
+
     // ---- objects ----
 
     void objects(const Json& value, const std::string& pointer) {
@@ -812,6 +824,8 @@ class SceneParser {
             r_.wrong(pointer, "must be an array of objects", value);
             return;
         }
+        if (!within_limit(value, pointer, "objects", kMaxObjects))
+            return;
         std::map<std::string, std::string> explicit_names; // name -> pointer of its first use
         std::vector<bool> named;
         std::map<std::string, int> mesh_index;
@@ -877,9 +891,13 @@ class SceneParser {
         std::string name;
         if (!r_.string(value, pointer, name, "must be the name of a material"))
             return -1;
-        for (std::size_t i = 0; i < material_names_.size(); ++i)
-            if (material_names_[i] == name)
-                return static_cast<int>(i);
+        auto found = material_index_.find(name);
+        if (found != material_index_.end())
+            return found->second;
+        if (r_.muted()) {
+            r_.error("", ""); // counted, not shown: spare the suggestion over every name
+            return -1;
+        }
         std::string message = "no material named " + quote(name);
         std::string suggestion = closest_match(name, material_names_);
         if (!suggestion.empty())
@@ -897,6 +915,10 @@ class SceneParser {
             r_.wrong(pointer, "must be an array of lights", value);
             return;
         }
+        if (!within_limit(value, pointer, "lights", kMaxLights,
+                          " (the light passes' single-precision sum stays finite for at most "
+                          "that many)"))
+            return;
         std::map<std::string, std::string> explicit_names;
         std::vector<bool> named;
         for (std::size_t i = 0; i < value.size(); ++i) {
@@ -985,6 +1007,7 @@ class SceneParser {
     Scene& scene_;
     fs::path directory_;
     std::vector<std::string> material_names_;
+    std::unordered_map<std::string, int> material_index_; // name -> index in material_names_
     TextureRegistry textures_{scene_};
 };
 

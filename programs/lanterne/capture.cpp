@@ -175,6 +175,12 @@ int read_frames(const Args& args, Capture& c) {
         frame.name = name;
         c.script.frames.push_back(frame);
     }
+    if (c.script.frames.size() > kMaxCaptureFrames) {
+        fail("--time: " + std::to_string(c.script.frames.size()) +
+             " frames in all (the script's and --time's), more than the limit of " +
+             std::to_string(kMaxCaptureFrames));
+        return exit_bad_input;
+    }
     if (c.script.frames.empty())
         c.script.frames.push_back({0.0, "frame_0000", false, {}});
     c.frames_total = c.script.frames.size();

@@ -166,6 +166,16 @@ TEST(Command, UnknownOptionSuggestsTheClosest) {
     EXPECT_CONTAINS(r.output, "unknown option --sise; did you mean --size?");
 }
 
+TEST(Command, MoreFramesThanTheLimitFromTimesIsRefusedBeforeRendering) {
+    std::string times;
+    for (int i = 0; i < 10001; ++i)
+        times += " --time 0";
+    Result r = run("capture " + source("configs/tutorial.json") + times);
+    EXPECT_EQ(r.status, 2) << r.output.substr(0, 1000);
+    EXPECT_CONTAINS(r.output, "--time: 10001 frames in all (the script's and --time's), more "
+                              "than the limit of 10000");
+}
+
 TEST(Command, UnknownCommandSuggestsTheClosest) {
     Result r = run("captrue x.json");
     EXPECT_EQ(r.status, 2);
