@@ -128,9 +128,12 @@ glm::vec4 mean_color(const Image& image);
 // `diag` under `file`/`json_path`, or at the OBJ's line where one is to blame; returns false on
 // failure. A missing MTL file, an unknown texture option or disagreeing -s/-o are warnings.
 // The OBJ, its MTL files and the images they name must be inside `confinement`'s folder:
-// an mtllib or map outside it is an error at its line, and is never opened.
+// an mtllib or map outside it is an error at its line, and is never opened. A mesh of
+// more than `max_triangles` triangles (after triangulation) is an error; the parameter
+// lets tests use a small limit.
 bool load_obj(const std::string& path, const std::string& file, const std::string& json_path,
-              ObjModel& out, Diagnostics& diag, const Confinement& confinement = {});
+              ObjModel& out, Diagnostics& diag, const Confinement& confinement = {},
+              std::size_t max_triangles = kMaxMeshTriangles);
 // The MTL materials' -s / -o baked into the UVs of the submeshes that use them, so
 // that sampling pays nothing for them; a vertex shared by submeshes with different
 // transforms is duplicated, and tangent frames are recomputed. False, and the mesh

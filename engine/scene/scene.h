@@ -172,8 +172,11 @@ struct LoadOptions {
 
 // Phase 1. Malformed JSON is reported with line and column.
 Scene parse_scene(const std::string& path, Diagnostics& diag, const LoadOptions& options = {});
-// Phase 2. Loads into `scene` everything phase 1 named, confined as phase 1 was.
-void load_scene_assets(Scene& scene, Diagnostics& diag);
+// Phase 2. Loads into `scene` everything phase 1 named, confined as phase 1 was. More
+// triangles in all than `max_scene_triangles` (a parameter for tests) is an error at the
+// mesh that passed it.
+void load_scene_assets(Scene& scene, Diagnostics& diag,
+                       std::size_t max_scene_triangles = kMaxSceneTriangles);
 // Both phases; stops after phase 1 when it has errors.
 Scene load_scene(const std::string& path, Diagnostics& diag, const LoadOptions& options = {});
 
