@@ -9,6 +9,7 @@
 #include <climits>
 #include <cstdio>
 #include <cstring>
+#include <deque>
 #include <filesystem>
 #include <vector>
 
@@ -241,17 +242,154 @@ bool within(const std::string& path, const std::string& root) {
     return path.size() == root.size() || root.back() == '/' || path[root.size()] == '/';
 }
 
-// The confinement check, then the open, then the check of what was opened: a
-// file outside the folder is never opened, let alone read.
+// `path` made absolute with every symlink followed, as the kernel would follow them,
+// including a dangling one (std::filesystem::weakly_canonical stops at a missing
+// target and judges the rest by its spelling, so a link to a missing file outside
+// would pass as inside and then fail as "no such file": an oracle for what exists
+// outside). Components after the first missing one are taken lexically: an open
+// cannot go through what does not exist. False, with `resolved` holding the prefix
+// resolved so far, when a component cannot be examined (a folder that cannot be
+// searched, a loop of symlinks).
+bool resolve_every_link(const std::string& path, std::string* resolved) {
+    std::deque<std::string> pending;
+    auto push_front_components = [&](const std::string& text) {
+        std::vector<std::string> parts;
+        std::size_t start = 0;
+        while (start <= text.size()) {
+            const std::size_t slash = std::min(text.find('/', start), text.size());
+            if (slash > start)
+                parts.push_back(text.substr(start, slash - start));
+            start = slash + 1;
+        }
+        pending.insert(pending.begin(), parts.begin(), parts.end());
+    };
+    std::string out = "/";
+    if (path.empty() || path[0] != '/') {
+        std::vector<char> cwd(PATH_MAX + 1);
+        if (!::getcwd(cwd.data(), cwd.size())) {
+            *resolved = "";
+            return false;
+        }
+        push_front_components(path);
+        push_front_components(cwd.data());
+    } else {
+        push_front_components(path);
+    }
+    auto append = [&](const std::string& name) {
+        if (out.back() != '/')
+            out += '/';
+        out += name;
+    };
+    auto pop = [&] {
+        const std::size_t slash = out.find_last_of('/');
+        out.resize(slash == 0 ? 1 : slash);
+    };
+    int links = 0;
+    bool missing = false;
+    while (!pending.empty()) {
+        const std::string name = pending.front();
+        pending.pop_front();
+        if (name == ".")
+            continue;
+        if (name == "..") {
+            pop(); // `out` holds no symlink, so its parent is lexical
+            continue;
+        }
+        if (missing) {
+            append(name);
+            continue;
+        }
+        const std::string candidate = (out == "/" ? "/" : out + "/") + name;
+        struct stat st;
+        if (::lstat(candidate.c_str(), &st) != 0) {
+            if (errno != ENOENT && errno != ENOTDIR) {
+                *resolved = out;
+                return false;
+            }
+            missing = true;
+            append(name);
+            continue;
+        }
+        if (!S_ISLNK(st.st_mode)) {
+            append(name);
+            continue;
+        }
+        // Linux's own limit on the links of one path.
+        std::vector<char> target(PATH_MAX + 1);
+        const ssize_t n = ::readlink(candidate.c_str(), target.data(), target.size());
+        if (++links > 40 || n < 0 || std::size_t(n) >= target.size()) {
+            *resolved = out;
+            return false;
+        }
+        const std::string link(target.data(), std::size_t(n));
+        if (!link.empty() && link[0] == '/')
+            out = "/";
+        push_front_components(link);
+    }
+    *resolved = out;
+    return true;
+}
+
+// Where the descriptor `fd` is, by /proc: "" when /proc cannot say.
+std::string opened_path(int fd) {
+    char link[64];
+    std::snprintf(link, sizeof link, "/proc/self/fd/%d", fd);
+    std::vector<char> target(PATH_MAX + 1);
+    const ssize_t n = ::readlink(link, target.data(), target.size());
+    if (n < 0 || std::size_t(n) >= target.size())
+        return "";
+    return std::string(target.data(), std::size_t(n));
+}
+
+// The confined open. The path is resolved and checked, then opened with O_PATH (which
+// opens nothing: no device's open runs, no FIFO waits), then that descriptor is checked
+// to be inside and a regular file, and only then reopened for reading through /proc
+// (the same file, whatever was swapped since). A file outside is never opened.
 int open_confined(const std::string& path, const Confinement& confinement, struct stat* st,
                   std::string* why) {
-    if (!confinement.admits(path, why))
+    if (!confinement.active())
+        return open_regular(path, st, why);
+    std::string resolved;
+    if (!confinement.admits(path, why, &resolved))
         return -1;
-    int fd = open_regular(path, st, why);
-    if (fd >= 0 && !confinement.admits_opened(fd, why)) {
-        ::close(fd);
+    FdCloser handle{::open(resolved.c_str(), O_PATH | O_NOFOLLOW | O_CLOEXEC)};
+    if (handle.fd < 0) {
+        *why = open_failure(errno);
         return -1;
     }
+    const std::string where = opened_path(handle.fd);
+    if (::fstat(handle.fd, st) != 0) {
+        *why = std::strerror(errno);
+        return -1;
+    }
+    // A symlink here was planted after the resolution: it is not followed.
+    if (S_ISLNK(st->st_mode) || (!where.empty() && !confinement.admits_resolved(where))) {
+        *why = confinement.outside();
+        return -1;
+    }
+    if (!S_ISREG(st->st_mode)) {
+        *why = special_kind(st->st_mode);
+        return -1;
+    }
+    int fd = -1;
+    if (!where.empty()) {
+        char reopen[64];
+        std::snprintf(reopen, sizeof reopen, "/proc/self/fd/%d", handle.fd);
+        fd = ::open(reopen, O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+    } else {
+        // Without /proc: the resolved path again, not following a link, and it must be
+        // the file that was checked.
+        fd = ::open(resolved.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_NOFOLLOW | O_CLOEXEC);
+        struct stat again;
+        if (fd >= 0 && (::fstat(fd, &again) != 0 || again.st_dev != st->st_dev ||
+                        again.st_ino != st->st_ino)) {
+            ::close(fd);
+            *why = confinement.outside();
+            return -1;
+        }
+    }
+    if (fd < 0)
+        *why = open_failure(errno);
     return fd;
 }
 
@@ -280,47 +418,35 @@ std::string Confinement::outside() const {
     return "is outside the folder \"" + folder_ + "\" that loading is confined to";
 }
 
-bool Confinement::admits(const std::string& path, std::string* why) const {
-    if (!active())
+bool Confinement::admits(const std::string& path, std::string* why,
+                         std::string* resolved_path) const {
+    if (!active()) {
+        if (resolved_path)
+            *resolved_path = path;
         return true;
-    // Absolute first: weakly_canonical leaves a relative path whose first component
-    // is missing unresolved. The part after the last existing component is taken
-    // lexically; the open that follows cannot go through what does not exist.
-    std::error_code ec;
-    std::filesystem::path resolved = std::filesystem::absolute(path, ec);
-    if (!ec)
-        resolved = std::filesystem::weakly_canonical(resolved, ec);
-    if (ec) {
-        // A loop of symlinks, a folder that cannot be searched: where it leads is
-        // unknown, so it is not known to be inside.
-        if (why)
-            *why = "cannot be resolved (" + std::string(std::strerror(ec.value())) +
-                   "), so it is not known to be inside the folder \"" + folder_ +
-                   "\" that loading is confined to";
-        return false;
     }
-    if (within(resolved.string(), root_))
+    std::string resolved;
+    const bool complete = resolve_every_link(path, &resolved);
+    if (complete && within(resolved, root_)) {
+        if (resolved_path)
+            *resolved_path = resolved;
         return true;
-    if (why)
-        *why = outside();
+    }
+    if (why) {
+        // A component that cannot be examined inside the folder is the folder's own
+        // matter; outside it, any reason would tell what exists there.
+        if (!complete && within(resolved, root_))
+            *why = "cannot be resolved inside the folder \"" + folder_ +
+                   "\" that loading is confined to (a folder that cannot be searched, or a "
+                   "loop of symlinks)";
+        else
+            *why = outside();
+    }
     return false;
 }
 
-bool Confinement::admits_opened(int fd, std::string* why) const {
-    if (!active())
-        return true;
-    char link[64];
-    std::snprintf(link, sizeof link, "/proc/self/fd/%d", fd);
-    std::vector<char> target(PATH_MAX + 1);
-    const ssize_t n = ::readlink(link, target.data(), target.size());
-    // Without /proc, the check of the path before the open stands alone.
-    if (n < 0)
-        return true;
-    if (std::size_t(n) < target.size() && within(std::string(target.data(), std::size_t(n)), root_))
-        return true;
-    if (why)
-        *why = outside();
-    return false;
+bool Confinement::admits_resolved(const std::string& absolute) const {
+    return !active() || within(absolute, root_);
 }
 
 bool readable_regular_file(const std::string& path, std::string* error,

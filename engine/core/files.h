@@ -60,6 +60,11 @@ constexpr std::size_t kMaxLights = 1000000;
 // Objects: each is at least one draw a frame, and its struct a few hundred bytes; a
 // million already takes minutes a frame under llvmpipe.
 constexpr std::size_t kMaxObjects = 1000000;
+// Decoded image pixels, checked from the header before any pixel is allocated:
+// 8192x8192 RGBA is 256 MiB, the most one texture costs by default (LoadOptions
+// raises it, `--max-image-pixels`).
+constexpr long long kMaxImageSide = 8192;
+constexpr long long kMaxImagePixels = kMaxImageSide * kMaxImageSide;
 // Frames of a capture (script and --time together): default names frame_0000 to
 // frame_9999 sort in order, and the report, rewritten after each frame, grows with
 // the square of the count.
@@ -76,16 +81,18 @@ class Confinement {
     static bool create(const std::string& folder, Confinement* out, std::string* error);
     bool active() const { return !root_.empty(); }
     const std::string& folder() const { return folder_; } // as given
-    // Whether `path` resolves inside the folder (any path, when inactive). When not,
-    // `why` completes "cannot read PATH: why" without saying where it resolves: a
-    // symlink's target outside is none of the scene's business. Opens nothing.
-    bool admits(const std::string& path, std::string* why) const;
-    // Whether the open descriptor `fd` is a file inside the folder: what was opened,
-    // in case a symlink was swapped since admits() looked.
-    bool admits_opened(int fd, std::string* why) const;
+    // Whether `path` resolves inside the folder (any path, when inactive), every
+    // symlink followed, dangling ones too. When not, `why` completes "cannot read
+    // PATH: why" and is the same whether or not the file outside exists and wherever
+    // a symlink leads: neither is the scene's business. `resolved` (optional) gets the
+    // absolute path with its links followed. Opens nothing.
+    bool admits(const std::string& path, std::string* why, std::string* resolved = nullptr) const;
+    // Whether an absolute path with no symlinks in it is inside the folder.
+    bool admits_resolved(const std::string& absolute) const;
+    // "is outside the folder "DIR" that loading is confined to"
+    std::string outside() const;
 
   private:
-    std::string outside() const;
     std::string folder_, root_; // root_: canonical, absolute
 };
 

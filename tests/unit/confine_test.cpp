@@ -133,6 +133,48 @@ TEST_F(Confined, AFileSymlinkOutOfTheFolderIsRefused) {
     EXPECT_FALSE(contains(mesh->message, "secret")) << mesh->message;
 }
 
+// A symlink planted inside could otherwise probe what exists outside: one to a missing
+// file and one to an existing file (or to a folder that cannot be searched) must read
+// the same.
+TEST_F(Confined, SymlinksOutTellNothingOfWhatExistsThere) {
+    fs::create_symlink(tmp.root() / "secret.obj", shared / "exists.obj");
+    fs::create_symlink(tmp.root() / "no-such.obj", shared / "dangling.obj");
+    fs::create_symlink("../missing-folder/x.obj", shared / "dangling-relative.obj");
+    // Folder links: to a folder outside that exists, and to one that does not.
+    fs::create_directory_symlink(tmp.root(), shared / "folder");
+    fs::create_directory_symlink(tmp.root() / "no-such-folder", shared / "no-folder");
+    std::string exists, dangling, relative, in_folder, in_no_folder;
+    for (auto [link, out] :
+         {std::pair{"exists.obj", &exists}, std::pair{"dangling.obj", &dangling},
+          std::pair{"dangling-relative.obj", &relative}, std::pair{"folder/none.obj", &in_folder},
+          std::pair{"no-folder/none.obj", &in_no_folder}}) {
+        std::string bytes;
+        EXPECT_FALSE(read_regular_file((shared / link).string(), kMaxMeshBytes, &bytes, out,
+                                       options.confinement))
+            << link;
+    }
+    EXPECT_TRUE(contains(exists, kOutside)) << exists;
+    EXPECT_EQ(dangling, exists);
+    EXPECT_EQ(relative, exists);
+    EXPECT_EQ(in_folder, exists);
+    EXPECT_EQ(in_no_folder, exists);
+}
+
+// The kernel follows a folder link before "..": link/../x is beside the link's target,
+// not beside the link, and that is the file the check must judge.
+TEST_F(Confined, ParentAfterAFolderLinkIsJudgedWhereItLeads) {
+    fs::create_directories(tmp.root() / "elsewhere" / "sub");
+    fs::create_directory_symlink(tmp.root() / "elsewhere" / "sub", shared / "sub");
+    fs::copy_file(kAssets / "scene_quad.obj", tmp.root() / "elsewhere" / "quad.obj");
+    // Spelled, shared/sub/../quad.obj is shared/quad.obj (which exists, inside); opened,
+    // it is elsewhere/quad.obj, outside.
+    std::string bytes, why;
+    EXPECT_FALSE(read_regular_file((shared / "sub" / ".." / "quad.obj").string(), kMaxMeshBytes,
+                                   &bytes, &why, options.confinement));
+    EXPECT_TRUE(contains(why, kOutside)) << why;
+    EXPECT_TRUE(bytes.empty());
+}
+
 TEST_F(Confined, AFolderSymlinkOutOfTheFolderIsRefused) {
     fs::create_directories(tmp.root() / "elsewhere");
     fs::copy_file(kAssets / "scene_quad.obj", tmp.root() / "elsewhere" / "quad.obj");
