@@ -105,6 +105,13 @@ struct Player {
         if (!diag.empty() && scene)
             for (const std::string& f : scene_files(scene_path, *scene))
                 files.push_back(f);
+        // Confined, a file outside the folder is not even watched: nothing outside
+        // decides when the scene reloads.
+        files.erase(std::remove_if(files.begin(), files.end(),
+                                   [&](const std::string& f) {
+                                       return !load_options.confinement.admits(f, nullptr);
+                                   }),
+                    files.end());
         load_again = false;
         for (const std::string& f : watcher.watch(files))
             load_again = load_again || may_have_changed_since(identify(f), started);
@@ -178,7 +185,7 @@ const char* keys_help =
 const CommandSpec& play_spec() {
     static const CommandSpec spec{
         "play",
-        "[SCENE] [--size WxH] [--confine DIR]",
+        "[SCENE] [--size WxH] [--confine DIR] [--max-image-pixels N]",
         std::string("Plays a scene in a window (default: configs/tutorial.json).\n"
                     "The scene reloads when any file it is made of changes on disk;\n"
                     "a broken scene opens with its errors shown, and loads once fixed.\n\n") +
@@ -191,7 +198,8 @@ const CommandSpec& play_spec() {
          {"--seconds", true, false, "quit after this many seconds of wall time"},
          {"--screenshots", true, false,
           "save the first N frames as screenshots, as F12 does (for scripted checks)"},
-         confine_option()}};
+         confine_option(),
+         max_image_pixels_option()}};
     return spec;
 }
 
