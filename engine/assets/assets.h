@@ -25,10 +25,11 @@ struct Image {
 };
 
 // Loads PNG/JPEG/TGA/BMP. On failure (missing, unreadable, unsupported, truncated,
-// outside `confinement`) reports to `diag` under `file`/`json_path` and returns an
-// empty image.
+// outside `confinement`, more than `max_pixels` pixels by its header) reports to `diag`
+// under `file`/`json_path` and returns an empty image.
 Image load_image(const std::string& path, const std::string& file, const std::string& json_path,
-                 Diagnostics& diag, const Confinement& confinement = {});
+                 Diagnostics& diag, const Confinement& confinement = {},
+                 long long max_pixels = kMaxImagePixels);
 // Flips the green channel (DirectX-convention normal maps to OpenGL convention).
 void flip_green(Image& image);
 // 255 - v in red, green and blue (a depth map, white deep, to a height map).

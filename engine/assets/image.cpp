@@ -18,12 +18,6 @@ namespace lanterne {
 
 namespace fs = std::filesystem;
 
-namespace {
-// 8192x8192 RGBA is 256 MiB decoded: the most one texture may cost.
-constexpr long long kMaxImageSide = 8192;
-constexpr long long kMaxImagePixels = kMaxImageSide * kMaxImageSide;
-} // namespace
-
 glm::vec4 Image::texel(int x, int y) const {
     if (width <= 0 || height <= 0 ||
         rgba.size() < static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4)
@@ -141,13 +135,13 @@ std::string png_stream_problem(const unsigned char* p, std::size_t n) {
             return "truncated PNG: chunk header cut short at byte " + std::to_string(pos);
         const std::size_t length = (std::size_t(p[pos]) << 24) | (std::size_t(p[pos + 1]) << 16) |
                                    (std::size_t(p[pos + 2]) << 8) | p[pos + 3];
-        const bool end = std::memcmp(p + pos + 4, "IEND", 4) == 0;
         pos += 8;
+        // stb stops at IEND without reading its length, so one that claims bytes is harmless.
+        if (std::memcmp(p + pos - 4, "IEND", 4) == 0)
+            return "";
         if (length > n - pos)
             return "truncated PNG: chunk at byte " + std::to_string(pos - 8) + " claims " +
                    std::to_string(length) + " bytes, " + std::to_string(n - pos) + " remain";
-        if (end)
-            return ""; // stb reads no further
         pos += length;
         if (n - pos < 4)
             return "truncated PNG: chunk checksum cut short at byte " + std::to_string(pos);
@@ -159,7 +153,7 @@ std::string png_stream_problem(const unsigned char* p, std::size_t n) {
 } // namespace
 
 Image load_image(const std::string& path, const std::string& file, const std::string& json_path,
-                 Diagnostics& diag, const Confinement& confinement) {
+                 Diagnostics& diag, const Confinement& confinement, long long max_pixels) {
     std::string content, reason;
     if (!read_regular_file(path, kMaxImageBytes, &content, &reason, confinement)) {
         diag.error(file, json_path, "cannot read image " + quoted(path) + ": " + reason);
@@ -192,12 +186,13 @@ Image load_image(const std::string& path, const std::string& file, const std::st
                        (why && *why ? why : "unknown error"));
         return {};
     }
-    if (static_cast<long long>(claimed_w) * claimed_h > kMaxImagePixels) {
+    if (static_cast<long long>(claimed_w) * claimed_h > max_pixels) {
         diag.error(file, json_path,
                    "cannot decode image " + quoted(path) + ": it is " + std::to_string(claimed_w) +
                        "x" + std::to_string(claimed_h) + " pixels, more than the limit of " +
-                       std::to_string(kMaxImagePixels) + " pixels (" +
-                       std::to_string(kMaxImageSide) + "x" + std::to_string(kMaxImageSide) + ")");
+                       std::to_string(max_pixels) + " pixels" +
+                       (max_pixels == kMaxImagePixels ? " (8192x8192; --max-image-pixels raises it)"
+                                                      : " (--max-image-pixels)"));
         return {};
     }
 

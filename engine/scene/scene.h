@@ -134,6 +134,8 @@ struct Scene {
     std::string directory;
     // Where every file the scene names must be (LoadOptions): phase 2 reads through it.
     Confinement confinement;
+    // The pixel limit of a decoded image (LoadOptions), for phase 2.
+    long long max_image_pixels = kMaxImagePixels;
     Camera camera;
     // False when the JSON has no "camera": phase 2 then frames the scene's bounds.
     bool camera_given = true;
@@ -168,6 +170,9 @@ struct LoadOptions {
     // resolve inside; a file outside is an error at the place that names it (even
     // where a missing one is only a warning) and is never opened.
     Confinement confinement;
+    // The most pixels an image may decode to: a service with the memory for larger
+    // textures raises it.
+    long long max_image_pixels = kMaxImagePixels;
 };
 
 // Phase 1. Malformed JSON is reported with line and column.

@@ -50,7 +50,8 @@ bool non_zero(const glm::vec3& v) {
 // loop then finds it decoded.
 class DecodedImages {
   public:
-    explicit DecodedImages(const Confinement& confinement) : confinement_(confinement) {}
+    DecodedImages(const Confinement& confinement, long long max_pixels)
+        : confinement_(confinement), max_pixels_(max_pixels) {}
     // The image at `path`; empty, with `failure` saying why, when it cannot be read.
     const Image& get(const std::string& path, std::string* failure) {
         return entry(path, failure).image;
@@ -73,7 +74,7 @@ class DecodedImages {
         if (it == images_.end()) {
             Diagnostics diag;
             Entry loaded;
-            loaded.image = load_image(path, "", "", diag, confinement_);
+            loaded.image = load_image(path, "", "", diag, confinement_, max_pixels_);
             if (!diag.empty())
                 loaded.failure = diag.items()[0].message;
             it = images_.emplace(path, std::move(loaded)).first;
@@ -83,6 +84,7 @@ class DecodedImages {
     }
     std::map<std::string, Entry> images_;
     const Confinement& confinement_;
+    long long max_pixels_;
 };
 
 // An RGB tangent-space normal map stored under map_bump (exporters do write them
@@ -265,7 +267,7 @@ void load_scene_assets(Scene& scene, Diagnostics& diag, std::size_t max_scene_tr
 
     // Materials from MTL files, once per mesh, for the objects that name none, in
     // the order the objects first need them (the builder resolves the others).
-    DecodedImages images(scene.confinement);
+    DecodedImages images(scene.confinement, scene.max_image_pixels);
     std::vector<Diagnostic> notes;
     MtlConverter converter(builder, images, scene.color.textures == ColorEncoding::Srgb,
                            texture_pointers, notes, diag);

@@ -1017,6 +1017,7 @@ Scene parse_scene(const std::string& path, Diagnostics& diag, const LoadOptions&
     Scene scene;
     scene.file = path;
     scene.confinement = options.confinement;
+    scene.max_image_pixels = options.max_image_pixels;
     fs::path directory = fs::path(path).parent_path().lexically_normal();
     scene.directory = directory.empty() ? "." : directory.string();
     try {

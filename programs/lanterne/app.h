@@ -110,8 +110,10 @@ const char* offscreen_context_help();
 int open_offscreen_context(OffscreenContext& context);
 // --confine DIR, on every command that loads a scene or a capture script.
 const OptionSpec& confine_option();
-// The load options the arguments give (--confine); false after printing what is
-// wrong with them (a folder that does not exist).
+// --max-image-pixels N, beside it.
+const OptionSpec& max_image_pixels_option();
+// The load options the arguments give (--confine, --max-image-pixels); false after
+// printing what is wrong with them (a folder that does not exist, a bad number).
 bool load_options_from_args(const Args& args, const char* command, LoadOptions* options);
 // Loads the scene (both phases); prints every error and returns false on bad input.
 // Prints the warnings too (a camera or light the scene did not name, and what was

@@ -43,6 +43,7 @@ const CommandSpec& bench_spec() {
          {"--lights", true, false, "with --scale: light counts (default 1,4,16,64,256)"},
          disable_option(),
          confine_option(),
+         max_image_pixels_option(),
          quiet_option()}};
     return spec;
 }

@@ -56,14 +56,14 @@ void print_world_bounds(const Scene& scene) {
 int run_check(const std::vector<std::string>& argv) {
     const CommandSpec spec{
         "check",
-        "SCENE [--confine DIR]",
+        "SCENE [--confine DIR] [--max-image-pixels N]",
         "Validates a scene and every asset it names (meshes, MTL files, images,\n"
         "custom programs' files) without opening a window. Lists every error.\n"
         "Custom ARB programs are read, not compiled: that needs a GL context,\n"
         "and capture and play report their errors.",
         1,
         1,
-        {confine_option()}};
+        {confine_option(), max_image_pixels_option()}};
     int status = exit_ok;
     std::optional<Args> args = parse_args(spec, argv, &status);
     if (!args)
@@ -95,7 +95,8 @@ const CommandSpec& capture_spec() {
     static const CommandSpec spec{
         "capture",
         "SCENE [--script CAPTURE.json] [--time T]... [--frames A-B] [--size WxH] [--out DIR]\n"
-        "       [--report FILE] [--expect DIR [--max-diff N] [--max-fraction F]] [--confine DIR]",
+        "       [--report FILE] [--expect DIR [--max-diff N] [--max-fraction F]] [--confine DIR] "
+        "[--max-image-pixels N]",
         "Renders the scene off-screen (a framebuffer object) at the given scene times and\n"
         "writes one PNG per frame, each written atomically. Without --script or --time,\n"
         "renders time 0. The report (JSON) gives per frame its index, file, time, gpu_ms,\n"
@@ -134,6 +135,7 @@ const CommandSpec& capture_spec() {
          max_diff_option(),
          max_fraction_option(),
          confine_option(),
+         max_image_pixels_option(),
          quiet_option()}};
     return spec;
 }

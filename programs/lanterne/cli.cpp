@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -242,8 +243,32 @@ const OptionSpec& confine_option() {
     return option;
 }
 
+// stb_image refuses an image whose 4-channel size overflows an int.
+constexpr int kMaxImagePixelsFlag = INT_MAX / 4;
+
+const OptionSpec& max_image_pixels_option() {
+    static const OptionSpec option{"--max-image-pixels", true, false,
+                                   "N: refuse images of more than N pixels (default " +
+                                       std::to_string(kMaxImagePixels) +
+                                       ", 8192x8192;\n                          at most " +
+                                       std::to_string(kMaxImagePixelsFlag) + ")"};
+    return option;
+}
+
 bool load_options_from_args(const Args& args, const char* command, LoadOptions* options) {
     *options = LoadOptions{};
+    if (args.has("--max-image-pixels")) {
+        int pixels = 0;
+        if (!parse_whole(args.value("--max-image-pixels", ""), 1, kMaxImagePixelsFlag, &pixels)) {
+            std::fprintf(stderr,
+                         "lanterne %s: --max-image-pixels: expected a whole number from 1 to %d, "
+                         "got \"%s\"\n",
+                         command, kMaxImagePixelsFlag,
+                         args.value("--max-image-pixels", "").c_str());
+            return false;
+        }
+        options->max_image_pixels = pixels;
+    }
     if (!args.has("--confine"))
         return true;
     const std::string folder = args.value("--confine", "");

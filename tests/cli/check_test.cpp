@@ -83,6 +83,20 @@ TEST(Check, UnknownKeySuggestsTheClosest) {
         "unknown_key.json: /lights/1/radus: unknown key \"radus\"; did you mean \"radius\"?");
 }
 
+TEST(Check, MaxImagePixelsLowersTheImageLimitAndIsChecked) {
+    const std::string scene = data("scenes/full.json");
+    EXPECT_EQ(run("check " + scene).status, 0) << run("check " + scene).output;
+    Result lowered = run("check " + scene + " --max-image-pixels 1");
+    EXPECT_EQ(lowered.status, 2) << lowered.output;
+    EXPECT_CONTAINS(lowered.output, "more than the limit of 1 pixels (--max-image-pixels)");
+    for (const char* bad : {"0", "-5", "1.5", "536870912", "lots"}) {
+        Result r = run("check " + scene + " --max-image-pixels " + bad);
+        EXPECT_EQ(r.status, 2) << bad;
+        EXPECT_CONTAINS(r.output,
+                        "--max-image-pixels: expected a whole number from 1 to 536870911");
+    }
+}
+
 TEST_F(Scratch, NegativeRadiusNamesFilePathAndValue) {
     std::string scene = write("scene.json", R"({"lights": [{"radius": 1}, {"radius": -2}]})");
     Result r = run("check " + scene);

@@ -276,13 +276,55 @@ TEST(InputLimits, ImageClaimingTooManyPixelsIsRejectedFromItsHeader) {
     Diagnostics diag;
     EXPECT_TRUE(load_image(bomb, "s.json", "/materials/a/diffuse", diag).empty());
     ASSERT_EQ(diag.size(), 1u);
-    EXPECT_EQ(diag.items()[0].message, "cannot decode image \"" + bomb +
-                                           "\": it is 16384x16384 pixels, more than the limit "
-                                           "of 67108864 pixels (8192x8192)");
+    EXPECT_EQ(diag.items()[0].message,
+              "cannot decode image \"" + bomb +
+                  "\": it is 16384x16384 pixels, more than the limit "
+                  "of 67108864 pixels (8192x8192; --max-image-pixels raises it)");
 
     // Within the budget the same header decodes as far as its data goes.
     const std::string fine = dir.write("fine.png", png_claiming(2));
     Diagnostics fine_diag;
     load_image(fine, "f", "", fine_diag);
     EXPECT_FALSE(contains(fine_diag.to_string(), "more than the limit")) << fine_diag.to_string();
+}
+
+// The budget is the caller's: a load option lowers or raises it, and phase 2 applies it
+// to every image a scene names.
+TEST(InputLimits, ThePixelLimitIsALoadOption) {
+    TempDir dir;
+    const std::string bomb = dir.write("bomb.png", png_claiming(16384));
+    Diagnostics raised;
+    load_image(bomb, "f", "", raised, {}, 16384LL * 16384);
+    EXPECT_FALSE(contains(raised.to_string(), "more than the limit")) << raised.to_string();
+
+    const std::filesystem::path diffuse =
+        std::filesystem::path(LANTERNE_TEST_DATA) / "assets" / "scene_diffuse.png";
+    const std::string scene = dir.write(
+        "s.json",
+        R"({"camera": {}, "lights": [{"position": [0, 0, 1]}], "materials": {"m": {"diffuse": ")" +
+            diffuse.string() + R"("}}, "objects": [{"mesh": ")" +
+            (diffuse.parent_path() / "scene_quad.obj").string() + R"(", "material": "m"}]})");
+    int w = 0, h = 0;
+    {
+        Diagnostics diag;
+        Image image = load_image(diffuse.string(), "f", "", diag);
+        ASSERT_FALSE(image.empty()) << diag.to_string();
+        w = image.width;
+        h = image.height;
+    }
+    LoadOptions exact;
+    exact.max_image_pixels = static_cast<long long>(w) * h;
+    Diagnostics fits;
+    load_scene(scene, fits, exact);
+    EXPECT_TRUE(fits.empty()) << fits.to_string();
+    LoadOptions lower = exact;
+    lower.max_image_pixels -= 1;
+    Diagnostics refused;
+    load_scene(scene, refused, lower);
+    EXPECT_TRUE(contains(
+        refused.to_string(),
+        "/materials/m/diffuse: cannot decode image \"" + diffuse.string() + "\": it is " +
+            std::to_string(w) + "x" + std::to_string(h) + " pixels, more than the limit of " +
+            std::to_string(exact.max_image_pixels - 1) + " pixels (--max-image-pixels)"))
+        << refused.to_string();
 }
