@@ -157,6 +157,16 @@ add_executable(make_content programs/make_content/main.cpp)
 target_link_libraries(make_content PRIVATE lanterne_content PkgConfig::STB)
 
 include(CTest)
+# Test binaries register through lanterne_discover_tests, so that the target
+# context_free_tests (what scripts/test rebuilds under the sanitizers) holds every
+# binary of the labels unit and cli, and a new one cannot be left out.
+add_custom_target(context_free_tests)
+function(lanterne_discover_tests target label)
+  gtest_discover_tests(${target} PROPERTIES LABELS ${label} ${ARGN})
+  if(NOT label STREQUAL "gl")
+    add_dependencies(context_free_tests ${target})
+  endif()
+endfunction()
 add_subdirectory(fuzz)
 if(BUILD_TESTING)
   add_subdirectory(tests)

@@ -24,5 +24,5 @@ if(BUILD_TESTING)
   target_compile_definitions(fuzz_replay_tests PRIVATE
     LANTERNE_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     LANTERNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(fuzz_replay_tests PROPERTIES LABELS unit)
+  lanterne_discover_tests(fuzz_replay_tests unit)
 endif()

@@ -10,7 +10,7 @@ target_link_libraries(unit_tests PRIVATE lanterne_frontend lanterne_content lant
 target_compile_definitions(unit_tests PRIVATE
   LANTERNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   LANTERNE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-gtest_discover_tests(unit_tests PROPERTIES LABELS unit)
+lanterne_discover_tests(unit_tests unit)
 
 # Command-line tests: run the `lanterne` binary and check exit status and message.
 # `check`, `reference` and argument errors need no GL (label cli); the commands
@@ -25,10 +25,10 @@ foreach(kind check confine render headless)
     LANTERNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     LANTERNE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 endforeach()
-gtest_discover_tests(cli_check_tests PROPERTIES LABELS "cli")
-gtest_discover_tests(cli_confine_tests PROPERTIES LABELS "cli")
-gtest_discover_tests(cli_render_tests PROPERTIES LABELS gl)
-gtest_discover_tests(cli_headless_tests PROPERTIES LABELS gl)
+lanterne_discover_tests(cli_check_tests cli)
+lanterne_discover_tests(cli_confine_tests cli)
+lanterne_discover_tests(cli_render_tests gl)
+lanterne_discover_tests(cli_headless_tests gl)
 
 # GL tests: need an OpenGL context (a display or Xvfb). Golden images live in
 # tests/golden; failures write actual and diff images to the build tree.
@@ -41,7 +41,7 @@ target_compile_definitions(gl_tests PRIVATE
   LANTERNE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   LANTERNE_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
   LANTERNE_TEST_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}/output")
-gtest_discover_tests(gl_tests PROPERTIES LABELS gl DISCOVERY_MODE PRE_TEST)
+lanterne_discover_tests(gl_tests gl DISCOVERY_MODE PRE_TEST)
 
 # The committed JSON Schemas against a real validator (Debian's python3-jsonschema,
 # installed by scripts/setup): the examples pass, the shape fixtures fail.
