@@ -192,7 +192,7 @@ Image load_image(const std::string& path, const std::string& file, const std::st
                        "x" + std::to_string(claimed_h) + " pixels, more than the limit of " +
                        std::to_string(max_pixels) + " pixels" +
                        (max_pixels == kMaxImagePixels ? " (8192x8192; --max-image-pixels raises it)"
-                                                      : " (--max-image-pixels)"));
+                                                      : ""));
         return {};
     }
 

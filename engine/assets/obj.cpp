@@ -41,6 +41,7 @@
 #include <set>
 #include <sstream>
 #include <tuple>
+#include <unordered_set>
 
 namespace lanterne {
 
@@ -845,11 +846,15 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
         std::vector<std::string> defined;
         for (const tinyobj::material_t& m : materials)
             defined.push_back(m.name);
-        std::set<std::string> reported;
+        // Hashed, and no suggestion once the warnings are only counted: 100k unknown
+        // names against 100k materials would otherwise take minutes.
+        const std::unordered_set<std::string> known(defined.begin(), defined.end());
+        std::unordered_set<std::string> reported;
         for (const Statement& use : statements.uses)
-            if (std::find(defined.begin(), defined.end(), use.value) == defined.end() &&
-                reported.insert(use.value).second) {
-                const std::string near = closest_match(use.value, defined);
+            if (!known.count(use.value) && reported.insert(use.value).second) {
+                const std::string near = diag.warning_limit_reached(path)
+                                             ? std::string()
+                                             : closest_match(use.value, defined);
                 diag.warning(
                     {path, use.line, 0},
                     "usemtl " + lanterne::quoted(use.value) +
@@ -888,6 +893,10 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
         std::size_t offset = 0;
         for (std::size_t f = 0; f < m.num_face_vertices.size() && !too_many_triangles; ++f) {
             const std::size_t count = corner_counts[face++];
+            if (count < 3) { // no triangle; and count - 2 below must not wrap
+                offset += count;
+                continue;
+            }
             if (offset + count > m.indices.size()) {
                 bad_index = true;
                 break;

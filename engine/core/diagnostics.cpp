@@ -62,6 +62,11 @@ bool Diagnostics::error_limit_reached(const std::string& file) const {
     return found != errors_.per_file.end() && found->second >= kMaxErrorsPerFile;
 }
 
+bool Diagnostics::warning_limit_reached(const std::string& file) const {
+    auto found = warnings_.per_file.find(excerpt(file, kMaxFileNameBytes));
+    return found != warnings_.per_file.end() && found->second >= kMaxErrorsPerFile;
+}
+
 std::string Diagnostics::to_string() const {
     std::string out;
     for (const Diagnostic& d : errors_.kept)

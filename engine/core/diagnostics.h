@@ -72,6 +72,8 @@ class Diagnostics {
     // A warning at a line of a text file (an OBJ or MTL statement).
     void warning(const FileLocation& where, std::string message);
     const std::vector<Diagnostic>& warnings() const { return warnings_.kept; }
+    // As error_limit_reached, for warnings.
+    bool warning_limit_reached(const std::string& file) const;
     // "warning: " and one line per warning kept, then the count of the others as above.
     std::string warnings_to_string() const;
 

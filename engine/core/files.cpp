@@ -246,11 +246,13 @@ bool within(const std::string& path, const std::string& root) {
 // including a dangling one (std::filesystem::weakly_canonical stops at a missing
 // target and judges the rest by its spelling, so a link to a missing file outside
 // would pass as inside and then fail as "no such file": an oracle for what exists
-// outside). Components after the first missing one are taken lexically: an open
-// cannot go through what does not exist. False, with `resolved` holding the prefix
-// resolved so far, when a component cannot be examined (a folder that cannot be
-// searched, a loop of symlinks).
-bool resolve_every_link(const std::string& path, std::string* resolved) {
+// outside). After a missing component or a file, the rest is kept as written, ".."
+// included, so that the open fails as the kernel fails it. The walk stops as soon as
+// it descends anywhere that is neither inside `root` nor on the way to it: what lies
+// outside is never examined, so its shape cannot change the verdict. False, with
+// `resolved` holding the prefix resolved so far, when a component cannot be examined
+// (a folder that cannot be searched, more than 40 links).
+bool resolve_every_link(const std::string& path, const std::string& root, std::string* resolved) {
     std::deque<std::string> pending;
     auto push_front_components = [&](const std::string& text) {
         std::vector<std::string> parts;
@@ -270,11 +272,9 @@ bool resolve_every_link(const std::string& path, std::string* resolved) {
             *resolved = "";
             return false;
         }
-        push_front_components(path);
-        push_front_components(cwd.data());
-    } else {
-        push_front_components(path);
+        out = cwd.data(); // getcwd's answer holds no symlink
     }
+    push_front_components(path);
     auto append = [&](const std::string& name) {
         if (out.back() != '/')
             out += '/';
@@ -284,19 +284,23 @@ bool resolve_every_link(const std::string& path, std::string* resolved) {
         const std::size_t slash = out.find_last_of('/');
         out.resize(slash == 0 ? 1 : slash);
     };
+    auto toward_root = [&] {
+        return within(out, root) || out == "/" ||
+               (root.compare(0, out.size(), out) == 0 && root[out.size()] == '/');
+    };
     int links = 0;
-    bool missing = false;
+    bool literal = false; // past a missing component or a file
     while (!pending.empty()) {
         const std::string name = pending.front();
         pending.pop_front();
+        if (literal) {
+            append(name);
+            continue;
+        }
         if (name == ".")
             continue;
         if (name == "..") {
             pop(); // `out` holds no symlink, so its parent is lexical
-            continue;
-        }
-        if (missing) {
-            append(name);
             continue;
         }
         const std::string candidate = (out == "/" ? "/" : out + "/") + name;
@@ -306,12 +310,15 @@ bool resolve_every_link(const std::string& path, std::string* resolved) {
                 *resolved = out;
                 return false;
             }
-            missing = true;
+            literal = true;
             append(name);
             continue;
         }
         if (!S_ISLNK(st.st_mode)) {
             append(name);
+            if (!toward_root())
+                break; // outside: the verdict, whatever follows
+            literal = !S_ISDIR(st.st_mode);
             continue;
         }
         // Linux's own limit on the links of one path.
@@ -326,6 +333,9 @@ bool resolve_every_link(const std::string& path, std::string* resolved) {
             out = "/";
         push_front_components(link);
     }
+    // "file.obj/" names a folder: kept, so that the open refuses a file.
+    if (!path.empty() && path.back() == '/' && out != "/")
+        out += '/';
     *resolved = out;
     return true;
 }
@@ -371,23 +381,15 @@ int open_confined(const std::string& path, const Confinement& confinement, struc
         *why = special_kind(st->st_mode);
         return -1;
     }
-    int fd = -1;
-    if (!where.empty()) {
-        char reopen[64];
-        std::snprintf(reopen, sizeof reopen, "/proc/self/fd/%d", handle.fd);
-        fd = ::open(reopen, O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
-    } else {
-        // Without /proc: the resolved path again, not following a link, and it must be
-        // the file that was checked.
-        fd = ::open(resolved.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_NOFOLLOW | O_CLOEXEC);
-        struct stat again;
-        if (fd >= 0 && (::fstat(fd, &again) != 0 || again.st_dev != st->st_dev ||
-                        again.st_ino != st->st_ino)) {
-            ::close(fd);
-            *why = confinement.outside();
-            return -1;
-        }
+    // Without /proc the handle cannot be reopened as itself, and opening the path
+    // again could open whatever was swapped in since: a confined load refuses.
+    if (where.empty()) {
+        *why = "cannot be checked: /proc/self/fd, which --confine needs, is not available";
+        return -1;
     }
+    char reopen[64];
+    std::snprintf(reopen, sizeof reopen, "/proc/self/fd/%d", handle.fd);
+    const int fd = ::open(reopen, O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
     if (fd < 0)
         *why = open_failure(errno);
     return fd;
@@ -426,7 +428,12 @@ bool Confinement::admits(const std::string& path, std::string* why,
         return true;
     }
     std::string resolved;
-    const bool complete = resolve_every_link(path, &resolved);
+    if (path.size() > PATH_MAX) {
+        if (why)
+            *why = "its name is longer than the system allows";
+        return false;
+    }
+    const bool complete = resolve_every_link(path, root_, &resolved);
     if (complete && within(resolved, root_)) {
         if (resolved_path)
             *resolved_path = resolved;

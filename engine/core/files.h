@@ -69,6 +69,9 @@ constexpr long long kMaxImagePixels = kMaxImageSide * kMaxImageSide;
 // frame_9999 sort in order, and the report, rewritten after each frame, grows with
 // the square of the count.
 constexpr std::size_t kMaxCaptureFrames = 10000;
+// Nesting of a JSON file's arrays and objects: a scene nests 6 deep; each level costs
+// the parser memory and lengthens every JSON pointer below it.
+constexpr std::size_t kMaxJsonDepth = 256;
 
 // The one folder a load may read from, for scenes written by someone else (a render
 // service, a shared folder): every input file must resolve, after symlinks, inside

@@ -180,8 +180,7 @@ class Sax {
     using string_t = Json::string_t;
     using binary_t = Json::binary_t;
 
-    // `duplicates`: (pointer, key) of each repeated key; both empty past the
-    // first kMaxErrorsPerFile.
+    // `duplicates`: (pointer, key) of the first kMaxErrorsPerFile repeated keys.
     Sax(Json& root, std::vector<std::pair<std::string, std::string>>& duplicates)
         : root_(root), duplicates_(duplicates) {}
 
@@ -210,7 +209,7 @@ class Sax {
         else if (duplicates_.size() < kMaxErrorsPerFile)
             duplicates_.push_back({pointer(), k});
         else
-            duplicates_.emplace_back();
+            ++more_duplicates; // counted, not kept: ten million of them cost nothing
         return true;
     }
     bool end_object() { return close(); }
@@ -235,6 +234,7 @@ class Sax {
     bool failed = false;
     std::size_t error_byte = 0;
     std::string error_message;
+    std::size_t more_duplicates = 0; // past the first kMaxErrorsPerFile
 
   private:
     struct Frame {
@@ -309,6 +309,34 @@ class Sax {
     std::vector<std::pair<std::string, std::string>>& duplicates_;
 };
 
+// The 1-based byte of the first bracket nested deeper than kMaxJsonDepth, or 0.
+// Strings and comments are skipped as the parser skips them. Each level of the
+// parse costs memory and makes every JSON pointer below it longer, so a file of
+// 64 MiB of "[" would otherwise cost gigabytes before its error.
+inline std::size_t too_deep_at(const std::string& text) {
+    std::size_t depth = 0;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+        const char c = text[i];
+        if (c == '"') {
+            for (++i; i < text.size() && text[i] != '"'; ++i)
+                if (text[i] == '\\')
+                    ++i;
+        } else if (c == '/' && i + 1 < text.size() && text[i + 1] == '/') {
+            while (i < text.size() && text[i] != '\n')
+                ++i;
+        } else if (c == '/' && i + 1 < text.size() && text[i + 1] == '*') {
+            const std::size_t end = text.find("*/", i + 2);
+            i = end == std::string::npos ? text.size() : end + 1;
+        } else if (c == '[' || c == '{') {
+            if (++depth > kMaxJsonDepth)
+                return i + 1;
+        } else if ((c == ']' || c == '}') && depth > 0) {
+            --depth;
+        }
+    }
+    return 0;
+}
+
 // "[json.exception.parse_error.101] parse error at line 1, column 5: syntax error ..."
 // -> "syntax error ..."
 inline std::string strip_exception_prefix(std::string what) {
@@ -341,6 +369,14 @@ inline bool read_json_file(const std::string& path, const std::string& what, Jso
         return false;
     }
 
+    if (const std::size_t deep = detail::too_deep_at(text)) {
+        std::size_t line = 1, column = 1;
+        detail::line_column(text, deep, line, column);
+        diag.error(FileLocation{path, int(line), int(column)}, "invalid JSON: nested deeper than " +
+                                                                   std::to_string(kMaxJsonDepth) +
+                                                                   " arrays and objects");
+        return false;
+    }
     Json document;
     std::vector<std::pair<std::string, std::string>> duplicates;
     detail::Sax sax(document, duplicates);
@@ -366,6 +402,9 @@ inline bool read_json_file(const std::string& path, const std::string& what, Jso
     for (const auto& [pointer, key] : duplicates)
         diag.error(path, pointer,
                    "duplicate key " + quote(key) + "; a key may appear only once in an object");
+    for (std::size_t i = 0; i < sax.more_duplicates; ++i)
+        diag.error(path, "", "duplicate key"); // only counted: the cap is reached
+
     out = std::move(document);
     return true;
 }

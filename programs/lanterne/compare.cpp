@@ -54,7 +54,8 @@ namespace {
 // One image of a pair, or why it cannot be read (bad input, not a difference).
 bool read_png(const std::string& path, Image* image, std::string* error) {
     Diagnostics diag;
-    *image = load_image(path, path, "", diag);
+    // Captures go up to 16384x16384 (--size): compare takes what capture writes.
+    *image = load_image(path, path, "", diag, {}, 16384LL * 16384);
     if (diag.empty())
         return true;
     *error = diag.to_string();

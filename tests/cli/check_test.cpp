@@ -88,7 +88,7 @@ TEST(Check, MaxImagePixelsLowersTheImageLimitAndIsChecked) {
     EXPECT_EQ(run("check " + scene).status, 0) << run("check " + scene).output;
     Result lowered = run("check " + scene + " --max-image-pixels 1");
     EXPECT_EQ(lowered.status, 2) << lowered.output;
-    EXPECT_CONTAINS(lowered.output, "more than the limit of 1 pixels (--max-image-pixels)");
+    EXPECT_CONTAINS(lowered.output, "more than the limit of 1 pixels\n");
     for (const char* bad : {"0", "-5", "1.5", "536870912", "lots"}) {
         Result r = run("check " + scene + " --max-image-pixels " + bad);
         EXPECT_EQ(r.status, 2) << bad;

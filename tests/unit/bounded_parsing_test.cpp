@@ -66,6 +66,50 @@ TEST(BoundedParsing, TenThousandDuplicateKeysDeepAreCountedPastTheLimit) {
     EXPECT_NE(diag.items()[0].message.find("duplicate key \"k\""), std::string::npos);
 }
 
+// Nesting costs the parser memory per level and lengthens every pointer below it:
+// past kMaxJsonDepth the file is refused at the bracket, before it is parsed.
+TEST(BoundedParsing, NestingDeeperThanTheLimitIsRefusedAtItsBracket) {
+    const auto nested = [](std::size_t depth) {
+        return "{\"extra\": " + std::string(depth - 1, '[') + std::string(depth - 1, ']') + "}";
+    };
+    {
+        TempFile file(nested(kMaxJsonDepth));
+        Diagnostics diag;
+        parse_scene(file.path(), diag);
+        EXPECT_FALSE(diag.contains("nested deeper")) << diag.to_string();
+    }
+    TempFile file("\n" + nested(kMaxJsonDepth + 1));
+    Diagnostics diag;
+    parse_scene(file.path(), diag);
+    ASSERT_EQ(diag.size(), 1u) << diag.to_string().substr(0, 2000);
+    EXPECT_EQ(diag.items()[0].line, 2);
+    EXPECT_EQ(diag.items()[0].column, int(std::string("{\"extra\": ").size() + kMaxJsonDepth));
+    EXPECT_EQ(diag.items()[0].message, "invalid JSON: nested deeper than 256 arrays and objects");
+
+    // Brackets in strings and comments are not nesting.
+    const std::string brackets(3 * kMaxJsonDepth, '[');
+    TempFile quiet("{\"name\": \"" + brackets + "\", // " + brackets + "\n /* " + brackets +
+                   " */ \"ambient\": 0.1}");
+    Diagnostics quiet_diag;
+    parse_scene(quiet.path(), quiet_diag);
+    EXPECT_FALSE(quiet_diag.contains("nested deeper")) << quiet_diag.to_string();
+}
+
+// Past the cap a duplicate is only counted: ten thousand or ten million cost no memory.
+TEST(BoundedParsing, DuplicatesPastTheCapAreCountedNotKept) {
+    std::string json = "{\"materials\": {\"m\": {\"diffuse\": [1, 1, 1]";
+    for (int i = 0; i < 200000; ++i)
+        json += ", \"diffuse\": [1, 1, 1]";
+    json += "}}}";
+    TempFile file(json);
+    Diagnostics diag;
+    parse_scene(file.path(), diag);
+    EXPECT_EQ(diag.size(), 200000u);
+    EXPECT_EQ(diag.items().size(), kMaxErrorsPerFile);
+    EXPECT_EQ(last_line(diag.to_string()), "... and " + std::to_string(200000 - kMaxErrorsPerFile) +
+                                               " more errors in " + file.path());
+}
+
 TEST(BoundedParsing, AHundredThousandUnknownKeysAreCountedPastTheLimit) {
     std::string json = "{";
     for (int i = 0; i < 100000; ++i)

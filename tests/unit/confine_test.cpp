@@ -175,6 +175,25 @@ TEST_F(Confined, ParentAfterAFolderLinkIsJudgedWhereItLeads) {
     EXPECT_TRUE(bytes.empty());
 }
 
+// The kernel refuses "missing/../x", "file/../x" and "file/": so does the confined
+// reader, rather than tidying them into a path that opens; and a walk through folders
+// outside is "outside" whatever they hold.
+TEST_F(Confined, PathsTheKernelRefusesStayRefused) {
+    const std::string inside = shared.string();
+    for (const std::string& path :
+         {inside + "/missing/../diffuse.png", inside + "/quad.obj/../diffuse.png",
+          inside + "/diffuse.png/"}) {
+        std::string bytes, why;
+        EXPECT_FALSE(read_regular_file(path, kMaxImageBytes, &bytes, &why, options.confinement))
+            << path;
+        EXPECT_FALSE(contains(why, kOutside)) << path << ": " << why;
+    }
+    const std::string through = (tmp.root() / "no-such" / ".." / "shared" / "diffuse.png").string();
+    std::string bytes, why;
+    EXPECT_FALSE(read_regular_file(through, kMaxImageBytes, &bytes, &why, options.confinement));
+    EXPECT_TRUE(contains(why, kOutside)) << why;
+}
+
 TEST_F(Confined, AFolderSymlinkOutOfTheFolderIsRefused) {
     fs::create_directories(tmp.root() / "elsewhere");
     fs::copy_file(kAssets / "scene_quad.obj", tmp.root() / "elsewhere" / "quad.obj");

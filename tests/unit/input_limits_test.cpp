@@ -321,10 +321,10 @@ TEST(InputLimits, ThePixelLimitIsALoadOption) {
     lower.max_image_pixels -= 1;
     Diagnostics refused;
     load_scene(scene, refused, lower);
-    EXPECT_TRUE(contains(
-        refused.to_string(),
-        "/materials/m/diffuse: cannot decode image \"" + diffuse.string() + "\": it is " +
-            std::to_string(w) + "x" + std::to_string(h) + " pixels, more than the limit of " +
-            std::to_string(exact.max_image_pixels - 1) + " pixels (--max-image-pixels)"))
+    EXPECT_TRUE(contains(refused.to_string(),
+                         "/materials/m/diffuse: cannot decode image \"" + diffuse.string() +
+                             "\": it is " + std::to_string(w) + "x" + std::to_string(h) +
+                             " pixels, more than the limit of " +
+                             std::to_string(exact.max_image_pixels - 1) + " pixels\n"))
         << refused.to_string();
 }

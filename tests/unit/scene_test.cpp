@@ -845,7 +845,12 @@ TEST(SceneParse, NeverThrowsOnOddInput) {
     // Spot checks on a few.
     EXPECT_EQ(parse_text("{}").errors.size(), 0u);
     EXPECT_EQ(parse_text("\xEF\xBB\xBF{}").errors.size(), 0u);
-    EXPECT_EQ(parse_text("{\"unknown\": " + deep + "}").errors,
+    // 20,000 levels is past kMaxJsonDepth: refused before parsing, not a deep walk.
+    EXPECT_EQ(
+        parse_text("{\"unknown\": " + deep + "}").errors,
+        (std::vector<std::string>{": invalid JSON: nested deeper than 256 arrays and objects"}));
+    const std::string shallow = std::string(200, '[') + std::string(200, ']');
+    EXPECT_EQ(parse_text("{\"unknown\": " + shallow + "}").errors,
               (std::vector<std::string>{"/unknown: unknown key \"unknown\""}));
     EXPECT_EQ(
         parse_text(
