@@ -58,6 +58,7 @@ add_library(lanterne_core_objects OBJECT
   engine/assets/image.cpp
   engine/assets/obj.cpp
   engine/assets/tangents.cpp
+  engine/shadow/silhouette.cpp
   engine/scene/scene_parse.cpp
   engine/scene/scene_assets.cpp
   engine/scene/scene_builder.cpp
