@@ -46,6 +46,9 @@ struct SilhouetteEdge {
 
 // The edges between a triangle that faces `light` and one that does not, and every
 // open edge (oriented by the triangle it has, flipped when that one faces away).
+// An open edge of a triangle facing away closes a volume only if that triangle is
+// capped too, flipped toward the light (a one-sided quad lit from behind still casts
+// a shadow): the volume builder caps every triangle beside such an edge that way.
 std::vector<SilhouetteEdge> silhouette(const EdgeAdjacency& adjacency, const Mesh& mesh,
                                        const glm::vec3& light);
 
