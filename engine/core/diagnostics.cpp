@@ -57,14 +57,17 @@ void Diagnostics::error(const FileLocation& where, std::string message) {
     add(errors_, {where.file, where.line, where.column, "", std::move(message)});
 }
 
+bool Diagnostics::limit_reached(const Listing& listing, const std::string& file) {
+    auto found = listing.per_file.find(excerpt(file, kMaxFileNameBytes));
+    return found != listing.per_file.end() && found->second >= kMaxErrorsPerFile;
+}
+
 bool Diagnostics::error_limit_reached(const std::string& file) const {
-    auto found = errors_.per_file.find(excerpt(file, kMaxFileNameBytes));
-    return found != errors_.per_file.end() && found->second >= kMaxErrorsPerFile;
+    return limit_reached(errors_, file);
 }
 
 bool Diagnostics::warning_limit_reached(const std::string& file) const {
-    auto found = warnings_.per_file.find(excerpt(file, kMaxFileNameBytes));
-    return found != warnings_.per_file.end() && found->second >= kMaxErrorsPerFile;
+    return limit_reached(warnings_, file);
 }
 
 std::string Diagnostics::to_string() const {
@@ -99,13 +102,21 @@ std::string quoted(const std::string& text) {
     return "\"" + excerpt(text, kMaxFileNameBytes) + "\"";
 }
 
+std::size_t utf8_prefix_length(const std::string& text, std::size_t limit) {
+    if (text.size() <= limit)
+        return text.size();
+    std::size_t cut = limit;
+    // Back over continuation bytes (10xxxxxx) to the start of the cut sequence.
+    while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80)
+        --cut;
+    return cut;
+}
+
 std::string excerpt(const std::string& text, std::size_t limit) {
     if (text.size() <= limit)
         return text;
-    std::size_t cut = limit;
-    while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80)
-        --cut;
-    return text.substr(0, cut) + "... (" + std::to_string(text.size()) + " bytes)";
+    return text.substr(0, utf8_prefix_length(text, limit)) + "... (" + std::to_string(text.size()) +
+           " bytes)";
 }
 
 // Optimal string alignment distance: insertions, deletions, substitutions and

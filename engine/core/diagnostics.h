@@ -85,6 +85,7 @@ class Diagnostics {
         std::vector<std::string> files_over_the_limit; // in the order they overflowed
     };
     static void add(Listing& listing, Diagnostic d);
+    static bool limit_reached(const Listing& listing, const std::string& file);
     static std::string omitted_lines(const Listing& listing, const char* prefix, const char* what);
 
     Listing errors_;
@@ -99,6 +100,9 @@ std::string quoted(const std::string& text);
 // `text` when it has at most `limit` bytes; else its first `limit` bytes (never half a
 // UTF-8 sequence), "..." and its full size: "aaaa... (5242880 bytes)".
 std::string excerpt(const std::string& text, std::size_t limit = kMaxEchoBytes);
+// The longest prefix of `text` of at most `limit` bytes that ends between UTF-8
+// sequences: where every cut message is cut.
+std::size_t utf8_prefix_length(const std::string& text, std::size_t limit);
 
 // The candidate closest to `word` by edit distance, or "" when none is close enough
 // to be a plausible typo (more than a third of the word would have to change). A word

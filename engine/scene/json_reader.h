@@ -68,10 +68,8 @@ inline std::string quote(const std::string& text, std::size_t limit = kMaxEchoBy
     };
     if (text.size() <= limit)
         return literal(text);
-    std::size_t cut = limit;
-    while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80)
-        --cut;
-    return literal(text.substr(0, cut) + "...") + " (" + std::to_string(text.size()) + " bytes)";
+    return literal(text.substr(0, utf8_prefix_length(text, limit)) + "...") + " (" +
+           std::to_string(text.size()) + " bytes)";
 }
 
 // A number the way JSON would write it, without a needless ".0": 0.05, 100, 1e+30.
@@ -135,11 +133,7 @@ inline std::string describe(const Json& value, std::size_t limit = 40) {
     std::string out;
     detail::dump_limited(value, out, limit);
     if (out.size() > limit) {
-        std::size_t cut = limit - 3;
-        // Do not split a UTF-8 sequence.
-        while (cut > 0 && (static_cast<unsigned char>(out[cut]) & 0xC0) == 0x80)
-            --cut;
-        out.resize(cut);
+        out.resize(utf8_prefix_length(out, limit - 3));
         out += "...";
     }
     return out;
