@@ -340,12 +340,16 @@ bool resolve_every_link(const std::string& path, const std::string& root, std::s
     return true;
 }
 
+// The magic link of descriptor `fd`: read, it says where the file is; opened, it is
+// the same file again.
+std::string proc_fd_link(int fd) {
+    return "/proc/self/fd/" + std::to_string(fd);
+}
+
 // Where the descriptor `fd` is, by /proc: "" when /proc cannot say.
 std::string opened_path(int fd) {
-    char link[64];
-    std::snprintf(link, sizeof link, "/proc/self/fd/%d", fd);
     std::vector<char> target(PATH_MAX + 1);
-    const ssize_t n = ::readlink(link, target.data(), target.size());
+    const ssize_t n = ::readlink(proc_fd_link(fd).c_str(), target.data(), target.size());
     if (n < 0 || std::size_t(n) >= target.size())
         return "";
     return std::string(target.data(), std::size_t(n));
@@ -387,9 +391,8 @@ int open_confined(const std::string& path, const Confinement& confinement, struc
         *why = "cannot be checked: /proc/self/fd, which --confine needs, is not available";
         return -1;
     }
-    char reopen[64];
-    std::snprintf(reopen, sizeof reopen, "/proc/self/fd/%d", handle.fd);
-    const int fd = ::open(reopen, O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+    const int fd =
+        ::open(proc_fd_link(handle.fd).c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
     if (fd < 0)
         *why = open_failure(errno);
     return fd;
