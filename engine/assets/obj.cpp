@@ -924,8 +924,10 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
             offset += count;
             if (poly.size() != count || bad_value)
                 continue;
+            // Before the triangulation's own cost; it gives at most count - 2 triangles,
+            // so no check is needed after it.
             if (triangles.size() + count - 2 > max_triangles) {
-                too_many_triangles = true; // before the triangulation's own cost
+                too_many_triangles = true;
                 break;
             }
             std::vector<glm::dvec3> points;
@@ -934,8 +936,6 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
                                     attrib.vertices[3 * c.v + 2]);
             for (const Triangle3& t : triangulate_polygon(points))
                 triangles.push_back({{poly[t[0]], poly[t[1]], poly[t[2]]}, material, smoothing});
-            // Stop collecting: the rest would only cost memory for a mesh refused anyway.
-            too_many_triangles = triangles.size() > max_triangles;
         }
     }
     if (too_many_triangles) {
