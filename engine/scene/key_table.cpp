@@ -291,7 +291,9 @@ const Table& object_table() {
                 "a number or [x, y, z], each of magnitude in [1e-18, 1e18]"),
          vector("uv_scale", Shape::NumberOrVector, 2, Check::NonZero, kNormalFloat, "[1, 1]",
                 "multiplies texture coordinates (a number or [u, v]), each of magnitude in "
-                "[1.18e-38, 3.4e38]")},
+                "[1.18e-38, 3.4e38]"),
+         plain("cast_shadows", Shape::Boolean, "true",
+               "blocks the light of lights with \"shadows\": true (a stencil shadow volume)")},
         {}};
     return t;
 }
@@ -322,6 +324,9 @@ const Table& light_table() {
                 "most 1e30"),
          number("radius", Check::Positive, kLength, "5",
                 "reach in world units, in [1e-18, 1e18]; attenuation is clamp(1 - (d/r)^2, 0, 1)"),
+         plain("shadows", Shape::Boolean, "false",
+               "objects with cast_shadows block this light (stencil shadow volumes; off, the "
+               "light passes through objects as in the tutorial and costs no stencil work)"),
          nested("animation", Shape::Object, light_animation_table(),
                 "orbit or path (position), pulse (intensity), color (a PATH of [t, r, g, b] "
                 "keys)")},

@@ -85,6 +85,9 @@ struct Object {
     glm::dvec3 rotation_deg{0.0}; // Euler XYZ: x applied first
     glm::dvec3 scale{1.0};
     glm::vec2 uv_scale{1.0f};
+    // Blocks the light of shadowed lights. Off for what should not darken the room
+    // (a light's own fixture, a glass pane).
+    bool cast_shadows = true;
 };
 
 struct Light {
@@ -93,6 +96,9 @@ struct Light {
     glm::dvec3 color{1.0};
     double intensity = 1.0;
     double radius = 5.0; // world units, whatever the scale of the lit object
+    // Objects that cast shadows block it (stencil shadow volumes). Off by default: the
+    // tutorial's light passes through walls, and a scene without shadows pays nothing.
+    bool shadows = false;
     Motion motion;
     std::optional<Pulse> pulse;
     std::optional<Path> color_path; // "animation": {"color": {"keys": [[t, r, g, b], ...]}}

@@ -859,6 +859,7 @@ class SceneParser {
                 key_table::read(r_, o, object_pointer, keys, "rotation_deg", object.rotation_deg);
                 key_table::read(r_, o, object_pointer, keys, "scale", object.scale);
                 key_table::read(r_, o, object_pointer, keys, "uv_scale", object.uv_scale);
+                key_table::read(r_, o, object_pointer, keys, "cast_shadows", object.cast_shadows);
             }
             named.push_back(has_name);
             scene_.objects.push_back(std::move(object));
@@ -935,6 +936,7 @@ class SceneParser {
                 key_table::read(r_, l, light_pointer, keys, "color", light.color);
                 key_table::read(r_, l, light_pointer, keys, "intensity", light.intensity);
                 key_table::read(r_, l, light_pointer, keys, "radius", light.radius);
+                key_table::read(r_, l, light_pointer, keys, "shadows", light.shadows);
                 if (const Json* v = Reader::find(l, "animation"))
                     light_animation(*v, child(light_pointer, "animation"), light);
                 light_power(light, light_pointer, Reader::find(l, "color") != nullptr);

@@ -298,6 +298,29 @@ TEST(SceneParse, DefaultsApplied) {
     EXPECT_FALSE(p.scene.camera.motion.orbit || p.scene.camera.motion.path);
 }
 
+// Shadows are opt-in per light (a scene written before them costs what it cost) and
+// opt-out per object.
+TEST(SceneParse, ShadowKeys) {
+    Parsed p =
+        parse_text(R"({"objects": [{"mesh": "a.obj"}, {"mesh": "a.obj", "cast_shadows": false}],
+                              "lights": [{}, {"shadows": true}]})");
+    ASSERT_TRUE(p.errors.empty()) << p.diag.to_string();
+    EXPECT_TRUE(p.scene.objects[0].cast_shadows);
+    EXPECT_FALSE(p.scene.objects[1].cast_shadows);
+    EXPECT_FALSE(p.scene.lights[0].shadows);
+    EXPECT_TRUE(p.scene.lights[1].shadows);
+
+    Parsed wrong = parse_text(R"({"objects": [{"mesh": "a.obj", "cast_shadow": false}],
+                                  "lights": [{"shadows": 1}, {"shadow": true}]})");
+    EXPECT_EQ(wrong.errors,
+              (std::vector<std::string>{
+                  "/objects/0/cast_shadow: unknown key \"cast_shadow\"; did you mean "
+                  "\"cast_shadows\"?",
+                  "/lights/0/shadows: must be true or false, got 1",
+                  "/lights/1/shadow: unknown key \"shadow\"; did you mean \"shadows\"?",
+              }));
+}
+
 TEST(SceneParse, AnimationDefaults) {
     Parsed p = parse_text(R"({"lights": [
         {"animation": {"orbit": {}, "pulse": {}}},
