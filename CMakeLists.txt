@@ -59,6 +59,7 @@ add_library(lanterne_core_objects OBJECT
   engine/assets/obj.cpp
   engine/assets/tangents.cpp
   engine/shadow/silhouette.cpp
+  engine/shadow/volume.cpp
   engine/scene/scene_parse.cpp
   engine/scene/scene_assets.cpp
   engine/scene/scene_builder.cpp

@@ -1,0 +1,71 @@
+#include "shadow/volume.h"
+
+namespace lanterne {
+
+VolumeShape volume_shape(const EdgeAdjacency& adjacency) {
+    return adjacency.open_edges == 0 ? VolumeShape::Closed : VolumeShape::Sheet;
+}
+
+ShadowVolumeCounts append_shadow_volume(const EdgeAdjacency& adjacency, const Mesh& mesh,
+                                        const glm::vec3& light, bool caps,
+                                        std::vector<glm::vec4>& out) {
+    ShadowVolumeCounts counts;
+    const VolumeShape shape = volume_shape(adjacency);
+    const std::size_t triangles = mesh.triangle_count();
+    std::vector<char> facing(triangles);
+    for (std::size_t t = 0; t < triangles; ++t)
+        facing[t] = faces_light(adjacency, mesh, t, light);
+    auto near = [](const glm::vec3& p) { return glm::vec4(p, 1.0f); };
+    auto far = [](const glm::vec3& p) { return glm::vec4(p, 0.0f); };
+
+    if (caps) {
+        for (std::size_t t = 0; t < triangles; ++t) {
+            if (shape == VolumeShape::Closed && facing[t])
+                continue;
+            glm::vec3 p[3];
+            for (int k = 0; k < 3; ++k)
+                p[k] = adjacency.positions[adjacency.welded[mesh.indices[3 * t + k]]];
+            if (p[0] == p[1] || p[1] == p[2] || p[2] == p[0])
+                continue; // degenerate once welded, as the adjacency left it out
+            // Wound so its normal points away from the light: a facing triangle of a
+            // sheet is turned over.
+            if (facing[t])
+                std::swap(p[1], p[2]);
+            // The near cap faces the light (out of the volume, which lies beyond it);
+            // the far cap, the same triangle at infinity, faces away.
+            out.insert(out.end(), {near(p[0]), near(p[2]), near(p[1])});
+            out.insert(out.end(), {far(p[0]), far(p[1]), far(p[2])});
+            counts.cap_triangles += 2;
+        }
+    }
+
+    // A side for an edge a -> b as it runs in the winding turned away from the light:
+    // the quad swept from it away from the light, facing out.
+    auto side = [&](const glm::vec3& a, const glm::vec3& b) {
+        out.insert(out.end(), {near(a), near(b), far(b)});
+        out.insert(out.end(), {near(a), far(b), far(a)});
+        counts.side_triangles += 2;
+    };
+    for (const EdgeAdjacency::Edge& e : adjacency.edges) {
+        const bool open = e.right == EdgeAdjacency::kOpen;
+        const bool left = facing[e.left];
+        const bool right = !open && facing[e.right];
+        if (!open && left == right)
+            continue;
+        const glm::vec3 a = adjacency.positions[e.a], b = adjacency.positions[e.b];
+        // a -> b runs in `left`'s winding. Turned away from the light, the edge runs
+        // b -> a when `left` faces it (it is turned over), a -> b when it does not.
+        // Across a silhouette edge the two triangles agree on that direction; where
+        // both face the same way they disagree, and a sheet's two sides cancel.
+        const int layers = shape == VolumeShape::Sheet && !open ? 2 : 1;
+        for (int layer = 0; layer < layers; ++layer) {
+            if (left)
+                side(b, a);
+            else
+                side(a, b);
+        }
+    }
+    return counts;
+}
+
+} // namespace lanterne
