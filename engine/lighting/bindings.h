@@ -38,6 +38,7 @@ constexpr int vp_normal_row = 3;    // 3..5: inverse transpose, scaled to a larg
 constexpr int vp_light = 6;         // camera-relative position, w = 0.5 / radius
 constexpr int vp_uv_scale = 7;      // xy scale, zw its signs (which flip the tangent frame)
 constexpr int vp_direction_row = 8; // 8..10: the model's 3x3 scaled to a largest element of 1
+constexpr int vp_shadow_light = 11; // shadow volumes: the light in the caster's space
 
 // Environment parameters of the engine's fragment programs.
 constexpr int fp_light_color = 0; // color * intensity

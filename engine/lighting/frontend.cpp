@@ -7,6 +7,7 @@
 #include "lighting/plan.h"
 
 #include "camera/camera.h"
+#include "shadow/volume.h"
 
 #include <algorithm>
 #include <cmath>
@@ -45,6 +46,23 @@ bool sphere_in_frustum(const std::vector<glm::dvec4>& planes, const glm::dvec3& 
 
 glm::dvec3 world_point(const glm::dmat4& model, const glm::vec3& p) {
     return glm::dvec3(model * glm::dvec4(glm::dvec3(p), 1.0));
+}
+
+bool box_in_frustum(const std::vector<glm::dvec4>& planes, const glm::dvec3& min,
+                    const glm::dvec3& max) {
+    for (const glm::dvec4& p : planes) {
+        // The corner farthest along the plane's normal.
+        const glm::dvec3 corner(p.x >= 0.0 ? max.x : min.x, p.y >= 0.0 ? max.y : min.y,
+                                p.z >= 0.0 ? max.z : min.z);
+        if (glm::dot(glm::dvec3(p), corner) + p.w < 0.0)
+            return false;
+    }
+    return true;
+}
+
+bool any_light_has_shadows(const Scene& scene) {
+    return std::any_of(scene.lights.begin(), scene.lights.end(),
+                       [](const Light& l) { return l.shadows; });
 }
 
 } // namespace
@@ -91,6 +109,68 @@ bool sphere_touches_box(const glm::dvec3& center, double radius, const glm::dvec
     glm::dvec3 nearest = glm::clamp(center, min, max);
     glm::dvec3 d = nearest - center;
     return glm::dot(d, d) < radius * radius;
+}
+
+bool near_plane_clear_of_shadow(const glm::dvec3& light, const glm::dvec3 (&near_corners)[4],
+                                const glm::dvec3& min, const glm::dvec3& max) {
+    const glm::dvec3 hull[5] = {light, near_corners[0], near_corners[1], near_corners[2],
+                                near_corners[3]};
+    // Separating planes among the faces of both convex shapes: the box's six...
+    for (int axis = 0; axis < 3; ++axis) {
+        bool below = true, above = true;
+        for (const glm::dvec3& p : hull) {
+            below = below && p[axis] < min[axis];
+            above = above && p[axis] > max[axis];
+        }
+        if (below || above)
+            return true;
+    }
+    // ... and the hull's: the near rectangle and the four triangles to the light.
+    glm::dvec3 center(0.0);
+    for (const glm::dvec3& p : hull)
+        center += p / 5.0;
+    auto separates = [&](const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
+        glm::dvec3 n = glm::cross(b - a, c - a);
+        if (glm::dot(n, n) == 0.0)
+            return false;
+        if (glm::dot(n, center - a) > 0.0)
+            n = -n; // out of the hull
+        for (int k = 0; k < 8; ++k) {
+            const glm::dvec3 corner(k & 1 ? max.x : min.x, k & 2 ? max.y : min.y,
+                                    k & 4 ? max.z : min.z);
+            if (glm::dot(n, corner - a) <= 0.0)
+                return false;
+        }
+        return true;
+    };
+    if (separates(near_corners[0], near_corners[1], near_corners[2]))
+        return true;
+    for (int i = 0; i < 4; ++i)
+        if (separates(light, near_corners[i], near_corners[(i + 1) % 4]))
+            return true;
+    return false;
+}
+
+bool shadow_volume_bounds(const glm::dvec3& light, double reach, const glm::dvec3& min,
+                          const glm::dvec3& max, glm::dvec3* volume_min, glm::dvec3* volume_max) {
+    const glm::dvec3 nearest = glm::clamp(light, min, max);
+    const double distance = glm::length(nearest - light);
+    if (!(distance > 0.0) || !std::isfinite(reach))
+        return false;
+    // Every point of the volume within reach lies on a ray from the light through the
+    // box, at most reach / distance times as far as its point in the box: between a
+    // box corner and that corner pushed out by the same factor (the hull of both).
+    const double push = std::max(1.0, reach / distance);
+    *volume_min = min;
+    *volume_max = max;
+    for (int k = 0; k < 8; ++k) {
+        const glm::dvec3 corner(k & 1 ? max.x : min.x, k & 2 ? max.y : min.y,
+                                k & 4 ? max.z : min.z);
+        const glm::dvec3 pushed = light + (corner - light) * push;
+        *volume_min = glm::min(*volume_min, pushed);
+        *volume_max = glm::max(*volume_max, pushed);
+    }
+    return true;
 }
 
 Scissor sphere_scissor(const glm::dvec3& center, double radius, const glm::dmat4& view,
@@ -178,6 +258,20 @@ CullData build_cull_data(const Scene& scene) {
         }
         cull.objects.push_back(std::move(out));
     }
+    if (any_light_has_shadows(scene)) {
+        std::vector<int> of_mesh(scene.meshes.size(), -1);
+        for (std::size_t o = 0; o < scene.objects.size(); ++o) {
+            if (!scene.objects[o].cast_shadows)
+                continue;
+            int& index = of_mesh[static_cast<std::size_t>(scene.objects[o].mesh)];
+            if (index < 0) {
+                index = int(cull.adjacency.size());
+                cull.adjacency.push_back(
+                    build_edge_adjacency(scene.meshes[std::size_t(scene.objects[o].mesh)]));
+            }
+            cull.objects[o].adjacency = index;
+        }
+    }
     return cull;
 }
 
@@ -219,6 +313,47 @@ AmbientFeatures ambient_features(const Material& m, const RenderToggles& t,
     return f;
 }
 
+namespace {
+
+// The volumes of the casters that can darken what the light pass draws. With the
+// economy off, every caster's, with caps.
+void plan_shadow_volumes(const Scene& scene, const CullData& cull, FramePlan& plan,
+                         const std::vector<glm::dvec4>& frustum,
+                         const glm::dvec3 (&near_corners)[4], bool economy, double reach,
+                         LightPass& pass) {
+    pass.shadows = true;
+    const glm::dvec3& light = pass.state.position;
+    for (std::size_t o = 0; o < scene.objects.size(); ++o) {
+        const CullData::PerObject& object = cull.objects[o];
+        if (object.adjacency < 0)
+            continue; // casts no shadow
+        if (economy) {
+            // Beyond the light's reach a caster's shadow falls where the light is zero.
+            if (!sphere_touches_box(light, reach, object.min, object.max))
+                continue;
+            glm::dvec3 min, max;
+            if (shadow_volume_bounds(light, reach, object.min, object.max, &min, &max) &&
+                !box_in_frustum(frustum, min, max))
+                continue;
+        }
+        ShadowVolumeDraw draw;
+        draw.object = int(o);
+        draw.mirrored = object.mirrored;
+        draw.depth_fail =
+            !economy || !near_plane_clear_of_shadow(light, near_corners, object.min, object.max);
+        draw.object_light = glm::dvec3(glm::inverse(object.model) * glm::dvec4(light, 1.0));
+        draw.first = std::uint32_t(plan.shadow_vertices.size());
+        const Mesh& mesh = scene.meshes[static_cast<std::size_t>(scene.objects[o].mesh)];
+        append_shadow_volume(cull.adjacency[std::size_t(object.adjacency)], mesh,
+                             glm::vec3(draw.object_light), draw.depth_fail, plan.shadow_vertices);
+        draw.count = std::uint32_t(plan.shadow_vertices.size()) - draw.first;
+        if (draw.count > 0)
+            pass.shadow_volumes.push_back(draw);
+    }
+}
+
+} // namespace
+
 FramePlan plan_frame(const Scene& scene, const CullData& cull, const RenderSettings& settings,
                      const FrameView& view, const RenderToggles& toggles) {
     FramePlan plan;
@@ -234,6 +369,16 @@ FramePlan plan_frame(const Scene& scene, const CullData& cull, const RenderSetti
     // Without the economy every draw uses the one full program (see light_features).
     const TextureBinding engine_textures =
         economy ? TextureBinding::MaterialTextures : TextureBinding::EveryUnit;
+
+    glm::dvec3 near_corners[4];
+    {
+        const glm::dmat4 to_world = glm::inverse(plan.projection * plan.view);
+        const double ndc[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+        for (int i = 0; i < 4; ++i) {
+            const glm::dvec4 p = to_world * glm::dvec4(ndc[i][0], ndc[i][1], -1.0, 1.0);
+            near_corners[i] = glm::dvec3(p) / p.w;
+        }
+    }
 
     plan.models.reserve(scene.objects.size());
     for (std::size_t o = 0; o < scene.objects.size(); ++o) {
@@ -327,6 +472,8 @@ FramePlan plan_frame(const Scene& scene, const CullData& cull, const RenderSetti
             if (economy && pass.interactions.empty())
                 pass.skip = SkipReason::ReachesNothing;
         }
+        if (pass.skip == SkipReason::None && toggles.shadows && scene.lights[l].shadows)
+            plan_shadow_volumes(scene, cull, plan, frustum, near_corners, economy, reach, pass);
         plan.lights.push_back(std::move(pass));
     }
     return plan;

@@ -30,6 +30,9 @@ struct RenderToggles {
     bool attenuation = true;
     bool emissive = true;
     bool normal_maps = true;
+    // Lights with "shadows" are blocked by casters; off, every light passes through
+    // objects as in the tutorial (and the frame draws no shadow volume).
+    bool shadows = true;
     // Debug views, drawn over the frame, each off by default and costing nothing
     // then. Markers: each light's position, name and radius sphere (Doom 3's
     // r_showLights); scissors: each drawn light pass's scissor rectangle, in the
@@ -91,6 +94,12 @@ struct LightStats {
     std::uint64_t fragments_shaded = 0;
     std::uint64_t fragments_useful = 0;
     int scissor[4] = {0, 0, 0, 0}; // x, y, width, height
+    // Shadow volumes drawn into the stencil for this light (those with depth-fail
+    // caps among them), their triangles and, with count_fragments, the fragments
+    // they rasterized inside the scissor: the stencil work the light costs.
+    int shadow_volumes = 0, depth_fail_volumes = 0;
+    std::uint64_t shadow_triangles = 0;
+    std::uint64_t stencil_fragments = 0;
 };
 
 struct FrameStats {
@@ -99,6 +108,7 @@ struct FrameStats {
     std::uint64_t triangles = 0;
     std::uint64_t fragments_shaded = 0; // over the light passes
     std::uint64_t fragments_useful = 0;
+    std::uint64_t shadow_triangles = 0, stencil_fragments = 0; // over the light passes
     std::vector<LightStats> lights;
 };
 

@@ -5,6 +5,7 @@
 
 #include "lighting/lighting.h"
 #include "lighting/programs.h"
+#include "shadow/silhouette.h"
 
 #include <glm/glm.hpp>
 
@@ -65,6 +66,21 @@ struct Interaction {
     bool mirrored = false; // as AmbientDraw::mirrored
 };
 
+// One caster's shadow volume for one light: a run of FramePlan::shadow_vertices
+// (object space, w = 0 at infinity), drawn into the stencil before the light's pass
+// so that the pass shades only where no volume holds the surface.
+struct ShadowVolumeDraw {
+    int object = 0;
+    bool mirrored = false; // as AmbientDraw::mirrored: which side is the front
+    // Depth-fail (Carmack's reverse), with caps, counts right wherever the camera is;
+    // depth-pass, without caps and cheaper, only where the camera's near plane is
+    // provably outside the volume.
+    bool depth_fail = true;
+    glm::dvec3 object_light{0.0}; // the light in the object's space: extruded from
+    std::uint32_t first = 0;      // vertices
+    std::uint32_t count = 0;
+};
+
 // Interactions come in the reverse of the ambient pass's order: with the
 // stencil test that lets one fragment per pixel through, the surface that
 // shows (the last drawn at equal depth, under GL_LEQUAL) is the one lit.
@@ -77,6 +93,10 @@ struct LightPass {
     bool dark = false;
     Scissor scissor;
     std::vector<Interaction> interactions;
+    // The light has "shadows": the pass tests the stencil its volumes leave, even when
+    // no caster's volume needs drawing this frame.
+    bool shadows = false;
+    std::vector<ShadowVolumeDraw> shadow_volumes;
 };
 
 struct FramePlan {
@@ -87,6 +107,7 @@ struct FramePlan {
     std::vector<glm::dmat4> models; // per object: object_transform (from CullData)
     std::vector<AmbientDraw> ambient;
     std::vector<LightPass> lights;
+    std::vector<glm::vec4> shadow_vertices; // every ShadowVolumeDraw's, one upload a frame
     bool markers = false;
     bool count_fragments = false;
 };
@@ -107,8 +128,12 @@ struct CullData {
         bool mirrored = false; // negative determinant: clockwise fronts
         glm::dvec3 min{0.0}, max{0.0};
         std::vector<std::vector<Cluster>> submeshes;
+        int adjacency = -1; // index into `adjacency` when the object casts shadows
     };
     std::vector<PerObject> objects;
+    // Per mesh that casts a shadow, built only when a light has shadows: a scene
+    // without them pays nothing.
+    std::vector<EdgeAdjacency> adjacency;
 };
 
 constexpr std::uint32_t cluster_triangles = 256;
@@ -122,6 +147,17 @@ FramePlan plan_frame(const Scene& scene, const CullData& cull, const RenderSetti
                      const FrameView& view, const RenderToggles& toggles);
 
 // Geometry of the front end, exposed for tests.
+// Whether the convex hull of `light` and the camera's near-plane rectangle (its four
+// corners) stays clear of the box: then no segment from the light to a point of the
+// near plane crosses a caster inside the box, the near plane is outside the caster's
+// volume, and depth-pass counts right. Conservative: false when unsure.
+bool near_plane_clear_of_shadow(const glm::dvec3& light, const glm::dvec3 (&near_corners)[4],
+                                const glm::dvec3& min, const glm::dvec3& max);
+// A box holding the part of a caster's volume within `reach` of the light: the
+// caster's box and its corners pushed away from the light to at least `reach`.
+// False (no bound) when the light is inside the box.
+bool shadow_volume_bounds(const glm::dvec3& light, double reach, const glm::dvec3& min,
+                          const glm::dvec3& max, glm::dvec3* volume_min, glm::dvec3* volume_max);
 bool sphere_touches_box(const glm::dvec3& center, double radius, const glm::dvec3& min,
                         const glm::dvec3& max);
 // The pixel rectangle covering the sphere, clipped to the viewport; the whole

@@ -378,6 +378,25 @@ std::string useful_fragment_program() {
            "END\n";
 }
 
+std::string shadow_volume_vertex_program() {
+    std::ostringstream p;
+    p << "!!ARBvp1.0\n"
+         "# shadow volume: w = 0 extrudes away from the light\n"
+      << "PARAM mvp[4] = { state.matrix.mvp };\n"
+      << "PARAM light = " << env(binding::vp_shadow_light) << ";\n"
+      << "TEMP p, far;\n"
+         // 1 - w is 0 for a point on the mesh, which keeps it exactly: p + (-light) * 0.
+         "SUB far.x, 1, vertex.position.w;\n"
+         "MAD p.xyz, -light, far.x, vertex.position;\n"
+         "MOV p.w, vertex.position.w;\n"
+         "DP4 result.position.x, mvp[0], p;\n"
+         "DP4 result.position.y, mvp[1], p;\n"
+         "DP4 result.position.z, mvp[2], p;\n"
+         "DP4 result.position.w, mvp[3], p;\n"
+         "END\n";
+    return p.str();
+}
+
 std::string marker_vertex_program() {
     return "!!ARBvp1.0\n"
            "OPTION ARB_position_invariant;\n"

@@ -55,6 +55,10 @@ std::string useful_fragment_program();
 std::string resolve_vertex_program();
 std::string resolve_fragment_program(ToneCurve tone, ColorEncoding output,
                                      bool keep_non_finite = false);
+// Shadow volumes: a vertex with w = 1 is transformed as is; one with w = 0 goes to
+// the point at infinity away from the light (program.env[vp_shadow_light], object
+// space). Depth clamping keeps that point from the far plane's clipping.
+std::string shadow_volume_vertex_program();
 // Fixed-color points for the light markers.
 std::string marker_vertex_program();
 std::string marker_fragment_program();

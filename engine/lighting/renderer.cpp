@@ -84,7 +84,8 @@ std::vector<std::string> missing_gl_capabilities() {
     const Limit limits[] = {
         {"vertex program GL_MAX_PROGRAM_ENV_PARAMETERS_ARB",
          program_limit(GL_VERTEX_PROGRAM_ARB, GL_MAX_PROGRAM_ENV_PARAMETERS_ARB),
-         std::max({vp_model_row, vp_normal_row, vp_direction_row}) + 3},
+         std::max({vp_model_row + 2, vp_normal_row + 2, vp_direction_row + 2, vp_shadow_light}) +
+             1},
         {"fragment program GL_MAX_PROGRAM_ENV_PARAMETERS_ARB",
          program_limit(GL_FRAGMENT_PROGRAM_ARB, GL_MAX_PROGRAM_ENV_PARAMETERS_ARB),
          std::max({fp_light_color, fp_ambient, fp_exposure}) + 1},
@@ -115,6 +116,7 @@ struct Renderer::Impl {
     CullData cull;
     // Fragment counting: one query per light for the shaded fragments, one for the useful.
     std::vector<gl::Query> shaded_queries, useful_queries;
+    gl::Query stencil_query; // shadow volumes' fragments, when counting
 
     gl::ArbProgram light_vertex, ambient_vertex, marker_vertex, marker_fragment, useful_fragment;
     gl::ArbProgram resolve_vertex, resolve_fragment;
@@ -127,6 +129,8 @@ struct Renderer::Impl {
     };
     std::map<int, Custom> custom; // by material
     gl::Buffer marker_buffer;
+    gl::ArbProgram shadow_vertex;
+    gl::Buffer shadow_buffer; // the frame's shadow volumes, streamed once a frame
 
     void upload_meshes(Diagnostics& diag);
     void upload_textures(Diagnostics& diag);
@@ -143,6 +147,13 @@ struct Renderer::Impl {
     // ambient pass, and no light pass.
     FrameStats draw(const FramePlan& plan, SurfaceView surface = SurfaceView::Lit);
     void count_useful_fragments(const FramePlan& plan, FrameStats& stats);
+    // The useful fragments of the light whose parameters are set: every visible surface
+    // it lights (see count_useful_fragments), counted into `query`, through the
+    // stencil and scissor tests as they are set.
+    void draw_useful(const FramePlan& plan, const gl::Query& query);
+    // The pass's shadow volumes into the stencil, inside the bound scissor, which is
+    // cleared to 0 first: afterwards 0 marks the pixels the light reaches.
+    void draw_shadow_volumes(const FramePlan& plan, const LightPass& pass, LightStats& stats);
     void bind_mesh(int mesh);
     void bind_material_textures(const Material& m, TextureBinding policy);
     void set_object_params(const FramePlan& plan, int object);
@@ -630,6 +641,16 @@ FrameStats Renderer::Impl::draw(const FramePlan& plan, SurfaceView surface) {
     glEnable(GL_STENCIL_TEST);
     glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
     int stencil_pass = 0;
+    if (lit && !plan.shadow_vertices.empty()) {
+        if (!shadow_buffer) {
+            GLuint id = 0;
+            glGenBuffers(1, &id);
+            shadow_buffer = gl::Buffer(id);
+        }
+        glBindBuffer(GL_ARRAY_BUFFER, shadow_buffer.id());
+        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(plan.shadow_vertices.size() * sizeof(glm::vec4)),
+                     plan.shadow_vertices.data(), GL_STREAM_DRAW);
+    }
     for (std::size_t l = 0; lit && l < plan.lights.size(); ++l) {
         const LightPass& pass = plan.lights[l];
         LightStats light_stats;
@@ -644,18 +665,6 @@ FrameStats Renderer::Impl::draw(const FramePlan& plan, SurfaceView surface) {
             stats.lights.push_back(light_stats);
             continue;
         }
-        if (counting)
-            begin_sample_count(shaded_queries[l]);
-        const int draws_before = stats.draws;
-        const std::uint64_t triangles_before = stats.triangles;
-        stencil_pass = stencil_pass % 255 + 1;
-        if (stencil_pass == 1 && l > 0) {
-            // The whole screen: later passes reuse every mark value, anywhere.
-            glDisable(GL_SCISSOR_TEST);
-            glClear(GL_STENCIL_BUFFER_BIT);
-            glEnable(GL_SCISSOR_TEST);
-        }
-        glStencilFunc(GL_NOTEQUAL, stencil_pass, 0xFF);
         glScissor(pass.scissor.x, pass.scissor.y, pass.scissor.width, pass.scissor.height);
         const LightState& light = pass.state;
         glm::dvec3 color = light.color * light.intensity * double(exposure);
@@ -663,6 +672,34 @@ FrameStats Renderer::Impl::draw(const FramePlan& plan, SurfaceView surface) {
         glProgramEnvParameter4fARB(GL_FRAGMENT_PROGRAM_ARB, binding::fp_light_color, float(color.r),
                                    float(color.g), float(color.b), 1.0f);
         glColor4f(float(color.r), float(color.g), float(color.b), 1.0f);
+        if (pass.shadows) {
+            draw_shadow_volumes(plan, pass, light_stats);
+            glStencilFunc(GL_EQUAL, 0, 0xFF);
+            if (counting) {
+                glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
+                draw_useful(plan, useful_queries[l]);
+            }
+            // Where no volume holds the surface, the first fragment per pixel only
+            // (see the duplicate guard below): it leaves 1, which fails EQUAL 0.
+            glStencilOp(GL_KEEP, GL_KEEP, GL_INCR);
+            // The marks left are counts, not pass numbers: the next pass that
+            // guards by pass number starts from a cleared stencil.
+            stencil_pass = 0;
+        } else {
+            stencil_pass = stencil_pass % 255 + 1;
+            if (stencil_pass == 1 && l > 0) {
+                // The whole screen: later passes reuse every mark value, anywhere.
+                glDisable(GL_SCISSOR_TEST);
+                glClear(GL_STENCIL_BUFFER_BIT);
+                glEnable(GL_SCISSOR_TEST);
+            }
+            glStencilFunc(GL_NOTEQUAL, stencil_pass, 0xFF);
+            glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+        }
+        if (counting)
+            begin_sample_count(shaded_queries[l]);
+        const int draws_before = stats.draws;
+        const std::uint64_t triangles_before = stats.triangles;
         for (const Interaction& in : pass.interactions) {
             const Object& object = scene->objects[static_cast<std::size_t>(in.object)];
             const Material& m = scene->materials[static_cast<std::size_t>(in.material)];
@@ -689,6 +726,8 @@ FrameStats Renderer::Impl::draw(const FramePlan& plan, SurfaceView surface) {
             glEndQuery(GL_SAMPLES_PASSED);
         light_stats.draws = stats.draws - draws_before;
         light_stats.triangles = stats.triangles - triangles_before;
+        stats.shadow_triangles += light_stats.shadow_triangles;
+        stats.stencil_fragments += light_stats.stencil_fragments;
         stats.lights.push_back(light_stats);
         stats.passes += 1;
     }
@@ -729,20 +768,11 @@ void Renderer::Impl::count_useful_fragments(const FramePlan& plan, FrameStats& s
     glBindProgramARB(GL_FRAGMENT_PROGRAM_ARB, useful_fragment.id());
     for (std::size_t l = 0; l < plan.lights.size(); ++l) {
         const LightPass& pass = plan.lights[l];
-        if (pass.dark)
+        // A shadowed pass counted its own, through the stencil its volumes left.
+        if (pass.dark || (pass.shadows && pass.skip == SkipReason::None))
             continue;
         set_light_params(plan, pass.state);
-        begin_sample_count(useful_queries[l]);
-        for (const AmbientDraw& d : plan.ambient) {
-            const Object& object = scene->objects[static_cast<std::size_t>(d.object)];
-            set_object_params(plan, d.object);
-            glFrontFace(d.mirrored ? GL_CW : GL_CCW);
-            bind_mesh(object.mesh);
-            glDrawElements(
-                GL_TRIANGLES, static_cast<GLsizei>(d.range.count), GL_UNSIGNED_INT,
-                reinterpret_cast<const void*>(std::size_t(d.range.first) * sizeof(std::uint32_t)));
-        }
-        glEndQuery(GL_SAMPLES_PASSED);
+        draw_useful(plan, useful_queries[l]);
     }
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     for (std::size_t l = 0; l < plan.lights.size(); ++l) {
@@ -759,6 +789,109 @@ void Renderer::Impl::count_useful_fragments(const FramePlan& plan, FrameStats& s
         stats.fragments_shaded += light.fragments_shaded;
         stats.fragments_useful += light.fragments_useful;
     }
+}
+
+void Renderer::Impl::draw_useful(const FramePlan& plan, const gl::Query& query) {
+    engine_program(GL_FRAGMENT_PROGRAM_ARB, "useful-fragment count", useful_fragment_program(),
+                   useful_fragment);
+    glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    glBindProgramARB(GL_VERTEX_PROGRAM_ARB, light_vertex.id());
+    glBindProgramARB(GL_FRAGMENT_PROGRAM_ARB, useful_fragment.id());
+    begin_sample_count(query);
+    for (const AmbientDraw& d : plan.ambient) {
+        const Object& object = scene->objects[static_cast<std::size_t>(d.object)];
+        set_object_params(plan, d.object);
+        glFrontFace(d.mirrored ? GL_CW : GL_CCW);
+        bind_mesh(object.mesh);
+        glDrawElements(
+            GL_TRIANGLES, static_cast<GLsizei>(d.range.count), GL_UNSIGNED_INT,
+            reinterpret_cast<const void*>(std::size_t(d.range.first) * sizeof(std::uint32_t)));
+    }
+    glEndQuery(GL_SAMPLES_PASSED);
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+}
+
+void Renderer::Impl::draw_shadow_volumes(const FramePlan& plan, const LightPass& pass,
+                                         LightStats& stats) {
+    glStencilMask(0xFF);
+    glClear(GL_STENCIL_BUFFER_BIT); // inside the scissor
+    if (pass.shadow_volumes.empty())
+        return;
+    engine_program(GL_VERTEX_PROGRAM_ARB, "shadow volume vertex", shadow_volume_vertex_program(),
+                   shadow_vertex);
+    glBindProgramARB(GL_VERTEX_PROGRAM_ARB, shadow_vertex.id());
+    // Only the stencil is written: fixed-function fragments, no color.
+    glDisable(GL_FRAGMENT_PROGRAM_ARB);
+    glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    // LESS, and the volume pushed a little deeper: where a cap lies on the surface
+    // it was made from (a face turned from the light, or a sheet), the cap counts as
+    // behind it, never as a coin toss of rounding between the two passes.
+    glDepthFunc(GL_LESS);
+    glEnable(GL_POLYGON_OFFSET_FILL);
+    glPolygonOffset(1.0f, 2.0f);
+    // The far cap and the sides' far ends lie at infinity (w = 0), beyond the far
+    // plane: clamped to the far depth instead of clipped away, so volumes stay closed.
+    glEnable(GL_DEPTH_CLAMP);
+    glDisable(GL_CULL_FACE);
+    glStencilFunc(GL_ALWAYS, 0, 0xFF);
+    // The meshes' other arrays would be read past the volume's vertex count.
+    for (int set : {binding::texcoord_uv, binding::texcoord_tangent, binding::texcoord_bitangent,
+                    binding::texcoord_normal}) {
+        glClientActiveTexture(GL_TEXTURE0 + set);
+        glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+    }
+    glClientActiveTexture(GL_TEXTURE0);
+    glBindBuffer(GL_ARRAY_BUFFER, shadow_buffer.id());
+    glEnableClientState(GL_VERTEX_ARRAY);
+    glVertexPointer(4, GL_FLOAT, 0, nullptr);
+    auto draw_volumes = [&](bool update_stencil) {
+        for (const ShadowVolumeDraw& v : pass.shadow_volumes) {
+            const glm::dvec3& p = v.object_light;
+            glProgramEnvParameter4fARB(GL_VERTEX_PROGRAM_ARB, binding::vp_shadow_light, float(p.x),
+                                       float(p.y), float(p.z), 0.0f);
+            set_object_params(plan, v.object);
+            glFrontFace(v.mirrored ? GL_CW : GL_CCW);
+            if (update_stencil && v.depth_fail) {
+                // Behind the surface: leaving a volume counts up, entering counts down.
+                glStencilOpSeparate(GL_BACK, GL_KEEP, GL_INCR_WRAP, GL_KEEP);
+                glStencilOpSeparate(GL_FRONT, GL_KEEP, GL_DECR_WRAP, GL_KEEP);
+            } else if (update_stencil) {
+                // In front of it: entering counts up, leaving counts down.
+                glStencilOpSeparate(GL_FRONT, GL_KEEP, GL_KEEP, GL_INCR_WRAP);
+                glStencilOpSeparate(GL_BACK, GL_KEEP, GL_KEEP, GL_DECR_WRAP);
+            }
+            glDrawArrays(GL_TRIANGLES, GLint(v.first), GLsizei(v.count));
+        }
+    };
+    draw_volumes(true);
+    for (const ShadowVolumeDraw& v : pass.shadow_volumes) {
+        stats.shadow_volumes += 1;
+        stats.depth_fail_volumes += v.depth_fail;
+        stats.shadow_triangles += v.count / 3;
+    }
+    if (plan.count_fragments) {
+        // Every fragment the volumes rasterize is stencil work, whatever its depth.
+        if (!stencil_query)
+            stencil_query = gl::make_query();
+        glStencilMask(0x00);
+        glDisable(GL_DEPTH_TEST);
+        begin_sample_count(stencil_query);
+        draw_volumes(false);
+        glEndQuery(GL_SAMPLES_PASSED);
+        GLuint64 samples = 0;
+        glGetQueryObjectui64v(stencil_query.id(), GL_QUERY_RESULT, &samples);
+        stats.stencil_fragments = samples;
+        glEnable(GL_DEPTH_TEST);
+        glStencilMask(0xFF);
+    }
+    glStencilOpSeparate(GL_FRONT_AND_BACK, GL_KEEP, GL_KEEP, GL_KEEP);
+    glDisable(GL_DEPTH_CLAMP);
+    glDisable(GL_POLYGON_OFFSET_FILL);
+    glEnable(GL_CULL_FACE);
+    glFrontFace(GL_CCW);
+    glDepthFunc(GL_LEQUAL);
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glEnable(GL_FRAGMENT_PROGRAM_ARB);
 }
 
 namespace {

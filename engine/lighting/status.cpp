@@ -40,6 +40,7 @@ std::vector<std::string> status_lines(const PlayerStatus& s) {
     part(t.attenuation, "3 attenuation");
     part(t.emissive, "4 emissive");
     part(t.normal_maps, "5 normal maps");
+    part(t.shadows, "6 shadows");
     std::string views;
     auto view = [&](bool on, const std::string& name) {
         if (on)

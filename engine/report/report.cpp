@@ -35,7 +35,9 @@ json work_json(const FrameStats& work) {
             {"draws", work.draws},
             {"triangles", work.triangles},
             {"fragments_shaded", work.fragments_shaded},
-            {"fragments_useful", work.fragments_useful}};
+            {"fragments_useful", work.fragments_useful},
+            {"shadow_triangles", work.shadow_triangles},
+            {"stencil_fragments", work.stencil_fragments}};
 }
 
 json light_json(const LightStats& light) {
@@ -46,7 +48,11 @@ json light_json(const LightStats& light) {
             {"triangles", light.triangles},
             {"fragments_shaded", light.fragments_shaded},
             {"fragments_useful", light.fragments_useful},
-            {"scissor", {light.scissor[0], light.scissor[1], light.scissor[2], light.scissor[3]}}};
+            {"scissor", {light.scissor[0], light.scissor[1], light.scissor[2], light.scissor[3]}},
+            {"shadow_volumes", light.shadow_volumes},
+            {"depth_fail_volumes", light.depth_fail_volumes},
+            {"shadow_triangles", light.shadow_triangles},
+            {"stencil_fragments", light.stencil_fragments}};
 }
 
 json programs_json(const std::vector<ProgramReport>& programs) {

@@ -23,9 +23,11 @@ double median(std::vector<double> values);
 // "-" when none was shaded.
 std::string shaded_per_useful(const FrameStats& work);
 
-// passes, draws, triangles, fragments_shaded, fragments_useful.
+// passes, draws, triangles, fragments_shaded, fragments_useful, shadow_triangles,
+// stencil_fragments.
 nlohmann::json work_json(const FrameStats& work);
-// name, skipped, skip_reason, draws, triangles, fragments_shaded, fragments_useful, scissor.
+// name, skipped, skip_reason, draws, triangles, fragments_shaded, fragments_useful, scissor,
+// shadow_volumes, depth_fail_volumes, shadow_triangles, stencil_fragments.
 nlohmann::json light_json(const LightStats& light);
 nlohmann::json programs_json(const std::vector<ProgramReport>& programs);
 

@@ -178,12 +178,14 @@ bool parse_disabled(const std::string& list, RenderToggles* toggles, std::string
             toggles->emissive = false;
         else if (part == "normal")
             toggles->normal_maps = false;
+        else if (part == "shadows")
+            toggles->shadows = false;
         else {
-            std::string guess =
-                closest_match(part, {"specular", "parallax", "attenuation", "emissive", "normal"});
+            std::string guess = closest_match(
+                part, {"specular", "parallax", "attenuation", "emissive", "normal", "shadows"});
             *error = "unknown part \"" + part + "\" to disable" +
                      (guess.empty() ? "" : "; did you mean \"" + guess + "\"?") +
-                     " (specular, parallax, attenuation, emissive, normal)";
+                     " (specular, parallax, attenuation, emissive, normal, shadows)";
             return false;
         }
         if (comma == std::string::npos)

@@ -36,7 +36,8 @@ std::string default_scene() {
 
 const OptionSpec& disable_option() {
     static const OptionSpec option{
-        "--disable", true, false, "leave parts out: specular,parallax,attenuation,emissive,normal"};
+        "--disable", true, false,
+        "leave parts out: specular,parallax,attenuation,emissive,normal,shadows"};
     return option;
 }
 

@@ -178,7 +178,7 @@ const char* keys_help =
     "keys: WASD move, Q/E down/up, shift faster, wheel speed,\n"
     "      left drag look, right drag (or Alt + left) orbit the target,\n"
     "      C scene camera, V print the camera as JSON, P pause, +/- time scale,\n"
-    "      1 specular, 2 parallax, 3 attenuation, 4 emissive, 5 normal maps,\n"
+    "      1 specular, 2 parallax, 3 attenuation, 4 emissive, 5 normal maps, 6 shadows,\n"
     "      L light markers, K light scissors, N normals/tangents/bitangents view,\n"
     "      O status overlay, H help, F12 screenshot, R reload, Esc quit";
 
@@ -250,6 +250,9 @@ void on_key(GLFWwindow* window, int key, int, int action, int) {
         break;
     case GLFW_KEY_5:
         t.normal_maps = !t.normal_maps;
+        break;
+    case GLFW_KEY_6:
+        t.shadows = !t.shadows;
         break;
     case GLFW_KEY_L:
         t.light_markers = !t.light_markers;

@@ -28,7 +28,7 @@ const CommandSpec& reference_spec() {
          {"--pfm", true, false, "also write the float image as PFM (little-endian RGB)"},
          {"--threads", true, false, "worker threads (default 0: one per hardware thread)"},
          {"--disable", true, false,
-          "leave parts out: specular,parallax,attenuation,emissive,normal"},
+          "leave parts out: specular,parallax,attenuation,emissive,normal,shadows"},
          confine_option(),
          max_image_pixels_option()}};
     return spec;

@@ -60,6 +60,7 @@ TEST(Variants, EveryAmbientAndUtilityProgramCompiles) {
         }
     expect_compiles(GL_FRAGMENT_PROGRAM_ARB, useful_fragment_program(), "useful fragments");
     expect_compiles(GL_VERTEX_PROGRAM_ARB, marker_vertex_program(), "marker vertex");
+    expect_compiles(GL_VERTEX_PROGRAM_ARB, shadow_volume_vertex_program(), "shadow volume vertex");
     expect_compiles(GL_FRAGMENT_PROGRAM_ARB, marker_fragment_program(), "marker fragment");
 }
 

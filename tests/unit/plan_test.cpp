@@ -265,3 +265,44 @@ TEST(Plan, ModelsAreTheObjectTransforms) {
     ASSERT_EQ(p.models.size(), 1u);
     EXPECT_EQ(p.models[0], object_transform(scene.objects[0]));
 }
+
+// The front end's shadow geometry: when depth-pass is safe, and the box a volume can
+// reach within the light's radius.
+TEST(ShadowPlanning, DepthPassOnlyWhereTheNearPlaneIsClearOfTheCaster) {
+    // A near rectangle 1 m wide at z = 0, the light 4 m in front of it.
+    const glm::dvec3 near[4] = {{-0.5, -0.5, 0}, {0.5, -0.5, 0}, {0.5, 0.5, 0}, {-0.5, 0.5, 0}};
+    const glm::dvec3 light(0, 0, 4);
+    // Between them: the near plane is in its shadow.
+    EXPECT_FALSE(near_plane_clear_of_shadow(light, near, {-0.1, -0.1, 1.9}, {0.1, 0.1, 2.1}));
+    // Behind the light, beside the hull, behind the near plane: clear.
+    EXPECT_TRUE(near_plane_clear_of_shadow(light, near, {-0.1, -0.1, 5}, {0.1, 0.1, 6}));
+    EXPECT_TRUE(near_plane_clear_of_shadow(light, near, {2, -0.1, 1.9}, {2.2, 0.1, 2.1}));
+    EXPECT_TRUE(near_plane_clear_of_shadow(light, near, {-0.1, -0.1, -2}, {0.1, 0.1, -1}));
+    // Beside the hull but inside its bounding box: only the hull's slanted face
+    // separates them (at z = 2 the hull is 0.5 m wide).
+    EXPECT_TRUE(near_plane_clear_of_shadow(light, near, {0.4, 0.4, 1.9}, {0.5, 0.5, 2.1}));
+    // Overlapping the hull: depth-fail.
+    EXPECT_FALSE(near_plane_clear_of_shadow(light, near, {0.2, 0.2, 1.9}, {0.5, 0.5, 2.1}));
+}
+
+TEST(ShadowPlanning, AVolumeIsBoundedWithinTheLightsReach) {
+    glm::dvec3 min, max;
+    // A unit box 2 m from the light along +x, reach 6: pushed 3 times as far.
+    ASSERT_TRUE(shadow_volume_bounds({0, 0, 0}, 6.0, {2, -0.5, -0.5}, {3, 0.5, 0.5}, &min, &max));
+    EXPECT_DOUBLE_EQ(min.x, 2.0);
+    EXPECT_DOUBLE_EQ(max.x, 9.0);
+    EXPECT_DOUBLE_EQ(max.y, 1.5);
+    EXPECT_DOUBLE_EQ(min.z, -1.5);
+    // Every point of the cone within the reach is inside.
+    for (double t : {0.2, 0.5, 1.0})
+        for (double y : {-0.5, 0.0, 0.5}) {
+            const glm::dvec3 through(2.0, y, 0.5 * t);
+            const glm::dvec3 far = through * (6.0 / glm::length(through));
+            EXPECT_LE(far.x, max.x);
+            EXPECT_GE(far.y, min.y);
+            EXPECT_LE(far.y, max.y);
+        }
+    // The light inside the box, or an unbounded reach: no bound.
+    EXPECT_FALSE(shadow_volume_bounds({0, 0, 0}, 6.0, {-1, -1, -1}, {1, 1, 1}, &min, &max));
+    EXPECT_FALSE(shadow_volume_bounds({0, 0, 0}, HUGE_VAL, {2, 0, 0}, {3, 1, 1}, &min, &max));
+}

@@ -139,7 +139,8 @@ TEST(Report, LightAndFrameStatistics) {
     EXPECT_EQ(report::light_json(light),
               nlohmann::json::parse(R"({"name": "key", "skipped": false, "skip_reason": "",
                   "draws": 2, "triangles": 0, "fragments_shaded": 0, "fragments_useful": 0,
-                  "scissor": [0, 0, 64, 0]})"));
+                  "scissor": [0, 0, 64, 0], "shadow_volumes": 0, "depth_fail_volumes": 0,
+                  "shadow_triangles": 0, "stencil_fragments": 0})"));
     light.skipped = "outside the view";
     EXPECT_EQ(report::light_json(light)["skipped"], true);
     EXPECT_EQ(report::light_json(light)["skip_reason"], "outside the view");
@@ -160,7 +161,7 @@ TEST(Report, LightAndFrameStatistics) {
     EXPECT_EQ(entry["fragments_useful"], 80);
     EXPECT_EQ(entry["lights"].size(), 1u);
     EXPECT_EQ(entry.size(), 11u);
-    EXPECT_EQ(report::work_json(frame.work).size(), 5u);
+    EXPECT_EQ(report::work_json(frame.work).size(), 7u);
 }
 
 TEST(Report, ProgramsJson) {
@@ -189,7 +190,7 @@ TEST(Report, BenchRowJsonIsNullWithoutComparedFrames) {
     EXPECT_EQ(j["attenuation_size"], 64);
     EXPECT_EQ(j["wall_ms"], 10.0);
     EXPECT_EQ(j["black_mismatch_pixels"], 0);
-    EXPECT_EQ(j.size(), 17u);
+    EXPECT_EQ(j.size(), 19u);
 
     report::BenchRow none = row("precise", 0, 10, 0.01);
     none.errors.clear();

@@ -24,12 +24,13 @@ TEST(Status, ShowsTheFrameTierTimeAndToggles) {
     s.time_scale = 0.25;
     s.toggles.parallax = false;
     s.toggles.normal_maps = false;
+    s.toggles.shadows = false;
     s.toggles.light_scissors = true;
     s.toggles.surface_view = SurfaceView::Tangents;
     const std::string text = joined(status_lines(s));
     for (const char* part :
          {"60 fps", "16.8 ms", "4 passes", "17 draws", "precise tier", "PAUSED", "time x0.25",
-          "off: 2 parallax, 5 normal maps", "debug: K scissors, N tangents"})
+          "off: 2 parallax, 5 normal maps, 6 shadows", "debug: K scissors, N tangents"})
         EXPECT_NE(text.find(part), std::string::npos) << part << " in:\n" << text;
 }
 
