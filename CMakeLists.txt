@@ -69,6 +69,7 @@ add_library(lanterne_core_objects OBJECT
   engine/reference/bvh.cpp
   engine/reference/reference.cpp
   engine/reference/compare.cpp
+  engine/reference/shadow.cpp
   engine/gl/program_error.cpp
 )
 target_include_directories(lanterne_core_objects PUBLIC engine)

@@ -105,6 +105,30 @@ bool intersect_triangle(const BvhTriangle& tri, const Ray& ray, double t_min, do
     return true;
 }
 
+bool intersect_triangle_two_sided(const BvhTriangle& tri, const Ray& ray, double t_min,
+                                  double t_max) {
+    const glm::dvec3 e1 = tri.p1 - tri.p0;
+    const glm::dvec3 e2 = tri.p2 - tri.p0;
+    const glm::dvec3 pv = glm::cross(ray.direction, e2);
+    double det = glm::dot(e1, pv);
+    // Either sign of det is a hit; flipping the signs of det and u, v, t together
+    // keeps the tests of intersect_triangle, with no division before the bounds.
+    const double sign = det < 0.0 ? -1.0 : 1.0;
+    det *= sign;
+    if (!(det > 0.0))
+        return false; // edge-on or degenerate
+    const glm::dvec3 tv = ray.origin - tri.p0;
+    const double u = sign * glm::dot(tv, pv);
+    if (u < 0.0 || u > det)
+        return false;
+    const glm::dvec3 qv = glm::cross(tv, e1);
+    const double v = sign * glm::dot(ray.direction, qv);
+    if (v < 0.0 || u + v > det)
+        return false;
+    const double t = sign * glm::dot(e2, qv) / det;
+    return t >= t_min && t <= t_max;
+}
+
 void Bvh::build(std::vector<BvhTriangle> triangles) {
     nodes_.clear();
     triangles_.clear();
@@ -287,6 +311,32 @@ RayHit Bvh::intersect(const Ray& ray, double t_min, double t_max) const {
         }
     }
     return best;
+}
+
+bool Bvh::occluded(const Ray& ray, double t_min, double t_max) const {
+    if (nodes_.empty())
+        return false;
+    const RayBoxData r = box_data(ray);
+    const double inf = std::numeric_limits<double>::infinity();
+    std::uint32_t stack[kMaxDepth + 4];
+    int top = 0;
+    if (box_entry(nodes_[0], r, t_min, t_max) == inf)
+        return false;
+    stack[top++] = 0;
+    while (top > 0) {
+        const Node& node = nodes_[stack[--top]];
+        if (node.count > 0) {
+            for (std::uint32_t i = node.first; i < node.first + node.count; ++i)
+                if (intersect_triangle_two_sided(triangles_[i], ray, t_min, t_max))
+                    return true;
+            continue;
+        }
+        // Any hit ends the search: no ordering of the children is worth its cost.
+        for (std::uint32_t c = node.first; c < node.first + 2; ++c)
+            if (box_entry(nodes_[c], r, t_min, t_max) != inf)
+                stack[top++] = c;
+    }
+    return false;
 }
 
 RayHit Bvh::intersect_brute_force(const Ray& ray, double t_min, double t_max) const {

@@ -37,6 +37,10 @@ struct RayHit {
 // [t_min, t_max].
 bool intersect_triangle(const BvhTriangle& tri, const Ray& ray, double t_min, double t_max,
                         RayHit* hit);
+// The same test with both faces hitting (`mirrored` ignored): what blocks a shadow
+// ray, since an open mesh casts a shadow whichever side the light is on.
+bool intersect_triangle_two_sided(const BvhTriangle& tri, const Ray& ray, double t_min,
+                                  double t_max);
 
 // Of two hits, the one a ray keeps: the nearer, and on a tie the higher id (the
 // later in scene order, which the GPU path shows and lights: GL_LEQUAL in its
@@ -51,6 +55,9 @@ class Bvh {
     void build(std::vector<BvhTriangle> triangles);
     // The nearest front-facing hit with t in [t_min, t_max]; id -1 when none.
     RayHit intersect(const Ray& ray, double t_min, double t_max) const;
+    // Whether any triangle, front or back face, meets the ray with t in [t_min, t_max]:
+    // a shadow ray's question, answered at the first hit found.
+    bool occluded(const Ray& ray, double t_min, double t_max) const;
     // The same by testing every triangle: for tests.
     RayHit intersect_brute_force(const Ray& ray, double t_min, double t_max) const;
 

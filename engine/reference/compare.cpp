@@ -30,6 +30,11 @@ void check_sizes(std::size_t frame_values, const ReferenceImage& r) {
                                     "x" + std::to_string(r.height) + ")");
 }
 
+// Why compare leaves a pixel out; a pixel both on a silhouette and on a shadow
+// boundary counts as a silhouette.
+enum class Exclusion : std::uint8_t { None, Silhouette, ShadowBoundary };
+std::vector<Exclusion> exclusions(const ReferenceImage& reference);
+
 // Half an 8-bit level: below it a channel is stored as 0.
 constexpr double kBlack = 0.5 / 255.0;
 
@@ -62,7 +67,8 @@ void settle_validity(ErrorReport& report) {
     if (report.compared_pixels == 0)
         add(report.excluded_pixels
                 ? "no pixel compared: all " + std::to_string(report.excluded_pixels) +
-                      " are silhouette pixels"
+                      (report.shadow_boundary_pixels ? " are silhouette or shadow-boundary pixels"
+                                                     : " are silhouette pixels")
                 : std::string("no pixel compared: the image is empty"));
     report.invalid_reason = reason;
     if (!report.valid()) {
@@ -78,7 +84,7 @@ ErrorReport compare(std::size_t frame_values, Value value, const ReferenceImage&
     ErrorReport report;
     report.space = reference.encoding;
     const std::size_t n = pixel_count(reference);
-    const std::vector<bool> excluded = silhouette_mask(reference);
+    const std::vector<Exclusion> excluded = exclusions(reference);
     std::vector<double> errors;
     errors.reserve(n * 3);
     double sum_sq = 0.0;
@@ -86,6 +92,7 @@ ErrorReport compare(std::size_t frame_values, Value value, const ReferenceImage&
     for (std::size_t i = 0; i < n; ++i) {
         double frame_max = 0.0, reference_max = 0.0;
         bool finite = true;
+        const bool skip = excluded[i] != Exclusion::None;
         for (int c = 0; c < 3; ++c) {
             const double v = value(4 * i + static_cast<std::size_t>(c));
             const double r = reference.rgb[3 * i + static_cast<std::size_t>(c)];
@@ -94,7 +101,7 @@ ErrorReport compare(std::size_t frame_values, Value value, const ReferenceImage&
             report.reference_nan_count += std::isnan(r);
             report.reference_inf_count += std::isinf(r);
             finite = finite && std::isfinite(v) && std::isfinite(r);
-            if (excluded[i])
+            if (skip)
                 continue;
             // A non-finite value withdraws the figures (settle_validity); 1 keeps
             // NaN out of nth_element, whose ordering it would break.
@@ -106,8 +113,9 @@ ErrorReport compare(std::size_t frame_values, Value value, const ReferenceImage&
             frame_max = nan_max(frame_max, v);
             reference_max = nan_max(reference_max, r);
         }
-        if (excluded[i]) {
+        if (skip) {
             report.excluded_pixels += 1;
+            report.shadow_boundary_pixels += excluded[i] == Exclusion::ShadowBoundary;
             continue;
         }
         report.compared_pixels += 1;
@@ -131,8 +139,6 @@ ErrorReport compare(std::size_t frame_values, Value value, const ReferenceImage&
     return report;
 }
 
-} // namespace
-
 // A pixel is excluded when it lies on a silhouette, where rasterization (float
 // coverage at the pixel center) and ray casting (double) may legitimately see
 // different surfaces. With o the object a pixel sees (-1 for nothing) and d its
@@ -144,8 +150,9 @@ ErrorReport compare(std::size_t frame_values, Value value, const ReferenceImage&
 //     a fold such as a room's corner, steps alike on both sides and is compared.
 // Folds (a room's corner, a box's edge) are compared like any other pixel: the
 // issue allows silhouettes alone. Only a one-pixel band on each side of an
-// edge; nothing else is excluded.
-std::vector<bool> silhouette_mask(const ReferenceImage& reference) {
+// edge; nothing else is excluded but the shadow boundaries the reference flags
+// (ReferenceImage::shadow_boundary, see exclusions).
+std::vector<bool> geometric_silhouettes(const ReferenceImage& reference) {
     const int w = reference.width, h = reference.height;
     const std::size_t n = pixel_count(reference);
     std::vector<bool> mask(n, false);
@@ -192,6 +199,28 @@ std::vector<bool> silhouette_mask(const ReferenceImage& reference) {
                 mask[i] = true;
         }
     }
+    return mask;
+}
+
+std::vector<Exclusion> exclusions(const ReferenceImage& reference) {
+    const std::vector<bool> silhouettes = geometric_silhouettes(reference);
+    std::vector<Exclusion> out(silhouettes.size(), Exclusion::None);
+    // A reference made without the flags (an older caller's, a test's) has none.
+    const bool flagged = reference.shadow_boundary.size() == out.size();
+    for (std::size_t i = 0; i < out.size(); ++i)
+        out[i] = silhouettes[i]                              ? Exclusion::Silhouette
+                 : flagged && reference.shadow_boundary[i] ? Exclusion::ShadowBoundary
+                                                             : Exclusion::None;
+    return out;
+}
+
+} // namespace
+
+std::vector<bool> silhouette_mask(const ReferenceImage& reference) {
+    const std::vector<Exclusion> excluded = exclusions(reference);
+    std::vector<bool> mask(excluded.size());
+    for (std::size_t i = 0; i < excluded.size(); ++i)
+        mask[i] = excluded[i] != Exclusion::None;
     return mask;
 }
 

@@ -7,6 +7,9 @@
 // GL_REPEAT, no mipmaps) from the 8-bit texels (sRGB ones decoded per texel
 // first), attenuation is analytic instead of read from the 64^3 texture, and
 // the scene's color pipeline (exposure, tone, output encoding) maps the sum.
+// A light with "shadows" is blocked by a shadow ray (a second BVH, over the
+// casters' triangles, both faces) and flags the pixels whose ray passes near a
+// caster's silhouette edge as that light sees it (engine/shadow).
 #include "reference/reference.h"
 
 #include "camera/camera.h"
@@ -14,7 +17,9 @@
 
 #include "reference/bvh.h"
 #include "reference/sampling.h"
+#include "reference/shadow.h"
 #include "scene/color.h"
+#include "shadow/silhouette.h"
 
 #include <glm/gtc/matrix_inverse.hpp>
 #include <glm/gtc/matrix_transform.hpp>
@@ -27,6 +32,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <optional>
 #include <thread>
 
 namespace lanterne {
@@ -82,6 +89,7 @@ namespace {
 
 using reference::Bvh;
 using reference::BvhTriangle;
+using reference::EdgeSegment;
 using reference::Ray;
 using reference::RayHit;
 
@@ -103,13 +111,16 @@ struct ObjectFrame {
 // its triangle in that object's mesh and its material.
 struct Prepared {
     Bvh bvh;
+    // The triangles of the objects that cast shadows; built only when a light has
+    // shadows.
+    Bvh casters;
     std::vector<ObjectFrame> frames; // per object
     std::vector<std::int32_t> tri_object, tri_local, tri_material;
 };
 
-Prepared prepare(const Scene& scene) {
+Prepared prepare(const Scene& scene, bool shadows) {
     Prepared out;
-    std::vector<BvhTriangle> triangles;
+    std::vector<BvhTriangle> triangles, casters;
     out.frames.resize(scene.objects.size());
     std::size_t total = 0;
     for (const Object& object : scene.objects)
@@ -172,13 +183,72 @@ Prepared prepare(const Scene& scene) {
             t.p2 = p[2];
             t.id = static_cast<std::int32_t>(id);
             t.mirrored = mirrored;
+            if (shadows && object.cast_shadows)
+                casters.push_back(t);
             triangles.push_back(t);
         }
         offset += count;
     }
     out.bvh.build(std::move(triangles));
+    out.casters.build(std::move(casters));
     return out;
 }
+
+// The silhouette edges of every caster as a light at `light` (world) sees them, in
+// world space. Each mesh's adjacency is built once for all lights (`adjacency`).
+std::vector<EdgeSegment> caster_silhouettes(const Scene& scene,
+                                            const std::vector<ObjectFrame>& frames,
+                                            std::vector<std::optional<EdgeAdjacency>>& adjacency,
+                                            const glm::dvec3& light) {
+    std::vector<EdgeSegment> out;
+    for (std::size_t o = 0; o < scene.objects.size(); ++o) {
+        const Object& object = scene.objects[o];
+        if (!object.cast_shadows || object.mesh < 0 ||
+            static_cast<std::size_t>(object.mesh) >= scene.meshes.size())
+            continue;
+        const std::size_t m = static_cast<std::size_t>(object.mesh);
+        const Mesh& mesh = scene.meshes[m];
+        if (!adjacency[m])
+            adjacency[m] = build_edge_adjacency(mesh);
+        const glm::dmat4& model = frames[o].model;
+        // Which side of a plane a point is on survives any affine map, mirrors
+        // included: the object-space silhouette is the world-space one.
+        const glm::dvec3 local = glm::dvec3(glm::inverse(model) * glm::dvec4(light, 1.0));
+        for (const SilhouetteEdge& e : silhouette(*adjacency[m], mesh, glm::vec3(local)))
+            out.push_back({glm::dvec3(model * glm::dvec4(glm::dvec3(e.a), 1.0)),
+                           glm::dvec3(model * glm::dvec4(glm::dvec3(e.b), 1.0))});
+    }
+    return out;
+}
+
+// The shadow ray starts off the surface along the hit triangle's geometric
+// normal, on the light's side of its plane, by this much relative to the
+// triangle's largest coordinate. Both ends of the segment then lie on the light's
+// side of that plane, so the triangle itself can never block it, whatever the
+// angle (a relative t epsilon fails at grazing light, where the own triangle's
+// hit lies at t far from 0 within rounding). Neighbours of a convex fold lie
+// behind the plane and cannot block either; a point facing away from the light
+// starts inside a closed mesh and meets the mesh's far side, its own shadow.
+// 1e-9 is 10^7 times the rounding of the interpolated point (a few ulps of the
+// coordinates) and far below any gap between surfaces a pixel can show.
+constexpr double kShadowRayOffset = 1e-9;
+// A shadow-boundary pixel is one whose shadow ray passes within this many pixel
+// footprints (the receiver's distance from the camera times a pixel's angular
+// size), carried back along the ray to the edge (times |edge - light| / |point -
+// light|, the same angle seen from the light), of a caster's silhouette edge. A
+// rasterized stencil edge lands within a pixel of the exact one (float
+// coverage at pixel centers, depth-buffer precision against the volume's faces);
+// half a pixel more covers the rounding of both. On the receiver the band is
+// that width across the ray: about 1.5 / sin(elevation of the light) pixels on
+// each side of the shadow's edge, for a receiver facing the camera. Edges between
+// two triangles on the same side of the light are no silhouette: a tessellated
+// caster's shadow has no excluded pixels inside it.
+constexpr double kShadowBoundaryPixels = 1.5;
+
+struct ShadowedLight {
+    bool shadows = false;
+    reference::SilhouetteEdges silhouettes; // empty unless `shadows`
+};
 
 struct Shader {
     const Scene& scene;
@@ -186,6 +256,29 @@ struct Shader {
     const CameraState& camera;
     const ReferenceOptions& options;
     std::vector<LightState> lights;
+    std::vector<ShadowedLight> shadowed; // parallel to lights
+    double pixel_angle = 0.0;            // a pixel's angular size at the view's center
+
+    // Whether a caster blocks the open segment from `p`, on the triangle with world
+    // corners `corner`, to `light`.
+    bool in_shadow(const glm::dvec3 corner[3], const glm::dvec3& p,
+                   const glm::dvec3& light) const {
+        const glm::dvec3 n = glm::cross(corner[1] - corner[0], corner[2] - corner[0]);
+        const double len = glm::length(n);
+        double scale = 0.0;
+        for (int c = 0; c < 3; ++c)
+            for (int a = 0; a < 3; ++a)
+                scale = std::max(scale, std::abs(corner[c][a]));
+        Ray ray;
+        ray.origin = p;
+        if (len > 0.0) {
+            const double side = glm::dot(n, light - p) < 0.0 ? -1.0 : 1.0;
+            ray.origin = p + n * (side * kShadowRayOffset * scale / len);
+        }
+        ray.direction = light - ray.origin;
+        // Open at the light: t < 1.
+        return prepared.casters.occluded(ray, 0.0, std::nextafter(1.0, 0.0));
+    }
 
     const Image* image(const Slot& slot) const {
         if (slot.texture < 0 || static_cast<std::size_t>(slot.texture) >= scene.textures.size())
@@ -213,7 +306,9 @@ struct Shader {
         return fallback;
     }
 
-    glm::dvec3 shade(const RayHit& hit) const {
+    // The pixel's color; `shadow_boundary` set when a shadowed light's ray passes
+    // near a caster's silhouette edge.
+    glm::dvec3 shade(const RayHit& hit, bool* shadow_boundary) const {
         const std::size_t id = static_cast<std::size_t>(hit.id);
         const std::size_t o = static_cast<std::size_t>(prepared.tri_object[id]);
         const Object& object = scene.objects[o];
@@ -224,12 +319,14 @@ struct Shader {
 
         const double w[3] = {1.0 - hit.u - hit.v, hit.u, hit.v};
         glm::dvec3 p(0.0), t(0.0), b(0.0), n(0.0);
+        glm::dvec3 corner[3];
         glm::dvec2 uv(0.0);
         for (int c = 0; c < 3; ++c) {
             const Vertex& v = mesh.vertices[mesh.indices[3 * k + static_cast<std::size_t>(c)]];
             const glm::dvec3 normal(v.normal), tangent(glm::vec3(v.tangent));
             const glm::dvec3 bitangent = double(v.tangent.w) * glm::cross(normal, tangent);
-            p += w[c] * glm::dvec3(f.model * glm::dvec4(glm::dvec3(v.position), 1.0));
+            corner[c] = glm::dvec3(f.model * glm::dvec4(glm::dvec3(v.position), 1.0));
+            p += w[c] * corner[c];
             uv += w[c] * glm::dvec2(v.uv);
             t += w[c] * normalize_or_zero(f.m3 * tangent);
             b += w[c] * normalize_or_zero(f.m3 * bitangent);
@@ -268,7 +365,8 @@ struct Shader {
         const glm::dvec3 gloss =
             specular ? value(m.gloss, uv_shifted, glm::dvec3(0.0)) : glm::dvec3(0.0);
 
-        for (const LightState& s : lights) {
+        for (std::size_t j = 0; j < lights.size(); ++j) {
+            const LightState& s = lights[j];
             const glm::dvec3 to_light = s.position - p;
             const glm::dvec3 l_ts = normalize_or_zero(
                 {glm::dot(to_light, t), glm::dot(to_light, b), glm::dot(to_light, n)});
@@ -292,7 +390,17 @@ struct Shader {
                     att = 0.0;
                 }
             }
-            color += s.color * s.intensity * att * term;
+            const glm::dvec3 light_term = s.color * s.intensity * att * term;
+            // Only light that would reach the pixel can be blocked: no ray otherwise.
+            if (shadowed[j].shadows && light_term != glm::dvec3(0.0)) {
+                const double footprint = glm::length(p - camera.position) * pixel_angle;
+                if (shadowed[j].silhouettes.near_ray(p, s.position,
+                                                     kShadowBoundaryPixels * footprint))
+                    *shadow_boundary = true;
+                if (in_shadow(corner, p, s.position))
+                    continue;
+            }
+            color += light_term;
         }
         // The scene's color pipeline on the whole sum, as the GPU's output does.
         for (int c = 0; c < 3; ++c)
@@ -315,6 +423,7 @@ ReferenceImage render_reference(const Scene& scene, const CameraState& camera, d
     image.object.assign(pixels, -1);
     image.triangle.assign(pixels, -1);
     image.depth.assign(pixels, 0.0);
+    image.shadow_boundary.assign(pixels, 0);
 
     int threads = options.threads;
     if (threads <= 0)
@@ -327,10 +436,22 @@ ReferenceImage render_reference(const Scene& scene, const CameraState& camera, d
         return image;
     }
 
-    const Prepared prepared = prepare(scene);
-    Shader shader{scene, prepared, camera, options, {}};
+    bool any_shadows = false;
     for (const Light& light : scene.lights)
-        shader.lights.push_back(light_at(light, time));
+        any_shadows = any_shadows || light.shadows;
+    const Prepared prepared = prepare(scene, any_shadows);
+    Shader shader{scene, prepared, camera, options, {}, {}, 0.0};
+    shader.shadowed.resize(scene.lights.size());
+    std::vector<std::optional<EdgeAdjacency>> adjacency(scene.meshes.size());
+    for (std::size_t j = 0; j < scene.lights.size(); ++j) {
+        shader.lights.push_back(light_at(scene.lights[j], time));
+        ShadowedLight& shadowed = shader.shadowed[j];
+        shadowed.shadows = scene.lights[j].shadows;
+        if (shadowed.shadows)
+            shadowed.silhouettes.build(caster_silhouettes(scene, prepared.frames, adjacency,
+                                                          shader.lights[j].position));
+    }
+    shader.pixel_angle = 2.0 * std::tan(glm::radians(camera.fov_y_deg) * 0.5) / image.height;
 
     // The camera as the GPU sees it: the same code gives its matrices.
     const PixelRays rays(camera, image.width, image.height);
@@ -346,13 +467,15 @@ ReferenceImage render_reference(const Scene& scene, const CameraState& camera, d
                 if (!hit.hit())
                     continue;
                 const std::size_t i = static_cast<std::size_t>(y) * image.width + x;
-                glm::dvec3 c = shader.shade(hit);
+                bool shadow_boundary = false;
+                glm::dvec3 c = shader.shade(hit, &shadow_boundary);
                 image.rgb[3 * i + 0] = c.r;
                 image.rgb[3 * i + 1] = c.g;
                 image.rgb[3 * i + 2] = c.b;
                 image.object[i] = prepared.tri_object[static_cast<std::size_t>(hit.id)];
                 image.triangle[i] = hit.id;
                 image.depth[i] = hit.t;
+                image.shadow_boundary[i] = shadow_boundary;
             }
         }
     };

@@ -29,6 +29,11 @@ struct ReferenceImage {
     // `triangle` is a scene-wide triangle id; `depth` the view-space distance.
     std::vector<std::int32_t> object, triangle;
     std::vector<double> depth;
+    // Per pixel, 1 where the shadow ray of a light with "shadows" passes near a
+    // silhouette edge of a caster (as that light sees it), lit or not: a hard
+    // shadow's edge, which a rasterized stencil shadow may draw a pixel away.
+    // Only pixels that light reaches past its normal and radius tests are flagged.
+    std::vector<std::uint8_t> shadow_boundary;
     double seconds = 0.0; // wall time of the render
     int threads_used = 0;
 };
@@ -58,9 +63,13 @@ struct ErrorReport {
     double max_abs = 0.0;
     double p99 = 0.0; // 99th percentile of the per-channel absolute error
     std::size_t compared_pixels = 0;
-    // Silhouette pixels, where rasterization and ray casting may legitimately
-    // see different surfaces; the only exclusion.
+    // Every pixel left out: silhouette pixels, where rasterization and ray casting
+    // may legitimately see different surfaces, and shadow-boundary pixels
+    // (ReferenceImage::shadow_boundary).
     std::size_t excluded_pixels = 0;
+    // The part of excluded_pixels left out as shadow boundaries only (not also on
+    // a silhouette): excluded_pixels - shadow_boundary_pixels are silhouettes.
+    std::size_t shadow_boundary_pixels = 0;
     std::size_t nan_count = 0, inf_count = 0;                     // colour values of the frame
     std::size_t reference_nan_count = 0, reference_inf_count = 0; // and of the reference
     // Compared pixels black in one image (every channel below 0.5/255, 0 in 8
@@ -98,7 +107,8 @@ ErrorReport compare_with_reference(const std::vector<std::uint8_t>& rgba,
 ErrorReport compare_with_reference(const std::vector<std::uint8_t>& rgba,
                                    const std::vector<float>& unclamped,
                                    const ReferenceImage& reference);
-// Which pixels compare_with_reference leaves out (true = excluded).
+// Which pixels compare_with_reference leaves out (true = excluded): silhouettes,
+// and the shadow boundaries the reference flagged.
 std::vector<bool> silhouette_mask(const ReferenceImage& reference);
 // A heat map of the per-pixel maximum channel error: black at 0, through red and
 // yellow to white at `full_scale`; excluded pixels blue. RGBA8, top row first.
