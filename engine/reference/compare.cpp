@@ -208,9 +208,9 @@ std::vector<Exclusion> exclusions(const ReferenceImage& reference) {
     // A reference made without the flags (an older caller's, a test's) has none.
     const bool flagged = reference.shadow_boundary.size() == out.size();
     for (std::size_t i = 0; i < out.size(); ++i)
-        out[i] = silhouettes[i]                              ? Exclusion::Silhouette
+        out[i] = silhouettes[i]                            ? Exclusion::Silhouette
                  : flagged && reference.shadow_boundary[i] ? Exclusion::ShadowBoundary
-                                                             : Exclusion::None;
+                                                           : Exclusion::None;
     return out;
 }
 

@@ -261,8 +261,7 @@ struct Shader {
 
     // Whether a caster blocks the open segment from `p`, on the triangle with world
     // corners `corner`, to `light`.
-    bool in_shadow(const glm::dvec3 corner[3], const glm::dvec3& p,
-                   const glm::dvec3& light) const {
+    bool in_shadow(const glm::dvec3 corner[3], const glm::dvec3& p, const glm::dvec3& light) const {
         const glm::dvec3 n = glm::cross(corner[1] - corner[0], corner[2] - corner[0]);
         const double len = glm::length(n);
         double scale = 0.0;
@@ -448,8 +447,8 @@ ReferenceImage render_reference(const Scene& scene, const CameraState& camera, d
         ShadowedLight& shadowed = shader.shadowed[j];
         shadowed.shadows = scene.lights[j].shadows;
         if (shadowed.shadows)
-            shadowed.silhouettes.build(caster_silhouettes(scene, prepared.frames, adjacency,
-                                                          shader.lights[j].position));
+            shadowed.silhouettes.build(
+                caster_silhouettes(scene, prepared.frames, adjacency, shader.lights[j].position));
     }
     shader.pixel_angle = 2.0 * std::tan(glm::radians(camera.fov_y_deg) * 0.5) / image.height;
 

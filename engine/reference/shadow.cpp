@@ -13,8 +13,8 @@ constexpr std::uint32_t kLeafEdges = 4;
 constexpr int kStack = 128;
 
 // Whether the segment origin + t * direction, t in [0, 1], meets the box [lo, hi].
-bool segment_meets_box(const glm::dvec3& origin, const glm::dvec3& direction,
-                       const glm::dvec3& lo, const glm::dvec3& hi) {
+bool segment_meets_box(const glm::dvec3& origin, const glm::dvec3& direction, const glm::dvec3& lo,
+                       const glm::dvec3& hi) {
     double t0 = 0.0, t1 = 1.0;
     for (int a = 0; a < 3; ++a) {
         if (direction[a] == 0.0) {
