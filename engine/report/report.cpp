@@ -78,9 +78,13 @@ json error_json(const ErrorReport& e) {
             {"p99", figure(e.p99)},
             {"compared_pixels", e.compared_pixels},
             {"excluded_pixels", e.excluded_pixels},
+            {"shadow_boundary_pixels", e.shadow_boundary_pixels},
             {"excluded_reason",
              "silhouette edges, where rasterization and ray casting may legitimately "
-             "see different surfaces (from the reference's object ids and depths)"},
+             "see different surfaces (from the reference's object ids and depths), and "
+             "shadow boundaries, where a shadow ray passes within 1.5 pixels of a caster's "
+             "silhouette edge as the light sees it (shadow_boundary_pixels of the "
+             "excluded_pixels)"},
             {"black_mismatch_pixels", e.black_mismatch_pixels},
             {"black_mismatch_rule", black_mismatch_rule()},
             // The output values as displayed: encoded when the scene's output is sRGB.
@@ -104,6 +108,7 @@ ErrorReport pool_errors(const std::vector<ErrorReport>& errors, const std::vecto
         p.p99 = std::max(p.p99, e.p99);
         p.compared_pixels += e.compared_pixels;
         p.excluded_pixels += e.excluded_pixels;
+        p.shadow_boundary_pixels += e.shadow_boundary_pixels;
         p.black_mismatch_pixels += e.black_mismatch_pixels;
         p.nan_count += e.nan_count;
         p.inf_count += e.inf_count;
@@ -189,6 +194,7 @@ json bench_row_json(const BenchRow& row) {
          {"max_abs", figure(e.max_abs)},
          {"p99", figure(e.p99)},
          {"excluded_pixels", e.excluded_pixels},
+         {"shadow_boundary_pixels", e.shadow_boundary_pixels},
          {"black_mismatch_pixels",
           row.errors.empty() ? json(nullptr) : json(e.black_mismatch_pixels)}});
     return out;

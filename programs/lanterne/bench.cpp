@@ -176,8 +176,8 @@ int measure_errors(const Bench& b, const Scene& scene, std::vector<Setting>& set
 
 // The table; false when a comparison is invalid (named on stderr).
 bool print_rows(const std::vector<Setting>& settings) {
-    std::printf("%-9s %11s %9s %9s %9s %8s %8s %8s\n", "tier", "attenuation", "gpu ms", "wall ms",
-                "rmse", "psnr dB", "max", "p99");
+    std::printf("%-9s %11s %9s %9s %9s %8s %8s %8s %9s\n", "tier", "attenuation", "gpu ms",
+                "wall ms", "rmse", "psnr dB", "max", "p99", "shadow px");
     bool all_valid = true;
     for (const Setting& s : settings) {
         const report::BenchRow& row = s.row;
@@ -185,11 +185,13 @@ bool print_rows(const std::vector<Setting>& settings) {
         std::string size = row.attenuation_size ? std::to_string(row.attenuation_size) : "analytic";
         double gpu = report::median(row.gpu_ms), wall = report::median(row.wall_ms);
         if (row.measured())
-            std::printf("%-9s %11s %9.2f %9.2f %9.5f %8.2f %8.4f %8.4f\n", row.tier.c_str(),
-                        size.c_str(), gpu, wall, e.rmse, e.psnr, e.max_abs, e.p99);
+            std::printf("%-9s %11s %9.2f %9.2f %9.5f %8.2f %8.4f %8.4f %9zu\n", row.tier.c_str(),
+                        size.c_str(), gpu, wall, e.rmse, e.psnr, e.max_abs, e.p99,
+                        e.shadow_boundary_pixels);
         else
-            std::printf("%-9s %11s %9.2f %9.2f %9s %8s %8s %8s\n", row.tier.c_str(), size.c_str(),
-                        gpu, wall, "-", "-", "-", row.errors.empty() ? "-" : "invalid");
+            std::printf("%-9s %11s %9.2f %9.2f %9s %8s %8s %8s %9s\n", row.tier.c_str(),
+                        size.c_str(), gpu, wall, "-", "-", "-",
+                        row.errors.empty() ? "-" : "invalid", "-");
         if (!row.errors.empty() && !e.valid()) {
             std::fprintf(stderr, "lanterne bench: %s: invalid comparison with the reference %s\n",
                          row.label().c_str(), e.invalid_reason.c_str());
@@ -224,8 +226,9 @@ void print_summary(const Bench& b, const std::vector<Setting>& settings) {
         work.fragments_useful ? double(work.fragments_shaded) / double(work.fragments_useful)
                               : 0.0);
     std::printf("\nattenuation: the 3D texture's side, or computed in the program (precise).\n"
-                "Errors on [0,1] per channel, silhouette pixels excluded; frames compared without\n"
-                "mipmaps since the reference samples bilinearly without them.\n");
+                "Errors on [0,1] per channel, silhouette and shadow-boundary pixels excluded\n"
+                "(shadow px: the shadow-boundary pixels, summed over the compared frames); frames\n"
+                "compared without mipmaps since the reference samples bilinearly without them.\n");
 }
 
 // --json and --chart.

@@ -338,8 +338,10 @@ int compare_frame(Capture& c, Renderer& renderer, const FrameView& view,
     const ErrorReport& e = compared.error;
     if (e.valid()) {
         std::printf("    error: rmse %.5f  psnr %.2f dB  max %.4f  p99 %.4f  %zu black "
-                    "mismatches  (%zu silhouette pixels excluded; reference %.2f s)\n",
-                    e.rmse, e.psnr, e.max_abs, e.p99, e.black_mismatch_pixels, e.excluded_pixels,
+                    "mismatches  (%zu silhouette and %zu shadow-boundary pixels excluded; "
+                    "reference %.2f s)\n",
+                    e.rmse, e.psnr, e.max_abs, e.p99, e.black_mismatch_pixels,
+                    e.excluded_pixels - e.shadow_boundary_pixels, e.shadow_boundary_pixels,
                     reference.seconds);
     } else {
         std::printf("    error: invalid comparison: %s\n", e.invalid_reason.c_str());

@@ -144,7 +144,7 @@ TEST_F(Scratch, BenchPrintsEveryTierWithTimeAndError) {
                    " --chart " + chart);
     ASSERT_EQ(r.status, 0) << r.output;
     for (const char* column :
-         {"tier", "attenuation", "gpu ms", "wall ms", "rmse", "psnr dB", "max", "p99"})
+         {"tier", "attenuation", "gpu ms", "wall ms", "rmse", "psnr dB", "max", "p99", "shadow px"})
         EXPECT_CONTAINS(r.output, column);
     for (const char* row :
          {"fast ", "tutorial           16", "tutorial          128", "precise      analytic"})
@@ -203,8 +203,9 @@ TEST_F(Scratch, CaptureReportHasEveryKeyOfEachFrameAndLight) {
     EXPECT_EQ(frame["heat_map"], (dir_ / "frame_0000_error.png").string());
     EXPECT_EQ(keys_of(frame["error"]),
               (std::set<std::string>{"valid", "invalid_reason", "rmse", "psnr", "max_abs", "p99",
-                                     "compared_pixels", "excluded_pixels", "excluded_reason",
-                                     "black_mismatch_pixels", "black_mismatch_rule", "space"}));
+                                     "compared_pixels", "excluded_pixels", "shadow_boundary_pixels",
+                                     "excluded_reason", "black_mismatch_pixels",
+                                     "black_mismatch_rule", "space"}));
     EXPECT_EQ(frame["error"]["space"], "linear output");
     EXPECT_GT(frame["error"]["psnr"].get<double>(), 30.0);
     ASSERT_EQ(frame["lights"].size(), 2u);

@@ -22,6 +22,7 @@ ErrorReport figures(double rmse, double psnr, double max_abs, double p99) {
     e.p99 = p99;
     e.compared_pixels = 10;
     e.excluded_pixels = 2;
+    e.shadow_boundary_pixels = 1;
     return e;
 }
 
@@ -66,6 +67,7 @@ TEST(Report, PooledErrorIsTheRmsOfTheFramesAndTheWorstMax) {
     EXPECT_EQ(p.p99, 0.05);
     EXPECT_EQ(p.compared_pixels, 20u);
     EXPECT_EQ(p.excluded_pixels, 4u);
+    EXPECT_EQ(p.shadow_boundary_pixels, 2u);
     EXPECT_EQ(p.black_mismatch_pixels, 3u);
 }
 
@@ -97,11 +99,13 @@ TEST(Report, ErrorJsonHasNullFiguresWhenInvalid) {
     EXPECT_EQ(valid["rmse"], 0.01);
     EXPECT_EQ(valid["compared_pixels"], 10);
     EXPECT_EQ(valid["black_mismatch_rule"], report::black_mismatch_rule());
-    for (const char* key : {"valid", "invalid_reason", "rmse", "psnr", "max_abs", "p99",
-                            "compared_pixels", "excluded_pixels", "excluded_reason",
-                            "black_mismatch_pixels", "black_mismatch_rule", "space"})
+    for (const char* key :
+         {"valid", "invalid_reason", "rmse", "psnr", "max_abs", "p99", "compared_pixels",
+          "excluded_pixels", "shadow_boundary_pixels", "excluded_reason", "black_mismatch_pixels",
+          "black_mismatch_rule", "space"})
         EXPECT_TRUE(valid.contains(key)) << key;
-    EXPECT_EQ(valid.size(), 12u);
+    EXPECT_EQ(valid.size(), 13u);
+    EXPECT_EQ(valid["shadow_boundary_pixels"], 1);
     EXPECT_EQ(valid["space"], "linear output");
     ErrorReport srgb = figures(0.01, 40, 0.1, 0.02);
     srgb.space = ColorEncoding::Srgb;
@@ -189,7 +193,8 @@ TEST(Report, BenchRowJsonIsNullWithoutComparedFrames) {
     EXPECT_EQ(j["attenuation_size"], 64);
     EXPECT_EQ(j["wall_ms"], 10.0);
     EXPECT_EQ(j["black_mismatch_pixels"], 0);
-    EXPECT_EQ(j.size(), 17u);
+    EXPECT_EQ(j["shadow_boundary_pixels"], 1);
+    EXPECT_EQ(j.size(), 18u);
 
     report::BenchRow none = row("precise", 0, 10, 0.01);
     none.errors.clear();
