@@ -15,7 +15,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <random>
 #include <vector>
 
@@ -30,13 +29,13 @@ const glm::dvec3 kLight(-3.0, 4.0, 0.0);
 constexpr double kRadius = 10.0;
 constexpr double kFovDeg = 30.0;
 
-enum class Occluder { None, Quad, Box };
+enum class Occluder { None, QuadDown, QuadUp, Box };
 
 // A 20 x 20 m floor at y = 0 facing up (object 0) and, over it, a 1 x 1 m square
-// occluder centered on (0, 1, 0) (object 1): a one-sided quad facing down,
-// tessellated 8 x 8, that the camera above cannot see (culled) but that blocks the
-// light from either side; or a closed box 0.2 m thick (y in [0.9, 1.1]), 4 x 4
-// quads per face. White diffuse, ambient 0.125, one white light at kLight.
+// occluder centered on (0, 1, 0) (object 1): a one-sided quad tessellated 8 x 8,
+// facing down (the camera above cannot see it, culled; the shadow rays meet its
+// front) or up (the shadow rays meet its back); or a closed box 0.2 m thick (y in
+// [0.9, 1.1]), 4 x 4 quads per face. White diffuse, ambient 0.125, one white light at kLight.
 Scene shadow_scene(Occluder occluder, bool shadows = true, bool occluder_casts = true) {
     Scene scene;
     scene.ambient = glm::vec3(float(kAmbient));
@@ -60,9 +59,10 @@ Scene shadow_scene(Occluder occluder, bool shadows = true, bool occluder_casts =
         o.name = "occluder";
         o.material = material;
         o.cast_shadows = occluder_casts;
-        if (occluder == Occluder::Quad) {
-            content::PolyMesh quad; // a x b = (1,0,0) x (0,0,1) = -y: facing down
-            content::add_grid(quad, {-0.5, 1, -0.5}, {1, 0, 0}, {0, 0, 1}, 8, 8, {0, 0}, {1, 0},
+        if (occluder != Occluder::Box) {
+            content::PolyMesh quad; // a x b = (1,0,0) x (0,0,+-1) = -+y
+            const double b = occluder == Occluder::QuadDown ? 1.0 : -1.0;
+            content::add_grid(quad, {-0.5, 1, -0.5 * b}, {1, 0, 0}, {0, 0, b}, 8, 8, {0, 0}, {1, 0},
                               {0, 1});
             o.mesh = builder.add_mesh("<quad>", content::to_mesh(quad));
         } else {
@@ -82,11 +82,13 @@ Scene shadow_scene(Occluder occluder, bool shadows = true, bool occluder_casts =
     return scene;
 }
 
-// Straight down onto (1, 0, 0) from 10 m, +x to the right, -z up the image.
+// Straight down onto (1.02, 0, 0.01) from 10 m, +x to the right, -z up the image;
+// off (1, 0, 0) by a third of a pixel so that no edge of the shadow runs through a
+// row or column of pixel centers.
 CameraState top_camera() {
     CameraState c;
-    c.position = {1.0, 10.0, 0.0};
-    c.target = {1.0, 0.0, 0.0};
+    c.position = {1.02, 10.0, 0.01};
+    c.target = {1.02, 0.0, 0.01};
     c.up = {0.0, 0.0, -1.0};
     c.fov_y_deg = kFovDeg;
     c.near = 0.05;
@@ -123,7 +125,8 @@ bool blocked(Occluder occluder, const glm::dvec3& p) {
     switch (occluder) {
     case Occluder::None:
         return false;
-    case Occluder::Quad:
+    case Occluder::QuadDown:
+    case Occluder::QuadUp:
         return in_square(1.0);
     case Occluder::Box: {
         // The slabs: the segment's parameter range inside each pair of planes.
@@ -179,7 +182,7 @@ struct FloorCheck {
 //     ray, is 1.5 / sin(elevation) px on the floor: at most 2.4 px here, where the
 //     light is 39 degrees or more above the floor), it is exactly ambient inside the
 //     shadow and exactly the lit value outside, and not flagged;
-//   - within half a pixel of the edge, it is flagged.
+//   - within a pixel of the edge (less than the 1.5 px of the band), it is flagged.
 FloorCheck check_floor(Occluder occluder, const ReferenceImage& image) {
     FloorCheck out;
     for (int y = 0; y < kSize; ++y)
@@ -197,7 +200,7 @@ FloorCheck check_floor(Occluder occluder, const ReferenceImage& image) {
                 out.shadowed += shadowed;
                 out.lit += !shadowed;
             }
-            if (edge_within(occluder, p, 0.5 * f)) {
+            if (edge_within(occluder, p, 1.0 * f)) {
                 EXPECT_EQ(image.shadow_boundary[i], 1) << x << "," << y;
                 out.must_flag += 1;
             }
@@ -206,34 +209,36 @@ FloorCheck check_floor(Occluder occluder, const ReferenceImage& image) {
     return out;
 }
 
-TEST(ReferenceShadow, OneSidedTessellatedQuadCastsTheSquareOfSimilarTriangles) {
-    const ReferenceImage image = render(shadow_scene(Occluder::Quad));
-    // The quad faces down, away from the camera and the light: the camera sees the
-    // floor everywhere, and the shadow is the square x in [1/3, 5/3], z in [-2/3, 2/3].
-    const FloorCheck c = check_floor(Occluder::Quad, image);
-    EXPECT_GT(c.shadowed, 250u); // 24 x 24 px, less 3.5 px on each side: 17 x 17
-    EXPECT_GT(c.lit, 5000u);
-    EXPECT_GT(c.must_flag, 40u);
-    // Known pixels: the shadow's center (1, 0, 0) is the image's center pixel.
-    const std::size_t center = (kSize / 2) * kSize + kSize / 2;
-    EXPECT_EQ(image.object[center], 0);
-    EXPECT_EQ(gray(image, center), kAmbient);
-    EXPECT_EQ(image.shadow_boundary[center], 0);
-    // Along the center row, the shadow ends where similar triangles put the far
-    // edge: x = -3 + (0.5 + 3) * 4 / 3 = 5/3.
-    for (int x = kSize / 2; x < kSize; ++x) {
-        const glm::dvec3 p = floor_point(x, kSize / 2);
-        if (std::abs(p.x - 5.0 / 3.0) > 3.5 * footprint(p)) {
-            EXPECT_EQ(gray(image, std::size_t(kSize / 2) * kSize + x) == kAmbient, p.x < 5.0 / 3.0)
-                << x;
+TEST(ReferenceShadow, OneSidedTessellatedQuadCastsTheSquareOfSimilarTrianglesFromEitherSide) {
+    for (Occluder occluder : {Occluder::QuadDown, Occluder::QuadUp}) {
+        SCOPED_TRACE(occluder == Occluder::QuadDown ? "facing down" : "facing up");
+        const ReferenceImage image = render(shadow_scene(occluder));
+        // The shadow is the square x in [1/3, 5/3], z in [-2/3, 2/3]; the camera sees
+        // the floor everywhere but under a quad facing up (x up to 0.44).
+        const FloorCheck c = check_floor(occluder, image);
+        EXPECT_GT(c.shadowed, 200u); // 24 x 24 px, less 3.5 px on each side: 17 x 17
+        EXPECT_GT(c.lit, 5000u);
+        EXPECT_GT(c.must_flag, 100u);
+        // Known pixels: the image's center pixel sees the shadow's center.
+        const std::size_t center = (kSize / 2) * kSize + kSize / 2;
+        EXPECT_EQ(image.object[center], 0);
+        EXPECT_EQ(gray(image, center), kAmbient);
+        EXPECT_EQ(image.shadow_boundary[center], 0);
+        // Along the center row, the shadow ends where similar triangles put the far
+        // edge: x = -3 + (0.5 + 3) * 4 / 3 = 5/3.
+        for (int x = kSize / 2; x < kSize; ++x) {
+            const glm::dvec3 p = floor_point(x, kSize / 2);
+            if (std::abs(p.x - 5.0 / 3.0) > 3.5 * footprint(p)) {
+                EXPECT_EQ(gray(image, std::size_t(kSize / 2) * kSize + x) == kAmbient,
+                          p.x < 5.0 / 3.0)
+                    << x;
+            }
         }
+        // The band: about 4 px across each of the 4 edges of 24 px, and nowhere along
+        // the 7 x 2 interior lines of the tessellation inside the shadow (which
+        // check_floor asserts pixel by pixel).
+        EXPECT_LT(c.flagged, 4u * 24u * 6u);
     }
-    // The band: about 2 x 2 px along each of the 4 edges of ~24 px, and nowhere
-    // along the 7 x 2 interior lines of the tessellation inside the shadow (which
-    // check_floor asserts pixel by pixel).
-    EXPECT_LT(c.flagged, 4u * 24u * 6u);
-    std::printf("quad: %zu shadowed, %zu lit, %zu flagged, %zu must be\n", c.shadowed, c.lit,
-                c.flagged, c.must_flag);
 }
 
 TEST(ReferenceShadow, ClosedBoxCastsItsShadowAndItsTopIsLit) {
@@ -241,8 +246,6 @@ TEST(ReferenceShadow, ClosedBoxCastsItsShadowAndItsTopIsLit) {
     const FloorCheck c = check_floor(Occluder::Box, image);
     EXPECT_GT(c.shadowed, 200u); // the camera sees part of the shadow past the box
     EXPECT_GT(c.must_flag, 20u);
-    std::printf("box: %zu shadowed, %zu lit, %zu flagged, %zu must be\n", c.shadowed, c.lit,
-                c.flagged, c.must_flag);
     // The box's top (y = 1.1) below the camera's feet: lit, nothing in the way, far
     // from every silhouette edge of the box as the light sees it.
     const std::size_t top = (kSize / 2) * kSize + 30; // x about 0.05
@@ -258,7 +261,7 @@ TEST(ReferenceShadow, ClosedBoxCastsItsShadowAndItsTopIsLit) {
 TEST(ReferenceShadow, WithoutShadowsTheOccluderChangesNothing) {
     // The quad is invisible from above: with the light's shadows off, the image is
     // bit for bit that of the floor alone, and nothing is flagged.
-    const ReferenceImage off = render(shadow_scene(Occluder::Quad, false));
+    const ReferenceImage off = render(shadow_scene(Occluder::QuadDown, false));
     const ReferenceImage bare = render(shadow_scene(Occluder::None, false));
     EXPECT_EQ(off.rgb, bare.rgb);
     EXPECT_EQ(off.object, bare.object);
@@ -269,8 +272,25 @@ TEST(ReferenceShadow, WithoutShadowsTheOccluderChangesNothing) {
     EXPECT_NEAR(gray(off, center), lit_floor(floor_point(kSize / 2, kSize / 2)), kTol);
 }
 
+TEST(ReferenceShadow, ALightWithoutShadowsPassesWhereAnotherIsBlocked) {
+    // A second light, without shadows, at (-2, 4, 0.5), which the quad would hide
+    // from the image's center too: there the floor gets the ambient term and the
+    // second light's, by hand.
+    Scene scene = shadow_scene(Occluder::QuadDown);
+    Light second = scene.lights[0];
+    second.position = {-2.0, 4.0, 0.5};
+    second.shadows = false;
+    scene.lights.push_back(second);
+    const ReferenceImage image = render(scene);
+    const std::size_t center = (kSize / 2) * kSize + kSize / 2;
+    const glm::dvec3 p = floor_point(kSize / 2, kSize / 2);
+    const double d = glm::length(second.position - p);
+    EXPECT_NEAR(gray(image, center), kAmbient + (1.0 - d * d / (kRadius * kRadius)) * 4.0 / d,
+                kTol);
+}
+
 TEST(ReferenceShadow, AnOccluderThatCastsNoShadowBlocksNothing) {
-    for (Occluder occluder : {Occluder::Quad, Occluder::Box}) {
+    for (Occluder occluder : {Occluder::QuadDown, Occluder::QuadUp, Occluder::Box}) {
         const ReferenceImage on = render(shadow_scene(occluder, true, false));
         const ReferenceImage off = render(shadow_scene(occluder, false));
         EXPECT_EQ(on.rgb, off.rgb);
@@ -321,7 +341,7 @@ TEST(ReferenceShadow, TheDarkSideOfAClosedBoxIsInItsOwnShadow) {
 }
 
 TEST(ReferenceShadow, ShadowBoundaryPixelsAreExcludedAndCountedApart) {
-    const ReferenceImage image = render(shadow_scene(Occluder::Quad));
+    const ReferenceImage image = render(shadow_scene(Occluder::QuadDown));
     const std::size_t flagged =
         std::size_t(std::count(image.shadow_boundary.begin(), image.shadow_boundary.end(), 1));
     ASSERT_GT(flagged, 0u);
