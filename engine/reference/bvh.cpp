@@ -76,15 +76,23 @@ double box_entry(const Bvh::Node& n, const RayBoxData& r, double t_min, double t
 
 } // namespace
 
-bool intersect_triangle(const BvhTriangle& tri, const Ray& ray, double t_min, double t_max,
-                        RayHit* hit) {
+namespace {
+
+// Möller-Trumbore. `facing` +1 hits the counter-clockwise fronts only, -1 the
+// clockwise ones, 0 either (its sign then taken from the determinant).
+bool moller_trumbore(const BvhTriangle& tri, const Ray& ray, double t_min, double t_max,
+                     double facing, RayHit* hit) {
     const glm::dvec3 e1 = tri.p1 - tri.p0;
     const glm::dvec3 e2 = tri.p2 - tri.p0;
     const glm::dvec3 pv = glm::cross(ray.direction, e2);
     // det = -dot(dir, cross(e1, e2)): positive exactly for front faces (negative
-    // for a mirrored triangle's fronts; `facing` turns those positive).
-    const double facing = tri.mirrored ? -1.0 : 1.0;
-    const double det = facing * glm::dot(e1, pv);
+    // for a mirrored triangle's fronts; `facing` turns those positive). Flipping
+    // the signs of det, u, v and t together keeps the tests below, with no
+    // division before the bounds.
+    const double raw = glm::dot(e1, pv);
+    if (facing == 0.0)
+        facing = raw < 0.0 ? -1.0 : 1.0;
+    const double det = facing * raw;
     if (!(det > 0.0))
         return false; // back-facing, edge-on or degenerate
     const glm::dvec3 tv = ray.origin - tri.p0;
@@ -98,35 +106,25 @@ bool intersect_triangle(const BvhTriangle& tri, const Ray& ray, double t_min, do
     const double t = facing * glm::dot(e2, qv) / det;
     if (!(t >= t_min && t <= t_max))
         return false;
-    hit->t = t;
-    hit->u = u / det;
-    hit->v = v / det;
-    hit->id = tri.id;
+    if (hit) {
+        hit->t = t;
+        hit->u = u / det;
+        hit->v = v / det;
+        hit->id = tri.id;
+    }
     return true;
+}
+
+} // namespace
+
+bool intersect_triangle(const BvhTriangle& tri, const Ray& ray, double t_min, double t_max,
+                        RayHit* hit) {
+    return moller_trumbore(tri, ray, t_min, t_max, tri.mirrored ? -1.0 : 1.0, hit);
 }
 
 bool intersect_triangle_two_sided(const BvhTriangle& tri, const Ray& ray, double t_min,
                                   double t_max) {
-    const glm::dvec3 e1 = tri.p1 - tri.p0;
-    const glm::dvec3 e2 = tri.p2 - tri.p0;
-    const glm::dvec3 pv = glm::cross(ray.direction, e2);
-    double det = glm::dot(e1, pv);
-    // Either sign of det is a hit; flipping the signs of det and u, v, t together
-    // keeps the tests of intersect_triangle, with no division before the bounds.
-    const double sign = det < 0.0 ? -1.0 : 1.0;
-    det *= sign;
-    if (!(det > 0.0))
-        return false; // edge-on or degenerate
-    const glm::dvec3 tv = ray.origin - tri.p0;
-    const double u = sign * glm::dot(tv, pv);
-    if (u < 0.0 || u > det)
-        return false;
-    const glm::dvec3 qv = glm::cross(tv, e1);
-    const double v = sign * glm::dot(ray.direction, qv);
-    if (v < 0.0 || u + v > det)
-        return false;
-    const double t = sign * glm::dot(e2, qv) / det;
-    return t >= t_min && t <= t_max;
+    return moller_trumbore(tri, ray, t_min, t_max, 0.0, nullptr);
 }
 
 void Bvh::build(std::vector<BvhTriangle> triangles) {
