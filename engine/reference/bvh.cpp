@@ -76,15 +76,23 @@ double box_entry(const Bvh::Node& n, const RayBoxData& r, double t_min, double t
 
 } // namespace
 
-bool intersect_triangle(const BvhTriangle& tri, const Ray& ray, double t_min, double t_max,
-                        RayHit* hit) {
+namespace {
+
+// Möller-Trumbore. `facing` +1 hits the counter-clockwise fronts only, -1 the
+// clockwise ones, 0 either (its sign then taken from the determinant).
+bool moller_trumbore(const BvhTriangle& tri, const Ray& ray, double t_min, double t_max,
+                     double facing, RayHit* hit) {
     const glm::dvec3 e1 = tri.p1 - tri.p0;
     const glm::dvec3 e2 = tri.p2 - tri.p0;
     const glm::dvec3 pv = glm::cross(ray.direction, e2);
     // det = -dot(dir, cross(e1, e2)): positive exactly for front faces (negative
-    // for a mirrored triangle's fronts; `facing` turns those positive).
-    const double facing = tri.mirrored ? -1.0 : 1.0;
-    const double det = facing * glm::dot(e1, pv);
+    // for a mirrored triangle's fronts; `facing` turns those positive). Flipping
+    // the signs of det, u, v and t together keeps the tests below, with no
+    // division before the bounds.
+    const double raw = glm::dot(e1, pv);
+    if (facing == 0.0)
+        facing = raw < 0.0 ? -1.0 : 1.0;
+    const double det = facing * raw;
     if (!(det > 0.0))
         return false; // back-facing, edge-on or degenerate
     const glm::dvec3 tv = ray.origin - tri.p0;
@@ -98,11 +106,25 @@ bool intersect_triangle(const BvhTriangle& tri, const Ray& ray, double t_min, do
     const double t = facing * glm::dot(e2, qv) / det;
     if (!(t >= t_min && t <= t_max))
         return false;
-    hit->t = t;
-    hit->u = u / det;
-    hit->v = v / det;
-    hit->id = tri.id;
+    if (hit) {
+        hit->t = t;
+        hit->u = u / det;
+        hit->v = v / det;
+        hit->id = tri.id;
+    }
     return true;
+}
+
+} // namespace
+
+bool intersect_triangle(const BvhTriangle& tri, const Ray& ray, double t_min, double t_max,
+                        RayHit* hit) {
+    return moller_trumbore(tri, ray, t_min, t_max, tri.mirrored ? -1.0 : 1.0, hit);
+}
+
+bool intersect_triangle_two_sided(const BvhTriangle& tri, const Ray& ray, double t_min,
+                                  double t_max) {
+    return moller_trumbore(tri, ray, t_min, t_max, 0.0, nullptr);
 }
 
 void Bvh::build(std::vector<BvhTriangle> triangles) {
@@ -287,6 +309,32 @@ RayHit Bvh::intersect(const Ray& ray, double t_min, double t_max) const {
         }
     }
     return best;
+}
+
+bool Bvh::occluded(const Ray& ray, double t_min, double t_max) const {
+    if (nodes_.empty())
+        return false;
+    const RayBoxData r = box_data(ray);
+    const double inf = std::numeric_limits<double>::infinity();
+    std::uint32_t stack[kMaxDepth + 4];
+    int top = 0;
+    if (box_entry(nodes_[0], r, t_min, t_max) == inf)
+        return false;
+    stack[top++] = 0;
+    while (top > 0) {
+        const Node& node = nodes_[stack[--top]];
+        if (node.count > 0) {
+            for (std::uint32_t i = node.first; i < node.first + node.count; ++i)
+                if (intersect_triangle_two_sided(triangles_[i], ray, t_min, t_max))
+                    return true;
+            continue;
+        }
+        // Any hit ends the search: no ordering of the children is worth its cost.
+        for (std::uint32_t c = node.first; c < node.first + 2; ++c)
+            if (box_entry(nodes_[c], r, t_min, t_max) != inf)
+                stack[top++] = c;
+    }
+    return false;
 }
 
 RayHit Bvh::intersect_brute_force(const Ray& ray, double t_min, double t_max) const {

@@ -84,6 +84,7 @@ ReferenceOptions reference_options(const RenderToggles& toggles) {
     options.attenuation = toggles.attenuation;
     options.emissive = toggles.emissive;
     options.normal_maps = toggles.normal_maps;
+    options.shadows = toggles.shadows;
     return options;
 }
 
