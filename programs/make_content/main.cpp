@@ -968,6 +968,17 @@ int main(int argc, char** argv) {
                         "torus\n",
                         std::move(torus)));
     }
+    {
+        // The tutorial's own test: one bumpy quad facing the camera (configs/quad.json).
+        content::PolyMesh quad;
+        content::add_grid(quad, glm::dvec3(-1, -1, 0), glm::dvec3(2, 0, 0), glm::dvec3(0, 2, 0), 1,
+                          1, glm::dvec2(0, 0), glm::dvec2(1, 0), glm::dvec2(0, 1));
+        check_winding(quad, "quad", [](const glm::dvec3&) { return glm::dvec3(0, 0, 1); });
+        write_obj(models / "quad.obj",
+                  model("# Lanterne quad: 2 x 2 m in the z = 0 plane, facing +z, 0..1 UVs\no "
+                        "quad\n",
+                        std::move(quad)));
+    }
     write_text(models / "crate.mtl", kCrateMtl);
     {
         // Front (+z) is the glowing panel, top the plain lid, the rest stone.
