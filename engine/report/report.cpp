@@ -163,6 +163,8 @@ void add_comparison(json& entry, const ErrorReport& e, double reference_seconds,
 }
 
 std::string BenchRow::label() const {
+    if (!mode.empty())
+        return mode + ", mipmaps " + mipmaps;
     return attenuation_size ? tier + " " + std::to_string(attenuation_size) : tier;
 }
 
@@ -191,6 +193,8 @@ json bench_row_json(const BenchRow& row) {
          {"excluded_pixels", e.excluded_pixels},
          {"black_mismatch_pixels",
           row.errors.empty() ? json(nullptr) : json(e.black_mismatch_pixels)}});
+    if (!row.mode.empty())
+        out.update({{"mode", row.mode}, {"mipmaps", row.mipmaps}});
     return out;
 }
 

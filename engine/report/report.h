@@ -72,12 +72,16 @@ void add_comparison(nlohmann::json& entry, const ErrorReport& error, double refe
 struct BenchRow {
     std::string tier;
     int attenuation_size = 0; // 0: computed in the program
+    // bench --modes: "economy" or "naive" (--no-economy), and the row's own
+    // mipmaps ("auto", "on", "off", as --mipmaps), with which its error is
+    // measured too. Empty mode: a tier row, timed with mipmaps and compared without.
+    std::string mode, mipmaps;
     std::vector<double> gpu_ms, wall_ms;
     std::vector<ErrorReport> errors;
     std::vector<double> error_times; // the scene time of each of `errors`
     FrameStats work;                 // counters of one frame
 
-    std::string label() const; // "tutorial 64", "precise"
+    std::string label() const; // "tutorial 64", "precise", "naive, mipmaps off"
     ErrorReport pooled() const { return pool_errors(errors, error_times); }
     // Error figures exist: frames were compared and every comparison is valid.
     bool measured() const;

@@ -35,6 +35,10 @@ const CommandSpec& bench_spec() {
          {"--error-frames", true, false, "frames compared with the reference (default 3)"},
          {"--json", true, false, "also write the table as JSON"},
          {"--chart", true, false, "draw error against time as an SVG"},
+         {"--modes", false, false,
+          "instead of the tiers: the scene's tier with the economy in each --mipmaps\n"
+          "                          setting and without it (naive: as --no-economy) with and\n"
+          "                          without mipmaps, each row compared with its own filtering"},
          {"--scale", false, false,
           "instead: the generated hall, frame time against the number of lights,\n"
           "                          with and without the economy"},
@@ -51,6 +55,7 @@ const CommandSpec& bench_spec() {
 struct Bench {
     int width = 1280, height = 720;
     int frames = 30, warmup = 3, error_frames = 3;
+    bool modes = false;
     RenderToggles toggles;
 };
 
@@ -60,6 +65,8 @@ struct Setting {
     std::unique_ptr<Renderer> timed;      // mipmapped, as played
     std::unique_ptr<Renderer> comparable; // without mipmaps, as the reference samples
     report::BenchRow row;
+    // --modes compares filterings too, so each row is compared as it is timed.
+    Renderer& compared() { return comparable ? *comparable : *timed; }
 };
 
 int read_options(const Args& args, Bench& b) {
@@ -83,6 +90,12 @@ int read_options(const Args& args, Bench& b) {
                      "lanterne bench: --chart: \"%s\": the chart is drawn as SVG; name "
                      "the file .svg\n",
                      args.value("--chart", "").c_str());
+        return exit_bad_input;
+    }
+    b.modes = args.has("--modes");
+    if (b.modes && args.has("--scale")) {
+        std::fprintf(stderr, "lanterne bench: --modes and --scale are two different tables; "
+                             "give one\n");
         return exit_bad_input;
     }
     if (args.has("--chart") && b.error_frames == 0) {
@@ -118,6 +131,31 @@ bool build_settings(const Scene& scene, std::vector<Setting>& settings) {
     for (int size : {16, 32, 64, 128})
         built = add(Quality::Tutorial, size) && built;
     return add(Quality::Precise, 0) && built;
+}
+
+// --modes: the scene's own tier, with the economy in each --mipmaps setting and
+// without it (naive) with and without mipmaps; the last is the tutorial's pipeline.
+bool build_mode_settings(const Scene& scene, std::vector<Setting>& settings) {
+    const struct {
+        bool economy;
+        const char* mipmaps;
+    } modes[] = {{true, "auto"}, {true, "on"}, {true, "off"}, {false, "on"}, {false, "off"}};
+    bool built = true;
+    for (const auto& mode : modes) {
+        Setting s;
+        s.settings = settings_of(scene);
+        s.settings.economy = mode.economy;
+        parse_mipmaps(mode.mipmaps, &s.settings);
+        s.timed = build_renderer(scene, s.settings);
+        s.row.tier = quality_name(s.settings.quality);
+        s.row.attenuation_size =
+            s.settings.quality == Quality::Precise ? 0 : attenuation_texture_size(s.settings);
+        s.row.mode = mode.economy ? "economy" : "naive";
+        s.row.mipmaps = mode.mipmaps;
+        built = bool(s.timed) && built;
+        settings.push_back(std::move(s));
+    }
+    return built;
 }
 
 // Frames interleaved across settings, so machine noise hits all rows alike;
@@ -161,11 +199,11 @@ int measure_errors(const Bench& b, const Scene& scene, std::vector<Setting>& set
                                                     reference_options(b.toggles));
         *seconds += reference.seconds;
         for (Setting& s : settings) {
-            render_timed(*s.comparable, target, view, b.toggles, timer);
+            render_timed(s.compared(), target, view, b.toggles, timer);
             std::vector<std::uint8_t> pixels = target.read_rgba8();
             // As capture: NaN and Inf only survive in a float render of the frame.
             floats.bind();
-            s.comparable->render(view, b.toggles);
+            s.compared().render(view, b.toggles);
             s.row.errors.push_back(
                 compare_with_reference(pixels, floats.read_rgba32f(), reference));
             s.row.error_times.push_back(time);
@@ -199,6 +237,61 @@ bool print_rows(const std::vector<Setting>& settings) {
     return all_valid;
 }
 
+// The `q` quantile of `values` (0.25: the first quartile), interpolated.
+double quantile(std::vector<double> values, double q) {
+    if (values.empty())
+        return 0.0;
+    std::sort(values.begin(), values.end());
+    const double at = q * double(values.size() - 1);
+    const std::size_t below = std::size_t(at);
+    const std::size_t above = std::min(below + 1, values.size() - 1);
+    return values[below] + (at - double(below)) * (values[above] - values[below]);
+}
+
+// Each row's wall time over the tutorial's (naive, no mipmaps) in the same frame:
+// frames are interleaved, so the ratio of each frame cancels the machine's drift.
+double median_ratio_to(const report::BenchRow& row, const report::BenchRow& base) {
+    std::vector<double> ratios;
+    for (std::size_t i = 0; i < row.wall_ms.size() && i < base.wall_ms.size(); ++i)
+        if (base.wall_ms[i] > 0.0)
+            ratios.push_back(row.wall_ms[i] / base.wall_ms[i]);
+    return report::median(ratios);
+}
+
+const report::BenchRow& naive_row(const std::vector<Setting>& settings) {
+    for (const Setting& s : settings)
+        if (s.row.mode == "naive" && s.row.mipmaps == "off")
+            return s.row;
+    return settings.front().row;
+}
+
+// The --modes table; false when a comparison is invalid (named on stderr).
+bool print_mode_rows(const std::vector<Setting>& settings) {
+    std::printf("%-8s %7s %9s %15s %8s %9s %8s %8s %8s\n", "mode", "mipmaps", "wall ms",
+                "middle half ms", "x naive", "rmse", "psnr dB", "max", "p99");
+    const report::BenchRow& naive = naive_row(settings);
+    bool all_valid = true;
+    for (const Setting& s : settings) {
+        const report::BenchRow& row = s.row;
+        ErrorReport e = row.pooled();
+        char spread[32];
+        std::snprintf(spread, sizeof spread, "%.2f-%.2f", quantile(row.wall_ms, 0.25),
+                      quantile(row.wall_ms, 0.75));
+        std::printf("%-8s %7s %9.2f %15s %8.3f ", row.mode.c_str(), row.mipmaps.c_str(),
+                    report::median(row.wall_ms), spread, median_ratio_to(row, naive));
+        if (row.measured())
+            std::printf("%9.5f %8.2f %8.4f %8.4f\n", e.rmse, e.psnr, e.max_abs, e.p99);
+        else
+            std::printf("%9s %8s %8s %8s\n", "-", "-", "-", row.errors.empty() ? "-" : "invalid");
+        if (!row.errors.empty() && !e.valid()) {
+            std::fprintf(stderr, "lanterne bench: %s: invalid comparison with the reference %s\n",
+                         row.label().c_str(), e.invalid_reason.c_str());
+            all_valid = false;
+        }
+    }
+    return all_valid;
+}
+
 void print_summary(const Bench& b, const std::vector<Setting>& settings) {
     if (b.error_frames > 0) {
         // Summed over the compared frames: a pixel that no averaged figure may hide.
@@ -223,9 +316,19 @@ void print_summary(const Bench& b, const std::vector<Setting>& settings) {
         static_cast<unsigned long long>(work.fragments_useful),
         work.fragments_useful ? double(work.fragments_shaded) / double(work.fragments_useful)
                               : 0.0);
-    std::printf("\nattenuation: the 3D texture's side, or computed in the program (precise).\n"
-                "Errors on [0,1] per channel, silhouette pixels excluded; frames compared without\n"
-                "mipmaps since the reference samples bilinearly without them.\n");
+    if (b.modes)
+        std::printf(
+            "\nx naive: the median over frames of the row's wall time over that of the naive\n"
+            "row without mipmaps (the tutorial's pipeline: a full pass per light, bilinear\n"
+            "filtering) in the same frame. middle half: the first to third quartile.\n"
+            "Errors on [0,1] per channel, silhouette pixels excluded; each row compared with\n"
+            "its own filtering: the reference samples bilinearly without mipmaps, so with\n"
+            "them the error adds the filtering's difference where textures are minified.\n");
+    else
+        std::printf(
+            "\nattenuation: the 3D texture's side, or computed in the program (precise).\n"
+            "Errors on [0,1] per channel, silhouette pixels excluded; frames compared without\n"
+            "mipmaps since the reference samples bilinearly without them.\n");
 }
 
 // --json and --chart.
@@ -234,8 +337,11 @@ int write_outputs(const Args& args, const Bench& b, const Scene& scene,
     std::string error;
     if (args.has("--json")) {
         nlohmann::json rows = nlohmann::json::array();
-        for (const Setting& s : settings)
+        for (const Setting& s : settings) {
             rows.push_back(report::bench_row_json(s.row));
+            if (b.modes)
+                rows.back()["wall_vs_naive"] = median_ratio_to(s.row, naive_row(settings));
+        }
         nlohmann::json report = {
             {"scene", scene.file},
             {"renderer", gl::renderer_string()},
@@ -245,7 +351,8 @@ int write_outputs(const Args& args, const Bench& b, const Scene& scene,
             {"frames", b.frames},
             {"error_frames", b.error_frames},
             {"texture_filtering",
-             "timed with mipmaps; error measured without, as the reference samples"},
+             b.modes ? "each row timed and compared with its own filtering"
+                     : "timed with mipmaps; error measured without, as the reference samples"},
             {"rows", rows}};
         if (!report::write_json(args.value("--json", ""), report, &error)) {
             std::fprintf(stderr, "lanterne bench: %s\n", error.c_str());
@@ -295,7 +402,7 @@ int run_bench(const std::vector<std::string>& argv) {
     if ((status = open_offscreen_context(context)) != exit_ok)
         return status;
     std::vector<Setting> settings;
-    if (!build_settings(scene, settings))
+    if (!(b.modes ? build_mode_settings(scene, settings) : build_settings(scene, settings)))
         return exit_bad_input;
     gl::RenderTarget target;
     std::string error;
@@ -321,7 +428,7 @@ int run_bench(const std::vector<std::string>& argv) {
                 scene.file.c_str(), gl::renderer_string().c_str(), gl::version_string().c_str(),
                 context.kind.c_str(), b.width, b.height, b.frames, b.error_frames,
                 reference_seconds);
-    bool all_valid = print_rows(settings);
+    bool all_valid = b.modes ? print_mode_rows(settings) : print_rows(settings);
     print_summary(b, settings);
     if ((status = write_outputs(*args, b, scene, settings, context.kind)) != exit_ok)
         return status;
