@@ -113,6 +113,7 @@ add_library(lanterne_frontend STATIC
   engine/lighting/programs.cpp
   engine/lighting/frontend.cpp
   engine/lighting/status.cpp
+  engine/lighting/texture_filtering.cpp
 )
 target_include_directories(lanterne_frontend PUBLIC engine)
 target_link_libraries(lanterne_frontend PUBLIC lanterne_core)

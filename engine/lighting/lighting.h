@@ -46,6 +46,12 @@ struct RenderSettings {
     // Off for comparisons with the reference, which samples without mipmaps, so
     // the error measures the lighting and not a filtering mismatch.
     bool mipmaps = true;
+    // With mipmaps: a draw whose textures the front end proves magnified all
+    // over the screen (texture_filtering.h) samples bilinearly, as trilinear
+    // filtering samples it there anyway; on llvmpipe that saves the level of
+    // detail of every lookup (README: the cost of a one-light frame). Off:
+    // every draw trilinear.
+    bool mipmaps_where_minified = true;
     // Leave out what the frame does not need: lights out of view or dark, objects
     // and triangle clusters a light does not reach or faces away from, pixels
     // outside the light's scissor rectangle, program instructions for features a

@@ -40,6 +40,9 @@ struct AmbientDraw {
     TextureBinding textures = TextureBinding::MaterialTextures;
     IndexRange range;      // the whole submesh
     bool mirrored = false; // the transform's determinant is negative: clockwise fronts
+    // Its textures may be minified somewhere on screen, so it samples mipmaps
+    // (texture_filtering.h clears it where they are proven magnified).
+    bool minified = true;
 };
 
 // A material's own "program" (README: your own ARB programs), by material index.
@@ -63,6 +66,7 @@ struct Interaction {
     TextureBinding textures = TextureBinding::MaterialTextures;
     std::vector<IndexRange> ranges;
     bool mirrored = false; // as AmbientDraw::mirrored
+    bool minified = true;  // as AmbientDraw::minified, over `ranges`
 };
 
 // Interactions come in the reverse of the ambient pass's order: with the

@@ -4,6 +4,7 @@
 #include "lighting/bindings.h"
 #include "lighting/plan.h"
 #include "lighting/programs.h"
+#include "lighting/texture_filtering.h"
 #include "scene/color.h"
 
 #include <glm/gtc/matrix_inverse.hpp>
@@ -110,6 +111,8 @@ struct Renderer::Impl {
     gl::RenderTarget accumulation; // precise tier
     std::vector<GpuMesh> meshes;
     std::vector<gl::Texture> textures;             // parallel to scene->textures
+    std::vector<GLint> min_filters;                // each texture's, as last set
+    TexelDensity texel_density;                    // which draws need mipmaps
     std::map<std::uint32_t, gl::Texture> swatches; // 1x1 textures for custom programs
     gl::Texture attenuation;
     CullData cull;
@@ -145,6 +148,8 @@ struct Renderer::Impl {
     void count_useful_fragments(const FramePlan& plan, FrameStats& stats);
     void bind_mesh(int mesh);
     void bind_material_textures(const Material& m, TextureBinding policy);
+    // Trilinear for a draw whose textures may be minified, else bilinear.
+    void set_min_filters(const Material& m, bool minified);
     void set_object_params(const FramePlan& plan, int object);
     // Over the finished frame, in the bound framebuffer: only with the toggles on.
     void draw_debug(const FramePlan& plan, const FrameView& view, const RenderToggles& toggles);
@@ -178,6 +183,7 @@ std::unique_ptr<Renderer> Renderer::create(const Scene& scene, const RenderSetti
     if (r.needs_attenuation_texture())
         r.make_attenuation_texture(diag);
     r.cull = build_cull_data(scene);
+    r.texel_density = texel_density(scene, r.cull);
 
     for (std::size_t i = 0; i < scene.materials.size(); ++i) {
         const Material& m = scene.materials[i];
@@ -282,10 +288,11 @@ void Renderer::Impl::upload_textures(Diagnostics& diag) {
             if (settings.mipmaps)
                 glGenerateMipmap(GL_TEXTURE_2D);
         }
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER,
-                        image.empty()      ? GL_NEAREST
-                        : settings.mipmaps ? GL_LINEAR_MIPMAP_LINEAR
-                                           : GL_LINEAR);
+        const GLint min_filter = image.empty()      ? GL_NEAREST
+                                 : settings.mipmaps ? GL_LINEAR_MIPMAP_LINEAR
+                                                    : GL_LINEAR;
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, min_filter);
+        min_filters.push_back(min_filter);
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
         const GLint wrap = t.clamp ? GL_CLAMP_TO_EDGE : GL_REPEAT;
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrap);
@@ -463,6 +470,30 @@ void Renderer::Impl::bind_material_textures(const Material& m, TextureBinding po
     glActiveTexture(GL_TEXTURE0);
 }
 
+void Renderer::Impl::set_min_filters(const Material& m, bool minified) {
+    if (!settings.mipmaps)
+        return;
+    const GLint wanted = minified ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR;
+    bool changed = false;
+    for (const Slot* slot : {&m.diffuse, &m.normal, &m.height, &m.gloss, &m.emissive}) {
+        if (!slot->is_texture())
+            continue;
+        GLint& filter = min_filters[static_cast<std::size_t>(slot->texture)];
+        if (filter == GL_NEAREST || filter == wanted)
+            continue; // a 1x1 stand-in, or already so
+        // On the scratch unit, so the units the draw binds are left alone.
+        glActiveTexture(GL_TEXTURE0 + binding::unit_scratch);
+        glBindTexture(GL_TEXTURE_2D, textures[static_cast<std::size_t>(slot->texture)].id());
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, wanted);
+        filter = wanted;
+        changed = true;
+    }
+    if (changed) {
+        glBindTexture(GL_TEXTURE_2D, 0);
+        glActiveTexture(GL_TEXTURE0);
+    }
+}
+
 namespace {
 
 // `m` divided by its largest absolute element: only directions are read from
@@ -598,6 +629,7 @@ FrameStats Renderer::Impl::draw(const FramePlan& plan, SurfaceView surface) {
         if (lit) {
             glBindProgramARB(GL_FRAGMENT_PROGRAM_ARB, ambient_fragment(d.features).id());
             set_material_params(m, exposure);
+            set_min_filters(m, d.minified);
             bind_material_textures(m, d.textures);
         }
         set_object_params(plan, d.object);
@@ -679,6 +711,7 @@ FrameStats Renderer::Impl::draw(const FramePlan& plan, SurfaceView surface) {
                                  light_fragment(std::get<LightFeatures>(in.program)).id());
                 set_material_params(m, exposure);
             }
+            set_min_filters(m, in.minified);
             bind_material_textures(m, in.textures);
             set_object_params(plan, in.object);
             glFrontFace(in.mirrored ? GL_CW : GL_CCW);
@@ -932,6 +965,8 @@ bool draw_framebuffer_is_float() {
 FrameStats Renderer::render(const FrameView& view, const RenderToggles& toggles) {
     Impl& r = *impl_;
     FramePlan plan = plan_frame(*r.scene, r.cull, r.settings, view, toggles);
+    if (r.settings.mipmaps && r.settings.mipmaps_where_minified)
+        mark_magnified_draws(plan, r.cull, r.texel_density);
     if (toggles.surface_view != SurfaceView::Lit) {
         // Colors that are data: straight into the framebuffer, no tone curve.
         FrameStats stats = r.draw(plan, toggles.surface_view);

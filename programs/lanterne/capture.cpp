@@ -119,6 +119,7 @@ const CommandSpec& capture_spec() {
          {"--report", true, false, "write the JSON report to FILE"},
          quality_option(),
          attenuation_size_option(),
+         mipmaps_option(),
          {"--no-economy", false, false,
           "draw every light on every object over the whole screen with the full program\n"
           "                          (the tutorial's naive cost, to measure what the economy "
@@ -289,6 +290,18 @@ int prepare_outputs(const Args& args, Capture& c) {
     return exit_ok;
 }
 
+const char* texture_filtering_text(const Capture& c) {
+    if (c.with_reference)
+        return "bilinear without mipmaps, as the reference samples, so the error measures the "
+               "lighting and not filtering";
+    if (!c.settings.mipmaps)
+        return "bilinear without mipmaps (--mipmaps off)";
+    return c.settings.mipmaps_where_minified
+               ? "trilinear where a texture may be minified, bilinear where it is magnified all "
+                 "over (--mipmaps auto)"
+               : "trilinear with mipmaps (--mipmaps on)";
+}
+
 nlohmann::json report_header(const Capture& c) {
     return {{"scene", c.scene.file},
             {"renderer", gl::renderer_string()},
@@ -302,10 +315,7 @@ nlohmann::json report_header(const Capture& c) {
             {"attenuation_size", c.settings.quality == Quality::Precise
                                      ? nlohmann::json(nullptr)
                                      : nlohmann::json(attenuation_texture_size(c.settings))},
-            {"texture_filtering", c.with_reference
-                                      ? "bilinear without mipmaps, as the reference samples, so "
-                                        "the error measures the lighting and not filtering"
-                                      : "trilinear with mipmaps"},
+            {"texture_filtering", texture_filtering_text(c)},
             {"frames", nlohmann::json::array()}};
 }
 

@@ -208,6 +208,27 @@ const OptionSpec& attenuation_size_option() {
     return option;
 }
 
+const OptionSpec& mipmaps_option() {
+    static const OptionSpec option{
+        "--mipmaps", true, false,
+        "auto (default): trilinear where a texture may be minified, bilinear where\n"
+        "                          it is magnified all over; on: trilinear everywhere; off:\n"
+        "                          bilinear everywhere, the tutorial's (aliases when minified)"};
+    return option;
+}
+
+bool parse_mipmaps(const std::string& name, RenderSettings* settings) {
+    if (name != "auto" && name != "on" && name != "off")
+        return false;
+    settings->mipmaps = name != "off";
+    settings->mipmaps_where_minified = name == "auto";
+    return true;
+}
+
+const char* mipmaps_name(const RenderSettings& settings) {
+    return !settings.mipmaps ? "off" : settings.mipmaps_where_minified ? "auto" : "on";
+}
+
 bool settings_from_args(const Args& args, const Scene& scene, RenderSettings* settings,
                         std::string* error) {
     *settings = settings_of(scene);
@@ -220,6 +241,10 @@ bool settings_from_args(const Args& args, const Scene& scene, RenderSettings* se
                      " (fast, tutorial, precise)";
             return false;
         }
+    }
+    if (args.has("--mipmaps") && !parse_mipmaps(args.value("--mipmaps", ""), settings)) {
+        *error = "--mipmaps: expected auto, on or off, got \"" + args.value("--mipmaps", "") + "\"";
+        return false;
     }
     if (args.has("--attenuation-size")) {
         if (!whole_option(args, "--attenuation-size", attenuation_size_min, attenuation_size_max,

@@ -195,6 +195,7 @@ const CommandSpec& play_spec() {
         {{"--size", true, false, "window size (default 1280x720)"},
          quality_option(),
          attenuation_size_option(),
+         mipmaps_option(),
          {"--seconds", true, false, "quit after this many seconds of wall time"},
          {"--screenshots", true, false,
           "save the first N frames as screenshots, as F12 does (for scripted checks)"},
