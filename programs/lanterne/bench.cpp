@@ -24,7 +24,8 @@ const CommandSpec& bench_spec() {
         "median GPU and wall milliseconds per frame with the error against the reference\n"
         "(RMSE, PSNR, max and 99th percentile on [0,1] values). Frames are interleaved\n"
         "across settings so machine noise hits all rows alike. The error is measured on\n"
-        "--error-frames frames rendered without mipmaps, as the reference samples.\n"
+        "--error-frames frames rendered without mipmaps, as the reference samples\n"
+        "(timed as played: --mipmaps auto; --modes compares the filterings).\n"
         "A benchmark, not a test: compare rows of one run.\n" +
             std::string(offscreen_context_help()),
         0,
@@ -352,7 +353,8 @@ int write_outputs(const Args& args, const Bench& b, const Scene& scene,
             {"error_frames", b.error_frames},
             {"texture_filtering",
              b.modes ? "each row timed and compared with its own filtering"
-                     : "timed with mipmaps; error measured without, as the reference samples"},
+                     : "timed as played (--mipmaps auto); error measured without mipmaps, as "
+                       "the reference samples"},
             {"rows", rows}};
         if (!report::write_json(args.value("--json", ""), report, &error)) {
             std::fprintf(stderr, "lanterne bench: %s\n", error.c_str());

@@ -162,6 +162,44 @@ TEST_F(Scratch, BenchPrintsEveryTierWithTimeAndError) {
     EXPECT_CONTAINS(drawing, "Pareto front");
 }
 
+TEST_F(Scratch, BenchModesTimesTheEconomyAndTheNaivePipelineInEachMipmapSetting) {
+    std::string json = (dir_ / "bench.json").string();
+    Result r = run("bench " + source("configs/quad.json") +
+                   " --modes --size 64x48 --frames 3 --warmup 0 --error-frames 1 --json " + json);
+    ASSERT_EQ(r.status, 0) << r.output;
+    for (const char* row : {"economy     auto", "economy       on", "economy      off",
+                            "naive         on", "naive        off"})
+        EXPECT_CONTAINS(r.output, row);
+    EXPECT_CONTAINS(r.output, "x naive");
+    nlohmann::json report = nlohmann::json::parse(std::ifstream(json));
+    ASSERT_EQ(report["rows"].size(), 5u);
+    for (const nlohmann::json& row : report["rows"]) {
+        EXPECT_TRUE(row.contains("wall_vs_naive"));
+        EXPECT_EQ(row["valid"], true);
+    }
+    // The tutorial's pipeline is the base of the ratio: its own is 1 in every frame.
+    EXPECT_EQ(report["rows"][4]["mode"], "naive");
+    EXPECT_EQ(report["rows"][4]["mipmaps"], "off");
+    EXPECT_EQ(report["rows"][4]["wall_vs_naive"], 1.0);
+    Result both = run("bench --modes --scale");
+    EXPECT_EQ(both.status, 2) << both.output;
+}
+
+TEST_F(Scratch, MipmapsOptionReachesTheRenderer) {
+    std::string report_path = (dir_ / "report.json").string();
+    Result r = run("capture " + source("configs/quad.json") + " --size 64x48 --mipmaps off --out " +
+                   dir_.string() + " --report " + report_path);
+    ASSERT_EQ(r.status, 0) << r.output;
+    nlohmann::json report = nlohmann::json::parse(std::ifstream(report_path));
+    EXPECT_CONTAINS(report["texture_filtering"].get<std::string>(), "--mipmaps off");
+    Result bad = run("capture " + source("configs/quad.json") + " --mipmaps trilinear --out " +
+                     dir_.string());
+    EXPECT_EQ(bad.status, 2) << bad.output;
+    EXPECT_CONTAINS(bad.output, "--mipmaps: expected auto, on or off, got \"trilinear\"");
+    Result play = run("play " + source("configs/quad.json") + " --mipmaps sometimes");
+    EXPECT_EQ(play.status, 2) << play.output;
+}
+
 std::set<std::string> keys_of(const nlohmann::json& object) {
     std::set<std::string> keys;
     for (const auto& item : object.items())
