@@ -1,8 +1,11 @@
 // Which draws need mipmaps. A surface whose textures are magnified everywhere
 // on screen is sampled at level 0 by trilinear filtering anyway (GL switches to
 // the magnification filter where the level of detail is at most 0), so it can
-// be drawn bilinearly with no change to the image, and on a rasterizer in
-// software (llvmpipe) without the cost of the level-of-detail computation.
+// be drawn bilinearly, and on a rasterizer in software (llvmpipe) without the
+// cost of the level-of-detail computation. The image stays the same but where
+// parallax shifts a lookup across a step of the height map: there the shifted
+// coordinates' derivative made trilinear pick a coarser level, and bilinear
+// keeps level 0, as the reference samples.
 // Context-free: the front end's half, tested without GL.
 #pragma once
 
