@@ -4,6 +4,7 @@
 // decisions the back end only reads (program, texture binding, the light in
 // object space for custom programs).
 #include "lighting/plan.h"
+#include "quad_mesh.h"
 
 #include <gtest/gtest.h>
 
@@ -15,23 +16,7 @@ namespace {
 
 constexpr int kWidth = 200, kHeight = 100;
 
-// A quad in z = 0 spanning [-1, 1]^2, counter-clockwise seen from +Z: two
-// triangles, one flat cluster.
-Mesh quad_mesh() {
-    Mesh mesh;
-    const glm::vec2 corners[4] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
-    for (const glm::vec2& c : corners) {
-        Vertex v;
-        v.position = glm::vec3(c, 0.0f);
-        v.uv = (c + 1.0f) * 0.5f;
-        mesh.vertices.push_back(v);
-    }
-    mesh.indices = {0, 1, 2, 0, 2, 3};
-    mesh.submeshes.push_back({0, 6, -1});
-    mesh.bounds_min = {-1.0f, -1.0f, 0.0f};
-    mesh.bounds_max = {1.0f, 1.0f, 0.0f};
-    return mesh;
-}
+using test::quad_mesh;
 
 // One quad mesh and one material; objects and lights are added by each test.
 // The camera at (0, 0, 5) looks down -Z.

@@ -2,6 +2,7 @@
 // context: the texel density of a mesh, the bound on texels per pixel against
 // the exact footprint of pixels on the plane, and the draws it marks.
 #include "lighting/texture_filtering.h"
+#include "quad_mesh.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
@@ -15,24 +16,12 @@ namespace {
 constexpr int kWidth = 1600, kHeight = 1000;
 constexpr int kTextureSide = 256;
 
-// A quad in z = 0 spanning [-1, 1]^2 with UVs 0..1, facing +Z; its material
-// samples one 256x256 texture: 128 texels per meter.
+// The quad (quad_mesh.h), its material sampling one 256x256 texture: 128 texels
+// per meter.
 Scene textured_quad(double camera_distance) {
     Scene scene;
     scene.file = "texture_filtering_test.json";
-    Mesh mesh;
-    const glm::vec2 corners[4] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
-    for (const glm::vec2& c : corners) {
-        Vertex v;
-        v.position = glm::vec3(c, 0.0f);
-        v.uv = (c + 1.0f) * 0.5f;
-        mesh.vertices.push_back(v);
-    }
-    mesh.indices = {0, 1, 2, 0, 2, 3};
-    mesh.submeshes.push_back({0, 6, -1});
-    mesh.bounds_min = {-1.0f, -1.0f, 0.0f};
-    mesh.bounds_max = {1.0f, 1.0f, 0.0f};
-    scene.meshes.push_back(mesh);
+    scene.meshes.push_back(test::quad_mesh());
     scene.mesh_paths.push_back("quad.obj");
     Texture texture;
     texture.path = "stone.png";
