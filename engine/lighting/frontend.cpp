@@ -111,6 +111,51 @@ bool sphere_touches_box(const glm::dvec3& center, double radius, const glm::dvec
     return glm::dot(d, d) < radius * radius;
 }
 
+const std::vector<glm::vec3>& light_volume_triangles() {
+    static const std::vector<glm::vec3> triangles = [] {
+        // An icosahedron's 12 corners, its 20 faces split in 4 twice: 320 triangles,
+        // within 1.5% of the sphere, so the pass marks few pixels past the radius.
+        const double g = (1.0 + std::sqrt(5.0)) / 2.0;
+        std::vector<glm::dvec3> corners = {{-1, g, 0}, {1, g, 0}, {-1, -g, 0}, {1, -g, 0},
+                                           {0, -1, g}, {0, 1, g}, {0, -1, -g}, {0, 1, -g},
+                                           {g, 0, -1}, {g, 0, 1}, {-g, 0, -1}, {-g, 0, 1}};
+        const int faces[20][3] = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                                  {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                                  {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                                  {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+        std::vector<glm::dvec3> mesh;
+        for (const auto& f : faces)
+            for (int k : {0, 1, 2})
+                mesh.push_back(glm::normalize(corners[std::size_t(f[k])]));
+        for (int level = 0; level < 2; ++level) {
+            std::vector<glm::dvec3> finer;
+            for (std::size_t t = 0; t < mesh.size(); t += 3) {
+                const glm::dvec3 a = mesh[t], b = mesh[t + 1], c = mesh[t + 2];
+                const glm::dvec3 ab = glm::normalize(a + b), bc = glm::normalize(b + c),
+                                 ca = glm::normalize(c + a);
+                finer.insert(finer.end(), {a, ab, ca, ab, b, bc, ca, bc, c, ab, bc, ca});
+            }
+            mesh = std::move(finer);
+        }
+        // The corners lie on the sphere, the faces inside it: push every corner out
+        // by the inverse of the nearest face's distance from the center.
+        double nearest = 1.0;
+        for (std::size_t t = 0; t < mesh.size(); t += 3) {
+            const glm::dvec3 n =
+                glm::normalize(glm::cross(mesh[t + 1] - mesh[t], mesh[t + 2] - mesh[t]));
+            nearest = std::min(nearest, glm::dot(n, mesh[t]));
+        }
+        // A float's rounding must not bring a face back inside.
+        const double scale = (1.0 + 1e-6) / nearest;
+        std::vector<glm::vec3> out;
+        out.reserve(mesh.size());
+        for (const glm::dvec3& p : mesh)
+            out.push_back(glm::vec3(p * scale));
+        return out;
+    }();
+    return triangles;
+}
+
 bool near_plane_clear_of_shadow(const glm::dvec3& light, const glm::dvec3 (&near_corners)[4],
                                 const glm::dvec3& min, const glm::dvec3& max) {
     const glm::dvec3 hull[5] = {light, near_corners[0], near_corners[1], near_corners[2],
@@ -344,8 +389,10 @@ void plan_shadow_volumes(const Scene& scene, const CullData& cull, FramePlan& pl
         draw.object_light = glm::dvec3(glm::inverse(object.model) * glm::dvec4(light, 1.0));
         draw.first = std::uint32_t(plan.shadow_vertices.size());
         const Mesh& mesh = scene.meshes[static_cast<std::size_t>(scene.objects[o].mesh)];
-        append_shadow_volume(cull.adjacency[std::size_t(object.adjacency)], mesh,
-                             glm::vec3(draw.object_light), draw.depth_fail, plan.shadow_vertices);
+        const ShadowVolumeCounts counts = append_shadow_volume(
+            cull.adjacency[std::size_t(object.adjacency)], mesh, glm::vec3(draw.object_light),
+            draw.depth_fail, plan.shadow_vertices);
+        draw.cap_vertices = 3 * counts.cap_triangles;
         draw.count = std::uint32_t(plan.shadow_vertices.size()) - draw.first;
         if (draw.count > 0)
             pass.shadow_volumes.push_back(draw);
@@ -471,6 +518,18 @@ FramePlan plan_frame(const Scene& scene, const CullData& cull, const RenderSetti
             }
             if (economy && pass.interactions.empty())
                 pass.skip = SkipReason::ReachesNothing;
+        }
+        if (pass.skip == SkipReason::None && economy && std::isfinite(reach)) {
+            using LV = RenderSettings::LightVolumes;
+            pass.light_volume =
+                settings.light_volumes == LV::On || (settings.light_volumes == LV::Auto &&
+                                                     pass.scissor.area() >= light_volume_min_area);
+            // The radius itself. Linear filtering of the attenuation texture lights a
+            // little past it (up to a texel's diagonal beyond the last texel inside, 5%
+            // of the radius at 64^3), light the exact equation and the reference do not
+            // have: the volume cuts it, which brings the frame closer to the reference
+            // and shades 13% fewer fragments on the hall than a volume holding it.
+            pass.light_volume_radius = reach;
         }
         if (pass.skip == SkipReason::None && toggles.shadows && scene.lights[l].shadows)
             plan_shadow_volumes(scene, cull, plan, frustum, near_corners, economy, reach, pass);

@@ -55,6 +55,12 @@ struct RenderSettings {
     // detail of every lookup (README: the cost of a one-light frame). Off:
     // every draw trilinear.
     bool mipmaps_where_minified = true;
+    // Part of the economy: before a light's pass, mark in the stencil the pixels whose
+    // visible surface lies inside its sphere (a two-sided pass of a mesh around the
+    // sphere) and shade only those, instead of every surface in the scissor rectangle.
+    // Auto: for the lights whose scissor is large enough to pay for the extra pass.
+    enum class LightVolumes { Auto, On, Off };
+    LightVolumes light_volumes = LightVolumes::Auto;
     // Leave out what the frame does not need: lights out of view or dark, objects
     // and triangle clusters a light does not reach or faces away from, pixels
     // outside the light's scissor rectangle, program instructions for features a
@@ -104,6 +110,8 @@ struct LightStats {
     // caps among them), their triangles and, with count_fragments, the fragments
     // they rasterized inside the scissor: the stencil work the light costs.
     int shadow_volumes = 0, depth_fail_volumes = 0;
+    // The pass shaded only inside its stencil light volume (RenderSettings::light_volumes).
+    bool light_volume = false;
     std::uint64_t shadow_triangles = 0;
     std::uint64_t stencil_fragments = 0;
 };

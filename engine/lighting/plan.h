@@ -83,6 +83,7 @@ struct ShadowVolumeDraw {
     glm::dvec3 object_light{0.0}; // the light in the object's space: extruded from
     std::uint32_t first = 0;      // vertices
     std::uint32_t count = 0;
+    std::uint32_t cap_vertices = 0; // the first of `count` are the caps'; the sides follow
 };
 
 // Interactions come in the reverse of the ambient pass's order: with the
@@ -100,6 +101,11 @@ struct LightPass {
     // The light has "shadows": the pass tests the stencil its volumes leave, even when
     // no caster's volume needs drawing this frame.
     bool shadows = false;
+    // The stencil light volume (RenderSettings::light_volumes): the pass shades only
+    // the pixels whose surface lies inside light_volume_radius of the light, its reach.
+    // The mesh drawn circumscribes that sphere.
+    bool light_volume = false;
+    double light_volume_radius = 0.0;
     std::vector<ShadowVolumeDraw> shadow_volumes;
 };
 
@@ -149,6 +155,15 @@ AmbientFeatures ambient_features(const Material& m, const RenderToggles& toggles
                                  const RenderSettings& settings);
 FramePlan plan_frame(const Scene& scene, const CullData& cull, const RenderSettings& settings,
                      const FrameView& view, const RenderToggles& toggles);
+
+// Below this scissor area (pixels), RenderSettings::LightVolumes::Auto leaves a light
+// to the scissor alone: the light volume's extra pass costs more than it saves there.
+constexpr std::uint64_t light_volume_min_area = 64 * 64;
+
+// The mesh a light volume is drawn with: a subdivided icosahedron around the unit
+// sphere (every face at least 1 from the center, so it holds the whole sphere), as a
+// triangle list wound counter-clockwise seen from outside. Scaled by the radius.
+const std::vector<glm::vec3>& light_volume_triangles();
 
 // Geometry of the front end, exposed for tests.
 // Whether the convex hull of `light` and the camera's near-plane rectangle (its four

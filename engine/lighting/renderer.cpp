@@ -133,7 +133,8 @@ struct Renderer::Impl {
     std::map<int, Custom> custom; // by material
     gl::Buffer marker_buffer;
     gl::ArbProgram shadow_vertex;
-    gl::Buffer shadow_buffer; // the frame's shadow volumes, streamed once a frame
+    gl::Buffer shadow_buffer;       // the frame's shadow volumes, streamed once a frame
+    gl::Buffer light_volume_buffer; // light_volume_triangles(), made on first use
 
     void upload_meshes(Diagnostics& diag);
     void upload_textures(Diagnostics& diag);
@@ -154,9 +155,12 @@ struct Renderer::Impl {
     // it lights (see count_useful_fragments), counted into `query`, through the
     // stencil and scissor tests as they are set.
     void draw_useful(const FramePlan& plan, const gl::Query& query);
-    // The pass's shadow volumes into the stencil, inside the bound scissor, which is
-    // cleared to 0 first: afterwards 0 marks the pixels the light reaches.
+    // The pass's shadow volumes into the stencil's count bits, inside the bound scissor,
+    // cleared before: afterwards a count of 0 marks the pixels the light reaches.
     void draw_shadow_volumes(const FramePlan& plan, const LightPass& pass, LightStats& stats);
+    // Sets the stencil's inside bit where the visible surface lies within the pass's
+    // light volume, inside the bound scissor (cleared before).
+    void draw_light_volume(const FramePlan& plan, const LightPass& pass);
     void bind_mesh(int mesh);
     void bind_material_textures(const Material& m, TextureBinding policy);
     // Trilinear for a draw whose textures may be minified, else bilinear.
@@ -522,6 +526,12 @@ float sign_of(float v) {
     return v < 0.0f ? -1.0f : 1.0f;
 }
 
+// The stencil of a light pass that marks (shadows, a light volume): shadow volumes
+// count in the low bits, modulo 128 (a write mask keeps them off the top bit), and the
+// light volume sets the top bit where the surface is inside the light's sphere.
+constexpr GLuint kShadowCountBits = 0x7F;
+constexpr GLuint kInsideLightBit = 0x80;
+
 } // namespace
 
 void Renderer::Impl::set_object_params(const FramePlan& plan, int object_index) {
@@ -704,15 +714,23 @@ FrameStats Renderer::Impl::draw(const FramePlan& plan, SurfaceView surface) {
         glProgramEnvParameter4fARB(GL_FRAGMENT_PROGRAM_ARB, binding::fp_light_color, float(color.r),
                                    float(color.g), float(color.b), 1.0f);
         glColor4f(float(color.r), float(color.g), float(color.b), 1.0f);
-        if (pass.shadows) {
-            draw_shadow_volumes(plan, pass, light_stats);
-            glStencilFunc(GL_EQUAL, 0, 0xFF);
-            if (counting) {
+        if (pass.shadows || pass.light_volume) {
+            glStencilMask(0xFF);
+            glClear(GL_STENCIL_BUFFER_BIT); // inside the scissor
+            if (pass.shadows)
+                draw_shadow_volumes(plan, pass, light_stats);
+            if (pass.light_volume)
+                draw_light_volume(plan, pass);
+            light_stats.light_volume = pass.light_volume;
+            if (counting && pass.shadows) {
+                // Useful: lit and unshadowed, whatever the light volume says.
+                glStencilFunc(GL_EQUAL, 0, kShadowCountBits);
                 glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
                 draw_useful(plan, useful_queries[l]);
             }
-            // Where no volume holds the surface, the first fragment per pixel only
-            // (see the duplicate guard below): it leaves 1, which fails EQUAL 0.
+            // No shadow counted and, with a light volume, inside it; the first fragment
+            // per pixel only (see the duplicate guard below): it adds 1, which fails.
+            glStencilFunc(GL_EQUAL, pass.light_volume ? GLint(kInsideLightBit) : 0, 0xFF);
             glStencilOp(GL_KEEP, GL_KEEP, GL_INCR);
             // The marks left are counts, not pass numbers: the next pass that
             // guards by pass number starts from a cleared stencil.
@@ -844,10 +862,26 @@ void Renderer::Impl::draw_useful(const FramePlan& plan, const gl::Query& query) 
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
 }
 
+namespace {
+
+// A vertex array of `components` floats per position from `buffer`, and no other
+// array: the meshes' would be read past this one's vertex count.
+void bind_positions_only(const gl::Buffer& buffer, int components) {
+    for (int set : {binding::texcoord_uv, binding::texcoord_tangent, binding::texcoord_bitangent,
+                    binding::texcoord_normal}) {
+        glClientActiveTexture(GL_TEXTURE0 + set);
+        glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+    }
+    glClientActiveTexture(GL_TEXTURE0);
+    glBindBuffer(GL_ARRAY_BUFFER, buffer.id());
+    glEnableClientState(GL_VERTEX_ARRAY);
+    glVertexPointer(components, GL_FLOAT, 0, nullptr);
+}
+
+} // namespace
+
 void Renderer::Impl::draw_shadow_volumes(const FramePlan& plan, const LightPass& pass,
                                          LightStats& stats) {
-    glStencilMask(0xFF);
-    glClear(GL_STENCIL_BUFFER_BIT); // inside the scissor
     if (pass.shadow_volumes.empty())
         return;
     engine_program(GL_VERTEX_PROGRAM_ARB, "shadow volume vertex", shadow_volume_vertex_program(),
@@ -856,27 +890,20 @@ void Renderer::Impl::draw_shadow_volumes(const FramePlan& plan, const LightPass&
     // Only the stencil is written: fixed-function fragments, no color.
     glDisable(GL_FRAGMENT_PROGRAM_ARB);
     glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-    // LESS, and the volume pushed a little deeper: where a cap lies on the surface
-    // it was made from (a face turned from the light, or a sheet), the cap counts as
-    // behind it, never as a coin toss of rounding between the two passes.
+    // LESS, and the caps pushed a little deeper: where a cap lies on the surface it
+    // was made from (a face turned from the light, or a sheet), it counts as behind
+    // it, never as a coin toss of rounding between the two passes. Not the sides: seen
+    // edge-on, the slope would push them far behind the lit faces beside their edge,
+    // and the count there would not cancel.
     glDepthFunc(GL_LESS);
-    glEnable(GL_POLYGON_OFFSET_FILL);
     glPolygonOffset(1.0f, 2.0f);
     // The far cap and the sides' far ends lie at infinity (w = 0), beyond the far
     // plane: clamped to the far depth instead of clipped away, so volumes stay closed.
     glEnable(GL_DEPTH_CLAMP);
     glDisable(GL_CULL_FACE);
     glStencilFunc(GL_ALWAYS, 0, 0xFF);
-    // The meshes' other arrays would be read past the volume's vertex count.
-    for (int set : {binding::texcoord_uv, binding::texcoord_tangent, binding::texcoord_bitangent,
-                    binding::texcoord_normal}) {
-        glClientActiveTexture(GL_TEXTURE0 + set);
-        glDisableClientState(GL_TEXTURE_COORD_ARRAY);
-    }
-    glClientActiveTexture(GL_TEXTURE0);
-    glBindBuffer(GL_ARRAY_BUFFER, shadow_buffer.id());
-    glEnableClientState(GL_VERTEX_ARRAY);
-    glVertexPointer(4, GL_FLOAT, 0, nullptr);
+    glStencilMask(kShadowCountBits);
+    bind_positions_only(shadow_buffer, 4);
     auto draw_volumes = [&](bool update_stencil) {
         for (const ShadowVolumeDraw& v : pass.shadow_volumes) {
             const glm::dvec3& p = v.object_light;
@@ -893,7 +920,13 @@ void Renderer::Impl::draw_shadow_volumes(const FramePlan& plan, const LightPass&
                 glStencilOpSeparate(GL_FRONT, GL_KEEP, GL_KEEP, GL_INCR_WRAP);
                 glStencilOpSeparate(GL_BACK, GL_KEEP, GL_KEEP, GL_DECR_WRAP);
             }
-            glDrawArrays(GL_TRIANGLES, GLint(v.first), GLsizei(v.count));
+            if (v.cap_vertices > 0) {
+                glEnable(GL_POLYGON_OFFSET_FILL);
+                glDrawArrays(GL_TRIANGLES, GLint(v.first), GLsizei(v.cap_vertices));
+                glDisable(GL_POLYGON_OFFSET_FILL);
+            }
+            glDrawArrays(GL_TRIANGLES, GLint(v.first + v.cap_vertices),
+                         GLsizei(v.count - v.cap_vertices));
         }
     };
     draw_volumes(true);
@@ -915,15 +948,50 @@ void Renderer::Impl::draw_shadow_volumes(const FramePlan& plan, const LightPass&
         glGetQueryObjectui64v(stencil_query.id(), GL_QUERY_RESULT, &samples);
         stats.stencil_fragments = samples;
         glEnable(GL_DEPTH_TEST);
-        glStencilMask(0xFF);
     }
+    glStencilMask(0xFF);
     glStencilOpSeparate(GL_FRONT_AND_BACK, GL_KEEP, GL_KEEP, GL_KEEP);
     glDisable(GL_DEPTH_CLAMP);
-    glDisable(GL_POLYGON_OFFSET_FILL);
     glEnable(GL_CULL_FACE);
     glFrontFace(GL_CCW);
     glDepthFunc(GL_LEQUAL);
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glEnable(GL_FRAGMENT_PROGRAM_ARB);
+}
+
+void Renderer::Impl::draw_light_volume(const FramePlan& plan, const LightPass& pass) {
+    const std::vector<glm::vec3>& triangles = light_volume_triangles();
+    if (!light_volume_buffer)
+        light_volume_buffer = gl::make_buffer(GL_ARRAY_BUFFER, triangles.data(),
+                                              triangles.size() * sizeof(glm::vec3));
+    // Fixed function: a position, no color written.
+    glDisable(GL_VERTEX_PROGRAM_ARB);
+    glDisable(GL_FRAGMENT_PROGRAM_ARB);
+    glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    // Not clipped by the near or far plane: the camera may be inside the light's sphere,
+    // and the sphere may reach past the far plane.
+    glEnable(GL_DEPTH_CLAMP);
+    bind_positions_only(light_volume_buffer, 3);
+    load_matrix(GL_MODELVIEW, glm::scale(glm::translate(plan.view, pass.state.position),
+                                         glm::dvec3(pass.light_volume_radius)));
+    glFrontFace(GL_CCW);
+    glStencilMask(kInsideLightBit);
+    glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+    // The volume is convex: a surface is inside where the back face behind it is, and
+    // the front face before it is not. GREATER passes where the volume's face is
+    // behind the surface: the back faces set the bit, the front faces clear it again.
+    glDepthFunc(GL_GREATER);
+    glCullFace(GL_FRONT);
+    glStencilFunc(GL_ALWAYS, GLint(kInsideLightBit), kInsideLightBit);
+    glDrawArrays(GL_TRIANGLES, 0, GLsizei(triangles.size()));
+    glCullFace(GL_BACK);
+    glStencilFunc(GL_ALWAYS, 0, kInsideLightBit);
+    glDrawArrays(GL_TRIANGLES, 0, GLsizei(triangles.size()));
+    glStencilMask(0xFF);
+    glDepthFunc(GL_LEQUAL);
+    glDisable(GL_DEPTH_CLAMP);
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glEnable(GL_VERTEX_PROGRAM_ARB);
     glEnable(GL_FRAGMENT_PROGRAM_ARB);
 }
 

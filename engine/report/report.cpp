@@ -49,6 +49,7 @@ json light_json(const LightStats& light) {
             {"fragments_shaded", light.fragments_shaded},
             {"fragments_useful", light.fragments_useful},
             {"scissor", {light.scissor[0], light.scissor[1], light.scissor[2], light.scissor[3]}},
+            {"light_volume", light.light_volume},
             {"shadow_volumes", light.shadow_volumes},
             {"depth_fail_volumes", light.depth_fail_volumes},
             {"shadow_triangles", light.shadow_triangles},

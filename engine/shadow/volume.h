@@ -26,7 +26,8 @@ struct ShadowVolumeCounts {
     std::uint32_t side_triangles = 0; // two per silhouette edge (per sheet layer)
 };
 
-// Appends the volume's triangles to `out`, three vertices each, in object space:
+// Appends the volume's triangles to `out`, three vertices each, in object space, the
+// caps first, then the sides:
 // w = 1 for a point on the mesh, w = 0 for the point at infinity in the direction away
 // from `light` (the vertex program computes it: p - light). Every triangle faces out
 // of the volume (counter-clockwise seen from outside). `caps`: false leaves both caps

@@ -72,10 +72,15 @@ bool has_extension(const std::string& path, const std::string& extension);
 // "specular,parallax" -> toggles with those parts off; false on an unknown name.
 bool parse_disabled(const std::string& list, RenderToggles* toggles, std::string* error);
 
-// --quality, --attenuation-size and --mipmaps, over the scene's own settings.
+// --quality, --attenuation-size, --mipmaps and --light-volumes, over the scene's own
+// settings.
 const OptionSpec& quality_option();
 const OptionSpec& attenuation_size_option();
 const OptionSpec& mipmaps_option();
+const OptionSpec& light_volumes_option();
+// "auto", "on" or "off" into RenderSettings::light_volumes; false on another name.
+bool parse_light_volumes(const std::string& name, RenderSettings* settings);
+const char* light_volumes_name(const RenderSettings& settings);
 // "auto", "on" or "off" into RenderSettings::mipmaps and mipmaps_where_minified;
 // false on another name. mipmaps_name: the setting's name back.
 bool parse_mipmaps(const std::string& name, RenderSettings* settings);

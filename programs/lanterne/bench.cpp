@@ -42,10 +42,12 @@ const CommandSpec& bench_spec() {
           "                          without mipmaps, each row compared with its own filtering"},
          {"--scale", false, false,
           "instead: the generated hall, frame time against the number of lights,\n"
-          "                          with and without the economy"},
+          "                          with and without the economy, and with the scissor\n"
+          "                          alone (no light volumes)"},
          {"--objects", true, false, "with --scale: objects on the hall's grid (default 1000)"},
          {"--relief", true, false, "with --scale: triangles of the relief mesh (default 1000000)"},
          {"--lights", true, false, "with --scale: light counts (default 1,4,16,64,256)"},
+         light_volumes_option(),
          disable_option(),
          confine_option(),
          max_image_pixels_option(),

@@ -90,14 +90,20 @@ Scene build_hall(const HallOptions& options, double* seconds, bool* built) {
     return scene;
 }
 
-// With the economy, without cluster culling, and without any economy.
-bool build_modes(const Scene& scene, std::vector<Mode>& modes) {
-    modes.resize(3);
+// With the economy, without cluster culling, without any economy, and with the
+// economy but no light volume (the scissor alone).
+bool build_modes(const Scene& scene, RenderSettings::LightVolumes light_volumes,
+                 std::vector<Mode>& modes) {
+    modes.resize(4);
+    for (Mode& m : modes)
+        m.settings.light_volumes = light_volumes;
     modes[0].name = "economy";
     modes[1].name = "no clusters";
     modes[1].settings.cull_clusters = false;
     modes[2].name = "naive";
     modes[2].settings.economy = false;
+    modes[3].name = "scissor only";
+    modes[3].settings.light_volumes = RenderSettings::LightVolumes::Off;
     for (Mode& m : modes)
         if (!(m.renderer = build_renderer(scene, m.settings)))
             return false;
@@ -140,19 +146,21 @@ void print_header(const ScaleBench& b, const Scene& scene, const HallOptions& op
         "renderer  %s (%s), %s\nsize      %dx%d, %d timed frames per cell, modes interleaved\n\n",
         gl::renderer_string().c_str(), gl::version_string().c_str(), gl_context.c_str(), b.width,
         b.height, b.frames);
-    std::printf("%6s | %10s %8s %8s | %10s %8s | %10s %8s %8s | %7s %7s\n", "lights", "economy ms",
-                "draws", "shaded/", "no-cluster", "shaded/", "naive ms", "draws", "shaded/",
-                "growth", "growth");
-    std::printf("%6s | %10s %8s %8s | %10s %8s | %10s %8s %8s | %7s %7s\n", "", "(wall)", "",
-                "useful", "ms", "useful", "(wall)", "", "useful", "economy", "naive");
+    std::printf("%6s | %10s %8s %8s | %10s %8s | %10s %8s | %10s %8s %8s | %7s %7s\n", "lights",
+                "economy ms", "draws", "shaded/", "scissor", "shaded/", "no-cluster", "shaded/",
+                "naive ms", "draws", "shaded/", "growth", "growth");
+    std::printf("%6s | %10s %8s %8s | %10s %8s | %10s %8s | %10s %8s %8s | %7s %7s\n", "", "(wall)",
+                "", "useful", "only ms", "useful", "ms", "useful", "(wall)", "", "useful",
+                "economy", "naive");
 }
 
 // Prints the row of `count` lights and returns its JSON.
 nlohmann::json report_row(int count, const std::vector<Mode>& modes, const std::vector<Cell>& cells,
                           const std::vector<Cell>& first) {
-    std::printf("%6d | %10.1f %8d %8s | %10.1f %8s | %10.1f %8d %8s | %6.2fx %6.2fx\n", count,
-                cells[0].wall_ms, cells[0].work.draws,
-                report::shaded_per_useful(cells[0].work).c_str(), cells[1].wall_ms,
+    std::printf("%6d | %10.1f %8d %8s | %10.1f %8s | %10.1f %8s | %10.1f %8d %8s | %6.2fx %6.2fx\n",
+                count, cells[0].wall_ms, cells[0].work.draws,
+                report::shaded_per_useful(cells[0].work).c_str(), cells[3].wall_ms,
+                report::shaded_per_useful(cells[3].work).c_str(), cells[1].wall_ms,
                 report::shaded_per_useful(cells[1].work).c_str(), cells[2].wall_ms,
                 cells[2].work.draws, report::shaded_per_useful(cells[2].work).c_str(),
                 cells[0].wall_ms / first[0].wall_ms, cells[2].wall_ms / first[2].wall_ms);
@@ -190,7 +198,13 @@ int run_scale_bench(const Args& args, int width, int height, const RenderToggles
     if (int status = open_offscreen_context(context); status != exit_ok)
         return status;
     std::vector<Mode> modes;
-    if (!build_modes(scene, modes))
+    RenderSettings economy;
+    if (args.has("--light-volumes") &&
+        !parse_light_volumes(args.value("--light-volumes", ""), &economy)) {
+        std::fprintf(stderr, "lanterne bench --scale: --light-volumes: expected auto, on or off\n");
+        return exit_bad_input;
+    }
+    if (!build_modes(scene, economy.light_volumes, modes))
         return exit_failure;
     gl::RenderTarget target;
     std::string error;
@@ -212,7 +226,8 @@ int run_scale_bench(const Args& args, int width, int height, const RenderToggles
     std::printf(
         "\ngrowth: wall time relative to the first row. shaded/useful: fragments the light\n"
         "passes shaded per fragment a light actually reached and faced (1.00 is ideal).\n"
-        "no-cluster: the economy without per-light culling of triangle clusters.\n");
+        "scissor only: the economy without stencil light volumes. no-cluster: the economy\n"
+        "without per-light culling of triangle clusters.\n");
     nlohmann::json report = {{"scene", "generated hall"},  {"objects", scene.objects.size()},
                              {"triangles", triangles},     {"renderer", gl::renderer_string()},
                              {"gl_context", context.kind}, {"size", {width, height}},

@@ -219,6 +219,40 @@ const OptionSpec& mipmaps_option() {
     return option;
 }
 
+const OptionSpec& light_volumes_option() {
+    static const OptionSpec option{
+        "--light-volumes", true, false,
+        "auto (default): a light whose scissor is at least 64x64 pixels marks the\n"
+        "                          pixels inside its sphere in the stencil first and shades\n"
+        "                          only those; on: every light; off: the scissor alone"};
+    return option;
+}
+
+bool parse_light_volumes(const std::string& name, RenderSettings* settings) {
+    using LV = RenderSettings::LightVolumes;
+    if (name == "auto")
+        settings->light_volumes = LV::Auto;
+    else if (name == "on")
+        settings->light_volumes = LV::On;
+    else if (name == "off")
+        settings->light_volumes = LV::Off;
+    else
+        return false;
+    return true;
+}
+
+const char* light_volumes_name(const RenderSettings& settings) {
+    switch (settings.light_volumes) {
+    case RenderSettings::LightVolumes::Auto:
+        return "auto";
+    case RenderSettings::LightVolumes::On:
+        return "on";
+    case RenderSettings::LightVolumes::Off:
+        return "off";
+    }
+    return "auto";
+}
+
 bool parse_mipmaps(const std::string& name, RenderSettings* settings) {
     if (name != "auto" && name != "on" && name != "off")
         return false;
@@ -246,6 +280,12 @@ bool settings_from_args(const Args& args, const Scene& scene, RenderSettings* se
     }
     if (args.has("--mipmaps") && !parse_mipmaps(args.value("--mipmaps", ""), settings)) {
         *error = "--mipmaps: expected auto, on or off, got \"" + args.value("--mipmaps", "") + "\"";
+        return false;
+    }
+    if (args.has("--light-volumes") &&
+        !parse_light_volumes(args.value("--light-volumes", ""), settings)) {
+        *error = "--light-volumes: expected auto, on or off, got \"" +
+                 args.value("--light-volumes", "") + "\"";
         return false;
     }
     if (args.has("--attenuation-size")) {

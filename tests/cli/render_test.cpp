@@ -247,11 +247,11 @@ TEST_F(Scratch, CaptureReportHasEveryKeyOfEachFrameAndLight) {
     EXPECT_EQ(frame["error"]["space"], "linear output");
     EXPECT_GT(frame["error"]["psnr"].get<double>(), 30.0);
     ASSERT_EQ(frame["lights"].size(), 2u);
-    EXPECT_EQ(
-        keys_of(frame["lights"][0]),
-        (std::set<std::string>{"name", "skipped", "skip_reason", "draws", "triangles",
-                               "fragments_shaded", "fragments_useful", "scissor", "shadow_volumes",
-                               "depth_fail_volumes", "shadow_triangles", "stencil_fragments"}));
+    EXPECT_EQ(keys_of(frame["lights"][0]),
+              (std::set<std::string>{"name", "skipped", "skip_reason", "draws", "triangles",
+                                     "fragments_shaded", "fragments_useful", "scissor",
+                                     "light_volume", "shadow_volumes", "depth_fail_volumes",
+                                     "shadow_triangles", "stencil_fragments"}));
     EXPECT_EQ(keys_of(report["programs"][0]),
               (std::set<std::string>{"name", "features", "target", "native_instructions"}));
 }

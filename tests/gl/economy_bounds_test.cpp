@@ -23,10 +23,15 @@ struct CountedFrame {
     FrameStats stats;
 };
 
-CountedFrame render_counted(const Scene& scene, Quality quality, bool economy) {
+// Light volumes off by default: they cut the attenuation texture's glow past the
+// radius, which --no-economy draws (see LightVolumesCutOnlyPastTheRadius).
+CountedFrame
+render_counted(const Scene& scene, Quality quality, bool economy,
+               RenderSettings::LightVolumes light_volumes = RenderSettings::LightVolumes::Off) {
     RenderSettings settings;
     settings.quality = quality;
     settings.economy = economy;
+    settings.light_volumes = light_volumes;
     FrameView view{camera_at(scene.camera, 0.0), W, H, 0.0};
     view.count_fragments = true;
     CountedFrame run;
@@ -116,6 +121,79 @@ TEST(EconomyBounds, ClusterCullingRemovesWorkAndNothingElse) {
         EXPECT_LE(d.max, max_difference);
         EXPECT_LE(d.fraction_over, max_fraction_over_1);
     }
+}
+
+// A light volume shades only the surfaces inside the light's sphere: fewer fragments,
+// the same useful ones, and the same image but past the radius, where the texture
+// tiers' attenuation glows a few levels (the reference and the precise tier's exact
+// attenuation are black there) and the volume leaves the surface as the light found it.
+TEST(EconomyBounds, LightVolumesCutOnlyPastTheRadius) {
+    const Scene scene = load(data_path("stability/grid.json"));
+    Scene unlit = scene;
+    unlit.lights.clear();
+    for (Quality q : {Quality::Fast, Quality::Tutorial, Quality::Precise}) {
+        SCOPED_TRACE(quality_name(q));
+        using LV = RenderSettings::LightVolumes;
+        const CountedFrame on = render_counted(scene, q, true, LV::On);
+        const CountedFrame off = render_counted(scene, q, true, LV::Off);
+        RenderSettings settings;
+        settings.quality = q;
+        const Picture dark = render_frame(unlit, settings, {camera_at(scene.camera, 0.0), W, H});
+        const LightStats &a = on.stats.lights.at(0), &b = off.stats.lights.at(0);
+        EXPECT_TRUE(a.light_volume);
+        EXPECT_FALSE(b.light_volume);
+        EXPECT_LT(a.fragments_shaded, b.fragments_shaded);
+        EXPECT_EQ(a.fragments_useful, b.fragments_useful);
+        // Within 1.5 of useful here (a floor under one light): what stays shaded past
+        // it is the surfaces in the sphere that face away and a pixel's rim.
+        EXPECT_LE(double(a.fragments_shaded), 1.5 * double(a.fragments_useful));
+        int differ = 0, lit_where_cut = 0, glow_over_limit = 0;
+        for (int y = 0; y < H; ++y)
+            for (int x = 0; x < W; ++x) {
+                bool changed = false;
+                for (int c = 0; c < 3; ++c)
+                    changed =
+                        changed || std::abs(on.picture.at(x, y, c) - off.picture.at(x, y, c)) > 1;
+                if (!changed)
+                    continue;
+                ++differ;
+                for (int c = 0; c < 3; ++c) {
+                    // Cut to what the surface is without the light ...
+                    lit_where_cut += std::abs(on.picture.at(x, y, c) - dark.at(x, y, c)) > 1;
+                    // ... from no more than the glow kBlackMismatchLit allows for.
+                    glow_over_limit += off.picture.at(x, y, c) - dark.at(x, y, c) > 32;
+                }
+            }
+        EXPECT_EQ(lit_where_cut, 0) << differ << " pixels differ";
+        EXPECT_EQ(glow_over_limit, 0);
+        if (q == Quality::Precise) {
+            EXPECT_EQ(differ, 0); // exact attenuation: nothing to cut
+        }
+    }
+}
+
+// A surface between the camera and the light's sphere is outside it: the volume's
+// front faces behind it take back the mark its back faces left. floor.json with a
+// light of radius 1.5 at 1 m and the camera low at (6, 1, 0): beyond the floor points
+// just outside the sphere's disc on the floor (1.118 m around the light's foot), the
+// camera's rays go on into the sphere's part below the floor.
+TEST(EconomyBounds, ALightVolumeSkipsSurfacesInFrontOfIt) {
+    Scene scene = load(data_path("gl/floor.json"));
+    scene.lights[0].position = {0, 1, 0};
+    scene.lights[0].radius = 1.5;
+    scene.camera.position = {6, 1, 0};
+    scene.camera.target = {1.3, 0, 0};
+    scene.camera.up = {0, 1, 0};
+    using LV = RenderSettings::LightVolumes;
+    const LightStats on = render_counted(scene, Quality::Precise, true, LV::On).stats.lights.at(0);
+    const LightStats off =
+        render_counted(scene, Quality::Precise, true, LV::Off).stats.lights.at(0);
+    std::printf("floor seen low: shaded %llu / %llu useful with a light volume, %llu without\n",
+                (unsigned long long)on.fragments_shaded, (unsigned long long)on.fragments_useful,
+                (unsigned long long)off.fragments_shaded);
+    EXPECT_EQ(on.fragments_useful, off.fragments_useful);
+    EXPECT_LE(double(on.fragments_shaded), 1.05 * double(on.fragments_useful));
+    EXPECT_GT(double(off.fragments_shaded), 1.3 * double(off.fragments_useful));
 }
 
 // A light at a height of 0.95 of its radius over the floor: only the floor's

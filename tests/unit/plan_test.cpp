@@ -291,3 +291,56 @@ TEST(ShadowPlanning, AVolumeIsBoundedWithinTheLightsReach) {
     EXPECT_FALSE(shadow_volume_bounds({0, 0, 0}, 6.0, {-1, -1, -1}, {1, 1, 1}, &min, &max));
     EXPECT_FALSE(shadow_volume_bounds({0, 0, 0}, HUGE_VAL, {2, 0, 0}, {3, 1, 1}, &min, &max));
 }
+
+TEST(LightVolumePlanning, TheMeshHoldsTheSphereAndFacesOut) {
+    const std::vector<glm::vec3>& t = light_volume_triangles();
+    ASSERT_EQ(t.size(), 3u * 320u);
+    double nearest = 1e9, farthest = 0.0;
+    for (std::size_t i = 0; i < t.size(); i += 3) {
+        const glm::dvec3 a(t[i]), b(t[i + 1]), c(t[i + 2]);
+        const glm::dvec3 n = glm::normalize(glm::cross(b - a, c - a));
+        // Counter-clockwise from outside, and every face outside the unit sphere.
+        EXPECT_GT(glm::dot(n, a + b + c), 0.0);
+        nearest = std::min(nearest, glm::dot(n, a));
+        farthest = std::max({farthest, glm::length(a), glm::length(b), glm::length(c)});
+    }
+    EXPECT_GE(nearest, 1.0);
+    EXPECT_LT(farthest, 1.02); // and close to it: few pixels past the radius are marked
+}
+
+TEST(LightVolumePlanning, AutoLeavesSmallLightsToTheScissor) {
+    // A big light in front of a 4 m quad and a small one near its corner.
+    Scene scene = quad_scene();
+    add_quad(scene, {0, 0, 0}, glm::dvec3(4.0));
+    add_light(scene, {0, 0, 1}, 2.0);
+    add_light(scene, {1.5, 1.0, 0.1}, 0.2);
+    RenderSettings settings;
+    FrameView view{camera_at(scene.camera, 0.0), 256, 192, 0.0};
+    auto plan_with = [&](RenderSettings::LightVolumes mode) {
+        settings.light_volumes = mode;
+        return plan_frame(scene, build_cull_data(scene), settings, view, {});
+    };
+    using LV = RenderSettings::LightVolumes;
+    const FramePlan automatic = plan_with(LV::Auto);
+    ASSERT_EQ(automatic.lights.size(), 2u);
+    EXPECT_GE(automatic.lights[0].scissor.area(), light_volume_min_area);
+    EXPECT_TRUE(automatic.lights[0].light_volume);
+    EXPECT_LT(automatic.lights[1].scissor.area(), light_volume_min_area);
+    EXPECT_FALSE(automatic.lights[1].light_volume);
+    EXPECT_DOUBLE_EQ(automatic.lights[0].light_volume_radius, scene.lights[0].radius);
+    for (const LightPass& pass : plan_with(LV::On).lights)
+        EXPECT_TRUE(pass.light_volume);
+    for (const LightPass& pass : plan_with(LV::Off).lights)
+        EXPECT_FALSE(pass.light_volume);
+    // Without the economy, or without attenuation (no reach), none.
+    settings.economy = false;
+    for (const LightPass& pass : plan_with(LV::On).lights)
+        EXPECT_FALSE(pass.light_volume);
+    settings.economy = true;
+    RenderToggles no_attenuation;
+    no_attenuation.attenuation = false;
+    settings.light_volumes = LV::On;
+    for (const LightPass& pass :
+         plan_frame(scene, build_cull_data(scene), settings, view, no_attenuation).lights)
+        EXPECT_FALSE(pass.light_volume);
+}

@@ -143,7 +143,8 @@ TEST(Report, LightAndFrameStatistics) {
     EXPECT_EQ(report::light_json(light),
               nlohmann::json::parse(R"({"name": "key", "skipped": false, "skip_reason": "",
                   "draws": 2, "triangles": 0, "fragments_shaded": 0, "fragments_useful": 0,
-                  "scissor": [0, 0, 64, 0], "shadow_volumes": 0, "depth_fail_volumes": 0,
+                  "scissor": [0, 0, 64, 0], "light_volume": false, "shadow_volumes": 0,
+                  "depth_fail_volumes": 0,
                   "shadow_triangles": 0, "stencil_fragments": 0})"));
     light.skipped = "outside the view";
     EXPECT_EQ(report::light_json(light)["skipped"], true);
