@@ -19,7 +19,36 @@ LightState light_at(const Light& light, double time) {
     if (light.pulse)
         state.intensity *= pulse_factor(*light.pulse, time);
     state.radius = light.radius;
+    state.type = light.type;
+    if (light.type == LightType::Directional) {
+        normalize_direction(light.direction, state.direction);
+    } else if (light.type == LightType::Spot) {
+        const glm::dvec3 target = motion_position(light.target_motion, light.target, time);
+        // A target animated onto the light has no axis: the spot then points down
+        // rather than giving NaN (the parser keeps the rest target off the light).
+        state.direction = glm::dvec3(0.0, -1.0, 0.0);
+        normalize_direction(target - state.position, state.direction);
+        state.tan_half_y = std::tan(glm::radians(light.fov_deg) * 0.5);
+        state.tan_half_x = state.tan_half_y * light.aspect;
+        state.texture = light.texture;
+    }
     return state;
+}
+
+glm::dmat4 spot_view(const LightState& spot) {
+    const glm::dvec3 up =
+        std::abs(spot.direction.y) < 0.995 ? glm::dvec3(0.0, 1.0, 0.0) : glm::dvec3(0.0, 0.0, -1.0);
+    return glm::lookAt(spot.position, spot.position + spot.direction, up);
+}
+
+bool spot_project(const LightState& spot, const glm::dvec3& p, glm::dvec2* uv, double* depth) {
+    const glm::dvec3 q = glm::dvec3(spot_view(spot) * glm::dvec4(p, 1.0));
+    *depth = -q.z; // lookAt looks down -z
+    if (!(*depth > 0.0))
+        return false;
+    *uv = glm::dvec2(0.5 + 0.5 * q.x / (*depth * spot.tan_half_x),
+                     0.5 + 0.5 * q.y / (*depth * spot.tan_half_y));
+    return true;
 }
 
 CameraState camera_at(const Camera& camera, double time) {

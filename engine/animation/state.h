@@ -14,12 +14,33 @@ struct Light;
 struct Camera;
 struct Object;
 
+// A point light shines all around within its radius; a spot, through a pyramid
+// from its position toward its target, with a projected image and a falloff along
+// its axis; a directional light, along one direction everywhere (the sun).
+enum class LightType { Point, Spot, Directional };
+
 struct LightState {
+    LightType type = LightType::Point;
     glm::dvec3 position{0.0};
     glm::dvec3 color{1.0};
     double intensity = 1.0;
     double radius = 1.0;
+    // Spots and directional lights: the unit direction the light travels (a spot's
+    // axis, toward its target). Zero for point lights.
+    glm::dvec3 direction{0.0};
+    // Spot: the pyramid's half-angle tangents, vertical and horizontal (aspect times
+    // the vertical), and the projected image (Scene::textures index, -1 white).
+    double tan_half_y = 0.0, tan_half_x = 0.0;
+    int texture = -1;
 };
+// A spot's projection: light-space coordinates where x and y are the image's
+// [-1, 1] across the pyramid (divided by depth) and z is the depth along the axis.
+// `up` for the image is world +Y, or +Z when the axis is within ~5.7 degrees of Y.
+glm::dmat4 spot_view(const LightState& spot);
+// Where a spot's pyramid sends a world point: (u, v) in [0, 1]^2 inside the
+// pyramid (u grows along the image's right, v along its up), and the depth along
+// the axis; false behind the light.
+bool spot_project(const LightState& spot, const glm::dvec3& p, glm::dvec2* uv, double* depth);
 struct CameraState {
     glm::dvec3 position{0.0}, target{0.0, 0.0, -1.0}, up{0.0, 1.0, 0.0};
     double fov_y_deg = 60.0, near = 0.05, far = 100.0;

@@ -19,6 +19,7 @@
 #include "reference/sampling.h"
 #include "reference/shadow.h"
 #include "scene/color.h"
+#include "scene/framing.h"
 #include "shadow/silhouette.h"
 
 #include <glm/gtc/matrix_inverse.hpp>
@@ -194,12 +195,13 @@ Prepared prepare(const Scene& scene, bool shadows) {
     return out;
 }
 
-// The silhouette edges of every caster as a light at `light` (world) sees them, in
-// world space. Each mesh's adjacency is built once for all lights (`adjacency`).
+// The silhouette edges of every caster as a light sees them, in world space: `light`
+// is homogeneous, (position, 1) or, for a directional light, (toward the light, 0). Each mesh's
+// adjacency is built once for all lights (`adjacency`).
 std::vector<EdgeSegment> caster_silhouettes(const Scene& scene,
                                             const std::vector<ObjectFrame>& frames,
                                             std::vector<std::optional<EdgeAdjacency>>& adjacency,
-                                            const glm::dvec3& light) {
+                                            const glm::dvec4& light) {
     std::vector<EdgeSegment> out;
     for (std::size_t o = 0; o < scene.objects.size(); ++o) {
         const Object& object = scene.objects[o];
@@ -213,8 +215,8 @@ std::vector<EdgeSegment> caster_silhouettes(const Scene& scene,
         const glm::dmat4& model = frames[o].model;
         // Which side of a plane a point is on survives any affine map, mirrors
         // included: the object-space silhouette is the world-space one.
-        const glm::dvec3 local = glm::dvec3(glm::inverse(model) * glm::dvec4(light, 1.0));
-        for (const SilhouetteEdge& e : silhouette(*adjacency[m], mesh, glm::vec3(local)))
+        const glm::dvec4 local = glm::inverse(model) * light;
+        for (const SilhouetteEdge& e : silhouette(*adjacency[m], mesh, glm::vec4(local)))
             out.push_back({glm::dvec3(model * glm::dvec4(glm::dvec3(e.a), 1.0)),
                            glm::dvec3(model * glm::dvec4(glm::dvec3(e.b), 1.0))});
     }
@@ -258,6 +260,40 @@ struct Shader {
     std::vector<LightState> lights;
     std::vector<ShadowedLight> shadowed; // parallel to lights
     double pixel_angle = 0.0;            // a pixel's angular size at the view's center
+    // A directional light's shadow ray ends this far from the point, toward the light:
+    // beyond every caster (twice the scene's diagonal plus the point's distance from
+    // its center), so the segment blocks as the ray to infinity would.
+    glm::dvec3 scene_center{0.0};
+    double scene_diagonal = 1.0;
+
+    // Where the shadow ray from `p` ends: the light's position, or for a directional
+    // light a point beyond every caster against its direction.
+    glm::dvec3 shadow_ray_end(const LightState& s, const glm::dvec3& p) const {
+        if (s.type != LightType::Directional)
+            return s.position;
+        return p - s.direction * (2.0 * scene_diagonal + glm::length(p - scene_center));
+    }
+
+    // A spot's light at `p`: its image at the pyramid's (u, v), bilinear and clamped to
+    // the edge as the GPU samples it, zero outside the pyramid, times the falloff along
+    // the axis clamp(1 - (depth / radius)^2, 0, 1) when attenuation is on.
+    glm::dvec3 spot_light(const LightState& s, const glm::dvec3& p) const {
+        glm::dvec2 uv;
+        double depth = 0.0;
+        if (!spot_project(s, p, &uv, &depth) || !(uv.x >= 0.0 && uv.x <= 1.0) ||
+            !(uv.y >= 0.0 && uv.y <= 1.0))
+            return glm::dvec3(0.0);
+        glm::dvec3 light(1.0);
+        if (s.texture >= 0 && static_cast<std::size_t>(s.texture) < scene.textures.size()) {
+            const Texture& t = scene.textures[static_cast<std::size_t>(s.texture)];
+            light = glm::dvec3(reference::sample_texture(&t.image, uv, {t.srgb, true}));
+        }
+        if (options.attenuation) {
+            const double q = s.radius > 0.0 ? depth / s.radius : HUGE_VAL;
+            light *= std::clamp(1.0 - q * q, 0.0, 1.0);
+        }
+        return light;
+    }
 
     // Whether a caster blocks the open segment from `p`, on the triangle with world
     // corners `corner`, to `light`.
@@ -366,7 +402,8 @@ struct Shader {
 
         for (std::size_t j = 0; j < lights.size(); ++j) {
             const LightState& s = lights[j];
-            const glm::dvec3 to_light = s.position - p;
+            const bool directional = s.type == LightType::Directional;
+            const glm::dvec3 to_light = directional ? -s.direction : s.position - p;
             const glm::dvec3 l_ts = normalize_or_zero(
                 {glm::dot(to_light, t), glm::dot(to_light, b), glm::dot(to_light, n)});
             // A light behind the surface, by the interpolated normal (l_ts.z) or
@@ -380,23 +417,27 @@ struct Shader {
                 double ndh = std::max(glm::dot(normal_ts, halfway), 0.0);
                 term += std::pow(ndh, double(m.specular_power)) * gloss;
             }
-            double att = 1.0;
-            if (options.attenuation) {
+            glm::dvec3 att(1.0);
+            if (s.type == LightType::Spot) {
+                att = spot_light(s, p);
+            } else if (directional) {
+                // No falloff: the sun is as bright everywhere.
+            } else if (options.attenuation) {
                 if (s.radius > 0.0) {
                     double q = glm::length(to_light) / s.radius;
-                    att = std::clamp(1.0 - q * q, 0.0, 1.0);
+                    att = glm::dvec3(std::clamp(1.0 - q * q, 0.0, 1.0));
                 } else {
-                    att = 0.0;
+                    att = glm::dvec3(0.0);
                 }
             }
             const glm::dvec3 light_term = s.color * s.intensity * att * term;
             // Only light that would reach the pixel can be blocked: no ray otherwise.
             if (shadowed[j].shadows && light_term != glm::dvec3(0.0)) {
                 const double footprint = glm::length(p - camera.position) * pixel_angle;
-                if (shadowed[j].silhouettes.near_ray(p, s.position,
-                                                     kShadowBoundaryPixels * footprint))
+                const glm::dvec3 end = shadow_ray_end(s, p);
+                if (shadowed[j].silhouettes.near_ray(p, end, kShadowBoundaryPixels * footprint))
                     *shadow_boundary = true;
-                if (in_shadow(corner, p, s.position))
+                if (in_shadow(corner, p, end))
                     continue;
             }
             color += light_term;
@@ -444,11 +485,22 @@ ReferenceImage render_reference(const Scene& scene, const CameraState& camera, d
     std::vector<std::optional<EdgeAdjacency>> adjacency(scene.meshes.size());
     for (std::size_t j = 0; j < scene.lights.size(); ++j) {
         shader.lights.push_back(light_at(scene.lights[j], time));
+        const LightState& s = shader.lights[j];
         ShadowedLight& shadowed = shader.shadowed[j];
         shadowed.shadows = scene.lights[j].shadows && options.shadows;
+        const glm::dvec4 homogeneous = s.type == LightType::Directional
+                                           ? glm::dvec4(-s.direction, 0.0)
+                                           : glm::dvec4(s.position, 1.0);
         if (shadowed.shadows)
             shadowed.silhouettes.build(
-                caster_silhouettes(scene, prepared.frames, adjacency, shader.lights[j].position));
+                caster_silhouettes(scene, prepared.frames, adjacency, homogeneous));
+    }
+    if (any_shadows) {
+        const WorldBox bounds = world_bounds(scene).scene;
+        if (!bounds.empty()) {
+            shader.scene_center = 0.5 * (bounds.min + bounds.max);
+            shader.scene_diagonal = std::max(glm::length(bounds.max - bounds.min), 1e-300);
+        }
     }
     shader.pixel_angle = 2.0 * std::tan(glm::radians(camera.fov_y_deg) * 0.5) / image.height;
 

@@ -298,14 +298,27 @@ const Table& object_table() {
     return t;
 }
 
+const Table& target_animation_table() {
+    static const Table t{
+        "target_animation",
+        "{\"orbit\": ORBIT} or {\"path\": PATH}: the motion of a spot's target",
+        {nested("orbit", Shape::Object, orbit_table(), "the target's orbit"),
+         nested("path", Shape::Object, position_path_table(), "the target's path")},
+        {{"orbit", "path"}}};
+    return t;
+}
+
 const Table& light_animation_table() {
     static const Table t{
         "light_animation",
-        "orbit or path (position), pulse (intensity), color (a PATH of [t, r, g, b] keys)",
+        "orbit or path (position), pulse (intensity), color (a PATH of [t, r, g, b] keys), "
+        "target (a spot's target: orbit or path)",
         {nested("orbit", Shape::Object, orbit_table(), "the light's orbit"),
          nested("path", Shape::Object, position_path_table(), "the light's path"),
          nested("pulse", Shape::Object, pulse_table(), "the intensity's pulse"),
-         nested("color", Shape::Object, color_path_table(), "the color over time")},
+         nested("color", Shape::Object, color_path_table(), "the color over time"),
+         nested("target", Shape::Object, target_animation_table(),
+                "spot lights: {\"orbit\": ORBIT} or {\"path\": PATH} moving the target")},
         {{"orbit", "path"}}};
     return t;
 }
@@ -313,8 +326,23 @@ const Table& light_animation_table() {
 const Table& light_table() {
     static const Table t{
         "light",
-        "a point light",
+        "a point, spot or directional light",
         {plain("name", Shape::NonEmptyString, "", "shown in reports (default: light<i>)"),
+         choice("type", light_type_names(), "\"point\"",
+                "\"point\", \"spot\" (a pyramid toward target, with a projected texture) or "
+                "\"directional\" (one direction everywhere, no falloff)"),
+         vector("target", Shape::Vector, 3, Check::Any, kCoordinate, "",
+                "spot, required: the point it aims at, away from position; each coordinate in "
+                "[-1e18, 1e18]"),
+         ranged("fov_deg", Shape::Number, {spot_fov_min_deg, spot_fov_max_deg, false}, "45",
+                "spot: the pyramid's full vertical angle in degrees, from 1 to 170"),
+         ranged("aspect", Shape::Number, {spot_aspect_min, spot_aspect_max, false}, "1",
+                "spot: the pyramid's width over its height, from 0.01 to 100"),
+         plain("texture", Shape::NonEmptyString, "",
+               "spot: the image it projects (PNG, JPEG, TGA, BMP), clamped, black outside the "
+               "pyramid (default: white)"),
+         plain("direction", Shape::Direction, "",
+               "directional, required: the direction the light travels, any non-zero vector"),
          vector("position", Shape::Vector, 3, Check::Any, kCoordinate, "[0, 0, 0]",
                 "rest position (used when no motion is given), each coordinate in [-1e18, 1e18]"),
          vector("color", Shape::Vector, 3, Check::NonNegative, {}, "[1, 1, 1]",
@@ -323,7 +351,8 @@ const Table& light_table() {
                 ">= 0, multiplies the color; color * intensity * the pulse's peak must be at "
                 "most 1e30"),
          number("radius", Check::Positive, kLength, "5",
-                "reach in world units, in [1e-18, 1e18]; attenuation is clamp(1 - (d/r)^2, 0, 1)"),
+                "reach in world units, in [1e-18, 1e18]; attenuation is clamp(1 - (d/r)^2, 0, 1), "
+                "for a spot d is the depth along its axis"),
          plain("shadows", Shape::Boolean, "false",
                "objects with cast_shadows block this light (stencil shadow volumes; off, the "
                "light passes through objects as in the tutorial and costs no stencil work)"),
@@ -353,7 +382,7 @@ const Table& scene_table() {
          nested("materials", Shape::MapOf, material_table(), "name -> material"),
          nested("objects", Shape::ArrayOf, object_table(), "the objects to draw"),
          nested("lights", Shape::ArrayOf, light_table(),
-                "point lights; none: a default light at the camera"),
+                "point, spot and directional lights; none: a default light at the camera"),
          choice("quality", quality_names(), "\"tutorial\"", "the quality tier"),
          ranged("attenuation_size", Shape::Integer,
                 {double(attenuation_size_min), double(attenuation_size_max), false}, "",

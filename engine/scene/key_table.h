@@ -89,6 +89,7 @@ const Table& program_table();
 const Table& object_table();
 const Table& light_table();
 const Table& light_animation_table();
+const Table& target_animation_table();
 
 // Capture scripts.
 const Table& capture_table();

@@ -90,9 +90,28 @@ struct Object {
     bool cast_shadows = true;
 };
 
+const std::vector<std::string>& light_type_names(); // "point", "spot", "directional"
+// A spot's field of view and aspect: wide enough that the projection stays well
+// inside single precision, narrow enough that tan(fov / 2) stays below 12.
+constexpr double spot_fov_min_deg = 1.0, spot_fov_max_deg = 170.0;
+constexpr double spot_aspect_min = 0.01, spot_aspect_max = 100.0;
+
 struct Light {
     std::string name;
+    LightType type = LightType::Point;
     glm::dvec3 position{0.0};
+    // Spot: the point it aims at (the axis is target - position), moved by
+    // target_motion ("animation": {"target": {"orbit" or "path"}}) as the position is
+    // by `motion`.
+    glm::dvec3 target{0.0, -1.0, 0.0};
+    Motion target_motion;
+    double fov_deg = 45.0; // spot: the pyramid's full vertical angle
+    double aspect = 1.0;   // spot: its width over its height
+    // Spot: index into Scene::textures of the projected image (clamped to its edge,
+    // black outside the pyramid); -1: white.
+    int texture = -1;
+    // Directional: the direction the light travels (not normalized; never zero).
+    glm::dvec3 direction{0.0, -1.0, 0.0};
     glm::dvec3 color{1.0};
     double intensity = 1.0;
     double radius = 5.0; // world units, whatever the scale of the lit object

@@ -352,6 +352,9 @@ void load_scene_assets(Scene& scene, Diagnostics& diag, std::size_t max_scene_tr
                     used[static_cast<std::size_t>(slot->texture)] = true;
         }
     }
+    for (const Light& light : scene.lights) // a spot's projected image
+        if (light.texture >= 0 && static_cast<std::size_t>(light.texture) < used.size())
+            used[static_cast<std::size_t>(light.texture)] = true;
     std::set<std::string> failed;
     std::map<std::string, int> uses_left; // per file, the used textures still to fill
     for (std::size_t i = 0; i < scene.textures.size(); ++i)

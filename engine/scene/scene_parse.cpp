@@ -937,6 +937,10 @@ class SceneParser {
                 key_table::read(r_, l, light_pointer, keys, "intensity", light.intensity);
                 key_table::read(r_, l, light_pointer, keys, "radius", light.radius);
                 key_table::read(r_, l, light_pointer, keys, "shadows", light.shadows);
+                const int type = key_table::read_choice(r_, l, light_pointer, keys, "type");
+                if (type >= 0)
+                    light.type = static_cast<LightType>(type);
+                light_shape(l, light_pointer, light);
                 if (const Json* v = Reader::find(l, "animation"))
                     light_animation(*v, child(light_pointer, "animation"), light);
                 light_power(light, light_pointer, Reader::find(l, "color") != nullptr);
@@ -991,9 +995,89 @@ class SceneParser {
         r_.error(pointer, message);
     }
 
+    // The keys of a light that depend on its type. A key another type reads is an
+    // error here, as an unknown key is: a directional light's "position" would
+    // otherwise be silently meaningless.
+    void light_shape(const Json& l, const std::string& pointer, Light& light) {
+        const key_table::Table& keys = key_table::light_table();
+        const char* type = light_type_names()[static_cast<std::size_t>(light.type)].c_str();
+        std::vector<const char*> unused;
+        if (light.type != LightType::Spot)
+            unused = {"target", "fov_deg", "aspect", "texture"};
+        if (light.type == LightType::Directional)
+            unused.insert(unused.end(), {"position", "radius"});
+        else
+            unused.push_back("direction");
+        for (const char* key : unused)
+            if (Reader::find(l, key))
+                r_.error(child(pointer, key),
+                         std::string("does not apply to a ") + type + " light (see \"type\")");
+        if (light.type == LightType::Spot) {
+            if (!Reader::find(l, "target"))
+                r_.error(pointer, "a spot light needs \"target\", the point it aims at");
+            else if (key_table::read(r_, l, pointer, keys, "target", light.target) &&
+                     light.target == light.position)
+                r_.error(child(pointer, "target"),
+                         "is the spot's position: the spot has no direction");
+            ranged_number(l, pointer, keys, "fov_deg", light.fov_deg);
+            ranged_number(l, pointer, keys, "aspect", light.aspect);
+            std::string path;
+            if (const Json* v = Reader::find(l, "texture");
+                v && r_.non_empty_string(*v, child(pointer, "texture"), path)) {
+                Texture wanted;
+                wanted.path = resolve(path);
+                wanted.srgb = scene_.color.textures == ColorEncoding::Srgb;
+                wanted.clamp = true; // the pyramid's edge is the image's edge
+                wanted.json_path = child(pointer, "texture");
+                light.texture = textures_.add(std::move(wanted));
+            }
+        }
+        if (light.type == LightType::Directional) {
+            const Json* v = Reader::find(l, "direction");
+            glm::dvec3 direction, unit;
+            if (!v)
+                r_.error(pointer, "a directional light needs \"direction\", where it shines");
+            else if (r_.vector(*v, child(pointer, "direction"), direction)) {
+                if (!normalize_direction(direction, unit))
+                    r_.wrong(child(pointer, "direction"), "must be a non-zero vector", *v);
+                else
+                    light.direction = direction;
+            }
+        }
+    }
+
+    // A Number key with a closed range in the table.
+    void ranged_number(const Json& object, const std::string& pointer, const key_table::Table& keys,
+                       const char* name, double& out) {
+        const Json* v = Reader::find(object, name);
+        if (!v)
+            return;
+        const key_table::Range& range = *keys[name].range;
+        const double x = v->is_number() ? v->get<double>() : std::nan("");
+        if (!(x >= range.lo && x <= range.hi))
+            r_.wrong(child(pointer, name), key_table::range_requirement(keys[name]), *v);
+        else
+            out = x;
+    }
+
     void light_animation(const Json& value, const std::string& pointer, Light& light) {
         if (!key_table::object(r_, value, pointer, key_table::light_animation_table()))
             return;
+        if (light.type == LightType::Directional)
+            for (const char* key : {"orbit", "path"})
+                if (Reader::find(value, key))
+                    r_.error(child(pointer, key),
+                             "does not apply to a directional light: it has no position");
+        if (const Json* v = Reader::find(value, "target")) {
+            const std::string at = child(pointer, "target");
+            if (light.type != LightType::Spot)
+                r_.error(at, "does not apply to a " +
+                                 light_type_names()[static_cast<std::size_t>(light.type)] +
+                                 " light: only a spot has a target");
+            else if (key_table::object(r_, *v, at, key_table::target_animation_table()))
+                motion(*v, at, light.target_motion,
+                       [](Orbit&, const OrbitKeys&, const std::string&) { return true; });
+        }
         motion(value, pointer, light.motion,
                [](Orbit&, const OrbitKeys&, const std::string&) { return true; });
         if (const Json* v = Reader::find(value, "pulse"))
@@ -1031,6 +1115,11 @@ Scene parse_scene(const std::string& path, Diagnostics& diag, const LoadOptions&
         diag.error(path, "", std::string("internal error while reading the scene: ") + ex.what());
     }
     return scene;
+}
+
+const std::vector<std::string>& light_type_names() {
+    static const std::vector<std::string> names = {"point", "spot", "directional"};
+    return names;
 }
 
 const std::vector<std::string>& quality_names() {

@@ -71,18 +71,18 @@ EdgeAdjacency build_edge_adjacency(const Mesh& mesh) {
 }
 
 bool faces_light(const EdgeAdjacency& adjacency, const Mesh& mesh, std::size_t t,
-                 const glm::vec3& light) {
+                 const glm::vec4& light) {
     const glm::vec3 p0 = adjacency.positions[adjacency.welded[mesh.indices[3 * t]]];
     const glm::vec3 p1 = adjacency.positions[adjacency.welded[mesh.indices[3 * t + 1]]];
     const glm::vec3 p2 = adjacency.positions[adjacency.welded[mesh.indices[3 * t + 2]]];
     // In double: a light far away makes light - p0 large against the edge vectors.
     const glm::dvec3 n =
         glm::cross(glm::dvec3(p1) - glm::dvec3(p0), glm::dvec3(p2) - glm::dvec3(p0));
-    return glm::dot(n, glm::dvec3(light) - glm::dvec3(p0)) > 0.0;
+    return glm::dot(n, glm::dvec3(light) - glm::dvec3(p0) * double(light.w)) > 0.0;
 }
 
 std::vector<SilhouetteEdge> silhouette(const EdgeAdjacency& adjacency, const Mesh& mesh,
-                                       const glm::vec3& light) {
+                                       const glm::vec4& light) {
     std::vector<char> facing(mesh.triangle_count());
     for (std::size_t t = 0; t < facing.size(); ++t)
         facing[t] = faces_light(adjacency, mesh, t, light);

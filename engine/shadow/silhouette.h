@@ -33,10 +33,15 @@ struct EdgeAdjacency {
 
 EdgeAdjacency build_edge_adjacency(const Mesh& mesh);
 
-// Whether triangle `t` faces a point light at `light` (object space): the light is on
-// the side its counter-clockwise winding's normal points to.
+// Whether triangle `t` faces a light (object space): the light is on the side its
+// counter-clockwise winding's normal points to. `light` is homogeneous: (position, 1)
+// for a point light, (direction toward the light, 0) for a directional one.
 bool faces_light(const EdgeAdjacency& adjacency, const Mesh& mesh, std::size_t t,
-                 const glm::vec3& light);
+                 const glm::vec4& light);
+inline bool faces_light(const EdgeAdjacency& adjacency, const Mesh& mesh, std::size_t t,
+                        const glm::vec3& light) {
+    return faces_light(adjacency, mesh, t, glm::vec4(light, 1.0f));
+}
 
 // A silhouette edge as the volume extrudes it: from `a` to `b` in the winding of the
 // triangle that faces the light, so that every extruded quad faces out of the volume.
@@ -49,7 +54,12 @@ struct SilhouetteEdge {
 // An open edge of a triangle facing away closes a volume only if that triangle is
 // capped too, flipped toward the light (a one-sided quad lit from behind still casts
 // a shadow): the volume builder caps every triangle beside such an edge that way.
+// `light` homogeneous, as for faces_light.
 std::vector<SilhouetteEdge> silhouette(const EdgeAdjacency& adjacency, const Mesh& mesh,
-                                       const glm::vec3& light);
+                                       const glm::vec4& light);
+inline std::vector<SilhouetteEdge> silhouette(const EdgeAdjacency& adjacency, const Mesh& mesh,
+                                              const glm::vec3& light) {
+    return silhouette(adjacency, mesh, glm::vec4(light, 1.0f));
+}
 
 } // namespace lanterne

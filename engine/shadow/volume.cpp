@@ -7,7 +7,7 @@ VolumeShape volume_shape(const EdgeAdjacency& adjacency) {
 }
 
 ShadowVolumeCounts append_shadow_volume(const EdgeAdjacency& adjacency, const Mesh& mesh,
-                                        const glm::vec3& light, bool caps,
+                                        const glm::vec4& light, bool caps,
                                         std::vector<glm::vec4>& out) {
     ShadowVolumeCounts counts;
     const VolumeShape shape = volume_shape(adjacency);

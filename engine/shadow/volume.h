@@ -31,8 +31,16 @@ struct ShadowVolumeCounts {
 // from `light` (the vertex program computes it: p - light). Every triangle faces out
 // of the volume (counter-clockwise seen from outside). `caps`: false leaves both caps
 // out, for the depth-pass test, which never counts them (see the renderer).
+// `light` is homogeneous, as for faces_light: for a directional light (w = 0) the
+// w = 0 vertices stand for the point at infinity along the light's travel (the
+// directional vertex program sends them there).
 ShadowVolumeCounts append_shadow_volume(const EdgeAdjacency& adjacency, const Mesh& mesh,
-                                        const glm::vec3& light, bool caps,
+                                        const glm::vec4& light, bool caps,
                                         std::vector<glm::vec4>& out);
+inline ShadowVolumeCounts append_shadow_volume(const EdgeAdjacency& adjacency, const Mesh& mesh,
+                                               const glm::vec3& light, bool caps,
+                                               std::vector<glm::vec4>& out) {
+    return append_shadow_volume(adjacency, mesh, glm::vec4(light, 1.0f), caps, out);
+}
 
 } // namespace lanterne
