@@ -12,6 +12,7 @@ constexpr int unit_height = 2;
 constexpr int unit_gloss = 3;
 constexpr int unit_attenuation = 4;
 constexpr int unit_emissive = 5; // ambient pass only
+constexpr int unit_spot = 6;     // a spot light's projected image (white when it has none)
 constexpr int unit_scratch = 7;  // for creating textures without disturbing the others
 
 // Conventional vertex arrays, read as vertex.texcoord[n].
@@ -29,6 +30,9 @@ constexpr int interpolant_eye = 1;         // vertex to eye, tangent space
 constexpr int interpolant_light = 2;       // vertex to light, tangent space
 constexpr int interpolant_attenuation = 3; // 0.5 + (light - p) * 0.5 / r
 constexpr int interpolant_halfway = 4;     // fast tier: the half vector, normalized per vertex
+// Spots: (s, t, depth / radius, q), the image at (s / q, t / q), inside the pyramid
+// where 0 <= s, t <= q.
+constexpr int interpolant_spot = 5;
 
 // Environment parameters of the engine's vertex programs (program.env[n]).
 // Positions are camera-relative (subtracted in double on the CPU), so a scene
@@ -38,7 +42,13 @@ constexpr int vp_normal_row = 3;    // 3..5: inverse transpose, scaled to a larg
 constexpr int vp_light = 6;         // camera-relative position, w = 0.5 / radius
 constexpr int vp_uv_scale = 7;      // xy scale, zw its signs (which flip the tangent frame)
 constexpr int vp_direction_row = 8; // 8..10: the model's 3x3 scaled to a largest element of 1
-constexpr int vp_shadow_light = 11; // shadow volumes: the light in the caster's space
+// Shadow volumes: the light in the caster's space; for a directional light, the
+// direction toward it.
+constexpr int vp_shadow_light = 11;
+// 12..15: spots: camera-relative world position to the spot interpolant's (s, t, r, q).
+// For a directional light vp_light holds the direction toward it and 0.5 / far in w,
+// the scale of the eye vector.
+constexpr int vp_spot_row = 12;
 
 // Environment parameters of the engine's fragment programs.
 constexpr int fp_light_color = 0; // color * intensity

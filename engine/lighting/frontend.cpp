@@ -202,6 +202,53 @@ Scissor sphere_scissor(const glm::dvec3& center, double radius, const glm::dmat4
     return {left, bottom, std::max(0, right - left), std::max(0, top - bottom)};
 }
 
+SpotPyramid spot_pyramid(const LightState& spot, double reach) {
+    SpotPyramid out;
+    const glm::dmat4 view = spot_view(spot);
+    const glm::dmat4 to_world = glm::inverse(view);
+    const double tx = spot.tan_half_x, ty = spot.tan_half_y;
+    out.corners[0] = spot.position;
+    const double signs[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+    for (int i = 0; i < 4; ++i)
+        out.corners[i + 1] = glm::dvec3(
+            to_world * glm::dvec4(signs[i][0] * tx * reach, signs[i][1] * ty * reach, -reach, 1.0));
+    // In the spot's view space (looking down -z), then to world: plane . (view p).
+    const glm::dvec4 in_view[5] = {
+        {-1, 0, -tx, 0}, {1, 0, -tx, 0}, {0, -1, -ty, 0}, {0, 1, -ty, 0}, {0, 0, 1, reach}};
+    for (int i = 0; i < 5; ++i)
+        out.planes[i] = glm::transpose(view) * in_view[i];
+    return out;
+}
+
+bool pyramid_touches_box(const SpotPyramid& pyramid, const glm::dvec3& min, const glm::dvec3& max) {
+    return box_in_frustum({std::begin(pyramid.planes), std::end(pyramid.planes)}, min, max);
+}
+
+Scissor pyramid_scissor(const SpotPyramid& pyramid, const glm::dmat4& view,
+                        const glm::dmat4& projection, double near, const Scissor& viewport) {
+    double x0 = HUGE_VAL, x1 = -HUGE_VAL, y0 = HUGE_VAL, y1 = -HUGE_VAL;
+    for (const glm::dvec3& corner : pyramid.corners) {
+        const glm::dvec4 v = view * glm::dvec4(corner, 1.0);
+        // At or behind the near plane the projection is unbounded (the pyramid is
+        // the hull of its corners only in front of the eye).
+        if (!(-v.z > near) || !std::isfinite(v.z))
+            return viewport;
+        const glm::dvec4 c = projection * v;
+        x0 = std::min(x0, c.x / c.w);
+        x1 = std::max(x1, c.x / c.w);
+        y0 = std::min(y0, c.y / c.w);
+        y1 = std::max(y1, c.y / c.w);
+    }
+    auto to_pixels = [](double ndc, int origin, int size) {
+        return origin + (std::clamp(ndc, -1.0, 1.0) * 0.5 + 0.5) * size;
+    };
+    int left = int(std::floor(to_pixels(x0, viewport.x, viewport.width)));
+    int right = int(std::ceil(to_pixels(x1, viewport.x, viewport.width)));
+    int bottom = int(std::floor(to_pixels(y0, viewport.y, viewport.height)));
+    int top = int(std::ceil(to_pixels(y1, viewport.y, viewport.height)));
+    return {left, bottom, std::max(0, right - left), std::max(0, top - bottom)};
+}
+
 CullData build_cull_data(const Scene& scene) {
     CullData cull;
     for (const Object& object : scene.objects) {
@@ -322,12 +369,21 @@ void plan_shadow_volumes(const Scene& scene, const CullData& cull, FramePlan& pl
                          const glm::dvec3 (&near_corners)[4], bool economy, double reach,
                          LightPass& pass) {
     pass.shadows = true;
-    const glm::dvec3& light = pass.state.position;
+    const LightState& state = pass.state;
+    const glm::dvec3& light = state.position;
+    const bool directional = state.type == LightType::Directional;
+    const glm::dvec4 homogeneous =
+        directional ? glm::dvec4(-state.direction, 0.0) : glm::dvec4(light, 1.0);
+    // A spot's reach is a depth along its axis: its pyramid's far corners are farther.
+    if (state.type == LightType::Spot)
+        reach *= std::sqrt(1.0 + state.tan_half_x * state.tan_half_x +
+                           state.tan_half_y * state.tan_half_y);
     for (std::size_t o = 0; o < scene.objects.size(); ++o) {
         const CullData::PerObject& object = cull.objects[o];
         if (object.adjacency < 0)
             continue; // casts no shadow
-        if (economy) {
+        // A directional light reaches every caster, and its volumes are not bounded.
+        if (economy && !directional) {
             // Beyond the light's reach a caster's shadow falls where the light is zero.
             if (!sphere_touches_box(light, reach, object.min, object.max))
                 continue;
@@ -339,13 +395,14 @@ void plan_shadow_volumes(const Scene& scene, const CullData& cull, FramePlan& pl
         ShadowVolumeDraw draw;
         draw.object = int(o);
         draw.mirrored = object.mirrored;
-        draw.depth_fail =
-            !economy || !near_plane_clear_of_shadow(light, near_corners, object.min, object.max);
-        draw.object_light = glm::dvec3(glm::inverse(object.model) * glm::dvec4(light, 1.0));
+        // Depth-pass is proven only for a light at a point.
+        draw.depth_fail = !economy || directional ||
+                          !near_plane_clear_of_shadow(light, near_corners, object.min, object.max);
+        draw.object_light = glm::inverse(object.model) * homogeneous;
         draw.first = std::uint32_t(plan.shadow_vertices.size());
         const Mesh& mesh = scene.meshes[static_cast<std::size_t>(scene.objects[o].mesh)];
         append_shadow_volume(cull.adjacency[std::size_t(object.adjacency)], mesh,
-                             glm::vec3(draw.object_light), draw.depth_fail, plan.shadow_vertices);
+                             glm::vec4(draw.object_light), draw.depth_fail, plan.shadow_vertices);
         draw.count = std::uint32_t(plan.shadow_vertices.size()) - draw.first;
         if (draw.count > 0)
             pass.shadow_volumes.push_back(draw);
@@ -405,21 +462,53 @@ FramePlan plan_frame(const Scene& scene, const CullData& cull, const RenderSetti
         pass.light = int(l);
         pass.state = light_at(scene.lights[l], view.time);
         pass.scissor = plan.viewport;
+        const bool spot = pass.state.type == LightType::Spot;
+        const bool directional = pass.state.type == LightType::Directional;
+        // A directional light has no radius: the far plane scales its eye vector
+        // (the vertex program's 0.5 / radius), which only needs the scene's scale.
+        if (directional)
+            pass.state.radius = view.camera.far;
         const LightState& light = pass.state;
         // Without attenuation a light reaches everything in front of it.
-        const double reach = toggles.attenuation ? light.radius : HUGE_VAL;
+        const double reach = toggles.attenuation && !directional ? light.radius : HUGE_VAL;
+        const bool bounded_pyramid = spot && std::isfinite(reach);
+        const SpotPyramid pyramid = bounded_pyramid ? spot_pyramid(light, reach) : SpotPyramid{};
+        // Whether the light can reach the box: its pyramid, or its sphere.
+        auto reaches = [&](const glm::dvec3& min, const glm::dvec3& max) {
+            if (directional || (spot && !bounded_pyramid))
+                return true;
+            if (spot)
+                return pyramid_touches_box(pyramid, min, max);
+            return sphere_touches_box(light.position, reach, min, max);
+        };
         const glm::dvec3 c = light.color * light.intensity;
         pass.dark = std::max({c.r, c.g, c.b}) <= 0.0;
         if (economy) {
-            if (pass.dark)
+            if (pass.dark) {
                 pass.skip = SkipReason::Dark;
-            else if (!sphere_in_frustum(frustum, light.position, reach))
-                pass.skip = SkipReason::OutsideView;
-            else {
-                pass.scissor = sphere_scissor(light.position, reach, plan.view, plan.projection,
-                                              view.camera.near, plan.viewport);
-                if (pass.scissor.area() == 0)
-                    pass.skip = SkipReason::OffScreen;
+            } else if (bounded_pyramid) {
+                // Outside the view when all its corners are beyond one plane of it.
+                for (const glm::dvec4& plane : frustum)
+                    if (std::all_of(std::begin(pyramid.corners), std::end(pyramid.corners),
+                                    [&](const glm::dvec3& q) {
+                                        return glm::dot(glm::dvec3(plane), q) + plane.w < 0.0;
+                                    }))
+                        pass.skip = SkipReason::OutsideView;
+                if (pass.skip == SkipReason::None) {
+                    pass.scissor = pyramid_scissor(pyramid, plan.view, plan.projection,
+                                                   view.camera.near, plan.viewport);
+                    if (pass.scissor.area() == 0)
+                        pass.skip = SkipReason::OffScreen;
+                }
+            } else if (!spot && !directional) {
+                if (!sphere_in_frustum(frustum, light.position, reach))
+                    pass.skip = SkipReason::OutsideView;
+                else {
+                    pass.scissor = sphere_scissor(light.position, reach, plan.view, plan.projection,
+                                                  view.camera.near, plan.viewport);
+                    if (pass.scissor.area() == 0)
+                        pass.skip = SkipReason::OffScreen;
+                }
             }
         }
         if (pass.skip == SkipReason::None) {
@@ -427,7 +516,7 @@ FramePlan plan_frame(const Scene& scene, const CullData& cull, const RenderSetti
             for (auto it = plan.ambient.rbegin(); it != plan.ambient.rend(); ++it) {
                 const AmbientDraw& d = *it;
                 const CullData::PerObject& bounds = cull.objects[std::size_t(d.object)];
-                if (economy && !sphere_touches_box(light.position, reach, bounds.min, bounds.max))
+                if (economy && !reaches(bounds.min, bounds.max))
                     continue;
                 const Material& m = scene.materials[std::size_t(d.material)];
                 Interaction in;
@@ -444,19 +533,25 @@ FramePlan plan_frame(const Scene& scene, const CullData& cull, const RenderSetti
                     const double scale = std::cbrt(std::abs(glm::determinant(glm::dmat3(model))));
                     in.object_light = glm::dvec4(p, 0.5 * scale / light.radius);
                 } else {
-                    in.program = light_features(m, toggles, settings);
+                    LightFeatures features = light_features(m, toggles, settings);
+                    features.light = light.type;
+                    features.attenuation = features.attenuation && !directional;
+                    in.program = features;
                     in.textures = engine_textures;
                 }
                 for (const Cluster& cluster : bounds.submeshes[std::size_t(d.submesh)]) {
                     if (economy && settings.cull_clusters) {
-                        if (!sphere_touches_box(light.position, reach, cluster.min, cluster.max))
+                        if (!reaches(cluster.min, cluster.max))
                             continue;
                         if (cluster.flat) {
                             // Behind the plane the programs' side gate lights
                             // nothing (exactly, where the vertex normals are the
-                            // plane's); beyond the radius from it, nothing is reached.
-                            double side = glm::dot(cluster.normal, light.position) - cluster.offset;
-                            if (side <= 0.0 || side >= reach)
+                            // plane's); beyond the radius from it, a point light
+                            // reaches nothing (a spot's reach is a depth, not this).
+                            double side = directional ? -glm::dot(cluster.normal, light.direction)
+                                                      : glm::dot(cluster.normal, light.position) -
+                                                            cluster.offset;
+                            if (side <= 0.0 || (!spot && side >= reach))
                                 continue;
                         }
                     }

@@ -80,8 +80,10 @@ struct ShadowVolumeDraw {
     // depth-pass, without caps and cheaper, only where the camera's near plane is
     // provably outside the volume.
     bool depth_fail = true;
-    glm::dvec3 object_light{0.0}; // the light in the object's space: extruded from
-    std::uint32_t first = 0;      // vertices
+    // The light in the object's space, homogeneous: (position, 1) for a point or spot,
+    // extruded from; (direction toward the light, 0) for a directional light.
+    glm::dvec4 object_light{0.0};
+    std::uint32_t first = 0; // vertices
     std::uint32_t count = 0;
 };
 
@@ -164,6 +166,19 @@ bool shadow_volume_bounds(const glm::dvec3& light, double reach, const glm::dvec
                           const glm::dvec3& max, glm::dvec3* volume_min, glm::dvec3* volume_max);
 bool sphere_touches_box(const glm::dvec3& center, double radius, const glm::dvec3& min,
                         const glm::dvec3& max);
+// A spot's pyramid, cut at its radius along the axis: the apex and the four far
+// corners, and its five planes (a, b, c, d), inside where a x + b y + c z + d >= 0.
+struct SpotPyramid {
+    glm::dvec3 corners[5];
+    glm::dvec4 planes[5];
+};
+SpotPyramid spot_pyramid(const LightState& spot, double reach);
+// Conservative: false only when the box is wholly outside one of the pyramid's planes.
+bool pyramid_touches_box(const SpotPyramid& pyramid, const glm::dvec3& min, const glm::dvec3& max);
+// The pixel rectangle of the pyramid's projection, clipped to the viewport; the whole
+// viewport when a corner reaches the near plane.
+Scissor pyramid_scissor(const SpotPyramid& pyramid, const glm::dmat4& view,
+                        const glm::dmat4& projection, double near, const Scissor& viewport);
 // The pixel rectangle covering the sphere, clipped to the viewport; the whole
 // viewport when the sphere reaches the near plane (the camera inside it).
 Scissor sphere_scissor(const glm::dvec3& center, double radius, const glm::dmat4& view,

@@ -62,6 +62,10 @@ std::string LightFeatures::describe() const {
                     " gloss=" + source_name(gloss);
     if (attenuation)
         s += " attenuation";
+    if (light == LightType::Spot)
+        s += " spot";
+    else if (light == LightType::Directional)
+        s += " directional";
     return s;
 }
 
@@ -86,12 +90,17 @@ std::string AmbientFeatures::describe() const {
 //   fragment program sees the same magnitudes at any scale and its normalization
 //   guard is relative, not absolute;
 // - negative uv_scale: mirroring a texture axis mirrors the tangent frame.
-std::string light_vertex_program(Quality quality) {
+std::string light_vertex_program(Quality quality, LightType type) {
     using namespace binding;
+    const bool directional = type == LightType::Directional;
     std::ostringstream p;
     p << "!!ARBvp1.0\n"
          "OPTION ARB_position_invariant;\n"
-      << "# " << quality_name(quality) << "\n"
+      << "# " << quality_name(quality)
+      << (type == LightType::Spot ? " spot"
+          : directional           ? " directional"
+                                  : "")
+      << "\n"
       << "PARAM model[3] = { program.env[" << vp_model_row << ".." << vp_model_row + 2 << "] };\n"
       << "PARAM direction[3] = { program.env[" << vp_direction_row << ".." << vp_direction_row + 2
       << "] };\n"
@@ -117,18 +126,34 @@ std::string light_vertex_program(Quality quality) {
     normalize(p, "n", "n");
     // negative uv_scale: the tangent and bitangent follow the scaled UVs.
     p << "MUL t.xyz, t, uvScale.z;\n"
-         "MUL b.xyz, b, uvScale.w;\n"
-         "SUB toLight.xyz, light, world;\n"
-         "MAD "
-      << out(interpolant_attenuation)
-      << ".xyz, toLight, light.w, 0.5;\n"
-         "MOV "
-      << out(interpolant_attenuation)
-      << ".w, 1;\n"
-         // uniform scale: in units of the light's radius (any positive factor
-         // leaves the normalized vectors unchanged).
-         "MUL toLight.xyz, toLight, light.w;\n"
-         "MUL toEye.xyz, world, -light.w;\n"
+         "MUL b.xyz, b, uvScale.w;\n";
+    if (directional) {
+        // The direction toward the light is the same everywhere, already a unit
+        // vector; the attenuation interpolant at 0.5 is "no distance" for the
+        // useful-fragment count.
+        p << "MOV toLight.xyz, light;\n"
+             "MOV "
+          << out(interpolant_attenuation) << ", 0.5;\n";
+    } else {
+        p << "SUB toLight.xyz, light, world;\n"
+             "MAD "
+          << out(interpolant_attenuation)
+          << ".xyz, toLight, light.w, 0.5;\n"
+             "MOV "
+          << out(interpolant_attenuation)
+          << ".w, 1;\n"
+             // uniform scale: in units of the light's radius (any positive factor
+             // leaves the normalized vectors unchanged).
+             "MUL toLight.xyz, toLight, light.w;\n";
+    }
+    if (type == LightType::Spot) {
+        p << "PARAM spot[4] = { program.env[" << vp_spot_row << ".." << vp_spot_row + 3 << "] };\n"
+          << "MOV world.w, 1;\n";
+        for (int row = 0; row < 4; ++row)
+            p << "DP4 " << out(interpolant_spot) << "."
+              << "xyzw"[row] << ", spot[" << row << "], world;\n";
+    }
+    p << "MUL toEye.xyz, world, -light.w;\n"
          "DP3 lightTs.x, toLight, t;\n"
          "DP3 lightTs.y, toLight, b;\n"
          "DP3 lightTs.z, toLight, n;\n"
@@ -243,7 +268,27 @@ std::string light_fragment_program(const LightFeatures& f) {
     }
 
     p << "MUL color.xyz, color, lightColor;\n";
-    if (f.attenuation && f.quality == Quality::Precise) {
+    if (f.light == LightType::Spot) {
+        // The image at (s / q, t / q), clamped to its edge, times the pyramid's
+        // mask: 0 <= s <= q and 0 <= t <= q, q > 0 (black outside, as the reference).
+        p << "TEMP spot, inside;\n"
+          << "MOV spot, " << in(interpolant_spot) << ";\n"
+          << "TXP sample, spot, " << texture(unit_spot) << ", 2D;\n"
+          << "MUL color.xyz, color, sample;\n"
+          << "SGE inside.xy, spot, 0;\n"
+             "SGE inside.zw, spot.w, spot.xxxy;\n"
+             "MUL inside.xy, inside, inside.zwzw;\n"
+             "MUL inside.x, inside.x, inside.y;\n"
+             "SLT inside.y, 0, spot.w;\n"
+             "MUL inside.x, inside.x, inside.y;\n"
+             "MUL color.xyz, color, inside.x;\n";
+        // Doom 3's falloff along the axis, 1 - (depth / radius)^2, analytic in every tier.
+        if (f.attenuation)
+            p << "MAD_SAT inside.y, -spot.z, spot.z, 1;\n"
+                 "MUL color.xyz, color, inside.y;\n";
+    } else if (f.light == LightType::Directional) {
+        // No falloff: the light is as strong everywhere.
+    } else if (f.attenuation && f.quality == Quality::Precise) {
         // (attenuation interpolant - 0.5) * 2 is the light vector in radius units: 1 - (d/r)^2.
         p << "SUB sample.xyz, " << in(interpolant_attenuation)
           << ", 0.5;\n"
@@ -378,17 +423,22 @@ std::string useful_fragment_program() {
            "END\n";
 }
 
-std::string shadow_volume_vertex_program() {
+std::string shadow_volume_vertex_program(bool directional) {
     std::ostringstream p;
     p << "!!ARBvp1.0\n"
-         "# shadow volume: w = 0 extrudes away from the light\n"
+      << (directional ? "# shadow volume: w = 0 extrudes along the light's direction\n"
+                      : "# shadow volume: w = 0 extrudes away from the light\n")
       << "PARAM mvp[4] = { state.matrix.mvp };\n"
       << "PARAM light = " << env(binding::vp_shadow_light) << ";\n"
       << "TEMP p, far;\n"
          // 1 - w is 0 for a point on the mesh, which keeps it exactly: p + (-light) * 0.
-         "SUB far.x, 1, vertex.position.w;\n"
-         "MAD p.xyz, -light, far.x, vertex.position;\n"
-         "MOV p.w, vertex.position.w;\n"
+         "SUB far.x, 1, vertex.position.w;\n";
+    if (directional) // every far vertex is the one point at infinity, -light
+        p << "MUL p.xyz, vertex.position, vertex.position.w;\n"
+             "MAD p.xyz, -light, far.x, p;\n";
+    else
+        p << "MAD p.xyz, -light, far.x, vertex.position;\n";
+    p << "MOV p.w, vertex.position.w;\n"
          "DP4 result.position.x, mvp[0], p;\n"
          "DP4 result.position.y, mvp[1], p;\n"
          "DP4 result.position.z, mvp[2], p;\n"

@@ -19,12 +19,15 @@ struct LightFeatures {
     Source height = Source::None;
     Source gloss = Source::None;
     bool attenuation = true;
+    // Spot: the projected image, the pyramid's mask and the falloff along the axis in
+    // place of the radial attenuation; directional: a constant light vector, no falloff.
+    LightType light = LightType::Point;
     // fast: vectors normalized per vertex, the normal map not renormalized;
     // precise: attenuation computed analytically instead of read from the texture.
     Quality quality = Quality::Tutorial;
 
     auto key() const {
-        return std::make_tuple(quality, normal, diffuse, height, gloss, attenuation);
+        return std::make_tuple(quality, normal, diffuse, height, gloss, attenuation, light);
     }
     bool operator<(const LightFeatures& o) const { return key() < o.key(); }
     bool operator==(const LightFeatures& o) const { return key() == o.key(); }
@@ -42,7 +45,7 @@ struct AmbientFeatures {
     std::string describe() const;
 };
 
-std::string light_vertex_program(Quality quality);
+std::string light_vertex_program(Quality quality, LightType light = LightType::Point);
 std::string light_fragment_program(const LightFeatures& features);
 std::string ambient_vertex_program();
 std::string ambient_fragment_program(const AmbientFeatures& features);
@@ -58,7 +61,10 @@ std::string resolve_fragment_program(ToneCurve tone, ColorEncoding output,
 // Shadow volumes: a vertex with w = 1 is transformed as is; one with w = 0 goes to
 // the point at infinity away from the light (program.env[vp_shadow_light], object
 // space). Depth clamping keeps that point from the far plane's clipping.
-std::string shadow_volume_vertex_program();
+// `directional`: w = 0 goes to the point at infinity along the light's travel,
+// -program.env[vp_shadow_light] (the direction toward the light), the same for every
+// vertex, where a point light's volume spreads out from it.
+std::string shadow_volume_vertex_program(bool directional = false);
 // Fixed-color points for the light markers.
 std::string marker_vertex_program();
 std::string marker_fragment_program();

@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstddef>
 #include <map>
+#include <set>
 #include <stdexcept>
 #include <variant>
 
@@ -85,7 +86,8 @@ std::vector<std::string> missing_gl_capabilities() {
     const Limit limits[] = {
         {"vertex program GL_MAX_PROGRAM_ENV_PARAMETERS_ARB",
          program_limit(GL_VERTEX_PROGRAM_ARB, GL_MAX_PROGRAM_ENV_PARAMETERS_ARB),
-         std::max({vp_model_row + 2, vp_normal_row + 2, vp_direction_row + 2, vp_shadow_light}) +
+         std::max({vp_model_row + 2, vp_normal_row + 2, vp_direction_row + 2, vp_shadow_light,
+                   vp_spot_row + 3}) +
              1},
         {"fragment program GL_MAX_PROGRAM_ENV_PARAMETERS_ARB",
          program_limit(GL_FRAGMENT_PROGRAM_ARB, GL_MAX_PROGRAM_ENV_PARAMETERS_ARB),
@@ -96,7 +98,7 @@ std::vector<std::string> missing_gl_capabilities() {
         {"GL_MAX_TEXTURE_IMAGE_UNITS_ARB", integer(GL_MAX_TEXTURE_IMAGE_UNITS_ARB),
          unit_scratch + 1},
         {"GL_MAX_TEXTURE_COORDS_ARB", integer(GL_MAX_TEXTURE_COORDS_ARB),
-         std::max(texcoord_normal, interpolant_halfway) + 1},
+         std::max({texcoord_normal, interpolant_halfway, interpolant_spot}) + 1},
     };
     for (const Limit& l : limits)
         if (l.value < l.needed)
@@ -132,7 +134,10 @@ struct Renderer::Impl {
     };
     std::map<int, Custom> custom; // by material
     gl::Buffer marker_buffer;
-    gl::ArbProgram shadow_vertex;
+    gl::ArbProgram shadow_vertex, directional_shadow_vertex;
+    // The light vertex programs of spots and directional lights, built on first use
+    // (light_vertex is the point lights').
+    gl::ArbProgram spot_vertex, directional_vertex;
     gl::Buffer shadow_buffer; // the frame's shadow volumes, streamed once a frame
 
     void upload_meshes(Diagnostics& diag);
@@ -143,6 +148,7 @@ struct Renderer::Impl {
     const gl::ArbProgram& engine_program(GLenum target, const std::string& name,
                                          const std::string& source, gl::ArbProgram& slot);
     const gl::ArbProgram& light_fragment(const LightFeatures& f);
+    const gl::ArbProgram& light_vertex_for(LightType type);
     const gl::ArbProgram& ambient_fragment(const AmbientFeatures& f);
     bool needs_attenuation_texture() const;
 
@@ -153,7 +159,7 @@ struct Renderer::Impl {
     // The useful fragments of the light whose parameters are set: every visible surface
     // it lights (see count_useful_fragments), counted into `query`, through the
     // stencil and scissor tests as they are set.
-    void draw_useful(const FramePlan& plan, const gl::Query& query);
+    void draw_useful(const FramePlan& plan, const gl::Query& query, LightType type);
     // The pass's shadow volumes into the stencil, inside the bound scissor, which is
     // cleared to 0 first: afterwards 0 marks the pixels the light reaches.
     void draw_shadow_volumes(const FramePlan& plan, const LightPass& pass, LightStats& stats);
@@ -218,11 +224,21 @@ std::unique_ptr<Renderer> Renderer::create(const Scene& scene, const RenderSetti
     // Build the variants the scene needs with every part on, so the report lists
     // them and the first frame does not pay for compiling.
     RenderToggles all;
+    std::set<LightType> types = {LightType::Point};
+    for (const Light& light : scene.lights)
+        types.insert(light.type);
     for (const Material& m : scene.materials) {
-        if (!m.has_program)
-            r.light_fragment(light_features(m, all, settings));
+        for (LightType type : types)
+            if (!m.has_program) {
+                LightFeatures f = light_features(m, all, settings);
+                f.light = type;
+                f.attenuation = type != LightType::Directional;
+                r.light_fragment(f);
+            }
         r.ambient_fragment(ambient_features(m, all, settings));
     }
+    for (LightType type : types)
+        r.light_vertex_for(type);
     r.engine_program(GL_VERTEX_PROGRAM_ARB, "light vertex",
                      light_vertex_program(r.settings.quality), r.light_vertex);
     r.engine_program(GL_VERTEX_PROGRAM_ARB, "ambient vertex", ambient_vertex_program(),
@@ -410,6 +426,20 @@ const gl::ArbProgram& Renderer::Impl::light_fragment(const LightFeatures& f) {
                           light_fragments[f]);
 }
 
+const gl::ArbProgram& Renderer::Impl::light_vertex_for(LightType type) {
+    switch (type) {
+    case LightType::Spot:
+        return engine_program(GL_VERTEX_PROGRAM_ARB, "spot light vertex",
+                              light_vertex_program(settings.quality, type), spot_vertex);
+    case LightType::Directional:
+        return engine_program(GL_VERTEX_PROGRAM_ARB, "directional light vertex",
+                              light_vertex_program(settings.quality, type), directional_vertex);
+    case LightType::Point:
+        break;
+    }
+    return light_vertex;
+}
+
 const gl::ArbProgram& Renderer::Impl::ambient_fragment(const AmbientFeatures& f) {
     return engine_program(GL_FRAGMENT_PROGRAM_ARB, f.describe(), ambient_fragment_program(f),
                           ambient_fragments[f]);
@@ -541,12 +571,23 @@ void Renderer::Impl::set_object_params(const FramePlan& plan, int object_index) 
     load_matrix(GL_MODELVIEW, plan.view * model);
 }
 
-// The light's camera-relative position and 0.5 / radius, as the light vertex
-// program reads them.
+// The light's camera-relative position (a directional light's direction toward it)
+// and 0.5 / radius, and a spot's projection, as the light vertex programs read them.
 static void set_light_params(const FramePlan& plan, const LightState& light) {
-    const glm::dvec3 p = light.position - plan.eye;
+    const glm::dvec3 p =
+        light.type == LightType::Directional ? -light.direction : light.position - plan.eye;
     glProgramEnvParameter4fARB(GL_VERTEX_PROGRAM_ARB, binding::vp_light, float(p.x), float(p.y),
                                float(p.z), float(0.5 / light.radius));
+    if (light.type != LightType::Spot)
+        return;
+    // View coordinates (x, y, z) to (s, t, r, q): q the depth -z, s and t the image's
+    // [0, 1] times q, r = depth / radius; composed in double from camera-relative.
+    glm::dmat4 to_image(0.0);
+    to_image[0][0] = 0.5 / light.tan_half_x;
+    to_image[1][1] = 0.5 / light.tan_half_y;
+    to_image[2] = glm::dvec4(-0.5, -0.5, -1.0 / light.radius, -1.0);
+    const glm::dmat4 m = to_image * spot_view(light) * glm::translate(glm::dmat4(1.0), plan.eye);
+    set_rows(GL_VERTEX_PROGRAM_ARB, binding::vp_spot_row, m, 4);
 }
 
 // `exposure`: 2^exposure_ev, applied to the constant emissive color here (the
@@ -701,6 +742,14 @@ FrameStats Renderer::Impl::draw(const FramePlan& plan, SurfaceView surface) {
         const LightState& light = pass.state;
         glm::dvec3 color = light.color * light.intensity * double(exposure);
         set_light_params(plan, light);
+        const gl::ArbProgram& vertex_program = light_vertex_for(light.type);
+        if (light.type == LightType::Spot) {
+            glActiveTexture(GL_TEXTURE0 + binding::unit_spot);
+            glBindTexture(GL_TEXTURE_2D, light.texture >= 0
+                                             ? textures[std::size_t(light.texture)].id()
+                                             : swatch(glm::vec3(1.0f)));
+            glActiveTexture(GL_TEXTURE0);
+        }
         glProgramEnvParameter4fARB(GL_FRAGMENT_PROGRAM_ARB, binding::fp_light_color, float(color.r),
                                    float(color.g), float(color.b), 1.0f);
         glColor4f(float(color.r), float(color.g), float(color.b), 1.0f);
@@ -709,7 +758,7 @@ FrameStats Renderer::Impl::draw(const FramePlan& plan, SurfaceView surface) {
             glStencilFunc(GL_EQUAL, 0, 0xFF);
             if (counting) {
                 glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
-                draw_useful(plan, useful_queries[l]);
+                draw_useful(plan, useful_queries[l], light.type);
             }
             // Where no volume holds the surface, the first fragment per pixel only
             // (see the duplicate guard below): it leaves 1, which fails EQUAL 0.
@@ -743,7 +792,7 @@ FrameStats Renderer::Impl::draw(const FramePlan& plan, SurfaceView surface) {
                 glMultiTexCoord4f(GL_TEXTURE0 + binding::texcoord_light, float(p.x), float(p.y),
                                   float(p.z), float(p.w));
             } else {
-                glBindProgramARB(GL_VERTEX_PROGRAM_ARB, light_vertex.id());
+                glBindProgramARB(GL_VERTEX_PROGRAM_ARB, vertex_program.id());
                 glBindProgramARB(GL_FRAGMENT_PROGRAM_ARB,
                                  light_fragment(std::get<LightFeatures>(in.program)).id());
                 set_material_params(m, exposure);
@@ -797,15 +846,13 @@ void Renderer::Impl::count_useful_fragments(const FramePlan& plan, FrameStats& s
     glDisable(GL_BLEND);
     glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
     glDepthFunc(GL_LEQUAL);
-    glBindProgramARB(GL_VERTEX_PROGRAM_ARB, light_vertex.id());
-    glBindProgramARB(GL_FRAGMENT_PROGRAM_ARB, useful_fragment.id());
     for (std::size_t l = 0; l < plan.lights.size(); ++l) {
         const LightPass& pass = plan.lights[l];
         // A shadowed pass counted its own, through the stencil its volumes left.
         if (pass.dark || (pass.shadows && pass.skip == SkipReason::None))
             continue;
         set_light_params(plan, pass.state);
-        draw_useful(plan, useful_queries[l]);
+        draw_useful(plan, useful_queries[l], pass.state.type);
     }
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     for (std::size_t l = 0; l < plan.lights.size(); ++l) {
@@ -824,11 +871,11 @@ void Renderer::Impl::count_useful_fragments(const FramePlan& plan, FrameStats& s
     }
 }
 
-void Renderer::Impl::draw_useful(const FramePlan& plan, const gl::Query& query) {
+void Renderer::Impl::draw_useful(const FramePlan& plan, const gl::Query& query, LightType type) {
     engine_program(GL_FRAGMENT_PROGRAM_ARB, "useful-fragment count", useful_fragment_program(),
                    useful_fragment);
     glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-    glBindProgramARB(GL_VERTEX_PROGRAM_ARB, light_vertex.id());
+    glBindProgramARB(GL_VERTEX_PROGRAM_ARB, light_vertex_for(type).id());
     glBindProgramARB(GL_FRAGMENT_PROGRAM_ARB, useful_fragment.id());
     begin_sample_count(query);
     for (const AmbientDraw& d : plan.ambient) {
@@ -850,9 +897,13 @@ void Renderer::Impl::draw_shadow_volumes(const FramePlan& plan, const LightPass&
     glClear(GL_STENCIL_BUFFER_BIT); // inside the scissor
     if (pass.shadow_volumes.empty())
         return;
-    engine_program(GL_VERTEX_PROGRAM_ARB, "shadow volume vertex", shadow_volume_vertex_program(),
-                   shadow_vertex);
-    glBindProgramARB(GL_VERTEX_PROGRAM_ARB, shadow_vertex.id());
+    const bool directional = pass.state.type == LightType::Directional;
+    const gl::ArbProgram& volume_program =
+        directional ? engine_program(GL_VERTEX_PROGRAM_ARB, "directional shadow volume vertex",
+                                     shadow_volume_vertex_program(true), directional_shadow_vertex)
+                    : engine_program(GL_VERTEX_PROGRAM_ARB, "shadow volume vertex",
+                                     shadow_volume_vertex_program(), shadow_vertex);
+    glBindProgramARB(GL_VERTEX_PROGRAM_ARB, volume_program.id());
     // Only the stencil is written: fixed-function fragments, no color.
     glDisable(GL_FRAGMENT_PROGRAM_ARB);
     glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
@@ -879,7 +930,7 @@ void Renderer::Impl::draw_shadow_volumes(const FramePlan& plan, const LightPass&
     glVertexPointer(4, GL_FLOAT, 0, nullptr);
     auto draw_volumes = [&](bool update_stencil) {
         for (const ShadowVolumeDraw& v : pass.shadow_volumes) {
-            const glm::dvec3& p = v.object_light;
+            const glm::dvec4& p = v.object_light;
             glProgramEnvParameter4fARB(GL_VERTEX_PROGRAM_ARB, binding::vp_shadow_light, float(p.x),
                                        float(p.y), float(p.z), 0.0f);
             set_object_params(plan, v.object);
@@ -1202,6 +1253,8 @@ std::vector<ProgramReport> Renderer::programs() const {
     };
     const char* tier = quality_name(impl_->settings.quality);
     add("light vertex", tier, GL_VERTEX_PROGRAM_ARB, impl_->light_vertex);
+    add("spot light vertex", tier, GL_VERTEX_PROGRAM_ARB, impl_->spot_vertex);
+    add("directional light vertex", tier, GL_VERTEX_PROGRAM_ARB, impl_->directional_vertex);
     for (const auto& [features, program] : impl_->light_fragments)
         add("light fragment", features.describe(), GL_FRAGMENT_PROGRAM_ARB, program);
     add("ambient vertex", "", GL_VERTEX_PROGRAM_ARB, impl_->ambient_vertex);

@@ -26,27 +26,30 @@ void expect_compiles(GLenum target, const std::string& source, const std::string
 
 TEST(Variants, EveryLightProgramCompilesInEveryTier) {
     int compiled = 0;
-    for (Quality q : tiers) {
-        expect_compiles(GL_VERTEX_PROGRAM_ARB, light_vertex_program(q),
-                        std::string("light vertex ") + quality_name(q));
-        for (Source normal : sources)
-            for (Source diffuse : {Source::Texture, Source::Constant})
-                for (Source height : sources)
-                    for (Source gloss : sources)
-                        for (bool attenuation : {true, false}) {
-                            LightFeatures f;
-                            f.quality = q;
-                            f.normal = normal;
-                            f.diffuse = diffuse;
-                            f.height = height;
-                            f.gloss = gloss;
-                            f.attenuation = attenuation;
-                            expect_compiles(GL_FRAGMENT_PROGRAM_ARB, light_fragment_program(f),
-                                            f.describe());
-                            ++compiled;
-                        }
-    }
-    EXPECT_EQ(compiled, 3 * 3 * 2 * 3 * 3 * 2);
+    const LightType types[] = {LightType::Point, LightType::Spot, LightType::Directional};
+    for (Quality q : tiers)
+        for (LightType type : types) {
+            expect_compiles(GL_VERTEX_PROGRAM_ARB, light_vertex_program(q, type),
+                            std::string("light vertex ") + quality_name(q));
+            for (Source normal : sources)
+                for (Source diffuse : {Source::Texture, Source::Constant})
+                    for (Source height : sources)
+                        for (Source gloss : sources)
+                            for (bool attenuation : {true, false}) {
+                                LightFeatures f;
+                                f.light = type;
+                                f.quality = q;
+                                f.normal = normal;
+                                f.diffuse = diffuse;
+                                f.height = height;
+                                f.gloss = gloss;
+                                f.attenuation = attenuation;
+                                expect_compiles(GL_FRAGMENT_PROGRAM_ARB, light_fragment_program(f),
+                                                f.describe());
+                                ++compiled;
+                            }
+        }
+    EXPECT_EQ(compiled, 3 * 3 * 3 * 2 * 3 * 3 * 2);
 }
 
 TEST(Variants, EveryAmbientAndUtilityProgramCompiles) {
@@ -61,6 +64,8 @@ TEST(Variants, EveryAmbientAndUtilityProgramCompiles) {
     expect_compiles(GL_FRAGMENT_PROGRAM_ARB, useful_fragment_program(), "useful fragments");
     expect_compiles(GL_VERTEX_PROGRAM_ARB, marker_vertex_program(), "marker vertex");
     expect_compiles(GL_VERTEX_PROGRAM_ARB, shadow_volume_vertex_program(), "shadow volume vertex");
+    expect_compiles(GL_VERTEX_PROGRAM_ARB, shadow_volume_vertex_program(true),
+                    "directional shadow volume vertex");
     expect_compiles(GL_FRAGMENT_PROGRAM_ARB, marker_fragment_program(), "marker fragment");
 }
 
