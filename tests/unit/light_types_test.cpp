@@ -137,6 +137,63 @@ TEST(LightTypes, SpotDirectionFollowsItsTarget) {
     EXPECT_NEAR(depth, std::sqrt(32.0), 1e-12);
     EXPECT_FALSE(spot_project(at2, {-4.0, 8.0, 0.0}, &uv, &depth)); // behind the light
 
+    Light sun;
+    sun.type = LightType::Directional;
+    sun.direction = {0.0, -3.0, 0.0};
+    EXPECT_EQ(light_at(sun, 5.0).direction, glm::dvec3(0, -1, 0));
+}
+
+// ---- the reference ----
+
+constexpr double kTol = 1e-9; // double rounding of the hand formula and the shader's
+
+ReferenceImage render(const Scene& scene) {
+    ReferenceOptions options;
+    options.threads = 2;
+    return render_reference(scene, top_camera(), 0.0, kSize, kSize, options);
+}
+
+glm::dvec3 rgb_at(const ReferenceImage& image, std::size_t i) {
+    return {image.rgb[3 * i], image.rgb[3 * i + 1], image.rgb[3 * i + 2]};
+}
+
+TEST(LightTypesReference, SpotConeEdgeFalloffAndLambert) {
+    const ReferenceImage image = render(floor_scene(down_spot(), false));
+    int inside = 0, outside = 0;
+    for_floor_pixels(
+        image, 0, to_cone_edge, 1.5 * footprint(), [&](const glm::dvec3& p, std::size_t i) {
+            const bool in = std::abs(p.x) < kHalfWidth && std::abs(p.z) < kHalfWidth;
+            const glm::dvec3 to_light = glm::dvec3(0, 4, 0) - p;
+            // Falloff along the axis: depth 4 of radius 8 everywhere on the floor.
+            const double lit = kAmbient + (1.0 - 0.25) * 4.0 / glm::length(to_light);
+            EXPECT_NEAR(rgb_at(image, i).r, in ? lit : kAmbient, kTol) << p.x << "," << p.z;
+            inside += in;
+            outside += !in;
+        });
+    // The cone covers 4.6 of the 8.7 m seen: both sides are well represented.
+    EXPECT_GT(inside, 2000);
+    EXPECT_GT(outside, 2000);
+}
+
+TEST(LightTypesReference, SpotProjectsACheckerByQuadrant) {
+    Scene scene = floor_scene(down_spot(), false);
+    add_checker(scene, 0);
+    const ReferenceImage image = render(scene);
+    int counts[4] = {0, 0, 0, 0};
+    for_floor_pixels(image, 0, checker_exact_distance, 1.5 * footprint(),
+                     [&](const glm::dvec3& p, std::size_t i) {
+                         const glm::dvec3 rgb = rgb_at(image, i), texel = checker_texel(p);
+                         const double lambert = 0.75 * 4.0 / glm::length(glm::dvec3(0, 4, 0) - p);
+                         for (int c = 0; c < 3; ++c)
+                             EXPECT_NEAR(rgb[c], kAmbient + lambert * texel[c], kTol)
+                                 << p.x << "," << p.z;
+                         ++counts[int(p.x > 0.0) + 2 * int(p.z < 0.0)];
+                     });
+    for (int q = 0; q < 4; ++q)
+        EXPECT_GT(counts[q], 50) << q;
+}
+
+TEST(LightTypesReference, DirectionalLambertAndBoxShadow) {
     const ReferenceImage image = render(floor_scene(sun_at_45(), true));
     int shadowed = 0, lit = 0;
     for_floor_pixels(
