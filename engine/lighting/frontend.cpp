@@ -213,9 +213,11 @@ SpotPyramid spot_pyramid(const LightState& spot, double reach) {
         out.corners[i + 1] = glm::dvec3(
             to_world * glm::dvec4(signs[i][0] * tx * reach, signs[i][1] * ty * reach, -reach, 1.0));
     // In the spot's view space (looking down -z), then to world: plane . (view p).
-    const glm::dvec4 in_view[5] = {
-        {-1, 0, -tx, 0}, {1, 0, -tx, 0}, {0, -1, -ty, 0}, {0, 1, -ty, 0}, {0, 0, 1, reach}};
-    for (int i = 0; i < 5; ++i)
+    // The four sides, the far cut, and the plane through the apex across the axis:
+    // alone, the sides do not reject a box behind the light, which each half-holds.
+    const glm::dvec4 in_view[6] = {{-1, 0, -tx, 0}, {1, 0, -tx, 0},   {0, -1, -ty, 0},
+                                   {0, 1, -ty, 0},  {0, 0, 1, reach}, {0, 0, -1, 0}};
+    for (int i = 0; i < 6; ++i)
         out.planes[i] = glm::transpose(view) * in_view[i];
     return out;
 }

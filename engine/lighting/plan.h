@@ -167,10 +167,11 @@ bool shadow_volume_bounds(const glm::dvec3& light, double reach, const glm::dvec
 bool sphere_touches_box(const glm::dvec3& center, double radius, const glm::dvec3& min,
                         const glm::dvec3& max);
 // A spot's pyramid, cut at its radius along the axis: the apex and the four far
-// corners, and its five planes (a, b, c, d), inside where a x + b y + c z + d >= 0.
+// corners, and its planes (a, b, c, d), inside where a x + b y + c z + d >= 0: four
+// sides, the far cut and the apex's plane across the axis.
 struct SpotPyramid {
     glm::dvec3 corners[5];
-    glm::dvec4 planes[5];
+    glm::dvec4 planes[6];
 };
 SpotPyramid spot_pyramid(const LightState& spot, double reach);
 // Conservative: false only when the box is wholly outside one of the pyramid's planes.

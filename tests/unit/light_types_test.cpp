@@ -4,6 +4,7 @@
 // the falloff along the axis, a projected 2x2 checker's quadrants) and a directional
 // light at 45 degrees (Lambert cos 45 everywhere, a box's shadow offset by its height).
 #include "light_scenes.h"
+#include "lighting/plan.h"
 #include "reference/reference.h"
 #include "scene/scene.h"
 #include "temp_file.h"
@@ -215,6 +216,60 @@ TEST(LightTypesReference, DirectionalLambertAndBoxShadow) {
             top += std::abs(image.rgb[3 * i] - (kAmbient + std::sqrt(0.5))) < kTol;
         });
     EXPECT_GT(top, 0.8 * checked);
+}
+
+} // namespace
+
+namespace {
+
+// ---- the front end ----
+
+FramePlan plan_of(const Scene& scene) {
+    return plan_frame(scene, build_cull_data(scene), settings_of(scene),
+                      FrameView{top_camera(), kSize, kSize, 0.0}, RenderToggles{});
+}
+
+TEST(LightTypesPlan, ASpotReachesWhatItsPyramidHoldsNotItsSphere) {
+    const FramePlan down = plan_of(floor_scene(down_spot(), true));
+    ASSERT_EQ(down.lights.size(), 1u);
+    EXPECT_EQ(down.lights[0].skip, SkipReason::None);
+    EXPECT_EQ(down.lights[0].interactions.size(), 2u); // the floor and the box
+    // The scissor is the projection of the pyramid cut at its radius, 8 m down the
+    // axis, 16 m from the camera: 2 * 8 tan(30) m wide there, 12 / 16 of that on the
+    // floor (plus a pixel of rounding), not the viewport.
+    const Scissor& s = down.lights[0].scissor;
+    const double expected = 2.0 * 8.0 * std::tan(glm::radians(30.0)) * 12.0 / 16.0 / footprint();
+    EXPECT_NEAR(s.width, expected, 3.0);
+    EXPECT_NEAR(s.height, expected, 3.0);
+
+    // Turned up, the spot's pyramid holds nothing, though its sphere (radius 8, 4 m
+    // above the floor) holds both objects.
+    Light up = down_spot();
+    up.target = {0.0, 8.0, 0.0};
+    EXPECT_EQ(plan_of(floor_scene(up, true)).lights[0].skip, SkipReason::ReachesNothing);
+    Light point = down_spot();
+    point.type = LightType::Point;
+    EXPECT_EQ(plan_of(floor_scene(point, true)).lights[0].interactions.size(), 2u);
+}
+
+TEST(LightTypesPlan, ADirectionalLightReachesEverythingWithTheWholeViewport) {
+    const FramePlan plan = plan_of(floor_scene(sun_at_45(), true));
+    const LightPass& pass = plan.lights[0];
+    EXPECT_EQ(pass.skip, SkipReason::None);
+    EXPECT_EQ(pass.scissor.width, kSize);
+    EXPECT_EQ(pass.scissor.height, kSize);
+    EXPECT_EQ(pass.interactions.size(), 2u);
+    ASSERT_EQ(pass.shadow_volumes.size(), 2u); // the floor is an open sheet, the box closed
+    for (const ShadowVolumeDraw& v : pass.shadow_volumes) {
+        EXPECT_EQ(v.object_light.w, 0.0); // a direction, not a point
+        EXPECT_TRUE(v.depth_fail);
+    }
+    // Every far vertex of the box's volume is the one point at infinity.
+    const ShadowVolumeDraw& box = pass.shadow_volumes[1];
+    int far = 0;
+    for (std::uint32_t k = box.first; k < box.first + box.count; ++k)
+        far += plan.shadow_vertices[k].w == 0.0f;
+    EXPECT_GT(far, 0);
 }
 
 } // namespace
