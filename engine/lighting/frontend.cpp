@@ -65,6 +65,18 @@ bool any_light_has_shadows(const Scene& scene) {
                        [](const Light& l) { return l.shadows; });
 }
 
+// The pixels covering the NDC rectangle [x0, x1] x [y0, y1], clipped to the viewport.
+Scissor ndc_scissor(double x0, double x1, double y0, double y1, const Scissor& viewport) {
+    auto to_pixels = [](double ndc, int origin, int size) {
+        return origin + (std::clamp(ndc, -1.0, 1.0) * 0.5 + 0.5) * size;
+    };
+    int left = int(std::floor(to_pixels(x0, viewport.x, viewport.width)));
+    int right = int(std::ceil(to_pixels(x1, viewport.x, viewport.width)));
+    int bottom = int(std::floor(to_pixels(y0, viewport.y, viewport.height)));
+    int top = int(std::ceil(to_pixels(y1, viewport.y, viewport.height)));
+    return {left, bottom, std::max(0, right - left), std::max(0, top - bottom)};
+}
+
 } // namespace
 
 const char* skip_reason_text(SkipReason reason) {
@@ -192,14 +204,7 @@ Scissor sphere_scissor(const glm::dvec3& center, double radius, const glm::dmat4
     double x0, x1, y0, y1;
     bounds(c.x, projection[0][0], projection[2][0], x0, x1);
     bounds(c.y, projection[1][1], projection[2][1], y0, y1);
-    auto to_pixels = [](double ndc, int origin, int size) {
-        return origin + (std::clamp(ndc, -1.0, 1.0) * 0.5 + 0.5) * size;
-    };
-    int left = int(std::floor(to_pixels(x0, viewport.x, viewport.width)));
-    int right = int(std::ceil(to_pixels(x1, viewport.x, viewport.width)));
-    int bottom = int(std::floor(to_pixels(y0, viewport.y, viewport.height)));
-    int top = int(std::ceil(to_pixels(y1, viewport.y, viewport.height)));
-    return {left, bottom, std::max(0, right - left), std::max(0, top - bottom)};
+    return ndc_scissor(x0, x1, y0, y1, viewport);
 }
 
 SpotPyramid spot_pyramid(const LightState& spot, double reach) {
@@ -241,14 +246,7 @@ Scissor pyramid_scissor(const SpotPyramid& pyramid, const glm::dmat4& view,
         y0 = std::min(y0, c.y / c.w);
         y1 = std::max(y1, c.y / c.w);
     }
-    auto to_pixels = [](double ndc, int origin, int size) {
-        return origin + (std::clamp(ndc, -1.0, 1.0) * 0.5 + 0.5) * size;
-    };
-    int left = int(std::floor(to_pixels(x0, viewport.x, viewport.width)));
-    int right = int(std::ceil(to_pixels(x1, viewport.x, viewport.width)));
-    int bottom = int(std::floor(to_pixels(y0, viewport.y, viewport.height)));
-    int top = int(std::ceil(to_pixels(y1, viewport.y, viewport.height)));
-    return {left, bottom, std::max(0, right - left), std::max(0, top - bottom)};
+    return ndc_scissor(x0, x1, y0, y1, viewport);
 }
 
 CullData build_cull_data(const Scene& scene) {
