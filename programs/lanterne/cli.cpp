@@ -222,7 +222,7 @@ const OptionSpec& mipmaps_option() {
 const OptionSpec& light_volumes_option() {
     static const OptionSpec option{
         "--light-volumes", true, false,
-        "auto (default): a light whose scissor is at least 64x64 pixels marks the\n"
+        "auto (default): a point light whose scissor is at least 32x32 pixels marks the\n"
         "                          pixels inside its sphere in the stencil first and shades\n"
         "                          only those; on: every light; off: the scissor alone"};
     return option;
