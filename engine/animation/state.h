@@ -35,7 +35,7 @@ struct LightState {
 };
 // A spot's projection: light-space coordinates where x and y are the image's
 // [-1, 1] across the pyramid (divided by depth) and z is the depth along the axis.
-// `up` for the image is world +Y, or +Z when the axis is within ~5.7 degrees of Y.
+// `up` for the image is world +Y, or -Z when the axis is within ~5.7 degrees of Y.
 glm::dmat4 spot_view(const LightState& spot);
 // Where a spot's pyramid sends a world point: (u, v) in [0, 1]^2 inside the
 // pyramid (u grows along the image's right, v along its up), and the depth along

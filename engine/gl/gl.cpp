@@ -56,18 +56,9 @@ bool init_glew(std::string* error, GlewWindowSystem system) {
 
 const std::vector<std::string>& required_extensions() {
     static const std::vector<std::string> names = {
-        "GL_ARB_vertex_program",
-        "GL_ARB_fragment_program",
-        "GL_ARB_multitexture",
-        "GL_ARB_vertex_buffer_object",
-        "GL_EXT_texture3D",
-        "GL_ARB_framebuffer_object",
-        "GL_ARB_occlusion_query",
-        "GL_ARB_timer_query",
-        // Shadow volumes: caps at infinity unclipped, two-sided wrapping stencil counts.
-        "GL_ARB_depth_clamp",
-        "GL_EXT_stencil_wrap",
-        "GL_VERSION_2_0",
+        "GL_ARB_vertex_program",       "GL_ARB_fragment_program", "GL_ARB_multitexture",
+        "GL_ARB_vertex_buffer_object", "GL_EXT_texture3D",        "GL_ARB_framebuffer_object",
+        "GL_ARB_occlusion_query",      "GL_ARB_timer_query",
     };
     return names;
 }

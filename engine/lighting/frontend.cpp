@@ -440,15 +440,19 @@ void plan_shadow_volumes(const Scene& scene, const CullData& cull, FramePlan& pl
         ShadowVolumeDraw draw;
         draw.object = int(o);
         draw.mirrored = object.mirrored;
-        // Depth-pass is proven only for a light at a point.
+        // Depth-pass is proven only for a light at a point, and only for a closed caster:
+        // it leaves the caps out because an eye ray meets a closed caster's surface, whose
+        // depth the ambient pass laid, before or at its near cap. A sheet seen from
+        // behind is culled there and lays none, so its cap would go uncounted.
+        const EdgeAdjacency& adjacency = cull.adjacency[std::size_t(object.adjacency)];
         draw.depth_fail = !economy || directional ||
+                          volume_shape(adjacency) == VolumeShape::Sheet ||
                           !near_plane_clear_of_shadow(light, near_corners, object.min, object.max);
         draw.object_light = glm::inverse(object.model) * homogeneous;
         draw.first = std::uint32_t(plan.shadow_vertices.size());
         const Mesh& mesh = scene.meshes[static_cast<std::size_t>(scene.objects[o].mesh)];
         const ShadowVolumeCounts counts = append_shadow_volume(
-            cull.adjacency[std::size_t(object.adjacency)], mesh, glm::vec4(draw.object_light),
-            draw.depth_fail, plan.shadow_vertices);
+            adjacency, mesh, glm::vec4(draw.object_light), draw.depth_fail, plan.shadow_vertices);
         draw.cap_vertices = 3 * counts.cap_triangles;
         draw.count = std::uint32_t(plan.shadow_vertices.size()) - draw.first;
         if (draw.count > 0)

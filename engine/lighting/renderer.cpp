@@ -199,6 +199,20 @@ std::unique_ptr<Renderer> Renderer::create(const Scene& scene, const RenderSetti
     Impl& r = *renderer->impl_;
     r.scene = &scene;
     r.settings = settings;
+    // What only shadows and light volumes need, asked of the GL only by a scene that
+    // uses them: caps at infinity kept by depth clamping, two-sided wrapping counts.
+    std::string lacking;
+    for (const char* name : {"GL_ARB_depth_clamp", "GL_EXT_stencil_wrap", "GL_VERSION_2_0"})
+        if (glewIsSupported(name) != GL_TRUE)
+            lacking += (lacking.empty() ? "" : ", ") + std::string(name);
+    for (std::size_t l = 0; l < scene.lights.size() && !lacking.empty(); ++l)
+        if (scene.lights[l].shadows) {
+            diag.error(scene.file, "/lights/" + std::to_string(l) + "/shadows",
+                       "shadow volumes need " + lacking + ", which this GL lacks");
+            break;
+        }
+    if (glewIsSupported("GL_ARB_depth_clamp") != GL_TRUE)
+        r.settings.light_volumes = RenderSettings::LightVolumes::Off; // the scissor alone
     r.upload_meshes(diag);
     r.upload_textures(diag);
     if (r.needs_attenuation_texture())
@@ -948,9 +962,6 @@ void Renderer::Impl::draw_shadow_volumes(const FramePlan& plan, const LightPass&
     // and the count there would not cancel.
     glDepthFunc(GL_LESS);
     glPolygonOffset(1.0f, 2.0f);
-    // The far cap and the sides' far ends lie at infinity (w = 0), beyond the far
-    // plane: clamped to the far depth instead of clipped away, so volumes stay closed.
-    glEnable(GL_DEPTH_CLAMP);
     glDisable(GL_CULL_FACE);
     glStencilFunc(GL_ALWAYS, 0, 0xFF);
     glStencilMask(kShadowCountBits);
@@ -962,6 +973,15 @@ void Renderer::Impl::draw_shadow_volumes(const FramePlan& plan, const LightPass&
                                        float(p.y), float(p.z), 0.0f);
             set_object_params(plan, v.object);
             glFrontFace(v.mirrored ? GL_CW : GL_CCW);
+            // Depth-fail: the far cap and the sides' far ends lie at infinity (w = 0),
+            // beyond the far plane, clamped to the far depth instead of clipped away so
+            // that the volume stays closed. Depth-pass clips: clamping would also keep
+            // what lies between the eye and the near plane, and count it, where the
+            // proof that the near plane is clear of the volume says nothing of the eye.
+            if (v.depth_fail)
+                glEnable(GL_DEPTH_CLAMP);
+            else
+                glDisable(GL_DEPTH_CLAMP);
             if (update_stencil && v.depth_fail) {
                 // Behind the surface: leaving a volume counts up, entering counts down.
                 glStencilOpSeparate(GL_BACK, GL_KEEP, GL_INCR_WRAP, GL_KEEP);

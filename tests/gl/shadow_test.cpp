@@ -130,8 +130,37 @@ TEST(Shadows, AnOpenSquareShadowsFromEitherSide) {
         SCOPED_TRACE(turn);
         Scene scene = load(data_path("gl/shadow_square.json"));
         scene.objects[1].rotation_deg.x = turn;
-        expect_slab_shadow(draw(scene), draw(without_shadows(scene)));
+        const Picture shadowed = draw(scene);
+        expect_slab_shadow(shadowed, draw(without_shadows(scene)));
+        // Turned over, the square is culled from above (its back faces the camera) and
+        // lays no depth: the floor under it shows, in its shadow. Depth-pass would
+        // count nothing there (no cap is drawn, and the sheet is not in the depth
+        // buffer to stop the eye's ray), so a sheet is always depth-fail.
+        if (turn != 0.0) {
+            EXPECT_NEAR(shadowed.at(W / 2, H / 2, 0), kAmbientFloor, 1.0);
+        }
+        EXPECT_EQ(compare(shadowed, draw(scene, {}, nullptr, false), 1).fraction_over, 0.0);
     }
+}
+
+TEST(Shadows, TheEyeInsideAVolumeWithTheNearPlaneOutside) {
+    // The camera 1 cm inside the slab's shadow, looking out along +x: its near plane,
+    // 5 cm ahead, is outside the volume, so depth-pass is right, counting from the near
+    // plane on: the volume's boundary between the eye and the near plane is clipped,
+    // not clamped into the count.
+    Scene scene = load(data_path("gl/shadow.json"));
+    scene.camera.position = {1.57, 0.5, 0.0};
+    scene.camera.target = {3.0, 0.5, 0.0};
+    scene.camera.up = {0, 1, 0};
+    scene.camera.near = 0.05;
+    const FramePlan plan =
+        plan_frame(scene, build_cull_data(scene), settings_of(scene), view_of(scene), {});
+    ASSERT_EQ(plan.lights[0].shadow_volumes.size(), 1u);
+    EXPECT_FALSE(plan.lights[0].shadow_volumes[0].depth_fail);
+    const Picture pass = draw(scene), fail = draw(scene, {}, nullptr, false);
+    EXPECT_EQ(compare(pass, fail, 1).fraction_over, 0.0);
+    // The floor ahead, 2 m out, is lit.
+    EXPECT_GT(pass.at(W / 2, H - 20, 0), kAmbientFloor + 20.0);
 }
 
 // shadow.json with a second, wider slab under the first, whose top hides the floor
