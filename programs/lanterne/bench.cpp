@@ -60,6 +60,7 @@ struct Bench {
     int frames = 30, warmup = 3, error_frames = 3;
     bool modes = false;
     RenderToggles toggles;
+    RenderSettings::LightVolumes light_volumes = RenderSettings::LightVolumes::Auto;
 };
 
 // One setting: its renderers and what was measured of it.
@@ -107,6 +108,16 @@ int read_options(const Args& args, Bench& b) {
         return exit_bad_input;
     }
     std::string error;
+    RenderSettings light_volumes;
+    if (args.has("--light-volumes") &&
+        !parse_light_volumes(args.value("--light-volumes", ""), &light_volumes)) {
+        std::fprintf(stderr,
+                     "lanterne bench: --light-volumes: expected auto, on or off, got "
+                     "\"%s\"\n",
+                     args.value("--light-volumes", "").c_str());
+        return exit_bad_input;
+    }
+    b.light_volumes = light_volumes.light_volumes;
     if (args.has("--disable") && !parse_disabled(args.value("--disable", ""), &b.toggles, &error)) {
         std::fprintf(stderr, "lanterne bench: --disable: %s\n", error.c_str());
         return exit_bad_input;
@@ -115,9 +126,10 @@ int read_options(const Args& args, Bench& b) {
 }
 
 // Every tier, and every attenuation size of the tutorial tier.
-bool build_settings(const Scene& scene, std::vector<Setting>& settings) {
+bool build_settings(const Scene& scene, const Bench& b, std::vector<Setting>& settings) {
     auto add = [&](Quality quality, int size) {
         Setting s;
+        s.settings.light_volumes = b.light_volumes;
         s.settings.quality = quality;
         s.settings.attenuation_size = size;
         s.timed = build_renderer(scene, s.settings);
@@ -138,7 +150,7 @@ bool build_settings(const Scene& scene, std::vector<Setting>& settings) {
 
 // --modes: the scene's own tier, with the economy in each --mipmaps setting and
 // without it (naive) with and without mipmaps; the last is the tutorial's pipeline.
-bool build_mode_settings(const Scene& scene, std::vector<Setting>& settings) {
+bool build_mode_settings(const Scene& scene, const Bench& b, std::vector<Setting>& settings) {
     const struct {
         bool economy;
         const char* mipmaps;
@@ -147,6 +159,7 @@ bool build_mode_settings(const Scene& scene, std::vector<Setting>& settings) {
     for (const auto& mode : modes) {
         Setting s;
         s.settings = settings_of(scene);
+        s.settings.light_volumes = b.light_volumes;
         s.settings.economy = mode.economy;
         parse_mipmaps(mode.mipmaps, &s.settings);
         s.timed = build_renderer(scene, s.settings);
@@ -410,7 +423,7 @@ int run_bench(const std::vector<std::string>& argv) {
     if ((status = open_offscreen_context(context)) != exit_ok)
         return status;
     std::vector<Setting> settings;
-    if (!(b.modes ? build_mode_settings(scene, settings) : build_settings(scene, settings)))
+    if (!(b.modes ? build_mode_settings(scene, b, settings) : build_settings(scene, b, settings)))
         return exit_bad_input;
     gl::RenderTarget target;
     std::string error;

@@ -200,6 +200,32 @@ TEST_F(Scratch, MipmapsOptionReachesTheRenderer) {
     EXPECT_EQ(play.status, 2) << play.output;
 }
 
+TEST_F(Scratch, LightVolumesOptionReachesTheRenderer) {
+    for (const char* mode : {"on", "off"}) {
+        SCOPED_TRACE(mode);
+        std::string report_path = (dir_ / (std::string(mode) + ".json")).string();
+        Result r =
+            run("capture " + source("configs/tutorial.json") + " --size 160x120 --light-volumes " +
+                mode + " --out " + dir_.string() + " --report " + report_path);
+        ASSERT_EQ(r.status, 0) << r.output;
+        nlohmann::json report = nlohmann::json::parse(std::ifstream(report_path));
+        int drawn = 0, with_volume = 0;
+        for (const auto& light : report["frames"][0]["lights"]) {
+            drawn += !light["skipped"].get<bool>();
+            with_volume += light["light_volume"].get<bool>();
+        }
+        EXPECT_GT(drawn, 0);
+        EXPECT_EQ(with_volume, std::string(mode) == "on" ? drawn : 0);
+    }
+    for (const char* command : {"capture", "bench", "play"}) {
+        const std::string out = std::string(command) == "capture" ? " --out " + dir_.string() : "";
+        Result bad = run(std::string(command) + " " + source("configs/tutorial.json") +
+                         " --light-volumes sometimes" + out);
+        EXPECT_EQ(bad.status, 2) << command << ": " << bad.output;
+        EXPECT_CONTAINS(bad.output, "--light-volumes: expected auto, on or off");
+    }
+}
+
 std::set<std::string> keys_of(const nlohmann::json& object) {
     std::set<std::string> keys;
     for (const auto& item : object.items())
