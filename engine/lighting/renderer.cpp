@@ -779,18 +779,25 @@ FrameStats Renderer::Impl::draw(const FramePlan& plan, SurfaceView surface) {
         glColor4f(float(color.r), float(color.g), float(color.b), 1.0f);
         if (pass.shadows || pass.light_volume) {
             glStencilMask(0xFF);
+            // Counting: the useful fragments of a shadowed light are counted over the
+            // whole screen, as every other light's are, so its shadow is counted there
+            // too; a scissor too tight then shows as useful fragments left unshaded.
+            const bool whole_screen = counting && pass.shadows;
+            if (whole_screen)
+                glDisable(GL_SCISSOR_TEST);
             glClear(GL_STENCIL_BUFFER_BIT); // inside the scissor
             if (pass.shadows)
                 draw_shadow_volumes(plan, pass, light_stats);
-            if (pass.light_volume)
-                draw_light_volume(plan, pass);
-            light_stats.light_volume = pass.light_volume;
-            if (counting && pass.shadows) {
+            if (whole_screen) {
                 // Useful: lit and unshadowed, whatever the light volume says.
                 glStencilFunc(GL_EQUAL, 0, kShadowCountBits);
                 glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
                 draw_useful(plan, useful_queries[l], light.type);
+                glEnable(GL_SCISSOR_TEST);
             }
+            if (pass.light_volume)
+                draw_light_volume(plan, pass);
+            light_stats.light_volume = pass.light_volume;
             // No shadow counted and, with a light volume, inside it; the first fragment
             // per pixel only (see the duplicate guard below): it adds 1, which fails.
             glStencilFunc(GL_EQUAL, pass.light_volume ? GLint(kInsideLightBit) : 0, 0xFF);
@@ -1010,11 +1017,16 @@ void Renderer::Impl::draw_shadow_volumes(const FramePlan& plan, const LightPass&
         // Every fragment the volumes rasterize is stencil work, whatever its depth.
         if (!stencil_query)
             stencil_query = gl::make_query();
+        // Inside the light's scissor, as a frame that does not count draws them.
+        const GLboolean scissored = glIsEnabled(GL_SCISSOR_TEST);
+        glEnable(GL_SCISSOR_TEST);
         glStencilMask(0x00);
         glDisable(GL_DEPTH_TEST);
         begin_sample_count(stencil_query);
         draw_volumes(false);
         glEndQuery(GL_SAMPLES_PASSED);
+        if (!scissored)
+            glDisable(GL_SCISSOR_TEST);
         GLuint64 samples = 0;
         glGetQueryObjectui64v(stencil_query.id(), GL_QUERY_RESULT, &samples);
         stats.stencil_fragments = samples;

@@ -654,6 +654,28 @@ PanelMaps make_panel() {
 // Floor tiles (height only)
 // ---------------------------------------------------------------------------
 
+// A spot light's projected image (a gobo): a leaded window of 3 x 3 warm panes, soft
+// toward the round edge of the beam, black outside it, so the spot's cone shows as a
+// disc with the window's bars across it.
+Img make_window_gobo() {
+    const int n = 256;
+    Img img(n, n);
+    for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x) {
+            const double u = (x + 0.5) / n * 2.0 - 1.0, v = (y + 0.5) / n * 2.0 - 1.0;
+            const double r = std::sqrt(u * u + v * v);
+            const double beam = std::clamp((0.95 - r) / 0.15, 0.0, 1.0);
+            // Bars 1/24 of the side wide, at thirds.
+            auto bar = [](double t) {
+                const double third = std::abs(std::fmod((t + 1.0) * 1.5, 1.0) - 0.5);
+                return third > 0.5 - 1.0 / 32.0;
+            };
+            const double lit = bar(u) || bar(v) ? 0.0 : beam;
+            img.set(x, y, lit, lit * 0.92, lit * 0.8);
+        }
+    return img;
+}
+
 Field make_tiles_height() {
     Field f(kSize, kSize);
     const double tile = 64.0;
@@ -917,6 +939,9 @@ int main(int argc, char** argv) {
 
     // Floor tiles, height only.
     write_png(tex / "tiles_height.png", gray(make_tiles_height()));
+
+    // A spot light's projected image.
+    write_png(tex / "window_gobo.png", make_window_gobo());
 
     // Models.
     auto model = [](const char* header, content::PolyMesh mesh, const std::string& mtllib = {}) {

@@ -127,7 +127,7 @@ INSTANTIATE_TEST_SUITE_P(ExampleScenes, Economy,
                          ::testing::Values("tutorial.json", "gold.json", "emissive.json",
                                            "mtl.json", "normal_dx.json", "height_only.json",
                                            "orbit_camera.json", "nonormals.json",
-                                           "custom_program.json", "doorway.json"),
+                                           "custom_program.json", "doorway.json", "spot.json"),
                          [](const ::testing::TestParamInfo<std::string>& info) {
                              return info.param.substr(0, info.param.find('.'));
                          });

@@ -124,7 +124,8 @@ INSTANTIATE_TEST_SUITE_P(
                       GoldenCase{"emissive.json", 1.0}, GoldenCase{"mtl.json", 1.0},
                       GoldenCase{"normal_dx.json", 1.0}, GoldenCase{"height_only.json", 1.0},
                       GoldenCase{"orbit_camera.json", 3.0}, GoldenCase{"nonormals.json", 1.0},
-                      GoldenCase{"custom_program.json", 2.5}, GoldenCase{"doorway.json", 2.0}),
+                      GoldenCase{"custom_program.json", 2.5}, GoldenCase{"doorway.json", 2.0},
+                      GoldenCase{"spot.json", 4.0}),
     [](const ::testing::TestParamInfo<GoldenCase>& info) { return case_name(info.param); });
 
 } // namespace

@@ -51,10 +51,11 @@ const Bound bounds[] = {
     {"custom_program.json", 2.5, 38.0, 49.0, 50.0}, // 40.89 / 51.89 / 53.14: the custom
                                                     // program keeps its own texture
                                                     // attenuation in every tier
-    {"doorway.json", 2.0, 32.5, 45.0, 45.5},        // 35.49 / 48.23 / 48.56 with shadows:
-                                                    // a few single-pixel stencil sparkles
-                                                    // by the crate (0.43 max error) cost
-                                                    // ~4 dB against the shadow rays
+    {"doorway.json", 2.0, 32.5, 52.0, 54.0},        // 35.70 / 55.08 / 56.96 with shadows,
+                                                    // against the shadow rays
+    {"spot.json", 4.0, 47.5, 52.5, 54.5},           // 50.38 / 55.35 / 57.36: a projected
+                                                    // spot and a directional light, both
+                                                    // shadowed
 };
 
 void PrintTo(const Bound& b, std::ostream* out) {
