@@ -403,8 +403,40 @@ std::string resolve_fragment_program(ToneCurve tone, ColorEncoding output, bool 
     return p.str();
 }
 
-std::string useful_fragment_program() {
+std::string useful_fragment_program(LightType type) {
     using namespace binding;
+    if (type != LightType::Point) {
+        // Facing the light (the light interpolant's z, along the surface normal) and,
+        // for a spot, inside its pyramid (0 <= s, t <= q, q > 0), short of its falloff's
+        // end (r = depth / radius below 1) and where its image is not black.
+        std::ostringstream p;
+        p << "!!ARBfp1.0\n"
+             "TEMP t;\n"
+             "MOV t.y, "
+          << in(interpolant_light) << ".z;\n";
+        if (type == LightType::Spot)
+            p << "TEMP spot, sample;\n"
+                 "MOV spot, "
+              << in(interpolant_spot)
+              << ";\n"
+                 "KIL spot.xyww;\n"
+                 "SUB t.zw, spot.w, spot.xxxy;\n"
+                 "KIL t.zwww;\n"
+                 "MAD t.x, -spot.z, spot.z, 1;\n"
+                 "TXP sample, spot, "
+              << texture(unit_spot)
+              << ", 2D;\n"
+                 "MAX sample.x, sample.x, sample.y;\n"
+                 "MAX t.z, sample.x, sample.z;\n"
+                 "SUB t.xyz, t, 1e-6;\n"
+                 "KIL t.xyzz;\n";
+        else
+            p << "SUB t.y, t.y, 1e-6;\n"
+                 "KIL t.yyyy;\n";
+        p << "MOV result.color, 0;\n"
+             "END\n";
+        return p.str();
+    }
     // The attenuation interpolant minus 0.5 is half the light vector in radius
     // units; the light interpolant's z, the light vector along the surface normal.
     return "!!ARBfp1.0\n"

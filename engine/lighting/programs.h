@@ -51,7 +51,7 @@ std::string ambient_vertex_program();
 std::string ambient_fragment_program(const AmbientFeatures& features);
 // Kills the fragments a light cannot reach or does not face, for counting the
 // useful ones with an occlusion query (uses the light vertex program's outputs).
-std::string useful_fragment_program();
+std::string useful_fragment_program(LightType type = LightType::Point);
 // The resolve of the float accumulation target into the output when the
 // scene's tone curve or output encoding needs a program (a full-screen quad in
 // clip space; the target bound on unit 0).

@@ -123,7 +123,8 @@ struct Renderer::Impl {
     std::vector<gl::Query> shaded_queries, useful_queries;
     gl::Query stencil_query; // shadow volumes' fragments, when counting
 
-    gl::ArbProgram light_vertex, ambient_vertex, marker_vertex, marker_fragment, useful_fragment;
+    gl::ArbProgram light_vertex, ambient_vertex, marker_vertex, marker_fragment;
+    std::map<LightType, gl::ArbProgram> useful_fragments; // built when first counted
     gl::ArbProgram resolve_vertex, resolve_fragment;
     gl::ArbProgram resolve_fragment_keeping_non_finite;     // into a float destination
     std::map<SurfaceView, gl::ArbProgram> surface_vertices; // built when first shown
@@ -161,6 +162,8 @@ struct Renderer::Impl {
     // it lights (see count_useful_fragments), counted into `query`, through the
     // stencil and scissor tests as they are set.
     void draw_useful(const FramePlan& plan, const gl::Query& query, LightType type);
+    // A spot's projected image on its unit (white when it has none); nothing for others.
+    void bind_spot_image(const LightState& light);
     // The pass's shadow volumes into the stencil's count bits, inside the bound scissor,
     // cleared before: afterwards a count of 0 marks the pixels the light reaches.
     void draw_shadow_volumes(const FramePlan& plan, const LightPass& pass, LightStats& stats);
@@ -767,13 +770,7 @@ FrameStats Renderer::Impl::draw(const FramePlan& plan, SurfaceView surface) {
         glm::dvec3 color = light.color * light.intensity * double(exposure);
         set_light_params(plan, light);
         const gl::ArbProgram& vertex_program = light_vertex_for(light.type);
-        if (light.type == LightType::Spot) {
-            glActiveTexture(GL_TEXTURE0 + binding::unit_spot);
-            glBindTexture(GL_TEXTURE_2D, light.texture >= 0
-                                             ? textures[std::size_t(light.texture)].id()
-                                             : swatch(glm::vec3(1.0f)));
-            glActiveTexture(GL_TEXTURE0);
-        }
+        bind_spot_image(light);
         glProgramEnvParameter4fARB(GL_FRAGMENT_PROGRAM_ARB, binding::fp_light_color, float(color.r),
                                    float(color.g), float(color.b), 1.0f);
         glColor4f(float(color.r), float(color.g), float(color.b), 1.0f);
@@ -879,8 +876,6 @@ FrameStats Renderer::Impl::draw(const FramePlan& plan, SurfaceView surface) {
 // every visible surface (depth equal to what the ambient pass laid) inside the
 // light's radius and facing it, over the whole screen, colour writes off.
 void Renderer::Impl::count_useful_fragments(const FramePlan& plan, FrameStats& stats) {
-    engine_program(GL_FRAGMENT_PROGRAM_ARB, "useful-fragment count", useful_fragment_program(),
-                   useful_fragment);
     glDisable(GL_SCISSOR_TEST);
     glDisable(GL_BLEND);
     glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
@@ -891,6 +886,7 @@ void Renderer::Impl::count_useful_fragments(const FramePlan& plan, FrameStats& s
         if (pass.dark || (pass.shadows && pass.skip == SkipReason::None))
             continue;
         set_light_params(plan, pass.state);
+        bind_spot_image(pass.state);
         draw_useful(plan, useful_queries[l], pass.state.type);
     }
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
@@ -910,12 +906,22 @@ void Renderer::Impl::count_useful_fragments(const FramePlan& plan, FrameStats& s
     }
 }
 
+void Renderer::Impl::bind_spot_image(const LightState& light) {
+    if (light.type != LightType::Spot)
+        return;
+    glActiveTexture(GL_TEXTURE0 + binding::unit_spot);
+    glBindTexture(GL_TEXTURE_2D, light.texture >= 0 ? textures[std::size_t(light.texture)].id()
+                                                    : swatch(glm::vec3(1.0f)));
+    glActiveTexture(GL_TEXTURE0);
+}
+
 void Renderer::Impl::draw_useful(const FramePlan& plan, const gl::Query& query, LightType type) {
-    engine_program(GL_FRAGMENT_PROGRAM_ARB, "useful-fragment count", useful_fragment_program(),
-                   useful_fragment);
+    const gl::ArbProgram& useful =
+        engine_program(GL_FRAGMENT_PROGRAM_ARB, "useful-fragment count",
+                       useful_fragment_program(type), useful_fragments[type]);
     glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
     glBindProgramARB(GL_VERTEX_PROGRAM_ARB, light_vertex_for(type).id());
-    glBindProgramARB(GL_FRAGMENT_PROGRAM_ARB, useful_fragment.id());
+    glBindProgramARB(GL_FRAGMENT_PROGRAM_ARB, useful.id());
     begin_sample_count(query);
     for (const AmbientDraw& d : plan.ambient) {
         const Object& object = scene->objects[static_cast<std::size_t>(d.object)];
@@ -1360,7 +1366,9 @@ std::vector<ProgramReport> Renderer::programs() const {
     add("ambient vertex", "", GL_VERTEX_PROGRAM_ARB, impl_->ambient_vertex);
     for (const auto& [features, program] : impl_->ambient_fragments)
         add("ambient fragment", features.describe(), GL_FRAGMENT_PROGRAM_ARB, program);
-    add("useful-fragment count", "", GL_FRAGMENT_PROGRAM_ARB, impl_->useful_fragment);
+    for (const auto& [type, program] : impl_->useful_fragments)
+        add("useful-fragment count", light_type_names()[std::size_t(type)], GL_FRAGMENT_PROGRAM_ARB,
+            program);
     add("resolve vertex", "", GL_VERTEX_PROGRAM_ARB, impl_->resolve_vertex);
     add("resolve fragment", describe(impl_->scene->color), GL_FRAGMENT_PROGRAM_ARB,
         impl_->resolve_fragment);

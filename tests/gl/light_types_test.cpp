@@ -93,6 +93,30 @@ TEST_P(LightTypesGpu, DirectionalShadowMatchesTheReference) {
     EXPECT_GT(both.stats.lights[0].shadow_volumes, 0);
 }
 
+// Useful fragments are those the light adds to: for a spot straight down, the floor's
+// pixels inside its pyramid (the reference lights exactly those above the ambient),
+// give or take the square's rim; for a directional light, every floor pixel.
+TEST_P(LightTypesGpu, UsefulFragmentsAreWhatTheLightReaches) {
+    for (bool spot : {true, false}) {
+        SCOPED_TRACE(spot ? "spot" : "directional");
+        const Scene scene = floor_scene(spot ? down_spot() : sun_at_45(), false);
+        RenderSettings settings = settings_of(scene);
+        settings.quality = GetParam();
+        FrameView view{top_camera(), kSize, kSize, 0.0};
+        view.count_fragments = true;
+        FrameStats stats;
+        render_frame(scene, settings, view, {}, &stats);
+        const ReferenceImage reference = render_reference(scene, top_camera(), 0.0, kSize, kSize);
+        long lit = 0;
+        for (std::size_t i = 0; i < std::size_t(kSize) * kSize; ++i)
+            lit += reference.rgb[3 * i] > kAmbient + 1e-9;
+        const double rim = spot ? 4.0 * 2.0 * kHalfWidth / footprint() : 0.0;
+        EXPECT_NEAR(double(stats.lights.at(0).fragments_useful), double(lit), rim + 1.0);
+        EXPECT_GT(lit, spot ? 2000 : kSize * kSize - 1);
+        EXPECT_LE(stats.lights[0].fragments_useful, stats.lights[0].fragments_shaded);
+    }
+}
+
 INSTANTIATE_TEST_SUITE_P(Tiers, LightTypesGpu,
                          // The fast tier normalizes per vertex: on a floor of two
                          // triangles it is far from the reference by design.

@@ -61,7 +61,8 @@ TEST(Variants, EveryAmbientAndUtilityProgramCompiles) {
             f.emissive = emissive;
             expect_compiles(GL_FRAGMENT_PROGRAM_ARB, ambient_fragment_program(f), f.describe());
         }
-    expect_compiles(GL_FRAGMENT_PROGRAM_ARB, useful_fragment_program(), "useful fragments");
+    for (LightType type : {LightType::Point, LightType::Spot, LightType::Directional})
+        expect_compiles(GL_FRAGMENT_PROGRAM_ARB, useful_fragment_program(type), "useful fragments");
     expect_compiles(GL_VERTEX_PROGRAM_ARB, marker_vertex_program(), "marker vertex");
     expect_compiles(GL_VERTEX_PROGRAM_ARB, shadow_volume_vertex_program(), "shadow volume vertex");
     expect_compiles(GL_VERTEX_PROGRAM_ARB, shadow_volume_vertex_program(true),
