@@ -81,11 +81,21 @@ bool faces_light(const EdgeAdjacency& adjacency, const Mesh& mesh, std::size_t t
     return glm::dot(n, glm::dvec3(light) - glm::dvec3(p0) * double(light.w)) > 0.0;
 }
 
-std::vector<SilhouetteEdge> silhouette(const EdgeAdjacency& adjacency, const Mesh& mesh,
-                                       const glm::vec4& light) {
+std::vector<char> triangles_facing(const EdgeAdjacency& adjacency, const Mesh& mesh,
+                                   const glm::vec4& light) {
     std::vector<char> facing(mesh.triangle_count());
     for (std::size_t t = 0; t < facing.size(); ++t)
         facing[t] = faces_light(adjacency, mesh, t, light);
+    return facing;
+}
+
+std::vector<SilhouetteEdge> silhouette(const EdgeAdjacency& adjacency, const Mesh& mesh,
+                                       const glm::vec4& light) {
+    return silhouette(adjacency, triangles_facing(adjacency, mesh, light));
+}
+
+std::vector<SilhouetteEdge> silhouette(const EdgeAdjacency& adjacency,
+                                       const std::vector<char>& facing) {
     std::vector<SilhouetteEdge> out;
     for (const EdgeAdjacency::Edge& e : adjacency.edges) {
         const bool left = facing[e.left];
@@ -96,9 +106,9 @@ std::vector<SilhouetteEdge> silhouette(const EdgeAdjacency& adjacency, const Mes
         const glm::vec3 a = adjacency.positions[e.a], b = adjacency.positions[e.b];
         // In the winding of the facing side: a -> b is `left`'s, b -> a is `right`'s.
         if (left)
-            out.push_back({a, b});
+            out.push_back({a, b, open});
         else
-            out.push_back({b, a});
+            out.push_back({b, a, open});
     }
     return out;
 }

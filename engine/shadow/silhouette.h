@@ -43,10 +43,15 @@ inline bool faces_light(const EdgeAdjacency& adjacency, const Mesh& mesh, std::s
     return faces_light(adjacency, mesh, t, glm::vec4(light, 1.0f));
 }
 
+// faces_light of every triangle.
+std::vector<char> triangles_facing(const EdgeAdjacency& adjacency, const Mesh& mesh,
+                                   const glm::vec4& light);
+
 // A silhouette edge as the volume extrudes it: from `a` to `b` in the winding of the
 // triangle that faces the light, so that every extruded quad faces out of the volume.
 struct SilhouetteEdge {
     glm::vec3 a, b;
+    bool open = false; // one triangle (or a non-manifold edge's third): see EdgeAdjacency
 };
 
 // The edges between a triangle that faces `light` and one that does not, and every
@@ -57,6 +62,9 @@ struct SilhouetteEdge {
 // `light` homogeneous, as for faces_light.
 std::vector<SilhouetteEdge> silhouette(const EdgeAdjacency& adjacency, const Mesh& mesh,
                                        const glm::vec4& light);
+// The same from triangles_facing's answer, for a caller that needs it too.
+std::vector<SilhouetteEdge> silhouette(const EdgeAdjacency& adjacency,
+                                       const std::vector<char>& facing);
 inline std::vector<SilhouetteEdge> silhouette(const EdgeAdjacency& adjacency, const Mesh& mesh,
                                               const glm::vec3& light) {
     return silhouette(adjacency, mesh, glm::vec4(light, 1.0f));

@@ -12,9 +12,7 @@ ShadowVolumeCounts append_shadow_volume(const EdgeAdjacency& adjacency, const Me
     ShadowVolumeCounts counts;
     const VolumeShape shape = volume_shape(adjacency);
     const std::size_t triangles = mesh.triangle_count();
-    std::vector<char> facing(triangles);
-    for (std::size_t t = 0; t < triangles; ++t)
-        facing[t] = faces_light(adjacency, mesh, t, light);
+    const std::vector<char> facing = triangles_facing(adjacency, mesh, light);
     auto near = [](const glm::vec3& p) { return glm::vec4(p, 1.0f); };
     auto far = [](const glm::vec3& p) { return glm::vec4(p, 0.0f); };
 
@@ -46,24 +44,15 @@ ShadowVolumeCounts append_shadow_volume(const EdgeAdjacency& adjacency, const Me
         out.insert(out.end(), {near(a), far(b), far(a)});
         counts.side_triangles += 2;
     };
-    for (const EdgeAdjacency::Edge& e : adjacency.edges) {
-        const bool open = e.right == EdgeAdjacency::kOpen;
-        const bool left = facing[e.left];
-        const bool right = !open && facing[e.right];
-        if (!open && left == right)
-            continue;
-        const glm::vec3 a = adjacency.positions[e.a], b = adjacency.positions[e.b];
-        // a -> b runs in `left`'s winding. Turned away from the light, the edge runs
-        // b -> a when `left` faces it (it is turned over), a -> b when it does not.
-        // Across a silhouette edge the two triangles agree on that direction; where
-        // both face the same way they disagree, and a sheet's two sides cancel.
-        const int layers = shape == VolumeShape::Sheet && !open ? 2 : 1;
-        for (int layer = 0; layer < layers; ++layer) {
-            if (left)
-                side(b, a);
-            else
-                side(a, b);
-        }
+    // A silhouette edge runs in the winding of the triangle facing the light; turned
+    // away from it, the other way. Across a silhouette edge the two triangles agree on
+    // that direction; where both face the same way they disagree, so a sheet's two
+    // sides cancel there and silhouette() leaves the edge out.
+    for (const SilhouetteEdge& e : silhouette(adjacency, facing)) {
+        // A sheet's fold: both layers meet here and each needs the side.
+        const int layers = shape == VolumeShape::Sheet && !e.open ? 2 : 1;
+        for (int layer = 0; layer < layers; ++layer)
+            side(e.b, e.a);
     }
     return counts;
 }
