@@ -41,6 +41,11 @@ glm::dmat4 spot_view(const LightState& spot) {
     return glm::lookAt(spot.position, spot.position + spot.direction, up);
 }
 
+glm::dvec4 homogeneous_position(const LightState& light) {
+    return light.type == LightType::Directional ? glm::dvec4(-light.direction, 0.0)
+                                                : glm::dvec4(light.position, 1.0);
+}
+
 bool spot_project(const LightState& spot, const glm::dvec3& p, glm::dvec2* uv, double* depth) {
     const glm::dvec3 q = glm::dvec3(spot_view(spot) * glm::dvec4(p, 1.0));
     *depth = -q.z; // lookAt looks down -z

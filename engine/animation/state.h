@@ -41,6 +41,9 @@ glm::dmat4 spot_view(const LightState& spot);
 // pyramid (u grows along the image's right, v along its up), and the depth along
 // the axis; false behind the light.
 bool spot_project(const LightState& spot, const glm::dvec3& p, glm::dvec2* uv, double* depth);
+// The light as a homogeneous point, what its shadows are cast from: (position, 1), or
+// for a directional light (direction toward it, 0), the point at infinity.
+glm::dvec4 homogeneous_position(const LightState& light);
 struct CameraState {
     glm::dvec3 position{0.0}, target{0.0, 0.0, -1.0}, up{0.0, 1.0, 0.0};
     double fov_y_deg = 60.0, near = 0.05, far = 100.0;

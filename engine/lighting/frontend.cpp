@@ -417,8 +417,7 @@ void plan_shadow_volumes(const Scene& scene, const CullData& cull, FramePlan& pl
     const LightState& state = pass.state;
     const glm::dvec3& light = state.position;
     const bool directional = state.type == LightType::Directional;
-    const glm::dvec4 homogeneous =
-        directional ? glm::dvec4(-state.direction, 0.0) : glm::dvec4(light, 1.0);
+    const glm::dvec4 homogeneous = homogeneous_position(state);
     // A spot's reach is a depth along its axis: its pyramid's far corners are farther.
     if (state.type == LightType::Spot)
         reach *= std::sqrt(1.0 + state.tan_half_x * state.tan_half_x +

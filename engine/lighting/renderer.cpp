@@ -204,8 +204,9 @@ std::unique_ptr<Renderer> Renderer::create(const Scene& scene, const RenderSetti
     r.settings = settings;
     // What only shadows and light volumes need, asked of the GL only by a scene that
     // uses them: caps at infinity kept by depth clamping, two-sided wrapping counts.
-    std::string lacking;
-    for (const char* name : {"GL_ARB_depth_clamp", "GL_EXT_stencil_wrap", "GL_VERSION_2_0"})
+    const bool depth_clamp = glewIsSupported("GL_ARB_depth_clamp") == GL_TRUE;
+    std::string lacking = depth_clamp ? "" : "GL_ARB_depth_clamp";
+    for (const char* name : {"GL_EXT_stencil_wrap", "GL_VERSION_2_0"})
         if (glewIsSupported(name) != GL_TRUE)
             lacking += (lacking.empty() ? "" : ", ") + std::string(name);
     for (std::size_t l = 0; l < scene.lights.size() && !lacking.empty(); ++l)
@@ -214,7 +215,7 @@ std::unique_ptr<Renderer> Renderer::create(const Scene& scene, const RenderSetti
                        "shadow volumes need " + lacking + ", which this GL lacks");
             break;
         }
-    if (glewIsSupported("GL_ARB_depth_clamp") != GL_TRUE)
+    if (!depth_clamp)
         r.settings.light_volumes = RenderSettings::LightVolumes::Off; // the scissor alone
     r.upload_meshes(diag);
     r.upload_textures(diag);

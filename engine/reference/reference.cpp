@@ -488,12 +488,9 @@ ReferenceImage render_reference(const Scene& scene, const CameraState& camera, d
         const LightState& s = shader.lights[j];
         ShadowedLight& shadowed = shader.shadowed[j];
         shadowed.shadows = scene.lights[j].shadows && options.shadows;
-        const glm::dvec4 homogeneous = s.type == LightType::Directional
-                                           ? glm::dvec4(-s.direction, 0.0)
-                                           : glm::dvec4(s.position, 1.0);
         if (shadowed.shadows)
             shadowed.silhouettes.build(
-                caster_silhouettes(scene, prepared.frames, adjacency, homogeneous));
+                caster_silhouettes(scene, prepared.frames, adjacency, homogeneous_position(s)));
     }
     if (any_shadows) {
         const WorldBox bounds = world_bounds(scene).scene;
