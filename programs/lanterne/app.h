@@ -218,6 +218,7 @@ int run_bench(const std::vector<std::string>& argv);
 int run_play(const std::vector<std::string>& argv);
 int run_reference(const std::vector<std::string>& argv);
 // bench --scale, after bench parsed the shared options.
-int run_scale_bench(const Args& args, int width, int height, const RenderToggles& toggles);
+int run_scale_bench(const Args& args, int width, int height, const RenderToggles& toggles,
+                    RenderSettings::LightVolumes light_volumes);
 
 } // namespace lanterne::app

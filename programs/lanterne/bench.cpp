@@ -411,7 +411,7 @@ int run_bench(const std::vector<std::string>& argv) {
     if ((status = read_options(*args, b)) != exit_ok)
         return status;
     if (args->has("--scale"))
-        return run_scale_bench(*args, b.width, b.height, b.toggles);
+        return run_scale_bench(*args, b.width, b.height, b.toggles, b.light_volumes);
     LoadOptions load_options;
     if (!load_options_from_args(*args, "bench", &load_options))
         return exit_bad_input;

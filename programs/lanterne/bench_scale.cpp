@@ -176,7 +176,8 @@ nlohmann::json report_row(int count, const std::vector<Mode>& modes, const std::
 
 } // namespace
 
-int run_scale_bench(const Args& args, int width, int height, const RenderToggles& toggles) {
+int run_scale_bench(const Args& args, int width, int height, const RenderToggles& toggles,
+                    RenderSettings::LightVolumes light_volumes) {
     ScaleBench b;
     b.width = width;
     b.height = height;
@@ -198,13 +199,7 @@ int run_scale_bench(const Args& args, int width, int height, const RenderToggles
     if (int status = open_offscreen_context(context); status != exit_ok)
         return status;
     std::vector<Mode> modes;
-    RenderSettings economy;
-    if (args.has("--light-volumes") &&
-        !parse_light_volumes(args.value("--light-volumes", ""), &economy)) {
-        std::fprintf(stderr, "lanterne bench --scale: --light-volumes: expected auto, on or off\n");
-        return exit_bad_input;
-    }
-    if (!build_modes(scene, economy.light_volumes, modes))
+    if (!build_modes(scene, light_volumes, modes))
         return exit_failure;
     gl::RenderTarget target;
     std::string error;
