@@ -151,6 +151,8 @@ struct Renderer::Impl {
                                          const std::string& source, gl::ArbProgram& slot);
     const gl::ArbProgram& light_fragment(const LightFeatures& f);
     const gl::ArbProgram& light_vertex_for(LightType type);
+    // The shadow volumes' vertex program for a light of `type`.
+    const gl::ArbProgram& shadow_vertex_for(LightType type);
     const gl::ArbProgram& ambient_fragment(const AmbientFeatures& f);
     bool needs_attenuation_texture() const;
 
@@ -261,6 +263,9 @@ std::unique_ptr<Renderer> Renderer::create(const Scene& scene, const RenderSetti
     }
     for (LightType type : types)
         r.light_vertex_for(type);
+    for (const Light& light : scene.lights)
+        if (light.shadows)
+            r.shadow_vertex_for(light.type);
     r.engine_program(GL_VERTEX_PROGRAM_ARB, "light vertex",
                      light_vertex_program(r.settings.quality), r.light_vertex);
     r.engine_program(GL_VERTEX_PROGRAM_ARB, "ambient vertex", ambient_vertex_program(),
@@ -460,6 +465,14 @@ const gl::ArbProgram& Renderer::Impl::light_vertex_for(LightType type) {
         break;
     }
     return light_vertex;
+}
+
+const gl::ArbProgram& Renderer::Impl::shadow_vertex_for(LightType type) {
+    if (type == LightType::Directional)
+        return engine_program(GL_VERTEX_PROGRAM_ARB, "directional shadow volume vertex",
+                              shadow_volume_vertex_program(true), directional_shadow_vertex);
+    return engine_program(GL_VERTEX_PROGRAM_ARB, "shadow volume vertex",
+                          shadow_volume_vertex_program(), shadow_vertex);
 }
 
 const gl::ArbProgram& Renderer::Impl::ambient_fragment(const AmbientFeatures& f) {
@@ -959,13 +972,7 @@ void Renderer::Impl::draw_shadow_volumes(const FramePlan& plan, const LightPass&
                                          LightStats& stats) {
     if (pass.shadow_volumes.empty())
         return;
-    const bool directional = pass.state.type == LightType::Directional;
-    const gl::ArbProgram& volume_program =
-        directional ? engine_program(GL_VERTEX_PROGRAM_ARB, "directional shadow volume vertex",
-                                     shadow_volume_vertex_program(true), directional_shadow_vertex)
-                    : engine_program(GL_VERTEX_PROGRAM_ARB, "shadow volume vertex",
-                                     shadow_volume_vertex_program(), shadow_vertex);
-    glBindProgramARB(GL_VERTEX_PROGRAM_ARB, volume_program.id());
+    glBindProgramARB(GL_VERTEX_PROGRAM_ARB, shadow_vertex_for(pass.state.type).id());
     // Only the stencil is written: fixed-function fragments, no color.
     glDisable(GL_FRAGMENT_PROGRAM_ARB);
     glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
@@ -1362,6 +1369,9 @@ std::vector<ProgramReport> Renderer::programs() const {
     add("light vertex", tier, GL_VERTEX_PROGRAM_ARB, impl_->light_vertex);
     add("spot light vertex", tier, GL_VERTEX_PROGRAM_ARB, impl_->spot_vertex);
     add("directional light vertex", tier, GL_VERTEX_PROGRAM_ARB, impl_->directional_vertex);
+    add("shadow volume vertex", "", GL_VERTEX_PROGRAM_ARB, impl_->shadow_vertex);
+    add("directional shadow volume vertex", "", GL_VERTEX_PROGRAM_ARB,
+        impl_->directional_shadow_vertex);
     for (const auto& [features, program] : impl_->light_fragments)
         add("light fragment", features.describe(), GL_FRAGMENT_PROGRAM_ARB, program);
     add("ambient vertex", "", GL_VERTEX_PROGRAM_ARB, impl_->ambient_vertex);

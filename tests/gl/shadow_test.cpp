@@ -289,6 +289,25 @@ TEST(Shadows, WhatCastsNothingCostsNothing) {
     }
 }
 
+// The shadow volumes' vertex program is built with the renderer, as every variant a
+// scene needs is, so the capture report lists it; a scene without shadows has none.
+TEST(Shadows, TheVolumeProgramIsBuiltOnlyForAShadowedScene) {
+    auto has_volume_program = [](const Scene& scene) {
+        Diagnostics diag;
+        std::unique_ptr<Renderer> renderer = Renderer::create(scene, diag);
+        EXPECT_TRUE(renderer) << diag.to_string();
+        if (!renderer)
+            return false;
+        for (const ProgramReport& p : renderer->programs())
+            if (p.name == "shadow volume vertex")
+                return p.native_instructions > 0;
+        return false;
+    };
+    const Scene scene = load(data_path("gl/shadow.json"));
+    EXPECT_TRUE(has_volume_program(scene));
+    EXPECT_FALSE(has_volume_program(without_shadows(scene)));
+}
+
 TEST(Shadows, AVolumeOutOfViewIsCulledUnlessItsShadowFallsInView) {
     Scene scene = load(data_path("gl/shadow.json"));
     // Beside the view, 8 m off, the light between it and the view: its shadow falls
