@@ -19,12 +19,9 @@ constexpr int kSize = 101;
 constexpr double kAmbient = 0.125;
 constexpr double kFovDeg = 40.0; // the camera's
 
-// A 20 x 20 m white floor at y = 0 and, optionally, a white unit cube standing on it
-// centered on (0, 0.5, 0), with `light`.
-inline Scene floor_scene(const Light& light, bool box) {
-    Scene scene;
-    scene.ambient = glm::vec3(float(kAmbient));
-    SceneBuilder builder(scene);
+// A white material and a 20 x 20 m floor of it at y = 0, facing up (the shadow
+// tests' too); returns the material for what stands on it.
+inline int add_white_floor(SceneBuilder& builder) {
     Material white;
     white.name = "white";
     white.diffuse.kind = Slot::Kind::Constant;
@@ -37,6 +34,16 @@ inline Scene floor_scene(const Light& light, bool box) {
     f.mesh = builder.add_mesh("<floor>", content::to_mesh(floor));
     f.material = material;
     builder.add_object(f);
+    return material;
+}
+
+// add_white_floor and, optionally, a white unit cube standing on it centered on
+// (0, 0.5, 0), with `light`.
+inline Scene floor_scene(const Light& light, bool box) {
+    Scene scene;
+    scene.ambient = glm::vec3(float(kAmbient));
+    SceneBuilder builder(scene);
+    const int material = add_white_floor(builder);
     if (box) {
         Object o;
         o.name = "box";

@@ -3,6 +3,8 @@
 // similar triangles give by hand; the shadow-boundary pixels the comparison leaves
 // out; the switches (light "shadows", object "cast_shadows"); a closed box's own
 // shadow; the any-hit BVH query against brute force.
+#include "light_scenes.h"
+
 #include "content/content.h"
 #include "reference/bvh.h"
 #include "reference/reference.h"
@@ -40,19 +42,7 @@ Scene shadow_scene(Occluder occluder, bool shadows = true, bool occluder_casts =
     Scene scene;
     scene.ambient = glm::vec3(float(kAmbient));
     SceneBuilder builder(scene);
-    Material white;
-    white.name = "white";
-    white.diffuse.kind = Slot::Kind::Constant;
-    white.diffuse.constant = glm::vec3(1.0f);
-    const int material = builder.add_material(white);
-
-    content::PolyMesh floor;
-    content::add_grid(floor, {-10, 0, 10}, {20, 0, 0}, {0, 0, -20}, 1, 1, {0, 0}, {1, 0}, {0, 1});
-    Object f;
-    f.name = "floor";
-    f.mesh = builder.add_mesh("<floor>", content::to_mesh(floor));
-    f.material = material;
-    builder.add_object(f);
+    const int material = lanterne::test::add_white_floor(builder);
 
     if (occluder != Occluder::None) {
         Object o;
