@@ -48,6 +48,11 @@ glm::dvec3 world_point(const glm::dmat4& model, const glm::vec3& p) {
     return glm::dvec3(model * glm::dvec4(glm::dvec3(p), 1.0));
 }
 
+// Corner `k` (0 to 7) of the box: bit 0 picks max.x, bit 1 max.y, bit 2 max.z.
+glm::dvec3 box_corner(const glm::dvec3& min, const glm::dvec3& max, int k) {
+    return {k & 1 ? max.x : min.x, k & 2 ? max.y : min.y, k & 4 ? max.z : min.z};
+}
+
 bool box_in_frustum(const std::vector<glm::dvec4>& planes, const glm::dvec3& min,
                     const glm::dvec3& max) {
     for (const glm::dvec4& p : planes) {
@@ -192,12 +197,9 @@ bool near_plane_clear_of_shadow(const glm::dvec3& light, const glm::dvec3 (&near
             return false;
         if (glm::dot(n, center - a) > 0.0)
             n = -n; // out of the hull
-        for (int k = 0; k < 8; ++k) {
-            const glm::dvec3 corner(k & 1 ? max.x : min.x, k & 2 ? max.y : min.y,
-                                    k & 4 ? max.z : min.z);
-            if (glm::dot(n, corner - a) <= 0.0)
+        for (int k = 0; k < 8; ++k)
+            if (glm::dot(n, box_corner(min, max, k) - a) <= 0.0)
                 return false;
-        }
         return true;
     };
     if (separates(near_corners[0], near_corners[1], near_corners[2]))
@@ -221,9 +223,7 @@ bool shadow_volume_bounds(const glm::dvec3& light, double reach, const glm::dvec
     *volume_min = min;
     *volume_max = max;
     for (int k = 0; k < 8; ++k) {
-        const glm::dvec3 corner(k & 1 ? max.x : min.x, k & 2 ? max.y : min.y,
-                                k & 4 ? max.z : min.z);
-        const glm::dvec3 pushed = light + (corner - light) * push;
+        const glm::dvec3 pushed = light + (box_corner(min, max, k) - light) * push;
         *volume_min = glm::min(*volume_min, pushed);
         *volume_max = glm::max(*volume_max, pushed);
     }
