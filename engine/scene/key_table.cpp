@@ -455,6 +455,19 @@ bool read_number(Reader& r, const Json& object, const std::string& pointer, cons
     if (!v)
         return false;
     const Key& key = table[name];
+    if (key.range) {
+        // A ranged key: within its range, or the range is the message.
+        const Range& range = *key.range;
+        const double x = v->is_number() ? v->get<double>() : std::nan("");
+        const bool inside =
+            range.open ? x > range.lo && x < range.hi : x >= range.lo && x <= range.hi;
+        if (!inside) {
+            r.wrong(json_reader::child(pointer, name), range_requirement(key), *v);
+            return false;
+        }
+        out = static_cast<T>(x);
+        return true;
+    }
     return r.number(*v, json_reader::child(pointer, name), out, key.check, key.bounds);
 }
 

@@ -1019,8 +1019,8 @@ class SceneParser {
                      light.target == light.position)
                 r_.error(child(pointer, "target"),
                          "is the spot's position: the spot has no direction");
-            ranged_number(l, pointer, keys, "fov_deg", light.fov_deg);
-            ranged_number(l, pointer, keys, "aspect", light.aspect);
+            key_table::read(r_, l, pointer, keys, "fov_deg", light.fov_deg);
+            key_table::read(r_, l, pointer, keys, "aspect", light.aspect);
             std::string path;
             if (const Json* v = Reader::find(l, "texture");
                 v && r_.non_empty_string(*v, child(pointer, "texture"), path)) {
@@ -1044,20 +1044,6 @@ class SceneParser {
                     light.direction = direction;
             }
         }
-    }
-
-    // A Number key with a closed range in the table.
-    void ranged_number(const Json& object, const std::string& pointer, const key_table::Table& keys,
-                       const char* name, double& out) {
-        const Json* v = Reader::find(object, name);
-        if (!v)
-            return;
-        const key_table::Range& range = *keys[name].range;
-        const double x = v->is_number() ? v->get<double>() : std::nan("");
-        if (!(x >= range.lo && x <= range.hi))
-            r_.wrong(child(pointer, name), key_table::range_requirement(keys[name]), *v);
-        else
-            out = x;
     }
 
     void light_animation(const Json& value, const std::string& pointer, Light& light) {
