@@ -42,53 +42,59 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_package(Threads REQUIRED)
 
-# Context-free part of the engine: diagnostics and files, animation and the camera,
-# assets, the scene and its loader, the CPU reference and the error figures.
-# Compiled once, archived twice: lanterne_core links Debian's libstb and
-# libtinyobjloader; lanterne_core_bundled carries their header-only implementations
+# The engine: one folder under engine/ a module, one static library a module. A
+# module's USES are its link line and its rule: it may include the headers of those
+# modules (and of theirs) and no other. tests/layout checks the rule table of
+# docs/architecture.md against these lines and every #include against them.
+set(LANTERNE_MODULES "")
+function(lanterne_module name)
+  cmake_parse_arguments(M "" "" "USES;LINKS;PRIVATE_LINKS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/engine/${name}/*.cpp)
+  add_library(lanterne_${name} STATIC ${sources})
+  target_include_directories(lanterne_${name} PUBLIC ${PROJECT_SOURCE_DIR}/engine)
+  set(uses "")
+  foreach(u IN LISTS M_USES)
+    list(APPEND uses lanterne_${u})
+  endforeach()
+  target_link_libraries(lanterne_${name} PUBLIC ${uses} ${M_LINKS} PRIVATE ${M_PRIVATE_LINKS})
+  string(JOIN " " uses_text ${M_USES})
+  set(LANTERNE_MODULES ${LANTERNE_MODULES} "${name}: ${uses_text}" PARENT_SCOPE)
+endfunction()
+
+lanterne_module(base LINKS nlohmann_json::nlohmann_json Threads::Threads)
+lanterne_module(geometry USES base LINKS glm::glm)
+lanterne_module(scene USES geometry base LINKS glm::glm nlohmann_json::nlohmann_json)
+lanterne_module(shaders USES scene base)
+lanterne_module(reference USES scene geometry base)
+lanterne_module(frontend USES shaders scene geometry base)
+lanterne_module(gl USES base LINKS GLEW::GLEW OpenGL::GL PRIVATE_LINKS OpenGL::EGL)
+lanterne_module(backend USES frontend shaders gl scene geometry base PRIVATE_LINKS PkgConfig::STB)
+lanterne_module(report USES reference frontend scene base)
+
+# io, compiled once and archived twice: lanterne_io links Debian's libstb and
+# libtinyobjloader; lanterne_io_bundled carries their header-only implementations
 # compiled with the engine's flags, so that a sanitizer build sees into them (the fuzz
 # targets and the replay test of fuzz/ use it).
-add_library(lanterne_core_objects OBJECT
-  engine/core/diagnostics.cpp
-  engine/core/files.cpp
-  engine/core/watch.cpp
-  engine/animation/animation.cpp
-  engine/animation/state.cpp
-  engine/camera/camera.cpp
-  engine/assets/image.cpp
-  engine/assets/obj.cpp
-  engine/assets/tangents.cpp
-  engine/shadow/silhouette.cpp
-  engine/shadow/volume.cpp
-  engine/scene/scene_parse.cpp
-  engine/scene/scene_assets.cpp
-  engine/scene/scene_builder.cpp
-  engine/scene/capture_script.cpp
-  engine/scene/key_table.cpp
-  engine/scene/schema.cpp
-  engine/scene/framing.cpp
-  engine/reference/bvh.cpp
-  engine/reference/reference.cpp
-  engine/reference/compare.cpp
-  engine/reference/shadow.cpp
-  engine/gl/program_error.cpp
-)
-target_include_directories(lanterne_core_objects PUBLIC engine)
-target_link_libraries(lanterne_core_objects PUBLIC glm::glm nlohmann_json::nlohmann_json
-  Threads::Threads PRIVATE tinyobjloader::tinyobjloader PkgConfig::STB)
+set(LANTERNE_IO_USES scene geometry base)
+string(JOIN " " uses_text ${LANTERNE_IO_USES})
+list(APPEND LANTERNE_MODULES "io: ${uses_text}")
+file(GLOB LANTERNE_IO_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/engine/io/*.cpp)
+add_library(lanterne_io_objects OBJECT ${LANTERNE_IO_SOURCES})
+target_include_directories(lanterne_io_objects PUBLIC engine)
+target_link_libraries(lanterne_io_objects PUBLIC lanterne_scene lanterne_geometry lanterne_base
+  nlohmann_json::nlohmann_json PRIVATE tinyobjloader::tinyobjloader PkgConfig::STB)
 
-add_library(lanterne_core STATIC $<TARGET_OBJECTS:lanterne_core_objects>)
-target_include_directories(lanterne_core PUBLIC engine)
-target_link_libraries(lanterne_core PUBLIC glm::glm nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE tinyobjloader::tinyobjloader PkgConfig::STB)
+add_library(lanterne_io STATIC $<TARGET_OBJECTS:lanterne_io_objects>)
+target_include_directories(lanterne_io PUBLIC engine)
+target_link_libraries(lanterne_io PUBLIC lanterne_scene lanterne_geometry lanterne_base
+  nlohmann_json::nlohmann_json PRIVATE tinyobjloader::tinyobjloader PkgConfig::STB)
 
-add_library(lanterne_core_bundled STATIC $<TARGET_OBJECTS:lanterne_core_objects>
-  fuzz/third_party.cpp)
-target_include_directories(lanterne_core_bundled PUBLIC engine)
-target_link_libraries(lanterne_core_bundled PUBLIC glm::glm nlohmann_json::nlohmann_json
-  Threads::Threads)
-target_include_directories(lanterne_core_bundled PRIVATE ${STB_INCLUDE_DIRS})
-target_compile_definitions(lanterne_core_bundled PRIVATE
+add_library(lanterne_io_bundled STATIC $<TARGET_OBJECTS:lanterne_io_objects> fuzz/third_party.cpp)
+target_include_directories(lanterne_io_bundled PUBLIC engine)
+target_link_libraries(lanterne_io_bundled PUBLIC lanterne_scene lanterne_geometry lanterne_base
+  nlohmann_json::nlohmann_json)
+target_include_directories(lanterne_io_bundled PRIVATE ${STB_INCLUDE_DIRS})
+target_compile_definitions(lanterne_io_bundled PRIVATE
   $<TARGET_PROPERTY:tinyobjloader::tinyobjloader,INTERFACE_COMPILE_DEFINITIONS>)
 # Their code, their warnings: -Wextra (and LANTERNE_WERROR) stay on for ours. Without
 # the sanitizers, an index past one of their arrays still traps (no runtime needed), so
@@ -100,43 +106,11 @@ else()
     "-w;-fsanitize=bounds;-fsanitize-undefined-trap-on-error")
 endif()
 
-# Procedural content, context-free: the mesh generators make_content writes into
-# content/ and the generated hall of the scale benchmark.
-add_library(lanterne_content STATIC
-  engine/content/shapes.cpp
-  engine/content/hall.cpp
-)
-target_include_directories(lanterne_content PUBLIC engine)
-target_link_libraries(lanterne_content PUBLIC lanterne_core)
+lanterne_module(content USES io scene geometry base)
 
-# The lighting front end, context-free: frame planning, culling, scissors, and
-# the text of the ARB program variants. Unit-tested without a GL context.
-add_library(lanterne_frontend STATIC
-  engine/lighting/programs.cpp
-  engine/lighting/frontend.cpp
-  engine/lighting/status.cpp
-  engine/lighting/texture_filtering.cpp
-)
-target_include_directories(lanterne_frontend PUBLIC engine)
-target_link_libraries(lanterne_frontend PUBLIC lanterne_core)
-
-# The GL side: RAII wrappers, ARB program loader, the headless (EGL) context, the
-# back end of the lighting passes.
-add_library(lanterne_gl STATIC
-  engine/gl/gl.cpp
-  engine/gl/headless.cpp
-  engine/lighting/renderer.cpp
-  engine/lighting/overlay.cpp
-)
-target_include_directories(lanterne_gl PUBLIC engine)
-target_link_libraries(lanterne_gl PUBLIC lanterne_frontend GLEW::GLEW OpenGL::GL
-  PRIVATE OpenGL::EGL PkgConfig::STB)
-
-# Reports: frame statistics, error figures, bench statistics and charts, from
-# the plain structs of lighting.h and reference.h (no GL call).
-add_library(lanterne_report STATIC engine/report/report.cpp engine/report/image_diff.cpp
-  engine/report/merge.cpp)
-target_link_libraries(lanterne_report PUBLIC lanterne_core)
+# The link lines as written above, for tests/layout.
+list(JOIN LANTERNE_MODULES "\n" LANTERNE_MODULE_LINES)
+file(WRITE ${CMAKE_BINARY_DIR}/layout/modules.txt "${LANTERNE_MODULE_LINES}\n")
 
 add_executable(lanterne
   programs/lanterne/main.cpp
@@ -151,14 +125,15 @@ add_executable(lanterne
   programs/lanterne/compare.cpp
   programs/lanterne/progress.cpp
 )
-target_link_libraries(lanterne PRIVATE lanterne_gl lanterne_report lanterne_content glfw PkgConfig::STB)
+target_link_libraries(lanterne PRIVATE lanterne_backend lanterne_io lanterne_report lanterne_content
+  glfw PkgConfig::STB)
 # The binary finds its default scene and content next to itself (build/../configs)
 # or in this layout (<prefix>/share/lanterne/configs), never through the source tree.
 install(TARGETS lanterne RUNTIME DESTINATION bin)
 install(DIRECTORY configs content DESTINATION share/lanterne)
 
 add_executable(make_content programs/make_content/main.cpp)
-target_link_libraries(make_content PRIVATE lanterne_content PkgConfig::STB)
+target_link_libraries(make_content PRIVATE lanterne_content lanterne_io PkgConfig::STB)
 
 include(CTest)
 # Test binaries register through lanterne_discover_tests, so that the target

@@ -1,7 +1,7 @@
 # The fuzzed entry points (entry_points.h), over the engine with stb and tinyobjloader
-# compiled in (lanterne_core_bundled), so that sanitizers see into them.
+# compiled in (lanterne_io_bundled), so that sanitizers see into them.
 add_library(lanterne_fuzz_entries STATIC entry_points.cpp)
-target_link_libraries(lanterne_fuzz_entries PUBLIC lanterne_core_bundled)
+target_link_libraries(lanterne_fuzz_entries PUBLIC lanterne_io_bundled lanterne_gl)
 target_include_directories(lanterne_fuzz_entries PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 # libFuzzer targets, fuzz_<name>: built with clang when LANTERNE_FUZZ is on (scripts/fuzz).

@@ -1,8 +1,10 @@
 #include "entry_points.h"
 
-#include "assets/assets.h"
-#include "core/diagnostics.h"
+#include "base/diagnostics.h"
 #include "gl/program_error.h"
+#include "io/image_file.h"
+#include "io/io.h"
+#include "io/obj.h"
 #include "scene/scene.h"
 
 #include <cstdio>

@@ -1,4 +1,6 @@
 // The fuzzed entry points of Lanterne: what a hostile file reaches. Each takes one
+#include "io/image_file.h"
+#include "io/io.h"
 // input as bytes, runs it through the engine as the player would, and returns 0 (a
 // crash, a sanitizer report or a hang is the finding; diagnostics are the expected
 // answer). libFuzzer's targets (fuzz_target.cpp) and the replay test

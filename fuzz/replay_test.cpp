@@ -5,7 +5,7 @@
 // names the file on stderr.
 #include "entry_points.h"
 
-#include "scene/key_table.h"
+#include "io/key_table.h"
 
 #include <gtest/gtest.h>
 

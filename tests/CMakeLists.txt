@@ -1,23 +1,41 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Context-free tests: parsing, math, animation, tangents. Run anywhere, no GL.
-file(GLOB UNIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
-# The generated scale-benchmark hall (engine/content) is context-free too.
+# A test mirrors its module: tests/<module>/ for engine/<module>/, tests/programs/ for
+# the lanterne command, tests/support/ for the fixtures they share. A test that needs a
+# GL context is named *_gl_test.cpp and runs under the label gl; every other one is
+# context-free (labels unit and cli) and runs anywhere.
+set(LANTERNE_TEST_MODULES layout base geometry scene io content shaders frontend gl backend reference
+  report)
+set(UNIT_SOURCES "")
+set(GL_SOURCES "")
+foreach(module IN LISTS LANTERNE_TEST_MODULES)
+  file(GLOB all CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp)
+  file(GLOB gl CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_gl_test.cpp)
+  if(all)
+    list(REMOVE_ITEM all ${gl})
+  endif()
+  list(APPEND UNIT_SOURCES ${all})
+  list(APPEND GL_SOURCES ${gl})
+endforeach()
+
 add_executable(unit_tests ${UNIT_SOURCES})
-target_link_libraries(unit_tests PRIVATE lanterne_frontend lanterne_content lanterne_report
-  GTest::gtest_main)
+target_include_directories(unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(unit_tests PRIVATE lanterne_frontend lanterne_io lanterne_gl
+  lanterne_content lanterne_report GTest::gtest_main)
 target_compile_definitions(unit_tests PRIVATE
   LANTERNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  LANTERNE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  LANTERNE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  LANTERNE_MODULE_LINES="${CMAKE_BINARY_DIR}/layout/modules.txt")
 lanterne_discover_tests(unit_tests unit)
 
 # Command-line tests: run the `lanterne` binary and check exit status and message.
 # `check`, `reference` and argument errors need no GL (label cli); the commands
 # that render need a context and are labelled gl with the other GL tests
 # (headless: with DISPLAY unset, through EGL, and the GLX fallback under X).
-foreach(kind check confine render headless)
-  add_executable(cli_${kind}_tests ${CMAKE_CURRENT_SOURCE_DIR}/cli/${kind}_test.cpp)
+foreach(kind check confine render_gl headless_gl)
+  add_executable(cli_${kind}_tests ${CMAKE_CURRENT_SOURCE_DIR}/programs/${kind}_test.cpp)
+  target_include_directories(cli_${kind}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(cli_${kind}_tests PRIVATE GTest::gtest_main Threads::Threads)
   add_dependencies(cli_${kind}_tests lanterne)
   target_compile_definitions(cli_${kind}_tests PRIVATE
@@ -27,15 +45,15 @@ foreach(kind check confine render headless)
 endforeach()
 lanterne_discover_tests(cli_check_tests cli)
 lanterne_discover_tests(cli_confine_tests cli)
-lanterne_discover_tests(cli_render_tests gl)
-lanterne_discover_tests(cli_headless_tests gl)
+lanterne_discover_tests(cli_render_gl_tests gl)
+lanterne_discover_tests(cli_headless_gl_tests gl)
 
 # GL tests: need an OpenGL context (a display or Xvfb). Golden images live in
 # tests/golden; failures write actual and diff images to the build tree.
-file(GLOB GL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gl/*.cpp)
-add_executable(gl_tests ${GL_SOURCES})
-target_link_libraries(gl_tests PRIVATE lanterne_gl lanterne_content glfw PkgConfig::STB
-  GTest::gtest_main)
+add_executable(gl_tests ${GL_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/support/gl_support.cpp)
+target_include_directories(gl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gl_tests PRIVATE lanterne_backend lanterne_io lanterne_content
+  lanterne_report glfw PkgConfig::STB GTest::gtest_main)
 target_compile_definitions(gl_tests PRIVATE
   LANTERNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   LANTERNE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"

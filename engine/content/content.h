@@ -5,8 +5,9 @@
 // every machine.
 #pragma once
 
-#include "assets/assets.h"
-#include "core/diagnostics.h"
+#include "base/diagnostics.h"
+#include "geometry/mesh.h"
+#include "scene/image.h"
 #include "scene/scene.h"
 
 #include <glm/glm.hpp>

@@ -4,7 +4,8 @@
 // comes from a fixed integer hash (no <random> distributions, whose output differs
 // between standard libraries), so the scene is the same on every machine.
 #include "content/content.h"
-#include "scene/scene_builder.h"
+#include "io/image_file.h"
+#include "scene/builder.h"
 
 #include <algorithm>
 #include <cmath>

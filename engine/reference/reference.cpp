@@ -12,15 +12,16 @@
 // caster's silhouette edge as that light sees it (engine/shadow).
 #include "reference/reference.h"
 
-#include "camera/camera.h"
-#include "core/files.h"
+#include "base/files.h"
+#include "geometry/camera.h"
 
+#include "geometry/silhouette.h"
 #include "reference/bvh.h"
 #include "reference/sampling.h"
 #include "reference/shadow.h"
 #include "scene/color.h"
 #include "scene/framing.h"
-#include "shadow/silhouette.h"
+#include "scene/state.h"
 
 #include <glm/gtc/matrix_inverse.hpp>
 #include <glm/gtc/matrix_transform.hpp>

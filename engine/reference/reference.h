@@ -3,6 +3,7 @@
 // of a rendered frame against it.
 #pragma once
 
+#include "geometry/camera.h"
 #include "scene/scene.h"
 
 #include <cstdint>

@@ -2,7 +2,7 @@
 // reference (and its tests).
 #pragma once
 
-#include "assets/assets.h"
+#include "scene/image.h"
 
 #include <glm/glm.hpp>
 

@@ -1,6 +1,6 @@
 #include "report/report.h"
 
-#include "core/files.h"
+#include "base/files.h"
 
 #include <algorithm>
 #include <cmath>

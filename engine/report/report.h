@@ -4,9 +4,9 @@
 // structs the renderer and the comparison return.
 #pragma once
 
-#include "assets/assets.h"
-#include "lighting/lighting.h"
+#include "frontend/frontend.h"
 #include "reference/reference.h"
+#include "scene/image.h"
 
 #include <nlohmann/json.hpp>
 
@@ -145,5 +145,20 @@ bool merge_capture_reports(const std::vector<std::string>& names,
 
 // The JSON as the reports write it (two-space indent, a final newline), atomically.
 bool write_json(const std::string& path, const nlohmann::json& json, std::string* error);
+
+// The player's status block: the numbers the title bar shows, for the setups
+// (tiling, full screen) that hide the title.
+struct PlayerStatus {
+    double fps = 0.0, frame_ms = 0.0;
+    int passes = 0, draws = 0;
+    Quality quality = Quality::Tutorial;
+    RenderToggles toggles;
+    bool paused = false;
+    double time_scale = 1.0, scene_time = 0.0;
+    double speed = 0.0; // flying speed, scene units per second
+};
+// One line each: frame, tier and time, then the toggles (those off and the debug
+// views on). Context-free, so the unit tests read it.
+std::vector<std::string> status_lines(const PlayerStatus& status);
 
 } // namespace lanterne::report

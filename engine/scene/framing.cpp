@@ -1,6 +1,8 @@
 #include "scene/framing.h"
 
-#include "scene/json_reader.h"
+#include "base/limits.h"
+#include "base/text.h"
+#include "scene/state.h"
 
 #include <nlohmann/json.hpp>
 
@@ -177,7 +179,7 @@ void apply_default_view(Scene& scene, Diagnostics& diag) {
             frame_box(box.min, box.max, scene.camera.fov_y_deg, &framed, framing_direction(scene));
         // A camera the scene file could not hold (json_reader's coordinate limit) is
         // none to print for pasting, nor one the rest of the pipeline expects.
-        const double limit = json_reader::kMaxCoordinate;
+        const double limit = kMaxCoordinate;
         const bool representable =
             fits && glm::all(glm::lessThanEqual(glm::abs(framed.position), glm::dvec3(limit))) &&
             framed.far <= limit;
@@ -185,7 +187,7 @@ void apply_default_view(Scene& scene, Diagnostics& diag) {
             diag.warning(scene.file, "/camera",
                          "no camera, and the scene's bounds are too large to frame within the "
                          "coordinate limit of " +
-                             json_reader::format_number(limit) +
+                             format_number(limit) +
                              ": the default camera is used; add a \"camera\"");
         if (representable) {
             scene.camera.position = framed.position;
@@ -206,14 +208,14 @@ void apply_default_view(Scene& scene, Diagnostics& diag) {
         light.motion = scene.camera.motion;
         // Attenuation reaches zero at the radius: twice the reach leaves the farthest
         // corner three quarters of the light.
-        light.radius = std::clamp(2.0 * farthest_reach(scene.camera, box), json_reader::kMinLength,
-                                  json_reader::kMaxCoordinate);
+        light.radius =
+            std::clamp(2.0 * farthest_reach(scene.camera, box), kMinLength, kMaxCoordinate);
         scene.lights.push_back(light);
         scene.default_light = true;
         diag.warning(scene.file, "/lights",
                      "no lights: a default light at the camera is used (white, intensity 1, "
                      "radius " +
-                         json_reader::format_number(light.radius) + ")");
+                         format_number(light.radius) + ")");
     }
 }
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "scene/scene.h"
+#include "scene/state.h"
 
 #include <cmath>
 #include <string>

@@ -7,11 +7,11 @@
 // the caller fails once. The renderer takes the result as `const Scene&`.
 #pragma once
 
-#include "animation/animation.h"
-#include "animation/state.h" // light_at, camera_at, object_transform: callers of the scene use them
-#include "assets/assets.h"
-#include "core/diagnostics.h"
-#include "core/files.h"
+#include "base/diagnostics.h"
+#include "base/files.h"
+#include "geometry/mesh.h"
+#include "scene/animation.h"
+#include "scene/image.h"
 
 #include <glm/glm.hpp>
 
@@ -95,6 +95,11 @@ const std::vector<std::string>& light_type_names(); // "point", "spot", "directi
 // inside single precision, narrow enough that tan(fov / 2) stays below 12.
 constexpr double spot_fov_min_deg = 1.0, spot_fov_max_deg = 170.0;
 constexpr double spot_aspect_min = 0.01, spot_aspect_max = 100.0;
+
+// A point light shines all around within its radius; a spot, through a pyramid
+// from its position toward its target, with a projected image and a falloff along
+// its axis; a directional light, along one direction everywhere (the sun).
+enum class LightType { Point, Spot, Directional };
 
 struct Light {
     std::string name;
@@ -188,43 +193,5 @@ struct Scene {
     // `lanterne check` prints them.
     std::vector<Diagnostic> notes;
 };
-
-// What the caller decides about a load, not the scene.
-struct LoadOptions {
-    // The folder the scene file, the capture script and every file they name must
-    // resolve inside; a file outside is an error at the place that names it (even
-    // where a missing one is only a warning) and is never opened.
-    Confinement confinement;
-    // The most pixels an image may decode to: a service with the memory for larger
-    // textures raises it.
-    long long max_image_pixels = kMaxImagePixels;
-};
-
-// Phase 1. Malformed JSON is reported with line and column.
-Scene parse_scene(const std::string& path, Diagnostics& diag, const LoadOptions& options = {});
-// Phase 2. Loads into `scene` everything phase 1 named, confined as phase 1 was. More
-// triangles in all than `max_scene_triangles` (a parameter for tests) is an error at the
-// mesh that passed it.
-void load_scene_assets(Scene& scene, Diagnostics& diag,
-                       std::size_t max_scene_triangles = kMaxSceneTriangles);
-// Both phases; stops after phase 1 when it has errors.
-Scene load_scene(const std::string& path, Diagnostics& diag, const LoadOptions& options = {});
-
-// A scripted capture: {"size": [640, 480], "frames": [{"time": 0, "name": "start",
-// "camera": {"position": ..., "target": ..., "up": ..., "fov_y_deg": ...}}]}
-struct CaptureFrame {
-    double time = 0.0;
-    std::string name; // output file stem; "frame_NNNN" when absent
-    bool has_camera = false;
-    Camera camera; // when has_camera: replaces the scene camera for this frame (keys not given keep
-                   // the scene's)
-};
-struct CaptureScript {
-    int width = 640, height = 480;
-    std::vector<CaptureFrame> frames;
-};
-// `scene_camera` supplies the values a frame's camera override leaves out.
-CaptureScript parse_capture_script(const std::string& path, const Camera& scene_camera,
-                                   Diagnostics& diag, const LoadOptions& options = {});
 
 } // namespace lanterne

@@ -3,9 +3,11 @@
 // rendering is the engine's.
 #pragma once
 
+#include "backend/backend.h"
+#include "frontend/frontend.h"
+#include "gl/context.h"
 #include "gl/gl.h"
-#include "gl/headless.h"
-#include "lighting/lighting.h"
+#include "io/io.h"
 #include "reference/reference.h"
 #include "report/report.h"
 #include "scene/scene.h"

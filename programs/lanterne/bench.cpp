@@ -2,7 +2,9 @@
 // exact answer, in one table, one run.
 #include "app.h"
 
-#include "core/files.h"
+#include "backend/backend.h"
+#include "base/files.h"
+#include "io/io.h"
 #include "reference/reference.h"
 #include "report/report.h"
 

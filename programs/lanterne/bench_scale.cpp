@@ -3,6 +3,7 @@
 #include "app.h"
 #include "content/content.h"
 
+#include "backend/backend.h"
 #include "report/report.h"
 
 #include <nlohmann/json.hpp>

@@ -1,8 +1,11 @@
 // lanterne check, capture and bench: everything that renders without a visible window.
 #include "app.h"
 
-#include "core/files.h"
+#include "backend/backend.h"
+#include "base/files.h"
 #include "gl/gl.h"
+#include "io/image_file.h"
+#include "io/io.h"
 #include "reference/reference.h"
 #include "report/report.h"
 #include "scene/color.h"

@@ -1,6 +1,7 @@
 #include "app.h"
 
-#include "scene/schema.h"
+#include "io/io.h"
+#include "io/schema.h"
 
 #include <algorithm>
 #include <cctype>

@@ -2,7 +2,8 @@
 // captures spread over machines joined again.
 #include "app.h"
 
-#include "core/files.h"
+#include "base/files.h"
+#include "io/image_file.h"
 #include "report/report.h"
 
 #include <nlohmann/json.hpp>

@@ -1,7 +1,9 @@
 // Off-screen rendering shared by capture and bench: timing, views, statistics.
 #include "app.h"
 
+#include "backend/backend.h"
 #include "gl/gl.h"
+#include "scene/state.h"
 
 #include <algorithm>
 #include <chrono>

@@ -1,10 +1,15 @@
 // lanterne play: a window, input and wall-clock time. The engine renders.
 #include "app.h"
 
-#include "core/files.h"
-#include "core/watch.h"
+#include "backend/backend.h"
+#include "base/files.h"
+#include "base/watch.h"
 #include "gl/gl.h"
+#include "io/image_file.h"
+#include "io/io.h"
+#include "report/report.h"
 #include "scene/framing.h"
+#include "scene/state.h"
 
 #include <GLFW/glfw3.h>
 #include <glm/gtc/constants.hpp>
@@ -357,7 +362,7 @@ void draw_overlay(const Player& player, const Controls& c, const FrameTiming& ti
         y += draw_text_at(player.error, 12.0f, y, width, height, glm::vec3(1.0f, 0.35f, 0.3f));
     std::vector<std::string> lines;
     if (c.show_status && player.renderer) {
-        PlayerStatus status;
+        report::PlayerStatus status;
         status.frame_ms = timing.ms;
         status.fps = timing.ms > 0.0 ? 1000.0 / timing.ms : 0.0;
         status.passes = timing.stats.passes;
@@ -368,7 +373,7 @@ void draw_overlay(const Player& player, const Controls& c, const FrameTiming& ti
         status.time_scale = c.time_scale;
         status.scene_time = scene_time;
         status.speed = c.speed_radii * player.scene_radius;
-        lines = status_lines(status);
+        lines = report::status_lines(status);
     }
     if (c.show_help) {
         lines.push_back("");

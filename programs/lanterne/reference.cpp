@@ -1,7 +1,10 @@
 // lanterne reference: the exact answer, rendered on the CPU.
 #include "app.h"
 
+#include "io/image_file.h"
+#include "io/io.h"
 #include "reference/reference.h"
+#include "scene/state.h"
 
 #include <cmath>
 #include <cstdio>

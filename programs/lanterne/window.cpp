@@ -1,5 +1,6 @@
 #include "app.h"
 
+#include "backend/backend.h"
 #include "gl/gl.h"
 
 #include <GLFW/glfw3.h>

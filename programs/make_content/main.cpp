@@ -12,8 +12,8 @@
 // engine/content, which the generated hall shares; the blob and the textures are
 // made only here.
 
+#include "base/files.h"
 #include "content/content.h"
-#include "core/files.h"
 
 #include <glm/glm.hpp>
 

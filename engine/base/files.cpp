@@ -1,0 +1,517 @@
+#include "base/files.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <climits>
+#include <cstdio>
+#include <cstring>
+#include <deque>
+#include <filesystem>
+#include <vector>
+
+namespace lanterne {
+
+namespace {
+
+// Read once at load time, before any thread exists: umask() can only be read
+// by setting it, which would race with a thread creating a file.
+const mode_t process_umask = [] {
+    mode_t mask = ::umask(0);
+    ::umask(mask);
+    return mask;
+}();
+
+// mkstemp: a random name created with O_EXCL, so a file or symlink planted at
+// any name (frame.png.tmp) is never opened, let alone followed. It creates the
+// file 0600; the mode is widened to what a plain write under the umask gives.
+int open_temporary(const std::string& path, std::string* temporary) {
+    std::vector<char> name(path.begin(), path.end());
+    // Ends in .tmp, so that a stray one is recognised as a temporary.
+    const char suffix[] = ".XXXXXX.tmp";
+    name.insert(name.end(), suffix, suffix + sizeof suffix); // with the terminating NUL
+    int fd = ::mkostemps(name.data(), 4, O_CLOEXEC);
+    if (fd < 0)
+        return -1;
+    *temporary = name.data();
+    if (::fchmod(fd, 0666 & ~process_umask) != 0) {
+        int code = errno;
+        ::close(fd);
+        ::unlink(temporary->c_str());
+        errno = code;
+        return -1;
+    }
+    return fd;
+}
+
+// A device or FIFO named as the target (--report /dev/null) is written in
+// place: renaming over it would replace /dev/null with a regular file.
+bool is_special_file(const std::string& path) {
+    struct stat st;
+    return ::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode);
+}
+
+bool write_in_place(const std::string& path, const void* data, std::size_t size, int* code) {
+    int fd = ::open(path.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC);
+    if (fd < 0) {
+        *code = errno;
+        return false;
+    }
+    bool written = write_all(fd, data, size, code);
+    if (::close(fd) != 0 && written) {
+        *code = errno;
+        written = false;
+    }
+    return written;
+}
+
+} // namespace
+
+bool write_all(int fd, const void* data, std::size_t size, int* error_code) {
+    const char* bytes = static_cast<const char*>(data);
+    while (size > 0) {
+        ssize_t n = ::write(fd, bytes, size);
+        if (n < 0 && errno == EINTR)
+            continue;
+        if (n <= 0) {
+            // write() returning 0 for a non-empty buffer: no progress is possible.
+            if (error_code)
+                *error_code = n < 0 ? errno : EIO;
+            return false;
+        }
+        bytes += n;
+        size -= static_cast<std::size_t>(n);
+    }
+    return true;
+}
+
+bool write_file_atomic(const std::string& path, const void* data, std::size_t size,
+                       std::string* error) {
+    auto fail = [&](int code) {
+        if (error)
+            *error = "cannot write " + path + ": " + std::strerror(code ? code : EIO);
+        return false;
+    };
+    if (path.empty())
+        return fail(ENOENT);
+    int code = 0;
+    if (is_special_file(path)) {
+        if (!write_in_place(path, data, size, &code))
+            return fail(code);
+        if (error)
+            error->clear();
+        return true;
+    }
+    std::string temporary;
+    int fd = open_temporary(path, &temporary);
+    if (fd < 0)
+        return fail(errno);
+    bool written = write_all(fd, data, size, &code);
+    // Without fsync a crash after the rename can leave an empty file under the
+    // target's name; fsync and close also report a deferred error (NFS, a full disk).
+    if (written && ::fsync(fd) != 0) {
+        written = false;
+        code = errno;
+    }
+    if (::close(fd) != 0 && written) {
+        written = false;
+        code = errno;
+    }
+    if (written && std::rename(temporary.c_str(), path.c_str()) != 0) {
+        written = false;
+        code = errno;
+    }
+    if (!written) {
+        ::unlink(temporary.c_str());
+        return fail(code);
+    }
+    if (error)
+        error->clear();
+    return true;
+}
+
+bool write_file_atomic(const std::string& path, const std::string& text, std::string* error) {
+    return write_file_atomic(path, text.data(), text.size(), error);
+}
+
+bool check_writable(const std::string& path, std::string* error) {
+    auto fail = [&](int code) {
+        if (error)
+            *error = "cannot write " + path + ": " + std::strerror(code);
+        return false;
+    };
+    if (path.empty())
+        return fail(ENOENT);
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec))
+        return fail(EISDIR);
+    if (is_special_file(path)) {
+        // O_NONBLOCK: a FIFO without a reader yet is not waited for here.
+        int fd = ::open(path.c_str(), O_WRONLY | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+        if (fd < 0 && errno != ENXIO)
+            return fail(errno);
+        if (fd >= 0)
+            ::close(fd);
+    } else {
+        // What write_file_atomic needs: a new file in the target's folder.
+        std::string temporary;
+        int fd = open_temporary(path, &temporary);
+        if (fd < 0)
+            return fail(errno);
+        ::close(fd);
+        ::unlink(temporary.c_str());
+    }
+    if (error)
+        error->clear();
+    return true;
+}
+
+std::string first_unused_name(const std::string& stem, const std::string& extension) {
+    std::string name = stem + extension;
+    std::error_code ec; // a folder that cannot be listed: the name is tried as is
+    for (int n = 2; std::filesystem::exists(name, ec); ++n)
+        name = stem + "-" + std::to_string(n) + extension;
+    return name;
+}
+
+namespace {
+
+std::string open_failure(int code) {
+    if (code == ENOENT || code == ENOTDIR)
+        return "no such file";
+    if (code == EACCES)
+        return "permission denied";
+    return std::strerror(code);
+}
+
+const char* special_kind(mode_t mode) {
+    if (S_ISDIR(mode))
+        return "it is a directory";
+    if (S_ISFIFO(mode))
+        return "is a FIFO (named pipe), not a regular file";
+    if (S_ISCHR(mode) || S_ISBLK(mode))
+        return "is a device, not a regular file";
+    if (S_ISSOCK(mode))
+        return "is a socket, not a regular file";
+    return "is not a regular file";
+}
+
+std::string mebibytes(std::size_t size) {
+    if (size < kMiB)
+        return std::to_string(size) + " bytes";
+    return std::to_string((size + kMiB - 1) / kMiB) + " MiB";
+}
+
+struct FdCloser {
+    int fd;
+    ~FdCloser() {
+        if (fd >= 0)
+            ::close(fd);
+    }
+};
+
+// The descriptor of `path` opened for reading when it is a regular file, else -1
+// with `why` set. O_NONBLOCK: opening a FIFO otherwise waits for a writer forever.
+int open_regular(const std::string& path, struct stat* st, std::string* why) {
+    int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+    if (fd < 0) {
+        *why = open_failure(errno);
+        return -1;
+    }
+    if (::fstat(fd, st) != 0) {
+        *why = std::strerror(errno);
+        ::close(fd);
+        return -1;
+    }
+    if (!S_ISREG(st->st_mode)) {
+        *why = special_kind(st->st_mode);
+        ::close(fd);
+        return -1;
+    }
+    return fd;
+}
+
+// Whether the absolute, canonical `path` is `root` or lies below it. A string prefix
+// is not enough: /srv/scenes-old is not inside /srv/scenes.
+bool within(const std::string& path, const std::string& root) {
+    if (path.compare(0, root.size(), root) != 0)
+        return false;
+    return path.size() == root.size() || root.back() == '/' || path[root.size()] == '/';
+}
+
+// `path` made absolute with every symlink followed, as the kernel would follow them,
+// including a dangling one (std::filesystem::weakly_canonical stops at a missing
+// target and judges the rest by its spelling, so a link to a missing file outside
+// would pass as inside and then fail as "no such file": an oracle for what exists
+// outside). After a missing component or a file, the rest is kept as written, ".."
+// included, so that the open fails as the kernel fails it. The walk stops as soon as
+// it descends anywhere that is neither inside `root` nor on the way to it: what lies
+// outside is never examined, so its shape cannot change the verdict. False, with
+// `resolved` holding the prefix resolved so far, when a component cannot be examined
+// (a folder that cannot be searched, more than 40 links).
+bool resolve_every_link(const std::string& path, const std::string& root, std::string* resolved) {
+    std::deque<std::string> pending;
+    auto push_front_components = [&](const std::string& text) {
+        std::vector<std::string> parts;
+        std::size_t start = 0;
+        while (start <= text.size()) {
+            const std::size_t slash = std::min(text.find('/', start), text.size());
+            if (slash > start)
+                parts.push_back(text.substr(start, slash - start));
+            start = slash + 1;
+        }
+        pending.insert(pending.begin(), parts.begin(), parts.end());
+    };
+    std::string out = "/";
+    if (path.empty() || path[0] != '/') {
+        std::vector<char> cwd(PATH_MAX + 1);
+        if (!::getcwd(cwd.data(), cwd.size())) {
+            *resolved = "";
+            return false;
+        }
+        out = cwd.data(); // getcwd's answer holds no symlink
+    }
+    push_front_components(path);
+    auto append = [&](const std::string& name) {
+        if (out.back() != '/')
+            out += '/';
+        out += name;
+    };
+    auto pop = [&] {
+        const std::size_t slash = out.find_last_of('/');
+        out.resize(slash == 0 ? 1 : slash);
+    };
+    auto toward_root = [&] {
+        return within(out, root) || out == "/" ||
+               (root.compare(0, out.size(), out) == 0 && root[out.size()] == '/');
+    };
+    int links = 0;
+    bool literal = false; // past a missing component or a file
+    while (!pending.empty()) {
+        const std::string name = pending.front();
+        pending.pop_front();
+        if (literal) {
+            append(name);
+            continue;
+        }
+        if (name == ".")
+            continue;
+        if (name == "..") {
+            pop(); // `out` holds no symlink, so its parent is lexical
+            continue;
+        }
+        const std::string candidate = (out == "/" ? "/" : out + "/") + name;
+        struct stat st;
+        if (::lstat(candidate.c_str(), &st) != 0) {
+            if (errno != ENOENT && errno != ENOTDIR) {
+                *resolved = out;
+                return false;
+            }
+            literal = true;
+            append(name);
+            continue;
+        }
+        if (!S_ISLNK(st.st_mode)) {
+            append(name);
+            if (!toward_root())
+                break; // outside: the verdict, whatever follows
+            literal = !S_ISDIR(st.st_mode);
+            continue;
+        }
+        // Linux's own limit on the links of one path.
+        std::vector<char> target(PATH_MAX + 1);
+        const ssize_t n = ::readlink(candidate.c_str(), target.data(), target.size());
+        if (++links > 40 || n < 0 || std::size_t(n) >= target.size()) {
+            *resolved = out;
+            return false;
+        }
+        const std::string link(target.data(), std::size_t(n));
+        if (!link.empty() && link[0] == '/')
+            out = "/";
+        push_front_components(link);
+    }
+    // "file.obj/" names a folder: kept, so that the open refuses a file.
+    if (!path.empty() && path.back() == '/' && out != "/")
+        out += '/';
+    *resolved = out;
+    return true;
+}
+
+// The magic link of descriptor `fd`: read, it says where the file is; opened, it is
+// the same file again.
+std::string proc_fd_link(int fd) {
+    return "/proc/self/fd/" + std::to_string(fd);
+}
+
+// Where the descriptor `fd` is, by /proc: "" when /proc cannot say.
+std::string opened_path(int fd) {
+    std::vector<char> target(PATH_MAX + 1);
+    const ssize_t n = ::readlink(proc_fd_link(fd).c_str(), target.data(), target.size());
+    if (n < 0 || std::size_t(n) >= target.size())
+        return "";
+    return std::string(target.data(), std::size_t(n));
+}
+
+// The confined open. The path is resolved and checked, then opened with O_PATH (which
+// opens nothing: no device's open runs, no FIFO waits), then that descriptor is checked
+// to be inside and a regular file, and only then reopened for reading through /proc
+// (the same file, whatever was swapped since). A file outside is never opened.
+int open_confined(const std::string& path, const Confinement& confinement, struct stat* st,
+                  std::string* why) {
+    if (!confinement.active())
+        return open_regular(path, st, why);
+    std::string resolved;
+    if (!confinement.admits(path, why, &resolved))
+        return -1;
+    FdCloser handle{::open(resolved.c_str(), O_PATH | O_NOFOLLOW | O_CLOEXEC)};
+    if (handle.fd < 0) {
+        *why = open_failure(errno);
+        return -1;
+    }
+    const std::string where = opened_path(handle.fd);
+    if (::fstat(handle.fd, st) != 0) {
+        *why = std::strerror(errno);
+        return -1;
+    }
+    // A symlink here was planted after the resolution: it is not followed.
+    if (S_ISLNK(st->st_mode) || (!where.empty() && !confinement.admits_resolved(where))) {
+        *why = confinement.outside();
+        return -1;
+    }
+    if (!S_ISREG(st->st_mode)) {
+        *why = special_kind(st->st_mode);
+        return -1;
+    }
+    // Without /proc the handle cannot be reopened as itself, and opening the path
+    // again could open whatever was swapped in since: a confined load refuses.
+    if (where.empty()) {
+        *why = "cannot be checked: /proc/self/fd, which --confine needs, is not available";
+        return -1;
+    }
+    const int fd =
+        ::open(proc_fd_link(handle.fd).c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+    if (fd < 0)
+        *why = open_failure(errno);
+    return fd;
+}
+
+} // namespace
+
+bool Confinement::create(const std::string& folder, Confinement* out, std::string* error) {
+    std::error_code ec;
+    const std::filesystem::path root = std::filesystem::canonical(folder, ec);
+    if (ec) {
+        if (error)
+            *error = ec.value() == ENOENT || ec.value() == ENOTDIR ? "no such folder"
+                                                                   : std::strerror(ec.value());
+        return false;
+    }
+    if (!std::filesystem::is_directory(root, ec)) {
+        if (error)
+            *error = "not a folder";
+        return false;
+    }
+    out->folder_ = folder;
+    out->root_ = root.string();
+    return true;
+}
+
+std::string Confinement::outside() const {
+    return "is outside the folder \"" + folder_ + "\" that loading is confined to";
+}
+
+bool Confinement::admits(const std::string& path, std::string* why,
+                         std::string* resolved_path) const {
+    if (!active()) {
+        if (resolved_path)
+            *resolved_path = path;
+        return true;
+    }
+    std::string resolved;
+    if (path.size() > PATH_MAX) {
+        if (why)
+            *why = "its name is longer than the system allows";
+        return false;
+    }
+    const bool complete = resolve_every_link(path, root_, &resolved);
+    if (complete && within(resolved, root_)) {
+        if (resolved_path)
+            *resolved_path = resolved;
+        return true;
+    }
+    if (why) {
+        // A component that cannot be examined inside the folder is the folder's own
+        // matter; outside it, any reason would tell what exists there.
+        if (!complete && within(resolved, root_))
+            *why = "cannot be resolved inside the folder \"" + folder_ +
+                   "\" that loading is confined to (a folder that cannot be searched, or a "
+                   "loop of symlinks)";
+        else
+            *why = outside();
+    }
+    return false;
+}
+
+bool Confinement::admits_resolved(const std::string& absolute) const {
+    return !active() || within(absolute, root_);
+}
+
+bool readable_regular_file(const std::string& path, std::string* error,
+                           const Confinement& confinement) {
+    struct stat st;
+    std::string why;
+    FdCloser closer{open_confined(path, confinement, &st, &why)};
+    if (error)
+        *error = why;
+    return closer.fd >= 0;
+}
+
+bool read_regular_file(const std::string& path, std::size_t max_bytes, std::string* bytes,
+                       std::string* error, const Confinement& confinement) {
+    auto fail = [&](const std::string& why) {
+        if (error)
+            *error = why;
+        return false;
+    };
+    struct stat st;
+    std::string why;
+    FdCloser closer{open_confined(path, confinement, &st, &why)};
+    const int fd = closer.fd;
+    if (fd < 0)
+        return fail(why);
+    const auto size = static_cast<unsigned long long>(st.st_size);
+    if (size > max_bytes)
+        return fail("is " + mebibytes(static_cast<std::size_t>(size)) + ", more than the " +
+                    mebibytes(max_bytes) + " limit");
+
+    std::string content(static_cast<std::size_t>(size), '\0');
+    std::size_t filled = 0;
+    // Read to end of file rather than to st_size: a file growing while read must
+    // still stop at the limit, and one shrinking must not leave zeros.
+    for (;;) {
+        if (filled == content.size()) {
+            if (content.size() > max_bytes)
+                return fail("grew past the " + mebibytes(max_bytes) + " limit while read");
+            content.resize(std::min(max_bytes + 1, content.size() + 64 * 1024));
+        }
+        ssize_t n = ::read(fd, &content[filled], content.size() - filled);
+        if (n < 0 && errno == EINTR)
+            continue;
+        if (n < 0)
+            return fail(std::string("read error: ") + std::strerror(errno));
+        if (n == 0)
+            break;
+        filled += static_cast<std::size_t>(n);
+    }
+    content.resize(filled);
+    if (bytes)
+        *bytes = std::move(content);
+    if (error)
+        error->clear();
+    return true;
+}
+
+} // namespace lanterne

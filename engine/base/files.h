@@ -1,0 +1,74 @@
+// Writing output files so that a reader never sees half of one: every file the
+// engine and the programs write (images, float maps, reports, charts) goes
+// through here.
+#pragma once
+
+#include "base/limits.h"
+
+#include <cstddef>
+#include <string>
+
+namespace lanterne {
+
+// Writes `size` bytes to a new temporary file in `path`'s folder (mkstemp: a
+// random name, never a planted file or symlink), fsyncs it, then renames it
+// over `path`: the target holds either its old content or all of the new.
+// On any failure the temporary is removed, `path` is untouched and `error` (when
+// not null) says "cannot write PATH: why" with the OS's reason; on success
+// `error` is cleared. A target that exists and is a device or a FIFO
+// (--report /dev/null) is written in place, and stays what it is.
+bool write_file_atomic(const std::string& path, const void* data, std::size_t size,
+                       std::string* error);
+bool write_file_atomic(const std::string& path, const std::string& text, std::string* error);
+
+// Whether write_file_atomic(path) can succeed as far as can be told without
+// writing it: a folder is refused, and a temporary is created and removed in
+// the target's folder. For the outputs written at the end of a long run.
+bool check_writable(const std::string& path, std::string* error);
+
+// Writes all `size` bytes to `fd`, again after a partial write or EINTR. On
+// failure `error_code` (when not null) holds the errno (ENOSPC on a full disk).
+bool write_all(int fd, const void* data, std::size_t size, int* error_code);
+
+// `stem` + `extension` when no file has that name, else the first free of
+// `stem`-2, -3, ... (screenshots taken within one clock tick keep each their own).
+std::string first_unused_name(const std::string& stem, const std::string& extension);
+
+// The one folder a load may read from, for scenes written by someone else (a render
+// service, a shared folder): every input file must resolve, after symlinks, inside
+// it. A default-constructed one confines nothing: the scene's author is trusted.
+class Confinement {
+  public:
+    Confinement() = default;
+    // `folder` (any path to it, a symlink too) must be an existing directory; false,
+    // with `error` saying why, otherwise.
+    static bool create(const std::string& folder, Confinement* out, std::string* error);
+    bool active() const { return !root_.empty(); }
+    const std::string& folder() const { return folder_; } // as given
+    // Whether `path` resolves inside the folder (any path, when inactive), every
+    // symlink followed, dangling ones too. When not, `why` completes "cannot read
+    // PATH: why" and is the same whether or not the file outside exists and wherever
+    // a symlink leads: neither is the scene's business. `resolved` (optional) gets the
+    // absolute path with its links followed. Opens nothing.
+    bool admits(const std::string& path, std::string* why, std::string* resolved = nullptr) const;
+    // Whether an absolute path with no symlinks in it is inside the folder.
+    bool admits_resolved(const std::string& absolute) const;
+    // "is outside the folder "DIR" that loading is confined to"
+    std::string outside() const;
+
+  private:
+    std::string folder_, root_; // root_: canonical, absolute
+};
+
+// Reads all of `path` into `bytes` when it is a regular file of at most `max_bytes`
+// (inside `confinement`'s folder when it has one: checked before the file is opened).
+// Otherwise returns false and `error` says why, for "cannot read PATH: why"
+// ("no such file", "is a FIFO, not a regular file", "is 300 MiB, more than the
+// 256 MiB limit", "is outside ...", ...); never blocks on a FIFO or device.
+bool read_regular_file(const std::string& path, std::size_t max_bytes, std::string* bytes,
+                       std::string* error, const Confinement& confinement = {});
+// Whether `path` opens (without blocking) as a regular file; `error` as above.
+bool readable_regular_file(const std::string& path, std::string* error,
+                           const Confinement& confinement = {});
+
+} // namespace lanterne

@@ -1,0 +1,129 @@
+// The multipass lighting pipeline. A front end turns a scene at a time into a
+// plain list of what to draw (the ambient draws, then one interaction per
+// light and surface: light, object, program variant, scissor); a back end only
+// binds and draws that list. The renderer never opens a file.
+#pragma once
+
+#include "base/diagnostics.h"
+#include "geometry/camera.h"
+#include "scene/state.h"
+#include "shaders/programs.h"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace lanterne {
+
+// Parts of the equation a frame may leave out: the player's toggles, and the
+// tests that show each part changes the image where it should.
+struct RenderToggles {
+    bool specular = true;
+    bool parallax = true;
+    bool attenuation = true;
+    bool emissive = true;
+    bool normal_maps = true;
+    // Lights with "shadows" are blocked by casters; off, every light passes through
+    // objects as in the tutorial (and the frame draws no shadow volume).
+    bool shadows = true;
+    // Debug views, drawn over the frame, each off by default and costing nothing
+    // then. Markers: each light's position, name and radius sphere (Doom 3's
+    // r_showLights); scissors: each drawn light pass's scissor rectangle, in the
+    // light's color (r_showLightScissors).
+    bool light_markers = false;
+    bool light_scissors = false;
+    SurfaceView surface_view = SurfaceView::Lit;
+};
+
+// How the renderer computes the frame; fixed for a renderer's lifetime.
+struct RenderSettings {
+    Quality quality = Quality::Tutorial;
+    int attenuation_size = 0; // attenuation_size_min..max per side; 0: the tier's default
+    // Off for comparisons with the reference, which samples without mipmaps, so
+    // the error measures the lighting and not a filtering mismatch.
+    bool mipmaps = true;
+    // With mipmaps: a draw whose textures the front end proves magnified all
+    // over the screen (texture_filtering.h) samples bilinearly, as trilinear
+    // filtering samples it there anyway; on llvmpipe that saves the level of
+    // detail of every lookup (README: the cost of a one-light frame). Off:
+    // every draw trilinear.
+    bool mipmaps_where_minified = true;
+    // Part of the economy: before a light's pass, mark in the stencil the pixels whose
+    // visible surface lies inside its sphere (a two-sided pass of a mesh around the
+    // sphere) and shade only those, instead of every surface in the scissor rectangle.
+    // Auto: for the lights whose scissor is large enough to pay for the extra pass.
+    enum class LightVolumes { Auto, On, Off };
+    LightVolumes light_volumes = LightVolumes::Auto;
+    // Leave out what the frame does not need: lights out of view or dark, objects
+    // and triangle clusters a light does not reach or faces away from, pixels
+    // outside the light's scissor rectangle, program instructions for features a
+    // material lacks. Off: the tutorial's naive cost, for measuring the saving.
+    bool economy = true;
+    // Part of the economy, apart so its saving can be measured: per light, skip
+    // clusters of triangles beyond the light's reach or facing away from it.
+    bool cull_clusters = true;
+    // Largest texture side to upload, below the device's GL_MAX_TEXTURE_SIZE (0:
+    // the device's). Larger images are downscaled with a warning; tests lower it
+    // to exercise that path without gigantic images.
+    int max_texture_size = 0;
+};
+// The scene's own settings ("quality", "attenuation_size").
+RenderSettings settings_of(const Scene& scene);
+// The attenuation texture's size a tier uses, or 0 when it needs none.
+int attenuation_texture_size(const RenderSettings& settings);
+
+struct FrameView {
+    CameraState camera;
+    int width = 0;
+    int height = 0;
+    double time = 0.0;
+    // Count fragments per light pass (occlusion queries, and an extra pass per
+    // light for the useful ones). Costs time: for reports, not for play.
+    bool count_fragments = false;
+};
+
+// Why the front end leaves a light out of the frame (only with the economy on).
+enum class SkipReason { None, Dark, OutsideView, OffScreen, ReachesNothing };
+// The capture report's "skip_reason": "dark", "outside the view", "off screen",
+// "reaches nothing visible"; null for None, so a pointer tells whether it was skipped.
+const char* skip_reason_text(SkipReason reason);
+
+struct LightStats {
+    std::string name;
+    SkipReason skip = SkipReason::None;
+    const char* skipped = nullptr; // skip_reason_text(skip)
+    int draws = 0;
+    std::uint64_t triangles = 0;
+    // With FrameView::count_fragments: fragments the light pass shaded, and those
+    // where its contribution is not zero (inside the radius, facing the light).
+    std::uint64_t fragments_shaded = 0;
+    std::uint64_t fragments_useful = 0;
+    int scissor[4] = {0, 0, 0, 0}; // x, y, width, height
+    // Shadow volumes drawn into the stencil for this light (those with depth-fail
+    // caps among them), their triangles and, with count_fragments, the fragments
+    // they rasterized inside the scissor: the stencil work the light costs.
+    int shadow_volumes = 0, depth_fail_volumes = 0;
+    // The pass shaded only inside its stencil light volume (RenderSettings::light_volumes).
+    bool light_volume = false;
+    std::uint64_t shadow_triangles = 0;
+    std::uint64_t stencil_fragments = 0;
+};
+
+struct FrameStats {
+    int passes = 0; // the ambient pass plus each light pass drawn
+    int draws = 0;
+    std::uint64_t triangles = 0;
+    std::uint64_t fragments_shaded = 0; // over the light passes
+    std::uint64_t fragments_useful = 0;
+    std::uint64_t shadow_triangles = 0, stencil_fragments = 0; // over the light passes
+    std::vector<LightStats> lights;
+};
+
+struct ProgramReport {
+    std::string name;     // what the program is for
+    std::string features; // for generated variants: the feature set it was built for
+    std::string target;   // "vertex" or "fragment"
+    int native_instructions = 0;
+};
+
+} // namespace lanterne

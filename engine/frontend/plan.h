@@ -1,0 +1,206 @@
+// The front end's output: a plain description of a frame, one entry per draw,
+// which the back end binds and draws without deciding anything (Doom 3's
+// drawInteraction_t). Context-free: the front end is built and tested without GL.
+#pragma once
+
+#include "frontend/frontend.h"
+#include "geometry/silhouette.h"
+#include "scene/state.h"
+#include "shaders/programs.h"
+
+#include <glm/glm.hpp>
+
+#include <cstdint>
+#include <variant>
+#include <vector>
+
+namespace lanterne {
+
+struct Scissor {
+    int x = 0, y = 0, width = 0, height = 0;
+    std::uint64_t area() const { return std::uint64_t(width) * std::uint64_t(height); }
+};
+
+// A run of a submesh's index buffer.
+struct IndexRange {
+    std::uint32_t first = 0; // in indices
+    std::uint32_t count = 0;
+};
+
+// Which texture units a draw binds. A program generated for the material's
+// features fetches only its textures; a custom program, or the naive full
+// program with the economy off, may sample any unit, so absent slots get
+// neutral 1x1 swatches (flat normal, white diffuse, a height where the default
+// parallax offset is zero, black gloss and emissive).
+enum class TextureBinding { MaterialTextures, EveryUnit };
+
+struct AmbientDraw {
+    int object = 0;
+    int submesh = 0;
+    int material = 0;
+    AmbientFeatures features;
+    TextureBinding textures = TextureBinding::MaterialTextures;
+    IndexRange range;      // the whole submesh
+    bool mirrored = false; // the transform's determinant is negative: clockwise fronts
+    // Its textures may be minified somewhere on screen, so it samples mipmaps
+    // (texture_filtering.h clears it where they are proven magnified).
+    bool minified = true;
+};
+
+// A material's own "program" (README: your own ARB programs), by material index.
+struct CustomLightProgram {
+    int material = 0;
+};
+// The light-pass programs an interaction binds: an engine variant, or custom.
+using LightProgram = std::variant<LightFeatures, CustomLightProgram>;
+
+// One light on one surface: the light pass draws `ranges` of the submesh
+// with `program`.
+struct Interaction {
+    int object = 0;
+    int submesh = 0;
+    int material = 0;
+    LightProgram program;
+    // For custom programs (the tutorial's binding): the light in the object's
+    // space, 0.5 / radius in w with the radius in object units, so attenuation
+    // stays right on a uniformly scaled object. Unused by the engine's programs.
+    glm::dvec4 object_light{0.0};
+    TextureBinding textures = TextureBinding::MaterialTextures;
+    std::vector<IndexRange> ranges;
+    bool mirrored = false; // as AmbientDraw::mirrored
+    bool minified = true;  // as AmbientDraw::minified, over `ranges`
+};
+
+// One caster's shadow volume for one light: a run of FramePlan::shadow_vertices
+// (object space, w = 0 at infinity), drawn into the stencil before the light's pass
+// so that the pass shades only where no volume holds the surface.
+struct ShadowVolumeDraw {
+    int object = 0;
+    bool mirrored = false; // as AmbientDraw::mirrored: which side is the front
+    // Depth-fail (Carmack's reverse), with caps, counts right wherever the camera is;
+    // depth-pass, without caps and cheaper, only where the camera's near plane is
+    // provably outside the volume.
+    bool depth_fail = true;
+    // The light in the object's space, homogeneous: (position, 1) for a point or spot,
+    // extruded from; (direction toward the light, 0) for a directional light.
+    glm::dvec4 object_light{0.0};
+    std::uint32_t first = 0; // vertices
+    std::uint32_t count = 0;
+    std::uint32_t cap_vertices = 0; // the first of `count` are the caps'; the sides follow
+};
+
+// Interactions come in the reverse of the ambient pass's order: with the
+// stencil test that lets one fragment per pixel through, the surface that
+// shows (the last drawn at equal depth, under GL_LEQUAL) is the one lit.
+struct LightPass {
+    int light = 0;
+    LightState state;
+    SkipReason skip = SkipReason::None; // None: the pass is drawn
+    // Color times intensity is zero: the light adds nothing anywhere, so the
+    // useful-fragment count leaves it out, economy or not.
+    bool dark = false;
+    Scissor scissor;
+    std::vector<Interaction> interactions;
+    // The light has "shadows": the pass tests the stencil its volumes leave, even when
+    // no caster's volume needs drawing this frame.
+    bool shadows = false;
+    // The stencil light volume (RenderSettings::light_volumes): the pass shades only
+    // the pixels whose surface lies inside light_volume_radius of the light, its reach.
+    // The mesh drawn circumscribes that sphere.
+    bool light_volume = false;
+    double light_volume_radius = 0.0;
+    std::vector<ShadowVolumeDraw> shadow_volumes;
+};
+
+struct FramePlan {
+    glm::dmat4 projection{1.0};
+    glm::dmat4 view{1.0};
+    glm::dvec3 eye{0.0};
+    Scissor viewport;
+    std::vector<glm::dmat4> models; // per object: object_transform (from CullData)
+    std::vector<AmbientDraw> ambient;
+    std::vector<LightPass> lights;
+    std::vector<glm::vec4> shadow_vertices; // every ShadowVolumeDraw's, one upload a frame
+    bool markers = false;
+    bool count_fragments = false;
+};
+
+// What the front end knows of the static scene to cull against: world bounds
+// of each object and, per submesh, clusters of triangles with their bounds and,
+// where the cluster is flat, its plane.
+struct Cluster {
+    IndexRange range;
+    glm::dvec3 min{0.0}, max{0.0}; // world space
+    bool flat = false;
+    glm::dvec3 normal{0.0}; // when flat: the front side's unit normal, world space
+    double offset = 0.0;    // when flat: dot(normal, p) for p on the plane
+};
+struct CullData {
+    struct PerObject {
+        glm::dmat4 model{1.0}; // object_transform: objects do not move
+        bool mirrored = false; // negative determinant: clockwise fronts
+        glm::dvec3 min{0.0}, max{0.0};
+        std::vector<std::vector<Cluster>> submeshes;
+        int adjacency = -1; // index into `adjacency` when the object casts shadows
+    };
+    std::vector<PerObject> objects;
+    // Per mesh that casts a shadow, built only when a light has shadows: a scene
+    // without them pays nothing.
+    std::vector<EdgeAdjacency> adjacency;
+};
+
+constexpr std::uint32_t cluster_triangles = 256;
+
+CullData build_cull_data(const Scene& scene);
+LightFeatures light_features(const Material& m, const RenderToggles& toggles,
+                             const RenderSettings& settings);
+AmbientFeatures ambient_features(const Material& m, const RenderToggles& toggles,
+                                 const RenderSettings& settings);
+FramePlan plan_frame(const Scene& scene, const CullData& cull, const RenderSettings& settings,
+                     const FrameView& view, const RenderToggles& toggles);
+
+// Below this scissor area (pixels), RenderSettings::LightVolumes::Auto leaves a light
+// to the scissor alone: its pass shades at most this many fragments, too few for the
+// extra pass (a stencil clear and two draws of the volume) to pay for (README: Light
+// volumes).
+constexpr std::uint64_t light_volume_min_area = 32 * 32;
+
+// The mesh a light volume is drawn with: a subdivided icosahedron around the unit
+// sphere (every face at least 1 from the center, so it holds the whole sphere), as a
+// triangle list wound counter-clockwise seen from outside. Scaled by the radius.
+const std::vector<glm::vec3>& light_volume_triangles();
+
+// Geometry of the front end, exposed for tests.
+// Whether the convex hull of `light` and the camera's near-plane rectangle (its four
+// corners) stays clear of the box: then no segment from the light to a point of the
+// near plane crosses a caster inside the box, the near plane is outside the caster's
+// volume, and depth-pass counts right. Conservative: false when unsure.
+bool near_plane_clear_of_shadow(const glm::dvec3& light, const glm::dvec3 (&near_corners)[4],
+                                const glm::dvec3& min, const glm::dvec3& max);
+// A box holding the part of a caster's volume within `reach` of the light: the
+// caster's box and its corners pushed away from the light to at least `reach`.
+// False (no bound) when the light is inside the box.
+bool shadow_volume_bounds(const glm::dvec3& light, double reach, const glm::dvec3& min,
+                          const glm::dvec3& max, glm::dvec3* volume_min, glm::dvec3* volume_max);
+bool sphere_touches_box(const glm::dvec3& center, double radius, const glm::dvec3& min,
+                        const glm::dvec3& max);
+// A spot's pyramid, cut at its radius along the axis: the apex and the four far
+// corners, and its planes (a, b, c, d), inside where a x + b y + c z + d >= 0: four
+// sides, the far cut and the apex's plane across the axis.
+struct SpotPyramid {
+    glm::dvec3 corners[5];
+    glm::dvec4 planes[6];
+};
+SpotPyramid spot_pyramid(const LightState& spot, double reach);
+// Conservative: false only when the box is wholly outside one of the pyramid's planes.
+bool pyramid_touches_box(const SpotPyramid& pyramid, const glm::dvec3& min, const glm::dvec3& max);
+// The pixel rectangle of the pyramid's projection, clipped to the viewport; the whole
+// viewport when a corner reaches the near plane.
+Scissor pyramid_scissor(const SpotPyramid& pyramid, const glm::dmat4& view,
+                        const glm::dmat4& projection, double near, const Scissor& viewport);
+// The pixel rectangle covering the sphere, clipped to the viewport; the whole
+// viewport when the sphere reaches the near plane (the camera inside it).
+Scissor sphere_scissor(const glm::dvec3& center, double radius, const glm::dmat4& view,
+                       const glm::dmat4& projection, double near, const Scissor& viewport);
+
+} // namespace lanterne

@@ -1,0 +1,29 @@
+#include "geometry/camera.h"
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <cmath>
+
+namespace lanterne {
+
+glm::dmat4 projection_matrix(const CameraState& camera, double aspect) {
+    return glm::perspective(glm::radians(camera.fov_y_deg), aspect, camera.near, camera.far);
+}
+
+glm::dmat4 view_matrix(const CameraState& camera) {
+    return glm::lookAt(camera.position, camera.target, camera.up);
+}
+
+PixelRays::PixelRays(const CameraState& camera, int width, int height)
+    : origin_(camera.position), view_to_world_(glm::dmat3(glm::inverse(view_matrix(camera)))),
+      tan_half_(std::tan(glm::radians(camera.fov_y_deg) * 0.5)),
+      aspect_(double(width) / double(height)), width_(width), height_(height) {}
+
+CameraRay PixelRays::through(int x, int y) const {
+    const double ndc_y = 1.0 - (y + 0.5) / height_ * 2.0;
+    const double ndc_x = (x + 0.5) / width_ * 2.0 - 1.0;
+    const glm::dvec3 dir_view(ndc_x * tan_half_ * aspect_, ndc_y * tan_half_, -1.0);
+    return {origin_, view_to_world_ * dir_view};
+}
+
+} // namespace lanterne

@@ -1,0 +1,41 @@
+// The camera's geometry, in one place: the projection and view matrices the
+// GPU path draws with, and the rays through pixel centers the reference traces,
+// so the two see the same frustum.
+#pragma once
+
+#include <glm/glm.hpp>
+
+namespace lanterne {
+
+// Where a camera is and what it sees, at one time (scene/state.h: camera_at).
+struct CameraState {
+    glm::dvec3 position{0.0}, target{0.0, 0.0, -1.0}, up{0.0, 1.0, 0.0};
+    double fov_y_deg = 60.0, near = 0.05, far = 100.0;
+};
+
+// The projection and view matrices of a camera for a viewport's aspect ratio.
+glm::dmat4 projection_matrix(const CameraState& camera, double aspect);
+glm::dmat4 view_matrix(const CameraState& camera);
+
+struct CameraRay {
+    glm::dvec3 origin{0.0};
+    // Not unit length: its view-space z is -1, so a ray parameter is a view depth.
+    glm::dvec3 direction{0.0, 0.0, -1.0};
+};
+
+// Rays through the pixel centers of a width x height image, rows from the top
+// (image order, not GL's). Set up once per frame: each ray is then a few
+// multiplications, with no matrix inverse per pixel.
+class PixelRays {
+  public:
+    PixelRays(const CameraState& camera, int width, int height);
+    CameraRay through(int x, int y) const;
+
+  private:
+    glm::dvec3 origin_;
+    glm::dmat3 view_to_world_;
+    double tan_half_ = 0.0, aspect_ = 1.0;
+    int width_ = 0, height_ = 0;
+};
+
+} // namespace lanterne

@@ -1,0 +1,238 @@
+// Normals, tangent frames and bounds of a Mesh.
+//
+// compute_tangents splits vertices at mirrored-UV seams, as MikkTSpace does: the
+// handedness of a triangle is the sign of its UV determinant, and a vertex used by
+// triangles of both signs would average opposite tangents to (nearly) nothing, a
+// dark band along the seam. Such a vertex gets a copy (same position, normal, UV)
+// that the triangles of negative handedness are rewired to. So the vertex count
+// may grow; the index count and order do not change (submesh ranges stay valid),
+// nor do the bounds.
+//
+// Degenerate input never produces NaN:
+//  - triangles with an index out of range are ignored (and their indices kept);
+//  - zero-area triangles contribute nothing (their weight is their area);
+//  - triangles whose UV determinant is (nearly) zero contribute no tangent, and
+//    have no handedness, so they never cause a split;
+//  - a vertex normal that is zero or not finite is replaced, in compute_tangents, by
+//    the area-weighted normal of the triangles around the vertex, else by +Z (and
+//    written back, so the frame stays orthonormal with the normal that is drawn);
+//    this happens before splitting, so both sides of a seam get the same normal;
+//  - a vertex whose accumulated tangent vanishes or is parallel to the normal takes
+//    one derived from the accumulated bitangent, else any unit vector perpendicular
+//    to the normal (from the axis least aligned with it), handedness +1.
+#include "geometry/mesh.h"
+
+#include <cmath>
+#include <limits>
+
+namespace lanterne {
+
+namespace {
+
+bool finite(const glm::vec3& v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+// Unit vector along `v`, or false when `v` is too short or not finite.
+bool try_normalize(const glm::vec3& v, glm::vec3& out) {
+    if (!finite(v))
+        return false;
+    float len = glm::length(v);
+    if (!(len > 1e-20f) || !std::isfinite(len))
+        return false;
+    out = v / len;
+    return finite(out);
+}
+
+bool triangle_ok(const Mesh& mesh, std::size_t t) {
+    const std::size_t n = mesh.vertices.size();
+    return mesh.indices[3 * t] < n && mesh.indices[3 * t + 1] < n && mesh.indices[3 * t + 2] < n;
+}
+
+// A unit vector perpendicular to unit `n`, built from the axis least aligned with it.
+glm::vec3 any_perpendicular(const glm::vec3& n) {
+    glm::vec3 a = glm::abs(n);
+    glm::vec3 axis = (a.x <= a.y && a.x <= a.z) ? glm::vec3(1, 0, 0)
+                     : (a.y <= a.z)             ? glm::vec3(0, 1, 0)
+                                                : glm::vec3(0, 0, 1);
+    glm::vec3 t;
+    if (try_normalize(axis - n * glm::dot(n, axis), t))
+        return t;
+    return glm::vec3(1, 0, 0);
+}
+
+// Unnormalized face normals (length = twice the area) accumulated per vertex.
+std::vector<glm::vec3> accumulated_face_normals(const Mesh& mesh) {
+    std::vector<glm::vec3> acc(mesh.vertices.size(), glm::vec3(0.0f));
+    for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
+        if (!triangle_ok(mesh, t))
+            continue;
+        std::uint32_t i0 = mesh.indices[3 * t], i1 = mesh.indices[3 * t + 1],
+                      i2 = mesh.indices[3 * t + 2];
+        const glm::vec3& p0 = mesh.vertices[i0].position;
+        glm::vec3 c = glm::cross(mesh.vertices[i1].position - p0, mesh.vertices[i2].position - p0);
+        if (!finite(c))
+            continue;
+        acc[i0] += c;
+        acc[i1] += c;
+        acc[i2] += c;
+    }
+    return acc;
+}
+
+// What one triangle says about the tangent frames of its corners.
+struct TriangleFrame {
+    glm::vec3 tu{0.0f}; // unit dP/du
+    glm::vec3 tv{0.0f}; // unit dP/dv
+    float area = 0.0f;
+    bool negative = false; // UV determinant < 0: left-handed frame
+};
+
+// False when triangle `t` contributes nothing: an index out of range, zero area
+// or degenerate UVs.
+bool triangle_frame(const Mesh& mesh, std::size_t t, TriangleFrame& out) {
+    if (!triangle_ok(mesh, t))
+        return false;
+    const Vertex& v0 = mesh.vertices[mesh.indices[3 * t]];
+    const Vertex& v1 = mesh.vertices[mesh.indices[3 * t + 1]];
+    const Vertex& v2 = mesh.vertices[mesh.indices[3 * t + 2]];
+    const glm::vec3 e1 = v1.position - v0.position;
+    const glm::vec3 e2 = v2.position - v0.position;
+    const float area = 0.5f * glm::length(glm::cross(e1, e2));
+    if (!(area > 0.0f) || !std::isfinite(area))
+        return false; // zero-area triangle: no direction to contribute
+
+    // Lengyel: solve [e1 e2] = [dP/du dP/dv] * [[du1 du2] [dv1 dv2]].
+    const float du1 = v1.uv.x - v0.uv.x, dv1 = v1.uv.y - v0.uv.y;
+    const float du2 = v2.uv.x - v0.uv.x, dv2 = v2.uv.y - v0.uv.y;
+    const float det = du1 * dv2 - du2 * dv1;
+    const float uv_scale = (std::abs(du1) + std::abs(dv1)) * (std::abs(du2) + std::abs(dv2));
+    if (!std::isfinite(det) || !(std::abs(det) > 1e-7f * uv_scale) || !(std::abs(det) > 1e-30f))
+        return false; // degenerate UVs: this triangle says nothing about the tangent
+    const float r = 1.0f / det;
+    if (!try_normalize((e1 * dv2 - e2 * dv1) * r, out.tu) ||
+        !try_normalize((e2 * du1 - e1 * du2) * r, out.tv))
+        return false;
+    out.area = area;
+    out.negative = det < 0.0f;
+    return true;
+}
+
+} // namespace
+
+void generate_normals(Mesh& mesh) {
+    std::vector<glm::vec3> acc = accumulated_face_normals(mesh);
+    for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+        glm::vec3 n;
+        mesh.vertices[i].normal = try_normalize(acc[i], n) ? n : glm::vec3(0.0f, 0.0f, 1.0f);
+    }
+}
+
+void compute_tangents(Mesh& mesh) {
+    const std::size_t nv = mesh.vertices.size();
+
+    // Normals first, from the mesh as it comes, so that a seam vertex and its copy
+    // share the repaired normal rather than each getting only its own side's.
+    std::vector<glm::vec3> face_normals; // computed only when some normal is unusable
+    for (std::size_t i = 0; i < nv; ++i) {
+        Vertex& v = mesh.vertices[i];
+        glm::vec3 n;
+        if (!try_normalize(v.normal, n)) {
+            if (face_normals.empty())
+                face_normals = accumulated_face_normals(mesh);
+            if (!try_normalize(face_normals[i], n))
+                n = glm::vec3(0.0f, 0.0f, 1.0f);
+        }
+        v.normal = n;
+    }
+
+    const std::size_t nt = mesh.triangle_count();
+    std::vector<TriangleFrame> frames(nt);
+    std::vector<bool> has_frame(nt, false);
+    std::vector<bool> used_positive(nv, false), used_negative(nv, false);
+    for (std::size_t t = 0; t < nt; ++t) {
+        if (!triangle_frame(mesh, t, frames[t]))
+            continue;
+        has_frame[t] = true;
+        for (int k = 0; k < 3; ++k)
+            (frames[t].negative ? used_negative : used_positive)[mesh.indices[3 * t + k]] = true;
+    }
+
+    // Split the seams. The copies go after the existing vertices, so no index in use
+    // moves; past what a 32-bit index can address, vertices stay shared (averaged).
+    constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+    std::vector<std::uint32_t> copy_of(nv, kNone);
+    for (std::size_t i = 0; i < nv; ++i) {
+        if (!used_positive[i] || !used_negative[i] || mesh.vertices.size() >= kNone)
+            continue;
+        copy_of[i] = static_cast<std::uint32_t>(mesh.vertices.size());
+        const Vertex copy = mesh.vertices[i];
+        mesh.vertices.push_back(copy);
+    }
+    for (std::size_t t = 0; t < nt; ++t) {
+        if (!has_frame[t] || !frames[t].negative)
+            continue;
+        for (int k = 0; k < 3; ++k) {
+            std::uint32_t& i = mesh.indices[3 * t + k];
+            if (copy_of[i] != kNone)
+                i = copy_of[i];
+        }
+    }
+
+    // Directions weighted by area, so large triangles dominate and a stretched
+    // sliver's large dP/du does not.
+    std::vector<glm::vec3> tan(mesh.vertices.size(), glm::vec3(0.0f));
+    std::vector<glm::vec3> bit(mesh.vertices.size(), glm::vec3(0.0f));
+    for (std::size_t t = 0; t < nt; ++t) {
+        if (!has_frame[t])
+            continue;
+        for (int k = 0; k < 3; ++k) {
+            const std::uint32_t i = mesh.indices[3 * t + k];
+            tan[i] += frames[t].tu * frames[t].area;
+            bit[i] += frames[t].tv * frames[t].area;
+        }
+    }
+
+    for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+        Vertex& v = mesh.vertices[i];
+        const glm::vec3 n = v.normal;
+        glm::vec3 t;
+        float w = 1.0f;
+        const float tlen = glm::length(tan[i]);
+        const glm::vec3 t_perp = tan[i] - n * glm::dot(n, tan[i]);
+        const glm::vec3 b_perp = bit[i] - n * glm::dot(n, bit[i]);
+        if (std::isfinite(tlen) && glm::length(t_perp) > 1e-4f * tlen && try_normalize(t_perp, t)) {
+            w = glm::dot(glm::cross(n, t), bit[i]) < 0.0f ? -1.0f : 1.0f;
+        } else if (glm::length(b_perp) > 1e-4f * glm::length(bit[i]) &&
+                   try_normalize(glm::cross(b_perp, n), t)) {
+            w = 1.0f; // bitangent = cross(n, t) = b_perp direction
+        } else {
+            t = any_perpendicular(n);
+            w = 1.0f;
+        }
+        v.tangent = glm::vec4(t, w);
+    }
+}
+
+void compute_bounds(Mesh& mesh) {
+    if (mesh.vertices.empty()) {
+        mesh.bounds_min = mesh.bounds_max = glm::vec3(0.0f);
+        return;
+    }
+    glm::vec3 lo(std::numeric_limits<float>::max());
+    glm::vec3 hi(-std::numeric_limits<float>::max());
+    bool any = false;
+    for (const Vertex& v : mesh.vertices) {
+        if (!finite(v.position))
+            continue;
+        lo = glm::min(lo, v.position);
+        hi = glm::max(hi, v.position);
+        any = true;
+    }
+    if (!any)
+        lo = hi = glm::vec3(0.0f);
+    mesh.bounds_min = lo;
+    mesh.bounds_max = hi;
+}
+
+} // namespace lanterne

@@ -1,0 +1,54 @@
+// Reading what users write: scene files (phase 1: JSON, names resolved; phase 2: the
+// OBJ, MTL and image files they name, relative to the scene file) and capture scripts.
+// Every error names the file and the JSON path; all of a file's are reported at once.
+#pragma once
+
+#include "base/diagnostics.h"
+#include "base/files.h"
+#include "scene/scene.h"
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace lanterne {
+
+// What the caller decides about a load, not the scene.
+struct LoadOptions {
+    // The folder the scene file, the capture script and every file they name must
+    // resolve inside; a file outside is an error at the place that names it (even
+    // where a missing one is only a warning) and is never opened.
+    Confinement confinement;
+    // The most pixels an image may decode to: a service with the memory for larger
+    // textures raises it.
+    long long max_image_pixels = kMaxImagePixels;
+};
+
+// Phase 1. Malformed JSON is reported with line and column.
+Scene parse_scene(const std::string& path, Diagnostics& diag, const LoadOptions& options = {});
+// Phase 2. Loads into `scene` everything phase 1 named, confined as phase 1 was. More
+// triangles in all than `max_scene_triangles` (a parameter for tests) is an error at the
+// mesh that passed it.
+void load_scene_assets(Scene& scene, Diagnostics& diag,
+                       std::size_t max_scene_triangles = kMaxSceneTriangles);
+// Both phases; stops after phase 1 when it has errors.
+Scene load_scene(const std::string& path, Diagnostics& diag, const LoadOptions& options = {});
+
+// A scripted capture: {"size": [640, 480], "frames": [{"time": 0, "name": "start",
+// "camera": {"position": ..., "target": ..., "up": ..., "fov_y_deg": ...}}]}
+struct CaptureFrame {
+    double time = 0.0;
+    std::string name; // output file stem; "frame_NNNN" when absent
+    bool has_camera = false;
+    Camera camera; // when has_camera: replaces the scene camera for this frame (keys not given keep
+                   // the scene's)
+};
+struct CaptureScript {
+    int width = 640, height = 480;
+    std::vector<CaptureFrame> frames;
+};
+// `scene_camera` supplies the values a frame's camera override leaves out.
+CaptureScript parse_capture_script(const std::string& path, const Camera& scene_camera,
+                                   Diagnostics& diag, const LoadOptions& options = {});
+
+} // namespace lanterne

@@ -1,0 +1,1141 @@
+// OBJ/MTL loading with tinyobjloader (the Debian build uses double reals: its CMake
+// target carries TINYOBJLOADER_USE_DOUBLE, which reaches this file through the link).
+//
+// Policy:
+//  - Every problem that makes the mesh unusable is an error: unreadable file, parse
+//    error, no faces, a face index out of range or beyond 32 bits (at its line), a
+//    coordinate that is not a finite number (`nan`, `inf`, at its line: tinyobj
+//    would read `nan` as 0).
+//  - What only costs a material is a warning at its line, and the faces get the
+//    default material (0.8 gray), so the model still renders: a missing MTL file, a
+//    `usemtl` naming a material no MTL file defines (with the closest name), and
+//    `usemtl` without any `mtllib` (exporters write `usemtl Default`). A missing
+//    image is phase 2's warning (scene_assets.cpp), for the same reason.
+//  - A file outside the folder the load is confined to (Confinement) is an error
+//    where it is named, an mtllib or a map at its line, even where a missing one is
+//    a warning: it is never opened.
+//  - Text encodings: UTF-8 with or without a byte-order mark, and UTF-16 with one
+//    (some Windows tools write it), decoded to UTF-8 before parsing.
+//  - What exporters write and tinyobj refuses is read: lines continued with `\` and
+//    face corners with a trailing slash (`f 2/2/`). The text is mended before parsing,
+//    line for line, so tinyobj's line numbers stay the file's.
+//  - MTL statements are scanned here (tinyobj knows neither their lines nor `map_Kn`,
+//    and takes an unknown texture option for the start of the file name): unknown or
+//    unsupported texture options are warnings; keys Lanterne does not use are notes.
+#include "io/obj.h"
+#include "base/files.h"
+
+#include <tiny_obj_loader.h>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <set>
+#include <sstream>
+#include <tuple>
+#include <unordered_set>
+
+namespace lanterne {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string trim(std::string s) {
+    while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back())))
+        s.pop_back();
+    std::size_t b = 0;
+    while (b < s.size() && std::isspace(static_cast<unsigned char>(s[b])))
+        ++b;
+    return s.substr(b);
+}
+
+// tinyobj's messages, one per line, without blank lines.
+std::vector<std::string> lines_of(const std::string& text) {
+    std::vector<std::string> out;
+    std::istringstream in(text);
+    std::string line;
+    while (std::getline(in, line)) {
+        line = trim(line);
+        if (!line.empty())
+            out.push_back(line);
+    }
+    return out;
+}
+
+// The text between `open` and `close` in `line` after `prefix`, or "" when absent.
+std::string resolve_texture(const fs::path& dir, std::string name) {
+    if (name.empty())
+        return "";
+    std::replace(name.begin(), name.end(), '\\', '/'); // exporters on Windows
+    return (dir / fs::path(name)).lexically_normal().string();
+}
+
+std::vector<std::string> words_of(const std::string& line) {
+    std::vector<std::string> out;
+    std::istringstream in(line);
+    std::string word;
+    while (in >> word)
+        out.push_back(word);
+    return out;
+}
+
+void append_utf8(std::string& out, std::uint32_t code) {
+    if (code < 0x80) {
+        out += char(code);
+    } else if (code < 0x800) {
+        out += char(0xC0 | (code >> 6));
+        out += char(0x80 | (code & 0x3F));
+    } else if (code < 0x10000) {
+        out += char(0xE0 | (code >> 12));
+        out += char(0x80 | ((code >> 6) & 0x3F));
+        out += char(0x80 | (code & 0x3F));
+    } else {
+        out += char(0xF0 | (code >> 18));
+        out += char(0x80 | ((code >> 12) & 0x3F));
+        out += char(0x80 | ((code >> 6) & 0x3F));
+        out += char(0x80 | (code & 0x3F));
+    }
+}
+
+// The text as UTF-8: a UTF-8 byte-order mark dropped, UTF-16 with its mark (either
+// byte order) re-encoded; an unpaired surrogate becomes U+FFFD. Anything else is
+// taken as it is.
+std::string utf8_text(const std::string& raw) {
+    auto byte = [&](std::size_t i) { return static_cast<unsigned char>(raw[i]); };
+    if (raw.size() >= 3 && byte(0) == 0xEF && byte(1) == 0xBB && byte(2) == 0xBF)
+        return raw.substr(3);
+    const bool big = raw.size() >= 2 && byte(0) == 0xFE && byte(1) == 0xFF;
+    const bool little = raw.size() >= 2 && byte(0) == 0xFF && byte(1) == 0xFE;
+    if (!big && !little)
+        return raw;
+    auto unit = [&](std::size_t i) {
+        return big ? std::uint32_t(byte(i) << 8 | byte(i + 1))
+                   : std::uint32_t(byte(i + 1) << 8 | byte(i));
+    };
+    std::string out;
+    out.reserve(raw.size() / 2);
+    for (std::size_t i = 2; i + 1 < raw.size(); i += 2) {
+        std::uint32_t code = unit(i);
+        if (code >= 0xD800 && code < 0xDC00 && i + 3 < raw.size() && unit(i + 2) >= 0xDC00 &&
+            unit(i + 2) < 0xE000) {
+            code = 0x10000 + ((code - 0xD800) << 10) + (unit(i + 2) - 0xDC00);
+            i += 2;
+        } else if (code >= 0xD800 && code < 0xE000) {
+            code = 0xFFFD;
+        }
+        append_utf8(out, code);
+    }
+    return out;
+}
+
+// The file's text, as UTF-8 (utf8_text); on failure `reason` says why.
+bool read_file(const std::string& path, const Confinement& confinement, std::string& text,
+               std::string* reason = nullptr) {
+    std::string raw;
+    if (!read_regular_file(path, kMaxMeshBytes, &raw, reason, confinement))
+        return false;
+    text = utf8_text(raw);
+    return true;
+}
+
+// The OBJ text as tinyobj can read it, with as many lines as the file: a line
+// continued with `\` is joined and followed by blank lines in place of its
+// continuations; `f` corners lose a trailing slash (`2/2/` is `2/2`).
+std::string mended_obj_text(const std::string& raw) {
+    std::vector<std::string> lines;
+    {
+        std::istringstream in(raw);
+        std::string line;
+        while (std::getline(in, line))
+            lines.push_back(line);
+    }
+    std::string out;
+    out.reserve(raw.size() + 16);
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+        std::string logical = lines[i];
+        std::size_t continuations = 0;
+        auto continued = [](std::string& l) {
+            std::string t = trim(l);
+            if (t.empty() || t.back() != '\\')
+                return false;
+            t.pop_back();
+            l = t + " ";
+            return true;
+        };
+        while (i + 1 < lines.size() && continued(logical)) {
+            logical += lines[++i];
+            ++continuations;
+        }
+        std::vector<std::string> words = words_of(logical);
+        if (!words.empty() && words[0] == "f") {
+            bool slashed = false;
+            for (std::string& w : words)
+                while (w.size() > 1 && w.back() == '/') {
+                    w.pop_back();
+                    slashed = true;
+                }
+            if (slashed) {
+                logical.clear();
+                for (const std::string& w : words)
+                    logical += (logical.empty() ? "" : " ") + w;
+            }
+        }
+        out += logical;
+        out += '\n';
+        out.append(continuations, '\n');
+    }
+    return out;
+}
+
+struct Statement {
+    std::string value;
+    int line = 0;
+};
+
+// What load_obj needs from the OBJ text beyond tinyobj's result.
+struct ObjStatements {
+    std::vector<Statement> libraries;      // mtllib, one per named file
+    std::vector<Statement> uses;           // usemtl
+    std::vector<std::size_t> face_corners; // per `f` line, in order: its corner count
+    // Numbers tinyobj would take silently for others: `v nan` reads as 0 and an index
+    // beyond 32 bits wraps to another, valid one. The first such line and its word.
+    Statement non_finite, huge_index;
+};
+
+// A coordinate word that is not a finite number: strtod reads it whole as NaN or
+// Inf. (A word it cannot read at all is tinyobj's to report.)
+bool non_finite_number(const std::string& word) {
+    char* end = nullptr;
+    const double value = std::strtod(word.c_str(), &end);
+    return end != word.c_str() && *end == '\0' && !std::isfinite(value);
+}
+
+// A face corner (`v`, `v/t`, `v//n`, `v/t/n`) with an index beyond 32 bits.
+bool huge_index(const std::string& corner) {
+    std::size_t start = 0;
+    while (start <= corner.size()) {
+        std::size_t end = corner.find('/', start);
+        if (end == std::string::npos)
+            end = corner.size();
+        std::size_t digits =
+            start + (start < end && (corner[start] == '-' || corner[start] == '+'));
+        while (digits < end && corner[digits] == '0')
+            ++digits; // leading zeros do not make a number larger
+        if (end - digits > 10 ||
+            (end - digits == 10 && corner.compare(digits, 10, "2147483647") > 0))
+            return true;
+        start = end + 1;
+    }
+    return false;
+}
+
+ObjStatements scan_obj(const std::string& text) {
+    ObjStatements out;
+    std::istringstream in(text);
+    std::string line;
+    for (int number = 1; std::getline(in, line); ++number) {
+        std::vector<std::string> words = words_of(line);
+        if (words.size() < 2)
+            continue;
+        if (words[0] == "f") {
+            out.face_corners.push_back(words.size() - 1);
+            for (std::size_t k = 1; k < words.size() && out.huge_index.line == 0; ++k)
+                if (huge_index(words[k]))
+                    out.huge_index = {words[k], number};
+        } else if ((words[0] == "v" || words[0] == "vt" || words[0] == "vn") &&
+                   out.non_finite.line == 0) {
+            for (std::size_t k = 1; k < words.size() && out.non_finite.line == 0; ++k)
+                if (non_finite_number(words[k]))
+                    out.non_finite = {words[k], number};
+        } else if (words[0] == "mtllib") {
+            for (std::size_t k = 1; k < words.size(); ++k)
+                out.libraries.push_back({words[k], number});
+        } else if (words[0] == "usemtl") {
+            std::string name = trim(line.substr(line.find("usemtl") + 6));
+            out.uses.push_back({name, number});
+        }
+    }
+    return out;
+}
+
+// The first `f` line with an index out of range (as tinyobj resolves them: relative
+// indices against the count so far, absolute ones against the file's), and how many
+// such lines there are.
+std::pair<int, int> faces_out_of_range(const std::string& text, int nv, int nt, int nn) {
+    int first = 0, count = 0;
+    int v = 0, vt = 0, vn = 0;
+    std::istringstream in(text);
+    std::string line;
+    for (int number = 1; std::getline(in, line); ++number) {
+        std::vector<std::string> words = words_of(line);
+        if (words.empty())
+            continue;
+        if (words[0] == "v")
+            ++v;
+        else if (words[0] == "vt")
+            ++vt;
+        else if (words[0] == "vn")
+            ++vn;
+        if (words[0] != "f")
+            continue;
+        auto valid = [](const std::string& part, int so_far, int total, bool optional) {
+            if (part.empty())
+                return optional;
+            int index = std::atoi(part.c_str());
+            int resolved = index > 0 ? index - 1 : so_far + index;
+            return index != 0 && resolved >= 0 && resolved < total;
+        };
+        bool bad = false;
+        for (std::size_t k = 1; k < words.size() && !bad; ++k) {
+            std::string parts[3];
+            std::istringstream corner(words[k]);
+            for (std::string& part : parts)
+                if (!std::getline(corner, part, '/'))
+                    break;
+            bad = !valid(parts[0], v, nv, false) || !valid(parts[1], vt, nt, true) ||
+                  !valid(parts[2], vn, nn, true);
+        }
+        if (bad) {
+            if (count++ == 0)
+                first = number;
+        }
+    }
+    return {first, count};
+}
+
+// ---------------------------------------------------------------- MTL scan
+
+enum class MapSlot { Diffuse, Specular, Emissive, Normal, Bump, Height };
+
+bool map_slot_of(const std::string& key, MapSlot* slot) {
+    static const std::map<std::string, MapSlot> slots = {
+        {"map_Kd", MapSlot::Diffuse}, {"map_Ks", MapSlot::Specular}, {"map_Ke", MapSlot::Emissive},
+        {"norm", MapSlot::Normal},    {"map_Kn", MapSlot::Normal},   {"bump", MapSlot::Bump},
+        {"map_bump", MapSlot::Bump},  {"map_Bump", MapSlot::Bump},   {"disp", MapSlot::Height},
+    };
+    auto it = slots.find(key);
+    if (it == slots.end())
+        return false;
+    *slot = it->second;
+    return true;
+}
+
+MtlMap& map_in(MtlMaterial& m, MapSlot slot) {
+    switch (slot) {
+    case MapSlot::Diffuse:
+        return m.diffuse_map;
+    case MapSlot::Specular:
+        return m.specular_map;
+    case MapSlot::Emissive:
+        return m.emissive_map;
+    case MapSlot::Normal:
+        return m.normal_map;
+    case MapSlot::Bump:
+        return m.bump_map;
+    case MapSlot::Height:
+        break;
+    }
+    return m.height_map;
+}
+
+bool parse_number(const std::string& word, float* value) {
+    char* end = nullptr;
+    errno = 0;
+    double d = std::strtod(word.c_str(), &end);
+    if (end == word.c_str() || *end != '\0' || errno == ERANGE || !std::isfinite(d))
+        return false;
+    *value = static_cast<float>(d);
+    return true;
+}
+
+// A grouped message: the first place something was seen and how often.
+struct Seen {
+    int first_line = 0;
+    int count = 0;
+};
+
+struct MtlScan {
+    // Per material name, first definition only (as tinyobj's name lookup).
+    std::map<std::string, std::set<std::string>> stated;
+    std::map<std::string, MtlMaterial> maps; // only the MtlMap fields are filled
+    std::vector<Diagnostic> notes;
+};
+
+// Texture options: how many arguments each takes (the most; numbers may stop early).
+struct OptionShape {
+    int words;
+    bool numbers;
+    bool supported;
+};
+const std::map<std::string, OptionShape>& texture_options() {
+    static const std::map<std::string, OptionShape> options = {
+        {"-clamp", {1, false, true}},   {"-bm", {1, true, true}},
+        {"-s", {3, true, true}},        {"-o", {3, true, true}},
+        {"-blendu", {1, false, false}}, {"-blendv", {1, false, false}},
+        {"-cc", {1, false, false}},     {"-boost", {1, true, false}},
+        {"-mm", {2, true, false}},      {"-t", {3, true, false}},
+        {"-texres", {1, true, false}},  {"-imfchan", {1, false, false}},
+        {"-type", {1, false, false}},   {"-colorspace", {1, false, false}},
+    };
+    return options;
+}
+
+// One texture statement: its options, then the file name (the rest of the line, so
+// names with spaces work). Warnings are grouped per option by the caller.
+MtlMap parse_map_statement(const std::string& key, const std::string& rest, const fs::path& dir,
+                           const std::string& mtl_file, int line, const Confinement& confinement,
+                           std::map<std::string, Seen>& unsupported,
+                           std::map<std::string, Seen>& unknown, Diagnostics& diag) {
+    MtlMap map;
+    map.key = key;
+    map.mtl_file = mtl_file;
+    map.line = line;
+    std::vector<std::string> words = words_of(rest);
+    std::size_t k = 0;
+    auto note = [&](std::map<std::string, Seen>& where, const std::string& option) {
+        Seen& seen = where[option];
+        if (seen.count++ == 0)
+            seen.first_line = line;
+    };
+    while (k < words.size() && words[k].size() > 1 && words[k][0] == '-') {
+        const std::string option = words[k++];
+        auto known = texture_options().find(option);
+        std::vector<float> numbers;
+        std::string word;
+        if (known == texture_options().end()) {
+            note(unknown, option);
+            // Its arguments are unknown too: skip what reads as numbers.
+            float ignored;
+            while (k + 1 < words.size() && parse_number(words[k], &ignored))
+                ++k;
+            continue;
+        }
+        const OptionShape& shape = known->second;
+        for (int a = 0; a < shape.words && k + 1 < words.size(); ++a) {
+            float value;
+            if (shape.numbers) {
+                if (!parse_number(words[k], &value))
+                    break;
+                numbers.push_back(value);
+            } else {
+                word = words[k];
+            }
+            ++k;
+        }
+        if (!shape.supported) {
+            note(unsupported, option);
+            continue;
+        }
+        if (option == "-clamp") {
+            map.clamp = word == "on";
+            if (word != "on" && word != "off")
+                diag.warning({mtl_file, line, 0}, "-clamp takes on or off, got " +
+                                                      lanterne::quoted(word) + "; read as off");
+        } else if (numbers.empty()) {
+            diag.warning({mtl_file, line, 0}, option + " needs a number; ignored");
+        } else if (option == "-bm") {
+            map.bump_multiplier = numbers[0];
+        } else if (option == "-s") {
+            map.uv_scale = glm::vec2(numbers[0], numbers.size() > 1 ? numbers[1] : 1.0f);
+        } else if (option == "-o") {
+            map.uv_offset = glm::vec2(numbers[0], numbers.size() > 1 ? numbers[1] : 0.0f);
+        }
+    }
+    std::string name;
+    for (; k < words.size(); ++k)
+        name += (name.empty() ? "" : " ") + words[k];
+    map.name = name;
+    map.path = resolve_texture(dir, name);
+    std::string outside;
+    if (name.empty()) {
+        diag.warning({mtl_file, line, 0}, key + " names no file; ignored");
+    } else if (!confinement.admits(map.path, &outside)) {
+        // An error, where a missing image is a warning: the load is refused, not drawn
+        // without the map, so that whoever confined it learns what the MTL reached for.
+        diag.error({mtl_file, line, 0}, key + " " + lanterne::quoted(name) + " " + outside);
+        map.path.clear();
+    }
+    return map;
+}
+
+// Keys that only name, or that feed what Lanterne reads.
+bool read_key(const std::string& key) {
+    return key == "newmtl" || key == "Kd" || key == "Ks" || key == "Ke" || key == "Ns";
+}
+
+void scan_mtl(const std::string& text, const std::string& mtl_file, const fs::path& dir,
+              const Confinement& confinement, MtlScan& scan, Diagnostics& diag) {
+    std::map<std::string, Seen> ignored, unsupported, unknown;
+    std::set<std::string>* stated = nullptr;
+    MtlMaterial* maps = nullptr;
+    std::istringstream in(text);
+    std::string line;
+    for (int number = 1; std::getline(in, line); ++number) {
+        std::istringstream words(line);
+        std::string key;
+        if (!(words >> key) || key[0] == '#')
+            continue;
+        std::string rest;
+        std::getline(words, rest);
+        if (key == "newmtl") {
+            std::string name = trim(rest);
+            const bool first_definition = scan.stated.count(name) == 0;
+            stated = first_definition ? &scan.stated[name] : nullptr;
+            maps = first_definition ? &scan.maps[name] : nullptr;
+            continue;
+        }
+        MapSlot slot;
+        if (map_slot_of(key, &slot)) {
+            MtlMap map = parse_map_statement(key, rest, dir, mtl_file, number, confinement,
+                                             unsupported, unknown, diag);
+            if (maps && !map.empty())
+                map_in(*maps, slot) = map;
+        } else if (read_key(key)) {
+            if (stated)
+                stated->insert(key);
+        } else {
+            Seen& seen = ignored[key];
+            if (seen.count++ == 0)
+                seen.first_line = number;
+        }
+    }
+    auto times = [](int count) {
+        return count == 1 ? std::string() : " (" + std::to_string(count) + " times)";
+    };
+    for (const auto& [option, seen] : unsupported)
+        diag.warning({mtl_file, seen.first_line, 0},
+                     "texture option " + option + " is not supported; ignored" + times(seen.count));
+    for (const auto& [option, seen] : unknown)
+        diag.warning({mtl_file, seen.first_line, 0},
+                     "unknown texture option " + option + "; ignored" + times(seen.count));
+    for (const auto& [key, seen] : ignored)
+        scan.notes.push_back({mtl_file, seen.first_line, 0, "",
+                              key + " is not used by Lanterne; ignored" + times(seen.count)});
+}
+
+// The material's one UV transform: its diffuse map's, else its first map's that sets
+// one. A map that disagrees is warned about: the mesh has one set of UVs.
+void choose_uv_transform(MtlMaterial& m, Diagnostics& diag) {
+    std::vector<const MtlMap*> maps;
+    for (const MtlMap* map : {&m.diffuse_map, &m.specular_map, &m.emissive_map, &m.normal_map,
+                              &m.bump_map, &m.height_map})
+        if (!map->empty())
+            maps.push_back(map);
+    if (maps.empty())
+        return;
+    const MtlMap* chosen = maps.front();
+    if (m.diffuse_map.empty())
+        for (const MtlMap* map : maps)
+            if (map->uv_scale != glm::vec2(1.0f) || map->uv_offset != glm::vec2(0.0f)) {
+                chosen = map;
+                break;
+            }
+    m.uv_scale = chosen->uv_scale;
+    m.uv_offset = chosen->uv_offset;
+    for (const MtlMap* map : maps)
+        if (map->uv_scale != chosen->uv_scale || map->uv_offset != chosen->uv_offset)
+            diag.warning({map->mtl_file, map->line, 0},
+                         "the -s/-o of " + map->key + " differ from those of " + chosen->key +
+                             " (line " + std::to_string(chosen->line) +
+                             "): a material has one UV transform, so " + chosen->key +
+                             "'s is used");
+}
+
+MtlMaterial convert_material(const tinyobj::material_t& m, const MtlScan& scan, Diagnostics& diag) {
+    MtlMaterial out;
+    auto found_maps = scan.maps.find(m.name);
+    if (found_maps != scan.maps.end())
+        out = found_maps->second;
+    out.name = m.name;
+    auto found_stated = scan.stated.find(m.name);
+    const std::set<std::string> none;
+    const std::set<std::string>& stated =
+        found_stated != scan.stated.end() ? found_stated->second : none;
+    // tinyobj fills absent values with 0 (and Ns with 1), where MtlMaterial has defaults.
+    if (stated.count("Kd"))
+        out.diffuse = glm::vec3(m.diffuse[0], m.diffuse[1], m.diffuse[2]);
+    if (stated.count("Ks"))
+        out.specular = glm::vec3(m.specular[0], m.specular[1], m.specular[2]);
+    if (stated.count("Ke"))
+        out.emissive = glm::vec3(m.emission[0], m.emission[1], m.emission[2]);
+    if (stated.count("Ns"))
+        out.shininess = static_cast<float>(m.shininess);
+    choose_uv_transform(out, diag);
+    return out;
+}
+
+// ---------------------------------------------------------------- triangulation
+
+using Triangle3 = std::array<std::size_t, 3>;
+
+// A simple polygon's triangles, as indices into `points`, each wound as the polygon
+// is: ear clipping in the plane of its Newell normal. A convex quad is split along
+// its shorter diagonal (as tinyobj did, so existing models triangulate as before).
+// Degenerate or self-intersecting input still yields triangles (a fan of what is
+// left), never a hang.
+std::vector<Triangle3> triangulate_polygon(const std::vector<glm::dvec3>& points) {
+    const std::size_t n = points.size();
+    std::vector<Triangle3> out;
+    if (n < 3)
+        return out;
+    if (n == 3)
+        return {{0, 1, 2}};
+    glm::dvec3 center(0.0);
+    for (const glm::dvec3& p : points)
+        center += p / double(n);
+    glm::dvec3 normal(0.0);
+    for (std::size_t i = 0; i < n; ++i)
+        normal += glm::cross(points[i] - center, points[(i + 1) % n] - center);
+    const double length = glm::length(normal);
+    auto fan = [&](std::vector<std::size_t> ring) {
+        for (std::size_t k = 1; k + 1 < ring.size(); ++k)
+            out.push_back({ring[0], ring[k], ring[k + 1]});
+        return out;
+    };
+    std::vector<std::size_t> all(n);
+    for (std::size_t i = 0; i < n; ++i)
+        all[i] = i;
+    if (!(length > 0.0) || !std::isfinite(length))
+        return fan(all);
+    // u, v, w right-handed with w the normal: the polygon runs counter-clockwise in (u, v).
+    const glm::dvec3 w = normal / length;
+    const glm::dvec3 u = glm::normalize(
+        glm::cross(std::abs(w.x) > 0.9 ? glm::dvec3(0, 1, 0) : glm::dvec3(1, 0, 0), w));
+    const glm::dvec3 v = glm::cross(w, u);
+    std::vector<glm::dvec2> q(n);
+    double extent = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const glm::dvec3 d = points[i] - center;
+        q[i] = {glm::dot(d, u), glm::dot(d, v)};
+        extent = std::max({extent, std::abs(q[i].x), std::abs(q[i].y)});
+    }
+    // Twice the signed area of (a, b, c); below `flat` counts as collinear.
+    auto turn = [&](std::size_t a, std::size_t b, std::size_t c) {
+        const glm::dvec2 ab = q[b] - q[a], ac = q[c] - q[a];
+        return ab.x * ac.y - ab.y * ac.x;
+    };
+    const double flat = 1e-12 * extent * extent;
+
+    if (n == 4) {
+        bool convex = true;
+        for (std::size_t i = 0; i < 4; ++i)
+            convex = convex && turn(i, (i + 1) % 4, (i + 2) % 4) > flat;
+        if (convex) {
+            const double d02 = glm::length(points[2] - points[0]);
+            const double d13 = glm::length(points[3] - points[1]);
+            if (d02 < d13)
+                return {{0, 1, 2}, {0, 2, 3}};
+            return {{0, 1, 3}, {1, 2, 3}};
+        }
+    }
+
+    std::vector<std::size_t> prev(n), next(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        prev[i] = (i + n - 1) % n;
+        next[i] = (i + 1) % n;
+    }
+    auto inside = [&](std::size_t p, std::size_t a, std::size_t b, std::size_t c) {
+        if (q[p] == q[a] || q[p] == q[b] || q[p] == q[c])
+            return false; // a repeated point, not one inside
+        return turn(a, b, p) >= 0.0 && turn(b, c, p) >= 0.0 && turn(c, a, p) >= 0.0;
+    };
+    auto is_ear = [&](std::size_t i) {
+        const std::size_t a = prev[i], c = next[i];
+        if (turn(a, i, c) <= flat)
+            return false;
+        for (std::size_t j = next[c]; j != a; j = next[j])
+            if (turn(prev[j], j, next[j]) <= flat && inside(j, a, i, c))
+                return false; // only a reflex (or flat) vertex can lie inside an ear
+        return true;
+    };
+    std::size_t left = n, i = 0, tried = 0;
+    std::vector<bool> removed(n, false);
+    auto remove = [&](std::size_t j) {
+        next[prev[j]] = next[j];
+        prev[next[j]] = prev[j];
+        removed[j] = true;
+        --left;
+    };
+    // Flat vertices (collinear, repeated, the tip of a zero-width spike) have no area
+    // to give and fool the ear test: dropped as soon as they appear, before any ear
+    // is tested, and again around every cut.
+    std::vector<std::size_t> check(all.rbegin(), all.rend());
+    auto drop_flats = [&] {
+        while (!check.empty() && left > 3) {
+            const std::size_t j = check.back();
+            check.pop_back();
+            if (removed[j] || std::abs(turn(prev[j], j, next[j])) > flat)
+                continue;
+            check.push_back(prev[j]);
+            check.push_back(next[j]);
+            if (i == j)
+                i = prev[j];
+            remove(j);
+        }
+        check.clear();
+    };
+    drop_flats();
+    while (left > 3) {
+        if (is_ear(i)) {
+            out.push_back({prev[i], i, next[i]});
+        } else if (++tried <= left) {
+            i = next[i];
+            continue;
+        } else if (std::abs(turn(prev[i], i, next[i])) > flat) {
+            // No ear anywhere (self-intersecting): the rest as a fan.
+            std::vector<std::size_t> ring{i};
+            for (std::size_t j = next[i]; j != i; j = next[j])
+                ring.push_back(j);
+            return fan(ring);
+        }
+        // An ear cut off, or a flat vertex dropped (its triangle has no area).
+        const std::size_t before = prev[i], after = next[i];
+        remove(i);
+        i = before;
+        tried = 0;
+        check = {before, after};
+        drop_flats();
+    }
+    if (turn(prev[i], i, next[i]) > flat)
+        out.push_back({prev[i], i, next[i]});
+    return out;
+}
+
+bool finite3(const tinyobj::real_t* p) {
+    return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
+}
+
+// tinyobj's MTL reader, over the MTL texts load_obj has already read (and decoded
+// from UTF-16) for its own scan: each file is read once. A name the scan did not
+// read is read here, the same way.
+class Utf8MaterialReader : public tinyobj::MaterialReader {
+  public:
+    Utf8MaterialReader(fs::path dir, const std::map<std::string, std::string>& texts,
+                       const Confinement& confinement)
+        : dir_(std::move(dir)), texts_(texts), confinement_(confinement) {}
+    bool operator()(const std::string& name, std::vector<tinyobj::material_t>* materials,
+                    std::map<std::string, int>* names, std::string* warn,
+                    std::string* /*err*/) override {
+        const std::string path = (dir_ / name).lexically_normal().string();
+        std::string read;
+        auto found = texts_.find(path);
+        const std::string* text = found != texts_.end() ? &found->second : nullptr;
+        if (!text && read_file(path, confinement_, read))
+            text = &read;
+        if (!text) {
+            // load_obj has reported it at its mtllib line.
+            if (warn)
+                *warn += "Material file [ " + name + " ] not found.\n";
+            return false;
+        }
+        std::istringstream in(*text);
+        std::string problems;
+        tinyobj::LoadMtl(names, materials, &in, warn, &problems);
+        if (warn)
+            *warn += problems;
+        return true;
+    }
+
+  private:
+    fs::path dir_;
+    const std::map<std::string, std::string>& texts_;
+    const Confinement& confinement_;
+};
+
+// Faces that meet at a sharper angle than this keep their own normals where the
+// file gives none and no smoothing groups: between three.js's 30 and assimp's 175,
+// so that boxes are flat and coarse round shapes (a 6-sided cylinder) smooth.
+constexpr double kCreaseDegrees = 60.0;
+
+struct Corner {
+    int v, vt, vn;
+    bool operator<(const Corner& o) const {
+        return std::tie(v, vt, vn) < std::tie(o.v, o.vt, o.vn);
+    }
+};
+
+} // namespace
+
+bool load_obj(const std::string& path, const std::string& file, const std::string& json_path,
+              ObjModel& out, Diagnostics& diag, const Confinement& confinement,
+              std::size_t max_triangles) {
+    out = ObjModel{};
+    const std::string obj = "OBJ " + lanterne::quoted(path);
+    auto error = [&](const std::string& message) { diag.error(file, json_path, message); };
+
+    const fs::path dir = fs::path(path).parent_path();
+    std::string raw, reason;
+    if (!read_file(path, confinement, raw, &reason)) {
+        error("cannot read " + obj + ": " + reason);
+        return false;
+    }
+    const std::string text = mended_obj_text(raw);
+    const ObjStatements statements = scan_obj(text);
+
+    // The MTL files, scanned for what tinyobj does not keep (lines, map_Kn, options);
+    // a missing one is a warning (see the policy at the top).
+    MtlScan scan;
+    bool library_missing = false;
+    std::map<std::string, std::string> mtl_texts; // by resolved path, for tinyobj too
+    {
+        std::set<std::string> seen;
+        for (const Statement& lib : statements.libraries) {
+            if (!seen.insert(lib.value).second)
+                continue;
+            const std::string mtl_path = (dir / lib.value).lexically_normal().string();
+            std::string mtl_text, mtl_reason;
+            if (!confinement.admits(mtl_path, &mtl_reason)) {
+                // An error, where a missing library is a warning (see the policy at the top).
+                diag.error({path, lib.line, 0},
+                           "mtllib " + lanterne::quoted(lib.value) + " " + mtl_reason);
+                library_missing = true;
+                continue;
+            }
+            out.material_libraries.push_back(mtl_path);
+            if (!read_file(mtl_path, confinement, mtl_text, &mtl_reason)) {
+                library_missing = true;
+                diag.warning({path, lib.line, 0},
+                             "cannot read material library " + lanterne::quoted(mtl_path) + " (" +
+                                 mtl_reason +
+                                 "): the faces that use its materials get the default material");
+                continue;
+            }
+            scan_mtl(mtl_text, mtl_path, dir, confinement, scan, diag);
+            mtl_texts.emplace(mtl_path, std::move(mtl_text));
+        }
+    }
+
+    tinyobj::attrib_t attrib;
+    std::vector<tinyobj::shape_t> shapes;
+    std::vector<tinyobj::material_t> materials;
+    std::string warn, err;
+    Utf8MaterialReader mtl_reader(dir, mtl_texts, confinement);
+    std::istringstream stream(text);
+    // Not tinyobj's triangulation: it loses triangles of concave polygons (see
+    // triangulate_polygon).
+    bool parsed = tinyobj::LoadObj(&attrib, &shapes, &materials, &warn, &err, &stream, &mtl_reader,
+                                   /*triangulate=*/false,
+                                   /*default_vcols_fallback=*/false);
+    err = trim(err);
+    if (!parsed || !err.empty()) {
+        std::vector<std::string> lines = lines_of(err);
+        std::string message;
+        for (const std::string& l : lines)
+            message += (message.empty() ? "" : "; ") + l;
+        error("cannot parse " + obj + (message.empty() ? std::string() : ": " + message));
+        return false;
+    }
+
+    // Warnings that are errors here (see the policy at the top).
+    bool ok = true;
+    if (statements.libraries.empty()) {
+        // Exporters write `usemtl Default` without any library: nothing to misspell.
+        if (!statements.uses.empty())
+            diag.warning({path, statements.uses.front().line, 0},
+                         "usemtl without any mtllib: the faces get the default material");
+    } else if (!library_missing) {
+        std::vector<std::string> defined;
+        for (const tinyobj::material_t& m : materials)
+            defined.push_back(m.name);
+        // Hashed, and no suggestion once the warnings are only counted: 100k unknown
+        // names against 100k materials would otherwise take minutes.
+        const std::unordered_set<std::string> known(defined.begin(), defined.end());
+        std::unordered_set<std::string> reported;
+        for (const Statement& use : statements.uses)
+            if (!known.count(use.value) && reported.insert(use.value).second) {
+                const std::string near = diag.warning_limit_reached(path)
+                                             ? std::string()
+                                             : closest_match(use.value, defined);
+                diag.warning(
+                    {path, use.line, 0},
+                    "usemtl " + lanterne::quoted(use.value) +
+                        ": no material library of this OBJ defines it" +
+                        (near.empty() ? "" : " (did you mean " + lanterne::quoted(near) + "?)") +
+                        "; its faces get the default material");
+            }
+    }
+
+    const int nv = static_cast<int>(attrib.vertices.size() / 3);
+    const int nn = static_cast<int>(attrib.normals.size() / 3);
+    const int nt = static_cast<int>(attrib.texcoords.size() / 2);
+
+    // Collect triangles (corner triples + material), verifying every index.
+    struct Triangle {
+        Corner c[3];
+        int material;
+        unsigned smoothing; // the face's `s` group, 0: off (or none given)
+    };
+    std::vector<Triangle> triangles;
+    bool bad_index = false, bad_value = false;
+    // tinyobj keeps a face's corner count in a byte, so a polygon of 256 corners or
+    // more wraps around: the text's counts, where they agree with tinyobj's modulo 256.
+    std::vector<std::size_t> corner_counts;
+    for (const tinyobj::shape_t& shape : shapes)
+        corner_counts.insert(corner_counts.end(), shape.mesh.num_face_vertices.begin(),
+                             shape.mesh.num_face_vertices.end());
+    if (statements.face_corners.size() == corner_counts.size() &&
+        std::equal(corner_counts.begin(), corner_counts.end(), statements.face_corners.begin(),
+                   [](std::size_t stored, std::size_t text) { return stored == text % 256; }))
+        corner_counts = statements.face_corners;
+    std::size_t face = 0;
+    bool too_many_triangles = false;
+    for (const tinyobj::shape_t& shape : shapes) {
+        const tinyobj::mesh_t& m = shape.mesh;
+        std::size_t offset = 0;
+        for (std::size_t f = 0; f < m.num_face_vertices.size() && !too_many_triangles; ++f) {
+            const std::size_t count = corner_counts[face++];
+            if (count < 3) { // no triangle; and count - 2 below must not wrap
+                offset += count;
+                continue;
+            }
+            if (offset + count > m.indices.size()) {
+                bad_index = true;
+                break;
+            }
+            int material = f < m.material_ids.size() ? m.material_ids[f] : -1;
+            const unsigned smoothing =
+                f < m.smoothing_group_ids.size() ? m.smoothing_group_ids[f] : 0u;
+            if (material < 0 || material >= static_cast<int>(materials.size()))
+                material = -1;
+            std::vector<Corner> poly;
+            for (std::size_t k = 0; k < count; ++k) {
+                const tinyobj::index_t& ix = m.indices[offset + k];
+                Corner c{ix.vertex_index, ix.texcoord_index, ix.normal_index};
+                if (c.v < 0 || c.v >= nv || c.vt < -1 || c.vt >= nt || c.vn < -1 || c.vn >= nn) {
+                    bad_index = true;
+                    continue;
+                }
+                if (!finite3(&attrib.vertices[3 * c.v]) ||
+                    (c.vn >= 0 && !finite3(&attrib.normals[3 * c.vn])) ||
+                    (c.vt >= 0 && !(std::isfinite(attrib.texcoords[2 * c.vt]) &&
+                                    std::isfinite(attrib.texcoords[2 * c.vt + 1]))))
+                    bad_value = true;
+                poly.push_back(c);
+            }
+            offset += count;
+            if (poly.size() != count || bad_value)
+                continue;
+            // Before the triangulation's own cost; it gives at most count - 2 triangles,
+            // so no check is needed after it.
+            if (triangles.size() + count - 2 > max_triangles) {
+                too_many_triangles = true;
+                break;
+            }
+            std::vector<glm::dvec3> points;
+            for (const Corner& c : poly)
+                points.emplace_back(attrib.vertices[3 * c.v], attrib.vertices[3 * c.v + 1],
+                                    attrib.vertices[3 * c.v + 2]);
+            for (const Triangle3& t : triangulate_polygon(points))
+                triangles.push_back({{poly[t[0]], poly[t[1]], poly[t[2]]}, material, smoothing});
+        }
+    }
+    if (too_many_triangles) {
+        error(obj + " has more than " + std::to_string(max_triangles) +
+              " triangles, the limit of one mesh");
+        return false;
+    }
+    if (bad_index) {
+        auto [line, count] = faces_out_of_range(text, nv, nt, nn);
+        std::string where;
+        if (line > 0)
+            where = " at line " + std::to_string(line) +
+                    (count > 1 ? " (and " + std::to_string(count - 1) + " more lines)" : "");
+        error(obj + " has a face index out of range" + where);
+        ok = false;
+    }
+    if (statements.non_finite.line > 0) {
+        error(obj + " has a coordinate that is not a finite number at line " +
+              std::to_string(statements.non_finite.line) + " (" + statements.non_finite.value +
+              ")");
+        ok = false;
+    } else if (bad_value) {
+        error(obj + " has a coordinate that is not a finite number");
+        ok = false;
+    }
+    if (statements.huge_index.line > 0) {
+        error(obj + " has a face index beyond 32 bits at line " +
+              std::to_string(statements.huge_index.line) + " (" + statements.huge_index.value +
+              ")");
+        ok = false;
+    }
+    if (triangles.empty() && !bad_index) {
+        error(obj + " has no faces");
+        ok = false;
+    }
+    if (!ok)
+        return false;
+
+    // Normals for corners without a usable one, area-weighted over the faces that
+    // share the corner's position (whatever their UVs) and are smooth with the
+    // corner's face. Which faces are smooth together: with `s` groups in the file,
+    // as the OBJ specification says (the faces of one group; group 0 or `s off` is
+    // flat); without, those within kCreaseDegrees of the face, so that a cube
+    // exported without normals has flat sides and a sphere stays round.
+    auto position = [&](int v) {
+        return glm::dvec3(attrib.vertices[3 * v], attrib.vertices[3 * v + 1],
+                          attrib.vertices[3 * v + 2]);
+    };
+    const bool grouped = std::any_of(triangles.begin(), triangles.end(),
+                                     [](const Triangle& t) { return t.smoothing != 0; });
+    std::vector<glm::dvec3> face_normal(triangles.size(), glm::dvec3(0.0)); // 2 * area
+    std::vector<std::vector<std::uint32_t>> faces_at(static_cast<std::size_t>(nv));
+    for (std::size_t t = 0; t < triangles.size(); ++t) {
+        const Triangle& tri = triangles[t];
+        glm::dvec3 p0 = position(tri.c[0].v);
+        glm::dvec3 c = glm::cross(position(tri.c[1].v) - p0, position(tri.c[2].v) - p0);
+        if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z))
+            continue;
+        face_normal[t] = c;
+        for (const Corner& k : tri.c)
+            faces_at[static_cast<std::size_t>(k.v)].push_back(static_cast<std::uint32_t>(t));
+    }
+    const double cos_crease = std::cos(glm::radians(kCreaseDegrees));
+    auto generated_normal = [&](std::size_t t, int v) {
+        if (grouped && triangles[t].smoothing == 0)
+            return face_normal[t];
+        const double own_length = glm::length(face_normal[t]);
+        glm::dvec3 sum(0.0);
+        for (std::uint32_t u : faces_at[static_cast<std::size_t>(v)]) {
+            if (grouped) {
+                if (triangles[u].smoothing != triangles[t].smoothing)
+                    continue;
+            } else if (own_length > 0.0) {
+                // A zero-area face has no direction of its own: it takes every neighbor.
+                const double length = glm::length(face_normal[u]);
+                if (!(glm::dot(face_normal[u], face_normal[t]) >= cos_crease * length * own_length))
+                    continue;
+            }
+            sum += face_normal[u];
+        }
+        return sum;
+    };
+
+    // Deduplicated vertices: a corner's OBJ indices and, when generated, its normal
+    // (one position on a crease is one vertex per side).
+    Mesh& mesh = out.mesh;
+    std::map<std::pair<Corner, std::array<float, 3>>, std::uint32_t> vertex_of;
+    std::vector<std::uint32_t> corner_vertex(triangles.size() * 3);
+    for (std::size_t t = 0; t < triangles.size(); ++t) {
+        for (int k = 0; k < 3; ++k) {
+            const Corner& c = triangles[t].c[k];
+            glm::dvec3 n(0.0);
+            if (c.vn >= 0)
+                n = glm::dvec3(attrib.normals[3 * c.vn], attrib.normals[3 * c.vn + 1],
+                               attrib.normals[3 * c.vn + 2]);
+            double len = glm::length(n);
+            std::array<float, 3> generated{0.0f, 0.0f, 0.0f};
+            if (!(len > 0.0)) { // none, or a zero normal in the file
+                n = generated_normal(t, c.v);
+                len = glm::length(n);
+                // Still zero (only in zero-area triangles): compute_tangents picks the
+                // face normal or +Z.
+                n = (len > 0.0 && std::isfinite(len)) ? n / len : glm::dvec3(0.0);
+                generated = {float(n.x), float(n.y), float(n.z)};
+                len = 1.0;
+            }
+            auto [it, inserted] = vertex_of.emplace(
+                std::make_pair(c, generated), static_cast<std::uint32_t>(mesh.vertices.size()));
+            if (inserted) {
+                Vertex v;
+                v.position = glm::vec3(position(c.v));
+                if (c.vt >= 0)
+                    v.uv = glm::vec2(attrib.texcoords[2 * c.vt], attrib.texcoords[2 * c.vt + 1]);
+                v.normal = (len > 0.0 && std::isfinite(len)) ? glm::vec3(n / len) : glm::vec3(0.0f);
+                mesh.vertices.push_back(v);
+            }
+            corner_vertex[3 * t + k] = it->second;
+        }
+    }
+
+    // One contiguous run per material, in order of first use.
+    std::vector<int> order;
+    std::map<int, std::vector<std::size_t>> buckets;
+    for (std::size_t t = 0; t < triangles.size(); ++t) {
+        auto& bucket = buckets[triangles[t].material];
+        if (bucket.empty())
+            order.push_back(triangles[t].material);
+        bucket.push_back(t);
+    }
+    mesh.indices.reserve(triangles.size() * 3);
+    for (int material : order) {
+        Submesh sub;
+        sub.first_index = static_cast<std::uint32_t>(mesh.indices.size());
+        sub.mtl_material = material;
+        for (std::size_t t : buckets[material])
+            for (int k = 0; k < 3; ++k)
+                mesh.indices.push_back(corner_vertex[3 * t + k]);
+        sub.index_count = static_cast<std::uint32_t>(mesh.indices.size()) - sub.first_index;
+        mesh.submeshes.push_back(sub);
+    }
+
+    for (const tinyobj::material_t& m : materials)
+        out.materials.push_back(convert_material(m, scan, diag));
+    out.notes = std::move(scan.notes);
+
+    compute_tangents(mesh);
+    compute_bounds(mesh);
+    return true;
+}
+
+bool apply_mtl_uv_transforms(const std::vector<MtlMaterial>& materials, Mesh& mesh) {
+    auto transform_of = [&](const Submesh& sub) {
+        if (sub.mtl_material < 0 || static_cast<std::size_t>(sub.mtl_material) >= materials.size())
+            return std::make_pair(glm::vec2(1.0f), glm::vec2(0.0f));
+        const MtlMaterial& m = materials[static_cast<std::size_t>(sub.mtl_material)];
+        return std::make_pair(m.uv_scale, m.uv_offset);
+    };
+    bool any = false;
+    for (const Submesh& sub : mesh.submeshes) {
+        auto [scale, offset] = transform_of(sub);
+        any = any || scale != glm::vec2(1.0f) || offset != glm::vec2(0.0f);
+    }
+    if (!any)
+        return false;
+    const std::size_t original = mesh.vertices.size();
+    // The submesh that claimed each original vertex first, and the copies made for others.
+    std::vector<int> owner(original, -1);
+    std::vector<glm::vec2> original_uv(original);
+    for (std::size_t i = 0; i < original; ++i)
+        original_uv[i] = mesh.vertices[i].uv;
+    std::map<std::pair<std::uint32_t, int>, std::uint32_t> copies;
+    for (std::size_t s = 0; s < mesh.submeshes.size(); ++s) {
+        const Submesh& sub = mesh.submeshes[s];
+        auto [scale, offset] = transform_of(sub);
+        auto transformed = [&, scale = scale, offset = offset](std::uint32_t index) {
+            Vertex v = mesh.vertices[index];
+            v.uv = original_uv[index] * scale + offset;
+            return v;
+        };
+        for (std::uint32_t k = sub.first_index; k < sub.first_index + sub.index_count; ++k) {
+            std::uint32_t& index = mesh.indices[k];
+            int& first = owner[index];
+            if (first >= 0 &&
+                transform_of(mesh.submeshes[std::size_t(first)]) == std::make_pair(scale, offset))
+                continue;
+            if (first < 0) {
+                first = int(s);
+                mesh.vertices[index] = transformed(index);
+                continue;
+            }
+            auto [it, inserted] =
+                copies.emplace(std::make_pair(index, int(s)), std::uint32_t(mesh.vertices.size()));
+            if (inserted)
+                mesh.vertices.push_back(transformed(index));
+            index = it->second;
+        }
+    }
+    // A negative scale turns the tangent frame around.
+    compute_tangents(mesh);
+    return true;
+}
+
+} // namespace lanterne

@@ -1,0 +1,441 @@
+// Phase 2 of scene loading: the meshes, MTL materials, images and custom ARB
+// program text that phase 1 named. Every failing asset is reported, under the scene
+// file and the JSON pointer that named it.
+#include "base/files.h"
+#include "io/image_file.h"
+#include "io/io.h"
+#include "io/json_reader.h"
+#include "io/obj.h"
+#include "scene/builder.h"
+#include "scene/framing.h"
+#include "scene/scene.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <set>
+#include <stdexcept>
+#include <tuple>
+
+namespace lanterne {
+
+namespace fs = std::filesystem;
+using json_reader::child;
+
+namespace {
+
+Slot texture_slot(int texture) {
+    Slot slot;
+    slot.kind = Slot::Kind::Texture;
+    slot.texture = texture;
+    return slot;
+}
+
+Slot constant_slot(const glm::vec3& color) {
+    Slot slot;
+    slot.kind = Slot::Kind::Constant;
+    slot.constant = color;
+    return slot;
+}
+
+bool non_zero(const glm::vec3& v) {
+    return v.x != 0.0f || v.y != 0.0f || v.z != 0.0f;
+}
+
+// Images decoded once for the whole of phase 2, whoever needs one first: the MTL
+// conversion reads a bump map's image to decide what it holds, and the texture
+// loop then finds it decoded.
+class DecodedImages {
+  public:
+    DecodedImages(const Confinement& confinement, long long max_pixels)
+        : confinement_(confinement), max_pixels_(max_pixels) {}
+    // The image at `path`; empty, with `failure` saying why, when it cannot be read.
+    const Image& get(const std::string& path, std::string* failure) {
+        return entry(path, failure).image;
+    }
+    // The same, handing the image over: for its last user, so that no decoded image
+    // is held twice (here and in a Texture) once phase 2 is done with it.
+    Image take(const std::string& path, std::string* failure) {
+        Image image = std::move(entry(path, failure).image);
+        images_.erase(path);
+        return image;
+    }
+
+  private:
+    struct Entry {
+        Image image;
+        std::string failure;
+    };
+    Entry& entry(const std::string& path, std::string* failure) {
+        auto it = images_.find(path);
+        if (it == images_.end()) {
+            Diagnostics diag;
+            Entry loaded;
+            loaded.image = load_image(path, "", "", diag, confinement_, max_pixels_);
+            if (!diag.empty())
+                loaded.failure = diag.items()[0].message;
+            it = images_.emplace(path, std::move(loaded)).first;
+        }
+        *failure = it->second.failure;
+        return it->second;
+    }
+    std::map<std::string, Entry> images_;
+    const Confinement& confinement_;
+    long long max_pixels_;
+};
+
+// An RGB tangent-space normal map stored under map_bump (exporters do write them
+// there) averages near (0.5, 0.5, 1): flat, and every texel's blue high. Height maps
+// are gray (r = g = b) or, in color, far from that point. The thresholds come from
+// the measurements in the README ("OBJ and MTL").
+bool looks_like_normal_map(const glm::vec4& mean) {
+    return mean.b > 0.75f && std::abs(mean.r - 0.5f) < 0.1f && std::abs(mean.g - 0.5f) < 0.1f;
+}
+
+std::string mean_text(const glm::vec4& mean) {
+    char text[64];
+    std::snprintf(text, sizeof text, "(%.2f, %.2f, %.2f)", mean.r, mean.g, mean.b);
+    return text;
+}
+
+// The materials of an OBJ's MTL files in the scene's terms. Textures are registered
+// with the flags of Texture, so MTL conversion shares the images that JSON materials
+// already use. A map whose image cannot be read is a warning at its MTL line and
+// leaves the slot as if the map were absent, so the model still renders.
+class MtlConverter {
+  public:
+    MtlConverter(SceneBuilder& builder, DecodedImages& images, bool srgb_colors,
+                 std::vector<std::string>& texture_pointers, std::vector<Diagnostic>& notes,
+                 Diagnostics& diag)
+        : builder_(builder), images_(images), srgb_colors_(srgb_colors),
+          texture_pointers_(texture_pointers), notes_(notes), diag_(diag) {}
+
+    // `pointer`: where the scene names the mesh, for the textures this adds.
+    Material convert(const MtlMaterial& mtl, const std::string& name, const std::string& pointer) {
+        pointer_ = pointer;
+        Material m;
+        m.name = name;
+        m.diffuse = readable(mtl.diffuse_map)
+                        ? color(mtl.diffuse_map)
+                        : constant_slot(glm::max(mtl.diffuse, glm::vec3(0.0f)));
+        if (readable(mtl.normal_map))
+            m.normal = data(mtl.normal_map);
+        if (readable(mtl.specular_map))
+            m.gloss = color(mtl.specular_map);
+        else if (non_zero(mtl.specular))
+            m.gloss = constant_slot(glm::max(mtl.specular, glm::vec3(0.0f)));
+        if (readable(mtl.emissive_map))
+            m.emissive = color(mtl.emissive_map);
+        else if (non_zero(mtl.emissive))
+            m.emissive = constant_slot(glm::max(mtl.emissive, glm::vec3(0.0f)));
+
+        const MtlMap& bump = mtl.bump_map;
+        if (readable(bump)) {
+            std::string failure;
+            const glm::vec4 mean = mean_color(images_.get(bump.path, &failure));
+            const std::string what = bump.key + " " + lanterne::quoted(bump.name) + " read as ";
+            if (looks_like_normal_map(mean)) {
+                const bool used = !m.normal.present();
+                note(bump,
+                     what + "a normal map (its mean color is " + mean_text(mean) + ")" +
+                         (used ? "" : "; unused: " + mtl.normal_map.key + " gives the normal map"));
+                if (used)
+                    m.normal = data(bump);
+            } else {
+                note(bump, what + "a height map");
+                m.height = data(bump);
+                // -bm scales the relief: the parallax shift and the derived slopes.
+                m.parallax_scale *= bump.bump_multiplier;
+                m.parallax_bias *= bump.bump_multiplier;
+                if (!m.normal.present())
+                    m.normal = derived_normal(bump, 2.0f * bump.bump_multiplier);
+            }
+        }
+        const MtlMap& disp = mtl.height_map;
+        if (readable(disp)) {
+            if (m.height.present()) {
+                note(disp, disp.key + " " + lanterne::quoted(disp.name) + " unused: " + bump.key +
+                               " gives the height");
+            } else {
+                m.height = data(disp);
+                if (!m.normal.present())
+                    m.normal = derived_normal(disp, 2.0f);
+            }
+        }
+        if (mtl.shininess > 0.0f && std::isfinite(mtl.shininess))
+            m.specular_power = mtl.shininess;
+        return m;
+    }
+
+  private:
+    bool readable(const MtlMap& map) {
+        if (map.empty())
+            return false;
+        std::string failure;
+        if (!images_.get(map.path, &failure).empty())
+            return true;
+        if (warned_.insert(map.path).second)
+            diag_.warning({map.mtl_file, map.line, 0},
+                          map.key + ": " + failure + "; the material is drawn without it");
+        return false;
+    }
+    void note(const MtlMap& map, const std::string& message) {
+        notes_.push_back({map.mtl_file, map.line, 0, "", message});
+    }
+    Slot add(const MtlMap& map, Texture wanted) {
+        wanted.path = map.path;
+        wanted.clamp = map.clamp;
+        bool added = false;
+        int index = builder_.add_texture(std::move(wanted), &added);
+        if (added)
+            texture_pointers_.push_back(pointer_);
+        return texture_slot(index);
+    }
+    Slot color(const MtlMap& map) {
+        Texture wanted;
+        wanted.srgb = srgb_colors_;
+        return add(map, wanted);
+    }
+    Slot data(const MtlMap& map) { return add(map, Texture{}); }
+    Slot derived_normal(const MtlMap& height, float strength) {
+        Texture wanted;
+        wanted.from_height = true;
+        wanted.height_strength = strength;
+        return add(height, wanted);
+    }
+
+    SceneBuilder& builder_;
+    DecodedImages& images_;
+    const bool srgb_colors_;
+    std::vector<std::string>& texture_pointers_;
+    std::vector<Diagnostic>& notes_;
+    Diagnostics& diag_;
+    std::string pointer_;
+    std::set<std::string> warned_; // a missing image is reported once
+};
+
+// A program outside the confinement is refused before it is read: the GL loader's
+// error quotes the offending line of the text.
+bool read_text(const std::string& path, const Confinement& confinement, std::string& out,
+               std::string& error) {
+    return read_regular_file(path, kMaxProgramBytes, &out, &error, confinement);
+}
+
+} // namespace
+
+void load_scene_assets(Scene& scene, Diagnostics& diag, std::size_t max_scene_triangles) {
+    // Where phase 1 found each texture and mesh: failing files are reported there.
+    std::vector<std::string> texture_pointers(scene.textures.size());
+    for (std::size_t t = 0; t < scene.textures.size(); ++t)
+        texture_pointers[t] = scene.textures[t].json_path;
+    std::vector<std::string> mesh_pointers = scene.mesh_json_paths;
+    mesh_pointers.resize(scene.mesh_paths.size());
+    scene.meshes.assign(scene.mesh_paths.size(), Mesh{});
+    SceneBuilder builder(scene);
+    std::vector<std::vector<MtlMaterial>> mtl(scene.mesh_paths.size());
+    std::vector<std::vector<Diagnostic>> mtl_notes(scene.mesh_paths.size());
+    std::size_t scene_triangles = 0;
+    for (std::size_t i = 0; i < scene.mesh_paths.size(); ++i) {
+        ObjModel model;
+        const bool loaded =
+            load_obj(scene.mesh_paths[i], scene.file, mesh_pointers[i], model, diag,
+                     scene.confinement, std::min(kMaxMeshTriangles, max_scene_triangles));
+        if (loaded) {
+            scene_triangles += model.mesh.triangle_count();
+            if (scene_triangles > max_scene_triangles) {
+                diag.error(scene.file, mesh_pointers[i],
+                           "OBJ " + lanterne::quoted(scene.mesh_paths[i]) +
+                               " brings the scene to " + std::to_string(scene_triangles) +
+                               " triangles, more than the limit of " +
+                               std::to_string(max_scene_triangles));
+                break; // the meshes after it would only cost memory
+            }
+        }
+        for (const std::string& library : model.material_libraries)
+            if (std::find(scene.material_libraries.begin(), scene.material_libraries.end(),
+                          library) == scene.material_libraries.end())
+                scene.material_libraries.push_back(library);
+        if (loaded) {
+            builder.set_mesh(static_cast<int>(i), std::move(model.mesh));
+            mtl[i] = std::move(model.materials);
+            mtl_notes[i] = std::move(model.notes);
+        }
+    }
+
+    // Materials from MTL files, once per mesh, for the objects that name none, in
+    // the order the objects first need them (the builder resolves the others).
+    DecodedImages images(scene.confinement, scene.max_image_pixels);
+    std::vector<Diagnostic> notes;
+    MtlConverter converter(builder, images, scene.color.textures == ColorEncoding::Srgb,
+                           texture_pointers, notes, diag);
+    const std::size_t mesh_count = scene.mesh_paths.size();
+    std::vector<std::vector<int>> mtl_to_material(mesh_count);
+    std::vector<bool> converted(mesh_count, false);
+    // MTL -s/-o belong to the MTL materials: the objects that draw them get the mesh
+    // with the transforms baked in; those with a material of their own keep the
+    // file's UVs (a copy when both kinds share the OBJ).
+    std::vector<bool> own_material(mesh_count, false);
+    for (const Object& object : scene.objects)
+        if (object.material >= 0 && object.mesh >= 0 && std::size_t(object.mesh) < mesh_count)
+            own_material[std::size_t(object.mesh)] = true;
+    std::vector<int> with_mtl_uvs(mesh_count, -1);
+    bool copied = false;
+    for (Object& object : scene.objects) {
+        object.submesh_materials.clear();
+        if (object.material >= 0 || object.mesh < 0 ||
+            static_cast<std::size_t>(object.mesh) >= mesh_count)
+            continue;
+        std::size_t mesh = static_cast<std::size_t>(object.mesh);
+        if (!converted[mesh]) {
+            converted[mesh] = true;
+            notes.insert(notes.end(), mtl_notes[mesh].begin(), mtl_notes[mesh].end());
+            std::string stem = fs::path(scene.mesh_paths[mesh]).stem().string();
+            for (const MtlMaterial& entry : mtl[mesh])
+                mtl_to_material[mesh].push_back(builder.add_material(
+                    converter.convert(entry, stem + "/" + entry.name, mesh_pointers[mesh])));
+            with_mtl_uvs[mesh] = int(mesh);
+            const bool transforms =
+                std::any_of(mtl[mesh].begin(), mtl[mesh].end(), [](const MtlMaterial& m) {
+                    return m.uv_scale != glm::vec2(1.0f) || m.uv_offset != glm::vec2(0.0f);
+                });
+            if (transforms) {
+                Mesh baked = scene.meshes[mesh];
+                if (apply_mtl_uv_transforms(mtl[mesh], baked)) {
+                    if (own_material[mesh]) {
+                        with_mtl_uvs[mesh] =
+                            builder.add_mesh(scene.mesh_paths[mesh], std::move(baked));
+                        copied = true;
+                    } else {
+                        builder.set_mesh(int(mesh), std::move(baked));
+                    }
+                }
+            }
+        }
+        object.mesh = with_mtl_uvs[mesh];
+        const Mesh& m = scene.meshes[std::size_t(object.mesh)];
+        for (const Submesh& submesh : m.submeshes) {
+            int index = submesh.mtl_material;
+            if (index >= 0 && static_cast<std::size_t>(index) < mtl_to_material[mesh].size())
+                object.submesh_materials.push_back(
+                    mtl_to_material[mesh][static_cast<std::size_t>(index)]);
+            else
+                object.submesh_materials.push_back(builder.default_material());
+        }
+    }
+    if (copied)
+        builder.order_meshes_by_first_use();
+    builder.finish();
+    // Two OBJs may share an MTL file: its notes once.
+    std::set<std::tuple<std::string, int, std::string>> noted;
+    for (Diagnostic& n : notes)
+        if (noted.emplace(n.file, n.line, n.message).second)
+            scene.notes.push_back(std::move(n));
+
+    // Every texture; each file is read once (a height map and the normal map derived
+    // from it share the file, and a failure is reported once).
+    texture_pointers.resize(scene.textures.size());
+    // Only the textures of materials some object draws are decoded; the others
+    // are only checked to exist, so a typo still shows but costs no memory.
+    std::vector<bool> used(scene.textures.size(), false);
+    for (const Object& object : scene.objects) {
+        // The named material counts even when the mesh failed, so its images are checked.
+        std::vector<int> materials = object.submesh_materials;
+        if (object.material >= 0)
+            materials.push_back(object.material);
+        for (int index : materials) {
+            const Material& m = scene.materials[static_cast<std::size_t>(index)];
+            for (const Slot* slot : {&m.diffuse, &m.normal, &m.height, &m.gloss, &m.emissive})
+                if (slot->is_texture() && static_cast<std::size_t>(slot->texture) < used.size())
+                    used[static_cast<std::size_t>(slot->texture)] = true;
+        }
+    }
+    for (const Light& light : scene.lights) // a spot's projected image
+        if (light.texture >= 0 && static_cast<std::size_t>(light.texture) < used.size())
+            used[static_cast<std::size_t>(light.texture)] = true;
+    std::set<std::string> failed;
+    std::map<std::string, int> uses_left; // per file, the used textures still to fill
+    for (std::size_t i = 0; i < scene.textures.size(); ++i)
+        if (used[i])
+            ++uses_left[scene.textures[i].path];
+    for (std::size_t i = 0; i < scene.textures.size(); ++i) {
+        Texture& texture = scene.textures[i];
+        if (!used[i]) {
+            // Opened, not read: an unused texture costs no decoding, but a FIFO there
+            // must not block the open.
+            std::string reason;
+            if (!readable_regular_file(texture.path, &reason, scene.confinement))
+                diag.error(scene.file, texture_pointers[i],
+                           "cannot read image " +
+                               json_reader::quote(texture.path, kMaxFileNameBytes) + ": " + reason);
+            continue;
+        }
+        std::string failure;
+        Image image = --uses_left[texture.path] == 0 ? images.take(texture.path, &failure)
+                                                     : images.get(texture.path, &failure);
+        if (!failure.empty() && failed.insert(texture.path).second)
+            diag.error(scene.file, texture_pointers[i], failure);
+        if (!image.empty()) {
+            if (texture.depth)
+                invert_colors(image);
+            if (texture.flip_green)
+                flip_green(image);
+            if (texture.from_height)
+                image = normal_map_from_height(image, texture.height_strength);
+        }
+        texture.image = std::move(image);
+    }
+
+    // Custom light-pass programs.
+    for (Material& m : scene.materials) {
+        if (!m.has_program)
+            continue;
+        std::string base = child(m.json_path, "program");
+        std::string error;
+        if (!read_text(m.program.vertex_path, scene.confinement, m.program.vertex_source, error))
+            diag.error(scene.file, child(base, "vertex"),
+                       "cannot read vertex program " +
+                           json_reader::quote(m.program.vertex_path, kMaxFileNameBytes) + ": " +
+                           error);
+        if (!read_text(m.program.fragment_path, scene.confinement, m.program.fragment_source,
+                       error))
+            diag.error(scene.file, child(base, "fragment"),
+                       "cannot read fragment program " +
+                           json_reader::quote(m.program.fragment_path, kMaxFileNameBytes) + ": " +
+                           error);
+    }
+
+    // Framed only once the meshes are in; a failed load has nothing worth framing.
+    if (diag.empty())
+        apply_default_view(scene, diag);
+}
+
+Scene load_scene(const std::string& path, Diagnostics& diag, const LoadOptions& options) {
+    std::size_t before = diag.size();
+    Scene scene = parse_scene(path, diag, options);
+    if (diag.size() == before) {
+        load_scene_assets(scene, diag);
+        return scene;
+    }
+    // The scene already failed, but its writer should see every error in one run, the
+    // missing files too: phase 2 checks what phase 1 resolved, on a copy without the
+    // objects whose mesh key was wrong (the builder requires every object to have a
+    // mesh). Meshes and textures keep the JSON pointers that named them.
+    Scene resolved = scene;
+    resolved.objects.erase(std::remove_if(resolved.objects.begin(), resolved.objects.end(),
+                                          [](const Object& o) { return o.mesh < 0; }),
+                           resolved.objects.end());
+    try {
+        load_scene_assets(resolved, diag);
+    } catch (const std::logic_error&) {
+        // An invariant phase 1's errors broke: the errors already reported stand.
+    }
+    return scene;
+}
+
+} // namespace lanterne

@@ -1,0 +1,43 @@
+// The world-space state of the scene's moving parts at a scene time: pure
+// functions of the loaded description and the time, so any frame can be
+// evaluated on its own (the renderer, the reference and the checks share them).
+#pragma once
+
+#include "geometry/camera.h"
+#include "scene/scene.h"
+
+#include <glm/glm.hpp>
+
+namespace lanterne {
+
+struct LightState {
+    LightType type = LightType::Point;
+    glm::dvec3 position{0.0};
+    glm::dvec3 color{1.0};
+    double intensity = 1.0;
+    double radius = 1.0;
+    // Spots and directional lights: the unit direction the light travels (a spot's
+    // axis, toward its target). Zero for point lights.
+    glm::dvec3 direction{0.0};
+    // Spot: the pyramid's half-angle tangents, vertical and horizontal (aspect times
+    // the vertical), and the projected image (Scene::textures index, -1 white).
+    double tan_half_y = 0.0, tan_half_x = 0.0;
+    int texture = -1;
+};
+// A spot's projection: light-space coordinates where x and y are the image's
+// [-1, 1] across the pyramid (divided by depth) and z is the depth along the axis.
+// `up` for the image is world +Y, or -Z when the axis is within ~5.7 degrees of Y.
+glm::dmat4 spot_view(const LightState& spot);
+// Where a spot's pyramid sends a world point: (u, v) in [0, 1]^2 inside the
+// pyramid (u grows along the image's right, v along its up), and the depth along
+// the axis; false behind the light.
+bool spot_project(const LightState& spot, const glm::dvec3& p, glm::dvec2* uv, double* depth);
+// The light as a homogeneous point, what its shadows are cast from: (position, 1), or
+// for a directional light (direction toward it, 0), the point at infinity.
+glm::dvec4 homogeneous_position(const LightState& light);
+LightState light_at(const Light& light, double time);
+CameraState camera_at(const Camera& camera, double time);
+// The object's model matrix: translate * rotate(Z) * rotate(Y) * rotate(X) * scale.
+glm::dmat4 object_transform(const Object& object);
+
+} // namespace lanterne

@@ -1,0 +1,219 @@
+// The one atomic writer: every output file goes through write_file_atomic.
+#include "base/files.h"
+#include "support/temp_file.h"
+
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <csignal>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace lanterne {
+namespace {
+
+namespace fs = std::filesystem;
+
+class FilesTest : public ::testing::Test {
+  protected:
+    std::string path(const std::string& name) const { return scratch_.path(name); }
+    // Every entry of the folder, so a stray temporary shows whatever its name.
+    std::vector<std::string> entries() const {
+        std::vector<std::string> names;
+        for (const auto& e : fs::directory_iterator(dir_))
+            names.push_back(e.path().filename().string());
+        std::sort(names.begin(), names.end());
+        return names;
+    }
+    static std::string read(const std::string& file) {
+        std::ifstream in(file, std::ios::binary);
+        return std::string((std::istreambuf_iterator<char>(in)), {});
+    }
+    test::TempDir scratch_;
+    const fs::path& dir_ = scratch_.root();
+};
+
+TEST_F(FilesTest, WritesAndReplacesLeavingNoTemporary) {
+    std::string error = "stale";
+    ASSERT_TRUE(write_file_atomic(path("out.json"), std::string("{\"a\": 1}\n"), &error)) << error;
+    EXPECT_TRUE(error.empty());
+    EXPECT_EQ(read(path("out.json")), "{\"a\": 1}\n");
+    const unsigned char bytes[] = {0, 1, 2, 255};
+    ASSERT_TRUE(write_file_atomic(path("out.json"), bytes, sizeof bytes, &error)) << error;
+    EXPECT_EQ(read(path("out.json")), std::string("\0\1\2\xff", 4));
+    EXPECT_EQ(entries(), std::vector<std::string>{"out.json"});
+}
+
+TEST_F(FilesTest, WritesAnEmptyFile) {
+    ASSERT_TRUE(write_file_atomic(path("empty"), nullptr, 0, nullptr));
+    EXPECT_TRUE(fs::exists(path("empty")));
+    EXPECT_EQ(fs::file_size(path("empty")), 0u);
+}
+
+TEST_F(FilesTest, RespectsTheUmaskLikeAPlainWrite) {
+    ASSERT_TRUE(write_file_atomic(path("atomic"), std::string("x"), nullptr));
+    std::ofstream(path("plain")) << "x";
+    EXPECT_EQ(fs::status(path("atomic")).permissions(), fs::status(path("plain")).permissions());
+}
+
+TEST_F(FilesTest, FailedRenameLeavesTargetAndNoTemporary) {
+    // A directory cannot be replaced by a file: the rename fails after the write.
+    fs::create_directories(dir_ / "target" / "inside");
+    std::string error;
+    EXPECT_FALSE(write_file_atomic(path("target"), std::string("text"), &error));
+    EXPECT_NE(error.find(path("target")), std::string::npos) << error;
+    EXPECT_NE(error.find("cannot write"), std::string::npos) << error;
+    EXPECT_TRUE(fs::is_directory(dir_ / "target" / "inside"));
+    EXPECT_EQ(entries(), std::vector<std::string>{"target"});
+}
+
+TEST_F(FilesTest, MissingFolderIsAnErrorNamingThePath) {
+    std::string target = path("no/such/folder/out.png");
+    std::string error;
+    EXPECT_FALSE(write_file_atomic(target, std::string("text"), &error));
+    EXPECT_NE(error.find(target), std::string::npos) << error;
+    EXPECT_NE(error.find("No such file or directory"), std::string::npos) << error;
+    EXPECT_TRUE(entries().empty());
+    EXPECT_FALSE(write_file_atomic("", std::string("text"), &error));
+    EXPECT_FALSE(error.empty());
+}
+
+TEST_F(FilesTest, KeepsTheOldContentWhenTheWriteFails) {
+    ASSERT_TRUE(write_file_atomic(path("keep"), std::string("old"), nullptr));
+    fs::create_directories(dir_ / "keep.d");
+    // The rename of a file over a non-empty folder fails: the old file is untouched.
+    EXPECT_FALSE(write_file_atomic(path("keep.d"), std::string("new"), nullptr));
+    EXPECT_EQ(read(path("keep")), "old");
+    EXPECT_EQ(entries(), (std::vector<std::string>{"keep", "keep.d"}));
+}
+
+TEST_F(FilesTest, ParallelWritersOfOneFileNeverShareATemporary) {
+    std::vector<std::thread> writers;
+    std::vector<int> ok(8, 0);
+    for (int i = 0; i < 8; ++i)
+        writers.emplace_back([&, i] {
+            std::string text(10000, char('a' + i));
+            ok[std::size_t(i)] = write_file_atomic(path("shared"), text, nullptr);
+        });
+    for (std::thread& t : writers)
+        t.join();
+    for (int b : ok)
+        EXPECT_TRUE(b);
+    std::string text = read(path("shared"));
+    ASSERT_EQ(text.size(), 10000u);
+    EXPECT_EQ(text, std::string(10000, text[0])) << "one writer's content, whole";
+    EXPECT_EQ(entries(), std::vector<std::string>{"shared"});
+}
+
+TEST_F(FilesTest, WriteAllReportsAFullDevice) {
+    // /dev/full fails every write with ENOSPC, as a full disk does.
+    int fd = ::open("/dev/full", O_WRONLY | O_CLOEXEC);
+    ASSERT_GE(fd, 0);
+    const std::string data(100000, 'x');
+    int code = 0;
+    EXPECT_FALSE(write_all(fd, data.data(), data.size(), &code));
+    EXPECT_EQ(code, ENOSPC);
+    ::close(fd);
+}
+
+TEST_F(FilesTest, AWriteFailingHalfwayKeepsThePreviousFileAndNoTemporary) {
+    ASSERT_TRUE(write_file_atomic(path("frame.png"), std::string("old"), nullptr));
+    // A file size limit fails the write partway, as a disk filling up does, and
+    // binds root too (permissions would not).
+    rlimit saved{};
+    ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &saved), 0);
+    rlimit small = saved;
+    small.rlim_cur = 4096;
+    auto previous_handler = std::signal(SIGXFSZ, SIG_IGN);
+    ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
+    std::string error;
+    const bool written = write_file_atomic(path("frame.png"), std::string(100000, 'n'), &error);
+    ::setrlimit(RLIMIT_FSIZE, &saved);
+    std::signal(SIGXFSZ, previous_handler);
+    EXPECT_FALSE(written);
+    EXPECT_NE(error.find("cannot write " + path("frame.png") + ": File too large"),
+              std::string::npos)
+        << error;
+    EXPECT_EQ(read(path("frame.png")), "old");
+    EXPECT_EQ(entries(), std::vector<std::string>{"frame.png"});
+}
+
+TEST_F(FilesTest, APlantedSymlinkAtATemporaryNameIsNotFollowed) {
+    std::ofstream(path("victim")) << "precious";
+    // The names a predictable writer would use: NAME.tmp and NAME.PID-N.tmp.
+    fs::create_symlink(path("victim"), path("frame_0000.png.tmp"));
+    for (int n = 0; n < 200; ++n)
+        fs::create_symlink(path("victim"), path("frame_0000.png." + std::to_string(::getpid()) +
+                                                "-" + std::to_string(n) + ".tmp"));
+    std::string error;
+    ASSERT_TRUE(write_file_atomic(path("frame_0000.png"), std::string("frame"), &error)) << error;
+    EXPECT_EQ(read(path("victim")), "precious");
+    EXPECT_EQ(read(path("frame_0000.png")), "frame");
+    EXPECT_TRUE(fs::is_symlink(path("frame_0000.png.tmp")));
+    EXPECT_EQ(entries().size(), 203u) << "victim, frame, the symlinks: no temporary left";
+}
+
+TEST_F(FilesTest, ADeviceIsWrittenInPlaceAndStaysADevice) {
+    // Nodes of our own, like /dev/null (1, 3) and /dev/full (1, 7): a faulty
+    // writer replaces these, not the system's.
+    if (::mknod(path("null").c_str(), S_IFCHR | 0666, makedev(1, 3)) != 0 ||
+        ::mknod(path("full").c_str(), S_IFCHR | 0666, makedev(1, 7)) != 0)
+        GTEST_SKIP() << "cannot create device nodes here";
+    std::string error;
+    ASSERT_TRUE(write_file_atomic(path("null"), std::string("report"), &error)) << error;
+    EXPECT_TRUE(fs::is_character_file(path("null")));
+    EXPECT_TRUE(check_writable(path("null"), &error)) << error;
+    // A full device: its error is the write's, not a rename's.
+    EXPECT_FALSE(write_file_atomic(path("full"), std::string("report"), &error));
+    EXPECT_NE(error.find("cannot write " + path("full") + ": No space left on device"),
+              std::string::npos)
+        << error;
+    EXPECT_TRUE(fs::is_character_file(path("full")));
+    EXPECT_EQ(entries(), (std::vector<std::string>{"full", "null"}));
+}
+
+TEST_F(FilesTest, AFifoIsWrittenInPlace) {
+    ASSERT_EQ(::mkfifo(path("pipe").c_str(), 0600), 0);
+    // Opened for reading first, without blocking, so the writer finds a reader.
+    int reader = ::open(path("pipe").c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    ASSERT_GE(reader, 0);
+    std::string error;
+    EXPECT_TRUE(write_file_atomic(path("pipe"), std::string("through"), &error)) << error;
+    char received[16] = {};
+    const ssize_t n = ::read(reader, received, sizeof received);
+    ::close(reader);
+    EXPECT_EQ(std::string(received, n > 0 ? std::size_t(n) : 0), "through");
+    EXPECT_TRUE(fs::is_fifo(path("pipe")));
+    EXPECT_EQ(entries(), std::vector<std::string>{"pipe"});
+}
+
+TEST_F(FilesTest, CheckWritableRefusesAFolderAndLeavesNothingBehind) {
+    std::string error;
+    EXPECT_TRUE(check_writable(path("report.json"), &error)) << error;
+    EXPECT_TRUE(error.empty());
+    EXPECT_TRUE(entries().empty()) << "the trial temporary is removed, no report created";
+    fs::create_directories(dir_ / "folder");
+    EXPECT_FALSE(check_writable(path("folder"), &error));
+    EXPECT_NE(error.find("cannot write " + path("folder") + ": Is a directory"), std::string::npos)
+        << error;
+    std::ofstream(path("file")) << "x";
+    EXPECT_FALSE(check_writable(path("file/report.json"), &error));
+    EXPECT_NE(error.find("Not a directory"), std::string::npos) << error;
+    EXPECT_EQ(entries(), (std::vector<std::string>{"file", "folder"}));
+}
+
+} // namespace
+} // namespace lanterne

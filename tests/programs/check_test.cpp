@@ -1,0 +1,424 @@
+// `lanterne check` and argument handling: no GL needed. Every bad-input case
+// checks the exit status and the message a person reads.
+#include "support/cli.h"
+
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <iterator>
+#include <string>
+
+namespace lanterne::cli_test {
+namespace {
+
+TEST(Check, EveryExampleSceneIsValid) {
+    for (const auto& entry : fs::directory_iterator(source("configs"))) {
+        if (entry.path().extension() != ".json")
+            continue;
+        Result r = run("check " + entry.path().string());
+        EXPECT_EQ(r.status, 0) << entry.path() << "\n" << r.output;
+        EXPECT_CONTAINS(r.output, ": ok:");
+    }
+}
+
+TEST(Check, PrintsTheWorldBoundsOfTheSceneAndEachObject) {
+    // floor.json: a 10 m floor; scaled_floor.json: a 1 m floor scaled by 10.
+    for (const char* scene : {"gl/floor.json", "gl/scaled_floor.json"}) {
+        Result r = run("check " + data(scene));
+        EXPECT_EQ(r.status, 0) << r.output;
+        EXPECT_CONTAINS(r.output, "  bounds: [-5, 0, -5] to [5, 0, 5] (10 x 0 x 10)\n");
+        EXPECT_CONTAINS(r.output, "    floor: [-5, 0, -5] to [5, 0, 5]\n");
+    }
+}
+
+TEST_F(Scratch, CaptureRefusesAFrameNamedLikeAnotherFramesHeatMap) {
+    // With --reference frame "a" writes a_error.png: a frame "a_error" would
+    // overwrite it. Refused before any frame is rendered (no GL needed).
+    const std::string script = write(
+        "script.json",
+        R"({"size": [16, 16], "frames": [{"time": 0, "name": "a"}, {"time": 1, "name": "a_error"}]})");
+    Result r = run("capture " + source("configs/gold.json") + " --script " + script +
+                   " --reference --size 16x16 --out " + (dir_ / "out").string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_CONTAINS(r.output,
+                    "frame \"a_error\" has the name of frame \"a\"'s heat map a_error.png");
+    EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
+TEST_F(Scratch, ABareSceneIsFramedAndLitWithTwoWarningsAndAPastableCamera) {
+    fs::copy_file(data("assets/asset_cube_uv.obj"), dir_ / "x.obj");
+    Result r = run("check " + write("scene.json", R"({"objects": [{"mesh": "x.obj"}]})"));
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_CONTAINS(r.output, "warning: " + (dir_ / "scene.json").string() +
+                                  ": /lights: no lights: a default light at the camera is used");
+    EXPECT_CONTAINS(r.output, "scene.json: /camera: no camera: the view frames the scene's bounds");
+    EXPECT_CONTAINS(r.output, ": ok: 1 objects, 1 lights");
+
+    // The camera it prints, pasted into the scene, is a camera check takes as given.
+    const std::string key = "\"camera\": {";
+    const std::size_t start = r.output.find(key);
+    ASSERT_NE(start, std::string::npos) << r.output;
+    const std::size_t end = r.output.find('}', start);
+    ASSERT_NE(end, std::string::npos) << r.output;
+    const std::string camera = r.output.substr(start, end + 1 - start);
+    Result pasted =
+        run("check " + write("pasted.json", "{" + camera + R"(, "objects": [{"mesh": "x.obj"}]})"));
+    EXPECT_EQ(pasted.status, 0) << camera << "\n" << pasted.output;
+    EXPECT_EQ(pasted.output.find("/camera"), std::string::npos) << pasted.output;
+    EXPECT_CONTAINS(pasted.output, "no lights: a default light at the camera is used");
+}
+
+TEST(Check, MalformedJsonGivesLineAndColumn) {
+    Result r = run("check " + data("scenes/malformed.json"));
+    EXPECT_EQ(r.status, 2);
+    EXPECT_CONTAINS(r.output, "malformed.json:3:");
+    EXPECT_CONTAINS(r.output, "invalid JSON");
+}
+
+TEST(Check, UnknownKeySuggestsTheClosest) {
+    Result r = run("check " + data("scenes/unknown_key.json"));
+    EXPECT_EQ(r.status, 2);
+    EXPECT_CONTAINS(
+        r.output,
+        "unknown_key.json: /lights/1/radus: unknown key \"radus\"; did you mean \"radius\"?");
+}
+
+TEST(Check, MaxImagePixelsLowersTheImageLimitAndIsChecked) {
+    const std::string scene = data("scenes/full.json");
+    EXPECT_EQ(run("check " + scene).status, 0) << run("check " + scene).output;
+    Result lowered = run("check " + scene + " --max-image-pixels 1");
+    EXPECT_EQ(lowered.status, 2) << lowered.output;
+    EXPECT_CONTAINS(lowered.output, "more than the limit of 1 pixels\n");
+    for (const char* bad : {"0", "-5", "1.5", "536870912", "lots"}) {
+        Result r = run("check " + scene + " --max-image-pixels " + bad);
+        EXPECT_EQ(r.status, 2) << bad;
+        EXPECT_CONTAINS(r.output,
+                        "--max-image-pixels: expected a whole number from 1 to 536870911");
+    }
+}
+
+TEST_F(Scratch, NegativeRadiusNamesFilePathAndValue) {
+    std::string scene = write("scene.json", R"({"lights": [{"radius": 1}, {"radius": -2}]})");
+    Result r = run("check " + scene);
+    EXPECT_EQ(r.status, 2);
+    EXPECT_CONTAINS(r.output, "scene.json: /lights/1/radius: must be a positive number, got -2");
+}
+
+TEST_F(Scratch, WrongTypesAreReportedNotCrashed) {
+    std::string scene =
+        write("scene.json", R"({"camera": "front", "lights": {"a": 1}, "objects": [3]})");
+    Result r = run("check " + scene);
+    EXPECT_EQ(r.status, 2);
+    EXPECT_CONTAINS(r.output, "/camera: ");
+    EXPECT_CONTAINS(r.output, "/lights: ");
+    EXPECT_CONTAINS(r.output, "/objects/0: ");
+}
+
+// How each MTL bump map was read and the keys Lanterne ignores, at their MTL line;
+// a missing MTL image is a warning, and the scene still checks.
+TEST_F(Scratch, PrintsMtlReadingsIgnoredKeysAndWarnings) {
+    write("m.mtl", "newmtl a\nKa 1 1 1\nmap_bump -bm 2 source.png\nmap_Kd gone.png\n");
+    // A gray image: a height map, as the MTL spec means bump maps.
+    fs::copy_file(data("assets/scene_height.png"), dir_ / "source.png");
+    write("m.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n");
+    std::string scene = write("scene.json", R"({"objects": [{"mesh": "m.obj"}]})");
+    Result r = run("check " + scene);
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_CONTAINS(r.output, "  " + (dir_ / "m.mtl").string() +
+                                  ":3: map_bump \"source.png\" read as a height map\n");
+    EXPECT_CONTAINS(r.output,
+                    "  " + (dir_ / "m.mtl").string() + ":2: Ka is not used by Lanterne; ignored\n");
+    EXPECT_CONTAINS(r.output,
+                    "warning: " + (dir_ / "m.mtl").string() + ":4: map_Kd: cannot read image");
+}
+
+TEST(Check, EveryErrorOfTheFileIsReportedOnce) {
+    Result r = run("check " + data("scenes/many_errors.json"));
+    EXPECT_EQ(r.status, 2);
+    for (const char* path :
+         {"/camera/fov_y_deg", "/camera/near", "/ambient/1", "/materials/stone/diffuse",
+          "/materials/stone/gloss", "/materials/stone/specular_power",
+          "/materials/stone/normal_green", "/objects/0", "/objects/0/material",
+          "/objects/1/scale/1", "/objects/1/uv_scale", "/lights/0/intensity", "/lights/1/radius",
+          "/lights/1/color"})
+        EXPECT_CONTAINS(r.output, std::string(": ") + path + ":");
+    EXPECT_CONTAINS(r.output, "did you mean \"stone\"?");
+    EXPECT_CONTAINS(r.output, "14 errors in");
+}
+
+TEST(Check, MissingAndBrokenAssetsAreAllReported) {
+    Result r = run("check " + data("scenes/missing_assets.json"));
+    EXPECT_EQ(r.status, 2);
+    EXPECT_CONTAINS(r.output, "no_such_texture.png");
+    EXPECT_CONTAINS(r.output, "no_such_mesh.obj");
+    EXPECT_CONTAINS(r.output, "scene_garbage.obj");
+    EXPECT_CONTAINS(r.output, "cannot decode image"); // truncated PNG, text named .png
+    EXPECT_CONTAINS(r.output, "scene_not_image.png");
+    EXPECT_CONTAINS(r.output, "no_such.vp");
+    EXPECT_CONTAINS(r.output, "/materials/missing/diffuse");
+    EXPECT_CONTAINS(r.output, "/objects/0/mesh");
+}
+
+TEST(Check, MissingSceneFile) {
+    Result r = run("check /nonexistent/scene.json");
+    EXPECT_EQ(r.status, 2);
+    EXPECT_CONTAINS(r.output, "/nonexistent/scene.json");
+}
+
+TEST(Command, HelpOnEveryCommand) {
+    for (const char* command : {"play", "capture", "check", "bench"}) {
+        Result r = run(std::string(command) + " --help");
+        EXPECT_EQ(r.status, 0) << command;
+        EXPECT_CONTAINS(r.output, std::string("usage: lanterne ") + command);
+    }
+    EXPECT_EQ(run("--help").status, 0);
+}
+
+TEST(Command, UnknownOptionSuggestsTheClosest) {
+    Result r = run("capture " + source("configs/tutorial.json") + " --sise 64x64");
+    EXPECT_EQ(r.status, 2);
+    EXPECT_CONTAINS(r.output, "unknown option --sise; did you mean --size?");
+}
+
+TEST(Command, MoreFramesThanTheLimitFromTimesIsRefusedBeforeRendering) {
+    std::string times;
+    for (int i = 0; i < 10001; ++i)
+        times += " --time 0";
+    Result r = run("capture " + source("configs/tutorial.json") + times);
+    EXPECT_EQ(r.status, 2) << r.output.substr(0, 1000);
+    EXPECT_CONTAINS(r.output, "--time: 10001 frames in all (the script's and --time's), more "
+                              "than the limit of 10000");
+}
+
+TEST(Command, UnknownCommandSuggestsTheClosest) {
+    Result r = run("captrue x.json");
+    EXPECT_EQ(r.status, 2);
+    EXPECT_CONTAINS(r.output, "did you mean \"capture\"?");
+}
+
+TEST(Command, BadOptionValues) {
+    EXPECT_EQ(run("capture " + source("configs/tutorial.json") + " --size big").status, 2);
+    EXPECT_EQ(run("capture " + source("configs/tutorial.json") + " --time soon").status, 2);
+    Result r = run("capture " + source("configs/tutorial.json") + " --disable specularr");
+    EXPECT_EQ(r.status, 2);
+    EXPECT_CONTAINS(r.output, "did you mean \"specular\"?");
+}
+
+// The reference renders on the CPU: no GL needed.
+TEST_F(Scratch, ReferenceWritesPngAndPfm) {
+    std::string png = (dir_ / "ref.png").string(), pfm = (dir_ / "ref.pfm").string();
+    Result r = run("reference " + source("configs/gold.json") + " --time 1 --size 64x48 --out " +
+                   png + " --pfm " + pfm + " --threads 2");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_CONTAINS(r.output, "64x48");
+    ASSERT_TRUE(fs::exists(png));
+    std::ifstream in(pfm, std::ios::binary);
+    std::string header;
+    std::getline(in, header);
+    EXPECT_EQ(header, "PF");
+    EXPECT_EQ(fs::file_size(pfm), std::uintmax_t(3 + 6 + 5 + 64 * 48 * 3 * 4));
+}
+
+TEST(Command, ReferenceNeedsAnOutput) {
+    Result r = run("reference " + source("configs/gold.json"));
+    EXPECT_EQ(r.status, 2);
+    EXPECT_CONTAINS(r.output, "--out");
+}
+
+TEST_F(Scratch, ACameraLookingAlongItsUpIsAnError) {
+    std::string scene =
+        write("scene.json", R"({"camera": {"position": [0, 5, 0], "target": [0, 0, 0]}})");
+    Result r = run("check " + scene);
+    EXPECT_EQ(r.status, 2);
+    EXPECT_CONTAINS(r.output, "scene.json: /camera/up: must not point along the view direction");
+}
+
+TEST(Command, ScaleOptionsNeedScale) {
+    Result r = run("bench " + source("configs/gold.json") + " --objects 5");
+    EXPECT_EQ(r.status, 2);
+    EXPECT_CONTAINS(r.output, "--objects goes with --scale");
+    r = run("bench " + source("configs/gold.json") + " --frames 2.5");
+    EXPECT_EQ(r.status, 2);
+    r = run("bench " + source("configs/gold.json") + " --error-frames 0 --chart /tmp/x.svg");
+    EXPECT_EQ(r.status, 2);
+    EXPECT_CONTAINS(r.output, "--chart");
+}
+
+TEST(Command, PlayTakesAQualityTier) {
+    // Checked before any window opens.
+    Result r = run("play " + source("configs/gold.json") + " --quality precisee");
+    EXPECT_EQ(r.status, 2);
+    EXPECT_CONTAINS(r.output, "did you mean \"precise\"?");
+}
+
+TEST_F(Scratch, ReferenceKeepsItsThreadCountWithDisable) {
+    Result r =
+        run("reference " + source("configs/gold.json") +
+            " --size 32x24 --threads 1 --disable specular --out " + (dir_ / "r.png").string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_CONTAINS(r.output, "on 1 thread");
+}
+
+// Outputs are written in the format their name says, or refused before any work.
+TEST_F(Scratch, OutputsNamedInAnotherFormatAreRefused) {
+    Result r = run("reference " + source("configs/gold.json") + " --size 8x8 --out " +
+                   (dir_ / "x.jpg").string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_CONTAINS(r.output, "x.jpg\": the reference is written as PNG; name the file .png");
+    r = run("reference " + source("configs/gold.json") + " --size 8x8 --out " +
+            (dir_ / "x.PNG").string() + " --pfm " + (dir_ / "x.png").string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_CONTAINS(r.output, "--pfm");
+    r = run("bench " + source("configs/gold.json") + " --chart " + (dir_ / "c.png").string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_CONTAINS(r.output, "c.png\": the chart is drawn as SVG; name the file .svg");
+    EXPECT_TRUE(fs::is_empty(dir_));
+}
+
+// Two reference renders (no GL): the same frame twice, and another time.
+class Golden : public Scratch {
+  protected:
+    void SetUp() override {
+        Scratch::SetUp();
+        fs::create_directories(dir_ / "expected");
+        fs::create_directories(dir_ / "actual");
+        for (const char* time : {"0", "1"}) {
+            Result r = run("reference " + source("configs/gold.json") + " --time " + time +
+                           " --size 40x30 --threads 2 --out " +
+                           (dir_ / ("t" + std::string(time) + ".png")).string());
+            ASSERT_EQ(r.status, 0) << r.output;
+        }
+    }
+    nlohmann::json summary(const fs::path& path) {
+        std::ifstream in(path);
+        return nlohmann::json::parse(in);
+    }
+};
+
+TEST_F(Golden, CompareTwoPngsWithinAndBeyondTheLimits) {
+    const std::string t0 = (dir_ / "t0.png").string(), t1 = (dir_ / "t1.png").string();
+    fs::copy(t0, dir_ / "same.png");
+    Result r = run("compare " + t0 + " " + (dir_ / "same.png").string());
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_CONTAINS(r.output, "same: pass  max 0  mean 0.0000  beyond 0 of 1200 pixels");
+    r = run("compare " + t0 + " " + t1);
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_CONTAINS(r.output, "t1: FAIL  max ");
+    ASSERT_TRUE(fs::exists(dir_ / "diff" / "t1_diff.png"));
+    nlohmann::json s = summary(dir_ / "diff" / "compare.json");
+    EXPECT_EQ(s["within_limits"], false);
+    EXPECT_EQ(s["images"][0]["status"], "fail");
+    const int max_diff = s["images"][0]["max_diff"];
+    EXPECT_GT(max_diff, 0);
+    EXPECT_GT(s["images"][0]["mean_diff"].get<double>(), 0.0);
+    EXPECT_GT(s["images"][0]["pixels_beyond"].get<int>(), 0);
+    EXPECT_EQ(s["images"][0]["difference"], (dir_ / "diff" / "t1_diff.png").string());
+    // The largest difference is within a --max-diff of itself; every pixel may
+    // fail with --max-fraction 1. A pass removes the stale difference image.
+    r = run("compare " + t0 + " " + t1 + " --max-diff " + std::to_string(max_diff));
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_FALSE(fs::exists(dir_ / "diff" / "t1_diff.png"));
+    r = run("compare " + t0 + " " + t1 + " --max-diff " + std::to_string(max_diff - 1));
+    EXPECT_EQ(r.status, 1) << r.output;
+    r = run("compare " + t0 + " " + t1 + " --max-fraction 1 --json " + (dir_ / "s.json").string());
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_EQ(summary(dir_ / "s.json")["limits"]["max_fraction"], 1.0);
+}
+
+TEST_F(Golden, CompareFoldersImageByImage) {
+    fs::copy(dir_ / "t0.png", dir_ / "expected" / "a.png");
+    fs::copy(dir_ / "t0.png", dir_ / "expected" / "b.png");
+    fs::copy(dir_ / "t0.png", dir_ / "expected" / "gone.png");
+    fs::copy(dir_ / "t0.png", dir_ / "actual" / "a.png");
+    fs::copy(dir_ / "t1.png", dir_ / "actual" / "b.png");
+    fs::copy(dir_ / "t1.png", dir_ / "actual" / "new.png");
+    Result r = run("compare " + (dir_ / "expected").string() + " " + (dir_ / "actual").string());
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_CONTAINS(r.output, "a: pass");
+    EXPECT_CONTAINS(r.output, "b: FAIL");
+    EXPECT_CONTAINS(r.output, "gone: missing");
+    EXPECT_CONTAINS(r.output, "new: unexpected");
+    EXPECT_CONTAINS(r.output, "4 images compared, 3 beyond the limits");
+    EXPECT_TRUE(fs::exists(dir_ / "actual" / "diff" / "b_diff.png"));
+    EXPECT_FALSE(fs::exists(dir_ / "actual" / "diff" / "a_diff.png"));
+    nlohmann::json s = summary(dir_ / "actual" / "diff" / "compare.json");
+    ASSERT_EQ(s["images"].size(), 4u);
+    EXPECT_EQ(s["images"][2]["name"], "gone");
+    EXPECT_EQ(s["images"][2]["status"], "missing");
+    EXPECT_EQ(s["failing"], 3);
+    // The difference images written into actual/diff are not images of the capture.
+    fs::remove(dir_ / "expected" / "gone.png");
+    fs::remove(dir_ / "actual" / "new.png");
+    // An image that now fails without a difference image (its size changed) leaves
+    // none of the earlier run's behind.
+    Result small = run("reference " + source("configs/gold.json") +
+                       " --size 20x15 --threads 2 --out " + (dir_ / "actual" / "b.png").string());
+    ASSERT_EQ(small.status, 0) << small.output;
+    r = run("compare " + (dir_ / "expected").string() + " " + (dir_ / "actual").string());
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_CONTAINS(r.output, "sizes differ");
+    EXPECT_FALSE(fs::exists(dir_ / "actual" / "diff" / "b_diff.png"));
+    fs::copy(dir_ / "t0.png", dir_ / "actual" / "b.png", fs::copy_options::overwrite_existing);
+    r = run("compare " + (dir_ / "expected").string() + " " + (dir_ / "actual").string());
+    EXPECT_EQ(r.status, 0) << r.output;
+}
+
+TEST_F(Golden, CompareBadInputIsStatus2) {
+    const std::string t0 = (dir_ / "t0.png").string();
+    std::string not_png = write("broken.png", "not an image");
+    Result r = run("compare " + t0 + " " + (dir_ / "none.png").string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_CONTAINS(r.output, "none.png: no such file or folder");
+    r = run("compare " + t0 + " " + not_png);
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_CONTAINS(r.output, "cannot decode image");
+    r = run("compare " + t0 + " " + (dir_ / "actual").string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_CONTAINS(r.output, "compare two PNGs or two capture folders");
+    r = run("compare " + (dir_ / "expected").string() + " " + (dir_ / "actual").string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_CONTAINS(r.output, "no PNG in the expected folder");
+    r = run("compare " + t0 + " " + t0 + " --max-diff 300");
+    EXPECT_EQ(r.status, 2) << r.output;
+    r = run("compare " + t0 + " " + t0 + " --max-fraction 2");
+    EXPECT_EQ(r.status, 2) << r.output;
+    r = run("compare " + t0);
+    EXPECT_EQ(r.status, 2) << r.output;
+}
+
+TEST_F(Scratch, MergeReportsRefusesPartsThatDoNotMakeAWhole) {
+    std::string a = write("a.json", R"({"frames_total": 3, "frames": [{"index": 0}]})");
+    std::string b = write("b.json", R"({"frames_total": 3, "frames": [{"index": 2}]})");
+    std::string out = (dir_ / "m.json").string();
+    Result r = run("merge-reports " + a + " " + b + " --out " + out);
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_CONTAINS(r.output, "frame 1 of 3 in no report");
+    EXPECT_FALSE(fs::exists(out));
+    r = run("merge-reports " + write("bad.json", "{") + " --out " + out);
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_CONTAINS(r.output, "bad.json: not valid JSON");
+    r = run("merge-reports " + a);
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_CONTAINS(r.output, "--out");
+}
+
+TEST(Schema, PrintsTheCommittedSchemas) {
+    for (const char* kind : {"scene", "capture"}) {
+        Result r = run(std::string("schema ") + kind + " 2>/dev/null");
+        EXPECT_EQ(r.status, 0) << r.output;
+        std::ifstream in(source(std::string("configs/schema/") + kind + ".schema.json"));
+        std::string committed((std::istreambuf_iterator<char>(in)),
+                              std::istreambuf_iterator<char>());
+        EXPECT_EQ(r.output, committed) << kind;
+    }
+}
+
+TEST(Schema, UnknownKindSuggestsTheClosest) {
+    Result r = run("schema scen");
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_CONTAINS(r.output, "unknown schema \"scen\"; did you mean \"scene\"?");
+    EXPECT_EQ(run("schema").status, 2);
+}
+
+} // namespace
+} // namespace lanterne::cli_test

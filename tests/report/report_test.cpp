@@ -1,0 +1,235 @@
+// The report module: JSON of statistics and error figures, pooled errors, the
+// bench chart and its escaping.
+#include "report/report.h"
+#include "support/temp_file.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+namespace lanterne {
+namespace {
+
+ErrorReport figures(double rmse, double psnr, double max_abs, double p99) {
+    ErrorReport e;
+    e.rmse = rmse;
+    e.psnr = psnr;
+    e.max_abs = max_abs;
+    e.p99 = p99;
+    e.compared_pixels = 10;
+    e.excluded_pixels = 2;
+    e.shadow_boundary_pixels = 1;
+    return e;
+}
+
+TEST(Report, WritesAReportNamingAFileThatIsNotUtf8) {
+    // Linux file names are bytes: "\xe9" is Latin-1 e-acute, invalid as UTF-8.
+    test::TempDir dir;
+    const std::string report_path = dir.path("report.json");
+    const nlohmann::json report = {{"scene", "sc\xe8ne.json"},
+                                   {"frames", {{{"file", "out/caf\xe9.png"}}}}};
+    std::string error;
+    ASSERT_TRUE(report::write_json(report_path, report, &error)) << error;
+    std::ifstream in(report_path, std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), {});
+    EXPECT_NE(text.find("\"sc\xef\xbf\xbdne.json\""), std::string::npos) << text;
+    EXPECT_NE(text.find("\"out/caf\xef\xbf\xbd.png\""), std::string::npos) << text;
+    EXPECT_NO_THROW(nlohmann::json::parse(text));
+}
+
+TEST(Report, MedianOfOddEvenAndNone) {
+    EXPECT_EQ(report::median({3, 1, 2}), 2.0);
+    EXPECT_EQ(report::median({4, 1, 3, 2}), 2.5);
+    EXPECT_EQ(report::median({}), 0.0);
+}
+
+TEST(Report, ShadedPerUseful) {
+    FrameStats w;
+    EXPECT_EQ(report::shaded_per_useful(w), "-");
+    w.fragments_shaded = 5;
+    EXPECT_EQ(report::shaded_per_useful(w), "inf");
+    w.fragments_useful = 2;
+    EXPECT_EQ(report::shaded_per_useful(w), "2.50");
+}
+
+TEST(Report, PooledErrorIsTheRmsOfTheFramesAndTheWorstMax) {
+    ErrorReport a = figures(0.03, 30.46, 0.2, 0.05), b = figures(0.04, 27.96, 0.5, 0.04);
+    b.black_mismatch_pixels = 3;
+    ErrorReport p = report::pool_errors({a, b}, {1.0, 2.0});
+    ASSERT_TRUE(p.valid());
+    EXPECT_NEAR(p.rmse, std::sqrt((0.03 * 0.03 + 0.04 * 0.04) / 2), 1e-15);
+    EXPECT_NEAR(p.psnr, -20.0 * std::log10(p.rmse), 1e-12);
+    EXPECT_EQ(p.max_abs, 0.5);
+    EXPECT_EQ(p.p99, 0.05);
+    EXPECT_EQ(p.compared_pixels, 20u);
+    EXPECT_EQ(p.excluded_pixels, 4u);
+    EXPECT_EQ(p.shadow_boundary_pixels, 2u);
+    EXPECT_EQ(p.black_mismatch_pixels, 3u);
+}
+
+TEST(Report, PooledPsnrIs100OnlyWhenEveryFrameIsIdentical) {
+    ErrorReport same = figures(0.0, 100.0, 0.0, 0.0);
+    EXPECT_EQ(report::pool_errors({same, same}, {0, 1}).psnr, 100.0);
+    ErrorReport tiny = figures(1e-9, 99.99, 1e-9, 0.0);
+    EXPECT_EQ(report::pool_errors({same, tiny}, {0, 1}).psnr, 99.99);
+}
+
+TEST(Report, PooledErrorIsInvalidWithTheFirstInvalidFramesReasonAndTime) {
+    ErrorReport good = figures(0.01, 40, 0.1, 0.02), bad, worse;
+    bad.invalid_reason = "the frame has 3 NaN";
+    bad.nan_count = 3;
+    worse.invalid_reason = "no pixel compared";
+    ErrorReport p = report::pool_errors({good, bad, worse}, {0.5, 1.25, 2.0});
+    EXPECT_FALSE(p.valid());
+    EXPECT_EQ(p.invalid_reason, "at t=1.250: the frame has 3 NaN");
+    EXPECT_TRUE(std::isnan(p.rmse));
+    EXPECT_TRUE(std::isnan(p.psnr));
+    EXPECT_EQ(p.nan_count, 3u);
+    EXPECT_FALSE(within_bounds(p, 0.0));
+}
+
+TEST(Report, ErrorJsonHasNullFiguresWhenInvalid) {
+    nlohmann::json valid = report::error_json(figures(0.01, 40, 0.1, 0.02));
+    EXPECT_EQ(valid["valid"], true);
+    EXPECT_TRUE(valid["invalid_reason"].is_null());
+    EXPECT_EQ(valid["rmse"], 0.01);
+    EXPECT_EQ(valid["compared_pixels"], 10);
+    EXPECT_EQ(valid["black_mismatch_rule"], report::black_mismatch_rule());
+    for (const char* key :
+         {"valid", "invalid_reason", "rmse", "psnr", "max_abs", "p99", "compared_pixels",
+          "excluded_pixels", "shadow_boundary_pixels", "excluded_reason", "black_mismatch_pixels",
+          "black_mismatch_rule", "space"})
+        EXPECT_TRUE(valid.contains(key)) << key;
+    EXPECT_EQ(valid.size(), 13u);
+    EXPECT_EQ(valid["shadow_boundary_pixels"], 1);
+    EXPECT_EQ(valid["space"], "linear output");
+    ErrorReport srgb = figures(0.01, 40, 0.1, 0.02);
+    srgb.space = ColorEncoding::Srgb;
+    EXPECT_EQ(report::error_json(srgb)["space"], "srgb output");
+    ErrorReport bad;
+    bad.invalid_reason = "no pixel compared";
+    nlohmann::json invalid = report::error_json(bad);
+    EXPECT_EQ(invalid["valid"], false);
+    EXPECT_EQ(invalid["invalid_reason"], "no pixel compared");
+    for (const char* key : {"rmse", "psnr", "max_abs", "p99"})
+        EXPECT_TRUE(invalid[key].is_null()) << key;
+    EXPECT_NE(report::black_mismatch_rule().find("32/255"), std::string::npos);
+}
+
+TEST(Report, AddComparisonPutsTheCountsBesideTheError) {
+    ErrorReport e = figures(0.01, 40, 0.1, 0.02);
+    e.nan_count = 1;
+    e.reference_inf_count = 2;
+    nlohmann::json entry = {{"name", "start"}};
+    report::add_comparison(entry, e, 1.5, "out/start_error.png");
+    EXPECT_EQ(entry["nan_count"], 1);
+    EXPECT_EQ(entry["inf_count"], 0);
+    EXPECT_EQ(entry["reference_nan_count"], 0);
+    EXPECT_EQ(entry["reference_inf_count"], 2);
+    EXPECT_EQ(entry["reference_seconds"], 1.5);
+    EXPECT_EQ(entry["heat_map"], "out/start_error.png");
+    EXPECT_EQ(entry["error"]["rmse"], 0.01);
+}
+
+TEST(Report, LightAndFrameStatistics) {
+    LightStats light;
+    light.name = "key";
+    light.draws = 2;
+    light.scissor[2] = 64;
+    EXPECT_EQ(report::light_json(light),
+              nlohmann::json::parse(R"({"name": "key", "skipped": false, "skip_reason": "",
+                  "draws": 2, "triangles": 0, "fragments_shaded": 0, "fragments_useful": 0,
+                  "scissor": [0, 0, 64, 0], "light_volume": false, "shadow_volumes": 0,
+                  "depth_fail_volumes": 0,
+                  "shadow_triangles": 0, "stencil_fragments": 0})"));
+    light.skipped = "outside the view";
+    EXPECT_EQ(report::light_json(light)["skipped"], true);
+    EXPECT_EQ(report::light_json(light)["skip_reason"], "outside the view");
+
+    report::CapturedFrame frame;
+    frame.file = "out/a.png";
+    frame.name = "a";
+    frame.time = 2.5;
+    frame.timed.passes = 3;
+    frame.timed.draws = 16;
+    frame.work.fragments_shaded = 100;
+    frame.work.fragments_useful = 80;
+    frame.work.lights = {light};
+    nlohmann::json entry = report::captured_frame_json(frame);
+    EXPECT_EQ(entry["passes"], 3);
+    EXPECT_EQ(entry["draws"], 16);
+    EXPECT_EQ(entry["time"], 2.5);
+    EXPECT_EQ(entry["fragments_useful"], 80);
+    EXPECT_EQ(entry["lights"].size(), 1u);
+    EXPECT_EQ(entry.size(), 11u);
+    EXPECT_EQ(report::work_json(frame.work).size(), 7u);
+}
+
+TEST(Report, ProgramsJson) {
+    nlohmann::json p = report::programs_json({{"light", "gloss+height", "fragment", 41}});
+    ASSERT_EQ(p.size(), 1u);
+    EXPECT_EQ(p[0]["native_instructions"], 41);
+    EXPECT_EQ(p[0]["features"], "gloss+height");
+}
+
+report::BenchRow row(const std::string& tier, int size, double wall, double rmse) {
+    report::BenchRow r;
+    r.tier = tier;
+    r.attenuation_size = size;
+    r.wall_ms = {wall};
+    r.gpu_ms = {wall / 2};
+    r.errors = {figures(rmse, -20 * std::log10(rmse), 0.3, 0.01)};
+    r.error_times = {0.5};
+    return r;
+}
+
+TEST(Report, BenchRowJsonIsNullWithoutComparedFrames) {
+    report::BenchRow measured = row("tutorial", 64, 10, 0.01);
+    EXPECT_EQ(measured.label(), "tutorial 64");
+    nlohmann::json j = report::bench_row_json(measured);
+    EXPECT_EQ(j["valid"], true);
+    EXPECT_EQ(j["attenuation_size"], 64);
+    EXPECT_EQ(j["wall_ms"], 10.0);
+    EXPECT_EQ(j["black_mismatch_pixels"], 0);
+    EXPECT_EQ(j["shadow_boundary_pixels"], 1);
+    EXPECT_EQ(j.size(), 20u);
+
+    report::BenchRow none = row("precise", 0, 10, 0.01);
+    none.errors.clear();
+    none.error_times.clear();
+    EXPECT_EQ(none.label(), "precise");
+    j = report::bench_row_json(none);
+    EXPECT_TRUE(j["attenuation_size"].is_null());
+    EXPECT_TRUE(j["valid"].is_null());
+    EXPECT_TRUE(j["rmse"].is_null());
+    EXPECT_TRUE(j["black_mismatch_pixels"].is_null());
+    EXPECT_TRUE(j["invalid_reason"].is_null());
+}
+
+TEST(Report, XmlEscape) {
+    EXPECT_EQ(report::xml_escape("R&D <test>.json \"a\" 'b'"),
+              "R&amp;D &lt;test&gt;.json &quot;a&quot; &apos;b&apos;");
+    EXPECT_EQ(report::xml_escape(std::string("a\x01"
+                                             "b")),
+              "a b");
+    EXPECT_EQ(report::xml_escape("plain"), "plain");
+}
+
+TEST(Report, ChartEscapesTheTitle) {
+    report::BenchRow fast = row("fast", 16, 10, 0.02), precise = row("precise", 0, 12, 0.01);
+    std::string svg = report::bench_chart_svg({&fast, &precise}, "Error: R&D <test>.json");
+    EXPECT_NE(svg.find("R&amp;D &lt;test&gt;.json"), std::string::npos) << svg;
+    EXPECT_EQ(svg.find("R&D"), std::string::npos);
+    EXPECT_EQ(svg.find("<test>"), std::string::npos);
+    EXPECT_NE(svg.find("Pareto front"), std::string::npos);
+    EXPECT_EQ(svg.rfind("</svg>\n"), svg.size() - 7);
+    // Both rows are on the front: neither is both faster and closer.
+    EXPECT_EQ(svg.find("fill=\"#777\""), std::string::npos);
+}
+
+} // namespace
+} // namespace lanterne
