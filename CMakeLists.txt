@@ -67,7 +67,7 @@ lanterne_module(scene USES geometry base LINKS glm::glm nlohmann_json::nlohmann_
 lanterne_module(shaders USES scene base)
 lanterne_module(reference USES scene geometry base)
 lanterne_module(frontend USES shaders scene geometry base)
-lanterne_module(gl USES base LINKS GLEW::GLEW OpenGL::GL PRIVATE_LINKS OpenGL::EGL)
+lanterne_module(gl USES base LINKS GLEW::GLEW OpenGL::GL glfw PRIVATE_LINKS OpenGL::EGL)
 lanterne_module(backend USES frontend shaders gl scene geometry base PRIVATE_LINKS PkgConfig::STB)
 lanterne_module(report USES reference frontend scene base)
 

@@ -4,8 +4,12 @@
 
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
+#include <GLFW/glfw3.h>
 
+#include <chrono>
+#include <cstdlib>
 #include <cstring>
+#include <thread>
 
 namespace lanterne::gl {
 
@@ -118,6 +122,81 @@ bool HeadlessContext::create(std::string* error) {
     if (!init_glew(&glew_error, GlewWindowSystem::None))
         return fail(glew_error);
     return true;
+}
+
+namespace {
+
+int open_windows = 0;
+
+} // namespace
+
+WindowContext::~WindowContext() {
+    if (window_) {
+        glfwDestroyWindow(window_);
+        if (--open_windows == 0)
+            glfwTerminate();
+    }
+}
+
+bool WindowContext::open(int width, int height, const std::string& title, bool visible,
+                         std::string* error) {
+    // GLFW's last complaint goes into our error message, once, not once per try.
+    static std::string last_glfw_error;
+    glfwSetErrorCallback([](int, const char* message) { last_glfw_error = message; });
+    // A display that is named but refuses a connection now and then (a busy Xvfb
+    // under a parallel test run) gets a few more tries before we give up.
+    bool initialized = open_windows > 0 || glfwInit();
+    for (int attempt = 0; !initialized && std::getenv("DISPLAY") && attempt < 10; ++attempt) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        initialized = glfwInit();
+    }
+    if (!initialized) {
+        *error = "cannot initialize GLFW: " + last_glfw_error +
+                 " (is there a display? headless: run under xvfb-run)";
+        return false;
+    }
+    glfwDefaultWindowHints();
+    glfwWindowHint(GLFW_VISIBLE, visible ? GLFW_TRUE : GLFW_FALSE);
+    // The ARB programs and fixed-function state need the compatibility profile.
+    glfwWindowHint(GLFW_CLIENT_API, GLFW_OPENGL_API);
+    glfwWindowHint(GLFW_DEPTH_BITS, 24);
+    glfwWindowHint(GLFW_STENCIL_BITS, 8); // the light passes shade each pixel once
+    // A scene with sRGB output then blends in linear in play as in capture; the
+    // renderer checks what it got and encodes in a resolve pass where it is not.
+    glfwWindowHint(GLFW_SRGB_CAPABLE, GLFW_TRUE);
+    window_ = glfwCreateWindow(width, height, title.c_str(), nullptr, nullptr);
+    if (!window_) {
+        if (open_windows == 0)
+            glfwTerminate();
+        *error = "cannot create an OpenGL window: " + last_glfw_error;
+        return false;
+    }
+    ++open_windows;
+    glfwMakeContextCurrent(window_);
+    return init_glew(error);
+}
+
+bool open_offscreen(OffscreenContext& context, OffscreenKind wanted, MissingCapabilities missing) {
+    bool egl_lacks_extensions = false;
+    if (wanted != OffscreenKind::Glx && context.headless.create(&context.egl_error)) {
+        std::vector<std::string> lacking = missing();
+        if (lacking.empty() || wanted == OffscreenKind::Egl) {
+            context.kind = "EGL surfaceless";
+        } else {
+            context.egl_error = "its driver (" + renderer_string() + ") lacks";
+            for (const std::string& name : lacking)
+                context.egl_error += " " + name;
+            context.headless.release();
+            egl_lacks_extensions = true;
+        }
+    }
+    if (context.kind.empty() && wanted != OffscreenKind::Egl) {
+        if (context.window.open(64, 64, "lanterne", false, &context.glx_error))
+            context.kind = "GLX hidden window";
+        else if (egl_lacks_extensions && context.headless.create(&context.egl_error))
+            context.kind = "EGL surfaceless";
+    }
+    return !context.kind.empty();
 }
 
 } // namespace lanterne::gl

@@ -1,71 +1,20 @@
 #include "support/gl_support.h"
 
 #include "backend/backend.h"
+#include "gl/context.h"
 #include "gl/gl.h"
 #include "io/image_file.h"
 #include "io/io.h"
 #include "scene/state.h"
 
-#include <GLFW/glfw3.h>
-
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <thread>
 
 namespace lanterne::test {
 
 namespace {
-
-// The tests' own hidden window, so that they compile nothing from programs/: the
-// compatibility profile the ARB programs need, depth and stencil as the player's
-// window has them (the light passes shade each pixel once through the stencil).
-class HiddenContext {
-  public:
-    HiddenContext() = default;
-    HiddenContext(const HiddenContext&) = delete;
-    HiddenContext& operator=(const HiddenContext&) = delete;
-    ~HiddenContext() {
-        if (window_) {
-            glfwDestroyWindow(window_);
-            glfwTerminate();
-        }
-    }
-
-    bool open(std::string* error) {
-        static std::string last_glfw_error;
-        glfwSetErrorCallback([](int, const char* message) { last_glfw_error = message; });
-        // A busy Xvfb under a parallel test run refuses a connection now and then.
-        bool initialized = glfwInit();
-        for (int attempt = 0; !initialized && std::getenv("DISPLAY") && attempt < 10; ++attempt) {
-            std::this_thread::sleep_for(std::chrono::milliseconds(100));
-            initialized = glfwInit();
-        }
-        if (!initialized) {
-            *error = "cannot initialize GLFW: " + last_glfw_error +
-                     " (is there a display? headless: run under xvfb-run)";
-            return false;
-        }
-        glfwDefaultWindowHints();
-        glfwWindowHint(GLFW_VISIBLE, GLFW_FALSE);
-        glfwWindowHint(GLFW_CLIENT_API, GLFW_OPENGL_API);
-        glfwWindowHint(GLFW_DEPTH_BITS, 24);
-        glfwWindowHint(GLFW_STENCIL_BITS, 8);
-        window_ = glfwCreateWindow(64, 64, "lanterne gl tests", nullptr, nullptr);
-        if (!window_) {
-            glfwTerminate();
-            *error = "cannot create an OpenGL window: " + last_glfw_error;
-            return false;
-        }
-        glfwMakeContextCurrent(window_);
-        return gl::init_glew(error);
-    }
-
-  private:
-    GLFWwindow* window_ = nullptr;
-};
 
 // The context lives for the whole test binary.
 class ContextEnvironment : public ::testing::Environment {
@@ -74,7 +23,7 @@ class ContextEnvironment : public ::testing::Environment {
     // fail the whole binary instead.
     void SetUp() override {
         std::string error;
-        if (!context_.open(&error)) {
+        if (!context_.open(64, 64, "lanterne gl tests", false, &error)) {
             std::fprintf(stderr, "gl tests: no OpenGL context: %s\n", error.c_str());
             std::exit(1);
         }
@@ -86,7 +35,8 @@ class ContextEnvironment : public ::testing::Environment {
     }
 
   private:
-    HiddenContext context_;
+    // The player's hidden window, so that the tests' context is the one it renders in.
+    gl::WindowContext context_;
 };
 
 const ::testing::Environment* const context_environment =
