@@ -113,17 +113,30 @@ list(JOIN LANTERNE_MODULES "\n" LANTERNE_MODULE_LINES)
 file(WRITE ${CMAKE_BINARY_DIR}/layout/modules.txt "${LANTERNE_MODULE_LINES}\n")
 
 add_executable(lanterne
-  programs/lanterne/main.cpp
-  programs/lanterne/cli.cpp
-  programs/lanterne/play.cpp
-  programs/lanterne/capture.cpp
-  programs/lanterne/window.cpp
-  programs/lanterne/reference.cpp
-  programs/lanterne/offscreen.cpp
+  programs/lanterne/args.cpp
   programs/lanterne/bench.cpp
   programs/lanterne/bench_scale.cpp
-  programs/lanterne/compare.cpp
+  programs/lanterne/bench_table.cpp
+  programs/lanterne/capture.cpp
+  programs/lanterne/capture_setup.cpp
+  programs/lanterne/check.cpp
+  programs/lanterne/compare_command.cpp
+  programs/lanterne/fly_camera.cpp
+  programs/lanterne/frame_timing.cpp
+  programs/lanterne/image_comparison.cpp
+  programs/lanterne/main.cpp
+  programs/lanterne/merge_reports.cpp
+  programs/lanterne/options.cpp
+  programs/lanterne/play.cpp
+  programs/lanterne/play_input.cpp
+  programs/lanterne/play_status.cpp
+  programs/lanterne/player.cpp
   programs/lanterne/progress.cpp
+  programs/lanterne/prologue.cpp
+  programs/lanterne/reference_command.cpp
+  programs/lanterne/resources.cpp
+  programs/lanterne/schema.cpp
+  programs/lanterne/screenshot.cpp
 )
 target_link_libraries(lanterne PRIVATE lanterne_backend lanterne_io lanterne_report lanterne_content
   glfw PkgConfig::STB)

@@ -1,14 +1,14 @@
 // lanterne bench: what each quality setting costs and how far it is from the
 // exact answer, in one table, one run.
-#include "app.h"
+#include "bench.h"
+#include "commands.h"
+#include "frame_timing.h"
+#include "options.h"
+#include "progress.h"
+#include "resources.h"
 
-#include "backend/backend.h"
-#include "base/files.h"
-#include "io/io.h"
+#include "gl/gl.h"
 #include "reference/reference.h"
-#include "report/report.h"
-
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cstdio>
@@ -57,24 +57,6 @@ const CommandSpec& bench_spec() {
     return spec;
 }
 
-struct Bench {
-    int width = 1280, height = 720;
-    int frames = 30, warmup = 3, error_frames = 3;
-    bool modes = false;
-    RenderToggles toggles;
-    RenderSettings::LightVolumes light_volumes = RenderSettings::LightVolumes::Auto;
-};
-
-// One setting: its renderers and what was measured of it.
-struct Setting {
-    RenderSettings settings;
-    std::unique_ptr<Renderer> timed;      // mipmapped, as played
-    std::unique_ptr<Renderer> comparable; // without mipmaps, as the reference samples
-    report::BenchRow row;
-    // --modes compares filterings too, so each row is compared as it is timed.
-    Renderer& compared() { return comparable ? *comparable : *timed; }
-};
-
 int read_options(const Args& args, Bench& b) {
     if (!size_from_args(args, "bench", &b.width, &b.height))
         return exit_bad_input;
@@ -109,7 +91,6 @@ int read_options(const Args& args, Bench& b) {
                              "--error-frames of 1 or more\n");
         return exit_bad_input;
     }
-    std::string error;
     RenderSettings light_volumes;
     if (args.has("--light-volumes") &&
         !parse_light_volumes(args.value("--light-volumes", ""), &light_volumes)) {
@@ -120,11 +101,7 @@ int read_options(const Args& args, Bench& b) {
         return exit_bad_input;
     }
     b.light_volumes = light_volumes.light_volumes;
-    if (args.has("--disable") && !parse_disabled(args.value("--disable", ""), &b.toggles, &error)) {
-        std::fprintf(stderr, "lanterne bench: --disable: %s\n", error.c_str());
-        return exit_bad_input;
-    }
-    return exit_ok;
+    return toggles_from_args(args, "bench", &b.toggles) ? exit_ok : exit_bad_input;
 }
 
 // Every tier, and every attenuation size of the tutorial tier.
@@ -230,200 +207,21 @@ int measure_errors(const Bench& b, const Scene& scene, std::vector<Setting>& set
     return exit_ok;
 }
 
-// The table; false when a comparison is invalid (named on stderr).
-bool print_rows(const std::vector<Setting>& settings) {
-    std::printf("%-9s %11s %9s %9s %9s %8s %8s %8s %9s\n", "tier", "attenuation", "gpu ms",
-                "wall ms", "rmse", "psnr dB", "max", "p99", "shadow px");
-    bool all_valid = true;
-    for (const Setting& s : settings) {
-        const report::BenchRow& row = s.row;
-        ErrorReport e = row.pooled();
-        std::string size = row.attenuation_size ? std::to_string(row.attenuation_size) : "analytic";
-        double gpu = report::median(row.gpu_ms), wall = report::median(row.wall_ms);
-        if (row.measured())
-            std::printf("%-9s %11s %9.2f %9.2f %9.5f %8.2f %8.4f %8.4f %9zu\n", row.tier.c_str(),
-                        size.c_str(), gpu, wall, e.rmse, e.psnr, e.max_abs, e.p99,
-                        e.shadow_boundary_pixels);
-        else
-            std::printf("%-9s %11s %9.2f %9.2f %9s %8s %8s %8s %9s\n", row.tier.c_str(),
-                        size.c_str(), gpu, wall, "-", "-", "-",
-                        row.errors.empty() ? "-" : "invalid", "-");
-        if (!row.errors.empty() && !e.valid()) {
-            std::fprintf(stderr, "lanterne bench: %s: invalid comparison with the reference %s\n",
-                         row.label().c_str(), e.invalid_reason.c_str());
-            all_valid = false;
-        }
-    }
-    return all_valid;
-}
-
-// The `q` quantile of `values` (0.25: the first quartile), interpolated.
-double quantile(std::vector<double> values, double q) {
-    if (values.empty())
-        return 0.0;
-    std::sort(values.begin(), values.end());
-    const double at = q * double(values.size() - 1);
-    const std::size_t below = std::size_t(at);
-    const std::size_t above = std::min(below + 1, values.size() - 1);
-    return values[below] + (at - double(below)) * (values[above] - values[below]);
-}
-
-// Each row's wall time over the tutorial's (naive, no mipmaps) in the same frame:
-// frames are interleaved, so the ratio of each frame cancels the machine's drift.
-double median_ratio_to(const report::BenchRow& row, const report::BenchRow& base) {
-    std::vector<double> ratios;
-    for (std::size_t i = 0; i < row.wall_ms.size() && i < base.wall_ms.size(); ++i)
-        if (base.wall_ms[i] > 0.0)
-            ratios.push_back(row.wall_ms[i] / base.wall_ms[i]);
-    return report::median(ratios);
-}
-
-const report::BenchRow& naive_row(const std::vector<Setting>& settings) {
-    for (const Setting& s : settings)
-        if (s.row.mode == "naive" && s.row.mipmaps == "off")
-            return s.row;
-    return settings.front().row;
-}
-
-// The --modes table; false when a comparison is invalid (named on stderr).
-bool print_mode_rows(const std::vector<Setting>& settings) {
-    std::printf("%-8s %7s %9s %15s %8s %9s %8s %8s %8s\n", "mode", "mipmaps", "wall ms",
-                "middle half ms", "x naive", "rmse", "psnr dB", "max", "p99");
-    const report::BenchRow& naive = naive_row(settings);
-    bool all_valid = true;
-    for (const Setting& s : settings) {
-        const report::BenchRow& row = s.row;
-        ErrorReport e = row.pooled();
-        char spread[32];
-        std::snprintf(spread, sizeof spread, "%.2f-%.2f", quantile(row.wall_ms, 0.25),
-                      quantile(row.wall_ms, 0.75));
-        std::printf("%-8s %7s %9.2f %15s %8.3f ", row.mode.c_str(), row.mipmaps.c_str(),
-                    report::median(row.wall_ms), spread, median_ratio_to(row, naive));
-        if (row.measured())
-            std::printf("%9.5f %8.2f %8.4f %8.4f\n", e.rmse, e.psnr, e.max_abs, e.p99);
-        else
-            std::printf("%9s %8s %8s %8s\n", "-", "-", "-", row.errors.empty() ? "-" : "invalid");
-        if (!row.errors.empty() && !e.valid()) {
-            std::fprintf(stderr, "lanterne bench: %s: invalid comparison with the reference %s\n",
-                         row.label().c_str(), e.invalid_reason.c_str());
-            all_valid = false;
-        }
-    }
-    return all_valid;
-}
-
-void print_summary(const Bench& b, const std::vector<Setting>& settings) {
-    if (b.error_frames > 0) {
-        // Summed over the compared frames: a pixel that no averaged figure may hide.
-        std::string line = "no compared pixel is black in one image and lit in the other";
-        bool first = true;
-        for (const Setting& s : settings)
-            if (std::size_t n = s.row.pooled().black_mismatch_pixels) {
-                line = (first ? "pixels black in one image and lit in the other, so out of any "
-                                "bound: "
-                              : line + ", ") +
-                       s.row.label() + ": " + std::to_string(n);
-                first = false;
-            }
-        std::printf("\nblack     %s\n", line.c_str());
-    }
-    const FrameStats& work = settings.front().row.work;
-    std::printf(
-        "\nwork      %d passes, %d draws, %llu triangles, %llu fragments shaded by the "
-        "light\n          passes, %llu of them useful (%.2f shaded per useful), at time 0\n",
-        work.passes, work.draws, static_cast<unsigned long long>(work.triangles),
-        static_cast<unsigned long long>(work.fragments_shaded),
-        static_cast<unsigned long long>(work.fragments_useful),
-        work.fragments_useful ? double(work.fragments_shaded) / double(work.fragments_useful)
-                              : 0.0);
-    if (b.modes)
-        std::printf(
-            "\nx naive: the median over frames of the row's wall time over that of the naive\n"
-            "row without mipmaps (the tutorial's pipeline: a full pass per light, bilinear\n"
-            "filtering) in the same frame. middle half: the first to third quartile.\n"
-            "Errors on [0,1] per channel, silhouette and shadow-boundary pixels excluded;\n"
-            "each row compared with its own filtering: the reference samples bilinearly\n"
-            "without mipmaps, so with them the error adds the filtering's difference where\n"
-            "textures are minified.\n");
-    else
-        std::printf(
-            "\nattenuation: the 3D texture's side, or computed in the program (precise).\n"
-            "Errors on [0,1] per channel, silhouette and shadow-boundary pixels excluded\n"
-            "(shadow px: the shadow-boundary pixels, summed over the compared frames); frames\n"
-            "compared without mipmaps since the reference samples bilinearly without them.\n");
-}
-
-// --json and --chart.
-int write_outputs(const Args& args, const Bench& b, const Scene& scene,
-                  const std::vector<Setting>& settings, const std::string& gl_context) {
-    std::string error;
-    if (args.has("--json")) {
-        nlohmann::json rows = nlohmann::json::array();
-        for (const Setting& s : settings) {
-            rows.push_back(report::bench_row_json(s.row));
-            if (b.modes)
-                rows.back()["wall_vs_naive"] = median_ratio_to(s.row, naive_row(settings));
-        }
-        nlohmann::json report = {
-            {"scene", scene.file},
-            {"renderer", gl::renderer_string()},
-            {"gl_version", gl::version_string()},
-            {"gl_context", gl_context},
-            {"size", {b.width, b.height}},
-            {"frames", b.frames},
-            {"error_frames", b.error_frames},
-            {"texture_filtering",
-             b.modes ? "each row timed and compared with its own filtering"
-                     : "timed as played (--mipmaps auto); error measured without mipmaps, as "
-                       "the reference samples"},
-            {"rows", rows}};
-        if (!report::write_json(args.value("--json", ""), report, &error)) {
-            std::fprintf(stderr, "lanterne bench: %s\n", error.c_str());
-            return exit_failure;
-        }
-    }
-    if (args.has("--chart")) {
-        std::string title = "Error against time: " + scene.file + ", " + std::to_string(b.width) +
-                            "x" + std::to_string(b.height) + ", " + gl::renderer_string();
-        std::vector<const report::BenchRow*> plotted;
-        for (const Setting& s : settings)
-            if (s.row.pooled().valid())
-                plotted.push_back(&s.row);
-        if (plotted.empty()) {
-            std::fprintf(stderr, "lanterne bench: no chart: no row has a valid comparison\n");
-            return exit_failure;
-        }
-        if (!write_file_atomic(args.value("--chart", ""), report::bench_chart_svg(plotted, title),
-                               &error)) {
-            std::fprintf(stderr, "lanterne bench: %s\n", error.c_str());
-            return exit_failure;
-        }
-    }
-    return exit_ok;
-}
-
 } // namespace
 
 int run_bench(const std::vector<std::string>& argv) {
-    int status = exit_ok;
-    std::optional<Args> args = parse_args(bench_spec(), argv, &status);
-    if (!args)
-        return status;
     Bench b;
-    if ((status = read_options(*args, b)) != exit_ok)
+    if (!b.parse(bench_spec(), argv))
+        return b.status;
+    int status = read_options(b.args, b);
+    if (status != exit_ok)
         return status;
-    if (args->has("--scale"))
-        return run_scale_bench(*args, b.width, b.height, b.toggles, b.light_volumes);
-    LoadOptions load_options;
-    if (!load_options_from_args(*args, "bench", &load_options))
-        return exit_bad_input;
-    Scene scene;
-    if (!load_scene_or_report(args->positional.empty() ? default_scene() : args->positional[0],
-                              load_options, scene))
-        return exit_bad_input;
-    OffscreenContext context;
-    if ((status = open_offscreen_context(context)) != exit_ok)
-        return status;
+    if (b.args.has("--scale"))
+        return run_scale_bench(b, b.width, b.height, b.light_volumes);
+    if (!b.load_scene(b.args.positional.empty() ? default_scene() : b.args.positional[0]) ||
+        !b.open_context())
+        return b.status;
+    const Scene& scene = b.scene;
     std::vector<Setting> settings;
     if (!(b.modes ? build_mode_settings(scene, b, settings) : build_settings(scene, b, settings)))
         return exit_bad_input;
@@ -439,7 +237,7 @@ int run_bench(const std::vector<std::string>& argv) {
     double reference_seconds = 0.0;
     {
         // A frame here renders every setting; an error frame also the reference.
-        Progress progress("bench", b.warmup + b.frames + b.error_frames, *args);
+        Progress progress("bench", b.warmup + b.frames + b.error_frames, b.args);
         time_settings(b, scene, settings, target, timer, progress);
         if ((status = measure_errors(b, scene, settings, target, timer, &reference_seconds,
                                      progress)) != exit_ok)
@@ -449,11 +247,11 @@ int run_bench(const std::vector<std::string>& argv) {
     std::printf("scene     %s\nrenderer  %s (%s), %s\nsize      %dx%d; %d timed frames per "
                 "setting, interleaved; error over %d frames (reference: %.1f s on the CPU)\n\n",
                 scene.file.c_str(), gl::renderer_string().c_str(), gl::version_string().c_str(),
-                context.kind.c_str(), b.width, b.height, b.frames, b.error_frames,
+                b.context.kind.c_str(), b.width, b.height, b.frames, b.error_frames,
                 reference_seconds);
     bool all_valid = b.modes ? print_mode_rows(settings) : print_rows(settings);
     print_summary(b, settings);
-    if ((status = write_outputs(*args, b, scene, settings, context.kind)) != exit_ok)
+    if ((status = write_outputs(b, settings)) != exit_ok)
         return status;
     return all_valid ? exit_ok : exit_failure;
 }

@@ -1,6 +1,9 @@
 // lanterne bench --scale: how frame time grows with the number of lights in a
 // large generated hall, with and without the economy, side by side in one run.
-#include "app.h"
+#include "bench.h"
+#include "frame_timing.h"
+#include "resources.h"
+
 #include "content/content.h"
 
 #include "backend/backend.h"
@@ -177,14 +180,14 @@ nlohmann::json report_row(int count, const std::vector<Mode>& modes, const std::
 
 } // namespace
 
-int run_scale_bench(const Args& args, int width, int height, const RenderToggles& toggles,
+int run_scale_bench(Prologue& p, int width, int height,
                     RenderSettings::LightVolumes light_volumes) {
     ScaleBench b;
     b.width = width;
     b.height = height;
-    b.toggles = toggles;
+    b.toggles = p.toggles;
     HallOptions options;
-    if (read_options(args, b, options) != exit_ok)
+    if (read_options(p.args, b, options) != exit_ok)
         return exit_bad_input;
     double build_s = 0.0;
     bool built = false;
@@ -196,9 +199,8 @@ int run_scale_bench(const Args& args, int width, int height, const RenderToggles
         triangles += scene.meshes[std::size_t(o.mesh)].triangle_count();
     const std::vector<Light> all_lights = scene.lights;
 
-    OffscreenContext context;
-    if (int status = open_offscreen_context(context); status != exit_ok)
-        return status;
+    if (!p.open_context())
+        return p.status;
     std::vector<Mode> modes;
     if (!build_modes(scene, light_volumes, modes))
         return exit_failure;
@@ -209,7 +211,7 @@ int run_scale_bench(const Args& args, int width, int height, const RenderToggles
         return exit_missing_gl;
     }
     gl::Query timer = gl::make_query();
-    print_header(b, scene, options, triangles, build_s, context.kind);
+    print_header(b, scene, options, triangles, build_s, p.context.kind);
     nlohmann::json rows = nlohmann::json::array();
     std::vector<Cell> first;
     for (int count : b.counts) {
@@ -224,11 +226,11 @@ int run_scale_bench(const Args& args, int width, int height, const RenderToggles
         "passes shaded per fragment a light actually reached and faced (1.00 is ideal).\n"
         "scissor only: the economy without stencil light volumes. no-cluster: the economy\n"
         "without per-light culling of triangle clusters.\n");
-    nlohmann::json report = {{"scene", "generated hall"},  {"objects", scene.objects.size()},
-                             {"triangles", triangles},     {"renderer", gl::renderer_string()},
-                             {"gl_context", context.kind}, {"size", {width, height}},
-                             {"frames", b.frames},         {"rows", rows}};
-    if (args.has("--json") && !report::write_json(args.value("--json", ""), report, &error)) {
+    nlohmann::json report = {{"scene", "generated hall"},    {"objects", scene.objects.size()},
+                             {"triangles", triangles},       {"renderer", gl::renderer_string()},
+                             {"gl_context", p.context.kind}, {"size", {width, height}},
+                             {"frames", b.frames},           {"rows", rows}};
+    if (p.args.has("--json") && !report::write_json(p.args.value("--json", ""), report, &error)) {
         std::fprintf(stderr, "lanterne bench: %s\n", error.c_str());
         return exit_failure;
     }

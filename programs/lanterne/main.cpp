@@ -1,4 +1,7 @@
-#include "app.h"
+#include "args.h"
+#include "commands.h"
+
+#include "base/diagnostics.h"
 
 #include <cstdio>
 #include <exception>

@@ -1,4 +1,4 @@
-#include "app.h"
+#include "progress.h"
 
 #include <cstdio>
 #include <unistd.h>

@@ -1,5 +1,7 @@
 // lanterne reference: the exact answer, rendered on the CPU.
-#include "app.h"
+#include "commands.h"
+#include "options.h"
+#include "prologue.h"
 
 #include "io/image_file.h"
 #include "io/io.h"
@@ -30,8 +32,7 @@ const CommandSpec& reference_spec() {
          {"--out", true, false, "the PNG to write (required)"},
          {"--pfm", true, false, "also write the float image as PFM (little-endian RGB)"},
          {"--threads", true, false, "worker threads (default 0: one per hardware thread)"},
-         {"--disable", true, false,
-          "leave parts out: specular,parallax,attenuation,emissive,normal,shadows"},
+         disable_option(),
          confine_option(),
          max_image_pixels_option()}};
     return spec;
@@ -90,11 +91,8 @@ bool request_from_args(const Args& args, ReferenceRequest* r) {
     }
     if (args.has("--disable")) {
         RenderToggles toggles;
-        std::string error;
-        if (!parse_disabled(args.value("--disable", ""), &toggles, &error)) {
-            std::fprintf(stderr, "lanterne reference: --disable: %s\n", error.c_str());
+        if (!toggles_from_args(args, "reference", &toggles))
             return false;
-        }
         const int threads = r->options.threads;
         r->options = reference_options(toggles);
         r->options.threads = threads; // --threads given before or after --disable
@@ -122,19 +120,16 @@ bool report_non_finite(const ReferenceImage& image) {
 } // namespace
 
 int run_reference(const std::vector<std::string>& argv) {
-    int status = exit_ok;
-    std::optional<Args> args = parse_args(reference_spec(), argv, &status);
-    if (!args)
-        return status;
+    Prologue p("reference");
+    if (!p.parse(reference_spec(), argv))
+        return p.status;
     ReferenceRequest r;
-    if (!request_from_args(*args, &r))
+    if (!request_from_args(p.args, &r))
         return exit_bad_input;
-    LoadOptions load_options;
-    if (!load_options_from_args(*args, "reference", &load_options))
-        return exit_bad_input;
-    Scene scene;
-    if (!load_scene_or_report(args->positional[0], load_options, scene))
-        return exit_bad_input;
+    if (!p.load_scene(p.args.positional[0]))
+        return p.status;
+    const Scene& scene = p.scene;
+    const Args& args = p.args;
 
     const CameraState camera = camera_at(scene.camera, r.time);
     const ReferenceImage image =
@@ -142,14 +137,14 @@ int run_reference(const std::vector<std::string>& argv) {
     const std::vector<std::uint8_t> pixels = to_rgba8(image);
     std::string error;
     if (!write_png_atomic(r.out, r.width, r.height, 4, pixels.data(), &error) ||
-        (args->has("--pfm") && !write_pfm(args->value("--pfm", ""), image, &error))) {
+        (args.has("--pfm") && !write_pfm(args.value("--pfm", ""), image, &error))) {
         std::fprintf(stderr, "lanterne reference: %s\n", error.c_str());
         return exit_failure;
     }
     std::printf("%s  %dx%d  t=%.3f  %.3f s on %d thread%s\n", r.out.c_str(), r.width, r.height,
                 r.time, image.seconds, image.threads_used, image.threads_used == 1 ? "" : "s");
-    if (args->has("--pfm"))
-        std::printf("%s\n", args->value("--pfm", "").c_str());
+    if (args.has("--pfm"))
+        std::printf("%s\n", args.value("--pfm", "").c_str());
     return report_non_finite(image) ? exit_failure : exit_ok;
 }
 

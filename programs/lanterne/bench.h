@@ -1,0 +1,47 @@
+// lanterne bench: what the files of the command share. bench.cpp measures,
+// bench_table.cpp prints the table and writes it out, bench_scale.cpp is --scale.
+#pragma once
+
+#include "prologue.h"
+
+#include "backend/backend.h"
+#include "frontend/frontend.h"
+#include "report/report.h"
+
+#include <memory>
+#include <vector>
+
+namespace lanterne::app {
+
+// The options of the run; the scene, toggles and context are the prologue's.
+struct Bench : Prologue {
+    Bench() : Prologue("bench") {}
+    int width = 1280, height = 720;
+    int frames = 30, warmup = 3, error_frames = 3;
+    bool modes = false;
+    RenderSettings::LightVolumes light_volumes = RenderSettings::LightVolumes::Auto;
+};
+
+// One setting: its renderers and what was measured of it.
+struct Setting {
+    RenderSettings settings;
+    std::unique_ptr<Renderer> timed;      // mipmapped, as played
+    std::unique_ptr<Renderer> comparable; // without mipmaps, as the reference samples
+    report::BenchRow row;
+    // --modes compares filterings too, so each row is compared as it is timed.
+    Renderer& compared() { return comparable ? *comparable : *timed; }
+};
+
+// The table; false when a comparison is invalid (named on stderr).
+bool print_rows(const std::vector<Setting>& settings);
+// The --modes table; false when a comparison is invalid (named on stderr).
+bool print_mode_rows(const std::vector<Setting>& settings);
+// The lines under the table: black mismatches, the work of a frame, the legend.
+void print_summary(const Bench& b, const std::vector<Setting>& settings);
+// --json and --chart.
+int write_outputs(const Bench& b, const std::vector<Setting>& settings);
+
+// bench --scale, after bench parsed the shared options.
+int run_scale_bench(Prologue& p, int width, int height, RenderSettings::LightVolumes light_volumes);
+
+} // namespace lanterne::app

@@ -1,0 +1,190 @@
+#include "bench.h"
+
+#include "base/files.h"
+#include "gl/gl.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cstdio>
+
+namespace lanterne::app {
+
+// The table; false when a comparison is invalid (named on stderr).
+bool print_rows(const std::vector<Setting>& settings) {
+    std::printf("%-9s %11s %9s %9s %9s %8s %8s %8s %9s\n", "tier", "attenuation", "gpu ms",
+                "wall ms", "rmse", "psnr dB", "max", "p99", "shadow px");
+    bool all_valid = true;
+    for (const Setting& s : settings) {
+        const report::BenchRow& row = s.row;
+        ErrorReport e = row.pooled();
+        std::string size = row.attenuation_size ? std::to_string(row.attenuation_size) : "analytic";
+        double gpu = report::median(row.gpu_ms), wall = report::median(row.wall_ms);
+        if (row.measured())
+            std::printf("%-9s %11s %9.2f %9.2f %9.5f %8.2f %8.4f %8.4f %9zu\n", row.tier.c_str(),
+                        size.c_str(), gpu, wall, e.rmse, e.psnr, e.max_abs, e.p99,
+                        e.shadow_boundary_pixels);
+        else
+            std::printf("%-9s %11s %9.2f %9.2f %9s %8s %8s %8s %9s\n", row.tier.c_str(),
+                        size.c_str(), gpu, wall, "-", "-", "-",
+                        row.errors.empty() ? "-" : "invalid", "-");
+        if (!row.errors.empty() && !e.valid()) {
+            std::fprintf(stderr, "lanterne bench: %s: invalid comparison with the reference %s\n",
+                         row.label().c_str(), e.invalid_reason.c_str());
+            all_valid = false;
+        }
+    }
+    return all_valid;
+}
+
+namespace {
+
+// The `q` quantile of `values` (0.25: the first quartile), interpolated.
+double quantile(std::vector<double> values, double q) {
+    if (values.empty())
+        return 0.0;
+    std::sort(values.begin(), values.end());
+    const double at = q * double(values.size() - 1);
+    const std::size_t below = std::size_t(at);
+    const std::size_t above = std::min(below + 1, values.size() - 1);
+    return values[below] + (at - double(below)) * (values[above] - values[below]);
+}
+
+// Each row's wall time over the tutorial's (naive, no mipmaps) in the same frame:
+// frames are interleaved, so the ratio of each frame cancels the machine's drift.
+double median_ratio_to(const report::BenchRow& row, const report::BenchRow& base) {
+    std::vector<double> ratios;
+    for (std::size_t i = 0; i < row.wall_ms.size() && i < base.wall_ms.size(); ++i)
+        if (base.wall_ms[i] > 0.0)
+            ratios.push_back(row.wall_ms[i] / base.wall_ms[i]);
+    return report::median(ratios);
+}
+
+const report::BenchRow& naive_row(const std::vector<Setting>& settings) {
+    for (const Setting& s : settings)
+        if (s.row.mode == "naive" && s.row.mipmaps == "off")
+            return s.row;
+    return settings.front().row;
+}
+
+} // namespace
+
+// The --modes table; false when a comparison is invalid (named on stderr).
+bool print_mode_rows(const std::vector<Setting>& settings) {
+    std::printf("%-8s %7s %9s %15s %8s %9s %8s %8s %8s\n", "mode", "mipmaps", "wall ms",
+                "middle half ms", "x naive", "rmse", "psnr dB", "max", "p99");
+    const report::BenchRow& naive = naive_row(settings);
+    bool all_valid = true;
+    for (const Setting& s : settings) {
+        const report::BenchRow& row = s.row;
+        ErrorReport e = row.pooled();
+        char spread[32];
+        std::snprintf(spread, sizeof spread, "%.2f-%.2f", quantile(row.wall_ms, 0.25),
+                      quantile(row.wall_ms, 0.75));
+        std::printf("%-8s %7s %9.2f %15s %8.3f ", row.mode.c_str(), row.mipmaps.c_str(),
+                    report::median(row.wall_ms), spread, median_ratio_to(row, naive));
+        if (row.measured())
+            std::printf("%9.5f %8.2f %8.4f %8.4f\n", e.rmse, e.psnr, e.max_abs, e.p99);
+        else
+            std::printf("%9s %8s %8s %8s\n", "-", "-", "-", row.errors.empty() ? "-" : "invalid");
+        if (!row.errors.empty() && !e.valid()) {
+            std::fprintf(stderr, "lanterne bench: %s: invalid comparison with the reference %s\n",
+                         row.label().c_str(), e.invalid_reason.c_str());
+            all_valid = false;
+        }
+    }
+    return all_valid;
+}
+
+void print_summary(const Bench& b, const std::vector<Setting>& settings) {
+    if (b.error_frames > 0) {
+        // Summed over the compared frames: a pixel that no averaged figure may hide.
+        std::string line = "no compared pixel is black in one image and lit in the other";
+        bool first = true;
+        for (const Setting& s : settings)
+            if (std::size_t n = s.row.pooled().black_mismatch_pixels) {
+                line = (first ? "pixels black in one image and lit in the other, so out of any "
+                                "bound: "
+                              : line + ", ") +
+                       s.row.label() + ": " + std::to_string(n);
+                first = false;
+            }
+        std::printf("\nblack     %s\n", line.c_str());
+    }
+    const FrameStats& work = settings.front().row.work;
+    std::printf(
+        "\nwork      %d passes, %d draws, %llu triangles, %llu fragments shaded by the "
+        "light\n          passes, %llu of them useful (%.2f shaded per useful), at time 0\n",
+        work.passes, work.draws, static_cast<unsigned long long>(work.triangles),
+        static_cast<unsigned long long>(work.fragments_shaded),
+        static_cast<unsigned long long>(work.fragments_useful),
+        work.fragments_useful ? double(work.fragments_shaded) / double(work.fragments_useful)
+                              : 0.0);
+    if (b.modes)
+        std::printf(
+            "\nx naive: the median over frames of the row's wall time over that of the naive\n"
+            "row without mipmaps (the tutorial's pipeline: a full pass per light, bilinear\n"
+            "filtering) in the same frame. middle half: the first to third quartile.\n"
+            "Errors on [0,1] per channel, silhouette and shadow-boundary pixels excluded;\n"
+            "each row compared with its own filtering: the reference samples bilinearly\n"
+            "without mipmaps, so with them the error adds the filtering's difference where\n"
+            "textures are minified.\n");
+    else
+        std::printf(
+            "\nattenuation: the 3D texture's side, or computed in the program (precise).\n"
+            "Errors on [0,1] per channel, silhouette and shadow-boundary pixels excluded\n"
+            "(shadow px: the shadow-boundary pixels, summed over the compared frames); frames\n"
+            "compared without mipmaps since the reference samples bilinearly without them.\n");
+}
+
+// --json and --chart.
+int write_outputs(const Bench& b, const std::vector<Setting>& settings) {
+    const Args& args = b.args;
+    const Scene& scene = b.scene;
+    std::string error;
+    if (args.has("--json")) {
+        nlohmann::json rows = nlohmann::json::array();
+        for (const Setting& s : settings) {
+            rows.push_back(report::bench_row_json(s.row));
+            if (b.modes)
+                rows.back()["wall_vs_naive"] = median_ratio_to(s.row, naive_row(settings));
+        }
+        nlohmann::json report = {
+            {"scene", scene.file},
+            {"renderer", gl::renderer_string()},
+            {"gl_version", gl::version_string()},
+            {"gl_context", b.context.kind},
+            {"size", {b.width, b.height}},
+            {"frames", b.frames},
+            {"error_frames", b.error_frames},
+            {"texture_filtering",
+             b.modes ? "each row timed and compared with its own filtering"
+                     : "timed as played (--mipmaps auto); error measured without mipmaps, as "
+                       "the reference samples"},
+            {"rows", rows}};
+        if (!report::write_json(args.value("--json", ""), report, &error)) {
+            std::fprintf(stderr, "lanterne bench: %s\n", error.c_str());
+            return exit_failure;
+        }
+    }
+    if (args.has("--chart")) {
+        std::string title = "Error against time: " + scene.file + ", " + std::to_string(b.width) +
+                            "x" + std::to_string(b.height) + ", " + gl::renderer_string();
+        std::vector<const report::BenchRow*> plotted;
+        for (const Setting& s : settings)
+            if (s.row.pooled().valid())
+                plotted.push_back(&s.row);
+        if (plotted.empty()) {
+            std::fprintf(stderr, "lanterne bench: no chart: no row has a valid comparison\n");
+            return exit_failure;
+        }
+        if (!write_file_atomic(args.value("--chart", ""), report::bench_chart_svg(plotted, title),
+                               &error)) {
+            std::fprintf(stderr, "lanterne bench: %s\n", error.c_str());
+            return exit_failure;
+        }
+    }
+    return exit_ok;
+}
+
+} // namespace lanterne::app

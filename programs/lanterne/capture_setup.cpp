@@ -1,0 +1,194 @@
+#include "capture.h"
+#include "image_comparison.h"
+#include "options.h"
+#include "progress.h"
+
+#include "base/files.h"
+
+#include <cstdio>
+#include <set>
+
+namespace lanterne::app {
+
+namespace fs = std::filesystem;
+
+const CommandSpec& capture_spec() {
+    static const CommandSpec spec{
+        "capture",
+        "SCENE [--script CAPTURE.json] [--time T]... [--frames A-B] [--size WxH] [--out DIR]\n"
+        "       [--report FILE] [--expect DIR [--max-diff N] [--max-fraction F]] [--confine DIR] "
+        "[--max-image-pixels N]",
+        "Renders the scene off-screen (a framebuffer object) at the given scene times and\n"
+        "writes one PNG per frame, each written atomically. Without --script or --time,\n"
+        "renders time 0. The report (JSON) gives per frame its index, file, time, gpu_ms,\n"
+        "cpu_ms, passes, draws and triangles, and each program's native instruction count;\n"
+        "it is rewritten (atomically) after every frame, so an interrupted capture leaves\n"
+        "the report of the frames it finished. --frames renders part of the list with the\n"
+        "names and report entries of the whole run (merge-reports joins the parts).\n"
+        "--expect compares each frame with DIR/NAME.png as `lanterne compare` does and\n"
+        "exits 1 when one is beyond the limits.\n" +
+            std::string(offscreen_context_help()),
+        1,
+        1,
+        {{"--script", true, false, "capture script: {\"size\": [w, h], \"frames\": [...]}"},
+         {"--time", true, true, "a scene time in seconds (repeatable)"},
+         {"--frames", true, false,
+          "A-B: only frames A to B (from 0, both included) of the script's, then the\n"
+          "                          --time values' list"},
+         {"--size", true, false, "WxH (default: the script's, else 640x480)"},
+         {"--out", true, false, "output directory (default: out)"},
+         {"--report", true, false, "write the JSON report to FILE"},
+         quality_option(),
+         attenuation_size_option(),
+         mipmaps_option(),
+         light_volumes_option(),
+         {"--no-economy", false, false,
+          "draw every light on every object over the whole screen with the full program\n"
+          "                          (the tutorial's naive cost, to measure what the economy "
+          "saves)"},
+         {"--reference", false, false,
+          "compare each frame with the CPU reference: error figures in the report and a\n"
+          "                          heat map NAME_error.png (textures sampled without mipmaps, as "
+          "the reference does);\n"
+          "                          exits 1 when a comparison is invalid (NaN or Inf in either "
+          "image)"},
+         disable_option(),
+         {"--expect", true, false,
+          "folder of expected images: compare each frame, differences in OUT/diff/"},
+         max_diff_option(),
+         max_fraction_option(),
+         confine_option(),
+         max_image_pixels_option(),
+         quiet_option()}};
+    return spec;
+}
+
+void capture_error(const std::string& message) {
+    std::fprintf(stderr, "lanterne capture: %s\n", message.c_str());
+}
+
+namespace {
+
+// The script's frames, then one per --time.
+int read_frames(const Args& args, Capture& c) {
+    if (args.has("--script")) {
+        Diagnostics diag;
+        c.script =
+            parse_capture_script(args.value("--script", ""), c.scene.camera, diag, c.load_options);
+        if (!diag.empty()) {
+            std::fputs(diag.to_string().c_str(), stderr);
+            return exit_bad_input;
+        }
+    }
+    for (const std::string& time : args.all("--time")) {
+        CaptureFrame frame;
+        if (!parse_double(time, &frame.time)) {
+            capture_error("--time: \"" + time + "\" is not a number of seconds");
+            return exit_bad_input;
+        }
+        char name[32];
+        std::snprintf(name, sizeof name, "frame_%04zu", c.script.frames.size());
+        frame.name = name;
+        c.script.frames.push_back(frame);
+    }
+    if (c.script.frames.size() > kMaxCaptureFrames) {
+        capture_error("--time: " + std::to_string(c.script.frames.size()) +
+                      " frames in all (the script's and --time's), more than the limit of " +
+                      std::to_string(kMaxCaptureFrames));
+        return exit_bad_input;
+    }
+    if (c.script.frames.empty())
+        c.script.frames.push_back({0.0, "frame_0000", false, {}});
+    c.frames_total = c.script.frames.size();
+    if (args.has("--frames")) {
+        const std::string range = args.value("--frames", "");
+        const std::size_t dash = range.find('-', 1);
+        const double last = double(c.frames_total - 1);
+        int first = 0, last_frame = 0;
+        if (dash == std::string::npos || !parse_whole(range.substr(0, dash), 0, last, &first) ||
+            !parse_whole(range.substr(dash + 1), first, last, &last_frame)) {
+            capture_error("--frames: expected A-B with 0 <= A <= B <= " +
+                          std::to_string(c.frames_total - 1) + " (frames counted from 0 of the " +
+                          std::to_string(c.frames_total) + " in the list), got \"" + range + "\"");
+            return exit_bad_input;
+        }
+        c.first_index = std::size_t(first);
+        c.script.frames = std::vector<CaptureFrame>(c.script.frames.begin() + first,
+                                                    c.script.frames.begin() + last_frame + 1);
+    }
+    return size_from_args(args, "capture", &c.script.width, &c.script.height) ? exit_ok
+                                                                              : exit_bad_input;
+}
+
+// Frame "a" has its heat map in a_error.png: a frame named "a_error" would be
+// overwritten by it (or overwrite it). Refused before anything is rendered, so
+// that the person renames the frame rather than finding one output missing.
+int check_heat_map_names(const CaptureScript& script) {
+    std::set<std::string> names;
+    for (const CaptureFrame& frame : script.frames)
+        names.insert(frame.name);
+    for (const CaptureFrame& frame : script.frames)
+        if (names.count(frame.name + "_error")) {
+            capture_error("--reference: frame \"" + frame.name +
+                          "_error\" has the name of frame \"" + frame.name + "\"'s heat map " +
+                          frame.name + "_error.png: rename one of the two frames");
+            return exit_bad_input;
+        }
+    return exit_ok;
+}
+
+} // namespace
+
+int prepare(Capture& c) {
+    const Args& args = c.args;
+    if (!c.read_toggles() || !c.load_scene(args.positional[0]) || !c.read_settings())
+        return c.status;
+    c.settings.economy = !args.has("--no-economy");
+    c.with_reference = args.has("--reference");
+    if (args.has("--expect")) {
+        c.expect_dir = args.value("--expect", "");
+        if (!fs::is_directory(c.expect_dir)) {
+            capture_error("--expect: no folder " + c.expect_dir);
+            return exit_bad_input;
+        }
+    } else if (args.has("--max-diff") || args.has("--max-fraction")) {
+        capture_error("--max-diff and --max-fraction go with --expect");
+        return exit_bad_input;
+    }
+    if (!limits_from_args(args, "capture", &c.limits))
+        return exit_bad_input;
+    if (c.with_reference)
+        c.settings.mipmaps = false; // so the error measures the lighting, not filtering
+    if (int status = read_frames(args, c); status != exit_ok)
+        return status;
+    return c.with_reference ? check_heat_map_names(c.script) : exit_ok;
+}
+
+// A report that cannot be written is found out before any frame is rendered,
+// once the output folder exists: the report may go inside it.
+int prepare_outputs(Capture& c) {
+    const Args& args = c.args;
+    c.out_dir = args.value("--out", "out");
+    std::error_code ec;
+    fs::create_directories(c.out_dir, ec);
+    if (ec) {
+        capture_error("cannot create " + c.out_dir.string() + ": " + ec.message());
+        return exit_failure;
+    }
+    if (args.has("--report")) {
+        const std::string report = args.value("--report", "");
+        fs::path dir = fs::path(report).parent_path();
+        if (!dir.empty() && !fs::is_directory(dir)) {
+            capture_error("--report: no directory " + dir.string());
+            return exit_bad_input;
+        }
+        std::string error;
+        if (!check_writable(report, &error)) {
+            capture_error(error);
+            return exit_failure;
+        }
+    }
+    return exit_ok;
+}
+
+} // namespace lanterne::app

@@ -1,0 +1,103 @@
+// lanterne compare: captures as regression tests.
+#include "commands.h"
+#include "image_comparison.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <set>
+
+namespace lanterne::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const CommandSpec& compare_spec() {
+    static const CommandSpec spec{
+        "compare",
+        "EXPECTED ACTUAL [--max-diff N] [--max-fraction F] [--diff-dir DIR] [--json FILE]",
+        "Compares two PNGs, or two capture folders image by image (each PNG of either\n"
+        "folder by name; one missing on either side fails). Prints per image the largest\n"
+        "and the mean channel difference in levels of 255 and the share of pixels beyond\n"
+        "--max-diff; writes a difference image NAME_diff.png of each failing image and a\n"
+        "JSON summary. Exit status 0 within the limits, 1 beyond them, 2 on bad input.",
+        2,
+        2,
+        {max_diff_option(),
+         max_fraction_option(),
+         {"--diff-dir", true, false,
+          "where the difference images go (default: diff/ in the ACTUAL folder, or beside\n"
+          "                          the ACTUAL image)"},
+         {"--json", true, false, "the summary (default: DIFF_DIR/compare.json)"}}};
+    return spec;
+}
+
+// The PNGs directly in `dir`, by stem.
+std::map<std::string, std::string> pngs_in(const fs::path& dir) {
+    std::map<std::string, std::string> found;
+    for (const fs::directory_entry& entry : fs::directory_iterator(dir))
+        if (entry.is_regular_file() && has_extension(entry.path().string(), ".png"))
+            found[entry.path().stem().string()] = entry.path().string();
+    return found;
+}
+
+} // namespace
+
+int run_compare(const std::vector<std::string>& argv) {
+    int status = exit_ok;
+    std::optional<Args> args = parse_args(compare_spec(), argv, &status);
+    if (!args)
+        return status;
+    CompareOptions options;
+    if (!limits_from_args(*args, "compare", &options.limits))
+        return exit_bad_input;
+    const fs::path expected = args->positional[0], actual = args->positional[1];
+    for (const fs::path& p : {expected, actual})
+        if (!fs::exists(p)) {
+            std::fprintf(stderr, "lanterne compare: %s: no such file or folder\n", p.c_str());
+            return exit_bad_input;
+        }
+    const bool folders = fs::is_directory(expected);
+    if (folders != fs::is_directory(actual)) {
+        std::fprintf(stderr,
+                     "lanterne compare: %s is a %s and %s a %s: compare two PNGs or two "
+                     "capture folders\n",
+                     expected.c_str(), folders ? "folder" : "file", actual.c_str(),
+                     folders ? "file" : "folder");
+        return exit_bad_input;
+    }
+    std::vector<ImagePair> pairs;
+    if (folders) {
+        std::map<std::string, std::string> want = pngs_in(expected), got = pngs_in(actual);
+        if (want.empty()) {
+            std::fprintf(stderr, "lanterne compare: %s: no PNG in the expected folder\n",
+                         expected.c_str());
+            return exit_bad_input;
+        }
+        std::set<std::string> names;
+        for (const auto& [name, path] : want)
+            names.insert(name);
+        for (const auto& [name, path] : got)
+            names.insert(name);
+        for (const std::string& name : names)
+            pairs.push_back(
+                {name, want.count(name) ? want[name] : "", got.count(name) ? got[name] : ""});
+    } else {
+        for (const fs::path& p : {expected, actual})
+            if (!has_extension(p.string(), ".png")) {
+                std::fprintf(stderr, "lanterne compare: %s: expected a .png file\n", p.c_str());
+                return exit_bad_input;
+            }
+        pairs.push_back({actual.stem().string(), expected.string(), actual.string()});
+    }
+    options.difference_dir =
+        args->value("--diff-dir", ((folders ? actual : actual.parent_path()) / "diff").string());
+    options.summary_path =
+        args->value("--json", (options.difference_dir / "compare.json").string());
+    options.expected_label = expected.string();
+    options.actual_label = actual.string();
+    return compare_images(pairs, options, "compare");
+}
+
+} // namespace lanterne::app

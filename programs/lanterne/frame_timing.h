@@ -1,0 +1,21 @@
+// Frames rendered off-screen and timed, as capture and bench measure them.
+#pragma once
+
+#include "backend/backend.h"
+#include "frontend/frontend.h"
+#include "gl/gl.h"
+#include "scene/scene.h"
+
+namespace lanterne::app {
+
+// One rendered frame, timed on the GPU (timer query) and on the CPU (until glFinish).
+struct TimedFrame {
+    FrameStats stats;
+    double gpu_ms = -1.0;
+    double cpu_ms = 0.0;
+};
+TimedFrame render_timed(Renderer& renderer, const gl::RenderTarget& target, const FrameView& view,
+                        const RenderToggles& toggles, const gl::Query& timer);
+FrameView view_at(const Camera& camera, double time, int width, int height);
+
+} // namespace lanterne::app

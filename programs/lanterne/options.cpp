@@ -1,0 +1,221 @@
+#include "options.h"
+
+#include "base/diagnostics.h"
+
+#include <climits>
+#include <cstdio>
+
+namespace lanterne::app {
+
+const OptionSpec& disable_option() {
+    static const OptionSpec option{
+        "--disable", true, false,
+        "leave parts out: specular,parallax,attenuation,emissive,normal,shadows"};
+    return option;
+}
+
+bool parse_disabled(const std::string& list, RenderToggles* toggles, std::string* error) {
+    std::size_t start = 0;
+    while (start <= list.size()) {
+        std::size_t comma = list.find(',', start);
+        std::string part =
+            list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+        if (part == "specular")
+            toggles->specular = false;
+        else if (part == "parallax")
+            toggles->parallax = false;
+        else if (part == "attenuation")
+            toggles->attenuation = false;
+        else if (part == "emissive")
+            toggles->emissive = false;
+        else if (part == "normal")
+            toggles->normal_maps = false;
+        else if (part == "shadows")
+            toggles->shadows = false;
+        else {
+            std::string guess = closest_match(
+                part, {"specular", "parallax", "attenuation", "emissive", "normal", "shadows"});
+            *error = "unknown part \"" + part + "\" to disable" +
+                     (guess.empty() ? "" : "; did you mean \"" + guess + "\"?") +
+                     " (specular, parallax, attenuation, emissive, normal, shadows)";
+            return false;
+        }
+        if (comma == std::string::npos)
+            break;
+        start = comma + 1;
+    }
+    return true;
+}
+
+const OptionSpec& quality_option() {
+    static const OptionSpec option{
+        "--quality", true, false,
+        "fast, tutorial or precise (default: the scene's, else tutorial)"};
+    return option;
+}
+
+const OptionSpec& attenuation_size_option() {
+    static const OptionSpec option{
+        "--attenuation-size", true, false,
+        "attenuation texture side, " + std::to_string(attenuation_size_min) + " to " +
+            std::to_string(attenuation_size_max) + " (default: the tier's)"};
+    return option;
+}
+
+const OptionSpec& mipmaps_option() {
+    static const OptionSpec option{
+        "--mipmaps", true, false,
+        "auto (default): trilinear where a texture may be minified, bilinear where\n"
+        "                          it is magnified all over; on: trilinear everywhere; off:\n"
+        "                          bilinear everywhere, the tutorial's (aliases when minified)"};
+    return option;
+}
+
+const OptionSpec& light_volumes_option() {
+    static const OptionSpec option{
+        "--light-volumes", true, false,
+        "auto (default): a point light whose scissor is at least 32x32 pixels marks the\n"
+        "                          pixels inside its sphere in the stencil first and shades\n"
+        "                          only those; on: every light; off: the scissor alone"};
+    return option;
+}
+
+bool parse_light_volumes(const std::string& name, RenderSettings* settings) {
+    using LV = RenderSettings::LightVolumes;
+    if (name == "auto")
+        settings->light_volumes = LV::Auto;
+    else if (name == "on")
+        settings->light_volumes = LV::On;
+    else if (name == "off")
+        settings->light_volumes = LV::Off;
+    else
+        return false;
+    return true;
+}
+
+const char* light_volumes_name(const RenderSettings& settings) {
+    switch (settings.light_volumes) {
+    case RenderSettings::LightVolumes::Auto:
+        return "auto";
+    case RenderSettings::LightVolumes::On:
+        return "on";
+    case RenderSettings::LightVolumes::Off:
+        return "off";
+    }
+    return "auto";
+}
+
+bool parse_mipmaps(const std::string& name, RenderSettings* settings) {
+    if (name != "auto" && name != "on" && name != "off")
+        return false;
+    settings->mipmaps = name != "off";
+    settings->mipmaps_where_minified = name == "auto";
+    return true;
+}
+
+const char* mipmaps_name(const RenderSettings& settings) {
+    return !settings.mipmaps ? "off" : settings.mipmaps_where_minified ? "auto" : "on";
+}
+
+bool settings_from_args(const Args& args, const Scene& scene, RenderSettings* settings,
+                        std::string* error) {
+    *settings = settings_of(scene);
+    if (args.has("--quality")) {
+        std::string name = args.value("--quality", "");
+        if (!parse_quality(name, &settings->quality)) {
+            std::string guess = closest_match(name, quality_names());
+            *error = "--quality: unknown tier \"" + name + "\"" +
+                     (guess.empty() ? "" : "; did you mean \"" + guess + "\"?") +
+                     " (fast, tutorial, precise)";
+            return false;
+        }
+    }
+    if (args.has("--mipmaps") && !parse_mipmaps(args.value("--mipmaps", ""), settings)) {
+        *error = "--mipmaps: expected auto, on or off, got \"" + args.value("--mipmaps", "") + "\"";
+        return false;
+    }
+    if (args.has("--light-volumes") &&
+        !parse_light_volumes(args.value("--light-volumes", ""), settings)) {
+        *error = "--light-volumes: expected auto, on or off, got \"" +
+                 args.value("--light-volumes", "") + "\"";
+        return false;
+    }
+    if (args.has("--attenuation-size")) {
+        if (!whole_option(args, "--attenuation-size", attenuation_size_min, attenuation_size_max,
+                          &settings->attenuation_size)) {
+            *error = "--attenuation-size: expected a whole number from " +
+                     std::to_string(attenuation_size_min) + " to " +
+                     std::to_string(attenuation_size_max) + ", got \"" +
+                     args.value("--attenuation-size", "") + "\"";
+            return false;
+        }
+    }
+    return true;
+}
+
+const OptionSpec& confine_option() {
+    static const OptionSpec option{
+        "--confine", true, false,
+        "DIR: the scene, the capture script and every file they name must be inside DIR\n"
+        "                          (after symlinks), else exit 2: for scenes from someone "
+        "else"};
+    return option;
+}
+
+// stb_image refuses an image whose 4-channel size overflows an int.
+constexpr int kMaxImagePixelsFlag = INT_MAX / 4;
+
+const OptionSpec& max_image_pixels_option() {
+    static const OptionSpec option{"--max-image-pixels", true, false,
+                                   "N: refuse images of more than N pixels (default " +
+                                       std::to_string(kMaxImagePixels) +
+                                       ", 8192x8192;\n                          at most " +
+                                       std::to_string(kMaxImagePixelsFlag) + ")"};
+    return option;
+}
+
+bool load_options_from_args(const Args& args, const char* command, LoadOptions* options) {
+    *options = LoadOptions{};
+    if (args.has("--max-image-pixels")) {
+        int pixels = 0;
+        if (!parse_whole(args.value("--max-image-pixels", ""), 1, kMaxImagePixelsFlag, &pixels)) {
+            std::fprintf(stderr,
+                         "lanterne %s: --max-image-pixels: expected a whole number from 1 to %d, "
+                         "got \"%s\"\n",
+                         command, kMaxImagePixelsFlag,
+                         args.value("--max-image-pixels", "").c_str());
+            return false;
+        }
+        options->max_image_pixels = pixels;
+    }
+    if (!args.has("--confine"))
+        return true;
+    const std::string folder = args.value("--confine", "");
+    std::string error;
+    if (Confinement::create(folder, &options->confinement, &error))
+        return true;
+    std::fprintf(stderr, "lanterne %s: --confine: cannot confine to \"%s\": %s\n", command,
+                 folder.c_str(), error.c_str());
+    return false;
+}
+
+bool toggles_from_args(const Args& args, const char* command, RenderToggles* toggles) {
+    std::string error;
+    if (!args.has("--disable") || parse_disabled(args.value("--disable", ""), toggles, &error))
+        return true;
+    std::fprintf(stderr, "lanterne %s: --disable: %s\n", command, error.c_str());
+    return false;
+}
+
+ReferenceOptions reference_options(const RenderToggles& toggles) {
+    ReferenceOptions options;
+    options.specular = toggles.specular;
+    options.parallax = toggles.parallax;
+    options.attenuation = toggles.attenuation;
+    options.emissive = toggles.emissive;
+    options.normal_maps = toggles.normal_maps;
+    options.shadows = toggles.shadows;
+    return options;
+}
+
+} // namespace lanterne::app

@@ -1,0 +1,90 @@
+#include "player.h"
+
+#include "options.h"
+
+#include "base/files.h"
+#include "scene/framing.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+namespace lanterne::app {
+
+namespace {
+
+// Every file a scene is made of: the scene, its OBJs, the MTL files their mtllib
+// lines name, its images and custom programs.
+std::vector<std::string> scene_files(const std::string& scene_path, const Scene& scene) {
+    std::vector<std::string> files = {scene_path};
+    files.insert(files.end(), scene.mesh_paths.begin(), scene.mesh_paths.end());
+    files.insert(files.end(), scene.material_libraries.begin(), scene.material_libraries.end());
+    for (const Texture& t : scene.textures)
+        files.push_back(t.path);
+    for (const Material& m : scene.materials)
+        if (m.has_program) {
+            files.push_back(m.program.vertex_path);
+            files.push_back(m.program.fragment_path);
+        }
+    return files;
+}
+
+} // namespace
+
+bool Player::reload() {
+    // Snapshots before reading: an edit saved while this load runs is seen after it.
+    const auto started = std::chrono::system_clock::now();
+    watcher.rearm();
+    auto next = std::make_unique<Scene>();
+    Diagnostics diag;
+    *next = load_scene(scene_path, diag, load_options);
+    std::unique_ptr<Renderer> next_renderer;
+    RenderSettings settings;
+    std::string error_text;
+    if (diag.empty() && !settings_from_args(*args, *next, &settings, &error_text))
+        diag.error(scene_path, "", error_text);
+    if (diag.empty())
+        next_renderer = Renderer::create(*next, settings, diag);
+    // A failed load watches what it read and what the scene still shown uses.
+    std::vector<std::string> files = scene_files(scene_path, *next);
+    if (!diag.empty() && scene)
+        for (const std::string& f : scene_files(scene_path, *scene))
+            files.push_back(f);
+    // Confined, a file outside the folder is not even watched: nothing outside
+    // decides when the scene reloads.
+    files.erase(std::remove_if(files.begin(), files.end(),
+                               [&](const std::string& f) {
+                                   return !load_options.confinement.admits(f, nullptr);
+                               }),
+                files.end());
+    load_again = false;
+    for (const std::string& f : watcher.watch(files))
+        load_again = load_again || may_have_changed_since(identify(f), started);
+    std::fputs(diag.warnings_to_string().c_str(), stderr);
+    if (!diag.empty()) {
+        std::fputs(diag.to_string().c_str(), stderr);
+        const std::string count = std::to_string(diag.size()) + " error(s)";
+        if (scene) {
+            std::fprintf(stderr, "lanterne play: scene not reloaded, keeping the last good one\n");
+            error = {"scene not reloaded: " + count + ", keeping the last good scene"};
+        } else {
+            std::fprintf(stderr, "lanterne play: scene not loaded, waiting for a fix\n");
+            error = {"scene not loaded: " + count + "; it loads when the files are fixed"};
+        }
+        for (const Diagnostic& d : diag.items())
+            error.push_back(d.to_string());
+        return false;
+    }
+    renderer.reset(); // before the scene it points to
+    scene = std::move(next);
+    renderer = std::move(next_renderer);
+    error.clear();
+    const WorldBox bounds = world_bounds(*scene).scene;
+    const double radius = bounds.empty() ? 0.0 : glm::length(bounds.max - bounds.min) * 0.5;
+    scene_radius = radius > 0.0 && std::isfinite(radius) ? radius : 4.0;
+    std::fprintf(stderr, "lanterne play: loaded %s\n", scene_path.c_str());
+    return true;
+}
+
+} // namespace lanterne::app

@@ -1,0 +1,37 @@
+// The scene the player shows: loaded, watched, and loaded again when any of
+// its files changes; a failed load keeps the last good scene and shows why.
+#pragma once
+
+#include "args.h"
+
+#include "backend/backend.h"
+#include "base/watch.h"
+#include "io/io.h"
+#include "scene/scene.h"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace lanterne::app {
+
+struct Player {
+    std::string scene_path;
+    LoadOptions load_options;
+    const Args* args = nullptr;   // --quality and --attenuation-size override the scene's
+    std::unique_ptr<Scene> scene; // null until a load succeeds
+    std::unique_ptr<Renderer> renderer;
+    FileWatcher watcher;
+    // A file the last load read before it was watched, and that may have changed
+    // since: loading once more sees it (and has every file snapshotted first).
+    bool load_again = false;
+    std::vector<std::string> error; // the last failed load, shown until one succeeds
+    // Half the diagonal of the scene's world bounds: flying speed follows the scene's
+    // size, whatever its unit.
+    double scene_radius = 4.0;
+
+    // Loads into a fresh scene and renderer; on failure keeps the last good ones.
+    bool reload();
+};
+
+} // namespace lanterne::app
