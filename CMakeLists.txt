@@ -140,8 +140,11 @@ add_executable(lanterne
 )
 target_link_libraries(lanterne PRIVATE lanterne_backend lanterne_io lanterne_report lanterne_content
   glfw PkgConfig::STB)
-# The binary finds its default scene and content next to itself (build/../configs)
-# or in this layout (<prefix>/share/lanterne/configs), never through the source tree.
+# The binary finds its default scene and content in the working directory (the
+# default scene only), next to itself (build/../configs), in this layout
+# (<prefix>/share/lanterne/configs), and last in the source tree it was built from:
+# a build folder anywhere (cmake -B /elsewhere) runs as build/ does.
+target_compile_definitions(lanterne PRIVATE LANTERNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 install(TARGETS lanterne RUNTIME DESTINATION bin)
 install(DIRECTORY configs content DESTINATION share/lanterne)
 

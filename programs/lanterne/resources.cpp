@@ -20,10 +20,13 @@ std::string resource_path(const std::string& relative, bool working_directory_fi
         candidates.push_back(prefix / relative);
         candidates.push_back(prefix / "share" / "lanterne" / relative);
     }
+    // Last, and never named in the error: a path of the build machine.
+    const bool none_known = candidates.empty();
+    candidates.push_back(fs::path(LANTERNE_SOURCE_DIR) / relative);
     for (const fs::path& candidate : candidates)
         if (fs::exists(candidate, ec))
             return candidate.lexically_normal().string();
-    return candidates.empty() ? relative : candidates.front().lexically_normal().string();
+    return none_known ? relative : candidates.front().lexically_normal().string();
 }
 
 std::string default_scene() {

@@ -349,6 +349,24 @@ TEST_F(Scratch, InstalledBinaryFindsItsSceneAndContent) {
     EXPECT_CONTAINS(r.output, "generated hall: 8 objects (3 on the grid)");
 }
 
+// A binary built outside the source tree (cmake -B /elsewhere) has neither the
+// tree nor an installed layout beside it, and runs from a folder without them:
+// it finds the hall's content and its default scene in the tree it was built from.
+TEST_F(Scratch, BinaryBuiltOutsideTheTreeFindsItsSourceTree) {
+    fs::create_directories(dir_ / "build");
+    fs::copy_file(LANTERNE_BINARY, dir_ / "build" / "lanterne");
+    fs::create_directories(dir_ / "elsewhere");
+    std::string binary =
+        "cd " + (dir_ / "elsewhere").string() + " && " + (dir_ / "build" / "lanterne").string();
+    Result r = run_command(binary + " bench --scale --objects 3 --relief 0 --lights 1 --frames 1 "
+                                    "--warmup 0 --size 32x24");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_CONTAINS(r.output, "generated hall: 8 objects (3 on the grid)");
+    r = run_command(binary + " bench --size 32x24 --frames 1 --warmup 0 --error-frames 0");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_CONTAINS(r.output, "scene     " + source("configs/tutorial.json"));
+}
+
 // Reads `file` until it contains `text` `count` times, or `seconds` pass.
 bool wait_for(const fs::path& file, const std::string& text, int count, double seconds) {
     auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
