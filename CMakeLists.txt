@@ -67,7 +67,7 @@ lanterne_module(scene USES geometry base LINKS glm::glm nlohmann_json::nlohmann_
 lanterne_module(shaders USES scene base)
 lanterne_module(reference USES scene geometry base)
 lanterne_module(frontend USES shaders scene geometry base)
-lanterne_module(gl USES base LINKS GLEW::GLEW OpenGL::GL PRIVATE_LINKS OpenGL::EGL)
+lanterne_module(gl USES base LINKS GLEW::GLEW OpenGL::GL glfw PRIVATE_LINKS OpenGL::EGL)
 lanterne_module(backend USES frontend shaders gl scene geometry base PRIVATE_LINKS PkgConfig::STB)
 lanterne_module(report USES reference frontend scene base)
 
@@ -113,22 +113,38 @@ list(JOIN LANTERNE_MODULES "\n" LANTERNE_MODULE_LINES)
 file(WRITE ${CMAKE_BINARY_DIR}/layout/modules.txt "${LANTERNE_MODULE_LINES}\n")
 
 add_executable(lanterne
-  programs/lanterne/main.cpp
-  programs/lanterne/cli.cpp
-  programs/lanterne/play.cpp
-  programs/lanterne/capture.cpp
-  programs/lanterne/window.cpp
-  programs/lanterne/reference.cpp
-  programs/lanterne/offscreen.cpp
+  programs/lanterne/args.cpp
   programs/lanterne/bench.cpp
   programs/lanterne/bench_scale.cpp
-  programs/lanterne/compare.cpp
+  programs/lanterne/bench_table.cpp
+  programs/lanterne/capture.cpp
+  programs/lanterne/capture_setup.cpp
+  programs/lanterne/check.cpp
+  programs/lanterne/compare_command.cpp
+  programs/lanterne/fly_camera.cpp
+  programs/lanterne/frame_timing.cpp
+  programs/lanterne/image_comparison.cpp
+  programs/lanterne/main.cpp
+  programs/lanterne/merge_reports.cpp
+  programs/lanterne/options.cpp
+  programs/lanterne/play.cpp
+  programs/lanterne/play_input.cpp
+  programs/lanterne/play_status.cpp
+  programs/lanterne/player.cpp
   programs/lanterne/progress.cpp
+  programs/lanterne/prologue.cpp
+  programs/lanterne/reference_command.cpp
+  programs/lanterne/resources.cpp
+  programs/lanterne/schema.cpp
+  programs/lanterne/screenshot.cpp
 )
 target_link_libraries(lanterne PRIVATE lanterne_backend lanterne_io lanterne_report lanterne_content
   glfw PkgConfig::STB)
-# The binary finds its default scene and content next to itself (build/../configs)
-# or in this layout (<prefix>/share/lanterne/configs), never through the source tree.
+# The binary finds its default scene and content in the working directory (the
+# default scene only), next to itself (build/../configs), in this layout
+# (<prefix>/share/lanterne/configs), and last in the source tree it was built from:
+# a build folder anywhere (cmake -B /elsewhere) runs as build/ does.
+target_compile_definitions(lanterne PRIVATE LANTERNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 install(TARGETS lanterne RUNTIME DESTINATION bin)
 install(DIRECTORY configs content DESTINATION share/lanterne)
 
