@@ -1,4 +1,4 @@
-// Procedural content: the meshes make_content writes as OBJ files into content/,
+// Procedural content: the meshes and textures make_content writes into content/,
 // and the generated hall of the scale benchmark, built in memory from the same
 // generators. Context-free and deterministic: plain arithmetic and a fixed
 // integer hash, so the same arguments give the same result, bit for bit, on
@@ -12,6 +12,7 @@
 
 #include <glm/glm.hpp>
 
+#include <cstdint>
 #include <functional>
 #include <initializer_list>
 #include <string>
@@ -82,6 +83,32 @@ PolyMesh torus(int seg, int sides);
 bool winding_agrees(const PolyMesh& mesh,
                     const std::function<glm::dvec3(const glm::dvec3&)>& outward);
 
+// ---- the files of content/ ----
+
+// An 8-bit RGB image, rows top to bottom, for content/textures/<file>.
+struct TextureFile {
+    std::string file;
+    int width = 0, height = 0;
+    std::vector<std::uint8_t> rgb;
+};
+
+// The procedural textures, in the order make_content writes them: a stone wall
+// (diffuse, normal, height, gloss, and the normal map in DirectX's convention),
+// an emissive panel (diffuse, emissive, gloss, height), floor tiles' height and a
+// spot light's window gobo. All tile seamlessly.
+std::vector<TextureFile> textures();
+
+// A text file for content/models/<file>: an OBJ model or its MTL library.
+struct ModelFile {
+    std::string file;
+    std::string text;
+};
+
+// The models, in the order make_content writes them: room, cube, sphere, pillar,
+// torus, quad, the crate with its MTL, and a blob without normals. False, with
+// `error` naming the model, when a model's winding disagrees with its normals.
+bool model_files(std::vector<ModelFile>* files, std::string* error);
+
 // The engine mesh of a polygon mesh whose corners use one index for position,
 // UV and normal (what vertex() and polygon() make): vertices in the same order,
 // polygons split into fans as the OBJ loader splits quads, one submesh without
@@ -96,34 +123,15 @@ Mesh to_mesh(const PolyMesh& mesh);
 // (textures loaded, meshes with tangent frames and bounds, submesh materials
 // resolved). The same options give the same scene, bit for bit.
 //
-// Layout (right-handed, Y up, meters):
-//   - the hall: x and z in [-40, 40], floor at y = 0, walls 8 m high, no ceiling;
-//   - objects, in order: "floor", "wall_north" (z = -40), "wall_south" (z = +40),
-//     "wall_west" (x = -40), "wall_east" (x = +40), "relief" (only when
-//     big_mesh_triangles > 0), then the K grid objects "cube_<i>", "sphere_<i>",
-//     "pillar_<i>" (i = 0..K-1; kinds cycle cube, sphere, pillar; materials cycle
-//     stone, gold, red so that each kind gets each material);
-//   - the grid: 34 x 34 cells of 2.2 m; the 8 x 8 cells under the relief
-//     (x, z in [-8.8, 8.8]) stay empty; the K cells nearest the center are used.
-//     Cubes 0.7 to 1.2 m and spheres 0.6 to 1.2 m across stand on the floor,
-//     pillars (radius 0.3 m) are 2.1 to 3 m high; yaw varies;
-//   - the relief: a regular grid height field over x, z in [-8, 8], up to about
-//     2 m high, sinking 5 cm under the floor at its border;
-//   - meshes, shared, in order of first use: floor (80 x 80 cells, 12800
-//     triangles), wall (80 x 8 cells, 1280), relief (2 * nx * nz, within 2% of the
-//     request from 1250 triangles up), cube (192), sphere (528), pillar (224);
-//     stone UVs repeat every 2 m (UVs in meters / 2, or through uv_scale);
-//   - materials: "stone" (the four stone maps), "gold", "red" (constants);
-//   - lights "light_<j>": radius 2.3 to 2.7 m, orbiting (0.5 to 1 m, 5 to 15 s,
-//     axis tilted up to 12 degrees) about centers on grid corners (so at least
-//     1.55 m from every object's center), spread as a near-square lattice over
-//     the part of the hall the objects use, each on the nearest free corner next
-//     to an object or over the raised part of the relief; 1.5 to 2 m high (above
-//     the cubes and spheres), and 0.6 m above the relief wherever the orbit
-//     passes over it. Each light's sphere stays within the walls and below their
-//     tops at all times; its center stays above the floor, which it lights;
-//   - the camera: at (0, 18, 38) looking toward (0, 1, -12), fov 60, near 0.1,
-//     far 200.
+// Objects, in order: "floor", the four walls "wall_north", "wall_south",
+// "wall_west", "wall_east", "relief" (only when big_mesh_triangles > 0), then the
+// K grid objects "cube_<i>", "sphere_<i>", "pillar_<i>", nearest the center
+// first, leaving the relief's footprint empty; materials "stone", "gold", "red",
+// so that each kind gets each material. Lights "light_<j>" orbit grid corners
+// next to the objects (or over the raised relief), spread over the part of the
+// hall the objects use; each light's sphere stays within the walls and below
+// their tops, its center above the floor, which it lights. hall.cpp holds the
+// dimensions.
 
 struct HallOptions {
     int objects = 1000;               // K, 0 to 1000

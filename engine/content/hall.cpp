@@ -1,8 +1,9 @@
-// The generated hall of the scale benchmark (content.h documents the layout).
+// The generated hall of the scale benchmark (content.h says what it holds).
 //
 // Everything here is plain arithmetic on the options: the pseudo-random variation
 // comes from a fixed integer hash (no <random> distributions, whose output differs
 // between standard libraries), so the scene is the same on every machine.
+#include "base/hash.h"
 #include "content/content.h"
 #include "io/image_file.h"
 #include "scene/builder.h"
@@ -32,7 +33,7 @@ constexpr double kReliefClear = 8.8;
 // (35.2 m), so that center + orbit radius + light radius stays inside the walls.
 constexpr int kLightCornerLimit = 16;
 
-// Light parameters (content.h documents them).
+// Light parameters.
 constexpr double kLightRadiusMin = 2.3, kLightRadiusMax = 2.7;
 constexpr double kOrbitRadiusMin = 0.5, kOrbitRadiusMax = 1.0;
 constexpr double kPeriodMin = 5.0, kPeriodMax = 15.0;
@@ -49,17 +50,9 @@ constexpr int kSphereSeg = 24, kSphereRings = 12; // 528 triangles
 constexpr int kPillarSeg = 16, kPillarStacks = 6; // 224 triangles
 constexpr double kPillarRadius = 0.3;             // content::pillar's
 
-// splitmix64: a well-mixed 64-bit hash.
-std::uint64_t mix(std::uint64_t x) {
-    x += 0x9E3779B97F4A7C15ull;
-    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-    x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-    return x ^ (x >> 31);
-}
-
 // A number in [0, 1) for item `index`, independent for each `salt`.
 double unit(std::uint64_t index, std::uint64_t salt) {
-    std::uint64_t h = mix(mix(index) ^ (salt * 0xD6E8FEB86659FD93ull));
+    std::uint64_t h = hash64(hash64(index) ^ (salt * 0xD6E8FEB86659FD93ull));
     return static_cast<double>(h >> 11) * (1.0 / 9007199254740992.0); // 2^-53
 }
 
@@ -252,108 +245,82 @@ int hall_fixed_object_count(const HallOptions& options) {
     return 5 + (options.big_mesh_triangles > 0 ? 1 : 0);
 }
 
-Scene make_hall(const HallOptions& options, Diagnostics& diag) {
-    const std::string generic = "<generated hall>";
-    const int K = clamped(options.objects, 0, hall_max_objects, "objects", generic, diag);
-    const int L = clamped(options.lights, 0, hall_max_lights, "lights", generic, diag);
-    const int N = clamped(options.big_mesh_triangles, 0, hall_max_big_mesh_triangles,
-                          "big_mesh_triangles", generic, diag);
+namespace {
 
-    Scene scene;
-    scene.file = "<generated hall K=" + std::to_string(K) + ", L=" + std::to_string(L) + ">";
-    scene.directory = ".";
+// Camera: at the south end, above the wall tops, looking over the hall.
+Camera hall_camera() {
+    Camera camera;
+    camera.position = {0.0, 18.0, 38.0};
+    camera.target = {0.0, 1.0, -12.0};
+    camera.up = {0.0, 1.0, 0.0};
+    camera.fov_y_deg = 60.0;
+    camera.near = 0.1;
+    camera.far = 200.0;
+    return camera;
+}
 
-    // Camera: at the south end, above the wall tops, looking over the hall.
-    scene.camera.position = {0.0, 18.0, 38.0};
-    scene.camera.target = {0.0, 1.0, -12.0};
-    scene.camera.up = {0.0, 1.0, 0.0};
-    scene.camera.fov_y_deg = 60.0;
-    scene.camera.near = 0.1;
-    scene.camera.far = 200.0;
+struct HallMaterials {
+    int stone = -1, gold = -1, red = -1;
+};
 
-    SceneBuilder builder(scene);
-
-    // Textures, in the order a JSON stone material registers them, each loaded once.
+// The four stone maps, in the order a JSON stone material registers them, each
+// loaded once, then the materials.
+HallMaterials add_materials(SceneBuilder& builder, Scene& scene, const std::string& content_dir,
+                            Diagnostics& diag) {
     const char* maps[4] = {"diffuse", "normal", "height", "gloss"};
     int stone_map[4];
     for (int k = 0; k < 4; ++k) {
-        std::string path = (fs::path(options.content_dir) / "textures" /
-                            (std::string("stone_") + maps[k] + ".png"))
-                               .lexically_normal()
-                               .string();
+        std::string path =
+            (fs::path(content_dir) / "textures" / (std::string("stone_") + maps[k] + ".png"))
+                .lexically_normal()
+                .string();
         stone_map[k] = builder.add_texture(path);
         scene.textures[static_cast<std::size_t>(stone_map[k])].image =
             load_image(path, scene.file, std::string("/materials/stone/") + maps[k], diag);
     }
+    Material stone;
+    stone.name = "stone";
+    stone.diffuse = texture(stone_map[0]);
+    stone.normal = texture(stone_map[1]);
+    stone.height = texture(stone_map[2]);
+    stone.gloss = texture(stone_map[3]);
+    stone.specular_power = 8.0f;
+    Material gold;
+    gold.name = "gold";
+    gold.diffuse = constant({0.3f, 0.25f, 0.05f});
+    gold.gloss = constant({1.0f, 0.8f, 0.2f});
+    gold.specular_power = 32.0f;
+    Material red;
+    red.name = "red";
+    red.diffuse = constant({0.55f, 0.06f, 0.05f});
+    red.gloss = constant({0.35f, 0.35f, 0.35f});
+    red.specular_power = 24.0f;
+    HallMaterials ids;
+    ids.stone = builder.add_material(std::move(stone));
+    ids.gold = builder.add_material(std::move(gold));
+    ids.red = builder.add_material(std::move(red));
+    return ids;
+}
 
-    int stone_id, gold_id, red_id;
-    {
-        Material stone;
-        stone.name = "stone";
-        stone.diffuse = texture(stone_map[0]);
-        stone.normal = texture(stone_map[1]);
-        stone.height = texture(stone_map[2]);
-        stone.gloss = texture(stone_map[3]);
-        stone.specular_power = 8.0f;
-        Material gold;
-        gold.name = "gold";
-        gold.diffuse = constant({0.3f, 0.25f, 0.05f});
-        gold.gloss = constant({1.0f, 0.8f, 0.2f});
-        gold.specular_power = 32.0f;
-        Material red;
-        red.name = "red";
-        red.diffuse = constant({0.55f, 0.06f, 0.05f});
-        red.gloss = constant({0.35f, 0.35f, 0.35f});
-        red.specular_power = 24.0f;
-        stone_id = builder.add_material(std::move(stone));
-        gold_id = builder.add_material(std::move(gold));
-        red_id = builder.add_material(std::move(red));
+enum MeshId { kFloor, kWall, kRelief, kCube, kSphere, kPillar, kMeshKinds };
+
+// The hall's meshes, each built on first use, in order of first use (as
+// load_scene orders them), and its objects.
+class HallObjects {
+  public:
+    HallObjects(SceneBuilder& builder, int relief_triangles)
+        : builder_(builder), relief_triangles_(relief_triangles) {
+        std::fill(std::begin(mesh_of_), std::end(mesh_of_), -1);
     }
-    const int grid_material[3] = {stone_id, gold_id, red_id};
 
-    // Meshes, each built on first use, in order of first use (as load_scene orders them).
-    enum MeshId { kFloor, kWall, kRelief, kCube, kSphere, kPillar, kMeshKinds };
-    int mesh_of[kMeshKinds];
-    std::fill(std::begin(mesh_of), std::end(mesh_of), -1);
-    auto mesh = [&](MeshId id) {
-        if (mesh_of[id] >= 0)
-            return mesh_of[id];
-        std::string name;
-        PolyMesh m;
-        switch (id) {
-        case kFloor:
-            name = "<generated floor>";
-            m = hall_floor();
-            break;
-        case kWall:
-            name = "<generated wall>";
-            m = hall_wall();
-            break;
-        case kRelief:
-            m = relief(N);
-            name = "<generated relief>";
-            break;
-        case kCube:
-            name = "<generated cube>";
-            m = cube(kCubeSubdiv);
-            break;
-        case kSphere:
-            name = "<generated sphere>";
-            m = sphere(kSphereSeg, kSphereRings);
-            break;
-        case kPillar:
-            name = "<generated pillar>";
-            m = pillar(kPillarSeg, kPillarStacks);
-            break;
-        case kMeshKinds:
-            break;
-        }
-        mesh_of[id] = builder.add_mesh(name, to_mesh(m));
-        return mesh_of[id];
-    };
-    auto add_object = [&](const std::string& name, MeshId id, int material,
-                          const glm::dvec3& position, const glm::dvec3& rotation_deg,
-                          const glm::dvec3& scale, const glm::vec2& uv_scale) {
+    int mesh(MeshId id) {
+        if (mesh_of_[id] < 0)
+            mesh_of_[id] = builder_.add_mesh(mesh_name(id), to_mesh(generate(id)));
+        return mesh_of_[id];
+    }
+
+    void add(const std::string& name, MeshId id, int material, const glm::dvec3& position,
+             const glm::dvec3& rotation_deg, const glm::dvec3& scale, const glm::vec2& uv_scale) {
         Object o;
         o.name = name;
         o.mesh = mesh(id);
@@ -362,24 +329,63 @@ Scene make_hall(const HallOptions& options, Diagnostics& diag) {
         o.rotation_deg = rotation_deg;
         o.scale = scale;
         o.uv_scale = uv_scale;
-        builder.add_object(std::move(o));
-    };
+        builder_.add_object(std::move(o));
+    }
 
-    // The hall. The wall mesh faces +z; rotated about Y it faces +x (90), -z (180), -x (-90).
+  private:
+    static const char* mesh_name(MeshId id) {
+        static const char* names[kMeshKinds] = {"<generated floor>",  "<generated wall>",
+                                                "<generated relief>", "<generated cube>",
+                                                "<generated sphere>", "<generated pillar>"};
+        return names[id];
+    }
+
+    PolyMesh generate(MeshId id) const {
+        switch (id) {
+        case kFloor:
+            return hall_floor();
+        case kWall:
+            return hall_wall();
+        case kRelief:
+            return relief(relief_triangles_);
+        case kCube:
+            return cube(kCubeSubdiv);
+        case kSphere:
+            return sphere(kSphereSeg, kSphereRings);
+        case kPillar:
+        case kMeshKinds:
+            break;
+        }
+        return pillar(kPillarSeg, kPillarStacks);
+    }
+
+    SceneBuilder& builder_;
+    int relief_triangles_;
+    int mesh_of_[kMeshKinds];
+};
+
+// The floor and the walls (the wall mesh faces +z; rotated about Y it faces +x
+// (90), -z (180), -x (-90)), and the relief.
+void add_hall_shell(HallObjects& objects, int stone, bool with_relief) {
     const double s = hall_half_size;
     const glm::dvec3 one(1.0);
-    add_object("floor", kFloor, stone_id, {0, 0, 0}, {0, 0, 0}, one, glm::vec2(1.0f));
-    add_object("wall_north", kWall, stone_id, {0, 0, -s}, {0, 0, 0}, one, glm::vec2(1.0f));
-    add_object("wall_south", kWall, stone_id, {0, 0, s}, {0, 180, 0}, one, glm::vec2(1.0f));
-    add_object("wall_west", kWall, stone_id, {-s, 0, 0}, {0, 90, 0}, one, glm::vec2(1.0f));
-    add_object("wall_east", kWall, stone_id, {s, 0, 0}, {0, -90, 0}, one, glm::vec2(1.0f));
-    if (N > 0)
-        add_object("relief", kRelief, stone_id, {0, 0, 0}, {0, 0, 0}, one, glm::vec2(1.0f));
+    const glm::vec2 uv(1.0f);
+    objects.add("floor", kFloor, stone, {0, 0, 0}, {0, 0, 0}, one, uv);
+    objects.add("wall_north", kWall, stone, {0, 0, -s}, {0, 0, 0}, one, uv);
+    objects.add("wall_south", kWall, stone, {0, 0, s}, {0, 180, 0}, one, uv);
+    objects.add("wall_west", kWall, stone, {-s, 0, 0}, {0, 90, 0}, one, uv);
+    objects.add("wall_east", kWall, stone, {s, 0, 0}, {0, -90, 0}, one, uv);
+    if (with_relief)
+        objects.add("relief", kRelief, stone, {0, 0, 0}, {0, 0, 0}, one, uv);
+}
 
-    // Grid cells in odd half-cell units (x = u * kCell / 2), nearest the center first.
-    struct Cell {
-        int u, v;
-    };
+// A grid cell in odd half-cell units (x = u * kCell / 2).
+struct Cell {
+    int u, v;
+};
+
+// The grid cells outside the relief's footprint, nearest the center first.
+std::vector<Cell> grid_cells() {
     std::vector<Cell> cells;
     for (int j = 0; j < kGridCells; ++j)
         for (int i = 0; i < kGridCells; ++i) {
@@ -395,135 +401,188 @@ Scene make_hall(const HallOptions& options, Diagnostics& diag) {
             return da < db;
         return a.v != b.v ? a.v < b.v : a.u < b.u;
     });
-    const int k_used = std::min<int>(K, static_cast<int>(cells.size()));
+    return cells;
+}
 
-    double extent = kReliefClear; // half-size of the square the objects use
-    for (int i = 0; i < k_used; ++i) {
+// Grid object i (kinds cycle cube, sphere, pillar) at floor point p.
+void add_grid_object(HallObjects& objects, int i, int material, const glm::dvec2& p) {
+    const std::uint64_t id = static_cast<std::uint64_t>(i);
+    const double yaw = std::floor(unit(id, 1) * 360.0);
+    switch (i % 3) {
+    case 0: { // cube, on the floor
+        double size = lerp(0.7, 1.2, unit(id, 2));
+        objects.add("cube_" + std::to_string(i), kCube, material, {p.x, size / 2, p.y}, {0, yaw, 0},
+                    glm::dvec3(size), glm::vec2(static_cast<float>(size / 2)));
+        break;
+    }
+    case 1: { // sphere, on the floor
+        double size = lerp(0.6, 1.2, unit(id, 2));
+        objects.add(
+            "sphere_" + std::to_string(i), kSphere, material, {p.x, size / 2, p.y}, {0, yaw, 0},
+            glm::dvec3(size),
+            glm::vec2(static_cast<float>(kPi * size / 2), static_cast<float>(kPi * size / 4)));
+        break;
+    }
+    default: { // pillar
+        double sy = lerp(0.7, 1.0, unit(id, 2));
+        objects.add("pillar_" + std::to_string(i), kPillar, material, {p.x, 0, p.y}, {0, yaw, 0},
+                    {1.0, sy, 1.0},
+                    glm::vec2(static_cast<float>(kPi * kPillarRadius), static_cast<float>(sy)));
+        break;
+    }
+    }
+}
+
+// The first `count` cells' objects; returns the half-size of the square they use.
+double add_grid_objects(HallObjects& objects, const std::vector<Cell>& cells, int count,
+                        const HallMaterials& materials) {
+    const int grid_material[3] = {materials.stone, materials.gold, materials.red};
+    double extent = kReliefClear;
+    for (int i = 0; i < count; ++i) {
         const Cell& c = cells[static_cast<std::size_t>(i)];
-        const std::uint64_t id = static_cast<std::uint64_t>(i);
         const glm::dvec2 p(c.u * kCell / 2, c.v * kCell / 2);
         extent = std::max(extent, std::max(std::abs(p.x), std::abs(p.y)) + kCell / 2);
-        const int material = grid_material[(i + i / 3) % 3];
-        const double yaw = std::floor(unit(id, 1) * 360.0);
-        switch (i % 3) {
-        case 0: { // cube, 0.7 to 1.2 m, on the floor
-            double size = lerp(0.7, 1.2, unit(id, 2));
-            add_object("cube_" + std::to_string(i), kCube, material, {p.x, size / 2, p.y},
-                       {0, yaw, 0}, glm::dvec3(size), glm::vec2(static_cast<float>(size / 2)));
-            break;
+        add_grid_object(objects, i, grid_material[(i + i / 3) % 3], p);
+    }
+    return extent;
+}
+
+// A grid corner in cell units: corner (a, b) lies at (a * kCell, b * kCell) and
+// touches the cells ci = a + kGridCells / 2 - 1 and the one after.
+struct GridCorner {
+    int a, b;
+};
+
+// The corners that may take a light: next to one of the first `used` cells'
+// objects, or over the raised part of the relief; every corner when none is.
+std::vector<GridCorner> light_corners(const std::vector<Cell>& cells, int used,
+                                      bool relief_lights) {
+    std::vector<bool> used_cell(static_cast<std::size_t>(kGridCells * kGridCells), false);
+    for (int i = 0; i < used; ++i) {
+        const Cell& c = cells[static_cast<std::size_t>(i)];
+        int ci = (c.u + kGridCells - 1) / 2, cj = (c.v + kGridCells - 1) / 2;
+        used_cell[static_cast<std::size_t>(cj * kGridCells + ci)] = true;
+    }
+    auto cell_used = [&](int ci, int cj) {
+        return ci >= 0 && cj >= 0 && ci < kGridCells && cj < kGridCells &&
+               used_cell[static_cast<std::size_t>(cj * kGridCells + ci)];
+    };
+    std::vector<GridCorner> candidates, all;
+    for (int b = -kLightCornerLimit; b <= kLightCornerLimit; ++b)
+        for (int a = -kLightCornerLimit; a <= kLightCornerLimit; ++a) {
+            all.push_back({a, b});
+            int ci = a + kGridCells / 2, cj = b + kGridCells / 2;
+            bool by_object = cell_used(ci - 1, cj - 1) || cell_used(ci, cj - 1) ||
+                             cell_used(ci - 1, cj) || cell_used(ci, cj);
+            double x = a * kCell, z = b * kCell;
+            bool over_relief = relief_lights && std::abs(x) < kReliefHalf &&
+                               std::abs(z) < kReliefHalf && relief_height(x, z) > kRaisedRelief;
+            if (by_object || over_relief)
+                candidates.push_back({a, b});
         }
-        case 1: { // sphere, 0.6 to 1.2 m across, on the floor
-            double size = lerp(0.6, 1.2, unit(id, 2));
-            add_object(
-                "sphere_" + std::to_string(i), kSphere, material, {p.x, size / 2, p.y}, {0, yaw, 0},
-                glm::dvec3(size),
-                glm::vec2(static_cast<float>(kPi * size / 2), static_cast<float>(kPi * size / 4)));
-            break;
-        }
-        default: { // pillar, 2.1 to 3 m high
-            double sy = lerp(0.7, 1.0, unit(id, 2));
-            add_object("pillar_" + std::to_string(i), kPillar, material, {p.x, 0, p.y}, {0, yaw, 0},
-                       {1.0, sy, 1.0},
-                       glm::vec2(static_cast<float>(kPi * kPillarRadius), static_cast<float>(sy)));
-            break;
-        }
+    return candidates.empty() ? all : candidates;
+}
+
+// The candidate nearest `want`: a free one first, shared only when all are taken.
+std::size_t nearest_corner(const std::vector<GridCorner>& candidates,
+                           const std::vector<bool>& taken, const glm::dvec2& want) {
+    std::size_t best = candidates.size();
+    for (int pass = 0; pass < 2 && best == candidates.size(); ++pass) {
+        double best_d = 0.0;
+        for (std::size_t c = 0; c < candidates.size(); ++c) {
+            if (pass == 0 && taken[c])
+                continue;
+            glm::dvec2 p(candidates[c].a * kCell, candidates[c].b * kCell);
+            double d = glm::dot(p - want, p - want);
+            if (best == candidates.size() || d < best_d) {
+                best = c;
+                best_d = d;
+            }
         }
     }
+    return best;
+}
 
-    // Lights: a near-square lattice over the square the objects use, each point
-    // moved to the nearest free grid corner (at least 1.55 m from every object
-    // center) that lies next to an object or over the raised part of the relief.
-    // Parameters from the hash of the light's index.
+// Light k orbiting a point over floor point `corner`, its parameters from the
+// hash of its index.
+Light hall_light(int k, const glm::dvec2& corner, const ReliefTop& top) {
+    const std::uint64_t id = static_cast<std::uint64_t>(k);
+    glm::dvec3 center(corner.x, 0.0, corner.y);
+    Orbit orbit;
+    orbit.radius = lerp(kOrbitRadiusMin, kOrbitRadiusMax, unit(id, 11));
+    orbit.period_s = lerp(kPeriodMin, kPeriodMax, unit(id, 12));
+    orbit.phase_deg = std::floor(unit(id, 13) * 360.0);
+    double tilt = glm::radians(kMaxTiltDeg * unit(id, 14));
+    double toward = 2.0 * kPi * unit(id, 15);
+    orbit.axis = {std::sin(tilt) * std::cos(toward), std::cos(tilt),
+                  std::sin(tilt) * std::sin(toward)};
+    center.y = lerp(kLightHeightMin, kLightHeightMax, unit(id, 16));
+    // Over the relief (any part of the orbit): above its highest point there.
+    double below = top.highest(center.x, center.z, orbit.radius);
+    center.y = std::max(center.y, below + kAboveRelief);
+    orbit.center = center;
+
+    Light light;
+    light.name = "light_" + std::to_string(k);
+    light.position = center;
+    light.color = hue_color(unit(id, 17), lerp(0.45, 0.85, unit(id, 18)));
+    light.intensity = lerp(0.9, 1.5, unit(id, 19));
+    light.radius = lerp(kLightRadiusMin, kLightRadiusMax, unit(id, 20));
+    light.motion.orbit = orbit;
+    return light;
+}
+
+// L lights: a near-square lattice over the square of half-size `extent` the
+// objects use, each point moved to the nearest free light corner (at least
+// 1.55 m from every object center).
+void add_lights(SceneBuilder& builder, int L, double extent, const std::vector<Cell>& cells,
+                int used, const Mesh* relief) {
     extent = std::min(extent, kLightCornerLimit * kCell);
+    const int mx = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(L))));
+    const int mz = (L + mx - 1) / mx;
+    // The relief takes lights when the lattice is fine enough to leave the objects
+    // some, or when there are no objects.
+    const bool relief_lights = relief && (2.0 * extent / mx <= kReliefHalf || used == 0);
+    const std::vector<GridCorner> candidates = light_corners(cells, used, relief_lights);
+    std::vector<bool> taken(candidates.size(), false);
+    const ReliefTop top(relief);
+    for (int k = 0; k < L; ++k) {
+        const int spot = static_cast<int>(static_cast<long long>(k) * mx * mz / L);
+        const int sa = spot % mx, sb = spot / mx;
+        const glm::dvec2 want(-extent + (sa + 0.5) * 2.0 * extent / mx,
+                              -extent + (sb + 0.5) * 2.0 * extent / mz);
+        const std::size_t best = nearest_corner(candidates, taken, want);
+        taken[best] = true;
+        const glm::dvec2 corner(candidates[best].a * kCell, candidates[best].b * kCell);
+        builder.add_light(hall_light(k, corner, top));
+    }
+}
+
+} // namespace
+
+Scene make_hall(const HallOptions& options, Diagnostics& diag) {
+    const std::string generic = "<generated hall>";
+    const int K = clamped(options.objects, 0, hall_max_objects, "objects", generic, diag);
+    const int L = clamped(options.lights, 0, hall_max_lights, "lights", generic, diag);
+    const int N = clamped(options.big_mesh_triangles, 0, hall_max_big_mesh_triangles,
+                          "big_mesh_triangles", generic, diag);
+
+    Scene scene;
+    scene.file = "<generated hall K=" + std::to_string(K) + ", L=" + std::to_string(L) + ">";
+    scene.directory = ".";
+    scene.camera = hall_camera();
+
+    SceneBuilder builder(scene);
+    const HallMaterials materials = add_materials(builder, scene, options.content_dir, diag);
+    HallObjects objects(builder, N);
+    add_hall_shell(objects, materials.stone, N > 0);
+    const std::vector<Cell> cells = grid_cells();
+    const int used = std::min<int>(K, static_cast<int>(cells.size()));
+    const double extent = add_grid_objects(objects, cells, used, materials);
     if (L > 0) {
-        std::vector<bool> used_cell(static_cast<std::size_t>(kGridCells * kGridCells), false);
-        for (int i = 0; i < k_used; ++i) {
-            const Cell& c = cells[static_cast<std::size_t>(i)];
-            int ci = (c.u + kGridCells - 1) / 2, cj = (c.v + kGridCells - 1) / 2;
-            used_cell[static_cast<std::size_t>(cj * kGridCells + ci)] = true;
-        }
-        auto cell_used = [&](int ci, int cj) {
-            return ci >= 0 && cj >= 0 && ci < kGridCells && cj < kGridCells &&
-                   used_cell[static_cast<std::size_t>(cj * kGridCells + ci)];
-        };
-        // Corners in cell units: corner (a, b) at (a * kCell, b * kCell) touches the
-        // cells ci = a + kGridCells / 2 - 1 and the one after.
-        struct Corner {
-            int a, b;
-        };
-        const int mx = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(L))));
-        const int mz = (L + mx - 1) / mx;
-        // The relief takes lights when the lattice is fine enough to leave the objects
-        // some, or when there are no objects.
-        const bool relief_lights = N > 0 && (2.0 * extent / mx <= kReliefHalf || k_used == 0);
-        std::vector<Corner> candidates, all;
-        for (int b = -kLightCornerLimit; b <= kLightCornerLimit; ++b)
-            for (int a = -kLightCornerLimit; a <= kLightCornerLimit; ++a) {
-                all.push_back({a, b});
-                int ci = a + kGridCells / 2, cj = b + kGridCells / 2;
-                bool by_object = cell_used(ci - 1, cj - 1) || cell_used(ci, cj - 1) ||
-                                 cell_used(ci - 1, cj) || cell_used(ci, cj);
-                double x = a * kCell, z = b * kCell;
-                bool over_relief = relief_lights && std::abs(x) < kReliefHalf &&
-                                   std::abs(z) < kReliefHalf && relief_height(x, z) > kRaisedRelief;
-                if (by_object || over_relief)
-                    candidates.push_back({a, b});
-            }
-        if (candidates.empty())
-            candidates = all;
-        std::vector<bool> taken(candidates.size(), false);
-
-        // The relief's highest point per bin, from its triangles, for lights over it.
         const Mesh* relief =
-            N > 0 ? &scene.meshes[static_cast<std::size_t>(mesh_of[kRelief])] : nullptr;
-        ReliefTop top(relief);
-
-        for (int k = 0; k < L; ++k) {
-            const std::uint64_t id = static_cast<std::uint64_t>(k);
-            const int spot = static_cast<int>(static_cast<long long>(k) * mx * mz / L);
-            const int sa = spot % mx, sb = spot / mx;
-            const glm::dvec2 want(-extent + (sa + 0.5) * 2.0 * extent / mx,
-                                  -extent + (sb + 0.5) * 2.0 * extent / mz);
-            std::size_t best = candidates.size();
-            for (int pass = 0; pass < 2 && best == candidates.size(); ++pass) {
-                double best_d = 0.0;
-                for (std::size_t c = 0; c < candidates.size(); ++c) {
-                    if (pass == 0 && taken[c])
-                        continue; // a free corner first; shared only when all are taken
-                    glm::dvec2 p(candidates[c].a * kCell, candidates[c].b * kCell);
-                    double d = glm::dot(p - want, p - want);
-                    if (best == candidates.size() || d < best_d) {
-                        best = c;
-                        best_d = d;
-                    }
-                }
-            }
-            taken[best] = true;
-            glm::dvec3 center(candidates[best].a * kCell, 0.0, candidates[best].b * kCell);
-
-            Orbit orbit;
-            orbit.radius = lerp(kOrbitRadiusMin, kOrbitRadiusMax, unit(id, 11));
-            orbit.period_s = lerp(kPeriodMin, kPeriodMax, unit(id, 12));
-            orbit.phase_deg = std::floor(unit(id, 13) * 360.0);
-            double tilt = glm::radians(kMaxTiltDeg * unit(id, 14));
-            double toward = 2.0 * kPi * unit(id, 15);
-            orbit.axis = {std::sin(tilt) * std::cos(toward), std::cos(tilt),
-                          std::sin(tilt) * std::sin(toward)};
-            center.y = lerp(kLightHeightMin, kLightHeightMax, unit(id, 16));
-            // Over the relief (any part of the orbit): above its highest point there.
-            double below = top.highest(center.x, center.z, orbit.radius);
-            center.y = std::max(center.y, below + kAboveRelief);
-            orbit.center = center;
-
-            Light light;
-            light.name = "light_" + std::to_string(k);
-            light.position = center;
-            light.color = hue_color(unit(id, 17), lerp(0.45, 0.85, unit(id, 18)));
-            light.intensity = lerp(0.9, 1.5, unit(id, 19));
-            light.radius = lerp(kLightRadiusMin, kLightRadiusMax, unit(id, 20));
-            light.motion.orbit = orbit;
-            builder.add_light(std::move(light));
-        }
+            N > 0 ? &scene.meshes[static_cast<std::size_t>(objects.mesh(kRelief))] : nullptr;
+        add_lights(builder, L, extent, cells, used, relief);
     }
     builder.finish();
     return scene;
