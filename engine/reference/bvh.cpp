@@ -127,6 +127,127 @@ bool intersect_triangle_two_sided(const BvhTriangle& tri, const Ray& ray, double
     return moller_trumbore(tri, ray, t_min, t_max, 0.0, nullptr);
 }
 
+namespace {
+
+// Each triangle's box and centroid, by the triangle's index.
+struct TriangleBoxes {
+    std::vector<Box> boxes;
+    std::vector<glm::dvec3> centroids;
+};
+
+TriangleBoxes triangle_boxes(const std::vector<BvhTriangle>& triangles) {
+    TriangleBoxes out;
+    out.boxes.resize(triangles.size());
+    out.centroids.resize(triangles.size());
+    for (std::size_t i = 0; i < triangles.size(); ++i) {
+        const BvhTriangle& t = triangles[i];
+        out.boxes[i].grow(t.p0);
+        out.boxes[i].grow(t.p1);
+        out.boxes[i].grow(t.p2);
+        out.centroids[i] = (out.boxes[i].lo + out.boxes[i].hi) * 0.5;
+    }
+    return out;
+}
+
+// The SAH bin along `axis` of a centroid within `cbounds` (the centroids' box).
+int centroid_bin(const glm::dvec3& centroid, const Box& cbounds, int axis) {
+    const glm::dvec3 extent = cbounds.hi - cbounds.lo;
+    double f = (centroid[axis] - cbounds.lo[axis]) / extent[axis];
+    int b = static_cast<int>(f * kBins);
+    return std::clamp(b, 0, kBins - 1);
+}
+
+// The cheapest binned SAH split: bins [0, split) of `axis` left, the rest
+// right; axis -1 when no axis has extent.
+struct SahSplit {
+    double cost = std::numeric_limits<double>::infinity();
+    int axis = -1, split = -1;
+};
+
+struct Bin {
+    Box box;
+    std::uint32_t count = 0;
+};
+
+// The best split of the triangles in `bins` along `axis`, if cheaper than `best`.
+void best_split_on_axis(const Bin (&bins)[kBins], int axis, SahSplit* best) {
+    double right_area[kBins];
+    std::uint32_t right_count[kBins];
+    Box acc;
+    std::uint32_t acc_count = 0;
+    for (int b = kBins - 1; b > 0; --b) {
+        acc.grow(bins[b].box);
+        acc_count += bins[b].count;
+        right_area[b] = acc.area();
+        right_count[b] = acc_count;
+    }
+    acc = Box{};
+    acc_count = 0;
+    for (int s = 1; s < kBins; ++s) {
+        acc.grow(bins[s - 1].box);
+        acc_count += bins[s - 1].count;
+        if (acc_count == 0 || right_count[s] == 0)
+            continue;
+        double cost = acc.area() * acc_count + right_area[s] * right_count[s];
+        if (cost < best->cost) {
+            best->cost = cost;
+            best->axis = axis;
+            best->split = s;
+        }
+    }
+}
+
+// Binned SAH over the centroids of order[begin, end), on every axis with extent.
+SahSplit best_sah_split(const TriangleBoxes& tris, const std::vector<std::uint32_t>& order,
+                        std::uint32_t begin, std::uint32_t end, const Box& cbounds) {
+    const glm::dvec3 extent = cbounds.hi - cbounds.lo;
+    SahSplit best;
+    for (int a = 0; a < 3; ++a) {
+        if (!(extent[a] > 0.0))
+            continue;
+        Bin bins[kBins];
+        for (std::uint32_t i = begin; i < end; ++i) {
+            std::uint32_t tri = order[i];
+            Bin& b = bins[centroid_bin(tris.centroids[tri], cbounds, a)];
+            b.box.grow(tris.boxes[tri]);
+            b.count += 1;
+        }
+        best_split_on_axis(bins, a, &best);
+    }
+    return best;
+}
+
+struct BuildTask {
+    std::uint32_t node, begin, end;
+    int depth;
+};
+
+// Where order[task.begin, task.end) splits into two children, or task.end for a
+// leaf. `bounds` is the triangles' box.
+std::uint32_t split_point(const TriangleBoxes& tris, std::vector<std::uint32_t>& order,
+                          const BuildTask& task, const Box& bounds, const Box& cbounds) {
+    const std::uint32_t count = task.end - task.begin;
+    if (count <= 2 || task.depth >= kMaxDepth)
+        return task.end;
+    const SahSplit best = best_sah_split(tris, order, task.begin, task.end, cbounds);
+    if (best.axis < 0) {
+        // Every centroid in one point: no spatial split helps.
+        return count <= kMaxLeaf ? task.end : task.begin + count / 2;
+    }
+    double area = bounds.area();
+    double split_cost = kTraversalCost * area + best.cost;
+    double leaf_cost = double(count) * area;
+    if (count <= kMaxLeaf && leaf_cost <= split_cost)
+        return task.end;
+    auto it = std::partition(
+        order.begin() + task.begin, order.begin() + task.end, [&](std::uint32_t tri) {
+            return centroid_bin(tris.centroids[tri], cbounds, best.axis) < best.split;
+        });
+    return static_cast<std::uint32_t>(it - order.begin());
+}
+
+} // namespace
+
 void Bvh::build(std::vector<BvhTriangle> triangles) {
     nodes_.clear();
     triangles_.clear();
@@ -135,129 +256,38 @@ void Bvh::build(std::vector<BvhTriangle> triangles) {
     if (n == 0)
         return;
 
-    std::vector<Box> boxes(n);
-    std::vector<glm::dvec3> centroids(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        const BvhTriangle& t = triangles[i];
-        boxes[i].grow(t.p0);
-        boxes[i].grow(t.p1);
-        boxes[i].grow(t.p2);
-        centroids[i] = (boxes[i].lo + boxes[i].hi) * 0.5;
-    }
+    const TriangleBoxes tris = triangle_boxes(triangles);
     std::vector<std::uint32_t> order(n);
     for (std::size_t i = 0; i < n; ++i)
         order[i] = static_cast<std::uint32_t>(i);
 
     nodes_.reserve(2 * n);
-    struct Task {
-        std::uint32_t node, begin, end;
-        int depth;
-    };
-    std::vector<Task> tasks;
+    std::vector<BuildTask> tasks;
     nodes_.push_back({});
     tasks.push_back({0, 0, static_cast<std::uint32_t>(n), 0});
-
-    struct Bin {
-        Box box;
-        std::uint32_t count = 0;
-    };
-    Bin bins[3][kBins];
-    double right_area[kBins];
-    std::uint32_t right_count[kBins];
-
     while (!tasks.empty()) {
-        Task task = tasks.back();
+        BuildTask task = tasks.back();
         tasks.pop_back();
         depth_ = std::max(depth_, task.depth);
         Box bounds, cbounds;
         for (std::uint32_t i = task.begin; i < task.end; ++i) {
-            bounds.grow(boxes[order[i]]);
-            cbounds.grow(centroids[order[i]]);
+            bounds.grow(tris.boxes[order[i]]);
+            cbounds.grow(tris.centroids[order[i]]);
         }
         Node& node = nodes_[task.node];
         for (int a = 0; a < 3; ++a) {
             node.lo[a] = bounds.lo[a];
             node.hi[a] = bounds.hi[a];
         }
-        const std::uint32_t count = task.end - task.begin;
-        auto make_leaf = [&] {
-            nodes_[task.node].first = task.begin;
-            nodes_[task.node].count = count;
-        };
-        if (count <= 2 || task.depth >= kMaxDepth) {
-            make_leaf();
+        const std::uint32_t mid = split_point(tris, order, task, bounds, cbounds);
+        if (mid == task.end) {
+            node.first = task.begin;
+            node.count = task.end - task.begin;
             continue;
         }
-
-        // Binned SAH over the centroids, on every axis with extent.
-        const glm::dvec3 extent = cbounds.hi - cbounds.lo;
-        auto bin_of = [&](std::uint32_t tri, int axis) {
-            double f = (centroids[tri][axis] - cbounds.lo[axis]) / extent[axis];
-            int b = static_cast<int>(f * kBins);
-            return std::clamp(b, 0, kBins - 1);
-        };
-        double best_cost = std::numeric_limits<double>::infinity();
-        int best_axis = -1, best_split = -1;
-        for (int a = 0; a < 3; ++a) {
-            if (!(extent[a] > 0.0))
-                continue;
-            for (Bin& b : bins[a])
-                b = Bin{};
-            for (std::uint32_t i = task.begin; i < task.end; ++i) {
-                std::uint32_t tri = order[i];
-                Bin& b = bins[a][bin_of(tri, a)];
-                b.box.grow(boxes[tri]);
-                b.count += 1;
-            }
-            Box acc;
-            std::uint32_t acc_count = 0;
-            for (int b = kBins - 1; b > 0; --b) {
-                acc.grow(bins[a][b].box);
-                acc_count += bins[a][b].count;
-                right_area[b] = acc.area();
-                right_count[b] = acc_count;
-            }
-            acc = Box{};
-            acc_count = 0;
-            // Split s: bins [0, s) left, [s, kBins) right.
-            for (int s = 1; s < kBins; ++s) {
-                acc.grow(bins[a][s - 1].box);
-                acc_count += bins[a][s - 1].count;
-                if (acc_count == 0 || right_count[s] == 0)
-                    continue;
-                double cost = acc.area() * acc_count + right_area[s] * right_count[s];
-                if (cost < best_cost) {
-                    best_cost = cost;
-                    best_axis = a;
-                    best_split = s;
-                }
-            }
-        }
-
-        std::uint32_t mid;
-        if (best_axis < 0) {
-            // Every centroid in one point: no spatial split helps.
-            if (count <= kMaxLeaf) {
-                make_leaf();
-                continue;
-            }
-            mid = task.begin + count / 2;
-        } else {
-            double area = bounds.area();
-            double split_cost = kTraversalCost * area + best_cost;
-            double leaf_cost = double(count) * area;
-            if (count <= kMaxLeaf && leaf_cost <= split_cost) {
-                make_leaf();
-                continue;
-            }
-            auto it = std::partition(
-                order.begin() + task.begin, order.begin() + task.end,
-                [&](std::uint32_t tri) { return bin_of(tri, best_axis) < best_split; });
-            mid = static_cast<std::uint32_t>(it - order.begin());
-        }
         std::uint32_t first = static_cast<std::uint32_t>(nodes_.size());
-        nodes_[task.node].first = first;
-        nodes_[task.node].count = 0;
+        node.first = first;
+        node.count = 0;
         nodes_.push_back({});
         nodes_.push_back({});
         tasks.push_back({first + 1, mid, task.end, task.depth + 1});

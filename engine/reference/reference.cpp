@@ -34,6 +34,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <thread>
@@ -342,106 +343,141 @@ struct Shader {
         return fallback;
     }
 
-    // The pixel's color; `shadow_boundary` set when a shadowed light's ray passes
-    // near a caster's silhouette edge.
-    glm::dvec3 shade(const RayHit& hit, bool* shadow_boundary) const {
+    // The hit point of a ray: its material, position, unit tangent frame and UV,
+    // and its triangle's corners.
+    struct Surface {
+        const Material* material = nullptr;
+        glm::dvec3 p{0.0}, t{0.0}, b{0.0}, n{0.0};
+        glm::dvec3 corner[3];
+        glm::dvec2 uv{0.0};
+    };
+
+    Surface surface_at(const RayHit& hit) const {
         const std::size_t id = static_cast<std::size_t>(hit.id);
         const std::size_t o = static_cast<std::size_t>(prepared.tri_object[id]);
         const Object& object = scene.objects[o];
         const Mesh& mesh = scene.meshes[static_cast<std::size_t>(object.mesh)];
-        const Material& m = scene.materials[static_cast<std::size_t>(prepared.tri_material[id])];
         const ObjectFrame& f = prepared.frames[o];
         const std::size_t k = static_cast<std::size_t>(prepared.tri_local[id]);
-
+        Surface s;
+        s.material = &scene.materials[static_cast<std::size_t>(prepared.tri_material[id])];
         const double w[3] = {1.0 - hit.u - hit.v, hit.u, hit.v};
-        glm::dvec3 p(0.0), t(0.0), b(0.0), n(0.0);
-        glm::dvec3 corner[3];
-        glm::dvec2 uv(0.0);
         for (int c = 0; c < 3; ++c) {
             const Vertex& v = mesh.vertices[mesh.indices[3 * k + static_cast<std::size_t>(c)]];
             const glm::dvec3 normal(v.normal), tangent(glm::vec3(v.tangent));
             const glm::dvec3 bitangent = double(v.tangent.w) * glm::cross(normal, tangent);
-            corner[c] = glm::dvec3(f.model * glm::dvec4(glm::dvec3(v.position), 1.0));
-            p += w[c] * corner[c];
-            uv += w[c] * glm::dvec2(v.uv);
-            t += w[c] * normalize_or_zero(f.m3 * tangent);
-            b += w[c] * normalize_or_zero(f.m3 * bitangent);
-            n += w[c] * normalize_or_zero(f.normal * normal);
+            s.corner[c] = glm::dvec3(f.model * glm::dvec4(glm::dvec3(v.position), 1.0));
+            s.p += w[c] * s.corner[c];
+            s.uv += w[c] * glm::dvec2(v.uv);
+            s.t += w[c] * normalize_or_zero(f.m3 * tangent);
+            s.b += w[c] * normalize_or_zero(f.m3 * bitangent);
+            s.n += w[c] * normalize_or_zero(f.normal * normal);
         }
         // A negative uv_scale mirrors that texture axis, and the frame with it.
-        t = normalize_or_zero(t) * (object.uv_scale.x < 0.0f ? -1.0 : 1.0);
-        b = normalize_or_zero(b) * (object.uv_scale.y < 0.0f ? -1.0 : 1.0);
-        n = normalize_or_zero(n);
-        uv *= glm::dvec2(object.uv_scale);
+        s.t = normalize_or_zero(s.t) * (object.uv_scale.x < 0.0f ? -1.0 : 1.0);
+        s.b = normalize_or_zero(s.b) * (object.uv_scale.y < 0.0f ? -1.0 : 1.0);
+        s.n = normalize_or_zero(s.n);
+        s.uv *= glm::dvec2(object.uv_scale);
+        return s;
+    }
 
-        // Ambient pass: ambient * diffuse + emissive, at the unshifted uv.
-        glm::dvec3 color = glm::dvec3(scene.ambient) * value(m.diffuse, uv, glm::dvec3(1.0));
-        if (options.emissive)
-            color += value(m.emissive, uv, glm::dvec3(0.0));
+    // What the lights' terms share, none of it depending on the light: the eye
+    // vector and bumped normal in tangent space, and the material at the uv that
+    // parallax shifts.
+    struct LitInputs {
+        glm::dvec3 v_ts{0.0}, normal_ts{0.0, 0.0, 1.0};
+        glm::dvec3 diffuse{1.0}, gloss{0.0};
+        bool specular = false;
+    };
 
-        const glm::dvec3 to_eye = camera.position - p;
-        const glm::dvec3 v_ts =
-            normalize_or_zero({glm::dot(to_eye, t), glm::dot(to_eye, b), glm::dot(to_eye, n)});
-        // Parallax and the normal do not depend on the light.
-        glm::dvec2 uv_shifted = uv;
+    LitInputs lit_inputs(const Surface& s) const {
+        const Material& m = *s.material;
+        LitInputs in;
+        const glm::dvec3 to_eye = camera.position - s.p;
+        in.v_ts = normalize_or_zero(
+            {glm::dot(to_eye, s.t), glm::dot(to_eye, s.b), glm::dot(to_eye, s.n)});
+        glm::dvec2 uv_shifted = s.uv;
         if (options.parallax && m.height.present()) {
-            double h = m.height.is_texture() ? sample(m.height, uv).r : double(m.height.constant.x);
+            double h =
+                m.height.is_texture() ? sample(m.height, s.uv).r : double(m.height.constant.x);
             double shift = h * double(m.parallax_scale) + double(m.parallax_bias);
-            uv_shifted = uv + shift * glm::dvec2(v_ts);
+            uv_shifted = s.uv + shift * glm::dvec2(in.v_ts);
         }
-        glm::dvec3 normal_ts(0.0, 0.0, 1.0);
         if (options.normal_maps) {
             if (m.normal.is_texture())
-                normal_ts = normalize_or_zero(glm::dvec3(sample(m.normal, uv_shifted)) * 2.0 - 1.0);
+                in.normal_ts =
+                    normalize_or_zero(glm::dvec3(sample(m.normal, uv_shifted)) * 2.0 - 1.0);
             else if (m.normal.kind == Slot::Kind::Constant && glm::length(m.normal.constant) > 0.0f)
-                normal_ts = normalize_or_zero(glm::dvec3(m.normal.constant));
+                in.normal_ts = normalize_or_zero(glm::dvec3(m.normal.constant));
         }
-        const glm::dvec3 diffuse = value(m.diffuse, uv_shifted, glm::dvec3(1.0));
-        const bool specular = options.specular && m.gloss.present();
-        const glm::dvec3 gloss =
-            specular ? value(m.gloss, uv_shifted, glm::dvec3(0.0)) : glm::dvec3(0.0);
+        in.diffuse = value(m.diffuse, uv_shifted, glm::dvec3(1.0));
+        in.specular = options.specular && m.gloss.present();
+        in.gloss = in.specular ? value(m.gloss, uv_shifted, glm::dvec3(0.0)) : glm::dvec3(0.0);
+        return in;
+    }
 
+    // Light j's term at the surface, before shadows.
+    glm::dvec3 light_term(std::size_t j, const Surface& surface, const LitInputs& in) const {
+        const LightState& s = lights[j];
+        const glm::dvec3 &p = surface.p, &t = surface.t, &b = surface.b, &n = surface.n;
+        const bool directional = s.type == LightType::Directional;
+        const glm::dvec3 to_light = directional ? -s.direction : s.position - p;
+        const glm::dvec3 l_ts = normalize_or_zero(
+            {glm::dot(to_light, t), glm::dot(to_light, b), glm::dot(to_light, n)});
+        // A light behind the surface, by the interpolated normal (l_ts.z) or
+        // the bumped one, lights none of it: the GPU programs' gate.
+        const double ndl = glm::dot(in.normal_ts, l_ts);
+        if (!(ndl > 0.0 && l_ts.z > 0.0))
+            return glm::dvec3(0.0);
+        glm::dvec3 term = ndl * in.diffuse;
+        if (in.specular) {
+            glm::dvec3 halfway = normalize_or_zero(l_ts + in.v_ts);
+            double ndh = std::max(glm::dot(in.normal_ts, halfway), 0.0);
+            term += std::pow(ndh, double(surface.material->specular_power)) * in.gloss;
+        }
+        glm::dvec3 att(1.0);
+        if (s.type == LightType::Spot) {
+            att = spot_light(s, p);
+        } else if (directional) {
+            // No falloff: the sun is as bright everywhere.
+        } else if (options.attenuation) {
+            if (s.radius > 0.0) {
+                double q = glm::length(to_light) / s.radius;
+                att = glm::dvec3(std::clamp(1.0 - q * q, 0.0, 1.0));
+            } else {
+                att = glm::dvec3(0.0);
+            }
+        }
+        return s.color * s.intensity * att * term;
+    }
+
+    // The pixel's color; `shadow_boundary` set when a shadowed light's ray passes
+    // near a caster's silhouette edge.
+    glm::dvec3 shade(const RayHit& hit, bool* shadow_boundary) const {
+        const Surface surface = surface_at(hit);
+        const Material& m = *surface.material;
+        // Ambient pass: ambient * diffuse + emissive, at the unshifted uv.
+        glm::dvec3 color =
+            glm::dvec3(scene.ambient) * value(m.diffuse, surface.uv, glm::dvec3(1.0));
+        if (options.emissive)
+            color += value(m.emissive, surface.uv, glm::dvec3(0.0));
+        const LitInputs in = lit_inputs(surface);
+        const glm::dvec3& p = surface.p;
         for (std::size_t j = 0; j < lights.size(); ++j) {
-            const LightState& s = lights[j];
-            const bool directional = s.type == LightType::Directional;
-            const glm::dvec3 to_light = directional ? -s.direction : s.position - p;
-            const glm::dvec3 l_ts = normalize_or_zero(
-                {glm::dot(to_light, t), glm::dot(to_light, b), glm::dot(to_light, n)});
-            // A light behind the surface, by the interpolated normal (l_ts.z) or
-            // the bumped one, lights none of it: the GPU programs' gate.
-            const double ndl = glm::dot(normal_ts, l_ts);
-            if (!(ndl > 0.0 && l_ts.z > 0.0))
-                continue;
-            glm::dvec3 term = ndl * diffuse;
-            if (specular) {
-                glm::dvec3 halfway = normalize_or_zero(l_ts + v_ts);
-                double ndh = std::max(glm::dot(normal_ts, halfway), 0.0);
-                term += std::pow(ndh, double(m.specular_power)) * gloss;
-            }
-            glm::dvec3 att(1.0);
-            if (s.type == LightType::Spot) {
-                att = spot_light(s, p);
-            } else if (directional) {
-                // No falloff: the sun is as bright everywhere.
-            } else if (options.attenuation) {
-                if (s.radius > 0.0) {
-                    double q = glm::length(to_light) / s.radius;
-                    att = glm::dvec3(std::clamp(1.0 - q * q, 0.0, 1.0));
-                } else {
-                    att = glm::dvec3(0.0);
-                }
-            }
-            const glm::dvec3 light_term = s.color * s.intensity * att * term;
+            const glm::dvec3 term = light_term(j, surface, in);
             // Only light that would reach the pixel can be blocked: no ray otherwise.
-            if (shadowed[j].shadows && light_term != glm::dvec3(0.0)) {
+            if (term == glm::dvec3(0.0))
+                continue;
+            if (shadowed[j].shadows) {
+                const LightState& s = lights[j];
                 const double footprint = glm::length(p - camera.position) * pixel_angle;
                 const glm::dvec3 end = shadow_ray_end(s, p);
                 if (shadowed[j].silhouettes.near_ray(p, end, kShadowBoundaryPixels * footprint))
                     *shadow_boundary = true;
-                if (in_shadow(corner, p, end))
+                if (in_shadow(surface.corner, p, end))
                     continue;
             }
-            color += light_term;
+            color += term;
         }
         // The scene's color pipeline on the whole sum, as the GPU's output does.
         for (int c = 0; c < 3; ++c)
@@ -450,11 +486,8 @@ struct Shader {
     }
 };
 
-} // namespace
-
-ReferenceImage render_reference(const Scene& scene, const CameraState& camera, double time,
-                                int width, int height, const ReferenceOptions& options) {
-    const auto start = std::chrono::steady_clock::now();
+// An image of `width` x `height` with every pixel a miss.
+ReferenceImage empty_image(const Scene& scene, int width, int height) {
     ReferenceImage image;
     image.width = std::max(width, 0);
     image.height = std::max(height, 0);
@@ -465,33 +498,23 @@ ReferenceImage render_reference(const Scene& scene, const CameraState& camera, d
     image.triangle.assign(pixels, -1);
     image.depth.assign(pixels, 0.0);
     image.shadow_boundary.assign(pixels, 0);
+    return image;
+}
 
-    int threads = options.threads;
-    if (threads <= 0)
-        threads = static_cast<int>(std::thread::hardware_concurrency());
-    threads = std::max(1, std::min(threads, std::max(image.height, 1)));
-    image.threads_used = threads;
-    if (pixels == 0) {
-        image.seconds =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        return image;
-    }
-
-    bool any_shadows = false;
-    for (const Light& light : scene.lights)
-        any_shadows = any_shadows || (light.shadows && options.shadows);
-    const Prepared prepared = prepare(scene, any_shadows);
-    Shader shader{scene, prepared, camera, options, {}, {}, 0.0};
+// The lights at `time`, each shadowing light with its casters' silhouettes, and
+// the scene's extent for directional lights' shadow rays.
+void prepare_lights(Shader& shader, double time, bool any_shadows) {
+    const Scene& scene = shader.scene;
     shader.shadowed.resize(scene.lights.size());
     std::vector<std::optional<EdgeAdjacency>> adjacency(scene.meshes.size());
     for (std::size_t j = 0; j < scene.lights.size(); ++j) {
         shader.lights.push_back(light_at(scene.lights[j], time));
         const LightState& s = shader.lights[j];
         ShadowedLight& shadowed = shader.shadowed[j];
-        shadowed.shadows = scene.lights[j].shadows && options.shadows;
+        shadowed.shadows = scene.lights[j].shadows && shader.options.shadows;
         if (shadowed.shadows)
-            shadowed.silhouettes.build(
-                caster_silhouettes(scene, prepared.frames, adjacency, homogeneous_position(s)));
+            shadowed.silhouettes.build(caster_silhouettes(scene, shader.prepared.frames, adjacency,
+                                                          homogeneous_position(s)));
     }
     if (any_shadows) {
         const WorldBox bounds = world_bounds(scene).scene;
@@ -500,43 +523,67 @@ ReferenceImage render_reference(const Scene& scene, const CameraState& camera, d
             shader.scene_diagonal = std::max(glm::length(bounds.max - bounds.min), 1e-300);
         }
     }
-    shader.pixel_angle = 2.0 * std::tan(glm::radians(camera.fov_y_deg) * 0.5) / image.height;
+}
 
-    // The camera as the GPU sees it: the same code gives its matrices.
-    const PixelRays rays(camera, image.width, image.height);
-
-    auto render_rows = [&](int first_row) {
-        for (int y = first_row; y < image.height; y += threads) {
-            for (int x = 0; x < image.width; ++x) {
-                const CameraRay through = rays.through(x, y);
-                Ray ray;
-                ray.origin = through.origin;
-                ray.direction = through.direction;
-                RayHit hit = prepared.bvh.intersect(ray, camera.near, camera.far);
-                if (!hit.hit())
-                    continue;
-                const std::size_t i = static_cast<std::size_t>(y) * image.width + x;
-                bool shadow_boundary = false;
-                glm::dvec3 c = shader.shade(hit, &shadow_boundary);
-                image.rgb[3 * i + 0] = c.r;
-                image.rgb[3 * i + 1] = c.g;
-                image.rgb[3 * i + 2] = c.b;
-                image.object[i] = prepared.tri_object[static_cast<std::size_t>(hit.id)];
-                image.triangle[i] = hit.id;
-                image.depth[i] = hit.t;
-                image.shadow_boundary[i] = shadow_boundary;
-            }
+// Rows first_row, first_row + step, ... of the image.
+void render_rows(ReferenceImage& image, const Shader& shader, const PixelRays& rays, int first_row,
+                 int step) {
+    const CameraState& camera = shader.camera;
+    for (int y = first_row; y < image.height; y += step) {
+        for (int x = 0; x < image.width; ++x) {
+            const CameraRay through = rays.through(x, y);
+            Ray ray;
+            ray.origin = through.origin;
+            ray.direction = through.direction;
+            RayHit hit = shader.prepared.bvh.intersect(ray, camera.near, camera.far);
+            if (!hit.hit())
+                continue;
+            const std::size_t i = static_cast<std::size_t>(y) * image.width + x;
+            bool shadow_boundary = false;
+            glm::dvec3 c = shader.shade(hit, &shadow_boundary);
+            image.rgb[3 * i + 0] = c.r;
+            image.rgb[3 * i + 1] = c.g;
+            image.rgb[3 * i + 2] = c.b;
+            image.object[i] = shader.prepared.tri_object[static_cast<std::size_t>(hit.id)];
+            image.triangle[i] = hit.id;
+            image.depth[i] = hit.t;
+            image.shadow_boundary[i] = shadow_boundary;
         }
-    };
-    if (threads == 1) {
-        render_rows(0);
-    } else {
-        std::vector<std::thread> workers;
-        workers.reserve(static_cast<std::size_t>(threads));
-        for (int k = 0; k < threads; ++k)
-            workers.emplace_back(render_rows, k);
-        for (std::thread& t : workers)
-            t.join();
+    }
+}
+
+} // namespace
+
+ReferenceImage render_reference(const Scene& scene, const CameraState& camera, double time,
+                                int width, int height, const ReferenceOptions& options) {
+    const auto start = std::chrono::steady_clock::now();
+    ReferenceImage image = empty_image(scene, width, height);
+    int threads = options.threads;
+    if (threads <= 0)
+        threads = static_cast<int>(std::thread::hardware_concurrency());
+    threads = std::max(1, std::min(threads, std::max(image.height, 1)));
+    image.threads_used = threads;
+    if (!image.object.empty()) {
+        bool any_shadows = false;
+        for (const Light& light : scene.lights)
+            any_shadows = any_shadows || (light.shadows && options.shadows);
+        const Prepared prepared = prepare(scene, any_shadows);
+        Shader shader{scene, prepared, camera, options, {}, {}, 0.0};
+        prepare_lights(shader, time, any_shadows);
+        shader.pixel_angle = 2.0 * std::tan(glm::radians(camera.fov_y_deg) * 0.5) / image.height;
+        // The camera as the GPU sees it: the same code gives its matrices.
+        const PixelRays rays(camera, image.width, image.height);
+        if (threads == 1) {
+            render_rows(image, shader, rays, 0, 1);
+        } else {
+            std::vector<std::thread> workers;
+            workers.reserve(static_cast<std::size_t>(threads));
+            for (int k = 0; k < threads; ++k)
+                workers.emplace_back(render_rows, std::ref(image), std::cref(shader),
+                                     std::cref(rays), k, threads);
+            for (std::thread& t : workers)
+                t.join();
+        }
     }
     image.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return image;

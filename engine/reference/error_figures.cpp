@@ -79,7 +79,7 @@ void settle_validity(ErrorReport& report) {
 
 // `value(i)`: channel value i of the frame (RGBA, top row first) on [0, 1].
 template <typename Value>
-ErrorReport compare(std::size_t frame_values, Value value, const ReferenceImage& reference) {
+ErrorReport error_figures(std::size_t frame_values, Value value, const ReferenceImage& reference) {
     check_sizes(frame_values, reference);
     ErrorReport report;
     report.space = reference.encoding;
@@ -230,13 +230,13 @@ bool within_bounds(const ErrorReport& report, double min_psnr) {
 
 ErrorReport compare_with_reference(const std::vector<float>& rgba,
                                    const ReferenceImage& reference) {
-    return compare(
+    return error_figures(
         rgba.size(), [&](std::size_t i) { return double(rgba[i]); }, reference);
 }
 
 ErrorReport compare_with_reference(const std::vector<std::uint8_t>& rgba,
                                    const ReferenceImage& reference) {
-    return compare(
+    return error_figures(
         rgba.size(), [&](std::size_t i) { return double(rgba[i]) / 255.0; }, reference);
 }
 
