@@ -242,6 +242,112 @@ bool within(const std::string& path, const std::string& root) {
     return path.size() == root.size() || root.back() == '/' || path[root.size()] == '/';
 }
 
+// The walk of resolve_every_link: `out` the resolved prefix (holding no symlink),
+// `pending` the components still to walk.
+class LinkWalk {
+  public:
+    explicit LinkWalk(const std::string& root) : root_(root) {}
+
+    enum class Step { Next, Outside, Failed };
+
+    bool start(const std::string& path) {
+        if (path.empty() || path[0] != '/') {
+            std::vector<char> cwd(PATH_MAX + 1);
+            if (!::getcwd(cwd.data(), cwd.size())) {
+                out_ = "";
+                return false;
+            }
+            out_ = cwd.data(); // getcwd's answer holds no symlink
+        }
+        push_front_components(path);
+        return true;
+    }
+
+    bool done() const { return pending_.empty(); }
+    const std::string& out() const { return out_; }
+    void mark_folder() {
+        if (out_ != "/")
+            out_ += '/';
+    }
+
+    // Walks the next component.
+    Step next() {
+        const std::string name = pending_.front();
+        pending_.pop_front();
+        if (literal_) {
+            append(name);
+            return Step::Next;
+        }
+        if (name == ".")
+            return Step::Next;
+        if (name == "..") {
+            pop(); // `out` holds no symlink, so its parent is lexical
+            return Step::Next;
+        }
+        const std::string candidate = (out_ == "/" ? "/" : out_ + "/") + name;
+        struct stat st;
+        if (::lstat(candidate.c_str(), &st) != 0) {
+            if (errno != ENOENT && errno != ENOTDIR)
+                return Step::Failed;
+            literal_ = true;
+            append(name);
+            return Step::Next;
+        }
+        if (!S_ISLNK(st.st_mode)) {
+            append(name);
+            if (!toward_root())
+                return Step::Outside; // the verdict, whatever follows
+            literal_ = !S_ISDIR(st.st_mode);
+            return Step::Next;
+        }
+        return follow(candidate) ? Step::Next : Step::Failed;
+    }
+
+  private:
+    void push_front_components(const std::string& text) {
+        std::vector<std::string> parts;
+        std::size_t start = 0;
+        while (start <= text.size()) {
+            const std::size_t slash = std::min(text.find('/', start), text.size());
+            if (slash > start)
+                parts.push_back(text.substr(start, slash - start));
+            start = slash + 1;
+        }
+        pending_.insert(pending_.begin(), parts.begin(), parts.end());
+    }
+    void append(const std::string& name) {
+        if (out_.back() != '/')
+            out_ += '/';
+        out_ += name;
+    }
+    void pop() {
+        const std::size_t slash = out_.find_last_of('/');
+        out_.resize(slash == 0 ? 1 : slash);
+    }
+    bool toward_root() const {
+        return within(out_, root_) || out_ == "/" ||
+               (root_.compare(0, out_.size(), out_) == 0 && root_[out_.size()] == '/');
+    }
+    bool follow(const std::string& link_path) {
+        // Linux's own limit on the links of one path.
+        std::vector<char> target(PATH_MAX + 1);
+        const ssize_t n = ::readlink(link_path.c_str(), target.data(), target.size());
+        if (++links_ > 40 || n < 0 || std::size_t(n) >= target.size())
+            return false;
+        const std::string link(target.data(), std::size_t(n));
+        if (!link.empty() && link[0] == '/')
+            out_ = "/";
+        push_front_components(link);
+        return true;
+    }
+
+    const std::string& root_;
+    std::deque<std::string> pending_;
+    std::string out_ = "/";
+    int links_ = 0;
+    bool literal_ = false; // past a missing component or a file
+};
+
 // `path` made absolute with every symlink followed, as the kernel would follow them,
 // including a dangling one (std::filesystem::weakly_canonical stops at a missing
 // target and judges the rest by its spelling, so a link to a missing file outside
@@ -253,90 +359,24 @@ bool within(const std::string& path, const std::string& root) {
 // `resolved` holding the prefix resolved so far, when a component cannot be examined
 // (a folder that cannot be searched, more than 40 links).
 bool resolve_every_link(const std::string& path, const std::string& root, std::string* resolved) {
-    std::deque<std::string> pending;
-    auto push_front_components = [&](const std::string& text) {
-        std::vector<std::string> parts;
-        std::size_t start = 0;
-        while (start <= text.size()) {
-            const std::size_t slash = std::min(text.find('/', start), text.size());
-            if (slash > start)
-                parts.push_back(text.substr(start, slash - start));
-            start = slash + 1;
-        }
-        pending.insert(pending.begin(), parts.begin(), parts.end());
-    };
-    std::string out = "/";
-    if (path.empty() || path[0] != '/') {
-        std::vector<char> cwd(PATH_MAX + 1);
-        if (!::getcwd(cwd.data(), cwd.size())) {
-            *resolved = "";
-            return false;
-        }
-        out = cwd.data(); // getcwd's answer holds no symlink
+    LinkWalk walk(root);
+    if (!walk.start(path)) {
+        *resolved = "";
+        return false;
     }
-    push_front_components(path);
-    auto append = [&](const std::string& name) {
-        if (out.back() != '/')
-            out += '/';
-        out += name;
-    };
-    auto pop = [&] {
-        const std::size_t slash = out.find_last_of('/');
-        out.resize(slash == 0 ? 1 : slash);
-    };
-    auto toward_root = [&] {
-        return within(out, root) || out == "/" ||
-               (root.compare(0, out.size(), out) == 0 && root[out.size()] == '/');
-    };
-    int links = 0;
-    bool literal = false; // past a missing component or a file
-    while (!pending.empty()) {
-        const std::string name = pending.front();
-        pending.pop_front();
-        if (literal) {
-            append(name);
-            continue;
-        }
-        if (name == ".")
-            continue;
-        if (name == "..") {
-            pop(); // `out` holds no symlink, so its parent is lexical
-            continue;
-        }
-        const std::string candidate = (out == "/" ? "/" : out + "/") + name;
-        struct stat st;
-        if (::lstat(candidate.c_str(), &st) != 0) {
-            if (errno != ENOENT && errno != ENOTDIR) {
-                *resolved = out;
-                return false;
-            }
-            literal = true;
-            append(name);
-            continue;
-        }
-        if (!S_ISLNK(st.st_mode)) {
-            append(name);
-            if (!toward_root())
-                break; // outside: the verdict, whatever follows
-            literal = !S_ISDIR(st.st_mode);
-            continue;
-        }
-        // Linux's own limit on the links of one path.
-        std::vector<char> target(PATH_MAX + 1);
-        const ssize_t n = ::readlink(candidate.c_str(), target.data(), target.size());
-        if (++links > 40 || n < 0 || std::size_t(n) >= target.size()) {
-            *resolved = out;
+    while (!walk.done()) {
+        const LinkWalk::Step step = walk.next();
+        if (step == LinkWalk::Step::Failed) {
+            *resolved = walk.out();
             return false;
         }
-        const std::string link(target.data(), std::size_t(n));
-        if (!link.empty() && link[0] == '/')
-            out = "/";
-        push_front_components(link);
+        if (step == LinkWalk::Step::Outside)
+            break;
     }
     // "file.obj/" names a folder: kept, so that the open refuses a file.
-    if (!path.empty() && path.back() == '/' && out != "/")
-        out += '/';
-    *resolved = out;
+    if (!path.empty() && path.back() == '/')
+        walk.mark_folder();
+    *resolved = walk.out();
     return true;
 }
 

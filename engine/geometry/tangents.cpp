@@ -128,13 +128,13 @@ void generate_normals(Mesh& mesh) {
     }
 }
 
-void compute_tangents(Mesh& mesh) {
-    const std::size_t nv = mesh.vertices.size();
+namespace {
 
-    // Normals first, from the mesh as it comes, so that a seam vertex and its copy
-    // share the repaired normal rather than each getting only its own side's.
+// Normals first, from the mesh as it comes, so that a seam vertex and its copy
+// share the repaired normal rather than each getting only its own side's.
+void repair_normals(Mesh& mesh) {
     std::vector<glm::vec3> face_normals; // computed only when some normal is unusable
-    for (std::size_t i = 0; i < nv; ++i) {
+    for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
         Vertex& v = mesh.vertices[i];
         glm::vec3 n;
         if (!try_normalize(v.normal, n)) {
@@ -145,21 +145,36 @@ void compute_tangents(Mesh& mesh) {
         }
         v.normal = n;
     }
+}
 
+// Each triangle's UV frame; has_frame false where it has none.
+struct TriangleFrames {
+    std::vector<TriangleFrame> frames;
+    std::vector<bool> has_frame;
+};
+
+TriangleFrames triangle_frames(const Mesh& mesh) {
     const std::size_t nt = mesh.triangle_count();
-    std::vector<TriangleFrame> frames(nt);
-    std::vector<bool> has_frame(nt, false);
+    TriangleFrames out;
+    out.frames.resize(nt);
+    out.has_frame.assign(nt, false);
+    for (std::size_t t = 0; t < nt; ++t)
+        out.has_frame[t] = triangle_frame(mesh, t, out.frames[t]);
+    return out;
+}
+
+// Split the seams: a vertex used by triangles of both UV handedness gets a copy
+// for the mirrored ones. The copies go after the existing vertices, so no index in
+// use moves; past what a 32-bit index can address, vertices stay shared (averaged).
+void split_seams(Mesh& mesh, const TriangleFrames& tf) {
+    const std::size_t nv = mesh.vertices.size(), nt = tf.frames.size();
     std::vector<bool> used_positive(nv, false), used_negative(nv, false);
     for (std::size_t t = 0; t < nt; ++t) {
-        if (!triangle_frame(mesh, t, frames[t]))
+        if (!tf.has_frame[t])
             continue;
-        has_frame[t] = true;
         for (int k = 0; k < 3; ++k)
-            (frames[t].negative ? used_negative : used_positive)[mesh.indices[3 * t + k]] = true;
+            (tf.frames[t].negative ? used_negative : used_positive)[mesh.indices[3 * t + k]] = true;
     }
-
-    // Split the seams. The copies go after the existing vertices, so no index in use
-    // moves; past what a 32-bit index can address, vertices stay shared (averaged).
     constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
     std::vector<std::uint32_t> copy_of(nv, kNone);
     for (std::size_t i = 0; i < nv; ++i) {
@@ -170,7 +185,7 @@ void compute_tangents(Mesh& mesh) {
         mesh.vertices.push_back(copy);
     }
     for (std::size_t t = 0; t < nt; ++t) {
-        if (!has_frame[t] || !frames[t].negative)
+        if (!tf.has_frame[t] || !tf.frames[t].negative)
             continue;
         for (int k = 0; k < 3; ++k) {
             std::uint32_t& i = mesh.indices[3 * t + k];
@@ -178,40 +193,45 @@ void compute_tangents(Mesh& mesh) {
                 i = copy_of[i];
         }
     }
+}
+
+// The tangent frame of a vertex with normal `n` from its summed tangent and
+// bitangent directions: the tangent made perpendicular to n, else one from the
+// bitangent, else any perpendicular; w the bitangent's handedness.
+glm::vec4 vertex_tangent(const glm::vec3& n, const glm::vec3& tan, const glm::vec3& bit) {
+    glm::vec3 t;
+    const float tlen = glm::length(tan);
+    const glm::vec3 t_perp = tan - n * glm::dot(n, tan);
+    const glm::vec3 b_perp = bit - n * glm::dot(n, bit);
+    if (std::isfinite(tlen) && glm::length(t_perp) > 1e-4f * tlen && try_normalize(t_perp, t))
+        return glm::vec4(t, glm::dot(glm::cross(n, t), bit) < 0.0f ? -1.0f : 1.0f);
+    if (glm::length(b_perp) > 1e-4f * glm::length(bit) && try_normalize(glm::cross(b_perp, n), t))
+        return glm::vec4(t, 1.0f); // bitangent = cross(n, t) = b_perp direction
+    return glm::vec4(any_perpendicular(n), 1.0f);
+}
+
+} // namespace
+
+void compute_tangents(Mesh& mesh) {
+    repair_normals(mesh);
+    const TriangleFrames tf = triangle_frames(mesh);
+    split_seams(mesh, tf);
 
     // Directions weighted by area, so large triangles dominate and a stretched
     // sliver's large dP/du does not.
     std::vector<glm::vec3> tan(mesh.vertices.size(), glm::vec3(0.0f));
     std::vector<glm::vec3> bit(mesh.vertices.size(), glm::vec3(0.0f));
-    for (std::size_t t = 0; t < nt; ++t) {
-        if (!has_frame[t])
+    for (std::size_t t = 0; t < tf.frames.size(); ++t) {
+        if (!tf.has_frame[t])
             continue;
         for (int k = 0; k < 3; ++k) {
             const std::uint32_t i = mesh.indices[3 * t + k];
-            tan[i] += frames[t].tu * frames[t].area;
-            bit[i] += frames[t].tv * frames[t].area;
+            tan[i] += tf.frames[t].tu * tf.frames[t].area;
+            bit[i] += tf.frames[t].tv * tf.frames[t].area;
         }
     }
-
-    for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
-        Vertex& v = mesh.vertices[i];
-        const glm::vec3 n = v.normal;
-        glm::vec3 t;
-        float w = 1.0f;
-        const float tlen = glm::length(tan[i]);
-        const glm::vec3 t_perp = tan[i] - n * glm::dot(n, tan[i]);
-        const glm::vec3 b_perp = bit[i] - n * glm::dot(n, bit[i]);
-        if (std::isfinite(tlen) && glm::length(t_perp) > 1e-4f * tlen && try_normalize(t_perp, t)) {
-            w = glm::dot(glm::cross(n, t), bit[i]) < 0.0f ? -1.0f : 1.0f;
-        } else if (glm::length(b_perp) > 1e-4f * glm::length(bit[i]) &&
-                   try_normalize(glm::cross(b_perp, n), t)) {
-            w = 1.0f; // bitangent = cross(n, t) = b_perp direction
-        } else {
-            t = any_perpendicular(n);
-            w = 1.0f;
-        }
-        v.tangent = glm::vec4(t, w);
-    }
+    for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
+        mesh.vertices[i].tangent = vertex_tangent(mesh.vertices[i].normal, tan[i], bit[i]);
 }
 
 void compute_bounds(Mesh& mesh) {
