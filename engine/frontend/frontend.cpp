@@ -8,6 +8,7 @@
 
 #include "geometry/camera.h"
 #include "geometry/volume.h"
+#include "scene/framing.h"
 #include "scene/state.h"
 
 #include <algorithm>
@@ -307,8 +308,9 @@ CullData build_cull_data(const Scene& scene) {
         // triangle's front is on the other side of its plane.
         out.mirrored = glm::determinant(glm::dmat3(model)) < 0.0;
         const double handedness = out.mirrored ? -1.0 : 1.0;
-        out.min = glm::dvec3(1e300);
-        out.max = glm::dvec3(-1e300);
+        const WorldBox box = world_box(mesh, model);
+        out.min = box.min;
+        out.max = box.max;
         for (const Submesh& submesh : mesh.submeshes) {
             std::vector<Cluster> clusters;
             for (std::uint32_t t0 = 0; t0 * 3 < submesh.index_count; t0 += cluster_triangles) {
@@ -343,8 +345,6 @@ CullData build_cull_data(const Scene& scene) {
                 }
                 if (glm::dot(cluster.normal, cluster.normal) == 0.0)
                     cluster.flat = false;
-                out.min = glm::min(out.min, cluster.min);
-                out.max = glm::max(out.max, cluster.max);
                 clusters.push_back(cluster);
             }
             out.submeshes.push_back(std::move(clusters));

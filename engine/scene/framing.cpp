@@ -144,22 +144,24 @@ bool frame_box(const glm::dvec3& min, const glm::dvec3& max, double fov_y_deg, C
     return true;
 }
 
+WorldBox world_box(const Mesh& mesh, const glm::dmat4& model) {
+    WorldBox box;
+    for (const Submesh& submesh : mesh.submeshes)
+        for (std::uint32_t i = 0; i < submesh.index_count; ++i) {
+            const glm::vec3& p = mesh.vertices[mesh.indices[submesh.first_index + i]].position;
+            const glm::dvec3 world(model * glm::dvec4(glm::dvec3(p), 1.0));
+            box.min = glm::min(box.min, world);
+            box.max = glm::max(box.max, world);
+        }
+    return box;
+}
+
 SceneBounds world_bounds(const Scene& scene) {
     SceneBounds bounds;
     for (const Object& object : scene.objects) {
         WorldBox box;
-        if (object.mesh >= 0 && std::size_t(object.mesh) < scene.meshes.size()) {
-            const Mesh& mesh = scene.meshes[std::size_t(object.mesh)];
-            const glm::dmat4 model = object_transform(object);
-            for (const Submesh& submesh : mesh.submeshes)
-                for (std::uint32_t i = 0; i < submesh.index_count; ++i) {
-                    const glm::vec3& p =
-                        mesh.vertices[mesh.indices[submesh.first_index + i]].position;
-                    const glm::dvec3 world(model * glm::dvec4(glm::dvec3(p), 1.0));
-                    box.min = glm::min(box.min, world);
-                    box.max = glm::max(box.max, world);
-                }
-        }
+        if (object.mesh >= 0 && std::size_t(object.mesh) < scene.meshes.size())
+            box = world_box(scene.meshes[std::size_t(object.mesh)], object_transform(object));
         if (!box.empty())
             bounds.scene.grow(box);
         bounds.objects.push_back(box);

@@ -61,6 +61,11 @@ struct WorldBox {
     }
 };
 
+// The box of the triangles `mesh` draws (its submeshes' index ranges) placed by
+// `model`: empty when it draws none. The one computation of world bounds: the
+// front end's culling boxes and the framing below both take theirs from it.
+WorldBox world_box(const Mesh& mesh, const glm::dmat4& model);
+
 // Each object's box (its triangles' corners through object_transform: objects do not
 // move) and their union. An object with no triangles, or whose mesh failed to load,
 // has an empty box.
