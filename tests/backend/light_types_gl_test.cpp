@@ -69,8 +69,7 @@ TEST_P(LightTypesGpu, SpotConeMatchesTheReference) {
 }
 
 TEST_P(LightTypesGpu, SpotCheckerMatchesTheReference) {
-    Scene scene = floor_scene(down_spot(), false);
-    add_checker(scene, 0);
+    Scene scene = floor_scene(down_spot(), false, true);
     const Both both = render_both(scene, GetParam());
     EXPECT_GT(expect_close(both, 0, checker_exact_distance, 1.5 * footprint()), 400);
 }

@@ -37,8 +37,10 @@ enum class Occluder { None, QuadDown, QuadUp, Box };
 // occluder centered on (0, 1, 0) (object 1): a one-sided quad tessellated 8 x 8,
 // facing down (the camera above cannot see it, culled; the shadow rays meet its
 // front) or up (the shadow rays meet its back); or a closed box 0.2 m thick (y in
-// [0.9, 1.1]), 4 x 4 quads per face. White diffuse, ambient 0.125, one white light at kLight.
-Scene shadow_scene(Occluder occluder, bool shadows = true, bool occluder_casts = true) {
+// [0.9, 1.1]), 4 x 4 quads per face. White diffuse, ambient 0.125, one white light at kLight
+// and `more_lights`.
+Scene shadow_scene(Occluder occluder, bool shadows = true, bool occluder_casts = true,
+                   const std::vector<Light>& more_lights = {}) {
     Scene scene;
     scene.ambient = glm::vec3(float(kAmbient));
     SceneBuilder builder(scene);
@@ -68,6 +70,8 @@ Scene shadow_scene(Occluder occluder, bool shadows = true, bool occluder_casts =
     light.radius = kRadius;
     light.shadows = shadows;
     builder.add_light(light);
+    for (const Light& l : more_lights)
+        builder.add_light(l);
     builder.finish();
     return scene;
 }
@@ -277,11 +281,11 @@ TEST(ReferenceShadow, ALightWithoutShadowsPassesWhereAnotherIsBlocked) {
     // A second light, without shadows, at (-2, 4, 0.5), which the quad would hide
     // from the image's center too: there the floor gets the ambient term and the
     // second light's, by hand.
-    Scene scene = shadow_scene(Occluder::QuadDown);
-    Light second = scene.lights[0];
+    Light second;
+    second.name = "second";
     second.position = {-2.0, 4.0, 0.5};
-    second.shadows = false;
-    scene.lights.push_back(second);
+    second.radius = kRadius;
+    const Scene scene = shadow_scene(Occluder::QuadDown, true, true, {second});
     const ReferenceImage image = render(scene);
     const std::size_t center = (kSize / 2) * kSize + kSize / 2;
     const glm::dvec3 p = floor_point(kSize / 2, kSize / 2);

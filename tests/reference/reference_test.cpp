@@ -5,6 +5,7 @@
 #include "reference/bvh.h"
 #include "reference/reference.h"
 #include "reference/sampling.h"
+#include "scene/builder.h"
 #include "scene/state.h"
 
 #include <gtest/gtest.h>
@@ -72,35 +73,23 @@ Image image2x2(Rgba tl, Rgba tr, Rgba bl, Rgba br) {
     return image;
 }
 
-Slot texture(Scene& scene, Image image) {
+using Textures = std::vector<Texture>;
+
+// A slot of texture "texture<n>" of `image`, n its index in `textures` and in the
+// scene that quad_scene builds with them.
+Slot texture(Textures& textures, Image image) {
     Texture t;
-    t.path = "texture" + std::to_string(scene.textures.size());
+    t.path = "texture" + std::to_string(textures.size());
     t.image = std::move(image);
-    scene.textures.push_back(std::move(t));
+    textures.push_back(std::move(t));
     Slot s;
     s.kind = Slot::Kind::Texture;
-    s.texture = int(scene.textures.size()) - 1;
+    s.texture = int(textures.size()) - 1;
     return s;
 }
 
 glm::dvec3 rgb(const Rgba& t) {
     return glm::dvec3(t[0], t[1], t[2]) / 255.0;
-}
-
-// One quad, one material; lights added by the tests.
-Scene quad_scene(const Material& material, bool flip = false) {
-    Scene scene;
-    scene.ambient = {0.125f, 0.25f, 0.0625f};
-    scene.materials.push_back(material);
-    scene.meshes.push_back(quad_mesh(1.0f, flip));
-    scene.mesh_paths.push_back("quad");
-    Object object;
-    object.name = "quad";
-    object.mesh = 0;
-    object.material = 0;
-    object.submesh_materials = {0};
-    scene.objects.push_back(object);
-    return scene;
 }
 
 Light light(glm::dvec3 position, glm::dvec3 color, double intensity, double radius) {
@@ -110,6 +99,26 @@ Light light(glm::dvec3 position, glm::dvec3 color, double intensity, double radi
     l.intensity = intensity;
     l.radius = radius;
     return l;
+}
+
+// One quad (object 0, mesh 0) of one material, with `textures` and `lights`,
+// through the SceneBuilder.
+Scene quad_scene(const Material& material, const std::vector<Light>& lights = {},
+                 const Textures& textures = {}, bool flip = false) {
+    Scene scene;
+    scene.ambient = {0.125f, 0.25f, 0.0625f};
+    SceneBuilder builder(scene);
+    for (const Texture& t : textures)
+        scene.textures[std::size_t(builder.add_texture(t))].image = t.image;
+    Object object;
+    object.name = "quad";
+    object.mesh = builder.add_mesh("quad", quad_mesh(1.0f, flip));
+    object.material = builder.add_material(material);
+    builder.add_object(object);
+    for (const Light& l : lights)
+        builder.add_light(l);
+    builder.finish();
+    return scene;
 }
 
 // Looks at the quad's center from `position`, 90 degree vertical field of view.
@@ -150,9 +159,8 @@ glm::dvec3 ambient(const Scene& scene) {
 TEST(ReferenceShading, DiffuseOnlyCenterPixel) {
     Material m;
     m.diffuse = constant({0.75f, 0.5f, 0.25f});
-    Scene scene = quad_scene(m);
     const glm::dvec3 lp(0.3, 0.4, 1.2), lc(0.9, 0.7, 0.5);
-    scene.lights.push_back(light(lp, lc, 1.1, 5.0));
+    Scene scene = quad_scene(m, {light(lp, lc, 1.1, 5.0)});
     ReferenceImage image =
         render_reference(scene, camera_at_origin(), 0.0, kSize, kSize, no_attenuation());
 
@@ -168,15 +176,10 @@ TEST(ReferenceShading, DiffuseOnlyCenterPixel) {
 
 TEST(ReferenceShading, DiffuseTextureSampledAtCenter) {
     Material m;
-    Scene scene;
     const Rgba a{40, 80, 120, 255}, b{200, 10, 60, 255}, c{90, 250, 30, 255}, e{10, 20, 240, 255};
-    {
-        Scene tmp;
-        m.diffuse = texture(tmp, image2x2(a, b, c, e));
-        scene = quad_scene(m);
-        scene.textures = tmp.textures;
-    }
-    scene.lights.push_back(light({0.0, 0.0, 1.0}, {1.0, 1.0, 1.0}, 0.5, 5.0));
+    Textures t;
+    m.diffuse = texture(t, image2x2(a, b, c, e));
+    const Scene scene = quad_scene(m, {light({0.0, 0.0, 1.0}, {1.0, 1.0, 1.0}, 0.5, 5.0)}, t);
     ReferenceImage image =
         render_reference(scene, camera_at_origin(), 0.0, kSize, kSize, no_attenuation());
     // uv (0.5, 0.5) on a 2x2 texture is the mean of the four texels; ndl = 1.
@@ -189,9 +192,8 @@ TEST(ReferenceShading, SpecularCenterPixel) {
     m.diffuse = constant({0.75f, 0.5f, 0.25f});
     m.gloss = constant({0.5f, 0.25f, 0.125f});
     m.specular_power = 16.0f;
-    Scene scene = quad_scene(m);
     const glm::dvec3 lp(0.3, 0.4, 1.2), lc(0.9, 0.7, 0.5);
-    scene.lights.push_back(light(lp, lc, 1.1, 5.0));
+    Scene scene = quad_scene(m, {light(lp, lc, 1.1, 5.0)});
     ReferenceImage image =
         render_reference(scene, camera_at_origin(), 0.0, kSize, kSize, no_attenuation());
 
@@ -237,15 +239,13 @@ struct ParallaxCase {
 
 TEST(ReferenceShading, ParallaxFromConstantHeight) {
     ParallaxCase pc;
-    Scene scene;
+    Textures t;
     Material m;
     m.height = constant({0.9f, 0.0f, 0.0f});
     m.parallax_scale = 0.25f; // large, so the shift is well resolved
     m.parallax_bias = -0.0625f;
-    m.diffuse = texture(scene, image2x2(pc.tl, pc.tr, pc.bl, pc.br));
-    Scene s = quad_scene(m);
-    s.textures = scene.textures;
-    s.lights.push_back(light(pc.lp, pc.lc, 1.0, 5.0));
+    m.diffuse = texture(t, image2x2(pc.tl, pc.tr, pc.bl, pc.br));
+    Scene s = quad_scene(m, {light(pc.lp, pc.lc, 1.0, 5.0)}, t);
     ReferenceImage image =
         render_reference(s, camera_at_origin(pc.eye), 0.0, kSize, kSize, no_attenuation());
     glm::dvec3 expected = pc.expected(s, m, double(0.9f));
@@ -261,33 +261,29 @@ TEST(ReferenceShading, ParallaxFromConstantHeight) {
 
 TEST(ReferenceShading, ParallaxFromHeightTexture) {
     ParallaxCase pc;
-    Scene scene;
+    Textures t;
     Material m;
     m.parallax_scale = 0.25f;
     m.parallax_bias = -0.0625f;
-    m.diffuse = texture(scene, image2x2(pc.tl, pc.tr, pc.bl, pc.br));
+    m.diffuse = texture(t, image2x2(pc.tl, pc.tr, pc.bl, pc.br));
     // Red 40, 80, 120, 200: 110 / 255 at the center.
-    m.height = texture(
-        scene, image2x2({40, 0, 0, 255}, {80, 0, 0, 255}, {120, 0, 0, 255}, {200, 0, 0, 255}));
-    Scene s = quad_scene(m);
-    s.textures = scene.textures;
-    s.lights.push_back(light(pc.lp, pc.lc, 1.0, 5.0));
+    m.height =
+        texture(t, image2x2({40, 0, 0, 255}, {80, 0, 0, 255}, {120, 0, 0, 255}, {200, 0, 0, 255}));
+    Scene s = quad_scene(m, {light(pc.lp, pc.lc, 1.0, 5.0)}, t);
     ReferenceImage image =
         render_reference(s, camera_at_origin(pc.eye), 0.0, kSize, kSize, no_attenuation());
     expect_rgb(pixel(image, kCenter), pc.expected(s, m, 110.0 / 255.0));
 }
 
 TEST(ReferenceShading, NormalMapTexel) {
-    Scene scene;
+    Textures t;
     Material m;
     m.diffuse = constant({0.5f, 0.75f, 1.0f});
     // Mean at the center: (155, 121, 235).
-    m.normal = texture(scene, image2x2({150, 128, 230, 255}, {170, 100, 240, 255},
-                                       {160, 140, 220, 255}, {140, 116, 250, 255}));
-    Scene s = quad_scene(m);
-    s.textures = scene.textures;
+    m.normal = texture(t, image2x2({150, 128, 230, 255}, {170, 100, 240, 255}, {160, 140, 220, 255},
+                                   {140, 116, 250, 255}));
     const glm::dvec3 lp(0.7, -0.4, 1.1), lc(1.0, 0.5, 0.25);
-    s.lights.push_back(light(lp, lc, 0.9, 5.0));
+    Scene s = quad_scene(m, {light(lp, lc, 0.9, 5.0)}, t);
     ReferenceImage image =
         render_reference(s, camera_at_origin(), 0.0, kSize, kSize, no_attenuation());
 
@@ -307,8 +303,7 @@ TEST(ReferenceShading, ConstantNormalIsNormalized) {
     Material m;
     m.diffuse = constant({1.0f, 1.0f, 1.0f});
     m.normal = constant({0.0f, 3.0f, 4.0f}); // normalized: (0, 0.6, 0.8)
-    Scene s = quad_scene(m);
-    s.lights.push_back(light({0.0, 0.0, 1.0}, {0.5, 0.5, 0.5}, 1.0, 5.0));
+    Scene s = quad_scene(m, {light({0.0, 0.0, 1.0}, {0.5, 0.5, 0.5}, 1.0, 5.0)});
     ReferenceImage image =
         render_reference(s, camera_at_origin(), 0.0, kSize, kSize, no_attenuation());
     expect_rgb(pixel(image, kCenter), ambient(s) + glm::dvec3(0.5 * 0.8));
@@ -317,8 +312,7 @@ TEST(ReferenceShading, ConstantNormalIsNormalized) {
 TEST(ReferenceShading, AttenuationAtKnownDistance) {
     Material m;
     m.diffuse = constant({0.75f, 0.5f, 0.25f});
-    Scene s = quad_scene(m);
-    s.lights.push_back(light({0.0, 0.0, 1.5}, {1.0, 0.8, 0.6}, 1.0, 3.0));
+    Scene s = quad_scene(m, {light({0.0, 0.0, 1.5}, {1.0, 0.8, 0.6}, 1.0, 3.0)});
     ReferenceOptions o;
     o.threads = 1;
     const glm::dvec3 d(0.75, 0.5, 0.25);
@@ -334,9 +328,8 @@ TEST(ReferenceShading, AttenuationAtKnownDistance) {
 TEST(ReferenceShading, TwoLightsSumThenClampOnce) {
     Material m;
     m.diffuse = constant({1.0f, 1.0f, 1.0f});
-    Scene s = quad_scene(m);
-    s.lights.push_back(light({0.0, 0.0, 1.0}, {1.0, 0.25, 0.0}, 0.8, 5.0));
-    s.lights.push_back(light({0.0, 0.0, 1.0}, {1.0, 0.5, 0.0}, 0.8, 5.0));
+    Scene s = quad_scene(m, {light({0.0, 0.0, 1.0}, {1.0, 0.25, 0.0}, 0.8, 5.0),
+                             light({0.0, 0.0, 1.0}, {1.0, 0.5, 0.0}, 0.8, 5.0)});
     ReferenceImage image =
         render_reference(s, camera_at_origin(), 0.0, kSize, kSize, no_attenuation());
     // Red: 0.125 + 0.8 + 0.8 = 1.725, clamped to 1; green: 0.25 + 0.2 + 0.4; blue: ambient.
@@ -360,8 +353,7 @@ TEST(ReferenceShading, NoNanWithLightOnTheSurface) {
     Material m;
     m.diffuse = constant({0.75f, 0.5f, 0.25f});
     m.gloss = constant({0.5f, 0.25f, 0.125f});
-    Scene s = quad_scene(m);
-    s.lights.push_back(light({0.0, 0.0, 0.0}, {1.0, 1.0, 1.0}, 0.5, 2.0));
+    Scene s = quad_scene(m, {light({0.0, 0.0, 0.0}, {1.0, 1.0, 1.0}, 0.5, 2.0)});
     ReferenceOptions o;
     o.threads = 1;
     ReferenceImage image = render_reference(s, camera_at_origin(), 0.0, kSize, kSize, o);
@@ -373,7 +365,7 @@ TEST(ReferenceShading, NoNanWithLightOnTheSurface) {
     expect_rgb(pixel(image, kCenter), ambient(s) * d);
 
     // Every feature from textures, the light still on the surface.
-    Scene t;
+    Textures t;
     Material tm;
     tm.diffuse = texture(t, image2x2({40, 80, 120, 255}, {200, 10, 60, 255}, {90, 250, 30, 255},
                                      {10, 20, 240, 255}));
@@ -383,9 +375,7 @@ TEST(ReferenceShading, NoNanWithLightOnTheSurface) {
         texture(t, image2x2({0, 0, 0, 255}, {255, 0, 0, 255}, {0, 0, 0, 255}, {255, 0, 0, 255}));
     tm.gloss = texture(
         t, image2x2({255, 255, 255, 255}, {0, 0, 0, 255}, {0, 0, 0, 255}, {255, 255, 255, 255}));
-    Scene u = quad_scene(tm);
-    u.textures = t.textures;
-    u.lights.push_back(light({0.0, 0.0, 0.0}, {1.0, 1.0, 1.0}, 1.0, 2.0));
+    Scene u = quad_scene(tm, {light({0.0, 0.0, 0.0}, {1.0, 1.0, 1.0}, 1.0, 2.0)}, t);
     image = render_reference(u, camera_at_origin({0.3, 0.2, 2.0}), 0.0, 17, 13, o);
     for (double v : image.rgb)
         ASSERT_TRUE(std::isfinite(v));
@@ -396,8 +386,7 @@ TEST(ReferenceShading, NoNanWithLightOnTheSurface) {
 TEST(ReferenceVisibility, BackgroundIsZero) {
     Material m;
     m.diffuse = constant({1.0f, 1.0f, 1.0f});
-    Scene s = quad_scene(m);
-    s.lights.push_back(light({0.0, 0.0, 1.0}, {1.0, 1.0, 1.0}, 1.0, 5.0));
+    Scene s = quad_scene(m, {light({0.0, 0.0, 1.0}, {1.0, 1.0, 1.0}, 1.0, 5.0)});
     ReferenceImage image =
         render_reference(s, camera_at_origin(), 0.0, kSize, kSize, no_attenuation());
     // The quad covers ndc [-0.5, 0.5]: the border pixels (ndc +-0.8) see nothing.
@@ -416,7 +405,7 @@ TEST(ReferenceVisibility, BackgroundIsZero) {
 TEST(ReferenceVisibility, BackFacingQuadIsInvisible) {
     Material m;
     m.diffuse = constant({1.0f, 1.0f, 1.0f});
-    Scene s = quad_scene(m, /*flip=*/true);
+    Scene s = quad_scene(m, {}, {}, /*flip=*/true);
     ReferenceImage image =
         render_reference(s, camera_at_origin(), 0.0, kSize, kSize, no_attenuation());
     for (std::size_t i = 0; i < image.object.size(); ++i)
@@ -449,18 +438,23 @@ TEST(ReferenceVisibility, SubmeshMaterialsAndSceneWideTriangleIds) {
     red.diffuse = constant({1.0f, 0.0f, 0.0f});
     green.diffuse = constant({0.0f, 1.0f, 0.0f});
     green.has_program = true; // custom programs get the engine equation
-    Scene s = quad_scene(red);
-    s.materials.push_back(green);
     // Object 0: far out of view; object 1: the visible quad, one submesh per triangle.
-    s.objects[0].position = {100.0, 0.0, 0.0};
+    Scene s;
+    s.ambient = {1.0f, 1.0f, 1.0f};
+    SceneBuilder builder(s);
+    const int red_id = builder.add_material(red), green_id = builder.add_material(green);
+    Object far;
+    far.mesh = builder.add_mesh("quad", quad_mesh());
+    far.material = red_id;
+    far.position = {100.0, 0.0, 0.0};
+    builder.add_object(far);
     Mesh two = quad_mesh();
     two.submeshes = {{0, 3, -1}, {3, 3, -1}};
-    s.meshes.push_back(two);
     Object o;
-    o.mesh = 1;
-    o.submesh_materials = {0, 1};
-    s.objects.push_back(o);
-    s.ambient = {1.0f, 1.0f, 1.0f};
+    o.mesh = builder.add_mesh("two", two);
+    o.submesh_materials = {red_id, green_id};
+    builder.add_object(o);
+    builder.finish();
     ReferenceImage image =
         render_reference(s, camera_at_origin(), 0.0, kSize, kSize, no_attenuation());
     // Pixel (3, 3) sees (0.8, -0.8): triangle 0 of the mesh (lower right); (1, 1) triangle 1.
@@ -476,11 +470,10 @@ TEST(ReferenceVisibility, TransformedObjectFrame) {
     // The quad rotated to face +X and scaled non-uniformly; lit along +X.
     Material m;
     m.diffuse = constant({1.0f, 1.0f, 1.0f});
-    Scene s = quad_scene(m);
+    Scene s = quad_scene(m, {light({1.0, 0.0, 1.0}, {1.0, 1.0, 1.0}, 1.0, 5.0)});
     s.ambient = {0.0f, 0.0f, 0.0f};
     s.objects[0].rotation_deg = {0.0, 90.0, 0.0};
     s.objects[0].scale = {2.0, 0.5, 3.0};
-    s.lights.push_back(light({1.0, 0.0, 1.0}, {1.0, 1.0, 1.0}, 1.0, 5.0));
     ReferenceImage image =
         render_reference(s, camera_at_origin({2.0, 0.0, 0.0}), 0.0, kSize, kSize, no_attenuation());
     ASSERT_EQ(image.object[kCenter], 0);
@@ -489,7 +482,7 @@ TEST(ReferenceVisibility, TransformedObjectFrame) {
 }
 
 TEST(ReferenceThreads, ThreadCountDoesNotChangeTheOutput) {
-    Scene t;
+    Textures t;
     Material m;
     m.diffuse = texture(t, image2x2({40, 80, 120, 255}, {200, 10, 60, 255}, {90, 250, 30, 255},
                                     {10, 20, 240, 255}));
@@ -498,10 +491,10 @@ TEST(ReferenceThreads, ThreadCountDoesNotChangeTheOutput) {
     m.height =
         texture(t, image2x2({40, 0, 0, 255}, {80, 0, 0, 255}, {120, 0, 0, 255}, {200, 0, 0, 255}));
     m.gloss = constant({0.5f, 0.5f, 0.5f});
-    Scene s = quad_scene(m);
-    s.textures = t.textures;
-    s.lights.push_back(light({0.3, 0.4, 1.2}, {0.9, 0.7, 0.5}, 1.1, 3.0));
-    s.lights.push_back(light({-0.5, 0.1, 0.6}, {0.2, 0.4, 1.0}, 2.0, 2.0));
+    Scene s = quad_scene(m,
+                         {light({0.3, 0.4, 1.2}, {0.9, 0.7, 0.5}, 1.1, 3.0),
+                          light({-0.5, 0.1, 0.6}, {0.2, 0.4, 1.0}, 2.0, 2.0)},
+                         t);
     ReferenceOptions o;
     o.threads = 1;
     ReferenceImage one = render_reference(s, camera_at_origin({0.4, -0.3, 1.7}), 0.0, 41, 29, o);

@@ -1,6 +1,7 @@
 // The view a scene without "camera" gets, and the light a scene without lights gets.
 #include "geometry/camera.h"
 #include "io/io.h"
+#include "scene/builder.h"
 #include "scene/framing.h"
 #include "scene/scene.h"
 #include "scene/state.h"
@@ -183,11 +184,13 @@ Scene one_face(const glm::dvec3& normal, const glm::dvec3& scale = glm::dvec3(1.
     mesh.indices = {0, 1, 2};
     mesh.submeshes.push_back({0, 3, -1});
     Scene scene;
-    scene.meshes.push_back(mesh);
+    SceneBuilder builder(scene);
     Object object;
-    object.mesh = 0;
+    object.mesh = builder.add_mesh("<face>", mesh);
+    object.material = builder.default_material();
     object.scale = scale;
-    scene.objects.push_back(object);
+    builder.add_object(object);
+    builder.finish();
     return scene;
 }
 

@@ -179,8 +179,7 @@ TEST(LightTypesReference, SpotConeEdgeFalloffAndLambert) {
 }
 
 TEST(LightTypesReference, SpotProjectsACheckerByQuadrant) {
-    Scene scene = floor_scene(down_spot(), false);
-    add_checker(scene, 0);
+    Scene scene = floor_scene(down_spot(), false, true);
     const ReferenceImage image = render(scene);
     int counts[4] = {0, 0, 0, 0};
     for_floor_pixels(image, 0, checker_exact_distance, 1.5 * footprint(),

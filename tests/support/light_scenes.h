@@ -37,9 +37,23 @@ inline int add_white_floor(SceneBuilder& builder) {
     return material;
 }
 
+// A 2x2 checker, top row first: red, green over blue, white, clamped to its edge.
+// Projected by a spot straight down, u runs along +x and v along -z (the image's up
+// is -Z).
+inline int add_checker(SceneBuilder& builder, Scene& scene) {
+    Texture wanted;
+    wanted.path = "<checker>";
+    wanted.clamp = true;
+    const int index = builder.add_texture(wanted);
+    Image& image = scene.textures[std::size_t(index)].image;
+    image.width = image.height = 2;
+    image.rgba = {255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 255};
+    return index;
+}
+
 // add_white_floor and, optionally, a white unit cube standing on it centered on
-// (0, 0.5, 0), with `light`.
-inline Scene floor_scene(const Light& light, bool box) {
+// (0, 0.5, 0), with `light` (projecting add_checker's image when `checker`).
+inline Scene floor_scene(Light light, bool box, bool checker = false) {
     Scene scene;
     scene.ambient = glm::vec3(float(kAmbient));
     SceneBuilder builder(scene);
@@ -52,6 +66,8 @@ inline Scene floor_scene(const Light& light, bool box) {
         o.position = {0.0, 0.5, 0.0};
         builder.add_object(o);
     }
+    if (checker)
+        light.texture = add_checker(builder, scene);
     builder.add_light(light);
     builder.finish();
     return scene;
@@ -87,18 +103,6 @@ const double kHalfWidth = std::tan(glm::radians(30.0)) * 4.0;
 
 inline double to_cone_edge(const glm::dvec3& p) {
     return std::min(std::abs(std::abs(p.x) - kHalfWidth), std::abs(std::abs(p.z) - kHalfWidth));
-}
-
-// A 2x2 checker, top row first: red, green over blue, white. Projected by a spot
-// straight down, u runs along +x and v along -z (the image's up is -Z).
-inline void add_checker(Scene& scene, int light) {
-    Texture t;
-    t.path = "<checker>";
-    t.clamp = true;
-    t.image.width = t.image.height = 2;
-    t.image.rgba = {255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 255};
-    scene.textures.push_back(t);
-    scene.lights[std::size_t(light)].texture = int(scene.textures.size()) - 1;
 }
 
 // The texel a floor point gets from add_checker's image, away from its middle.
