@@ -247,18 +247,6 @@ int hall_fixed_object_count(const HallOptions& options) {
 
 namespace {
 
-// Camera: at the south end, above the wall tops, looking over the hall.
-Camera hall_camera() {
-    Camera camera;
-    camera.position = {0.0, 18.0, 38.0};
-    camera.target = {0.0, 1.0, -12.0};
-    camera.up = {0.0, 1.0, 0.0};
-    camera.fov_y_deg = 60.0;
-    camera.near = 0.1;
-    camera.far = 200.0;
-    return camera;
-}
-
 struct HallMaterials {
     int stone = -1, gold = -1, red = -1;
 };
@@ -570,7 +558,14 @@ Scene make_hall(const HallOptions& options, Diagnostics& diag) {
     Scene scene;
     scene.file = "<generated hall K=" + std::to_string(K) + ", L=" + std::to_string(L) + ">";
     scene.directory = ".";
-    scene.camera = hall_camera();
+
+    // Camera: at the south end, above the wall tops, looking over the hall.
+    scene.camera.position = {0.0, 18.0, 38.0};
+    scene.camera.target = {0.0, 1.0, -12.0};
+    scene.camera.up = {0.0, 1.0, 0.0};
+    scene.camera.fov_y_deg = 60.0;
+    scene.camera.near = 0.1;
+    scene.camera.far = 200.0;
 
     SceneBuilder builder(scene);
     const HallMaterials materials = add_materials(builder, scene, options.content_dir, diag);
