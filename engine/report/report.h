@@ -95,7 +95,31 @@ std::string bench_chart_svg(const std::vector<const BenchRow*>& rows, const std:
 // Text safe inside SVG/XML elements and attribute values.
 std::string xml_escape(const std::string& text);
 
-// ---- golden images (lanterne compare) ----
+// ---- golden images (lanterne compare, the golden tests) ----
+
+// The channels a comparison reads. `lanterne compare` compares image files, whose
+// alpha is part of what was written: all four. The golden tests compare rendered
+// frames, whose alpha is whatever the blending of the light passes leaves there and
+// is never displayed: color only.
+enum class Channels { Rgb = 3, Rgba = 4 };
+
+// The figures of two RGBA8 pixel arrays of one size, over the pixels `mask` keeps
+// (every pixel without one).
+struct PixelFigures {
+    std::size_t pixels = 0;         // pixels compared
+    int max_diff = 0;               // largest channel difference, in levels
+    double mean_diff = 0.0;         // mean channel difference over the channels read
+    std::size_t pixels_beyond = 0;  // pixels with a channel differing by more than `beyond`
+    std::size_t pixels_changed = 0; // pixels with any channel differing
+    double fraction_beyond = 0.0;
+};
+// The one comparison of images: `lanterne compare` (through diff_images) and the
+// golden tests both measure with it. `pixel_max`, when given, receives each pixel's
+// largest channel difference (0 outside the mask).
+PixelFigures compare_pixels(const std::vector<std::uint8_t>& expected,
+                            const std::vector<std::uint8_t>& actual, Channels channels, int beyond,
+                            const std::vector<bool>* mask = nullptr,
+                            std::vector<int>* pixel_max = nullptr);
 
 // Filament renderdiff-style limits: a pixel fails when any channel differs by
 // more than `max_diff` levels (of 255); the image fails when more than
@@ -118,7 +142,9 @@ struct ImageDiff {
 // The difference image shows the expected image dimmed, each differing pixel
 // brightened by its difference (amplified so one level shows) and each pixel
 // beyond `max_diff` in pure red, so where and how much stand out together.
-ImageDiff diff_images(const Image& expected, const Image& actual, const DiffLimits& limits);
+// Through compare_pixels, over `channels`: all four for `lanterne compare`.
+ImageDiff diff_images(const Image& expected, const Image& actual, const DiffLimits& limits,
+                      Channels channels = Channels::Rgba);
 // One image's entry of the summary: name, status ("pass", "fail", "missing",
 // "unexpected", "size mismatch"), the figures and the difference image's file.
 nlohmann::json image_diff_json(const std::string& name, const ImageDiff& diff,

@@ -15,6 +15,7 @@
 // the rendering is deterministic and every channel must match within one level,
 // so that a change of a few levels over a whole surface (a tier made darker, a
 // bound off by 10%) fails here too.
+// The figures are report::compare_pixels' over R, G and B (see GoldenComparison).
 // On failure the actual image and an 8x amplified difference are written next
 // to the test binary (tests/output/). LANTERNE_UPDATE_GOLDEN=1 rewrites goldens
 // and the renderer they were made with.
@@ -116,6 +117,26 @@ TEST_P(Golden, MatchesCommittedImage) {
                       << max_difference << ")\n  actual: " << actual_path
                       << "\n  diff:   " << diff_path;
     }
+}
+
+// The goldens compare color, through report::compare_pixels: a frame's alpha is what
+// the light passes' blending leaves and is never shown, so a difference there alone
+// is no difference.
+TEST(GoldenComparison, ReadsColorNotAlpha) {
+    const Picture golden{1, 2, {10, 20, 30, 255, 40, 50, 60, 255}};
+    Picture alpha_only = golden;
+    alpha_only.rgba[3] = 0;
+    alpha_only.rgba[7] = 128;
+    const Difference same = compare(alpha_only, golden);
+    EXPECT_EQ(same.max, 0);
+    EXPECT_EQ(same.pixels_changed, 0u);
+    Picture blue = golden;
+    blue.rgba[6] = 70;
+    const Difference changed = compare(blue, golden);
+    EXPECT_EQ(changed.max, 10);
+    EXPECT_EQ(changed.pixels_changed, 1u);
+    EXPECT_DOUBLE_EQ(changed.mean, 10.0 / 6.0);
+    EXPECT_DOUBLE_EQ(changed.fraction_over, 0.5);
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -59,6 +59,44 @@ TEST(ImageDiff, FiguresAndLimitsFollowRenderdiff) {
     EXPECT_EQ(shown[4 * 1], 25);
 }
 
+// The golden tests compare frames by color (their alpha is never shown);
+// `lanterne compare` compares files, alpha included.
+TEST(ImageDiff, AlphaCountsOnlyWhereTheComparisonReadsIt) {
+    Image expected = flat(2, 2, 100), actual = expected;
+    actual.rgba[3] = 200; // pixel 0: only its alpha differs
+    report::PixelFigures color =
+        report::compare_pixels(expected.rgba, actual.rgba, report::Channels::Rgb, 8);
+    EXPECT_EQ(color.pixels, 4u);
+    EXPECT_EQ(color.max_diff, 0);
+    EXPECT_EQ(color.pixels_changed, 0u);
+    EXPECT_EQ(color.mean_diff, 0.0);
+    report::PixelFigures all =
+        report::compare_pixels(expected.rgba, actual.rgba, report::Channels::Rgba, 8);
+    EXPECT_EQ(all.max_diff, 55);
+    EXPECT_EQ(all.pixels_beyond, 1u);
+    EXPECT_EQ(all.pixels_changed, 1u);
+    EXPECT_DOUBLE_EQ(all.mean_diff, 55.0 / 16.0);
+    report::ImageDiff files = report::diff_images(expected, actual, {});
+    EXPECT_EQ(files.max_diff, 55);
+    EXPECT_FALSE(files.within);
+    EXPECT_TRUE(report::diff_images(expected, actual, {}, report::Channels::Rgb).within);
+}
+
+TEST(ImageDiff, AMaskLimitsThePixelsCompared) {
+    Image expected = flat(2, 1, 50), actual = expected;
+    actual.rgba[0] = 60; // pixel 0 differs, pixel 1 not
+    const std::vector<bool> second{false, true}, first{true, false};
+    report::PixelFigures outside =
+        report::compare_pixels(expected.rgba, actual.rgba, report::Channels::Rgb, 8, &second);
+    EXPECT_EQ(outside.pixels, 1u);
+    EXPECT_EQ(outside.max_diff, 0);
+    report::PixelFigures inside =
+        report::compare_pixels(expected.rgba, actual.rgba, report::Channels::Rgb, 8, &first);
+    EXPECT_EQ(inside.max_diff, 10);
+    EXPECT_DOUBLE_EQ(inside.mean_diff, 10.0 / 3.0);
+    EXPECT_DOUBLE_EQ(inside.fraction_beyond, 1.0);
+}
+
 TEST(ImageDiff, SizesThatDifferAreNotComparable) {
     report::ImageDiff d = report::diff_images(flat(4, 3, 0), flat(3, 4, 0), {255, 1.0});
     EXPECT_FALSE(d.comparable);

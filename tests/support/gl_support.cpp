@@ -4,6 +4,7 @@
 #include "gl/gl.h"
 #include "io/image_file.h"
 #include "io/io.h"
+#include "report/report.h"
 #include "scene/state.h"
 
 #include <GLFW/glfw3.h>
@@ -197,29 +198,12 @@ Difference compare(const Picture& a, const Picture& b, int over, const std::vect
     EXPECT_EQ(a.height, b.height);
     if (a.rgba.size() != b.rgba.size())
         return d;
-    std::size_t pixels = 0, over_count = 0;
-    double sum = 0.0;
-    for (int y = 0; y < a.height; ++y)
-        for (int x = 0; x < a.width; ++x) {
-            if (mask && !(*mask)[std::size_t(y) * a.width + x])
-                continue;
-            ++pixels;
-            int worst = 0;
-            for (int c = 0; c < 3; ++c) {
-                int diff = std::abs(a.at(x, y, c) - b.at(x, y, c));
-                sum += diff;
-                worst = std::max(worst, diff);
-            }
-            d.max = std::max(d.max, worst);
-            if (worst > over)
-                ++over_count;
-            if (worst > 0)
-                ++d.pixels_changed;
-        }
-    if (pixels > 0) {
-        d.mean = sum / (3.0 * double(pixels));
-        d.fraction_over = double(over_count) / double(pixels);
-    }
+    const report::PixelFigures figures =
+        report::compare_pixels(b.rgba, a.rgba, report::Channels::Rgb, over, mask);
+    d.mean = figures.mean_diff;
+    d.max = figures.max_diff;
+    d.fraction_over = figures.fraction_beyond;
+    d.pixels_changed = figures.pixels_changed;
     return d;
 }
 

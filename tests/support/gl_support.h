@@ -48,8 +48,10 @@ constexpr double golden_max_mean = 0.5;
 constexpr double golden_max_fraction_over_8 = 0.005;
 constexpr int golden_max_difference = 64;
 
+// report::compare_pixels over the color channels (see report::Channels), the figures
+// under the names the GL tests use.
 struct Difference {
-    double mean = 0.0;        // mean absolute difference over all channels, in 8-bit levels
+    double mean = 0.0;        // mean absolute difference over R, G and B, in 8-bit levels
     int max = 0;              // largest channel difference
     double fraction_over = 0; // fraction of pixels with a channel differing by more than `over`
     std::size_t pixels_changed = 0;
