@@ -36,6 +36,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <map>
 #include <set>
@@ -577,6 +578,166 @@ MtlMaterial convert_material(const tinyobj::material_t& m, const MtlScan& scan, 
 
 using Triangle3 = std::array<std::size_t, 3>;
 
+std::vector<Triangle3> fan_of(const std::vector<std::size_t>& ring,
+                              std::vector<Triangle3> out = {}) {
+    for (std::size_t k = 1; k + 1 < ring.size(); ++k)
+        out.push_back({ring[0], ring[k], ring[k + 1]});
+    return out;
+}
+
+// A polygon projected onto the plane of its Newell normal, running counter-clockwise
+// there; `planar` false when it has no normal (every point on a line, or overflow).
+struct PlanarPolygon {
+    bool planar = false;
+    std::vector<glm::dvec2> q;
+    double flat = 0.0; // twice a triangle's area below which it counts as collinear
+
+    explicit PlanarPolygon(const std::vector<glm::dvec3>& points) {
+        const std::size_t n = points.size();
+        glm::dvec3 center(0.0);
+        for (const glm::dvec3& p : points)
+            center += p / double(n);
+        glm::dvec3 normal(0.0);
+        for (std::size_t i = 0; i < n; ++i)
+            normal += glm::cross(points[i] - center, points[(i + 1) % n] - center);
+        const double length = glm::length(normal);
+        if (!(length > 0.0) || !std::isfinite(length))
+            return;
+        planar = true;
+        // u, v, w right-handed with w the normal: the polygon runs counter-clockwise in (u, v).
+        const glm::dvec3 w = normal / length;
+        const glm::dvec3 u = glm::normalize(
+            glm::cross(std::abs(w.x) > 0.9 ? glm::dvec3(0, 1, 0) : glm::dvec3(1, 0, 0), w));
+        const glm::dvec3 v = glm::cross(w, u);
+        q.resize(n);
+        double extent = 0.0;
+        for (std::size_t i = 0; i < n; ++i) {
+            const glm::dvec3 d = points[i] - center;
+            q[i] = {glm::dot(d, u), glm::dot(d, v)};
+            extent = std::max({extent, std::abs(q[i].x), std::abs(q[i].y)});
+        }
+        flat = 1e-12 * extent * extent;
+    }
+
+    // Twice the signed area of (a, b, c).
+    double turn(std::size_t a, std::size_t b, std::size_t c) const {
+        const glm::dvec2 ab = q[b] - q[a], ac = q[c] - q[a];
+        return ab.x * ac.y - ab.y * ac.x;
+    }
+};
+
+// A convex quad split along its shorter diagonal (as tinyobj did, so existing models
+// triangulate as before); false when the quad is not convex.
+bool split_convex_quad(const std::vector<glm::dvec3>& points, const PlanarPolygon& plane,
+                       std::vector<Triangle3>& out) {
+    for (std::size_t i = 0; i < 4; ++i)
+        if (!(plane.turn(i, (i + 1) % 4, (i + 2) % 4) > plane.flat))
+            return false;
+    const double d02 = glm::length(points[2] - points[0]);
+    const double d13 = glm::length(points[3] - points[1]);
+    if (d02 < d13)
+        out = {{0, 1, 2}, {0, 2, 3}};
+    else
+        out = {{0, 1, 3}, {1, 2, 3}};
+    return true;
+}
+
+// Ear clipping over a ring of the polygon's corners.
+class EarClipper {
+  public:
+    explicit EarClipper(const PlanarPolygon& plane)
+        : plane_(plane), n_(plane.q.size()), prev_(n_), next_(n_), removed_(n_, false), left_(n_) {
+        for (std::size_t k = 0; k < n_; ++k) {
+            prev_[k] = (k + n_ - 1) % n_;
+            next_[k] = (k + 1) % n_;
+            check_.push_back(n_ - 1 - k);
+        }
+    }
+
+    std::vector<Triangle3> run() {
+        std::vector<Triangle3> out;
+        drop_flats();
+        std::size_t tried = 0;
+        while (left_ > 3) {
+            if (is_ear(i_)) {
+                out.push_back({prev_[i_], i_, next_[i_]});
+            } else if (++tried <= left_) {
+                i_ = next_[i_];
+                continue;
+            } else if (std::abs(turn(prev_[i_], i_, next_[i_])) > plane_.flat) {
+                // No ear anywhere (self-intersecting): the rest as a fan.
+                std::vector<std::size_t> ring{i_};
+                for (std::size_t j = next_[i_]; j != i_; j = next_[j])
+                    ring.push_back(j);
+                return fan_of(ring, std::move(out));
+            }
+            // An ear cut off, or a flat vertex dropped (its triangle has no area).
+            const std::size_t before = prev_[i_], after = next_[i_];
+            remove(i_);
+            i_ = before;
+            tried = 0;
+            check_ = {before, after};
+            drop_flats();
+        }
+        if (turn(prev_[i_], i_, next_[i_]) > plane_.flat)
+            out.push_back({prev_[i_], i_, next_[i_]});
+        return out;
+    }
+
+  private:
+    double turn(std::size_t a, std::size_t b, std::size_t c) const { return plane_.turn(a, b, c); }
+
+    bool inside(std::size_t p, std::size_t a, std::size_t b, std::size_t c) const {
+        const std::vector<glm::dvec2>& q = plane_.q;
+        if (q[p] == q[a] || q[p] == q[b] || q[p] == q[c])
+            return false; // a repeated point, not one inside
+        return turn(a, b, p) >= 0.0 && turn(b, c, p) >= 0.0 && turn(c, a, p) >= 0.0;
+    }
+
+    bool is_ear(std::size_t k) const {
+        const std::size_t a = prev_[k], c = next_[k];
+        if (turn(a, k, c) <= plane_.flat)
+            return false;
+        for (std::size_t j = next_[c]; j != a; j = next_[j])
+            if (turn(prev_[j], j, next_[j]) <= plane_.flat && inside(j, a, k, c))
+                return false; // only a reflex (or flat) vertex can lie inside an ear
+        return true;
+    }
+
+    void remove(std::size_t j) {
+        next_[prev_[j]] = next_[j];
+        prev_[next_[j]] = prev_[j];
+        removed_[j] = true;
+        --left_;
+    }
+
+    // Flat vertices (collinear, repeated, the tip of a zero-width spike) have no area
+    // to give and fool the ear test: dropped as soon as they appear, before any ear
+    // is tested, and again around every cut.
+    void drop_flats() {
+        while (!check_.empty() && left_ > 3) {
+            const std::size_t j = check_.back();
+            check_.pop_back();
+            if (removed_[j] || std::abs(turn(prev_[j], j, next_[j])) > plane_.flat)
+                continue;
+            check_.push_back(prev_[j]);
+            check_.push_back(next_[j]);
+            if (i_ == j)
+                i_ = prev_[j];
+            remove(j);
+        }
+        check_.clear();
+    }
+
+    const PlanarPolygon& plane_;
+    const std::size_t n_;
+    std::vector<std::size_t> prev_, next_;
+    std::vector<bool> removed_;
+    std::vector<std::size_t> check_; // vertices to test for flatness, the last first
+    std::size_t left_;
+    std::size_t i_ = 0; // the vertex tested next
+};
+
 // A simple polygon's triangles, as indices into `points`, each wound as the polygon
 // is: ear clipping in the plane of its Newell normal. A convex quad is split along
 // its shorter diagonal (as tinyobj did, so existing models triangulate as before).
@@ -584,130 +745,21 @@ using Triangle3 = std::array<std::size_t, 3>;
 // left), never a hang.
 std::vector<Triangle3> triangulate_polygon(const std::vector<glm::dvec3>& points) {
     const std::size_t n = points.size();
-    std::vector<Triangle3> out;
     if (n < 3)
-        return out;
+        return {};
     if (n == 3)
         return {{0, 1, 2}};
-    glm::dvec3 center(0.0);
-    for (const glm::dvec3& p : points)
-        center += p / double(n);
-    glm::dvec3 normal(0.0);
-    for (std::size_t i = 0; i < n; ++i)
-        normal += glm::cross(points[i] - center, points[(i + 1) % n] - center);
-    const double length = glm::length(normal);
-    auto fan = [&](std::vector<std::size_t> ring) {
-        for (std::size_t k = 1; k + 1 < ring.size(); ++k)
-            out.push_back({ring[0], ring[k], ring[k + 1]});
-        return out;
-    };
-    std::vector<std::size_t> all(n);
-    for (std::size_t i = 0; i < n; ++i)
-        all[i] = i;
-    if (!(length > 0.0) || !std::isfinite(length))
-        return fan(all);
-    // u, v, w right-handed with w the normal: the polygon runs counter-clockwise in (u, v).
-    const glm::dvec3 w = normal / length;
-    const glm::dvec3 u = glm::normalize(
-        glm::cross(std::abs(w.x) > 0.9 ? glm::dvec3(0, 1, 0) : glm::dvec3(1, 0, 0), w));
-    const glm::dvec3 v = glm::cross(w, u);
-    std::vector<glm::dvec2> q(n);
-    double extent = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-        const glm::dvec3 d = points[i] - center;
-        q[i] = {glm::dot(d, u), glm::dot(d, v)};
-        extent = std::max({extent, std::abs(q[i].x), std::abs(q[i].y)});
+    const PlanarPolygon plane(points);
+    if (!plane.planar) {
+        std::vector<std::size_t> all(n);
+        for (std::size_t i = 0; i < n; ++i)
+            all[i] = i;
+        return fan_of(all);
     }
-    // Twice the signed area of (a, b, c); below `flat` counts as collinear.
-    auto turn = [&](std::size_t a, std::size_t b, std::size_t c) {
-        const glm::dvec2 ab = q[b] - q[a], ac = q[c] - q[a];
-        return ab.x * ac.y - ab.y * ac.x;
-    };
-    const double flat = 1e-12 * extent * extent;
-
-    if (n == 4) {
-        bool convex = true;
-        for (std::size_t i = 0; i < 4; ++i)
-            convex = convex && turn(i, (i + 1) % 4, (i + 2) % 4) > flat;
-        if (convex) {
-            const double d02 = glm::length(points[2] - points[0]);
-            const double d13 = glm::length(points[3] - points[1]);
-            if (d02 < d13)
-                return {{0, 1, 2}, {0, 2, 3}};
-            return {{0, 1, 3}, {1, 2, 3}};
-        }
-    }
-
-    std::vector<std::size_t> prev(n), next(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        prev[i] = (i + n - 1) % n;
-        next[i] = (i + 1) % n;
-    }
-    auto inside = [&](std::size_t p, std::size_t a, std::size_t b, std::size_t c) {
-        if (q[p] == q[a] || q[p] == q[b] || q[p] == q[c])
-            return false; // a repeated point, not one inside
-        return turn(a, b, p) >= 0.0 && turn(b, c, p) >= 0.0 && turn(c, a, p) >= 0.0;
-    };
-    auto is_ear = [&](std::size_t i) {
-        const std::size_t a = prev[i], c = next[i];
-        if (turn(a, i, c) <= flat)
-            return false;
-        for (std::size_t j = next[c]; j != a; j = next[j])
-            if (turn(prev[j], j, next[j]) <= flat && inside(j, a, i, c))
-                return false; // only a reflex (or flat) vertex can lie inside an ear
-        return true;
-    };
-    std::size_t left = n, i = 0, tried = 0;
-    std::vector<bool> removed(n, false);
-    auto remove = [&](std::size_t j) {
-        next[prev[j]] = next[j];
-        prev[next[j]] = prev[j];
-        removed[j] = true;
-        --left;
-    };
-    // Flat vertices (collinear, repeated, the tip of a zero-width spike) have no area
-    // to give and fool the ear test: dropped as soon as they appear, before any ear
-    // is tested, and again around every cut.
-    std::vector<std::size_t> check(all.rbegin(), all.rend());
-    auto drop_flats = [&] {
-        while (!check.empty() && left > 3) {
-            const std::size_t j = check.back();
-            check.pop_back();
-            if (removed[j] || std::abs(turn(prev[j], j, next[j])) > flat)
-                continue;
-            check.push_back(prev[j]);
-            check.push_back(next[j]);
-            if (i == j)
-                i = prev[j];
-            remove(j);
-        }
-        check.clear();
-    };
-    drop_flats();
-    while (left > 3) {
-        if (is_ear(i)) {
-            out.push_back({prev[i], i, next[i]});
-        } else if (++tried <= left) {
-            i = next[i];
-            continue;
-        } else if (std::abs(turn(prev[i], i, next[i])) > flat) {
-            // No ear anywhere (self-intersecting): the rest as a fan.
-            std::vector<std::size_t> ring{i};
-            for (std::size_t j = next[i]; j != i; j = next[j])
-                ring.push_back(j);
-            return fan(ring);
-        }
-        // An ear cut off, or a flat vertex dropped (its triangle has no area).
-        const std::size_t before = prev[i], after = next[i];
-        remove(i);
-        i = before;
-        tried = 0;
-        check = {before, after};
-        drop_flats();
-    }
-    if (turn(prev[i], i, next[i]) > flat)
-        out.push_back({prev[i], i, next[i]});
-    return out;
+    std::vector<Triangle3> quad;
+    if (n == 4 && split_convex_quad(points, plane, quad))
+        return quad;
+    return EarClipper(plane).run();
 }
 
 bool finite3(const tinyobj::real_t* p) {
@@ -763,188 +815,229 @@ struct Corner {
     }
 };
 
-} // namespace
+// ---------------------------------------------------------------- material libraries
 
-bool load_obj(const std::string& path, const std::string& file, const std::string& json_path,
-              ObjModel& out, Diagnostics& diag, const Confinement& confinement,
-              std::size_t max_triangles) {
-    out = ObjModel{};
-    const std::string obj = "OBJ " + lanterne::quoted(path);
-    auto error = [&](const std::string& message) { diag.error(file, json_path, message); };
-
-    const fs::path dir = fs::path(path).parent_path();
-    std::string raw, reason;
-    if (!read_file(path, confinement, raw, &reason)) {
-        error("cannot read " + obj + ": " + reason);
-        return false;
-    }
-    const std::string text = mended_obj_text(raw);
-    const ObjStatements statements = scan_obj(text);
-
-    // The MTL files, scanned for what tinyobj does not keep (lines, map_Kn, options);
-    // a missing one is a warning (see the policy at the top).
+// The MTL files an OBJ's mtllib lines name, scanned for what tinyobj does not keep
+// (lines, map_Kn, options), and their texts, by resolved path, for tinyobj too.
+struct MaterialLibraries {
     MtlScan scan;
-    bool library_missing = false;
-    std::map<std::string, std::string> mtl_texts; // by resolved path, for tinyobj too
-    {
-        std::set<std::string> seen;
-        for (const Statement& lib : statements.libraries) {
-            if (!seen.insert(lib.value).second)
-                continue;
-            const std::string mtl_path = (dir / lib.value).lexically_normal().string();
-            std::string mtl_text, mtl_reason;
-            if (!confinement.admits(mtl_path, &mtl_reason)) {
-                // An error, where a missing library is a warning (see the policy at the top).
-                diag.error({path, lib.line, 0},
-                           "mtllib " + lanterne::quoted(lib.value) + " " + mtl_reason);
-                library_missing = true;
-                continue;
-            }
-            out.material_libraries.push_back(mtl_path);
-            if (!read_file(mtl_path, confinement, mtl_text, &mtl_reason)) {
-                library_missing = true;
-                diag.warning({path, lib.line, 0},
-                             "cannot read material library " + lanterne::quoted(mtl_path) + " (" +
-                                 mtl_reason +
-                                 "): the faces that use its materials get the default material");
-                continue;
-            }
-            scan_mtl(mtl_text, mtl_path, dir, confinement, scan, diag);
-            mtl_texts.emplace(mtl_path, std::move(mtl_text));
+    bool missing = false; // some library was refused or unreadable
+    std::map<std::string, std::string> texts;
+};
+
+// A missing library is a warning, one outside the confinement an error (see the
+// policy at the top); `found` receives every library admitted, read or not.
+MaterialLibraries read_material_libraries(const ObjStatements& statements, const std::string& path,
+                                          const fs::path& dir, const Confinement& confinement,
+                                          std::vector<std::string>& found, Diagnostics& diag) {
+    MaterialLibraries out;
+    std::set<std::string> seen;
+    for (const Statement& lib : statements.libraries) {
+        if (!seen.insert(lib.value).second)
+            continue;
+        const std::string mtl_path = (dir / lib.value).lexically_normal().string();
+        std::string mtl_text, mtl_reason;
+        if (!confinement.admits(mtl_path, &mtl_reason)) {
+            // An error, where a missing library is a warning (see the policy at the top).
+            diag.error({path, lib.line, 0},
+                       "mtllib " + lanterne::quoted(lib.value) + " " + mtl_reason);
+            out.missing = true;
+            continue;
         }
+        found.push_back(mtl_path);
+        if (!read_file(mtl_path, confinement, mtl_text, &mtl_reason)) {
+            out.missing = true;
+            diag.warning({path, lib.line, 0},
+                         "cannot read material library " + lanterne::quoted(mtl_path) + " (" +
+                             mtl_reason +
+                             "): the faces that use its materials get the default material");
+            continue;
+        }
+        scan_mtl(mtl_text, mtl_path, dir, confinement, out.scan, diag);
+        out.texts.emplace(mtl_path, std::move(mtl_text));
     }
+    return out;
+}
 
-    tinyobj::attrib_t attrib;
-    std::vector<tinyobj::shape_t> shapes;
-    std::vector<tinyobj::material_t> materials;
-    std::string warn, err;
-    Utf8MaterialReader mtl_reader(dir, mtl_texts, confinement);
-    std::istringstream stream(text);
-    // Not tinyobj's triangulation: it loses triangles of concave polygons (see
-    // triangulate_polygon).
-    bool parsed = tinyobj::LoadObj(&attrib, &shapes, &materials, &warn, &err, &stream, &mtl_reader,
-                                   /*triangulate=*/false,
-                                   /*default_vcols_fallback=*/false);
-    err = trim(err);
-    if (!parsed || !err.empty()) {
-        std::vector<std::string> lines = lines_of(err);
-        std::string message;
-        for (const std::string& l : lines)
-            message += (message.empty() ? "" : "; ") + l;
-        error("cannot parse " + obj + (message.empty() ? std::string() : ": " + message));
-        return false;
-    }
-
-    // Warnings that are errors here (see the policy at the top).
-    bool ok = true;
+// Warnings that are errors here (see the policy at the top): a usemtl no library
+// defines, or one without any library.
+void warn_of_unknown_materials(const ObjStatements& statements, bool library_missing,
+                               const std::vector<tinyobj::material_t>& materials,
+                               const std::string& path, Diagnostics& diag) {
     if (statements.libraries.empty()) {
         // Exporters write `usemtl Default` without any library: nothing to misspell.
         if (!statements.uses.empty())
             diag.warning({path, statements.uses.front().line, 0},
                          "usemtl without any mtllib: the faces get the default material");
-    } else if (!library_missing) {
-        std::vector<std::string> defined;
-        for (const tinyobj::material_t& m : materials)
-            defined.push_back(m.name);
-        // Hashed, and no suggestion once the warnings are only counted: 100k unknown
-        // names against 100k materials would otherwise take minutes.
-        const std::unordered_set<std::string> known(defined.begin(), defined.end());
-        std::unordered_set<std::string> reported;
-        for (const Statement& use : statements.uses)
-            if (!known.count(use.value) && reported.insert(use.value).second) {
-                const std::string near = diag.warning_limit_reached(path)
-                                             ? std::string()
-                                             : closest_match(use.value, defined);
-                diag.warning(
-                    {path, use.line, 0},
-                    "usemtl " + lanterne::quoted(use.value) +
-                        ": no material library of this OBJ defines it" +
-                        (near.empty() ? "" : " (did you mean " + lanterne::quoted(near) + "?)") +
-                        "; its faces get the default material");
-            }
+        return;
     }
-
-    const int nv = static_cast<int>(attrib.vertices.size() / 3);
-    const int nn = static_cast<int>(attrib.normals.size() / 3);
-    const int nt = static_cast<int>(attrib.texcoords.size() / 2);
-
-    // Collect triangles (corner triples + material), verifying every index.
-    struct Triangle {
-        Corner c[3];
-        int material;
-        unsigned smoothing; // the face's `s` group, 0: off (or none given)
-    };
-    std::vector<Triangle> triangles;
-    bool bad_index = false, bad_value = false;
-    // tinyobj keeps a face's corner count in a byte, so a polygon of 256 corners or
-    // more wraps around: the text's counts, where they agree with tinyobj's modulo 256.
-    std::vector<std::size_t> corner_counts;
-    for (const tinyobj::shape_t& shape : shapes)
-        corner_counts.insert(corner_counts.end(), shape.mesh.num_face_vertices.begin(),
-                             shape.mesh.num_face_vertices.end());
-    if (statements.face_corners.size() == corner_counts.size() &&
-        std::equal(corner_counts.begin(), corner_counts.end(), statements.face_corners.begin(),
-                   [](std::size_t stored, std::size_t text) { return stored == text % 256; }))
-        corner_counts = statements.face_corners;
-    std::size_t face = 0;
-    bool too_many_triangles = false;
-    for (const tinyobj::shape_t& shape : shapes) {
-        const tinyobj::mesh_t& m = shape.mesh;
-        std::size_t offset = 0;
-        for (std::size_t f = 0; f < m.num_face_vertices.size() && !too_many_triangles; ++f) {
-            const std::size_t count = corner_counts[face++];
-            if (count < 3) { // no triangle; and count - 2 below must not wrap
-                offset += count;
-                continue;
-            }
-            if (offset + count > m.indices.size()) {
-                bad_index = true;
-                break;
-            }
-            int material = f < m.material_ids.size() ? m.material_ids[f] : -1;
-            const unsigned smoothing =
-                f < m.smoothing_group_ids.size() ? m.smoothing_group_ids[f] : 0u;
-            if (material < 0 || material >= static_cast<int>(materials.size()))
-                material = -1;
-            std::vector<Corner> poly;
-            for (std::size_t k = 0; k < count; ++k) {
-                const tinyobj::index_t& ix = m.indices[offset + k];
-                Corner c{ix.vertex_index, ix.texcoord_index, ix.normal_index};
-                if (c.v < 0 || c.v >= nv || c.vt < -1 || c.vt >= nt || c.vn < -1 || c.vn >= nn) {
-                    bad_index = true;
-                    continue;
-                }
-                if (!finite3(&attrib.vertices[3 * c.v]) ||
-                    (c.vn >= 0 && !finite3(&attrib.normals[3 * c.vn])) ||
-                    (c.vt >= 0 && !(std::isfinite(attrib.texcoords[2 * c.vt]) &&
-                                    std::isfinite(attrib.texcoords[2 * c.vt + 1]))))
-                    bad_value = true;
-                poly.push_back(c);
-            }
-            offset += count;
-            if (poly.size() != count || bad_value)
-                continue;
-            // Before the triangulation's own cost; it gives at most count - 2 triangles,
-            // so no check is needed after it.
-            if (triangles.size() + count - 2 > max_triangles) {
-                too_many_triangles = true;
-                break;
-            }
-            std::vector<glm::dvec3> points;
-            for (const Corner& c : poly)
-                points.emplace_back(attrib.vertices[3 * c.v], attrib.vertices[3 * c.v + 1],
-                                    attrib.vertices[3 * c.v + 2]);
-            for (const Triangle3& t : triangulate_polygon(points))
-                triangles.push_back({{poly[t[0]], poly[t[1]], poly[t[2]]}, material, smoothing});
+    if (library_missing)
+        return;
+    std::vector<std::string> defined;
+    for (const tinyobj::material_t& m : materials)
+        defined.push_back(m.name);
+    // Hashed, and no suggestion once the warnings are only counted: 100k unknown
+    // names against 100k materials would otherwise take minutes.
+    const std::unordered_set<std::string> known(defined.begin(), defined.end());
+    std::unordered_set<std::string> reported;
+    for (const Statement& use : statements.uses)
+        if (!known.count(use.value) && reported.insert(use.value).second) {
+            const std::string near = diag.warning_limit_reached(path)
+                                         ? std::string()
+                                         : closest_match(use.value, defined);
+            diag.warning(
+                {path, use.line, 0},
+                "usemtl " + lanterne::quoted(use.value) +
+                    ": no material library of this OBJ defines it" +
+                    (near.empty() ? "" : " (did you mean " + lanterne::quoted(near) + "?)") +
+                    "; its faces get the default material");
         }
+}
+
+// ---------------------------------------------------------------- tinyobj
+
+struct ParsedObj {
+    tinyobj::attrib_t attrib;
+    std::vector<tinyobj::shape_t> shapes;
+    std::vector<tinyobj::material_t> materials;
+    int vertex_count() const { return static_cast<int>(attrib.vertices.size() / 3); }
+    int normal_count() const { return static_cast<int>(attrib.normals.size() / 3); }
+    int texcoord_count() const { return static_cast<int>(attrib.texcoords.size() / 2); }
+    glm::dvec3 position(int v) const {
+        return glm::dvec3(attrib.vertices[3 * v], attrib.vertices[3 * v + 1],
+                          attrib.vertices[3 * v + 2]);
     }
-    if (too_many_triangles) {
-        error(obj + " has more than " + std::to_string(max_triangles) +
-              " triangles, the limit of one mesh");
-        return false;
+};
+
+// tinyobj over the mended text; false with tinyobj's errors, joined, in `message`.
+bool parse_with_tinyobj(const std::string& text, const fs::path& dir,
+                        const MaterialLibraries& libraries, const Confinement& confinement,
+                        ParsedObj& parsed, std::string& message) {
+    std::string warn, err;
+    Utf8MaterialReader mtl_reader(dir, libraries.texts, confinement);
+    std::istringstream stream(text);
+    // Not tinyobj's triangulation: it loses triangles of concave polygons (see
+    // triangulate_polygon).
+    bool ok = tinyobj::LoadObj(&parsed.attrib, &parsed.shapes, &parsed.materials, &warn, &err,
+                               &stream, &mtl_reader,
+                               /*triangulate=*/false,
+                               /*default_vcols_fallback=*/false);
+    err = trim(err);
+    if (ok && err.empty())
+        return true;
+    for (const std::string& l : lines_of(err))
+        message += (message.empty() ? "" : "; ") + l;
+    return false;
+}
+
+// ---------------------------------------------------------------- faces
+
+struct Triangle {
+    Corner c[3];
+    int material;
+    unsigned smoothing; // the face's `s` group, 0: off (or none given)
+};
+
+// The triangles of every face, each index verified, and what was wrong.
+struct Faces {
+    std::vector<Triangle> triangles;
+    bool bad_index = false, bad_value = false, too_many_triangles = false;
+};
+
+// Each face's corner count. tinyobj keeps it in a byte, so a polygon of 256 corners
+// or more wraps around: the text's counts, where they agree with tinyobj's modulo 256.
+std::vector<std::size_t> face_corner_counts(const ParsedObj& parsed,
+                                            const ObjStatements& statements) {
+    std::vector<std::size_t> counts;
+    for (const tinyobj::shape_t& shape : parsed.shapes)
+        counts.insert(counts.end(), shape.mesh.num_face_vertices.begin(),
+                      shape.mesh.num_face_vertices.end());
+    if (statements.face_corners.size() == counts.size() &&
+        std::equal(counts.begin(), counts.end(), statements.face_corners.begin(),
+                   [](std::size_t stored, std::size_t text) { return stored == text % 256; }))
+        counts = statements.face_corners;
+    return counts;
+}
+
+// The corners of the face of `count` corners at `offset`, those with a valid index;
+// flags an invalid index or a value that is not finite in `faces`.
+std::vector<Corner> face_corners(const ParsedObj& parsed, const tinyobj::mesh_t& m,
+                                 std::size_t offset, std::size_t count, Faces& faces) {
+    const int nv = parsed.vertex_count(), nn = parsed.normal_count(), nt = parsed.texcoord_count();
+    const tinyobj::attrib_t& attrib = parsed.attrib;
+    std::vector<Corner> poly;
+    for (std::size_t k = 0; k < count; ++k) {
+        const tinyobj::index_t& ix = m.indices[offset + k];
+        Corner c{ix.vertex_index, ix.texcoord_index, ix.normal_index};
+        if (c.v < 0 || c.v >= nv || c.vt < -1 || c.vt >= nt || c.vn < -1 || c.vn >= nn) {
+            faces.bad_index = true;
+            continue;
+        }
+        if (!finite3(&attrib.vertices[3 * c.v]) ||
+            (c.vn >= 0 && !finite3(&attrib.normals[3 * c.vn])) ||
+            (c.vt >= 0 && !(std::isfinite(attrib.texcoords[2 * c.vt]) &&
+                            std::isfinite(attrib.texcoords[2 * c.vt + 1]))))
+            faces.bad_value = true;
+        poly.push_back(c);
     }
-    if (bad_index) {
-        auto [line, count] = faces_out_of_range(text, nv, nt, nn);
+    return poly;
+}
+
+// One shape's faces, triangulated, into `faces`; `face` counts faces across shapes.
+void shape_triangles(const ParsedObj& parsed, const tinyobj::mesh_t& m,
+                     const std::vector<std::size_t>& corner_counts, std::size_t& face,
+                     std::size_t max_triangles, Faces& faces) {
+    std::size_t offset = 0;
+    for (std::size_t f = 0; f < m.num_face_vertices.size() && !faces.too_many_triangles; ++f) {
+        const std::size_t count = corner_counts[face++];
+        if (count < 3) { // no triangle; and count - 2 below must not wrap
+            offset += count;
+            continue;
+        }
+        if (offset + count > m.indices.size()) {
+            faces.bad_index = true;
+            break;
+        }
+        int material = f < m.material_ids.size() ? m.material_ids[f] : -1;
+        const unsigned smoothing = f < m.smoothing_group_ids.size() ? m.smoothing_group_ids[f] : 0u;
+        if (material < 0 || material >= static_cast<int>(parsed.materials.size()))
+            material = -1;
+        std::vector<Corner> poly = face_corners(parsed, m, offset, count, faces);
+        offset += count;
+        if (poly.size() != count || faces.bad_value)
+            continue;
+        // Before the triangulation's own cost; it gives at most count - 2 triangles,
+        // so no check is needed after it.
+        if (faces.triangles.size() + count - 2 > max_triangles) {
+            faces.too_many_triangles = true;
+            break;
+        }
+        std::vector<glm::dvec3> points;
+        for (const Corner& c : poly)
+            points.push_back(parsed.position(c.v));
+        for (const Triangle3& t : triangulate_polygon(points))
+            faces.triangles.push_back({{poly[t[0]], poly[t[1]], poly[t[2]]}, material, smoothing});
+    }
+}
+
+Faces collect_triangles(const ParsedObj& parsed, const ObjStatements& statements,
+                        std::size_t max_triangles) {
+    Faces faces;
+    const std::vector<std::size_t> corner_counts = face_corner_counts(parsed, statements);
+    std::size_t face = 0;
+    for (const tinyobj::shape_t& shape : parsed.shapes)
+        shape_triangles(parsed, shape.mesh, corner_counts, face, max_triangles, faces);
+    return faces;
+}
+
+// Every problem of the faces and coordinates, reported; false when there was one.
+bool faces_usable(const Faces& faces, const ObjStatements& statements, const std::string& text,
+                  const ParsedObj& parsed, const std::string& obj,
+                  const std::function<void(const std::string&)>& error) {
+    bool ok = true;
+    if (faces.bad_index) {
+        auto [line, count] = faces_out_of_range(text, parsed.vertex_count(),
+                                                parsed.texcoord_count(), parsed.normal_count());
         std::string where;
         if (line > 0)
             where = " at line " + std::to_string(line) +
@@ -957,7 +1050,7 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
               std::to_string(statements.non_finite.line) + " (" + statements.non_finite.value +
               ")");
         ok = false;
-    } else if (bad_value) {
+    } else if (faces.bad_value) {
         error(obj + " has a coordinate that is not a finite number");
         ok = false;
     }
@@ -967,61 +1060,78 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
               ")");
         ok = false;
     }
-    if (triangles.empty() && !bad_index) {
+    if (faces.triangles.empty() && !faces.bad_index) {
         error(obj + " has no faces");
         ok = false;
     }
-    if (!ok)
-        return false;
+    return ok;
+}
 
-    // Normals for corners without a usable one, area-weighted over the faces that
-    // share the corner's position (whatever their UVs) and are smooth with the
-    // corner's face. Which faces are smooth together: with `s` groups in the file,
-    // as the OBJ specification says (the faces of one group; group 0 or `s off` is
-    // flat); without, those within kCreaseDegrees of the face, so that a cube
-    // exported without normals has flat sides and a sphere stays round.
-    auto position = [&](int v) {
-        return glm::dvec3(attrib.vertices[3 * v], attrib.vertices[3 * v + 1],
-                          attrib.vertices[3 * v + 2]);
-    };
-    const bool grouped = std::any_of(triangles.begin(), triangles.end(),
-                                     [](const Triangle& t) { return t.smoothing != 0; });
-    std::vector<glm::dvec3> face_normal(triangles.size(), glm::dvec3(0.0)); // 2 * area
-    std::vector<std::vector<std::uint32_t>> faces_at(static_cast<std::size_t>(nv));
-    for (std::size_t t = 0; t < triangles.size(); ++t) {
-        const Triangle& tri = triangles[t];
-        glm::dvec3 p0 = position(tri.c[0].v);
-        glm::dvec3 c = glm::cross(position(tri.c[1].v) - p0, position(tri.c[2].v) - p0);
-        if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z))
-            continue;
-        face_normal[t] = c;
-        for (const Corner& k : tri.c)
-            faces_at[static_cast<std::size_t>(k.v)].push_back(static_cast<std::uint32_t>(t));
+// ---------------------------------------------------------------- mesh assembly
+
+// Normals for corners without a usable one, area-weighted over the faces that
+// share the corner's position (whatever their UVs) and are smooth with the
+// corner's face. Which faces are smooth together: with `s` groups in the file,
+// as the OBJ specification says (the faces of one group; group 0 or `s off` is
+// flat); without, those within kCreaseDegrees of the face, so that a cube
+// exported without normals has flat sides and a sphere stays round.
+class GeneratedNormals {
+  public:
+    GeneratedNormals(const std::vector<Triangle>& triangles, const ParsedObj& parsed)
+        : triangles_(triangles),
+          grouped_(std::any_of(triangles.begin(), triangles.end(),
+                               [](const Triangle& t) { return t.smoothing != 0; })),
+          face_normal_(triangles.size(), glm::dvec3(0.0)),
+          faces_at_(static_cast<std::size_t>(parsed.vertex_count())) {
+        for (std::size_t t = 0; t < triangles.size(); ++t) {
+            const Triangle& tri = triangles[t];
+            glm::dvec3 p0 = parsed.position(tri.c[0].v);
+            glm::dvec3 c =
+                glm::cross(parsed.position(tri.c[1].v) - p0, parsed.position(tri.c[2].v) - p0);
+            if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z))
+                continue;
+            face_normal_[t] = c;
+            for (const Corner& k : tri.c)
+                faces_at_[static_cast<std::size_t>(k.v)].push_back(static_cast<std::uint32_t>(t));
+        }
     }
-    const double cos_crease = std::cos(glm::radians(kCreaseDegrees));
-    auto generated_normal = [&](std::size_t t, int v) {
-        if (grouped && triangles[t].smoothing == 0)
-            return face_normal[t];
-        const double own_length = glm::length(face_normal[t]);
+
+    // Not normalized; zero only around zero-area triangles.
+    glm::dvec3 at(std::size_t t, int v) const {
+        if (grouped_ && triangles_[t].smoothing == 0)
+            return face_normal_[t];
+        const double own_length = glm::length(face_normal_[t]);
         glm::dvec3 sum(0.0);
-        for (std::uint32_t u : faces_at[static_cast<std::size_t>(v)]) {
-            if (grouped) {
-                if (triangles[u].smoothing != triangles[t].smoothing)
+        for (std::uint32_t u : faces_at_[static_cast<std::size_t>(v)]) {
+            if (grouped_) {
+                if (triangles_[u].smoothing != triangles_[t].smoothing)
                     continue;
             } else if (own_length > 0.0) {
                 // A zero-area face has no direction of its own: it takes every neighbor.
-                const double length = glm::length(face_normal[u]);
-                if (!(glm::dot(face_normal[u], face_normal[t]) >= cos_crease * length * own_length))
+                const double length = glm::length(face_normal_[u]);
+                if (!(glm::dot(face_normal_[u], face_normal_[t]) >=
+                      cos_crease_ * length * own_length))
                     continue;
             }
-            sum += face_normal[u];
+            sum += face_normal_[u];
         }
         return sum;
-    };
+    }
 
-    // Deduplicated vertices: a corner's OBJ indices and, when generated, its normal
-    // (one position on a crease is one vertex per side).
-    Mesh& mesh = out.mesh;
+  private:
+    const std::vector<Triangle>& triangles_;
+    const bool grouped_;
+    std::vector<glm::dvec3> face_normal_; // 2 * area
+    std::vector<std::vector<std::uint32_t>> faces_at_;
+    const double cos_crease_ = std::cos(glm::radians(kCreaseDegrees));
+};
+
+// Deduplicated vertices: a corner's OBJ indices and, when generated, its normal
+// (one position on a crease is one vertex per side). Returns each corner's vertex.
+std::vector<std::uint32_t> build_vertices(const std::vector<Triangle>& triangles,
+                                          const ParsedObj& parsed, Mesh& mesh) {
+    const tinyobj::attrib_t& attrib = parsed.attrib;
+    const GeneratedNormals normals(triangles, parsed);
     std::map<std::pair<Corner, std::array<float, 3>>, std::uint32_t> vertex_of;
     std::vector<std::uint32_t> corner_vertex(triangles.size() * 3);
     for (std::size_t t = 0; t < triangles.size(); ++t) {
@@ -1034,7 +1144,7 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
             double len = glm::length(n);
             std::array<float, 3> generated{0.0f, 0.0f, 0.0f};
             if (!(len > 0.0)) { // none, or a zero normal in the file
-                n = generated_normal(t, c.v);
+                n = normals.at(t, c.v);
                 len = glm::length(n);
                 // Still zero (only in zero-area triangles): compute_tangents picks the
                 // face normal or +Z.
@@ -1046,7 +1156,7 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
                 std::make_pair(c, generated), static_cast<std::uint32_t>(mesh.vertices.size()));
             if (inserted) {
                 Vertex v;
-                v.position = glm::vec3(position(c.v));
+                v.position = glm::vec3(parsed.position(c.v));
                 if (c.vt >= 0)
                     v.uv = glm::vec2(attrib.texcoords[2 * c.vt], attrib.texcoords[2 * c.vt + 1]);
                 v.normal = (len > 0.0 && std::isfinite(len)) ? glm::vec3(n / len) : glm::vec3(0.0f);
@@ -1055,8 +1165,12 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
             corner_vertex[3 * t + k] = it->second;
         }
     }
+    return corner_vertex;
+}
 
-    // One contiguous run per material, in order of first use.
+// One contiguous run of indices per material, in order of first use.
+void build_submeshes(const std::vector<Triangle>& triangles,
+                     const std::vector<std::uint32_t>& corner_vertex, Mesh& mesh) {
     std::vector<int> order;
     std::map<int, std::vector<std::size_t>> buckets;
     for (std::size_t t = 0; t < triangles.size(); ++t) {
@@ -1076,10 +1190,51 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
         sub.index_count = static_cast<std::uint32_t>(mesh.indices.size()) - sub.first_index;
         mesh.submeshes.push_back(sub);
     }
+}
 
-    for (const tinyobj::material_t& m : materials)
-        out.materials.push_back(convert_material(m, scan, diag));
-    out.notes = std::move(scan.notes);
+} // namespace
+
+bool load_obj(const std::string& path, const std::string& file, const std::string& json_path,
+              ObjModel& out, Diagnostics& diag, const Confinement& confinement,
+              std::size_t max_triangles) {
+    out = ObjModel{};
+    const std::string obj = "OBJ " + lanterne::quoted(path);
+    const std::function<void(const std::string&)> error = [&](const std::string& message) {
+        diag.error(file, json_path, message);
+    };
+
+    const fs::path dir = fs::path(path).parent_path();
+    std::string raw, reason;
+    if (!read_file(path, confinement, raw, &reason)) {
+        error("cannot read " + obj + ": " + reason);
+        return false;
+    }
+    const std::string text = mended_obj_text(raw);
+    const ObjStatements statements = scan_obj(text);
+    MaterialLibraries libraries =
+        read_material_libraries(statements, path, dir, confinement, out.material_libraries, diag);
+    ParsedObj parsed;
+    std::string message;
+    if (!parse_with_tinyobj(text, dir, libraries, confinement, parsed, message)) {
+        error("cannot parse " + obj + (message.empty() ? std::string() : ": " + message));
+        return false;
+    }
+    warn_of_unknown_materials(statements, libraries.missing, parsed.materials, path, diag);
+
+    const Faces faces = collect_triangles(parsed, statements, max_triangles);
+    if (faces.too_many_triangles) {
+        error(obj + " has more than " + std::to_string(max_triangles) +
+              " triangles, the limit of one mesh");
+        return false;
+    }
+    if (!faces_usable(faces, statements, text, parsed, obj, error))
+        return false;
+
+    Mesh& mesh = out.mesh;
+    build_submeshes(faces.triangles, build_vertices(faces.triangles, parsed, mesh), mesh);
+    for (const tinyobj::material_t& m : parsed.materials)
+        out.materials.push_back(convert_material(m, libraries.scan, diag));
+    out.notes = std::move(libraries.scan.notes);
 
     compute_tangents(mesh);
     compute_bounds(mesh);

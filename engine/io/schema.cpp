@@ -80,85 +80,86 @@ Json slot_schema() {
                                component, array_of(component, 3)})}};
 }
 
-Json key_schema(const Key& key, std::vector<const Table*>& pending) {
-    Json out;
+Json number_key_schema(const Key& key) {
+    if (!key.range)
+        return number_schema(key.check, key.bounds);
+    Json out = {{"type", "number"}};
+    out[key.range->open ? "exclusiveMinimum" : "minimum"] = key.range->lo;
+    out[key.range->open ? "exclusiveMaximum" : "maximum"] = key.range->hi;
+    return out;
+}
+
+Json path_keys_schema(const Key& key) {
+    const Json value = number_schema(key.check, key.bounds);
+    Json entry = {{"type", "array"},
+                  {"prefixItems", Json::array({Json{{"type", "number"}}, value, value, value})},
+                  {"minItems", key.count},
+                  {"maxItems", key.count}};
+    return {{"type", "array"}, {"items", entry}, {"minItems", 1}};
+}
+
+// The keys whose value is one of another table's objects; the table joins `pending`.
+Json table_key_schema(const Key& key, std::vector<const Table*>& pending) {
+    pending.push_back(key.table);
+    if (key.shape == Shape::Object)
+        return definition_ref(*key.table);
+    if (key.shape == Shape::MapOf)
+        return {{"type", "object"}, {"additionalProperties", definition_ref(*key.table)}};
+    Json out = {{"type", "array"}, {"items", definition_ref(*key.table)}};
+    if (key.non_empty)
+        out["minItems"] = 1;
+    return out;
+}
+
+Json shape_schema(const Key& key, std::vector<const Table*>& pending) {
     switch (key.shape) {
     case Shape::Number:
-        if (key.range) {
-            out = {{"type", "number"}};
-            out[key.range->open ? "exclusiveMinimum" : "minimum"] = key.range->lo;
-            out[key.range->open ? "exclusiveMaximum" : "maximum"] = key.range->hi;
-        } else {
-            out = number_schema(key.check, key.bounds);
-        }
-        break;
+        return number_key_schema(key);
     case Shape::Integer:
-        out = {{"type", "integer"}, {"minimum", key.range->lo}, {"maximum", key.range->hi}};
-        break;
+        return {{"type", "integer"}, {"minimum", key.range->lo}, {"maximum", key.range->hi}};
     case Shape::Size:
-        out = array_of(
+        return array_of(
             Json{{"type", "integer"}, {"minimum", key.range->lo}, {"maximum", key.range->hi}},
             key.count);
-        break;
     case Shape::Boolean:
-        out = {{"type", "boolean"}};
-        break;
+        return {{"type", "boolean"}};
     case Shape::String:
-        out = {{"type", "string"}};
-        break;
+        return {{"type", "string"}};
     case Shape::NonEmptyString:
-        out = {{"type", "string"}, {"minLength", 1}};
-        break;
+        return {{"type", "string"}, {"minLength", 1}};
     case Shape::FileName:
         // capture_script.cpp's safe_name: not only dots, at most 200 characters.
-        out = {{"type", "string"}, {"pattern", "^(?!\\.+$)[A-Za-z0-9._-]{1,200}$"}};
-        break;
+        return {{"type", "string"}, {"pattern", "^(?!\\.+$)[A-Za-z0-9._-]{1,200}$"}};
     case Shape::Choice:
-        out = {{"enum", key.choices}};
-        break;
+        return {{"enum", key.choices}};
     case Shape::Vector:
-        out = array_of(number_schema(key.check, key.bounds), key.count);
-        break;
+        return array_of(number_schema(key.check, key.bounds), key.count);
     case Shape::NumberOrVector: {
         const Json number = number_schema(key.check, key.bounds);
-        out = {{"anyOf", Json::array({number, array_of(number, key.count)})}};
-        break;
+        return {{"anyOf", Json::array({number, array_of(number, key.count)})}};
     }
-    case Shape::Direction:
-        out = array_of(Json{{"type", "number"}}, 3);
+    case Shape::Direction: {
+        Json out = array_of(Json{{"type", "number"}}, 3);
         out["not"] = Json{{"items", Json{{"const", 0}}}};
-        break;
+        return out;
+    }
     case Shape::Slot:
-        out = slot_schema();
-        break;
-    case Shape::PathKeys: {
-        const Json value = number_schema(key.check, key.bounds);
-        Json entry = {{"type", "array"},
-                      {"prefixItems", Json::array({Json{{"type", "number"}}, value, value, value})},
-                      {"minItems", key.count},
-                      {"maxItems", key.count}};
-        out = {{"type", "array"}, {"items", entry}, {"minItems", 1}};
-        break;
-    }
+        return slot_schema();
+    case Shape::PathKeys:
+        return path_keys_schema(key);
     case Shape::Object:
-        pending.push_back(key.table);
-        out = definition_ref(*key.table);
-        break;
     case Shape::ArrayOf:
-        pending.push_back(key.table);
-        out = {{"type", "array"}, {"items", definition_ref(*key.table)}};
-        if (key.non_empty)
-            out["minItems"] = 1;
-        break;
     case Shape::MapOf:
-        pending.push_back(key.table);
-        out = {{"type", "object"}, {"additionalProperties", definition_ref(*key.table)}};
-        break;
+        return table_key_schema(key, pending);
     }
+    return Json();
+}
+
+Json key_schema(const Key& key, std::vector<const Table*>& pending) {
     Json described = {{"description", key.description}};
     if (!key.default_json.empty())
         described["default"] = Json::parse(key.default_json);
-    described.update(out);
+    described.update(shape_schema(key, pending));
     return described;
 }
 
