@@ -295,8 +295,8 @@ void Renderer::Impl::upload_meshes(Diagnostics& diag) {
         gpu.indices = gl::make_buffer(GL_ELEMENT_ARRAY_BUFFER, mesh.indices.data(),
                                       mesh.indices.size() * sizeof(std::uint32_t));
         if (GLenum e = gl::take_error(); e != GL_NO_ERROR)
-            diag.error(m < scene->mesh_paths.size() ? scene->mesh_paths[m] : scene->file, "",
-                       "the GPU refused this mesh's buffers (GL error 0x" + gl::hex(e) + ")");
+            report_at(diag, mesh_source(*scene, m),
+                      "the GPU refused this mesh's buffers (GL error 0x" + gl::hex(e) + ")");
         meshes.push_back(std::move(gpu));
     }
 }
@@ -354,7 +354,8 @@ void Renderer::Impl::upload_textures(Diagnostics& diag) {
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrap);
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, wrap);
         if (GLenum e = gl::take_error(); e != GL_NO_ERROR)
-            diag.error(t.path, "", "the GPU refused this texture (GL error 0x" + gl::hex(e) + ")");
+            report_at(diag, texture_source(t),
+                      "the GPU refused this texture (GL error 0x" + gl::hex(e) + ")");
         textures.push_back(std::move(texture));
     }
     glBindTexture(GL_TEXTURE_2D, 0);

@@ -24,15 +24,38 @@ struct LoadOptions {
     long long max_image_pixels = kMaxImagePixels;
 };
 
-// Phase 1. Malformed JSON is reported with line and column.
-Scene parse_scene(const std::string& path, Diagnostics& diag, const LoadOptions& options = {});
-// Phase 2. Loads into `scene` everything phase 1 named, confined as phase 1 was. More
-// triangles in all than `max_scene_triangles` (a parameter for tests) is an error at the
-// mesh that passed it.
-void load_scene_assets(Scene& scene, Diagnostics& diag,
+// What a load knows beside the scene, which stays the data the renderer and the
+// reference draw: how the load was confined, what phase 1 leaves to phase 2, and
+// what phase 2 read.
+struct LoadRecord {
+    LoadOptions options; // phase 2 reads through the same confinement and limits
+    // False when the JSON has no "camera": phase 2 then frames the scene's bounds.
+    bool camera_given = true;
+    // Phase 2: every MTL file the meshes' mtllib lines name, found or not, once each.
+    std::vector<std::string> material_libraries;
+    // Phase 2: how MTL files were read where that is a choice or a loss, not a problem
+    // (how each bump map was read, keys Lanterne ignores), at their file and line.
+    // `lanterne check` prints them.
+    std::vector<Diagnostic> notes;
+};
+
+// Every file `scene` is made of: the scene file, its OBJs, the MTL files their
+// mtllib lines name, its images and custom programs (the player reloads when one
+// changes).
+std::vector<std::string> scene_files(const Scene& scene, const LoadRecord& record);
+
+// Phase 1. Malformed JSON is reported with line and column. `record`, when given,
+// receives the options and what phase 2 needs.
+Scene parse_scene(const std::string& path, Diagnostics& diag, const LoadOptions& options = {},
+                  LoadRecord* record = nullptr);
+// Phase 2. Loads into `scene` everything phase 1 named, confined as `record` (phase
+// 1's) says, and adds to `record` what it read. More triangles in all than
+// `max_scene_triangles` (a parameter for tests) is an error at the mesh that passed it.
+void load_scene_assets(Scene& scene, Diagnostics& diag, LoadRecord& record,
                        std::size_t max_scene_triangles = kMaxSceneTriangles);
 // Both phases; stops after phase 1 when it has errors.
-Scene load_scene(const std::string& path, Diagnostics& diag, const LoadOptions& options = {});
+Scene load_scene(const std::string& path, Diagnostics& diag, const LoadOptions& options = {},
+                 LoadRecord* record = nullptr);
 
 // A scripted capture: {"size": [640, 480], "frames": [{"time": 0, "name": "start",
 // "camera": {"position": ..., "target": ..., "up": ..., "fov_y_deg": ...}}]}

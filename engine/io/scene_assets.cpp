@@ -111,16 +111,16 @@ std::string mean_text(const glm::vec4& mean) {
 class MtlConverter {
   public:
     MtlConverter(SceneBuilder& builder, DecodedImages& images, bool srgb_colors,
-                 std::vector<std::string>& texture_pointers, std::vector<Diagnostic>& notes,
-                 Diagnostics& diag)
-        : builder_(builder), images_(images), srgb_colors_(srgb_colors),
-          texture_pointers_(texture_pointers), notes_(notes), diag_(diag) {}
+                 std::vector<Diagnostic>& notes, Diagnostics& diag)
+        : builder_(builder), images_(images), srgb_colors_(srgb_colors), notes_(notes),
+          diag_(diag) {}
 
-    // `pointer`: where the scene names the mesh, for the textures this adds.
-    Material convert(const MtlMaterial& mtl, const std::string& name, const std::string& pointer) {
-        pointer_ = pointer;
+    // `where`: where the scene names the mesh, for the material and the textures this adds.
+    Material convert(const MtlMaterial& mtl, const std::string& name, const Provenance& where) {
+        where_ = where;
         Material m;
         m.name = name;
+        m.where = where;
         m.diffuse = readable(mtl.diffuse_map)
                         ? color(mtl.diffuse_map)
                         : constant_slot(glm::max(mtl.diffuse, glm::vec3(0.0f)));
@@ -191,11 +191,8 @@ class MtlConverter {
     Slot add(const MtlMap& map, Texture wanted) {
         wanted.path = map.path;
         wanted.clamp = map.clamp;
-        bool added = false;
-        int index = builder_.add_texture(std::move(wanted), &added);
-        if (added)
-            texture_pointers_.push_back(pointer_);
-        return texture_slot(index);
+        wanted.where = where_;
+        return texture_slot(builder_.add_texture(std::move(wanted)));
     }
     Slot color(const MtlMap& map) {
         Texture wanted;
@@ -213,10 +210,9 @@ class MtlConverter {
     SceneBuilder& builder_;
     DecodedImages& images_;
     const bool srgb_colors_;
-    std::vector<std::string>& texture_pointers_;
     std::vector<Diagnostic>& notes_;
     Diagnostics& diag_;
-    std::string pointer_;
+    Provenance where_;
     std::set<std::string> warned_; // a missing image is reported once
 };
 
@@ -227,29 +223,31 @@ bool read_text(const std::string& path, const Confinement& confinement, std::str
     return read_regular_file(path, kMaxProgramBytes, &out, &error, confinement);
 }
 
-} // namespace
+// What the OBJ files gave, per mesh: their MTL materials and notes.
+struct LoadedMeshes {
+    std::vector<std::vector<MtlMaterial>> mtl;
+    std::vector<std::vector<Diagnostic>> mtl_notes;
+};
 
-void load_scene_assets(Scene& scene, Diagnostics& diag, std::size_t max_scene_triangles) {
-    // Where phase 1 found each texture and mesh: failing files are reported there.
-    std::vector<std::string> texture_pointers(scene.textures.size());
-    for (std::size_t t = 0; t < scene.textures.size(); ++t)
-        texture_pointers[t] = scene.textures[t].json_path;
-    std::vector<std::string> mesh_pointers = scene.mesh_json_paths;
-    mesh_pointers.resize(scene.mesh_paths.size());
-    scene.meshes.assign(scene.mesh_paths.size(), Mesh{});
-    SceneBuilder builder(scene);
-    std::vector<std::vector<MtlMaterial>> mtl(scene.mesh_paths.size());
-    std::vector<std::vector<Diagnostic>> mtl_notes(scene.mesh_paths.size());
+// Every mesh, into the builder; the scene's MTL files listed once each. More
+// triangles in all than `max_scene_triangles` stops at the mesh that passed it.
+LoadedMeshes load_meshes(Scene& scene, SceneBuilder& builder,
+                         const std::vector<Provenance>& mesh_places, LoadRecord& record,
+                         std::size_t max_scene_triangles, Diagnostics& diag) {
+    LoadedMeshes out;
+    out.mtl.resize(scene.mesh_paths.size());
+    out.mtl_notes.resize(scene.mesh_paths.size());
     std::size_t scene_triangles = 0;
     for (std::size_t i = 0; i < scene.mesh_paths.size(); ++i) {
         ObjModel model;
+        const std::string& pointer = mesh_places[i].pointer;
         const bool loaded =
-            load_obj(scene.mesh_paths[i], scene.file, mesh_pointers[i], model, diag,
-                     scene.confinement, std::min(kMaxMeshTriangles, max_scene_triangles));
+            load_obj(scene.mesh_paths[i], scene.file, pointer, model, diag,
+                     record.options.confinement, std::min(kMaxMeshTriangles, max_scene_triangles));
         if (loaded) {
             scene_triangles += model.mesh.triangle_count();
             if (scene_triangles > max_scene_triangles) {
-                diag.error(scene.file, mesh_pointers[i],
+                diag.error(scene.file, pointer,
                            "OBJ " + lanterne::quoted(scene.mesh_paths[i]) +
                                " brings the scene to " + std::to_string(scene_triangles) +
                                " triangles, more than the limit of " +
@@ -257,91 +255,120 @@ void load_scene_assets(Scene& scene, Diagnostics& diag, std::size_t max_scene_tr
                 break; // the meshes after it would only cost memory
             }
         }
+        std::vector<std::string>& libraries = record.material_libraries;
         for (const std::string& library : model.material_libraries)
-            if (std::find(scene.material_libraries.begin(), scene.material_libraries.end(),
-                          library) == scene.material_libraries.end())
-                scene.material_libraries.push_back(library);
+            if (std::find(libraries.begin(), libraries.end(), library) == libraries.end())
+                libraries.push_back(library);
         if (loaded) {
             builder.set_mesh(static_cast<int>(i), std::move(model.mesh));
-            mtl[i] = std::move(model.materials);
-            mtl_notes[i] = std::move(model.notes);
+            out.mtl[i] = std::move(model.materials);
+            out.mtl_notes[i] = std::move(model.notes);
         }
     }
+    return out;
+}
 
-    // Materials from MTL files, once per mesh, for the objects that name none, in
-    // the order the objects first need them (the builder resolves the others).
-    DecodedImages images(scene.confinement, scene.max_image_pixels);
-    std::vector<Diagnostic> notes;
-    MtlConverter converter(builder, images, scene.color.textures == ColorEncoding::Srgb,
-                           texture_pointers, notes, diag);
-    const std::size_t mesh_count = scene.mesh_paths.size();
-    std::vector<std::vector<int>> mtl_to_material(mesh_count);
-    std::vector<bool> converted(mesh_count, false);
+// Materials from MTL files, once per mesh, for the objects that name none, in the
+// order the objects first need them (the builder resolves the others).
+class MtlAssignment {
+  public:
+    MtlAssignment(Scene& scene, SceneBuilder& builder, LoadedMeshes& loaded,
+                  MtlConverter& converter, const std::vector<Provenance>& mesh_places,
+                  std::vector<Diagnostic>& notes)
+        : scene_(scene), builder_(builder), loaded_(loaded), converter_(converter),
+          mesh_places_(mesh_places), notes_(notes), mesh_count_(scene.mesh_paths.size()),
+          mtl_to_material_(mesh_count_), converted_(mesh_count_, false),
+          own_material_(mesh_count_, false), with_mtl_uvs_(mesh_count_, -1) {
+        for (const Object& object : scene.objects)
+            if (object.material >= 0 && object.mesh >= 0 && std::size_t(object.mesh) < mesh_count_)
+                own_material_[std::size_t(object.mesh)] = true;
+    }
+
+    void run() {
+        for (Object& object : scene_.objects) {
+            object.submesh_materials.clear();
+            if (object.material >= 0 || object.mesh < 0 ||
+                static_cast<std::size_t>(object.mesh) >= mesh_count_)
+                continue;
+            std::size_t mesh = static_cast<std::size_t>(object.mesh);
+            if (!converted_[mesh])
+                convert(mesh);
+            object.mesh = with_mtl_uvs_[mesh];
+            const Mesh& m = scene_.meshes[std::size_t(object.mesh)];
+            for (const Submesh& submesh : m.submeshes) {
+                int index = submesh.mtl_material;
+                if (index >= 0 && static_cast<std::size_t>(index) < mtl_to_material_[mesh].size())
+                    object.submesh_materials.push_back(
+                        mtl_to_material_[mesh][static_cast<std::size_t>(index)]);
+                else
+                    object.submesh_materials.push_back(builder_.default_material());
+            }
+        }
+        if (copied_)
+            builder_.order_meshes_by_first_use();
+    }
+
+  private:
+    void convert(std::size_t mesh) {
+        converted_[mesh] = true;
+        const std::vector<Diagnostic>& mesh_notes = loaded_.mtl_notes[mesh];
+        notes_.insert(notes_.end(), mesh_notes.begin(), mesh_notes.end());
+        const std::vector<MtlMaterial>& mtl = loaded_.mtl[mesh];
+        std::string stem = fs::path(scene_.mesh_paths[mesh]).stem().string();
+        for (const MtlMaterial& entry : mtl)
+            mtl_to_material_[mesh].push_back(builder_.add_material(
+                converter_.convert(entry, stem + "/" + entry.name, mesh_places_[mesh])));
+        with_mtl_uvs_[mesh] = int(mesh);
+        bake_uv_transforms(mesh);
+    }
+
     // MTL -s/-o belong to the MTL materials: the objects that draw them get the mesh
     // with the transforms baked in; those with a material of their own keep the
     // file's UVs (a copy when both kinds share the OBJ).
-    std::vector<bool> own_material(mesh_count, false);
-    for (const Object& object : scene.objects)
-        if (object.material >= 0 && object.mesh >= 0 && std::size_t(object.mesh) < mesh_count)
-            own_material[std::size_t(object.mesh)] = true;
-    std::vector<int> with_mtl_uvs(mesh_count, -1);
-    bool copied = false;
-    for (Object& object : scene.objects) {
-        object.submesh_materials.clear();
-        if (object.material >= 0 || object.mesh < 0 ||
-            static_cast<std::size_t>(object.mesh) >= mesh_count)
-            continue;
-        std::size_t mesh = static_cast<std::size_t>(object.mesh);
-        if (!converted[mesh]) {
-            converted[mesh] = true;
-            notes.insert(notes.end(), mtl_notes[mesh].begin(), mtl_notes[mesh].end());
-            std::string stem = fs::path(scene.mesh_paths[mesh]).stem().string();
-            for (const MtlMaterial& entry : mtl[mesh])
-                mtl_to_material[mesh].push_back(builder.add_material(
-                    converter.convert(entry, stem + "/" + entry.name, mesh_pointers[mesh])));
-            with_mtl_uvs[mesh] = int(mesh);
-            const bool transforms =
-                std::any_of(mtl[mesh].begin(), mtl[mesh].end(), [](const MtlMaterial& m) {
-                    return m.uv_scale != glm::vec2(1.0f) || m.uv_offset != glm::vec2(0.0f);
-                });
-            if (transforms) {
-                Mesh baked = scene.meshes[mesh];
-                if (apply_mtl_uv_transforms(mtl[mesh], baked)) {
-                    if (own_material[mesh]) {
-                        with_mtl_uvs[mesh] =
-                            builder.add_mesh(scene.mesh_paths[mesh], std::move(baked));
-                        copied = true;
-                    } else {
-                        builder.set_mesh(int(mesh), std::move(baked));
-                    }
-                }
-            }
-        }
-        object.mesh = with_mtl_uvs[mesh];
-        const Mesh& m = scene.meshes[std::size_t(object.mesh)];
-        for (const Submesh& submesh : m.submeshes) {
-            int index = submesh.mtl_material;
-            if (index >= 0 && static_cast<std::size_t>(index) < mtl_to_material[mesh].size())
-                object.submesh_materials.push_back(
-                    mtl_to_material[mesh][static_cast<std::size_t>(index)]);
-            else
-                object.submesh_materials.push_back(builder.default_material());
+    void bake_uv_transforms(std::size_t mesh) {
+        const std::vector<MtlMaterial>& mtl = loaded_.mtl[mesh];
+        const bool transforms = std::any_of(mtl.begin(), mtl.end(), [](const MtlMaterial& m) {
+            return m.uv_scale != glm::vec2(1.0f) || m.uv_offset != glm::vec2(0.0f);
+        });
+        if (!transforms)
+            return;
+        Mesh baked = scene_.meshes[mesh];
+        if (!apply_mtl_uv_transforms(mtl, baked))
+            return;
+        if (own_material_[mesh]) {
+            with_mtl_uvs_[mesh] = builder_.add_mesh(scene_.mesh_paths[mesh], std::move(baked));
+            // The copy is named where the original is.
+            scene_.mesh_sources.resize(scene_.mesh_paths.size());
+            scene_.mesh_sources[std::size_t(with_mtl_uvs_[mesh])] = mesh_places_[mesh];
+            copied_ = true;
+        } else {
+            builder_.set_mesh(int(mesh), std::move(baked));
         }
     }
-    if (copied)
-        builder.order_meshes_by_first_use();
-    builder.finish();
-    // Two OBJs may share an MTL file: its notes once.
+
+    Scene& scene_;
+    SceneBuilder& builder_;
+    LoadedMeshes& loaded_;
+    MtlConverter& converter_;
+    const std::vector<Provenance>& mesh_places_;
+    std::vector<Diagnostic>& notes_;
+    const std::size_t mesh_count_;
+    std::vector<std::vector<int>> mtl_to_material_;
+    std::vector<bool> converted_, own_material_;
+    std::vector<int> with_mtl_uvs_;
+    bool copied_ = false;
+};
+
+// Two OBJs may share an MTL file: its notes once.
+void keep_notes_once(std::vector<Diagnostic>& notes, std::vector<Diagnostic>& kept) {
     std::set<std::tuple<std::string, int, std::string>> noted;
     for (Diagnostic& n : notes)
         if (noted.emplace(n.file, n.line, n.message).second)
-            scene.notes.push_back(std::move(n));
+            kept.push_back(std::move(n));
+}
 
-    // Every texture; each file is read once (a height map and the normal map derived
-    // from it share the file, and a failure is reported once).
-    texture_pointers.resize(scene.textures.size());
-    // Only the textures of materials some object draws are decoded; the others
-    // are only checked to exist, so a typo still shows but costs no memory.
+// The textures of materials some object draws, and the spots' projected images.
+std::vector<bool> used_textures(const Scene& scene) {
     std::vector<bool> used(scene.textures.size(), false);
     for (const Object& object : scene.objects) {
         // The named material counts even when the mesh failed, so its images are checked.
@@ -358,6 +385,16 @@ void load_scene_assets(Scene& scene, Diagnostics& diag, std::size_t max_scene_tr
     for (const Light& light : scene.lights) // a spot's projected image
         if (light.texture >= 0 && static_cast<std::size_t>(light.texture) < used.size())
             used[static_cast<std::size_t>(light.texture)] = true;
+    return used;
+}
+
+// Every texture; each file is read once (a height map and the normal map derived
+// from it share the file, and a failure is reported once). Only the textures some
+// object draws are decoded; the others are only checked to exist, so a typo still
+// shows but costs no memory.
+void fill_textures(Scene& scene, DecodedImages& images, const Confinement& confinement,
+                   Diagnostics& diag) {
+    const std::vector<bool> used = used_textures(scene);
     std::set<std::string> failed;
     std::map<std::string, int> uses_left; // per file, the used textures still to fill
     for (std::size_t i = 0; i < scene.textures.size(); ++i)
@@ -369,8 +406,8 @@ void load_scene_assets(Scene& scene, Diagnostics& diag, std::size_t max_scene_tr
             // Opened, not read: an unused texture costs no decoding, but a FIFO there
             // must not block the open.
             std::string reason;
-            if (!readable_regular_file(texture.path, &reason, scene.confinement))
-                diag.error(scene.file, texture_pointers[i],
+            if (!readable_regular_file(texture.path, &reason, confinement))
+                diag.error(scene.file, texture.where.pointer,
                            "cannot read image " +
                                json_reader::quote(texture.path, kMaxFileNameBytes) + ": " + reason);
             continue;
@@ -379,7 +416,7 @@ void load_scene_assets(Scene& scene, Diagnostics& diag, std::size_t max_scene_tr
         Image image = --uses_left[texture.path] == 0 ? images.take(texture.path, &failure)
                                                      : images.get(texture.path, &failure);
         if (!failure.empty() && failed.insert(texture.path).second)
-            diag.error(scene.file, texture_pointers[i], failure);
+            diag.error(scene.file, texture.where.pointer, failure);
         if (!image.empty()) {
             if (texture.depth)
                 invert_colors(image);
@@ -390,36 +427,81 @@ void load_scene_assets(Scene& scene, Diagnostics& diag, std::size_t max_scene_tr
         }
         texture.image = std::move(image);
     }
+}
 
-    // Custom light-pass programs.
+// Custom light-pass programs.
+void read_custom_programs(Scene& scene, const Confinement& confinement, Diagnostics& diag) {
     for (Material& m : scene.materials) {
         if (!m.has_program)
             continue;
-        std::string base = child(m.json_path, "program");
+        std::string base = child(m.where.pointer, "program");
         std::string error;
-        if (!read_text(m.program.vertex_path, scene.confinement, m.program.vertex_source, error))
+        if (!read_text(m.program.vertex_path, confinement, m.program.vertex_source, error))
             diag.error(scene.file, child(base, "vertex"),
                        "cannot read vertex program " +
                            json_reader::quote(m.program.vertex_path, kMaxFileNameBytes) + ": " +
                            error);
-        if (!read_text(m.program.fragment_path, scene.confinement, m.program.fragment_source,
-                       error))
+        if (!read_text(m.program.fragment_path, confinement, m.program.fragment_source, error))
             diag.error(scene.file, child(base, "fragment"),
                        "cannot read fragment program " +
                            json_reader::quote(m.program.fragment_path, kMaxFileNameBytes) + ": " +
                            error);
     }
+}
+
+} // namespace
+
+void load_scene_assets(Scene& scene, Diagnostics& diag, LoadRecord& record,
+                       std::size_t max_scene_triangles) {
+    const Confinement& confinement = record.options.confinement;
+    // Where phase 1 found each mesh, in the scene file: failing files are reported there.
+    std::vector<Provenance> mesh_places(scene.mesh_paths.size());
+    for (std::size_t m = 0; m < mesh_places.size(); ++m)
+        mesh_places[m] = {scene.file, 0, 0,
+                          m < scene.mesh_sources.size() ? scene.mesh_sources[m].pointer : ""};
+    scene.meshes.assign(scene.mesh_paths.size(), Mesh{});
+    SceneBuilder builder(scene);
+    LoadedMeshes loaded =
+        load_meshes(scene, builder, mesh_places, record, max_scene_triangles, diag);
+
+    DecodedImages images(confinement, record.options.max_image_pixels);
+    std::vector<Diagnostic> notes;
+    MtlConverter converter(builder, images, scene.color.textures == ColorEncoding::Srgb, notes,
+                           diag);
+    MtlAssignment(scene, builder, loaded, converter, mesh_places, notes).run();
+    builder.finish();
+    keep_notes_once(notes, record.notes);
+
+    fill_textures(scene, images, confinement, diag);
+    read_custom_programs(scene, confinement, diag);
 
     // Framed only once the meshes are in; a failed load has nothing worth framing.
     if (diag.empty())
-        apply_default_view(scene, diag);
+        apply_default_view(scene, record.camera_given, diag);
 }
 
-Scene load_scene(const std::string& path, Diagnostics& diag, const LoadOptions& options) {
+std::vector<std::string> scene_files(const Scene& scene, const LoadRecord& record) {
+    std::vector<std::string> files = {scene.file};
+    files.insert(files.end(), scene.mesh_paths.begin(), scene.mesh_paths.end());
+    files.insert(files.end(), record.material_libraries.begin(), record.material_libraries.end());
+    for (const Texture& t : scene.textures)
+        files.push_back(t.path);
+    for (const Material& m : scene.materials)
+        if (m.has_program) {
+            files.push_back(m.program.vertex_path);
+            files.push_back(m.program.fragment_path);
+        }
+    return files;
+}
+
+Scene load_scene(const std::string& path, Diagnostics& diag, const LoadOptions& options,
+                 LoadRecord* record) {
+    LoadRecord own;
+    LoadRecord& kept = record ? *record : own;
     std::size_t before = diag.size();
-    Scene scene = parse_scene(path, diag, options);
+    Scene scene = parse_scene(path, diag, options, &kept);
     if (diag.size() == before) {
-        load_scene_assets(scene, diag);
+        load_scene_assets(scene, diag, kept);
         return scene;
     }
     // The scene already failed, but its writer should see every error in one run, the
@@ -431,7 +513,7 @@ Scene load_scene(const std::string& path, Diagnostics& diag, const LoadOptions& 
                                           [](const Object& o) { return o.mesh < 0; }),
                            resolved.objects.end());
     try {
-        load_scene_assets(resolved, diag);
+        load_scene_assets(resolved, diag, kept);
     } catch (const std::logic_error&) {
         // An invariant phase 1's errors broke: the errors already reported stand.
     }

@@ -59,48 +59,64 @@ bool normal_float(double value) {
     return std::isfinite(f) && std::fabs(f) >= FLT_MIN;
 }
 
-} // namespace
+// A non-zero vector at `at` into `out`; `out` is left as it was when the value is not one.
+void read_non_zero_vector(Reader& r, const Json& value, const std::string& at, glm::dvec3& out) {
+    glm::dvec3 read = out, unit;
+    if (!r.vector(value, at, read))
+        return;
+    if (!normalize_direction(read, unit))
+        r.wrong(at, "must be a non-zero vector", value);
+    else
+        out = read;
+}
 
-bool camera_view(Reader& r, const Json& value, const std::string& pointer, Camera& camera) {
-    bool placed = true;
+void read_camera_fov(Reader& r, const Json& value, const std::string& pointer, Camera& camera) {
+    const Json* v = Reader::find(value, "fov_y_deg");
+    if (!v)
+        return;
+    const key_table::Key& key = key_table::camera_table()["fov_y_deg"];
+    double fov = v->is_number() ? v->get<double>() : std::nan("");
+    if (!(fov > key.range->lo && fov < key.range->hi)) {
+        r.wrong(child(pointer, "fov_y_deg"), key_table::range_requirement(key), *v);
+        return;
+    }
+    // The projection's scale; near 180 degrees it stays above 2e-16, so only a
+    // tiny field of view can push it out of single precision.
+    const double scale = 1.0 / std::tan(glm::radians(fov) * 0.5);
+    if (!(scale < kMaxProjectionScale)) {
+        const double least = glm::degrees(2.0 * std::atan(1.0 / kMaxProjectionScale));
+        char hint[32];
+        std::snprintf(hint, sizeof hint, "%.2g", least * 1.01);
+        r.error(child(pointer, "fov_y_deg"),
+                "is too small: the projection scale 1/tan(fov_y_deg / 2) = " + short_number(scale) +
+                    " must be below " + format_number(kMaxProjectionScale) +
+                    " to fit single precision; use at least " + hint + " degrees, got " +
+                    describe(*v));
+    } else {
+        camera.fov_y_deg = fov;
+    }
+}
+
+// The depth terms of the projection matrix. Within kLength they always fit; this
+// states the requirement where the projection is built from them.
+void check_depth_terms(Reader& r, const std::string& pointer, bool far_given,
+                       const Camera& camera) {
+    const double depth = camera.near - camera.far;
+    const double a = (camera.far + camera.near) / depth;
+    const double b = 2.0 * camera.far * camera.near / depth;
+    if (normal_float(a) && normal_float(b))
+        return;
+    std::string message = "with near " + format_number(camera.near) + " and far " +
+                          format_number(camera.far) + ", the projection's depth terms ";
+    message += "(far + near) / (near - far) = " + short_number(a);
+    message += " and 2 * far * near / (near - far) = " + short_number(b);
+    message += " must be non-zero normal single-precision numbers";
+    r.error(child(pointer, far_given ? "far" : "near"), message);
+}
+
+void read_camera_depth_range(Reader& r, const Json& value, const std::string& pointer,
+                             Camera& camera) {
     const key_table::Table& keys = key_table::camera_table();
-    if (Reader::find(value, "position"))
-        placed = key_table::read(r, value, pointer, keys, "position", camera.position) && placed;
-    if (Reader::find(value, "target"))
-        placed = key_table::read(r, value, pointer, keys, "target", camera.target) && placed;
-    if (const Json* v = Reader::find(value, "up")) {
-        glm::dvec3 up = camera.up, unit;
-        if (r.vector(*v, child(pointer, "up"), up)) {
-            if (!normalize_direction(up, unit))
-                r.wrong(child(pointer, "up"), "must be a non-zero vector", *v);
-            else
-                camera.up = up;
-        }
-    }
-    if (const Json* v = Reader::find(value, "fov_y_deg")) {
-        const key_table::Key& key = keys["fov_y_deg"];
-        double fov = v->is_number() ? v->get<double>() : std::nan("");
-        if (!(fov > key.range->lo && fov < key.range->hi)) {
-            r.wrong(child(pointer, "fov_y_deg"), key_table::range_requirement(key), *v);
-        } else {
-            // The projection's scale; near 180 degrees it stays above 2e-16, so only a
-            // tiny field of view can push it out of single precision.
-            const double scale = 1.0 / std::tan(glm::radians(fov) * 0.5);
-            if (!(scale < kMaxProjectionScale)) {
-                const double least = glm::degrees(2.0 * std::atan(1.0 / kMaxProjectionScale));
-                char hint[32];
-                std::snprintf(hint, sizeof hint, "%.2g", least * 1.01);
-                r.error(child(pointer, "fov_y_deg"),
-                        "is too small: the projection scale 1/tan(fov_y_deg / 2) = " +
-                            short_number(scale) + " must be below " +
-                            format_number(kMaxProjectionScale) +
-                            " to fit single precision; use at least " + hint + " degrees, got " +
-                            describe(*v));
-            } else {
-                camera.fov_y_deg = fov;
-            }
-        }
-    }
     bool near_ok = true, far_ok = true;
     if (Reader::find(value, "near"))
         near_ok = key_table::read(r, value, pointer, keys, "near", camera.near);
@@ -123,22 +139,11 @@ bool camera_view(Reader& r, const Json& value, const std::string& pointer, Camer
                                             "), got " + format_number(camera.near));
         near_ok = false;
     }
-    if (near_ok && far_ok) {
-        // The depth terms of the projection matrix. Within kLength they always fit;
-        // this states the requirement where the projection is built from them.
-        const double depth = camera.near - camera.far;
-        const double a = (camera.far + camera.near) / depth;
-        const double b = 2.0 * camera.far * camera.near / depth;
-        if (!normal_float(a) || !normal_float(b)) {
-            std::string message = "with near " + format_number(camera.near) + " and far " +
-                                  format_number(camera.far) + ", the projection's depth terms ";
-            message += "(far + near) / (near - far) = " + short_number(a);
-            message += " and 2 * far * near / (near - far) = " + short_number(b);
-            message += " must be non-zero normal single-precision numbers";
-            r.error(child(pointer, far_json ? "far" : "near"), message);
-        }
-    }
+    if (near_ok && far_ok)
+        check_depth_terms(r, pointer, far_json != nullptr, camera);
+}
 
+void check_view_direction(Reader& r, const std::string& pointer, const Camera& camera) {
     const glm::dvec3 offset = camera.target - camera.position;
     glm::dvec3 forward;
     const double distance = magnitude(offset);
@@ -158,6 +163,22 @@ bool camera_view(Reader& r, const Json& value, const std::string& pointer, Camer
                     "must not point along the view direction (position to target); for a camera "
                     "looking straight down, give \"up\": [0, 0, -1]");
     }
+}
+
+} // namespace
+
+bool camera_view(Reader& r, const Json& value, const std::string& pointer, Camera& camera) {
+    bool placed = true;
+    const key_table::Table& keys = key_table::camera_table();
+    if (Reader::find(value, "position"))
+        placed = key_table::read(r, value, pointer, keys, "position", camera.position) && placed;
+    if (Reader::find(value, "target"))
+        placed = key_table::read(r, value, pointer, keys, "target", camera.target) && placed;
+    if (const Json* v = Reader::find(value, "up"))
+        read_non_zero_vector(r, *v, child(pointer, "up"), camera.up);
+    read_camera_fov(r, value, pointer, camera);
+    read_camera_depth_range(r, value, pointer, camera);
+    check_view_direction(r, pointer, camera);
     return placed;
 }
 
@@ -298,8 +319,9 @@ const std::vector<std::string>& encoded_slots() {
 
 class SceneParser {
   public:
-    SceneParser(const std::string& path, Diagnostics& diag, Scene& scene)
-        : r_(path, diag), scene_(scene), directory_(fs::path(path).parent_path()) {}
+    SceneParser(const std::string& path, Diagnostics& diag, Scene& scene, LoadRecord& record)
+        : r_(path, diag), scene_(scene), record_(record), directory_(fs::path(path).parent_path()) {
+    }
 
     void parse(const Json& document) {
         if (!document.is_object()) {
@@ -317,7 +339,7 @@ class SceneParser {
         if (const Json* v = Reader::find(document, "camera"))
             camera(*v, "/camera", scene_.camera);
         else
-            scene_.camera_given = false;
+            record_.camera_given = false;
         key_table::read(r_, document, "", key_table::scene_table(), "ambient", scene_.ambient);
         if (const Json* v = Reader::find(document, "materials"))
             materials(*v, "/materials");
@@ -369,7 +391,7 @@ class SceneParser {
         wanted.flip_green = flip_green;
         wanted.from_height = from_height;
         wanted.depth = depth;
-        wanted.json_path = json_path;
+        wanted.where = here(json_path);
         return textures_.add(std::move(wanted));
     }
 
@@ -468,13 +490,7 @@ class SceneParser {
         if (const Json* v = Reader::find(value, "axis")) {
             // Only the direction matters, and orbit_basis finds one for any non-zero
             // finite axis, however small or large its components.
-            glm::dvec3 axis = o.axis, unit;
-            if (r_.vector(*v, child(pointer, "axis"), axis)) {
-                if (!normalize_direction(axis, unit))
-                    r_.wrong(child(pointer, "axis"), "must be a non-zero vector", *v);
-                else
-                    o.axis = axis;
-            }
+            json_reader::read_non_zero_vector(r_, *v, child(pointer, "axis"), o.axis);
         }
         given.radius = key_table::read(r_, value, pointer, keys, "radius", o.radius);
         key_table::read(r_, value, pointer, keys, "period_s", o.period_s);
@@ -715,8 +731,8 @@ class SceneParser {
             material.name = it.key();
             material.diffuse.kind = Slot::Kind::Constant;
             material.diffuse.constant = glm::vec3(1.0f);
-            material.json_path = child(pointer, it.key());
-            material_(it.value(), material.json_path, material);
+            material.where = here(child(pointer, it.key()));
+            material_(it.value(), material.where.pointer, material);
             material_index_.emplace(material.name, static_cast<int>(material_names_.size()));
             material_names_.push_back(material.name);
             scene_.materials.push_back(std::move(material));
@@ -831,6 +847,7 @@ class SceneParser {
             std::string object_pointer = child(pointer, i);
             const Json& o = value[i];
             Object object;
+            object.where = here(object_pointer);
             bool has_name = false;
             if (key_table::object(r_, o, object_pointer, key_table::object_table())) {
                 if (const Json* v = r_.required(o, object_pointer, "mesh")) {
@@ -842,7 +859,7 @@ class SceneParser {
                             object.mesh_path, static_cast<int>(scene_.mesh_paths.size()));
                         if (inserted) {
                             scene_.mesh_paths.push_back(object.mesh_path);
-                            scene_.mesh_json_paths.push_back(child(object_pointer, "mesh"));
+                            scene_.mesh_sources.push_back(here(child(object_pointer, "mesh")));
                         }
                         object.mesh = it->second;
                     }
@@ -924,6 +941,7 @@ class SceneParser {
             std::string light_pointer = child(pointer, i);
             const Json& l = value[i];
             Light light;
+            light.where = here(light_pointer);
             bool has_name = false;
             if (key_table::object(r_, l, light_pointer, key_table::light_table())) {
                 if (const Json* v = Reader::find(l, "name"))
@@ -1025,7 +1043,7 @@ class SceneParser {
                 wanted.path = resolve(path);
                 wanted.srgb = scene_.color.textures == ColorEncoding::Srgb;
                 wanted.clamp = true; // the pyramid's edge is the image's edge
-                wanted.json_path = child(pointer, "texture");
+                wanted.where = here(child(pointer, "texture"));
                 light.texture = textures_.add(std::move(wanted));
             }
         }
@@ -1072,8 +1090,12 @@ class SceneParser {
         }
     }
 
+    // The entity at `pointer` of this scene file.
+    Provenance here(const std::string& pointer) const { return {r_.file(), 0, 0, pointer}; }
+
     Reader r_;
     Scene& scene_;
+    LoadRecord& record_;
     fs::path directory_;
     std::vector<std::string> material_names_;
     std::unordered_map<std::string, int> material_index_; // name -> index in material_names_
@@ -1082,18 +1104,22 @@ class SceneParser {
 
 } // namespace
 
-Scene parse_scene(const std::string& path, Diagnostics& diag, const LoadOptions& options) {
+Scene parse_scene(const std::string& path, Diagnostics& diag, const LoadOptions& options,
+                  LoadRecord* record) {
+    const LoadOptions given = options; // `options` may be the record's own
+    LoadRecord own;
+    LoadRecord& kept = record ? *record : own;
+    kept = LoadRecord{};
+    kept.options = given;
     Scene scene;
     scene.file = path;
-    scene.confinement = options.confinement;
-    scene.max_image_pixels = options.max_image_pixels;
     fs::path directory = fs::path(path).parent_path().lexically_normal();
     scene.directory = directory.empty() ? "." : directory.string();
     try {
         Json document;
-        if (!json_reader::read_json_file(path, "scene file", document, diag, scene.confinement))
+        if (!json_reader::read_json_file(path, "scene file", document, diag, options.confinement))
             return scene;
-        SceneParser(path, diag, scene).parse(document);
+        SceneParser(path, diag, scene, kept).parse(document);
     } catch (const std::exception& ex) { // never expected; never let one escape
         diag.error(path, "", std::string("internal error while reading the scene: ") + ex.what());
     }

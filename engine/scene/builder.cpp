@@ -77,17 +77,18 @@ void SceneBuilder::order_meshes_by_first_use() {
             renumbered[m] = int(order.size());
             order.push_back(m);
         }
-    scene_.mesh_json_paths.resize(count);
+    scene_.mesh_sources.resize(count);
     std::vector<Mesh> meshes;
-    std::vector<std::string> paths, json_paths;
+    std::vector<std::string> paths;
+    std::vector<Provenance> sources;
     for (std::size_t m : order) {
         meshes.push_back(std::move(scene_.meshes[m]));
         paths.push_back(std::move(scene_.mesh_paths[m]));
-        json_paths.push_back(std::move(scene_.mesh_json_paths[m]));
+        sources.push_back(std::move(scene_.mesh_sources[m]));
     }
     scene_.meshes = std::move(meshes);
     scene_.mesh_paths = std::move(paths);
-    scene_.mesh_json_paths = std::move(json_paths);
+    scene_.mesh_sources = std::move(sources);
     for (Object& object : scene_.objects)
         if (object.mesh >= 0 && std::size_t(object.mesh) < count)
             object.mesh = renumbered[std::size_t(object.mesh)];

@@ -167,13 +167,13 @@ SceneBounds world_bounds(const Scene& scene) {
     return bounds;
 }
 
-void apply_default_view(Scene& scene, Diagnostics& diag) {
-    if (scene.camera_given && !scene.lights.empty())
+void apply_default_view(Scene& scene, bool camera_given, Diagnostics& diag) {
+    if (camera_given && !scene.lights.empty())
         return;
     const WorldBox box = world_bounds(scene).scene;
     if (box.empty())
         return; // nothing to see: the default camera, and nothing to light
-    if (!scene.camera_given) {
+    if (!camera_given) {
         CameraState framed;
         const bool fits =
             frame_box(box.min, box.max, scene.camera.fov_y_deg, &framed, framing_direction(scene));

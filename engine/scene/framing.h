@@ -77,7 +77,7 @@ SceneBounds world_bounds(const Scene& scene);
 // intensity 1, reaching twice as far as the farthest corner of the bounds is from
 // anywhere the camera goes. Each is a warning under /camera or /lights; the camera's
 // warning holds camera_json of what it chose, to paste into the scene.
-void apply_default_view(Scene& scene, Diagnostics& diag);
+void apply_default_view(Scene& scene, bool camera_given, Diagnostics& diag);
 
 // The camera as one line of JSON that the scene's "camera" and a capture script
 // frame's "camera" both read back exactly: position, target, up, fov_y_deg, near

@@ -20,6 +20,18 @@
 
 namespace lanterne {
 
+// Where the scene names an entity, as pbrt-v4's FileLoc with the JSON pointer
+// added: an error found after parsing (an image that does not decode, a mesh or a
+// texture the GPU refuses) is reported there. The JSON reader keeps no positions of
+// values, so entities of a scene file carry its name and a pointer, line 0.
+// Empty for what a scene built in code holds.
+struct Provenance {
+    std::string file;
+    int line = 0;        // 1-based; 0: none
+    int column = 0;      // 1-based; 0: none
+    std::string pointer; // "/objects/2/mesh"
+};
+
 struct Camera {
     glm::dvec3 position{0.0, 1.6, 4.0};
     glm::dvec3 target{0.0, 1.0, 0.0};
@@ -42,9 +54,9 @@ struct Texture {
     bool clamp = false; // UVs clamp to the edge instead of repeating (MTL -clamp on)
     // Slope scale of a normal map derived from a height map (MTL -bm); 2 is the default.
     float height_strength = 2.0f;
-    // Where the scene first names it ("/materials/stone/diffuse"), so phase 2
-    // reports a failing image there; empty for textures an OBJ's MTL file names.
-    std::string json_path;
+    // Where the scene first names it ("/materials/stone/diffuse"); for a texture an
+    // OBJ's MTL file names, where the scene names the OBJ ("/objects/2/mesh").
+    Provenance where;
     Image image; // filled by phase 2
 };
 
@@ -66,7 +78,7 @@ struct CustomProgram {
 
 struct Material {
     std::string name;
-    std::string json_path; // "/materials/<name>"; empty for materials from an MTL file
+    Provenance where; // "/materials/<name>"; for an MTL file's, where its OBJ is named
     Slot diffuse, normal, height, gloss, emissive;
     float specular_power = 8.0f;
     float parallax_scale = 0.04f;
@@ -77,6 +89,7 @@ struct Material {
 
 struct Object {
     std::string name;                   // the mesh file's stem when the JSON gives none
+    Provenance where;                   // "/objects/<index>"
     std::string mesh_path;              // resolved
     int mesh = -1;                      // index into Scene::meshes (meshes are shared)
     int material = -1;                  // -1: per-submesh materials from the OBJ's MTL file
@@ -103,6 +116,7 @@ enum class LightType { Point, Spot, Directional };
 
 struct Light {
     std::string name;
+    Provenance where; // "/lights/<index>"; empty for the default light
     LightType type = LightType::Point;
     glm::dvec3 position{0.0};
     // Spot: the point it aims at (the axis is target - position), moved by
@@ -162,14 +176,9 @@ struct ColorPipeline {
 struct Scene {
     std::string file; // the scene file as named by the user
     std::string directory;
-    // Where every file the scene names must be (LoadOptions): phase 2 reads through it.
-    Confinement confinement;
-    // The pixel limit of a decoded image (LoadOptions), for phase 2.
-    long long max_image_pixels = kMaxImagePixels;
     Camera camera;
-    // False when the JSON has no "camera": phase 2 then frames the scene's bounds.
-    bool camera_given = true;
-    // True when the scene had no lights and phase 2 added one at the camera.
+    // True when the scene had no lights and phase 2 added one at the camera: the
+    // player makes it a headlight, moving it with the user's camera.
     bool default_light = false;
     ColorPipeline color;
     glm::vec3 ambient{0.08f, 0.08f, 0.1f};
@@ -182,16 +191,27 @@ struct Scene {
     std::vector<std::string> mesh_paths;
     // Parallel to mesh_paths: where the scene first names each ("/objects/2/mesh"),
     // so phase 2 reports a failing OBJ there; empty for meshes built in code.
-    std::vector<std::string> mesh_json_paths;
+    std::vector<Provenance> mesh_sources;
     std::vector<Mesh> meshes; // phase 2, parallel to mesh_paths
-    // Phase 2: every MTL file the meshes' mtllib lines name, found or not, once each;
-    // with the scene file, mesh_paths, textures and custom programs, the files the
-    // scene is made of (the player reloads when one changes).
-    std::vector<std::string> material_libraries;
-    // Phase 2: how MTL files were read where that is a choice or a loss, not a problem
-    // (how each bump map was read, keys Lanterne ignores), at their file and line.
-    // `lanterne check` prints them.
-    std::vector<Diagnostic> notes;
 };
+
+// Where an error about mesh `m` or texture `t` goes: where the scene names it, or,
+// for a scene built in code, the mesh's or the image's own file.
+inline Provenance mesh_source(const Scene& scene, std::size_t m) {
+    if (m < scene.mesh_sources.size() && !scene.mesh_sources[m].file.empty())
+        return scene.mesh_sources[m];
+    return {m < scene.mesh_paths.size() ? scene.mesh_paths[m] : scene.file, 0, 0, ""};
+}
+inline Provenance texture_source(const Texture& texture) {
+    return texture.where.file.empty() ? Provenance{texture.path, 0, 0, ""} : texture.where;
+}
+// Reports `message` as an error at `where`: its JSON pointer when it has one, else
+// its line and column.
+inline void report_at(Diagnostics& diag, const Provenance& where, std::string message) {
+    if (!where.pointer.empty() || where.line == 0)
+        diag.error(where.file, where.pointer, std::move(message));
+    else
+        diag.error(FileLocation{where.file, where.line, where.column}, std::move(message));
+}
 
 } // namespace lanterne

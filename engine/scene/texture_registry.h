@@ -21,7 +21,7 @@ class TextureRegistry {
     }
 
     // The index in Scene::textures of the texture `wanted` describes (its path and
-    // flags; its json_path is kept when it is new); `added` tells whether it is new.
+    // flags; its provenance is kept when it is new); `added` tells whether it is new.
     int add(Texture wanted, bool* added = nullptr) {
         auto key = key_of(wanted);
         auto found = index_.find(key);

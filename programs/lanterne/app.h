@@ -131,7 +131,7 @@ bool load_options_from_args(const Args& args, const char* command, LoadOptions* 
 // Prints the warnings too (a camera or light the scene did not name, and what was
 // chosen) unless the caller prints them itself.
 bool load_scene_or_report(const std::string& path, const LoadOptions& options, Scene& scene,
-                          bool print_warnings = true);
+                          bool print_warnings = true, LoadRecord* record = nullptr);
 
 // ---- off-screen rendering, shared by capture and bench ----
 

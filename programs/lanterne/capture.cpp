@@ -75,7 +75,8 @@ int run_check(const std::vector<std::string>& argv) {
     if (!load_options_from_args(*args, "check", &load_options))
         return exit_bad_input;
     Scene scene;
-    if (!load_scene_or_report(args->positional[0], load_options, scene))
+    LoadRecord record;
+    if (!load_scene_or_report(args->positional[0], load_options, scene, true, &record))
         return exit_bad_input;
     std::size_t triangles = 0;
     for (const Mesh& m : scene.meshes)
@@ -87,7 +88,7 @@ int run_check(const std::vector<std::string>& argv) {
     print_world_bounds(scene);
     std::printf("color: %s\n", describe(scene.color).c_str());
     // How the MTL files were read: only here, so that capture and play stay quiet.
-    for (const Diagnostic& note : scene.notes)
+    for (const Diagnostic& note : record.notes)
         std::printf("  %s\n", note.to_string().c_str());
     return exit_ok;
 }

@@ -349,9 +349,9 @@ bool load_options_from_args(const Args& args, const char* command, LoadOptions* 
 }
 
 bool load_scene_or_report(const std::string& path, const LoadOptions& options, Scene& scene,
-                          bool print_warnings) {
+                          bool print_warnings, LoadRecord* record) {
     Diagnostics diag;
-    scene = load_scene(path, diag, options);
+    scene = load_scene(path, diag, options, record);
     if (print_warnings)
         std::fputs(diag.warnings_to_string().c_str(), stderr);
     if (!diag.empty()) {

@@ -59,27 +59,12 @@ struct FlyCamera {
     }
 };
 
-// Every file a scene is made of: the scene, its OBJs, the MTL files their mtllib
-// lines name, its images and custom programs.
-std::vector<std::string> scene_files(const std::string& scene_path, const Scene& scene) {
-    std::vector<std::string> files = {scene_path};
-    files.insert(files.end(), scene.mesh_paths.begin(), scene.mesh_paths.end());
-    files.insert(files.end(), scene.material_libraries.begin(), scene.material_libraries.end());
-    for (const Texture& t : scene.textures)
-        files.push_back(t.path);
-    for (const Material& m : scene.materials)
-        if (m.has_program) {
-            files.push_back(m.program.vertex_path);
-            files.push_back(m.program.fragment_path);
-        }
-    return files;
-}
-
 struct Player {
     std::string scene_path;
     LoadOptions load_options;
     const Args* args = nullptr;   // --quality and --attenuation-size override the scene's
     std::unique_ptr<Scene> scene; // null until a load succeeds
+    LoadRecord record;            // of `scene`
     std::unique_ptr<Renderer> renderer;
     FileWatcher watcher;
     // A file the last load read before it was watched, and that may have changed
@@ -97,7 +82,8 @@ struct Player {
         watcher.rearm();
         auto next = std::make_unique<Scene>();
         Diagnostics diag;
-        *next = load_scene(scene_path, diag, load_options);
+        LoadRecord next_record;
+        *next = load_scene(scene_path, diag, load_options, &next_record);
         std::unique_ptr<Renderer> next_renderer;
         RenderSettings settings;
         std::string error_text;
@@ -106,9 +92,9 @@ struct Player {
         if (diag.empty())
             next_renderer = Renderer::create(*next, settings, diag);
         // A failed load watches what it read and what the scene still shown uses.
-        std::vector<std::string> files = scene_files(scene_path, *next);
+        std::vector<std::string> files = scene_files(*next, next_record);
         if (!diag.empty() && scene)
-            for (const std::string& f : scene_files(scene_path, *scene))
+            for (const std::string& f : scene_files(*scene, record))
                 files.push_back(f);
         // Confined, a file outside the folder is not even watched: nothing outside
         // decides when the scene reloads.
@@ -138,6 +124,7 @@ struct Player {
         }
         renderer.reset(); // before the scene it points to
         scene = std::move(next);
+        record = std::move(next_record);
         renderer = std::move(next_renderer);
         error.clear();
         const WorldBox bounds = world_bounds(*scene).scene;

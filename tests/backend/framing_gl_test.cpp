@@ -12,7 +12,6 @@ constexpr int W = 160, H = 120;
 
 TEST(DefaultView, ABareSceneShowsTheWholeModelLit) {
     const Scene scene = load(data_path("gl/bare.json"));
-    EXPECT_FALSE(scene.camera_given);
     EXPECT_TRUE(scene.default_light);
 
     const std::vector<bool> mask = object_mask(scene, "bare_box", W, H);

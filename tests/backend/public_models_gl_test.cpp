@@ -35,7 +35,6 @@ TEST_P(PublicModel, LoadsFramedAndLit) {
     ASSERT_TRUE(fs::exists("/usr/share/assimp/models/OBJ"))
         << "install Debian's assimp-testmodels (scripts/setup does)";
     Scene scene = load(path);
-    ASSERT_FALSE(scene.camera_given);
     ASSERT_TRUE(scene.default_light);
 
     RenderSettings settings;

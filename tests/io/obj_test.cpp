@@ -43,8 +43,8 @@ const Texture& texture_of(const Scene& scene, const Slot& slot) {
     return scene.textures.at(static_cast<std::size_t>(slot.texture));
 }
 
-bool noted(const Scene& scene, const std::string& text) {
-    for (const Diagnostic& n : scene.notes)
+bool noted(const LoadRecord& record, const std::string& text) {
+    for (const Diagnostic& n : record.notes)
         if (n.to_string().find(text) != std::string::npos)
             return true;
     return false;
@@ -73,7 +73,8 @@ TEST(MtlBump, GrayIsHeightNormalLikeIsNormal) {
                            "usemtl k\nf 2/2 3/3 1/1\n");
     const std::string file = dir.write("scene.json", R"({"objects": [{"mesh": "m.obj"}]})");
     Diagnostics diag;
-    Scene s = load_scene(file, diag);
+    LoadRecord record;
+    Scene s = load_scene(file, diag, {}, &record);
     ASSERT_TRUE(diag.empty()) << diag.to_string();
 
     const Material* h = find_material(s, "m/h");
@@ -104,9 +105,9 @@ TEST(MtlBump, GrayIsHeightNormalLikeIsNormal) {
     ASSERT_TRUE(k->normal.is_texture());
     EXPECT_EQ(texture_of(s, k->normal).path, dir.path("kn.png"));
 
-    EXPECT_TRUE(noted(s, mtl + ":2: map_bump \"gray.png\" read as a height map"));
-    EXPECT_TRUE(noted(s, mtl + ":4: bump \"nm.png\" read as a normal map (its mean color is "
-                               "(0.50, 0.50, 0.98))"));
+    EXPECT_TRUE(noted(record, mtl + ":2: map_bump \"gray.png\" read as a height map"));
+    EXPECT_TRUE(noted(record, mtl + ":4: bump \"nm.png\" read as a normal map (its mean color is "
+                                    "(0.50, 0.50, 0.98))"));
 }
 
 // ---------------------------------------------------------------- options
@@ -489,9 +490,10 @@ TEST(MtlColor, ColorSlotsFollowTheSceneEncoding) {
     const std::string file = dir.write("scene.json", R"({"objects": [{"mesh": "c.obj"}]})");
     for (ColorEncoding encoding : {ColorEncoding::Linear, ColorEncoding::Srgb}) {
         Diagnostics diag;
-        Scene s = parse_scene(file, diag);
+        LoadRecord record;
+        Scene s = parse_scene(file, diag, {}, &record);
         s.color.textures = encoding;
-        load_scene_assets(s, diag);
+        load_scene_assets(s, diag, record);
         ASSERT_TRUE(diag.empty()) << diag.to_string();
         const Material* a = find_material(s, "c/a");
         ASSERT_TRUE(a);

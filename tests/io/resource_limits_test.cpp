@@ -116,9 +116,10 @@ TEST(ResourceLimits, MoreTrianglesInTheSceneThanItsLimitIsAnErrorAtTheMeshThatPa
     const std::string scene_path = dir.write(
         "scene.json", R"({"objects": [{"mesh": "a.obj"}, {"mesh": "a.obj"}, {"mesh": "b.obj"}]})");
     Diagnostics diag;
-    Scene scene = parse_scene(scene_path, diag);
+    LoadRecord record;
+    Scene scene = parse_scene(scene_path, diag, {}, &record);
     ASSERT_TRUE(diag.empty()) << diag.to_string();
-    load_scene_assets(scene, diag, 5);
+    load_scene_assets(scene, diag, record, 5);
     ASSERT_EQ(diag.size(), 1u) << diag.to_string();
     EXPECT_EQ(diag.items()[0].to_string(),
               scene_path + ": /objects/2/mesh: OBJ \"" + dir.path("b.obj") +
@@ -126,8 +127,8 @@ TEST(ResourceLimits, MoreTrianglesInTheSceneThanItsLimitIsAnErrorAtTheMeshThatPa
 
     // Instances of one mesh count once: it is loaded once.
     Diagnostics at;
-    Scene again = parse_scene(scene_path, at);
-    load_scene_assets(again, at, 6);
+    Scene again = parse_scene(scene_path, at, {}, &record);
+    load_scene_assets(again, at, record, 6);
     EXPECT_TRUE(at.empty()) << at.to_string();
 }
 

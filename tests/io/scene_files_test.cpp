@@ -25,13 +25,14 @@ TEST(SceneFiles, MaterialLibrariesAreThoseTheObjNamesFoundOrNot) {
     const std::string file =
         dir.write("scene.json", R"({"objects": [{"mesh": "crate.obj"}, {"mesh": "copy.obj"}]})");
     Diagnostics diag;
-    Scene scene = load_scene(file, diag);
+    LoadRecord record;
+    load_scene(file, diag, {}, &record);
     ASSERT_TRUE(diag.empty()) << diag.to_string();
     auto normal = [](const std::string& p) { return fs::path(p).lexically_normal().string(); };
     std::vector<std::string> expected = {normal(dir.path("materials/shared.mtl")),
                                          normal(dir.path("later.mtl"))};
     std::vector<std::string> got;
-    for (const std::string& p : scene.material_libraries)
+    for (const std::string& p : record.material_libraries)
         got.push_back(normal(p));
     EXPECT_EQ(got, expected) << "once each, a missing one too, never the decoy";
 }

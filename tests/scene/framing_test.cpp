@@ -204,9 +204,8 @@ TEST(Framing, ALoneFaceIsSeenFromTheSideItFaces) {
     }
     // And phase 2 frames it from there.
     Scene scene = one_face(away);
-    scene.camera_given = false;
     Diagnostics diag;
-    apply_default_view(scene, diag);
+    apply_default_view(scene, false, diag);
     EXPECT_GT(glm::dot(glm::normalize(scene.camera.position - scene.camera.target), away), 0.5);
     // A floor is seen from well above, not at a grazing 25 degrees.
     EXPECT_GT(framing_direction(one_face({0, 1, 0})).y, 0.9);
@@ -220,10 +219,9 @@ TEST(Framing, ALoneFaceIsSeenFromTheSideItFaces) {
 TEST(DefaultView, BoundsTooLargeToFrameKeepTheDefaultCamera) {
     Scene scene = one_face({0, 0, 1}, glm::dvec3(1e18));
     scene.objects[0].position = glm::dvec3(1e17);
-    scene.camera_given = false;
     const Camera before = scene.camera;
     Diagnostics diag;
-    apply_default_view(scene, diag);
+    apply_default_view(scene, false, diag);
     EXPECT_EQ(scene.camera.position, before.position);
     EXPECT_NE(diag.warnings_to_string().find("too large to frame"), std::string::npos)
         << diag.warnings_to_string();
@@ -258,9 +256,11 @@ TEST(DefaultView, AOneLineSceneGetsAFramedCameraAndADefaultLight) {
     TempDir dir;
     dir.write("x.obj", chair_obj);
     Diagnostics diag;
-    Scene scene = load_scene(dir.write("scene.json", R"({"objects": [{"mesh": "x.obj"}]})"), diag);
+    LoadRecord record;
+    Scene scene = load_scene(dir.write("scene.json", R"({"objects": [{"mesh": "x.obj"}]})"), diag,
+                             {}, &record);
     ASSERT_TRUE(diag.empty()) << diag.to_string();
-    EXPECT_FALSE(scene.camera_given);
+    EXPECT_FALSE(record.camera_given);
     const glm::dvec3 lo(1.0, 0.0, -1.0), hi(3.0, 7.5, 1.0);
     const CameraState camera = camera_at(scene.camera, 0.0);
     EXPECT_LT(glm::length(camera.target - (lo + hi) * 0.5), 1e-9);
@@ -299,14 +299,15 @@ TEST(DefaultView, AGivenCameraIsKeptAndItsMovingCameraCarriesTheLight) {
     TempDir dir;
     dir.write("x.obj", chair_obj);
     Diagnostics diag;
+    LoadRecord record;
     Scene scene =
         load_scene(dir.write("scene.json",
                              R"({"camera": {"position": [0, 4, 30], "target": [2, 3, 0], "far": 500,
                       "animation": {"orbit": {"radius": 30, "period_s": 8}}},
                       "objects": [{"mesh": "x.obj"}]})"),
-                   diag);
+                   diag, {}, &record);
     ASSERT_TRUE(diag.empty()) << diag.to_string();
-    EXPECT_TRUE(scene.camera_given);
+    EXPECT_TRUE(record.camera_given);
     EXPECT_EQ(scene.camera.position, glm::dvec3(0.0, 4.0, 30.0));
     EXPECT_EQ(scene.camera.far, 500.0);
     EXPECT_FALSE(warned(diag, "/camera"));

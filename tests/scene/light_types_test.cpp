@@ -58,7 +58,7 @@ TEST(LightTypes, SpotKeysParse) {
     ASSERT_GE(l.texture, 0);
     const Texture& t = p.scene.textures[std::size_t(l.texture)];
     EXPECT_TRUE(t.clamp);
-    EXPECT_EQ(t.json_path, "/lights/0/texture");
+    EXPECT_EQ(t.where.pointer, "/lights/0/texture");
     EXPECT_EQ(std::filesystem::path(t.path).filename(), "spot.png");
     ASSERT_TRUE(l.target_motion.path);
     EXPECT_EQ(l.target_motion.path->keys.size(), 2u);
