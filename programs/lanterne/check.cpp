@@ -69,7 +69,7 @@ int run_check(const std::vector<std::string>& argv) {
     print_world_bounds(scene);
     std::printf("color: %s\n", describe(scene.color).c_str());
     // How the MTL files were read: only here, so that capture and play stay quiet.
-    for (const Diagnostic& note : scene.notes)
+    for (const Diagnostic& note : p.record.notes)
         std::printf("  %s\n", note.to_string().c_str());
     return exit_ok;
 }

@@ -12,33 +12,14 @@
 
 namespace lanterne::app {
 
-namespace {
-
-// Every file a scene is made of: the scene, its OBJs, the MTL files their mtllib
-// lines name, its images and custom programs.
-std::vector<std::string> scene_files(const std::string& scene_path, const Scene& scene) {
-    std::vector<std::string> files = {scene_path};
-    files.insert(files.end(), scene.mesh_paths.begin(), scene.mesh_paths.end());
-    files.insert(files.end(), scene.material_libraries.begin(), scene.material_libraries.end());
-    for (const Texture& t : scene.textures)
-        files.push_back(t.path);
-    for (const Material& m : scene.materials)
-        if (m.has_program) {
-            files.push_back(m.program.vertex_path);
-            files.push_back(m.program.fragment_path);
-        }
-    return files;
-}
-
-} // namespace
-
 bool Player::reload() {
     // Snapshots before reading: an edit saved while this load runs is seen after it.
     const auto started = std::chrono::system_clock::now();
     watcher.rearm();
     auto next = std::make_unique<Scene>();
     Diagnostics diag;
-    *next = load_scene(scene_path, diag, load_options);
+    LoadRecord next_record;
+    *next = load_scene(scene_path, diag, load_options, &next_record);
     std::unique_ptr<Renderer> next_renderer;
     RenderSettings settings;
     std::string error_text;
@@ -47,9 +28,9 @@ bool Player::reload() {
     if (diag.empty())
         next_renderer = Renderer::create(*next, settings, diag);
     // A failed load watches what it read and what the scene still shown uses.
-    std::vector<std::string> files = scene_files(scene_path, *next);
+    std::vector<std::string> files = scene_files(*next, next_record);
     if (!diag.empty() && scene)
-        for (const std::string& f : scene_files(scene_path, *scene))
+        for (const std::string& f : scene_files(*scene, record))
             files.push_back(f);
     // Confined, a file outside the folder is not even watched: nothing outside
     // decides when the scene reloads.
@@ -78,6 +59,7 @@ bool Player::reload() {
     }
     renderer.reset(); // before the scene it points to
     scene = std::move(next);
+    record = std::move(next_record);
     renderer = std::move(next_renderer);
     error.clear();
     const WorldBox bounds = world_bounds(*scene).scene;

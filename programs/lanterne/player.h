@@ -20,6 +20,7 @@ struct Player {
     LoadOptions load_options;
     const Args* args = nullptr;   // --quality and --attenuation-size override the scene's
     std::unique_ptr<Scene> scene; // null until a load succeeds
+    LoadRecord record;            // of `scene`: the files it is made of
     std::unique_ptr<Renderer> renderer;
     FileWatcher watcher;
     // A file the last load read before it was watched, and that may have changed

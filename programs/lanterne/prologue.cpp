@@ -27,7 +27,7 @@ bool Prologue::read_toggles() {
 
 bool Prologue::load_scene(const std::string& path) {
     if (load_options_from_args(args, command, &load_options) &&
-        load_scene_or_report(path, load_options, scene))
+        load_scene_or_report(path, load_options, scene, true, &record))
         return true;
     status = exit_bad_input;
     return false;
@@ -55,9 +55,9 @@ bool Prologue::build_renderer() {
 }
 
 bool load_scene_or_report(const std::string& path, const LoadOptions& options, Scene& scene,
-                          bool print_warnings) {
+                          bool print_warnings, LoadRecord* record) {
     Diagnostics diag;
-    scene = load_scene(path, diag, options);
+    scene = load_scene(path, diag, options, record);
     if (print_warnings)
         std::fputs(diag.warnings_to_string().c_str(), stderr);
     if (!diag.empty()) {

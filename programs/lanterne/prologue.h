@@ -26,6 +26,7 @@ struct Prologue {
     Args args;
     LoadOptions load_options;
     Scene scene;
+    LoadRecord record; // how `scene` was loaded: its files, the notes on them
     RenderSettings settings;
     RenderToggles toggles;
     gl::OffscreenContext context;
@@ -49,7 +50,7 @@ struct Prologue {
 // Prints the warnings too (a camera or light the scene did not name, and what was
 // chosen) unless the caller prints them itself.
 bool load_scene_or_report(const std::string& path, const LoadOptions& options, Scene& scene,
-                          bool print_warnings = true);
+                          bool print_warnings = true, LoadRecord* record = nullptr);
 // Builds the engine on the current context; prints bad custom programs' errors.
 std::unique_ptr<Renderer> build_renderer(const Scene& scene, const RenderSettings& settings);
 
