@@ -15,10 +15,10 @@ constexpr float line_height = 12.0f; // font units
 
 } // namespace
 
-float draw_text_at(const std::vector<std::string>& lines, float x, float y, int width, int height,
-                   glm::vec3 color) {
+void draw_text_quads(const std::vector<std::string>& lines, float x, float y, int width, int height,
+                     glm::vec3 color) {
     if (lines.empty() || width <= 0 || height <= 0)
-        return 0.0f;
+        return;
     // stb_easy_font emits quads of 16-byte vertices: x, y, z floats and RGBA bytes.
     std::vector<char> quads;
     int quad_count = 0;
@@ -37,11 +37,6 @@ float draw_text_at(const std::vector<std::string>& lines, float x, float y, int 
         quad_count += n;
         line_y += line_height;
     }
-    glDisable(GL_VERTEX_PROGRAM_ARB);
-    glDisable(GL_FRAGMENT_PROGRAM_ARB);
-    glDisable(GL_DEPTH_TEST);
-    glDisable(GL_CULL_FACE);
-    glDisable(GL_BLEND);
     glMatrixMode(GL_PROJECTION);
     glLoadIdentity();
     glOrtho(0.0, width / font_scale, height / font_scale, 0.0, -1.0, 1.0); // y down
@@ -55,6 +50,18 @@ float draw_text_at(const std::vector<std::string>& lines, float x, float y, int 
     glDrawArrays(GL_QUADS, 0, quad_count * 4);
     glDisableClientState(GL_COLOR_ARRAY);
     glDisableClientState(GL_VERTEX_ARRAY);
+}
+
+float draw_text_at(const std::vector<std::string>& lines, float x, float y, int width, int height,
+                   glm::vec3 color) {
+    if (lines.empty() || width <= 0 || height <= 0)
+        return 0.0f;
+    glDisable(GL_VERTEX_PROGRAM_ARB);
+    glDisable(GL_FRAGMENT_PROGRAM_ARB);
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_CULL_FACE);
+    glDisable(GL_BLEND);
+    draw_text_quads(lines, x, y, width, height, color);
     glEnable(GL_DEPTH_TEST);
     return float(lines.size()) * line_height * font_scale;
 }

@@ -1,9 +1,12 @@
-// The front end: from the scene at a time to the plan of the frame. With the
-// economy on (the default) a light the camera cannot see, or that is dark, is
-// skipped; a light pass draws only the objects and triangle clusters its sphere
-// reaches and faces, inside the scissor rectangle of the sphere. With it off,
-// every light draws every object over the whole screen with the full program,
-// the tutorial's naive cost, so the saving can be measured on the same binary.
+// The front end's culling: from the scene at a time to what the frame draws. With
+// the economy on (the default) a light the camera cannot see, or that is dark, is
+// skipped; a light pass draws only the objects and triangle clusters its reach
+// touches and faces, inside the scissor rectangle of its sphere (a point light) or
+// of its pyramid (a spot); a directional light reaches everything and has no
+// scissor but the viewport. With it off, every light draws every object over the
+// whole screen with the full program, the tutorial's naive cost, so the saving can
+// be measured on the same binary. FrontEnd::plan (front_end.cpp) then resolves the
+// rest of the plan: variants, matrices, colors, stencil modes.
 #include "frontend/plan.h"
 
 #include "geometry/camera.h"

@@ -72,6 +72,13 @@ RenderSettings settings_of(const Scene& scene);
 // The attenuation texture's size a tier uses, or 0 when it needs none.
 int attenuation_texture_size(const RenderSettings& settings);
 
+// What a plan must know of the framebuffer it is for: whether it stores sRGB
+// (GL_FRAMEBUFFER_SRGB encodes writes there) and whether it stores floats.
+struct TargetFormat {
+    bool srgb = false;
+    bool floats = false;
+};
+
 struct FrameView {
     CameraState camera;
     int width = 0;
@@ -80,6 +87,7 @@ struct FrameView {
     // Count fragments per light pass (occlusion queries, and an extra pass per
     // light for the useful ones). Costs time: for reports, not for play.
     bool count_fragments = false;
+    TargetFormat target{};
 };
 
 // Why the front end leaves a light out of the frame (only with the economy on).

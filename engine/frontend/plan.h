@@ -11,6 +11,7 @@
 #include <glm/glm.hpp>
 
 #include <cstdint>
+#include <string>
 #include <variant>
 #include <vector>
 
@@ -34,6 +35,41 @@ struct IndexRange {
 // parallax offset is zero, black gloss and emissive).
 enum class TextureBinding { MaterialTextures, EveryUnit };
 
+// A program variant: its index in the load-time list (ProgramSet::variants), which
+// the back end compiled when the scene was loaded. A frame never compiles.
+using ProgramId = int;
+constexpr ProgramId no_program = -1; // what the list lacks: the back end refuses the plan
+
+// What the vertex programs read of an object, composed in double on the CPU.
+struct ObjectParams {
+    // The model with its translation relative to the eye, so float keeps its
+    // precision where the camera is, far from the origin.
+    glm::dmat4 eye_relative_model{1.0};
+    // The model and its inverse transpose divided by their largest element: only
+    // directions are read from them, and a scale of 1e-30 would otherwise square
+    // to nothing in float (and its inverse transpose overflow).
+    glm::dmat4 direction{1.0};
+    glm::dmat4 normal{1.0};
+    glm::vec4 uv_scale{1.0f};  // the object's uv_scale, then the signs of its two parts
+    glm::dmat4 modelview{1.0}; // view * model, for the fixed-function transform
+};
+
+// A texture unit a material's draw binds: its texture, or (TextureBinding::EveryUnit,
+// when it has none) a 1x1 swatch of `swatch`.
+struct UnitBinding {
+    int unit = 0;
+    int texture = -1; // in Scene::textures
+    glm::vec3 swatch{0.0f};
+};
+
+// What the fragment programs read of a material (program.local), the emissive
+// constant exposed, and the units its draws bind.
+struct MaterialParams {
+    glm::vec4 material{0.0f}; // specular power, parallax scale and bias
+    glm::vec4 diffuse{1.0f}, gloss{0.0f}, emissive{0.0f}, normal{0.0f}, height{0.0f};
+    std::vector<UnitBinding> units;
+};
+
 struct AmbientDraw {
     int object = 0;
     int submesh = 0;
@@ -45,6 +81,8 @@ struct AmbientDraw {
     // Its textures may be minified somewhere on screen, so it samples mipmaps
     // (texture_filtering.h clears it where they are proven magnified).
     bool minified = true;
+    // The ambient programs, or with a surface view its programs in their place.
+    ProgramId vertex_program = no_program, fragment_program = no_program;
 };
 
 // A material's own "program" (README: your own ARB programs), by material index.
@@ -69,6 +107,7 @@ struct Interaction {
     std::vector<IndexRange> ranges;
     bool mirrored = false; // as AmbientDraw::mirrored
     bool minified = true;  // as AmbientDraw::minified, over `ranges`
+    ProgramId vertex_program = no_program, fragment_program = no_program;
 };
 
 // One caster's shadow volume for one light: a run of FramePlan::shadow_vertices
@@ -88,6 +127,15 @@ struct ShadowVolumeDraw {
     std::uint32_t count = 0;
     std::uint32_t cap_vertices = 0; // the first of `count` are the caps'; the sides follow
 };
+
+// How a light pass uses the stencil. Guard: no marks of its own; the first fragment
+// per pixel passes, against a mark value of the pass (coplanar duplicates would add
+// the light again). Shadows: its volumes count in the low bits, each depth-pass or
+// depth-fail as its ShadowVolumeDraw says, and the pass shades where the count is 0.
+// LightVolume: the top bit marks the pixels whose surface lies inside the light's
+// reach, and the pass shades only those. The marking modes clear the stencil inside
+// the scissor first and guard by incrementing.
+enum class StencilMode { Guard, Shadows, LightVolume, ShadowsInLightVolume };
 
 // Interactions come in the reverse of the ambient pass's order: with the
 // stencil test that lets one fragment per pixel through, the surface that
@@ -110,6 +158,53 @@ struct LightPass {
     bool light_volume = false;
     double light_volume_radius = 0.0;
     std::vector<ShadowVolumeDraw> shadow_volumes;
+
+    // What the back end binds, resolved by FrontEnd::plan.
+    StencilMode stencil = StencilMode::Guard;
+    int guard_mark = 0;       // Guard: the mark, 1 to 255
+    bool clear_guard = false; // Guard: the marks start over; clear the whole stencil first
+    // Counting a shadowed light: its useful fragments are counted over the whole screen
+    // through its volumes' stencil, before the light volume marks.
+    bool count_useful_through_shadows = false;
+    glm::vec3 exposed_color{0.0f}; // color * intensity * 2^exposure_ev
+    // The light's camera-relative position (a directional light's direction toward
+    // it) and 0.5 / radius, as the light vertex programs read it.
+    glm::vec4 vertex_light{0.0f};
+    // A spot's: view coordinates to (s, t, r, q), q the depth, s and t the image's
+    // [0, 1] times q, r = depth / radius.
+    glm::dmat4 spot_projection{0.0};
+    glm::dmat4 light_volume_modelview{1.0};         // the unit volume to the light's reach
+    ProgramId vertex_program = no_program;          // the light vertex program of its type
+    ProgramId shadow_vertex_program = no_program;   // with shadow volumes
+    ProgramId useful_fragment_program = no_program; // with fragment counting
+};
+
+// Where the frame accumulates: in the target (DirectSrgb: GL_FRAMEBUFFER_SRGB on,
+// the target encoding each write and decoding before blending), or in the back end's
+// own 32-bit float target, resolved into the target at the end: by a blit (the
+// conversion to 8 bits) or by the resolve program (tone curve, output encoding).
+enum class Accumulation { Direct, DirectSrgb, Float };
+enum class Resolve { None, Blit, Program };
+
+// The debug views over the finished frame (RenderToggles::light_markers,
+// light_scissors), as geometry: points with a color.
+struct ColoredPoint {
+    float position[3];
+    float color[4];
+};
+struct DebugLabel {
+    std::string text;
+    float x = 0.0f, y = 0.0f; // pixels from the top-left corner
+    glm::vec3 color{1.0f};
+};
+struct DebugOverlay {
+    bool shown = false;
+    std::vector<ColoredPoint> scissor_lines;               // in pixels
+    std::vector<ColoredPoint> marker_lines, marker_points; // eye-relative world space
+    std::vector<DebugLabel> labels;
+    glm::dmat4 pixels_to_clip{1.0};
+    glm::dmat4 marker_modelview{1.0}; // view translated to the eye
+    ProgramId vertex_program = no_program, fragment_program = no_program;
 };
 
 struct FramePlan {
@@ -123,6 +218,20 @@ struct FramePlan {
     std::vector<glm::vec4> shadow_vertices; // every ShadowVolumeDraw's, one upload a frame
     bool markers = false;
     bool count_fragments = false;
+
+    // Resolved by FrontEnd::plan; plan_frame leaves them at their defaults.
+    SurfaceView surface = SurfaceView::Lit; // not Lit: that view alone, no light pass
+    std::vector<ObjectParams> objects;      // per object
+    std::vector<MaterialParams> materials;  // per material
+    // Exposure: everything is linear and the equation is a sum of products with the
+    // light colors, the ambient color or the emissive color, so scaling those by
+    // 2^ev scales the result exactly, with no instruction in the programs.
+    float exposure = 1.0f;
+    glm::vec3 exposed_ambient{0.0f};
+    Accumulation accumulation = Accumulation::Direct;
+    Resolve resolve = Resolve::None;
+    ProgramId resolve_vertex = no_program, resolve_fragment = no_program;
+    DebugOverlay debug;
 };
 
 // What the front end knows of the static scene to cull against: world bounds

@@ -1,0 +1,431 @@
+#include "backend/back_end.h"
+
+#include "backend/backend.h"
+#include "scene/image.h"
+#include "scene/state.h"
+#include "shaders/bindings.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <stdexcept>
+
+namespace lanterne {
+
+namespace {
+
+// The layout the light passes read: texcoord sets as in bindings.h.
+struct GpuVertex {
+    float position[3];
+    float uv[2];
+    float tangent[3];
+    float bitangent[3];
+    float normal[3];
+};
+
+std::uint32_t swatch_key(glm::vec3 color) {
+    auto byte = [](float v) {
+        return static_cast<std::uint32_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
+    };
+    return byte(color.r) | byte(color.g) << 8 | byte(color.b) << 16;
+}
+
+GLint integer(GLenum name) {
+    GLint v = 0;
+    glGetIntegerv(name, &v);
+    return v;
+}
+
+// A property of the bound draw framebuffer's color attachment; false when the
+// driver cannot answer.
+bool draw_attachment_parameter(GLenum parameter, GLint* value) {
+    GLint buffer = integer(GL_DRAW_BUFFER);
+    // The default framebuffer's attachments are named by side.
+    if (buffer == GL_BACK)
+        buffer = GL_BACK_LEFT;
+    else if (buffer == GL_FRONT)
+        buffer = GL_FRONT_LEFT;
+    glGetFramebufferAttachmentParameteriv(GL_DRAW_FRAMEBUFFER, static_cast<GLenum>(buffer),
+                                          parameter, value);
+    return gl::take_error() == GL_NO_ERROR;
+}
+
+} // namespace
+
+std::vector<std::string> missing_gl_capabilities() {
+    std::vector<std::string> missing = gl::missing_extensions();
+    if (!missing.empty())
+        return missing; // the limits below cannot be queried without them
+    using namespace binding;
+    struct Limit {
+        const char* name;
+        GLint value;
+        int needed;
+    };
+    auto program_limit = [](GLenum target, GLenum name) {
+        GLint v = 0;
+        glGetProgramivARB(target, name, &v);
+        return v;
+    };
+    auto integer = [](GLenum name) {
+        GLint v = 0;
+        glGetIntegerv(name, &v);
+        return v;
+    };
+    const Limit limits[] = {
+        {"vertex program GL_MAX_PROGRAM_ENV_PARAMETERS_ARB",
+         program_limit(GL_VERTEX_PROGRAM_ARB, GL_MAX_PROGRAM_ENV_PARAMETERS_ARB),
+         std::max({vp_model_row + 2, vp_normal_row + 2, vp_direction_row + 2, vp_shadow_light,
+                   vp_spot_row + 3}) +
+             1},
+        {"fragment program GL_MAX_PROGRAM_ENV_PARAMETERS_ARB",
+         program_limit(GL_FRAGMENT_PROGRAM_ARB, GL_MAX_PROGRAM_ENV_PARAMETERS_ARB),
+         std::max({fp_light_color, fp_ambient, fp_exposure}) + 1},
+        {"fragment program GL_MAX_PROGRAM_LOCAL_PARAMETERS_ARB",
+         program_limit(GL_FRAGMENT_PROGRAM_ARB, GL_MAX_PROGRAM_LOCAL_PARAMETERS_ARB),
+         fp_height + 1},
+        {"GL_MAX_TEXTURE_IMAGE_UNITS_ARB", integer(GL_MAX_TEXTURE_IMAGE_UNITS_ARB),
+         unit_scratch + 1},
+        {"GL_MAX_TEXTURE_COORDS_ARB", integer(GL_MAX_TEXTURE_COORDS_ARB),
+         std::max({texcoord_normal, interpolant_halfway, interpolant_spot}) + 1},
+    };
+    for (const Limit& l : limits)
+        if (l.value < l.needed)
+            missing.push_back(std::string(l.name) + " is " + std::to_string(l.value) + ", needs " +
+                              std::to_string(l.needed));
+    gl::take_error();
+    return missing;
+}
+
+Target Target::bound() {
+    Target target;
+    target.framebuffer = GLuint(integer(GL_DRAW_FRAMEBUFFER_BINDING));
+    GLint viewport[4] = {0, 0, 0, 0};
+    glGetIntegerv(GL_VIEWPORT, viewport);
+    target.viewport = {viewport[0], viewport[1], viewport[2], viewport[3]};
+    // Whether it stores sRGB (GL_SRGB8_ALPHA8 attachment, or a default framebuffer
+    // made sRGB-capable), so GL_FRAMEBUFFER_SRGB encodes writes and decodes the
+    // destination of blending. A driver that cannot answer gets the path that
+    // encodes in the resolve program.
+    GLint encoding = GL_LINEAR;
+    target.format.srgb =
+        draw_attachment_parameter(GL_FRAMEBUFFER_ATTACHMENT_COLOR_ENCODING, &encoding) &&
+        encoding == GL_SRGB;
+    // Whether it stores floats (a render that counts NaN and Inf).
+    GLint type = GL_UNSIGNED_NORMALIZED;
+    target.format.floats =
+        draw_attachment_parameter(GL_FRAMEBUFFER_ATTACHMENT_COMPONENT_TYPE, &type) &&
+        type == GL_FLOAT;
+    return target;
+}
+
+RenderSettings supported_settings(const RenderSettings& settings) {
+    RenderSettings supported = settings;
+    if (glewIsSupported("GL_ARB_depth_clamp") != GL_TRUE)
+        supported.light_volumes = RenderSettings::LightVolumes::Off; // the scissor alone
+    return supported;
+}
+
+std::unique_ptr<BackEnd> BackEnd::create(const Scene& scene, const RenderSettings& settings,
+                                         const ProgramSet& programs,
+                                         const std::vector<MaterialParams>& materials,
+                                         Diagnostics& diag) {
+    std::unique_ptr<BackEnd> back_end(new BackEnd());
+    BackEnd& b = *back_end;
+    b.scene_ = &scene;
+    b.settings_ = settings;
+    // What only shadows and light volumes need, asked of the GL only by a scene that
+    // uses them: caps at infinity kept by depth clamping, two-sided wrapping counts.
+    std::string lacking;
+    for (const char* name : {"GL_ARB_depth_clamp", "GL_EXT_stencil_wrap", "GL_VERSION_2_0"})
+        if (glewIsSupported(name) != GL_TRUE)
+            lacking += (lacking.empty() ? "" : ", ") + std::string(name);
+    for (std::size_t l = 0; l < scene.lights.size() && !lacking.empty(); ++l)
+        if (scene.lights[l].shadows) {
+            diag.error(scene.file, "/lights/" + std::to_string(l) + "/shadows",
+                       "shadow volumes need " + lacking + ", which this GL lacks");
+            break;
+        }
+    b.upload_meshes(diag);
+    b.upload_textures(diag);
+    if (b.needs_attenuation_texture())
+        b.make_attenuation_texture(diag);
+    b.make_swatches(materials);
+    if (!b.compile_programs(programs, diag))
+        return nullptr;
+    GLuint id = 0;
+    for (gl::Buffer* buffer : {&b.shadow_buffer_, &b.marker_buffer_}) {
+        glGenBuffers(1, &id);
+        *buffer = gl::Buffer(id);
+    }
+    const std::vector<glm::vec3>& triangles = light_volume_triangles();
+    b.light_volume_buffer_ =
+        gl::make_buffer(GL_ARRAY_BUFFER, triangles.data(), triangles.size() * sizeof(glm::vec3));
+    b.stencil_query_ = gl::make_query();
+    return back_end;
+}
+
+// The custom programs first: one that fails is the user's to fix, reported with its
+// place, and the engine's are not worth compiling then. The engine's own programs
+// are generated; one that fails is a bug, not bad input.
+bool BackEnd::compile_programs(const ProgramSet& programs, Diagnostics& diag) {
+    const std::vector<ProgramVariant>& variants = programs.variants();
+    programs_.resize(variants.size());
+    for (bool custom : {true, false}) {
+        for (std::size_t i = 0; i < variants.size(); ++i) {
+            const ProgramVariant& v = variants[i];
+            if (v.file.empty() == custom)
+                continue;
+            const GLenum target = v.stage == ProgramVariant::Stage::Vertex
+                                      ? GL_VERTEX_PROGRAM_ARB
+                                      : GL_FRAGMENT_PROGRAM_ARB;
+            gl::ProgramError error;
+            const std::string file =
+                custom ? v.file : "<engine " + v.name + " " + v.features + " program>";
+            programs_[i] = {v, gl::compile_arb_program(target, v.source, file, &error)};
+            if (programs_[i].program)
+                continue;
+            if (!custom)
+                throw std::logic_error(error.to_string() + "\n" + v.source);
+            diag.error(FileLocation{error.file, error.line, error.column}, error.detail());
+        }
+        if (!diag.empty())
+            return false;
+    }
+    return true;
+}
+
+std::vector<ProgramReport> BackEnd::programs() const {
+    std::vector<ProgramReport> out;
+    for (const CompiledProgram& p : programs_) {
+        if (!p.variant.reported)
+            continue;
+        const bool vertex = p.variant.stage == ProgramVariant::Stage::Vertex;
+        out.push_back({p.variant.name, p.variant.features, vertex ? "vertex" : "fragment",
+                       gl::native_instruction_count(
+                           vertex ? GL_VERTEX_PROGRAM_ARB : GL_FRAGMENT_PROGRAM_ARB, p.program)});
+    }
+    return out;
+}
+
+Renderer::Renderer(const Scene& scene, const RenderSettings& settings)
+    : front_end_(scene, settings) {}
+Renderer::~Renderer() = default;
+
+std::unique_ptr<Renderer> Renderer::create(const Scene& scene, Diagnostics& diag) {
+    return create(scene, settings_of(scene), diag);
+}
+
+std::unique_ptr<Renderer> Renderer::create(const Scene& scene, const RenderSettings& settings,
+                                           Diagnostics& diag) {
+    std::unique_ptr<Renderer> renderer(new Renderer(scene, supported_settings(settings)));
+    renderer->back_end_ =
+        BackEnd::create(scene, renderer->settings(), renderer->front_end_.programs(),
+                        renderer->front_end_.materials(), diag);
+    if (!renderer->back_end_)
+        return nullptr;
+    return renderer;
+}
+
+FrameStats Renderer::render(const FrameView& view, const RenderToggles& toggles) {
+    const Target target = Target::bound();
+    FrameView planned = view;
+    planned.target = target.format;
+    return back_end_->execute(front_end_.plan(planned, toggles), target);
+}
+
+std::vector<ProgramReport> Renderer::programs() const {
+    return back_end_->programs();
+}
+
+void BackEnd::upload_meshes(Diagnostics& diag) {
+    meshes_.clear();
+    for (std::size_t m = 0; m < scene_->meshes.size(); ++m) {
+        const Mesh& mesh = scene_->meshes[m];
+        std::vector<GpuVertex> vertices;
+        vertices.reserve(mesh.vertices.size());
+        for (const Vertex& v : mesh.vertices) {
+            glm::vec3 bitangent = v.tangent.w * glm::cross(v.normal, glm::vec3(v.tangent));
+            vertices.push_back({{v.position.x, v.position.y, v.position.z},
+                                {v.uv.x, v.uv.y},
+                                {v.tangent.x, v.tangent.y, v.tangent.z},
+                                {bitangent.x, bitangent.y, bitangent.z},
+                                {v.normal.x, v.normal.y, v.normal.z}});
+        }
+        GpuMesh gpu;
+        gpu.vertices =
+            gl::make_buffer(GL_ARRAY_BUFFER, vertices.data(), vertices.size() * sizeof(GpuVertex));
+        gpu.indices = gl::make_buffer(GL_ELEMENT_ARRAY_BUFFER, mesh.indices.data(),
+                                      mesh.indices.size() * sizeof(std::uint32_t));
+        if (GLenum e = gl::take_error(); e != GL_NO_ERROR)
+            diag.error(m < scene_->mesh_paths.size() ? scene_->mesh_paths[m] : scene_->file, "",
+                       "the GPU refused this mesh's buffers (GL error 0x" + gl::hex(e) + ")");
+        meshes_.push_back(std::move(gpu));
+    }
+}
+
+void BackEnd::bind_mesh(int mesh) {
+    const GpuMesh& gpu = meshes_[static_cast<std::size_t>(mesh)];
+    glBindBuffer(GL_ARRAY_BUFFER, gpu.vertices.id());
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, gpu.indices.id());
+    const GLsizei stride = sizeof(GpuVertex);
+    auto at = [](std::size_t offset) { return reinterpret_cast<const void*>(offset); };
+    glEnableClientState(GL_VERTEX_ARRAY);
+    glVertexPointer(3, GL_FLOAT, stride, at(offsetof(GpuVertex, position)));
+    struct Array {
+        int set, size;
+        std::size_t offset;
+    };
+    const Array arrays[] = {{binding::texcoord_uv, 2, offsetof(GpuVertex, uv)},
+                            {binding::texcoord_tangent, 3, offsetof(GpuVertex, tangent)},
+                            {binding::texcoord_bitangent, 3, offsetof(GpuVertex, bitangent)},
+                            {binding::texcoord_normal, 3, offsetof(GpuVertex, normal)}};
+    for (const Array& a : arrays) {
+        glClientActiveTexture(GL_TEXTURE0 + a.set);
+        glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+        glTexCoordPointer(a.size, GL_FLOAT, stride, at(a.offset));
+    }
+    glClientActiveTexture(GL_TEXTURE0);
+}
+
+void BackEnd::upload_textures(Diagnostics& diag) {
+    textures_.clear();
+    // Limits of the device: a texture beyond GL_MAX_TEXTURE_SIZE is not stored at
+    // all (it samples black); downscaled, it still shows, and the user is told.
+    GLint device_max = 0;
+    glGetIntegerv(GL_MAX_TEXTURE_SIZE, &device_max);
+    const int max_side = settings_.max_texture_size > 0
+                             ? std::min<int>(settings_.max_texture_size, device_max)
+                             : int(device_max);
+    for (const Texture& t : scene_->textures) {
+        GLuint id = 0;
+        glGenTextures(1, &id);
+        gl::Texture texture(id);
+        glBindTexture(GL_TEXTURE_2D, id);
+        Image fitted;
+        if (t.image.width > max_side || t.image.height > max_side) {
+            fitted = downscaled_to_fit(t.image, max_side);
+            diag.warning(t.path, "",
+                         std::to_string(t.image.width) + "x" + std::to_string(t.image.height) +
+                             " is larger than this GPU's largest texture (" +
+                             std::to_string(max_side) + "); downscaled to " +
+                             std::to_string(fitted.width) + "x" + std::to_string(fitted.height));
+        }
+        const Image& image = fitted.empty() ? t.image : fitted;
+        if (image.empty()) {
+            const std::uint8_t white[4] = {255, 255, 255, 255};
+            glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, 1, 1, 0, GL_RGBA, GL_UNSIGNED_BYTE, white);
+        } else {
+            // Image rows run top-down; GL's t = 0 is the bottom row, where OBJ's v = 0 is.
+            std::vector<std::uint8_t> flipped(image.rgba.size());
+            std::size_t row = static_cast<std::size_t>(image.width) * 4;
+            for (int y = 0; y < image.height; ++y)
+                std::copy_n(image.rgba.begin() + y * row, row,
+                            flipped.begin() + (image.height - 1 - y) * row);
+            glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+            // sRGB color data is decoded by the texture unit, before filtering,
+            // so texels are blended (and mipmaps averaged) in linear.
+            const GLint format = t.srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8;
+            glTexImage2D(GL_TEXTURE_2D, 0, format, image.width, image.height, 0, GL_RGBA,
+                         GL_UNSIGNED_BYTE, flipped.data());
+            if (settings_.mipmaps)
+                glGenerateMipmap(GL_TEXTURE_2D);
+        }
+        const GLint min_filter = image.empty()       ? GL_NEAREST
+                                 : settings_.mipmaps ? GL_LINEAR_MIPMAP_LINEAR
+                                                     : GL_LINEAR;
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, min_filter);
+        min_filters_.push_back(min_filter);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+        const GLint wrap = t.clamp ? GL_CLAMP_TO_EDGE : GL_REPEAT;
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrap);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, wrap);
+        if (GLenum e = gl::take_error(); e != GL_NO_ERROR)
+            diag.error(t.path, "", "the GPU refused this texture (GL error 0x" + gl::hex(e) + ")");
+        textures_.push_back(std::move(texture));
+    }
+    glBindTexture(GL_TEXTURE_2D, 0);
+}
+
+// Texel centers hold clamp(1 - (d/r)^2, 0, 1) exactly, except the outermost
+// shell, which is zero: lookups beyond the radius clamp to the edge and so
+// give exactly no light there.
+void BackEnd::make_attenuation_texture(Diagnostics& diag) {
+    int n = attenuation_texture_size(settings_);
+    // Limits of the device: GL requires 3D textures of 256 per side, but check.
+    GLint device_max = 0;
+    glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &device_max);
+    if (n > device_max) {
+        diag.warning(scene_->file, "/attenuation_size",
+                     std::to_string(n) + " is larger than this GPU's largest 3D texture (" +
+                         std::to_string(device_max) + "); using " + std::to_string(device_max));
+        n = int(device_max);
+    }
+    std::vector<std::uint8_t> texels(static_cast<std::size_t>(n) * n * n);
+    auto axis = [n](int i) { return 2.0 * (i + 0.5) / n - 1.0; };
+    for (int z = 0; z < n; ++z)
+        for (int y = 0; y < n; ++y)
+            for (int x = 0; x < n; ++x) {
+                bool border = x == 0 || y == 0 || z == 0 || x == n - 1 || y == n - 1 || z == n - 1;
+                double d = std::sqrt(axis(x) * axis(x) + axis(y) * axis(y) + axis(z) * axis(z));
+                double a = border ? 0.0 : lanterne::attenuation(d, 1.0);
+                texels[(static_cast<std::size_t>(z) * n + y) * n + x] =
+                    static_cast<std::uint8_t>(std::lround(a * 255.0));
+            }
+    GLuint id = 0;
+    glGenTextures(1, &id);
+    attenuation_ = gl::Texture(id);
+    glBindTexture(GL_TEXTURE_3D, id);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTexImage3D(GL_TEXTURE_3D, 0, GL_LUMINANCE8, n, n, n, 0, GL_LUMINANCE, GL_UNSIGNED_BYTE,
+                 texels.data());
+    glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_R, GL_CLAMP_TO_EDGE);
+    glBindTexture(GL_TEXTURE_3D, 0);
+    if (GLenum e = gl::take_error(); e != GL_NO_ERROR)
+        diag.error(scene_->file, "/attenuation_size",
+                   "the GPU refused the " + std::to_string(n) +
+                       "^3 attenuation texture (GL error 0x" + gl::hex(e) + ")");
+}
+
+void BackEnd::make_swatches(const std::vector<MaterialParams>& materials) {
+    make_swatch(glm::vec3(1.0f)); // a spot without an image
+    for (const MaterialParams& m : materials)
+        for (const UnitBinding& unit : m.units)
+            if (unit.texture < 0)
+                make_swatch(unit.swatch);
+}
+
+void BackEnd::make_swatch(glm::vec3 color) {
+    const std::uint32_t key = swatch_key(color);
+    if (swatches_.count(key))
+        return;
+    const std::uint8_t texel[4] = {std::uint8_t(key), std::uint8_t(key >> 8),
+                                   std::uint8_t(key >> 16), 255};
+    GLuint id = 0;
+    glGenTextures(1, &id);
+    glBindTexture(GL_TEXTURE_2D, id);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, 1, 1, 0, GL_RGBA, GL_UNSIGNED_BYTE, texel);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    swatches_.emplace(key, gl::Texture(id));
+}
+
+GLuint BackEnd::swatch(glm::vec3 color) const {
+    return swatches_.at(swatch_key(color)).id();
+}
+
+bool BackEnd::needs_attenuation_texture() const {
+    // Custom programs and the naive path sample it whatever the tier; the
+    // precise tier's own programs compute attenuation instead.
+    if (settings_.quality != Quality::Precise || !settings_.economy)
+        return true;
+    return std::any_of(scene_->materials.begin(), scene_->materials.end(),
+                       [](const Material& m) { return m.has_program; });
+}
+
+} // namespace lanterne

@@ -1,0 +1,178 @@
+#include "frontend/program_set.h"
+
+#include "scene/color.h"
+#include "shaders/programs.h"
+
+#include <set>
+
+namespace lanterne {
+
+namespace {
+
+using Stage = ProgramVariant::Stage;
+
+template <typename Ids, typename Key> ProgramId find(const Ids& ids, const Key& key) {
+    const auto found = ids.find(key);
+    return found == ids.end() ? no_program : found->second;
+}
+
+// The light types the scene's passes use; the point light's programs always, as the
+// renderer has always built and listed them.
+std::set<LightType> light_types(const Scene& scene) {
+    std::set<LightType> types = {LightType::Point};
+    for (const Light& light : scene.lights)
+        types.insert(light.type);
+    return types;
+}
+
+// The engine's light fragment variant of `m` for a light of `type`, as plan_frame
+// picks it.
+LightFeatures light_variant(const Material& m, LightType type, const RenderToggles& toggles,
+                            const RenderSettings& settings) {
+    LightFeatures f = light_features(m, toggles, settings);
+    f.light = type;
+    f.attenuation = f.attenuation && type != LightType::Directional;
+    return f;
+}
+
+} // namespace
+
+std::vector<RenderToggles> variant_toggles() {
+    std::vector<RenderToggles> all;
+    for (int bits = 0; bits < 32; ++bits) {
+        RenderToggles t;
+        t.specular = !(bits & 1);
+        t.parallax = !(bits & 2);
+        t.attenuation = !(bits & 4);
+        t.emissive = !(bits & 8);
+        t.normal_maps = !(bits & 16);
+        all.push_back(t);
+    }
+    return all; // the first: every part on
+}
+
+ProgramId ProgramSet::add(Stage stage, std::string name, std::string features, std::string source,
+                          bool reported, std::string file) {
+    variants_.push_back({stage, std::move(name), std::move(features), std::move(source),
+                         std::move(file), reported});
+    return ProgramId(variants_.size() - 1);
+}
+
+ProgramSet::ProgramSet(const Scene& scene, const RenderSettings& settings) {
+    add_lit_variants(scene, settings);
+    add_custom_programs(scene);
+    add_unreported_variants(scene, settings);
+}
+
+// The variants with every part on, in the order programs() has always listed them.
+void ProgramSet::add_lit_variants(const Scene& scene, const RenderSettings& settings) {
+    const std::set<LightType> types = light_types(scene);
+    const char* tier = quality_name(settings.quality);
+    const char* vertex_names[] = {"light vertex", "spot light vertex", "directional light vertex"};
+    for (LightType type : types)
+        light_vertices_[type] = add(Stage::Vertex, vertex_names[std::size_t(type)], tier,
+                                    light_vertex_program(settings.quality, type), true);
+    std::set<bool> shadowed; // directional or not
+    for (const Light& light : scene.lights)
+        if (light.shadows)
+            shadowed.insert(light.type == LightType::Directional);
+    for (bool directional : shadowed) {
+        const ProgramId id =
+            add(Stage::Vertex,
+                directional ? "directional shadow volume vertex" : "shadow volume vertex", "",
+                shadow_volume_vertex_program(directional), true);
+        for (LightType type : {LightType::Point, LightType::Spot, LightType::Directional})
+            if ((type == LightType::Directional) == directional)
+                shadow_vertices_[type] = id;
+    }
+    const RenderToggles all;
+    std::set<LightFeatures> lit;
+    std::set<AmbientFeatures> ambient;
+    for (const Material& m : scene.materials) {
+        for (LightType type : types)
+            if (!m.has_program)
+                lit.insert(light_variant(m, type, all, settings));
+        ambient.insert(ambient_features(m, all, settings));
+    }
+    for (const LightFeatures& f : lit)
+        light_fragments_[f] =
+            add(Stage::Fragment, "light fragment", f.describe(), light_fragment_program(f), true);
+    ambient_vertex_ = add(Stage::Vertex, "ambient vertex", "", ambient_vertex_program(), true);
+    for (const AmbientFeatures& f : ambient)
+        ambient_fragments_[f] = add(Stage::Fragment, "ambient fragment", f.describe(),
+                                    ambient_fragment_program(f), true);
+}
+
+void ProgramSet::add_custom_programs(const Scene& scene) {
+    for (std::size_t i = 0; i < scene.materials.size(); ++i) {
+        const Material& m = scene.materials[i];
+        if (!m.has_program)
+            continue;
+        custom_vertices_[int(i)] = add(Stage::Vertex, "custom " + m.program.vertex_path, "",
+                                       m.program.vertex_source, true, m.program.vertex_path);
+        custom_fragments_[int(i)] = add(Stage::Fragment, "custom " + m.program.fragment_path, "",
+                                        m.program.fragment_source, true, m.program.fragment_path);
+    }
+}
+
+// What a toggle, fragment counting, a resolve or a debug view may ask for.
+void ProgramSet::add_unreported_variants(const Scene& scene, const RenderSettings& settings) {
+    const std::set<LightType> types = light_types(scene);
+    for (const RenderToggles& toggles : variant_toggles())
+        for (const Material& m : scene.materials) {
+            for (LightType type : types) {
+                const LightFeatures f = light_variant(m, type, toggles, settings);
+                if (!m.has_program && !light_fragments_.count(f))
+                    light_fragments_[f] = add(Stage::Fragment, "light fragment", f.describe(),
+                                              light_fragment_program(f), false);
+            }
+            const AmbientFeatures a = ambient_features(m, toggles, settings);
+            if (!ambient_fragments_.count(a))
+                ambient_fragments_[a] = add(Stage::Fragment, "ambient fragment", a.describe(),
+                                            ambient_fragment_program(a), false);
+        }
+    for (LightType type : types)
+        useful_fragments_[type] =
+            add(Stage::Fragment, "useful-fragment count", light_type_names()[std::size_t(type)],
+                useful_fragment_program(type), false);
+    const ColorPipeline& color = scene.color;
+    resolve_vertex_ = add(Stage::Vertex, "resolve vertex", "", resolve_vertex_program(), false);
+    resolve_fragment_ = add(Stage::Fragment, "resolve fragment", describe(color),
+                            resolve_fragment_program(color.tone, color.output), false);
+    resolve_keeping_non_finite_ =
+        add(Stage::Fragment, "resolve fragment", describe(color),
+            resolve_fragment_program(color.tone, color.output, true), false);
+    for (SurfaceView view : {SurfaceView::Normals, SurfaceView::Tangents, SurfaceView::Bitangents})
+        surface_vertices_[view] = add(Stage::Vertex, std::string(surface_view_name(view)) + " view",
+                                      "", surface_view_vertex_program(view), false);
+    marker_vertex_ = add(Stage::Vertex, "marker vertex", "", marker_vertex_program(), false);
+    marker_fragment_ =
+        add(Stage::Fragment, "marker fragment", "", marker_fragment_program(), false);
+}
+
+ProgramId ProgramSet::light_vertex(LightType type) const {
+    return find(light_vertices_, type);
+}
+ProgramId ProgramSet::light_fragment(const LightFeatures& features) const {
+    return find(light_fragments_, features);
+}
+ProgramId ProgramSet::ambient_fragment(const AmbientFeatures& features) const {
+    return find(ambient_fragments_, features);
+}
+ProgramId ProgramSet::shadow_vertex(LightType type) const {
+    return find(shadow_vertices_, type);
+}
+ProgramId ProgramSet::useful_fragment(LightType type) const {
+    return find(useful_fragments_, type);
+}
+ProgramId ProgramSet::custom_vertex(int material) const {
+    return find(custom_vertices_, material);
+}
+ProgramId ProgramSet::custom_fragment(int material) const {
+    return find(custom_fragments_, material);
+}
+ProgramId ProgramSet::surface_vertex(SurfaceView view) const {
+    return find(surface_vertices_, view);
+}
+
+} // namespace lanterne
