@@ -465,6 +465,161 @@ void plan_shadow_volumes(const Scene& scene, const CullData& cull, FramePlan& pl
 
 } // namespace
 
+namespace {
+
+// What a light reaches: a spot's pyramid cut at its reach, a point light's sphere, or
+// everything (a directional light; a light without attenuation, in front of it).
+struct LightReach {
+    bool spot = false, directional = false, bounded_pyramid = false;
+    double reach = HUGE_VAL;
+    glm::dvec3 position{0.0};
+    SpotPyramid pyramid;
+
+    LightReach(const LightState& light, const RenderToggles& toggles)
+        : spot(light.type == LightType::Spot), directional(light.type == LightType::Directional),
+          reach(toggles.attenuation && !directional ? light.radius : HUGE_VAL),
+          position(light.position) {
+        bounded_pyramid = spot && std::isfinite(reach);
+        if (bounded_pyramid)
+            pyramid = spot_pyramid(light, reach);
+    }
+    bool touches(const glm::dvec3& min, const glm::dvec3& max) const {
+        if (directional || (spot && !bounded_pyramid))
+            return true;
+        if (spot)
+            return pyramid_touches_box(pyramid, min, max);
+        return sphere_touches_box(position, reach, min, max);
+    }
+};
+
+void plan_ambient(const Scene& scene, const CullData& cull, const RenderSettings& settings,
+                  const RenderToggles& toggles, TextureBinding engine_textures, FramePlan& plan) {
+    plan.models.reserve(scene.objects.size());
+    for (std::size_t o = 0; o < scene.objects.size(); ++o) {
+        const Object& object = scene.objects[o];
+        const Mesh& mesh = scene.meshes[static_cast<std::size_t>(object.mesh)];
+        plan.models.push_back(cull.objects[o].model);
+        const bool mirrored = cull.objects[o].mirrored;
+        for (std::size_t s = 0; s < mesh.submeshes.size(); ++s) {
+            int material = object.submesh_materials[s];
+            const Material& m = scene.materials[static_cast<std::size_t>(material)];
+            const Submesh& submesh = mesh.submeshes[s];
+            plan.ambient.push_back({int(o),
+                                    int(s),
+                                    material,
+                                    ambient_features(m, toggles, settings),
+                                    engine_textures,
+                                    {submesh.first_index, submesh.index_count},
+                                    mirrored});
+        }
+    }
+}
+
+// The economy's verdict on a light before its interactions: dark, outside the view or
+// off screen, and otherwise its scissor.
+void cull_light(const LightReach& reach, const std::vector<glm::dvec4>& frustum, double near,
+                const FramePlan& plan, LightPass& pass) {
+    const LightState& light = pass.state;
+    if (pass.dark) {
+        pass.skip = SkipReason::Dark;
+    } else if (reach.bounded_pyramid) {
+        // Outside the view when all its corners are beyond one plane of it.
+        for (const glm::dvec4& plane : frustum)
+            if (std::all_of(std::begin(reach.pyramid.corners), std::end(reach.pyramid.corners),
+                            [&](const glm::dvec3& q) {
+                                return glm::dot(glm::dvec3(plane), q) + plane.w < 0.0;
+                            }))
+                pass.skip = SkipReason::OutsideView;
+        if (pass.skip == SkipReason::None) {
+            pass.scissor =
+                pyramid_scissor(reach.pyramid, plan.view, plan.projection, near, plan.viewport);
+            if (pass.scissor.area() == 0)
+                pass.skip = SkipReason::OffScreen;
+        }
+    } else if (!reach.spot && !reach.directional) {
+        if (!sphere_in_frustum(frustum, light.position, reach.reach))
+            pass.skip = SkipReason::OutsideView;
+        else {
+            pass.scissor = sphere_scissor(light.position, reach.reach, plan.view, plan.projection,
+                                          near, plan.viewport);
+            if (pass.scissor.area() == 0)
+                pass.skip = SkipReason::OffScreen;
+        }
+    }
+}
+
+// The light on the ambient draw's surface: its program and the clusters it reaches
+// and faces (with the economy); no ranges when it reaches none.
+Interaction interaction_of(const Scene& scene, const CullData& cull, const RenderSettings& settings,
+                           const RenderToggles& toggles, TextureBinding engine_textures,
+                           const FramePlan& plan, const LightReach& reach, const LightState& light,
+                           const AmbientDraw& d) {
+    const Material& m = scene.materials[std::size_t(d.material)];
+    Interaction in;
+    in.object = d.object;
+    in.submesh = d.submesh;
+    in.material = d.material;
+    in.mirrored = d.mirrored;
+    if (m.has_program) {
+        in.program = CustomLightProgram{d.material};
+        in.textures = TextureBinding::EveryUnit;
+        const glm::dmat4& model = plan.models[std::size_t(d.object)];
+        const glm::dvec3 p = glm::dvec3(glm::inverse(model) * glm::dvec4(light.position, 1.0));
+        const double scale = std::cbrt(std::abs(glm::determinant(glm::dmat3(model))));
+        in.object_light = glm::dvec4(p, 0.5 * scale / light.radius);
+    } else {
+        LightFeatures features = light_features(m, toggles, settings);
+        features.light = light.type;
+        features.attenuation = features.attenuation && !reach.directional;
+        in.program = features;
+        in.textures = engine_textures;
+    }
+    const bool economy = settings.economy;
+    for (const Cluster& cluster :
+         cull.objects[std::size_t(d.object)].submeshes[std::size_t(d.submesh)]) {
+        if (economy && settings.cull_clusters) {
+            if (!reach.touches(cluster.min, cluster.max))
+                continue;
+            if (cluster.flat) {
+                // Behind the plane the programs' side gate lights nothing (exactly,
+                // where the vertex normals are the plane's); beyond the radius from it,
+                // a point light reaches nothing (a spot's reach is a depth, not this).
+                double side = reach.directional
+                                  ? -glm::dot(cluster.normal, light.direction)
+                                  : glm::dot(cluster.normal, light.position) - cluster.offset;
+                if (side <= 0.0 || (!reach.spot && side >= reach.reach))
+                    continue;
+            }
+        }
+        if (!in.ranges.empty() &&
+            in.ranges.back().first + in.ranges.back().count == cluster.range.first)
+            in.ranges.back().count += cluster.range.count;
+        else
+            in.ranges.push_back(cluster.range);
+    }
+    return in;
+}
+
+// Point lights only: a spot lights its pyramid, which reaches past the sphere of its
+// radius at the corners, and a directional light reaches everything.
+void plan_light_volume(const RenderSettings& settings, const LightReach& reach, LightPass& pass) {
+    if (pass.skip != SkipReason::None || !settings.economy || reach.spot ||
+        !std::isfinite(reach.reach))
+        return;
+    using LV = RenderSettings::LightVolumes;
+    pass.light_volume =
+        settings.light_volumes == LV::On ||
+        (settings.light_volumes == LV::Auto && pass.scissor.area() >= light_volume_min_area);
+    // The radius itself. Linear filtering of the attenuation texture lights a little
+    // past it (up to a texel's diagonal beyond the last texel inside, 5% of the radius
+    // at 64^3), light the exact equation and the reference do not have: the volume cuts
+    // it, which brings the frame closer to the reference and shades 13% fewer fragments
+    // on the hall than a volume holding it.
+    pass.light_volume_radius = reach.reach;
+}
+
+} // namespace
+
 FramePlan plan_frame(const Scene& scene, const CullData& cull, const RenderSettings& settings,
                      const FrameView& view, const RenderToggles& toggles) {
     FramePlan plan;
@@ -490,153 +645,41 @@ FramePlan plan_frame(const Scene& scene, const CullData& cull, const RenderSetti
             near_corners[i] = glm::dvec3(p) / p.w;
         }
     }
-
-    plan.models.reserve(scene.objects.size());
-    for (std::size_t o = 0; o < scene.objects.size(); ++o) {
-        const Object& object = scene.objects[o];
-        const Mesh& mesh = scene.meshes[static_cast<std::size_t>(object.mesh)];
-        plan.models.push_back(cull.objects[o].model);
-        const bool mirrored = cull.objects[o].mirrored;
-        for (std::size_t s = 0; s < mesh.submeshes.size(); ++s) {
-            int material = object.submesh_materials[s];
-            const Material& m = scene.materials[static_cast<std::size_t>(material)];
-            const Submesh& submesh = mesh.submeshes[s];
-            plan.ambient.push_back({int(o),
-                                    int(s),
-                                    material,
-                                    ambient_features(m, toggles, settings),
-                                    engine_textures,
-                                    {submesh.first_index, submesh.index_count},
-                                    mirrored});
-        }
-    }
+    plan_ambient(scene, cull, settings, toggles, engine_textures, plan);
 
     for (std::size_t l = 0; l < scene.lights.size(); ++l) {
         LightPass pass;
         pass.light = int(l);
         pass.state = light_at(scene.lights[l], view.time);
         pass.scissor = plan.viewport;
-        const bool spot = pass.state.type == LightType::Spot;
-        const bool directional = pass.state.type == LightType::Directional;
         // A directional light has no radius: the far plane scales its eye vector
         // (the vertex program's 0.5 / radius), which only needs the scene's scale.
-        if (directional)
+        if (pass.state.type == LightType::Directional)
             pass.state.radius = view.camera.far;
         const LightState& light = pass.state;
-        // Without attenuation a light reaches everything in front of it.
-        const double reach = toggles.attenuation && !directional ? light.radius : HUGE_VAL;
-        const bool bounded_pyramid = spot && std::isfinite(reach);
-        const SpotPyramid pyramid = bounded_pyramid ? spot_pyramid(light, reach) : SpotPyramid{};
-        // Whether the light can reach the box: its pyramid, or its sphere.
-        auto reaches = [&](const glm::dvec3& min, const glm::dvec3& max) {
-            if (directional || (spot && !bounded_pyramid))
-                return true;
-            if (spot)
-                return pyramid_touches_box(pyramid, min, max);
-            return sphere_touches_box(light.position, reach, min, max);
-        };
+        const LightReach reach(light, toggles);
         const glm::dvec3 c = light.color * light.intensity;
         pass.dark = std::max({c.r, c.g, c.b}) <= 0.0;
-        if (economy) {
-            if (pass.dark) {
-                pass.skip = SkipReason::Dark;
-            } else if (bounded_pyramid) {
-                // Outside the view when all its corners are beyond one plane of it.
-                for (const glm::dvec4& plane : frustum)
-                    if (std::all_of(std::begin(pyramid.corners), std::end(pyramid.corners),
-                                    [&](const glm::dvec3& q) {
-                                        return glm::dot(glm::dvec3(plane), q) + plane.w < 0.0;
-                                    }))
-                        pass.skip = SkipReason::OutsideView;
-                if (pass.skip == SkipReason::None) {
-                    pass.scissor = pyramid_scissor(pyramid, plan.view, plan.projection,
-                                                   view.camera.near, plan.viewport);
-                    if (pass.scissor.area() == 0)
-                        pass.skip = SkipReason::OffScreen;
-                }
-            } else if (!spot && !directional) {
-                if (!sphere_in_frustum(frustum, light.position, reach))
-                    pass.skip = SkipReason::OutsideView;
-                else {
-                    pass.scissor = sphere_scissor(light.position, reach, plan.view, plan.projection,
-                                                  view.camera.near, plan.viewport);
-                    if (pass.scissor.area() == 0)
-                        pass.skip = SkipReason::OffScreen;
-                }
-            }
-        }
+        if (economy)
+            cull_light(reach, frustum, view.camera.near, plan, pass);
         if (pass.skip == SkipReason::None) {
             // Last to first: see LightPass.
             for (auto it = plan.ambient.rbegin(); it != plan.ambient.rend(); ++it) {
-                const AmbientDraw& d = *it;
-                const CullData::PerObject& bounds = cull.objects[std::size_t(d.object)];
-                if (economy && !reaches(bounds.min, bounds.max))
+                const CullData::PerObject& bounds = cull.objects[std::size_t(it->object)];
+                if (economy && !reach.touches(bounds.min, bounds.max))
                     continue;
-                const Material& m = scene.materials[std::size_t(d.material)];
-                Interaction in;
-                in.object = d.object;
-                in.submesh = d.submesh;
-                in.material = d.material;
-                in.mirrored = d.mirrored;
-                if (m.has_program) {
-                    in.program = CustomLightProgram{d.material};
-                    in.textures = TextureBinding::EveryUnit;
-                    const glm::dmat4& model = plan.models[std::size_t(d.object)];
-                    const glm::dvec3 p =
-                        glm::dvec3(glm::inverse(model) * glm::dvec4(light.position, 1.0));
-                    const double scale = std::cbrt(std::abs(glm::determinant(glm::dmat3(model))));
-                    in.object_light = glm::dvec4(p, 0.5 * scale / light.radius);
-                } else {
-                    LightFeatures features = light_features(m, toggles, settings);
-                    features.light = light.type;
-                    features.attenuation = features.attenuation && !directional;
-                    in.program = features;
-                    in.textures = engine_textures;
-                }
-                for (const Cluster& cluster : bounds.submeshes[std::size_t(d.submesh)]) {
-                    if (economy && settings.cull_clusters) {
-                        if (!reaches(cluster.min, cluster.max))
-                            continue;
-                        if (cluster.flat) {
-                            // Behind the plane the programs' side gate lights
-                            // nothing (exactly, where the vertex normals are the
-                            // plane's); beyond the radius from it, a point light
-                            // reaches nothing (a spot's reach is a depth, not this).
-                            double side = directional ? -glm::dot(cluster.normal, light.direction)
-                                                      : glm::dot(cluster.normal, light.position) -
-                                                            cluster.offset;
-                            if (side <= 0.0 || (!spot && side >= reach))
-                                continue;
-                        }
-                    }
-                    if (!in.ranges.empty() &&
-                        in.ranges.back().first + in.ranges.back().count == cluster.range.first)
-                        in.ranges.back().count += cluster.range.count;
-                    else
-                        in.ranges.push_back(cluster.range);
-                }
+                Interaction in = interaction_of(scene, cull, settings, toggles, engine_textures,
+                                                plan, reach, light, *it);
                 if (!in.ranges.empty())
                     pass.interactions.push_back(std::move(in));
             }
             if (economy && pass.interactions.empty())
                 pass.skip = SkipReason::ReachesNothing;
         }
-        // Point lights: a spot lights its pyramid, which reaches past the sphere of
-        // its radius at the corners, and a directional light reaches everything.
-        if (pass.skip == SkipReason::None && economy && !spot && std::isfinite(reach)) {
-            using LV = RenderSettings::LightVolumes;
-            pass.light_volume =
-                settings.light_volumes == LV::On || (settings.light_volumes == LV::Auto &&
-                                                     pass.scissor.area() >= light_volume_min_area);
-            // The radius itself. Linear filtering of the attenuation texture lights a
-            // little past it (up to a texel's diagonal beyond the last texel inside, 5%
-            // of the radius at 64^3), light the exact equation and the reference do not
-            // have: the volume cuts it, which brings the frame closer to the reference
-            // and shades 13% fewer fragments on the hall than a volume holding it.
-            pass.light_volume_radius = reach;
-        }
+        plan_light_volume(settings, reach, pass);
         if (pass.skip == SkipReason::None && toggles.shadows && scene.lights[l].shadows)
-            plan_shadow_volumes(scene, cull, plan, frustum, near_corners, economy, reach, pass);
+            plan_shadow_volumes(scene, cull, plan, frustum, near_corners, economy, reach.reach,
+                                pass);
         plan.lights.push_back(std::move(pass));
     }
     return plan;
