@@ -130,10 +130,10 @@ std::unique_ptr<BackEnd> BackEnd::create(const Scene& scene, const RenderSetting
                                          const ProgramSet& programs,
                                          const std::vector<MaterialParams>& materials,
                                          Diagnostics& diag) {
-    std::unique_ptr<BackEnd> back_end(new BackEnd());
-    BackEnd& b = *back_end;
-    b.scene_ = &scene;
-    b.settings_ = settings;
+    std::unique_ptr<BackEnd> made(new BackEnd());
+    BackEnd& back = *made;
+    back.scene_ = &scene;
+    back.settings_ = settings;
     // What only shadows and light volumes need, asked of the GL only by a scene that
     // uses them: caps at infinity kept by depth clamping, two-sided wrapping counts.
     std::string lacking;
@@ -146,23 +146,23 @@ std::unique_ptr<BackEnd> BackEnd::create(const Scene& scene, const RenderSetting
                        "shadow volumes need " + lacking + ", which this GL lacks");
             break;
         }
-    b.upload_meshes(diag);
-    b.upload_textures(diag);
-    if (b.needs_attenuation_texture())
-        b.make_attenuation_texture(diag);
-    b.make_swatches(materials);
-    if (!b.compile_programs(programs, diag))
+    back.upload_meshes(diag);
+    back.upload_textures(diag);
+    if (back.needs_attenuation_texture())
+        back.make_attenuation_texture(diag);
+    back.make_swatches(materials);
+    if (!back.compile_programs(programs, diag))
         return nullptr;
     GLuint id = 0;
-    for (gl::Buffer* buffer : {&b.shadow_buffer_, &b.marker_buffer_}) {
+    for (gl::Buffer* buffer : {&back.shadow_buffer_, &back.marker_buffer_}) {
         glGenBuffers(1, &id);
         *buffer = gl::Buffer(id);
     }
     const std::vector<glm::vec3>& triangles = light_volume_triangles();
-    b.light_volume_buffer_ =
+    back.light_volume_buffer_ =
         gl::make_buffer(GL_ARRAY_BUFFER, triangles.data(), triangles.size() * sizeof(glm::vec3));
-    b.stencil_query_ = gl::make_query();
-    return back_end;
+    back.stencil_query_ = gl::make_query();
+    return made;
 }
 
 // The custom programs first: one that fails is the user's to fix, reported with its

@@ -153,9 +153,9 @@ void BackEnd::check_plan(const FramePlan& plan) const {
             need(pass.vertex_program);
         if (!pass.shadow_volumes.empty())
             need(pass.shadow_vertex_program);
-        for (const Interaction& in : pass.interactions) {
-            need(in.vertex_program);
-            need(in.fragment_program);
+        for (const Interaction& interaction : pass.interactions) {
+            need(interaction.vertex_program);
+            need(interaction.fragment_program);
         }
     }
     if (plan.accumulation == Accumulation::Float && plan.resolve == Resolve::Program) {

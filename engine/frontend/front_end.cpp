@@ -163,13 +163,14 @@ void FrontEnd::resolve_light(FramePlan& plan, LightPass& pass, int& guard_mark) 
     pass.useful_fragment_program = programs_.useful_fragment(light.type);
     if (pass.shadows)
         pass.shadow_vertex_program = programs_.shadow_vertex(light.type);
-    for (Interaction& in : pass.interactions) {
-        if (const auto* own = std::get_if<CustomLightProgram>(&in.program)) {
-            in.vertex_program = programs_.custom_vertex(own->material);
-            in.fragment_program = programs_.custom_fragment(own->material);
+    for (Interaction& interaction : pass.interactions) {
+        if (const auto* own = std::get_if<CustomLightProgram>(&interaction.program)) {
+            interaction.vertex_program = programs_.custom_vertex(own->material);
+            interaction.fragment_program = programs_.custom_fragment(own->material);
         } else {
-            in.vertex_program = pass.vertex_program;
-            in.fragment_program = programs_.light_fragment(std::get<LightFeatures>(in.program));
+            interaction.vertex_program = pass.vertex_program;
+            interaction.fragment_program =
+                programs_.light_fragment(std::get<LightFeatures>(interaction.program));
         }
     }
     if (pass.skip != SkipReason::None)

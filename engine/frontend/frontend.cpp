@@ -555,24 +555,24 @@ Interaction interaction_of(const Scene& scene, const CullData& cull, const Rende
                            const FramePlan& plan, const LightReach& reach, const LightState& light,
                            const AmbientDraw& d) {
     const Material& m = scene.materials[std::size_t(d.material)];
-    Interaction in;
-    in.object = d.object;
-    in.submesh = d.submesh;
-    in.material = d.material;
-    in.mirrored = d.mirrored;
+    Interaction interaction;
+    interaction.object = d.object;
+    interaction.submesh = d.submesh;
+    interaction.material = d.material;
+    interaction.mirrored = d.mirrored;
     if (m.has_program) {
-        in.program = CustomLightProgram{d.material};
-        in.textures = TextureBinding::EveryUnit;
+        interaction.program = CustomLightProgram{d.material};
+        interaction.textures = TextureBinding::EveryUnit;
         const glm::dmat4& model = plan.models[std::size_t(d.object)];
         const glm::dvec3 p = glm::dvec3(glm::inverse(model) * glm::dvec4(light.position, 1.0));
         const double scale = std::cbrt(std::abs(glm::determinant(glm::dmat3(model))));
-        in.object_light = glm::dvec4(p, 0.5 * scale / light.radius);
+        interaction.object_light = glm::dvec4(p, 0.5 * scale / light.radius);
     } else {
         LightFeatures features = light_features(m, toggles, settings);
         features.light = light.type;
         features.attenuation = features.attenuation && !reach.directional;
-        in.program = features;
-        in.textures = engine_textures;
+        interaction.program = features;
+        interaction.textures = engine_textures;
     }
     const bool economy = settings.economy;
     for (const Cluster& cluster :
@@ -591,13 +591,14 @@ Interaction interaction_of(const Scene& scene, const CullData& cull, const Rende
                     continue;
             }
         }
-        if (!in.ranges.empty() &&
-            in.ranges.back().first + in.ranges.back().count == cluster.range.first)
-            in.ranges.back().count += cluster.range.count;
+        if (!interaction.ranges.empty() &&
+            interaction.ranges.back().first + interaction.ranges.back().count ==
+                cluster.range.first)
+            interaction.ranges.back().count += cluster.range.count;
         else
-            in.ranges.push_back(cluster.range);
+            interaction.ranges.push_back(cluster.range);
     }
-    return in;
+    return interaction;
 }
 
 // Point lights only: a spot lights its pyramid, which reaches past the sphere of its
@@ -658,8 +659,8 @@ FramePlan plan_frame(const Scene& scene, const CullData& cull, const RenderSetti
             pass.state.radius = view.camera.far;
         const LightState& light = pass.state;
         const LightReach reach(light, toggles);
-        const glm::dvec3 c = light.color * light.intensity;
-        pass.dark = std::max({c.r, c.g, c.b}) <= 0.0;
+        const glm::dvec3 shine = light.color * light.intensity;
+        pass.dark = std::max({shine.r, shine.g, shine.b}) <= 0.0;
         if (economy)
             cull_light(reach, frustum, view.camera.near, plan, pass);
         if (pass.skip == SkipReason::None) {
@@ -668,10 +669,10 @@ FramePlan plan_frame(const Scene& scene, const CullData& cull, const RenderSetti
                 const CullData::PerObject& bounds = cull.objects[std::size_t(it->object)];
                 if (economy && !reach.touches(bounds.min, bounds.max))
                     continue;
-                Interaction in = interaction_of(scene, cull, settings, toggles, engine_textures,
-                                                plan, reach, light, *it);
-                if (!in.ranges.empty())
-                    pass.interactions.push_back(std::move(in));
+                Interaction interaction = interaction_of(scene, cull, settings, toggles,
+                                                         engine_textures, plan, reach, light, *it);
+                if (!interaction.ranges.empty())
+                    pass.interactions.push_back(std::move(interaction));
             }
             if (economy && pass.interactions.empty())
                 pass.skip = SkipReason::ReachesNothing;

@@ -105,8 +105,9 @@ void mark_magnified_draws(FramePlan& plan, const CullData& cull, const TexelDens
     for (AmbientDraw& d : plan.ambient)
         d.minified = !magnified(d.object, d.submesh, nullptr);
     for (LightPass& pass : plan.lights)
-        for (Interaction& in : pass.interactions)
-            in.minified = !magnified(in.object, in.submesh, &in.ranges);
+        for (Interaction& interaction : pass.interactions)
+            interaction.minified =
+                !magnified(interaction.object, interaction.submesh, &interaction.ranges);
 }
 
 } // namespace lanterne

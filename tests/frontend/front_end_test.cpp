@@ -52,8 +52,8 @@ std::vector<ProgramId> named_variants(const FramePlan& plan) {
             ids.push_back(pass.useful_fragment_program);
         if (!pass.shadow_volumes.empty())
             ids.push_back(pass.shadow_vertex_program);
-        for (const Interaction& in : pass.interactions)
-            ids.insert(ids.end(), {in.vertex_program, in.fragment_program});
+        for (const Interaction& interaction : pass.interactions)
+            ids.insert(ids.end(), {interaction.vertex_program, interaction.fragment_program});
     }
     if (plan.resolve == Resolve::Program)
         ids.insert(ids.end(), {plan.resolve_vertex, plan.resolve_fragment});
@@ -86,10 +86,10 @@ TEST(FrontEnd, TheLoadTimeListHasEveryVariantAnyPlanNames) {
                     ASSERT_LT(std::size_t(id), variants.size());
                 }
                 for (const LightPass& pass : plan.lights)
-                    for (const Interaction& in : pass.interactions) {
-                        const auto* f = std::get_if<LightFeatures>(&in.program);
+                    for (const Interaction& interaction : pass.interactions) {
+                        const auto* f = std::get_if<LightFeatures>(&interaction.program);
                         if (f) {
-                            EXPECT_EQ(variants[std::size_t(in.fragment_program)].source,
+                            EXPECT_EQ(variants[std::size_t(interaction.fragment_program)].source,
                                       light_fragment_program(*f));
                         }
                     }
