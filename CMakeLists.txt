@@ -69,6 +69,7 @@ lanterne_module(reference USES scene geometry base)
 lanterne_module(frontend USES shaders scene geometry base)
 lanterne_module(gl USES base LINKS GLEW::GLEW OpenGL::GL glfw PRIVATE_LINKS OpenGL::EGL)
 lanterne_module(backend USES frontend shaders gl scene geometry base PRIVATE_LINKS PkgConfig::STB)
+lanterne_module(renderer USES backend frontend shaders gl scene geometry base)
 lanterne_module(report USES reference frontend scene base)
 
 # io, compiled once and archived twice: lanterne_io links Debian's libstb and
@@ -138,7 +139,7 @@ add_executable(lanterne
   programs/lanterne/schema.cpp
   programs/lanterne/screenshot.cpp
 )
-target_link_libraries(lanterne PRIVATE lanterne_backend lanterne_io lanterne_report lanterne_content
+target_link_libraries(lanterne PRIVATE lanterne_renderer lanterne_io lanterne_report lanterne_content
   glfw PkgConfig::STB)
 # The binary finds its default scene and content in the working directory (the
 # default scene only), next to itself (build/../configs), in this layout

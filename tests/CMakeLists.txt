@@ -5,8 +5,8 @@ include(GoogleTest)
 # the lanterne command, tests/support/ for the fixtures they share. A test that needs a
 # GL context is named *_gl_test.cpp and runs under the label gl; every other one is
 # context-free (labels unit and cli) and runs anywhere.
-set(LANTERNE_TEST_MODULES layout base geometry scene io content shaders frontend gl backend reference
-  report)
+set(LANTERNE_TEST_MODULES layout base geometry scene io content shaders frontend gl backend renderer
+  reference report)
 set(UNIT_SOURCES "")
 set(GL_SOURCES "")
 foreach(module IN LISTS LANTERNE_TEST_MODULES)
@@ -52,7 +52,7 @@ lanterne_discover_tests(cli_headless_gl_tests gl)
 # tests/golden; failures write actual and diff images to the build tree.
 add_executable(gl_tests ${GL_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/support/gl_support.cpp)
 target_include_directories(gl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gl_tests PRIVATE lanterne_backend lanterne_io lanterne_content
+target_link_libraries(gl_tests PRIVATE lanterne_renderer lanterne_io lanterne_content
   lanterne_report glfw PkgConfig::STB GTest::gtest_main)
 target_compile_definitions(gl_tests PRIVATE
   LANTERNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -6,6 +6,7 @@
 
 #include "backend/backend.h"
 #include "frontend/frontend.h"
+#include "renderer/renderer.h"
 #include "report/report.h"
 
 #include <memory>

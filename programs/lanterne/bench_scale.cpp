@@ -7,6 +7,7 @@
 #include "content/content.h"
 
 #include "backend/backend.h"
+#include "renderer/renderer.h"
 #include "report/report.h"
 
 #include <nlohmann/json.hpp>

@@ -11,6 +11,7 @@
 #include "gl/gl.h"
 #include "io/image_file.h"
 #include "reference/reference.h"
+#include "renderer/renderer.h"
 #include "report/report.h"
 
 #include <nlohmann/json.hpp>

@@ -4,6 +4,7 @@
 #include "backend/backend.h"
 #include "frontend/frontend.h"
 #include "gl/gl.h"
+#include "renderer/renderer.h"
 #include "scene/scene.h"
 
 namespace lanterne::app {

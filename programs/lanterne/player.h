@@ -7,6 +7,7 @@
 #include "backend/backend.h"
 #include "base/watch.h"
 #include "io/io.h"
+#include "renderer/renderer.h"
 #include "scene/scene.h"
 
 #include <memory>

@@ -10,6 +10,7 @@
 #include "frontend/frontend.h"
 #include "gl/context.h"
 #include "io/io.h"
+#include "renderer/renderer.h"
 #include "scene/scene.h"
 
 #include <memory>

@@ -7,6 +7,7 @@
 #include "support/gl_support.h"
 
 #include "backend/backend.h"
+#include "renderer/renderer.h"
 #include "frontend/plan.h"
 #include "scene/state.h"
 

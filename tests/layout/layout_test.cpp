@@ -34,6 +34,8 @@ const Modules& rules() {
         {"gl", {"base"}},
         // Never io, reference or report: the back end is given plans, not files.
         {"backend", {"frontend", "shaders", "gl", "scene", "geometry", "base"}},
+        // The one place where the front end and the back end meet.
+        {"renderer", {"backend", "frontend", "shaders", "gl", "scene", "geometry", "base"}},
         {"reference", {"scene", "geometry", "base"}},
         {"report", {"reference", "frontend", "shaders", "scene", "geometry", "base"}},
     };

@@ -1,6 +1,7 @@
 #include "support/gl_support.h"
 
 #include "backend/backend.h"
+#include "renderer/renderer.h"
 #include "gl/context.h"
 #include "gl/gl.h"
 #include "io/image_file.h"
