@@ -5,11 +5,12 @@
 // built on tests/data/gl/floor.json (a camera 10 m above a 10 m floor, looking
 // straight down, a lamp 0.5 m above its center with a 2 m radius).
 #include "support/gl_support.h"
+#include "support/scene_edits.h"
 
 #include "backend/backend.h"
-#include "renderer/renderer.h"
 #include "gl/gl.h"
 #include "reference/reference.h"
+#include "renderer/renderer.h"
 #include "scene/color.h"
 #include "scene/state.h"
 
@@ -44,18 +45,21 @@ Picture render_tier(const Scene& scene, Quality quality) {
 // `level`, stored sRGB-encoded (`srgb`) or linear.
 Scene gray_floor(std::uint8_t level, bool srgb) {
     Scene scene = load(data_path("gl/floor.json"));
-    Texture gray;
-    gray.path = "gray.png";
-    gray.srgb = srgb;
-    gray.image.width = gray.image.height = 4;
-    gray.image.rgba.assign(4 * 4 * 4, level);
-    for (std::size_t i = 3; i < gray.image.rgba.size(); i += 4)
-        gray.image.rgba[i] = 255;
-    scene.textures.push_back(gray);
-    Material& floor = scene.materials.at(0);
-    floor.diffuse = Slot{};
-    floor.diffuse.kind = Slot::Kind::Texture;
-    floor.diffuse.texture = int(scene.textures.size()) - 1;
+    Image gray;
+    gray.width = gray.height = 4;
+    gray.rgba.assign(4 * 4 * 4, level);
+    for (std::size_t i = 3; i < gray.rgba.size(); i += 4)
+        gray.rgba[i] = 255;
+    Texture wanted;
+    wanted.path = "gray.png";
+    wanted.srgb = srgb;
+    Slot& diffuse = scene.materials.at(0).diffuse;
+    build_onto(scene, [&](SceneBuilder& builder) {
+        diffuse = Slot{};
+        diffuse.kind = Slot::Kind::Texture;
+        diffuse.texture = builder.add_texture(wanted);
+    });
+    scene.textures[std::size_t(diffuse.texture)].image = gray;
     return scene;
 }
 
@@ -129,14 +133,15 @@ Scene split_lamp(int lights) {
     scene.materials.at(0).diffuse.constant = glm::vec3(1.0f);
     scene.ambient = glm::vec3(0.0f);
     scene.color.output = ColorEncoding::Srgb;
-    Light lamp = scene.lights.at(0);
-    scene.lights.clear();
+    const Light lamp = scene.lights.at(0);
+    std::vector<Light> parts;
     for (int i = 0; i < lights; ++i) {
         Light part = lamp;
         part.name = "lamp " + std::to_string(i);
         part.intensity = lamp.intensity / lights;
-        scene.lights.push_back(part);
+        parts.push_back(part);
     }
+    replace_lights(scene, parts);
     return scene;
 }
 

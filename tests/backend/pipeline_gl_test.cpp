@@ -4,10 +4,11 @@
 // programs with the tutorial's binding agree with the engine's, and stiff
 // inputs never produce NaN.
 #include "support/gl_support.h"
+#include "support/scene_edits.h"
 
 #include "backend/backend.h"
-#include "renderer/renderer.h"
 #include "gl/gl.h"
+#include "renderer/renderer.h"
 #include "scene/state.h"
 #include "shaders/programs.h"
 
@@ -220,7 +221,7 @@ TEST(Stability, LightOnTheSurfaceAndOnAVertexGivesNoNaN) {
     Light on_vertex = scene.lights[0];
     on_vertex.name = "on a vertex";
     on_vertex.position = {5.0, 0.0, 5.0};
-    scene.lights.push_back(on_vertex);
+    add_light(scene, on_vertex);
     std::vector<float> pixels = render_float(scene, 0.0);
     EXPECT_EQ(non_finite(pixels), 0u);
 }

@@ -5,10 +5,11 @@
 // From the camera, the slab's top hides the floor within 1 x 10 / 8.95 = 1.117 m of
 // the center, so the shadow shows as a ring from 1.117 to 2.105 m.
 #include "support/gl_support.h"
+#include "support/scene_edits.h"
 
 #include "backend/backend.h"
-#include "renderer/renderer.h"
 #include "frontend/plan.h"
+#include "renderer/renderer.h"
 #include "scene/state.h"
 
 #include <cmath>
@@ -175,7 +176,7 @@ Scene two_slabs() {
     lower.name = "lower slab";
     lower.position.y = 0.6;
     lower.scale = {3.0, 0.1, 3.0};
-    scene.objects.push_back(lower);
+    add_object(scene, lower);
     return scene;
 }
 
@@ -342,8 +343,8 @@ TEST(Shadows, PassOrderDoesNotMatter) {
     other.position = {1, 3, 1};
     other.name = "other";
     Scene first = scene, last = scene;
-    first.lights = {plain, scene.lights[0], other};
-    last.lights = {plain, other, scene.lights[0]};
+    replace_lights(first, {plain, scene.lights[0], other});
+    replace_lights(last, {plain, other, scene.lights[0]});
     const Picture a = draw(first), b = draw(last);
     EXPECT_EQ(compare(a, b, 1).fraction_over, 0.0);
 }

@@ -4,11 +4,12 @@
 // reference, since a mistake the reference shares with the pipeline (facing,
 // handedness, UV direction) is invisible to a comparison with it.
 #include "support/gl_support.h"
+#include "support/scene_edits.h"
 
 #include "backend/backend.h"
-#include "renderer/renderer.h"
 #include "gl/gl.h"
 #include "reference/reference.h"
+#include "renderer/renderer.h"
 #include "scene/state.h"
 
 #include <cmath>
@@ -80,7 +81,7 @@ Scene translated(Scene scene, const glm::dvec3& offset) {
 Scene many_lights(int count) {
     Scene scene = load(data_path("gl/floor.json"));
     const Light lamp = scene.lights.at(0);
-    scene.lights.clear();
+    std::vector<Light> lights;
     std::mt19937_64 rng(7);
     std::uniform_real_distribution<double> jitter(-0.05, 0.05);
     for (int i = 0; i < count; ++i) {
@@ -88,8 +89,9 @@ Scene many_lights(int count) {
         l.name = "dim" + std::to_string(i);
         l.position = lamp.position + glm::dvec3(jitter(rng), 0.0, jitter(rng));
         l.color = glm::dvec3(1.0, 0.8, 0.6) / double(count);
-        scene.lights.push_back(l);
+        lights.push_back(l);
     }
+    replace_lights(scene, lights);
     return scene;
 }
 

@@ -7,6 +7,7 @@
 #include "scene/color.h"
 #include "scene/state.h"
 #include "shaders/programs.h"
+#include "support/scene_edits.h"
 
 #include <gtest/gtest.h>
 
@@ -119,7 +120,7 @@ TEST(FrontEnd, StencilModePerLight) {
     Light plain = scene.lights[0];
     plain.name = "plain";
     plain.shadows = false;
-    scene.lights = {plain, scene.lights[0], plain};
+    test::replace_lights(scene, {plain, scene.lights[0], plain});
     RenderSettings settings = settings_of(scene);
     settings.light_volumes = RenderSettings::LightVolumes::Off;
     FramePlan plan = FrontEnd(scene, settings).plan(view_of(scene));

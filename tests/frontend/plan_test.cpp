@@ -4,8 +4,10 @@
 // decisions the back end only reads (program, texture binding, the light in
 // object space for custom programs).
 #include "frontend/plan.h"
+#include "scene/builder.h"
 #include "scene/state.h"
 #include "support/quad_mesh.h"
+#include "support/scene_edits.h"
 
 #include <gtest/gtest.h>
 
@@ -19,18 +21,19 @@ constexpr int kWidth = 200, kHeight = 100;
 
 using test::quad_mesh;
 
-// One quad mesh and one material; objects and lights are added by each test.
-// The camera at (0, 0, 5) looks down -Z.
+// One quad mesh and one material; objects and lights are added by each test, all
+// through the SceneBuilder. The camera at (0, 0, 5) looks down -Z.
 Scene quad_scene() {
     Scene scene;
     scene.file = "plan_test.json";
-    scene.mesh_paths.push_back("quad.obj");
-    scene.meshes.push_back(quad_mesh());
+    SceneBuilder builder(scene);
+    builder.add_mesh("quad.obj", quad_mesh());
     Material m;
     m.name = "plain";
     m.diffuse.kind = Slot::Kind::Constant;
     m.diffuse.constant = glm::vec3(0.8f);
-    scene.materials.push_back(m);
+    builder.add_material(m);
+    builder.finish();
     scene.camera.position = {0.0, 0.0, 5.0};
     scene.camera.target = {0.0, 0.0, 0.0};
     return scene;
@@ -42,11 +45,9 @@ Object& add_quad(Scene& scene, glm::dvec3 position, glm::dvec3 scale = glm::dvec
     o.name = "quad" + std::to_string(scene.objects.size());
     o.mesh = 0;
     o.material = material;
-    o.submesh_materials = {material};
     o.position = position;
     o.scale = scale;
-    scene.objects.push_back(o);
-    return scene.objects.back();
+    return scene.objects[std::size_t(test::add_object(scene, o))];
 }
 
 Light& add_light(Scene& scene, glm::dvec3 position, double radius) {
@@ -54,7 +55,7 @@ Light& add_light(Scene& scene, glm::dvec3 position, double radius) {
     l.name = "light" + std::to_string(scene.lights.size());
     l.position = position;
     l.radius = radius;
-    scene.lights.push_back(l);
+    test::add_light(scene, l);
     return scene.lights.back();
 }
 
@@ -225,8 +226,7 @@ TEST(Plan, CustomProgramGetsTheLightInObjectSpace) {
     Material custom = scene.materials[0];
     custom.name = "custom";
     custom.has_program = true;
-    scene.materials.push_back(custom);
-    add_quad(scene, {1.0, 2.0, 3.0}, glm::dvec3(2.0), 1);
+    add_quad(scene, {1.0, 2.0, 3.0}, glm::dvec3(2.0), test::add_material(scene, custom));
     add_light(scene, {3.0, 2.0, 4.0}, 3.0);
     FramePlan p = plan(scene);
     ASSERT_EQ(p.lights[0].interactions.size(), 1u);

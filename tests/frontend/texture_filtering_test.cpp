@@ -2,6 +2,7 @@
 // context: the texel density of a mesh, the bound on texels per pixel against
 // the exact footprint of pixels on the plane, and the draws it marks.
 #include "frontend/texture_filtering.h"
+#include "scene/builder.h"
 #include "scene/state.h"
 #include "support/quad_mesh.h"
 
@@ -9,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 
 using namespace lanterne;
 
@@ -17,32 +19,28 @@ namespace {
 constexpr int kWidth = 1600, kHeight = 1000;
 constexpr int kTextureSide = 256;
 
-// The quad (quad_mesh.h), its material sampling one 256x256 texture: 128 texels
-// per meter.
-Scene textured_quad(double camera_distance) {
+// The quad (quad_mesh.h), or `mesh`, its material sampling one 256x256 texture:
+// 128 texels per meter.
+Scene textured_quad(double camera_distance, Mesh mesh = test::quad_mesh()) {
     Scene scene;
     scene.file = "texture_filtering_test.json";
-    scene.meshes.push_back(test::quad_mesh());
-    scene.mesh_paths.push_back("quad.obj");
-    Texture texture;
-    texture.path = "stone.png";
-    texture.image.width = texture.image.height = kTextureSide;
-    scene.textures.push_back(texture);
+    SceneBuilder builder(scene);
     Material m;
     m.name = "stone";
     m.diffuse.kind = Slot::Kind::Texture;
-    m.diffuse.texture = 0;
-    scene.materials.push_back(m);
+    m.diffuse.texture = builder.add_texture("stone.png");
+    Image& image = scene.textures[std::size_t(m.diffuse.texture)].image;
+    image.width = image.height = kTextureSide;
     Object o;
     o.name = "quad";
-    o.mesh = 0;
-    o.material = 0;
-    o.submesh_materials = {0};
-    scene.objects.push_back(o);
+    o.mesh = builder.add_mesh("quad.obj", std::move(mesh));
+    o.material = builder.add_material(m);
+    builder.add_object(o);
     Light l;
     l.position = {0.0, 0.0, 0.5};
     l.radius = 10.0;
-    scene.lights.push_back(l);
+    builder.add_light(l);
+    builder.finish();
     scene.camera.position = {0.0, 0.0, camera_distance};
     scene.camera.target = {0.0, 0.0, 0.0};
     return scene;
@@ -160,9 +158,10 @@ TEST(MarkMagnifiedDraws, EdgeOnAndCurvedSurfacesKeepMipmaps) {
     edge_on.camera.up = {0.0, 0.0, 1.0};
     edge_on.lights[0].position = {0.0, -1.0, 0.5};
     EXPECT_TRUE(mark(edge_on).ambient_minified);
-    Scene bent = textured_quad(5.0);
-    bent.meshes[0].vertices[2].position.z = 0.5; // no longer one plane
-    bent.meshes[0].bounds_max.z = 0.5;
+    Mesh bent_quad = test::quad_mesh();
+    bent_quad.vertices[2].position.z = 0.5; // no longer one plane
+    bent_quad.bounds_max.z = 0.5;
+    Scene bent = textured_quad(5.0, bent_quad);
     EXPECT_TRUE(mark(bent).ambient_minified);
 }
 

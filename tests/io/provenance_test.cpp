@@ -3,6 +3,7 @@
 // refusal of a mesh or a texture, name that place.
 #include "io/image_file.h"
 #include "io/io.h"
+#include "scene/builder.h"
 #include "scene/scene.h"
 #include "support/temp_file.h"
 
@@ -110,7 +111,9 @@ TEST(Provenance, AnErrorAfterLoadingNamesTheJsonPointer) {
 TEST(Provenance, WithoutOneTheErrorNamesTheAssetsOwnFile) {
     Scene scene;
     scene.file = "built in code";
-    scene.mesh_paths = {"<generated box>"};
+    SceneBuilder builder(scene);
+    builder.add_mesh("<generated box>", Mesh{});
+    builder.finish();
     Texture texture;
     texture.path = "wall.png";
     Diagnostics diag;

@@ -1,11 +1,12 @@
 #include "support/gl_support.h"
+#include "support/scene_edits.h"
 
 #include "backend/backend.h"
-#include "renderer/renderer.h"
 #include "gl/context.h"
 #include "gl/gl.h"
 #include "io/image_file.h"
 #include "io/io.h"
+#include "renderer/renderer.h"
 #include "report/report.h"
 #include "scene/state.h"
 
@@ -126,14 +127,15 @@ std::vector<bool> object_mask(const Scene& scene, const std::string& object, int
     glow.name = "mask glow";
     glow.emissive.kind = Slot::Kind::Constant;
     glow.emissive.constant = glm::vec3(1.0f);
-    masked.materials.push_back(glow);
-    int glow_index = int(masked.materials.size()) - 1;
     bool found = false;
-    for (Object& o : masked.objects)
-        if (o.name == object) {
-            found = true;
-            std::fill(o.submesh_materials.begin(), o.submesh_materials.end(), glow_index);
-        }
+    build_onto(masked, [&](SceneBuilder& builder) {
+        const int glow_index = builder.add_material(glow);
+        for (Object& o : masked.objects)
+            if (o.name == object) {
+                found = true;
+                o.material = glow_index; // finish() gives every submesh the glow
+            }
+    });
     EXPECT_TRUE(found) << "no object named " << object;
     Picture p = render(masked, 0.0, width, height);
     std::vector<bool> mask(std::size_t(width) * height, false);
