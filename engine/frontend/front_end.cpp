@@ -128,8 +128,7 @@ void FrontEnd::resolve_output(FramePlan& plan, const FrameView& view,
     }
     plan.accumulation = Accumulation::Float;
     // The one conversion to the output's 8 bits, the default pipeline's, is a blit.
-    plan.resolve =
-        !srgb_output && color.tone == ToneCurve::Clamp ? Resolve::Blit : Resolve::Program;
+    plan.resolve = needs_resolve_program(color) ? Resolve::Program : Resolve::Blit;
     if (plan.resolve == Resolve::Program) {
         plan.resolve_vertex = programs_.resolve_vertex();
         plan.resolve_fragment = programs_.resolve_fragment(view.target.floats);

@@ -136,12 +136,14 @@ void ProgramSet::add_unreported_variants(const Scene& scene, const RenderSetting
             add(Stage::Fragment, "useful-fragment count", light_type_names()[std::size_t(type)],
                 useful_fragment_program(type), false);
     const ColorPipeline& color = scene.color;
-    resolve_vertex_ = add(Stage::Vertex, "resolve vertex", "", resolve_vertex_program(), false);
-    resolve_fragment_ = add(Stage::Fragment, "resolve fragment", describe(color),
-                            resolve_fragment_program(color.tone, color.output), false);
-    resolve_keeping_non_finite_ =
-        add(Stage::Fragment, "resolve fragment", describe(color),
-            resolve_fragment_program(color.tone, color.output, true), false);
+    if (needs_resolve_program(color)) { // else a float sum is resolved by a blit
+        resolve_vertex_ = add(Stage::Vertex, "resolve vertex", "", resolve_vertex_program(), false);
+        resolve_fragment_ = add(Stage::Fragment, "resolve fragment", describe(color),
+                                resolve_fragment_program(color.tone, color.output), false);
+        resolve_keeping_non_finite_ =
+            add(Stage::Fragment, "resolve fragment", describe(color),
+                resolve_fragment_program(color.tone, color.output, true), false);
+    }
     for (SurfaceView view : {SurfaceView::Normals, SurfaceView::Tangents, SurfaceView::Bitangents})
         surface_vertices_[view] = add(Stage::Vertex, std::string(surface_view_name(view)) + " view",
                                       "", surface_view_vertex_program(view), false);

@@ -59,6 +59,12 @@ inline double tone_map(ToneCurve curve, double linear) {
     return std::min(x, 1.0);
 }
 
+// Whether the sum reaches its 8-bit output through a program (a tone curve, or the
+// sRGB encoding done in the program) rather than a plain copy.
+inline bool needs_resolve_program(const ColorPipeline& color) {
+    return color.output == ColorEncoding::Srgb || color.tone != ToneCurve::Clamp;
+}
+
 // The whole pipeline after the sum of the lights: exposure, tone curve, output
 // encoding. The result is the value an 8-bit output stores (times 255).
 inline double display_value(const ColorPipeline& color, double linear_sum) {
