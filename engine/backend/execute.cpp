@@ -61,15 +61,20 @@ gl::ScissorRect rect_of(const Scissor& s) {
     return {s.x, s.y, s.width, s.height};
 }
 
-// A vertex array of `components` floats per position from `buffer`, and no other
-// array: the meshes' would be read past this one's vertex count.
-void bind_positions_only(const gl::Buffer& buffer, int components) {
+// The meshes' texture coordinate arrays (bind_mesh) off.
+void disable_mesh_texcoord_arrays() {
     for (int set : {binding::texcoord_uv, binding::texcoord_tangent, binding::texcoord_bitangent,
                     binding::texcoord_normal}) {
         glClientActiveTexture(GL_TEXTURE0 + set);
         glDisableClientState(GL_TEXTURE_COORD_ARRAY);
     }
     glClientActiveTexture(GL_TEXTURE0);
+}
+
+// A vertex array of `components` floats per position from `buffer`, and no other
+// array: the meshes' would be read past this one's vertex count.
+void bind_positions_only(const gl::Buffer& buffer, int components) {
+    disable_mesh_texcoord_arrays();
     glBindBuffer(GL_ARRAY_BUFFER, buffer.id());
     glEnableClientState(GL_VERTEX_ARRAY);
     glVertexPointer(components, GL_FLOAT, 0, nullptr);
@@ -431,7 +436,7 @@ void BackEnd::count_useful_fragments(const FramePlan& plan, FrameStats& stats) {
     for (std::size_t l = 0; l < plan.lights.size(); ++l) {
         const LightPass& pass = plan.lights[l];
         // A shadowed pass counted its own, through the stencil its volumes left.
-        if (pass.dark || (pass.shadows && pass.skip == SkipReason::None))
+        if (pass.dark || pass.count_useful_through_shadows)
             continue;
         bind_light(pass);
         draw_useful(plan, pass, useful_queries_[l], counting);
@@ -537,12 +542,7 @@ void BackEnd::debug_overlay(const FramePlan& plan) {
 void BackEnd::end_frame() {
     state_.apply(resting_state());
     glDisableClientState(GL_VERTEX_ARRAY);
-    for (int set : {binding::texcoord_uv, binding::texcoord_tangent, binding::texcoord_bitangent,
-                    binding::texcoord_normal}) {
-        glClientActiveTexture(GL_TEXTURE0 + set);
-        glDisableClientState(GL_TEXTURE_COORD_ARRAY);
-    }
-    glClientActiveTexture(GL_TEXTURE0);
+    disable_mesh_texcoord_arrays();
     glBindBuffer(GL_ARRAY_BUFFER, 0);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
 }
