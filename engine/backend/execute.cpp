@@ -585,6 +585,7 @@ void BackEnd::bind_object(const FramePlan& plan, int object) {
 // and a spot's projection and image (white when it has none).
 void BackEnd::bind_light(const LightPass& pass) {
     set_env(GL_VERTEX_PROGRAM_ARB, binding::vp_light, pass.vertex_light);
+    set_env(GL_VERTEX_PROGRAM_ARB, binding::vp_vector_scale, pass.vector_scale);
     if (pass.state.type == LightType::Spot) {
         set_rows(GL_VERTEX_PROGRAM_ARB, binding::vp_spot_row, pass.spot_projection, 4);
         glActiveTexture(GL_TEXTURE0 + binding::unit_spot);

@@ -39,10 +39,12 @@ MaterialParams material_params(const Material& m, float exposure) {
     p.diffuse = constant_of(m.diffuse, glm::vec3(1.0f));
     p.gloss = constant_of(m.gloss, glm::vec3(0.0f));
     p.emissive = constant_of(m.emissive, glm::vec3(0.0f)) * glm::vec4(glm::vec3(exposure), 1.0f);
-    const glm::vec3 normal =
-        m.normal.kind == Slot::Kind::Constant && glm::length(m.normal.constant) > 0.0f
-            ? glm::normalize(m.normal.constant)
-            : glm::vec3(0.0f, 0.0f, 1.0f);
+    // In double: the float length of (3e38, 3e38, 3e38) overflows, and of
+    // (1e-30, 0, 0) underflows, and either normalized in float is zero or infinite.
+    const glm::dvec3 given(m.normal.constant);
+    const glm::vec3 normal = m.normal.kind == Slot::Kind::Constant && glm::length(given) > 0.0
+                                 ? glm::vec3(glm::normalize(given))
+                                 : glm::vec3(0.0f, 0.0f, 1.0f);
     p.normal = glm::vec4(normal, 0.0f);
     p.height = constant_of(m.height, glm::vec3(0.0f));
     // The swatches of TextureBinding::EveryUnit (plan.h); the height one where the

@@ -314,6 +314,8 @@ CullData build_cull_data(const Scene& scene) {
         const WorldBox box = world_box(mesh, model);
         out.min = box.min;
         out.max = box.max;
+        cull.scene_min = glm::min(cull.scene_min, box.min);
+        cull.scene_max = glm::max(cull.scene_max, box.max);
         for (const Submesh& submesh : mesh.submeshes) {
             std::vector<Cluster> clusters;
             for (std::uint32_t t0 = 0; t0 * 3 < submesh.index_count; t0 += cluster_triangles) {
@@ -621,6 +623,24 @@ void plan_light_volume(const RenderSettings& settings, const LightReach& reach, 
 
 } // namespace
 
+// The factor of the vectors from `from` to the surfaces the light vertex program
+// hands over: 0.5 / radius (in radii, as the attenuation), unless the radius is
+// larger than the scene's farthest reach from `from` (a radius or far plane of
+// 1e16 in a 10 m room), where it would shrink them under the fragment program's
+// normalization guard; then 0.5 / that reach, which keeps them at most half a
+// unit long.
+double vector_scale(const glm::dvec3& from, double radius, const CullData& cull) {
+    double reach = 0.0;
+    for (int corner = 0; corner < 8; ++corner) {
+        const glm::dvec3 c(corner & 1 ? cull.scene_max.x : cull.scene_min.x,
+                           corner & 2 ? cull.scene_max.y : cull.scene_min.y,
+                           corner & 4 ? cull.scene_max.z : cull.scene_min.z);
+        reach = std::max(reach, glm::length(c - from));
+    }
+    const bool known = reach > 0.0 && std::isfinite(reach);
+    return 0.5 / (known ? std::min(radius, reach) : radius);
+}
+
 FramePlan plan_frame(const Scene& scene, const CullData& cull, const RenderSettings& settings,
                      const FrameView& view, const RenderToggles& toggles) {
     FramePlan plan;
@@ -658,6 +678,10 @@ FramePlan plan_frame(const Scene& scene, const CullData& cull, const RenderSetti
         if (pass.state.type == LightType::Directional)
             pass.state.radius = view.camera.far;
         const LightState& light = pass.state;
+        const bool directional = light.type == LightType::Directional;
+        pass.vector_scale =
+            glm::vec4(directional ? 1.0f : float(vector_scale(light.position, light.radius, cull)),
+                      float(vector_scale(view.camera.position, light.radius, cull)), 0.0f, 0.0f);
         const LightReach reach(light, toggles);
         const glm::dvec3 shine = light.color * light.intensity;
         pass.dark = std::max({shine.r, shine.g, shine.b}) <= 0.0;

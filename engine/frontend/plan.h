@@ -10,6 +10,7 @@
 
 #include <glm/glm.hpp>
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <variant>
@@ -170,6 +171,8 @@ struct LightPass {
     // The light's camera-relative position (a directional light's direction toward
     // it) and 0.5 / radius, as the light vertex programs read it.
     glm::vec4 vertex_light{0.0f};
+    // vp_vector_scale: the light and eye vectors' factors (vector_scales).
+    glm::vec4 vector_scale{0.0f};
     // A spot's: view coordinates to (s, t, r, q), q the depth, s and t the image's
     // [0, 1] times q, r = depth / radius.
     glm::dmat4 spot_projection{0.0};
@@ -253,6 +256,8 @@ struct CullData {
         int adjacency = -1; // index into `adjacency` when the object casts shadows
     };
     std::vector<PerObject> objects;
+    // The union of the objects' boxes (min > max when there are none).
+    glm::dvec3 scene_min{HUGE_VAL}, scene_max{-HUGE_VAL};
     // Per mesh that casts a shadow, built only when a light has shadows: a scene
     // without them pays nothing.
     std::vector<EdgeAdjacency> adjacency;

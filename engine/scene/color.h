@@ -44,6 +44,16 @@ inline double exposure_scale(double exposure_ev) {
 // reference rendering and output transforms, without his optional 0.6 pre-scale.
 constexpr double aces_a = 2.51, aces_b = 0.03, aces_c = 2.43, aces_d = 0.59, aces_e = 0.14;
 
+// Where each curve's input is clamped before the curve, so that no finite input
+// overflows it (issue 19): ACES squares its input, which overflows float above
+// 1.8e19 and then divides inf by inf; Reinhard's reciprocal of 1 + x flushes to 0
+// above 8.5e37. The clamps change nothing one can see: ACES rises monotonically
+// (its derivative's numerator, (ad - bc) x^2 + 2ae x + be, is positive) and
+// reaches 1 at x = 7.243, so every input above 8 displays as 1 either way;
+// Reinhard at 2^24 is 1 - 6e-8, under a float's half ulp at 1.
+constexpr double aces_input_limit = 8.0;
+constexpr double reinhard_input_limit = 16777216.0;
+
 // A linear value (already exposed) to the displayable [0, 1].
 inline double tone_map(ToneCurve curve, double linear) {
     const double x = std::max(linear, 0.0);
@@ -51,10 +61,12 @@ inline double tone_map(ToneCurve curve, double linear) {
     case ToneCurve::Clamp:
         break;
     case ToneCurve::Reinhard:
-        return x / (1.0 + x);
-    case ToneCurve::Aces:
-        return std::clamp(x * (aces_a * x + aces_b) / (x * (aces_c * x + aces_d) + aces_e), 0.0,
+        return std::min(x, reinhard_input_limit) / (1.0 + std::min(x, reinhard_input_limit));
+    case ToneCurve::Aces: {
+        const double a = std::min(x, aces_input_limit);
+        return std::clamp(a * (aces_a * a + aces_b) / (a * (aces_c * a + aces_d) + aces_e), 0.0,
                           1.0);
+    }
     }
     return std::min(x, 1.0);
 }

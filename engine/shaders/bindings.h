@@ -49,6 +49,11 @@ constexpr int vp_shadow_light = 11;
 // For a directional light vp_light holds the direction toward it and 0.5 / far in w,
 // the scale of the eye vector.
 constexpr int vp_spot_row = 12;
+// x: the factor of the vertex-to-light vector, y: of the vertex-to-eye vector, each
+// the reciprocal of a length of the scene's own scale (the radius, or the farthest
+// reach of the scene's bounds when the radius is larger), so that the fragment
+// program normalizes vectors near unit length however large the radius or far plane.
+constexpr int vp_vector_scale = 16;
 
 // Environment parameters of the engine's fragment programs.
 constexpr int fp_light_color = 0; // color * intensity

@@ -100,9 +100,14 @@ std::string AmbientFeatures::describe() const {
 // - far from the origin: every position is camera-relative (the CPU subtracts
 //   the eye in double), so a scene 1e7 m out keeps float's precision near the eye;
 // - uniform scale: the frame's rows are scaled to a largest element of 1 and the
-//   light and eye vectors are measured in light radii (times 0.5 / r), so the
-//   fragment program sees the same magnitudes at any scale and its normalization
-//   guard is relative, not absolute;
+//   light and eye vectors are measured in lengths of the scene's own scale
+//   (vp_vector_scale: half the light's radius, or of the scene's farthest reach from
+//   the light or the eye when the radius is larger), so the fragment program sees
+//   the same magnitudes at any scale and its normalization guard is relative, not
+//   absolute;
+// - a radius or far plane of 1e16 in a 10 m scene: that farthest reach keeps the
+//   vectors' squared length far above the guard (1e-30), where in radii it fell
+//   under it and the light went black;
 // - negative uv_scale: mirroring a texture axis mirrors the tangent frame.
 std::string light_vertex_program(Quality quality, LightType type) {
     using namespace binding;
@@ -122,6 +127,7 @@ std::string light_vertex_program(Quality quality, LightType type) {
       << "] };\n"
       << "PARAM light = " << env(vp_light) << ";\n"
       << "PARAM uvScale = " << env(vp_uv_scale) << ";\n"
+      << "PARAM vectorScale = " << env(vp_vector_scale) << ";\n"
       << "TEMP world, t, b, n, toLight, toEye, lightTs, eyeTs, len;\n"
       << "DP4 world.x, model[0], vertex.position;\n"
          "DP4 world.y, model[1], vertex.position;\n"
@@ -156,9 +162,9 @@ std::string light_vertex_program(Quality quality, LightType type) {
              "MOV "
           << out(interpolant_attenuation)
           << ".w, 1;\n"
-             // uniform scale: in units of the light's radius (any positive factor
+             // uniform scale: in units of the scene's scale (any positive factor
              // leaves the normalized vectors unchanged).
-             "MUL toLight.xyz, toLight, light.w;\n";
+             "MUL toLight.xyz, toLight, vectorScale.x;\n";
     }
     if (type == LightType::Spot) {
         p << "PARAM spot[4] = { program.env[" << vp_spot_row << ".." << vp_spot_row + 3 << "] };\n"
@@ -167,7 +173,7 @@ std::string light_vertex_program(Quality quality, LightType type) {
             p << "DP4 " << out(interpolant_spot) << "."
               << "xyzw"[row] << ", spot[" << row << "], world;\n";
     }
-    p << "MUL toEye.xyz, world, -light.w;\n"
+    p << "MUL toEye.xyz, world, -vectorScale.y;\n"
          "DP3 lightTs.x, toLight, t;\n"
          "DP3 lightTs.y, toLight, b;\n"
          "DP3 lightTs.z, toLight, n;\n"
@@ -270,8 +276,9 @@ std::string light_fragment_program(const LightFeatures& f) {
             p << "ADD halfway.xyz, toLight, toEye;\n";
             normalize(p, "halfway", "halfway");
         }
-        p << "DP3 terms.y, n, halfway;\n"
-             "MAX terms.y, terms.y, 0;\n"
+        // Saturated: N.H above 1 (the fast tier's normal map is not renormalized,
+        // and rounding elsewhere) raised to a power of 1e30 would be Inf.
+        p << "DP3_SAT terms.y, n, halfway;\n"
              "POW terms.y, terms.y, material.x;\n"
              "MUL terms.y, terms.y, terms.w;\n";
         if (f.gloss == Source::Texture)
@@ -365,8 +372,9 @@ std::string resolve_vertex_program() {
 // The float sum, already exposed, through the tone curve, then encoded. Only
 // the curve in use is generated; "clamp" is the saturation of the last MOV.
 // `keep_non_finite`, for a float destination (the render that counts NaN and
-// Inf): a non-finite input stays non-finite in the output, where the clamps
-// would have made it a color.
+// Inf): a non-finite input, and a value the curve itself made non-finite, stay
+// non-finite in the output, where the clamps would have made them a color. The
+// curves clamp their input first (scene/color.h), so a finite input never does.
 std::string resolve_fragment_program(ToneCurve tone, ColorEncoding output, bool keep_non_finite) {
     std::ostringstream p;
     p.precision(9); // the curves' constants and 1 / 2.4 to float precision
@@ -387,11 +395,13 @@ std::string resolve_fragment_program(ToneCurve tone, ColorEncoding output, bool 
         p << "MUL c.xyz, n, d;\n";
     };
     if (tone == ToneCurve::Reinhard) { // x / (1 + x)
-        p << "MOV n.xyz, c;\n"
+        p << "MIN c.xyz, c, " << reinhard_input_limit << ";\n"
+          << "MOV n.xyz, c;\n"
           << "ADD e.xyz, c, 1;\n";
         divide("e");
     } else if (tone == ToneCurve::Aces) { // x (a x + b) / (x (c x + d) + e)
-        p << "MAD n.xyz, c, " << aces_a << ", " << aces_b << ";\n"
+        p << "MIN c.xyz, c, " << aces_input_limit << ";\n"
+          << "MAD n.xyz, c, " << aces_a << ", " << aces_b << ";\n"
           << "MUL n.xyz, n, c;\n"
           << "MAD e.xyz, c, " << aces_c << ", " << aces_d << ";\n"
           << "MAD e.xyz, e, c, " << aces_e << ";\n";
@@ -407,8 +417,12 @@ std::string resolve_fragment_program(ToneCurve tone, ColorEncoding output, bool 
           << "SUB d.xyz, c, 0.0031308;\n"
           << "CMP c.xyz, d, n, e;\n";
     }
-    if (keep_non_finite)
-        p << "MOV_SAT c.xyz, c;\n"
+    if (keep_non_finite) // what the resolve made non-finite stays so too
+        p << "ABS e.xyz, c;\n"
+          << "SLT e.xyz, e, 3.4e38;\n"
+          << "SUB e.xyz, e, 1;\n"
+          << "MOV_SAT d.xyz, c;\n"
+          << "CMP c.xyz, e, c, d;\n"
           << "CMP result.color.xyz, f, raw, c;\n";
     else
         p << "MOV_SAT result.color.xyz, c;\n";
