@@ -469,6 +469,10 @@ class Reader {
         ++errors_;
     }
 
+    void warning(const std::string& pointer, const std::string& message) {
+        diag_.warning(file_, pointer, message);
+    }
+
     // Whether a further error would only be counted (Diagnostics' kMaxErrorsPerFile).
     bool muted() const { return diag_.error_limit_reached(file_); }
 

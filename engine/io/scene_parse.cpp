@@ -143,7 +143,10 @@ void read_camera_depth_range(Reader& r, const Json& value, const std::string& po
         check_depth_terms(r, pointer, far_json != nullptr, camera);
 }
 
-void check_view_direction(Reader& r, const std::string& pointer, const Camera& camera) {
+// A camera that gives no "up" and looks straight up or down gets the up spots and
+// animated cameras pick in that case (scene/state.cpp: -Z), with a warning; an "up"
+// given along the view is the writer's mistake.
+void check_view_direction(Reader& r, const std::string& pointer, bool up_given, Camera& camera) {
     const glm::dvec3 offset = camera.target - camera.position;
     glm::dvec3 forward;
     const double distance = magnitude(offset);
@@ -158,7 +161,14 @@ void check_view_direction(Reader& r, const std::string& pointer, const Camera& c
     } else {
         glm::dvec3 up;
         normalize_direction(camera.up, up);
-        if (glm::length(glm::cross(forward, up)) < 1e-6)
+        if (glm::length(glm::cross(forward, up)) >= 1e-6)
+            return;
+        if (!up_given) {
+            camera.up = glm::dvec3(0.0, 0.0, -1.0);
+            r.warning(child(pointer, "up"),
+                      "not given, and the default [0, 1, 0] points along the view direction; "
+                      "using [0, 0, -1] (-Z at the top of the image); give \"up\" to choose");
+        } else
             r.error(child(pointer, "up"),
                     "must not point along the view direction (position to target); for a camera "
                     "looking straight down, give \"up\": [0, 0, -1]");
@@ -178,7 +188,7 @@ bool camera_view(Reader& r, const Json& value, const std::string& pointer, Camer
         read_non_zero_vector(r, *v, child(pointer, "up"), camera.up);
     read_camera_fov(r, value, pointer, camera);
     read_camera_depth_range(r, value, pointer, camera);
-    check_view_direction(r, pointer, camera);
+    check_view_direction(r, pointer, Reader::find(value, "up") != nullptr, camera);
     return placed;
 }
 

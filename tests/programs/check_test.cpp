@@ -225,12 +225,27 @@ TEST(Command, ReferenceNeedsAnOutput) {
     EXPECT_CONTAINS(r.output, "--out");
 }
 
-TEST_F(Scratch, ACameraLookingAlongItsUpIsAnError) {
+TEST_F(Scratch, ACameraLookingAlongAnUpItGivesIsAnError) {
     std::string scene =
-        write("scene.json", R"({"camera": {"position": [0, 5, 0], "target": [0, 0, 0]}})");
+        write("scene.json",
+              R"({"camera": {"position": [0, 5, 0], "target": [0, 0, 0], "up": [0, 2, 0]}})");
     Result r = run("check " + scene);
     EXPECT_EQ(r.status, 2);
     EXPECT_CONTAINS(r.output, "scene.json: /camera/up: must not point along the view direction");
+}
+
+// Issue 19: the default up along the view is not the writer's choice: it turns to
+// -Z, as spots and animated cameras do, and says so.
+TEST_F(Scratch, ACameraLookingStraightDownWithTheDefaultUpTurnsItsUp) {
+    for (const char* target : {"[0, 0, 0]", "[0, 9, 0]"}) {
+        std::string scene =
+            write("scene.json",
+                  std::string(R"({"camera": {"position": [0, 5, 0], "target": )") + target + "}}");
+        Result r = run("check " + scene);
+        EXPECT_EQ(r.status, 0) << r.output;
+        EXPECT_CONTAINS(r.output, "scene.json: /camera/up: not given, and the default [0, 1, 0] "
+                                  "points along the view direction; using [0, 0, -1]");
+    }
 }
 
 TEST(Command, ScaleOptionsNeedScale) {
