@@ -258,15 +258,17 @@ void BackEnd::bind_mesh(int mesh) {
     glClientActiveTexture(GL_TEXTURE0);
 }
 
+int texture_side_limit(int max_texture_size) {
+    GLint device_max = 0;
+    glGetIntegerv(GL_MAX_TEXTURE_SIZE, &device_max);
+    return max_texture_size > 0 ? std::min<int>(max_texture_size, device_max) : int(device_max);
+}
+
 void BackEnd::upload_textures(Diagnostics& diag) {
     textures_.clear();
     // Limits of the device: a texture beyond GL_MAX_TEXTURE_SIZE is not stored at
     // all (it samples black); downscaled, it still shows, and the user is told.
-    GLint device_max = 0;
-    glGetIntegerv(GL_MAX_TEXTURE_SIZE, &device_max);
-    const int max_side = settings_.max_texture_size > 0
-                             ? std::min<int>(settings_.max_texture_size, device_max)
-                             : int(device_max);
+    const int max_side = texture_side_limit(settings_.max_texture_size);
     for (const Texture& t : scene_->textures) {
         GLuint id = 0;
         glGenTextures(1, &id);

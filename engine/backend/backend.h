@@ -15,6 +15,12 @@ namespace lanterne {
 // does not meet. Empty when the pipeline can run.
 std::vector<std::string> missing_gl_capabilities();
 
+// The largest texture side the back end uploads as it is (larger ones are downscaled
+// to fit): RenderSettings::max_texture_size (0: none) within GL_MAX_TEXTURE_SIZE.
+// Needs a current context. The reference takes it (ReferenceOptions::
+// texture_side_limit) so that an error figure measures the pipeline, not the downscale.
+int texture_side_limit(int max_texture_size);
+
 // Text in the top-left corner of the bound framebuffer (the player's status and
 // errors), drawn over whatever is there. `width`/`height`: the viewport in pixels.
 void draw_text_overlay(const std::vector<std::string>& lines, int width, int height,

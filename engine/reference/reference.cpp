@@ -21,6 +21,7 @@
 #include "reference/shadow.h"
 #include "scene/color.h"
 #include "scene/framing.h"
+#include "scene/image.h"
 #include "scene/state.h"
 
 #include <glm/gtc/matrix_inverse.hpp>
@@ -407,7 +408,8 @@ struct Shader {
             if (m.normal.is_texture())
                 in.normal_ts =
                     normalize_or_zero(glm::dvec3(sample(m.normal, uv_shifted)) * 2.0 - 1.0);
-            else if (m.normal.kind == Slot::Kind::Constant && glm::length(m.normal.constant) > 0.0f)
+            else if (m.normal.kind == Slot::Kind::Constant &&
+                     glm::length(glm::dvec3(m.normal.constant)) > 0.0)
                 in.normal_ts = normalize_or_zero(glm::dvec3(m.normal.constant));
         }
         in.diffuse = value(m.diffuse, uv_shifted, glm::dvec3(1.0));
@@ -554,8 +556,30 @@ void render_rows(ReferenceImage& image, const Shader& shader, const PixelRays& r
 
 } // namespace
 
-ReferenceImage render_reference(const Scene& scene, const CameraState& camera, double time,
+namespace {
+
+// The scene with its textures as a GPU of `limit` stores them, when any is larger.
+std::optional<Scene> fitted_textures(const Scene& scene, int limit) {
+    if (limit <= 0)
+        return std::nullopt;
+    auto larger = [limit](const Texture& t) {
+        return t.image.width > limit || t.image.height > limit;
+    };
+    if (std::none_of(scene.textures.begin(), scene.textures.end(), larger))
+        return std::nullopt;
+    Scene fitted = scene;
+    for (Texture& t : fitted.textures)
+        if (larger(t))
+            t.image = downscaled_to_fit(t.image, limit);
+    return fitted;
+}
+
+} // namespace
+
+ReferenceImage render_reference(const Scene& given, const CameraState& camera, double time,
                                 int width, int height, const ReferenceOptions& options) {
+    const std::optional<Scene> fitted = fitted_textures(given, options.texture_side_limit);
+    const Scene& scene = fitted ? *fitted : given;
     const auto start = std::chrono::steady_clock::now();
     ReferenceImage image = empty_image(scene, width, height);
     int threads = options.threads;

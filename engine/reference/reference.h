@@ -17,6 +17,11 @@ struct ReferenceOptions {
     // The same parts of the equation the GPU path can leave out.
     bool specular = true, parallax = true, attenuation = true, emissive = true, normal_maps = true;
     bool shadows = true; // off: no light's shadows, as RenderToggles::shadows
+    // > 0: textures with a side beyond it are sampled as the GPU path stores them,
+    // downscaled_to_fit (scene/image.h), so that the error of a frame measures the
+    // pipeline and not the downscale (backend/back_end.h: texture_side_limit).
+    // 0: the images as loaded, the exact answer.
+    int texture_side_limit = 0;
 };
 
 struct ReferenceImage {

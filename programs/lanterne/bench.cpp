@@ -7,6 +7,7 @@
 #include "progress.h"
 #include "resources.h"
 
+#include "backend/backend.h"
 #include "gl/gl.h"
 #include "reference/reference.h"
 
@@ -190,8 +191,12 @@ int measure_errors(const Bench& b, const Scene& scene, std::vector<Setting>& set
         progress.show(b.warmup + b.frames + k);
         double time = 10.0 * (k + 0.5) / b.error_frames;
         FrameView view = view_at(scene.camera, time, b.width, b.height);
-        ReferenceImage reference = render_reference(scene, view.camera, time, b.width, b.height,
-                                                    reference_options(b.toggles));
+        ReferenceOptions options = reference_options(b.toggles);
+        if (!settings.empty())
+            options.texture_side_limit =
+                texture_side_limit(settings.front().settings.max_texture_size);
+        ReferenceImage reference =
+            render_reference(scene, view.camera, time, b.width, b.height, options);
         *seconds += reference.seconds;
         for (Setting& s : settings) {
             render_timed(s.compared(), target, view, b.toggles, timer);

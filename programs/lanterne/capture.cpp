@@ -59,8 +59,10 @@ nlohmann::json report_header(const Capture& c) {
 int compare_frame(Capture& c, Renderer& renderer, const FrameView& view,
                   const std::vector<std::uint8_t>& pixels, const std::string& name,
                   nlohmann::json& entry) {
-    ReferenceImage reference = render_reference(c.scene, view.camera, view.time, view.width,
-                                                view.height, reference_options(c.toggles));
+    ReferenceOptions options = reference_options(c.toggles);
+    options.texture_side_limit = texture_side_limit(renderer.settings().max_texture_size);
+    ReferenceImage reference =
+        render_reference(c.scene, view.camera, view.time, view.width, view.height, options);
     // An 8-bit framebuffer cannot hold NaN or Inf: they are counted on a float
     // render of the same frame, where whatever the programs computed survives.
     gl::RenderTarget floats;
