@@ -255,20 +255,6 @@ TEST(DeviceLimits, ATextureBeyondTheLimitIsDownscaledWithAWarning) {
 
 // ---- invariances ----
 
-// Thresholds: the golden ones (support.h, reasons in golden_test.cpp): the same
-// equation up to float rounding, which moves a few pixels by a level or two.
-void expect_same(const Picture& a, const Picture& b, const std::string& what) {
-    Difference d = compare(a, b);
-    EXPECT_LT(d.mean, golden_max_mean) << what;
-    EXPECT_LT(d.fraction_over, golden_max_fraction_over_8) << what;
-    EXPECT_LE(d.max, golden_max_difference) << what;
-    if (d.fraction_over >= golden_max_fraction_over_8) {
-        save(a, what + "_a");
-        save(b, what + "_b");
-        save(difference_image(a, b), what + "_diff");
-    }
-}
-
 const Quality all_tiers[] = {Quality::Fast, Quality::Tutorial, Quality::Precise};
 
 TEST(Invariance, AMirroredSceneRendersAsTheMirrorImage) {

@@ -180,4 +180,16 @@ Picture difference_image(const Picture& a, const Picture& b) {
     return d;
 }
 
+void expect_same(const Picture& a, const Picture& b, const std::string& what) {
+    Difference d = compare(a, b);
+    EXPECT_LT(d.mean, golden_max_mean) << what;
+    EXPECT_LT(d.fraction_over, golden_max_fraction_over_8) << what;
+    EXPECT_LE(d.max, golden_max_difference) << what;
+    if (d.fraction_over >= golden_max_fraction_over_8) {
+        save(a, what + "_a");
+        save(b, what + "_b");
+        save(difference_image(a, b), what + "_diff");
+    }
+}
+
 } // namespace lanterne::test

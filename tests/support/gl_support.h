@@ -62,5 +62,9 @@ Difference compare(const Picture& a, const Picture& b, int over = 8,
 std::string save(const Picture& picture, const std::string& name);
 // |a - b| amplified 8x, for looking at what changed.
 Picture difference_image(const Picture& a, const Picture& b);
+// Expects `a` and `b` to be the same picture within the golden thresholds (the same
+// equation up to float rounding, which moves a few pixels by a level or two; reasons
+// in golden_gl_test.cpp); saves both and their difference under `what` when not.
+void expect_same(const Picture& a, const Picture& b, const std::string& what);
 
 } // namespace lanterne::test
