@@ -8,6 +8,7 @@
 #include "io/obj.h"
 #include "scene/builder.h"
 #include "scene/framing.h"
+#include "scene/precision.h"
 #include "scene/scene.h"
 
 #include <algorithm>
@@ -476,8 +477,10 @@ void load_scene_assets(Scene& scene, Diagnostics& diag, LoadRecord& record,
     read_custom_programs(scene, confinement, diag);
 
     // Framed only once the meshes are in; a failed load has nothing worth framing.
-    if (diag.empty())
+    if (diag.empty()) {
         apply_default_view(scene, record.camera_given, diag);
+        warn_float_precision(scene, diag);
+    }
 }
 
 std::vector<std::string> scene_files(const Scene& scene, const LoadRecord& record) {
