@@ -9,6 +9,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <limits>
+
 namespace lanterne::test {
 namespace {
 
@@ -57,6 +60,29 @@ TEST(ColorMath, ToneCurves) {
             previous = y;
         }
     }
+}
+
+// Issue 19: the curves clamp their input before the curve so that no finite input
+// overflows it (ACES squared 1e20 to inf in float, then inf / inf). The clamp must
+// change nothing: the clamped curve equals the plain formula wherever that is
+// finite, and every finite input gives a finite value in [0, 1].
+TEST(ColorMath, ToneCurvesAreFiniteForEveryFiniteInputAndTheirClampIsInvisible) {
+    auto aces = [](double x) {
+        return std::clamp(x * (aces_a * x + aces_b) / (x * (aces_c * x + aces_d) + aces_e), 0.0,
+                          1.0);
+    };
+    for (double x = 1e-30; x < 1e300; x *= 1.01) {
+        for (ToneCurve curve : {ToneCurve::Reinhard, ToneCurve::Aces}) {
+            const double y = tone_map(curve, x);
+            ASSERT_TRUE(y >= 0.0 && y <= 1.0) << x;
+        }
+        if (x < 1e150) { // the plain formulas stay finite in double
+            ASSERT_NEAR(tone_map(ToneCurve::Aces, x), aces(x), 1e-12) << x;
+            ASSERT_NEAR(tone_map(ToneCurve::Reinhard, x), x / (1.0 + x), 1e-7) << x;
+        }
+    }
+    EXPECT_EQ(tone_map(ToneCurve::Aces, std::numeric_limits<double>::max()), 1.0);
+    EXPECT_GT(tone_map(ToneCurve::Reinhard, std::numeric_limits<double>::max()), 1.0 - 1e-7);
 }
 
 TEST(ColorMath, TheDefaultPipelineIsAClampToOne) {
