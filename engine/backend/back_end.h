@@ -69,6 +69,7 @@ class BackEnd {
         TextureBinding textures = TextureBinding::MaterialTextures;
         bool minified = true;
         bool mirrored = false;
+        bool toward_eye = false;
         ProgramId vertex_program = no_program, fragment_program = no_program;
         bool material_params = false; // the engine's fragment programs read them
     };

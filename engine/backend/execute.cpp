@@ -236,7 +236,7 @@ void BackEnd::ambient_pass(const FramePlan& plan, FrameStats& stats) {
     for (const AmbientDraw& d : plan.ambient) {
         bind_draw(plan,
                   {d.object, lit ? d.material : -1, d.textures, d.minified, d.mirrored,
-                   d.vertex_program, d.fragment_program, lit},
+                   d.toward_eye, d.vertex_program, d.fragment_program, lit},
                   state);
         whole[0] = d.range;
         stats.triangles += submit(whole);
@@ -413,8 +413,8 @@ void BackEnd::interactions(const FramePlan& plan, const LightPass& pass, const D
         const bool custom = std::holds_alternative<CustomLightProgram>(interaction.program);
         bind_draw(plan,
                   {interaction.object, interaction.material, interaction.textures,
-                   interaction.minified, interaction.mirrored, interaction.vertex_program,
-                   interaction.fragment_program, !custom},
+                   interaction.minified, interaction.mirrored, interaction.toward_eye,
+                   interaction.vertex_program, interaction.fragment_program, !custom},
                   state);
         if (custom) {
             const glm::dvec4& p = interaction.object_light;
@@ -460,8 +460,8 @@ void BackEnd::draw_useful(const FramePlan& plan, const LightPass& pass, const gl
     std::vector<IndexRange> whole(1);
     for (const AmbientDraw& d : plan.ambient) {
         bind_draw(plan,
-                  {d.object, -1, d.textures, d.minified, d.mirrored, pass.vertex_program,
-                   pass.useful_fragment_program, false},
+                  {d.object, -1, d.textures, d.minified, d.mirrored, d.toward_eye,
+                   pass.vertex_program, pass.useful_fragment_program, false},
                   state);
         whole[0] = d.range;
         submit(whole);
@@ -568,7 +568,8 @@ void BackEnd::bind_draw(const FramePlan& plan, const DrawBinding& draw, const Dr
         bind_material_textures(m, draw.textures);
     }
     bind_object(plan, draw.object);
-    state_.apply(draw.mirrored ? state.with(DrawState::Clockwise) : state);
+    DrawState s = draw.mirrored ? state.with(DrawState::Clockwise) : state;
+    state_.apply(draw.toward_eye ? s.with(DrawState::TowardEye) : s);
     bind_mesh(scene_->objects[static_cast<std::size_t>(draw.object)].mesh);
 }
 

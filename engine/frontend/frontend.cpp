@@ -512,7 +512,8 @@ void plan_ambient(const Scene& scene, const CullData& cull, const RenderSettings
                                     ambient_features(m, toggles, settings),
                                     engine_textures,
                                     {submesh.first_index, submesh.index_count},
-                                    mirrored});
+                                    mirrored,
+                                    m.polygon_offset});
         }
     }
 }
@@ -562,6 +563,7 @@ Interaction interaction_of(const Scene& scene, const CullData& cull, const Rende
     interaction.submesh = d.submesh;
     interaction.material = d.material;
     interaction.mirrored = d.mirrored;
+    interaction.toward_eye = d.toward_eye;
     if (m.has_program) {
         interaction.program = CustomLightProgram{d.material};
         interaction.textures = TextureBinding::EveryUnit;

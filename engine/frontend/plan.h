@@ -77,8 +77,9 @@ struct AmbientDraw {
     int material = 0;
     AmbientFeatures features;
     TextureBinding textures = TextureBinding::MaterialTextures;
-    IndexRange range;      // the whole submesh
-    bool mirrored = false; // the transform's determinant is negative: clockwise fronts
+    IndexRange range;        // the whole submesh
+    bool mirrored = false;   // the transform's determinant is negative: clockwise fronts
+    bool toward_eye = false; // Material::polygon_offset: drawn with DrawState::TowardEye
     // Its textures may be minified somewhere on screen, so it samples mipmaps
     // (texture_filtering.h clears it where they are proven magnified).
     bool minified = true;
@@ -106,8 +107,9 @@ struct Interaction {
     glm::dvec4 object_light{0.0};
     TextureBinding textures = TextureBinding::MaterialTextures;
     std::vector<IndexRange> ranges;
-    bool mirrored = false; // as AmbientDraw::mirrored
-    bool minified = true;  // as AmbientDraw::minified, over `ranges`
+    bool mirrored = false;   // as AmbientDraw::mirrored
+    bool toward_eye = false; // as AmbientDraw::toward_eye
+    bool minified = true;    // as AmbientDraw::minified, over `ranges`
     ProgramId vertex_program = no_program, fragment_program = no_program;
 };
 

@@ -89,13 +89,16 @@ void StateCache::set(const DrawState& s, bool all) {
     flag(DrawState::ScissorTest, GL_SCISSOR_TEST);
     flag(DrawState::DepthClamp, GL_DEPTH_CLAMP);
     flag(DrawState::FramebufferSrgb, GL_FRAMEBUFFER_SRGB);
-    flag(DrawState::PolygonOffset, GL_POLYGON_OFFSET_FILL);
+    const std::uint32_t offsets = DrawState::PolygonOffset | DrawState::TowardEye;
+    if (changed & offsets)
+        enable(GL_POLYGON_OFFSET_FILL, (s.flags & offsets) != 0);
+    if (all || (changed & offsets && s.flags & offsets))
+        glPolygonOffset(s.has(DrawState::TowardEye) ? -1.0f : 1.0f,
+                        s.has(DrawState::TowardEye) ? -2.0f : 2.0f);
     flag(DrawState::VertexProgram, GL_VERTEX_PROGRAM_ARB);
     flag(DrawState::FragmentProgram, GL_FRAGMENT_PROGRAM_ARB);
-    if (all) {
+    if (all)
         glBlendFunc(GL_ONE, GL_ONE);
-        glPolygonOffset(1.0f, 2.0f);
-    }
     if (changed & DrawState::DepthWrite)
         glDepthMask(s.has(DrawState::DepthWrite) ? GL_TRUE : GL_FALSE);
     if (changed & DrawState::ColorWrite) {
@@ -156,7 +159,11 @@ DrawState read_draw_state() {
     flag(DrawState::ScissorTest, glIsEnabled(GL_SCISSOR_TEST) == GL_TRUE);
     flag(DrawState::DepthClamp, glIsEnabled(GL_DEPTH_CLAMP) == GL_TRUE);
     flag(DrawState::FramebufferSrgb, glIsEnabled(GL_FRAMEBUFFER_SRGB) == GL_TRUE);
-    flag(DrawState::PolygonOffset, glIsEnabled(GL_POLYGON_OFFSET_FILL) == GL_TRUE);
+    if (glIsEnabled(GL_POLYGON_OFFSET_FILL) == GL_TRUE) {
+        GLfloat factor = 0.0f;
+        glGetFloatv(GL_POLYGON_OFFSET_FACTOR, &factor);
+        flag(factor < 0.0f ? DrawState::TowardEye : DrawState::PolygonOffset, true);
+    }
     flag(DrawState::VertexProgram, glIsEnabled(GL_VERTEX_PROGRAM_ARB) == GL_TRUE);
     flag(DrawState::FragmentProgram, glIsEnabled(GL_FRAGMENT_PROGRAM_ARB) == GL_TRUE);
     GLboolean mask[4] = {GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE};

@@ -39,6 +39,9 @@ struct DrawState {
         Clockwise = 1u << 8,     // fronts wound clockwise (a mirrored transform)
         VertexProgram = 1u << 9,
         FragmentProgram = 1u << 10,
+        // glPolygonOffset(-1, -2): toward the eye, a decal's (Material::polygon_offset).
+        // Not with PolygonOffset.
+        TowardEye = 1u << 11,
     };
     std::uint32_t flags = DepthWrite | ColorWrite;
     DepthTest depth = DepthTest::LessOrEqual;

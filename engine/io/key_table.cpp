@@ -97,7 +97,8 @@ std::vector<Key> view_keys() {
         vector("target", Shape::Vector, 3, Check::Any, kCoordinate, "[0, 1, 0]",
                "point looked at, each coordinate in [-1e18, 1e18]; away from position"),
         plain("up", Shape::Direction, "[0, 1, 0]",
-              "up direction, any non-zero vector not along the view"),
+              "up direction, any non-zero vector not along the view; not given, a camera looking "
+              "straight up or down takes [0, 0, -1] (with a warning)"),
         ranged("fov_y_deg", Shape::Number, {0.0, 180.0, true}, "60",
                "vertical field of view in degrees, in (0, 180), with 1/tan(fov_y_deg/2) below "
                "1e18 (at least 1.2e-16)"),
@@ -251,6 +252,9 @@ const Table& material_table() {
          plain("height", Shape::Slot, "null",
                "SLOT: height map (red channel) for parallax; with no normal, the normal map is "
                "derived from it"),
+         plain("polygon_offset", Shape::Boolean, "false",
+               "true for a decal: drawn a little toward the eye in every pass (Doom 3's "
+               "polygonOffset), so it shows over the surface in its plane"),
          plain("height_is_depth", Shape::Boolean, "false",
                "true when the height map is a depth map (white is deep, black high)"),
          plain("gloss", Shape::Slot, "null",

@@ -779,6 +779,7 @@ class SceneParser {
         key_table::read(r_, value, pointer, keys, "specular_power", m.specular_power);
         key_table::read(r_, value, pointer, keys, "parallax_scale", m.parallax_scale);
         key_table::read(r_, value, pointer, keys, "parallax_bias", m.parallax_bias);
+        key_table::read(r_, value, pointer, keys, "polygon_offset", m.polygon_offset);
         if (const Json* v = Reader::find(value, "program"))
             program(*v, child(pointer, "program"), m);
 

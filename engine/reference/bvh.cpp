@@ -103,7 +103,8 @@ bool moller_trumbore(const BvhTriangle& tri, const Ray& ray, double t_min, doubl
     const double v = facing * glm::dot(ray.direction, qv);
     if (v < 0.0 || u + v > det)
         return false;
-    const double t = facing * glm::dot(e2, qv) / det;
+    const double exact = facing * glm::dot(e2, qv) / det;
+    const double t = tri.toward_eye ? exact * (1.0 - kTowardEyeLead) : exact;
     if (!(t >= t_min && t <= t_max))
         return false;
     if (hit) {
@@ -322,8 +323,12 @@ RayHit Bvh::intersect(const Ray& ray, double t_min, double t_max) const {
             }
             continue;
         }
-        double a = box_entry(nodes_[node.first], r, t_min, best.t);
-        double b = box_entry(nodes_[node.first + 1], r, t_min, best.t);
+        // A box holds its triangles' exact distances, which a decal's lead puts
+        // nearer than they are: a box behind the best hit by less than the lead
+        // may still hold a decal that wins.
+        const double reach = best.t / (1.0 - kTowardEyeLead);
+        double a = box_entry(nodes_[node.first], r, t_min, reach);
+        double b = box_entry(nodes_[node.first + 1], r, t_min, reach);
         const double inf = std::numeric_limits<double>::infinity();
         // Nearer child on top of the stack.
         if (a <= b) {

@@ -18,7 +18,13 @@ struct BvhTriangle {
     // From an object with a mirroring transform: its front is clockwise, as the
     // GPU path's glFrontFace(GL_CW) for such objects.
     bool mirrored = false;
+    // A decal's (Material::polygon_offset): its hits count as nearer by
+    // kTowardEyeLead of their distance, as the GPU path's polygon offset draws it
+    // toward the eye, so it wins over the surface in its plane.
+    bool toward_eye = false;
 };
+
+constexpr double kTowardEyeLead = 1e-6;
 
 struct Ray {
     glm::dvec3 origin{0.0};

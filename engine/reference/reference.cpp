@@ -187,6 +187,8 @@ Prepared prepare(const Scene& scene, bool shadows) {
             t.p2 = p[2];
             t.id = static_cast<std::int32_t>(id);
             t.mirrored = mirrored;
+            t.toward_eye =
+                scene.materials[static_cast<std::size_t>(out.tri_material[id])].polygon_offset;
             if (shadows && object.cast_shadows)
                 casters.push_back(t);
             triangles.push_back(t);

@@ -85,6 +85,10 @@ struct Material {
     float parallax_bias = -0.02f;
     bool has_program = false;
     CustomProgram program;
+    // A decal: drawn a little toward the eye in every pass (Doom 3's polygonOffset),
+    // so that it shows over the surface whose plane it lies in instead of fighting it
+    // pixel by pixel; the reference gives it the same lead on depth ties.
+    bool polygon_offset = false;
 };
 
 struct Object {

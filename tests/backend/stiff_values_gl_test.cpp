@@ -4,6 +4,8 @@
 // default up. Each case in every tier against the double-precision reference,
 // with the value it measured before its fix beside its bound, and the
 // invariances that hold whatever the reference says.
+#include "content/content.h"
+#include "scene/builder.h"
 #include "support/gl_support.h"
 #include "support/scene_edits.h"
 
@@ -13,6 +15,7 @@
 #include "scene/color.h"
 #include "scene/state.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <functional>
 
@@ -90,6 +93,50 @@ Scene with_gold_normal(Scene scene, const glm::vec3& normal) {
     return scene;
 }
 
+// A 2 m decal (its own vertices, a 3x3 grid) lying in the plane of a 20 m white
+// floor (20x20 cells, so that the fast tier's per-vertex vectors hold), listed
+// after it, lit from above and seen at a slant; `offset`: its material asks for
+// Doom 3's polygonOffset.
+Scene decal_scene(bool offset) {
+    Scene scene;
+    scene.ambient = glm::vec3(0.125f);
+    build_onto(scene, [&](SceneBuilder& b) {
+        auto add = [&](const char* name, const content::PolyMesh& mesh, const Material& m) {
+            Object o;
+            o.name = name;
+            o.mesh = b.add_mesh(std::string("<") + name + ">", content::to_mesh(mesh));
+            o.material = b.add_material(m);
+            b.add_object(o);
+        };
+        Material white;
+        white.name = "white";
+        white.diffuse.kind = Slot::Kind::Constant;
+        white.diffuse.constant = glm::vec3(1.0f);
+        content::PolyMesh floor;
+        content::add_grid(floor, {-10, 0, 10}, {20, 0, 0}, {0, 0, -20}, 20, 20, {0, 0}, {1, 0},
+                          {0, 1});
+        add("floor", floor, white);
+        Material red = white;
+        red.name = "decal";
+        red.diffuse.constant = glm::vec3(0.8f, 0.1f, 0.1f);
+        red.gloss.kind = Slot::Kind::Constant;
+        red.gloss.constant = glm::vec3(0.5f);
+        red.polygon_offset = offset;
+        content::PolyMesh quad;
+        content::add_grid(quad, {-1.3, 0, 1.1}, {2.3, 0, 0}, {0, 0, -2.1}, 3, 3, {0, 0}, {1, 0},
+                          {0, 1});
+        add("decal", quad, red);
+        Light lamp;
+        lamp.name = "lamp";
+        lamp.position = {0.3, 2.5, 0.2};
+        lamp.radius = 8.0;
+        b.add_light(lamp);
+    });
+    scene.camera.position = {0.4, 2.2, 4.5};
+    scene.camera.target = {0.0, 0.0, 0.0};
+    return scene;
+}
+
 const Quality all_tiers[] = {Quality::Fast, Quality::Tutorial, Quality::Precise};
 
 struct Case {
@@ -141,6 +188,10 @@ const Case cases[] = {
     {"specular_power_1e30", [] { return with_specular_power(room(), 1e30f); }, {36.0, 51.0, 54.0}},
     // The gold sphere's constant normal (1, 1, 1), and the same times 3e38. Before:
     // 28.97 / 32.40 / 32.41 dB, the normal zero. Measured: 31.51 / 53.34 / 55.81 for both.
+    // A decal in its surface's plane, with "polygon_offset". Before (no such key), it
+    // fought the floor pixel by pixel, in the reference too (double rounding picked
+    // one or the other): 22.46 / 22.26 / 22.27 dB. Measured: 43.03 / 54.78 / 60.30.
+    {"decal", [] { return decal_scene(true); }, {40.0, 51.5, 57.0}},
     {"constant_normal_1",
      [] { return with_gold_normal(room(), glm::vec3(1.0f)); },
      {28.5, 50.5, 53.0}},
@@ -215,6 +266,20 @@ TEST(Invariance, AConstantNormalsLengthChangesNothing) {
         for (float length : {3e38f, 1e-30f})
             expect_same(render_tier(bumped(length), q), render_tier(bumped(1.0f), q),
                         std::string("constant_normal_") + quality_name(q));
+}
+
+// A decal with polygon_offset shows over its surface whichever is listed first,
+// where surfaces at equal depth show the later one.
+TEST(Invariance, ADecalWinsWhereverItIsListed) {
+    Scene last = decal_scene(true);
+    Scene first = last;
+    std::reverse(first.objects.begin(), first.objects.end());
+    for (Quality q : all_tiers)
+        expect_same(render_tier(first, q), render_tier(last, q),
+                    std::string("decal_order_") + quality_name(q));
+    const FrameView view{camera_at(last.camera, 0.0), W, H, 0.0};
+    EXPECT_EQ(to_rgba8(render_reference(first, view.camera, 0.0, W, H)),
+              to_rgba8(render_reference(last, view.camera, 0.0, W, H)));
 }
 
 // A texture beyond the GPU's limit is downscaled to fit (stability_gl_test.cpp,

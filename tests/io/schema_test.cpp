@@ -85,7 +85,7 @@ TEST(Schema, CarriesTheTablesRangesChoicesAndKeySets) {
     EXPECT_EQ(schema["properties"]["attenuation_size"]["maximum"], 128.0);
     EXPECT_EQ(defs["object"]["required"], nlohmann::json::array({"mesh"}));
     EXPECT_EQ(defs["material"]["additionalProperties"], false);
-    EXPECT_EQ(defs["material"]["properties"].size(), 12u);
+    EXPECT_EQ(defs["material"]["properties"].size(), 13u);
 }
 
 // ---------------------------------------------------------------------------
