@@ -419,9 +419,14 @@ void plan_shadow_volumes(const Scene& scene, const CullData& cull, FramePlan& pl
                          LightPass& pass) {
     pass.shadows = true;
     const LightState& state = pass.state;
-    const glm::dvec3& light = state.position;
     const bool directional = state.type == LightType::Directional;
-    const glm::dvec4 homogeneous = homogeneous_position(state);
+    // Off the surface of any caster it lies on (issue 19), as the reference casts it.
+    const glm::dvec4 homogeneous = shadow_position(scene, plan.models, state);
+    const glm::dvec3 light = directional ? state.position : glm::dvec3(homogeneous);
+    // The reach is the light's, around its own position: around the shadows' one, it
+    // grows by the move.
+    if (!directional)
+        reach += glm::length(light - state.position);
     // A spot's reach is a depth along its axis: its pyramid's far corners are farther.
     if (state.type == LightType::Spot)
         reach *= std::sqrt(1.0 + state.tan_half_x * state.tan_half_x +

@@ -251,6 +251,9 @@ constexpr double kShadowBoundaryPixels = 1.5;
 
 struct ShadowedLight {
     bool shadows = false;
+    // Where its shadows are cast from: the light's position, or off the surface of a
+    // caster it lies on (shadow_position, issue 19), as the pipeline casts them.
+    glm::dvec3 origin{0.0};
     reference::SilhouetteEdges silhouettes; // empty unless `shadows`
 };
 
@@ -268,11 +271,12 @@ struct Shader {
     glm::dvec3 scene_center{0.0};
     double scene_diagonal = 1.0;
 
-    // Where the shadow ray from `p` ends: the light's position, or for a directional
-    // light a point beyond every caster against its direction.
-    glm::dvec3 shadow_ray_end(const LightState& s, const glm::dvec3& p) const {
+    // Where the shadow ray from `p` ends: where the light's shadows are cast from, or
+    // for a directional light a point beyond every caster against its direction.
+    glm::dvec3 shadow_ray_end(std::size_t j, const glm::dvec3& p) const {
+        const LightState& s = lights[j];
         if (s.type != LightType::Directional)
-            return s.position;
+            return shadowed[j].origin;
         return p - s.direction * (2.0 * scene_diagonal + glm::length(p - scene_center));
     }
 
@@ -469,9 +473,8 @@ struct Shader {
             if (term == glm::dvec3(0.0))
                 continue;
             if (shadowed[j].shadows) {
-                const LightState& s = lights[j];
                 const double footprint = glm::length(p - camera.position) * pixel_angle;
-                const glm::dvec3 end = shadow_ray_end(s, p);
+                const glm::dvec3 end = shadow_ray_end(j, p);
                 if (shadowed[j].silhouettes.near_ray(p, end, kShadowBoundaryPixels * footprint))
                     *shadow_boundary = true;
                 if (in_shadow(surface.corner, p, end))
@@ -507,14 +510,20 @@ void prepare_lights(Shader& shader, double time, bool any_shadows) {
     const Scene& scene = shader.scene;
     shader.shadowed.resize(scene.lights.size());
     std::vector<std::optional<EdgeAdjacency>> adjacency(scene.meshes.size());
+    std::vector<glm::dmat4> models;
+    for (const ObjectFrame& frame : shader.prepared.frames)
+        models.push_back(frame.model);
     for (std::size_t j = 0; j < scene.lights.size(); ++j) {
         shader.lights.push_back(light_at(scene.lights[j], time));
         const LightState& s = shader.lights[j];
         ShadowedLight& shadowed = shader.shadowed[j];
         shadowed.shadows = scene.lights[j].shadows && shader.options.shadows;
-        if (shadowed.shadows)
-            shadowed.silhouettes.build(caster_silhouettes(scene, shader.prepared.frames, adjacency,
-                                                          homogeneous_position(s)));
+        if (!shadowed.shadows)
+            continue;
+        const glm::dvec4 origin = shadow_position(scene, models, s);
+        shadowed.origin = glm::dvec3(origin);
+        shadowed.silhouettes.build(
+            caster_silhouettes(scene, shader.prepared.frames, adjacency, origin));
     }
     if (any_shadows) {
         const WorldBox bounds = world_bounds(scene).scene;

@@ -1,5 +1,6 @@
 #include "scene/state.h"
 
+#include "geometry/contact.h"
 #include "scene/scene.h"
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -44,6 +45,37 @@ glm::dmat4 spot_view(const LightState& spot) {
 glm::dvec4 homogeneous_position(const LightState& light) {
     return light.type == LightType::Directional ? glm::dvec4(-light.direction, 0.0)
                                                 : glm::dvec4(light.position, 1.0);
+}
+
+glm::dvec4 shadow_position(const Scene& scene, const std::vector<glm::dmat4>& models,
+                           const LightState& light) {
+    if (light.type == LightType::Directional)
+        return homogeneous_position(light); // at infinity: on no caster
+    glm::dvec3 position = light.position;
+    for (std::size_t o = 0; o < scene.objects.size() && o < models.size(); ++o) {
+        const Object& object = scene.objects[o];
+        if (!object.cast_shadows || object.mesh < 0 ||
+            static_cast<std::size_t>(object.mesh) >= scene.meshes.size())
+            continue;
+        const Mesh& mesh = scene.meshes[static_cast<std::size_t>(object.mesh)];
+        const glm::dmat4& model = models[o];
+        // The mesh's box in world space (Arvo): its center moved, its half extent, padded
+        // by the contact tolerance (twice, for rounding), through the absolute 3x3.
+        const glm::dvec3 lo(mesh.bounds_min), hi(mesh.bounds_max);
+        const glm::dvec3 center = glm::dvec3(model * glm::dvec4(0.5 * (lo + hi), 1.0));
+        const glm::dvec3 half_extent =
+            0.5 * (hi - lo) + 2.0 * kLightContactTolerance * mesh_scale(mesh);
+        glm::dvec3 half(0.0);
+        for (int column = 0; column < 3; ++column)
+            half += glm::abs(glm::dvec3(model[column])) * half_extent[column];
+        const glm::dvec3 gap = glm::abs(position - center) - half;
+        if (!(gap.x <= 0.0 && gap.y <= 0.0 && gap.z <= 0.0))
+            continue;
+        glm::dvec3 local = glm::dvec3(glm::inverse(model) * glm::dvec4(position, 1.0));
+        if (move_light_off_surface(mesh, local))
+            position = glm::dvec3(model * glm::dvec4(local, 1.0));
+    }
+    return glm::dvec4(position, 1.0);
 }
 
 bool spot_project(const LightState& spot, const glm::dvec3& p, glm::dvec2* uv, double* depth) {

@@ -8,6 +8,8 @@
 
 #include <glm/glm.hpp>
 
+#include <vector>
+
 namespace lanterne {
 
 struct LightState {
@@ -35,6 +37,16 @@ bool spot_project(const LightState& spot, const glm::dvec3& p, glm::dvec2* uv, d
 // The light as a homogeneous point, what its shadows are cast from: (position, 1), or
 // for a directional light (direction toward it, 0), the point at infinity.
 glm::dvec4 homogeneous_position(const LightState& light);
+// Where the light's shadows are cast from (issue 19): homogeneous_position, except that a
+// point light or spot on the surface of a caster (an object that casts shadows) is moved
+// off it, as move_light_off_surface (geometry/contact.h) moves it in the caster's object
+// space, so that its shadow is the limit of the shadows of lights approaching it from
+// outside. Each caster in turn, from the position the earlier ones left. `models` holds
+// each object's model matrix (object_transform). Both the front end's volumes and the
+// reference's shadow rays start here; lighting stays at the light's position. A light
+// outside every caster's box costs a box test per caster.
+glm::dvec4 shadow_position(const Scene& scene, const std::vector<glm::dmat4>& models,
+                           const LightState& light);
 LightState light_at(const Light& light, double time);
 CameraState camera_at(const Camera& camera, double time);
 // The object's model matrix: translate * rotate(Z) * rotate(Y) * rotate(X) * scale.
