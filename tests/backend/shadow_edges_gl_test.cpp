@@ -187,6 +187,24 @@ TEST_P(LightOnCaster, OnTheSurfaceCastsWhatJustOutsideCasts) {
     }
 }
 
+// The economy builds the closed box's volume depth-pass without caps where the near
+// plane is clear of it, and culls by the light's reach around the moved point: the
+// same image as every volume depth-fail with caps.
+TEST_P(LightOnCaster, TheEconomyIsInvisible) {
+    const Case& c = GetParam();
+    const Scene scene = c.make();
+    const FrameView view{camera_at(scene.camera, 0.0), W, H, 0.0};
+    for (Quality q : all_tiers) {
+        SCOPED_TRACE(quality_name(q));
+        RenderSettings off = tier(q);
+        off.economy = false;
+        const Picture a = render_frame(scene, tier(q), view), b = render_frame(scene, off, view);
+        // One level: the two draw the same triangles in another order and with other
+        // programs (see Shadows.DepthFailAndDepthPassDrawTheSameImage).
+        EXPECT_EQ(compare(a, b, 1).fraction_over, 0.0);
+    }
+}
+
 INSTANTIATE_TEST_SUITE_P(ShadowEdges, LightOnCaster, ::testing::ValuesIn(cases),
                          [](const ::testing::TestParamInfo<Case>& info) {
                              return std::string(info.param.name);
