@@ -93,13 +93,6 @@ Scene moved_off(const Case& c, double distance) {
     return scene;
 }
 
-RenderSettings tier(Quality quality) {
-    RenderSettings settings;
-    settings.quality = quality;
-    settings.mipmaps = false; // as the reference samples
-    return settings;
-}
-
 const Quality all_tiers[] = {Quality::Fast, Quality::Tutorial, Quality::Precise};
 
 void PrintTo(const Case& c, std::ostream* out) {

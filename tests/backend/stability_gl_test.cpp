@@ -105,13 +105,6 @@ Picture mirrored_left_right(const Picture& p) {
     return out;
 }
 
-RenderSettings tier(Quality quality) {
-    RenderSettings settings;
-    settings.quality = quality;
-    settings.mipmaps = false; // as the reference samples
-    return settings;
-}
-
 Picture render_tier(const Scene& scene, Quality quality, bool economy = true) {
     RenderSettings settings = tier(quality);
     settings.economy = economy;

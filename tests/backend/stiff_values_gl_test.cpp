@@ -67,13 +67,6 @@ Scene toned(Scene scene, ToneCurve tone, ColorEncoding output, double intensity)
     return scene;
 }
 
-RenderSettings tier(Quality quality) {
-    RenderSettings settings;
-    settings.quality = quality;
-    settings.mipmaps = false; // as the reference samples
-    return settings;
-}
-
 Picture render_tier(const Scene& scene, Quality quality) {
     return render_frame(scene, tier(quality), {camera_at(scene.camera, 0.0), W, H, 0.0});
 }

@@ -8,6 +8,8 @@
 #include "geometry/volume.h"
 #include "support/winding.h"
 
+#include "support/quad_mesh.h"
+
 #include <gtest/gtest.h>
 
 #include <glm/glm.hpp>
@@ -16,20 +18,9 @@
 #include <vector>
 
 using namespace lanterne;
+using lanterne::test::mesh_of;
 
 namespace {
-
-Mesh mesh_of(const std::vector<glm::vec3>& positions, const std::vector<std::uint32_t>& indices) {
-    Mesh mesh;
-    for (const glm::vec3& p : positions) {
-        Vertex v;
-        v.position = p;
-        mesh.vertices.push_back(v);
-    }
-    mesh.indices = indices;
-    compute_bounds(mesh);
-    return mesh;
-}
 
 // The unit cube centered at the origin, two triangles a face.
 Mesh cube() {

@@ -5,6 +5,8 @@
 #include "content/content.h"
 #include "geometry/volume.h"
 
+#include "support/quad_mesh.h"
+
 #include <gtest/gtest.h>
 
 #include <glm/glm.hpp>
@@ -14,19 +16,9 @@
 #include <tuple>
 
 using namespace lanterne;
+using lanterne::test::mesh_of;
 
 namespace {
-
-Mesh mesh_of(const std::vector<glm::vec3>& positions, const std::vector<std::uint32_t>& indices) {
-    Mesh mesh;
-    for (const glm::vec3& p : positions) {
-        Vertex v;
-        v.position = p;
-        mesh.vertices.push_back(v);
-    }
-    mesh.indices = indices;
-    return mesh;
-}
 
 // A unit square in the z = 0 plane facing +Z.
 Mesh square() {

@@ -192,4 +192,11 @@ void expect_same(const Picture& a, const Picture& b, const std::string& what) {
     }
 }
 
+RenderSettings tier(Quality quality) {
+    RenderSettings settings;
+    settings.quality = quality;
+    settings.mipmaps = false;
+    return settings;
+}
+
 } // namespace lanterne::test

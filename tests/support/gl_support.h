@@ -27,6 +27,10 @@ Scene load(const std::string& path);
 std::string source_path(const std::string& relative); // relative to the repository
 std::string data_path(const std::string& relative);   // relative to tests/data
 
+// A tier's settings without mipmaps, as the reference samples textures: what a
+// comparison with the reference measures.
+RenderSettings tier(Quality quality);
+
 // Renders one frame off-screen into an 8-bit target (GL_SRGB8_ALPHA8 when the
 // scene's output is sRGB, else GL_RGBA8) with the given settings;
 // `stats`, when given, receives the renderer's counters.

@@ -1,8 +1,11 @@
-// The unit tests' quad: [-1, 1]^2 in z = 0, UVs 0..1, counter-clockwise seen
+// Small meshes of the unit tests. The quad: [-1, 1]^2 in z = 0, UVs 0..1, counter-clockwise seen
 // from +Z (facing +Z): two triangles, one flat cluster.
 #pragma once
 
 #include "geometry/mesh.h"
+
+#include <cstdint>
+#include <vector>
 
 namespace lanterne::test {
 
@@ -19,6 +22,20 @@ inline Mesh quad_mesh() {
     mesh.submeshes.push_back({0, 6, -1});
     mesh.bounds_min = {-1.0f, -1.0f, 0.0f};
     mesh.bounds_max = {1.0f, 1.0f, 0.0f};
+    return mesh;
+}
+
+// A mesh of bare positions (no UVs, normals +Z) and triangle indices.
+inline Mesh mesh_of(const std::vector<glm::vec3>& positions,
+                    const std::vector<std::uint32_t>& indices) {
+    Mesh mesh;
+    for (const glm::vec3& p : positions) {
+        Vertex v;
+        v.position = p;
+        mesh.vertices.push_back(v);
+    }
+    mesh.indices = indices;
+    compute_bounds(mesh);
     return mesh;
 }
 
