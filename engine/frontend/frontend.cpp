@@ -9,6 +9,8 @@
 // rest of the plan: variants, matrices, colors, stencil modes.
 #include "frontend/plan.h"
 
+#include "frontend/shadow_batches.h"
+
 #include "geometry/camera.h"
 #include "geometry/volume.h"
 #include "scene/framing.h"
@@ -362,8 +364,9 @@ CullData build_cull_data(const Scene& scene) {
             int& index = of_mesh[static_cast<std::size_t>(scene.objects[o].mesh)];
             if (index < 0) {
                 index = int(cull.adjacency.size());
-                cull.adjacency.push_back(
-                    build_edge_adjacency(scene.meshes[std::size_t(scene.objects[o].mesh)]));
+                const Mesh& mesh = scene.meshes[std::size_t(scene.objects[o].mesh)];
+                cull.adjacency.push_back(build_edge_adjacency(mesh));
+                cull.shells.push_back(caster_shells(mesh, cull.adjacency.back()));
             }
             cull.objects[o].adjacency = index;
         }
@@ -426,6 +429,7 @@ void plan_shadow_volumes(const Scene& scene, const CullData& cull, FramePlan& pl
     if (state.type == LightType::Spot)
         reach *= std::sqrt(1.0 + state.tan_half_x * state.tan_half_x +
                            state.tan_half_y * state.tan_half_y);
+    std::vector<ShadowCaster> casters;
     for (std::size_t o = 0; o < scene.objects.size(); ++o) {
         const CullData::PerObject& object = cull.objects[o];
         if (object.adjacency < 0)
@@ -440,27 +444,20 @@ void plan_shadow_volumes(const Scene& scene, const CullData& cull, FramePlan& pl
                 !box_in_frustum(frustum, min, max))
                 continue;
         }
-        ShadowVolumeDraw draw;
-        draw.object = int(o);
-        draw.mirrored = object.mirrored;
         // Depth-pass is proven only for a light at a point, and only for a closed caster:
         // it leaves the caps out because an eye ray meets a closed caster's surface, whose
         // depth the ambient pass laid, before or at its near cap. A sheet seen from
         // behind is culled there and lays none, so its cap would go uncounted.
         const EdgeAdjacency& adjacency = cull.adjacency[std::size_t(object.adjacency)];
-        draw.depth_fail = !economy || directional ||
-                          volume_shape(adjacency) == VolumeShape::Sheet ||
-                          !near_plane_clear_of_shadow(light, near_corners, object.min, object.max);
-        draw.object_light = glm::inverse(object.model) * homogeneous;
-        draw.first = std::uint32_t(plan.shadow_vertices.size());
-        const Mesh& mesh = scene.meshes[static_cast<std::size_t>(scene.objects[o].mesh)];
-        const ShadowVolumeCounts counts = append_shadow_volume(
-            adjacency, mesh, glm::vec4(draw.object_light), draw.depth_fail, plan.shadow_vertices);
-        draw.cap_vertices = 3 * counts.cap_triangles;
-        draw.count = std::uint32_t(plan.shadow_vertices.size()) - draw.first;
-        if (draw.count > 0)
-            pass.shadow_volumes.push_back(draw);
+        ShadowCaster caster;
+        caster.object = int(o);
+        caster.depth_fail =
+            !economy || directional || volume_shape(adjacency) == VolumeShape::Sheet ||
+            !near_plane_clear_of_shadow(light, near_corners, object.min, object.max);
+        caster.object_light = glm::inverse(object.model) * homogeneous;
+        casters.push_back(caster);
     }
+    append_shadow_volumes(scene, cull, casters, plan, pass);
 }
 
 } // namespace

@@ -96,6 +96,16 @@ enum class SkipReason { None, Dark, OutsideView, OffScreen, ReachesNothing };
 // "reaches nothing visible"; null for None, so a pointer tells whether it was skipped.
 const char* skip_reason_text(SkipReason reason);
 
+// A caster whose own shadow volume may hold more layers over one pixel than a batch
+// of the stencil's count holds (plan.h: max_batch_depth), and that could not be split
+// into shells that fit: where a multiple of 64 of its layers overlap, the count reads
+// 0 and the light shows through. `depth` is the bound (shadow_depth_bound).
+struct ShadowOverflow {
+    int object = 0;
+    std::uint32_t depth = 0;
+    std::string name; // the object's: in LightStats (the plan leaves it empty)
+};
+
 struct LightStats {
     std::string name;
     SkipReason skip = SkipReason::None;
@@ -115,6 +125,11 @@ struct LightStats {
     bool light_volume = false;
     std::uint64_t shadow_triangles = 0;
     std::uint64_t stencil_fragments = 0;
+    // Deep shadows (LightPass::shadow_folds): the folds of the count between batches
+    // of volumes (0 when one batch holds them all), and the casters that may hold
+    // more layers than a batch counts.
+    int shadow_folds = 0;
+    std::vector<ShadowOverflow> shadow_overflows;
 };
 
 struct FrameStats {
@@ -124,8 +139,14 @@ struct FrameStats {
     std::uint64_t fragments_shaded = 0; // over the light passes
     std::uint64_t fragments_useful = 0;
     std::uint64_t shadow_triangles = 0, stencil_fragments = 0; // over the light passes
+    int shadow_folds = 0, shadow_overflows = 0;                // over the light passes
     std::vector<LightStats> lights;
 };
+
+// One warning per caster and light of `stats` whose shadow may show lit where too many
+// of its layers overlap (LightStats::shadow_overflows), at the caster's place in the
+// scene file, naming the light and what to change.
+void shadow_overflow_warnings(const Scene& scene, const FrameStats& stats, Diagnostics& diag);
 
 struct ProgramReport {
     std::string name;     // what the program is for

@@ -110,6 +110,30 @@ struct Interaction {
     ProgramId vertex_program = no_program, fragment_program = no_program;
 };
 
+// The stencil of a light pass that marks (a shadowed light, a light volume). Shadow
+// volumes count in the low bits with wrapping increments, so a count is right modulo
+// the bits it has; the light volume sets the top bit where the surface is inside the
+// light's reach. One batch of volumes counts in the low 7 bits: right while no pixel
+// lies in more than 127 layers. A light whose volumes may hold more counts them in
+// batches of at most 63 layers in the low 6 bits, and after each batch a fold sets
+// bit 6 ("shadowed") where the count is not 0 and clears the count: since no volume's
+// count is ever negative, the sum is 0 exactly where every batch's is. The light pass
+// shades where the low 7 bits are 0 either way (README: Shadows).
+namespace stencil_bits {
+inline constexpr std::uint8_t inside_light = 0x80;
+inline constexpr std::uint8_t count = 0x7F;       // one batch; holds `shadowed` too
+inline constexpr std::uint8_t batch_count = 0x3F; // batches
+inline constexpr std::uint8_t shadowed = 0x40;    // a fold's mark
+} // namespace stencil_bits
+// The most layers over one pixel a light's volumes may hold to be counted in one
+// batch, and what each batch holds when they are more.
+inline constexpr std::uint32_t max_shadow_depth = stencil_bits::count;
+inline constexpr std::uint32_t max_batch_depth = stencil_bits::batch_count;
+// A casting mesh of more connected shells than this is never split into per-shell
+// volumes (a triangle soup would make one volume a triangle): where its volume alone
+// may hold more than max_batch_depth layers, the light warns (ShadowOverflow).
+inline constexpr std::size_t max_split_shells = 4096;
+
 // One caster's shadow volume for one light: a run of FramePlan::shadow_vertices
 // (object space, w = 0 at infinity), drawn into the stencil before the light's pass
 // so that the pass shades only where no volume holds the surface.
@@ -126,6 +150,9 @@ struct ShadowVolumeDraw {
     std::uint32_t first = 0; // vertices
     std::uint32_t count = 0;
     std::uint32_t cap_vertices = 0; // the first of `count` are the caps'; the sides follow
+    // The most layers of it any pixel may lie in: its mesh's triangles, or, when the
+    // light's volumes have more than max_shadow_depth of those, shadow_depth_bound.
+    std::uint32_t depth = 0;
 };
 
 // How a light pass uses the stencil. Guard: no marks of its own; the first fragment
@@ -158,6 +185,16 @@ struct LightPass {
     bool light_volume = false;
     double light_volume_radius = 0.0;
     std::vector<ShadowVolumeDraw> shadow_volumes;
+    // Deep shadows (issue 19): when the volumes' depths add up to more than
+    // max_shadow_depth, they count in batches of at most max_batch_depth, in
+    // `shadow_count_bits`, and the count folds into stencil_bits::shadowed before
+    // shadow_volumes[f] for each f here (ascending, between 1 and the last volume).
+    // Empty: one batch, in stencil_bits::count, drawn as it always was.
+    std::vector<std::uint32_t> shadow_folds;
+    std::uint8_t shadow_count_bits = stencil_bits::count;
+    // Volumes that may hold more than max_batch_depth layers on their own, each counted
+    // in a batch alone: their shadow may show lit where 64 k layers overlap.
+    std::vector<ShadowOverflow> shadow_overflows;
 
     // What the back end binds, resolved by FrontEnd::plan.
     StencilMode stencil = StencilMode::Guard;
@@ -256,6 +293,14 @@ struct CullData {
     // Per mesh that casts a shadow, built only when a light has shadows: a scene
     // without them pays nothing.
     std::vector<EdgeAdjacency> adjacency;
+    // Parallel to `adjacency`: a mesh of 2 to max_split_shells connected shells, each
+    // shell as a mesh of its own with its adjacency, for the lights whose volumes are
+    // too deep for one batch (issue 19); empty for the others.
+    struct CasterShells {
+        std::vector<Mesh> meshes;
+        std::vector<EdgeAdjacency> adjacency;
+    };
+    std::vector<CasterShells> shells;
 };
 
 constexpr std::uint32_t cluster_triangles = 256;
