@@ -94,6 +94,8 @@ class BackEnd {
                         LightStats& stats);
     void draw_volumes(const FramePlan& plan, const LightPass& pass, const gl::DrawState& state,
                       bool update_stencil);
+    void fold_shadow_count(const FramePlan& plan, const LightPass& pass,
+                           const gl::DrawState& volumes);
     void light_volume(const LightPass& pass, const gl::DrawState& light);
     void interactions(const FramePlan& plan, const LightPass& pass, const gl::DrawState& state,
                       FrameStats& stats);

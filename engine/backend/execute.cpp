@@ -16,11 +16,10 @@ using gl::DrawState;
 
 namespace {
 
-// The stencil of a light pass that marks (shadows, a light volume): shadow volumes
-// count in the low bits, modulo 128 (a write mask keeps them off the top bit), and the
-// light volume sets the top bit where the surface is inside the light's reach.
-constexpr std::uint8_t kShadowCountBits = 0x7F;
-constexpr std::uint8_t kInsideLightBit = 0x80;
+// The stencil of a light pass that marks: plan.h's stencil_bits. Write masks keep
+// each count to its bits.
+constexpr std::uint8_t kShadowCountBits = stencil_bits::count; // with the fold's mark
+constexpr std::uint8_t kInsideLightBit = stencil_bits::inside_light;
 
 void set_rows(GLenum target, int first_slot, const glm::dmat4& m, int rows) {
     for (int row = 0; row < rows; ++row)
@@ -158,6 +157,12 @@ void BackEnd::check_plan(const FramePlan& plan) const {
             need(pass.vertex_program);
         if (!pass.shadow_volumes.empty())
             need(pass.shadow_vertex_program);
+        for (std::size_t f = 0; f < pass.shadow_folds.size(); ++f)
+            if (pass.shadow_folds[f] == 0 || pass.shadow_folds[f] >= pass.shadow_volumes.size() ||
+                (f > 0 && pass.shadow_folds[f] <= pass.shadow_folds[f - 1]))
+                throw std::logic_error("the plan folds a light's shadow count at volume " +
+                                       std::to_string(pass.shadow_folds[f]) +
+                                       ", not between two of its volumes in order");
         for (const Interaction& interaction : pass.interactions) {
             need(interaction.vertex_program);
             need(interaction.fragment_program);
@@ -272,6 +277,8 @@ void BackEnd::light_pass(const FramePlan& plan, std::size_t index, FrameStats& s
     light_stats.triangles = stats.triangles - triangles_before;
     stats.shadow_triangles += light_stats.shadow_triangles;
     stats.stencil_fragments += light_stats.stencil_fragments;
+    stats.shadow_folds += light_stats.shadow_folds;
+    stats.shadow_overflows += int(light_stats.shadow_overflows.size());
     stats.lights.push_back(light_stats);
     stats.passes += 1;
 }
@@ -331,7 +338,7 @@ void BackEnd::shadow_volumes(const FramePlan& plan, const LightPass& pass, const
     // would not cancel.
     DrawState volumes =
         stencil_test(base.without(DrawState::FragmentProgram | DrawState::ColorWrite), GL_ALWAYS, 0,
-                     0xFF, gl::StencilOps::Keep, kShadowCountBits);
+                     0xFF, gl::StencilOps::Keep, pass.shadow_count_bits);
     volumes.depth = gl::DepthTest::Less;
     volumes.cull = gl::Cull::Off;
     glBindProgramARB(GL_VERTEX_PROGRAM_ARB, program(pass.shadow_vertex_program));
@@ -342,6 +349,10 @@ void BackEnd::shadow_volumes(const FramePlan& plan, const LightPass& pass, const
         stats.depth_fail_volumes += v.depth_fail;
         stats.shadow_triangles += v.count / 3;
     }
+    stats.shadow_folds = int(pass.shadow_folds.size());
+    stats.shadow_overflows = pass.shadow_overflows;
+    for (ShadowOverflow& o : stats.shadow_overflows)
+        o.name = scene_->objects[std::size_t(o.object)].name;
     if (!plan.count_fragments)
         return;
     // Every fragment the volumes rasterize is stencil work, whatever its depth, inside
@@ -356,7 +367,14 @@ void BackEnd::shadow_volumes(const FramePlan& plan, const LightPass& pass, const
 
 void BackEnd::draw_volumes(const FramePlan& plan, const LightPass& pass, const DrawState& state,
                            bool update_stencil) {
-    for (const ShadowVolumeDraw& v : pass.shadow_volumes) {
+    std::size_t next_fold = 0;
+    for (std::size_t i = 0; i < pass.shadow_volumes.size(); ++i) {
+        const ShadowVolumeDraw& v = pass.shadow_volumes[i];
+        if (update_stencil && next_fold < pass.shadow_folds.size() &&
+            pass.shadow_folds[next_fold] == i) {
+            fold_shadow_count(plan, pass, state);
+            ++next_fold;
+        }
         set_env(GL_VERTEX_PROGRAM_ARB, binding::vp_shadow_light,
                 glm::vec4(glm::vec3(v.object_light), 0.0f));
         bind_object(plan, v.object);
@@ -379,6 +397,31 @@ void BackEnd::draw_volumes(const FramePlan& plan, const LightPass& pass, const D
         glDrawArrays(GL_TRIANGLES, GLint(v.first + v.cap_vertices),
                      GLsizei(v.count - v.cap_vertices));
     }
+}
+
+// Between two batches of a pass's volumes (LightPass::shadow_folds): the shadowed mark
+// where the batch left a count, and the count cleared, over what `volumes` marks (the
+// scissor, or the whole screen when counting). Fixed function, stencil only: a quad
+// over the viewport, at any depth.
+void BackEnd::fold_shadow_count(const FramePlan& plan, const LightPass& pass,
+                                const DrawState& volumes) {
+    DrawState s = volumes.without(DrawState::VertexProgram | DrawState::DepthClamp |
+                                  DrawState::PolygonOffset | DrawState::Clockwise);
+    s.depth = gl::DepthTest::Off;
+    s.cull = gl::Cull::Off;
+    // Passes where the count is not 0 and writes the mark with a count of 0 there.
+    state_.apply(stencil_test(s, GL_NOTEQUAL, stencil_bits::shadowed, pass.shadow_count_bits,
+                              gl::StencilOps::ReplaceOnPass,
+                              std::uint8_t(pass.shadow_count_bits | stencil_bits::shadowed)));
+    load_matrix(GL_PROJECTION, glm::dmat4(1.0));
+    load_matrix(GL_MODELVIEW, glm::dmat4(1.0));
+    glBegin(GL_TRIANGLE_STRIP);
+    glVertex2f(-1.0f, -1.0f);
+    glVertex2f(1.0f, -1.0f);
+    glVertex2f(-1.0f, 1.0f);
+    glVertex2f(1.0f, 1.0f);
+    glEnd();
+    load_matrix(GL_PROJECTION, plan.projection); // the volumes' (bind_object sets the view)
 }
 
 // Sets the stencil's inside bit where the visible surface lies within the pass's

@@ -37,10 +37,15 @@ json work_json(const FrameStats& work) {
             {"fragments_shaded", work.fragments_shaded},
             {"fragments_useful", work.fragments_useful},
             {"shadow_triangles", work.shadow_triangles},
-            {"stencil_fragments", work.stencil_fragments}};
+            {"stencil_fragments", work.stencil_fragments},
+            {"shadow_folds", work.shadow_folds},
+            {"shadow_overflows", work.shadow_overflows}};
 }
 
 json light_json(const LightStats& light) {
+    json overflows = json::array();
+    for (const ShadowOverflow& o : light.shadow_overflows)
+        overflows.push_back({{"object", o.name}, {"depth", o.depth}});
     return {{"name", light.name},
             {"skipped", light.skipped != nullptr},
             {"skip_reason", light.skipped ? light.skipped : ""},
@@ -53,7 +58,9 @@ json light_json(const LightStats& light) {
             {"shadow_volumes", light.shadow_volumes},
             {"depth_fail_volumes", light.depth_fail_volumes},
             {"shadow_triangles", light.shadow_triangles},
-            {"stencil_fragments", light.stencil_fragments}};
+            {"stencil_fragments", light.stencil_fragments},
+            {"shadow_folds", light.shadow_folds},
+            {"shadow_overflows", overflows}};
 }
 
 json programs_json(const std::vector<ProgramReport>& programs) {
@@ -160,6 +167,7 @@ json captured_frame_json(const CapturedFrame& frame) {
             {"triangles", frame.timed.triangles},
             {"fragments_shaded", frame.work.fragments_shaded},
             {"fragments_useful", frame.work.fragments_useful},
+            {"shadow_overflows", frame.work.shadow_overflows},
             {"lights", lights}};
 }
 

@@ -24,10 +24,11 @@ double median(std::vector<double> values);
 std::string shaded_per_useful(const FrameStats& work);
 
 // passes, draws, triangles, fragments_shaded, fragments_useful, shadow_triangles,
-// stencil_fragments.
+// stencil_fragments, shadow_folds, shadow_overflows.
 nlohmann::json work_json(const FrameStats& work);
 // name, skipped, skip_reason, draws, triangles, fragments_shaded, fragments_useful, scissor,
-// shadow_volumes, depth_fail_volumes, shadow_triangles, stencil_fragments.
+// shadow_volumes, depth_fail_volumes, shadow_triangles, stencil_fragments, shadow_folds,
+// shadow_overflows ([{"object", "depth"}]).
 nlohmann::json light_json(const LightStats& light);
 nlohmann::json programs_json(const std::vector<ProgramReport>& programs);
 

@@ -128,6 +128,12 @@ int capture_frame(Capture& c, Renderer& renderer, const gl::RenderTarget& target
                                    timed.cpu_ms,
                                    timed.stats,
                                    renderer.render(counting, c.toggles)};
+    // A shadow the stencil may count wrong (issue 19) is said, not silently drawn.
+    Diagnostics shadows;
+    shadow_overflow_warnings(c.scene, captured.work, shadows);
+    for (const Diagnostic& w : shadows.warnings())
+        std::fprintf(stderr, "lanterne capture: %s (t=%.3f): warning: %s\n", frame.name.c_str(),
+                     frame.time, w.to_string().c_str());
     nlohmann::json entry = report::captured_frame_json(captured);
     // Its place in the whole list, the same in a part (--frames) as in one run.
     entry["index"] = index;

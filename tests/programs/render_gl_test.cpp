@@ -255,12 +255,13 @@ TEST_F(Scratch, CaptureReportHasEveryKeyOfEachFrameAndLight) {
                                      "frames", "programs", "frames_total"}));
     ASSERT_EQ(report["frames"].size(), 1u);
     const nlohmann::json& frame = report["frames"][0];
-    EXPECT_EQ(
-        keys_of(frame),
-        (std::set<std::string>{"index", "file", "name", "time", "gpu_ms", "cpu_ms", "passes",
-                               "draws", "triangles", "fragments_shaded", "fragments_useful",
-                               "lights", "error", "nan_count", "inf_count", "reference_nan_count",
-                               "reference_inf_count", "reference_seconds", "heat_map"}));
+    std::set<std::string> frame_keys = keys_of(frame);
+    EXPECT_EQ(frame_keys.erase("shadow_overflows"), 1u); // deep shadows (issue 19)
+    EXPECT_EQ(frame_keys, (std::set<std::string>{
+                              "index", "file", "name", "time", "gpu_ms", "cpu_ms", "passes",
+                              "draws", "triangles", "fragments_shaded", "fragments_useful",
+                              "lights", "error", "nan_count", "inf_count", "reference_nan_count",
+                              "reference_inf_count", "reference_seconds", "heat_map"}));
     EXPECT_EQ(frame["name"], "frame_0000");
     EXPECT_EQ(frame["time"], 0.5);
     EXPECT_EQ(frame["passes"], 3);
@@ -273,11 +274,12 @@ TEST_F(Scratch, CaptureReportHasEveryKeyOfEachFrameAndLight) {
     EXPECT_EQ(frame["error"]["space"], "linear output");
     EXPECT_GT(frame["error"]["psnr"].get<double>(), 30.0);
     ASSERT_EQ(frame["lights"].size(), 2u);
-    EXPECT_EQ(keys_of(frame["lights"][0]),
-              (std::set<std::string>{"name", "skipped", "skip_reason", "draws", "triangles",
-                                     "fragments_shaded", "fragments_useful", "scissor",
-                                     "light_volume", "shadow_volumes", "depth_fail_volumes",
-                                     "shadow_triangles", "stencil_fragments"}));
+    EXPECT_EQ(
+        keys_of(frame["lights"][0]),
+        (std::set<std::string>{"name", "skipped", "skip_reason", "draws", "triangles",
+                               "fragments_shaded", "fragments_useful", "scissor", "light_volume",
+                               "shadow_volumes", "depth_fail_volumes", "shadow_triangles",
+                               "stencil_fragments", "shadow_folds", "shadow_overflows"}));
     EXPECT_EQ(keys_of(report["programs"][0]),
               (std::set<std::string>{"name", "features", "target", "native_instructions"}));
 }

@@ -145,7 +145,13 @@ TEST(Report, LightAndFrameStatistics) {
                   "draws": 2, "triangles": 0, "fragments_shaded": 0, "fragments_useful": 0,
                   "scissor": [0, 0, 64, 0], "light_volume": false, "shadow_volumes": 0,
                   "depth_fail_volumes": 0,
-                  "shadow_triangles": 0, "stencil_fragments": 0})"));
+                  "shadow_triangles": 0, "stencil_fragments": 0, "shadow_folds": 0,
+                  "shadow_overflows": []})"));
+    light.shadow_folds = 2;
+    light.shadow_overflows = {{3, 90, "plates"}};
+    EXPECT_EQ(report::light_json(light)["shadow_folds"], 2);
+    EXPECT_EQ(report::light_json(light)["shadow_overflows"],
+              nlohmann::json::parse(R"([{"object": "plates", "depth": 90}])"));
     light.skipped = "outside the view";
     EXPECT_EQ(report::light_json(light)["skipped"], true);
     EXPECT_EQ(report::light_json(light)["skip_reason"], "outside the view");
@@ -165,8 +171,9 @@ TEST(Report, LightAndFrameStatistics) {
     EXPECT_EQ(entry["time"], 2.5);
     EXPECT_EQ(entry["fragments_useful"], 80);
     EXPECT_EQ(entry["lights"].size(), 1u);
-    EXPECT_EQ(entry.size(), 11u);
-    EXPECT_EQ(report::work_json(frame.work).size(), 7u);
+    EXPECT_EQ(entry["shadow_overflows"], 0);
+    EXPECT_EQ(entry.size(), 12u);
+    EXPECT_EQ(report::work_json(frame.work).size(), 9u);
 }
 
 TEST(Report, ProgramsJson) {
@@ -196,7 +203,7 @@ TEST(Report, BenchRowJsonIsNullWithoutComparedFrames) {
     EXPECT_EQ(j["wall_ms"], 10.0);
     EXPECT_EQ(j["black_mismatch_pixels"], 0);
     EXPECT_EQ(j["shadow_boundary_pixels"], 1);
-    EXPECT_EQ(j.size(), 20u);
+    EXPECT_EQ(j.size(), 22u);
 
     report::BenchRow none = row("precise", 0, 10, 0.01);
     none.errors.clear();
