@@ -12,6 +12,7 @@
 #include "frontend/shadow_batches.h"
 
 #include "geometry/camera.h"
+#include "geometry/shadow_depth.h"
 #include "geometry/volume.h"
 #include "scene/framing.h"
 #include "scene/state.h"
@@ -366,6 +367,7 @@ CullData build_cull_data(const Scene& scene) {
                 index = int(cull.adjacency.size());
                 const Mesh& mesh = scene.meshes[std::size_t(scene.objects[o].mesh)];
                 cull.adjacency.push_back(build_edge_adjacency(mesh));
+                cull.convex.push_back(convex_closed_shell(cull.adjacency.back(), mesh));
                 cull.shells.push_back(caster_shells(mesh, cull.adjacency.back()));
             }
             cull.objects[o].adjacency = index;

@@ -150,8 +150,9 @@ struct ShadowVolumeDraw {
     std::uint32_t first = 0; // vertices
     std::uint32_t count = 0;
     std::uint32_t cap_vertices = 0; // the first of `count` are the caps'; the sides follow
-    // The most layers of it any pixel may lie in: its mesh's triangles, or, when the
-    // light's volumes have more than max_shadow_depth of those, shadow_depth_bound.
+    // The most layers of it any pixel may lie in: 1 for a convex caster, else its
+    // mesh's triangles or, when the light's volumes may hold more than
+    // max_shadow_depth layers by those counts, shadow_depth_bound.
     std::uint32_t depth = 0;
 };
 
@@ -293,12 +294,16 @@ struct CullData {
     // Per mesh that casts a shadow, built only when a light has shadows: a scene
     // without them pays nothing.
     std::vector<EdgeAdjacency> adjacency;
-    // Parallel to `adjacency`: a mesh of 2 to max_split_shells connected shells, each
-    // shell as a mesh of its own with its adjacency, for the lights whose volumes are
-    // too deep for one batch (issue 19); empty for the others.
+    // Parallel to `adjacency` (issue 19): whether the mesh is one closed convex shell,
+    // whose volume is one layer deep from any light (convex_closed_shell); and for a
+    // mesh of 2 to max_split_shells connected shells, each shell as a mesh of its own
+    // with its adjacency and the same flag, for the lights whose volumes are too deep
+    // for one batch (empty for the others).
+    std::vector<char> convex;
     struct CasterShells {
         std::vector<Mesh> meshes;
         std::vector<EdgeAdjacency> adjacency;
+        std::vector<char> convex;
     };
     std::vector<CasterShells> shells;
 };

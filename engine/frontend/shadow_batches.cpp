@@ -91,8 +91,9 @@ void add_split_volume(const ShadowCaster& caster, const CullData& cull,
     for (std::size_t s = 0; s < shells.meshes.size(); ++s) {
         const Mesh& mesh = shells.meshes[s];
         const std::uint32_t shell_depth =
-            std::min(std::uint32_t(mesh.triangle_count()),
-                     shadow_depth_bound(shells.adjacency[s], mesh, light));
+            shells.convex[s] ? 1u
+                             : std::min(std::uint32_t(mesh.triangle_count()),
+                                        shadow_depth_bound(shells.adjacency[s], mesh, light));
         if (shell_depth == 0)
             continue; // an empty volume
         if (depth + shell_depth > max_batch_depth)
@@ -115,19 +116,25 @@ void append_shadow_volumes(const Scene& scene, const CullData& cull,
         const Mesh& mesh = scene.meshes[std::size_t(scene.objects[std::size_t(c.object)].mesh)];
         return VolumePart{&cull.adjacency[std::size_t(index)], &mesh};
     };
-    // A ray crosses each cap once at most: the triangles bound the layers, for free.
+    // Known at load: a convex caster is one layer deep, and a ray crosses each cap
+    // of another once at most, so its triangles bound its layers.
+    auto convex = [&](const ShadowCaster& c) {
+        return cull.convex[std::size_t(cull.objects[std::size_t(c.object)].adjacency)] != 0;
+    };
     std::vector<std::uint32_t> depth;
     std::uint64_t total = 0;
     for (const ShadowCaster& c : casters) {
-        depth.push_back(std::uint32_t(whole(c).mesh->triangle_count()));
+        depth.push_back(convex(c) ? 1u : std::uint32_t(whole(c).mesh->triangle_count()));
         total += depth.back();
     }
     if (total > max_shadow_depth) {
         total = 0;
         for (std::size_t i = 0; i < casters.size(); ++i) {
             const VolumePart part = whole(casters[i]);
-            depth[i] = std::min(depth[i], shadow_depth_bound(*part.adjacency, *part.mesh,
-                                                             glm::vec4(casters[i].object_light)));
+            if (!convex(casters[i]))
+                depth[i] =
+                    std::min(depth[i], shadow_depth_bound(*part.adjacency, *part.mesh,
+                                                          glm::vec4(casters[i].object_light)));
             total += depth[i];
         }
     }
@@ -194,6 +201,7 @@ CullData::CasterShells caster_shells(const Mesh& mesh, const EdgeAdjacency& adja
     for (std::size_t s = 0; s < shells.count(); ++s) {
         out.meshes.push_back(shell_mesh(mesh, shells, s));
         out.adjacency.push_back(build_edge_adjacency(out.meshes.back()));
+        out.convex.push_back(convex_closed_shell(out.adjacency.back(), out.meshes.back()));
     }
     return out;
 }

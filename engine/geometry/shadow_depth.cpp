@@ -219,6 +219,81 @@ std::uint32_t shadow_depth_bound(const EdgeAdjacency& adjacency, const Mesh& mes
     return bound;
 }
 
+namespace {
+
+// The welded corners of triangle `t`.
+std::array<glm::dvec3, 3> corners_of(const EdgeAdjacency& adjacency, const Mesh& mesh,
+                                     std::size_t t) {
+    std::array<glm::dvec3, 3> p;
+    for (int k = 0; k < 3; ++k)
+        p[std::size_t(k)] = adjacency.positions[adjacency.welded[mesh.indices[3 * t + k]]];
+    return p;
+}
+
+// Van Oosterom and Strackee: the solid angle of the triangle seen from `c`.
+double solid_angle(const std::array<glm::dvec3, 3>& p, const glm::dvec3& c) {
+    const glm::dvec3 a = p[0] - c, b = p[1] - c, d = p[2] - c;
+    const double la = glm::length(a), lb = glm::length(b), ld = glm::length(d);
+    return 2.0 *
+           std::atan2(glm::dot(a, glm::cross(b, d)), la * lb * ld + glm::dot(a, b) * ld +
+                                                         glm::dot(a, d) * lb + glm::dot(b, d) * la);
+}
+
+// Every edge convex: each triangle's opposite corner across the edge on or behind the
+// other's plane, within `tolerance`.
+bool edges_convex(const EdgeAdjacency& adjacency, const Mesh& mesh, double tolerance) {
+    auto opposite = [&](std::uint32_t t, std::uint32_t a, std::uint32_t b) {
+        for (int k = 0; k < 3; ++k) {
+            const std::uint32_t v = adjacency.welded[mesh.indices[3 * t + k]];
+            if (v != a && v != b)
+                return glm::dvec3(adjacency.positions[v]);
+        }
+        return glm::dvec3(adjacency.positions[a]);
+    };
+    for (const EdgeAdjacency::Edge& e : adjacency.edges) {
+        for (const auto& [plane, other] : {std::pair(e.left, e.right), std::pair(e.right, e.left)}) {
+            const std::array<glm::dvec3, 3> p = corners_of(adjacency, mesh, plane);
+            const glm::dvec3 n = glm::normalize(glm::cross(p[1] - p[0], p[2] - p[0]));
+            if (!(glm::dot(n, opposite(other, e.a, e.b) - p[0]) <= tolerance))
+                return false;
+        }
+    }
+    return true;
+}
+
+} // namespace
+
+bool convex_closed_shell(const EdgeAdjacency& adjacency, const Mesh& mesh) {
+    if (adjacency.open_edges != 0 || adjacency.edges.empty() ||
+        mesh_shells(adjacency, mesh).count() != 1)
+        return false;
+    glm::dvec3 lo(HUGE_VAL), hi(-HUGE_VAL), center(0.0);
+    std::size_t corners = 0;
+    for (const EdgeAdjacency::Edge& e : adjacency.edges)
+        for (std::uint32_t v : {e.a, e.b}) {
+            const glm::dvec3 p(adjacency.positions[v]);
+            lo = glm::min(lo, p);
+            hi = glm::max(hi, p);
+            center += p; // each corner as often as its edges: a point inside all the same
+            ++corners;
+        }
+    center /= double(corners);
+    const double tolerance = 1e-6 * glm::length(hi - lo);
+    if (!(tolerance > 0.0) || !edges_convex(adjacency, mesh, tolerance))
+        return false;
+    double total = 0.0;
+    for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
+        const std::array<glm::dvec3, 3> p = corners_of(adjacency, mesh, t);
+        const glm::dvec3 n = glm::cross(p[1] - p[0], p[2] - p[0]);
+        if (p[0] == p[1] || p[1] == p[2] || p[2] == p[0] || glm::length(n) == 0.0)
+            continue; // degenerate: no face
+        if (!(glm::dot(glm::normalize(n), center - p[0]) < -tolerance))
+            return false; // the center is not behind this face
+        total += solid_angle(p, center);
+    }
+    return std::abs(total - 2.0 * kTwoPi) < 1e-6; // 4 pi: once around
+}
+
 MeshShells mesh_shells(const EdgeAdjacency& adjacency, const Mesh& mesh) {
     const std::size_t triangles = mesh.triangle_count();
     std::vector<std::uint32_t> parent(triangles);

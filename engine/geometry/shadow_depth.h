@@ -39,6 +39,14 @@ namespace lanterne {
 std::uint32_t shadow_depth_bound(const EdgeAdjacency& adjacency, const Mesh& mesh,
                                  const glm::vec4& light);
 
+// Whether the mesh is one closed convex shell, within 1e-6 of its size (a float's
+// rounding of a face split in two): every edge convex, and the centroid of its
+// vertices behind every face, the faces' solid angles from it summing to one sphere,
+// so that they wrap around it once. A ray then crosses it at most twice, leaving it
+// once: its volume is one layer deep from any light (shadow_depth_bound's answer,
+// known at load for nothing per frame).
+bool convex_closed_shell(const EdgeAdjacency& adjacency, const Mesh& mesh);
+
 // A mesh's triangles in connected shells: triangles that share a paired edge (see
 // EdgeAdjacency) are in the same shell. Triangles that are degenerate once welded,
 // which no volume uses, are in none. Each shell of a closed mesh is closed.

@@ -157,6 +157,7 @@ void play_loop(GLFWwindow* w, Player& player, double quit_after, int screenshots
                 c.want_camera_printed = false;
             }
             stats = player.renderer->render({camera, fb_width, fb_height, scene_time}, c.toggles);
+            player.warn_of_shadow_overflows(stats);
         } else {
             // Nothing loaded yet: the errors on black, until the files are fixed.
             glClearColor(0.0f, 0.0f, 0.0f, 1.0f);

@@ -62,11 +62,30 @@ bool Player::reload() {
     record = std::move(next_record);
     renderer = std::move(next_renderer);
     error.clear();
+    warned.clear();
     const WorldBox bounds = world_bounds(*scene).scene;
     const double radius = bounds.empty() ? 0.0 : glm::length(bounds.max - bounds.min) * 0.5;
     scene_radius = radius > 0.0 && std::isfinite(radius) ? radius : 4.0;
     std::fprintf(stderr, "lanterne play: loaded %s\n", scene_path.c_str());
     return true;
+}
+
+void Player::warn_of_shadow_overflows(const FrameStats& stats) {
+    if (stats.shadow_overflows == 0)
+        return;
+    // Once per light and caster, whatever depth later frames find.
+    FrameStats unsaid;
+    for (const LightStats& light : stats.lights) {
+        LightStats& out = unsaid.lights.emplace_back();
+        out.name = light.name;
+        for (const ShadowOverflow& o : light.shadow_overflows)
+            if (warned.insert(light.name + "\n" + std::to_string(o.object)).second)
+                out.shadow_overflows.push_back(o);
+    }
+    Diagnostics diag;
+    shadow_overflow_warnings(*scene, unsaid, diag);
+    for (const Diagnostic& d : diag.warnings())
+        std::fprintf(stderr, "lanterne play: warning: %s\n", d.to_string().c_str());
 }
 
 } // namespace lanterne::app

@@ -11,6 +11,7 @@
 #include "scene/scene.h"
 
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -32,8 +33,14 @@ struct Player {
     // size, whatever its unit.
     double scene_radius = 4.0;
 
+    // The lights and casters whose deep-shadow warning this scene has printed
+    // (shadow_overflow_warnings): each once, not every frame.
+    std::set<std::string> warned;
+
     // Loads into a fresh scene and renderer; on failure keeps the last good ones.
     bool reload();
+    // Prints the frame's deep-shadow warnings not printed before.
+    void warn_of_shadow_overflows(const FrameStats& stats);
 };
 
 } // namespace lanterne::app

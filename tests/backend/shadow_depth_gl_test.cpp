@@ -60,12 +60,12 @@ std::string name_of(const StackCase& c) {
 }
 
 // Measured (fast / tutorial / precise, dB), before the fix -> after. Point light:
-//   1, 126, 127, 129, 255 plates, either way: 51.39 / 56.61 / 58.93 -> the same;
-//   128 plates: 27.41 / 27.65 / 27.67 -> 51.38 / 56.61 / 58.93;
-//   256 plates: 27.82 / 28.09 / 28.12 -> 51.39 / 56.62 / 58.93.
-// Directional light: 1 plate 68.59 in every tier; 128 plates 34.43 -> 68.60;
-// 256 plates in one mesh 35.39 -> 68.62.
-// A layer count of 128 or 256 wrapped to 0 in 7 bits; 129 and 255 did not.
+//   1 plate 51.42 / 56.60 / 58.93; 126, 127, 129 and 255 plates, either way, 51.39 /
+//   56.61 / 58.93 (129: 51.38 fast), before and after;
+//   128 plates, either way: 27.74 / 27.65 / 27.67 -> 51.38 / 56.61 / 58.93;
+//   256 plates, either way: 28.19 / 28.09 / 28.12 -> 51.39 / 56.62 / 58.93.
+// Directional light, every tier: 1 plate 68.59; 128 plates 34.43 -> 68.60; 256
+// plates in one mesh 35.39 -> 68.62. 128 and 256 layers wrapped to 0 in 7 bits.
 constexpr double kPoint[3] = {48.0, 53.5, 55.5};
 constexpr double kDirectional[3] = {65.5, 65.5, 65.5};
 

@@ -301,6 +301,42 @@ TEST(ShadowDepth, ATorusSeenEdgeOnIsTwoLayers) {
     EXPECT_LE(bound_of(torus, {0.0f, 3.0f, 0.0f, 1.0f}), 2u);
 }
 
+TEST(ShadowDepth, ConvexShellsAreKnownAtLoad) {
+    auto convex = [](const Mesh& mesh) {
+        return convex_closed_shell(build_edge_adjacency(mesh), mesh);
+    };
+    EXPECT_TRUE(convex(content::to_mesh(content::cube(1))));
+    EXPECT_TRUE(convex(content::to_mesh(content::cube(3)))); // faces split in 18 coplanar
+    EXPECT_TRUE(convex(closed_sphere()));
+    Mesh plate = content::to_mesh(test::plate_mesh(1)); // 1 m wide, 0.5 mm thick
+    EXPECT_TRUE(convex(plate));
+    // Not: a torus, a sheet, two shells, a cube with a corner pushed in.
+    EXPECT_FALSE(convex(closed_torus(24, 12)));
+    EXPECT_FALSE(convex(square()));
+    EXPECT_FALSE(convex(content::to_mesh(test::plate_mesh(2))));
+    Mesh dented = content::to_mesh(content::cube(1));
+    for (Vertex& v : dented.vertices)
+        if (v.position == glm::vec3(0.5f))
+            v.position = glm::vec3(0.3f);
+    EXPECT_FALSE(convex(dented));
+    // A cube wound inside out: every edge concave.
+    Mesh inside_out = content::to_mesh(content::cube(1));
+    for (std::size_t t = 0; t < inside_out.indices.size(); t += 3)
+        std::swap(inside_out.indices[t + 1], inside_out.indices[t + 2]);
+    EXPECT_FALSE(convex(inside_out));
+    // An octahedron is; written twice, it is two layers deep (and two shells: its
+    // copies pair their own edges).
+    const std::vector<glm::vec3> octahedron = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                               {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
+    std::vector<std::uint32_t> faces = {0, 2, 4, 2, 1, 4, 1, 3, 4, 3, 0, 4,
+                                        2, 0, 5, 1, 2, 5, 3, 1, 5, 0, 3, 5};
+    const std::vector<std::uint32_t> once = faces;
+    faces.insert(faces.end(), once.begin(), once.end());
+    Mesh twice = mesh_of(octahedron, faces);
+    EXPECT_TRUE(convex(mesh_of(octahedron, once)));
+    EXPECT_FALSE(convex(twice));
+}
+
 TEST(ShadowDepth, ShellsAreTheConnectedPartsOfTheMesh) {
     const Mesh plates = content::to_mesh(test::plate_mesh(128));
     const EdgeAdjacency adjacency = build_edge_adjacency(plates);

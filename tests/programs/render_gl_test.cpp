@@ -500,6 +500,86 @@ TEST_F(Scratch, PlayScreenshotsNeverOverwriteOneAnother) {
     EXPECT_EQ(screenshots, 3) << r.output;
 }
 
+nlohmann::json read_json(const fs::path& path);
+
+// ---- deep shadows (issue 19) ----
+
+// A 1 x 1 m box, 0.5 mm thick, its bottom at `y`: 8 corners and 6 quads wound out.
+void add_plate(std::string& obj, int& vertices, double y, double half = 0.5,
+               double thickness = 0.0005) {
+    for (int c = 0; c < 8; ++c)
+        obj += "v " + std::to_string(c & 1 ? half : -half) + " " +
+               std::to_string(c & 2 ? y + thickness : y) + " " +
+               std::to_string(c & 4 ? half : -half) + "\n";
+    const int quads[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4},
+                             {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
+    for (const auto& q : quads)
+        obj += "f " + std::to_string(vertices + q[0] + 1) + " " +
+               std::to_string(vertices + q[1] + 1) + " " + std::to_string(vertices + q[2] + 1) +
+               " " + std::to_string(vertices + q[3] + 1) + "\n";
+    vertices += 8;
+}
+
+// A floor, `caster_obj` over it and a shadowed light off to the side, seen from
+// above (tests/support/plate_stack.h's scene, from files), in `dir`; the scene's path.
+std::string deep_shadow_scene(const fs::path& dir, const std::string& caster_obj) {
+    std::ofstream(dir / "floor.obj")
+        << "v -10 0 10\nv 10 0 10\nv 10 0 -10\nv -10 0 -10\nf 1 2 3 4\n";
+    std::ofstream(dir / "caster.obj") << caster_obj;
+    std::ofstream(dir / "scene.json") << R"({
+  "camera": {"position": [0.013, 10, 0.007], "target": [0.013, 0, 0.007], "up": [0, 0, -1]},
+  "ambient": 0.1,
+  "materials": {"grey": {"diffuse": [0.5, 0.5, 0.5]}},
+  "objects": [
+    {"name": "floor", "mesh": "floor.obj", "material": "grey", "cast_shadows": false},
+    {"name": "caster", "mesh": "caster.obj", "material": "grey"}
+  ],
+  "lights": [{"name": "lamp", "position": [-2, 5, 0], "radius": 30, "shadows": true}]
+})";
+    return (dir / "scene.json").string();
+}
+
+TEST_F(Scratch, ManyPlatesInOneObjShadowTheCoreOfTheirShadow) {
+    // 128 plates stacked 1 mm apart in one OBJ: the count wrapped to 0 and lit the
+    // shadow's core (tutorial tier: 27.62 dB before, 56.59 after, at this size).
+    std::string obj;
+    int vertices = 0;
+    for (int k = 0; k < 128; ++k)
+        add_plate(obj, vertices, 2.0 + 0.001 * k);
+    const std::string scene = deep_shadow_scene(dir_, obj);
+    const std::string report = (dir_ / "r.json").string();
+    Result r = run("capture " + scene + " --size 128x96 --reference --out " + dir_.string() +
+                   " --report " + report);
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_EQ(r.output.find("warning"), std::string::npos) << r.output;
+    const nlohmann::json frame = read_json(report)["frames"][0];
+    EXPECT_GT(frame["error"]["psnr"].get<double>(), 53.5) << frame["error"];
+    EXPECT_EQ(frame["lights"][0]["shadow_folds"], 2); // 128 layers: batches of 63, 63, 2
+    EXPECT_EQ(frame["shadow_overflows"], 0);
+}
+
+TEST_F(Scratch, CaptureWarnsOfAShadowTooDeepToCount) {
+    // One sheet folded 140 times: connected, so it cannot be split into shells, and
+    // deeper than a batch counts. Said on stderr and in the report; the exit is 0.
+    std::string obj;
+    for (int k = 0; k <= 140; ++k)
+        for (double z : {-0.5, 0.5})
+            obj += "v " + std::string(k % 2 ? "0.5" : "-0.5") + " " +
+                   std::to_string(2.0 + 0.001 * k) + " " + std::to_string(z) + "\n";
+    for (int k = 0; k < 140; ++k)
+        obj += "f " + std::to_string(2 * k + 1) + " " + std::to_string(2 * k + 2) + " " +
+               std::to_string(2 * k + 4) + " " + std::to_string(2 * k + 3) + "\n";
+    const std::string report = (dir_ / "r.json").string();
+    Result r = run("capture " + deep_shadow_scene(dir_, obj) + " --size 64x48 --out " +
+                   dir_.string() + " --report " + report);
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_CONTAINS(r.output, "lanterne capture: frame_0000 (t=0.000): warning: ");
+    EXPECT_CONTAINS(r.output, "/objects/1: the shadow of light \"lamp\" may lie in up to");
+    const nlohmann::json frame = read_json(report)["frames"][0];
+    EXPECT_EQ(frame["shadow_overflows"], 1);
+    EXPECT_EQ(frame["lights"][0]["shadow_overflows"][0]["object"], "caster");
+}
+
 // ---- captures as regression tests ----
 
 std::string gold_times(int count) {
