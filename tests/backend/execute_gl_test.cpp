@@ -4,6 +4,7 @@
 // shadow.json: a camera 10 m above a grey floor, a slab 1 m above it and a lamp at
 // 2 m whose shadow ring runs from 1.117 to 2.105 m off the center (shadow_gl_test.cpp).
 #include "support/gl_support.h"
+#include "support/plate_stack.h"
 
 #include "backend/back_end.h"
 #include "frontend/front_end.h"
@@ -138,6 +139,39 @@ TEST(Execute, APlanNamingAVariantNotInTheListIsRefused) {
     EXPECT_THROW(execute(*l.back, plan), std::logic_error);
 }
 
+// The folds of a deep shadow are the plan's (issue 19): the slab's one volume drawn
+// 128 times wraps the 7-bit count to 0 and lights its shadow; in batches of 63 in the
+// low 6 bits, folded after volumes 63 and 126, it stays dark.
+TEST(Execute, FoldsBetweenBatchesAreThePlans) {
+    Scene scene = load(data_path("gl/shadow.json"));
+    scene.camera.position = {0.0, 0.5, 0.0}; // under the slab: the floor is all shadow
+    RenderSettings settings = settings_of(scene);
+    settings.economy = false;
+    Loaded l = load_both(scene, settings);
+    const FramePlan plan = l.front->plan(view_of(*l.scene));
+    ASSERT_EQ(plan.lights.at(0).shadow_volumes.size(), 1u);
+    FramePlan wrapped = plan;
+    LightPass& pass = wrapped.lights[0];
+    pass.shadow_volumes.assign(128, pass.shadow_volumes[0]);
+    FramePlan folded = wrapped;
+    folded.lights[0].shadow_folds = {63, 126};
+    folded.lights[0].shadow_count_bits = stencil_bits::batch_count;
+    const Picture lit = execute(*l.back, wrapped), dark = execute(*l.back, folded);
+    const Picture once = execute(*l.back, plan);
+    for (int x : {20, 100, 180})
+        for (int y : {20, 100, 180}) {
+            EXPECT_EQ(red_at(dark, x, y), red_at(once, x, y)) << x << ", " << y;
+            EXPECT_GT(red_at(lit, x, y), red_at(once, x, y) + 40) << x << ", " << y;
+        }
+    // A fold at the start, past the last volume or out of order is refused.
+    for (const std::vector<std::uint32_t>& bad :
+         {std::vector<std::uint32_t>{0}, {128}, {63, 63}, {100, 63}}) {
+        FramePlan broken = folded;
+        broken.lights[0].shadow_folds = bad;
+        EXPECT_THROW(execute(*l.back, broken), std::logic_error);
+    }
+}
+
 // No stage changes the GL state behind the cache: after each kind of frame the GL
 // holds what the cache believes.
 TEST(Execute, TheStateCacheKnowsTheGlStateAfterEveryKindOfFrame) {
@@ -150,6 +184,7 @@ TEST(Execute, TheStateCacheKnowsTheGlStateAfterEveryKindOfFrame) {
     debug.light_markers = debug.light_scissors = true;
     RenderToggles normals;
     normals.surface_view = SurfaceView::Normals;
+    const Scene deep = plate_stack(130, Plates::OneMesh);
     struct Case {
         const char* name;
         const Scene& scene;
@@ -163,6 +198,7 @@ TEST(Execute, TheStateCacheKnowsTheGlStateAfterEveryKindOfFrame) {
         {"surface view", shadowed, settings_of(shadowed), normals, false},
         {"precise, blit", shadowed, precise, {}, true},
         {"sRGB through the resolve program", srgb, settings_of(srgb), debug, false},
+        {"deep shadows, folded, counting", deep, settings_of(deep), {}, true},
     };
     for (const Case& c : cases) {
         SCOPED_TRACE(c.name);

@@ -177,6 +177,31 @@ TEST(ShadowDepth, BatchedStacksAreTheSameWithoutTheEconomy) {
     }
 }
 
+TEST(ShadowDepth, FoldsStayInTheScissorWithOrWithoutALightVolume) {
+    // A light of radius 4 at (-1, 3.3, 0): its scissor leaves out the right of the
+    // frame, and it reaches the floor within 2.26 m of (-1, 0, 0), the shadow's core
+    // (x from 0.58 m on) to x = 1.26 m.
+    Scene scene = plate_stack(256, Plates::OneMesh);
+    scene.lights[0].position = {-1.0, 3.3, 0.0};
+    scene.lights[0].radius = 4.0;
+    const FrameView view{camera_at(scene.camera, 0.0), W, H, 0.0};
+    const FrameStats stats = stats_of(scene);
+    EXPECT_LT(stats.lights[0].scissor[2], W);
+    EXPECT_EQ(stats.lights[0].shadow_folds, 4);
+    EXPECT_TRUE(stats.lights[0].light_volume);
+    const Picture frame = render_frame(scene, tier(Quality::Tutorial), view);
+    for (int ch = 0; ch < 3; ++ch)
+        EXPECT_NEAR(frame.at(column(0.8), row(0.0), ch), kAmbientFloor, 1.0);
+    // Without the light volume (StencilMode::Shadows), and without the economy (the
+    // whole screen, every volume depth-fail): the same image.
+    RenderSettings no_volume = tier(Quality::Tutorial);
+    no_volume.light_volumes = RenderSettings::LightVolumes::Off;
+    EXPECT_EQ(compare(frame, render_frame(scene, no_volume, view), 1).fraction_over, 0.0);
+    RenderSettings naive = tier(Quality::Tutorial);
+    naive.economy = false;
+    EXPECT_EQ(compare(frame, render_frame(scene, naive, view), 1).fraction_over, 0.0);
+}
+
 TEST(ShadowDepth, AShadowTooDeepToCountIsSaid) {
     // One connected sheet folded 140 times: no shell to split off, more layers than a
     // batch holds. The frame's counters and a warning say so.
