@@ -319,6 +319,15 @@ TEST(ShadowDepth, ConvexShellsAreKnownAtLoad) {
         if (v.position == glm::vec3(0.5f))
             v.position = glm::vec3(0.3f);
     EXPECT_FALSE(convex(dented));
+    // Within 1e-6 of its size (1.73 m): the middle vertex of a cube(2) face moved out
+    // by 5e-7 m (its ring's edges turn that concave) is flat, moved in by 5e-6 m not.
+    for (const auto& [offset, flat] : {std::pair(5e-7f, true), {-5e-6f, false}}) {
+        Mesh moved = content::to_mesh(content::cube(2));
+        for (Vertex& v : moved.vertices)
+            if (v.position == glm::vec3(0.0f, 0.0f, 0.5f))
+                v.position.z += offset;
+        EXPECT_EQ(convex(moved), flat) << offset;
+    }
     // A cube wound inside out: every edge concave.
     Mesh inside_out = content::to_mesh(content::cube(1));
     for (std::size_t t = 0; t < inside_out.indices.size(); t += 3)
