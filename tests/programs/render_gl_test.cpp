@@ -541,7 +541,7 @@ std::string deep_shadow_scene(const fs::path& dir, const std::string& caster_obj
 
 TEST_F(Scratch, ManyPlatesInOneObjShadowTheCoreOfTheirShadow) {
     // 128 plates stacked 1 mm apart in one OBJ: the count wrapped to 0 and lit the
-    // shadow's core (tutorial tier: 27.62 dB before, 56.59 after, at this size).
+    // shadow's core (tutorial tier at 128 x 96: 29.27 dB before, 56.55 after).
     std::string obj;
     int vertices = 0;
     for (int k = 0; k < 128; ++k)
