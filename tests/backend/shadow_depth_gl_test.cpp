@@ -150,6 +150,7 @@ TEST(ShadowDepth, VolumesThatFitOneBatchCostWhatTheyAlwaysCost) {
 }
 
 TEST(ShadowDepth, DeeperStacksFoldBetweenBatches) {
+    const std::uint64_t useful_127 = stats_of(plate_stack(127, Plates::Objects)).fragments_useful;
     for (Plates kind : {Plates::Objects, Plates::OneMesh}) {
         SCOPED_TRACE(kind == Plates::OneMesh ? "one mesh" : "objects");
         const FrameStats stats = stats_of(plate_stack(256, kind));
@@ -159,8 +160,11 @@ TEST(ShadowDepth, DeeperStacksFoldBetweenBatches) {
         EXPECT_EQ(stats.lights[0].shadow_volumes, kind == Plates::OneMesh ? 5 : 256);
         EXPECT_EQ(stats.passes, 2);
         EXPECT_EQ(stats.shadow_overflows, 0);
-        // Useful fragments are counted through the folded stencil: none in the shadow.
-        EXPECT_GT(stats.lights[0].fragments_useful, 0u);
+        // Useful fragments are counted through the folded stencil over the whole
+        // screen: the fragments shaded (48180), and fewer than under the first 127
+        // plates, whose shadow the others' holds (a wrapped count lit the core).
+        EXPECT_EQ(stats.lights[0].fragments_useful, stats.lights[0].fragments_shaded);
+        EXPECT_LT(stats.fragments_useful, useful_127);
     }
 }
 
