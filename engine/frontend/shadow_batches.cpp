@@ -64,7 +64,9 @@ class Batcher {
             pass_.shadow_folds.push_back(std::uint32_t(pass_.shadow_volumes.size()));
             in_batch_ = 0;
         }
-        // A volume deeper than a batch is alone in its own (and overflows).
+        // A volume deeper than a batch is alone in its own, and overflows.
+        if (draw.depth > max_batch_depth)
+            pass_.shadow_overflows.push_back({draw.object, draw.depth, ""});
         in_batch_ += draw.depth;
         pass_.shadow_volumes.push_back(draw);
     }
@@ -77,8 +79,7 @@ class Batcher {
 // A caster too deep for a batch, split into runs of its shells that fit; a shell too
 // deep alone overflows.
 void add_split_volume(const ShadowCaster& caster, const CullData& cull,
-                      const CullData::CasterShells& shells, FramePlan& plan, LightPass& pass,
-                      Batcher& batcher) {
+                      const CullData::CasterShells& shells, FramePlan& plan, Batcher& batcher) {
     const glm::vec4 light(caster.object_light);
     std::vector<VolumePart> group;
     std::uint32_t depth = 0;
@@ -98,8 +99,6 @@ void add_split_volume(const ShadowCaster& caster, const CullData& cull,
             continue; // an empty volume
         if (depth + shell_depth > max_batch_depth)
             flush();
-        if (shell_depth > max_batch_depth)
-            pass.shadow_overflows.push_back({caster.object, shell_depth, ""});
         group.push_back({&shells.adjacency[s], &mesh});
         depth += shell_depth;
     }
@@ -153,11 +152,9 @@ void append_shadow_volumes(const Scene& scene, const CullData& cull,
         const int index = cull.objects[std::size_t(c.object)].adjacency;
         const CullData::CasterShells& shells = cull.shells[std::size_t(index)];
         if (depth[i] > max_batch_depth && !shells.meshes.empty()) {
-            add_split_volume(c, cull, shells, plan, pass, batcher);
+            add_split_volume(c, cull, shells, plan, batcher);
             continue;
         }
-        if (depth[i] > max_batch_depth)
-            pass.shadow_overflows.push_back({c.object, depth[i], ""});
         batcher.add(append_volume(c, cull, {whole(c)}, depth[i], plan));
     }
 }
