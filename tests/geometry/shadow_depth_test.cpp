@@ -7,6 +7,7 @@
 #include "geometry/shadow_depth.h"
 #include "geometry/volume.h"
 #include "support/plate_stack.h"
+#include "support/quad_mesh.h"
 
 #include <gtest/gtest.h>
 
@@ -18,22 +19,11 @@
 #include <random>
 
 using namespace lanterne;
+using lanterne::test::mesh_of;
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-Mesh mesh_of(const std::vector<glm::vec3>& positions, const std::vector<std::uint32_t>& indices) {
-    Mesh mesh;
-    for (const glm::vec3& p : positions) {
-        Vertex v;
-        v.position = p;
-        mesh.vertices.push_back(v);
-    }
-    mesh.indices = indices;
-    mesh.submeshes.push_back({0, std::uint32_t(indices.size()), -1});
-    return mesh;
-}
 
 // The volume's triangles with the points at infinity brought to `extrusion` from the
 // light (a point light) or swept `extrusion` along the light's travel (directional).

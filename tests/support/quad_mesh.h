@@ -25,7 +25,7 @@ inline Mesh quad_mesh() {
     return mesh;
 }
 
-// A mesh of bare positions (no UVs, normals +Z) and triangle indices.
+// A mesh of bare positions (no UVs, normals +Z) and triangle indices, one submesh.
 inline Mesh mesh_of(const std::vector<glm::vec3>& positions,
                     const std::vector<std::uint32_t>& indices) {
     Mesh mesh;
@@ -35,6 +35,7 @@ inline Mesh mesh_of(const std::vector<glm::vec3>& positions,
         mesh.vertices.push_back(v);
     }
     mesh.indices = indices;
+    mesh.submeshes.push_back({0, std::uint32_t(indices.size()), -1});
     compute_bounds(mesh);
     return mesh;
 }
