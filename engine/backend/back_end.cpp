@@ -1,6 +1,7 @@
 #include "backend/back_end.h"
 
 #include "backend/backend.h"
+#include "base/text.h"
 #include "scene/image.h"
 #include "scene/state.h"
 #include "shaders/bindings.h"
@@ -8,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdio>
 #include <stdexcept>
 
 namespace lanterne {
@@ -48,6 +50,32 @@ bool draw_attachment_parameter(GLenum parameter, GLint* value) {
     glGetFramebufferAttachmentParameteriv(GL_DRAW_FRAMEBUFFER, static_cast<GLenum>(buffer),
                                           parameter, value);
     return gl::take_error() == GL_NO_ERROR;
+}
+
+std::string rounded(double value) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.4g", value);
+    return text;
+}
+
+// A camera whose far / near 24-bit depth cannot separate, on a GL (or with settings)
+// that will not lay reversed depth: what to set instead.
+void warn_of_depth_range(const Scene& scene, const RenderSettings& settings, Diagnostics& diag) {
+    const CameraState camera = camera_at(scene.camera, 0.0);
+    if (settings.reversed_depth != RenderSettings::ReversedDepth::Off ||
+        !needs_reversed_depth(camera))
+        return;
+    const double ratio = camera.far / camera.near;
+    diag.warning(scene.file, "/camera/near",
+                 "far / near is " + rounded(ratio) +
+                     ", more than a 24-bit depth buffer separates (" +
+                     format_number(reversed_depth_min_ratio) +
+                     "): shadows and light volumes will miss surfaces, and " +
+                     (has_reversed_depth() ? std::string("reversed depth is off")
+                                           : std::string("this GL lacks GL_ARB_clip_control for "
+                                                         "a floating-point depth buffer")) +
+                     "; set near to at least " + rounded(camera.far / reversed_depth_min_ratio) +
+                     ", or far to at most " + rounded(camera.near * reversed_depth_min_ratio));
 }
 
 } // namespace
@@ -119,10 +147,16 @@ Target Target::bound() {
     return target;
 }
 
+bool has_reversed_depth() {
+    // GL_DEPTH32F_STENCIL8 is core since 3.0 (ARB_depth_buffer_float).
+    return gl::has_clip_control() &&
+           (GLEW_VERSION_3_0 || glewIsSupported("GL_ARB_depth_buffer_float") == GL_TRUE);
+}
+
 RenderSettings supported_settings(const RenderSettings& settings) {
     RenderSettings supported = settings;
-    if (glewIsSupported("GL_ARB_depth_clamp") != GL_TRUE)
-        supported.light_volumes = RenderSettings::LightVolumes::Off; // the scissor alone
+    if (!has_reversed_depth())
+        supported.reversed_depth = RenderSettings::ReversedDepth::Off;
     return supported;
 }
 
@@ -134,10 +168,10 @@ std::unique_ptr<BackEnd> BackEnd::create(const Scene& scene, const RenderSetting
     BackEnd& back = *made;
     back.scene_ = &scene;
     back.settings_ = settings;
-    // What only shadows and light volumes need, asked of the GL only by a scene that
-    // uses them: caps at infinity kept by depth clamping, two-sided wrapping counts.
+    // What only shadows need, asked of the GL only by a scene that uses them:
+    // two-sided wrapping counts.
     std::string lacking;
-    for (const char* name : {"GL_ARB_depth_clamp", "GL_EXT_stencil_wrap", "GL_VERSION_2_0"})
+    for (const char* name : {"GL_EXT_stencil_wrap", "GL_VERSION_2_0"})
         if (glewIsSupported(name) != GL_TRUE)
             lacking += (lacking.empty() ? "" : ", ") + std::string(name);
     for (std::size_t l = 0; l < scene.lights.size() && !lacking.empty(); ++l)
@@ -146,6 +180,7 @@ std::unique_ptr<BackEnd> BackEnd::create(const Scene& scene, const RenderSetting
                        "shadow volumes need " + lacking + ", which this GL lacks");
             break;
         }
+    warn_of_depth_range(scene, settings, diag);
     back.upload_meshes(diag);
     back.upload_textures(diag);
     if (back.needs_attenuation_texture())

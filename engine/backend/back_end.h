@@ -27,8 +27,10 @@ struct Target {
     static Target bound();
 };
 
-// `settings` as this GL can honor them: without depth clamping, no light volumes
-// (the scissor alone).
+// Whether this GL can lay reversed depth: clip control and a float depth buffer.
+bool has_reversed_depth();
+// `settings` as this GL can honor them: without reversed depth, standard depth for
+// every frame.
 RenderSettings supported_settings(const RenderSettings& settings);
 
 class BackEnd {
@@ -119,6 +121,7 @@ class BackEnd {
     RenderSettings settings_;
     gl::StateCache state_;
     gl::RenderTarget accumulation_; // Accumulation::Float
+    gl::RenderTarget depth_copy_;   // reversed depth, Direct: the target's copy
     std::vector<GpuMesh> meshes_;
     std::vector<gl::Texture> textures_;             // parallel to scene_->textures
     std::vector<GLint> min_filters_;                // each texture's, as last set

@@ -103,6 +103,8 @@ DrawState ambient_state(const FramePlan& plan) {
               DrawState::FragmentProgram;
     if (plan.accumulation == Accumulation::DirectSrgb)
         s.flags |= DrawState::FramebufferSrgb;
+    if (plan.depth.range == DepthRange::Reversed)
+        s.flags |= DrawState::ReversedDepth;
     return s;
 }
 
@@ -122,6 +124,20 @@ DrawState stencil_test(DrawState s, GLenum func, std::uint8_t ref, std::uint8_t 
     s.stencil_ops = ops;
     s.stencil_write_mask = write_mask;
     return s;
+}
+
+// Makes `target` at the size and formats asked, unless it has them already.
+void fit(gl::RenderTarget& target, int width, int height, GLenum color, GLenum depth) {
+    if (target.width() == width && target.height() == height && target.color_format() == color &&
+        target.depth_format() == depth)
+        return;
+    std::string error;
+    if (!target.create(width, height, color, &error, depth))
+        throw std::runtime_error(error);
+}
+
+GLenum color_format_of(const TargetFormat& format) {
+    return format.floats ? GL_RGBA32F : gl::output_color_format(format.srgb);
 }
 
 // What the frame leaves behind: the state the renderer has always left.
@@ -174,17 +190,22 @@ void BackEnd::check_plan(const FramePlan& plan) const {
 }
 
 void BackEnd::begin_frame(const FramePlan& plan, const Target& target) {
+    const int width = plan.viewport.width, height = plan.viewport.height;
+    // Reversed depth keeps float's relative precision only in a float depth buffer,
+    // which only a target of the back end's own has (a window's cannot).
+    const bool reversed = plan.depth.range == DepthRange::Reversed;
+    const GLenum depth_format = reversed ? GL_DEPTH32F_STENCIL8 : GL_DEPTH24_STENCIL8;
     if (plan.accumulation == Accumulation::Float) {
-        const int width = plan.viewport.width, height = plan.viewport.height;
-        if (accumulation_.width() != width || accumulation_.height() != height) {
-            std::string error;
-            // Half floats stall: with hundreds of dim lights on one spot the sum's
-            // 11-bit mantissa stops taking each light's share. 32-bit floats keep
-            // adding (stability: many lights in the precise tier).
-            if (!accumulation_.create(width, height, GL_RGBA32F, &error))
-                throw std::runtime_error(error);
-        }
+        // Half floats stall: with hundreds of dim lights on one spot the sum's 11-bit
+        // mantissa stops taking each light's share. 32-bit floats keep adding
+        // (stability: many lights in the precise tier).
+        fit(accumulation_, width, height, GL_RGBA32F, depth_format);
         accumulation_.bind();
+    } else if (reversed) {
+        // The target's own format, so the passes add as they would there; copied into
+        // it by the resolve.
+        fit(depth_copy_, width, height, color_format_of(target.format), depth_format);
+        depth_copy_.bind();
     } else {
         glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target.framebuffer);
         glViewport(target.viewport.x, target.viewport.y, target.viewport.width,
@@ -193,10 +214,12 @@ void BackEnd::begin_frame(const FramePlan& plan, const Target& target) {
     // Whatever the GL holds: code outside the back end changes it between frames.
     state_.force(ambient_state(plan));
     glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
-    glClearDepth(1.0);
+    // The far plane: the ambient pass's depth test drops what lies beyond it (the
+    // projection's own far plane is at infinity, for the shadow volumes).
+    glClearDepth(plan.depth.clear);
     glClearStencil(0);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
-    load_matrix(GL_PROJECTION, plan.projection);
+    load_matrix(GL_PROJECTION, plan.depth.projection);
     const glm::vec3& ambient = plan.exposed_ambient;
     set_env(GL_FRAGMENT_PROGRAM_ARB, binding::fp_ambient, glm::vec4(ambient, 1.0f));
     set_env(GL_FRAGMENT_PROGRAM_ARB, binding::fp_exposure,
@@ -360,14 +383,14 @@ void BackEnd::draw_volumes(const FramePlan& plan, const LightPass& pass, const D
         set_env(GL_VERTEX_PROGRAM_ARB, binding::vp_shadow_light,
                 glm::vec4(glm::vec3(v.object_light), 0.0f));
         bind_object(plan, v.object);
+        // The far cap and the sides' far ends lie at infinity (w = 0), on the drawing
+        // projection's far plane (DepthPlan), inside the clip volume: the volume stays
+        // closed with no depth clamping. The near plane clips, and a vertex at the eye
+        // (the camera on a caster's vertex) is clipped away instead of reaching the
+        // rasterizer with w = 0; what it cuts lies in front of every surface, where
+        // depth-fail counts nothing, and depth-pass needs it cut (the proof that the
+        // near plane is clear of the volume says nothing of the eye).
         DrawState s = v.mirrored ? state.with(DrawState::Clockwise) : state;
-        // Depth-fail: the far cap and the sides' far ends lie at infinity (w = 0),
-        // beyond the far plane, clamped to the far depth instead of clipped away so
-        // that the volume stays closed. Depth-pass clips: clamping would also keep
-        // what lies between the eye and the near plane, and count it, where the
-        // proof that the near plane is clear of the volume says nothing of the eye.
-        if (v.depth_fail)
-            s = s.with(DrawState::DepthClamp);
         if (update_stencil)
             s.stencil_ops =
                 v.depth_fail ? gl::StencilOps::DepthFailCount : gl::StencilOps::DepthPassCount;
@@ -384,12 +407,11 @@ void BackEnd::draw_volumes(const FramePlan& plan, const LightPass& pass, const D
 // Sets the stencil's inside bit where the visible surface lies within the pass's
 // light volume, inside the scissor (cleared before).
 void BackEnd::light_volume(const LightPass& pass, const DrawState& light) {
-    // Fixed function: a position, no color written. Not clipped by the near or far
-    // plane: the camera may be inside the light's sphere, and the sphere may reach
-    // past the far plane.
-    DrawState s =
-        light.without(DrawState::VertexProgram | DrawState::FragmentProgram | DrawState::ColorWrite)
-            .with(DrawState::DepthClamp);
+    // Fixed function: a position, no color written. The drawing projection has no far
+    // plane, and what the near plane clips (the camera may be inside the sphere) is in
+    // front of every surface, where neither face marks anything.
+    DrawState s = light.without(DrawState::VertexProgram | DrawState::FragmentProgram |
+                                DrawState::ColorWrite);
     // The volume is convex: a surface is inside where the back face behind it is, and
     // the front face before it is not. GREATER passes where the volume's face is
     // behind the surface: the back faces set the bit, the front faces clear it again.
@@ -473,8 +495,10 @@ void BackEnd::draw_useful(const FramePlan& plan, const LightPass& pass, const gl
 // encoding, a full-screen quad. The encoding is the program's whatever the
 // destination, so GL_FRAMEBUFFER_SRGB stays off.
 void BackEnd::resolve(const FramePlan& plan, const Target& target) {
-    if (plan.accumulation != Accumulation::Float)
+    if (plan.resolve == Resolve::None)
         return;
+    const gl::RenderTarget& source =
+        plan.accumulation == Accumulation::Float ? accumulation_ : depth_copy_;
     // No scissor or stencil of a light pass: the blit, too, is clipped by the scissor.
     DrawState s;
     s.flags = DrawState::ColorWrite | DrawState::VertexProgram | DrawState::FragmentProgram;
@@ -485,16 +509,17 @@ void BackEnd::resolve(const FramePlan& plan, const Target& target) {
     glBindFramebuffer(GL_FRAMEBUFFER, target.framebuffer);
     glViewport(v.x, v.y, v.width, v.height);
     if (plan.resolve == Resolve::Blit) {
-        glBindFramebuffer(GL_READ_FRAMEBUFFER, accumulation_.framebuffer());
-        glBlitFramebuffer(0, 0, accumulation_.width(), accumulation_.height(), v.x, v.y,
-                          v.x + v.width, v.y + v.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+        // GL_FRAMEBUFFER_SRGB is off: an sRGB copy's bytes are copied as they are.
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, source.framebuffer());
+        glBlitFramebuffer(0, 0, source.width(), source.height(), v.x, v.y, v.x + v.width,
+                          v.y + v.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
         glBindFramebuffer(GL_FRAMEBUFFER, target.framebuffer);
         return;
     }
     glBindProgramARB(GL_VERTEX_PROGRAM_ARB, program(plan.resolve_vertex));
     glBindProgramARB(GL_FRAGMENT_PROGRAM_ARB, program(plan.resolve_fragment));
     glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, accumulation_.color_texture());
+    glBindTexture(GL_TEXTURE_2D, source.color_texture());
     glBegin(GL_TRIANGLE_STRIP);
     const float corners[4][2] = {{0, 0}, {1, 0}, {0, 1}, {1, 1}};
     for (const auto& uv : corners) {

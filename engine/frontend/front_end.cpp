@@ -112,8 +112,14 @@ void FrontEnd::resolve_output(FramePlan& plan, const FrameView& view,
     plan.surface = toggles.surface_view;
     plan.exposure = float(exposure_scale(scene_->color.exposure_ev));
     plan.exposed_ambient = scene_->ambient * plan.exposure;
-    if (plan.surface != SurfaceView::Lit)
+    // Reversed depth needs a float depth buffer, which only the back end's own
+    // targets have (a window's framebuffer cannot get one): the float one, or a copy
+    // of the target blitted into it at the end.
+    const Resolve copied = plan.depth.range == DepthRange::Reversed ? Resolve::Blit : Resolve::None;
+    if (plan.surface != SurfaceView::Lit) {
+        plan.resolve = copied;
         return; // colors that are data: straight into the target, no tone curve
+    }
     const ColorPipeline& color = scene_->color;
     const bool srgb_output = color.output == ColorEncoding::Srgb;
     const bool srgb_destination = srgb_output && view.target.srgb;
@@ -124,6 +130,7 @@ void FrontEnd::resolve_output(FramePlan& plan, const FrameView& view,
                            color.tone != ToneCurve::Clamp || (srgb_output && !srgb_destination);
     if (!float_sum) {
         plan.accumulation = srgb_destination ? Accumulation::DirectSrgb : Accumulation::Direct;
+        plan.resolve = copied;
         return;
     }
     plan.accumulation = Accumulation::Float;

@@ -619,7 +619,24 @@ void plan_light_volume(const RenderSettings& settings, const LightReach& reach, 
     pass.light_volume_radius = reach.reach;
 }
 
+// Reversed depth where the camera's far / near needs it (reversed_depth_min_ratio),
+// or as the settings force.
+DepthPlan plan_depth(const RenderSettings& settings, const CameraState& camera, double aspect) {
+    using RD = RenderSettings::ReversedDepth;
+    const bool reversed = settings.reversed_depth == RD::On ||
+                          (settings.reversed_depth == RD::Auto && needs_reversed_depth(camera));
+    DepthPlan depth;
+    depth.range = reversed ? DepthRange::Reversed : DepthRange::Standard;
+    depth.projection = drawing_projection(camera, aspect, depth.range);
+    depth.clear = far_plane_depth(camera, depth.range);
+    return depth;
+}
+
 } // namespace
+
+bool needs_reversed_depth(const CameraState& camera) {
+    return camera.far / camera.near > reversed_depth_min_ratio;
+}
 
 FramePlan plan_frame(const Scene& scene, const CullData& cull, const RenderSettings& settings,
                      const FrameView& view, const RenderToggles& toggles) {
@@ -627,6 +644,7 @@ FramePlan plan_frame(const Scene& scene, const CullData& cull, const RenderSetti
     double aspect = view.height > 0 ? double(view.width) / view.height : 1.0;
     plan.projection = projection_matrix(view.camera, aspect);
     plan.view = view_matrix(view.camera);
+    plan.depth = plan_depth(settings, view.camera, aspect);
     plan.eye = view.camera.position;
     plan.viewport = {0, 0, view.width, view.height};
     plan.markers = toggles.light_markers;

@@ -48,6 +48,13 @@ struct RenderSettings {
     // detail of every lookup (README: the cost of a one-light frame). Off:
     // every draw trilinear.
     bool mipmaps_where_minified = true;
+    // Depth (README: Depth range): a frame whose far / near exceeds
+    // reversed_depth_min_ratio (plan.h) lays reversed depth into a 32-bit float
+    // buffer, where 24 bits cannot separate its depths. Auto does so where the GL
+    // has ARB_clip_control (supported_settings turns it Off elsewhere, and the load
+    // warns of a camera beyond the ratio); On and Off force one for every frame.
+    enum class ReversedDepth { Auto, On, Off };
+    ReversedDepth reversed_depth = ReversedDepth::Auto;
     // Part of the economy: before a light's pass, mark in the stencil the pixels whose
     // visible surface lies inside its sphere (a two-sided pass of a mesh around the
     // sphere) and shade only those, instead of every surface in the scissor rectangle.

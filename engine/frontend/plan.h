@@ -183,6 +183,8 @@ struct LightPass {
 // the target encoding each write and decoding before blending), or in the back end's
 // own 32-bit float target, resolved into the target at the end: by a blit (the
 // conversion to 8 bits) or by the resolve program (tone curve, output encoding).
+// With reversed depth (DepthPlan) a Direct frame is drawn into a copy of the target
+// and blitted there.
 enum class Accumulation { Direct, DirectSrgb, Float };
 enum class Resolve { None, Blit, Program };
 
@@ -207,7 +209,32 @@ struct DebugOverlay {
     ProgramId vertex_program = no_program, fragment_program = no_program;
 };
 
+// How the frame lays and tests depth (README: Depth range). Every pass draws with
+// `projection`, whose far plane is at infinity: a shadow volume's far cap lies on it
+// without depth clamping, and the near plane clips what reaches the eye. The far
+// plane is the depth the buffer is cleared to, so the ambient pass draws nothing
+// beyond it. Reversed: clip depth 0 to 1 (ARB_clip_control), nearer is greater, into
+// a 32-bit float depth buffer, which only the back end's own targets have: the float
+// one (Accumulation::Float), or a copy of the given target, of its color format,
+// blitted into it at the end (Resolve::Blit with Accumulation::Direct or DirectSrgb).
+struct DepthPlan {
+    DepthRange range = DepthRange::Standard;
+    glm::dmat4 projection{1.0}; // drawing_projection
+    double clear = 1.0;         // far_plane_depth
+};
+
+// Above this far / near, RenderSettings::ReversedDepth::Auto lays reversed depth. With
+// standard depth the 24-bit buffer holds 1 - near / depth, whose step at depth d is
+// d^2 / near * 2^-24: at the far plane far / near * 2^-24 of the depth. Up to 2^14
+// that is at most 1/1024 of the distance (10 cm at 100 m), which the shadow volumes'
+// and light volumes' tests against the surfaces tolerate; beyond it, surfaces and
+// volumes start to share depths. The default camera's 0.05 to 100 (2000) is below.
+constexpr double reversed_depth_min_ratio = 16384.0;
+// far / near beyond reversed_depth_min_ratio.
+bool needs_reversed_depth(const CameraState& camera);
+
 struct FramePlan {
+    // The camera's frustum (projection_matrix): culling, scissors, the near plane.
     glm::dmat4 projection{1.0};
     glm::dmat4 view{1.0};
     glm::dvec3 eye{0.0};
@@ -228,6 +255,7 @@ struct FramePlan {
     // 2^ev scales the result exactly, with no instruction in the programs.
     float exposure = 1.0f;
     glm::vec3 exposed_ambient{0.0f};
+    DepthPlan depth;
     Accumulation accumulation = Accumulation::Direct;
     Resolve resolve = Resolve::None;
     ProgramId resolve_vertex = no_program, resolve_fragment = no_program;

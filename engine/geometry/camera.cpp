@@ -10,6 +10,28 @@ glm::dmat4 projection_matrix(const CameraState& camera, double aspect) {
     return glm::perspective(glm::radians(camera.fov_y_deg), aspect, camera.near, camera.far);
 }
 
+glm::dmat4 drawing_projection(const CameraState& camera, double aspect, DepthRange range) {
+    glm::dmat4 p = projection_matrix(camera, aspect);
+    const double near = camera.near;
+    if (range == DepthRange::Standard) {
+        // z_clip = -z - 2 near, w_clip = -z: window depth 1 - near / depth, 1 at
+        // infinity. For w = 0 the two rows give the same number (the -2 near is w's).
+        p[2][2] = -1.0;
+        p[3][2] = -2.0 * near;
+    } else {
+        // z_clip = near, w_clip = -z: window depth near / depth, 0 at infinity, and
+        // exactly 0 for w = 0 whatever the rounding of x, y and z.
+        p[2][2] = 0.0;
+        p[3][2] = near;
+    }
+    return p;
+}
+
+double far_plane_depth(const CameraState& camera, DepthRange range) {
+    const double ratio = camera.near / camera.far;
+    return range == DepthRange::Standard ? 1.0 - ratio : ratio;
+}
+
 glm::dmat4 view_matrix(const CameraState& camera) {
     return glm::lookAt(camera.position, camera.target, camera.up);
 }

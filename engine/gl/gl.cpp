@@ -144,7 +144,8 @@ int native_instruction_count(GLenum target, const ArbProgram& program) {
     return count;
 }
 
-bool RenderTarget::create(int width, int height, GLenum color_format, std::string* error) {
+bool RenderTarget::create(int width, int height, GLenum color_format, std::string* error,
+                          GLenum depth_format) {
     // A failed creation leaves the empty target, never a half-made one.
     *this = RenderTarget();
     auto fail = [&](const std::string& why) {
@@ -159,6 +160,8 @@ bool RenderTarget::create(int width, int height, GLenum color_format, std::strin
         return fail("the size must be positive");
     width_ = width;
     height_ = height;
+    color_format_ = color_format;
+    depth_format_ = depth_format;
     GLuint id = 0;
     glGenTextures(1, &id);
     color_ = Texture(id);
@@ -175,8 +178,8 @@ bool RenderTarget::create(int width, int height, GLenum color_format, std::strin
     depth_ = Renderbuffer(id);
     glBindRenderbuffer(GL_RENDERBUFFER, id);
     // Stencil: the light passes shade each pixel once even where coplanar
-    // surfaces share its depth (see the light passes in lighting/renderer.cpp).
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH24_STENCIL8, width, height);
+    // surfaces share its depth, shadow volumes count, light volumes mark.
+    glRenderbufferStorage(GL_RENDERBUFFER, depth_format, width, height);
     glBindRenderbuffer(GL_RENDERBUFFER, 0);
 
     glGenFramebuffers(1, &id);

@@ -97,12 +97,16 @@ class RenderTarget {
   public:
     RenderTarget() = default;
     // False (with a message) when the driver cannot make it complete; the target
-    // is then empty, as a default-constructed one (no half-made object).
-    bool create(int width, int height, GLenum color_format, std::string* error);
+    // is then empty, as a default-constructed one (no half-made object). Depth:
+    // GL_DEPTH24_STENCIL8, or GL_DEPTH32F_STENCIL8 for reversed depth.
+    bool create(int width, int height, GLenum color_format, std::string* error,
+                GLenum depth_format = GL_DEPTH24_STENCIL8);
     void bind() const;
     static void bind_default();
     int width() const { return width_; }
     int height() const { return height_; }
+    GLenum color_format() const { return color_format_; }
+    GLenum depth_format() const { return depth_format_; }
     GLuint color_texture() const { return color_.id(); }
     GLuint framebuffer() const { return framebuffer_.id(); }
     // Bottom-up GL rows turned top-down, as image files store them.
@@ -111,6 +115,7 @@ class RenderTarget {
 
   private:
     int width_ = 0, height_ = 0;
+    GLenum color_format_ = GL_NONE, depth_format_ = GL_NONE;
     Framebuffer framebuffer_;
     Texture color_;
     Renderbuffer depth_;

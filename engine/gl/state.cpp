@@ -13,17 +13,23 @@ void enable(GLenum cap, bool on) {
         glDisable(cap);
 }
 
-GLenum depth_func_of(DepthTest depth) {
+GLenum depth_func_of(DepthTest depth, bool reversed) {
     switch (depth) {
     case DepthTest::Less:
-        return GL_LESS;
+        return reversed ? GL_GREATER : GL_LESS;
     case DepthTest::Greater:
-        return GL_GREATER;
+        return reversed ? GL_LESS : GL_GREATER;
     case DepthTest::Off:
     case DepthTest::LessOrEqual:
         break;
     }
-    return GL_LEQUAL;
+    return reversed ? GL_GEQUAL : GL_LEQUAL;
+}
+
+// glPolygonOffset(1, 2) away from the eye: toward 0 when depth is reversed.
+void set_polygon_offset(bool reversed) {
+    const float sign = reversed ? -1.0f : 1.0f;
+    glPolygonOffset(sign * 1.0f, sign * 2.0f);
 }
 
 struct FaceOps {
@@ -92,9 +98,14 @@ void StateCache::set(const DrawState& s, bool all) {
     flag(DrawState::PolygonOffset, GL_POLYGON_OFFSET_FILL);
     flag(DrawState::VertexProgram, GL_VERTEX_PROGRAM_ARB);
     flag(DrawState::FragmentProgram, GL_FRAGMENT_PROGRAM_ARB);
-    if (all) {
+    const bool reversed = s.has(DrawState::ReversedDepth);
+    if (all)
         glBlendFunc(GL_ONE, GL_ONE);
-        glPolygonOffset(1.0f, 2.0f);
+    if (changed & DrawState::ReversedDepth) {
+        // A GL without clip control never reverses, and keeps its default.
+        if (reversed || has_clip_control())
+            glClipControl(GL_LOWER_LEFT, reversed ? GL_ZERO_TO_ONE : GL_NEGATIVE_ONE_TO_ONE);
+        set_polygon_offset(reversed);
     }
     if (changed & DrawState::DepthWrite)
         glDepthMask(s.has(DrawState::DepthWrite) ? GL_TRUE : GL_FALSE);
@@ -110,8 +121,8 @@ void StateCache::set(const DrawState& s, bool all) {
         gl_depth_func_ = gl_cull_face_ = GL_NONE; // unknown until set
     // A test left off keeps its function in the GL, to compare against when it is
     // turned on again.
-    if (s.depth != DepthTest::Off && depth_func_of(s.depth) != gl_depth_func_) {
-        gl_depth_func_ = depth_func_of(s.depth);
+    if (s.depth != DepthTest::Off && depth_func_of(s.depth, reversed) != gl_depth_func_) {
+        gl_depth_func_ = depth_func_of(s.depth, reversed);
         glDepthFunc(gl_depth_func_);
     }
     if (all || (s.cull == Cull::Off) != (was.cull == Cull::Off))
@@ -144,6 +155,10 @@ void StateCache::scissor(const ScissorRect& rect) {
     scissor_known_ = true;
 }
 
+bool has_clip_control() {
+    return GLEW_VERSION_4_5 || GLEW_ARB_clip_control;
+}
+
 DrawState read_draw_state() {
     DrawState s;
     s.flags = 0;
@@ -165,14 +180,16 @@ DrawState read_draw_state() {
     glGetBooleanv(GL_COLOR_WRITEMASK, mask);
     flag(DrawState::ColorWrite, mask[0] == GL_TRUE && mask[3] == GL_TRUE);
     flag(DrawState::Clockwise, integer(GL_FRONT_FACE) == GL_CW);
+    const bool reversed = has_clip_control() && integer(GL_CLIP_DEPTH_MODE) == GL_ZERO_TO_ONE;
+    flag(DrawState::ReversedDepth, reversed);
+    // Any other function (GL_EQUAL, GL_ALWAYS) reads as none of the tests.
+    s.depth = DepthTest(0xFF);
     if (glIsEnabled(GL_DEPTH_TEST) != GL_TRUE)
         s.depth = DepthTest::Off;
-    else if (integer(GL_DEPTH_FUNC) == GL_LESS)
-        s.depth = DepthTest::Less;
-    else if (integer(GL_DEPTH_FUNC) == GL_GREATER)
-        s.depth = DepthTest::Greater;
     else
-        s.depth = DepthTest::LessOrEqual;
+        for (DepthTest test : {DepthTest::LessOrEqual, DepthTest::Less, DepthTest::Greater})
+            if (GLenum(integer(GL_DEPTH_FUNC)) == depth_func_of(test, reversed))
+                s.depth = test;
     if (glIsEnabled(GL_CULL_FACE) != GL_TRUE)
         s.cull = Cull::Off;
     else

@@ -22,6 +22,8 @@ enum class StencilOps : std::uint8_t {
     DepthPassCount,
 };
 
+// Named for standard depth, where nearer is less. With DrawState::ReversedDepth the
+// GL function is the mirror (Less is GL_GREATER), so each test keeps its meaning.
 enum class DepthTest : std::uint8_t { Off, LessOrEqual, Less, Greater };
 enum class Cull : std::uint8_t { Off, Back, Front };
 
@@ -35,10 +37,14 @@ struct DrawState {
         ScissorTest = 1u << 4,
         DepthClamp = 1u << 5,
         FramebufferSrgb = 1u << 6,
-        PolygonOffset = 1u << 7, // glPolygonOffset(1, 2)
+        PolygonOffset = 1u << 7, // glPolygonOffset(1, 2), away from the eye
         Clockwise = 1u << 8,     // fronts wound clockwise (a mirrored transform)
         VertexProgram = 1u << 9,
         FragmentProgram = 1u << 10,
+        // Clip depth 0 to 1 (glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE)), nearer is
+        // greater: the depth functions mirrored and the polygon offset negated, so
+        // that it still pushes away from the eye (README: Depth range).
+        ReversedDepth = 1u << 11,
     };
     std::uint32_t flags = DepthWrite | ColorWrite;
     DepthTest depth = DepthTest::LessOrEqual;
@@ -89,6 +95,10 @@ class StateCache {
     bool scissor_known_ = false;
     GLenum gl_depth_func_ = GL_NONE, gl_cull_face_ = GL_NONE;
 };
+
+// Whether the GL can set clip depth 0 to 1 (ARB_clip_control, core in 4.5), which
+// DrawState::ReversedDepth needs.
+bool has_clip_control();
 
 // The state as the GL holds it now (for tests: the cache's view must match it).
 DrawState read_draw_state();

@@ -50,6 +50,7 @@ const CommandSpec& bench_spec() {
          {"--relief", true, false, "with --scale: triangles of the relief mesh (default 1000000)"},
          {"--lights", true, false, "with --scale: light counts (default 1,4,16,64,256)"},
          light_volumes_option(),
+         reversed_depth_option(),
          disable_option(),
          confine_option(),
          max_image_pixels_option(),
@@ -91,16 +92,16 @@ int read_options(const Args& args, Bench& b) {
                              "--error-frames of 1 or more\n");
         return exit_bad_input;
     }
-    RenderSettings light_volumes;
-    if (args.has("--light-volumes") &&
-        !parse_light_volumes(args.value("--light-volumes", ""), &light_volumes)) {
-        std::fprintf(stderr,
-                     "lanterne bench: --light-volumes: expected auto, on or off, got "
-                     "\"%s\"\n",
-                     args.value("--light-volumes", "").c_str());
-        return exit_bad_input;
-    }
-    b.light_volumes = light_volumes.light_volumes;
+    RenderSettings given;
+    for (const auto& [option, parse] : {std::pair{"--light-volumes", parse_light_volumes},
+                                        std::pair{"--reversed-depth", parse_reversed_depth}})
+        if (args.has(option) && !parse(args.value(option, ""), &given)) {
+            std::fprintf(stderr, "lanterne bench: %s: expected auto, on or off, got \"%s\"\n",
+                         option, args.value(option, "").c_str());
+            return exit_bad_input;
+        }
+    b.light_volumes = given.light_volumes;
+    b.reversed_depth = given.reversed_depth;
     return toggles_from_args(args, "bench", &b.toggles) ? exit_ok : exit_bad_input;
 }
 
@@ -109,6 +110,7 @@ bool build_settings(const Scene& scene, const Bench& b, std::vector<Setting>& se
     auto add = [&](Quality quality, int size) {
         Setting s;
         s.settings.light_volumes = b.light_volumes;
+        s.settings.reversed_depth = b.reversed_depth;
         s.settings.quality = quality;
         s.settings.attenuation_size = size;
         s.timed = build_renderer(scene, s.settings);
@@ -139,6 +141,7 @@ bool build_mode_settings(const Scene& scene, const Bench& b, std::vector<Setting
         Setting s;
         s.settings = settings_of(scene);
         s.settings.light_volumes = b.light_volumes;
+        s.settings.reversed_depth = b.reversed_depth;
         s.settings.economy = mode.economy;
         parse_mipmaps(mode.mipmaps, &s.settings);
         s.timed = build_renderer(scene, s.settings);

@@ -21,6 +21,7 @@ struct Bench : Prologue {
     int frames = 30, warmup = 3, error_frames = 3;
     bool modes = false;
     RenderSettings::LightVolumes light_volumes = RenderSettings::LightVolumes::Auto;
+    RenderSettings::ReversedDepth reversed_depth = RenderSettings::ReversedDepth::Auto;
 };
 
 // One setting: its renderers and what was measured of it.

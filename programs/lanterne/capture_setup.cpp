@@ -42,6 +42,7 @@ const CommandSpec& capture_spec() {
          attenuation_size_option(),
          mipmaps_option(),
          light_volumes_option(),
+         reversed_depth_option(),
          {"--no-economy", false, false,
           "draw every light on every object over the whole screen with the full program\n"
           "                          (the tutorial's naive cost, to measure what the economy "

@@ -105,6 +105,27 @@ const char* light_volumes_name(const RenderSettings& settings) {
     return "auto";
 }
 
+const OptionSpec& reversed_depth_option() {
+    static const OptionSpec option{
+        "--reversed-depth", true, false,
+        "auto (default): a frame whose far / near exceeds 16384 lays reversed depth in a\n"
+        "                          32-bit float depth buffer; on: every frame; off: 24-bit depth"};
+    return option;
+}
+
+bool parse_reversed_depth(const std::string& name, RenderSettings* settings) {
+    using RD = RenderSettings::ReversedDepth;
+    if (name == "auto")
+        settings->reversed_depth = RD::Auto;
+    else if (name == "on")
+        settings->reversed_depth = RD::On;
+    else if (name == "off")
+        settings->reversed_depth = RD::Off;
+    else
+        return false;
+    return true;
+}
+
 bool parse_mipmaps(const std::string& name, RenderSettings* settings) {
     if (name != "auto" && name != "on" && name != "off")
         return false;
@@ -138,6 +159,12 @@ bool settings_from_args(const Args& args, const Scene& scene, RenderSettings* se
         !parse_light_volumes(args.value("--light-volumes", ""), settings)) {
         *error = "--light-volumes: expected auto, on or off, got \"" +
                  args.value("--light-volumes", "") + "\"";
+        return false;
+    }
+    if (args.has("--reversed-depth") &&
+        !parse_reversed_depth(args.value("--reversed-depth", ""), settings)) {
+        *error = "--reversed-depth: expected auto, on or off, got \"" +
+                 args.value("--reversed-depth", "") + "\"";
         return false;
     }
     if (args.has("--attenuation-size")) {

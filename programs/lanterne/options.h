@@ -13,8 +13,8 @@
 
 namespace lanterne::app {
 
-// --quality, --attenuation-size, --mipmaps and --light-volumes, over the scene's own
-// settings.
+// --quality, --attenuation-size, --mipmaps, --light-volumes and --reversed-depth, over
+// the scene's own settings.
 const OptionSpec& quality_option();
 const OptionSpec& attenuation_size_option();
 const OptionSpec& mipmaps_option();
@@ -22,6 +22,9 @@ const OptionSpec& light_volumes_option();
 // "auto", "on" or "off" into RenderSettings::light_volumes; false on another name.
 bool parse_light_volumes(const std::string& name, RenderSettings* settings);
 const char* light_volumes_name(const RenderSettings& settings);
+const OptionSpec& reversed_depth_option();
+// "auto", "on" or "off" into RenderSettings::reversed_depth; false on another name.
+bool parse_reversed_depth(const std::string& name, RenderSettings* settings);
 // "auto", "on" or "off" into RenderSettings::mipmaps and mipmaps_where_minified;
 // false on another name. mipmaps_name: the setting's name back.
 bool parse_mipmaps(const std::string& name, RenderSettings* settings);

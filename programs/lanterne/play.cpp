@@ -50,6 +50,7 @@ const CommandSpec& play_spec() {
          attenuation_size_option(),
          mipmaps_option(),
          light_volumes_option(),
+         reversed_depth_option(),
          {"--seconds", true, false, "quit after this many seconds of wall time"},
          {"--screenshots", true, false,
           "save the first N frames as screenshots, as F12 does (for scripted checks)"},

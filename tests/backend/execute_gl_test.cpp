@@ -146,6 +146,8 @@ TEST(Execute, TheStateCacheKnowsTheGlStateAfterEveryKindOfFrame) {
     srgb.color.output = ColorEncoding::Srgb;
     RenderSettings precise = settings_of(shadowed);
     precise.quality = Quality::Precise;
+    RenderSettings reversed = settings_of(shadowed), reversed_precise = precise;
+    reversed.reversed_depth = reversed_precise.reversed_depth = RenderSettings::ReversedDepth::On;
     RenderToggles debug;
     debug.light_markers = debug.light_scissors = true;
     RenderToggles normals;
@@ -163,6 +165,8 @@ TEST(Execute, TheStateCacheKnowsTheGlStateAfterEveryKindOfFrame) {
         {"surface view", shadowed, settings_of(shadowed), normals, false},
         {"precise, blit", shadowed, precise, {}, true},
         {"sRGB through the resolve program", srgb, settings_of(srgb), debug, false},
+        {"reversed depth, counting, markers", shadowed, reversed, debug, true},
+        {"reversed depth, precise", shadowed, reversed_precise, {}, false},
     };
     for (const Case& c : cases) {
         SCOPED_TRACE(c.name);

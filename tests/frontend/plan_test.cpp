@@ -345,3 +345,40 @@ TEST(LightVolumePlanning, AutoLeavesSmallLightsToTheScissor) {
          plan_frame(scene, build_cull_data(scene), settings, view, no_attenuation).lights)
         EXPECT_FALSE(pass.light_volume);
 }
+
+// Reversed depth only where 24 bits cannot separate the camera's depths (far / near
+// beyond reversed_depth_min_ratio), or as the settings force; every plan draws with
+// the camera's frustum at infinity and clears depth to the far plane's.
+TEST(DepthPlanning, ReversedDepthWhereTheRatioNeedsIt) {
+    Scene scene = quad_scene();
+    add_quad(scene, {0, 0, 0});
+    using RD = RenderSettings::ReversedDepth;
+    struct Row {
+        double near, far;
+        RD setting;
+        DepthRange expected;
+    };
+    const Row rows[] = {
+        {0.05, 100.0, RD::Auto, DepthRange::Standard},
+        {0.01, 0.01 * reversed_depth_min_ratio, RD::Auto, DepthRange::Standard},
+        {0.01, 0.01 * reversed_depth_min_ratio * 1.01, RD::Auto, DepthRange::Reversed},
+        {1e-6, 1e9, RD::Auto, DepthRange::Reversed},
+        {1e-6, 1e9, RD::Off, DepthRange::Standard},
+        {0.05, 100.0, RD::On, DepthRange::Reversed},
+    };
+    for (const Row& row : rows) {
+        scene.camera.near = row.near;
+        scene.camera.far = row.far;
+        RenderSettings settings;
+        settings.reversed_depth = row.setting;
+        const FramePlan p = plan(scene, settings);
+        SCOPED_TRACE(testing::Message() << row.near << " to " << row.far);
+        EXPECT_EQ(p.depth.range, row.expected);
+        const CameraState camera = camera_at(scene.camera, 0.0);
+        EXPECT_EQ(p.depth.clear, far_plane_depth(camera, row.expected));
+        EXPECT_EQ(p.depth.projection,
+                  drawing_projection(camera, double(kWidth) / kHeight, row.expected));
+        // The frustum the front end culls with is the camera's, far plane and all.
+        EXPECT_EQ(p.projection, projection_matrix(camera, double(kWidth) / kHeight));
+    }
+}

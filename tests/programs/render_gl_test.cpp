@@ -226,6 +226,26 @@ TEST_F(Scratch, LightVolumesOptionReachesTheRenderer) {
     }
 }
 
+// --reversed-depth off on a camera whose far / near 24 bits cannot separate: the load
+// says what to set; auto lays reversed depth and says nothing.
+TEST_F(Scratch, ReversedDepthOptionReachesTheRenderer) {
+    const std::string scene = data("stability/deep_range.json");
+    Result off =
+        run("capture " + scene + " --size 32x24 --reversed-depth off --out " + dir_.string());
+    EXPECT_EQ(off.status, 0) << off.output;
+    EXPECT_CONTAINS(off.output, "/camera/near: far / near is 1e+15");
+    Result automatic = run("capture " + scene + " --size 32x24 --out " + dir_.string());
+    EXPECT_EQ(automatic.status, 0) << automatic.output;
+    EXPECT_EQ(automatic.output.find("far / near"), std::string::npos) << automatic.output;
+    for (const char* command : {"capture", "bench", "play"}) {
+        const std::string out = std::string(command) == "capture" ? " --out " + dir_.string() : "";
+        Result bad = run(std::string(command) + " " + source("configs/tutorial.json") +
+                         " --reversed-depth sometimes" + out);
+        EXPECT_EQ(bad.status, 2) << command << ": " << bad.output;
+        EXPECT_CONTAINS(bad.output, "--reversed-depth: expected auto, on or off");
+    }
+}
+
 std::set<std::string> keys_of(const nlohmann::json& object) {
     std::set<std::string> keys;
     for (const auto& item : object.items())
