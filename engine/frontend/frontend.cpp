@@ -411,6 +411,62 @@ AmbientFeatures ambient_features(const Material& m, const RenderToggles& t,
 
 namespace {
 
+// Float rounding of a volume's coordinates, relative to their size: a triangle whose
+// plane passes closer to the eye than this is edge-on to it (drop_edge_on_triangles).
+constexpr double kEdgeOnTolerance = 2.5e-7;
+
+// Whether the eye lies in the plane of the volume triangle `v` (three vertices, the
+// caster's space) to the rounding of its coordinates: its points (w = 1) taken from
+// the eye, its directions to infinity (w = 0) away from the light at `light`, or for a
+// directional light (light.w = 0) the one direction -light. `eye_size`: |eye|.
+bool edge_on_to_the_eye(const glm::vec4* v, const glm::dvec3& eye, double eye_size,
+                        const glm::dvec4& light) {
+    glm::dvec3 points[3], directions[3];
+    int finite = 0, infinite = 0;
+    double largest = 0.0; // the largest squared distance of a point from the eye
+    for (int k = 0; k < 3; ++k) {
+        const glm::dvec3 p(v[k]);
+        if (v[k].w != 0.0f) {
+            points[finite] = p - eye;
+            largest = std::max(largest, glm::dot(points[finite], points[finite]));
+            ++finite;
+        } else {
+            directions[infinite++] = light.w == 0.0 ? -glm::dvec3(light) : p - glm::dvec3(light);
+        }
+    }
+    if (finite == 0)
+        return false; // a far cap, wholly at infinity
+    const glm::dvec3 normal = finite == 3 ? glm::cross(points[1] - points[0], points[2] - points[0])
+                              : finite == 2 ? glm::cross(points[1] - points[0], directions[0])
+                                            : glm::cross(directions[0], directions[1]);
+    // |normal . p| / |normal|, the eye's distance from the plane, against the size of
+    // the coordinates (squared: one root a triangle).
+    const double distance = glm::dot(normal, points[0]);
+    const double size = kEdgeOnTolerance * (std::sqrt(largest) + eye_size);
+    return distance * distance <= size * size * glm::dot(normal, normal) &&
+           glm::dot(normal, normal) > 0.0; // a degenerate one covers nothing either way
+}
+
+// Leaves out the triangles of the volume at `first` (its caps then its sides) whose
+// plane holds the eye: the camera on a caster's vertex or edge, or in the plane of one
+// of its faces. Exactly edge-on, a triangle covers no pixel center and counts
+// nothing; rasterized, rounding makes it a sliver whose depths scatter in front of
+// and behind the surfaces, false counts along a line. Keeps the order: caps first.
+void drop_edge_on_triangles(std::vector<glm::vec4>& vertices, ShadowVolumeDraw& draw,
+                            const glm::dvec3& eye, const glm::dvec4& light) {
+    const double eye_size = glm::length(eye);
+    std::uint32_t kept = draw.first, kept_caps = 0;
+    for (std::uint32_t t = draw.first; t < std::uint32_t(vertices.size()); t += 3) {
+        if (edge_on_to_the_eye(&vertices[t], eye, eye_size, light))
+            continue;
+        std::copy_n(vertices.begin() + t, 3, vertices.begin() + kept);
+        kept += 3;
+        kept_caps += t < draw.first + draw.cap_vertices ? 3 : 0;
+    }
+    vertices.resize(kept);
+    draw.cap_vertices = kept_caps;
+}
+
 // The volumes of the casters that can darken what the light pass draws. With the
 // economy off, every caster's, with caps.
 void plan_shadow_volumes(const Scene& scene, const CullData& cull, FramePlan& plan,
@@ -457,6 +513,8 @@ void plan_shadow_volumes(const Scene& scene, const CullData& cull, FramePlan& pl
         const ShadowVolumeCounts counts = append_shadow_volume(
             adjacency, mesh, glm::vec4(draw.object_light), draw.depth_fail, plan.shadow_vertices);
         draw.cap_vertices = 3 * counts.cap_triangles;
+        const glm::dvec3 eye = glm::dvec3(glm::inverse(object.model) * glm::dvec4(plan.eye, 1.0));
+        drop_edge_on_triangles(plan.shadow_vertices, draw, eye, draw.object_light);
         draw.count = std::uint32_t(plan.shadow_vertices.size()) - draw.first;
         if (draw.count > 0)
             pass.shadow_volumes.push_back(draw);

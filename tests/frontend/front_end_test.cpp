@@ -11,7 +11,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <string>
+#include <vector>
 
 using namespace lanterne;
 
@@ -197,4 +200,61 @@ TEST(FrontEnd, MagnifiedDrawsAreMarkedInThePlan) {
     const FramePlan trilinear = FrontEnd(scene, settings).plan(view);
     for (const AmbientDraw& d : trilinear.ambient)
         EXPECT_TRUE(d.minified);
+}
+
+// The distance from the eye to the plane of a volume triangle (`v`, in the caster's
+// space; w = 0: to infinity away from the point light at `light`), over the size of
+// the triangle's points from the eye; infinite for a far cap or a degenerate one.
+double edge_on_measure(const glm::vec4* v, const glm::dvec3& eye, const glm::dvec3& light) {
+    std::vector<glm::dvec3> points, directions;
+    for (int k = 0; k < 3; ++k)
+        (v[k].w != 0.0f ? points : directions)
+            .push_back(v[k].w != 0.0f ? glm::dvec3(v[k]) - eye : glm::dvec3(v[k]) - light);
+    if (points.empty())
+        return HUGE_VAL;
+    glm::dvec3 n = points.size() == 3   ? glm::cross(points[1] - points[0], points[2] - points[0])
+                   : points.size() == 2 ? glm::cross(points[1] - points[0], directions[0])
+                                        : glm::cross(directions[0], directions[1]);
+    if (glm::length(n) == 0.0)
+        return HUGE_VAL;
+    double size = 0.0;
+    for (const glm::dvec3& p : points)
+        size = std::max(size, glm::length(p));
+    return std::abs(glm::dot(glm::normalize(n), points[0])) / size;
+}
+
+// With the camera on a caster's corner, the volume's triangles whose plane holds the
+// eye (the faces and sides through the corner) are edge-on: the plan leaves them out,
+// also where the camera is on the corner only to rounding (the box turned 30 degrees,
+// the camera 1e-12 off, as a position written with 12 digits puts it). 1 mm off the
+// corner none is, and none is left out.
+TEST(FrontEnd, VolumeTrianglesEdgeOnToTheEyeAreLeftOut) {
+    Diagnostics diag;
+    Scene scene =
+        load_scene(std::string(LANTERNE_TEST_DATA) + "/stability/caster_vertex.json", diag);
+    ASSERT_TRUE(diag.empty()) << diag.to_string();
+    scene.objects[1].rotation_deg.y = 30.0;
+    const glm::dmat4 model = object_transform(scene.objects[1]);
+    const glm::dvec3 corner(model * glm::dvec4(0.5, 0.5, 0.5, 1.0));
+    auto volume_at = [&](const glm::dvec3& eye, std::size_t* triangles) {
+        Scene s = scene;
+        s.camera.position = eye;
+        const FramePlan plan = FrontEnd(s, settings_of(s)).plan(view_of(s));
+        EXPECT_EQ(plan.lights.at(0).shadow_volumes.size(), 1u);
+        const ShadowVolumeDraw& v = plan.lights[0].shadow_volumes.at(0);
+        EXPECT_TRUE(v.depth_fail);
+        const glm::dvec3 object_eye(glm::inverse(model) * glm::dvec4(eye, 1.0));
+        double closest = HUGE_VAL;
+        for (std::uint32_t t = v.first; t < v.first + v.count; t += 3)
+            closest = std::min(closest, edge_on_measure(&plan.shadow_vertices[t], object_eye,
+                                                        glm::dvec3(v.object_light)));
+        *triangles = v.count / 3;
+        return closest;
+    };
+    std::size_t on = 0, off = 0;
+    EXPECT_GT(volume_at(corner + glm::dvec3(model * glm::dvec4(1e-12, 1e-12, 1e-12, 0.0)), &on),
+              1e-9);
+    EXPECT_GT(volume_at(corner + glm::dvec3(model * glm::dvec4(1e-3, 1e-3, 1e-3, 0.0)), &off),
+              1e-5);
+    EXPECT_LT(on, off);
 }
