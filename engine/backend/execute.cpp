@@ -347,11 +347,11 @@ void BackEnd::shadow_volumes(const FramePlan& plan, const LightPass& pass, const
     if (pass.shadow_volumes.empty())
         return;
     // Only the stencil is written: fixed-function fragments, no color. LESS, and the
-    // caps pushed a little deeper: where a cap lies on the surface it was made from (a
-    // face turned from the light, or a sheet), it counts as behind it, never as a coin
-    // toss of rounding between the two passes. Not the sides: seen edge-on, the slope
-    // would push them far behind the lit faces beside their edge, and the count there
-    // would not cancel.
+    // caps pushed a few depth steps deeper (DrawState::PolygonOffset, no slope factor):
+    // where a cap lies on the surface it was made from (a face turned from the light, or
+    // a sheet), it counts as behind it, never as a coin toss of rounding between the two
+    // passes. Not the sides: they lie on no surface, only their edge on the caster, and
+    // pushed they would part from the faces beside it, where the count must cancel.
     DrawState volumes =
         stencil_test(base.without(DrawState::FragmentProgram | DrawState::ColorWrite), GL_ALWAYS, 0,
                      0xFF, gl::StencilOps::Keep, kShadowCountBits);

@@ -26,10 +26,14 @@ GLenum depth_func_of(DepthTest depth, bool reversed) {
     return reversed ? GL_GEQUAL : GL_LEQUAL;
 }
 
-// glPolygonOffset(1, 2) away from the eye: toward 0 when depth is reversed.
+// glPolygonOffset(0, 4) away from the eye: toward 0 when depth is reversed. Units
+// alone: 4 steps of the depth buffer cover two passes' rounding of one surface. No
+// slope factor: a cap seen almost edge-on (the camera inside a caster, a millimetre
+// from its faces) has a depth slope so steep that one pixel's worth of it pushed the
+// cap behind the floor beyond it, lines of false shadow.
 void set_polygon_offset(bool reversed) {
     const float sign = reversed ? -1.0f : 1.0f;
-    glPolygonOffset(sign * 1.0f, sign * 2.0f);
+    glPolygonOffset(0.0f, sign * 4.0f);
 }
 
 struct FaceOps {

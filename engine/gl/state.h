@@ -37,7 +37,7 @@ struct DrawState {
         ScissorTest = 1u << 4,
         DepthClamp = 1u << 5,
         FramebufferSrgb = 1u << 6,
-        PolygonOffset = 1u << 7, // glPolygonOffset(1, 2), away from the eye
+        PolygonOffset = 1u << 7, // glPolygonOffset(0, 4): 4 depth steps away from the eye
         Clockwise = 1u << 8,     // fronts wound clockwise (a mirrored transform)
         VertexProgram = 1u << 9,
         FragmentProgram = 1u << 10,
