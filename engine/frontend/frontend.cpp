@@ -464,6 +464,7 @@ void plan_shadow_volumes(const Scene& scene, const CullData& cull, FramePlan& pl
             !economy || directional || volume_shape(adjacency) == VolumeShape::Sheet ||
             !near_plane_clear_of_shadow(light, near_corners, object.min, object.max);
         caster.object_light = glm::inverse(object.model) * homogeneous;
+        caster.eye = glm::dvec3(glm::inverse(object.model) * glm::dvec4(plan.eye, 1.0));
         casters.push_back(caster);
     }
     append_shadow_volumes(scene, cull, casters, plan, pass);
@@ -627,7 +628,18 @@ void plan_light_volume(const RenderSettings& settings, const LightReach& reach, 
     pass.light_volume_radius = reach.reach;
 }
 
-} // namespace
+// Reversed depth where the camera's far / near needs it (reversed_depth_min_ratio),
+// or as the settings force.
+DepthPlan plan_depth(const RenderSettings& settings, const CameraState& camera, double aspect) {
+    using RD = RenderSettings::ReversedDepth;
+    const bool reversed = settings.reversed_depth == RD::On ||
+                          (settings.reversed_depth == RD::Auto && needs_reversed_depth(camera));
+    DepthPlan depth;
+    depth.range = reversed ? DepthRange::Reversed : DepthRange::Standard;
+    depth.projection = drawing_projection(camera, aspect, depth.range);
+    depth.clear = far_plane_depth(camera, depth.range);
+    return depth;
+}
 
 // The factor of the vectors from `from` to the surfaces the light vertex program
 // hands over: 0.5 / radius (in radii, as the attenuation), unless the radius is
@@ -647,12 +659,19 @@ double vector_scale(const glm::dvec3& from, double radius, const CullData& cull)
     return 0.5 / (known ? std::min(radius, reach) : radius);
 }
 
+} // namespace
+
+bool needs_reversed_depth(const CameraState& camera) {
+    return camera.far / camera.near > reversed_depth_min_ratio;
+}
+
 FramePlan plan_frame(const Scene& scene, const CullData& cull, const RenderSettings& settings,
                      const FrameView& view, const RenderToggles& toggles) {
     FramePlan plan;
     double aspect = view.height > 0 ? double(view.width) / view.height : 1.0;
     plan.projection = projection_matrix(view.camera, aspect);
     plan.view = view_matrix(view.camera);
+    plan.depth = plan_depth(settings, view.camera, aspect);
     plan.eye = view.camera.position;
     plan.viewport = {0, 0, view.width, view.height};
     plan.markers = toggles.light_markers;

@@ -17,6 +17,7 @@ struct ShadowCaster {
     int object = 0;
     bool depth_fail = true;
     glm::dvec4 object_light{0.0}; // ShadowVolumeDraw::object_light
+    glm::dvec3 eye{0.0};          // the camera, in the caster's space
 };
 
 // Appends the casters' volumes to plan.shadow_vertices and pass.shadow_volumes, in
