@@ -251,7 +251,8 @@ bool edges_convex(const EdgeAdjacency& adjacency, const Mesh& mesh, double toler
         return glm::dvec3(adjacency.positions[a]);
     };
     for (const EdgeAdjacency::Edge& e : adjacency.edges) {
-        for (const auto& [plane, other] : {std::pair(e.left, e.right), std::pair(e.right, e.left)}) {
+        for (const auto& [plane, other] :
+             {std::pair(e.left, e.right), std::pair(e.right, e.left)}) {
             const std::array<glm::dvec3, 3> p = corners_of(adjacency, mesh, plane);
             const glm::dvec3 n = glm::normalize(glm::cross(p[1] - p[0], p[2] - p[0]));
             if (!(glm::dot(n, opposite(other, e.a, e.b) - p[0]) <= tolerance))
