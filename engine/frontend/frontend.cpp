@@ -641,13 +641,9 @@ DepthPlan plan_depth(const RenderSettings& settings, const CameraState& camera, 
     return depth;
 }
 
-// The factor of the vectors from `from` to the surfaces the light vertex program
-// hands over: 0.5 / radius (in radii, as the attenuation), unless the radius is
-// larger than the scene's farthest reach from `from` (a radius or far plane of
-// 1e16 in a 10 m room), where it would shrink them under the fragment program's
-// normalization guard; then 0.5 / that reach, which keeps them at most half a
-// unit long.
-double vector_scale(const glm::dvec3& from, double radius, const CullData& cull) {
+// The distance from `from` to the farthest corner of the scene's bounds (0 for a
+// scene without objects).
+double farthest_reach(const glm::dvec3& from, const CullData& cull) {
     double reach = 0.0;
     for (int corner = 0; corner < 8; ++corner) {
         const glm::dvec3 c(corner & 1 ? cull.scene_max.x : cull.scene_min.x,
@@ -655,6 +651,15 @@ double vector_scale(const glm::dvec3& from, double radius, const CullData& cull)
                            corner & 4 ? cull.scene_max.z : cull.scene_min.z);
         reach = std::max(reach, glm::length(c - from));
     }
+    return reach;
+}
+
+// The factor of the vectors to the surfaces the light vertex program hands over:
+// 0.5 / radius (in radii, as the attenuation), unless the radius is larger than the
+// scene's farthest reach from where they start (a radius or far plane of 1e16 in a
+// 10 m room), where it would shrink them under the fragment program's normalization
+// guard; then 0.5 / that reach, which keeps them at most half a unit long.
+double vector_scale(double radius, double reach) {
     const bool known = reach > 0.0 && std::isfinite(reach);
     return 0.5 / (known ? std::min(radius, reach) : radius);
 }
@@ -693,6 +698,8 @@ FramePlan plan_frame(const Scene& scene, const CullData& cull, const RenderSetti
     }
     plan_ambient(scene, cull, settings, toggles, engine_textures, plan);
 
+    // The eye's vector scale differs between lights only by their radii.
+    const double eye_reach = farthest_reach(view.camera.position, cull);
     for (std::size_t l = 0; l < scene.lights.size(); ++l) {
         LightPass pass;
         pass.light = int(l);
@@ -704,9 +711,10 @@ FramePlan plan_frame(const Scene& scene, const CullData& cull, const RenderSetti
             pass.state.radius = view.camera.far;
         const LightState& light = pass.state;
         const bool directional = light.type == LightType::Directional;
+        const double light_reach = directional ? 0.0 : farthest_reach(light.position, cull);
         pass.vector_scale =
-            glm::vec4(directional ? 1.0f : float(vector_scale(light.position, light.radius, cull)),
-                      float(vector_scale(view.camera.position, light.radius, cull)), 0.0f, 0.0f);
+            glm::vec4(directional ? 1.0f : float(vector_scale(light.radius, light_reach)),
+                      float(vector_scale(light.radius, eye_reach)), 0.0f, 0.0f);
         const LightReach reach(light, toggles);
         const glm::dvec3 shine = light.color * light.intensity;
         pass.dark = std::max({shine.r, shine.g, shine.b}) <= 0.0;
