@@ -428,8 +428,8 @@ void BackEnd::draw_volumes(const FramePlan& plan, const LightPass& pass, const D
 // over the viewport, at any depth.
 void BackEnd::fold_shadow_count(const FramePlan& plan, const LightPass& pass,
                                 const DrawState& volumes) {
-    DrawState s = volumes.without(DrawState::VertexProgram | DrawState::DepthClamp |
-                                  DrawState::PolygonOffset | DrawState::Clockwise);
+    DrawState s =
+        volumes.without(DrawState::VertexProgram | DrawState::PolygonOffset | DrawState::Clockwise);
     s.depth = gl::DepthTest::Off;
     s.cull = gl::Cull::Off;
     // Passes where the count is not 0 and writes the mark with a count of 0 there.

@@ -101,7 +101,6 @@ void StateCache::set(const DrawState& s, bool all) {
     flag(DrawState::AddBlend, GL_BLEND);
     flag(DrawState::StencilTest, GL_STENCIL_TEST);
     flag(DrawState::ScissorTest, GL_SCISSOR_TEST);
-    flag(DrawState::DepthClamp, GL_DEPTH_CLAMP);
     flag(DrawState::FramebufferSrgb, GL_FRAMEBUFFER_SRGB);
     const std::uint32_t offsets = DrawState::PolygonOffset | DrawState::TowardEye;
     if (changed & offsets)
@@ -180,7 +179,6 @@ DrawState read_draw_state() {
     flag(DrawState::AddBlend, glIsEnabled(GL_BLEND) == GL_TRUE);
     flag(DrawState::StencilTest, glIsEnabled(GL_STENCIL_TEST) == GL_TRUE);
     flag(DrawState::ScissorTest, glIsEnabled(GL_SCISSOR_TEST) == GL_TRUE);
-    flag(DrawState::DepthClamp, glIsEnabled(GL_DEPTH_CLAMP) == GL_TRUE);
     flag(DrawState::FramebufferSrgb, glIsEnabled(GL_FRAMEBUFFER_SRGB) == GL_TRUE);
     if (glIsEnabled(GL_POLYGON_OFFSET_FILL) == GL_TRUE) {
         GLfloat factor = 0.0f;

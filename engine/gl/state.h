@@ -35,7 +35,8 @@ struct DrawState {
         ColorWrite = 1u << 2,
         StencilTest = 1u << 3,
         ScissorTest = 1u << 4,
-        DepthClamp = 1u << 5,
+        // 1u << 5: depth clamping, which no pass needs since the far plane is at
+        // infinity (README: Depth range).
         FramebufferSrgb = 1u << 6,
         PolygonOffset = 1u << 7, // glPolygonOffset(0, 4): 4 depth steps away from the eye
         Clockwise = 1u << 8,     // fronts wound clockwise (a mirrored transform)
