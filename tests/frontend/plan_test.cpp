@@ -158,7 +158,7 @@ TEST(Plan, MirroredObjectIsFlaggedAndCulledByItsFlippedNormal) {
     // front still faces +Z (the GPU draws it with clockwise fronts).
     Scene scene = quad_scene();
     add_quad(scene, {0.0, 0.0, 0.0}, {-1.0, 1.0, 1.0});
-    add_light(scene, {0.0, 0.0, 1.0}, 2.0);
+    add_light(scene, {0.0, 0.0, 1.0}, 1.5);
     const CullData cull = build_cull_data(scene);
     const Cluster& cluster = cull.objects[0].submeshes[0][0];
     EXPECT_TRUE(cluster.flat);
@@ -381,4 +381,22 @@ TEST(DepthPlanning, ReversedDepthWhereTheRatioNeedsIt) {
         // The frustum the front end culls with is the camera's, far plane and all.
         EXPECT_EQ(p.projection, projection_matrix(camera, double(kWidth) / kHeight));
     }
+}
+
+// Issue 19: the light and eye vectors are measured in radii while the radius is
+// shorter than the scene's farthest reach from where they start, else in that reach,
+// so a radius of 1e16 in a 2 m scene keeps them near unit length.
+TEST(Plan, VectorScaleIsTheRadiusUpToTheScenesReach) {
+    Scene scene = quad_scene();
+    add_quad(scene, {0.0, 0.0, 0.0}); // [-1, 1]^2 at z = 0
+    add_light(scene, {0.0, 0.0, 1.0}, 1.5);
+    add_light(scene, {0.0, 0.0, 1.0}, 1e16);
+    const FramePlan p = plan(scene);
+    ASSERT_EQ(p.lights.size(), 2u);
+    const double light_reach = std::sqrt(3.0); // to a corner (1, 1, 0)
+    const double eye_reach = std::sqrt(27.0);  // from (0, 0, 5)
+    EXPECT_FLOAT_EQ(p.lights[0].vector_scale.x, float(0.5 / 1.5));
+    EXPECT_FLOAT_EQ(p.lights[0].vector_scale.y, float(0.5 / 1.5));
+    EXPECT_FLOAT_EQ(p.lights[1].vector_scale.x, float(0.5 / light_reach));
+    EXPECT_FLOAT_EQ(p.lights[1].vector_scale.y, float(0.5 / eye_reach));
 }
