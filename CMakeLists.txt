@@ -136,6 +136,7 @@ add_executable(lanterne
   programs/lanterne/prologue.cpp
   programs/lanterne/reference_command.cpp
   programs/lanterne/resources.cpp
+  programs/lanterne/say.cpp
   programs/lanterne/schema.cpp
   programs/lanterne/screenshot.cpp
 )

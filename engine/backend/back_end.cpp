@@ -222,7 +222,8 @@ bool BackEnd::compile_programs(const ProgramSet& programs, Diagnostics& diag) {
                 continue;
             if (!custom)
                 throw std::logic_error(error.to_string() + "\n" + v.source);
-            diag.error(FileLocation{error.file, error.line, error.column}, error.detail());
+            diag.error(FileLocation{error.file, error.line, error.column}, error.driver_message,
+                       error.listing());
         }
         if (!diag.empty())
             return false;

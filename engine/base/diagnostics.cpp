@@ -4,8 +4,94 @@
 
 namespace lanterne {
 
+// Control characters never reach a terminal from the input: a name holding "\n" would
+// forge a line of its own ("scene.json: ok"), ESC and OSC sequences would clear the
+// screen or set the window's title. They are written as JSON writes them ("\n",
+// "\u001b"); bytes that are not UTF-8 as "\xff". C1 controls (U+0080 to U+009F) are
+// escaped too: some terminals take them as ESC sequences.
+static void append_hex(std::string& out, const char* prefix, unsigned char c) {
+    static const char hex[] = "0123456789abcdef";
+    out += prefix;
+    out += hex[c >> 4];
+    out += hex[c & 15];
+}
+
+static void append_escaped(std::string& out, unsigned char c) {
+    switch (c) {
+    case '\n':
+        out += "\\n";
+        return;
+    case '\r':
+        out += "\\r";
+        return;
+    case '\t':
+        out += "\\t";
+        return;
+    case '\b':
+        out += "\\b";
+        return;
+    case '\f':
+        out += "\\f";
+        return;
+    default:
+        break;
+    }
+    append_hex(out, "\\u00", c);
+}
+
+// The length of the well-formed UTF-8 sequence at `text[i]`, 0 when it is not one
+// (a stray continuation byte, a truncated or overlong sequence, a surrogate).
+static std::size_t utf8_sequence_length(const std::string& text, std::size_t i) {
+    const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
+    const unsigned char lead = byte(i);
+    std::size_t length = lead < 0x80                    ? 1
+                         : lead >= 0xC2 && lead <= 0xDF ? 2
+                         : lead >= 0xE0 && lead <= 0xEF ? 3
+                         : lead >= 0xF0 && lead <= 0xF4 ? 4
+                                                        : 0;
+    if (length == 0 || i + length > text.size())
+        return 0;
+    for (std::size_t k = 1; k < length; ++k)
+        if ((byte(i + k) & 0xC0) != 0x80)
+            return 0;
+    const unsigned char second = length > 1 ? byte(i + 1) : 0;
+    if ((lead == 0xE0 && second < 0xA0) || (lead == 0xED && second > 0x9F) ||
+        (lead == 0xF0 && second < 0x90) || (lead == 0xF4 && second > 0x8F))
+        return 0;
+    return length;
+}
+
+std::string printable(const std::string& text, bool keep_newlines) {
+    std::string out;
+    out.reserve(text.size());
+    for (std::size_t i = 0; i < text.size();) {
+        const auto c = static_cast<unsigned char>(text[i]);
+        if (c < 0x20 || c == 0x7F) {
+            if (c == '\n' && keep_newlines)
+                out += '\n';
+            else
+                append_escaped(out, c);
+            ++i;
+            continue;
+        }
+        const std::size_t length = utf8_sequence_length(text, i);
+        if (length == 0) {
+            append_hex(out, "\\x", c);
+            ++i;
+            continue;
+        }
+        if (length == 2 && c == 0xC2 && static_cast<unsigned char>(text[i + 1]) <= 0x9F) {
+            append_hex(out, "\\u00", static_cast<unsigned char>(text[i + 1]));
+        } else {
+            out.append(text, i, length);
+        }
+        i += length;
+    }
+    return out;
+}
+
 std::string FileLocation::to_string() const {
-    std::string out = file;
+    std::string out = printable(file);
     if (line > 0) {
         out += ":" + std::to_string(line);
         if (column > 0)
@@ -17,8 +103,10 @@ std::string FileLocation::to_string() const {
 std::string Diagnostic::to_string() const {
     std::string out = location().to_string();
     if (!path.empty())
-        out += ": " + path;
-    out += ": " + message;
+        out += ": " + printable(path);
+    out += ": " + printable(message);
+    for (const std::string& line : listing)
+        out += "\n    " + printable(line);
     return out;
 }
 
@@ -33,6 +121,8 @@ void Diagnostics::add(Listing& listing, Diagnostic d) {
     }
     d.path = excerpt(d.path, kMaxPointerBytes);
     d.message = excerpt(d.message, kMaxMessageBytes);
+    for (std::string& line : d.listing)
+        line = excerpt(line, kMaxMessageBytes);
     listing.kept.push_back(std::move(d));
 }
 
@@ -42,7 +132,7 @@ std::string Diagnostics::omitted_lines(const Listing& listing, const char* prefi
     for (const std::string& file : listing.files_over_the_limit) {
         const std::size_t more = listing.per_file.at(file) - kMaxErrorsPerFile;
         out += std::string(prefix) + "... and " + std::to_string(more) + " more " + what +
-               (more == 1 ? "" : "s") + " in " + file + "\n";
+               (more == 1 ? "" : "s") + " in " + printable(file) + "\n";
     }
     return out;
 }
@@ -52,9 +142,11 @@ void Diagnostics::error(std::string file, std::string path, std::string message)
     add(errors_, {std::move(file), 0, 0, std::move(path), std::move(message)});
 }
 
-void Diagnostics::error(const FileLocation& where, std::string message) {
+void Diagnostics::error(const FileLocation& where, std::string message,
+                        std::vector<std::string> listing) {
     ++error_count_;
-    add(errors_, {where.file, where.line, where.column, "", std::move(message)});
+    add(errors_,
+        {where.file, where.line, where.column, "", std::move(message), std::move(listing)});
 }
 
 bool Diagnostics::limit_reached(const Listing& listing, const std::string& file) {
@@ -99,7 +191,15 @@ bool Diagnostics::contains(const std::string& text) const {
 }
 
 std::string quoted(const std::string& text) {
-    return "\"" + excerpt(text, kMaxFileNameBytes) + "\"";
+    // As a JSON string: quotes and backslashes of the name escaped first, so that
+    // every backslash printable() adds reads as its escape.
+    std::string json;
+    for (char c : excerpt(text, kMaxFileNameBytes)) {
+        if (c == '"' || c == '\\')
+            json += '\\';
+        json += c;
+    }
+    return "\"" + printable(json) + "\"";
 }
 
 std::size_t utf8_prefix_length(const std::string& text, std::size_t limit) {

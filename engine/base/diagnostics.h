@@ -40,18 +40,24 @@ struct Diagnostic {
     int column = 0;      // 1-based, 0: none
     std::string path;    // JSON pointer ("/lights/1/radius"), empty for whole-file errors
     std::string message; // "must be a positive number, got -2"
+    // Lines shown under the message, indented: the offending line of a text file and a
+    // caret under its column. Kept apart from `message` so that every newline a
+    // message holds came from the input and is escaped.
+    std::vector<std::string> listing = {};
 
     FileLocation location() const { return {file, line, column}; }
     // "scene.json: /lights/1/radius: must be a positive number, got -2",
-    // "scene.json:3:18: invalid JSON: ..."
+    // "scene.json:3:18: invalid JSON: ...", every field made printable().
     std::string to_string() const;
 };
 
 class Diagnostics {
   public:
     void error(std::string file, std::string path, std::string message);
-    // An error at a line and column of a text file (malformed JSON, an ARB program).
-    void error(const FileLocation& where, std::string message);
+    // An error at a line and column of a text file (malformed JSON, an ARB program),
+    // with the lines to show under it (see Diagnostic::listing).
+    void error(const FileLocation& where, std::string message,
+               std::vector<std::string> listing = {});
     bool empty() const { return error_count_ == 0; }
     // Every error reported, those only counted (past kMaxErrorsPerFile) included.
     std::size_t size() const { return error_count_; }
@@ -94,8 +100,16 @@ class Diagnostics {
 };
 
 // `text` in double quotes, for naming a file or a value in a message; a text longer
-// than PATH_MAX is cut as excerpt does.
+// than PATH_MAX is cut as excerpt does. Written as a JSON string: quotes, backslashes
+// and control characters escaped.
 std::string quoted(const std::string& text);
+
+// `text` safe to print on a terminal, whatever bytes the input put in it: control
+// characters (C0, DEL, C1) escaped as JSON escapes them ("\n", "\u001b"), bytes
+// that are not UTF-8 as "\xff". Newlines are kept only with `keep_newlines`, for a
+// text whose lines the program wrote. Every message goes through it before it is
+// printed (Diagnostic::to_string, the programs' output).
+std::string printable(const std::string& text, bool keep_newlines = false);
 
 // `text` when it has at most `limit` bytes; else its first `limit` bytes (never half a
 // UTF-8 sequence), "..." and its full size: "aaaa... (5242880 bytes)".

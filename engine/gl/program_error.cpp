@@ -11,12 +11,16 @@ std::string ProgramError::location() const {
     return file + ":" + std::to_string(line) + ":" + std::to_string(column);
 }
 
+std::vector<std::string> ProgramError::listing() const {
+    if (source_line.empty())
+        return {};
+    return {source_line, std::string(static_cast<std::size_t>(std::max(column - 1, 0)), ' ') + "^"};
+}
+
 std::string ProgramError::detail() const {
     std::string out = driver_message;
-    if (!source_line.empty()) {
-        out += "\n    " + source_line + "\n    ";
-        out += std::string(static_cast<std::size_t>(std::max(column - 1, 0)), ' ') + "^";
-    }
+    for (const std::string& line : listing())
+        out += "\n    " + line;
     return out;
 }
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace lanterne::gl {
 
@@ -16,7 +17,9 @@ struct ProgramError {
     std::string driver_message;
     std::string source_line;
     std::string location() const; // "my.fp:12:5"
-    std::string detail() const;   // "<driver message>\n    <line>\n    ^"
+    // The offending line and a caret under its column; none when the line is unknown.
+    std::vector<std::string> listing() const;
+    std::string detail() const; // "<driver message>\n    <line>\n    ^"
     std::string to_string() const { return location() + ": " + detail(); }
 };
 

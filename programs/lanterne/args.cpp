@@ -1,4 +1,5 @@
 #include "args.h"
+#include "say.h"
 
 #include "base/diagnostics.h"
 
@@ -89,7 +90,7 @@ std::optional<Args> parse_args(const CommandSpec& spec, const std::vector<std::s
         args.positional.push_back(a);
     }
     if (args.help) {
-        std::fputs(help_text(spec).c_str(), stdout);
+        say_text(stdout, help_text(spec).c_str());
         *exit_status = exit_ok;
         return std::nullopt;
     }
@@ -100,9 +101,8 @@ std::optional<Args> parse_args(const CommandSpec& spec, const std::vector<std::s
         errors.push_back("unexpected argument \"" + args.positional.back() + "\"");
     if (!errors.empty()) {
         for (const std::string& e : errors)
-            std::fprintf(stderr, "lanterne %s: %s\n", spec.name.c_str(), e.c_str());
-        std::fprintf(stderr, "usage: lanterne %s %s (see --help)\n", spec.name.c_str(),
-                     spec.usage.c_str());
+            say(stderr, "lanterne %s: %s\n", spec.name.c_str(), e.c_str());
+        say(stderr, "usage: lanterne %s %s (see --help)\n", spec.name.c_str(), spec.usage.c_str());
         return std::nullopt;
     }
     return args;
@@ -122,8 +122,8 @@ bool parse_size(const std::string& text, int* width, int* height) {
 bool size_from_args(const Args& args, const char* command, int* width, int* height) {
     if (!args.has("--size") || parse_size(args.value("--size", ""), width, height))
         return true;
-    std::fprintf(stderr, "lanterne %s: --size: expected WxH such as 640x480, got \"%s\"\n", command,
-                 args.value("--size", "").c_str());
+    say(stderr, "lanterne %s: --size: expected WxH such as 640x480, got \"%s\"\n", command,
+        args.value("--size", "").c_str());
     return false;
 }
 

@@ -6,6 +6,7 @@
 #include "options.h"
 #include "progress.h"
 #include "resources.h"
+#include "say.h"
 
 #include "backend/backend.h"
 #include "gl/gl.h"
@@ -65,40 +66,39 @@ int read_options(const Args& args, Bench& b) {
     if (!args.has("--scale"))
         for (const char* option : {"--objects", "--relief", "--lights"})
             if (args.has(option)) {
-                std::fprintf(stderr, "lanterne bench: %s goes with --scale\n", option);
+                say(stderr, "lanterne bench: %s goes with --scale\n", option);
                 return exit_bad_input;
             }
     if (!whole_option(args, "--frames", 1, 100000, &b.frames) ||
         !whole_option(args, "--warmup", 0, 100000, &b.warmup) ||
         !whole_option(args, "--error-frames", 0, 1000, &b.error_frames)) {
-        std::fprintf(stderr,
-                     "lanterne bench: --frames, --warmup and --error-frames take whole numbers\n");
+        say(stderr, "lanterne bench: --frames, --warmup and --error-frames take whole numbers\n");
         return exit_bad_input;
     }
     if (args.has("--chart") && !has_extension(args.value("--chart", ""), ".svg")) {
-        std::fprintf(stderr,
-                     "lanterne bench: --chart: \"%s\": the chart is drawn as SVG; name "
-                     "the file .svg\n",
-                     args.value("--chart", "").c_str());
+        say(stderr,
+            "lanterne bench: --chart: \"%s\": the chart is drawn as SVG; name "
+            "the file .svg\n",
+            args.value("--chart", "").c_str());
         return exit_bad_input;
     }
     b.modes = args.has("--modes");
     if (b.modes && args.has("--scale")) {
-        std::fprintf(stderr, "lanterne bench: --modes and --scale are two different tables; "
-                             "give one\n");
+        say(stderr, "lanterne bench: --modes and --scale are two different tables; "
+                    "give one\n");
         return exit_bad_input;
     }
     if (args.has("--chart") && b.error_frames == 0) {
-        std::fprintf(stderr, "lanterne bench: --chart plots error against time: it needs "
-                             "--error-frames of 1 or more\n");
+        say(stderr, "lanterne bench: --chart plots error against time: it needs "
+                    "--error-frames of 1 or more\n");
         return exit_bad_input;
     }
     RenderSettings given;
     for (const auto& [option, parse] : {std::pair{"--light-volumes", parse_light_volumes},
                                         std::pair{"--reversed-depth", parse_reversed_depth}})
         if (args.has(option) && !parse(args.value(option, ""), &given)) {
-            std::fprintf(stderr, "lanterne bench: %s: expected auto, on or off, got \"%s\"\n",
-                         option, args.value(option, "").c_str());
+            say(stderr, "lanterne bench: %s: expected auto, on or off, got \"%s\"\n", option,
+                args.value(option, "").c_str());
             return exit_bad_input;
         }
     b.light_volumes = given.light_volumes;
@@ -187,7 +187,7 @@ int measure_errors(const Bench& b, const Scene& scene, std::vector<Setting>& set
     gl::RenderTarget floats;
     std::string error;
     if (b.error_frames > 0 && !floats.create(b.width, b.height, GL_RGBA32F, &error)) {
-        std::fprintf(stderr, "lanterne bench: %s\n", error.c_str());
+        say(stderr, "lanterne bench: %s\n", error.c_str());
         return exit_missing_gl;
     }
     for (int k = 0; k < b.error_frames; ++k) {
@@ -238,7 +238,7 @@ int run_bench(const std::vector<std::string>& argv) {
     if (!target.create(b.width, b.height,
                        gl::output_color_format(scene.color.output == ColorEncoding::Srgb),
                        &error)) {
-        std::fprintf(stderr, "lanterne bench: %s\n", error.c_str());
+        say(stderr, "lanterne bench: %s\n", error.c_str());
         return exit_missing_gl;
     }
     gl::Query timer = gl::make_query();
@@ -252,11 +252,11 @@ int run_bench(const std::vector<std::string>& argv) {
             return status;
     }
 
-    std::printf("scene     %s\nrenderer  %s (%s), %s\nsize      %dx%d; %d timed frames per "
-                "setting, interleaved; error over %d frames (reference: %.1f s on the CPU)\n\n",
-                scene.file.c_str(), gl::renderer_string().c_str(), gl::version_string().c_str(),
-                b.context.kind.c_str(), b.width, b.height, b.frames, b.error_frames,
-                reference_seconds);
+    say(stdout,
+        "scene     %s\nrenderer  %s (%s), %s\nsize      %dx%d; %d timed frames per "
+        "setting, interleaved; error over %d frames (reference: %.1f s on the CPU)\n\n",
+        scene.file.c_str(), gl::renderer_string().c_str(), gl::version_string().c_str(),
+        b.context.kind.c_str(), b.width, b.height, b.frames, b.error_frames, reference_seconds);
     bool all_valid = b.modes ? print_mode_rows(settings) : print_rows(settings);
     print_summary(b, settings);
     if ((status = write_outputs(b, settings)) != exit_ok)

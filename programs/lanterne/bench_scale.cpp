@@ -3,6 +3,7 @@
 #include "bench.h"
 #include "frame_timing.h"
 #include "resources.h"
+#include "say.h"
 
 #include "content/content.h"
 
@@ -67,15 +68,14 @@ int read_options(const Args& args, ScaleBench& b, HallOptions& options) {
                       &options.big_mesh_triangles) ||
         !whole_option(args, "--frames", 1, 100000, &b.frames) ||
         !whole_option(args, "--warmup", 0, 100000, &b.warmup)) {
-        std::fprintf(stderr,
-                     "lanterne bench --scale: --objects (0 to 1000), --relief, --frames and "
-                     "--warmup take whole numbers\n");
+        say(stderr, "lanterne bench --scale: --objects (0 to 1000), --relief, --frames and "
+                    "--warmup take whole numbers\n");
         return exit_bad_input;
     }
     b.counts = parse_counts(args.value("--lights", "1,4,16,64,256"));
     if (b.counts.empty()) {
-        std::fprintf(stderr, "lanterne bench --scale: --lights takes counts from 1 to 256, such as "
-                             "1,4,16,64,256\n");
+        say(stderr, "lanterne bench --scale: --lights takes counts from 1 to 256, such as "
+                    "1,4,16,64,256\n");
         return exit_bad_input;
     }
     options.lights = *std::max_element(b.counts.begin(), b.counts.end());
@@ -91,7 +91,7 @@ Scene build_hall(const HallOptions& options, double* seconds, bool* built) {
     *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     *built = diag.empty();
     if (!*built)
-        std::fputs(diag.to_string().c_str(), stderr);
+        say_text(stderr, diag.to_string().c_str());
     return scene;
 }
 
@@ -143,32 +143,33 @@ std::vector<Cell> measure(const ScaleBench& b, const Scene& scene, std::vector<M
 
 void print_header(const ScaleBench& b, const Scene& scene, const HallOptions& options,
                   std::uint64_t triangles, double build_s, const std::string& gl_context) {
-    std::printf("scene     generated hall: %zu objects (%d on the grid), %llu triangles, up to %d "
-                "lights of radius 2.3-2.7 m (built in %.1f s)\n",
-                scene.objects.size(), options.objects, static_cast<unsigned long long>(triangles),
-                options.lights, build_s);
-    std::printf(
+    say(stdout,
+        "scene     generated hall: %zu objects (%d on the grid), %llu triangles, up to %d "
+        "lights of radius 2.3-2.7 m (built in %.1f s)\n",
+        scene.objects.size(), options.objects, static_cast<unsigned long long>(triangles),
+        options.lights, build_s);
+    say(stdout,
         "renderer  %s (%s), %s\nsize      %dx%d, %d timed frames per cell, modes interleaved\n\n",
         gl::renderer_string().c_str(), gl::version_string().c_str(), gl_context.c_str(), b.width,
         b.height, b.frames);
-    std::printf("%6s | %10s %8s %8s | %10s %8s | %10s %8s | %10s %8s %8s | %7s %7s\n", "lights",
-                "economy ms", "draws", "shaded/", "scissor", "shaded/", "no-cluster", "shaded/",
-                "naive ms", "draws", "shaded/", "growth", "growth");
-    std::printf("%6s | %10s %8s %8s | %10s %8s | %10s %8s | %10s %8s %8s | %7s %7s\n", "", "(wall)",
-                "", "useful", "only ms", "useful", "ms", "useful", "(wall)", "", "useful",
-                "economy", "naive");
+    say(stdout, "%6s | %10s %8s %8s | %10s %8s | %10s %8s | %10s %8s %8s | %7s %7s\n", "lights",
+        "economy ms", "draws", "shaded/", "scissor", "shaded/", "no-cluster", "shaded/", "naive ms",
+        "draws", "shaded/", "growth", "growth");
+    say(stdout, "%6s | %10s %8s %8s | %10s %8s | %10s %8s | %10s %8s %8s | %7s %7s\n", "", "(wall)",
+        "", "useful", "only ms", "useful", "ms", "useful", "(wall)", "", "useful", "economy",
+        "naive");
 }
 
 // Prints the row of `count` lights and returns its JSON.
 nlohmann::json report_row(int count, const std::vector<Mode>& modes, const std::vector<Cell>& cells,
                           const std::vector<Cell>& first) {
-    std::printf("%6d | %10.1f %8d %8s | %10.1f %8s | %10.1f %8s | %10.1f %8d %8s | %6.2fx %6.2fx\n",
-                count, cells[0].wall_ms, cells[0].work.draws,
-                report::shaded_per_useful(cells[0].work).c_str(), cells[3].wall_ms,
-                report::shaded_per_useful(cells[3].work).c_str(), cells[1].wall_ms,
-                report::shaded_per_useful(cells[1].work).c_str(), cells[2].wall_ms,
-                cells[2].work.draws, report::shaded_per_useful(cells[2].work).c_str(),
-                cells[0].wall_ms / first[0].wall_ms, cells[2].wall_ms / first[2].wall_ms);
+    say(stdout, "%6d | %10.1f %8d %8s | %10.1f %8s | %10.1f %8s | %10.1f %8d %8s | %6.2fx %6.2fx\n",
+        count, cells[0].wall_ms, cells[0].work.draws,
+        report::shaded_per_useful(cells[0].work).c_str(), cells[3].wall_ms,
+        report::shaded_per_useful(cells[3].work).c_str(), cells[1].wall_ms,
+        report::shaded_per_useful(cells[1].work).c_str(), cells[2].wall_ms, cells[2].work.draws,
+        report::shaded_per_useful(cells[2].work).c_str(), cells[0].wall_ms / first[0].wall_ms,
+        cells[2].wall_ms / first[2].wall_ms);
     std::fflush(stdout);
     nlohmann::json row = {{"lights", count}};
     for (std::size_t m = 0; m < modes.size(); ++m) {
@@ -208,7 +209,7 @@ int run_scale_bench(Prologue& p, int width, int height,
     gl::RenderTarget target;
     std::string error;
     if (!target.create(width, height, GL_RGBA8, &error)) {
-        std::fprintf(stderr, "lanterne bench: %s\n", error.c_str());
+        say(stderr, "lanterne bench: %s\n", error.c_str());
         return exit_missing_gl;
     }
     gl::Query timer = gl::make_query();
@@ -222,7 +223,7 @@ int run_scale_bench(Prologue& p, int width, int height,
             first = cells;
         rows.push_back(report_row(count, modes, cells, first));
     }
-    std::printf(
+    say(stdout,
         "\ngrowth: wall time relative to the first row. shaded/useful: fragments the light\n"
         "passes shaded per fragment a light actually reached and faced (1.00 is ideal).\n"
         "scissor only: the economy without stencil light volumes. no-cluster: the economy\n"
@@ -232,7 +233,7 @@ int run_scale_bench(Prologue& p, int width, int height,
                              {"gl_context", p.context.kind}, {"size", {width, height}},
                              {"frames", b.frames},           {"rows", rows}};
     if (p.args.has("--json") && !report::write_json(p.args.value("--json", ""), report, &error)) {
-        std::fprintf(stderr, "lanterne bench: %s\n", error.c_str());
+        say(stderr, "lanterne bench: %s\n", error.c_str());
         return exit_failure;
     }
     return exit_ok;

@@ -1,4 +1,5 @@
 #include "bench.h"
+#include "say.h"
 
 #include "base/files.h"
 #include "gl/gl.h"
@@ -12,8 +13,8 @@ namespace lanterne::app {
 
 // The table; false when a comparison is invalid (named on stderr).
 bool print_rows(const std::vector<Setting>& settings) {
-    std::printf("%-9s %11s %9s %9s %9s %8s %8s %8s %9s\n", "tier", "attenuation", "gpu ms",
-                "wall ms", "rmse", "psnr dB", "max", "p99", "shadow px");
+    say(stdout, "%-9s %11s %9s %9s %9s %8s %8s %8s %9s\n", "tier", "attenuation", "gpu ms",
+        "wall ms", "rmse", "psnr dB", "max", "p99", "shadow px");
     bool all_valid = true;
     for (const Setting& s : settings) {
         const report::BenchRow& row = s.row;
@@ -21,16 +22,15 @@ bool print_rows(const std::vector<Setting>& settings) {
         std::string size = row.attenuation_size ? std::to_string(row.attenuation_size) : "analytic";
         double gpu = report::median(row.gpu_ms), wall = report::median(row.wall_ms);
         if (row.measured())
-            std::printf("%-9s %11s %9.2f %9.2f %9.5f %8.2f %8.4f %8.4f %9zu\n", row.tier.c_str(),
-                        size.c_str(), gpu, wall, e.rmse, e.psnr, e.max_abs, e.p99,
-                        e.shadow_boundary_pixels);
+            say(stdout, "%-9s %11s %9.2f %9.2f %9.5f %8.2f %8.4f %8.4f %9zu\n", row.tier.c_str(),
+                size.c_str(), gpu, wall, e.rmse, e.psnr, e.max_abs, e.p99,
+                e.shadow_boundary_pixels);
         else
-            std::printf("%-9s %11s %9.2f %9.2f %9s %8s %8s %8s %9s\n", row.tier.c_str(),
-                        size.c_str(), gpu, wall, "-", "-", "-",
-                        row.errors.empty() ? "-" : "invalid", "-");
+            say(stdout, "%-9s %11s %9.2f %9.2f %9s %8s %8s %8s %9s\n", row.tier.c_str(),
+                size.c_str(), gpu, wall, "-", "-", "-", row.errors.empty() ? "-" : "invalid", "-");
         if (!row.errors.empty() && !e.valid()) {
-            std::fprintf(stderr, "lanterne bench: %s: invalid comparison with the reference %s\n",
-                         row.label().c_str(), e.invalid_reason.c_str());
+            say(stderr, "lanterne bench: %s: invalid comparison with the reference %s\n",
+                row.label().c_str(), e.invalid_reason.c_str());
             all_valid = false;
         }
     }
@@ -71,8 +71,8 @@ const report::BenchRow& naive_row(const std::vector<Setting>& settings) {
 
 // The --modes table; false when a comparison is invalid (named on stderr).
 bool print_mode_rows(const std::vector<Setting>& settings) {
-    std::printf("%-8s %7s %9s %15s %8s %9s %8s %8s %8s\n", "mode", "mipmaps", "wall ms",
-                "middle half ms", "x naive", "rmse", "psnr dB", "max", "p99");
+    say(stdout, "%-8s %7s %9s %15s %8s %9s %8s %8s %8s\n", "mode", "mipmaps", "wall ms",
+        "middle half ms", "x naive", "rmse", "psnr dB", "max", "p99");
     const report::BenchRow& naive = naive_row(settings);
     bool all_valid = true;
     for (const Setting& s : settings) {
@@ -81,15 +81,15 @@ bool print_mode_rows(const std::vector<Setting>& settings) {
         char spread[32];
         std::snprintf(spread, sizeof spread, "%.2f-%.2f", quantile(row.wall_ms, 0.25),
                       quantile(row.wall_ms, 0.75));
-        std::printf("%-8s %7s %9.2f %15s %8.3f ", row.mode.c_str(), row.mipmaps.c_str(),
-                    report::median(row.wall_ms), spread, median_ratio_to(row, naive));
+        say(stdout, "%-8s %7s %9.2f %15s %8.3f ", row.mode.c_str(), row.mipmaps.c_str(),
+            report::median(row.wall_ms), spread, median_ratio_to(row, naive));
         if (row.measured())
-            std::printf("%9.5f %8.2f %8.4f %8.4f\n", e.rmse, e.psnr, e.max_abs, e.p99);
+            say(stdout, "%9.5f %8.2f %8.4f %8.4f\n", e.rmse, e.psnr, e.max_abs, e.p99);
         else
-            std::printf("%9s %8s %8s %8s\n", "-", "-", "-", row.errors.empty() ? "-" : "invalid");
+            say(stdout, "%9s %8s %8s %8s\n", "-", "-", "-", row.errors.empty() ? "-" : "invalid");
         if (!row.errors.empty() && !e.valid()) {
-            std::fprintf(stderr, "lanterne bench: %s: invalid comparison with the reference %s\n",
-                         row.label().c_str(), e.invalid_reason.c_str());
+            say(stderr, "lanterne bench: %s: invalid comparison with the reference %s\n",
+                row.label().c_str(), e.invalid_reason.c_str());
             all_valid = false;
         }
     }
@@ -109,10 +109,10 @@ void print_summary(const Bench& b, const std::vector<Setting>& settings) {
                        s.row.label() + ": " + std::to_string(n);
                 first = false;
             }
-        std::printf("\nblack     %s\n", line.c_str());
+        say(stdout, "\nblack     %s\n", line.c_str());
     }
     const FrameStats& work = settings.front().row.work;
-    std::printf(
+    say(stdout,
         "\nwork      %d passes, %d draws, %llu triangles, %llu fragments shaded by the "
         "light\n          passes, %llu of them useful (%.2f shaded per useful), at time 0\n",
         work.passes, work.draws, static_cast<unsigned long long>(work.triangles),
@@ -121,7 +121,7 @@ void print_summary(const Bench& b, const std::vector<Setting>& settings) {
         work.fragments_useful ? double(work.fragments_shaded) / double(work.fragments_useful)
                               : 0.0);
     if (b.modes)
-        std::printf(
+        say(stdout,
             "\nx naive: the median over frames of the row's wall time over that of the naive\n"
             "row without mipmaps (the tutorial's pipeline: a full pass per light, bilinear\n"
             "filtering) in the same frame. middle half: the first to third quartile.\n"
@@ -130,7 +130,7 @@ void print_summary(const Bench& b, const std::vector<Setting>& settings) {
             "without mipmaps, so with them the error adds the filtering's difference where\n"
             "textures are minified.\n");
     else
-        std::printf(
+        say(stdout,
             "\nattenuation: the 3D texture's side, or computed in the program (precise).\n"
             "Errors on [0,1] per channel, silhouette and shadow-boundary pixels excluded\n"
             "(shadow px: the shadow-boundary pixels, summed over the compared frames); frames\n"
@@ -163,7 +163,7 @@ int write_outputs(const Bench& b, const std::vector<Setting>& settings) {
                        "the reference samples"},
             {"rows", rows}};
         if (!report::write_json(args.value("--json", ""), report, &error)) {
-            std::fprintf(stderr, "lanterne bench: %s\n", error.c_str());
+            say(stderr, "lanterne bench: %s\n", error.c_str());
             return exit_failure;
         }
     }
@@ -175,12 +175,12 @@ int write_outputs(const Bench& b, const std::vector<Setting>& settings) {
             if (s.row.pooled().valid())
                 plotted.push_back(&s.row);
         if (plotted.empty()) {
-            std::fprintf(stderr, "lanterne bench: no chart: no row has a valid comparison\n");
+            say(stderr, "lanterne bench: no chart: no row has a valid comparison\n");
             return exit_failure;
         }
         if (!write_file_atomic(args.value("--chart", ""), report::bench_chart_svg(plotted, title),
                                &error)) {
-            std::fprintf(stderr, "lanterne bench: %s\n", error.c_str());
+            say(stderr, "lanterne bench: %s\n", error.c_str());
             return exit_failure;
         }
     }

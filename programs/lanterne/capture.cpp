@@ -5,6 +5,7 @@
 #include "image_comparison.h"
 #include "options.h"
 #include "progress.h"
+#include "say.h"
 
 #include "backend/backend.h"
 #include "base/files.h"
@@ -83,18 +84,19 @@ int compare_frame(Capture& c, Renderer& renderer, const FrameView& view,
     }
     const ErrorReport& e = compared.error;
     if (e.valid()) {
-        std::printf("    error: rmse %.5f  psnr %.2f dB  max %.4f  p99 %.4f  %zu black "
-                    "mismatches  (%zu silhouette and %zu shadow-boundary pixels excluded; "
-                    "reference %.2f s)\n",
-                    e.rmse, e.psnr, e.max_abs, e.p99, e.black_mismatch_pixels,
-                    e.excluded_pixels - e.shadow_boundary_pixels, e.shadow_boundary_pixels,
-                    reference.seconds);
+        say(stdout,
+            "    error: rmse %.5f  psnr %.2f dB  max %.4f  p99 %.4f  %zu black "
+            "mismatches  (%zu silhouette and %zu shadow-boundary pixels excluded; "
+            "reference %.2f s)\n",
+            e.rmse, e.psnr, e.max_abs, e.p99, e.black_mismatch_pixels,
+            e.excluded_pixels - e.shadow_boundary_pixels, e.shadow_boundary_pixels,
+            reference.seconds);
     } else {
-        std::printf("    error: invalid comparison: %s\n", e.invalid_reason.c_str());
-        std::fprintf(stderr,
-                     "lanterne capture: %s (t=%.3f): invalid comparison with the "
-                     "reference: %s\n",
-                     name.c_str(), view.time, e.invalid_reason.c_str());
+        say(stdout, "    error: invalid comparison: %s\n", e.invalid_reason.c_str());
+        say(stderr,
+            "lanterne capture: %s (t=%.3f): invalid comparison with the "
+            "reference: %s\n",
+            name.c_str(), view.time, e.invalid_reason.c_str());
         c.comparisons_valid = false;
     }
     report::add_comparison(entry, e, reference.seconds, heat_map.string());
@@ -116,8 +118,8 @@ int capture_frame(Capture& c, Renderer& renderer, const gl::RenderTarget& target
         capture_error(error);
         return exit_failure;
     }
-    std::printf("%s  t=%.3f  %.2f ms  %d passes  %d draws\n", file.c_str(), frame.time,
-                timed.cpu_ms, timed.stats.passes, timed.stats.draws);
+    say(stdout, "%s  t=%.3f  %.2f ms  %d passes  %d draws\n", file.c_str(), frame.time,
+        timed.cpu_ms, timed.stats.passes, timed.stats.draws);
     // The counters need occlusion queries and an extra pass per light: a second
     // render of the same frame, so the timing above is not disturbed.
     FrameView counting = view;
@@ -134,8 +136,8 @@ int capture_frame(Capture& c, Renderer& renderer, const gl::RenderTarget& target
     Diagnostics shadows;
     shadow_overflow_warnings(c.scene, captured.work, shadows);
     for (const Diagnostic& w : shadows.warnings())
-        std::fprintf(stderr, "lanterne capture: %s (t=%.3f): warning: %s\n", frame.name.c_str(),
-                     frame.time, w.to_string().c_str());
+        say(stderr, "lanterne capture: %s (t=%.3f): warning: %s\n", frame.name.c_str(), frame.time,
+            w.to_string().c_str());
     nlohmann::json entry = report::captured_frame_json(captured);
     // Its place in the whole list, the same in a part (--frames) as in one run.
     entry["index"] = index;

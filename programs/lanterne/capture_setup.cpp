@@ -2,6 +2,7 @@
 #include "image_comparison.h"
 #include "options.h"
 #include "progress.h"
+#include "say.h"
 
 #include "base/files.h"
 
@@ -65,7 +66,7 @@ const CommandSpec& capture_spec() {
 }
 
 void capture_error(const std::string& message) {
-    std::fprintf(stderr, "lanterne capture: %s\n", message.c_str());
+    say(stderr, "lanterne capture: %s\n", message.c_str());
 }
 
 namespace {
@@ -77,7 +78,7 @@ int read_frames(const Args& args, Capture& c) {
         c.script =
             parse_capture_script(args.value("--script", ""), c.scene.camera, diag, c.load_options);
         if (!diag.empty()) {
-            std::fputs(diag.to_string().c_str(), stderr);
+            say_text(stderr, diag.to_string().c_str());
             return exit_bad_input;
         }
     }

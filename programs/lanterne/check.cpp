@@ -2,6 +2,7 @@
 #include "commands.h"
 #include "options.h"
 #include "prologue.h"
+#include "say.h"
 
 #include "scene/color.h"
 #include "scene/framing.h"
@@ -23,23 +24,23 @@ void print_world_bounds(const Scene& scene) {
         return std::string(text);
     };
     if (bounds.scene.empty()) {
-        std::printf("  bounds: nothing to draw\n");
+        say(stdout, "  bounds: nothing to draw\n");
         return;
     }
     const glm::dvec3 size = bounds.scene.max - bounds.scene.min;
-    std::printf("  bounds: %s to %s (%.4g x %.4g x %.4g)\n", vec(bounds.scene.min).c_str(),
-                vec(bounds.scene.max).c_str(), size.x, size.y, size.z);
+    say(stdout, "  bounds: %s to %s (%.4g x %.4g x %.4g)\n", vec(bounds.scene.min).c_str(),
+        vec(bounds.scene.max).c_str(), size.x, size.y, size.z);
     constexpr std::size_t listed = 20;
     for (std::size_t i = 0; i < bounds.objects.size() && i < listed; ++i) {
         const WorldBox& o = bounds.objects[i];
         if (!o.empty())
-            std::printf("    %s: %s to %s\n", scene.objects[i].name.c_str(), vec(o.min).c_str(),
-                        vec(o.max).c_str());
+            say(stdout, "    %s: %s to %s\n", scene.objects[i].name.c_str(), vec(o.min).c_str(),
+                vec(o.max).c_str());
         else
-            std::printf("    %s: no triangles\n", scene.objects[i].name.c_str());
+            say(stdout, "    %s: no triangles\n", scene.objects[i].name.c_str());
     }
     if (bounds.objects.size() > listed)
-        std::printf("    ... and %zu more objects\n", bounds.objects.size() - listed);
+        say(stdout, "    ... and %zu more objects\n", bounds.objects.size() - listed);
 }
 
 } // namespace
@@ -62,15 +63,16 @@ int run_check(const std::vector<std::string>& argv) {
     std::size_t triangles = 0;
     for (const Mesh& m : scene.meshes)
         triangles += m.triangle_count();
-    std::printf("%s: ok: %zu objects, %zu lights, %zu materials, %zu textures, %zu meshes "
-                "(%zu triangles)\n",
-                scene.file.c_str(), scene.objects.size(), scene.lights.size(),
-                scene.materials.size(), scene.textures.size(), scene.meshes.size(), triangles);
+    say(stdout,
+        "%s: ok: %zu objects, %zu lights, %zu materials, %zu textures, %zu meshes "
+        "(%zu triangles)\n",
+        scene.file.c_str(), scene.objects.size(), scene.lights.size(), scene.materials.size(),
+        scene.textures.size(), scene.meshes.size(), triangles);
     print_world_bounds(scene);
-    std::printf("color: %s\n", describe(scene.color).c_str());
+    say(stdout, "color: %s\n", describe(scene.color).c_str());
     // How the MTL files were read: only here, so that capture and play stay quiet.
     for (const Diagnostic& note : p.record.notes)
-        std::printf("  %s\n", note.to_string().c_str());
+        say(stdout, "  %s\n", note.to_string().c_str());
     return exit_ok;
 }
 

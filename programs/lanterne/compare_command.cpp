@@ -1,6 +1,7 @@
 // lanterne compare: captures as regression tests.
 #include "commands.h"
 #include "image_comparison.h"
+#include "say.h"
 
 #include <cstdio>
 #include <filesystem>
@@ -55,24 +56,23 @@ int run_compare(const std::vector<std::string>& argv) {
     const fs::path expected = args->positional[0], actual = args->positional[1];
     for (const fs::path& p : {expected, actual})
         if (!fs::exists(p)) {
-            std::fprintf(stderr, "lanterne compare: %s: no such file or folder\n", p.c_str());
+            say(stderr, "lanterne compare: %s: no such file or folder\n", p.c_str());
             return exit_bad_input;
         }
     const bool folders = fs::is_directory(expected);
     if (folders != fs::is_directory(actual)) {
-        std::fprintf(stderr,
-                     "lanterne compare: %s is a %s and %s a %s: compare two PNGs or two "
-                     "capture folders\n",
-                     expected.c_str(), folders ? "folder" : "file", actual.c_str(),
-                     folders ? "file" : "folder");
+        say(stderr,
+            "lanterne compare: %s is a %s and %s a %s: compare two PNGs or two "
+            "capture folders\n",
+            expected.c_str(), folders ? "folder" : "file", actual.c_str(),
+            folders ? "file" : "folder");
         return exit_bad_input;
     }
     std::vector<ImagePair> pairs;
     if (folders) {
         std::map<std::string, std::string> want = pngs_in(expected), got = pngs_in(actual);
         if (want.empty()) {
-            std::fprintf(stderr, "lanterne compare: %s: no PNG in the expected folder\n",
-                         expected.c_str());
+            say(stderr, "lanterne compare: %s: no PNG in the expected folder\n", expected.c_str());
             return exit_bad_input;
         }
         std::set<std::string> names;
@@ -86,7 +86,7 @@ int run_compare(const std::vector<std::string>& argv) {
     } else {
         for (const fs::path& p : {expected, actual})
             if (!has_extension(p.string(), ".png")) {
-                std::fprintf(stderr, "lanterne compare: %s: expected a .png file\n", p.c_str());
+                say(stderr, "lanterne compare: %s: expected a .png file\n", p.c_str());
                 return exit_bad_input;
             }
         pairs.push_back({actual.stem().string(), expected.string(), actual.string()});

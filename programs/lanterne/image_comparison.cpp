@@ -1,4 +1,5 @@
 #include "image_comparison.h"
+#include "say.h"
 
 #include "base/files.h"
 #include "io/image_file.h"
@@ -28,19 +29,19 @@ const OptionSpec& max_fraction_option() {
 
 bool limits_from_args(const Args& args, const char* command, report::DiffLimits* limits) {
     if (!whole_option(args, "--max-diff", 0, 255, &limits->max_diff)) {
-        std::fprintf(stderr,
-                     "lanterne %s: --max-diff: expected a whole number of levels from 0 "
-                     "to 255, got \"%s\"\n",
-                     command, args.value("--max-diff", "").c_str());
+        say(stderr,
+            "lanterne %s: --max-diff: expected a whole number of levels from 0 "
+            "to 255, got \"%s\"\n",
+            command, args.value("--max-diff", "").c_str());
         return false;
     }
     if (args.has("--max-fraction") &&
         (!parse_double(args.value("--max-fraction", ""), &limits->max_fraction) ||
          limits->max_fraction < 0.0 || limits->max_fraction > 1.0)) {
-        std::fprintf(stderr,
-                     "lanterne %s: --max-fraction: expected a share from 0 to 1 (0.001: one "
-                     "pixel in a thousand), got \"%s\"\n",
-                     command, args.value("--max-fraction", "").c_str());
+        say(stderr,
+            "lanterne %s: --max-fraction: expected a share from 0 to 1 (0.001: one "
+            "pixel in a thousand), got \"%s\"\n",
+            command, args.value("--max-fraction", "").c_str());
         return false;
     }
     return true;
@@ -64,10 +65,10 @@ bool read_png(const std::string& path, Image* image, std::string* error) {
 // A pair with no image on one side: a failure, and no difference image.
 nlohmann::json unpaired_entry(const ImagePair& pair) {
     const bool missing = pair.actual.empty();
-    std::printf("%s: %s\n", pair.name.c_str(),
-                missing ? "missing: no actual image to compare with the expected one"
-                        : "unexpected: no expected image (add it to the expected images "
-                          "once it is right)");
+    say(stdout, "%s: %s\n", pair.name.c_str(),
+        missing ? "missing: no actual image to compare with the expected one"
+                : "unexpected: no expected image (add it to the expected images "
+                  "once it is right)");
     auto path_or_null = [](const std::string& path) {
         return path.empty() ? nlohmann::json(nullptr) : nlohmann::json(path);
     };
@@ -85,7 +86,8 @@ int compare_pair(const ImagePair& pair, const CompareOptions& options, const cha
     std::string error;
     std::error_code ec;
     if (!read_png(pair.expected, &expected, &error) || !read_png(pair.actual, &actual, &error)) {
-        std::fprintf(stderr, "lanterne %s: %s\n", command, error.c_str());
+        // The image's Diagnostics, one line each, their fields escaped already.
+        say_text(stderr, "lanterne " + std::string(command) + ": " + error + "\n");
         return exit_bad_input;
     }
     report::ImageDiff diff = report::diff_images(expected, actual, options.limits);
@@ -95,7 +97,7 @@ int compare_pair(const ImagePair& pair, const CompareOptions& options, const cha
         fs::create_directories(options.difference_dir, ec);
         if (!write_png_atomic(difference_file.string(), expected.width, expected.height, 4,
                               diff.difference.data(), &error)) {
-            std::fprintf(stderr, "lanterne %s: %s\n", command, error.c_str());
+            say(stderr, "lanterne %s: %s\n", command, error.c_str());
             return exit_failure;
         }
         written = difference_file.string();
@@ -105,12 +107,12 @@ int compare_pair(const ImagePair& pair, const CompareOptions& options, const cha
     if (written.empty())
         fs::remove(difference_file, ec);
     if (diff.comparable)
-        std::printf("%s: %s  max %d  mean %.4f  beyond %zu of %zu pixels (%.6f)%s%s\n",
-                    pair.name.c_str(), diff.within ? "pass" : "FAIL", diff.max_diff, diff.mean_diff,
-                    diff.pixels_beyond, diff.pixels, diff.fraction_beyond,
-                    written.empty() ? "" : "  difference: ", written.c_str());
+        say(stdout, "%s: %s  max %d  mean %.4f  beyond %zu of %zu pixels (%.6f)%s%s\n",
+            pair.name.c_str(), diff.within ? "pass" : "FAIL", diff.max_diff, diff.mean_diff,
+            diff.pixels_beyond, diff.pixels, diff.fraction_beyond,
+            written.empty() ? "" : "  difference: ", written.c_str());
     else
-        std::printf("%s: FAIL  sizes differ: %s\n", pair.name.c_str(), diff.reason.c_str());
+        say(stdout, "%s: FAIL  sizes differ: %s\n", pair.name.c_str(), diff.reason.c_str());
     *entry = report::image_diff_json(pair.name, diff, written);
     (*entry)["expected"] = pair.expected;
     (*entry)["actual"] = pair.actual;
@@ -153,13 +155,14 @@ int compare_images(const std::vector<ImagePair>& pairs, const CompareOptions& op
         fs::create_directories(summary_dir, ec);
     std::string error;
     if (!report::write_json(options.summary_path, summary, &error)) {
-        std::fprintf(stderr, "lanterne %s: %s\n", command, error.c_str());
+        say(stderr, "lanterne %s: %s\n", command, error.c_str());
         return exit_failure;
     }
-    std::printf("%zu image%s compared, %zu beyond the limits (--max-diff %d --max-fraction %g); "
-                "summary %s\n",
-                pairs.size(), pairs.size() == 1 ? "" : "s", failing, options.limits.max_diff,
-                options.limits.max_fraction, options.summary_path.c_str());
+    say(stdout,
+        "%zu image%s compared, %zu beyond the limits (--max-diff %d --max-fraction %g); "
+        "summary %s\n",
+        pairs.size(), pairs.size() == 1 ? "" : "s", failing, options.limits.max_diff,
+        options.limits.max_fraction, options.summary_path.c_str());
     return failing == 0 ? exit_ok : exit_failure;
 }
 

@@ -1,5 +1,6 @@
 #include "args.h"
 #include "commands.h"
+#include "say.h"
 
 #include "base/diagnostics.h"
 
@@ -34,7 +35,7 @@ commands:
 int main(int argc, char** argv) {
     using namespace lanterne::app;
     if (argc < 2) {
-        std::fputs(overview, stderr);
+        say_text(stderr, overview);
         return exit_bad_input;
     }
     // Status lines reach a piped log as they are printed, not when a buffer fills.
@@ -59,17 +60,18 @@ int main(int argc, char** argv) {
         if (command == "schema")
             return run_schema(rest);
         if (command == "--help" || command == "-h" || command == "help") {
-            std::fputs(overview, stdout);
+            say_text(stdout, overview);
             return exit_ok;
         }
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "lanterne %s: internal error: %s\n", command.c_str(), e.what());
+        say(stderr, "lanterne %s: internal error: %s\n", command.c_str(), e.what());
         return exit_failure;
     }
     std::string guess =
         lanterne::closest_match(command, {"play", "capture", "check", "bench", "reference",
                                           "compare", "merge-reports", "schema"});
-    std::fprintf(stderr, "lanterne: unknown command \"%s\"%s\n\n%s", command.c_str(),
-                 guess.empty() ? "" : ("; did you mean \"" + guess + "\"?").c_str(), overview);
+    say(stderr, "lanterne: unknown command \"%s\"%s\n\n", command,
+        guess.empty() ? "" : "; did you mean \"" + guess + "\"?");
+    say_text(stderr, overview);
     return exit_bad_input;
 }

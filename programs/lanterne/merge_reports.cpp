@@ -1,6 +1,7 @@
 // lanterne merge-reports: captures spread over machines joined again.
 #include "args.h"
 #include "commands.h"
+#include "say.h"
 
 #include "report/report.h"
 
@@ -38,19 +39,19 @@ int run_merge_reports(const std::vector<std::string>& argv) {
     if (!args)
         return status;
     if (args->value("--out", "").empty()) {
-        std::fprintf(stderr, "lanterne merge-reports: --out FILE.json is required\n");
+        say(stderr, "lanterne merge-reports: --out FILE.json is required\n");
         return exit_bad_input;
     }
     std::vector<nlohmann::json> reports;
     for (const std::string& path : args->positional) {
         std::ifstream in(path);
         if (!in) {
-            std::fprintf(stderr, "lanterne merge-reports: %s: cannot read\n", path.c_str());
+            say(stderr, "lanterne merge-reports: %s: cannot read\n", path.c_str());
             return exit_bad_input;
         }
         nlohmann::json report = nlohmann::json::parse(in, nullptr, false);
         if (report.is_discarded()) {
-            std::fprintf(stderr, "lanterne merge-reports: %s: not valid JSON\n", path.c_str());
+            say(stderr, "lanterne merge-reports: %s: not valid JSON\n", path.c_str());
             return exit_bad_input;
         }
         reports.push_back(std::move(report));
@@ -59,15 +60,15 @@ int run_merge_reports(const std::vector<std::string>& argv) {
     std::string error;
     if (!report::merge_capture_reports(args->positional, reports, args->has("--without-timing"),
                                        &merged, &error)) {
-        std::fprintf(stderr, "lanterne merge-reports: %s\n", error.c_str());
+        say(stderr, "lanterne merge-reports: %s\n", error.c_str());
         return exit_bad_input;
     }
     if (!report::write_json(args->value("--out", ""), merged, &error)) {
-        std::fprintf(stderr, "lanterne merge-reports: %s\n", error.c_str());
+        say(stderr, "lanterne merge-reports: %s\n", error.c_str());
         return exit_failure;
     }
-    std::printf("%s: %zu frames from %zu report%s\n", args->value("--out", "").c_str(),
-                merged["frames"].size(), reports.size(), reports.size() == 1 ? "" : "s");
+    say(stdout, "%s: %zu frames from %zu report%s\n", args->value("--out", "").c_str(),
+        merged["frames"].size(), reports.size(), reports.size() == 1 ? "" : "s");
     return exit_ok;
 }
 

@@ -1,4 +1,5 @@
 #include "options.h"
+#include "say.h"
 
 #include "base/diagnostics.h"
 
@@ -206,11 +207,10 @@ bool load_options_from_args(const Args& args, const char* command, LoadOptions* 
     if (args.has("--max-image-pixels")) {
         int pixels = 0;
         if (!parse_whole(args.value("--max-image-pixels", ""), 1, kMaxImagePixelsFlag, &pixels)) {
-            std::fprintf(stderr,
-                         "lanterne %s: --max-image-pixels: expected a whole number from 1 to %d, "
-                         "got \"%s\"\n",
-                         command, kMaxImagePixelsFlag,
-                         args.value("--max-image-pixels", "").c_str());
+            say(stderr,
+                "lanterne %s: --max-image-pixels: expected a whole number from 1 to %d, "
+                "got \"%s\"\n",
+                command, kMaxImagePixelsFlag, args.value("--max-image-pixels", "").c_str());
             return false;
         }
         options->max_image_pixels = pixels;
@@ -221,8 +221,8 @@ bool load_options_from_args(const Args& args, const char* command, LoadOptions* 
     std::string error;
     if (Confinement::create(folder, &options->confinement, &error))
         return true;
-    std::fprintf(stderr, "lanterne %s: --confine: cannot confine to \"%s\": %s\n", command,
-                 folder.c_str(), error.c_str());
+    say(stderr, "lanterne %s: --confine: cannot confine to \"%s\": %s\n", command, folder.c_str(),
+        error.c_str());
     return false;
 }
 
@@ -230,7 +230,7 @@ bool toggles_from_args(const Args& args, const char* command, RenderToggles* tog
     std::string error;
     if (!args.has("--disable") || parse_disabled(args.value("--disable", ""), toggles, &error))
         return true;
-    std::fprintf(stderr, "lanterne %s: --disable: %s\n", command, error.c_str());
+    say(stderr, "lanterne %s: --disable: %s\n", command, error.c_str());
     return false;
 }
 

@@ -6,6 +6,7 @@
 #include "player.h"
 #include "prologue.h"
 #include "resources.h"
+#include "say.h"
 #include "screenshot.h"
 
 #include "backend/backend.h"
@@ -66,11 +67,11 @@ int check_input(Prologue& p, Player& player, int* width, int* height, double* qu
     if (!size_from_args(args, "play", width, height))
         return exit_bad_input;
     if (args.has("--seconds") && !parse_double(args.value("--seconds", ""), quit_after)) {
-        std::fprintf(stderr, "lanterne play: --seconds takes a number\n");
+        say(stderr, "lanterne play: --seconds takes a number\n");
         return exit_bad_input;
     }
     if (!whole_option(args, "--screenshots", 0, 1e6, screenshots)) {
-        std::fprintf(stderr, "lanterne play: --screenshots takes a whole number from 0\n");
+        say(stderr, "lanterne play: --screenshots takes a whole number from 0\n");
         return exit_bad_input;
     }
     player.args = &args;
@@ -82,12 +83,12 @@ int check_input(Prologue& p, Player& player, int* width, int* height, double* qu
     // and one outside --confine is not for this player (asked before its existence).
     std::string outside;
     if (!player.load_options.confinement.admits(player.scene_path, &outside)) {
-        std::fprintf(stderr, "lanterne play: %s: %s\n", player.scene_path.c_str(), outside.c_str());
+        say(stderr, "lanterne play: %s: %s\n", player.scene_path.c_str(), outside.c_str());
         return exit_bad_input;
     }
     std::error_code ec;
     if (!fs::exists(player.scene_path, ec)) {
-        std::fprintf(stderr, "lanterne play: %s: no such file\n", player.scene_path.c_str());
+        say(stderr, "lanterne play: %s: no such file\n", player.scene_path.c_str());
         return exit_bad_input;
     }
     // The options alone, over no scene: each load applies them over its scene's.
@@ -97,13 +98,13 @@ int check_input(Prologue& p, Player& player, int* width, int* height, double* qu
 int open_player_window(gl::WindowContext& window, int width, int height) {
     std::string error;
     if (!window.open(width, height, "Lanterne", true, &error)) {
-        std::fprintf(stderr, "lanterne play: %s\n", error.c_str());
+        say(stderr, "lanterne play: %s\n", error.c_str());
         return exit_failure;
     }
     if (std::vector<std::string> missing = missing_gl_capabilities(); !missing.empty()) {
-        std::fprintf(stderr, "lanterne play: the OpenGL driver lacks what the pipeline needs:\n");
+        say(stderr, "lanterne play: the OpenGL driver lacks what the pipeline needs:\n");
         for (const std::string& name : missing)
-            std::fprintf(stderr, "  %s\n", name.c_str());
+            say(stderr, "  %s\n", name.c_str());
         return exit_missing_gl;
     }
     return exit_ok;
@@ -153,7 +154,7 @@ void play_loop(GLFWwindow* w, Player& player, double quit_after, int screenshots
                 headlight.position = camera.position;
             }
             if (c.want_camera_printed) {
-                std::printf("%s\n", camera_json(camera).c_str());
+                say(stdout, "%s\n", camera_json(camera).c_str());
                 std::fflush(stdout);
                 c.want_camera_printed = false;
             }
@@ -200,7 +201,7 @@ int run_play(const std::vector<std::string>& argv) {
     if ((status = open_player_window(window, width, height)) != exit_ok)
         return status;
     player.reload(); // a broken scene shows its errors and waits for the fix
-    std::fprintf(stderr, "%s\n", keys_help);
+    say_text(stderr, std::string(keys_help) + "\n");
     play_loop(window.handle(), player, quit_after, screenshots);
     return exit_ok;
 }

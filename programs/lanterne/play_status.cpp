@@ -1,5 +1,6 @@
 #include "play_status.h"
 
+#include "base/diagnostics.h"
 #include "report/report.h"
 
 #include <GLFW/glfw3.h>
@@ -47,17 +48,17 @@ void show_title(GLFWwindow* w, const Player& player, const Controls& c, const Fr
     char title[512];
     if (!player.renderer) {
         std::snprintf(title, sizeof title, "Lanterne - %s - NOT LOADED, see overlay",
-                      player.scene_path.c_str());
+                      printable(player.scene_path).c_str());
         glfwSetWindowTitle(w, title);
         return;
     }
     std::snprintf(title, sizeof title,
                   "Lanterne - %s - %s - %.0f fps, %.1f ms, %d passes, %d draws - t=%.1fs x%g%s - "
                   "speed %.3g/s%s",
-                  player.scene_path.c_str(), quality_name(player.renderer->settings().quality),
-                  1000.0 / timing.ms, timing.ms, timing.stats.passes, timing.stats.draws,
-                  scene_time, c.time_scale, c.paused ? " (paused)" : "",
-                  c.speed_radii * player.scene_radius,
+                  printable(player.scene_path).c_str(),
+                  quality_name(player.renderer->settings().quality), 1000.0 / timing.ms, timing.ms,
+                  timing.stats.passes, timing.stats.draws, scene_time, c.time_scale,
+                  c.paused ? " (paused)" : "", c.speed_radii * player.scene_radius,
                   player.error.empty() ? "" : " - RELOAD FAILED, see overlay");
     glfwSetWindowTitle(w, title);
 }

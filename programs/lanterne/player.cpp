@@ -1,4 +1,5 @@
 #include "player.h"
+#include "say.h"
 
 #include "options.h"
 
@@ -42,15 +43,15 @@ bool Player::reload() {
     load_again = false;
     for (const std::string& f : watcher.watch(files))
         load_again = load_again || may_have_changed_since(identify(f), started);
-    std::fputs(diag.warnings_to_string().c_str(), stderr);
+    say_text(stderr, diag.warnings_to_string().c_str());
     if (!diag.empty()) {
-        std::fputs(diag.to_string().c_str(), stderr);
+        say_text(stderr, diag.to_string().c_str());
         const std::string count = std::to_string(diag.size()) + " error(s)";
         if (scene) {
-            std::fprintf(stderr, "lanterne play: scene not reloaded, keeping the last good one\n");
+            say(stderr, "lanterne play: scene not reloaded, keeping the last good one\n");
             error = {"scene not reloaded: " + count + ", keeping the last good scene"};
         } else {
-            std::fprintf(stderr, "lanterne play: scene not loaded, waiting for a fix\n");
+            say(stderr, "lanterne play: scene not loaded, waiting for a fix\n");
             error = {"scene not loaded: " + count + "; it loads when the files are fixed"};
         }
         for (const Diagnostic& d : diag.items())
@@ -66,7 +67,7 @@ bool Player::reload() {
     const WorldBox bounds = world_bounds(*scene).scene;
     const double radius = bounds.empty() ? 0.0 : glm::length(bounds.max - bounds.min) * 0.5;
     scene_radius = radius > 0.0 && std::isfinite(radius) ? radius : 4.0;
-    std::fprintf(stderr, "lanterne play: loaded %s\n", scene_path.c_str());
+    say(stderr, "lanterne play: loaded %s\n", scene_path.c_str());
     return true;
 }
 
@@ -85,7 +86,7 @@ void Player::warn_of_shadow_overflows(const FrameStats& stats) {
     Diagnostics diag;
     shadow_overflow_warnings(*scene, unsaid, diag);
     for (const Diagnostic& d : diag.warnings())
-        std::fprintf(stderr, "lanterne play: warning: %s\n", d.to_string().c_str());
+        say(stderr, "lanterne play: warning: %s\n", d.to_string().c_str());
 }
 
 } // namespace lanterne::app

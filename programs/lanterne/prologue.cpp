@@ -1,4 +1,5 @@
 #include "prologue.h"
+#include "say.h"
 
 #include "options.h"
 
@@ -37,7 +38,7 @@ bool Prologue::read_settings() {
     std::string error;
     if (settings_from_args(args, scene, &settings, &error))
         return true;
-    std::fprintf(stderr, "lanterne %s: %s\n", command, error.c_str());
+    say(stderr, "lanterne %s: %s\n", command, error.c_str());
     status = exit_bad_input;
     return false;
 }
@@ -59,11 +60,11 @@ bool load_scene_or_report(const std::string& path, const LoadOptions& options, S
     Diagnostics diag;
     scene = load_scene(path, diag, options, record);
     if (print_warnings)
-        std::fputs(diag.warnings_to_string().c_str(), stderr);
+        say_text(stderr, diag.warnings_to_string().c_str());
     if (!diag.empty()) {
-        std::fputs(diag.to_string().c_str(), stderr);
-        std::fprintf(stderr, "lanterne: %zu error%s in %s\n", diag.size(),
-                     diag.size() == 1 ? "" : "s", path.c_str());
+        say_text(stderr, diag.to_string().c_str());
+        say(stderr, "lanterne: %zu error%s in %s\n", diag.size(), diag.size() == 1 ? "" : "s",
+            path.c_str());
         return false;
     }
     return true;
@@ -72,11 +73,11 @@ bool load_scene_or_report(const std::string& path, const LoadOptions& options, S
 std::unique_ptr<Renderer> build_renderer(const Scene& scene, const RenderSettings& settings) {
     Diagnostics diag;
     std::unique_ptr<Renderer> renderer = Renderer::create(scene, settings, diag);
-    std::fputs(diag.warnings_to_string().c_str(), stderr);
+    say_text(stderr, diag.warnings_to_string().c_str());
     if (!renderer) {
-        std::fputs(diag.to_string().c_str(), stderr);
-        std::fprintf(stderr, "lanterne: %zu error%s in the programs of %s\n", diag.size(),
-                     diag.size() == 1 ? "" : "s", scene.file.c_str());
+        say_text(stderr, diag.to_string().c_str());
+        say(stderr, "lanterne: %zu error%s in the programs of %s\n", diag.size(),
+            diag.size() == 1 ? "" : "s", scene.file.c_str());
     }
     return renderer;
 }
@@ -91,10 +92,10 @@ int open_offscreen_context(gl::OffscreenContext& context) {
     const char* forced = std::getenv("LANTERNE_GL");
     const std::string wanted = forced ? forced : "";
     if (!wanted.empty() && wanted != "egl" && wanted != "glx") {
-        std::fprintf(stderr,
-                     "lanterne: LANTERNE_GL=%s: expected egl (no display server) or glx (a "
-                     "hidden window under X), or leave it unset to try egl then glx\n",
-                     wanted.c_str());
+        say(stderr,
+            "lanterne: LANTERNE_GL=%s: expected egl (no display server) or glx (a "
+            "hidden window under X), or leave it unset to try egl then glx\n",
+            wanted.c_str());
         return exit_bad_input;
     }
     const gl::OffscreenKind kind = wanted == "egl"   ? gl::OffscreenKind::Egl
@@ -103,19 +104,18 @@ int open_offscreen_context(gl::OffscreenContext& context) {
     if (!gl::open_offscreen(context, kind, missing_gl_capabilities)) {
         // Both reasons where both were tried: the fix is either one's.
         if (wanted != "glx")
-            std::fprintf(stderr, "lanterne: no headless (EGL) OpenGL context: %s\n",
-                         context.egl_error.c_str());
+            say(stderr, "lanterne: no headless (EGL) OpenGL context: %s\n",
+                context.egl_error.c_str());
         if (wanted != "egl")
-            std::fprintf(stderr, "lanterne: %s\n", context.glx_error.c_str());
+            say(stderr, "lanterne: %s\n", context.glx_error.c_str());
         return exit_failure;
     }
     std::vector<std::string> missing = missing_gl_capabilities();
     if (!missing.empty()) {
-        std::fprintf(
-            stderr, "lanterne: the OpenGL driver (%s, %s, %s) lacks what the pipeline needs:\n",
+        say(stderr, "lanterne: the OpenGL driver (%s, %s, %s) lacks what the pipeline needs:\n",
             gl::renderer_string().c_str(), gl::version_string().c_str(), context.kind.c_str());
         for (const std::string& name : missing)
-            std::fprintf(stderr, "  %s\n", name.c_str());
+            say(stderr, "  %s\n", name.c_str());
         return exit_missing_gl;
     }
     return exit_ok;

@@ -2,6 +2,7 @@
 #include "commands.h"
 #include "options.h"
 #include "prologue.h"
+#include "say.h"
 
 #include "io/image_file.h"
 #include "io/io.h"
@@ -48,45 +49,45 @@ struct ReferenceRequest {
 // The options besides the scene; false after printing what is wrong.
 bool request_from_args(const Args& args, ReferenceRequest* r) {
     if (!args.has("--out")) {
-        std::fprintf(stderr,
-                     "lanterne reference: --out FILE.png is required\n"
-                     "usage: lanterne reference %s (see --help)\n",
-                     reference_spec().usage.c_str());
+        say(stderr,
+            "lanterne reference: --out FILE.png is required\n"
+            "usage: lanterne reference %s (see --help)\n",
+            reference_spec().usage.c_str());
         return false;
     }
     r->out = args.value("--out", "");
     if (r->out.empty()) {
-        std::fprintf(stderr, "lanterne reference: --out: expected a file name\n");
+        say(stderr, "lanterne reference: --out: expected a file name\n");
         return false;
     }
     // The encoders write PNG and PFM whatever the name says: a photo.jpg that
     // holds a PNG is refused here rather than written.
     if (!has_extension(r->out, ".png")) {
-        std::fprintf(stderr,
-                     "lanterne reference: --out: \"%s\": the reference is written as PNG; name "
-                     "the file .png\n",
-                     r->out.c_str());
+        say(stderr,
+            "lanterne reference: --out: \"%s\": the reference is written as PNG; name "
+            "the file .png\n",
+            r->out.c_str());
         return false;
     }
     if (args.has("--pfm") && !has_extension(args.value("--pfm", ""), ".pfm")) {
-        std::fprintf(stderr,
-                     "lanterne reference: --pfm: \"%s\": the float image is written as PFM; "
-                     "name the file .pfm\n",
-                     args.value("--pfm", "").c_str());
+        say(stderr,
+            "lanterne reference: --pfm: \"%s\": the float image is written as PFM; "
+            "name the file .pfm\n",
+            args.value("--pfm", "").c_str());
         return false;
     }
     if (args.has("--time") && !parse_double(args.value("--time", ""), &r->time)) {
-        std::fprintf(stderr, "lanterne reference: --time: \"%s\" is not a number of seconds\n",
-                     args.value("--time", "").c_str());
+        say(stderr, "lanterne reference: --time: \"%s\" is not a number of seconds\n",
+            args.value("--time", "").c_str());
         return false;
     }
     if (!size_from_args(args, "reference", &r->width, &r->height))
         return false;
     if (!whole_option(args, "--threads", 0, 4096, &r->options.threads)) {
-        std::fprintf(stderr,
-                     "lanterne reference: --threads: expected a whole number (0: one per "
-                     "hardware thread), got \"%s\"\n",
-                     args.value("--threads", "").c_str());
+        say(stderr,
+            "lanterne reference: --threads: expected a whole number (0: one per "
+            "hardware thread), got \"%s\"\n",
+            args.value("--threads", "").c_str());
         return false;
     }
     if (args.has("--disable")) {
@@ -110,10 +111,10 @@ bool report_non_finite(const ReferenceImage& image) {
     }
     if (nan_count + inf_count == 0)
         return false;
-    std::fprintf(stderr,
-                 "lanterne reference: the image has %zu NaN and %zu Inf colour values (written "
-                 "black in the PNG): an error of the reference or the scene\n",
-                 nan_count, inf_count);
+    say(stderr,
+        "lanterne reference: the image has %zu NaN and %zu Inf colour values (written "
+        "black in the PNG): an error of the reference or the scene\n",
+        nan_count, inf_count);
     return true;
 }
 
@@ -138,13 +139,13 @@ int run_reference(const std::vector<std::string>& argv) {
     std::string error;
     if (!write_png_atomic(r.out, r.width, r.height, 4, pixels.data(), &error) ||
         (args.has("--pfm") && !write_pfm(args.value("--pfm", ""), image, &error))) {
-        std::fprintf(stderr, "lanterne reference: %s\n", error.c_str());
+        say(stderr, "lanterne reference: %s\n", error.c_str());
         return exit_failure;
     }
-    std::printf("%s  %dx%d  t=%.3f  %.3f s on %d thread%s\n", r.out.c_str(), r.width, r.height,
-                r.time, image.seconds, image.threads_used, image.threads_used == 1 ? "" : "s");
+    say(stdout, "%s  %dx%d  t=%.3f  %.3f s on %d thread%s\n", r.out.c_str(), r.width, r.height,
+        r.time, image.seconds, image.threads_used, image.threads_used == 1 ? "" : "s");
     if (args.has("--pfm"))
-        std::printf("%s\n", args.value("--pfm", "").c_str());
+        say(stdout, "%s\n", args.value("--pfm", "").c_str());
     return report_non_finite(image) ? exit_failure : exit_ok;
 }
 

@@ -1,6 +1,7 @@
 // lanterne schema: the JSON Schemas of scene files and capture scripts.
 #include "args.h"
 #include "commands.h"
+#include "say.h"
 
 #include "base/diagnostics.h"
 #include "io/schema.h"
@@ -24,12 +25,12 @@ int run_schema(const std::vector<std::string>& argv) {
         return status;
     const std::string& kind = args->positional[0];
     if (kind == "scene" || kind == "capture") {
-        std::fputs((kind == "scene" ? scene_schema_text() : capture_schema_text()).c_str(), stdout);
+        say_text(stdout, (kind == "scene" ? scene_schema_text() : capture_schema_text()).c_str());
         return exit_ok;
     }
     std::string guess = closest_match(kind, {"scene", "capture"});
-    std::fprintf(stderr, "lanterne schema: unknown schema \"%s\"%s (scene, capture)\n",
-                 kind.c_str(), guess.empty() ? "" : ("; did you mean \"" + guess + "\"?").c_str());
+    say(stderr, "lanterne schema: unknown schema \"%s\"%s (scene, capture)\n", kind.c_str(),
+        guess.empty() ? "" : ("; did you mean \"" + guess + "\"?").c_str());
     return exit_bad_input;
 }
 

@@ -1,4 +1,5 @@
 #include "screenshot.h"
+#include "say.h"
 
 #include "base/files.h"
 #include "gl/gl.h"
@@ -44,9 +45,9 @@ void save_screenshot(int width, int height) {
         std::copy_n(pixels.begin() + y * row, row, flipped.begin() + (height - 1 - y) * row);
     std::string name = screenshot_name(), error;
     if (write_png_atomic(name, width, height, 4, flipped.data(), &error))
-        std::fprintf(stderr, "lanterne play: saved %s\n", name.c_str());
+        say(stderr, "lanterne play: saved %s\n", name.c_str());
     else
-        std::fprintf(stderr, "lanterne play: %s\n", error.c_str());
+        say(stderr, "lanterne play: %s\n", error.c_str());
 }
 
 } // namespace lanterne::app

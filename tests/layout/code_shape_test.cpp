@@ -149,6 +149,28 @@ TEST(CodeShape, NoFileUnderProgramsIsLongerThan300Lines) {
     }
 }
 
+// What the lanterne command prints goes through say() (programs/lanterne/say.h), which
+// escapes the control characters of every name it prints: a direct printf would let a
+// texture name forge a line or drive the terminal. progress.cpp draws its line with
+// the terminal's own escapes and prints no name.
+TEST(CodeShape, TheLanterneCommandPrintsThroughSay) {
+    const std::regex direct(R"(\bstd::(printf|fprintf|fputs|puts|cout|cerr)\b)");
+    int scanned = 0;
+    for (const fs::path& path : sources_under("programs/lanterne")) {
+        const std::string name = source_name(path);
+        if (name == "programs/lanterne/say.cpp" || name == "programs/lanterne/progress.cpp")
+            continue;
+        ++scanned;
+        int number = 0;
+        for (const std::string& line : lines_of(path)) {
+            ++number;
+            if (std::regex_search(line, direct))
+                ADD_FAILURE() << name << ":" << number << ": prints without say(): " << line;
+        }
+    }
+    EXPECT_GT(scanned, 20); // the scan found the command's files
+}
+
 // The scanner itself: a long function is found, a table is not a function.
 TEST(CodeShape, TheScannerMeasuresAFunctionAndSkipsATable) {
     const fs::path scratch = fs::temp_directory_path() / "lanterne_code_shape_probe.cpp";
