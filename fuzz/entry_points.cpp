@@ -83,9 +83,19 @@ const Folder& folder() {
 }
 
 // Every message is formatted, as `lanterne check` would print it.
+// Formats every message, as a program prints it, and checks what a terminal would
+// get: no control character but the newlines that end the lines, whatever bytes the
+// input put in its names (a finding aborts, so the fuzzer keeps it).
 void print_nowhere(const Diagnostics& diag) {
-    volatile std::size_t length = diag.to_string().size() + diag.warnings_to_string().size();
-    (void)length;
+    for (const std::string& text : {diag.to_string(), diag.warnings_to_string()})
+        for (char c : text) {
+            const auto byte = static_cast<unsigned char>(c);
+            if ((byte < 0x20 && c != '\n') || byte == 0x7f) {
+                std::fprintf(stderr, "a message holds control byte 0x%02x:\n%s", byte,
+                             printable(text, true).c_str());
+                std::abort();
+            }
+        }
 }
 
 } // namespace
