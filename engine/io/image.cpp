@@ -142,38 +142,55 @@ std::string png_stream_problem(const unsigned char* p, std::size_t n) {
 
 } // namespace
 
-Image load_image(const std::string& path, const std::string& file, const std::string& json_path,
-                 Diagnostics& diag, const Confinement& confinement, long long max_pixels) {
-    std::string content, reason;
-    if (!read_regular_file(path, kMaxImageBytes, &content, &reason, confinement)) {
-        diag.error(file, json_path, "cannot read image " + quoted(path) + ": " + reason);
-        return {};
-    }
-    const auto* bytes = reinterpret_cast<const unsigned char*>(content.data());
-    if (content.empty()) {
-        diag.error(file, json_path, "cannot decode image " + quoted(path) + ": empty file");
-        return {};
-    }
-    static_assert(kMaxImageBytes <= static_cast<std::size_t>(INT_MAX), "stb takes an int size");
-    const int size = static_cast<int>(content.size());
-    std::string problem = unsupported_format(bytes, content.size());
-    if (problem.empty())
-        problem = jpeg_stream_problem(bytes, content.size());
-    if (problem.empty())
-        problem = png_stream_problem(bytes, content.size());
-    if (!problem.empty()) {
-        diag.error(file, json_path, "cannot decode image " + quoted(path) + ": " + problem);
-        return {};
-    }
+namespace {
 
+// The file's bytes and the size its header claims, after every check made before
+// decoding (readable, not empty, a format and a stream stb may see). "" when they
+// pass, else the message: "cannot read image ..." or "cannot decode image ...".
+std::string read_checked(const std::string& path, const Confinement& confinement,
+                         std::string* content, int* width, int* height) {
+    std::string reason;
+    if (!read_regular_file(path, kMaxImageBytes, content, &reason, confinement))
+        return "cannot read image " + quoted(path) + ": " + reason;
+    const std::string cannot = "cannot decode image " + quoted(path) + ": ";
+    if (content->empty())
+        return cannot + "empty file";
+    const auto* bytes = reinterpret_cast<const unsigned char*>(content->data());
+    static_assert(kMaxImageBytes <= static_cast<std::size_t>(INT_MAX), "stb takes an int size");
+    std::string problem = unsupported_format(bytes, content->size());
+    if (problem.empty())
+        problem = jpeg_stream_problem(bytes, content->size());
+    if (problem.empty())
+        problem = png_stream_problem(bytes, content->size());
+    if (!problem.empty())
+        return cannot + problem;
     // The header alone, so that a small file claiming a huge image (a decompression
     // bomb) is refused before its pixels are allocated.
-    int claimed_w = 0, claimed_h = 0, claimed_channels = 0;
-    if (!stbi_info_from_memory(bytes, size, &claimed_w, &claimed_h, &claimed_channels)) {
+    int channels = 0;
+    if (!stbi_info_from_memory(bytes, static_cast<int>(content->size()), width, height,
+                               &channels)) {
         const char* why = stbi_failure_reason();
-        diag.error(file, json_path,
-                   "cannot decode image " + quoted(path) + ": " +
-                       (why && *why ? why : "unknown error"));
+        return cannot + (why && *why ? why : "unknown error");
+    }
+    return "";
+}
+
+} // namespace
+
+bool read_image_size(const std::string& path, const Confinement& confinement, int* width,
+                     int* height, std::string* error) {
+    std::string content;
+    *error = read_checked(path, confinement, &content, width, height);
+    return error->empty();
+}
+
+Image load_image(const std::string& path, const std::string& file, const std::string& json_path,
+                 Diagnostics& diag, const Confinement& confinement, long long max_pixels) {
+    std::string content;
+    int claimed_w = 0, claimed_h = 0;
+    const std::string problem = read_checked(path, confinement, &content, &claimed_w, &claimed_h);
+    if (!problem.empty()) {
+        diag.error(file, json_path, problem);
         return {};
     }
     if (static_cast<long long>(claimed_w) * claimed_h > max_pixels) {
@@ -186,6 +203,8 @@ Image load_image(const std::string& path, const std::string& file, const std::st
         return {};
     }
 
+    const auto* bytes = reinterpret_cast<const unsigned char*>(content.data());
+    const int size = static_cast<int>(content.size());
     int w = 0, h = 0, channels = 0;
     stbi_uc* data = stbi_load_from_memory(bytes, size, &w, &h, &channels, 4);
     if (!data) {

@@ -16,6 +16,12 @@ namespace lanterne {
 Image load_image(const std::string& path, const std::string& file, const std::string& json_path,
                  Diagnostics& diag, const Confinement& confinement = {},
                  long long max_pixels = kMaxImagePixels);
+// The size an image file's header claims, after the checks load_image makes before
+// decoding and without decoding a pixel: for a budget over many images. False, with
+// `error` the message load_image would give ("cannot read image ...", "cannot decode
+// image ..."), when those checks refuse the file.
+bool read_image_size(const std::string& path, const Confinement& confinement, int* width,
+                     int* height, std::string* error);
 // Writes a PNG atomically (core/files.h: a temporary beside it, renamed over
 // `path`, removed on failure). Returns false and sets `error` on failure.
 bool write_png_atomic(const std::string& path, int width, int height, int channels,
