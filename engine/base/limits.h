@@ -40,6 +40,13 @@ constexpr std::size_t kMaxObjects = 1000000;
 // raises it, `--max-image-pixels`).
 constexpr long long kMaxImageSide = 8192;
 constexpr long long kMaxImagePixels = kMaxImageSide * kMaxImageSide;
+// Decoded image pixels of a whole scene: the images its drawn materials and spot
+// lights name, each file once, summed from their headers before any is decoded, so
+// that sixteen 8192x8192 images in 1.3 MB of PNGs are refused in milliseconds, not
+// after 4.3 GiB of decoding. 2^28 pixels is 1 GiB as RGBA: four 8192x8192 images,
+// sixteen of 4096x4096, 256 of 1024x1024 (LoadOptions raises it,
+// `--max-total-image-pixels`).
+constexpr long long kMaxSceneImagePixels = 1LL << 28;
 // Frames of a capture (script and --time together): default names frame_0000 to
 // frame_9999 sort in order, and the report, rewritten after each frame, grows with
 // the square of the count.

@@ -22,6 +22,13 @@ struct LoadOptions {
     // The most pixels an image may decode to: a service with the memory for larger
     // textures raises it.
     long long max_image_pixels = kMaxImagePixels;
+    // The most pixels the scene's images may decode to together (each file once), from
+    // their headers before any is decoded.
+    long long max_total_image_pixels = kMaxSceneImagePixels;
+    // False (`lanterne check`): each image is decoded, to find a corrupt one, and freed
+    // before the next, so that a check holds one image at a time, never the sum. The
+    // textures then keep their size but no pixels.
+    bool keep_images = true;
 };
 
 // What a load knows beside the scene, which stays the data the renderer and the

@@ -51,15 +51,27 @@ bool non_zero(const glm::vec3& v) {
 
 // Images decoded once for the whole of phase 2, whoever needs one first: the MTL
 // conversion reads a bump map's image to decide what it holds, and the texture
-// loop then finds it decoded.
+// loop then finds it decoded. Without `keep_images` (lanterne check) each image is
+// freed as soon as it is decoded and only its size and mean color are kept.
 class DecodedImages {
   public:
-    DecodedImages(const Confinement& confinement, long long max_pixels)
-        : confinement_(confinement), max_pixels_(max_pixels) {}
-    // The image at `path`; empty, with `failure` saying why, when it cannot be read.
-    const Image& get(const std::string& path, std::string* failure) {
-        return entry(path, failure).image;
+    explicit DecodedImages(const LoadOptions& options) : options_(options) {}
+    // Nothing is decoded from now on; every image reads as fine and empty (the load
+    // has failed already: its images are over the scene's budget).
+    void skip_decoding() { skip_ = true; }
+    // Whether the image at `path` decodes; `failure` says why not.
+    bool decodes(const std::string& path, std::string* failure) {
+        return entry(path, failure).failure.empty();
     }
+    // Its mean color; zero when it does not decode.
+    glm::vec4 mean(const std::string& path) {
+        std::string failure;
+        Entry& e = entry(path, &failure);
+        return options_.keep_images ? mean_color(e.image) : e.mean;
+    }
+    // The image at `path`, a copy; empty, with `failure` saying why, when it cannot be
+    // read. Without `keep_images`, its size and no pixels.
+    Image get(const std::string& path, std::string* failure) { return entry(path, failure).image; }
     // The same, handing the image over: for its last user, so that no decoded image
     // is held twice (here and in a Texture) once phase 2 is done with it.
     Image take(const std::string& path, std::string* failure) {
@@ -71,6 +83,7 @@ class DecodedImages {
   private:
     struct Entry {
         Image image;
+        glm::vec4 mean{0.0f}; // without keep_images
         std::string failure;
     };
     Entry& entry(const std::string& path, std::string* failure) {
@@ -78,17 +91,23 @@ class DecodedImages {
         if (it == images_.end()) {
             Diagnostics diag;
             Entry loaded;
-            loaded.image = load_image(path, "", "", diag, confinement_, max_pixels_);
+            if (!skip_)
+                loaded.image =
+                    load_image(path, "", "", diag, options_.confinement, options_.max_image_pixels);
             if (!diag.empty())
                 loaded.failure = diag.items()[0].message;
+            if (!options_.keep_images) {
+                loaded.mean = mean_color(loaded.image);
+                loaded.image = Image{loaded.image.width, loaded.image.height, {}};
+            }
             it = images_.emplace(path, std::move(loaded)).first;
         }
         *failure = it->second.failure;
         return it->second;
     }
     std::map<std::string, Entry> images_;
-    const Confinement& confinement_;
-    long long max_pixels_;
+    const LoadOptions& options_;
+    bool skip_ = false;
 };
 
 // An RGB tangent-space normal map stored under map_bump (exporters do write them
@@ -138,8 +157,7 @@ class MtlConverter {
 
         const MtlMap& bump = mtl.bump_map;
         if (readable(bump)) {
-            std::string failure;
-            const glm::vec4 mean = mean_color(images_.get(bump.path, &failure));
+            const glm::vec4 mean = images_.mean(bump.path);
             const std::string what = bump.key + " " + lanterne::quoted(bump.name) + " read as ";
             if (looks_like_normal_map(mean)) {
                 const bool used = !m.normal.present();
@@ -179,7 +197,7 @@ class MtlConverter {
         if (map.empty())
             return false;
         std::string failure;
-        if (!images_.get(map.path, &failure).empty())
+        if (images_.decodes(map.path, &failure))
             return true;
         if (warned_.insert(map.path).second)
             diag_.warning({map.mtl_file, map.line, 0},
@@ -389,6 +407,82 @@ std::vector<bool> used_textures(const Scene& scene) {
     return used;
 }
 
+// Every image file phase 2 decodes, each once: the textures of the materials some
+// object draws and the spots' projected images, and every map of the MTL materials of
+// the meshes drawn without a material of their own (the conversion decodes each to
+// see that it reads). Before the MTL conversion, which adds its textures.
+std::vector<std::string> images_to_decode(const Scene& scene, const LoadedMeshes& loaded) {
+    std::vector<std::string> paths;
+    std::set<std::string> seen;
+    auto add = [&](const std::string& path) {
+        if (!path.empty() && seen.insert(path).second)
+            paths.push_back(path);
+    };
+    const std::vector<bool> used = used_textures(scene);
+    for (std::size_t i = 0; i < scene.textures.size(); ++i)
+        if (used[i])
+            add(scene.textures[i].path);
+    std::vector<bool> mesh_seen(loaded.mtl.size(), false);
+    for (const Object& object : scene.objects) {
+        if (object.material >= 0 || object.mesh < 0 ||
+            static_cast<std::size_t>(object.mesh) >= loaded.mtl.size() ||
+            mesh_seen[static_cast<std::size_t>(object.mesh)])
+            continue;
+        mesh_seen[static_cast<std::size_t>(object.mesh)] = true;
+        for (const MtlMaterial& m : loaded.mtl[static_cast<std::size_t>(object.mesh)])
+            for (const MtlMap* map : {&m.diffuse_map, &m.normal_map, &m.specular_map,
+                                      &m.emissive_map, &m.bump_map, &m.height_map})
+                add(map->path);
+    }
+    return paths;
+}
+
+// Whether the images at `paths` fit the scene's budget together, by their headers
+// (nothing decoded); over it, one error naming the largest. A file whose header
+// does not read, or one over the limit of one image, is left to its decoding, which
+// reports it where the scene names it.
+bool images_within_budget(const std::vector<std::string>& paths, const Scene& scene,
+                          const LoadOptions& options, Diagnostics& diag) {
+    struct Sized {
+        long long pixels;
+        int width, height;
+        const std::string* path;
+    };
+    std::vector<Sized> sized;
+    long long total = 0;
+    for (const std::string& path : paths) {
+        int w = 0, h = 0;
+        std::string error;
+        if (!read_image_size(path, options.confinement, &w, &h, &error))
+            continue;
+        const long long pixels = static_cast<long long>(w) * h;
+        if (pixels > options.max_image_pixels)
+            continue;
+        sized.push_back({pixels, w, h, &path});
+        total += pixels;
+    }
+    if (total <= options.max_total_image_pixels)
+        return true;
+    std::stable_sort(sized.begin(), sized.end(),
+                     [](const Sized& a, const Sized& b) { return a.pixels > b.pixels; });
+    constexpr std::size_t listed = 5;
+    std::string list;
+    for (std::size_t i = 0; i < sized.size() && i < listed; ++i)
+        list += (i ? ", " : "") + json_reader::quote(*sized[i].path, kMaxFileNameBytes) + " " +
+                std::to_string(sized[i].width) + "x" + std::to_string(sized[i].height);
+    if (sized.size() > listed)
+        list += " and " + std::to_string(sized.size() - listed) + " more";
+    diag.error(scene.file, "",
+               std::to_string(sized.size()) + " images decode to " + std::to_string(total) +
+                   " pixels together, more than the limit of " +
+                   std::to_string(options.max_total_image_pixels) + " pixels for a scene" +
+                   (options.max_total_image_pixels == kMaxSceneImagePixels
+                        ? " (1 GiB as RGBA; --max-total-image-pixels raises it): "
+                        : " (--max-total-image-pixels): ") +
+                   list);
+    return false;
+}
+
 // Every texture; each file is read once (a height map and the normal map derived
 // from it share the file, and a failure is reported once). Only the textures some
 // object draws are decoded; the others are only checked to exist, so a typo still
@@ -465,7 +559,10 @@ void load_scene_assets(Scene& scene, Diagnostics& diag, LoadRecord& record,
     LoadedMeshes loaded =
         load_meshes(scene, builder, mesh_places, record, max_scene_triangles, diag);
 
-    DecodedImages images(confinement, record.options.max_image_pixels);
+    DecodedImages images(record.options);
+    // Their sum from the headers first: a scene over the budget decodes nothing.
+    if (!images_within_budget(images_to_decode(scene, loaded), scene, record.options, diag))
+        images.skip_decoding();
     std::vector<Diagnostic> notes;
     MtlConverter converter(builder, images, scene.color.textures == ColorEncoding::Srgb, notes,
                            diag);

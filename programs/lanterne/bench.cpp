@@ -55,6 +55,7 @@ const CommandSpec& bench_spec() {
          disable_option(),
          confine_option(),
          max_image_pixels_option(),
+         max_total_image_pixels_option(),
          quiet_option()}};
     return spec;
 }

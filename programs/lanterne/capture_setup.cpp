@@ -17,7 +17,8 @@ const CommandSpec& capture_spec() {
         "capture",
         "SCENE [--script CAPTURE.json] [--time T]... [--frames A-B] [--size WxH] [--out DIR]\n"
         "       [--report FILE] [--expect DIR [--max-diff N] [--max-fraction F]] [--confine DIR] "
-        "[--max-image-pixels N]",
+        "[--max-image-pixels N]\n"
+        "       [--max-total-image-pixels N]",
         "Renders the scene off-screen (a framebuffer object) at the given scene times and\n"
         "writes one PNG per frame, each written atomically. Without --script or --time,\n"
         "renders time 0. The report (JSON) gives per frame its index, file, time, gpu_ms,\n"
@@ -60,6 +61,7 @@ const CommandSpec& capture_spec() {
          max_fraction_option(),
          confine_option(),
          max_image_pixels_option(),
+         max_total_image_pixels_option(),
          quiet_option()}};
     return spec;
 }

@@ -47,16 +47,20 @@ void print_world_bounds(const Scene& scene) {
 int run_check(const std::vector<std::string>& argv) {
     const CommandSpec spec{
         "check",
-        "SCENE [--confine DIR] [--max-image-pixels N]",
+        "SCENE [--confine DIR] [--max-image-pixels N]\n"
+        "       [--max-total-image-pixels N]",
         "Validates a scene and every asset it names (meshes, MTL files, images,\n"
         "custom programs' files) without opening a window. Lists every error.\n"
+        "Each image is decoded and freed before the next: the check holds one.\n"
         "Custom ARB programs are read, not compiled: that needs a GL context,\n"
         "and capture and play report their errors.",
         1,
         1,
-        {confine_option(), max_image_pixels_option()}};
+        {confine_option(), max_image_pixels_option(), max_total_image_pixels_option()}};
     Prologue p("check");
-    if (!p.parse(spec, argv) || !p.load_scene(p.args.positional[0]))
+    // Each image decoded, so that a corrupt one is found, and freed before the next:
+    // a check holds one image at a time, never the scene's sum.
+    if (!p.parse(spec, argv) || !p.load_scene(p.args.positional[0], /*keep_images=*/false))
         return p.status;
     const Scene& scene = p.scene;
     std::size_t triangles = 0;

@@ -201,8 +201,28 @@ const OptionSpec& max_image_pixels_option() {
     return option;
 }
 
+const OptionSpec& max_total_image_pixels_option() {
+    static const OptionSpec option{"--max-total-image-pixels", true, false,
+                                   "N: refuse a scene whose images decode to more than N pixels\n"
+                                   "                          together (default " +
+                                       std::to_string(kMaxSceneImagePixels) +
+                                       ", 1 GiB as RGBA; at most " + std::to_string(INT_MAX) + ")"};
+    return option;
+}
+
 bool load_options_from_args(const Args& args, const char* command, LoadOptions* options) {
     *options = LoadOptions{};
+    if (args.has("--max-total-image-pixels")) {
+        int pixels = 0;
+        if (!parse_whole(args.value("--max-total-image-pixels", ""), 1, INT_MAX, &pixels)) {
+            std::fprintf(stderr,
+                         "lanterne %s: --max-total-image-pixels: expected a whole number from 1 "
+                         "to %d, got \"%s\"\n",
+                         command, INT_MAX, args.value("--max-total-image-pixels", "").c_str());
+            return false;
+        }
+        options->max_total_image_pixels = pixels;
+    }
     if (args.has("--max-image-pixels")) {
         int pixels = 0;
         if (!parse_whole(args.value("--max-image-pixels", ""), 1, kMaxImagePixelsFlag, &pixels)) {

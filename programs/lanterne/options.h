@@ -46,7 +46,10 @@ ReferenceOptions reference_options(const RenderToggles& toggles);
 const OptionSpec& confine_option();
 // --max-image-pixels N, beside it.
 const OptionSpec& max_image_pixels_option();
-// The load options the arguments give (--confine, --max-image-pixels); false after
+// --max-total-image-pixels N: the budget of the scene's images together.
+const OptionSpec& max_total_image_pixels_option();
+// The load options the arguments give (--confine, --max-image-pixels,
+// --max-total-image-pixels); false after
 // printing what is wrong with them (a folder that does not exist, a bad number).
 bool load_options_from_args(const Args& args, const char* command, LoadOptions* options);
 

@@ -38,7 +38,8 @@ extern "C" void request_stop(int) {
 const CommandSpec& play_spec() {
     static const CommandSpec spec{
         "play",
-        "[SCENE] [--size WxH] [--confine DIR] [--max-image-pixels N]",
+        "[SCENE] [--size WxH] [--confine DIR] [--max-image-pixels N]\n"
+        "       [--max-total-image-pixels N]",
         std::string("Plays a scene in a window (default: configs/tutorial.json).\n"
                     "The scene reloads when any file it is made of changes on disk;\n"
                     "a broken scene opens with its errors shown, and loads once fixed.\n\n") +
@@ -55,7 +56,8 @@ const CommandSpec& play_spec() {
          {"--screenshots", true, false,
           "save the first N frames as screenshots, as F12 does (for scripted checks)"},
          confine_option(),
-         max_image_pixels_option()}};
+         max_image_pixels_option(),
+         max_total_image_pixels_option()}};
     return spec;
 }
 

@@ -25,9 +25,13 @@ bool Prologue::read_toggles() {
     return false;
 }
 
-bool Prologue::load_scene(const std::string& path) {
-    if (load_options_from_args(args, command, &load_options) &&
-        load_scene_or_report(path, load_options, scene, true, &record))
+bool Prologue::load_scene(const std::string& path, bool keep_images) {
+    if (!load_options_from_args(args, command, &load_options)) {
+        status = exit_bad_input;
+        return false;
+    }
+    load_options.keep_images = keep_images;
+    if (load_scene_or_report(path, load_options, scene, true, &record))
         return true;
     status = exit_bad_input;
     return false;

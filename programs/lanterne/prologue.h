@@ -37,8 +37,9 @@ struct Prologue {
     bool parse(const CommandSpec& spec, const std::vector<std::string>& argv);
     // --disable.
     bool read_toggles();
-    // --confine and --max-image-pixels, then the scene at `path` (both phases).
-    bool load_scene(const std::string& path);
+    // --confine and the image limits, then the scene at `path` (both phases);
+    // `keep_images` as LoadOptions has it.
+    bool load_scene(const std::string& path, bool keep_images = true);
     // --quality, --attenuation-size, --mipmaps and --light-volumes over the scene's.
     bool read_settings();
     // The off-screen context, with every capability the pipeline needs.

@@ -19,7 +19,8 @@ const CommandSpec& reference_spec() {
     static const CommandSpec spec{
         "reference",
         "SCENE [--time T] [--size WxH] --out FILE.png [--pfm FILE.pfm] [--threads N] "
-        "[--disable PARTS] [--confine DIR] [--max-image-pixels N]",
+        "[--disable PARTS] [--confine DIR] [--max-image-pixels N]\n"
+        "       [--max-total-image-pixels N]",
         "Renders the scene at one time on the CPU by ray casting, computing the lighting\n"
         "equation of the GPU programs in double precision: exact tangent frames, light\n"
         "and eye vectors at every pixel, exact normalization, analytic attenuation and\n"
@@ -34,7 +35,8 @@ const CommandSpec& reference_spec() {
          {"--threads", true, false, "worker threads (default 0: one per hardware thread)"},
          disable_option(),
          confine_option(),
-         max_image_pixels_option()}};
+         max_image_pixels_option(),
+         max_total_image_pixels_option()}};
     return spec;
 }
 

@@ -330,3 +330,66 @@ TEST(InputLimits, ThePixelLimitIsALoadOption) {
                              std::to_string(exact.max_image_pixels - 1) + " pixels\n"))
         << refused.to_string();
 }
+
+// Issue 20: the scene's images are summed from their headers before any is decoded:
+// the MTL maps of a mesh drawn without a material of its own count, and a file named
+// twice counts once.
+TEST(InputLimits, TheScenesImageBudgetCountsMtlMapsAndEachFileOnce) {
+    TempDir dir;
+    const std::filesystem::path assets = std::filesystem::path(LANTERNE_TEST_DATA) / "assets";
+    // scene_mtl.obj's MTL maps: scene_diffuse.png 4x4, scene_gloss.png 2x2 and
+    // scene_height.png 4x4; the JSON material names scene_diffuse.png again.
+    const std::string scene = dir.write(
+        "s.json", R"({"camera": {}, "lights": [{"position": [0, 0, 1]}], "materials": {"m": )"
+                  R"({"diffuse": ")" +
+                      (assets / "scene_diffuse.png").string() + R"("}}, "objects": [{"mesh": ")" +
+                      (assets / "scene_mtl.obj").string() + R"("}, {"mesh": ")" +
+                      (assets / "scene_quad.obj").string() + R"(", "material": "m"}]})");
+    LoadOptions fits;
+    fits.max_total_image_pixels = 16 + 4 + 16;
+    Diagnostics fit;
+    load_scene(scene, fit, fits);
+    EXPECT_TRUE(fit.empty()) << fit.to_string();
+
+    LoadOptions over = fits;
+    over.max_total_image_pixels -= 1;
+    Diagnostics refused;
+    load_scene(scene, refused, over);
+    ASSERT_EQ(refused.size(), 1u) << refused.to_string();
+    const std::string message = refused.items()[0].message;
+    EXPECT_TRUE(contains(message, "3 images decode to 36 pixels together, more than the limit of "
+                                  "35 pixels for a scene (--max-total-image-pixels): "))
+        << message;
+    for (const char* name :
+         {"scene_diffuse.png\" 4x4", "scene_gloss.png\" 2x2", "scene_height.png\" 4x4"})
+        EXPECT_TRUE(contains(message, name)) << message;
+}
+
+// Without keep_images (lanterne check) every image is decoded, so a corrupt one is
+// an error as always, and freed: the textures keep their size, which the precision
+// warnings read, and no pixels.
+TEST(InputLimits, ALoadThatKeepsNoImagesKeepsTheirSizes) {
+    const std::filesystem::path assets = std::filesystem::path(LANTERNE_TEST_DATA) / "assets";
+    TempDir dir;
+    auto scene_with = [&](const std::string& image) {
+        return dir.write("s.json",
+                         R"({"camera": {}, "lights": [{"position": [0, 0, 1]}], "materials": )"
+                         R"({"m": {"diffuse": ")" +
+                             image + R"("}}, "objects": [{"mesh": ")" +
+                             (assets / "scene_quad.obj").string() + R"(", "material": "m"}]})");
+    };
+    LoadOptions options;
+    options.keep_images = false;
+    Diagnostics diag;
+    Scene scene = load_scene(scene_with((assets / "scene_diffuse.png").string()), diag, options);
+    ASSERT_TRUE(diag.empty()) << diag.to_string();
+    ASSERT_EQ(scene.textures.size(), 1u);
+    EXPECT_EQ(scene.textures[0].image.width, 4);
+    EXPECT_EQ(scene.textures[0].image.height, 4);
+    EXPECT_TRUE(scene.textures[0].image.rgba.empty());
+
+    Diagnostics corrupt;
+    load_scene(scene_with((assets / "scene_truncated.png").string()), corrupt, options);
+    EXPECT_TRUE(contains(corrupt.to_string(), "/materials/m/diffuse: cannot decode image"))
+        << corrupt.to_string();
+}

@@ -1,8 +1,13 @@
 // `lanterne check` and argument handling: no GL needed. Every bad-input case
 // checks the exit status and the message a person reads.
 #include "support/cli.h"
+#include "support/flat_png.h"
 
 #include <nlohmann/json.hpp>
+
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <fstream>
 #include <iterator>
@@ -95,6 +100,125 @@ TEST(Check, MaxImagePixelsLowersTheImageLimitAndIsChecked) {
         EXPECT_CONTAINS(r.output,
                         "--max-image-pixels: expected a whole number from 1 to 536870911");
     }
+}
+
+// The peak resident memory of `lanterne ARGUMENTS`, in KiB, from wait4 on that one
+// process (getrusage's RUSAGE_CHILDREN would give the largest of all the test's
+// children); its output is discarded.
+long peak_rss_kib(const std::string& arguments, int* status) {
+    const std::string command =
+        std::string("exec ") + LANTERNE_BINARY + " " + arguments + " >/dev/null 2>&1";
+    const pid_t pid = fork();
+    if (pid == 0) {
+        execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+        _exit(127);
+    }
+    int raw = 0;
+    rusage usage{};
+    if (pid < 0 || wait4(pid, &raw, 0, &usage) != pid)
+        return -1;
+    *status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    return usage.ru_maxrss;
+}
+
+// A scene drawing `count` quads, the i-th with the image `names[i % names.size()]`.
+std::string image_scene(const std::vector<std::string>& names, std::size_t count) {
+    nlohmann::json materials = nlohmann::json::object(), objects = nlohmann::json::array();
+    for (std::size_t i = 0; i < count; ++i) {
+        const std::string m = "m" + std::to_string(i);
+        materials[m] = {{"diffuse", names[i % names.size()]}};
+        objects.push_back({{"mesh", data("assets/scene_quad.obj")}, {"material", m}});
+    }
+    return nlohmann::json{{"camera", nlohmann::json::object()},
+                          {"lights", {{{"position", {0, 0, 1}}}}},
+                          {"materials", materials},
+                          {"objects", objects}}
+        .dump();
+}
+
+// `count` copies of one image, img0.png to img<count-1>.png, and the scene drawing them.
+std::string copies_scene(const fs::path& dir, const std::string& png, std::size_t count) {
+    std::vector<std::string> names;
+    for (std::size_t i = 0; i < count; ++i) {
+        names.push_back("img" + std::to_string(i) + ".png");
+        std::ofstream(dir / names.back(), std::ios::binary) << png;
+    }
+    std::ofstream(dir / "scene.json") << image_scene(names, count);
+    return (dir / "scene.json").string();
+}
+
+// Issue 20: sixteen 8192x8192 PNGs (1.3 MB of files) made check peak at 4.5 GB. The
+// scene's images are summed from their headers before any is decoded: five of them
+// (2.1 MB here) are 1.25 GiB as RGBA, over the 1 GiB budget, refused with one error.
+TEST_F(Scratch, ImagesOverTheScenesBudgetAreRefusedFromTheirHeaders) {
+    const std::string scene = copies_scene(dir_, test::flat_png(8192, 8192), 5);
+    Result r = run("check " + scene);
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_CONTAINS(r.output,
+                    "scene.json: 5 images decode to 335544320 pixels together, more than the "
+                    "limit of 268435456 pixels for a scene (1 GiB as RGBA; "
+                    "--max-total-image-pixels raises it): \"" +
+                        (dir_ / "img0.png").string() + "\" 8192x8192, ");
+    EXPECT_CONTAINS(r.output, "\"" + (dir_ / "img4.png").string() + "\" 8192x8192\n");
+    EXPECT_CONTAINS(r.output, "lanterne: 1 error in");
+    // Nothing decoded: one of these images alone is 256 MiB as RGBA; 128 MiB is several
+    // times the command's own footprint and half of one image.
+    int status = -1;
+    const long kib = peak_rss_kib("check " + scene, &status);
+    EXPECT_EQ(status, 2);
+    EXPECT_LT(kib, 128 * 1024) << "peak " << kib << " KiB";
+}
+
+TEST_F(Scratch, TheScenesImageBudgetIsAFlagAndCountsEachFileOnce) {
+    std::ofstream(dir_ / "big.png", std::ios::binary) << test::flat_png(16, 16);
+    std::ofstream(dir_ / "mid.png", std::ios::binary) << test::flat_png(8, 8);
+    std::ofstream(dir_ / "small.png", std::ios::binary) << test::flat_png(4, 4);
+    // big.png twice: one file, decoded once, 256 + 64 + 16 = 336 pixels.
+    const std::string scene =
+        write("scene.json", image_scene({"small.png", "big.png", "mid.png", "big.png"}, 4));
+    Result fits = run("check " + scene + " --max-total-image-pixels 336");
+    EXPECT_EQ(fits.status, 0) << fits.output;
+    Result over = run("check " + scene + " --max-total-image-pixels 335");
+    EXPECT_EQ(over.status, 2) << over.output;
+    // Largest first; the hint names the flag, as the limit is not the default.
+    EXPECT_CONTAINS(over.output, "scene.json: 3 images decode to 336 pixels together, more than "
+                                 "the limit of 335 pixels for a scene (--max-total-image-pixels): "
+                                 "\"" +
+                                     (dir_ / "big.png").string() + "\" 16x16, \"" +
+                                     (dir_ / "mid.png").string() + "\" 8x8, \"" +
+                                     (dir_ / "small.png").string() + "\" 4x4\n");
+    for (const char* bad : {"0", "-5", "1.5", "2147483648", "lots"}) {
+        Result r = run("check " + scene + " --max-total-image-pixels " + bad);
+        EXPECT_EQ(r.status, 2) << bad;
+        EXPECT_CONTAINS(r.output,
+                        "--max-total-image-pixels: expected a whole number from 1 to 2147483647");
+    }
+}
+
+// check decodes each image (a corrupt one is still found) and frees it before the
+// next: its peak is one image, whatever their number.
+TEST_F(Scratch, CheckHoldsOneImageAtATime) {
+    // 2048x2048: 16 MiB as RGBA per image (26 KB of PNG), so 3 images are 48 MiB and
+    // 12 are 192 MiB, both well above the command's own footprint.
+    const std::string png = test::flat_png(2048, 2048);
+    fs::create_directories(dir_ / "n");
+    fs::create_directories(dir_ / "4n");
+    int status_n = -1, status_4n = -1;
+    const long n = peak_rss_kib("check " + copies_scene(dir_ / "n", png, 3), &status_n);
+    const long four_n = peak_rss_kib("check " + copies_scene(dir_ / "4n", png, 12), &status_4n);
+    ASSERT_EQ(status_n, 0);
+    ASSERT_EQ(status_4n, 0);
+    ASSERT_GT(n, 0);
+    // Holding every image, the peak grew 2.8 times from 3 to 12 (82 MB to 229 MB,
+    // measured before the fix); one at a time it stays flat. 1.5 leaves room for the
+    // allocator and the scene's larger JSON, and fails the first by far.
+    EXPECT_LT(double(four_n) / double(n), 1.5) << n << " KiB for 3, " << four_n << " for 12";
+    // A corrupt image is still found: its pixel data cut short after a valid header.
+    std::string cut = png.substr(0, png.size() / 2);
+    std::ofstream(dir_ / "n" / "img1.png", std::ios::binary) << cut;
+    Result r = run("check " + (dir_ / "n" / "scene.json").string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_CONTAINS(r.output, "/materials/m1/diffuse: cannot ");
 }
 
 TEST_F(Scratch, NegativeRadiusNamesFilePathAndValue) {
