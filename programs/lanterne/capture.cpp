@@ -16,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdio>
 
 namespace lanterne::app {
@@ -161,6 +162,10 @@ int compare_with_expected(const Capture& c) {
     options.summary_path = (options.difference_dir / "compare.json").string();
     options.expected_label = c.expect_dir;
     options.actual_label = c.out_dir.string();
+    // The frames are the capture's own size, which may be larger than the limit (a
+    // capture goes up to 16384x16384): an expected image of that size is compared.
+    options.max_image_pixels = std::max(c.load_options.max_image_pixels,
+                                        static_cast<long long>(c.script.width) * c.script.height);
     const int status = compare_images(pairs, options, "capture");
     if (status == exit_failure)
         capture_error("frames differ from the expected images in " + c.expect_dir + " (see above)");

@@ -1,6 +1,7 @@
 // lanterne compare: captures as regression tests.
 #include "commands.h"
 #include "image_comparison.h"
+#include "options.h"
 
 #include <cstdio>
 #include <filesystem>
@@ -16,12 +17,15 @@ namespace {
 const CommandSpec& compare_spec() {
     static const CommandSpec spec{
         "compare",
-        "EXPECTED ACTUAL [--max-diff N] [--max-fraction F] [--diff-dir DIR] [--json FILE]",
+        "EXPECTED ACTUAL [--max-diff N] [--max-fraction F] [--diff-dir DIR] [--json FILE]\n"
+        "       [--max-image-pixels N]",
         "Compares two PNGs, or two capture folders image by image (each PNG of either\n"
         "folder by name; one missing on either side fails). Prints per image the largest\n"
         "and the mean channel difference in levels of 255 and the share of pixels beyond\n"
         "--max-diff; writes a difference image NAME_diff.png of each failing image and a\n"
-        "JSON summary. Exit status 0 within the limits, 1 beyond them, 2 on bad input.",
+        "JSON summary. Exit status 0 within the limits, 1 beyond them, 2 on bad input.\n"
+        "Both headers are read first: images of different sizes are not decoded, and an\n"
+        "image of more pixels than --max-image-pixels is refused (exit 2) before any is.",
         2,
         2,
         {max_diff_option(),
@@ -29,7 +33,8 @@ const CommandSpec& compare_spec() {
          {"--diff-dir", true, false,
           "where the difference images go (default: diff/ in the ACTUAL folder, or beside\n"
           "                          the ACTUAL image)"},
-         {"--json", true, false, "the summary (default: DIFF_DIR/compare.json)"}}};
+         {"--json", true, false, "the summary (default: DIFF_DIR/compare.json)"},
+         max_image_pixels_option()}};
     return spec;
 }
 
@@ -50,8 +55,11 @@ int run_compare(const std::vector<std::string>& argv) {
     if (!args)
         return status;
     CompareOptions options;
-    if (!limits_from_args(*args, "compare", &options.limits))
+    LoadOptions load; // --max-image-pixels, as the commands that load scenes read it
+    if (!limits_from_args(*args, "compare", &options.limits) ||
+        !load_options_from_args(*args, "compare", &load))
         return exit_bad_input;
+    options.max_image_pixels = load.max_image_pixels;
     const fs::path expected = args->positional[0], actual = args->positional[1];
     for (const fs::path& p : {expected, actual})
         if (!fs::exists(p)) {

@@ -49,16 +49,37 @@ bool limits_from_args(const Args& args, const char* command, report::DiffLimits*
 namespace {
 
 // One image of a pair, or why it cannot be read (bad input, not a difference).
-bool read_png(const std::string& path, Image* image, std::string* error) {
+bool read_png(const std::string& path, long long max_pixels, Image* image, std::string* error) {
     Diagnostics diag;
-    // Captures go up to 16384x16384 (--size): compare takes what capture writes.
-    *image = load_image(path, path, "", diag, {}, 16384LL * 16384);
+    *image = load_image(path, path, "", diag, {}, max_pixels);
     if (diag.empty())
         return true;
     *error = diag.to_string();
     while (!error->empty() && error->back() == '\n')
         error->pop_back();
     return false;
+}
+
+// Both images of the pair, or why one cannot be read. Their headers first: a pair
+// whose sizes differ needs no pixel (`expected` and `actual` then hold the sizes
+// alone), and one over the limit is refused before either is decoded.
+bool read_pair(const ImagePair& pair, long long max_pixels, Image* expected, Image* actual,
+               std::string* error) {
+    std::string why; // a header that does not read: read_png says why, as for any image
+    int ew = 0, eh = 0, aw = 0, ah = 0;
+    if (read_image_size(pair.expected, {}, &ew, &eh, &why) &&
+        read_image_size(pair.actual, {}, &aw, &ah, &why)) {
+        if (ew != aw || eh != ah) {
+            *expected = Image{ew, eh, {}};
+            *actual = Image{aw, ah, {}};
+            return true;
+        }
+        const long long pixels = static_cast<long long>(ew) * eh;
+        if (pixels > max_pixels)
+            return read_png(pair.expected, max_pixels, expected, error); // refused by its size
+    }
+    return read_png(pair.expected, max_pixels, expected, error) &&
+           read_png(pair.actual, max_pixels, actual, error);
 }
 
 // A pair with no image on one side: a failure, and no difference image.
@@ -84,7 +105,7 @@ int compare_pair(const ImagePair& pair, const CompareOptions& options, const cha
     Image expected, actual;
     std::string error;
     std::error_code ec;
-    if (!read_png(pair.expected, &expected, &error) || !read_png(pair.actual, &actual, &error)) {
+    if (!read_pair(pair, options.max_image_pixels, &expected, &actual, &error)) {
         std::fprintf(stderr, "lanterne %s: %s\n", command, error.c_str());
         return exit_bad_input;
     }

@@ -4,6 +4,7 @@
 
 #include "args.h"
 
+#include "base/limits.h"
 #include "report/report.h"
 
 #include <filesystem>
@@ -22,6 +23,9 @@ struct CompareOptions {
     std::filesystem::path difference_dir; // NAME_diff.png of each failing image
     std::string summary_path;             // the JSON summary
     std::string expected_label, actual_label;
+    // The most pixels an image of a pair may decode to, checked from both headers
+    // before either is decoded (a pair of different sizes decodes neither).
+    long long max_image_pixels = kMaxImagePixels;
 };
 // --max-diff and --max-fraction.
 const OptionSpec& max_diff_option();

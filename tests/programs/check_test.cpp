@@ -221,6 +221,42 @@ TEST_F(Scratch, CheckHoldsOneImageAtATime) {
     EXPECT_CONTAINS(r.output, "/materials/m1/diffuse: cannot ");
 }
 
+// Issue 20: compare decoded up to 16384x16384 per image (two 261 KB PNGs: 4.2 GB).
+// It takes the scenes' --max-image-pixels now, and reads both headers first.
+TEST_F(Scratch, CompareReadsBothHeadersBeforeDecoding) {
+    const std::string huge = (dir_ / "huge.png").string(), copy = (dir_ / "copy.png").string();
+    const std::string small = (dir_ / "small.png").string();
+    std::ofstream(huge, std::ios::binary) << test::flat_png(16384, 16384);
+    std::ofstream(copy, std::ios::binary) << test::flat_png(16384, 16384);
+    std::ofstream(small, std::ios::binary) << test::flat_png(64, 64);
+    const std::string diff = " --diff-dir " + (dir_ / "diff").string();
+    Result r = run("compare " + huge + " " + copy + diff);
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_CONTAINS(r.output, "cannot decode image \"" + huge +
+                                  "\": it is 16384x16384 pixels, more than the limit of "
+                                  "67108864 pixels (8192x8192; --max-image-pixels raises it)");
+    // Neither decoded: each would be 1 GiB as RGBA; 128 MiB is several times the
+    // command's own footprint.
+    int status = -1;
+    EXPECT_LT(peak_rss_kib("compare " + huge + " " + copy + diff, &status), 128 * 1024);
+    EXPECT_EQ(status, 2);
+    // Sizes that differ fail the pair without a pixel decoded, whatever the limit.
+    r = run("compare " + huge + " " + small + diff);
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_CONTAINS(r.output, "FAIL  sizes differ: expected 16384x16384, got 64x64");
+    EXPECT_LT(peak_rss_kib("compare " + huge + " " + small + diff, &status), 128 * 1024);
+    EXPECT_EQ(status, 1);
+    // The flag, as on the commands that load scenes.
+    r = run("compare " + small + " " + small + diff + " --max-image-pixels 4095");
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_CONTAINS(r.output, "it is 64x64 pixels, more than the limit of 4095 pixels");
+    r = run("compare " + small + " " + small + diff + " --max-image-pixels 4096");
+    EXPECT_EQ(r.status, 0) << r.output;
+    r = run("compare " + small + " " + small + diff + " --max-image-pixels 0");
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_CONTAINS(r.output, "--max-image-pixels: expected a whole number from 1 to 536870911");
+}
+
 TEST_F(Scratch, NegativeRadiusNamesFilePathAndValue) {
     std::string scene = write("scene.json", R"({"lights": [{"radius": 1}, {"radius": -2}]})");
     Result r = run("check " + scene);
