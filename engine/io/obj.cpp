@@ -151,7 +151,7 @@ bool read_file(const std::string& path, const Confinement& confinement, std::str
 // The OBJ text as tinyobj can read it, with as many lines as the file: a line
 // continued with `\` is joined and followed by blank lines in place of its
 // continuations; `f` corners lose a trailing slash (`2/2/` is `2/2`).
-std::string mended_obj_text(const std::string& raw) {
+std::string mended_obj_text(const std::string& raw, std::size_t& work) {
     std::vector<std::string> lines;
     {
         std::istringstream in(raw);
@@ -164,7 +164,8 @@ std::string mended_obj_text(const std::string& raw) {
     for (std::size_t i = 0; i < lines.size(); ++i) {
         std::string logical = lines[i];
         std::size_t continuations = 0;
-        auto continued = [](std::string& l) {
+        auto continued = [&work](std::string& l) {
+            work += l.size(); // trim copies the line so far
             std::string t = trim(l);
             if (t.empty() || t.back() != '\\')
                 return false;
@@ -654,12 +655,12 @@ class EarClipper {
         }
     }
 
-    std::vector<Triangle3> run() {
+    std::vector<Triangle3> run(std::size_t& work) {
         std::vector<Triangle3> out;
         drop_flats();
         std::size_t tried = 0;
         while (left_ > 3) {
-            if (is_ear(i_)) {
+            if (is_ear(i_, work)) {
                 out.push_back({prev_[i_], i_, next_[i_]});
             } else if (++tried <= left_) {
                 i_ = next_[i_];
@@ -694,12 +695,12 @@ class EarClipper {
         return turn(a, b, p) >= 0.0 && turn(b, c, p) >= 0.0 && turn(c, a, p) >= 0.0;
     }
 
-    bool is_ear(std::size_t k) const {
+    bool is_ear(std::size_t k, std::size_t& work) const {
         const std::size_t a = prev_[k], c = next_[k];
         if (turn(a, k, c) <= plane_.flat)
             return false;
         for (std::size_t j = next_[c]; j != a; j = next_[j])
-            if (turn(prev_[j], j, next_[j]) <= plane_.flat && inside(j, a, k, c))
+            if (++work && turn(prev_[j], j, next_[j]) <= plane_.flat && inside(j, a, k, c))
                 return false; // only a reflex (or flat) vertex can lie inside an ear
         return true;
     }
@@ -743,7 +744,8 @@ class EarClipper {
 // its shorter diagonal (as tinyobj did, so existing models triangulate as before).
 // Degenerate or self-intersecting input still yields triangles (a fan of what is
 // left), never a hang.
-std::vector<Triangle3> triangulate_polygon(const std::vector<glm::dvec3>& points) {
+std::vector<Triangle3> triangulate_polygon(const std::vector<glm::dvec3>& points,
+                                           std::size_t& work) {
     const std::size_t n = points.size();
     if (n < 3)
         return {};
@@ -759,7 +761,7 @@ std::vector<Triangle3> triangulate_polygon(const std::vector<glm::dvec3>& points
     std::vector<Triangle3> quad;
     if (n == 4 && split_convex_quad(points, plane, quad))
         return quad;
-    return EarClipper(plane).run();
+    return EarClipper(plane).run(work);
 }
 
 bool finite3(const tinyobj::real_t* p) {
@@ -986,7 +988,7 @@ std::vector<Corner> face_corners(const ParsedObj& parsed, const tinyobj::mesh_t&
 // One shape's faces, triangulated, into `faces`; `face` counts faces across shapes.
 void shape_triangles(const ParsedObj& parsed, const tinyobj::mesh_t& m,
                      const std::vector<std::size_t>& corner_counts, std::size_t& face,
-                     std::size_t max_triangles, Faces& faces) {
+                     std::size_t max_triangles, Faces& faces, std::size_t& work) {
     std::size_t offset = 0;
     for (std::size_t f = 0; f < m.num_face_vertices.size() && !faces.too_many_triangles; ++f) {
         const std::size_t count = corner_counts[face++];
@@ -1015,18 +1017,18 @@ void shape_triangles(const ParsedObj& parsed, const tinyobj::mesh_t& m,
         std::vector<glm::dvec3> points;
         for (const Corner& c : poly)
             points.push_back(parsed.position(c.v));
-        for (const Triangle3& t : triangulate_polygon(points))
+        for (const Triangle3& t : triangulate_polygon(points, work))
             faces.triangles.push_back({{poly[t[0]], poly[t[1]], poly[t[2]]}, material, smoothing});
     }
 }
 
 Faces collect_triangles(const ParsedObj& parsed, const ObjStatements& statements,
-                        std::size_t max_triangles) {
+                        std::size_t max_triangles, std::size_t& work) {
     Faces faces;
     const std::vector<std::size_t> corner_counts = face_corner_counts(parsed, statements);
     std::size_t face = 0;
     for (const tinyobj::shape_t& shape : parsed.shapes)
-        shape_triangles(parsed, shape.mesh, corner_counts, face, max_triangles, faces);
+        shape_triangles(parsed, shape.mesh, corner_counts, face, max_triangles, faces, work);
     return faces;
 }
 
@@ -1103,6 +1105,7 @@ class GeneratedNormals {
         const double own_length = glm::length(face_normal_[t]);
         glm::dvec3 sum(0.0);
         for (std::uint32_t u : faces_at_[static_cast<std::size_t>(v)]) {
+            ++work_;
             if (grouped_) {
                 if (triangles_[u].smoothing != triangles_[t].smoothing)
                     continue;
@@ -1117,6 +1120,7 @@ class GeneratedNormals {
         }
         return sum;
     }
+    std::size_t work() const { return work_; }
 
   private:
     const std::vector<Triangle>& triangles_;
@@ -1124,12 +1128,14 @@ class GeneratedNormals {
     std::vector<glm::dvec3> face_normal_; // 2 * area
     std::vector<std::vector<std::uint32_t>> faces_at_;
     const double cos_crease_ = std::cos(glm::radians(kCreaseDegrees));
+    mutable std::size_t work_ = 0;
 };
 
 // Deduplicated vertices: a corner's OBJ indices and, when generated, its normal
 // (one position on a crease is one vertex per side). Returns each corner's vertex.
 std::vector<std::uint32_t> build_vertices(const std::vector<Triangle>& triangles,
-                                          const ParsedObj& parsed, Mesh& mesh) {
+                                          const ParsedObj& parsed, Mesh& mesh,
+                                          std::size_t& normal_work) {
     const tinyobj::attrib_t& attrib = parsed.attrib;
     const GeneratedNormals normals(triangles, parsed);
     std::map<std::pair<Corner, std::array<float, 3>>, std::uint32_t> vertex_of;
@@ -1165,6 +1171,7 @@ std::vector<std::uint32_t> build_vertices(const std::vector<Triangle>& triangles
             corner_vertex[3 * t + k] = it->second;
         }
     }
+    normal_work += normals.work();
     return corner_vertex;
 }
 
@@ -1196,8 +1203,11 @@ void build_submeshes(const std::vector<Triangle>& triangles,
 
 bool load_obj(const std::string& path, const std::string& file, const std::string& json_path,
               ObjModel& out, Diagnostics& diag, const Confinement& confinement,
-              std::size_t max_triangles) {
+              std::size_t max_triangles, ObjLoadStats* stats) {
     out = ObjModel{};
+    ObjLoadStats counted;
+    ObjLoadStats& cost = stats ? *stats : counted;
+    cost = ObjLoadStats{};
     const std::string obj = "OBJ " + lanterne::quoted(path);
     const std::function<void(const std::string&)> error = [&](const std::string& message) {
         diag.error(file, json_path, message);
@@ -1209,19 +1219,20 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
         error("cannot read " + obj + ": " + reason);
         return false;
     }
-    const std::string text = mended_obj_text(raw);
+    const std::string text = mended_obj_text(raw, cost.mended_bytes);
     const ObjStatements statements = scan_obj(text);
     MaterialLibraries libraries =
         read_material_libraries(statements, path, dir, confinement, out.material_libraries, diag);
     ParsedObj parsed;
     std::string message;
+    cost.parsed_bytes = text.size();
     if (!parse_with_tinyobj(text, dir, libraries, confinement, parsed, message)) {
         error("cannot parse " + obj + (message.empty() ? std::string() : ": " + message));
         return false;
     }
     warn_of_unknown_materials(statements, libraries.missing, parsed.materials, path, diag);
 
-    const Faces faces = collect_triangles(parsed, statements, max_triangles);
+    const Faces faces = collect_triangles(parsed, statements, max_triangles, cost.ear_work);
     if (faces.too_many_triangles) {
         error(obj + " has more than " + std::to_string(max_triangles) +
               " triangles, the limit of one mesh");
@@ -1231,7 +1242,8 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
         return false;
 
     Mesh& mesh = out.mesh;
-    build_submeshes(faces.triangles, build_vertices(faces.triangles, parsed, mesh), mesh);
+    build_submeshes(faces.triangles,
+                    build_vertices(faces.triangles, parsed, mesh, cost.normal_work), mesh);
     for (const tinyobj::material_t& m : parsed.materials)
         out.materials.push_back(convert_material(m, libraries.scan, diag));
     out.notes = std::move(libraries.scan.notes);

@@ -60,6 +60,16 @@ struct ObjModel {
     std::vector<Diagnostic> notes;
 };
 
+// What a load of an OBJ cost, counted (the tests check how each count grows with the
+// input, never a time). Each count covers one stage whose cost once grew faster than
+// the file (issue 20).
+struct ObjLoadStats {
+    std::size_t mended_bytes = 0; // bytes copied or scanned while joining `\` lines
+    std::size_t ear_work = 0;     // corners and grid cells the ear tests visited
+    std::size_t normal_work = 0;  // faces (and direction cells) visited for normals
+    std::size_t parsed_bytes = 0; // bytes of text tinyobj read (none when refused before)
+};
+
 // Loads an OBJ (polygons triangulated by ear clipping in their own winding, all
 // shapes and groups merged into one mesh, split into submeshes by material),
 // generates normals where the file has none (smoothing groups, else a 60-degree
@@ -70,10 +80,10 @@ struct ObjModel {
 // The OBJ, its MTL files and the images they name must be inside `confinement`'s folder:
 // an mtllib or map outside it is an error at its line, and is never opened. A mesh of
 // more than `max_triangles` triangles (after triangulation) is an error; the parameter
-// lets tests use a small limit.
+// lets tests use a small limit. `stats`, when given, receives what the load cost.
 bool load_obj(const std::string& path, const std::string& file, const std::string& json_path,
               ObjModel& out, Diagnostics& diag, const Confinement& confinement = {},
-              std::size_t max_triangles = kMaxMeshTriangles);
+              std::size_t max_triangles = kMaxMeshTriangles, ObjLoadStats* stats = nullptr);
 // The MTL materials' -s / -o baked into the UVs of the submeshes that use them, so
 // that sampling pays nothing for them; a vertex shared by submeshes with different
 // transforms is duplicated, and tangent frames are recomputed. False, and the mesh
