@@ -24,6 +24,7 @@
 //    unsupported texture options are warnings; keys Lanterne does not use are notes.
 #include "io/obj.h"
 #include "base/files.h"
+#include "io/polygon_triangulation.h"
 
 #include <tiny_obj_loader.h>
 
@@ -575,195 +576,6 @@ MtlMaterial convert_material(const tinyobj::material_t& m, const MtlScan& scan, 
     return out;
 }
 
-// ---------------------------------------------------------------- triangulation
-
-using Triangle3 = std::array<std::size_t, 3>;
-
-std::vector<Triangle3> fan_of(const std::vector<std::size_t>& ring,
-                              std::vector<Triangle3> out = {}) {
-    for (std::size_t k = 1; k + 1 < ring.size(); ++k)
-        out.push_back({ring[0], ring[k], ring[k + 1]});
-    return out;
-}
-
-// A polygon projected onto the plane of its Newell normal, running counter-clockwise
-// there; `planar` false when it has no normal (every point on a line, or overflow).
-struct PlanarPolygon {
-    bool planar = false;
-    std::vector<glm::dvec2> q;
-    double flat = 0.0; // twice a triangle's area below which it counts as collinear
-
-    explicit PlanarPolygon(const std::vector<glm::dvec3>& points) {
-        const std::size_t n = points.size();
-        glm::dvec3 center(0.0);
-        for (const glm::dvec3& p : points)
-            center += p / double(n);
-        glm::dvec3 normal(0.0);
-        for (std::size_t i = 0; i < n; ++i)
-            normal += glm::cross(points[i] - center, points[(i + 1) % n] - center);
-        const double length = glm::length(normal);
-        if (!(length > 0.0) || !std::isfinite(length))
-            return;
-        planar = true;
-        // u, v, w right-handed with w the normal: the polygon runs counter-clockwise in (u, v).
-        const glm::dvec3 w = normal / length;
-        const glm::dvec3 u = glm::normalize(
-            glm::cross(std::abs(w.x) > 0.9 ? glm::dvec3(0, 1, 0) : glm::dvec3(1, 0, 0), w));
-        const glm::dvec3 v = glm::cross(w, u);
-        q.resize(n);
-        double extent = 0.0;
-        for (std::size_t i = 0; i < n; ++i) {
-            const glm::dvec3 d = points[i] - center;
-            q[i] = {glm::dot(d, u), glm::dot(d, v)};
-            extent = std::max({extent, std::abs(q[i].x), std::abs(q[i].y)});
-        }
-        flat = 1e-12 * extent * extent;
-    }
-
-    // Twice the signed area of (a, b, c).
-    double turn(std::size_t a, std::size_t b, std::size_t c) const {
-        const glm::dvec2 ab = q[b] - q[a], ac = q[c] - q[a];
-        return ab.x * ac.y - ab.y * ac.x;
-    }
-};
-
-// A convex quad split along its shorter diagonal (as tinyobj did, so existing models
-// triangulate as before); false when the quad is not convex.
-bool split_convex_quad(const std::vector<glm::dvec3>& points, const PlanarPolygon& plane,
-                       std::vector<Triangle3>& out) {
-    for (std::size_t i = 0; i < 4; ++i)
-        if (!(plane.turn(i, (i + 1) % 4, (i + 2) % 4) > plane.flat))
-            return false;
-    const double d02 = glm::length(points[2] - points[0]);
-    const double d13 = glm::length(points[3] - points[1]);
-    if (d02 < d13)
-        out = {{0, 1, 2}, {0, 2, 3}};
-    else
-        out = {{0, 1, 3}, {1, 2, 3}};
-    return true;
-}
-
-// Ear clipping over a ring of the polygon's corners.
-class EarClipper {
-  public:
-    explicit EarClipper(const PlanarPolygon& plane)
-        : plane_(plane), n_(plane.q.size()), prev_(n_), next_(n_), removed_(n_, false), left_(n_) {
-        for (std::size_t k = 0; k < n_; ++k) {
-            prev_[k] = (k + n_ - 1) % n_;
-            next_[k] = (k + 1) % n_;
-            check_.push_back(n_ - 1 - k);
-        }
-    }
-
-    std::vector<Triangle3> run(std::size_t& work) {
-        std::vector<Triangle3> out;
-        drop_flats();
-        std::size_t tried = 0;
-        while (left_ > 3) {
-            if (is_ear(i_, work)) {
-                out.push_back({prev_[i_], i_, next_[i_]});
-            } else if (++tried <= left_) {
-                i_ = next_[i_];
-                continue;
-            } else if (std::abs(turn(prev_[i_], i_, next_[i_])) > plane_.flat) {
-                // No ear anywhere (self-intersecting): the rest as a fan.
-                std::vector<std::size_t> ring{i_};
-                for (std::size_t j = next_[i_]; j != i_; j = next_[j])
-                    ring.push_back(j);
-                return fan_of(ring, std::move(out));
-            }
-            // An ear cut off, or a flat vertex dropped (its triangle has no area).
-            const std::size_t before = prev_[i_], after = next_[i_];
-            remove(i_);
-            i_ = before;
-            tried = 0;
-            check_ = {before, after};
-            drop_flats();
-        }
-        if (turn(prev_[i_], i_, next_[i_]) > plane_.flat)
-            out.push_back({prev_[i_], i_, next_[i_]});
-        return out;
-    }
-
-  private:
-    double turn(std::size_t a, std::size_t b, std::size_t c) const { return plane_.turn(a, b, c); }
-
-    bool inside(std::size_t p, std::size_t a, std::size_t b, std::size_t c) const {
-        const std::vector<glm::dvec2>& q = plane_.q;
-        if (q[p] == q[a] || q[p] == q[b] || q[p] == q[c])
-            return false; // a repeated point, not one inside
-        return turn(a, b, p) >= 0.0 && turn(b, c, p) >= 0.0 && turn(c, a, p) >= 0.0;
-    }
-
-    bool is_ear(std::size_t k, std::size_t& work) const {
-        const std::size_t a = prev_[k], c = next_[k];
-        if (turn(a, k, c) <= plane_.flat)
-            return false;
-        for (std::size_t j = next_[c]; j != a; j = next_[j])
-            if (++work && turn(prev_[j], j, next_[j]) <= plane_.flat && inside(j, a, k, c))
-                return false; // only a reflex (or flat) vertex can lie inside an ear
-        return true;
-    }
-
-    void remove(std::size_t j) {
-        next_[prev_[j]] = next_[j];
-        prev_[next_[j]] = prev_[j];
-        removed_[j] = true;
-        --left_;
-    }
-
-    // Flat vertices (collinear, repeated, the tip of a zero-width spike) have no area
-    // to give and fool the ear test: dropped as soon as they appear, before any ear
-    // is tested, and again around every cut.
-    void drop_flats() {
-        while (!check_.empty() && left_ > 3) {
-            const std::size_t j = check_.back();
-            check_.pop_back();
-            if (removed_[j] || std::abs(turn(prev_[j], j, next_[j])) > plane_.flat)
-                continue;
-            check_.push_back(prev_[j]);
-            check_.push_back(next_[j]);
-            if (i_ == j)
-                i_ = prev_[j];
-            remove(j);
-        }
-        check_.clear();
-    }
-
-    const PlanarPolygon& plane_;
-    const std::size_t n_;
-    std::vector<std::size_t> prev_, next_;
-    std::vector<bool> removed_;
-    std::vector<std::size_t> check_; // vertices to test for flatness, the last first
-    std::size_t left_;
-    std::size_t i_ = 0; // the vertex tested next
-};
-
-// A simple polygon's triangles, as indices into `points`, each wound as the polygon
-// is: ear clipping in the plane of its Newell normal. A convex quad is split along
-// its shorter diagonal (as tinyobj did, so existing models triangulate as before).
-// Degenerate or self-intersecting input still yields triangles (a fan of what is
-// left), never a hang.
-std::vector<Triangle3> triangulate_polygon(const std::vector<glm::dvec3>& points,
-                                           std::size_t& work) {
-    const std::size_t n = points.size();
-    if (n < 3)
-        return {};
-    if (n == 3)
-        return {{0, 1, 2}};
-    const PlanarPolygon plane(points);
-    if (!plane.planar) {
-        std::vector<std::size_t> all(n);
-        for (std::size_t i = 0; i < n; ++i)
-            all[i] = i;
-        return fan_of(all);
-    }
-    std::vector<Triangle3> quad;
-    if (n == 4 && split_convex_quad(points, plane, quad))
-        return quad;
-    return EarClipper(plane).run(work);
-}
-
 bool finite3(const tinyobj::real_t* p) {
     return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
 }
@@ -1017,7 +829,7 @@ void shape_triangles(const ParsedObj& parsed, const tinyobj::mesh_t& m,
         std::vector<glm::dvec3> points;
         for (const Corner& c : poly)
             points.push_back(parsed.position(c.v));
-        for (const Triangle3& t : triangulate_polygon(points, work))
+        for (const Triangle3& t : triangulate_polygon(points, &work))
             faces.triangles.push_back({{poly[t[0]], poly[t[1]], poly[t[2]]}, material, smoothing});
     }
 }
