@@ -883,40 +883,137 @@ bool faces_usable(const Faces& faces, const ObjStatements& statements, const std
 
 // ---------------------------------------------------------------- mesh assembly
 
+// The direction of a face normal, or zero where it has none (a zero-area face);
+// scaled first, so that a normal too long to square still has one.
+glm::dvec3 direction_of(const glm::dvec3& n) {
+    const double big = std::max({std::abs(n.x), std::abs(n.y), std::abs(n.z)});
+    if (!(big > 0.0) || !std::isfinite(big))
+        return glm::dvec3(0.0);
+    const glm::dvec3 scaled = n / big;
+    return scaled / glm::length(scaled);
+}
+
+// The cell of a unit direction on a cube map of `side` x `side` cells per face.
+std::uint32_t cube_cell(const glm::dvec3& d, std::uint32_t side) {
+    const glm::dvec3 a = glm::abs(d);
+    const int axis = a.x >= a.y && a.x >= a.z ? 0 : a.y >= a.z ? 1 : 2;
+    const double major = a[axis];
+    auto cell = [&](double minor) {
+        return std::min(side - 1, std::uint32_t((minor / major + 1.0) * 0.5 * side));
+    };
+    const std::uint32_t face = std::uint32_t(axis * 2 + (d[axis] < 0.0 ? 1 : 0));
+    return (face * side + cell(d[(axis + 1) % 3])) * side + cell(d[(axis + 2) % 3]);
+}
+
 // Normals for corners without a usable one, area-weighted over the faces that
 // share the corner's position (whatever their UVs) and are smooth with the
 // corner's face. Which faces are smooth together: with `s` groups in the file,
 // as the OBJ specification says (the faces of one group; group 0 or `s off` is
 // flat); without, those within kCreaseDegrees of the face, so that a cube
 // exported without normals has flat sides and a sphere stays round.
+//
+// Work linear in the corners (a disc fan of 65,536 faces took 15.5 s when every
+// corner summed every face at its vertex, issue 20): at a vertex of at most
+// kFewFaces faces each corner still sums them face by face, as the rule reads; at a
+// vertex of more, the sums are made once for the vertex (Crowded).
 class GeneratedNormals {
   public:
     GeneratedNormals(const std::vector<Triangle>& triangles, const ParsedObj& parsed)
         : triangles_(triangles),
           grouped_(std::any_of(triangles.begin(), triangles.end(),
                                [](const Triangle& t) { return t.smoothing != 0; })),
-          face_normal_(triangles.size(), glm::dvec3(0.0)),
-          faces_at_(static_cast<std::size_t>(parsed.vertex_count())) {
-        for (std::size_t t = 0; t < triangles.size(); ++t) {
-            const Triangle& tri = triangles[t];
-            glm::dvec3 p0 = parsed.position(tri.c[0].v);
-            glm::dvec3 c =
-                glm::cross(parsed.position(tri.c[1].v) - p0, parsed.position(tri.c[2].v) - p0);
-            if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z))
-                continue;
-            face_normal_[t] = c;
-            for (const Corner& k : tri.c)
-                faces_at_[static_cast<std::size_t>(k.v)].push_back(static_cast<std::uint32_t>(t));
-        }
+          face_normal_(triangles.size(), glm::dvec3(0.0)) {
+        list_faces(parsed);
+        const std::size_t vertices = first_.size() - 1;
+        for (std::size_t v = 0; v < vertices; ++v)
+            if (first_[v + 1] - first_[v] > kFewFaces)
+                crowded_.emplace(v, crowd(v));
     }
 
     // Not normalized; zero only around zero-area triangles.
     glm::dvec3 at(std::size_t t, int v) const {
         if (grouped_ && triangles_[t].smoothing == 0)
             return face_normal_[t];
+        const auto found = crowded_.find(static_cast<std::size_t>(v));
+        if (found == crowded_.end())
+            return face_by_face(t, static_cast<std::size_t>(v));
+        ++work_;
+        const Crowded& c = found->second;
+        if (grouped_) {
+            const unsigned group = triangles_[t].smoothing;
+            auto it = std::lower_bound(
+                c.groups.begin(), c.groups.end(), group,
+                [](const std::pair<unsigned, glm::dvec3>& g, unsigned s) { return g.first < s; });
+            return it != c.groups.end() && it->first == group ? it->second : glm::dvec3(0.0);
+        }
+        if (!(glm::length(face_normal_[t]) > 0.0))
+            return c.sums[0]; // no direction of its own: every neighbor
+        const std::uint32_t* begin = faces_.data() + first_[static_cast<std::size_t>(v)];
+        const std::uint32_t* end = faces_.data() + first_[static_cast<std::size_t>(v) + 1];
+        const std::uint32_t* it = std::lower_bound(begin, end, static_cast<std::uint32_t>(t));
+        return c.sums[c.sum_of[static_cast<std::size_t>(it - begin)]];
+    }
+
+    std::size_t work() const { return work_; }
+
+  private:
+    // A vertex of more faces than this gets its sums made once (Crowded).
+    static constexpr std::uint32_t kFewFaces = 64;
+    // Faces all within this of one face are all within the crease of one another.
+    static constexpr double kConeDegrees = kCreaseDegrees / 2.0 - 1.0;
+
+    // The sums of a vertex of more than kFewFaces faces, each added in the order the
+    // rule adds them (the file's), so that they are the rule's own floats:
+    //  - with groups: one sum per smoothing group;
+    //  - without, every face within kConeDegrees of the first (a disc's center, a
+    //    sphere's pole): every pair is within the crease, one sum of all;
+    //  - without, spread wider (a cone's apex): the faces filed by direction in the
+    //    cells of a cube map (32 x 32 per side, coarser where the cells would be
+    //    many), a face given the sum of the cells whose mean directions lie within
+    //    the crease of its own cell's. A pair of faces within a cell's width of the
+    //    crease angle may fall on the other side of it than face by face.
+    struct Crowded {
+        std::vector<std::pair<unsigned, glm::dvec3>> groups; // by smoothing group, sorted
+        std::vector<glm::dvec3> sums;                        // without groups; [0]: every face's
+        std::vector<std::uint32_t> sum_of; // per face at the vertex, in order: its sum
+    };
+
+    // Each triangle's normal, and the triangles at each vertex in the file's order
+    // (first_[v] to first_[v + 1] in faces_); a triangle whose normal is not finite
+    // is at none.
+    void list_faces(const ParsedObj& parsed) {
+        const std::size_t vertices = static_cast<std::size_t>(parsed.vertex_count());
+        std::vector<bool> listed(triangles_.size(), false);
+        first_.assign(vertices + 1, 0);
+        for (std::size_t t = 0; t < triangles_.size(); ++t) {
+            const Triangle& tri = triangles_[t];
+            glm::dvec3 p0 = parsed.position(tri.c[0].v);
+            glm::dvec3 c =
+                glm::cross(parsed.position(tri.c[1].v) - p0, parsed.position(tri.c[2].v) - p0);
+            if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z))
+                continue;
+            face_normal_[t] = c;
+            listed[t] = true;
+            for (const Corner& k : tri.c)
+                ++first_[static_cast<std::size_t>(k.v) + 1];
+        }
+        for (std::size_t v = 0; v < vertices; ++v)
+            first_[v + 1] += first_[v];
+        faces_.resize(first_[vertices]);
+        std::vector<std::uint32_t> next(first_.begin(), first_.end() - 1);
+        for (std::size_t t = 0; t < triangles_.size(); ++t)
+            if (listed[t])
+                for (const Corner& k : triangles_[t].c)
+                    faces_[next[static_cast<std::size_t>(k.v)]++] = static_cast<std::uint32_t>(t);
+        work_ += faces_.size();
+    }
+
+    // The rule, face by face.
+    glm::dvec3 face_by_face(std::size_t t, std::size_t v) const {
         const double own_length = glm::length(face_normal_[t]);
         glm::dvec3 sum(0.0);
-        for (std::uint32_t u : faces_at_[static_cast<std::size_t>(v)]) {
+        for (std::uint32_t i = first_[v]; i < first_[v + 1]; ++i) {
+            const std::uint32_t u = faces_[i];
             ++work_;
             if (grouped_) {
                 if (triangles_[u].smoothing != triangles_[t].smoothing)
@@ -932,16 +1029,102 @@ class GeneratedNormals {
         }
         return sum;
     }
-    std::size_t work() const { return work_; }
 
-  private:
+    Crowded crowd(std::size_t v) const {
+        const std::uint32_t* faces = faces_.data() + first_[v];
+        const std::size_t count = first_[v + 1] - first_[v];
+        work_ += count;
+        Crowded c;
+        if (grouped_) {
+            std::unordered_map<unsigned, std::size_t> index;
+            for (std::size_t i = 0; i < count; ++i) {
+                const Triangle& tri = triangles_[faces[i]];
+                auto [it, added] = index.emplace(tri.smoothing, c.groups.size());
+                if (added)
+                    c.groups.push_back({tri.smoothing, glm::dvec3(0.0)});
+                c.groups[it->second].second += face_normal_[faces[i]];
+            }
+            std::sort(c.groups.begin(), c.groups.end(),
+                      [](const auto& a, const auto& b) { return a.first < b.first; });
+            return c;
+        }
+        glm::dvec3 all(0.0);
+        for (std::size_t i = 0; i < count; ++i)
+            all += face_normal_[faces[i]];
+        c.sums = {all};
+        c.sum_of.assign(count, 0);
+        if (!within_cone(faces, count))
+            sum_by_direction(faces, count, c);
+        return c;
+    }
+
+    bool within_cone(const std::uint32_t* faces, std::size_t count) const {
+        const double cos_cone = std::cos(glm::radians(kConeDegrees));
+        glm::dvec3 axis(0.0);
+        for (std::size_t i = 0; i < count; ++i) {
+            const glm::dvec3 d = direction_of(face_normal_[faces[i]]);
+            if (d == glm::dvec3(0.0))
+                continue; // within the crease of every face
+            if (axis == glm::dvec3(0.0))
+                axis = d;
+            else if (!(glm::dot(d, axis) >= cos_cone))
+                return false;
+        }
+        return true;
+    }
+
+    void sum_by_direction(const std::uint32_t* faces, std::size_t count, Crowded& c) const;
+
     const std::vector<Triangle>& triangles_;
     const bool grouped_;
     std::vector<glm::dvec3> face_normal_; // 2 * area
-    std::vector<std::vector<std::uint32_t>> faces_at_;
+    std::vector<std::uint32_t> first_, faces_;
+    std::unordered_map<std::size_t, Crowded> crowded_;
     const double cos_crease_ = std::cos(glm::radians(kCreaseDegrees));
     mutable std::size_t work_ = 0;
 };
+
+// The cells of the faces' directions, on the finest cube map whose cells pair up in
+// work within 64 per face (the coarsest, 4 x 4 per side, has 96 cells at most);
+// each cell's sum is the sum of the cells within the crease of its mean direction.
+void GeneratedNormals::sum_by_direction(const std::uint32_t* faces, std::size_t count,
+                                        Crowded& c) const {
+    struct Cell {
+        glm::dvec3 sum{0.0}, direction{0.0};
+    };
+    std::vector<Cell> cells;
+    std::vector<std::uint32_t> cell_of(count, 0);
+    for (std::uint32_t side = 32;; side /= 2) {
+        cells.clear();
+        std::unordered_map<std::uint32_t, std::uint32_t> index;
+        for (std::size_t i = 0; i < count; ++i) {
+            const glm::dvec3 d = direction_of(face_normal_[faces[i]]);
+            if (d == glm::dvec3(0.0))
+                continue; // sum_of stays 0: every face's sum
+            auto [it, added] =
+                index.emplace(cube_cell(d, side), static_cast<std::uint32_t>(cells.size()));
+            if (added)
+                cells.emplace_back();
+            cells[it->second].sum += face_normal_[faces[i]];
+            cells[it->second].direction += d;
+            cell_of[i] = it->second + 1;
+        }
+        work_ += count;
+        if (side == 4 || cells.size() * cells.size() <= 64 * count)
+            break;
+    }
+    for (Cell& cell : cells)
+        cell.direction = glm::normalize(cell.direction); // within a cell: never zero
+    for (const Cell& a : cells) {
+        glm::dvec3 sum(0.0);
+        for (const Cell& b : cells)
+            if (glm::dot(a.direction, b.direction) >= cos_crease_)
+                sum += b.sum;
+        c.sums.push_back(sum);
+    }
+    work_ += cells.size() * cells.size();
+    c.sum_of = std::move(cell_of);
+}
 
 // Deduplicated vertices: a corner's OBJ indices and, when generated, its normal
 // (one position on a crease is one vertex per side). Returns each corner's vertex.
