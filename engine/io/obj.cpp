@@ -42,7 +42,9 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <string_view>
 #include <tuple>
+#include <unordered_map>
 #include <unordered_set>
 
 namespace lanterne {
@@ -110,11 +112,11 @@ void append_utf8(std::string& out, std::uint32_t code) {
 
 // The text as UTF-8: a UTF-8 byte-order mark dropped, UTF-16 with its mark (either
 // byte order) re-encoded; an unpaired surrogate becomes U+FFFD. Anything else is
-// taken as it is.
-std::string utf8_text(const std::string& raw) {
+// taken as it is (moved, not copied: an OBJ may be 256 MiB).
+std::string utf8_text(std::string raw) {
     auto byte = [&](std::size_t i) { return static_cast<unsigned char>(raw[i]); };
     if (raw.size() >= 3 && byte(0) == 0xEF && byte(1) == 0xBB && byte(2) == 0xBF)
-        return raw.substr(3);
+        return raw.erase(0, 3);
     const bool big = raw.size() >= 2 && byte(0) == 0xFE && byte(1) == 0xFF;
     const bool little = raw.size() >= 2 && byte(0) == 0xFF && byte(1) == 0xFE;
     if (!big && !little)
@@ -145,57 +147,120 @@ bool read_file(const std::string& path, const Confinement& confinement, std::str
     std::string raw;
     if (!read_regular_file(path, kMaxMeshBytes, &raw, reason, confinement))
         return false;
-    text = utf8_text(raw);
+    text = utf8_text(std::move(raw));
     return true;
 }
 
-// The OBJ text as tinyobj can read it, with as many lines as the file: a line
-// continued with `\` is joined and followed by blank lines in place of its
-// continuations; `f` corners lose a trailing slash (`2/2/` is `2/2`).
-std::string mended_obj_text(const std::string& raw, std::size_t& work) {
-    std::vector<std::string> lines;
-    {
-        std::istringstream in(raw);
-        std::string line;
-        while (std::getline(in, line))
-            lines.push_back(line);
+// Calls `visit` with each line of `text` (without its '\n') and its number, as
+// std::getline reads them: no empty line after a last '\n'.
+template <class Visit> void for_each_line(const std::string& text, const Visit& visit) {
+    const std::string_view all(text);
+    int number = 1;
+    for (std::size_t start = 0; start < all.size(); ++number) {
+        std::size_t end = all.find('\n', start);
+        if (end == std::string_view::npos)
+            end = all.size();
+        visit(all.substr(start, end - start), number);
+        start = end + 1;
     }
+}
+
+bool space(char c) {
+    return std::isspace(static_cast<unsigned char>(c)) != 0;
+}
+
+// The words of a line, split at white space (as `>>` splits them), into `out`.
+void words_in(std::string_view line, std::vector<std::string_view>& out) {
+    out.clear();
+    for (std::size_t i = 0; i < line.size();) {
+        while (i < line.size() && space(line[i]))
+            ++i;
+        const std::size_t start = i;
+        while (i < line.size() && !space(line[i]))
+            ++i;
+        if (i > start)
+            out.push_back(line.substr(start, i - start));
+    }
+}
+
+// Where a logical line that ends in `\` is cut when a continuation follows: at its
+// backslash, white space after it dropped; npos when it does not end in one (or is
+// blank). Looks only at the trailing white space and the character before it.
+std::size_t continuation_cut(const std::string& line, std::size_t& work) {
+    std::size_t end = line.size();
+    while (end > 0 && space(line[end - 1])) {
+        --end;
+        ++work;
+    }
+    return end > 0 && line[end - 1] == '\\' ? end - 1 : std::string::npos;
+}
+
+// A face line without the trailing slashes of its corners (`2/2/` is `2/2`).
+void mend_face(std::string& line) {
+    bool trailing = false; // a slash at the end of a word: the rest is only for those
+    for (std::size_t at = line.find('/'); at != std::string::npos && !trailing;
+         at = line.find('/', at + 1))
+        trailing = at + 1 == line.size() || space(line[at + 1]);
+    if (!trailing)
+        return;
+    std::vector<std::string> words = words_of(line);
+    if (words.empty() || words[0] != "f")
+        return;
+    bool slashed = false;
+    for (std::string& w : words)
+        while (w.size() > 1 && w.back() == '/') {
+            w.pop_back();
+            slashed = true;
+        }
+    if (!slashed)
+        return;
+    line.clear();
+    for (const std::string& w : words)
+        line += (line.empty() ? "" : " ") + w;
+}
+
+// The OBJ text as tinyobj can read it, with as many lines as the file: a line
+// continued with `\` is joined (trimmed, its backslash replaced by a space) and
+// followed by blank lines in place of its continuations; `f` corners lose a trailing
+// slash (`2/2/` is `2/2`). Work linear in the text: a continuation is appended to the
+// line so far, never the line copied (400,000 continued lines took 21 s, issue 20);
+// `work` counts the bytes appended and scanned.
+std::string mended_obj_text(const std::string& raw, std::size_t& work) {
     std::string out;
     out.reserve(raw.size() + 16);
-    for (std::size_t i = 0; i < lines.size(); ++i) {
-        std::string logical = lines[i];
-        std::size_t continuations = 0;
-        auto continued = [&work](std::string& l) {
-            work += l.size(); // trim copies the line so far
-            std::string t = trim(l);
-            if (t.empty() || t.back() != '\\')
-                return false;
-            t.pop_back();
-            l = t + " ";
-            return true;
-        };
-        while (i + 1 < lines.size() && continued(logical)) {
-            logical += lines[++i];
-            ++continuations;
-        }
-        std::vector<std::string> words = words_of(logical);
-        if (!words.empty() && words[0] == "f") {
-            bool slashed = false;
-            for (std::string& w : words)
-                while (w.size() > 1 && w.back() == '/') {
-                    w.pop_back();
-                    slashed = true;
-                }
-            if (slashed) {
-                logical.clear();
-                for (const std::string& w : words)
-                    logical += (logical.empty() ? "" : " ") + w;
-            }
-        }
+    std::string logical;
+    std::size_t continuations = 0, cut = std::string::npos;
+    bool open = false; // `logical` holds a line not yet written
+    auto finish = [&]() {
+        mend_face(logical);
         out += logical;
         out += '\n';
         out.append(continuations, '\n');
-    }
+    };
+    for_each_line(raw, [&](std::string_view line, int) {
+        work += line.size();
+        if (open && cut != std::string::npos) {
+            // trim() of the line so far: its front is trimmed once, on its first join.
+            std::size_t front = 0;
+            while (front < cut && space(logical[front]))
+                ++front;
+            work += front;
+            logical.resize(cut);
+            logical.erase(0, front);
+            logical += ' ';
+            logical += line;
+            ++continuations;
+        } else {
+            if (open)
+                finish();
+            logical.assign(line);
+            continuations = 0;
+            open = true;
+        }
+        cut = continuation_cut(logical, work);
+    });
+    if (open)
+        finish();
     return out;
 }
 
@@ -206,9 +271,11 @@ struct Statement {
 
 // What load_obj needs from the OBJ text beyond tinyobj's result.
 struct ObjStatements {
-    std::vector<Statement> libraries;      // mtllib, one per named file
-    std::vector<Statement> uses;           // usemtl
-    std::vector<std::size_t> face_corners; // per `f` line, in order: its corner count
+    std::vector<Statement> libraries; // mtllib, one per named file
+    std::vector<Statement> uses;      // usemtl
+    // Per `f` line, in order: its corner count (a line is shorter than kMaxMeshBytes).
+    std::vector<std::uint32_t> face_corners;
+    std::size_t most_triangles = 0; // n - 2 per face of n corners: what they can make
     // Numbers tinyobj would take silently for others: `v nan` reads as 0 and an index
     // beyond 32 bits wraps to another, valid one. The first such line and its word.
     Statement non_finite, huge_index;
@@ -223,7 +290,7 @@ bool non_finite_number(const std::string& word) {
 }
 
 // A face corner (`v`, `v/t`, `v//n`, `v/t/n`) with an index beyond 32 bits.
-bool huge_index(const std::string& corner) {
+bool huge_index(std::string_view corner) {
     std::size_t start = 0;
     while (start <= corner.size()) {
         std::size_t end = corner.find('/', start);
@@ -241,32 +308,35 @@ bool huge_index(const std::string& corner) {
     return false;
 }
 
-ObjStatements scan_obj(const std::string& text) {
+// The statements of the text, in one pass over its lines; past `max_triangles` the
+// face corners are counted but no longer kept (load_obj refuses the file).
+ObjStatements scan_obj(const std::string& text, std::size_t max_triangles) {
     ObjStatements out;
-    std::istringstream in(text);
-    std::string line;
-    for (int number = 1; std::getline(in, line); ++number) {
-        std::vector<std::string> words = words_of(line);
+    std::vector<std::string_view> words;
+    for_each_line(text, [&](std::string_view line, int number) {
+        words_in(line, words);
         if (words.size() < 2)
-            continue;
+            return;
         if (words[0] == "f") {
-            out.face_corners.push_back(words.size() - 1);
+            out.most_triangles += words.size() > 3 ? words.size() - 3 : 0;
+            if (out.most_triangles <= max_triangles)
+                out.face_corners.push_back(std::uint32_t(words.size() - 1));
             for (std::size_t k = 1; k < words.size() && out.huge_index.line == 0; ++k)
                 if (huge_index(words[k]))
-                    out.huge_index = {words[k], number};
+                    out.huge_index = {std::string(words[k]), number};
         } else if ((words[0] == "v" || words[0] == "vt" || words[0] == "vn") &&
                    out.non_finite.line == 0) {
             for (std::size_t k = 1; k < words.size() && out.non_finite.line == 0; ++k)
-                if (non_finite_number(words[k]))
-                    out.non_finite = {words[k], number};
+                if (non_finite_number(std::string(words[k])))
+                    out.non_finite = {std::string(words[k]), number};
         } else if (words[0] == "mtllib") {
             for (std::size_t k = 1; k < words.size(); ++k)
-                out.libraries.push_back({words[k], number});
+                out.libraries.push_back({std::string(words[k]), number});
         } else if (words[0] == "usemtl") {
-            std::string name = trim(line.substr(line.find("usemtl") + 6));
+            std::string name = trim(std::string(line.substr(line.find("usemtl") + 6)));
             out.uses.push_back({name, number});
         }
-    }
+    });
     return out;
 }
 
@@ -769,7 +839,7 @@ std::vector<std::size_t> face_corner_counts(const ParsedObj& parsed,
     if (statements.face_corners.size() == counts.size() &&
         std::equal(counts.begin(), counts.end(), statements.face_corners.begin(),
                    [](std::size_t stored, std::size_t text) { return stored == text % 256; }))
-        counts = statements.face_corners;
+        counts.assign(statements.face_corners.begin(), statements.face_corners.end());
     return counts;
 }
 
@@ -1215,7 +1285,16 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
         return false;
     }
     const std::string text = mended_obj_text(raw, cost.mended_bytes);
-    const ObjStatements statements = scan_obj(text);
+    raw = std::string(); // its memory, before the scan and tinyobj take more
+    const ObjStatements statements = scan_obj(text, max_triangles);
+    // From the scan, before tinyobj parses: a 256 MiB file of faces was refused after
+    // 82 s and 6.6 GB (issue 20).
+    if (statements.most_triangles > max_triangles) {
+        error(obj + " has more than " + std::to_string(max_triangles) +
+              " triangles, the limit of one mesh (its faces make " +
+              std::to_string(statements.most_triangles) + ")");
+        return false;
+    }
     MaterialLibraries libraries =
         read_material_libraries(statements, path, dir, confinement, out.material_libraries, diag);
     ParsedObj parsed;

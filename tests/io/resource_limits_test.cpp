@@ -89,7 +89,7 @@ TEST(ResourceLimits, AMeshOfMoreTrianglesThanItsLimitIsAnErrorAtItsJsonPath) {
     ASSERT_EQ(diag.size(), 1u) << diag.to_string();
     EXPECT_EQ(diag.items()[0].to_string(), "scene.json: /objects/0/mesh: OBJ \"" + obj +
                                                "\" has more than 2 triangles, the limit of one "
-                                               "mesh");
+                                               "mesh (its faces make 3)");
 
     Diagnostics at;
     EXPECT_TRUE(load_obj(obj, "scene.json", "/objects/0/mesh", model, at, {}, 3)) << at.to_string();
