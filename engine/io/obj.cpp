@@ -19,6 +19,10 @@
 //  - What exporters write and tinyobj refuses is read: lines continued with `\` and
 //    face corners with a trailing slash (`f 2/2/`). The text is mended before parsing,
 //    line for line, so tinyobj's line numbers stay the file's.
+//  - Work is linear in the file (issue 20): lines are joined without copying the line
+//    so far, the triangle limit is checked from the scan before tinyobj parses, the
+//    ear test looks into a grid (polygon_triangulation.cpp), and the faces at a vertex
+//    are summed once for it, not once per corner (GeneratedNormals).
 //  - MTL statements are scanned here (tinyobj knows neither their lines nor `map_Kn`,
 //    and takes an unknown texture option for the start of the file name): unknown or
 //    unsupported texture options are warnings; keys Lanterne does not use are notes.

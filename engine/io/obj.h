@@ -79,8 +79,9 @@ struct ObjLoadStats {
 // failure. A missing MTL file, an unknown texture option or disagreeing -s/-o are warnings.
 // The OBJ, its MTL files and the images they name must be inside `confinement`'s folder:
 // an mtllib or map outside it is an error at its line, and is never opened. A mesh of
-// more than `max_triangles` triangles (after triangulation) is an error; the parameter
-// lets tests use a small limit. `stats`, when given, receives what the load cost.
+// more than `max_triangles` triangles (n - 2 per face of n corners, counted in a scan
+// of the text before tinyobj parses it) is an error; the parameter lets tests use a
+// small limit. `stats`, when given, receives what the load cost.
 bool load_obj(const std::string& path, const std::string& file, const std::string& json_path,
               ObjModel& out, Diagnostics& diag, const Confinement& confinement = {},
               std::size_t max_triangles = kMaxMeshTriangles, ObjLoadStats* stats = nullptr);
