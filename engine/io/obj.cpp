@@ -19,11 +19,16 @@
 //  - What exporters write and tinyobj refuses is read: lines continued with `\` and
 //    face corners with a trailing slash (`f 2/2/`). The text is mended before parsing,
 //    line for line, so tinyobj's line numbers stay the file's.
+//  - Work is linear in the file (issue 20): lines are joined without copying the line
+//    so far, the triangle limit is checked from the scan before tinyobj parses, the
+//    ear test looks into a grid (polygon_triangulation.cpp), and the faces at a vertex
+//    are summed once for it, not once per corner (GeneratedNormals).
 //  - MTL statements are scanned here (tinyobj knows neither their lines nor `map_Kn`,
 //    and takes an unknown texture option for the start of the file name): unknown or
 //    unsupported texture options are warnings; keys Lanterne does not use are notes.
 #include "io/obj.h"
 #include "base/files.h"
+#include "io/polygon_triangulation.h"
 
 #include <tiny_obj_loader.h>
 
@@ -41,7 +46,9 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <string_view>
 #include <tuple>
+#include <unordered_map>
 #include <unordered_set>
 
 namespace lanterne {
@@ -109,11 +116,11 @@ void append_utf8(std::string& out, std::uint32_t code) {
 
 // The text as UTF-8: a UTF-8 byte-order mark dropped, UTF-16 with its mark (either
 // byte order) re-encoded; an unpaired surrogate becomes U+FFFD. Anything else is
-// taken as it is.
-std::string utf8_text(const std::string& raw) {
+// taken as it is (moved, not copied: an OBJ may be 256 MiB).
+std::string utf8_text(std::string raw) {
     auto byte = [&](std::size_t i) { return static_cast<unsigned char>(raw[i]); };
     if (raw.size() >= 3 && byte(0) == 0xEF && byte(1) == 0xBB && byte(2) == 0xBF)
-        return raw.substr(3);
+        return raw.erase(0, 3);
     const bool big = raw.size() >= 2 && byte(0) == 0xFE && byte(1) == 0xFF;
     const bool little = raw.size() >= 2 && byte(0) == 0xFF && byte(1) == 0xFE;
     if (!big && !little)
@@ -144,56 +151,120 @@ bool read_file(const std::string& path, const Confinement& confinement, std::str
     std::string raw;
     if (!read_regular_file(path, kMaxMeshBytes, &raw, reason, confinement))
         return false;
-    text = utf8_text(raw);
+    text = utf8_text(std::move(raw));
     return true;
 }
 
-// The OBJ text as tinyobj can read it, with as many lines as the file: a line
-// continued with `\` is joined and followed by blank lines in place of its
-// continuations; `f` corners lose a trailing slash (`2/2/` is `2/2`).
-std::string mended_obj_text(const std::string& raw) {
-    std::vector<std::string> lines;
-    {
-        std::istringstream in(raw);
-        std::string line;
-        while (std::getline(in, line))
-            lines.push_back(line);
+// Calls `visit` with each line of `text` (without its '\n') and its number, as
+// std::getline reads them: no empty line after a last '\n'.
+template <class Visit> void for_each_line(const std::string& text, const Visit& visit) {
+    const std::string_view all(text);
+    int number = 1;
+    for (std::size_t start = 0; start < all.size(); ++number) {
+        std::size_t end = all.find('\n', start);
+        if (end == std::string_view::npos)
+            end = all.size();
+        visit(all.substr(start, end - start), number);
+        start = end + 1;
     }
+}
+
+bool space(char c) {
+    return std::isspace(static_cast<unsigned char>(c)) != 0;
+}
+
+// The words of a line, split at white space (as `>>` splits them), into `out`.
+void words_in(std::string_view line, std::vector<std::string_view>& out) {
+    out.clear();
+    for (std::size_t i = 0; i < line.size();) {
+        while (i < line.size() && space(line[i]))
+            ++i;
+        const std::size_t start = i;
+        while (i < line.size() && !space(line[i]))
+            ++i;
+        if (i > start)
+            out.push_back(line.substr(start, i - start));
+    }
+}
+
+// Where a logical line that ends in `\` is cut when a continuation follows: at its
+// backslash, white space after it dropped; npos when it does not end in one (or is
+// blank). Looks only at the trailing white space and the character before it.
+std::size_t continuation_cut(const std::string& line, std::size_t& work) {
+    std::size_t end = line.size();
+    while (end > 0 && space(line[end - 1])) {
+        --end;
+        ++work;
+    }
+    return end > 0 && line[end - 1] == '\\' ? end - 1 : std::string::npos;
+}
+
+// A face line without the trailing slashes of its corners (`2/2/` is `2/2`).
+void mend_face(std::string& line) {
+    bool trailing = false; // a slash at the end of a word: the rest is only for those
+    for (std::size_t at = line.find('/'); at != std::string::npos && !trailing;
+         at = line.find('/', at + 1))
+        trailing = at + 1 == line.size() || space(line[at + 1]);
+    if (!trailing)
+        return;
+    std::vector<std::string> words = words_of(line);
+    if (words.empty() || words[0] != "f")
+        return;
+    bool slashed = false;
+    for (std::string& w : words)
+        while (w.size() > 1 && w.back() == '/') {
+            w.pop_back();
+            slashed = true;
+        }
+    if (!slashed)
+        return;
+    line.clear();
+    for (const std::string& w : words)
+        line += (line.empty() ? "" : " ") + w;
+}
+
+// The OBJ text as tinyobj can read it, with as many lines as the file: a line
+// continued with `\` is joined (trimmed, its backslash replaced by a space) and
+// followed by blank lines in place of its continuations; `f` corners lose a trailing
+// slash (`2/2/` is `2/2`). Work linear in the text: a continuation is appended to the
+// line so far, never the line copied (400,000 continued lines took 21 s, issue 20);
+// `work` counts the bytes appended and scanned.
+std::string mended_obj_text(const std::string& raw, std::size_t& work) {
     std::string out;
     out.reserve(raw.size() + 16);
-    for (std::size_t i = 0; i < lines.size(); ++i) {
-        std::string logical = lines[i];
-        std::size_t continuations = 0;
-        auto continued = [](std::string& l) {
-            std::string t = trim(l);
-            if (t.empty() || t.back() != '\\')
-                return false;
-            t.pop_back();
-            l = t + " ";
-            return true;
-        };
-        while (i + 1 < lines.size() && continued(logical)) {
-            logical += lines[++i];
-            ++continuations;
-        }
-        std::vector<std::string> words = words_of(logical);
-        if (!words.empty() && words[0] == "f") {
-            bool slashed = false;
-            for (std::string& w : words)
-                while (w.size() > 1 && w.back() == '/') {
-                    w.pop_back();
-                    slashed = true;
-                }
-            if (slashed) {
-                logical.clear();
-                for (const std::string& w : words)
-                    logical += (logical.empty() ? "" : " ") + w;
-            }
-        }
+    std::string logical;
+    std::size_t continuations = 0, cut = std::string::npos;
+    bool open = false; // `logical` holds a line not yet written
+    auto finish = [&]() {
+        mend_face(logical);
         out += logical;
         out += '\n';
         out.append(continuations, '\n');
-    }
+    };
+    for_each_line(raw, [&](std::string_view line, int) {
+        work += line.size();
+        if (open && cut != std::string::npos) {
+            // trim() of the line so far: its front is trimmed once, on its first join.
+            std::size_t front = 0;
+            while (front < cut && space(logical[front]))
+                ++front;
+            work += front;
+            logical.resize(cut);
+            logical.erase(0, front);
+            logical += ' ';
+            logical += line;
+            ++continuations;
+        } else {
+            if (open)
+                finish();
+            logical.assign(line);
+            continuations = 0;
+            open = true;
+        }
+        cut = continuation_cut(logical, work);
+    });
+    if (open)
+        finish();
     return out;
 }
 
@@ -204,9 +275,11 @@ struct Statement {
 
 // What load_obj needs from the OBJ text beyond tinyobj's result.
 struct ObjStatements {
-    std::vector<Statement> libraries;      // mtllib, one per named file
-    std::vector<Statement> uses;           // usemtl
-    std::vector<std::size_t> face_corners; // per `f` line, in order: its corner count
+    std::vector<Statement> libraries; // mtllib, one per named file
+    std::vector<Statement> uses;      // usemtl
+    // Per `f` line, in order: its corner count (a line is shorter than kMaxMeshBytes).
+    std::vector<std::uint32_t> face_corners;
+    std::size_t most_triangles = 0; // n - 2 per face of n corners: what they can make
     // Numbers tinyobj would take silently for others: `v nan` reads as 0 and an index
     // beyond 32 bits wraps to another, valid one. The first such line and its word.
     Statement non_finite, huge_index;
@@ -221,7 +294,7 @@ bool non_finite_number(const std::string& word) {
 }
 
 // A face corner (`v`, `v/t`, `v//n`, `v/t/n`) with an index beyond 32 bits.
-bool huge_index(const std::string& corner) {
+bool huge_index(std::string_view corner) {
     std::size_t start = 0;
     while (start <= corner.size()) {
         std::size_t end = corner.find('/', start);
@@ -239,32 +312,35 @@ bool huge_index(const std::string& corner) {
     return false;
 }
 
-ObjStatements scan_obj(const std::string& text) {
+// The statements of the text, in one pass over its lines; past `max_triangles` the
+// face corners are counted but no longer kept (load_obj refuses the file).
+ObjStatements scan_obj(const std::string& text, std::size_t max_triangles) {
     ObjStatements out;
-    std::istringstream in(text);
-    std::string line;
-    for (int number = 1; std::getline(in, line); ++number) {
-        std::vector<std::string> words = words_of(line);
+    std::vector<std::string_view> words;
+    for_each_line(text, [&](std::string_view line, int number) {
+        words_in(line, words);
         if (words.size() < 2)
-            continue;
+            return;
         if (words[0] == "f") {
-            out.face_corners.push_back(words.size() - 1);
+            out.most_triangles += words.size() > 3 ? words.size() - 3 : 0;
+            if (out.most_triangles <= max_triangles)
+                out.face_corners.push_back(std::uint32_t(words.size() - 1));
             for (std::size_t k = 1; k < words.size() && out.huge_index.line == 0; ++k)
                 if (huge_index(words[k]))
-                    out.huge_index = {words[k], number};
+                    out.huge_index = {std::string(words[k]), number};
         } else if ((words[0] == "v" || words[0] == "vt" || words[0] == "vn") &&
                    out.non_finite.line == 0) {
             for (std::size_t k = 1; k < words.size() && out.non_finite.line == 0; ++k)
-                if (non_finite_number(words[k]))
-                    out.non_finite = {words[k], number};
+                if (non_finite_number(std::string(words[k])))
+                    out.non_finite = {std::string(words[k]), number};
         } else if (words[0] == "mtllib") {
             for (std::size_t k = 1; k < words.size(); ++k)
-                out.libraries.push_back({words[k], number});
+                out.libraries.push_back({std::string(words[k]), number});
         } else if (words[0] == "usemtl") {
-            std::string name = trim(line.substr(line.find("usemtl") + 6));
+            std::string name = trim(std::string(line.substr(line.find("usemtl") + 6)));
             out.uses.push_back({name, number});
         }
-    }
+    });
     return out;
 }
 
@@ -574,194 +650,6 @@ MtlMaterial convert_material(const tinyobj::material_t& m, const MtlScan& scan, 
     return out;
 }
 
-// ---------------------------------------------------------------- triangulation
-
-using Triangle3 = std::array<std::size_t, 3>;
-
-std::vector<Triangle3> fan_of(const std::vector<std::size_t>& ring,
-                              std::vector<Triangle3> out = {}) {
-    for (std::size_t k = 1; k + 1 < ring.size(); ++k)
-        out.push_back({ring[0], ring[k], ring[k + 1]});
-    return out;
-}
-
-// A polygon projected onto the plane of its Newell normal, running counter-clockwise
-// there; `planar` false when it has no normal (every point on a line, or overflow).
-struct PlanarPolygon {
-    bool planar = false;
-    std::vector<glm::dvec2> q;
-    double flat = 0.0; // twice a triangle's area below which it counts as collinear
-
-    explicit PlanarPolygon(const std::vector<glm::dvec3>& points) {
-        const std::size_t n = points.size();
-        glm::dvec3 center(0.0);
-        for (const glm::dvec3& p : points)
-            center += p / double(n);
-        glm::dvec3 normal(0.0);
-        for (std::size_t i = 0; i < n; ++i)
-            normal += glm::cross(points[i] - center, points[(i + 1) % n] - center);
-        const double length = glm::length(normal);
-        if (!(length > 0.0) || !std::isfinite(length))
-            return;
-        planar = true;
-        // u, v, w right-handed with w the normal: the polygon runs counter-clockwise in (u, v).
-        const glm::dvec3 w = normal / length;
-        const glm::dvec3 u = glm::normalize(
-            glm::cross(std::abs(w.x) > 0.9 ? glm::dvec3(0, 1, 0) : glm::dvec3(1, 0, 0), w));
-        const glm::dvec3 v = glm::cross(w, u);
-        q.resize(n);
-        double extent = 0.0;
-        for (std::size_t i = 0; i < n; ++i) {
-            const glm::dvec3 d = points[i] - center;
-            q[i] = {glm::dot(d, u), glm::dot(d, v)};
-            extent = std::max({extent, std::abs(q[i].x), std::abs(q[i].y)});
-        }
-        flat = 1e-12 * extent * extent;
-    }
-
-    // Twice the signed area of (a, b, c).
-    double turn(std::size_t a, std::size_t b, std::size_t c) const {
-        const glm::dvec2 ab = q[b] - q[a], ac = q[c] - q[a];
-        return ab.x * ac.y - ab.y * ac.x;
-    }
-};
-
-// A convex quad split along its shorter diagonal (as tinyobj did, so existing models
-// triangulate as before); false when the quad is not convex.
-bool split_convex_quad(const std::vector<glm::dvec3>& points, const PlanarPolygon& plane,
-                       std::vector<Triangle3>& out) {
-    for (std::size_t i = 0; i < 4; ++i)
-        if (!(plane.turn(i, (i + 1) % 4, (i + 2) % 4) > plane.flat))
-            return false;
-    const double d02 = glm::length(points[2] - points[0]);
-    const double d13 = glm::length(points[3] - points[1]);
-    if (d02 < d13)
-        out = {{0, 1, 2}, {0, 2, 3}};
-    else
-        out = {{0, 1, 3}, {1, 2, 3}};
-    return true;
-}
-
-// Ear clipping over a ring of the polygon's corners.
-class EarClipper {
-  public:
-    explicit EarClipper(const PlanarPolygon& plane)
-        : plane_(plane), n_(plane.q.size()), prev_(n_), next_(n_), removed_(n_, false), left_(n_) {
-        for (std::size_t k = 0; k < n_; ++k) {
-            prev_[k] = (k + n_ - 1) % n_;
-            next_[k] = (k + 1) % n_;
-            check_.push_back(n_ - 1 - k);
-        }
-    }
-
-    std::vector<Triangle3> run() {
-        std::vector<Triangle3> out;
-        drop_flats();
-        std::size_t tried = 0;
-        while (left_ > 3) {
-            if (is_ear(i_)) {
-                out.push_back({prev_[i_], i_, next_[i_]});
-            } else if (++tried <= left_) {
-                i_ = next_[i_];
-                continue;
-            } else if (std::abs(turn(prev_[i_], i_, next_[i_])) > plane_.flat) {
-                // No ear anywhere (self-intersecting): the rest as a fan.
-                std::vector<std::size_t> ring{i_};
-                for (std::size_t j = next_[i_]; j != i_; j = next_[j])
-                    ring.push_back(j);
-                return fan_of(ring, std::move(out));
-            }
-            // An ear cut off, or a flat vertex dropped (its triangle has no area).
-            const std::size_t before = prev_[i_], after = next_[i_];
-            remove(i_);
-            i_ = before;
-            tried = 0;
-            check_ = {before, after};
-            drop_flats();
-        }
-        if (turn(prev_[i_], i_, next_[i_]) > plane_.flat)
-            out.push_back({prev_[i_], i_, next_[i_]});
-        return out;
-    }
-
-  private:
-    double turn(std::size_t a, std::size_t b, std::size_t c) const { return plane_.turn(a, b, c); }
-
-    bool inside(std::size_t p, std::size_t a, std::size_t b, std::size_t c) const {
-        const std::vector<glm::dvec2>& q = plane_.q;
-        if (q[p] == q[a] || q[p] == q[b] || q[p] == q[c])
-            return false; // a repeated point, not one inside
-        return turn(a, b, p) >= 0.0 && turn(b, c, p) >= 0.0 && turn(c, a, p) >= 0.0;
-    }
-
-    bool is_ear(std::size_t k) const {
-        const std::size_t a = prev_[k], c = next_[k];
-        if (turn(a, k, c) <= plane_.flat)
-            return false;
-        for (std::size_t j = next_[c]; j != a; j = next_[j])
-            if (turn(prev_[j], j, next_[j]) <= plane_.flat && inside(j, a, k, c))
-                return false; // only a reflex (or flat) vertex can lie inside an ear
-        return true;
-    }
-
-    void remove(std::size_t j) {
-        next_[prev_[j]] = next_[j];
-        prev_[next_[j]] = prev_[j];
-        removed_[j] = true;
-        --left_;
-    }
-
-    // Flat vertices (collinear, repeated, the tip of a zero-width spike) have no area
-    // to give and fool the ear test: dropped as soon as they appear, before any ear
-    // is tested, and again around every cut.
-    void drop_flats() {
-        while (!check_.empty() && left_ > 3) {
-            const std::size_t j = check_.back();
-            check_.pop_back();
-            if (removed_[j] || std::abs(turn(prev_[j], j, next_[j])) > plane_.flat)
-                continue;
-            check_.push_back(prev_[j]);
-            check_.push_back(next_[j]);
-            if (i_ == j)
-                i_ = prev_[j];
-            remove(j);
-        }
-        check_.clear();
-    }
-
-    const PlanarPolygon& plane_;
-    const std::size_t n_;
-    std::vector<std::size_t> prev_, next_;
-    std::vector<bool> removed_;
-    std::vector<std::size_t> check_; // vertices to test for flatness, the last first
-    std::size_t left_;
-    std::size_t i_ = 0; // the vertex tested next
-};
-
-// A simple polygon's triangles, as indices into `points`, each wound as the polygon
-// is: ear clipping in the plane of its Newell normal. A convex quad is split along
-// its shorter diagonal (as tinyobj did, so existing models triangulate as before).
-// Degenerate or self-intersecting input still yields triangles (a fan of what is
-// left), never a hang.
-std::vector<Triangle3> triangulate_polygon(const std::vector<glm::dvec3>& points) {
-    const std::size_t n = points.size();
-    if (n < 3)
-        return {};
-    if (n == 3)
-        return {{0, 1, 2}};
-    const PlanarPolygon plane(points);
-    if (!plane.planar) {
-        std::vector<std::size_t> all(n);
-        for (std::size_t i = 0; i < n; ++i)
-            all[i] = i;
-        return fan_of(all);
-    }
-    std::vector<Triangle3> quad;
-    if (n == 4 && split_convex_quad(points, plane, quad))
-        return quad;
-    return EarClipper(plane).run();
-}
-
 bool finite3(const tinyobj::real_t* p) {
     return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
 }
@@ -955,7 +843,7 @@ std::vector<std::size_t> face_corner_counts(const ParsedObj& parsed,
     if (statements.face_corners.size() == counts.size() &&
         std::equal(counts.begin(), counts.end(), statements.face_corners.begin(),
                    [](std::size_t stored, std::size_t text) { return stored == text % 256; }))
-        counts = statements.face_corners;
+        counts.assign(statements.face_corners.begin(), statements.face_corners.end());
     return counts;
 }
 
@@ -986,7 +874,7 @@ std::vector<Corner> face_corners(const ParsedObj& parsed, const tinyobj::mesh_t&
 // One shape's faces, triangulated, into `faces`; `face` counts faces across shapes.
 void shape_triangles(const ParsedObj& parsed, const tinyobj::mesh_t& m,
                      const std::vector<std::size_t>& corner_counts, std::size_t& face,
-                     std::size_t max_triangles, Faces& faces) {
+                     std::size_t max_triangles, Faces& faces, std::size_t& work) {
     std::size_t offset = 0;
     for (std::size_t f = 0; f < m.num_face_vertices.size() && !faces.too_many_triangles; ++f) {
         const std::size_t count = corner_counts[face++];
@@ -1015,18 +903,18 @@ void shape_triangles(const ParsedObj& parsed, const tinyobj::mesh_t& m,
         std::vector<glm::dvec3> points;
         for (const Corner& c : poly)
             points.push_back(parsed.position(c.v));
-        for (const Triangle3& t : triangulate_polygon(points))
+        for (const Triangle3& t : triangulate_polygon(points, &work))
             faces.triangles.push_back({{poly[t[0]], poly[t[1]], poly[t[2]]}, material, smoothing});
     }
 }
 
 Faces collect_triangles(const ParsedObj& parsed, const ObjStatements& statements,
-                        std::size_t max_triangles) {
+                        std::size_t max_triangles, std::size_t& work) {
     Faces faces;
     const std::vector<std::size_t> corner_counts = face_corner_counts(parsed, statements);
     std::size_t face = 0;
     for (const tinyobj::shape_t& shape : parsed.shapes)
-        shape_triangles(parsed, shape.mesh, corner_counts, face, max_triangles, faces);
+        shape_triangles(parsed, shape.mesh, corner_counts, face, max_triangles, faces, work);
     return faces;
 }
 
@@ -1069,40 +957,138 @@ bool faces_usable(const Faces& faces, const ObjStatements& statements, const std
 
 // ---------------------------------------------------------------- mesh assembly
 
+// The direction of a face normal, or zero where it has none (a zero-area face);
+// scaled first, so that a normal too long to square still has one.
+glm::dvec3 direction_of(const glm::dvec3& n) {
+    const double big = std::max({std::abs(n.x), std::abs(n.y), std::abs(n.z)});
+    if (!(big > 0.0) || !std::isfinite(big))
+        return glm::dvec3(0.0);
+    const glm::dvec3 scaled = n / big;
+    return scaled / glm::length(scaled);
+}
+
+// The cell of a unit direction on a cube map of `side` x `side` cells per face.
+std::uint32_t cube_cell(const glm::dvec3& d, std::uint32_t side) {
+    const glm::dvec3 a = glm::abs(d);
+    const int axis = a.x >= a.y && a.x >= a.z ? 0 : a.y >= a.z ? 1 : 2;
+    const double major = a[axis];
+    auto cell = [&](double minor) {
+        return std::min(side - 1, std::uint32_t((minor / major + 1.0) * 0.5 * side));
+    };
+    const std::uint32_t face = std::uint32_t(axis * 2 + (d[axis] < 0.0 ? 1 : 0));
+    return (face * side + cell(d[(axis + 1) % 3])) * side + cell(d[(axis + 2) % 3]);
+}
+
 // Normals for corners without a usable one, area-weighted over the faces that
 // share the corner's position (whatever their UVs) and are smooth with the
 // corner's face. Which faces are smooth together: with `s` groups in the file,
 // as the OBJ specification says (the faces of one group; group 0 or `s off` is
 // flat); without, those within kCreaseDegrees of the face, so that a cube
 // exported without normals has flat sides and a sphere stays round.
+//
+// Work linear in the corners (a disc fan of 65,536 faces took 15.5 s when every
+// corner summed every face at its vertex, issue 20): at a vertex of at most
+// kFewFaces faces each corner still sums them face by face, as the rule reads; at a
+// vertex of more, the sums are made once for the vertex (Crowded).
 class GeneratedNormals {
   public:
     GeneratedNormals(const std::vector<Triangle>& triangles, const ParsedObj& parsed)
         : triangles_(triangles),
           grouped_(std::any_of(triangles.begin(), triangles.end(),
                                [](const Triangle& t) { return t.smoothing != 0; })),
-          face_normal_(triangles.size(), glm::dvec3(0.0)),
-          faces_at_(static_cast<std::size_t>(parsed.vertex_count())) {
-        for (std::size_t t = 0; t < triangles.size(); ++t) {
-            const Triangle& tri = triangles[t];
-            glm::dvec3 p0 = parsed.position(tri.c[0].v);
-            glm::dvec3 c =
-                glm::cross(parsed.position(tri.c[1].v) - p0, parsed.position(tri.c[2].v) - p0);
-            if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z))
-                continue;
-            face_normal_[t] = c;
-            for (const Corner& k : tri.c)
-                faces_at_[static_cast<std::size_t>(k.v)].push_back(static_cast<std::uint32_t>(t));
-        }
+          face_normal_(triangles.size(), glm::dvec3(0.0)) {
+        list_faces(parsed);
+        const std::size_t vertices = first_.size() - 1;
+        for (std::size_t v = 0; v < vertices; ++v)
+            if (first_[v + 1] - first_[v] > kFewFaces)
+                crowded_.emplace(v, crowd(v));
     }
 
     // Not normalized; zero only around zero-area triangles.
     glm::dvec3 at(std::size_t t, int v) const {
         if (grouped_ && triangles_[t].smoothing == 0)
             return face_normal_[t];
+        const auto found = crowded_.find(static_cast<std::size_t>(v));
+        if (found == crowded_.end())
+            return face_by_face(t, static_cast<std::size_t>(v));
+        ++work_;
+        const Crowded& c = found->second;
+        if (grouped_) {
+            const unsigned group = triangles_[t].smoothing;
+            auto it = std::lower_bound(
+                c.groups.begin(), c.groups.end(), group,
+                [](const std::pair<unsigned, glm::dvec3>& g, unsigned s) { return g.first < s; });
+            return it != c.groups.end() && it->first == group ? it->second : glm::dvec3(0.0);
+        }
+        if (!(glm::length(face_normal_[t]) > 0.0))
+            return c.sums[0]; // no direction of its own: every neighbor
+        const std::uint32_t* begin = faces_.data() + first_[static_cast<std::size_t>(v)];
+        const std::uint32_t* end = faces_.data() + first_[static_cast<std::size_t>(v) + 1];
+        const std::uint32_t* it = std::lower_bound(begin, end, static_cast<std::uint32_t>(t));
+        return c.sums[c.sum_of[static_cast<std::size_t>(it - begin)]];
+    }
+
+    std::size_t work() const { return work_; }
+
+  private:
+    // A vertex of more faces than this gets its sums made once (Crowded).
+    static constexpr std::uint32_t kFewFaces = 64;
+    // Faces all within this of one face are all within the crease of one another.
+    static constexpr double kConeDegrees = kCreaseDegrees / 2.0 - 1.0;
+
+    // The sums of a vertex of more than kFewFaces faces, each added in the order the
+    // rule adds them (the file's), so that they are the rule's own floats:
+    //  - with groups: one sum per smoothing group;
+    //  - without, every face within kConeDegrees of the first (a disc's center, a
+    //    sphere's pole): every pair is within the crease, one sum of all;
+    //  - without, spread wider (a cone's apex): the faces filed by direction in the
+    //    cells of a cube map (32 x 32 per side, coarser where the cells would be
+    //    many), a face given the sum of the cells whose mean directions lie within
+    //    the crease of its own cell's. A pair of faces within a cell's width of the
+    //    crease angle may fall on the other side of it than face by face.
+    struct Crowded {
+        std::vector<std::pair<unsigned, glm::dvec3>> groups; // by smoothing group, sorted
+        std::vector<glm::dvec3> sums;                        // without groups; [0]: every face's
+        std::vector<std::uint32_t> sum_of; // per face at the vertex, in order: its sum
+    };
+
+    // Each triangle's normal, and the triangles at each vertex in the file's order
+    // (first_[v] to first_[v + 1] in faces_); a triangle whose normal is not finite
+    // is at none.
+    void list_faces(const ParsedObj& parsed) {
+        const std::size_t vertices = static_cast<std::size_t>(parsed.vertex_count());
+        std::vector<bool> listed(triangles_.size(), false);
+        first_.assign(vertices + 1, 0);
+        for (std::size_t t = 0; t < triangles_.size(); ++t) {
+            const Triangle& tri = triangles_[t];
+            glm::dvec3 p0 = parsed.position(tri.c[0].v);
+            glm::dvec3 c =
+                glm::cross(parsed.position(tri.c[1].v) - p0, parsed.position(tri.c[2].v) - p0);
+            if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z))
+                continue;
+            face_normal_[t] = c;
+            listed[t] = true;
+            for (const Corner& k : tri.c)
+                ++first_[static_cast<std::size_t>(k.v) + 1];
+        }
+        for (std::size_t v = 0; v < vertices; ++v)
+            first_[v + 1] += first_[v];
+        faces_.resize(first_[vertices]);
+        std::vector<std::uint32_t> next(first_.begin(), first_.end() - 1);
+        for (std::size_t t = 0; t < triangles_.size(); ++t)
+            if (listed[t])
+                for (const Corner& k : triangles_[t].c)
+                    faces_[next[static_cast<std::size_t>(k.v)]++] = static_cast<std::uint32_t>(t);
+        work_ += faces_.size();
+    }
+
+    // The rule, face by face.
+    glm::dvec3 face_by_face(std::size_t t, std::size_t v) const {
         const double own_length = glm::length(face_normal_[t]);
         glm::dvec3 sum(0.0);
-        for (std::uint32_t u : faces_at_[static_cast<std::size_t>(v)]) {
+        for (std::uint32_t i = first_[v]; i < first_[v + 1]; ++i) {
+            const std::uint32_t u = faces_[i];
+            ++work_;
             if (grouped_) {
                 if (triangles_[u].smoothing != triangles_[t].smoothing)
                     continue;
@@ -1118,18 +1104,107 @@ class GeneratedNormals {
         return sum;
     }
 
-  private:
+    Crowded crowd(std::size_t v) const {
+        const std::uint32_t* faces = faces_.data() + first_[v];
+        const std::size_t count = first_[v + 1] - first_[v];
+        work_ += count;
+        Crowded c;
+        if (grouped_) {
+            std::unordered_map<unsigned, std::size_t> index;
+            for (std::size_t i = 0; i < count; ++i) {
+                const Triangle& tri = triangles_[faces[i]];
+                auto [it, added] = index.emplace(tri.smoothing, c.groups.size());
+                if (added)
+                    c.groups.push_back({tri.smoothing, glm::dvec3(0.0)});
+                c.groups[it->second].second += face_normal_[faces[i]];
+            }
+            std::sort(c.groups.begin(), c.groups.end(),
+                      [](const auto& a, const auto& b) { return a.first < b.first; });
+            return c;
+        }
+        glm::dvec3 all(0.0);
+        for (std::size_t i = 0; i < count; ++i)
+            all += face_normal_[faces[i]];
+        c.sums = {all};
+        c.sum_of.assign(count, 0);
+        if (!within_cone(faces, count))
+            sum_by_direction(faces, count, c);
+        return c;
+    }
+
+    bool within_cone(const std::uint32_t* faces, std::size_t count) const {
+        const double cos_cone = std::cos(glm::radians(kConeDegrees));
+        glm::dvec3 axis(0.0);
+        for (std::size_t i = 0; i < count; ++i) {
+            const glm::dvec3 d = direction_of(face_normal_[faces[i]]);
+            if (d == glm::dvec3(0.0))
+                continue; // within the crease of every face
+            if (axis == glm::dvec3(0.0))
+                axis = d;
+            else if (!(glm::dot(d, axis) >= cos_cone))
+                return false;
+        }
+        return true;
+    }
+
+    void sum_by_direction(const std::uint32_t* faces, std::size_t count, Crowded& c) const;
+
     const std::vector<Triangle>& triangles_;
     const bool grouped_;
     std::vector<glm::dvec3> face_normal_; // 2 * area
-    std::vector<std::vector<std::uint32_t>> faces_at_;
+    std::vector<std::uint32_t> first_, faces_;
+    std::unordered_map<std::size_t, Crowded> crowded_;
     const double cos_crease_ = std::cos(glm::radians(kCreaseDegrees));
+    mutable std::size_t work_ = 0;
 };
+
+// The cells of the faces' directions, on the finest cube map whose cells pair up in
+// work within 64 per face (the coarsest, 4 x 4 per side, has 96 cells at most);
+// each cell's sum is the sum of the cells within the crease of its mean direction.
+void GeneratedNormals::sum_by_direction(const std::uint32_t* faces, std::size_t count,
+                                        Crowded& c) const {
+    struct Cell {
+        glm::dvec3 sum{0.0}, direction{0.0};
+    };
+    std::vector<Cell> cells;
+    std::vector<std::uint32_t> cell_of(count, 0);
+    for (std::uint32_t side = 32;; side /= 2) {
+        cells.clear();
+        std::unordered_map<std::uint32_t, std::uint32_t> index;
+        for (std::size_t i = 0; i < count; ++i) {
+            const glm::dvec3 d = direction_of(face_normal_[faces[i]]);
+            if (d == glm::dvec3(0.0))
+                continue; // sum_of stays 0: every face's sum
+            auto [it, added] =
+                index.emplace(cube_cell(d, side), static_cast<std::uint32_t>(cells.size()));
+            if (added)
+                cells.emplace_back();
+            cells[it->second].sum += face_normal_[faces[i]];
+            cells[it->second].direction += d;
+            cell_of[i] = it->second + 1;
+        }
+        work_ += count;
+        if (side == 4 || cells.size() * cells.size() <= 64 * count)
+            break;
+    }
+    for (Cell& cell : cells)
+        cell.direction = glm::normalize(cell.direction); // within a cell: never zero
+    for (const Cell& a : cells) {
+        glm::dvec3 sum(0.0);
+        for (const Cell& b : cells)
+            if (glm::dot(a.direction, b.direction) >= cos_crease_)
+                sum += b.sum;
+        c.sums.push_back(sum);
+    }
+    work_ += cells.size() * cells.size();
+    c.sum_of = std::move(cell_of);
+}
 
 // Deduplicated vertices: a corner's OBJ indices and, when generated, its normal
 // (one position on a crease is one vertex per side). Returns each corner's vertex.
 std::vector<std::uint32_t> build_vertices(const std::vector<Triangle>& triangles,
-                                          const ParsedObj& parsed, Mesh& mesh) {
+                                          const ParsedObj& parsed, Mesh& mesh,
+                                          std::size_t& normal_work) {
     const tinyobj::attrib_t& attrib = parsed.attrib;
     const GeneratedNormals normals(triangles, parsed);
     std::map<std::pair<Corner, std::array<float, 3>>, std::uint32_t> vertex_of;
@@ -1165,6 +1240,7 @@ std::vector<std::uint32_t> build_vertices(const std::vector<Triangle>& triangles
             corner_vertex[3 * t + k] = it->second;
         }
     }
+    normal_work += normals.work();
     return corner_vertex;
 }
 
@@ -1196,8 +1272,11 @@ void build_submeshes(const std::vector<Triangle>& triangles,
 
 bool load_obj(const std::string& path, const std::string& file, const std::string& json_path,
               ObjModel& out, Diagnostics& diag, const Confinement& confinement,
-              std::size_t max_triangles) {
+              std::size_t max_triangles, ObjLoadStats* stats) {
     out = ObjModel{};
+    ObjLoadStats counted;
+    ObjLoadStats& cost = stats ? *stats : counted;
+    cost = ObjLoadStats{};
     const std::string obj = "OBJ " + lanterne::quoted(path);
     const std::function<void(const std::string&)> error = [&](const std::string& message) {
         diag.error(file, json_path, message);
@@ -1209,19 +1288,29 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
         error("cannot read " + obj + ": " + reason);
         return false;
     }
-    const std::string text = mended_obj_text(raw);
-    const ObjStatements statements = scan_obj(text);
+    const std::string text = mended_obj_text(raw, cost.mended_bytes);
+    raw = std::string(); // its memory, before the scan and tinyobj take more
+    const ObjStatements statements = scan_obj(text, max_triangles);
+    // From the scan, before tinyobj parses: a 256 MiB file of faces was refused after
+    // 82 s and 6.6 GB (issue 20).
+    if (statements.most_triangles > max_triangles) {
+        error(obj + " has more than " + std::to_string(max_triangles) +
+              " triangles, the limit of one mesh (its faces make " +
+              std::to_string(statements.most_triangles) + ")");
+        return false;
+    }
     MaterialLibraries libraries =
         read_material_libraries(statements, path, dir, confinement, out.material_libraries, diag);
     ParsedObj parsed;
     std::string message;
+    cost.parsed_bytes = text.size();
     if (!parse_with_tinyobj(text, dir, libraries, confinement, parsed, message)) {
         error("cannot parse " + obj + (message.empty() ? std::string() : ": " + message));
         return false;
     }
     warn_of_unknown_materials(statements, libraries.missing, parsed.materials, path, diag);
 
-    const Faces faces = collect_triangles(parsed, statements, max_triangles);
+    const Faces faces = collect_triangles(parsed, statements, max_triangles, cost.ear_work);
     if (faces.too_many_triangles) {
         error(obj + " has more than " + std::to_string(max_triangles) +
               " triangles, the limit of one mesh");
@@ -1231,7 +1320,8 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
         return false;
 
     Mesh& mesh = out.mesh;
-    build_submeshes(faces.triangles, build_vertices(faces.triangles, parsed, mesh), mesh);
+    build_submeshes(faces.triangles,
+                    build_vertices(faces.triangles, parsed, mesh, cost.normal_work), mesh);
     for (const tinyobj::material_t& m : parsed.materials)
         out.materials.push_back(convert_material(m, libraries.scan, diag));
     out.notes = std::move(libraries.scan.notes);
