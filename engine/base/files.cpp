@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <climits>
 #include <cstdio>
 #include <cstring>
@@ -552,6 +553,152 @@ bool read_regular_file(const std::string& path, std::size_t max_bytes, std::stri
     if (error)
         error->clear();
     return true;
+}
+
+namespace {
+
+bool pwrite_all(int fd, const std::string& bytes, std::uint64_t offset, int* code) {
+    std::size_t done = 0;
+    while (done < bytes.size()) {
+        ssize_t n = ::pwrite(fd, bytes.data() + done, bytes.size() - done,
+                             static_cast<off_t>(offset + done));
+        if (n < 0 && errno == EINTR)
+            continue;
+        if (n <= 0) {
+            *code = n < 0 ? errno : EIO;
+            return false;
+        }
+        done += static_cast<std::size_t>(n);
+    }
+    return true;
+}
+
+double steady_seconds() {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+}
+
+// A character device or FIFO, opened in place without waiting for a reader; then
+// blocking again, so that a slow reader is waited for rather than failed.
+int open_stream(const std::string& path, int* code) {
+    int fd = ::open(path.c_str(), O_WRONLY | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+    struct stat st;
+    if (fd >= 0 && (::fstat(fd, &st) != 0 || S_ISBLK(st.st_mode))) {
+        ::close(fd);
+        fd = -1;
+        errno = ENOTSUP;
+    }
+    if (fd < 0) {
+        *code = errno;
+        return -1;
+    }
+    const int flags = ::fcntl(fd, F_GETFL);
+    if (flags >= 0)
+        ::fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
+    return fd;
+}
+
+} // namespace
+
+GrowingFile::~GrowingFile() {
+    close(nullptr);
+}
+
+bool GrowingFile::fail(int code, std::string* error) {
+    if (error)
+        *error = "cannot write " + path_ + ": " + std::strerror(code ? code : EIO);
+    return false;
+}
+
+bool GrowingFile::open(const std::string& path, const std::string& head, const std::string& tail,
+                       std::string* error) {
+    close(nullptr);
+    path_ = path;
+    tail_ = tail;
+    written_ = 0;
+    int code = 0;
+    if (path.empty())
+        return fail(ENOENT, error);
+    struct stat st;
+    if (::stat(path.c_str(), &st) == 0 && S_ISBLK(st.st_mode)) {
+        if (error)
+            *error = "cannot write " + path + ": is a block device, refused";
+        return false;
+    }
+    if (is_special_file(path)) {
+        if ((fd_ = open_stream(path, &code)) < 0)
+            return fail(code, error);
+        stream_ = true;
+        written_ = head.size();
+        if (!write_all(fd_, head.data(), head.size(), &code)) {
+            ::close(fd_);
+            fd_ = -1;
+            return fail(code, error);
+        }
+        return true;
+    }
+    std::string temporary;
+    int fd = open_temporary(path, &temporary);
+    if (fd < 0)
+        return fail(errno, error);
+    const std::string text = head + tail;
+    bool written = write_all(fd, text.data(), text.size(), &code);
+    if (written && ::fsync(fd) != 0)
+        written = false, code = errno;
+    if (written && std::rename(temporary.c_str(), path.c_str()) != 0)
+        written = false, code = errno;
+    if (!written) {
+        ::close(fd);
+        ::unlink(temporary.c_str());
+        return fail(code, error);
+    }
+    fd_ = fd;
+    stream_ = false;
+    tail_offset_ = head.size();
+    written_ = text.size();
+    last_sync_ = steady_seconds();
+    return true;
+}
+
+bool GrowingFile::append(const std::string& entry, std::string* error) {
+    if (fd_ < 0)
+        return fail(EBADF, error);
+    int code = 0;
+    if (stream_) {
+        written_ += entry.size();
+        return write_all(fd_, entry.data(), entry.size(), &code) || fail(code, error);
+    }
+    // One write of the entry and the tail over the old tail: a process killed before
+    // it leaves the file as it was, after it the file with the entry.
+    const std::string bytes = entry + tail_;
+    written_ += bytes.size();
+    if (!pwrite_all(fd_, bytes, tail_offset_, &code))
+        return fail(code, error);
+    tail_offset_ += entry.size();
+    const double now = steady_seconds();
+    if (now - last_sync_ >= sync_seconds) {
+        last_sync_ = now;
+        if (::fdatasync(fd_) != 0)
+            return fail(errno, error);
+    }
+    return true;
+}
+
+bool GrowingFile::close(std::string* error) {
+    if (fd_ < 0)
+        return true;
+    int code = 0;
+    bool ok = true;
+    if (stream_) {
+        written_ += tail_.size();
+        ok = write_all(fd_, tail_.data(), tail_.size(), &code);
+    } else if (::fdatasync(fd_) != 0) {
+        ok = false, code = errno;
+    }
+    if (::close(fd_) != 0 && ok)
+        ok = false, code = errno;
+    fd_ = -1;
+    return ok || fail(code, error);
 }
 
 } // namespace lanterne

@@ -6,6 +6,7 @@
 #include "base/limits.h"
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 
 namespace lanterne {
@@ -70,5 +71,47 @@ bool read_regular_file(const std::string& path, std::size_t max_bytes, std::stri
 // Whether `path` opens (without blocking) as a regular file; `error` as above.
 bool readable_regular_file(const std::string& path, std::string* error,
                            const Confinement& confinement = {});
+
+// A file that grows by entries written before a fixed closing text, so that it is a
+// whole document after every entry (the capture report: a JSON object whose last key
+// is an array of frames). A regular file is created through a temporary renamed over
+// the target, as write_file_atomic does, and its descriptor kept; each entry is then
+// one write of the entry and the closing text at the closing text's place, so the cost
+// of an entry is its own size, never the file's. A character device or a FIFO named as
+// the target (--report /dev/stdout) is written in place as a stream, opened without
+// blocking (a FIFO with no reader is an error, not a wait), and gets the closing text
+// when the file is closed (or destroyed). A block device is refused. A process killed
+// between entries leaves a whole document; one killed inside the write of an entry
+// longer than a page (microseconds an entry) can leave it cut, since the kernel
+// stops a write for a fatal signal between pages.
+class GrowingFile {
+  public:
+    GrowingFile() = default;
+    GrowingFile(const GrowingFile&) = delete;
+    GrowingFile& operator=(const GrowingFile&) = delete;
+    ~GrowingFile();
+    // Creates `path` holding `head` + `tail`; "cannot write PATH: why" otherwise.
+    bool open(const std::string& path, const std::string& head, const std::string& tail,
+              std::string* error);
+    // `entry` before the tail. A regular file is flushed to the disk (fdatasync) at
+    // most every `sync_seconds`, and on close: a killed process loses nothing written,
+    // a power loss at most that much.
+    bool append(const std::string& entry, std::string* error);
+    bool close(std::string* error);
+    bool is_open() const { return fd_ >= 0; }
+    bool is_stream() const { return stream_; }
+    // Bytes handed to write() since open, the head and tails included: what the
+    // scaling tests count.
+    std::uint64_t bytes_written() const { return written_; }
+    double sync_seconds = 1.0;
+
+  private:
+    bool fail(int code, std::string* error);
+    int fd_ = -1;
+    bool stream_ = false;
+    std::string path_, tail_;
+    std::uint64_t tail_offset_ = 0, written_ = 0;
+    double last_sync_ = 0.0;
+};
 
 } // namespace lanterne
