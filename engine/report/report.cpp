@@ -153,22 +153,67 @@ FrameComparison compare_frame(const std::vector<std::uint8_t>& pixels,
     return out;
 }
 
-json captured_frame_json(const CapturedFrame& frame) {
+json lights_summary_json(const std::vector<LightStats>& lights, std::size_t first) {
+    std::uint64_t triangles = 0, shaded = 0, useful = 0, shadow_triangles = 0, stencil = 0;
+    long long skipped = 0, draws = 0, volumes = 0, shadow_volumes = 0, depth_fail = 0, folds = 0,
+              overflows = 0;
+    json reasons = json::object();
+    for (std::size_t k = first; k < lights.size(); ++k) {
+        const LightStats& l = lights[k];
+        if (l.skipped) {
+            ++skipped;
+            json& n = reasons[l.skipped];
+            n = n.is_null() ? 1 : n.get<long long>() + 1;
+        }
+        draws += l.draws;
+        triangles += l.triangles;
+        shaded += l.fragments_shaded;
+        useful += l.fragments_useful;
+        volumes += l.light_volume;
+        shadow_volumes += l.shadow_volumes;
+        depth_fail += l.depth_fail_volumes;
+        shadow_triangles += l.shadow_triangles;
+        stencil += l.stencil_fragments;
+        folds += l.shadow_folds;
+        overflows += static_cast<long long>(l.shadow_overflows.size());
+    }
+    return {{"count", lights.size() > first ? lights.size() - first : 0},
+            {"skipped", skipped},
+            {"skip_reasons", reasons},
+            {"draws", draws},
+            {"triangles", triangles},
+            {"fragments_shaded", shaded},
+            {"fragments_useful", useful},
+            {"light_volumes", volumes},
+            {"shadow_volumes", shadow_volumes},
+            {"depth_fail_volumes", depth_fail},
+            {"shadow_triangles", shadow_triangles},
+            {"stencil_fragments", stencil},
+            {"shadow_folds", folds},
+            {"shadow_overflows", overflows}};
+}
+
+json captured_frame_json(const CapturedFrame& frame, std::size_t listed_lights) {
+    const std::vector<LightStats>& all = frame.work.lights;
+    const std::size_t listed = std::min(listed_lights, all.size());
     json lights = json::array();
-    for (const LightStats& light : frame.work.lights)
-        lights.push_back(light_json(light));
-    return {{"file", frame.file},
-            {"name", frame.name},
-            {"time", frame.time},
-            {"gpu_ms", frame.gpu_ms},
-            {"cpu_ms", frame.cpu_ms},
-            {"passes", frame.timed.passes},
-            {"draws", frame.timed.draws},
-            {"triangles", frame.timed.triangles},
-            {"fragments_shaded", frame.work.fragments_shaded},
-            {"fragments_useful", frame.work.fragments_useful},
-            {"shadow_overflows", frame.work.shadow_overflows},
-            {"lights", lights}};
+    for (std::size_t k = 0; k < listed; ++k)
+        lights.push_back(light_json(all[k]));
+    json entry = {{"file", frame.file},
+                  {"name", frame.name},
+                  {"time", frame.time},
+                  {"gpu_ms", frame.gpu_ms},
+                  {"cpu_ms", frame.cpu_ms},
+                  {"passes", frame.timed.passes},
+                  {"draws", frame.timed.draws},
+                  {"triangles", frame.timed.triangles},
+                  {"fragments_shaded", frame.work.fragments_shaded},
+                  {"fragments_useful", frame.work.fragments_useful},
+                  {"shadow_overflows", frame.work.shadow_overflows},
+                  {"lights", lights}};
+    if (listed < all.size())
+        entry["lights_not_listed"] = lights_summary_json(all, listed);
+    return entry;
 }
 
 void add_comparison(json& entry, const ErrorReport& e, double reference_seconds,
@@ -339,6 +384,45 @@ std::string bench_chart_svg(const std::vector<const BenchRow*>& rows, const std:
          "closer)</text>\n"
       << "</svg>\n";
     return s.str();
+}
+
+std::string CaptureReport::head_text(const json& header) {
+    json keys = header;
+    keys.erase("frames");
+    if (keys.empty())
+        return "{\n  \"frames\": [";
+    // As write_json writes it, less the closing brace: "frames" comes last.
+    std::string head = keys.dump(2, ' ', false, json::error_handler_t::replace);
+    head.resize(head.size() - 2); // "\n}"
+    return head + ",\n  \"frames\": [";
+}
+
+std::string CaptureReport::entry_text(const json& entry, std::size_t frames_before) {
+    // Indented as write_json indents an array's element two levels in, so that the
+    // file reads as the report always did (a JSON string holds no raw newline).
+    const std::string text = entry.dump(2, ' ', false, json::error_handler_t::replace);
+    std::string out = frames_before ? ",\n    " : "\n    ";
+    out.reserve(out.size() + text.size() + text.size() / 8);
+    for (char c : text)
+        out += c == '\n' ? std::string("\n    ") : std::string(1, c);
+    return out;
+}
+
+const std::string& CaptureReport::tail_text() {
+    static const std::string tail = "\n  ]\n}\n";
+    return tail;
+}
+
+bool CaptureReport::open(const std::string& path, const json& header, std::string* error) {
+    frames_ = 0;
+    return file_.open(path, head_text(header), tail_text(), error);
+}
+
+bool CaptureReport::add_frame(const json& entry, std::string* error) {
+    if (!file_.append(entry_text(entry, frames_), error))
+        return false;
+    ++frames_;
+    return true;
 }
 
 bool write_json(const std::string& path, const json& j, std::string* error) {

@@ -4,6 +4,7 @@
 // structs the renderer and the comparison return.
 #pragma once
 
+#include "base/files.h"
 #include "frontend/frontend.h"
 #include "reference/reference.h"
 #include "scene/image.h"
@@ -63,7 +64,19 @@ struct CapturedFrame {
     FrameStats timed; // the timed render: passes, draws, triangles
     FrameStats work;  // the counting render: fragments and lights
 };
-nlohmann::json captured_frame_json(const CapturedFrame& frame);
+// Lights of a frame listed in full by default (capture --report-lights N|all): a
+// frame's entry holds the first of them in scene order under "lights", and, when
+// there are more, the rest summed under "lights_not_listed" (lights_summary_json),
+// so that an entry's size is bounded whatever the scene holds.
+constexpr std::size_t kReportLightsDefault = 16;
+constexpr std::size_t kReportLightsAll = static_cast<std::size_t>(-1);
+nlohmann::json captured_frame_json(const CapturedFrame& frame,
+                                   std::size_t listed_lights = kReportLightsDefault);
+// The lights from `first` on, summed: count, skipped, skip_reasons ({reason: count}),
+// draws, triangles, fragments_shaded, fragments_useful, light_volumes,
+// shadow_volumes, depth_fail_volumes, shadow_triangles, stencil_fragments,
+// shadow_folds, shadow_overflows (casters that may overflow, counted).
+nlohmann::json lights_summary_json(const std::vector<LightStats>& lights, std::size_t first);
 // Adds the comparison to a frame's entry: "error", the NaN and Inf counts of
 // both images, the reference's seconds and the heat map's file.
 void add_comparison(nlohmann::json& entry, const ErrorReport& error, double reference_seconds,
@@ -169,6 +182,29 @@ bool merge_capture_reports(const std::vector<std::string>& names,
                            nlohmann::json* merged, std::string* error);
 
 // ---- files ----
+
+// The capture report as it grows (capture --report): every key of `header`, then
+// "frames", one entry per line, written as each frame is finished; the file is a
+// valid JSON object after every frame (GrowingFile), at a cost of the entry's
+// size, and a killed capture leaves the report of the frames it finished.
+class CaptureReport {
+  public:
+    bool open(const std::string& path, const nlohmann::json& header, std::string* error);
+    bool add_frame(const nlohmann::json& entry, std::string* error);
+    bool close(std::string* error) { return file_.close(error); }
+    std::size_t frames() const { return frames_; }
+    GrowingFile& file() { return file_; }
+
+    // The texts it writes: the head (the header's keys and "frames": [), an entry
+    // (after `frames_before` others) and the tail.
+    static std::string head_text(const nlohmann::json& header);
+    static std::string entry_text(const nlohmann::json& entry, std::size_t frames_before);
+    static const std::string& tail_text();
+
+  private:
+    GrowingFile file_;
+    std::size_t frames_ = 0;
+};
 
 // The JSON as the reports write it (two-space indent, a final newline), atomically.
 bool write_json(const std::string& path, const nlohmann::json& json, std::string* error);

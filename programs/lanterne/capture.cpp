@@ -49,8 +49,7 @@ nlohmann::json report_header(const Capture& c) {
             {"attenuation_size", c.settings.quality == Quality::Precise
                                      ? nlohmann::json(nullptr)
                                      : nlohmann::json(attenuation_texture_size(c.settings))},
-            {"texture_filtering", texture_filtering_text(c)},
-            {"frames", nlohmann::json::array()}};
+            {"texture_filtering", texture_filtering_text(c)}};
 }
 
 // Adds the frame's error against the reference to `entry` and writes its heat
@@ -104,7 +103,7 @@ int compare_frame(Capture& c, Renderer& renderer, const FrameView& view,
 // Renders, writes and reports one frame (and its comparison with --reference).
 int capture_frame(Capture& c, Renderer& renderer, const gl::RenderTarget& target,
                   const gl::Query& timer, const CaptureFrame& frame, std::size_t index,
-                  nlohmann::json& frames) {
+                  report::CaptureReport& report) {
     const Camera& camera = frame.has_camera ? frame.camera : c.scene.camera;
     FrameView view = view_at(camera, frame.time, c.script.width, c.script.height);
     TimedFrame timed = render_timed(renderer, target, view, c.toggles, timer);
@@ -136,14 +135,18 @@ int capture_frame(Capture& c, Renderer& renderer, const gl::RenderTarget& target
     for (const Diagnostic& w : shadows.warnings())
         std::fprintf(stderr, "lanterne capture: %s (t=%.3f): warning: %s\n", frame.name.c_str(),
                      frame.time, w.to_string().c_str());
-    nlohmann::json entry = report::captured_frame_json(captured);
+    nlohmann::json entry = report::captured_frame_json(captured, c.report_lights);
     // Its place in the whole list, the same in a part (--frames) as in one run.
     entry["index"] = index;
     if (c.with_reference)
         if (int status = compare_frame(c, renderer, view, pixels, frame.name, entry);
             status != exit_ok)
             return status;
-    frames.push_back(entry);
+    // Appended as it is finished: the report is valid after every frame.
+    if (report.file().is_open() && !report.add_frame(entry, &error)) {
+        capture_error(error);
+        return exit_failure;
+    }
     return exit_ok;
 }
 
@@ -190,23 +193,29 @@ int run_capture(const std::vector<std::string>& argv) {
         return status;
 
     gl::Query timer = gl::make_query();
-    nlohmann::json report = report_header(c);
-    report["programs"] = report::programs_json(c.renderer->programs());
+    report::CaptureReport report;
+    if (c.args.has("--report")) {
+        nlohmann::json header = report_header(c);
+        header["programs"] = report::programs_json(c.renderer->programs());
+        if (!report.open(c.args.value("--report", ""), header, &error)) {
+            capture_error(error);
+            return exit_failure;
+        }
+    }
     const int frame_count = static_cast<int>(c.script.frames.size());
     Progress progress("capture", frame_count, c.args);
     for (int k = 0; k < frame_count; ++k) {
         progress.clear();
         if ((status = capture_frame(c, *c.renderer, target, timer, c.script.frames[k],
-                                    c.first_index + k, report["frames"])) != exit_ok)
+                                    c.first_index + k, report)) != exit_ok)
             return status;
-        if (c.args.has("--report") &&
-            !report::write_json(c.args.value("--report", ""), report, &error)) {
-            capture_error(error);
-            return exit_failure;
-        }
         progress.show(k + 1);
     }
     progress.clear();
+    if (!report.close(&error)) {
+        capture_error(error);
+        return exit_failure;
+    }
     if (!c.comparisons_valid) {
         capture_error(
             "a comparison with the reference is invalid (see above): no error figure for it");

@@ -25,6 +25,8 @@ struct Capture : Prologue {
     bool comparisons_valid = true;
     // The frames of the whole list, and the index in it of script.frames[0].
     std::size_t frames_total = 0, first_index = 0;
+    // Lights listed in full in each frame's report entry (--report-lights).
+    std::size_t report_lights = report::kReportLightsDefault;
     std::string expect_dir;
     report::DiffLimits limits;
 };

@@ -21,9 +21,11 @@ const CommandSpec& capture_spec() {
         "Renders the scene off-screen (a framebuffer object) at the given scene times and\n"
         "writes one PNG per frame, each written atomically. Without --script or --time,\n"
         "renders time 0. The report (JSON) gives per frame its index, file, time, gpu_ms,\n"
-        "cpu_ms, passes, draws and triangles, and each program's native instruction count;\n"
-        "it is rewritten (atomically) after every frame, so an interrupted capture leaves\n"
-        "the report of the frames it finished. --frames renders part of the list with the\n"
+        "cpu_ms, passes, draws and triangles, its first lights in full and the rest summed,\n"
+        "and each program's native instruction count; each frame is appended as it is\n"
+        "finished, the file a whole JSON document after every frame, so an interrupted\n"
+        "capture leaves the report of the frames it finished. --frames renders part of the list "
+        "with the\n"
         "names and report entries of the whole run (merge-reports joins the parts).\n"
         "--expect compares each frame with DIR/NAME.png as `lanterne compare` does and\n"
         "exits 1 when one is beyond the limits.\n" +
@@ -38,6 +40,11 @@ const CommandSpec& capture_spec() {
          {"--size", true, false, "WxH (default: the script's, else 640x480)"},
          {"--out", true, false, "output directory (default: out)"},
          {"--report", true, false, "write the JSON report to FILE"},
+         {"--report-lights", true, false,
+          "N or all: lights listed in full per frame in the report (default " +
+              std::to_string(report::kReportLightsDefault) +
+              "),\n"
+              "                          the rest summed in \"lights_not_listed\""},
          quality_option(),
          attenuation_size_option(),
          mipmaps_option(),
@@ -138,10 +145,34 @@ int check_heat_map_names(const CaptureScript& script) {
     return exit_ok;
 }
 
+// --report-lights N|all, checked before the scene is loaded.
+int read_report_lights(const Args& args, Capture& c) {
+    if (!args.has("--report-lights"))
+        return exit_ok;
+    const std::string value = args.value("--report-lights", "");
+    int lights = 0;
+    if (!args.has("--report")) {
+        capture_error("--report-lights goes with --report");
+        return exit_bad_input;
+    }
+    if (value == "all") {
+        c.report_lights = report::kReportLightsAll;
+    } else if (parse_whole(value, 0, double(kMaxLights), &lights)) {
+        c.report_lights = static_cast<std::size_t>(lights);
+    } else {
+        capture_error("--report-lights: expected a whole number from 0 to " +
+                      std::to_string(kMaxLights) + ", or all");
+        return exit_bad_input;
+    }
+    return exit_ok;
+}
+
 } // namespace
 
 int prepare(Capture& c) {
     const Args& args = c.args;
+    if (int status = read_report_lights(args, c); status != exit_ok)
+        return status;
     if (!c.read_toggles() || !c.load_scene(args.positional[0]) || !c.read_settings())
         return c.status;
     c.settings.economy = !args.has("--no-economy");

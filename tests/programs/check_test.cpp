@@ -204,6 +204,19 @@ TEST(Command, BadOptionValues) {
     EXPECT_CONTAINS(r.output, "did you mean \"specular\"?");
 }
 
+// --report-lights (issue 20), refused before the scene is loaded or a context opened.
+TEST(Command, BadReportLights) {
+    const std::string capture = "capture " + source("configs/tutorial.json");
+    Result r = run(capture + " --report r.json --report-lights many");
+    EXPECT_EQ(r.status, 2);
+    EXPECT_CONTAINS(r.output, "--report-lights: expected a whole number from 0 to 1000000, or all");
+    EXPECT_EQ(run(capture + " --report r.json --report-lights 1000001").status, 2);
+    EXPECT_EQ(run(capture + " --report r.json --report-lights -1").status, 2);
+    r = run(capture + " --report-lights all");
+    EXPECT_EQ(r.status, 2);
+    EXPECT_CONTAINS(r.output, "--report-lights goes with --report");
+}
+
 // The reference renders on the CPU: no GL needed.
 TEST_F(Scratch, ReferenceWritesPngAndPfm) {
     std::string png = (dir_ / "ref.png").string(), pfm = (dir_ / "ref.pfm").string();

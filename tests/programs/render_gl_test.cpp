@@ -304,6 +304,34 @@ TEST_F(Scratch, CaptureReportHasEveryKeyOfEachFrameAndLight) {
               (std::set<std::string>{"name", "features", "target", "native_instructions"}));
 }
 
+nlohmann::json read_json(const fs::path& path);
+
+// A frame's entry lists 16 lights and sums the rest (issue 20: every light in full cost
+// 484 bytes of file and 3.4 KB of memory per light per frame); all on request.
+TEST_F(Scratch, CaptureReportListsSixteenLightsAndSumsTheRest) {
+    std::string lights;
+    for (int k = 0; k < 20; ++k)
+        lights += std::string(k ? ", " : "") + "{\"position\": [" + std::to_string(k % 5 - 2) +
+                  ", 2, " + std::to_string(k / 5 - 2) + "], \"radius\": 3}";
+    const std::string scene =
+        write("lights.json", R"({"objects": [{"mesh": ")" + source("content/models/cube.obj") +
+                                 R"(", "scale": [6, 0.1, 6]}], "lights": [)" + lights + "]}");
+    const std::string report_path = (dir_ / "report.json").string();
+    const std::string capture =
+        "capture " + scene + " --size 32x24 --out " + dir_.string() + " --report " + report_path;
+    Result r = run(capture);
+    ASSERT_EQ(r.status, 0) << r.output;
+    nlohmann::json frame = read_json(report_path)["frames"][0];
+    EXPECT_EQ(frame["lights"].size(), 16u);
+    EXPECT_EQ(frame["lights"][15]["name"], "light15");
+    EXPECT_EQ(frame["lights_not_listed"]["count"], 4);
+    r = run(capture + " --report-lights all");
+    ASSERT_EQ(r.status, 0) << r.output;
+    frame = read_json(report_path)["frames"][0];
+    EXPECT_EQ(frame["lights"].size(), 20u);
+    EXPECT_FALSE(frame.contains("lights_not_listed"));
+}
+
 TEST_F(Scratch, ReportThatCannotBeWrittenLeavesNoTemporary) {
     // A directory where the report should go: found before any frame is rendered.
     fs::create_directories(dir_ / "report.json" / "inside");
