@@ -120,18 +120,17 @@ int capture_frame(Capture& c, Renderer& renderer, const gl::RenderTarget& target
     }
     say(stdout, "%s  t=%.3f  %.2f ms  %d passes  %d draws\n", file.c_str(), frame.time,
         timed.cpu_ms, timed.stats.passes, timed.stats.draws);
-    // The counters need occlusion queries and an extra pass per light: a second
-    // render of the same frame, so the timing above is not disturbed.
-    FrameView counting = view;
-    counting.count_fragments = true;
-    target.bind();
-    report::CapturedFrame captured{file.string(),
-                                   frame.name,
-                                   frame.time,
-                                   timed.gpu_ms,
-                                   timed.cpu_ms,
-                                   timed.stats,
-                                   renderer.render(counting, c.toggles)};
+    // The report's counters need occlusion queries and an extra pass per light: a
+    // second render of the same frame, so the timing above is not disturbed. Without
+    // a report nothing reads them, and the frame is rendered once.
+    report::CapturedFrame captured{file.string(), frame.name,  frame.time, timed.gpu_ms,
+                                   timed.cpu_ms,  timed.stats, timed.stats};
+    if (report.file().is_open()) {
+        FrameView counting = view;
+        counting.count_fragments = true;
+        target.bind();
+        captured.work = renderer.render(counting, c.toggles);
+    }
     // A shadow the stencil may count wrong (issue 19) is said, not silently drawn.
     Diagnostics shadows;
     shadow_overflow_warnings(c.scene, captured.work, shadows);
