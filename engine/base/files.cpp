@@ -1,10 +1,14 @@
 #include "base/files.h"
 
 #include <fcntl.h>
+#include <poll.h>
+#include <pthread.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <climits>
 #include <cstdio>
@@ -47,22 +51,133 @@ int open_temporary(const std::string& path, std::string* temporary) {
     return fd;
 }
 
-// A device or FIFO named as the target (--report /dev/null) is written in
-// place: renaming over it would replace /dev/null with a regular file.
-bool is_special_file(const std::string& path) {
+std::atomic<int> output_stall_ms{kMaxOutputStallMs};
+
+// What write_file_atomic does with a target of this mode (an lstat's for a Made name,
+// which is always replaced; a stat's for a Named one).
+enum class Target { Replace, InPlace, Refuse };
+Target target_kind(const std::string& path, OutputName name, mode_t* mode) {
     struct stat st;
-    return ::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode);
+    if (name == OutputName::Made || ::stat(path.c_str(), &st) != 0)
+        return Target::Replace;
+    *mode = st.st_mode;
+    if (S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode))
+        return Target::InPlace;
+    if (S_ISBLK(st.st_mode) || S_ISSOCK(st.st_mode))
+        return Target::Refuse;
+    return Target::Replace;
 }
 
-bool write_in_place(const std::string& path, const void* data, std::size_t size, int* code) {
-    int fd = ::open(path.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC);
-    if (fd < 0) {
-        *code = errno;
+std::string refusal(mode_t mode) {
+    return S_ISBLK(mode) ? "is a block device: refused, writing would overwrite what it holds"
+                         : "is a socket: refused, only files, character devices and FIFOs "
+                           "are written";
+}
+
+// SIGPIPE held off while a FIFO is written: a reader that goes away makes the write
+// fail with EPIPE instead of killing the process. A SIGPIPE this thread raised is
+// taken back before the mask is restored.
+class SigpipeHeld {
+  public:
+    SigpipeHeld() {
+        sigemptyset(&pipe_);
+        sigaddset(&pipe_, SIGPIPE);
+        sigset_t pending;
+        sigpending(&pending);
+        was_pending_ = sigismember(&pending, SIGPIPE) == 1;
+        pthread_sigmask(SIG_BLOCK, &pipe_, &saved_);
+    }
+    ~SigpipeHeld() {
+        const timespec none{0, 0};
+        if (!was_pending_)
+            while (sigtimedwait(&pipe_, nullptr, &none) == SIGPIPE) {
+            }
+        pthread_sigmask(SIG_SETMASK, &saved_, nullptr);
+    }
+
+  private:
+    sigset_t pipe_, saved_;
+    bool was_pending_ = false;
+};
+
+// Opens a named device or FIFO for writing without blocking, once it is known to be
+// one: O_PATH opens nothing (no device's open runs, no FIFO waits), its fstat says what
+// the file is now, and only a character device or FIFO is reopened for writing,
+// through /proc as the same file (whatever was swapped in at the name since).
+int open_in_place(const std::string& path, std::string* why) {
+    const int flags = O_WRONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC;
+    const int handle = ::open(path.c_str(), O_PATH | O_CLOEXEC);
+    struct stat st;
+    if (handle < 0 || ::fstat(handle, &st) != 0) {
+        *why = std::strerror(errno);
+        if (handle >= 0)
+            ::close(handle);
+        return -1;
+    }
+    int fd = -1;
+    if (!S_ISCHR(st.st_mode) && !S_ISFIFO(st.st_mode))
+        *why = S_ISBLK(st.st_mode) || S_ISSOCK(st.st_mode) ? refusal(st.st_mode)
+                                                           : "was replaced while it was opened";
+    else {
+        fd = ::open(("/proc/self/fd/" + std::to_string(handle)).c_str(), flags);
+        if (fd < 0 && errno == ENOENT) // no /proc: the name, and then the same file checked
+            fd = ::open(path.c_str(), flags);
+        struct stat now;
+        if (fd >= 0 &&
+            (::fstat(fd, &now) != 0 || now.st_dev != st.st_dev || now.st_ino != st.st_ino)) {
+            ::close(fd);
+            fd = -1;
+            *why = "was replaced while it was opened";
+        } else if (fd < 0)
+            *why = errno == ENXIO && S_ISFIFO(st.st_mode)
+                       ? "is a FIFO with no reader: start what reads it first"
+                       : std::strerror(errno);
+    }
+    ::close(handle);
+    return fd;
+}
+
+// Writes all of `data` to the non-blocking `fd`, waiting at most the stall limit for
+// each byte of progress.
+bool write_waiting(int fd, const char* bytes, std::size_t size, std::string* why) {
+    SigpipeHeld held;
+    while (size > 0) {
+        const ssize_t n = ::write(fd, bytes, size);
+        if (n > 0) {
+            bytes += n;
+            size -= static_cast<std::size_t>(n);
+            continue;
+        }
+        if (n < 0 && errno == EINTR)
+            continue;
+        if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {
+            pollfd p{fd, POLLOUT, 0};
+            const int ready = ::poll(&p, 1, output_stall_ms.load());
+            if (ready < 0 && errno == EINTR)
+                continue;
+            if (ready == 0) {
+                const int ms = output_stall_ms.load();
+                *why = "its reader took nothing for " +
+                       (ms % 1000 ? std::to_string(ms) + " ms" : std::to_string(ms / 1000) + " s") +
+                       ": given up rather than wait forever";
+                return false;
+            }
+            if (ready > 0)
+                continue; // writable, or an error the next write reports
+        }
+        *why = std::strerror(n < 0 ? errno : EIO);
         return false;
     }
-    bool written = write_all(fd, data, size, code);
+    return true;
+}
+
+bool write_in_place(const std::string& path, const void* data, std::size_t size, std::string* why) {
+    const int fd = open_in_place(path, why);
+    if (fd < 0)
+        return false;
+    bool written = write_waiting(fd, static_cast<const char*>(data), size, why);
     if (::close(fd) != 0 && written) {
-        *code = errno;
+        *why = std::strerror(errno);
         written = false;
     }
     return written;
@@ -89,21 +204,30 @@ bool write_all(int fd, const void* data, std::size_t size, int* error_code) {
 }
 
 bool write_file_atomic(const std::string& path, const void* data, std::size_t size,
-                       std::string* error) {
-    auto fail = [&](int code) {
+                       std::string* error, OutputName name) {
+    auto fail_why = [&](const std::string& why) {
         if (error)
-            *error = "cannot write " + path + ": " + std::strerror(code ? code : EIO);
+            *error = "cannot write " + path + ": " + why;
         return false;
     };
+    auto fail = [&](int code) { return fail_why(std::strerror(code ? code : EIO)); };
     if (path.empty())
         return fail(ENOENT);
     int code = 0;
-    if (is_special_file(path)) {
-        if (!write_in_place(path, data, size, &code))
-            return fail(code);
+    mode_t mode = 0;
+    switch (target_kind(path, name, &mode)) {
+    case Target::Refuse:
+        return fail_why(refusal(mode));
+    case Target::InPlace: {
+        std::string why;
+        if (!write_in_place(path, data, size, &why))
+            return fail_why(why);
         if (error)
             error->clear();
         return true;
+    }
+    case Target::Replace:
+        break;
     }
     std::string temporary;
     int fd = open_temporary(path, &temporary);
@@ -133,28 +257,41 @@ bool write_file_atomic(const std::string& path, const void* data, std::size_t si
     return true;
 }
 
-bool write_file_atomic(const std::string& path, const std::string& text, std::string* error) {
-    return write_file_atomic(path, text.data(), text.size(), error);
+bool write_file_atomic(const std::string& path, const std::string& text, std::string* error,
+                       OutputName name) {
+    return write_file_atomic(path, text.data(), text.size(), error, name);
 }
 
-bool check_writable(const std::string& path, std::string* error) {
-    auto fail = [&](int code) {
+int set_output_stall_ms(int milliseconds) {
+    return output_stall_ms.exchange(milliseconds);
+}
+
+bool check_writable(const std::string& path, std::string* error, OutputName name) {
+    auto fail_why = [&](const std::string& why) {
         if (error)
-            *error = "cannot write " + path + ": " + std::strerror(code);
+            *error = "cannot write " + path + ": " + why;
         return false;
     };
+    auto fail = [&](int code) { return fail_why(std::strerror(code)); };
     if (path.empty())
         return fail(ENOENT);
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec))
+    // A Made name is replaced whatever it is, a symlink to a folder too; a folder
+    // itself cannot be.
+    struct stat st;
+    const bool exists =
+        (name == OutputName::Made ? ::lstat(path.c_str(), &st) : ::stat(path.c_str(), &st)) == 0;
+    if (exists && S_ISDIR(st.st_mode))
         return fail(EISDIR);
-    if (is_special_file(path)) {
-        // O_NONBLOCK: a FIFO without a reader yet is not waited for here.
-        int fd = ::open(path.c_str(), O_WRONLY | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
-        if (fd < 0 && errno != ENXIO)
-            return fail(errno);
-        if (fd >= 0)
-            ::close(fd);
+    mode_t mode = 0;
+    const Target target = target_kind(path, name, &mode);
+    if (target == Target::Refuse)
+        return fail_why(refusal(mode));
+    if (target == Target::InPlace) {
+        std::string why;
+        const int fd = open_in_place(path, &why);
+        if (fd < 0)
+            return fail_why(why);
+        ::close(fd);
     } else {
         // What write_file_atomic needs: a new file in the target's folder.
         std::string temporary;

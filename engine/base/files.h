@@ -10,21 +10,44 @@
 
 namespace lanterne {
 
+// Who chose an output's name, which decides what happens to whatever is already there.
+enum class OutputName {
+    // A name the engine makes in an output folder (frame_0000.png, NAME_error.png,
+    // screenshots): whatever has that name, a file, a symlink, a FIFO or a device
+    // someone planted in a shared folder, is replaced by the rename. It is never
+    // opened, so never written through and never waited on.
+    Made,
+    // A path the user named (--report, --out FILE, --json): a character device or a
+    // FIFO there (--report /dev/stdout, /dev/null) is written in place, without
+    // blocking: a FIFO with no reader is an error that says so, and a reader that
+    // takes nothing for kMaxOutputStallMs fails the write. A block device or a socket
+    // is refused before anything is opened for writing. Anything else is replaced by
+    // the rename, a symlink too (never written through), as for Made.
+    Named,
+};
+
 // Writes `size` bytes to a new temporary file in `path`'s folder (mkstemp: a
 // random name, never a planted file or symlink), fsyncs it, then renames it
 // over `path`: the target holds either its old content or all of the new.
 // On any failure the temporary is removed, `path` is untouched and `error` (when
 // not null) says "cannot write PATH: why" with the OS's reason; on success
-// `error` is cleared. A target that exists and is a device or a FIFO
-// (--report /dev/null) is written in place, and stays what it is.
+// `error` is cleared. Devices and FIFOs: see OutputName.
 bool write_file_atomic(const std::string& path, const void* data, std::size_t size,
-                       std::string* error);
-bool write_file_atomic(const std::string& path, const std::string& text, std::string* error);
+                       std::string* error, OutputName name = OutputName::Made);
+bool write_file_atomic(const std::string& path, const std::string& text, std::string* error,
+                       OutputName name = OutputName::Made);
 
-// Whether write_file_atomic(path) can succeed as far as can be told without
+// Whether write_file_atomic(path, name) can succeed as far as can be told without
 // writing it: a folder is refused, and a temporary is created and removed in
-// the target's folder. For the outputs written at the end of a long run.
-bool check_writable(const std::string& path, std::string* error);
+// the target's folder; a named device or FIFO is opened without blocking (a FIFO with
+// no reader, a block device, a socket are refused). For the outputs written at the
+// end of a long run.
+bool check_writable(const std::string& path, std::string* error,
+                    OutputName name = OutputName::Made);
+
+// For tests: how long an in-place write may wait for its reader to take anything
+// (kMaxOutputStallMs unless set); returns the previous value.
+int set_output_stall_ms(int milliseconds);
 
 // Writes all `size` bytes to `fd`, again after a partial write or EINTR. On
 // failure `error_code` (when not null) holds the errno (ENOSPC on a full disk).

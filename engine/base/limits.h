@@ -17,6 +17,11 @@ constexpr std::size_t kMaxProgramBytes = 64 * kMiB; // custom ARB programs
 constexpr std::size_t kMaxMeshBytes = 256 * kMiB;   // OBJ and MTL
 constexpr std::size_t kMaxImageBytes = 256 * kMiB;  // encoded texture files
 
+// Writing a FIFO or device the user named as an output (--report /dev/stdout): the
+// longest wait, in milliseconds, for its reader to take any byte. Past it the write
+// fails rather than hang the run (a reader that stopped, or never reads).
+constexpr int kMaxOutputStallMs = 30000;
+
 // Limits on what the files may ask for (README "Limits"), each refused at load with
 // the file and JSON path that asked.
 //

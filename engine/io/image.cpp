@@ -208,7 +208,7 @@ Image load_image(const std::string& path, const std::string& file, const std::st
 }
 
 bool write_png_atomic(const std::string& path, int width, int height, int channels,
-                      const std::uint8_t* pixels, std::string* error) {
+                      const std::uint8_t* pixels, std::string* error, OutputName name) {
     auto fail = [&](const std::string& message) {
         if (error)
             *error = message;
@@ -230,7 +230,7 @@ bool write_png_atomic(const std::string& path, int width, int height, int channe
     };
     if (!stbi_write_png_to_func(append, &png, width, height, channels, pixels, width * channels))
         return fail("cannot write PNG " + quoted(path) + ": encoding failed");
-    return write_file_atomic(path, png.data(), png.size(), error);
+    return write_file_atomic(path, png.data(), png.size(), error, name);
 }
 
 } // namespace lanterne

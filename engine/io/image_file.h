@@ -16,9 +16,11 @@ namespace lanterne {
 Image load_image(const std::string& path, const std::string& file, const std::string& json_path,
                  Diagnostics& diag, const Confinement& confinement = {},
                  long long max_pixels = kMaxImagePixels);
-// Writes a PNG atomically (core/files.h: a temporary beside it, renamed over
-// `path`, removed on failure). Returns false and sets `error` on failure.
+// Writes a PNG atomically (base/files.h: a temporary beside it, renamed over
+// `path`, removed on failure; `name` says what becomes of a device or FIFO there).
+// Returns false and sets `error` on failure.
 bool write_png_atomic(const std::string& path, int width, int height, int channels,
-                      const std::uint8_t* pixels, std::string* error);
+                      const std::uint8_t* pixels, std::string* error,
+                      OutputName name = OutputName::Made);
 
 } // namespace lanterne

@@ -6,6 +6,7 @@
 
 #include "base/diagnostics.h"
 #include "base/files.h"
+#include "base/json_nesting.h"
 #include "base/limits.h"
 #include "base/text.h"
 
@@ -296,32 +297,10 @@ class Sax {
     std::vector<std::pair<std::string, std::string>>& duplicates_;
 };
 
-// The 1-based byte of the first bracket nested deeper than kMaxJsonDepth, or 0.
-// Strings and comments are skipped as the parser skips them. Each level of the
-// parse costs memory and makes every JSON pointer below it longer, so a file of
-// 64 MiB of "[" would otherwise cost gigabytes before its error.
+// The 1-based byte of the first bracket nested deeper than kMaxJsonDepth, or 0
+// (base/json_nesting.h: the reports merge-reports reads are held to it too).
 inline std::size_t too_deep_at(const std::string& text) {
-    std::size_t depth = 0;
-    for (std::size_t i = 0; i < text.size(); ++i) {
-        const char c = text[i];
-        if (c == '"') {
-            for (++i; i < text.size() && text[i] != '"'; ++i)
-                if (text[i] == '\\')
-                    ++i;
-        } else if (c == '/' && i + 1 < text.size() && text[i + 1] == '/') {
-            while (i < text.size() && text[i] != '\n')
-                ++i;
-        } else if (c == '/' && i + 1 < text.size() && text[i + 1] == '*') {
-            const std::size_t end = text.find("*/", i + 2);
-            i = end == std::string::npos ? text.size() : end + 1;
-        } else if (c == '[' || c == '{') {
-            if (++depth > kMaxJsonDepth)
-                return i + 1;
-        } else if ((c == ']' || c == '}') && depth > 0) {
-            --depth;
-        }
-    }
-    return 0;
+    return json_too_deep_at(text);
 }
 
 // "[json.exception.parse_error.101] parse error at line 1, column 5: syntax error ..."

@@ -650,7 +650,7 @@ bool write_pfm(const std::string& path, const ReferenceImage& image, std::string
             }
         }
     }
-    return write_file_atomic(path, data.data(), data.size(), error);
+    return write_file_atomic(path, data.data(), data.size(), error, OutputName::Named);
 }
 
 std::vector<std::uint8_t> to_rgba8(const ReferenceImage& image) {

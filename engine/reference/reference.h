@@ -48,7 +48,8 @@ struct ReferenceImage {
 ReferenceImage render_reference(const Scene& scene, const CameraState& camera, double time,
                                 int width, int height, const ReferenceOptions& options = {});
 
-// Portable float map (PFM, little-endian RGB, bottom row first as the format says).
+// Portable float map (PFM, little-endian RGB, bottom row first as the format says),
+// to a path the user named (base/files.h: a FIFO or device written in place).
 bool write_pfm(const std::string& path, const ReferenceImage& image, std::string* error);
 // 8-bit RGBA of the reference, rounded as a framebuffer would store it.
 std::vector<std::uint8_t> to_rgba8(const ReferenceImage& image);

@@ -1,5 +1,9 @@
 #include "report/report.h"
 
+#include "base/files.h"
+#include "base/json_nesting.h"
+#include "base/limits.h"
+
 #include <vector>
 
 namespace lanterne::report {
@@ -70,7 +74,40 @@ std::string index_ranges(const std::vector<std::size_t>& indices) {
     return text;
 }
 
+// 1-based line and column of the 1-based byte `at` of `text`.
+std::string line_column(const std::string& text, std::size_t at) {
+    std::size_t line = 1, column = 1;
+    for (std::size_t i = 0; i + 1 < at && i < text.size(); ++i) {
+        if (text[i] == '\n') {
+            ++line;
+            column = 1;
+        } else {
+            ++column;
+        }
+    }
+    return std::to_string(line) + ":" + std::to_string(column);
+}
+
 } // namespace
+
+bool read_report(const std::string& path, json* report, std::string* error) {
+    std::string text, why;
+    if (!read_regular_file(path, kMaxJsonBytes, &text, &why)) {
+        *error = path + ": cannot read: " + why;
+        return false;
+    }
+    if (const std::size_t deep = json_too_deep_at(text)) {
+        *error = path + ":" + line_column(text, deep) + ": invalid JSON: nested deeper than " +
+                 std::to_string(kMaxJsonDepth) + " arrays and objects";
+        return false;
+    }
+    *report = json::parse(text, nullptr, false);
+    if (report->is_discarded()) {
+        *error = path + ": not valid JSON";
+        return false;
+    }
+    return true;
+}
 
 bool merge_capture_reports(const std::vector<std::string>& names, const std::vector<json>& reports,
                            bool without_timing, json* merged, std::string* error) {

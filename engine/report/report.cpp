@@ -341,11 +341,11 @@ std::string bench_chart_svg(const std::vector<const BenchRow*>& rows, const std:
     return s.str();
 }
 
-bool write_json(const std::string& path, const json& j, std::string* error) {
+bool write_json(const std::string& path, const json& j, std::string* error, OutputName name) {
     // A file name that is not UTF-8 (Linux allows any bytes) would make dump()
     // throw after every frame is rendered: such bytes are written as U+FFFD.
     return write_file_atomic(path, j.dump(2, ' ', false, json::error_handler_t::replace) + "\n",
-                             error);
+                             error, name);
 }
 
 } // namespace lanterne::report

@@ -153,6 +153,13 @@ nlohmann::json image_diff_json(const std::string& name, const ImageDiff& diff,
 
 // ---- shards (capture --frames A-B, lanterne merge-reports) ----
 
+// Reads a report with the limits of a scene (base/limits.h): a regular file of at most
+// kMaxJsonBytes, opened without blocking, nested at most kMaxJsonDepth deep (checked
+// before parsing: 100,000 levels would overflow the stack of the copy, 30,000 make a
+// 1.8 GB dump). False with `error` ("PATH: cannot read: is a FIFO ...",
+// "PATH:1:267: invalid JSON: nested deeper than 256 arrays and objects").
+bool read_report(const std::string& path, nlohmann::json* report, std::string* error);
+
 // The keys of a capture report that measure time: they differ between any two
 // runs, so a merge can leave them out to compare runs byte for byte.
 const std::vector<std::string>& timing_keys();
@@ -170,8 +177,10 @@ bool merge_capture_reports(const std::vector<std::string>& names,
 
 // ---- files ----
 
-// The JSON as the reports write it (two-space indent, a final newline), atomically.
-bool write_json(const std::string& path, const nlohmann::json& json, std::string* error);
+// The JSON as the reports write it (two-space indent, a final newline), atomically;
+// by default to a path the user named (base/files.h: a FIFO or device written in place).
+bool write_json(const std::string& path, const nlohmann::json& json, std::string* error,
+                OutputName name = OutputName::Named);
 
 // The player's status block: the numbers the title bar shows, for the setups
 // (tiling, full screen) that hide the title.

@@ -215,6 +215,16 @@ int measure_errors(const Bench& b, const Scene& scene, std::vector<Setting>& set
     return exit_ok;
 }
 
+// --json and --chart are neither a file of the scene nor each other.
+bool outputs_clear(Bench& b) {
+    RunFiles files;
+    b.add_scene_inputs(files);
+    for (const char* option : {"--json", "--chart"})
+        if (b.args.has(option))
+            files.output(b.args.value(option, ""), option);
+    return b.outputs_clear(files);
+}
+
 } // namespace
 
 int run_bench(const std::vector<std::string>& argv) {
@@ -227,7 +237,7 @@ int run_bench(const std::vector<std::string>& argv) {
     if (b.args.has("--scale"))
         return run_scale_bench(b, b.width, b.height, b.light_volumes);
     if (!b.load_scene(b.args.positional.empty() ? default_scene() : b.args.positional[0]) ||
-        !b.open_context())
+        !outputs_clear(b) || !b.open_context())
         return b.status;
     const Scene& scene = b.scene;
     std::vector<Setting> settings;

@@ -179,7 +179,7 @@ int write_outputs(const Bench& b, const std::vector<Setting>& settings) {
             return exit_failure;
         }
         if (!write_file_atomic(args.value("--chart", ""), report::bench_chart_svg(plotted, title),
-                               &error)) {
+                               &error, OutputName::Named)) {
             std::fprintf(stderr, "lanterne bench: %s\n", error.c_str());
             return exit_failure;
         }

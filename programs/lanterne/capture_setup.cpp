@@ -138,6 +138,36 @@ int check_heat_map_names(const CaptureScript& script) {
     return exit_ok;
 }
 
+// No output of the capture may be an input of it (the scene, its files, the script,
+// an expected image) or another of its outputs (--report over a frame): refused
+// before anything is rendered, so nothing is overwritten.
+bool outputs_clear(Capture& c) {
+    const fs::path out = c.args.value("--out", "out");
+    RunFiles files;
+    c.add_scene_inputs(files);
+    if (c.args.has("--script"))
+        files.input(c.args.value("--script", ""), "the capture script");
+    for (const CaptureFrame& frame : c.script.frames)
+        if (!c.expect_dir.empty())
+            files.input((fs::path(c.expect_dir) / (frame.name + ".png")).string(),
+                        "the expected image");
+    for (const CaptureFrame& frame : c.script.frames) {
+        const std::string quoted = "\"" + frame.name + "\"";
+        files.output((out / (frame.name + ".png")).string(), "frame " + quoted);
+        if (c.with_reference)
+            files.output((out / (frame.name + "_error.png")).string(),
+                         "the heat map of frame " + quoted);
+        if (!c.expect_dir.empty())
+            files.output((out / "diff" / (frame.name + "_diff.png")).string(),
+                         "the difference image of frame " + quoted);
+    }
+    if (!c.expect_dir.empty())
+        files.output((out / "diff" / "compare.json").string(), "the comparison summary");
+    if (c.args.has("--report"))
+        files.output(c.args.value("--report", ""), "--report");
+    return c.outputs_clear(files);
+}
+
 } // namespace
 
 int prepare(Capture& c) {
@@ -162,7 +192,9 @@ int prepare(Capture& c) {
         c.settings.mipmaps = false; // so the error measures the lighting, not filtering
     if (int status = read_frames(args, c); status != exit_ok)
         return status;
-    return c.with_reference ? check_heat_map_names(c.script) : exit_ok;
+    if (c.with_reference && check_heat_map_names(c.script) != exit_ok)
+        return exit_bad_input;
+    return outputs_clear(c) ? exit_ok : c.status;
 }
 
 // A report that cannot be written is found out before any frame is rendered,
@@ -184,7 +216,7 @@ int prepare_outputs(Capture& c) {
             return exit_bad_input;
         }
         std::string error;
-        if (!check_writable(report, &error)) {
+        if (!check_writable(report, &error, OutputName::Named)) {
             capture_error(error);
             return exit_failure;
         }

@@ -2,6 +2,8 @@
 #include "commands.h"
 #include "image_comparison.h"
 
+#include "base/run_files.h"
+
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -40,6 +42,26 @@ std::map<std::string, std::string> pngs_in(const fs::path& dir) {
         if (entry.is_regular_file() && has_extension(entry.path().string(), ".png"))
             found[entry.path().stem().string()] = entry.path().string();
     return found;
+}
+
+// No difference image or summary may be one of the images compared, or another
+// output: all are named before any is decoded.
+bool outputs_clear(const std::vector<ImagePair>& pairs, const CompareOptions& options) {
+    RunFiles files;
+    for (const ImagePair& pair : pairs) {
+        files.input(pair.expected, "the expected image");
+        files.input(pair.actual, "the image compared");
+    }
+    for (const ImagePair& pair : pairs)
+        files.output((options.difference_dir / (pair.name + "_diff.png")).string(),
+                     "the difference image of \"" + pair.name + "\"");
+    files.output(options.summary_path,
+                 options.summary_name == OutputName::Named ? "--json" : "the summary");
+    std::string error;
+    if (files.check(&error))
+        return true;
+    std::fprintf(stderr, "lanterne compare: %s\n", error.c_str());
+    return false;
 }
 
 } // namespace
@@ -95,6 +117,10 @@ int run_compare(const std::vector<std::string>& argv) {
         args->value("--diff-dir", ((folders ? actual : actual.parent_path()) / "diff").string());
     options.summary_path =
         args->value("--json", (options.difference_dir / "compare.json").string());
+    if (args->has("--json"))
+        options.summary_name = OutputName::Named;
+    if (!outputs_clear(pairs, options))
+        return exit_bad_input;
     options.expected_label = expected.string();
     options.actual_label = actual.string();
     return compare_images(pairs, options, "compare");

@@ -152,7 +152,7 @@ int compare_images(const std::vector<ImagePair>& pairs, const CompareOptions& op
     if (!summary_dir.empty())
         fs::create_directories(summary_dir, ec);
     std::string error;
-    if (!report::write_json(options.summary_path, summary, &error)) {
+    if (!report::write_json(options.summary_path, summary, &error, options.summary_name)) {
         std::fprintf(stderr, "lanterne %s: %s\n", command, error.c_str());
         return exit_failure;
     }

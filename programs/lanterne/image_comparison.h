@@ -21,6 +21,8 @@ struct CompareOptions {
     report::DiffLimits limits;
     std::filesystem::path difference_dir; // NAME_diff.png of each failing image
     std::string summary_path;             // the JSON summary
+    // Named: --json gave summary_path; Made: the default in difference_dir.
+    OutputName summary_name = OutputName::Made;
     std::string expected_label, actual_label;
 };
 // --max-diff and --max-fraction.

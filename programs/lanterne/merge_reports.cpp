@@ -2,12 +2,12 @@
 #include "args.h"
 #include "commands.h"
 
+#include "base/run_files.h"
 #include "report/report.h"
 
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
-#include <fstream>
 
 namespace lanterne::app {
 
@@ -41,22 +41,26 @@ int run_merge_reports(const std::vector<std::string>& argv) {
         std::fprintf(stderr, "lanterne merge-reports: --out FILE.json is required\n");
         return exit_bad_input;
     }
+    const std::string out = args->value("--out", "");
+    std::string error;
+    RunFiles files;
+    for (const std::string& path : args->positional)
+        files.input(path, "the report");
+    files.output(out, "--out");
+    if (!files.check(&error)) {
+        std::fprintf(stderr, "lanterne merge-reports: %s\n", error.c_str());
+        return exit_bad_input;
+    }
     std::vector<nlohmann::json> reports;
     for (const std::string& path : args->positional) {
-        std::ifstream in(path);
-        if (!in) {
-            std::fprintf(stderr, "lanterne merge-reports: %s: cannot read\n", path.c_str());
-            return exit_bad_input;
-        }
-        nlohmann::json report = nlohmann::json::parse(in, nullptr, false);
-        if (report.is_discarded()) {
-            std::fprintf(stderr, "lanterne merge-reports: %s: not valid JSON\n", path.c_str());
+        nlohmann::json report;
+        if (!report::read_report(path, &report, &error)) {
+            std::fprintf(stderr, "lanterne merge-reports: %s\n", error.c_str());
             return exit_bad_input;
         }
         reports.push_back(std::move(report));
     }
     nlohmann::json merged;
-    std::string error;
     if (!report::merge_capture_reports(args->positional, reports, args->has("--without-timing"),
                                        &merged, &error)) {
         std::fprintf(stderr, "lanterne merge-reports: %s\n", error.c_str());

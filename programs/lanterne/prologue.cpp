@@ -33,6 +33,21 @@ bool Prologue::load_scene(const std::string& path) {
     return false;
 }
 
+void Prologue::add_scene_inputs(RunFiles& files) const {
+    const std::vector<std::string> inputs = scene_files(scene, record);
+    for (std::size_t i = 0; i < inputs.size(); ++i)
+        files.input(inputs[i], i == 0 ? "the scene file" : "a file of the scene");
+}
+
+bool Prologue::outputs_clear(const RunFiles& files) {
+    std::string error;
+    if (files.check(&error))
+        return true;
+    std::fprintf(stderr, "lanterne %s: %s\n", command, error.c_str());
+    status = exit_bad_input;
+    return false;
+}
+
 bool Prologue::read_settings() {
     std::string error;
     if (settings_from_args(args, scene, &settings, &error))

@@ -7,6 +7,7 @@
 #include "args.h"
 
 #include "backend/backend.h"
+#include "base/run_files.h"
 #include "frontend/frontend.h"
 #include "gl/context.h"
 #include "io/io.h"
@@ -39,6 +40,11 @@ struct Prologue {
     bool read_toggles();
     // --confine and --max-image-pixels, then the scene at `path` (both phases).
     bool load_scene(const std::string& path);
+    // The scene file and every file the loaded scene names, as inputs of `files`.
+    void add_scene_inputs(RunFiles& files) const;
+    // False, after printing why (exit 2), when an output of `files` is one of its
+    // inputs or another of its outputs. Before any work, so nothing is overwritten.
+    bool outputs_clear(const RunFiles& files);
     // --quality, --attenuation-size, --mipmaps and --light-volumes over the scene's.
     bool read_settings();
     // The off-screen context, with every capability the pipeline needs.

@@ -130,13 +130,20 @@ int run_reference(const std::vector<std::string>& argv) {
         return p.status;
     const Scene& scene = p.scene;
     const Args& args = p.args;
+    RunFiles files;
+    p.add_scene_inputs(files);
+    files.output(r.out, "--out");
+    if (args.has("--pfm"))
+        files.output(args.value("--pfm", ""), "--pfm");
+    if (!p.outputs_clear(files))
+        return p.status;
 
     const CameraState camera = camera_at(scene.camera, r.time);
     const ReferenceImage image =
         render_reference(scene, camera, r.time, r.width, r.height, r.options);
     const std::vector<std::uint8_t> pixels = to_rgba8(image);
     std::string error;
-    if (!write_png_atomic(r.out, r.width, r.height, 4, pixels.data(), &error) ||
+    if (!write_png_atomic(r.out, r.width, r.height, 4, pixels.data(), &error, OutputName::Named) ||
         (args.has("--pfm") && !write_pfm(args.value("--pfm", ""), image, &error))) {
         std::fprintf(stderr, "lanterne reference: %s\n", error.c_str());
         return exit_failure;

@@ -12,6 +12,10 @@
 
 #include <cerrno>
 #include <csignal>
+#include <cstring>
+
+#include <chrono>
+#include <future>
 
 #include <algorithm>
 #include <filesystem>
@@ -173,11 +177,12 @@ TEST_F(FilesTest, ADeviceIsWrittenInPlaceAndStaysADevice) {
         ::mknod(path("full").c_str(), S_IFCHR | 0666, makedev(1, 7)) != 0)
         GTEST_SKIP() << "cannot create device nodes here";
     std::string error;
-    ASSERT_TRUE(write_file_atomic(path("null"), std::string("report"), &error)) << error;
+    ASSERT_TRUE(write_file_atomic(path("null"), std::string("report"), &error, OutputName::Named))
+        << error;
     EXPECT_TRUE(fs::is_character_file(path("null")));
-    EXPECT_TRUE(check_writable(path("null"), &error)) << error;
+    EXPECT_TRUE(check_writable(path("null"), &error, OutputName::Named)) << error;
     // A full device: its error is the write's, not a rename's.
-    EXPECT_FALSE(write_file_atomic(path("full"), std::string("report"), &error));
+    EXPECT_FALSE(write_file_atomic(path("full"), std::string("report"), &error, OutputName::Named));
     EXPECT_NE(error.find("cannot write " + path("full") + ": No space left on device"),
               std::string::npos)
         << error;
@@ -191,7 +196,8 @@ TEST_F(FilesTest, AFifoIsWrittenInPlace) {
     int reader = ::open(path("pipe").c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
     ASSERT_GE(reader, 0);
     std::string error;
-    EXPECT_TRUE(write_file_atomic(path("pipe"), std::string("through"), &error)) << error;
+    EXPECT_TRUE(write_file_atomic(path("pipe"), std::string("through"), &error, OutputName::Named))
+        << error;
     char received[16] = {};
     const ssize_t n = ::read(reader, received, sizeof received);
     ::close(reader);
@@ -213,6 +219,132 @@ TEST_F(FilesTest, CheckWritableRefusesAFolderAndLeavesNothingBehind) {
     EXPECT_FALSE(check_writable(path("file/report.json"), &error));
     EXPECT_NE(error.find("Not a directory"), std::string::npos) << error;
     EXPECT_EQ(entries(), (std::vector<std::string>{"file", "folder"}));
+}
+
+// The name the engine makes in an output folder (a frame): what someone planted there
+// is replaced by the rename, never opened. Before (issue 20): a FIFO made the write
+// wait for a reader forever, a symlink to a device was written through.
+TEST_F(FilesTest, AFifoPlantedAtAMadeNameIsReplacedWithoutWaiting) {
+    ASSERT_EQ(::mkfifo(path("frame_0000.png").c_str(), 0600), 0);
+    std::string error;
+    auto writing = std::async(std::launch::async, [&] {
+        return write_file_atomic(path("frame_0000.png"), std::string("frame"), &error);
+    });
+    // Far more than a 5-byte write takes; the bound only stops a hang.
+    if (writing.wait_for(std::chrono::seconds(20)) != std::future_status::ready) {
+        // A reader releases the waiting open, so that the test ends.
+        const int reader = ::open(path("frame_0000.png").c_str(), O_RDONLY | O_NONBLOCK);
+        writing.wait();
+        ::close(reader);
+        FAIL() << "the write waited for a reader of the planted FIFO";
+    }
+    EXPECT_TRUE(writing.get()) << error;
+    EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(path("frame_0000.png"))));
+    EXPECT_EQ(read(path("frame_0000.png")), "frame");
+    EXPECT_EQ(entries(), std::vector<std::string>{"frame_0000.png"});
+}
+
+TEST_F(FilesTest, ASymlinkAtAMadeNameIsReplacedNotWrittenThrough) {
+    std::ofstream(path("victim")) << "precious";
+    fs::create_symlink(path("victim"), path("frame_0000.png"));
+    const bool nodes = ::mknod(path("null").c_str(), S_IFCHR | 0666, makedev(1, 3)) == 0 &&
+                       ::mknod(path("disk").c_str(), S_IFBLK | 0600, makedev(240, 200)) == 0;
+    if (nodes) {
+        fs::create_symlink(path("null"), path("frame_0001.png"));
+        fs::create_symlink(path("disk"), path("frame_0002.png"));
+    }
+    for (const char* name : {"frame_0000.png", "frame_0001.png", "frame_0002.png"}) {
+        if (!nodes && std::string(name) != "frame_0000.png")
+            continue;
+        std::string error;
+        EXPECT_TRUE(check_writable(path(name), &error)) << error;
+        ASSERT_TRUE(write_file_atomic(path(name), std::string(name), &error)) << error;
+        EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(path(name)))) << name;
+        EXPECT_EQ(read(path(name)), name);
+    }
+    EXPECT_EQ(read(path("victim")), "precious");
+    if (nodes) {
+        EXPECT_TRUE(fs::is_character_file(path("null")));
+        EXPECT_TRUE(fs::is_block_file(path("disk")));
+    }
+}
+
+// A path the user named (--report): a FIFO or character device is written in place,
+// never blocking for good; a block device is refused.
+TEST_F(FilesTest, ANamedFifoWithNoReaderIsAnErrorAtOnce) {
+    ASSERT_EQ(::mkfifo(path("pipe").c_str(), 0600), 0);
+    std::string error;
+    EXPECT_FALSE(check_writable(path("pipe"), &error, OutputName::Named));
+    EXPECT_EQ(error, "cannot write " + path("pipe") +
+                         ": is a FIFO with no reader: start what "
+                         "reads it first");
+    EXPECT_FALSE(write_file_atomic(path("pipe"), std::string("x"), &error, OutputName::Named));
+    EXPECT_NE(error.find("is a FIFO with no reader"), std::string::npos) << error;
+    EXPECT_TRUE(fs::is_fifo(path("pipe")));
+}
+
+TEST_F(FilesTest, ANamedFifoWhoseReaderTakesNothingFailsAfterTheStallLimit) {
+    ASSERT_EQ(::mkfifo(path("pipe").c_str(), 0600), 0);
+    const int reader = ::open(path("pipe").c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    ASSERT_GE(reader, 0);
+    const int saved = set_output_stall_ms(100);
+    std::string error;
+    // More than a pipe's buffer (64 KiB on Linux): the rest waits for the reader.
+    const bool written =
+        write_file_atomic(path("pipe"), std::string(1 << 20, 'r'), &error, OutputName::Named);
+    set_output_stall_ms(saved);
+    ::close(reader);
+    EXPECT_FALSE(written);
+    EXPECT_EQ(error, "cannot write " + path("pipe") +
+                         ": its reader took nothing for 100 ms: given up rather than wait forever");
+}
+
+TEST_F(FilesTest, ANamedFifoWhoseReaderLeavesFailsWithoutKillingTheProcess) {
+    ASSERT_EQ(::mkfifo(path("pipe").c_str(), 0600), 0);
+    const int reader = ::open(path("pipe").c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    ASSERT_GE(reader, 0);
+    // The reader leaves while the writer waits on a full pipe: SIGPIPE would kill
+    // the test; the write fails with EPIPE instead.
+    std::thread leaving([reader] {
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+        ::close(reader);
+    });
+    std::string error;
+    EXPECT_FALSE(
+        write_file_atomic(path("pipe"), std::string(1 << 20, 'r'), &error, OutputName::Named));
+    leaving.join();
+    EXPECT_EQ(error, "cannot write " + path("pipe") + ": " + std::strerror(EPIPE));
+}
+
+TEST_F(FilesTest, ANamedBlockDeviceIsRefusedBeforeItIsOpened) {
+    // 240, 200: a number of the range left to local use, which no driver holds here,
+    // so an open would fail with ENXIO: the refusal comes first, from its kind.
+    if (::mknod(path("disk").c_str(), S_IFBLK | 0600, makedev(240, 200)) != 0)
+        GTEST_SKIP() << "cannot create device nodes here";
+    fs::create_symlink(path("disk"), path("link"));
+    for (const char* name : {"disk", "link"}) {
+        const std::string expected = "cannot write " + path(name) +
+                                     ": is a block device: refused, writing would overwrite "
+                                     "what it holds";
+        std::string error;
+        EXPECT_FALSE(check_writable(path(name), &error, OutputName::Named));
+        EXPECT_EQ(error, expected);
+        EXPECT_FALSE(write_file_atomic(path(name), std::string("x"), &error, OutputName::Named));
+        EXPECT_EQ(error, expected);
+    }
+    EXPECT_TRUE(fs::is_block_file(path("disk")));
+    EXPECT_TRUE(fs::is_symlink(path("link")));
+}
+
+TEST_F(FilesTest, ANamedRegularFileOrSymlinkIsReplacedAsAMadeNameIs) {
+    std::ofstream(path("victim")) << "precious";
+    fs::create_symlink(path("victim"), path("report.json"));
+    std::string error;
+    ASSERT_TRUE(
+        write_file_atomic(path("report.json"), std::string("{}"), &error, OutputName::Named))
+        << error;
+    EXPECT_EQ(read(path("victim")), "precious");
+    EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(path("report.json"))));
 }
 
 } // namespace
