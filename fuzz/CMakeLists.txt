@@ -1,12 +1,12 @@
 # The fuzzed entry points (entry_points.h), over the engine with stb and tinyobjloader
 # compiled in (lanterne_io_bundled), so that sanitizers see into them.
 add_library(lanterne_fuzz_entries STATIC entry_points.cpp)
-target_link_libraries(lanterne_fuzz_entries PUBLIC lanterne_io_bundled lanterne_gl)
+target_link_libraries(lanterne_fuzz_entries PUBLIC lanterne_io_bundled lanterne_gl lanterne_report)
 target_include_directories(lanterne_fuzz_entries PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 # libFuzzer targets, fuzz_<name>: built with clang when LANTERNE_FUZZ is on (scripts/fuzz).
 if(LANTERNE_FUZZ)
-  foreach(target scene capture_script obj_mtl image program_error)
+  foreach(target scene capture_script obj_mtl image program_error report)
     add_executable(fuzz_${target} fuzz_target.cpp)
     target_compile_definitions(fuzz_${target} PRIVATE LANTERNE_FUZZ_ENTRY=fuzz_${target})
     target_link_libraries(fuzz_${target} PRIVATE lanterne_fuzz_entries)

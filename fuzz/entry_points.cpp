@@ -5,6 +5,7 @@
 #include "io/image_file.h"
 #include "io/io.h"
 #include "io/obj.h"
+#include "report/report.h"
 #include "scene/scene.h"
 
 #include <cstdio>
@@ -108,6 +109,17 @@ int fuzz_capture_script(const std::uint8_t* data, std::size_t size) {
     return 0;
 }
 
+int fuzz_report(const std::uint8_t* data, std::size_t size) {
+    const std::string path = folder().path("report.json");
+    write_bytes(path, data, size);
+    nlohmann::json report, merged;
+    std::string error;
+    if (report::read_report(path, &report, &error) &&
+        report::merge_capture_reports({path}, {report}, true, &merged, &error))
+        (void)merged.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
+    return 0;
+}
+
 int fuzz_obj_mtl(const std::uint8_t* data, std::size_t size) {
     const std::string input(reinterpret_cast<const char*>(data), size);
     const std::size_t split = input.find(kObjMtlSeparator);
@@ -171,7 +183,7 @@ int fuzz_program_error(const std::uint8_t* data, std::size_t size) {
 const std::vector<Target>& targets() {
     static const std::vector<Target> all = {
         {"scene", fuzz_scene}, {"capture_script", fuzz_capture_script}, {"obj_mtl", fuzz_obj_mtl},
-        {"image", fuzz_image}, {"program_error", fuzz_program_error},
+        {"image", fuzz_image}, {"program_error", fuzz_program_error},   {"report", fuzz_report},
     };
     return all;
 }

@@ -35,6 +35,10 @@ int fuzz_image(const std::uint8_t* data, std::size_t size);
 // first NUL byte, then the program text.
 int fuzz_program_error(const std::uint8_t* data, std::size_t size);
 
+// A capture report as merge-reports reads it (report::read_report: the scene's size and
+// nesting limits), then merged alone and dumped as the merged report would be written.
+int fuzz_report(const std::uint8_t* data, std::size_t size);
+
 inline constexpr const char* kObjMtlSeparator = "\n#mtl\n";
 // The files beside the fuzzed scene, by name (seeds and dictionary use them).
 inline constexpr const char* kSceneAssets[] = {"model.obj",  "model.mtl", "diffuse.png",
