@@ -2,6 +2,10 @@
 
 #include <fcntl.h>
 #include <poll.h>
+#include <sys/syscall.h>
+#ifdef __linux__
+#include <linux/openat2.h>
+#endif
 #include <pthread.h>
 #include <signal.h>
 #include <sys/stat.h>
@@ -15,6 +19,7 @@
 #include <cstring>
 #include <deque>
 #include <filesystem>
+#include <functional>
 #include <vector>
 
 namespace lanterne {
@@ -532,6 +537,44 @@ std::string opened_path(int fd) {
     return std::string(target.data(), std::size_t(n));
 }
 
+std::function<void()> confined_open_hook;
+std::atomic<bool> use_openat2{true};
+
+// `resolved` (absolute, inside the folder, no symlink at the time it was resolved)
+// opened with O_PATH, its last component not followed. Where the kernel has openat2,
+// beneath the folder (RESOLVE_BENEATH): a folder swapped for a symlink that leads out
+// fails with EXDEV (`escaped`) before anything outside is looked up. Elsewhere, a plain
+// open, whose failure the caller checks again.
+int open_beneath(const Confinement& confinement, const std::string& resolved, bool* escaped) {
+    const int flags = O_PATH | O_NOFOLLOW | O_CLOEXEC;
+#ifdef SYS_openat2
+    const std::string& root = confinement.root();
+    if (use_openat2.load() && within(resolved, root)) {
+        const int folder = ::open(root.c_str(), O_PATH | O_DIRECTORY | O_CLOEXEC);
+        if (folder < 0)
+            return -1;
+        std::size_t skip = root.size();
+        while (skip < resolved.size() && resolved[skip] == '/')
+            ++skip;
+        const std::string relative = skip < resolved.size() ? resolved.substr(skip) : ".";
+        open_how how{};
+        how.flags = flags;
+        how.resolve = RESOLVE_BENEATH | RESOLVE_NO_MAGICLINKS;
+        const int fd = int(::syscall(SYS_openat2, folder, relative.c_str(), &how, sizeof how));
+        const int code = errno;
+        ::close(folder);
+        if (fd >= 0 || code != ENOSYS) {
+            *escaped = fd < 0 && code == EXDEV;
+            errno = code;
+            return fd;
+        }
+    }
+#else
+    (void)confinement;
+#endif
+    return ::open(resolved.c_str(), flags);
+}
+
 // The confined open. The path is resolved and checked, then opened with O_PATH (which
 // opens nothing: no device's open runs, no FIFO waits), then that descriptor is checked
 // to be inside and a regular file, and only then reopened for reading through /proc
@@ -543,9 +586,17 @@ int open_confined(const std::string& path, const Confinement& confinement, struc
     std::string resolved;
     if (!confinement.admits(path, why, &resolved))
         return -1;
-    FdCloser handle{::open(resolved.c_str(), O_PATH | O_NOFOLLOW | O_CLOEXEC)};
+    if (confined_open_hook)
+        confined_open_hook();
+    bool escaped = false;
+    FdCloser handle{open_beneath(confinement, resolved, &escaped)};
     if (handle.fd < 0) {
-        *why = open_failure(errno);
+        const int code = errno;
+        // A folder swapped for a symlink outside since the resolution: the open failed
+        // out there, and "no such file" would tell what exists there. Checked again
+        // against the folder (openat2 never left it, and says so itself).
+        *why = escaped || !confinement.admits(path, nullptr) ? confinement.outside()
+                                                             : open_failure(code);
         return -1;
     }
     const std::string where = opened_path(handle.fd);
@@ -576,6 +627,14 @@ int open_confined(const std::string& path, const Confinement& confinement, struc
 }
 
 } // namespace
+
+void set_confined_open_hook(std::function<void()> hook) {
+    confined_open_hook = std::move(hook);
+}
+
+bool set_confined_openat2(bool use) {
+    return use_openat2.exchange(use);
+}
 
 bool Confinement::create(const std::string& folder, Confinement* out, std::string* error) {
     std::error_code ec;

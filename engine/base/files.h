@@ -6,6 +6,7 @@
 #include "base/limits.h"
 
 #include <cstddef>
+#include <functional>
 #include <string>
 
 namespace lanterne {
@@ -78,6 +79,7 @@ class Confinement {
     bool admits_resolved(const std::string& absolute) const;
     // "is outside the folder "DIR" that loading is confined to"
     std::string outside() const;
+    const std::string& root() const { return root_; } // canonical, absolute
 
   private:
     std::string folder_, root_; // root_: canonical, absolute
@@ -93,5 +95,13 @@ bool read_regular_file(const std::string& path, std::size_t max_bytes, std::stri
 // Whether `path` opens (without blocking) as a regular file; `error` as above.
 bool readable_regular_file(const std::string& path, std::string* error,
                            const Confinement& confinement = {});
+
+// For tests: `hook` runs in every confined open between the check of the path and its
+// open, where a rename race would swap a folder for a symlink (none: nullptr). And
+// whether the open resolves beneath the folder with openat2 where the kernel has it
+// (else, and where it does not, a failed open is checked again against the folder);
+// returns the previous setting.
+void set_confined_open_hook(std::function<void()> hook);
+bool set_confined_openat2(bool use);
 
 } // namespace lanterne

@@ -347,5 +347,53 @@ TEST_F(FilesTest, ANamedRegularFileOrSymlinkIsReplacedAsAMadeNameIs) {
     EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(path("report.json"))));
 }
 
+// A folder swapped for a symlink outside between the confined resolution and the
+// open (a rename race, made deterministic by the hook): the answer must not say
+// whether the name exists outside. Before (issue 20): "no such file" for a missing
+// name, "is outside" for an existing one. With openat2 and without (the fallback).
+TEST_F(FilesTest, AFolderSwappedForALinkOutsideTellsNothingOfWhatIsOutside) {
+    fs::create_directories(dir_ / "shared" / "sub");
+    fs::create_directories(dir_ / "outside");
+    std::ofstream(path("outside/secret.obj")) << "SECRET";
+    std::ofstream(path("shared/sub/inside.obj")) << "inside";
+    Confinement confinement;
+    std::string error;
+    ASSERT_TRUE(Confinement::create(path("shared"), &confinement, &error)) << error;
+    auto swap = [&] {
+        fs::rename(dir_ / "shared" / "sub", dir_ / "shared" / "away");
+        fs::create_directory_symlink(dir_ / "outside", dir_ / "shared" / "sub");
+    };
+    auto restore = [&] {
+        fs::remove(dir_ / "shared" / "sub");
+        fs::rename(dir_ / "shared" / "away", dir_ / "shared" / "sub");
+    };
+    for (const bool openat2 : {true, false}) {
+        const bool saved = set_confined_openat2(openat2);
+        set_confined_open_hook(swap);
+        std::vector<std::string> answers;
+        for (const char* name : {"secret.obj", "missing.obj"}) {
+            std::string bytes, why;
+            EXPECT_FALSE(
+                read_regular_file(path("shared/sub/") + name, 1000, &bytes, &why, confinement))
+                << name;
+            EXPECT_EQ(bytes, "");
+            answers.push_back(why);
+            restore();
+        }
+        set_confined_open_hook(nullptr);
+        set_confined_openat2(saved);
+        EXPECT_EQ(answers[0], confinement.outside()) << "openat2: " << openat2;
+        EXPECT_EQ(answers[1], confinement.outside()) << "openat2: " << openat2;
+        // Unswapped, the folder's own files read, and a missing one is missing.
+        std::string bytes, why;
+        EXPECT_TRUE(
+            read_regular_file(path("shared/sub/inside.obj"), 1000, &bytes, &why, confinement))
+            << why;
+        EXPECT_FALSE(
+            read_regular_file(path("shared/sub/missing.obj"), 1000, &bytes, &why, confinement));
+        EXPECT_EQ(why, "no such file");
+    }
+}
+
 } // namespace
 } // namespace lanterne
