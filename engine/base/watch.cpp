@@ -17,8 +17,9 @@ namespace lanterne {
 namespace fs = std::filesystem;
 
 bool FileIdentity::operator==(const FileIdentity& other) const {
-    return exists == other.exists && mtime_ns == other.mtime_ns && ctime_ns == other.ctime_ns &&
-           size == other.size && inode == other.inode && device == other.device;
+    return exists == other.exists && outside == other.outside && mtime_ns == other.mtime_ns &&
+           ctime_ns == other.ctime_ns && size == other.size && inode == other.inode &&
+           device == other.device;
 }
 
 FileIdentity identify(const std::string& path) {
@@ -78,9 +79,18 @@ FileWatcher::~FileWatcher() {
 #endif
 }
 
+FileIdentity FileWatcher::snapshot(const std::string& path) const {
+    if (confinement_.admits(path, nullptr))
+        return identify(path);
+    FileIdentity outside;
+    outside.outside = true;
+    return outside;
+}
+
 void FileWatcher::watch_folder(const std::string& folder) {
 #ifdef __linux__
-    if (notify_fd_ < 0)
+    // A folder outside the confinement is not watched: nothing there decides.
+    if (notify_fd_ < 0 || !confinement_.admits(folder, nullptr))
         return;
     // The folder, not the file: a file deleted and written again, or replaced by a
     // rename, is a new inode that a watch on the old one would never report.
@@ -107,7 +117,7 @@ std::vector<std::string> FileWatcher::watch(const std::vector<std::string>& file
         if (old != snapshots_.end()) {
             kept.insert(*old);
         } else {
-            kept.emplace(f, identify(f));
+            kept.emplace(f, snapshot(f));
             fresh.push_back(f);
         }
         const std::string location = location_of(f);
@@ -144,7 +154,7 @@ void FileWatcher::rearm() {
     read_events(0);
     notified_.clear();
     for (auto& [path, identity] : snapshots_) {
-        identity = identify(path);
+        identity = snapshot(path);
         // A folder deleted and made again needs a new watch.
         watch_folder(fs::path(location_of(path)).parent_path().string());
     }
@@ -195,7 +205,7 @@ std::vector<std::string> FileWatcher::changes(int timeout_ms) {
     auto differing = [&] {
         std::set<std::string> changed = notified_;
         for (const auto& [path, identity] : snapshots_)
-            if (identify(path) != identity)
+            if (snapshot(path) != identity)
                 changed.insert(path);
         return changed;
     };

@@ -11,6 +11,8 @@
 // is unavailable, comparing the snapshots is all there is (polling).
 #pragma once
 
+#include "base/files.h"
+
 #include <chrono>
 #include <cstdint>
 #include <map>
@@ -25,6 +27,8 @@ namespace lanterne {
 // mtime (cp -p, tar, rsync -t) still moves it.
 struct FileIdentity {
     bool exists = false;
+    // Confined, a name that resolves outside the folder: nothing else is known of it.
+    bool outside = false;
     std::int64_t mtime_ns = 0;
     std::int64_t ctime_ns = 0;
     std::uint64_t size = 0;
@@ -54,6 +58,11 @@ class FileWatcher {
     FileWatcher& operator=(const FileWatcher&) = delete;
 
     Mode mode() const { return mode_; }
+    // Loading confined to a folder (play --confine): a watched file that resolves
+    // outside it is watched by that fact alone. Nothing outside is examined (its
+    // target's edits are no change, no folder outside gets an inotify watch), and the
+    // file counts as changed when it resolves inside again (restored after a swap).
+    void confine(const Confinement& confinement) { confinement_ = confinement; }
     // How many folders inotify watches now (0 when polling).
     std::size_t watched_folders() const { return folders_.size(); }
 
@@ -73,10 +82,12 @@ class FileWatcher {
     std::vector<std::string> changes(int timeout_ms = 0);
 
   private:
+    FileIdentity snapshot(const std::string& path) const;
     void watch_folder(const std::string& folder);
     void read_events(int timeout_ms);
 
     Mode mode_ = Mode::Poll;
+    Confinement confinement_;
     int notify_fd_ = -1;
     // By the path as given; the key of `by_location` is its absolute, normal form.
     std::map<std::string, FileIdentity> snapshots_;

@@ -15,6 +15,7 @@ namespace lanterne::app {
 bool Player::reload() {
     // Snapshots before reading: an edit saved while this load runs is seen after it.
     const auto started = std::chrono::system_clock::now();
+    watcher.confine(load_options.confinement);
     watcher.rearm();
     auto next = std::make_unique<Scene>();
     Diagnostics diag;
@@ -32,16 +33,13 @@ bool Player::reload() {
     if (!diag.empty() && scene)
         for (const std::string& f : scene_files(*scene, record))
             files.push_back(f);
-    // Confined, a file outside the folder is not even watched: nothing outside
-    // decides when the scene reloads.
-    files.erase(std::remove_if(files.begin(), files.end(),
-                               [&](const std::string& f) {
-                                   return !load_options.confinement.admits(f, nullptr);
-                               }),
-                files.end());
+    // Confined, a file that resolves outside the folder is watched by its name alone
+    // (FileWatcher::confine): nothing outside decides when the scene reloads, and it
+    // reloads when the file comes back inside.
     load_again = false;
     for (const std::string& f : watcher.watch(files))
-        load_again = load_again || may_have_changed_since(identify(f), started);
+        load_again = load_again || (load_options.confinement.admits(f, nullptr) &&
+                                    may_have_changed_since(identify(f), started));
     std::fputs(diag.warnings_to_string().c_str(), stderr);
     if (!diag.empty()) {
         std::fputs(diag.to_string().c_str(), stderr);

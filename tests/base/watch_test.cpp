@@ -3,6 +3,8 @@
 // planted), and no test waits on a clock: times are set explicitly.
 #include "base/watch.h"
 
+#include "base/files.h"
+
 #include "support/temp_file.h"
 
 #include <gtest/gtest.h>
@@ -113,6 +115,34 @@ TEST_P(WatchTest, FilesNoLongerNamedAreForgotten) {
     fs::remove(mesh);
     EXPECT_EQ(watcher.watch({scene}), Strings{});
     EXPECT_EQ(watcher.changes(), Strings{});
+}
+
+// play --confine (issue 20): a watched file replaced by a symlink outside the folder,
+// then restored. The player hands the watcher every file of the scene, one that
+// resolves outside too; the watcher examines nothing outside (an edit there is no
+// change) and sees the file come back. Before: the player dropped the file from the
+// watch while it resolved outside, so its return was never seen and the scene never
+// reloaded (without --confine it did).
+TEST_P(WatchTest, AConfinedFileThatBrieflyResolvedOutsideIsSeenWhenItComesBack) {
+    test::TempDir elsewhere;
+    const std::string outside = elsewhere.write("box.obj", "v 9 9 9\n");
+    Confinement confinement;
+    std::string error;
+    ASSERT_TRUE(Confinement::create(dir.root().string(), &confinement, &error)) << error;
+    FileWatcher watcher(GetParam());
+    watcher.confine(confinement);
+    watcher.watch({scene, mesh});
+    fs::rename(mesh, mesh + ".saved");
+    fs::create_symlink(outside, mesh);
+    EXPECT_EQ(watcher.changes(1000), Strings{mesh});
+    // The reload that fails on the file outside: the player watches the same files.
+    watcher.rearm();
+    watcher.watch({scene, mesh});
+    elsewhere.write("box.obj", "v 8 8 8\n");
+    set_mtime(outside, now + std::chrono::hours(1));
+    EXPECT_EQ(watcher.changes(), Strings{}) << "nothing outside decides a reload";
+    fs::rename(mesh + ".saved", mesh);
+    EXPECT_EQ(watcher.changes(1000), Strings{mesh});
 }
 
 INSTANTIATE_TEST_SUITE_P(Modes, WatchTest,
