@@ -239,7 +239,8 @@ TEST_F(FilesTest, AFifoPlantedAtAMadeNameIsReplacedWithoutWaiting) {
         FAIL() << "the write waited for a reader of the planted FIFO";
     }
     EXPECT_TRUE(writing.get()) << error;
-    EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(path("frame_0000.png"))));
+    // Asserted: reading a FIFO still there would block.
+    ASSERT_TRUE(fs::is_regular_file(fs::symlink_status(path("frame_0000.png"))));
     EXPECT_EQ(read(path("frame_0000.png")), "frame");
     EXPECT_EQ(entries(), std::vector<std::string>{"frame_0000.png"});
 }
