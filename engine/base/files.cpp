@@ -1,10 +1,18 @@
 #include "base/files.h"
 
 #include <fcntl.h>
+#include <poll.h>
+#include <sys/syscall.h>
+#ifdef __linux__
+#include <linux/openat2.h>
+#endif
+#include <pthread.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <climits>
@@ -12,6 +20,7 @@
 #include <cstring>
 #include <deque>
 #include <filesystem>
+#include <functional>
 #include <vector>
 
 namespace lanterne {
@@ -48,22 +57,160 @@ int open_temporary(const std::string& path, std::string* temporary) {
     return fd;
 }
 
-// A device or FIFO named as the target (--report /dev/null) is written in
-// place: renaming over it would replace /dev/null with a regular file.
-bool is_special_file(const std::string& path) {
+std::atomic<int> output_stall_ms{kMaxOutputStallMs};
+
+// What write_file_atomic does with a target of this mode (an lstat's for a Made name,
+// which is always replaced; a stat's for a Named one).
+enum class Target { Replace, InPlace, Refuse };
+
+// The mode target_kind gives a named path that is a descriptor's link to a regular
+// file: /dev/stdout (-> /proc/self/fd/1) with stdout redirected to a file, or
+// /dev/fd/1. Replacing it would replace the link itself (in /dev, as root).
+constexpr mode_t kDescriptorLink = 0;
+
+bool is_descriptor_link(const std::string& path) {
     struct stat st;
-    return ::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode);
+    if (::lstat(path.c_str(), &st) != 0 || !S_ISLNK(st.st_mode))
+        return false;
+    char text[PATH_MAX];
+    const ssize_t length = ::readlink(path.c_str(), text, sizeof text - 1);
+    if (length > 0 && std::string(text, std::size_t(length)).rfind("/proc/", 0) == 0)
+        return true;
+    char folder[PATH_MAX];
+    const std::string parent = std::filesystem::path(path).parent_path().string();
+    return ::realpath(parent.empty() ? "." : parent.c_str(), folder) &&
+           std::string(folder).rfind("/proc/", 0) == 0;
 }
 
-bool write_in_place(const std::string& path, const void* data, std::size_t size, int* code) {
-    int fd = ::open(path.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC);
-    if (fd < 0) {
-        *code = errno;
+Target target_kind(const std::string& path, OutputName name, mode_t* mode) {
+    struct stat st;
+    if (name == OutputName::Made || ::stat(path.c_str(), &st) != 0)
+        return Target::Replace;
+    *mode = st.st_mode;
+    if (S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode))
+        return Target::InPlace;
+    if (S_ISBLK(st.st_mode) || S_ISSOCK(st.st_mode))
+        return Target::Refuse;
+    if (S_ISREG(st.st_mode) && is_descriptor_link(path)) {
+        *mode = kDescriptorLink;
+        return Target::Refuse;
+    }
+    return Target::Replace;
+}
+
+std::string refusal(mode_t mode) {
+    if (mode == kDescriptorLink)
+        return "is a descriptor's link to a regular file (stdout redirected to a file?): "
+               "refused, since replacing it would replace the link; name the file itself";
+    return S_ISBLK(mode) ? "is a block device: refused, writing would overwrite what it holds"
+                         : "is a socket: refused, only files, character devices and FIFOs "
+                           "are written";
+}
+
+// SIGPIPE held off while a FIFO is written: a reader that goes away makes the write
+// fail with EPIPE instead of killing the process. A SIGPIPE this thread raised is
+// taken back before the mask is restored.
+class SigpipeHeld {
+  public:
+    SigpipeHeld() {
+        sigemptyset(&pipe_);
+        sigaddset(&pipe_, SIGPIPE);
+        sigset_t pending;
+        sigpending(&pending);
+        was_pending_ = sigismember(&pending, SIGPIPE) == 1;
+        pthread_sigmask(SIG_BLOCK, &pipe_, &saved_);
+    }
+    ~SigpipeHeld() {
+        const timespec none{0, 0};
+        if (!was_pending_)
+            while (sigtimedwait(&pipe_, nullptr, &none) == SIGPIPE) {
+            }
+        pthread_sigmask(SIG_SETMASK, &saved_, nullptr);
+    }
+
+  private:
+    sigset_t pipe_, saved_;
+    bool was_pending_ = false;
+};
+
+// Opens a named device or FIFO for writing without blocking, once it is known to be
+// one: O_PATH opens nothing (no device's open runs, no FIFO waits), its fstat says what
+// the file is now, and only a character device or FIFO is reopened for writing,
+// through /proc as the same file (whatever was swapped in at the name since).
+int open_in_place(const std::string& path, std::string* why) {
+    const int flags = O_WRONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC;
+    const int handle = ::open(path.c_str(), O_PATH | O_CLOEXEC);
+    struct stat st;
+    if (handle < 0 || ::fstat(handle, &st) != 0) {
+        *why = std::strerror(errno);
+        if (handle >= 0)
+            ::close(handle);
+        return -1;
+    }
+    int fd = -1;
+    if (!S_ISCHR(st.st_mode) && !S_ISFIFO(st.st_mode))
+        *why = S_ISBLK(st.st_mode) || S_ISSOCK(st.st_mode) ? refusal(st.st_mode)
+                                                           : "was replaced while it was opened";
+    else {
+        fd = ::open(("/proc/self/fd/" + std::to_string(handle)).c_str(), flags);
+        if (fd < 0 && errno == ENOENT) // no /proc: the name, and then the same file checked
+            fd = ::open(path.c_str(), flags);
+        struct stat now;
+        if (fd >= 0 &&
+            (::fstat(fd, &now) != 0 || now.st_dev != st.st_dev || now.st_ino != st.st_ino)) {
+            ::close(fd);
+            fd = -1;
+            *why = "was replaced while it was opened";
+        } else if (fd < 0)
+            *why = errno == ENXIO && S_ISFIFO(st.st_mode)
+                       ? "is a FIFO with no reader: start what reads it first"
+                       : std::strerror(errno);
+    }
+    ::close(handle);
+    return fd;
+}
+
+// Writes all of `data` to the non-blocking `fd`, waiting at most the stall limit for
+// each byte of progress.
+bool write_waiting(int fd, const char* bytes, std::size_t size, std::string* why) {
+    SigpipeHeld held;
+    while (size > 0) {
+        const ssize_t n = ::write(fd, bytes, size);
+        if (n > 0) {
+            bytes += n;
+            size -= static_cast<std::size_t>(n);
+            continue;
+        }
+        if (n < 0 && errno == EINTR)
+            continue;
+        if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {
+            pollfd p{fd, POLLOUT, 0};
+            const int ready = ::poll(&p, 1, output_stall_ms.load());
+            if (ready < 0 && errno == EINTR)
+                continue;
+            if (ready == 0) {
+                const int ms = output_stall_ms.load();
+                *why = "its reader took nothing for " +
+                       (ms % 1000 ? std::to_string(ms) + " ms" : std::to_string(ms / 1000) + " s") +
+                       ": given up rather than wait forever";
+                return false;
+            }
+            if (ready > 0)
+                continue; // writable, or an error the next write reports
+        }
+        *why = std::strerror(n < 0 ? errno : EIO);
         return false;
     }
-    bool written = write_all(fd, data, size, code);
+    return true;
+}
+
+bool write_in_place(const std::string& path, const void* data, std::size_t size, std::string* why) {
+    const int fd = open_in_place(path, why);
+    if (fd < 0)
+        return false;
+    bool written = write_waiting(fd, static_cast<const char*>(data), size, why);
     if (::close(fd) != 0 && written) {
-        *code = errno;
+        *why = std::strerror(errno);
         written = false;
     }
     return written;
@@ -90,21 +237,30 @@ bool write_all(int fd, const void* data, std::size_t size, int* error_code) {
 }
 
 bool write_file_atomic(const std::string& path, const void* data, std::size_t size,
-                       std::string* error) {
-    auto fail = [&](int code) {
+                       std::string* error, OutputName name) {
+    auto fail_why = [&](const std::string& why) {
         if (error)
-            *error = "cannot write " + path + ": " + std::strerror(code ? code : EIO);
+            *error = "cannot write " + path + ": " + why;
         return false;
     };
+    auto fail = [&](int code) { return fail_why(std::strerror(code ? code : EIO)); };
     if (path.empty())
         return fail(ENOENT);
     int code = 0;
-    if (is_special_file(path)) {
-        if (!write_in_place(path, data, size, &code))
-            return fail(code);
+    mode_t mode = 0;
+    switch (target_kind(path, name, &mode)) {
+    case Target::Refuse:
+        return fail_why(refusal(mode));
+    case Target::InPlace: {
+        std::string why;
+        if (!write_in_place(path, data, size, &why))
+            return fail_why(why);
         if (error)
             error->clear();
         return true;
+    }
+    case Target::Replace:
+        break;
     }
     std::string temporary;
     int fd = open_temporary(path, &temporary);
@@ -134,28 +290,41 @@ bool write_file_atomic(const std::string& path, const void* data, std::size_t si
     return true;
 }
 
-bool write_file_atomic(const std::string& path, const std::string& text, std::string* error) {
-    return write_file_atomic(path, text.data(), text.size(), error);
+bool write_file_atomic(const std::string& path, const std::string& text, std::string* error,
+                       OutputName name) {
+    return write_file_atomic(path, text.data(), text.size(), error, name);
 }
 
-bool check_writable(const std::string& path, std::string* error) {
-    auto fail = [&](int code) {
+int set_output_stall_ms(int milliseconds) {
+    return output_stall_ms.exchange(milliseconds);
+}
+
+bool check_writable(const std::string& path, std::string* error, OutputName name) {
+    auto fail_why = [&](const std::string& why) {
         if (error)
-            *error = "cannot write " + path + ": " + std::strerror(code);
+            *error = "cannot write " + path + ": " + why;
         return false;
     };
+    auto fail = [&](int code) { return fail_why(std::strerror(code)); };
     if (path.empty())
         return fail(ENOENT);
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec))
+    // A Made name is replaced whatever it is, a symlink to a folder too; a folder
+    // itself cannot be.
+    struct stat st;
+    const bool exists =
+        (name == OutputName::Made ? ::lstat(path.c_str(), &st) : ::stat(path.c_str(), &st)) == 0;
+    if (exists && S_ISDIR(st.st_mode))
         return fail(EISDIR);
-    if (is_special_file(path)) {
-        // O_NONBLOCK: a FIFO without a reader yet is not waited for here.
-        int fd = ::open(path.c_str(), O_WRONLY | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
-        if (fd < 0 && errno != ENXIO)
-            return fail(errno);
-        if (fd >= 0)
-            ::close(fd);
+    mode_t mode = 0;
+    const Target target = target_kind(path, name, &mode);
+    if (target == Target::Refuse)
+        return fail_why(refusal(mode));
+    if (target == Target::InPlace) {
+        std::string why;
+        const int fd = open_in_place(path, &why);
+        if (fd < 0)
+            return fail_why(why);
+        ::close(fd);
     } else {
         // What write_file_atomic needs: a new file in the target's folder.
         std::string temporary;
@@ -396,6 +565,44 @@ std::string opened_path(int fd) {
     return std::string(target.data(), std::size_t(n));
 }
 
+std::function<void()> confined_open_hook;
+std::atomic<bool> use_openat2{true};
+
+// `resolved` (absolute, inside the folder, no symlink at the time it was resolved)
+// opened with O_PATH, its last component not followed. Where the kernel has openat2,
+// beneath the folder (RESOLVE_BENEATH): a folder swapped for a symlink that leads out
+// fails with EXDEV (`escaped`) before anything outside is looked up. Elsewhere, a plain
+// open, whose failure the caller checks again.
+int open_beneath(const Confinement& confinement, const std::string& resolved, bool* escaped) {
+    const int flags = O_PATH | O_NOFOLLOW | O_CLOEXEC;
+#ifdef SYS_openat2
+    const std::string& root = confinement.root();
+    if (use_openat2.load() && within(resolved, root)) {
+        const int folder = ::open(root.c_str(), O_PATH | O_DIRECTORY | O_CLOEXEC);
+        if (folder < 0)
+            return -1;
+        std::size_t skip = root.size();
+        while (skip < resolved.size() && resolved[skip] == '/')
+            ++skip;
+        const std::string relative = skip < resolved.size() ? resolved.substr(skip) : ".";
+        open_how how{};
+        how.flags = flags;
+        how.resolve = RESOLVE_BENEATH | RESOLVE_NO_MAGICLINKS;
+        const int fd = int(::syscall(SYS_openat2, folder, relative.c_str(), &how, sizeof how));
+        const int code = errno;
+        ::close(folder);
+        if (fd >= 0 || code != ENOSYS) {
+            *escaped = fd < 0 && code == EXDEV;
+            errno = code;
+            return fd;
+        }
+    }
+#else
+    (void)confinement;
+#endif
+    return ::open(resolved.c_str(), flags);
+}
+
 // The confined open. The path is resolved and checked, then opened with O_PATH (which
 // opens nothing: no device's open runs, no FIFO waits), then that descriptor is checked
 // to be inside and a regular file, and only then reopened for reading through /proc
@@ -407,9 +614,17 @@ int open_confined(const std::string& path, const Confinement& confinement, struc
     std::string resolved;
     if (!confinement.admits(path, why, &resolved))
         return -1;
-    FdCloser handle{::open(resolved.c_str(), O_PATH | O_NOFOLLOW | O_CLOEXEC)};
+    if (confined_open_hook)
+        confined_open_hook();
+    bool escaped = false;
+    FdCloser handle{open_beneath(confinement, resolved, &escaped)};
     if (handle.fd < 0) {
-        *why = open_failure(errno);
+        const int code = errno;
+        // A folder swapped for a symlink outside since the resolution: the open failed
+        // out there, and "no such file" would tell what exists there. Checked again
+        // against the folder (openat2 never left it, and says so itself).
+        *why = escaped || !confinement.admits(path, nullptr) ? confinement.outside()
+                                                             : open_failure(code);
         return -1;
     }
     const std::string where = opened_path(handle.fd);
@@ -440,6 +655,14 @@ int open_confined(const std::string& path, const Confinement& confinement, struc
 }
 
 } // namespace
+
+void set_confined_open_hook(std::function<void()> hook) {
+    confined_open_hook = std::move(hook);
+}
+
+bool set_confined_openat2(bool use) {
+    return use_openat2.exchange(use);
+}
 
 bool Confinement::create(const std::string& folder, Confinement* out, std::string* error) {
     std::error_code ec;
@@ -578,26 +801,6 @@ double steady_seconds() {
         .count();
 }
 
-// A character device or FIFO, opened in place without waiting for a reader; then
-// blocking again, so that a slow reader is waited for rather than failed.
-int open_stream(const std::string& path, int* code) {
-    int fd = ::open(path.c_str(), O_WRONLY | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
-    struct stat st;
-    if (fd >= 0 && (::fstat(fd, &st) != 0 || S_ISBLK(st.st_mode))) {
-        ::close(fd);
-        fd = -1;
-        errno = ENOTSUP;
-    }
-    if (fd < 0) {
-        *code = errno;
-        return -1;
-    }
-    const int flags = ::fcntl(fd, F_GETFL);
-    if (flags >= 0)
-        ::fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
-    return fd;
-}
-
 } // namespace
 
 GrowingFile::~GrowingFile() {
@@ -619,22 +822,29 @@ bool GrowingFile::open(const std::string& path, const std::string& head, const s
     int code = 0;
     if (path.empty())
         return fail(ENOENT, error);
-    struct stat st;
-    if (::stat(path.c_str(), &st) == 0 && S_ISBLK(st.st_mode)) {
+    // What write_file_atomic does with a path the user named: a character device or
+    // FIFO is streamed in place without waiting for a reader, a block device or socket
+    // refused, anything else replaced by a rename (at a symlink's target).
+    mode_t mode = 0;
+    const Target target = target_kind(path, OutputName::Named, &mode);
+    if (target == Target::Refuse) {
         if (error)
-            *error = "cannot write " + path + ": is a block device, refused";
+            *error = "cannot write " + path + ": " + refusal(mode);
         return false;
     }
-    if (is_special_file(path)) {
-        if ((fd_ = open_stream(path, &code)) < 0)
-            return fail(code, error);
+    if (target == Target::InPlace) {
+        std::string why;
+        if ((fd_ = open_in_place(path, &why)) < 0 ||
+            !write_waiting(fd_, head.data(), head.size(), &why)) {
+            if (fd_ >= 0)
+                ::close(fd_);
+            fd_ = -1;
+            if (error)
+                *error = "cannot write " + path + ": " + why;
+            return false;
+        }
         stream_ = true;
         written_ = head.size();
-        if (!write_all(fd_, head.data(), head.size(), &code)) {
-            ::close(fd_);
-            fd_ = -1;
-            return fail(code, error);
-        }
         return true;
     }
     std::string temporary;
@@ -666,7 +876,12 @@ bool GrowingFile::append(const std::string& entry, std::string* error) {
     int code = 0;
     if (stream_) {
         written_ += entry.size();
-        return write_all(fd_, entry.data(), entry.size(), &code) || fail(code, error);
+        std::string why;
+        if (write_waiting(fd_, entry.data(), entry.size(), &why))
+            return true;
+        if (error)
+            *error = "cannot write " + path_ + ": " + why;
+        return false;
     }
     // One write of the entry and the tail over the old tail: a process killed before
     // it leaves the file as it was, after it the file with the entry.
@@ -687,14 +902,18 @@ bool GrowingFile::append(const std::string& entry, std::string* error) {
 bool GrowingFile::close(std::string* error) {
     if (fd_ < 0)
         return true;
-    int code = 0;
-    bool ok = true;
     if (stream_) {
         written_ += tail_.size();
-        ok = write_all(fd_, tail_.data(), tail_.size(), &code);
-    } else if (::fdatasync(fd_) != 0) {
-        ok = false, code = errno;
+        std::string why;
+        const bool ok = write_waiting(fd_, tail_.data(), tail_.size(), &why);
+        ::close(fd_);
+        fd_ = -1;
+        if (!ok && error)
+            *error = "cannot write " + path_ + ": " + why;
+        return ok;
     }
+    bool ok = ::fdatasync(fd_) == 0;
+    int code = ok ? 0 : errno;
     if (::close(fd_) != 0 && ok)
         ok = false, code = errno;
     fd_ = -1;

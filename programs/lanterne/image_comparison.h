@@ -22,6 +22,8 @@ struct CompareOptions {
     report::DiffLimits limits;
     std::filesystem::path difference_dir; // NAME_diff.png of each failing image
     std::string summary_path;             // the JSON summary
+    // Named: --json gave summary_path; Made: the default in difference_dir.
+    OutputName summary_name = OutputName::Made;
     std::string expected_label, actual_label;
     // The most pixels an image of a pair may decode to, checked from both headers
     // before either is decoded (a pair of different sizes decodes neither).

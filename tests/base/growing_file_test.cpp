@@ -100,7 +100,7 @@ TEST(GrowingFile, ABlockDeviceIsRefused) {
     GrowingFile file;
     std::string error;
     EXPECT_FALSE(file.open(device, "[", "]", &error));
-    EXPECT_NE(error.find("is a block device, refused"), std::string::npos) << error;
+    EXPECT_NE(error.find("is a block device: refused"), std::string::npos) << error;
     EXPECT_TRUE(fs::is_block_file(device));
 }
 

@@ -6,6 +6,7 @@
 #include "io/io.h"
 #include "io/obj.h"
 #include "scene/scene.h"
+#include "support/flat_png.h"
 #include "support/temp_file.h"
 
 #include <gtest/gtest.h>
@@ -58,23 +59,10 @@ template <class Load> bool returns_promptly(const std::vector<std::string>& fifo
     return false;
 }
 
-std::uint32_t crc32(const std::string& bytes) {
-    std::uint32_t crc = 0xFFFFFFFFu;
-    for (unsigned char b : bytes) {
-        crc ^= b;
-        for (int k = 0; k < 8; ++k)
-            crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
-    }
-    return ~crc;
-}
-
-std::string big_endian(std::uint32_t v) {
-    return {char(v >> 24), char(v >> 16), char(v >> 8), char(v)};
-}
-
+// PNG chunks as flat_png writes them (length, type, data, CRC).
+using test::flat_png_detail::big_endian;
 std::string png_chunk(const std::string& type, const std::string& data) {
-    return big_endian(static_cast<std::uint32_t>(data.size())) + type + data +
-           big_endian(crc32(type + data));
+    return test::flat_png_detail::chunk(type, data);
 }
 
 // A valid PNG header for a `side`x`side` RGBA image whose pixel data is a few
