@@ -104,10 +104,13 @@ TEST(Check, MaxImagePixelsLowersTheImageLimitAndIsChecked) {
 
 // The peak resident memory of `lanterne ARGUMENTS`, in KiB, from wait4 on that one
 // process (getrusage's RUSAGE_CHILDREN would give the largest of all the test's
-// children); its output is discarded.
+// children); its output is discarded. Under AddressSanitizer the quarantine is
+// turned off: it keeps up to 256 MiB of freed memory resident, and the peak would
+// measure it rather than what the program holds (3 vs 12 freed images: x1.8).
 long peak_rss_kib(const std::string& arguments, int* status) {
     const std::string command =
-        std::string("exec ") + LANTERNE_BINARY + " " + arguments + " >/dev/null 2>&1";
+        std::string("ASAN_OPTIONS=\"${ASAN_OPTIONS:+$ASAN_OPTIONS:}quarantine_size_mb=0\" exec ") +
+        LANTERNE_BINARY + " " + arguments + " >/dev/null 2>&1";
     const pid_t pid = fork();
     if (pid == 0) {
         execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
