@@ -107,6 +107,52 @@ std::string refusal(mode_t mode) {
                            "are written";
 }
 
+// False, with `error` (when not null) "cannot write PATH: why": every write failure's
+// message.
+bool cannot_write(const std::string& path, const std::string& why, std::string* error) {
+    if (error)
+        *error = "cannot write " + path + ": " + why;
+    return false;
+}
+
+bool cannot_write(const std::string& path, int code, std::string* error) {
+    return cannot_write(path, std::strerror(code ? code : EIO), error);
+}
+
+// Writes `size` bytes to a new temporary beside `path` (mkstemp: never a planted file),
+// fsyncs it and renames it over `path`: the target holds its old content or all of
+// the new. With `kept_fd` the descriptor stays open for more writes; without, it is
+// closed before the rename, so that a deferred error of the close (NFS, a full disk)
+// leaves the target untouched. On failure `*code` is the errno and the temporary is
+// removed.
+bool replace_file(const std::string& path, const void* data, std::size_t size, int* kept_fd,
+                  int* code) {
+    std::string temporary;
+    const int fd = open_temporary(path, &temporary);
+    if (fd < 0) {
+        *code = errno;
+        return false;
+    }
+    bool written = write_all(fd, data, size, code);
+    // Without fsync a crash after the rename can leave an empty file under the
+    // target's name.
+    if (written && ::fsync(fd) != 0)
+        written = false, *code = errno;
+    if (!kept_fd && ::close(fd) != 0 && written)
+        written = false, *code = errno;
+    if (written && std::rename(temporary.c_str(), path.c_str()) != 0)
+        written = false, *code = errno;
+    if (!written) {
+        if (kept_fd)
+            ::close(fd);
+        ::unlink(temporary.c_str());
+        return false;
+    }
+    if (kept_fd)
+        *kept_fd = fd;
+    return true;
+}
+
 // SIGPIPE held off while a FIFO is written: a reader that goes away makes the write
 // fail with EPIPE instead of killing the process. A SIGPIPE this thread raised is
 // taken back before the mask is restored.
@@ -238,52 +284,22 @@ bool write_all(int fd, const void* data, std::size_t size, int* error_code) {
 
 bool write_file_atomic(const std::string& path, const void* data, std::size_t size,
                        std::string* error, OutputName name) {
-    auto fail_why = [&](const std::string& why) {
-        if (error)
-            *error = "cannot write " + path + ": " + why;
-        return false;
-    };
-    auto fail = [&](int code) { return fail_why(std::strerror(code ? code : EIO)); };
     if (path.empty())
-        return fail(ENOENT);
-    int code = 0;
+        return cannot_write(path, ENOENT, error);
     mode_t mode = 0;
     switch (target_kind(path, name, &mode)) {
     case Target::Refuse:
-        return fail_why(refusal(mode));
+        return cannot_write(path, refusal(mode), error);
     case Target::InPlace: {
         std::string why;
         if (!write_in_place(path, data, size, &why))
-            return fail_why(why);
-        if (error)
-            error->clear();
-        return true;
-    }
-    case Target::Replace:
+            return cannot_write(path, why, error);
         break;
     }
-    std::string temporary;
-    int fd = open_temporary(path, &temporary);
-    if (fd < 0)
-        return fail(errno);
-    bool written = write_all(fd, data, size, &code);
-    // Without fsync a crash after the rename can leave an empty file under the
-    // target's name; fsync and close also report a deferred error (NFS, a full disk).
-    if (written && ::fsync(fd) != 0) {
-        written = false;
-        code = errno;
-    }
-    if (::close(fd) != 0 && written) {
-        written = false;
-        code = errno;
-    }
-    if (written && std::rename(temporary.c_str(), path.c_str()) != 0) {
-        written = false;
-        code = errno;
-    }
-    if (!written) {
-        ::unlink(temporary.c_str());
-        return fail(code);
+    case Target::Replace:
+        if (int code = 0; !replace_file(path, data, size, nullptr, &code))
+            return cannot_write(path, code, error);
+        break;
     }
     if (error)
         error->clear();
@@ -300,12 +316,8 @@ int set_output_stall_ms(int milliseconds) {
 }
 
 bool check_writable(const std::string& path, std::string* error, OutputName name) {
-    auto fail_why = [&](const std::string& why) {
-        if (error)
-            *error = "cannot write " + path + ": " + why;
-        return false;
-    };
-    auto fail = [&](int code) { return fail_why(std::strerror(code)); };
+    auto fail_why = [&](const std::string& why) { return cannot_write(path, why, error); };
+    auto fail = [&](int code) { return cannot_write(path, code, error); };
     if (path.empty())
         return fail(ENOENT);
     // A Made name is replaced whatever it is, a symlink to a folder too; a folder
@@ -808,9 +820,7 @@ GrowingFile::~GrowingFile() {
 }
 
 bool GrowingFile::fail(int code, std::string* error) {
-    if (error)
-        *error = "cannot write " + path_ + ": " + std::strerror(code ? code : EIO);
-    return false;
+    return cannot_write(path_, code, error);
 }
 
 bool GrowingFile::open(const std::string& path, const std::string& head, const std::string& tail,
@@ -827,11 +837,8 @@ bool GrowingFile::open(const std::string& path, const std::string& head, const s
     // refused, anything else replaced by a rename (at a symlink's target).
     mode_t mode = 0;
     const Target target = target_kind(path, OutputName::Named, &mode);
-    if (target == Target::Refuse) {
-        if (error)
-            *error = "cannot write " + path + ": " + refusal(mode);
-        return false;
-    }
+    if (target == Target::Refuse)
+        return cannot_write(path, refusal(mode), error);
     if (target == Target::InPlace) {
         std::string why;
         if ((fd_ = open_in_place(path, &why)) < 0 ||
@@ -839,29 +846,16 @@ bool GrowingFile::open(const std::string& path, const std::string& head, const s
             if (fd_ >= 0)
                 ::close(fd_);
             fd_ = -1;
-            if (error)
-                *error = "cannot write " + path + ": " + why;
-            return false;
+            return cannot_write(path, why, error);
         }
         stream_ = true;
         written_ = head.size();
         return true;
     }
-    std::string temporary;
-    int fd = open_temporary(path, &temporary);
-    if (fd < 0)
-        return fail(errno, error);
     const std::string text = head + tail;
-    bool written = write_all(fd, text.data(), text.size(), &code);
-    if (written && ::fsync(fd) != 0)
-        written = false, code = errno;
-    if (written && std::rename(temporary.c_str(), path.c_str()) != 0)
-        written = false, code = errno;
-    if (!written) {
-        ::close(fd);
-        ::unlink(temporary.c_str());
+    int fd = -1;
+    if (!replace_file(path, text.data(), text.size(), &fd, &code))
         return fail(code, error);
-    }
     fd_ = fd;
     stream_ = false;
     tail_offset_ = head.size();
@@ -877,11 +871,8 @@ bool GrowingFile::append(const std::string& entry, std::string* error) {
     if (stream_) {
         written_ += entry.size();
         std::string why;
-        if (write_waiting(fd_, entry.data(), entry.size(), &why))
-            return true;
-        if (error)
-            *error = "cannot write " + path_ + ": " + why;
-        return false;
+        return write_waiting(fd_, entry.data(), entry.size(), &why) ||
+               cannot_write(path_, why, error);
     }
     // One write of the entry and the tail over the old tail: a process killed before
     // it leaves the file as it was, after it the file with the entry.
@@ -908,9 +899,7 @@ bool GrowingFile::close(std::string* error) {
         const bool ok = write_waiting(fd_, tail_.data(), tail_.size(), &why);
         ::close(fd_);
         fd_ = -1;
-        if (!ok && error)
-            *error = "cannot write " + path_ + ": " + why;
-        return ok;
+        return ok || cannot_write(path_, why, error);
     }
     bool ok = ::fdatasync(fd_) == 0;
     int code = ok ? 0 : errno;

@@ -211,30 +211,33 @@ const OptionSpec& max_total_image_pixels_option() {
     return option;
 }
 
+namespace {
+
+// `flag` N, a whole number from 1 to `most`, into `pixels` when given; false, after
+// saying why, when it is not one.
+bool read_pixel_limit(const Args& args, const char* command, const char* flag, int most,
+                      long long* pixels) {
+    if (!args.has(flag))
+        return true;
+    int value = 0;
+    if (!parse_whole(args.value(flag, ""), 1, most, &value)) {
+        say(stderr, "lanterne %s: %s: expected a whole number from 1 to %d, got \"%s\"\n", command,
+            flag, most, args.value(flag, ""));
+        return false;
+    }
+    *pixels = value;
+    return true;
+}
+
+} // namespace
+
 bool load_options_from_args(const Args& args, const char* command, LoadOptions* options) {
     *options = LoadOptions{};
-    if (args.has("--max-total-image-pixels")) {
-        int pixels = 0;
-        if (!parse_whole(args.value("--max-total-image-pixels", ""), 1, INT_MAX, &pixels)) {
-            say(stderr,
-                "lanterne %s: --max-total-image-pixels: expected a whole number from 1 "
-                "to %d, got \"%s\"\n",
-                command, INT_MAX, args.value("--max-total-image-pixels", "").c_str());
-            return false;
-        }
-        options->max_total_image_pixels = pixels;
-    }
-    if (args.has("--max-image-pixels")) {
-        int pixels = 0;
-        if (!parse_whole(args.value("--max-image-pixels", ""), 1, kMaxImagePixelsFlag, &pixels)) {
-            say(stderr,
-                "lanterne %s: --max-image-pixels: expected a whole number from 1 to %d, "
-                "got \"%s\"\n",
-                command, kMaxImagePixelsFlag, args.value("--max-image-pixels", "").c_str());
-            return false;
-        }
-        options->max_image_pixels = pixels;
-    }
+    if (!read_pixel_limit(args, command, "--max-total-image-pixels", INT_MAX,
+                          &options->max_total_image_pixels) ||
+        !read_pixel_limit(args, command, "--max-image-pixels", kMaxImagePixelsFlag,
+                          &options->max_image_pixels))
+        return false;
     if (!args.has("--confine"))
         return true;
     const std::string folder = args.value("--confine", "");
