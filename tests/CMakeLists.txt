@@ -72,4 +72,14 @@ if(Python3_Interpreter_FOUND)
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/schema/validate_examples.py
       ${PROJECT_SOURCE_DIR})
   set_tests_properties(schema_validation PROPERTIES LABELS unit)
+  # The README's shape (the two commands first, at most 500 lines, a table of contents)
+  # and every link of README.md and docs/*.md, to a file or a heading.
+  add_test(NAME readme_links
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/readme_test.py ${PROJECT_SOURCE_DIR})
+  set_tests_properties(readme_links PROPERTIES LABELS unit)
+  # Every command of the README's walkthrough, in order, in a scratch folder: it renders.
+  add_test(NAME readme_walkthrough
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/walkthrough_test.py
+      ${PROJECT_SOURCE_DIR} $<TARGET_FILE:lanterne>)
+  set_tests_properties(readme_walkthrough PROPERTIES LABELS gl TIMEOUT 900)
 endif()
