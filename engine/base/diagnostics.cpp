@@ -1,5 +1,7 @@
 #include "base/diagnostics.h"
 
+#include "base/json_locations.h"
+
 #include <algorithm>
 
 namespace lanterne {
@@ -137,9 +139,50 @@ std::string Diagnostics::omitted_lines(const Listing& listing, const char* prefi
     return out;
 }
 
+void Diagnostics::locate(const std::string& file, std::shared_ptr<const JsonLocations> table) {
+    tables_[file] = std::move(table);
+}
+
+bool Diagnostics::place(Diagnostic& d, bool key) const {
+    if (d.path.empty() || d.line > 0 || tables_.empty())
+        return true;
+    auto found = tables_.find(d.file);
+    if (found == tables_.end())
+        return true;
+    const JsonLocations& table = *found->second;
+    if (table.stand_in(d.path))
+        return false;
+    TextPlace where;
+    if (table.find(d.path, key, where)) {
+        d.line = where.line;
+        d.column = where.column;
+    }
+    return true;
+}
+
+std::string Diagnostics::where(const std::string& file, const std::string& path) const {
+    Diagnostic d{file, 0, 0, path, ""};
+    place(d, false);
+    return d.location().to_string() + (path.empty() ? "" : ": " + path);
+}
+
 void Diagnostics::error(std::string file, std::string path, std::string message) {
+    error(Diagnostic{std::move(file), 0, 0, std::move(path), std::move(message)});
+}
+
+void Diagnostics::key_error(std::string file, std::string path, std::string message) {
+    Diagnostic d{std::move(file), 0, 0, std::move(path), std::move(message)};
+    if (!place(d, true))
+        return;
     ++error_count_;
-    add(errors_, {std::move(file), 0, 0, std::move(path), std::move(message)});
+    add(errors_, std::move(d));
+}
+
+void Diagnostics::error(Diagnostic d) {
+    if (!place(d, false))
+        return;
+    ++error_count_;
+    add(errors_, std::move(d));
 }
 
 void Diagnostics::error(const FileLocation& where, std::string message,
@@ -170,7 +213,9 @@ std::string Diagnostics::to_string() const {
 }
 
 void Diagnostics::warning(std::string file, std::string path, std::string message) {
-    add(warnings_, {std::move(file), 0, 0, std::move(path), std::move(message)});
+    Diagnostic d{std::move(file), 0, 0, std::move(path), std::move(message)};
+    if (place(d, false))
+        add(warnings_, std::move(d));
 }
 
 void Diagnostics::warning(const FileLocation& where, std::string message) {

@@ -5,10 +5,13 @@
 
 #include <cstddef>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace lanterne {
+
+class JsonLocations;
 
 // Messages stay bounded whatever the input: a file of a million bad keys must not
 // print a million lines, and a 5 MB key must not be echoed whole. After this many
@@ -53,7 +56,15 @@ struct Diagnostic {
 
 class Diagnostics {
   public:
+    // An error at JSON pointer `path` of `file` (empty: the whole file). Where `file`
+    // has a location table (locate), the error gets the line and column where the value
+    // starts, so every message about a JSON value reads "file:line:column: /path: ...".
     void error(std::string file, std::string path, std::string message);
+    // As error, at the line and column of the key that names the member at `path` (an
+    // unknown or repeated key) rather than of its value.
+    void key_error(std::string file, std::string path, std::string message);
+    // An error given whole, where it already knows its place.
+    void error(Diagnostic d);
     // An error at a line and column of a text file (malformed JSON, an ARB program),
     // with the lines to show under it (see Diagnostic::listing).
     void error(const FileLocation& where, std::string message,
@@ -83,6 +94,16 @@ class Diagnostics {
     // "warning: " and one line per warning kept, then the count of the others as above.
     std::string warnings_to_string() const;
 
+    // Where the values of JSON file `file` start (json_reader registers each file it
+    // parses): every later error and warning at a JSON pointer of that file is given
+    // its line and column from it, and one at the pointer of a number that was out of
+    // range (reported at its place by the reader) is dropped, being about the stand-in
+    // the parse read instead. Registering a file again replaces its table.
+    void locate(const std::string& file, std::shared_ptr<const JsonLocations> table);
+    // "scene.json:7:15: /objects/3/mesh": where the value at `path` of `file` is, as an
+    // error there would be placed; for a message about the file that value names.
+    std::string where(const std::string& file, const std::string& path) const;
+
   private:
     // The kept and the counted entries of one kind (errors or warnings).
     struct Listing {
@@ -93,10 +114,14 @@ class Diagnostics {
     static void add(Listing& listing, Diagnostic d);
     static bool limit_reached(const Listing& listing, const std::string& file);
     static std::string omitted_lines(const Listing& listing, const char* prefix, const char* what);
+    // Gives `d` its line and column from its file's table, at its key with `key`;
+    // false when it is about a stand-in and is dropped.
+    bool place(Diagnostic& d, bool key) const;
 
     Listing errors_;
     Listing warnings_;
     std::size_t error_count_ = 0;
+    std::map<std::string, std::shared_ptr<const JsonLocations>> tables_;
 };
 
 // `text` in double quotes, for naming a file or a value in a message; a text longer

@@ -6,6 +6,7 @@
 
 #include "base/diagnostics.h"
 #include "base/files.h"
+#include "base/json_locations.h"
 #include "base/json_nesting.h"
 #include "base/limits.h"
 #include "base/text.h"
@@ -21,6 +22,7 @@
 #include <fstream>
 #include <initializer_list>
 #include <iterator>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <system_error>
@@ -37,25 +39,11 @@ namespace lanterne::json_reader {
 // Objects keep the file's key order, so errors come out in a natural order.
 using Json = nlohmann::ordered_json;
 
-// One reference token of a JSON pointer (RFC 6901): "~" -> "~0", "/" -> "~1".
-inline std::string escape_token(const std::string& key) {
-    std::string out;
-    out.reserve(key.size());
-    for (char c : key) {
-        if (c == '~')
-            out += "~0";
-        else if (c == '/')
-            out += "~1";
-        else
-            out += c;
-    }
-    return out;
-}
-
 // A key longer than kMaxEchoBytes is cut (see excerpt): pointers only ever name a
-// value in a message, and a 5 MB key must not make every message under it 5 MB.
+// value in a message, and a 5 MB key must not make every message under it 5 MB. The
+// token is the one the location table enters the member by (json_pointer_token).
 inline std::string child(const std::string& pointer, const std::string& key) {
-    return pointer + "/" + escape_token(key.size() > kMaxEchoBytes ? excerpt(key) : key);
+    return pointer + "/" + json_pointer_token(key);
 }
 
 inline std::string child(const std::string& pointer, std::size_t index) {
@@ -324,7 +312,10 @@ inline std::string strip_exception_prefix(std::string what) {
 
 // Reads and parses `path`, comments allowed. A missing or unreadable file is one error naming the
 // file; malformed JSON is one error at file "<path>:<line>:<col>" with "invalid JSON: ...";
-// duplicate keys are errors at their pointer (the document is still returned). A file
+// a number out of range is an error at its place and the parse goes on; duplicate keys
+// are errors at their pointer (the document is still returned). The file's location
+// table is registered with `diag` (Diagnostics::locate), so that every later message
+// about one of its values names its line and column. A file
 // outside `confinement` is never read, so no message quotes it.
 // Returns whether `out` holds a document.
 inline bool read_json_file(const std::string& path, const std::string& what, Json& out,
@@ -343,6 +334,9 @@ inline bool read_json_file(const std::string& path, const std::string& what, Jso
                                                                    " arrays and objects");
         return false;
     }
+    // Where each value starts, for the messages about it; numbers out of range are
+    // replaced by stand-ins so that the parse goes on (base/json_locations.h).
+    auto locations = std::make_shared<JsonLocations>(JsonLocations::scan(text));
     Json document;
     std::vector<std::pair<std::string, std::string>> duplicates;
     detail::Sax sax(document, duplicates);
@@ -358,16 +352,33 @@ inline bool read_json_file(const std::string& path, const std::string& what, Jso
             sax.error_message = ex.what();
         }
     }
-    if (!ok || sax.failed) {
-        std::size_t line = 1, column = 1;
+    std::size_t line = 1, column = 1;
+    if (!ok || sax.failed)
         detail::line_column(text, sax.error_byte, line, column);
+    // Each number out of range at its place; past a syntax error the scan's pointers
+    // mean nothing, so only those before it.
+    for (const JsonLocations::OutOfRange& n : locations->out_of_range()) {
+        if (!ok || sax.failed) {
+            const int l = n.place.line, c = n.place.column;
+            if (l > int(line) || (l == int(line) && c >= int(column)))
+                break;
+        }
+        diag.error(
+            Diagnostic{path, n.place.line, n.place.column, n.pointer,
+                       "number " + n.token + " is out of range (" +
+                           (n.token[0] == '-' ? "smallest is -1.8e308)" : "largest is 1.8e308)")});
+    }
+    for (std::size_t i = 0; i < locations->more_out_of_range(); ++i)
+        diag.error(path, "", "number out of range"); // only counted: the cap is reached
+    if (!ok || sax.failed) {
         diag.error(FileLocation{path, int(line), int(column)},
                    "invalid JSON: " + detail::strip_exception_prefix(sax.error_message));
         return false;
     }
+    diag.locate(path, locations);
     for (const auto& [pointer, key] : duplicates)
-        diag.error(path, pointer,
-                   "duplicate key " + quote(key) + "; a key may appear only once in an object");
+        diag.key_error(path, pointer,
+                       "duplicate key " + quote(key) + "; a key may appear only once in an object");
     for (std::size_t i = 0; i < sax.more_duplicates; ++i)
         diag.error(path, "", "duplicate key"); // only counted: the cap is reached
 
@@ -448,6 +459,12 @@ class Reader {
         ++errors_;
     }
 
+    // As error, at the key naming the member at `pointer` (an unknown key).
+    void key_error(const std::string& pointer, const std::string& message) {
+        diag_.key_error(file_, pointer, message);
+        ++errors_;
+    }
+
     void warning(const std::string& pointer, const std::string& message) {
         diag_.warning(file_, pointer, message);
     }
@@ -481,7 +498,7 @@ class Reader {
             std::string suggestion = closest_match(it.key(), known);
             if (!suggestion.empty())
                 message += "; did you mean " + quote(suggestion) + "?";
-            error(child(pointer, it.key()), message);
+            key_error(child(pointer, it.key()), message);
         }
         return true;
     }

@@ -283,7 +283,28 @@ struct ObjStatements {
     // Numbers tinyobj would take silently for others: `v nan` reads as 0 and an index
     // beyond 32 bits wraps to another, valid one. The first such line and its word.
     Statement non_finite, huge_index;
+    // A relative index (-k) reaching before the file's first v, vt or vn: tinyobj reads
+    // one that resolves to -1 as "none given" and draws the face without it.
+    bool relative_out_of_range = false;
 };
+
+// Whether a relative index of `corner` reaches before the first of its kind, given the
+// v, vt and vn counts so far.
+bool relative_out_of_range(std::string_view corner, const std::size_t seen[3]) {
+    std::size_t start = 0;
+    for (int part = 0; part < 3 && start <= corner.size(); ++part) {
+        std::size_t end = corner.find('/', start);
+        end = end == std::string::npos ? corner.size() : end;
+        if (start < end && corner[start] == '-') {
+            const long index =
+                std::strtol(std::string(corner.substr(start, end - start)).c_str(), nullptr, 10);
+            if (long(seen[part]) + index < 0)
+                return true;
+        }
+        start = end + 1;
+    }
+    return false;
+}
 
 // A coordinate word that is not a finite number: strtod reads it whole as NaN or
 // Inf. (A word it cannot read at all is tinyobj's to report.)
@@ -317,10 +338,14 @@ bool huge_index(std::string_view corner) {
 ObjStatements scan_obj(const std::string& text, std::size_t max_triangles) {
     ObjStatements out;
     std::vector<std::string_view> words;
+    std::size_t seen[3] = {0, 0, 0}; // v, vt, vn so far
     for_each_line(text, [&](std::string_view line, int number) {
         words_in(line, words);
         if (words.size() < 2)
             return;
+        seen[0] += words[0] == "v" ? 1 : 0;
+        seen[1] += words[0] == "vt" ? 1 : 0;
+        seen[2] += words[0] == "vn" ? 1 : 0;
         if (words[0] == "f") {
             out.most_triangles += words.size() > 3 ? words.size() - 3 : 0;
             if (out.most_triangles <= max_triangles)
@@ -328,6 +353,9 @@ ObjStatements scan_obj(const std::string& text, std::size_t max_triangles) {
             for (std::size_t k = 1; k < words.size() && out.huge_index.line == 0; ++k)
                 if (huge_index(words[k]))
                     out.huge_index = {std::string(words[k]), number};
+            for (std::size_t k = 1; k < words.size() && !out.relative_out_of_range; ++k)
+                out.relative_out_of_range = words[k].find('-') != std::string_view::npos &&
+                                            relative_out_of_range(words[k], seen);
         } else if ((words[0] == "v" || words[0] == "vt" || words[0] == "vn") &&
                    out.non_finite.line == 0) {
             for (std::size_t k = 1; k < words.size() && out.non_finite.line == 0; ++k)
@@ -344,49 +372,79 @@ ObjStatements scan_obj(const std::string& text, std::size_t max_triangles) {
     return out;
 }
 
-// The first `f` line with an index out of range (as tinyobj resolves them: relative
-// indices against the count so far, absolute ones against the file's), and how many
-// such lines there are.
-std::pair<int, int> faces_out_of_range(const std::string& text, int nv, int nt, int nn) {
-    int first = 0, count = 0;
-    int v = 0, vt = 0, vn = 0;
+// The first index out of range of the `f` lines (as tinyobj resolves them: relative
+// indices against the count so far, absolute ones against the file's), which of the
+// face's corners holds it, and how many lines have one.
+struct BadIndex {
+    int line = 0;           // 0: none found in the text
+    int lines = 0;          // lines with an index out of range
+    std::size_t corner = 0; // 1-based, in the face
+    const char* kind = "v"; // "v", "vt" or "vn"
+    std::string index;      // as written
+    int available = 0;      // the file's count, or the count so far for a relative index
+};
+
+// "v index 9 is out of range (the file has 8 vertices)".
+std::string describe_bad_index(const BadIndex& bad) {
+    const std::string kind = bad.kind;
+    const bool one = bad.available == 1;
+    const char* what = kind == "v"    ? (one ? "vertex" : "vertices")
+                       : kind == "vt" ? (one ? "texture coordinate" : "texture coordinates")
+                                      : (one ? "normal" : "normals");
+    const int index = std::atoi(bad.index.c_str());
+    std::string out = "face corner " + std::to_string(bad.corner) + ": " + kind + " index " +
+                      bad.index + " is out of range (";
+    if (index == 0)
+        out += "indices start at 1";
+    else if (index < 0)
+        out +=
+            std::to_string(bad.available) + " " + what + (one ? " comes" : " come") + " before it";
+    else
+        out += "the file has " + std::to_string(bad.available) + " " + what;
+    out += ")";
+    if (bad.lines > 1)
+        out += "; " + std::to_string(bad.lines - 1) +
+               (bad.lines == 2 ? " more line has" : " more lines have") + " an index out of range";
+    return out;
+}
+
+BadIndex faces_out_of_range(const std::string& text, int nv, int nt, int nn) {
+    BadIndex bad;
+    int seen[3] = {0, 0, 0}; // v, vt, vn so far
+    const int total[3] = {nv, nt, nn};
+    const char* kinds[3] = {"v", "vt", "vn"};
     std::istringstream in(text);
     std::string line;
     for (int number = 1; std::getline(in, line); ++number) {
         std::vector<std::string> words = words_of(line);
         if (words.empty())
             continue;
-        if (words[0] == "v")
-            ++v;
-        else if (words[0] == "vt")
-            ++vt;
-        else if (words[0] == "vn")
-            ++vn;
+        for (int k = 0; k < 3; ++k)
+            seen[k] += words[0] == kinds[k] ? 1 : 0;
         if (words[0] != "f")
             continue;
-        auto valid = [](const std::string& part, int so_far, int total, bool optional) {
-            if (part.empty())
-                return optional;
-            int index = std::atoi(part.c_str());
-            int resolved = index > 0 ? index - 1 : so_far + index;
-            return index != 0 && resolved >= 0 && resolved < total;
-        };
-        bool bad = false;
-        for (std::size_t k = 1; k < words.size() && !bad; ++k) {
+        bool found = false;
+        for (std::size_t k = 1; k < words.size() && !found; ++k) {
             std::string parts[3];
             std::istringstream corner(words[k]);
             for (std::string& part : parts)
                 if (!std::getline(corner, part, '/'))
                     break;
-            bad = !valid(parts[0], v, nv, false) || !valid(parts[1], vt, nt, true) ||
-                  !valid(parts[2], vn, nn, true);
+            for (int p = 0; p < 3 && !found; ++p) {
+                if (parts[p].empty() && p > 0)
+                    continue; // vt and vn are optional
+                const int index = std::atoi(parts[p].c_str());
+                const int resolved = index > 0 ? index - 1 : seen[p] + index;
+                if (index != 0 && resolved >= 0 && resolved < total[p])
+                    continue;
+                found = true;
+                if (bad.lines == 0)
+                    bad = {number, 0, k, kinds[p], parts[p], index < 0 ? seen[p] : total[p]};
+            }
         }
-        if (bad) {
-            if (count++ == 0)
-                first = number;
-        }
+        bad.lines += found ? 1 : 0;
     }
-    return {first, count};
+    return bad;
 }
 
 // ---------------------------------------------------------------- MTL scan
@@ -918,38 +976,33 @@ Faces collect_triangles(const ParsedObj& parsed, const ObjStatements& statements
     return faces;
 }
 
-// Every problem of the faces and coordinates, reported; false when there was one.
+// Every problem of the faces and coordinates, reported at its line of the OBJ file
+// (0: the whole file); false when there was one.
+using ObjError = std::function<void(int line, const std::string&)>;
 bool faces_usable(const Faces& faces, const ObjStatements& statements, const std::string& text,
-                  const ParsedObj& parsed, const std::string& obj,
-                  const std::function<void(const std::string&)>& error) {
+                  const ParsedObj& parsed, const ObjError& error) {
     bool ok = true;
-    if (faces.bad_index) {
-        auto [line, count] = faces_out_of_range(text, parsed.vertex_count(),
+    if (faces.bad_index || statements.relative_out_of_range) {
+        const BadIndex bad = faces_out_of_range(text, parsed.vertex_count(),
                                                 parsed.texcoord_count(), parsed.normal_count());
-        std::string where;
-        if (line > 0)
-            where = " at line " + std::to_string(line) +
-                    (count > 1 ? " (and " + std::to_string(count - 1) + " more lines)" : "");
-        error(obj + " has a face index out of range" + where);
+        error(bad.line, bad.line > 0 ? describe_bad_index(bad) : "a face index is out of range");
         ok = false;
     }
     if (statements.non_finite.line > 0) {
-        error(obj + " has a coordinate that is not a finite number at line " +
-              std::to_string(statements.non_finite.line) + " (" + statements.non_finite.value +
-              ")");
+        error(statements.non_finite.line,
+              "a coordinate is not a finite number (" + statements.non_finite.value + ")");
         ok = false;
     } else if (faces.bad_value) {
-        error(obj + " has a coordinate that is not a finite number");
+        error(0, "a coordinate is not a finite number");
         ok = false;
     }
     if (statements.huge_index.line > 0) {
-        error(obj + " has a face index beyond 32 bits at line " +
-              std::to_string(statements.huge_index.line) + " (" + statements.huge_index.value +
-              ")");
+        error(statements.huge_index.line,
+              "a face index is beyond 32 bits (" + statements.huge_index.value + ")");
         ok = false;
     }
-    if (faces.triangles.empty() && !faces.bad_index) {
-        error(obj + " has no faces");
+    if (faces.triangles.empty() && !faces.bad_index && !statements.relative_out_of_range) {
+        error(0, "the file has no faces");
         ok = false;
     }
     return ok;
@@ -1278,6 +1331,14 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
     ObjLoadStats& cost = stats ? *stats : counted;
     cost = ObjLoadStats{};
     const std::string obj = "OBJ " + lanterne::quoted(path);
+    // Errors in the file at `path:line: ` (as MTL messages are), with the scene value
+    // that names it under them; one about finding the file at that value.
+    const std::vector<std::string> named_by =
+        json_path.empty() ? std::vector<std::string>{}
+                          : std::vector<std::string>{"the mesh of " + diag.where(file, json_path)};
+    const ObjError error_in_obj = [&](int line, const std::string& message) {
+        diag.error(Diagnostic{path, line, 0, "", message, named_by});
+    };
     const std::function<void(const std::string&)> error = [&](const std::string& message) {
         diag.error(file, json_path, message);
     };
@@ -1294,9 +1355,9 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
     // From the scan, before tinyobj parses: a 256 MiB file of faces was refused after
     // 82 s and 6.6 GB (issue 20).
     if (statements.most_triangles > max_triangles) {
-        error(obj + " has more than " + std::to_string(max_triangles) +
-              " triangles, the limit of one mesh (its faces make " +
-              std::to_string(statements.most_triangles) + ")");
+        error_in_obj(0, "more than " + std::to_string(max_triangles) +
+                            " triangles, the limit of one mesh (its faces make " +
+                            std::to_string(statements.most_triangles) + ")");
         return false;
     }
     MaterialLibraries libraries =
@@ -1305,18 +1366,18 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
     std::string message;
     cost.parsed_bytes = text.size();
     if (!parse_with_tinyobj(text, dir, libraries, confinement, parsed, message)) {
-        error("cannot parse " + obj + (message.empty() ? std::string() : ": " + message));
+        error_in_obj(0, "cannot parse" + (message.empty() ? std::string() : ": " + message));
         return false;
     }
     warn_of_unknown_materials(statements, libraries.missing, parsed.materials, path, diag);
 
     const Faces faces = collect_triangles(parsed, statements, max_triangles, cost.ear_work);
     if (faces.too_many_triangles) {
-        error(obj + " has more than " + std::to_string(max_triangles) +
-              " triangles, the limit of one mesh");
+        error_in_obj(0, "more than " + std::to_string(max_triangles) +
+                            " triangles, the limit of one mesh");
         return false;
     }
-    if (!faces_usable(faces, statements, text, parsed, obj, error))
+    if (!faces_usable(faces, statements, text, parsed, error_in_obj))
         return false;
 
     Mesh& mesh = out.mesh;

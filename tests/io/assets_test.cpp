@@ -493,7 +493,8 @@ TEST(Obj, IndexOutOfRangeIsAnError) {
     Diagnostics diag;
     std::string obj = (kAssets / "asset_bad_index.obj").string();
     EXPECT_FALSE(load_obj(obj, "s", "", model, diag));
-    EXPECT_TRUE(diag.contains("OBJ \"" + obj + "\" has a face index out of range at line "))
+    EXPECT_TRUE(diag.contains(obj + ":5: face corner 3: v index 7 is out of range (the file has 3 "
+                                    "vertices)"))
         << diag.to_string();
 }
 
@@ -506,9 +507,10 @@ TEST_F(ObjTest, IndexOutOfRangeNamesTheLine) {
     Diagnostics diag;
     EXPECT_FALSE(load_obj(obj, "scene.json", "/objects/0/mesh", model, diag));
     ASSERT_EQ(diag.size(), 1u) << diag.to_string();
-    EXPECT_EQ(diag.items()[0].to_string(), "scene.json: /objects/0/mesh: OBJ \"" + obj +
-                                               "\" has a face index out of range at line 6 "
-                                               "(and 1 more lines)");
+    EXPECT_EQ(diag.items()[0].to_string(),
+              obj + ":6: face corner 3: v index 7 is out of range (the file has 3 vertices); 1 "
+                    "more line has an index out of range\n    the mesh of scene.json: "
+                    "/objects/0/mesh");
 }
 
 TEST_F(ObjTest, OtherBadIndicesAreErrors) {
@@ -552,8 +554,7 @@ TEST_F(ObjTest, GarbageAndEmptyFilesAreErrors) {
     ObjModel model;
     Diagnostics diag;
     EXPECT_FALSE(load_obj(path("points.obj"), "s", "", model, diag));
-    EXPECT_TRUE(diag.contains("OBJ \"" + path("points.obj") + "\" has no faces"))
-        << diag.to_string();
+    EXPECT_TRUE(diag.contains(path("points.obj") + ": the file has no faces")) << diag.to_string();
 }
 
 TEST_F(ObjTest, NonFiniteCoordinatesAreErrors) {
@@ -660,14 +661,13 @@ TEST_F(ObjTest, Utf16AndByteOrderMarksAreRead) {
 // at their line.
 TEST_F(ObjTest, NonFiniteCoordinatesAndIndicesBeyond32BitsAreErrorsAtTheirLine) {
     const std::pair<std::string, std::string> cases[] = {
-        {"v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n",
-         "has a coordinate that is not a finite number at line 2 (nan)"},
+        {"v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", ":2: a coordinate is not a finite number (nan)"},
         {"v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1e400\nf 1//1 2//1 3//1\n",
-         "has a coordinate that is not a finite number at line 4 (1e400)"},
+         ":4: a coordinate is not a finite number (1e400)"},
         {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4294967299\n",
-         "has a face index beyond 32 bits at line 4 (4294967299)"},
+         ":4: a face index is beyond 32 bits (4294967299)"},
         {"v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/1 3/-4294967297\n",
-         "has a face index beyond 32 bits at line 5 (3/-4294967297)"},
+         ":5: a face index is beyond 32 bits (3/-4294967297)"},
     };
     for (const auto& [text, message] : cases) {
         ObjModel model;

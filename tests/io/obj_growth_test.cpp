@@ -395,9 +395,9 @@ TEST(ObjGrowth, TheTriangleLimitIsCheckedBeforeParsing) {
         EXPECT_FALSE(load_obj(obj, "scene.json", "/objects/0/mesh", model, diag, {}, 1000, &stats));
         ASSERT_EQ(diag.size(), 1u) << diag.to_string();
         EXPECT_EQ(diag.items()[0].to_string(),
-                  "scene.json: /objects/0/mesh: OBJ \"" + obj +
-                      "\" has more than 1000 triangles, the limit of one mesh (its faces make " +
-                      std::to_string(faces / 2 * 3) + ")");
+                  obj + ": more than 1000 triangles, the limit of one mesh (its faces make " +
+                      std::to_string(faces / 2 * 3) +
+                      ")\n    the mesh of scene.json: /objects/0/mesh");
         EXPECT_EQ(stats.parsed_bytes, 0u) << faces;
     }
 }

@@ -87,9 +87,9 @@ TEST(ResourceLimits, AMeshOfMoreTrianglesThanItsLimitIsAnErrorAtItsJsonPath) {
     Diagnostics diag;
     EXPECT_FALSE(load_obj(obj, "scene.json", "/objects/0/mesh", model, diag, {}, 2));
     ASSERT_EQ(diag.size(), 1u) << diag.to_string();
-    EXPECT_EQ(diag.items()[0].to_string(), "scene.json: /objects/0/mesh: OBJ \"" + obj +
-                                               "\" has more than 2 triangles, the limit of one "
-                                               "mesh (its faces make 3)");
+    EXPECT_EQ(diag.items()[0].to_string(), obj + ": more than 2 triangles, the limit of one "
+                                                 "mesh (its faces make 3)\n    the mesh of "
+                                                 "scene.json: /objects/0/mesh");
 
     Diagnostics at;
     EXPECT_TRUE(load_obj(obj, "scene.json", "/objects/0/mesh", model, at, {}, 3)) << at.to_string();
@@ -105,7 +105,7 @@ TEST(ResourceLimits, APolygonPastTheLimitIsRefusedBeforeItIsTriangulated) {
     ObjModel model;
     Diagnostics diag;
     EXPECT_FALSE(load_obj(obj, "scene.json", "/objects/0/mesh", model, diag, {}, 3));
-    EXPECT_TRUE(diag.contains("has more than 3 triangles, the limit of one mesh"))
+    EXPECT_TRUE(diag.contains(": more than 3 triangles, the limit of one mesh"))
         << diag.to_string();
 }
 

@@ -516,8 +516,6 @@ TEST(SceneParse, MalformedJsonReportsLineAndColumn) {
         {"{\n\n  \"camera\": tru\n}", ":3:16",
          "invalid JSON: syntax error while parsing value - invalid literal"},
         {"[1] x", ":1:5", "invalid JSON: syntax error while parsing value - invalid literal"},
-        {"{\"lights\": [{\"radius\": 1e999}]}", ":1:24",
-         "invalid JSON: number overflow parsing '1e999'"},
         {"{\"a\": \"x\ny\"}", ":1:9",
          "invalid JSON: syntax error while parsing value - invalid string"},
         {"{\"a\": \"\xff\"}", ":1:8",
@@ -540,6 +538,27 @@ TEST(SceneParse, MalformedJsonReportsLineAndColumn) {
         EXPECT_TRUE(starts_with(bad.diag.items()[0].message, c.message))
             << bad.diag.items()[0].message;
     }
+}
+
+// Issue 21: one 1e400 hid every other error of the file behind "invalid JSON". It is an
+// error at its place, and the parse goes on to the file's other errors; the checks of
+// the value (a radius must be at most ...) say nothing of the stand-in read instead.
+TEST(SceneParse, ANumberOutOfRangeIsAnErrorAtItsPlaceAndTheOtherErrorsFollow) {
+    TempDir dir;
+    const std::string file =
+        dir.write("big.json", "{\"lights\": [{\"radius\": 1e999},\n {\"radius\": -2, \"radus\": 1,"
+                              " \"position\": [0, -1e999, 0]}]}");
+    Diagnostics diag;
+    parse_scene(file, diag);
+    EXPECT_EQ(
+        diag.to_string(),
+        file + ":1:24: /lights/0/radius: number 1e999 is out of range (largest is 1.8e308)\n" +
+            file +
+            ":2:45: /lights/1/position/1: number -1e999 is out of range (smallest is "
+            "-1.8e308)\n" +
+            file + ":2:17: /lights/1/radus: unknown key \"radus\"; did you mean \"radius\"?\n" +
+            file + ":2:13: /lights/1/radius: must be a positive number, got -2\n");
+    EXPECT_EQ(diag.size(), 4u);
 }
 
 TEST(SceneParse, MissingOrUnreadableSceneFile) {
@@ -569,8 +588,9 @@ TEST(SceneParse, UnknownKeyWithSuggestion) {
     ASSERT_EQ(diag.size(), 1u) << diag.to_string();
     EXPECT_EQ(diag.items()[0].file, file);
     EXPECT_EQ(diag.items()[0].path, "/lights/1/radus");
+    // At the key, line 4 column 22, so that an editor jumps there (issue 21).
     EXPECT_EQ(diag.items()[0].to_string(),
-              file + ": /lights/1/radus: unknown key \"radus\"; did you mean \"radius\"?");
+              file + ":4:22: /lights/1/radus: unknown key \"radus\"; did you mean \"radius\"?");
 
     Parsed p = parse_text(R"({"camera": {"fov": 40, "wobble": 1}, "materails": {},
         "materials": {"m": {"difuse": "a.png", "normal_gren": "up"}},
@@ -595,7 +615,7 @@ TEST(SceneParse, ReadmeExampleMessage) {
     parse_scene("scene.json", diag);
     ASSERT_EQ(diag.size(), 1u);
     EXPECT_EQ(diag.to_string(),
-              "scene.json: /lights/1/radius: must be a positive number, got -2\n");
+              "scene.json:1:39: /lights/1/radius: must be a positive number, got -2\n");
 }
 
 TEST(SceneParse, WrongTypes) {
@@ -1046,8 +1066,12 @@ TEST(SceneAssets, FailingAssetsReportedAtTheirJsonPointer) {
     const std::string file = data("scenes/missing_assets.json");
     Diagnostics diag;
     Scene s = load_scene(file, diag);
+    // An error in an OBJ file is at its own file (and line), the scene value that
+    // names it under the message.
+    const std::string garbage = data("assets/scene_garbage.obj");
     for (const Diagnostic& d : diag.items())
-        EXPECT_EQ(d.file, file) << d.to_string();
+        if (d.file != garbage)
+            EXPECT_EQ(d.file, file) << d.to_string();
 
     struct Expected {
         std::string pointer;
@@ -1066,15 +1090,15 @@ TEST(SceneAssets, FailingAssetsReportedAtTheirJsonPointer) {
          "cannot read vertex program \"" + data("assets/no_such.vp") + "\": no such file"},
     };
     for (const Expected& e : expected) {
+        // The garbage OBJ may be refused as unparsable or as having no faces.
+        if (e.pointer == "/objects/1/mesh") {
+            EXPECT_TRUE(diag.contains("the mesh of " + file)) << diag.to_string();
+            EXPECT_TRUE(diag.contains(garbage + ": ")) << diag.to_string();
+            continue;
+        }
         const Diagnostic* d = find_error(diag, e.pointer);
         ASSERT_NE(d, nullptr) << e.pointer << "\n" << diag.to_string();
-        // The garbage OBJ may be refused as unparsable or as having no faces.
-        if (e.pointer == "/objects/1/mesh")
-            EXPECT_NE(d->message.find("OBJ \"" + data("assets/scene_garbage.obj") + "\""),
-                      std::string::npos)
-                << d->message;
-        else
-            EXPECT_TRUE(starts_with(d->message, e.message_start)) << d->message;
+        EXPECT_TRUE(starts_with(d->message, e.message_start)) << d->message;
     }
     // One error per failing asset: the garbage OBJ is used twice but reported once.
     EXPECT_EQ(diag.size(), 6u) << diag.to_string();

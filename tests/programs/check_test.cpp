@@ -85,7 +85,7 @@ TEST(Check, UnknownKeySuggestsTheClosest) {
     EXPECT_EQ(r.status, 2);
     EXPECT_CONTAINS(
         r.output,
-        "unknown_key.json: /lights/1/radus: unknown key \"radus\"; did you mean \"radius\"?");
+        "unknown_key.json:4:22: /lights/1/radus: unknown key \"radus\"; did you mean \"radius\"?");
 }
 
 TEST(Check, MaxImagePixelsLowersTheImageLimitAndIsChecked) {
@@ -264,7 +264,8 @@ TEST_F(Scratch, NegativeRadiusNamesFilePathAndValue) {
     std::string scene = write("scene.json", R"({"lights": [{"radius": 1}, {"radius": -2}]})");
     Result r = run("check " + scene);
     EXPECT_EQ(r.status, 2);
-    EXPECT_CONTAINS(r.output, "scene.json: /lights/1/radius: must be a positive number, got -2");
+    EXPECT_CONTAINS(r.output,
+                    "scene.json:1:39: /lights/1/radius: must be a positive number, got -2");
 }
 
 TEST_F(Scratch, WrongTypesAreReportedNotCrashed) {
@@ -407,7 +408,8 @@ TEST_F(Scratch, ACameraLookingAlongAnUpItGivesIsAnError) {
               R"({"camera": {"position": [0, 5, 0], "target": [0, 0, 0], "up": [0, 2, 0]}})");
     Result r = run("check " + scene);
     EXPECT_EQ(r.status, 2);
-    EXPECT_CONTAINS(r.output, "scene.json: /camera/up: must not point along the view direction");
+    EXPECT_CONTAINS(r.output,
+                    "scene.json:1:63: /camera/up: must not point along the view direction");
 }
 
 // Issue 19: the default up along the view is not the writer's choice: it turns to
@@ -419,8 +421,9 @@ TEST_F(Scratch, ACameraLookingStraightDownWithTheDefaultUpTurnsItsUp) {
                   std::string(R"({"camera": {"position": [0, 5, 0], "target": )") + target + "}}");
         Result r = run("check " + scene);
         EXPECT_EQ(r.status, 0) << r.output;
-        EXPECT_CONTAINS(r.output, "scene.json: /camera/up: not given, and the default [0, 1, 0] "
-                                  "points along the view direction; using [0, 0, -1]");
+        // "up" is not in the file: placed at the camera that lacks it.
+        EXPECT_CONTAINS(r.output, "scene.json:1:12: /camera/up: not given, and the default [0, 1, "
+                                  "0] points along the view direction; using [0, 0, -1]");
     }
 }
 
