@@ -1,5 +1,9 @@
 #include "base/files.h"
 
+#include "base/diagnostics.h"
+
+#include <dirent.h>
+
 #include <fcntl.h>
 #include <poll.h>
 #include <sys/syscall.h>
@@ -395,12 +399,15 @@ struct FdCloser {
     }
 };
 
+std::string missing_file_hint(const std::string& path, const Confinement& confinement);
+
 // The descriptor of `path` opened for reading when it is a regular file, else -1
 // with `why` set. O_NONBLOCK: opening a FIFO otherwise waits for a writer forever.
 int open_regular(const std::string& path, struct stat* st, std::string* why) {
     int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
     if (fd < 0) {
-        *why = open_failure(errno);
+        const int code = errno;
+        *why = open_failure(code) + (code == ENOENT ? missing_file_hint(path, {}) : "");
         return -1;
     }
     if (::fstat(fd, st) != 0) {
@@ -577,6 +584,53 @@ std::string opened_path(int fd) {
     return std::string(target.data(), std::size_t(n));
 }
 
+// The names of the folder of the missing file `path`, at most kMaxListedNames of them,
+// sorted (so that a tie is broken the same way on every file system). Confined, the
+// folder is opened without following a last symlink and listed only when the opened
+// folder lies inside: no name outside is ever read.
+std::vector<std::string> folder_names(const std::string& path, const Confinement& confinement) {
+    std::string folder = std::filesystem::path(path).parent_path().string();
+    folder = folder.empty() ? "." : folder;
+    const int nofollow = confinement.active() ? O_NOFOLLOW : 0;
+    const int fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC | nofollow);
+    if (fd < 0)
+        return {};
+    if (confinement.active()) {
+        const std::string where = opened_path(fd);
+        if (where.empty() || !confinement.admits_resolved(where)) {
+            ::close(fd);
+            return {};
+        }
+    }
+    DIR* dir = ::fdopendir(fd);
+    if (!dir) {
+        ::close(fd);
+        return {};
+    }
+    std::vector<std::string> names;
+    while (names.size() < kMaxListedNames) {
+        const dirent* entry = ::readdir(dir);
+        if (!entry)
+            break;
+        const std::string name = entry->d_name;
+        if (name != "." && name != "..")
+            names.push_back(name);
+    }
+    ::closedir(dir);
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+// "; did you mean "stone_normal.png"?" when the folder of the missing `path` holds a
+// name close to its own (closest_match, as keys and values get), else "".
+std::string missing_file_hint(const std::string& path, const Confinement& confinement) {
+    const std::string name = std::filesystem::path(path).filename().string();
+    if (name.empty() || name.size() > kMaxSuggestedBytes)
+        return "";
+    const std::string best = closest_match(name, folder_names(path, confinement));
+    return best.empty() || best == name ? "" : "; did you mean " + quoted(best) + "?";
+}
+
 std::function<void()> confined_open_hook;
 std::atomic<bool> use_openat2{true};
 
@@ -635,8 +689,10 @@ int open_confined(const std::string& path, const Confinement& confinement, struc
         // A folder swapped for a symlink outside since the resolution: the open failed
         // out there, and "no such file" would tell what exists there. Checked again
         // against the folder (openat2 never left it, and says so itself).
-        *why = escaped || !confinement.admits(path, nullptr) ? confinement.outside()
-                                                             : open_failure(code);
+        *why = escaped || !confinement.admits(path, nullptr)
+                   ? confinement.outside()
+                   : open_failure(code) +
+                         (code == ENOENT ? missing_file_hint(resolved, confinement) : "");
         return -1;
     }
     const std::string where = opened_path(handle.fd);

@@ -86,11 +86,17 @@ class Confinement {
     std::string folder_, root_; // root_: canonical, absolute
 };
 
+// How many names of a folder are read to suggest one for a missing file ("no such
+// file; did you mean "stone_normal.png"?"): past it the rest of the folder is not
+// listed, so a folder of a million files costs no more than this.
+inline constexpr std::size_t kMaxListedNames = 10000;
+
 // Reads all of `path` into `bytes` when it is a regular file of at most `max_bytes`
 // (inside `confinement`'s folder when it has one: checked before the file is opened).
 // Otherwise returns false and `error` says why, for "cannot read PATH: why"
-// ("no such file", "is a FIFO, not a regular file", "is 300 MiB, more than the
-// 256 MiB limit", "is outside ...", ...); never blocks on a FIFO or device.
+// ("no such file", with the closest name of its folder where one is close:
+// "no such file; did you mean "stone.png"?", "is a FIFO, not a regular file", "is 300 MiB, more
+// than the 256 MiB limit", "is outside ...", ...); never blocks on a FIFO or device.
 bool read_regular_file(const std::string& path, std::size_t max_bytes, std::string* bytes,
                        std::string* error, const Confinement& confinement = {});
 // Whether `path` opens (without blocking) as a regular file; `error` as above.
