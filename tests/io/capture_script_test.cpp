@@ -141,8 +141,13 @@ TEST(CaptureScript, AllErrorsReported) {
         "/frames/3/tiem: unknown key \"tiem\"; did you mean \"time\"?",
     };
     ASSERT_EQ(diag.size(), expected.size()) << diag.to_string();
-    for (std::size_t i = 0; i < expected.size(); ++i)
-        EXPECT_EQ(diag.items()[i].to_string(), file + ": " + expected[i]);
+    // Each at its line and column (issue 21); the places are tested in errors_test.
+    for (std::size_t i = 0; i < expected.size(); ++i) {
+        const Diagnostic& d = diag.items()[i];
+        EXPECT_EQ(d.file, file);
+        EXPECT_GT(d.line, 0) << d.to_string();
+        EXPECT_EQ(d.path + ": " + d.message, expected[i]);
+    }
 }
 
 TEST(CaptureScript, Errors) {

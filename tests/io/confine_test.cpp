@@ -31,7 +31,8 @@ bool contains(const std::string& text, const std::string& part) {
 const Diagnostic* error_at(const Diagnostics& diag, const std::string& file,
                            const std::string& pointer, int line = 0) {
     for (const Diagnostic& d : diag.items())
-        if (d.file == file && d.path == pointer && d.line == line)
+        // A JSON pointer's error has its place in the scene too (issue 21).
+        if (d.file == file && d.path == pointer && (!pointer.empty() || d.line == line))
             return &d;
     return nullptr;
 }

@@ -39,7 +39,7 @@ TEST(ResourceLimits, MoreObjectsThanTheLimitIsOneErrorAtObjects) {
     parse_scene(over.path(), diag);
     ASSERT_EQ(diag.size(), 1u) << diag.to_string();
     EXPECT_EQ(diag.items()[0].to_string(),
-              over.path() + ": /objects: 1000001 objects, more than the limit of 1000000");
+              over.path() + ":1:13: /objects: 1000001 objects, more than the limit of 1000000");
 
     TempFile at("{\"objects\": " + nulls(kMaxObjects) + "}");
     Diagnostics at_diag;
@@ -52,10 +52,11 @@ TEST(ResourceLimits, MoreLightsThanTheLimitIsOneErrorAtLights) {
     Diagnostics diag;
     parse_scene(over.path(), diag);
     ASSERT_EQ(diag.size(), 1u) << diag.to_string();
-    EXPECT_EQ(diag.items()[0].to_string(),
-              over.path() +
-                  ": /lights: 1000001 lights, more than the limit of 1000000 (the light passes' "
-                  "single-precision sum stays finite for at most that many)");
+    EXPECT_EQ(
+        diag.items()[0].to_string(),
+        over.path() +
+            ":1:12: /lights: 1000001 lights, more than the limit of 1000000 (the light passes' "
+            "single-precision sum stays finite for at most that many)");
 
     TempFile at("{\"lights\": " + nulls(kMaxLights) + "}");
     Diagnostics at_diag;
@@ -69,7 +70,7 @@ TEST(ResourceLimits, MoreCaptureFramesThanTheLimitIsOneErrorAtFrames) {
     parse_capture_script(over.path(), Camera{}, diag);
     ASSERT_EQ(diag.size(), 1u) << diag.to_string();
     EXPECT_EQ(diag.items()[0].to_string(),
-              over.path() + ": /frames: 10001 frames, more than the limit of 10000");
+              over.path() + ":1:12: /frames: 10001 frames, more than the limit of 10000");
 
     TempFile at("{\"frames\": " + nulls(kMaxCaptureFrames) + "}");
     Diagnostics at_diag;
@@ -122,7 +123,7 @@ TEST(ResourceLimits, MoreTrianglesInTheSceneThanItsLimitIsAnErrorAtTheMeshThatPa
     load_scene_assets(scene, diag, record, 5);
     ASSERT_EQ(diag.size(), 1u) << diag.to_string();
     EXPECT_EQ(diag.items()[0].to_string(),
-              scene_path + ": /objects/2/mesh: OBJ \"" + dir.path("b.obj") +
+              scene_path + ":1:61: /objects/2/mesh: OBJ \"" + dir.path("b.obj") +
                   "\" brings the scene to 6 triangles, more than the limit of 5");
 
     // Instances of one mesh count once: it is loaded once.

@@ -831,8 +831,13 @@ TEST(SceneParse, AllErrorsOfTheFileAreReported) {
     };
     ASSERT_EQ(diag.size(), expected.size()) << diag.to_string();
     EXPECT_EQ(diag.size(), 14u);
-    for (std::size_t i = 0; i < expected.size(); ++i)
-        EXPECT_EQ(diag.items()[i].to_string(), file + ": " + expected[i]);
+    // Each at its line and column (issue 21); the places are tested in errors_test.
+    for (std::size_t i = 0; i < expected.size(); ++i) {
+        const Diagnostic& d = diag.items()[i];
+        EXPECT_EQ(d.file, file);
+        EXPECT_GT(d.line, 0) << d.to_string();
+        EXPECT_EQ(d.path + ": " + d.message, expected[i]);
+    }
 
     // load_scene does not go on to phase 2 (the mesh exists, but nothing is loaded).
     Diagnostics diag2;
@@ -1069,9 +1074,11 @@ TEST(SceneAssets, FailingAssetsReportedAtTheirJsonPointer) {
     // An error in an OBJ file is at its own file (and line), the scene value that
     // names it under the message.
     const std::string garbage = data("assets/scene_garbage.obj");
-    for (const Diagnostic& d : diag.items())
-        if (d.file != garbage)
+    for (const Diagnostic& d : diag.items()) {
+        if (d.file != garbage) {
             EXPECT_EQ(d.file, file) << d.to_string();
+        }
+    }
 
     struct Expected {
         std::string pointer;

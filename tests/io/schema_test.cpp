@@ -256,7 +256,9 @@ INSTANTIATE_TEST_SUITE_P(
                        R"({"materials": {"m": 3}, "objects": [{"mesh": )" + quad +
                            R"(, "material": "m"}, {"mesh": ")" + asset("scene_garbage.obj") +
                            R"("}]})",
-                       {"/materials/m", "/objects/1/mesh"}},
+                       // The garbage mesh's error is in the OBJ file itself, no pointer
+                       // (the scene value that names it is listed under the message).
+                       {"/materials/m", ""}},
         BothPhasesCase{"SharedMissingMeshReportedOnce",
                        R"({"objects": [{"mesh": )" + missing_mesh + R"(, "scale": 0}, {"mesh": )" +
                            missing_mesh + R"(, "material": 1}]})",

@@ -44,7 +44,7 @@ TEST_F(Confine, ASceneWhollyInsideChecksAsWithout) {
 
 TEST_F(Confine, AMeshOutsideIsExitTwoAtItsPointerOnEveryCommand) {
     const std::string scene = scene_in_shared(R"("objects": [{"mesh": "../secret.obj"}])");
-    const std::string message = scene + ": /objects/0/mesh: cannot read OBJ \"" +
+    const std::string message = scene + ":1:74: /objects/0/mesh: cannot read OBJ \"" +
                                 (dir_ / "secret.obj").string() + "\": is outside the folder \"" +
                                 shared.string() + "\" " + kOutside;
     const std::string out = (dir_ / "out").string();
@@ -96,7 +96,7 @@ TEST_F(Confine, AProgramOutsideIsRefusedAndNeverQuoted) {
         Result r = run(command + confine());
         EXPECT_EQ(r.status, 2) << r.output;
         EXPECT_CONTAINS(r.output, scene +
-                                      ": /materials/m/program/vertex: cannot read vertex "
+                                      ":1:95: /materials/m/program/vertex: cannot read vertex "
                                       "program \"" +
                                       (dir_ / "secret.vp").string() + "\": is outside the folder");
         EXPECT_EQ(r.output.find(kSecret), std::string::npos) << r.output;
