@@ -18,8 +18,19 @@
 //    written back, so the frame stays orthonormal with the normal that is drawn);
 //    this happens before splitting, so both sides of a seam get the same normal;
 //  - a vertex whose accumulated tangent vanishes or is parallel to the normal takes
-//    one derived from the accumulated bitangent, else any unit vector perpendicular
-//    to the normal (from the axis least aligned with it), handedness +1.
+//    one derived from the accumulated bitangent, else the normal's frame below.
+//
+// Frames from the normal alone, where the UVs give none (every triangle at a vertex
+// without UV area), and for every vertex of a mesh whose UVs are broken as a whole
+// (fewer than half its triangles with UV area, as a model whose every `vt` is 0 or
+// 0.1): the tangent is one axis of the mesh projected onto the tangent plane, the
+// axis the fewest of the mesh's normals are nearly along, handedness +1. That
+// field is smooth except near the two poles where the normal is along the axis, so
+// neighbouring vertices have nearly the same frame and the tangent-space vectors the
+// light pass interpolates stay consistent: a flat normal map, or none, shades like
+// the vertex normal. (Before, each such vertex took the axis least aligned with its
+// own normal: a frame that jumped by 90 degrees across the mesh, 36 dB against the
+// reference on such a model.) Near a pole, any_perpendicular takes over.
 #include "geometry/mesh.h"
 
 #include <cmath>
@@ -183,6 +194,8 @@ void split_seams(Mesh& mesh, const TriangleFrames& tf) {
         copy_of[i] = static_cast<std::uint32_t>(mesh.vertices.size());
         const Vertex copy = mesh.vertices[i];
         mesh.vertices.push_back(copy);
+        if (mesh.has_colors())
+            mesh.colors.push_back(mesh.colors[i]);
     }
     for (std::size_t t = 0; t < nt; ++t) {
         if (!tf.has_frame[t] || !tf.frames[t].negative)
@@ -195,10 +208,38 @@ void split_seams(Mesh& mesh, const TriangleFrames& tf) {
     }
 }
 
+// The axis the normal frames project: of x, y and z the one the fewest normals are
+// nearly along (area-weighted (n.axis)^8: near its poles the frame turns fast, and
+// on a torus the axis of revolution would have whole circles of them).
+glm::vec3 frame_axis(const Mesh& mesh) {
+    glm::dvec3 along(0.0);
+    for (const glm::vec3& c : accumulated_face_normals(mesh)) {
+        const double len = glm::length(glm::dvec3(c));
+        if (!(len > 0.0) || !std::isfinite(len))
+            continue;
+        const glm::dvec3 n = glm::dvec3(c) / len, n2 = n * n, n4 = n2 * n2;
+        along += len * n4 * n4;
+    }
+    if (along.x <= along.y && along.x <= along.z)
+        return glm::vec3(1, 0, 0);
+    return along.y <= along.z ? glm::vec3(0, 1, 0) : glm::vec3(0, 0, 1);
+}
+
+// The frame from the normal alone: `axis` projected onto the tangent plane, or near
+// its poles (within 0.06 degrees) any perpendicular; handedness +1.
+glm::vec4 normal_frame(const glm::vec3& n, const glm::vec3& axis) {
+    glm::vec3 t;
+    const glm::vec3 projected = axis - n * glm::dot(n, axis);
+    if (glm::length(projected) > 1e-3f && try_normalize(projected, t))
+        return glm::vec4(t, 1.0f);
+    return glm::vec4(any_perpendicular(n), 1.0f);
+}
+
 // The tangent frame of a vertex with normal `n` from its summed tangent and
 // bitangent directions: the tangent made perpendicular to n, else one from the
 // bitangent, else any perpendicular; w the bitangent's handedness.
-glm::vec4 vertex_tangent(const glm::vec3& n, const glm::vec3& tan, const glm::vec3& bit) {
+glm::vec4 vertex_tangent(const glm::vec3& n, const glm::vec3& tan, const glm::vec3& bit,
+                         const glm::vec3& axis) {
     glm::vec3 t;
     const float tlen = glm::length(tan);
     const glm::vec3 t_perp = tan - n * glm::dot(n, tan);
@@ -207,14 +248,26 @@ glm::vec4 vertex_tangent(const glm::vec3& n, const glm::vec3& tan, const glm::ve
         return glm::vec4(t, glm::dot(glm::cross(n, t), bit) < 0.0f ? -1.0f : 1.0f);
     if (glm::length(b_perp) > 1e-4f * glm::length(bit) && try_normalize(glm::cross(b_perp, n), t))
         return glm::vec4(t, 1.0f); // bitangent = cross(n, t) = b_perp direction
-    return glm::vec4(any_perpendicular(n), 1.0f);
+    return normal_frame(n, axis);
 }
 
 } // namespace
 
-void compute_tangents(Mesh& mesh) {
+TangentStats compute_tangents(Mesh& mesh) {
     repair_normals(mesh);
-    const TriangleFrames tf = triangle_frames(mesh);
+    TriangleFrames tf = triangle_frames(mesh);
+    TangentStats stats;
+    for (std::size_t t = 0; t < tf.frames.size(); ++t) {
+        if (!triangle_ok(mesh, t))
+            continue;
+        ++stats.triangles;
+        stats.without_uv_area += tf.has_frame[t] ? 0 : 1;
+    }
+    // Broken UVs as a whole: the few triangles with UV area have arbitrary frames.
+    stats.from_normals = stats.triangles > 0 && 2 * stats.without_uv_area > stats.triangles;
+    if (stats.from_normals)
+        tf.has_frame.assign(tf.has_frame.size(), false);
+    const glm::vec3 axis = stats.without_uv_area > 0 ? frame_axis(mesh) : glm::vec3(1, 0, 0);
     split_seams(mesh, tf);
 
     // Directions weighted by area, so large triangles dominate and a stretched
@@ -230,8 +283,11 @@ void compute_tangents(Mesh& mesh) {
             bit[i] += tf.frames[t].tv * tf.frames[t].area;
         }
     }
-    for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
-        mesh.vertices[i].tangent = vertex_tangent(mesh.vertices[i].normal, tan[i], bit[i]);
+    for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+        // No UV triangle at the vertex: tan and bit are zero, the normal's frame.
+        mesh.vertices[i].tangent = vertex_tangent(mesh.vertices[i].normal, tan[i], bit[i], axis);
+    }
+    return stats;
 }
 
 void compute_bounds(Mesh& mesh) {

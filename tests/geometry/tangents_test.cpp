@@ -5,6 +5,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <cmath>
+#include <cstdio>
 
 using namespace lanterne;
 
@@ -468,4 +469,107 @@ TEST(Bounds, MinMax) {
     compute_bounds(empty);
     expect_vec(empty.bounds_min, {0, 0, 0});
     expect_vec(empty.bounds_max, {0, 0, 0});
+}
+
+// ---------------------------------------------------------------- UVs without area
+
+namespace {
+
+// A torus of `rings` x `sides` quads, smooth normals, every UV given by `uv_of`
+// (ring, side): its normals cover the whole sphere of directions.
+Mesh torus(int rings, int sides, glm::vec2 (*uv_of)(int, int)) {
+    Mesh m;
+    const float pi = 3.14159265f;
+    for (int i = 0; i < rings; ++i)
+        for (int j = 0; j < sides; ++j) {
+            const float a = 2 * pi * i / rings, b = 2 * pi * j / sides;
+            Vertex v;
+            v.normal = {std::cos(b) * std::cos(a), std::cos(b) * std::sin(a), std::sin(b)};
+            v.position = glm::vec3(2 * std::cos(a), 2 * std::sin(a), 0) + 0.5f * v.normal;
+            v.uv = uv_of(i, j);
+            m.vertices.push_back(v);
+        }
+    auto at = [&](int i, int j) { return std::uint32_t((i % rings) * sides + j % sides); };
+    for (int i = 0; i < rings; ++i)
+        for (int j = 0; j < sides; ++j)
+            m.indices.insert(m.indices.end(), {at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j),
+                                               at(i + 1, j + 1), at(i, j + 1)});
+    return m;
+}
+
+// How far a flat normal map (tangent-space normal (0, 0, 1)) shades from the vertex
+// normal, as the reference interpolates the frame: at each triangle's centroid, the
+// three vectors interpolated and normalized, the light vector taken into that frame,
+// n.l / |l| there against the interpolated normal's n.l, the largest over a few light
+// directions (0: the frame does not matter, as it must not). Returns the fraction of
+// triangles where that is over 0.01 (2.5 levels of 255).
+double flat_map_error(const Mesh& m) {
+    const glm::dvec3 lights[] = {{1, 2, 3}, {-3, 1, 0.5}, {0.2, -1, -2}};
+    std::size_t over = 0;
+    for (std::size_t t = 0; t < m.triangle_count(); ++t) {
+        double worst = 0.0;
+        glm::dvec3 tan(0.0), bit(0.0), n(0.0);
+        for (int k = 0; k < 3; ++k) {
+            const Vertex& v = m.vertices[m.indices[3 * t + k]];
+            tan += glm::dvec3(glm::vec3(v.tangent));
+            bit += glm::dvec3(bitangent(v));
+            n += glm::dvec3(v.normal);
+        }
+        tan = glm::normalize(tan), bit = glm::normalize(bit), n = glm::normalize(n);
+        for (glm::dvec3 l : lights) {
+            l = glm::normalize(l);
+            const glm::dvec3 l_ts(glm::dot(l, tan), glm::dot(l, bit), glm::dot(l, n));
+            worst = std::max(worst, std::abs(l_ts.z / glm::length(l_ts) - glm::dot(n, l)));
+        }
+        over += worst > 0.01 ? 1 : 0;
+    }
+    return double(over) / double(m.triangle_count());
+}
+
+} // namespace
+
+// Every UV the same (or on one line, as in a public knot model whose every vt is 0 or
+// 0.1): no triangle has UV area, so the frames come from the normals, one smooth field,
+// and a flat normal map shades like the vertex normal. Before issue 21 each vertex took
+// the axis least aligned with its own normal: frames 90 degrees apart on neighbouring
+// vertices, a flat-map error over 0.01 on 10.7% of this torus's triangles (16.0% with
+// the knot's few UV triangles below), lumpy shading (35 dB against the reference on
+// tests/data/content/knot.json).
+TEST(Tangents, UVsWithoutAreaGiveFramesFromTheNormalsThatShadeLikeThem) {
+    for (auto uv_of : {+[](int, int) { return glm::vec2(0.0f); },
+                       +[](int i, int j) { return glm::vec2(0.1f * float((i + j) % 2)); }}) {
+        Mesh m = torus(96, 32, uv_of);
+        const std::size_t vertices = m.vertices.size();
+        const TangentStats stats = compute_tangents(m);
+        expect_valid_frames(m);
+        EXPECT_EQ(m.vertices.size(), vertices); // no seam to split
+        EXPECT_EQ(stats.triangles, 96u * 32u * 2u);
+        EXPECT_EQ(stats.without_uv_area, stats.triangles);
+        EXPECT_TRUE(stats.from_normals);
+        // 2%: the frame turns fast around the two poles of the projected axis (x here,
+        // two vertices of the torus); measured 0.33% (good UVs: 0.16%).
+        std::printf("flat-map error over 0.01 on %.2f%% of the triangles\n",
+                    100 * flat_map_error(m));
+        EXPECT_LT(flat_map_error(m), 0.02);
+    }
+}
+
+// A few triangles with UV area among many without (the knot's rare (0, 0.1) corner):
+// their arbitrary frames are not trusted; the whole mesh takes the normals' frames.
+TEST(Tangents, MostlyAreaLessUVsAreBrokenAsAWhole) {
+    Mesh m = torus(96, 32, [](int i, int j) {
+        return j == 0 && i % 2 == 0 ? glm::vec2(0.0f, 0.1f) : glm::vec2(0.1f * float((i + j) % 2));
+    });
+    const TangentStats stats = compute_tangents(m);
+    expect_valid_frames(m);
+    EXPECT_GT(stats.triangles - stats.without_uv_area, 0u); // some have area
+    EXPECT_TRUE(stats.from_normals);
+    EXPECT_LT(flat_map_error(m), 0.02); // as above
+    // Good UVs keep their own frames and say so.
+    Mesh good = torus(96, 32, [](int i, int j) { return glm::vec2(i / 96.0f, j / 32.0f); });
+    const TangentStats ok = compute_tangents(good);
+    std::printf("good UVs: flat-map error over 0.01 on %.2f%% of the triangles\n",
+                100 * flat_map_error(good));
+    EXPECT_FALSE(ok.from_normals);
+    EXPECT_EQ(ok.without_uv_area, 0u);
 }
