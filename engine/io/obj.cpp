@@ -273,6 +273,28 @@ struct Statement {
     int line = 0;
 };
 
+// Vertex colours, read here rather than by tinyobj (which keeps none once one vertex
+// lacks them, and cannot say where one is broken): `v x y z r g b` (6 numbers) or
+// `v x y z r g b a` (7, the alpha ignored) carry a colour; `v x y z w` (4) is a
+// rational weight, no colour. `colors` has one per `v` line when any has one, white
+// where one has none.
+struct VertexColors {
+    std::vector<glm::vec3> colors;
+    std::size_t vertices = 0, colored = 0;
+    int first_uncolored_line = 0, first_uncolored_vertex = 0;
+    // Beyond 0..1 by more than kColorTolerance: clamped, warned with the first.
+    std::size_t out_of_range = 0;
+    int first_out_of_range_line = 0, first_out_of_range_vertex = 0;
+    float largest = 0.0f;
+    // Not a finite number: an error, as a position's is (the first).
+    Statement non_finite;
+    int non_finite_vertex = 0;
+};
+
+// What rounding in a writer gives (1.0000001, -1e-9, an 8-bit 255/255 printed
+// short); beyond it a colour is out of range. Half an 8-bit step.
+constexpr float kColorTolerance = 0.5f / 255.0f;
+
 // What load_obj needs from the OBJ text beyond tinyobj's result.
 struct ObjStatements {
     std::vector<Statement> libraries; // mtllib, one per named file
@@ -283,6 +305,7 @@ struct ObjStatements {
     // Numbers tinyobj would take silently for others: `v nan` reads as 0 and an index
     // beyond 32 bits wraps to another, valid one. The first such line and its word.
     Statement non_finite, huge_index;
+    VertexColors colors;
 };
 
 // A coordinate word that is not a finite number: strtod reads it whole as NaN or
@@ -312,6 +335,52 @@ bool huge_index(std::string_view corner) {
     return false;
 }
 
+// A `v` line: its position words checked as before, its colour (6 or 7 numbers) read.
+void scan_vertex(const std::vector<std::string_view>& words, int number, ObjStatements& out) {
+    VertexColors& vc = out.colors;
+    const int vertex = int(++vc.vertices);
+    const bool colored = words.size() == 7 || words.size() == 8;
+    const std::size_t position_end = colored ? 4 : words.size();
+    for (std::size_t k = 1; k < position_end && out.non_finite.line == 0; ++k)
+        if (non_finite_number(std::string(words[k])))
+            out.non_finite = {std::string(words[k]), number};
+    if (!colored) {
+        if (vc.first_uncolored_line == 0) {
+            vc.first_uncolored_line = number;
+            vc.first_uncolored_vertex = vertex;
+        }
+        if (!vc.colors.empty())
+            vc.colors.emplace_back(1.0f);
+        return;
+    }
+    glm::vec3 c(1.0f);
+    for (std::size_t k = 4; k < words.size(); ++k) {
+        const std::string word(words[k]);
+        char* end = nullptr;
+        const double value = std::strtod(word.c_str(), &end);
+        if (end == word.c_str() || *end != '\0')
+            return; // not a number: tinyobj's to report
+        if (!std::isfinite(value) && vc.non_finite.line == 0) {
+            vc.non_finite = {word, number};
+            vc.non_finite_vertex = vertex;
+        }
+        if (k < 7)
+            c[int(k - 4)] = float(value);
+    }
+    if (vc.colors.empty())
+        vc.colors.assign(std::size_t(vertex - 1), glm::vec3(1.0f));
+    ++vc.colored;
+    const float low = std::min({c.r, c.g, c.b}), high = std::max({c.r, c.g, c.b});
+    if (low < -kColorTolerance || high > 1.0f + kColorTolerance) {
+        if (vc.out_of_range++ == 0) {
+            vc.first_out_of_range_line = number;
+            vc.first_out_of_range_vertex = vertex;
+        }
+        vc.largest = std::max(vc.largest, high);
+    }
+    vc.colors.push_back(glm::clamp(c, 0.0f, 1.0f));
+}
+
 // The statements of the text, in one pass over its lines; past `max_triangles` the
 // face corners are counted but no longer kept (load_obj refuses the file).
 ObjStatements scan_obj(const std::string& text, std::size_t max_triangles) {
@@ -328,8 +397,9 @@ ObjStatements scan_obj(const std::string& text, std::size_t max_triangles) {
             for (std::size_t k = 1; k < words.size() && out.huge_index.line == 0; ++k)
                 if (huge_index(words[k]))
                     out.huge_index = {std::string(words[k]), number};
-        } else if ((words[0] == "v" || words[0] == "vt" || words[0] == "vn") &&
-                   out.non_finite.line == 0) {
+        } else if (words[0] == "v") {
+            scan_vertex(words, number, out);
+        } else if ((words[0] == "vt" || words[0] == "vn") && out.non_finite.line == 0) {
             for (std::size_t k = 1; k < words.size() && out.non_finite.line == 0; ++k)
                 if (non_finite_number(std::string(words[k])))
                     out.non_finite = {std::string(words[k]), number};
@@ -942,6 +1012,14 @@ bool faces_usable(const Faces& faces, const ObjStatements& statements, const std
         error(obj + " has a coordinate that is not a finite number");
         ok = false;
     }
+    // As a position's: a colour that is not a number has no value to clamp to.
+    const VertexColors& colors = statements.colors;
+    if (colors.non_finite.line > 0) {
+        error(obj + " vertex " + std::to_string(colors.non_finite_vertex) +
+              " has a non-finite colour at line " + std::to_string(colors.non_finite.line) + " (" +
+              colors.non_finite.value + ")");
+        ok = false;
+    }
     if (statements.huge_index.line > 0) {
         error(obj + " has a face index beyond 32 bits at line " +
               std::to_string(statements.huge_index.line) + " (" + statements.huge_index.value +
@@ -1203,7 +1281,8 @@ void GeneratedNormals::sum_by_direction(const std::uint32_t* faces, std::size_t 
 // Deduplicated vertices: a corner's OBJ indices and, when generated, its normal
 // (one position on a crease is one vertex per side). Returns each corner's vertex.
 std::vector<std::uint32_t> build_vertices(const std::vector<Triangle>& triangles,
-                                          const ParsedObj& parsed, Mesh& mesh,
+                                          const ParsedObj& parsed,
+                                          const std::vector<glm::vec3>& colors, Mesh& mesh,
                                           std::size_t& normal_work) {
     const tinyobj::attrib_t& attrib = parsed.attrib;
     const GeneratedNormals normals(triangles, parsed);
@@ -1236,6 +1315,10 @@ std::vector<std::uint32_t> build_vertices(const std::vector<Triangle>& triangles
                     v.uv = glm::vec2(attrib.texcoords[2 * c.vt], attrib.texcoords[2 * c.vt + 1]);
                 v.normal = (len > 0.0 && std::isfinite(len)) ? glm::vec3(n / len) : glm::vec3(0.0f);
                 mesh.vertices.push_back(v);
+                if (!colors.empty())
+                    mesh.colors.push_back(std::size_t(c.v) < colors.size()
+                                              ? colors[std::size_t(c.v)]
+                                              : glm::vec3(1.0f));
             }
             corner_vertex[3 * t + k] = it->second;
         }
@@ -1265,6 +1348,29 @@ void build_submeshes(const std::vector<Triangle>& triangles,
                 mesh.indices.push_back(corner_vertex[3 * t + k]);
         sub.index_count = static_cast<std::uint32_t>(mesh.indices.size()) - sub.first_index;
         mesh.submeshes.push_back(sub);
+    }
+}
+
+// Partial colours (missing ones are white) and colours beyond 0..1 (clamped).
+void warn_of_colors(const VertexColors& vc, const std::string& path, Diagnostics& diag) {
+    if (vc.colored == 0)
+        return;
+    if (vc.colored < vc.vertices)
+        diag.warning(FileLocation{path, vc.first_uncolored_line, 0},
+                     std::to_string(vc.vertices - vc.colored) + " of " +
+                         std::to_string(vc.vertices) +
+                         " vertices have no colour (the first, vertex " +
+                         std::to_string(vc.first_uncolored_vertex) +
+                         ", here) where the others have one; they are white");
+    if (vc.out_of_range > 0) {
+        std::string hint;
+        if (vc.largest > 1.5f && vc.largest <= 255.0f + kColorTolerance)
+            hint = " (written as 0..255? OBJ colours are 0..1)";
+        diag.warning(FileLocation{path, vc.first_out_of_range_line, 0},
+                     std::to_string(vc.out_of_range) +
+                         (vc.out_of_range == 1 ? " vertex has" : " vertices have") +
+                         " a colour outside 0..1 (the first, vertex " +
+                         std::to_string(vc.first_out_of_range_vertex) + ", here); clamped" + hint);
     }
 }
 
@@ -1320,13 +1426,23 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
         return false;
 
     Mesh& mesh = out.mesh;
-    build_submeshes(faces.triangles,
-                    build_vertices(faces.triangles, parsed, mesh, cost.normal_work), mesh);
+    build_submeshes(
+        faces.triangles,
+        build_vertices(faces.triangles, parsed, statements.colors.colors, mesh, cost.normal_work),
+        mesh);
     for (const tinyobj::material_t& m : parsed.materials)
         out.materials.push_back(convert_material(m, libraries.scan, diag));
     out.notes = std::move(libraries.scan.notes);
+    warn_of_colors(statements.colors, path, diag);
 
-    compute_tangents(mesh);
+    const TangentStats tangents = compute_tangents(mesh);
+    // A file without `vt` has no UVs to be broken (and no texture to line up).
+    if (tangents.from_normals && parsed.texcoord_count() > 0)
+        diag.warning(FileLocation{path, 0, 0},
+                     std::to_string(tangents.without_uv_area) + " of " +
+                         std::to_string(tangents.triangles) +
+                         " triangles have no UV area; tangents derived from normals; a normal "
+                         "map on it will not line up");
     compute_bounds(mesh);
     return true;
 }
@@ -1360,6 +1476,11 @@ bool apply_mtl_uv_transforms(const std::vector<MtlMaterial>& materials, Mesh& me
             v.uv = original_uv[index] * scale + offset;
             return v;
         };
+        auto copy = [&](std::uint32_t index) {
+            mesh.vertices.push_back(transformed(index));
+            if (mesh.has_colors())
+                mesh.colors.push_back(mesh.colors[index]);
+        };
         for (std::uint32_t k = sub.first_index; k < sub.first_index + sub.index_count; ++k) {
             std::uint32_t& index = mesh.indices[k];
             int& first = owner[index];
@@ -1374,7 +1495,7 @@ bool apply_mtl_uv_transforms(const std::vector<MtlMaterial>& materials, Mesh& me
             auto [it, inserted] =
                 copies.emplace(std::make_pair(index, int(s)), std::uint32_t(mesh.vertices.size()));
             if (inserted)
-                mesh.vertices.push_back(transformed(index));
+                copy(index);
             index = it->second;
         }
     }

@@ -7,6 +7,7 @@
 #include "io/json_reader.h"
 #include "io/obj.h"
 #include "scene/builder.h"
+#include "scene/color.h"
 #include "scene/framing.h"
 #include "scene/precision.h"
 #include "scene/scene.h"
@@ -279,6 +280,12 @@ LoadedMeshes load_meshes(Scene& scene, SceneBuilder& builder,
             if (std::find(libraries.begin(), libraries.end(), library) == libraries.end())
                 libraries.push_back(library);
         if (loaded) {
+            // OBJ colours are display colours (MeshLab, scanners: 8-bit sRGB over 255),
+            // encoded as the scene says its colour textures are; lit in linear.
+            if (scene.color.textures == ColorEncoding::Srgb)
+                for (glm::vec3& c : model.mesh.colors)
+                    c = glm::vec3(float(srgb_to_linear(c.r)), float(srgb_to_linear(c.g)),
+                                  float(srgb_to_linear(c.b)));
             builder.set_mesh(static_cast<int>(i), std::move(model.mesh));
             out.mtl[i] = std::move(model.materials);
             out.mtl_notes[i] = std::move(model.notes);

@@ -507,4 +507,146 @@ TEST(MtlColor, ColorSlotsFollowTheSceneEncoding) {
     }
 }
 
+// ---------------------------------------------------------------- vertex colours
+
+// `v x y z r g b` (MeshLab, trimesh, scanners): one colour per vertex, kept in the
+// mesh; `v x y z r g b a`: the alpha ignored; `v x y z w`: a weight, no colour.
+// Before issue 21 every colour was dropped.
+TEST(ObjColors, SixAndSevenNumbersAreAColourFourAreAWeight) {
+    TempDir dir;
+    const std::string six = dir.write("six.obj", "v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 0.5\n"
+                                                 "f 1 2 3\n");
+    const std::string seven =
+        dir.write("seven.obj", "v 0 0 0 1 0 0 1\nv 1 0 0 0 1 0 0.5\nv 0 1 0 0 0 0.5 0\n"
+                               "f 1 2 3\n");
+    for (const std::string& obj : {six, seven}) {
+        SCOPED_TRACE(obj);
+        ObjModel model;
+        Diagnostics diag;
+        ASSERT_TRUE(load_obj(obj, "s", "", model, diag)) << diag.to_string();
+        EXPECT_TRUE(diag.warnings().empty()) << diag.to_string();
+        const Mesh& mesh = model.mesh;
+        ASSERT_TRUE(mesh.has_colors());
+        ASSERT_EQ(mesh.colors.size(), mesh.vertices.size());
+        for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+            const glm::vec3 p = mesh.vertices[i].position;
+            const glm::vec3 expected = p == glm::vec3(0, 0, 0)   ? glm::vec3(1, 0, 0)
+                                       : p == glm::vec3(1, 0, 0) ? glm::vec3(0, 1, 0)
+                                                                 : glm::vec3(0, 0, 0.5f);
+            EXPECT_EQ(mesh.colors[i], expected) << i;
+        }
+    }
+    const std::string weight = dir.write("w.obj", "v 0 0 0 1\nv 1 0 0 1\nv 0 1 0 1\nf 1 2 3\n");
+    ObjModel model;
+    Diagnostics diag;
+    ASSERT_TRUE(load_obj(weight, "s", "", model, diag)) << diag.to_string();
+    EXPECT_FALSE(model.mesh.has_colors());
+    EXPECT_TRUE(diag.warnings().empty()) << diag.to_string();
+    // And a file without colours carries none: its programs are those of before.
+    const std::string plain = dir.write("p.obj", std::string(kTriangle) + "f 1/1 2/2 3/3\n");
+    ASSERT_TRUE(load_obj(plain, "s", "", model, diag)) << diag.to_string();
+    EXPECT_FALSE(model.mesh.has_colors());
+}
+
+// Some vertices with a colour, some without: the missing ones are white, and the
+// load says so at the first one's line.
+TEST(ObjColors, MissingColoursAreWhiteWithAWarningAtTheFirst) {
+    TempDir dir;
+    const std::string obj = dir.write("partial.obj", "v 0 0 0 0.2 0.4 0.6\nv 1 0 0\nv 0 1 0 1 1 0\n"
+                                                     "v 1 1 0\nf 1 2 3\nf 2 4 3\n");
+    ObjModel model;
+    Diagnostics diag;
+    ASSERT_TRUE(load_obj(obj, "s", "", model, diag)) << diag.to_string();
+    ASSERT_EQ(diag.warnings().size(), 1u) << diag.to_string();
+    const std::string w = diag.warnings()[0].to_string();
+    EXPECT_NE(w.find(obj + ":2"), std::string::npos) << w;
+    EXPECT_NE(w.find("2 of 4 vertices have no colour (the first, vertex 2, here) where the others "
+                     "have one; they are white"),
+              std::string::npos)
+        << w;
+    const Mesh& mesh = model.mesh;
+    ASSERT_EQ(mesh.colors.size(), mesh.vertices.size());
+    for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+        const glm::vec3 p = mesh.vertices[i].position;
+        const glm::vec3 expected = p == glm::vec3(0, 0, 0)   ? glm::vec3(0.2f, 0.4f, 0.6f)
+                                   : p == glm::vec3(0, 1, 0) ? glm::vec3(1, 1, 0)
+                                                             : glm::vec3(1.0f);
+        EXPECT_EQ(mesh.colors[i], expected) << i;
+    }
+}
+
+// A colour that is not a number has nothing to clamp to: the load is refused as for a
+// position, but the message says it is the colour, of which vertex, at which line
+// (before: "has a coordinate that is not a finite number at line 3 (nan)").
+TEST(ObjColors, ANonFiniteColourIsRefusedWithItsVertexAndLine) {
+    TempDir dir;
+    for (const char* bad : {"nan", "inf", "-inf"}) {
+        SCOPED_TRACE(bad);
+        const std::string obj =
+            dir.write("nan.obj", std::string("# scanned\nv 0 0 0 1 1 1\nv 1 0 0 1 ") + bad +
+                                     " 1\nv 0 1 0 1 1 1\nf 1 2 3\n");
+        ObjModel model;
+        Diagnostics diag;
+        EXPECT_FALSE(load_obj(obj, "s", "", model, diag));
+        EXPECT_TRUE(
+            diag.contains("vertex 2 has a non-finite colour at line 3 (" + std::string(bad) + ")"))
+            << diag.to_string();
+        EXPECT_FALSE(diag.contains("coordinate")) << diag.to_string();
+    }
+    // A position's own message is unchanged.
+    const std::string obj =
+        dir.write("p.obj", "v 0 nan 0 1 1 1\nv 1 0 0 1 1 1\nv 0 1 0 1 1 1\nf 1 2 3\n");
+    ObjModel model;
+    Diagnostics diag;
+    EXPECT_FALSE(load_obj(obj, "s", "", model, diag));
+    EXPECT_TRUE(diag.contains("coordinate that is not a finite number at line 1 (nan)"))
+        << diag.to_string();
+    EXPECT_FALSE(diag.contains("colour")) << diag.to_string();
+}
+
+// Beyond 0..1 by more than half an 8-bit step: clamped, and warned with the first
+// vertex and a hint when the file looks written in 0..255. Within it: silent.
+TEST(ObjColors, ColoursOutsideZeroToOneAreClampedWithAWarning) {
+    TempDir dir;
+    const std::string obj =
+        dir.write("c.obj", "v 0 0 0 1.001 0 -0.001\nv 1 0 0 1.01 0 0\nv 0 1 0 255 128 0\n"
+                           "v 1 1 0 0 0 200\nf 1 2 3\nf 2 4 3\n");
+    ObjModel model;
+    Diagnostics diag;
+    ASSERT_TRUE(load_obj(obj, "s", "", model, diag)) << diag.to_string();
+    ASSERT_EQ(diag.warnings().size(), 1u) << diag.to_string();
+    const std::string w = diag.warnings()[0].to_string();
+    EXPECT_NE(w.find(obj + ":2"), std::string::npos) << w;
+    EXPECT_NE(w.find("3 vertices have a colour outside 0..1 (the first, vertex 2, here); clamped "
+                     "(written as 0..255? OBJ colours are 0..1)"),
+              std::string::npos)
+        << w;
+    for (const glm::vec3& c : model.mesh.colors) {
+        EXPECT_GE(std::min({c.r, c.g, c.b}), 0.0f);
+        EXPECT_LE(std::max({c.r, c.g, c.b}), 1.0f);
+    }
+}
+
+// OBJ colours are display colours: decoded from sRGB when the scene's colour textures
+// are sRGB, taken as they are when linear (the reference reads the same mesh).
+TEST(ObjColors, ColoursFollowTheSceneTextureEncoding) {
+    TempDir dir;
+    dir.write("c.obj", "v 0 0 0 0.5 0.5 0.5\nv 1 0 0 0.5 0.5 0.5\nv 0 1 0 0.5 0.5 0.5\nf 1 2 3\n");
+    for (const char* encoding : {"linear", "srgb"}) {
+        SCOPED_TRACE(encoding);
+        const std::string file = dir.write(
+            "scene.json",
+            std::string(R"({"color": {"textures": ")") + encoding +
+                R"("}, "objects": [{"mesh": "c.obj"}], "lights": [{"position": [0, 0, 1]}], "camera": {"position": [0, 0, 3], "target": [0, 0, 0]}})");
+        Diagnostics diag;
+        Scene s = load_scene(file, diag);
+        ASSERT_TRUE(diag.empty()) << diag.to_string();
+        ASSERT_EQ(s.meshes.size(), 1u);
+        ASSERT_TRUE(s.meshes[0].has_colors());
+        const float expected = std::string(encoding) == "srgb" ? 0.21404114f : 0.5f;
+        for (const glm::vec3& c : s.meshes[0].colors)
+            EXPECT_NEAR(c.g, expected, 1e-6f);
+    }
+}
+
 } // namespace

@@ -593,6 +593,39 @@ TEST_F(Scratch, MergeReportsRefusesPartsThatDoNotMakeAWhole) {
     EXPECT_CONTAINS(r.output, "--out");
 }
 
+// ---- content users bring (issue 21) ----
+
+// Broken UVs (every vt 0 or 0.1, as in a public knot model): one warning for the mesh,
+// with how many triangles and what it means for a normal map.
+TEST(Check, WarnsOfUVsWithoutAreaOnceWithTheCount) {
+    Result r = run("check " + data("content/knot.json"));
+    EXPECT_EQ(r.status, 0) << r.output;
+    const std::string text = data("content/knot.obj") +
+                             ": 896 of 1024 triangles have no UV area; tangents derived from "
+                             "normals; a normal map on it will not line up";
+    EXPECT_CONTAINS(r.output, "warning: " + text);
+    EXPECT_EQ(r.output.find(text), r.output.rfind(text)) << "once:\n" << r.output;
+}
+
+// Colours on some vertices only: the others are white, and check says so at the line
+// of the first without one.
+TEST(Check, WarnsOfVerticesWithoutAColour) {
+    Result r = run("check " + data("content/partial_colors.json"));
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_CONTAINS(r.output, "warning: " + data("content/partial_colors.obj") +
+                                  ":4: 2 of 4 vertices have no colour (the first, vertex 3, "
+                                  "here) where the others have one; they are white");
+}
+
+// A NaN in a colour refuses the model as one in a position does, saying it is the
+// colour (before: "has a coordinate that is not a finite number at line 4 (nan)").
+TEST(Check, ANonFiniteColourIsAnErrorNamingTheVertexAndLine) {
+    Result r = run("check " + data("content/nan_color.json"));
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_CONTAINS(r.output, "vertex 3 has a non-finite colour at line 4 (nan)");
+    EXPECT_EQ(r.output.find("coordinate"), std::string::npos) << r.output;
+}
+
 TEST(Schema, PrintsTheCommittedSchemas) {
     for (const char* kind : {"scene", "capture"}) {
         Result r = run(std::string("schema ") + kind + " 2>/dev/null");
