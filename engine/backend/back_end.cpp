@@ -115,7 +115,9 @@ std::vector<std::string> missing_gl_capabilities() {
         {"GL_MAX_TEXTURE_IMAGE_UNITS_ARB", integer(GL_MAX_TEXTURE_IMAGE_UNITS_ARB),
          unit_scratch + 1},
         {"GL_MAX_TEXTURE_COORDS_ARB", integer(GL_MAX_TEXTURE_COORDS_ARB),
-         std::max({texcoord_normal, interpolant_halfway, interpolant_spot}) + 1},
+         std::max({texcoord_normal, texcoord_color, interpolant_halfway, interpolant_spot,
+                   interpolant_color}) +
+             1},
     };
     for (const Limit& l : limits)
         if (l.value < l.needed)
@@ -263,6 +265,9 @@ void BackEnd::upload_meshes(Diagnostics& diag) {
             gl::make_buffer(GL_ARRAY_BUFFER, vertices.data(), vertices.size() * sizeof(GpuVertex));
         gpu.indices = gl::make_buffer(GL_ELEMENT_ARRAY_BUFFER, mesh.indices.data(),
                                       mesh.indices.size() * sizeof(std::uint32_t));
+        if (mesh.has_colors())
+            gpu.colors = gl::make_buffer(GL_ARRAY_BUFFER, mesh.colors.data(),
+                                         mesh.colors.size() * sizeof(glm::vec3));
         if (GLenum e = gl::take_error(); e != GL_NO_ERROR)
             report_at(diag, mesh_source(*scene_, m),
                       "the GPU refused this mesh's buffers (GL error 0x" + gl::hex(e) + ")");
@@ -290,6 +295,16 @@ void BackEnd::bind_mesh(int mesh) {
         glClientActiveTexture(GL_TEXTURE0 + a.set);
         glEnableClientState(GL_TEXTURE_COORD_ARRAY);
         glTexCoordPointer(a.size, GL_FLOAT, stride, at(a.offset));
+    }
+    // Read only by the vertex-colors programs, which only such a mesh's draws bind.
+    glClientActiveTexture(GL_TEXTURE0 + binding::texcoord_color);
+    if (gpu.colors.id() != 0) {
+        glBindBuffer(GL_ARRAY_BUFFER, gpu.colors.id());
+        glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+        glTexCoordPointer(3, GL_FLOAT, sizeof(glm::vec3), at(0));
+        glBindBuffer(GL_ARRAY_BUFFER, gpu.vertices.id());
+    } else {
+        glDisableClientState(GL_TEXTURE_COORD_ARRAY);
     }
     glClientActiveTexture(GL_TEXTURE0);
 }

@@ -59,6 +59,7 @@ class BackEnd {
     BackEnd() = default;
     struct GpuMesh {
         gl::Buffer vertices, indices;
+        gl::Buffer colors; // only for a mesh with vertex colours (texcoord_color)
     };
     struct CompiledProgram {
         ProgramVariant variant;

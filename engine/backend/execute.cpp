@@ -63,7 +63,7 @@ gl::ScissorRect rect_of(const Scissor& s) {
 // The meshes' texture coordinate arrays (bind_mesh) off.
 void disable_mesh_texcoord_arrays() {
     for (int set : {binding::texcoord_uv, binding::texcoord_tangent, binding::texcoord_bitangent,
-                    binding::texcoord_normal}) {
+                    binding::texcoord_normal, binding::texcoord_color}) {
         glClientActiveTexture(GL_TEXTURE0 + set);
         glDisableClientState(GL_TEXTURE_COORD_ARRAY);
     }

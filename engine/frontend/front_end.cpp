@@ -150,8 +150,8 @@ void FrontEnd::resolve_draws(FramePlan& plan, const RenderToggles& toggles) cons
     plan.materials = materials_;
     const bool lit = toggles.surface_view == SurfaceView::Lit;
     for (AmbientDraw& d : plan.ambient) {
-        d.vertex_program =
-            lit ? programs_.ambient_vertex() : programs_.surface_vertex(toggles.surface_view);
+        d.vertex_program = lit ? programs_.ambient_vertex(d.features.vertex_colors)
+                               : programs_.surface_vertex(toggles.surface_view);
         d.fragment_program =
             lit ? programs_.ambient_fragment(d.features) : programs_.marker_fragment();
     }
@@ -176,9 +176,11 @@ void FrontEnd::resolve_light(FramePlan& plan, LightPass& pass, int& guard_mark) 
             interaction.vertex_program = programs_.custom_vertex(own->material);
             interaction.fragment_program = programs_.custom_fragment(own->material);
         } else {
-            interaction.vertex_program = pass.vertex_program;
-            interaction.fragment_program =
-                programs_.light_fragment(std::get<LightFeatures>(interaction.program));
+            const LightFeatures& features = std::get<LightFeatures>(interaction.program);
+            interaction.vertex_program = features.vertex_colors
+                                             ? programs_.light_vertex(light.type, true)
+                                             : pass.vertex_program;
+            interaction.fragment_program = programs_.light_fragment(features);
         }
     }
     if (pass.skip != SkipReason::None)

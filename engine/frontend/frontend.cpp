@@ -511,10 +511,12 @@ void plan_ambient(const Scene& scene, const CullData& cull, const RenderSettings
             int material = object.submesh_materials[s];
             const Material& m = scene.materials[static_cast<std::size_t>(material)];
             const Submesh& submesh = mesh.submeshes[s];
+            AmbientFeatures features = ambient_features(m, toggles, settings);
+            features.vertex_colors = mesh.has_colors();
             plan.ambient.push_back({int(o),
                                     int(s),
                                     material,
-                                    ambient_features(m, toggles, settings),
+                                    features,
                                     engine_textures,
                                     {submesh.first_index, submesh.index_count},
                                     mirrored,
@@ -580,6 +582,7 @@ Interaction interaction_of(const Scene& scene, const CullData& cull, const Rende
         LightFeatures features = light_features(m, toggles, settings);
         features.light = light.type;
         features.attenuation = features.attenuation && !reach.directional;
+        features.vertex_colors = d.features.vertex_colors; // the mesh's, as in the ambient pass
         interaction.program = features;
         interaction.textures = engine_textures;
     }

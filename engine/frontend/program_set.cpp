@@ -35,6 +35,24 @@ LightFeatures light_variant(const Material& m, LightType type, const RenderToggl
     return f;
 }
 
+// The materials drawn on meshes with vertex colours: they also get the "vertex-colors"
+// variants. A scene without such meshes has none, and the same programs as before.
+std::set<int> colored_materials(const Scene& scene) {
+    std::set<int> out;
+    for (const Object& object : scene.objects) {
+        if (object.mesh < 0 || std::size_t(object.mesh) >= scene.meshes.size() ||
+            !scene.meshes[std::size_t(object.mesh)].has_colors())
+            continue;
+        out.insert(object.submesh_materials.begin(), object.submesh_materials.end());
+    }
+    return out;
+}
+
+template <typename Features> Features colored(Features f) {
+    f.vertex_colors = true;
+    return f;
+}
+
 } // namespace
 
 std::vector<RenderToggles> variant_toggles() {
@@ -94,10 +112,27 @@ void ProgramSet::add_lit_variants(const Scene& scene, const RenderSettings& sett
                 lit.insert(light_variant(m, type, all, settings));
         ambient.insert(ambient_features(m, all, settings));
     }
+    const std::set<int> colored_ones = colored_materials(scene);
+    for (int i : colored_ones) {
+        const Material& m = scene.materials[std::size_t(i)];
+        for (LightType type : types)
+            if (!m.has_program)
+                lit.insert(colored(light_variant(m, type, all, settings)));
+        ambient.insert(colored(ambient_features(m, all, settings)));
+    }
+    if (!colored_ones.empty())
+        for (LightType type : types)
+            colored_light_vertices_[type] =
+                add(Stage::Vertex, vertex_names[std::size_t(type)],
+                    std::string(tier) + " vertex-colors",
+                    light_vertex_program(settings.quality, type, true), true);
     for (const LightFeatures& f : lit)
         light_fragments_[f] =
             add(Stage::Fragment, "light fragment", f.describe(), light_fragment_program(f), true);
     ambient_vertex_ = add(Stage::Vertex, "ambient vertex", "", ambient_vertex_program(), true);
+    if (!colored_ones.empty())
+        colored_ambient_vertex_ = add(Stage::Vertex, "ambient vertex", "vertex-colors",
+                                      ambient_vertex_program(true), true);
     for (const AmbientFeatures& f : ambient)
         ambient_fragments_[f] = add(Stage::Fragment, "ambient fragment", f.describe(),
                                     ambient_fragment_program(f), true);
@@ -118,19 +153,14 @@ void ProgramSet::add_custom_programs(const Scene& scene) {
 // What a toggle, fragment counting, a resolve or a debug view may ask for.
 void ProgramSet::add_unreported_variants(const Scene& scene, const RenderSettings& settings) {
     const std::set<LightType> types = light_types(scene);
+    const std::set<int> colored_ones = colored_materials(scene);
     for (const RenderToggles& toggles : variant_toggles())
-        for (const Material& m : scene.materials) {
-            for (LightType type : types) {
-                const LightFeatures f = light_variant(m, type, toggles, settings);
-                if (!m.has_program && !light_fragments_.count(f))
-                    light_fragments_[f] = add(Stage::Fragment, "light fragment", f.describe(),
-                                              light_fragment_program(f), false);
+        for (std::size_t i = 0; i < scene.materials.size(); ++i)
+            for (bool colors : {false, true}) {
+                if (colors && !colored_ones.count(int(i)))
+                    continue;
+                add_toggled_variants(scene.materials[i], types, toggles, settings, colors);
             }
-            const AmbientFeatures a = ambient_features(m, toggles, settings);
-            if (!ambient_fragments_.count(a))
-                ambient_fragments_[a] = add(Stage::Fragment, "ambient fragment", a.describe(),
-                                            ambient_fragment_program(a), false);
-        }
     for (LightType type : types)
         useful_fragments_[type] =
             add(Stage::Fragment, "useful-fragment count", light_type_names()[std::size_t(type)],
@@ -152,8 +182,25 @@ void ProgramSet::add_unreported_variants(const Scene& scene, const RenderSetting
         add(Stage::Fragment, "marker fragment", "", marker_fragment_program(), false);
 }
 
-ProgramId ProgramSet::light_vertex(LightType type) const {
-    return find(light_vertices_, type);
+void ProgramSet::add_toggled_variants(const Material& m, const std::set<LightType>& types,
+                                      const RenderToggles& toggles, const RenderSettings& settings,
+                                      bool colors) {
+    for (LightType type : types) {
+        LightFeatures f = light_variant(m, type, toggles, settings);
+        f.vertex_colors = colors;
+        if (!m.has_program && !light_fragments_.count(f))
+            light_fragments_[f] = add(Stage::Fragment, "light fragment", f.describe(),
+                                      light_fragment_program(f), false);
+    }
+    AmbientFeatures a = ambient_features(m, toggles, settings);
+    a.vertex_colors = colors;
+    if (!ambient_fragments_.count(a))
+        ambient_fragments_[a] = add(Stage::Fragment, "ambient fragment", a.describe(),
+                                    ambient_fragment_program(a), false);
+}
+
+ProgramId ProgramSet::light_vertex(LightType type, bool vertex_colors) const {
+    return find(vertex_colors ? colored_light_vertices_ : light_vertices_, type);
 }
 ProgramId ProgramSet::light_fragment(const LightFeatures& features) const {
     return find(light_fragments_, features);

@@ -10,6 +10,7 @@
 #include "scene/scene.h"
 
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -35,9 +36,13 @@ class ProgramSet {
     const std::vector<ProgramVariant>& variants() const { return variants_; }
 
     // The id of each kind of variant, no_program when the list lacks it.
-    ProgramId light_vertex(LightType type) const;
+    // `vertex_colors`: the variant that hands a mesh's colours on (no_program when
+    // no mesh of the scene has any).
+    ProgramId light_vertex(LightType type, bool vertex_colors = false) const;
     ProgramId light_fragment(const LightFeatures& features) const;
-    ProgramId ambient_vertex() const { return ambient_vertex_; }
+    ProgramId ambient_vertex(bool vertex_colors = false) const {
+        return vertex_colors ? colored_ambient_vertex_ : ambient_vertex_;
+    }
     ProgramId ambient_fragment(const AmbientFeatures& features) const;
     ProgramId shadow_vertex(LightType type) const;
     ProgramId useful_fragment(LightType type) const;
@@ -57,16 +62,21 @@ class ProgramSet {
     void add_lit_variants(const Scene& scene, const RenderSettings& settings);
     void add_custom_programs(const Scene& scene);
     void add_unreported_variants(const Scene& scene, const RenderSettings& settings);
+    void add_toggled_variants(const Material& m, const std::set<LightType>& types,
+                              const RenderToggles& toggles, const RenderSettings& settings,
+                              bool colors);
 
     std::vector<ProgramVariant> variants_;
-    std::map<LightType, ProgramId> light_vertices_, shadow_vertices_, useful_fragments_;
+    std::map<LightType, ProgramId> light_vertices_, colored_light_vertices_, shadow_vertices_,
+        useful_fragments_;
     std::map<LightFeatures, ProgramId> light_fragments_;
     std::map<AmbientFeatures, ProgramId> ambient_fragments_;
     std::map<int, ProgramId> custom_vertices_, custom_fragments_;
     std::map<SurfaceView, ProgramId> surface_vertices_;
-    ProgramId ambient_vertex_ = no_program, marker_vertex_ = no_program,
-              marker_fragment_ = no_program, resolve_vertex_ = no_program,
-              resolve_fragment_ = no_program, resolve_keeping_non_finite_ = no_program;
+    ProgramId ambient_vertex_ = no_program, colored_ambient_vertex_ = no_program,
+              marker_vertex_ = no_program, marker_fragment_ = no_program,
+              resolve_vertex_ = no_program, resolve_fragment_ = no_program,
+              resolve_keeping_non_finite_ = no_program;
 };
 
 // Every combination of the toggles that choose a program variant (specular,

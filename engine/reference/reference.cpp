@@ -357,6 +357,9 @@ struct Shader {
         glm::dvec3 p{0.0}, t{0.0}, b{0.0}, n{0.0};
         glm::dvec3 corner[3];
         glm::dvec2 uv{0.0};
+        // The mesh's vertex colour, interpolated as the GPU interpolates it (white
+        // without one); a material's own light programs do not read it.
+        glm::dvec3 color{1.0};
     };
 
     Surface surface_at(const RayHit& hit) const {
@@ -369,8 +372,14 @@ struct Shader {
         Surface s;
         s.material = &scene.materials[static_cast<std::size_t>(prepared.tri_material[id])];
         const double w[3] = {1.0 - hit.u - hit.v, hit.u, hit.v};
+        const bool colored = mesh.has_colors();
+        if (colored)
+            s.color = glm::dvec3(0.0);
         for (int c = 0; c < 3; ++c) {
-            const Vertex& v = mesh.vertices[mesh.indices[3 * k + static_cast<std::size_t>(c)]];
+            const std::uint32_t index = mesh.indices[3 * k + static_cast<std::size_t>(c)];
+            const Vertex& v = mesh.vertices[index];
+            if (colored)
+                s.color += w[c] * glm::dvec3(mesh.colors[index]);
             const glm::dvec3 normal(v.normal), tangent(glm::vec3(v.tangent));
             const glm::dvec3 bitangent = double(v.tangent.w) * glm::cross(normal, tangent);
             s.corner[c] = glm::dvec3(f.model * glm::dvec4(glm::dvec3(v.position), 1.0));
@@ -418,7 +427,8 @@ struct Shader {
                      glm::length(glm::dvec3(m.normal.constant)) > 0.0)
                 in.normal_ts = normalize_or_zero(glm::dvec3(m.normal.constant));
         }
-        in.diffuse = value(m.diffuse, uv_shifted, glm::dvec3(1.0));
+        in.diffuse = value(m.diffuse, uv_shifted, glm::dvec3(1.0)) *
+                     (m.has_program ? glm::dvec3(1.0) : s.color);
         in.specular = options.specular && m.gloss.present();
         in.gloss = in.specular ? value(m.gloss, uv_shifted, glm::dvec3(0.0)) : glm::dvec3(0.0);
         return in;
@@ -465,8 +475,8 @@ struct Shader {
         const Surface surface = surface_at(hit);
         const Material& m = *surface.material;
         // Ambient pass: ambient * diffuse + emissive, at the unshifted uv.
-        glm::dvec3 color =
-            glm::dvec3(scene.ambient) * value(m.diffuse, surface.uv, glm::dvec3(1.0));
+        glm::dvec3 color = glm::dvec3(scene.ambient) *
+                           value(m.diffuse, surface.uv, glm::dvec3(1.0)) * surface.color;
         if (options.emissive)
             color += value(m.emissive, surface.uv, glm::dvec3(0.0));
         const LitInputs in = lit_inputs(surface);

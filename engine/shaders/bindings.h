@@ -22,6 +22,9 @@ constexpr int texcoord_light =
 constexpr int texcoord_tangent = 2;
 constexpr int texcoord_bitangent = 3;
 constexpr int texcoord_normal = 4;
+// A mesh's vertex colours (linear RGB), bound only for meshes that have them and read
+// only by the "vertex-colors" program variants.
+constexpr int texcoord_color = 5;
 
 // Interpolants: what the light vertex program hands the fragment programs
 // (result.texcoord[n] there, fragment.texcoord[n] here); the ambient pass uses uv.
@@ -33,6 +36,8 @@ constexpr int interpolant_halfway = 4;     // fast tier: the half vector, normal
 // Spots: (s, t, depth / radius, q), the image at (s / q, t / q), inside the pyramid
 // where 0 <= s, t <= q.
 constexpr int interpolant_spot = 5;
+// The vertex colour, in the "vertex-colors" variants (ambient and light passes).
+constexpr int interpolant_color = 6;
 
 // Environment parameters of the engine's vertex programs (program.env[n]).
 // Positions are camera-relative (subtracted in double on the CPU), so a scene

@@ -80,12 +80,14 @@ std::string LightFeatures::describe() const {
         s += " spot";
     else if (light == LightType::Directional)
         s += " directional";
+    if (vertex_colors)
+        s += " vertex-colors";
     return s;
 }
 
 std::string AmbientFeatures::describe() const {
     return std::string("ambient diffuse=") + source_name(diffuse) +
-           " emissive=" + source_name(emissive);
+           " emissive=" + source_name(emissive) + (vertex_colors ? " vertex-colors" : "");
 }
 
 // Outputs, the interpolants of bindings.h: uv, vertex-to-eye and vertex-to-light
@@ -109,7 +111,7 @@ std::string AmbientFeatures::describe() const {
 //   vectors' squared length far above the guard (1e-30), where in radii it fell
 //   under it and the light went black;
 // - negative uv_scale: mirroring a texture axis mirrors the tangent frame.
-std::string light_vertex_program(Quality quality, LightType type) {
+std::string light_vertex_program(Quality quality, LightType type, bool vertex_colors) {
     using namespace binding;
     const bool directional = type == LightType::Directional;
     std::ostringstream p;
@@ -200,8 +202,10 @@ std::string light_vertex_program(Quality quality, LightType type) {
       << ".xyz, eyeTs;\n"
          "MOV "
       << out(interpolant_eye) << ".w, 1;\n"
-      << "MUL " << out(interpolant_uv) << ", " << texcoord(texcoord_uv) << ", uvScale;\n"
-      << "END\n";
+      << "MUL " << out(interpolant_uv) << ", " << texcoord(texcoord_uv) << ", uvScale;\n";
+    if (vertex_colors)
+        p << "MOV " << out(interpolant_color) << ", " << texcoord(texcoord_color) << ";\n";
+    p << "END\n";
     return p.str();
 }
 
@@ -267,6 +271,8 @@ std::string light_fragment_program(const LightFeatures& f) {
         p << "TEX color, uv, " << texture(unit_diffuse) << ", 2D;\n";
     else
         p << "MOV color, " << local(fp_diffuse) << ";\n";
+    if (f.vertex_colors)
+        p << "MUL color.xyz, color, " << in(interpolant_color) << ";\n";
     p << "MUL color.xyz, color, terms.x;\n";
 
     if (f.gloss != Source::None) {
@@ -327,14 +333,16 @@ std::string light_fragment_program(const LightFeatures& f) {
     return p.str();
 }
 
-std::string ambient_vertex_program() {
+std::string ambient_vertex_program(bool vertex_colors) {
     using namespace binding;
     std::ostringstream p;
     p << "!!ARBvp1.0\n"
          "OPTION ARB_position_invariant;\n"
       << "MUL " << out(interpolant_uv) << ", " << texcoord(texcoord_uv) << ", " << env(vp_uv_scale)
-      << ";\n"
-      << "END\n";
+      << ";\n";
+    if (vertex_colors)
+        p << "MOV " << out(interpolant_color) << ", " << texcoord(texcoord_color) << ";\n";
+    p << "END\n";
     return p.str();
 }
 
@@ -349,6 +357,8 @@ std::string ambient_fragment_program(const AmbientFeatures& f) {
         p << "TEX color, " << in(interpolant_uv) << ", " << texture(unit_diffuse) << ", 2D;\n";
     else
         p << "MOV color, " << local(fp_diffuse) << ";\n";
+    if (f.vertex_colors)
+        p << "MUL color.xyz, color, " << in(interpolant_color) << ";\n";
     p << "MUL color.xyz, color, " << env(fp_ambient) << ";\n";
     if (f.emissive == Source::Texture) {
         p << "TEX emissive, " << in(interpolant_uv) << ", " << texture(unit_emissive) << ", 2D;\n"

@@ -31,9 +31,13 @@ struct LightFeatures {
     // fast: vectors normalized per vertex, the normal map not renormalized;
     // precise: attenuation computed analytically instead of read from the texture.
     Quality quality = Quality::Tutorial;
+    // The mesh's vertex colours multiply the diffuse colour (interpolant_color, which
+    // the light vertex program of the same flag writes). Off: the programs as before.
+    bool vertex_colors = false;
 
     auto key() const {
-        return std::make_tuple(quality, normal, diffuse, height, gloss, attenuation, light);
+        return std::make_tuple(quality, normal, diffuse, height, gloss, attenuation, light,
+                               vertex_colors);
     }
     bool operator<(const LightFeatures& o) const { return key() < o.key(); }
     bool operator==(const LightFeatures& o) const { return key() == o.key(); }
@@ -44,16 +48,20 @@ struct LightFeatures {
 struct AmbientFeatures {
     Source diffuse = Source::Constant;
     Source emissive = Source::None;
+    bool vertex_colors = false; // as LightFeatures::vertex_colors
 
     bool operator<(const AmbientFeatures& o) const {
-        return std::tie(diffuse, emissive) < std::tie(o.diffuse, o.emissive);
+        return std::tie(diffuse, emissive, vertex_colors) <
+               std::tie(o.diffuse, o.emissive, o.vertex_colors);
     }
     std::string describe() const;
 };
 
-std::string light_vertex_program(Quality quality, LightType light = LightType::Point);
+// `vertex_colors`: also hands the mesh's colour (texcoord_color) to interpolant_color.
+std::string light_vertex_program(Quality quality, LightType light = LightType::Point,
+                                 bool vertex_colors = false);
 std::string light_fragment_program(const LightFeatures& features);
-std::string ambient_vertex_program();
+std::string ambient_vertex_program(bool vertex_colors = false);
 std::string ambient_fragment_program(const AmbientFeatures& features);
 // Kills the fragments a light cannot reach or does not face, for counting the
 // useful ones with an occlusion query (uses the light vertex program's outputs).
