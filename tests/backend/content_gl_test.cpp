@@ -90,7 +90,8 @@ void expect_within_bounds(const Bounds& b) {
 // reference interpolating the same decoded colours. Measured: 37.26 / 63.95 / 67.07 dB
 // (fast: the highlight lit per vertex on two-triangle quads, as on every big face).
 // Before issue 21 both sides dropped the colours (white quads); with the GPU's colours
-// and a reference without them (a planted fault): 14.9 / 15.0 / 15.0 dB.
+// and a reference without them in the light term (a planted fault): 16.73 / 17.35 /
+// 17.36 dB.
 TEST(VertexColors, EveryTierMatchesTheReference) {
     expect_within_bounds({"colored_lit.json", {34.0, 61.0, 64.0}});
 }
