@@ -1436,8 +1436,10 @@ bool load_obj(const std::string& path, const std::string& file, const std::strin
     warn_of_colors(statements.colors, path, diag);
 
     const TangentStats tangents = compute_tangents(mesh);
-    // A file without `vt` has no UVs to be broken (and no texture to line up).
-    if (tangents.from_normals && parsed.texcoord_count() > 0)
+    // Faces without `vt` have no UVs to be broken (and no texture to line up).
+    const bool uses_uvs = std::any_of(faces.triangles.begin(), faces.triangles.end(),
+                                      [](const Triangle& t) { return t.c[0].vt >= 0; });
+    if (tangents.from_normals && uses_uvs)
         diag.warning(FileLocation{path, 0, 0},
                      std::to_string(tangents.without_uv_area) + " of " +
                          std::to_string(tangents.triangles) +
