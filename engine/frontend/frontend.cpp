@@ -112,6 +112,7 @@ RenderSettings settings_of(const Scene& scene) {
     RenderSettings settings;
     settings.quality = scene.quality;
     settings.attenuation_size = scene.attenuation_size;
+    settings.antialias = scene.antialias;
     return settings;
 }
 

@@ -73,6 +73,10 @@ struct RenderSettings {
     // the device's). Larger images are downscaled with a warning; tests lower it
     // to exercise that path without gigantic images.
     int max_texture_size = 0;
+    // Multisampling: samples per pixel (valid_antialias, scene/scene.h). 1: the
+    // frame is drawn as without it, no multisampled target made. supported_settings
+    // lowers it to the GL's GL_MAX_SAMPLES.
+    int antialias = 1;
 };
 // The scene's own settings ("quality", "attenuation_size").
 RenderSettings settings_of(const Scene& scene);

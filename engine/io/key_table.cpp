@@ -391,6 +391,8 @@ const Table& scene_table() {
          ranged("attenuation_size", Shape::Integer,
                 {double(attenuation_size_min), double(attenuation_size_max), false}, "",
                 "side of the 3D attenuation texture, 16 to 128 (default: the tier's)"),
+         ranged("antialias", Shape::Integer, {1.0, double(antialias_max), false}, "1",
+                "multisampling: 1 (off), 2, 4 or 8 samples per pixel"),
          nested("color", Shape::Object, color_table(),
                 "the color pipeline (default: all linear, exposure 0, clamp)")},
         {}};

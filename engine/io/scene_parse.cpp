@@ -373,9 +373,23 @@ class SceneParser {
                     scene_.attenuation_size = static_cast<int>(size);
             }
         }
+        if (const Json* v = Reader::find(document, "antialias"))
+            antialias(*v);
     }
 
   private:
+    void antialias(const Json& v) {
+        double samples = 0.0;
+        if (!r_.number(v, "/antialias", samples, Check::Positive))
+            return;
+        if (samples != std::floor(samples) || samples > antialias_max ||
+            !valid_antialias(static_cast<int>(samples)))
+            r_.error("/antialias",
+                     "must be 1, 2, 4 or 8 samples per pixel, got " + json_reader::describe(v));
+        else
+            scene_.antialias = static_cast<int>(samples);
+    }
+
     std::string resolve(const std::string& relative) const {
         return (directory_ / fs::path(relative)).lexically_normal().string();
     }

@@ -164,6 +164,13 @@ bool parse_quality(const std::string& name, Quality* quality);
 constexpr int attenuation_size_min = 16;
 constexpr int attenuation_size_max = 128;
 
+// Multisampling (scene "antialias", the --antialias option): samples per pixel,
+// 1 (none: no multisampled target at all), 2, 4 or 8.
+constexpr int antialias_max = 8;
+inline bool valid_antialias(int samples) {
+    return samples == 1 || samples == 2 || samples == 4 || samples == 8;
+}
+
 // The scene's color pipeline (top-level "color"): how color textures are encoded,
 // how the output is encoded, the exposure and the curve that maps the linear sum of
 // the lights to the displayable range. The defaults are the tutorial's: everything
@@ -188,6 +195,7 @@ struct Scene {
     glm::vec3 ambient{0.08f, 0.08f, 0.1f};
     Quality quality = Quality::Tutorial;
     int attenuation_size = 0; // 0: the tier's default (fast 16, tutorial 64)
+    int antialias = 1;        // samples per pixel: valid_antialias
     std::vector<Material> materials;
     std::vector<Object> objects;
     std::vector<Light> lights;

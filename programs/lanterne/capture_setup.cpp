@@ -49,6 +49,7 @@ const CommandSpec& capture_spec() {
               "                          the rest summed in \"lights_not_listed\""},
          quality_option(),
          attenuation_size_option(),
+         antialias_option(),
          mipmaps_option(),
          light_volumes_option(),
          reversed_depth_option(),

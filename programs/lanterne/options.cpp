@@ -63,6 +63,27 @@ const OptionSpec& attenuation_size_option() {
     return option;
 }
 
+const OptionSpec& antialias_option() {
+    static const OptionSpec option{
+        "--antialias", true, false,
+        "N: multisampling, 1 (off), 2, 4 or 8 samples per pixel (default: the scene's,\n"
+        "                          else 1); the reference supersamples at the GL's positions"};
+    return option;
+}
+
+bool antialias_from_args(const Args& args, int* samples, std::string* error) {
+    if (!args.has("--antialias"))
+        return true;
+    int n = 0;
+    if (!whole_option(args, "--antialias", 1, antialias_max, &n) || !valid_antialias(n)) {
+        *error = "--antialias: expected 1, 2, 4 or 8 samples per pixel, got \"" +
+                 args.value("--antialias", "") + "\"";
+        return false;
+    }
+    *samples = n;
+    return true;
+}
+
 const OptionSpec& mipmaps_option() {
     static const OptionSpec option{
         "--mipmaps", true, false,
@@ -168,6 +189,8 @@ bool settings_from_args(const Args& args, const Scene& scene, RenderSettings* se
                  args.value("--reversed-depth", "") + "\"";
         return false;
     }
+    if (!antialias_from_args(args, &settings->antialias, error))
+        return false;
     if (args.has("--attenuation-size")) {
         if (!whole_option(args, "--attenuation-size", attenuation_size_min, attenuation_size_max,
                           &settings->attenuation_size)) {

@@ -18,6 +18,10 @@ namespace lanterne::app {
 const OptionSpec& quality_option();
 const OptionSpec& attenuation_size_option();
 const OptionSpec& mipmaps_option();
+// --antialias N: 1, 2, 4 or 8 samples per pixel into `samples` (kept when absent);
+// false with `error` on another value.
+const OptionSpec& antialias_option();
+bool antialias_from_args(const Args& args, int* samples, std::string* error);
 const OptionSpec& light_volumes_option();
 // "auto", "on" or "off" into RenderSettings::light_volumes; false on another name.
 bool parse_light_volumes(const std::string& name, RenderSettings* settings);

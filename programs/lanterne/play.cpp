@@ -50,6 +50,7 @@ const CommandSpec& play_spec() {
         {{"--size", true, false, "window size (default 1280x720)"},
          quality_option(),
          attenuation_size_option(),
+         antialias_option(),
          mipmaps_option(),
          light_volumes_option(),
          reversed_depth_option(),

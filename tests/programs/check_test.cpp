@@ -88,6 +88,13 @@ TEST(Check, UnknownKeySuggestsTheClosest) {
         "unknown_key.json: /lights/1/radus: unknown key \"radus\"; did you mean \"radius\"?");
 }
 
+// Issue 21: multisampling takes 1, 2, 4 or 8 samples, and says so.
+TEST(Check, AntialiasNamesTheSampleCountsItTakes) {
+    Result r = run("check " + data("scenes/antialias_three.json"));
+    EXPECT_EQ(r.status, 2);
+    EXPECT_CONTAINS(r.output, "/antialias: must be 1, 2, 4 or 8 samples per pixel, got 3");
+}
+
 TEST(Check, MaxImagePixelsLowersTheImageLimitAndIsChecked) {
     const std::string scene = data("scenes/full.json");
     EXPECT_EQ(run("check " + scene).status, 0) << run("check " + scene).output;
