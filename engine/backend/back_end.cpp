@@ -157,6 +157,8 @@ RenderSettings supported_settings(const RenderSettings& settings) {
     RenderSettings supported = settings;
     if (!has_reversed_depth())
         supported.reversed_depth = RenderSettings::ReversedDepth::Off;
+    if (supported.antialias > 1)
+        supported.antialias = gl::supported_samples(supported.antialias);
     return supported;
 }
 

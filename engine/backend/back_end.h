@@ -54,6 +54,14 @@ class BackEnd {
     std::vector<ProgramReport> programs() const;
     // What the back end believes the GL state is (tests compare it with the GL's).
     const gl::StateCache& state() const { return state_; }
+    // The multisampled target the last frame drew into (RenderSettings::antialias
+    // above 1), made at the first frame of its format and again when the size
+    // changes; empty (no GL object at all) when the frames do not multisample.
+    const gl::MultisampleTarget& multisample_target() const {
+        return multisample_[multisample_used_];
+    }
+    // How many multisampled targets exist (0 while no frame multisamples).
+    int multisample_targets() const { return bool(multisample_[0]) + bool(multisample_[1]); }
 
   private:
     BackEnd() = default;
@@ -105,6 +113,7 @@ class BackEnd {
     void count_useful_fragments(const FramePlan& plan, FrameStats& stats);
     void draw_useful(const FramePlan& plan, const LightPass& pass, const gl::Query& query,
                      const gl::DrawState& state);
+    void resolve_samples(const FramePlan& plan, const Target& target);
     void resolve(const FramePlan& plan, const Target& target);
     void debug_overlay(const FramePlan& plan);
     void end_frame();
@@ -125,6 +134,10 @@ class BackEnd {
     gl::StateCache state_;
     gl::RenderTarget accumulation_; // Accumulation::Float
     gl::RenderTarget depth_copy_;   // reversed depth, Direct: the target's copy
+    // FramePlan::samples above 1: one of 8-bit formats, one of floats (an 8-bit
+    // capture with its float twin for NaN counts alternates; none is remade).
+    gl::MultisampleTarget multisample_[2];
+    int multisample_used_ = 0;
     std::vector<GpuMesh> meshes_;
     std::vector<gl::Texture> textures_;             // parallel to scene_->textures
     std::vector<GLint> min_filters_;                // each texture's, as last set

@@ -135,6 +135,19 @@ void fit(gl::RenderTarget& target, int width, int height, GLenum color, GLenum d
         throw std::runtime_error(error);
 }
 
+// Makes `target` multisampled at the size, samples and formats asked, unless it has
+// them already: once at the first frame, again only when the size changes.
+void fit(gl::MultisampleTarget& target, int width, int height, int samples, GLenum color,
+         GLenum depth) {
+    if (target && target.width() == width && target.height() == height &&
+        target.requested_samples() == samples && target.color_format() == color &&
+        target.depth_format() == depth)
+        return;
+    std::string error;
+    if (!target.create(width, height, samples, color, &error, depth))
+        throw std::runtime_error(error);
+}
+
 GLenum color_format_of(const TargetFormat& format) {
     return format.floats ? GL_RGBA32F : gl::output_color_format(format.srgb);
 }
@@ -150,6 +163,7 @@ FrameStats BackEnd::execute(const FramePlan& plan, const Target& target) {
     check_plan(plan);
     begin_frame(plan, target);
     FrameStats stats = draw_passes(plan);
+    resolve_samples(plan, target);
     resolve(plan, target);
     debug_overlay(plan);
     end_frame();
@@ -200,7 +214,20 @@ void BackEnd::begin_frame(const FramePlan& plan, const Target& target) {
     // which only a target of the back end's own has (a window's cannot).
     const bool reversed = plan.depth.range == DepthRange::Reversed;
     const GLenum depth_format = reversed ? GL_DEPTH32F_STENCIL8 : GL_DEPTH24_STENCIL8;
-    if (plan.accumulation == Accumulation::Float) {
+    const bool floats = plan.accumulation == Accumulation::Float;
+    if (plan.samples > 1) {
+        // Every pass into the multisampled target, of the format it resolves into:
+        // the float sum's, or the target's own (so DirectSrgb's writes encode and its
+        // blending decodes per sample as it would in the target). Its own float depth
+        // serves reversed depth: no copy of the target is needed.
+        const GLenum color = floats ? GL_RGBA32F : color_format_of(target.format);
+        multisample_used_ = color == GL_RGBA32F;
+        gl::MultisampleTarget& samples = multisample_[multisample_used_];
+        fit(samples, width, height, plan.samples, color, depth_format);
+        if (floats)
+            fit(accumulation_, width, height, GL_RGBA32F, depth_format);
+        samples.bind();
+    } else if (floats) {
         // Half floats stall: with hundreds of dim lights on one spot the sum's 11-bit
         // mantissa stops taking each light's share. 32-bit floats keep adding
         // (stability: many lights in the precise tier).
@@ -537,8 +564,41 @@ void BackEnd::draw_useful(const FramePlan& plan, const LightPass& pass, const gl
 // The float sum into the target: a blit, or through the tone curve and the output
 // encoding, a full-screen quad. The encoding is the program's whatever the
 // destination, so GL_FRAMEBUFFER_SRGB stays off.
+// The multisampled frame averaged into one sample per pixel: into the float target
+// (then resolved as without samples) or into the target. GL_FRAMEBUFFER_SRGB on for
+// an sRGB target, so the driver averages decoded, linear values (GL 4.4's blit
+// rules; Mesa does) as the float sum is averaged and as the reference averages.
+void BackEnd::resolve_samples(const FramePlan& plan, const Target& target) {
+    if (plan.samples <= 1)
+        return;
+    DrawState s;
+    s.flags = DrawState::ColorWrite | DrawState::VertexProgram | DrawState::FragmentProgram;
+    if (plan.accumulation == Accumulation::DirectSrgb)
+        s.flags |= DrawState::FramebufferSrgb;
+    s.depth = gl::DepthTest::Off;
+    s.cull = gl::Cull::Off;
+    state_.apply(s); // no scissor: it would clip the blit
+    const gl::MultisampleTarget& samples = multisample_[multisample_used_];
+    const int width = samples.width(), height = samples.height();
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, samples.framebuffer());
+    if (plan.accumulation == Accumulation::Float) {
+        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, accumulation_.framebuffer());
+        glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT,
+                          GL_NEAREST);
+    } else {
+        const Scissor& v = target.viewport;
+        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target.framebuffer);
+        glViewport(v.x, v.y, v.width, v.height);
+        glBlitFramebuffer(0, 0, width, height, v.x, v.y, v.x + width, v.y + height,
+                          GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    }
+    glBindFramebuffer(GL_FRAMEBUFFER, target.framebuffer);
+}
+
 void BackEnd::resolve(const FramePlan& plan, const Target& target) {
-    if (plan.resolve == Resolve::None)
+    // A multisampled Direct frame is in the target already (resolve_samples).
+    if (plan.resolve == Resolve::None ||
+        (plan.samples > 1 && plan.accumulation != Accumulation::Float))
         return;
     const gl::RenderTarget& source =
         plan.accumulation == Accumulation::Float ? accumulation_ : depth_copy_;

@@ -112,6 +112,7 @@ FramePlan FrontEnd::plan(const FrameView& view, const RenderToggles& toggles) co
 void FrontEnd::resolve_output(FramePlan& plan, const FrameView& view,
                               const RenderToggles& toggles) const {
     plan.surface = toggles.surface_view;
+    plan.samples = std::max(settings_.antialias, 1);
     plan.exposure = float(exposure_scale(scene_->color.exposure_ev));
     plan.exposed_ambient = scene_->ambient * plan.exposure;
     // Reversed depth needs a float depth buffer, which only the back end's own

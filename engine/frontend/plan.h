@@ -302,6 +302,10 @@ struct FramePlan {
     Accumulation accumulation = Accumulation::Direct;
     Resolve resolve = Resolve::None;
     ProgramId resolve_vertex = no_program, resolve_fragment = no_program;
+    // Multisampling (RenderSettings::antialias): above 1 every pass draws into the
+    // back end's multisampled target (color and depth-stencil with this many
+    // samples), resolved by a blit before the resolve above, or into the target.
+    int samples = 1;
     DebugOverlay debug;
 };
 

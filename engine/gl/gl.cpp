@@ -197,6 +197,84 @@ bool RenderTarget::create(int width, int height, GLenum color_format, std::strin
     return true;
 }
 
+int max_samples() {
+    GLint n = 0;
+    glGetIntegerv(GL_MAX_SAMPLES, &n);
+    take_error();
+    return std::max(int(n), 1);
+}
+
+int supported_samples(int samples) {
+    const int limit = std::min(samples, max_samples());
+    int s = 1;
+    while (s * 2 <= limit && s < 8)
+        s *= 2;
+    return s;
+}
+
+static GLuint multisampled_renderbuffer(int samples, GLenum format, int width, int height) {
+    GLuint id = 0;
+    glGenRenderbuffers(1, &id);
+    glBindRenderbuffer(GL_RENDERBUFFER, id);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, format, width, height);
+    glBindRenderbuffer(GL_RENDERBUFFER, 0);
+    return id;
+}
+
+bool MultisampleTarget::create(int width, int height, int samples, GLenum color_format,
+                               std::string* error, GLenum depth_format) {
+    *this = MultisampleTarget();
+    auto fail = [&](const std::string& why) {
+        *this = MultisampleTarget();
+        take_error();
+        if (error)
+            *error = "cannot create a " + std::to_string(width) + "x" + std::to_string(height) +
+                     " framebuffer of " + std::to_string(samples) + " samples (" + why + ")";
+        return false;
+    };
+    if (width <= 0 || height <= 0 || samples < 2)
+        return fail("the size must be positive and the samples at least 2");
+    width_ = width;
+    height_ = height;
+    requested_ = samples;
+    color_format_ = color_format;
+    depth_format_ = depth_format;
+    color_ = Renderbuffer(multisampled_renderbuffer(samples, color_format, width, height));
+    // The stencil counts shadow volumes and marks light volumes per sample: the
+    // depth-stencil must have the color's sample count (else incomplete).
+    depth_ = Renderbuffer(multisampled_renderbuffer(samples, depth_format, width, height));
+    GLuint id = 0;
+    glGenFramebuffers(1, &id);
+    framebuffer_ = Framebuffer(id);
+    glBindFramebuffer(GL_FRAMEBUFFER, id);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_.id());
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
+                              depth_.id());
+    const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+    GLint given = 0;
+    glGetIntegerv(GL_SAMPLES, &given);
+    samples_ = int(given);
+    for (int i = 0; status == GL_FRAMEBUFFER_COMPLETE && i < samples_; ++i) {
+        GLfloat p[2] = {0.5f, 0.5f};
+        glGetMultisamplefv(GL_SAMPLE_POSITION, GLuint(i), p);
+        positions_.push_back(p[0]);
+        positions_.push_back(p[1]);
+    }
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    if (GLenum e = take_error(); e != GL_NO_ERROR)
+        return fail("GL error 0x" + hex(e));
+    if (status != GL_FRAMEBUFFER_COMPLETE)
+        return fail("status 0x" + hex(status));
+    if (samples_ < 2)
+        return fail("the driver gave " + std::to_string(samples_) + " samples");
+    return true;
+}
+
+void MultisampleTarget::bind() const {
+    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_.id());
+    glViewport(0, 0, width_, height_);
+}
+
 void RenderTarget::bind() const {
     glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_.id());
     glViewport(0, 0, width_, height_);

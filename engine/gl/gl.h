@@ -121,6 +121,42 @@ class RenderTarget {
     Renderbuffer depth_;
 };
 
+// A framebuffer object whose color and depth-stencil are multisampled renderbuffers
+// of one sample count: where every pass draws when a scene asks for antialiasing.
+// Drawn into as a RenderTarget is; resolved (averaged per pixel) by a blit into a
+// single-sampled framebuffer of the same size. The stencil is per sample too, so the
+// shadow volumes' counts and the light volumes' marks are kept for each sample.
+class MultisampleTarget {
+  public:
+    // `samples` is what is asked; the driver may give more (samples() says what it
+    // gave). False (with a message) when it cannot make it complete; then empty.
+    bool create(int width, int height, int samples, GLenum color_format, std::string* error,
+                GLenum depth_format = GL_DEPTH24_STENCIL8);
+    void bind() const;
+    explicit operator bool() const { return bool(framebuffer_); }
+    int width() const { return width_; }
+    int height() const { return height_; }
+    int samples() const { return samples_; }
+    int requested_samples() const { return requested_; }
+    GLenum color_format() const { return color_format_; }
+    GLenum depth_format() const { return depth_format_; }
+    GLuint framebuffer() const { return framebuffer_.id(); }
+    // Each sample's position in its pixel as the GL reports it (GL_SAMPLE_POSITION):
+    // x then y, 0 to 1 from the pixel's lower-left corner, samples() pairs.
+    const std::vector<float>& sample_positions() const { return positions_; }
+
+  private:
+    int width_ = 0, height_ = 0, samples_ = 0, requested_ = 0;
+    GLenum color_format_ = GL_NONE, depth_format_ = GL_NONE;
+    Framebuffer framebuffer_;
+    Renderbuffer color_, depth_;
+    std::vector<float> positions_;
+};
+// GL_MAX_SAMPLES of the current context (1 when it cannot multisample).
+int max_samples();
+// The largest of 1, 2, 4, 8 not above both `samples` and max_samples().
+int supported_samples(int samples);
+
 // Drains the GL error queue; returns the first error or GL_NO_ERROR.
 GLenum take_error();
 // A GL enum as four hex digits ("0505" for GL_OUT_OF_MEMORY), for messages.

@@ -1,5 +1,9 @@
 #include "renderer/renderer.h"
 
+#include "gl/gl.h"
+
+#include <string>
+
 namespace lanterne {
 
 Renderer::Renderer(const Scene& scene, const RenderSettings& settings)
@@ -13,6 +17,12 @@ std::unique_ptr<Renderer> Renderer::create(const Scene& scene, Diagnostics& diag
 std::unique_ptr<Renderer> Renderer::create(const Scene& scene, const RenderSettings& settings,
                                            Diagnostics& diag) {
     std::unique_ptr<Renderer> renderer(new Renderer(scene, supported_settings(settings)));
+    if (renderer->settings().antialias < settings.antialias)
+        diag.warning(scene.file, "/antialias",
+                     "antialias " + std::to_string(settings.antialias) +
+                         " is more samples than this GL multisamples (GL_MAX_SAMPLES " +
+                         std::to_string(gl::max_samples()) + "): using " +
+                         std::to_string(renderer->settings().antialias));
     renderer->back_end_ =
         BackEnd::create(scene, renderer->settings(), renderer->front_end_.programs(),
                         renderer->front_end_.materials(), diag);

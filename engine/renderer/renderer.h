@@ -39,6 +39,7 @@ class Renderer {
     const RenderSettings& settings() const { return front_end_.settings(); }
     const FrontEnd& front_end() const { return front_end_; }
     BackEnd& back_end() { return *back_end_; }
+    const BackEnd& back_end() const { return *back_end_; }
 
   private:
     Renderer(const Scene& scene, const RenderSettings& settings);
