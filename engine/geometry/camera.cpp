@@ -41,6 +41,14 @@ PixelRays::PixelRays(const CameraState& camera, int width, int height)
       tan_half_(std::tan(glm::radians(camera.fov_y_deg) * 0.5)),
       aspect_(double(width) / double(height)), width_(width), height_(height) {}
 
+CameraRay PixelRays::through(int x, int y, glm::dvec2 offset) const {
+    // Image row y is GL row height - 1 - y; the offset's y counts up from its bottom.
+    const double ndc_y = 1.0 - (y + 1.0 - offset.y) / height_ * 2.0;
+    const double ndc_x = (x + offset.x) / width_ * 2.0 - 1.0;
+    const glm::dvec3 dir_view(ndc_x * tan_half_ * aspect_, ndc_y * tan_half_, -1.0);
+    return {origin_, view_to_world_ * dir_view};
+}
+
 CameraRay PixelRays::through(int x, int y) const {
     const double ndc_y = 1.0 - (y + 0.5) / height_ * 2.0;
     const double ndc_x = (x + 0.5) / width_ * 2.0 - 1.0;

@@ -48,6 +48,10 @@ class PixelRays {
   public:
     PixelRays(const CameraState& camera, int width, int height);
     CameraRay through(int x, int y) const;
+    // Through a point of pixel (x, y) other than its center: `offset` within the
+    // pixel as GL gives a sample position (GL_SAMPLE_POSITION), 0 to 1 from the
+    // pixel's lower-left corner, y up; (0.5, 0.5) is the center.
+    CameraRay through(int x, int y, glm::dvec2 offset) const;
 
   private:
     glm::dvec3 origin_;

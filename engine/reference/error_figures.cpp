@@ -203,7 +203,10 @@ std::vector<bool> geometric_silhouettes(const ReferenceImage& reference) {
 }
 
 std::vector<Exclusion> exclusions(const ReferenceImage& reference) {
-    const std::vector<bool> silhouettes = geometric_silhouettes(reference);
+    // Supersampled at the GL's sample positions, silhouettes are compared too.
+    const std::vector<bool> silhouettes = reference.exclude_silhouettes
+                                              ? geometric_silhouettes(reference)
+                                              : std::vector<bool>(pixel_count(reference), false);
     std::vector<Exclusion> out(silhouettes.size(), Exclusion::None);
     // A reference made without the flags (an older caller's, a test's) has none.
     const bool flagged = reference.shadow_boundary.size() == out.size();

@@ -459,9 +459,31 @@ struct Shader {
         return s.color * s.intensity * att * term;
     }
 
-    // The pixel's color; `shadow_boundary` set when a shadowed light's ray passes
-    // near a caster's silhouette edge.
-    glm::dvec3 shade(const RayHit& hit, bool* shadow_boundary) const {
+    // Where `ray` meets the plane of `hit`'s triangle, as a hit of that triangle
+    // (barycentrics outside [0, 1] where it passes beside it): the point a multisampled
+    // rasterizer shades a triangle that covers a sample of the pixel, the pixel's
+    // center, interpolants extrapolated. `hit` itself when the ray runs along it.
+    RayHit on_plane(const RayHit& hit, const CameraRay& ray) const {
+        const Surface s = surface_at(hit);
+        const glm::dvec3 e1 = s.corner[1] - s.corner[0], e2 = s.corner[2] - s.corner[0];
+        const glm::dvec3 pvec = glm::cross(ray.direction, e2);
+        const double det = glm::dot(e1, pvec);
+        if (!(std::abs(det) > 1e-300))
+            return hit;
+        const glm::dvec3 tvec = ray.origin - s.corner[0], qvec = glm::cross(tvec, e1);
+        RayHit out = hit;
+        out.u = glm::dot(tvec, pvec) / det;
+        out.v = glm::dot(ray.direction, qvec) / det;
+        out.t = glm::dot(e2, qvec) / det;
+        return out.t > 0.0 ? out : hit;
+    }
+
+    // The pixel's linear sum, before the color pipeline; `shadow_boundary` set when a
+    // shadowed light's ray passes near a caster's silhouette edge. The shadow rays
+    // leave from `shadow_point` when given (a sample's own point: the stencil shadow
+    // is per sample) and from the shaded point otherwise.
+    glm::dvec3 shade(const RayHit& hit, bool* shadow_boundary,
+                     const glm::dvec3* shadow_point = nullptr) const {
         const Surface surface = surface_at(hit);
         const Material& m = *surface.material;
         // Ambient pass: ambient * diffuse + emissive, at the unshifted uv.
@@ -470,7 +492,7 @@ struct Shader {
         if (options.emissive)
             color += value(m.emissive, surface.uv, glm::dvec3(0.0));
         const LitInputs in = lit_inputs(surface);
-        const glm::dvec3& p = surface.p;
+        const glm::dvec3& p = shadow_point ? *shadow_point : surface.p;
         for (std::size_t j = 0; j < lights.size(); ++j) {
             const glm::dvec3 term = light_term(j, surface, in);
             // Only light that would reach the pixel can be blocked: no ray otherwise.
@@ -486,9 +508,6 @@ struct Shader {
             }
             color += term;
         }
-        // The scene's color pipeline on the whole sum, as the GPU's output does.
-        for (int c = 0; c < 3; ++c)
-            color[c] = display_value(scene.color, color[c]);
         return color;
     }
 };
@@ -538,29 +557,64 @@ void prepare_lights(Shader& shader, double time, bool any_shadows) {
     }
 }
 
-// Rows first_row, first_row + step, ... of the image.
+// One sample of pixel i along `through`: its displayable linear value (exposure,
+// tone curve or clamp; 0 for a miss) added to `sum`. As a multisampled rasterizer
+// does, the sample's ray finds the surface that covers it (and its shadow, a stencil
+// test per sample), and that surface is shaded at the pixel's center, `center`
+// (a fragment program runs once per pixel and triangle); without `center`, at the
+// sample. The first sample that hits gives the pixel its surface (object, triangle,
+// depth); any sample near a shadow edge flags the pixel.
+void add_sample(ReferenceImage& image, const Shader& shader, std::size_t i,
+                const CameraRay& through, const CameraRay* center, glm::dvec3& sum,
+                bool& surface_set) {
+    const CameraState& camera = shader.camera;
+    Ray ray;
+    ray.origin = through.origin;
+    ray.direction = through.direction;
+    RayHit hit = shader.prepared.bvh.intersect(ray, camera.near, camera.far);
+    if (!hit.hit())
+        return;
+    bool shadow_boundary = false;
+    const glm::dvec3 point = through.origin + hit.t * through.direction;
+    const glm::dvec3 linear =
+        center ? shader.shade(shader.on_plane(hit, *center), &shadow_boundary, &point)
+               : shader.shade(hit, &shadow_boundary);
+    const ColorPipeline& color = shader.scene.color;
+    for (int c = 0; c < 3; ++c)
+        sum[c] += tone_map(color.tone, linear[c] * exposure_scale(color.exposure_ev));
+    if (shadow_boundary)
+        image.shadow_boundary[i] = 1;
+    if (surface_set)
+        return;
+    surface_set = true;
+    image.object[i] = shader.prepared.tri_object[static_cast<std::size_t>(hit.id)];
+    image.triangle[i] = hit.id;
+    image.depth[i] = hit.t;
+}
+
+// Rows first_row, first_row + step, ... of the image. Each pixel is the mean of its
+// samples' displayable linear values, then encoded as the output is: a GL resolve
+// averages linear values (execute.cpp: resolve_samples) before any encoding.
 void render_rows(ReferenceImage& image, const Shader& shader, const PixelRays& rays, int first_row,
                  int step) {
-    const CameraState& camera = shader.camera;
+    const std::vector<glm::dvec2>& samples = shader.options.sample_positions;
+    const ColorPipeline& color = shader.scene.color;
     for (int y = first_row; y < image.height; y += step) {
         for (int x = 0; x < image.width; ++x) {
-            const CameraRay through = rays.through(x, y);
-            Ray ray;
-            ray.origin = through.origin;
-            ray.direction = through.direction;
-            RayHit hit = shader.prepared.bvh.intersect(ray, camera.near, camera.far);
-            if (!hit.hit())
-                continue;
             const std::size_t i = static_cast<std::size_t>(y) * image.width + x;
-            bool shadow_boundary = false;
-            glm::dvec3 c = shader.shade(hit, &shadow_boundary);
-            image.rgb[3 * i + 0] = c.r;
-            image.rgb[3 * i + 1] = c.g;
-            image.rgb[3 * i + 2] = c.b;
-            image.object[i] = shader.prepared.tri_object[static_cast<std::size_t>(hit.id)];
-            image.triangle[i] = hit.id;
-            image.depth[i] = hit.t;
-            image.shadow_boundary[i] = shadow_boundary;
+            glm::dvec3 sum(0.0);
+            bool surface_set = false;
+            const CameraRay center = rays.through(x, y);
+            if (samples.empty())
+                add_sample(image, shader, i, center, nullptr, sum, surface_set);
+            for (const glm::dvec2& offset : samples)
+                add_sample(image, shader, i, rays.through(x, y, offset), &center, sum, surface_set);
+            if (!surface_set)
+                continue;
+            const double n = samples.empty() ? 1.0 : double(samples.size());
+            for (int c = 0; c < 3; ++c)
+                image.rgb[3 * i + c] =
+                    color.output == ColorEncoding::Srgb ? linear_to_srgb(sum[c] / n) : sum[c] / n;
         }
     }
 }
@@ -593,6 +647,8 @@ ReferenceImage render_reference(const Scene& given, const CameraState& camera, d
     const Scene& scene = fitted ? *fitted : given;
     const auto start = std::chrono::steady_clock::now();
     ReferenceImage image = empty_image(scene, width, height);
+    image.samples = std::max<int>(1, int(options.sample_positions.size()));
+    image.exclude_silhouettes = image.samples == 1;
     int threads = options.threads;
     if (threads <= 0)
         threads = static_cast<int>(std::thread::hardware_concurrency());
@@ -622,6 +678,34 @@ ReferenceImage render_reference(const Scene& given, const CameraState& camera, d
     }
     image.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return image;
+}
+
+std::vector<glm::dvec2> standard_sample_positions(int samples) {
+    // Direct3D's standard patterns in 1/16 pixel from the center, x then y, in the
+    // order GL_SAMPLE_POSITION reports them (Mesa's llvmpipe and softpipe, most GPUs).
+    static const int two[2][2] = {{4, 4}, {-4, -4}};
+    static const int four[4][2] = {{-2, -6}, {6, -2}, {-6, 2}, {2, 6}};
+    static const int eight[8][2] = {{1, -3}, {-1, 3},  {5, 1}, {-3, -5},
+                                    {-5, 5}, {-7, -1}, {3, 7}, {7, -7}};
+    const int(*table)[2] = samples == 2   ? two
+                           : samples == 4 ? four
+                           : samples == 8 ? eight
+                                          : nullptr;
+    std::vector<glm::dvec2> positions;
+    for (int s = 0; table && s < samples; ++s)
+        positions.emplace_back(0.5 + table[s][0] / 16.0, 0.5 + table[s][1] / 16.0);
+    return positions;
+}
+
+std::vector<glm::dvec2> sample_positions_for(int samples, const std::vector<float>& reported) {
+    if (samples <= 1)
+        return {};
+    if (reported.size() != 2 * static_cast<std::size_t>(samples))
+        return standard_sample_positions(samples);
+    std::vector<glm::dvec2> positions;
+    for (std::size_t s = 0; s < reported.size(); s += 2)
+        positions.emplace_back(reported[s], reported[s + 1]);
+    return positions;
 }
 
 bool write_pfm(const std::string& path, const ReferenceImage& image, std::string* error) {

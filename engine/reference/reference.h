@@ -22,7 +22,26 @@ struct ReferenceOptions {
     // pipeline and not the downscale (backend/back_end.h: texture_side_limit).
     // 0: the images as loaded, the exact answer.
     int texture_side_limit = 0;
+    // Supersampling, as the GL multisamples (RenderSettings::antialias): a ray per
+    // position, each a point of the pixel as GL_SAMPLE_POSITION gives it (0 to 1
+    // from the pixel's lower-left corner, y up). Empty: one ray through the center.
+    // As multisampling does, each sample's ray finds the surface covering it and
+    // its shadows (the stencil is per sample), and that surface is shaded where the
+    // pixel's center ray meets its triangle's plane (a fragment program runs once
+    // per pixel and triangle, its interpolants at the center). The pixel is the
+    // mean of its samples' displayable linear values (after the exposure and the
+    // tone curve or clamp, before the output encoding), as a GL resolve averages
+    // linear values before encoding (backend execute.cpp: resolve_samples).
+    std::vector<glm::dvec2> sample_positions;
 };
+
+// The standard sample positions of 2, 4 and 8 samples (Direct3D's, which Mesa and
+// most GLs use), as GL_SAMPLE_POSITION reports them; empty for 1 or another count.
+// For `lanterne reference` without a GL context, and where the GL reports none.
+std::vector<glm::dvec2> standard_sample_positions(int samples);
+// The positions `samples` names: `reported` (x, y pairs, the GL's) when it holds
+// that many, else the standard table's. Empty for 1.
+std::vector<glm::dvec2> sample_positions_for(int samples, const std::vector<float>& reported);
 
 struct ReferenceImage {
     int width = 0, height = 0;
@@ -41,6 +60,12 @@ struct ReferenceImage {
     // shadow's edge, which a rasterized stencil shadow may draw a pixel away.
     // Only pixels that light reaches past its normal and radius tests are flagged.
     std::vector<std::uint8_t> shadow_boundary;
+    // Rays per pixel: ReferenceOptions::sample_positions' count, 1 without.
+    int samples = 1;
+    // Whether comparisons leave silhouette pixels out: with one sample, where
+    // rasterization and ray casting may see different surfaces at a pixel center;
+    // not with several, where both sides average the same sample positions.
+    bool exclude_silhouettes = true;
     double seconds = 0.0; // wall time of the render
     int threads_used = 0;
 };

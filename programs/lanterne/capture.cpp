@@ -47,6 +47,7 @@ nlohmann::json report_header(const Capture& c) {
             {"frames_total", c.frames_total},
             {"quality", quality_name(c.settings.quality)},
             {"economy", c.settings.economy},
+            {"antialias", c.settings.antialias},
             // null where the tier computes attenuation in its program
             {"attenuation_size", c.settings.quality == Quality::Precise
                                      ? nlohmann::json(nullptr)
@@ -62,6 +63,7 @@ int compare_frame(Capture& c, Renderer& renderer, const FrameView& view,
                   nlohmann::json& entry) {
     ReferenceOptions options = reference_options(c.toggles);
     options.texture_side_limit = texture_side_limit(renderer.settings().max_texture_size);
+    options.sample_positions = reference_sample_positions(renderer);
     ReferenceImage reference =
         render_reference(c.scene, view.camera, view.time, view.width, view.height, options);
     // An 8-bit framebuffer cannot hold NaN or Inf: they are counted on a float

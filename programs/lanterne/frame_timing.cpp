@@ -1,5 +1,6 @@
 #include "frame_timing.h"
 
+#include "reference/reference.h"
 #include "scene/state.h"
 
 #include <chrono>
@@ -31,6 +32,12 @@ TimedFrame render_timed(Renderer& renderer, const gl::RenderTarget& target, cons
             break;
     }
     return out;
+}
+
+std::vector<glm::dvec2> reference_sample_positions(const Renderer& renderer) {
+    const gl::MultisampleTarget& target = renderer.back_end().multisample_target();
+    const int samples = target ? target.samples() : renderer.settings().antialias;
+    return sample_positions_for(samples, target ? target.sample_positions() : std::vector<float>{});
 }
 
 FrameView view_at(const Camera& camera, double time, int width, int height) {

@@ -7,6 +7,8 @@
 #include "renderer/renderer.h"
 #include "scene/scene.h"
 
+#include <vector>
+
 namespace lanterne::app {
 
 // One rendered frame, timed on the GPU (timer query) and on the CPU (until glFinish).
@@ -17,6 +19,10 @@ struct TimedFrame {
 };
 TimedFrame render_timed(Renderer& renderer, const gl::RenderTarget& target, const FrameView& view,
                         const RenderToggles& toggles, const gl::Query& timer);
+// The sample positions the reference supersamples at to compare with `renderer`'s
+// frames: its multisampled target's (GL_SAMPLE_POSITION), else the standard table's;
+// none with one sample.
+std::vector<glm::dvec2> reference_sample_positions(const Renderer& renderer);
 FrameView view_at(const Camera& camera, double time, int width, int height);
 
 } // namespace lanterne::app

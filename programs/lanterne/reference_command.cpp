@@ -20,7 +20,7 @@ const CommandSpec& reference_spec() {
     static const CommandSpec spec{
         "reference",
         "SCENE [--time T] [--size WxH] --out FILE.png [--pfm FILE.pfm] [--threads N] "
-        "[--disable PARTS] [--confine DIR] [--max-image-pixels N]\n"
+        "[--disable PARTS] [--antialias N] [--confine DIR] [--max-image-pixels N]\n"
         "       [--max-total-image-pixels N]",
         "Renders the scene at one time on the CPU by ray casting, computing the lighting\n"
         "equation of the GPU programs in double precision: exact tangent frames, light\n"
@@ -35,6 +35,7 @@ const CommandSpec& reference_spec() {
          {"--pfm", true, false, "also write the float image as PFM (little-endian RGB)"},
          {"--threads", true, false, "worker threads (default 0: one per hardware thread)"},
          disable_option(),
+         antialias_option(),
          confine_option(),
          max_image_pixels_option(),
          max_total_image_pixels_option()}};
@@ -133,6 +134,14 @@ int run_reference(const std::vector<std::string>& argv) {
         return p.status;
     const Scene& scene = p.scene;
     const Args& args = p.args;
+    // Without a GL context, the standard positions of the GL's patterns (Mesa's).
+    int samples = scene.antialias;
+    std::string error;
+    if (!antialias_from_args(args, &samples, &error)) {
+        say(stderr, "lanterne reference: %s\n", error.c_str());
+        return exit_bad_input;
+    }
+    r.options.sample_positions = standard_sample_positions(samples);
     RunFiles files;
     p.add_scene_inputs(files);
     files.output(r.out, "--out");
@@ -145,7 +154,6 @@ int run_reference(const std::vector<std::string>& argv) {
     const ReferenceImage image =
         render_reference(scene, camera, r.time, r.width, r.height, r.options);
     const std::vector<std::uint8_t> pixels = to_rgba8(image);
-    std::string error;
     if (!write_png_atomic(r.out, r.width, r.height, 4, pixels.data(), &error, OutputName::Named) ||
         (args.has("--pfm") && !write_pfm(args.value("--pfm", ""), image, &error))) {
         say(stderr, "lanterne reference: %s\n", error.c_str());
