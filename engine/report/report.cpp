@@ -230,7 +230,8 @@ void add_comparison(json& entry, const ErrorReport& e, double reference_seconds,
 std::string BenchRow::label() const {
     if (!mode.empty())
         return mode + ", mipmaps " + mipmaps;
-    return attenuation_size ? tier + " " + std::to_string(attenuation_size) : tier;
+    const std::string aa = antialias > 1 ? " aa" + std::to_string(antialias) : "";
+    return (attenuation_size ? tier + " " + std::to_string(attenuation_size) : tier) + aa;
 }
 
 bool BenchRow::measured() const {
@@ -247,6 +248,7 @@ json bench_row_json(const BenchRow& row) {
     out.update(
         {{"tier", row.tier},
          {"attenuation_size", row.attenuation_size ? json(row.attenuation_size) : json(nullptr)},
+         {"antialias", row.antialias},
          {"gpu_ms", median(row.gpu_ms)},
          {"wall_ms", median(row.wall_ms)},
          {"valid", row.errors.empty() ? json(nullptr) : json(e.valid())},

@@ -92,12 +92,13 @@ struct BenchRow {
     // mipmaps ("auto", "on", "off", as --mipmaps), with which its error is
     // measured too. Empty mode: a tier row, timed with mipmaps and compared without.
     std::string mode, mipmaps;
+    int antialias = 1; // samples per pixel (RenderSettings::antialias, as the GL gave)
     std::vector<double> gpu_ms, wall_ms;
     std::vector<ErrorReport> errors;
     std::vector<double> error_times; // the scene time of each of `errors`
     FrameStats work;                 // counters of one frame
 
-    std::string label() const; // "tutorial 64", "precise", "naive, mipmaps off"
+    std::string label() const; // "tutorial 64", "tutorial 64 aa4", "naive, mipmaps off"
     ErrorReport pooled() const { return pool_errors(errors, error_times); }
     // Error figures exist: frames were compared and every comparison is valid.
     bool measured() const;

@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <map>
 
 namespace lanterne::app {
 
@@ -52,6 +53,7 @@ const CommandSpec& bench_spec() {
          {"--relief", true, false, "with --scale: triangles of the relief mesh (default 1000000)"},
          {"--lights", true, false, "with --scale: light counts (default 1,4,16,64,256)"},
          light_volumes_option(),
+         antialias_option(),
          reversed_depth_option(),
          disable_option(),
          confine_option(),
@@ -102,6 +104,14 @@ int read_options(const Args& args, Bench& b) {
                 args.value(option, "").c_str());
             return exit_bad_input;
         }
+    std::string error;
+    int samples = 0;
+    if (!antialias_from_args(args, &samples, &error)) {
+        say(stderr, "lanterne bench: %s\n", error.c_str());
+        return exit_bad_input;
+    }
+    if (samples > 0)
+        b.antialias = {samples};
     b.light_volumes = given.light_volumes;
     b.reversed_depth = given.reversed_depth;
     return toggles_from_args(args, "bench", &b.toggles) ? exit_ok : exit_bad_input;
@@ -109,8 +119,9 @@ int read_options(const Args& args, Bench& b) {
 
 // Every tier, and every attenuation size of the tutorial tier.
 bool build_settings(const Scene& scene, const Bench& b, std::vector<Setting>& settings) {
-    auto add = [&](Quality quality, int size) {
+    auto add = [&](Quality quality, int size, int samples = 1) {
         Setting s;
+        s.settings.antialias = samples;
         s.settings.light_volumes = b.light_volumes;
         s.settings.reversed_depth = b.reversed_depth;
         s.settings.quality = quality;
@@ -122,13 +133,23 @@ bool build_settings(const Scene& scene, const Bench& b, std::vector<Setting>& se
         s.row.tier = quality_name(quality);
         s.row.attenuation_size =
             quality == Quality::Precise ? 0 : attenuation_texture_size(s.settings);
+        s.row.antialias = s.timed ? s.timed->settings().antialias : samples;
         settings.push_back(std::move(s));
         return bool(settings.back().timed && settings.back().comparable);
     };
     bool built = add(Quality::Fast, 0);
     for (int size : {16, 32, 64, 128})
         built = add(Quality::Tutorial, size) && built;
-    return add(Quality::Precise, 0) && built;
+    built = add(Quality::Precise, 0) && built;
+    // Antialiasing's cost and error: the tutorial tier multisampled (--antialias N:
+    // that count alone), timed among the tiers' frames.
+    for (int samples : b.antialias)
+        if (samples > 1 && gl::supported_samples(samples) < samples)
+            say(stderr, "lanterne bench: no aa%d row: GL_MAX_SAMPLES is %d\n", samples,
+                gl::max_samples());
+        else if (samples > 1)
+            built = add(Quality::Tutorial, 0, samples) && built;
+    return built;
 }
 
 // --modes: the scene's own tier, with the economy in each --mipmaps setting and
@@ -178,6 +199,9 @@ void time_settings(const Bench& b, const Scene& scene, std::vector<Setting>& set
         view.count_fragments = true;
         target.bind();
         s.row.work = s.timed->render(view, b.toggles);
+        // The samples the GL gave, which may be more than asked.
+        if (const gl::MultisampleTarget& m = s.timed->back_end().multisample_target())
+            s.row.antialias = m.samples();
     }
 }
 
@@ -199,12 +223,19 @@ int measure_errors(const Bench& b, const Scene& scene, std::vector<Setting>& set
         if (!settings.empty())
             options.texture_side_limit =
                 texture_side_limit(settings.front().settings.max_texture_size);
-        ReferenceImage reference =
-            render_reference(scene, view.camera, time, b.width, b.height, options);
-        *seconds += reference.seconds;
+        // One reference per sample count, supersampled at the GL's positions.
+        std::map<int, ReferenceImage> references;
         for (Setting& s : settings) {
             render_timed(s.compared(), target, view, b.toggles, timer);
             std::vector<std::uint8_t> pixels = target.read_rgba8();
+            const int samples = s.compared().settings().antialias;
+            if (!references.count(samples)) {
+                options.sample_positions = reference_sample_positions(s.compared());
+                references[samples] =
+                    render_reference(scene, view.camera, time, b.width, b.height, options);
+                *seconds += references[samples].seconds;
+            }
+            const ReferenceImage& reference = references[samples];
             // As capture: NaN and Inf only survive in a float render of the frame.
             floats.bind();
             s.compared().render(view, b.toggles);
@@ -214,16 +245,6 @@ int measure_errors(const Bench& b, const Scene& scene, std::vector<Setting>& set
         }
     }
     return exit_ok;
-}
-
-// --json and --chart are neither a file of the scene nor each other.
-bool outputs_clear(Bench& b) {
-    RunFiles files;
-    b.add_scene_inputs(files);
-    for (const char* option : {"--json", "--chart"})
-        if (b.args.has(option))
-            files.output(b.args.value(option, ""), option);
-    return b.outputs_clear(files);
 }
 
 } // namespace
@@ -238,7 +259,7 @@ int run_bench(const std::vector<std::string>& argv) {
     if (b.args.has("--scale"))
         return run_scale_bench(b, b.width, b.height, b.light_volumes);
     if (!b.load_scene(b.args.positional.empty() ? default_scene() : b.args.positional[0]) ||
-        !outputs_clear(b) || !b.open_context())
+        !bench_outputs_clear(b) || !b.open_context())
         return b.status;
     const Scene& scene = b.scene;
     std::vector<Setting> settings;

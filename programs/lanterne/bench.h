@@ -20,6 +20,7 @@ struct Bench : Prologue {
     int width = 1280, height = 720;
     int frames = 30, warmup = 3, error_frames = 3;
     bool modes = false;
+    std::vector<int> antialias{2, 4, 8}; // the multisampled rows (--antialias N: N alone)
     RenderSettings::LightVolumes light_volumes = RenderSettings::LightVolumes::Auto;
     RenderSettings::ReversedDepth reversed_depth = RenderSettings::ReversedDepth::Auto;
 };
@@ -40,6 +41,9 @@ bool print_rows(const std::vector<Setting>& settings);
 bool print_mode_rows(const std::vector<Setting>& settings);
 // The lines under the table: black mismatches, the work of a frame, the legend.
 void print_summary(const Bench& b, const std::vector<Setting>& settings);
+// --json and --chart are neither a file of the scene nor each other; false after
+// saying so.
+bool bench_outputs_clear(Bench& b);
 // --json and --chart.
 int write_outputs(const Bench& b, const std::vector<Setting>& settings);
 

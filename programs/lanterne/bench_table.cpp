@@ -13,7 +13,7 @@ namespace lanterne::app {
 
 // The table; false when a comparison is invalid (named on stderr).
 bool print_rows(const std::vector<Setting>& settings) {
-    say(stdout, "%-9s %11s %9s %9s %9s %8s %8s %8s %9s\n", "tier", "attenuation", "gpu ms",
+    say(stdout, "%-12s %11s %9s %9s %9s %8s %8s %8s %9s\n", "tier", "attenuation", "gpu ms",
         "wall ms", "rmse", "psnr dB", "max", "p99", "shadow px");
     bool all_valid = true;
     for (const Setting& s : settings) {
@@ -21,13 +21,16 @@ bool print_rows(const std::vector<Setting>& settings) {
         ErrorReport e = row.pooled();
         std::string size = row.attenuation_size ? std::to_string(row.attenuation_size) : "analytic";
         double gpu = report::median(row.gpu_ms), wall = report::median(row.wall_ms);
+        // "tutorial aa4": a multisampled row (its samples as the GL gave them).
+        const std::string tier =
+            row.antialias > 1 ? row.tier + " aa" + std::to_string(row.antialias) : row.tier;
         if (row.measured())
-            say(stdout, "%-9s %11s %9.2f %9.2f %9.5f %8.2f %8.4f %8.4f %9zu\n", row.tier.c_str(),
+            say(stdout, "%-12s %11s %9.2f %9.2f %9.5f %8.2f %8.4f %8.4f %9zu\n", tier.c_str(),
                 size.c_str(), gpu, wall, e.rmse, e.psnr, e.max_abs, e.p99,
                 e.shadow_boundary_pixels);
         else
-            say(stdout, "%-9s %11s %9.2f %9.2f %9s %8s %8s %8s %9s\n", row.tier.c_str(),
-                size.c_str(), gpu, wall, "-", "-", "-", row.errors.empty() ? "-" : "invalid", "-");
+            say(stdout, "%-12s %11s %9.2f %9.2f %9s %8s %8s %8s %9s\n", tier.c_str(), size.c_str(),
+                gpu, wall, "-", "-", "-", row.errors.empty() ? "-" : "invalid", "-");
         if (!row.errors.empty() && !e.valid()) {
             say(stderr, "lanterne bench: %s: invalid comparison with the reference %s\n",
                 row.label().c_str(), e.invalid_reason.c_str());
@@ -134,7 +137,9 @@ void print_summary(const Bench& b, const std::vector<Setting>& settings) {
             "\nattenuation: the 3D texture's side, or computed in the program (precise).\n"
             "Errors on [0,1] per channel, silhouette and shadow-boundary pixels excluded\n"
             "(shadow px: the shadow-boundary pixels, summed over the compared frames); frames\n"
-            "compared without mipmaps since the reference samples bilinearly without them.\n");
+            "compared without mipmaps since the reference samples bilinearly without them.\n"
+            "aaN: the tier multisampled, N samples per pixel as the GL gave them, compared with\n"
+            "its silhouettes against the reference supersampled at the GL's sample positions.\n");
 }
 
 // --json and --chart.
@@ -185,6 +190,16 @@ int write_outputs(const Bench& b, const std::vector<Setting>& settings) {
         }
     }
     return exit_ok;
+}
+
+// --json and --chart are neither a file of the scene nor each other.
+bool bench_outputs_clear(Bench& b) {
+    RunFiles files;
+    b.add_scene_inputs(files);
+    for (const char* option : {"--json", "--chart"})
+        if (b.args.has(option))
+            files.output(b.args.value(option, ""), option);
+    return b.outputs_clear(files);
 }
 
 } // namespace lanterne::app
