@@ -52,10 +52,11 @@ TEST(Antialias, OtherValuesAreRejectedNamingTheAllowedOnes) {
         ASSERT_EQ(p.errors.size(), 1u) << value;
         EXPECT_NE(p.errors[0].find("/antialias: "), std::string::npos) << p.errors[0];
         EXPECT_EQ(p.scene.antialias, 1) << value;
-        if (std::string(value) != "0") // 0 is said to be not positive
+        if (std::string(value) != "0") { // 0 is said to be not positive
             EXPECT_NE(p.errors[0].find("must be 1, 2, 4 or 8 samples per pixel, got "),
                       std::string::npos)
                 << p.errors[0];
+        }
     }
     Parsed text = parse_text(R"({"antialias": "4"})");
     ASSERT_EQ(text.errors.size(), 1u);

@@ -51,6 +51,28 @@ TEST_F(Scratch, CaptureAgainstTheReferenceReportsTheError) {
     EXPECT_CONTAINS(r.output, "0 black mismatches");
 }
 
+// Issue 21: --antialias on capture: the frame multisampled, the report saying so, the
+// reference supersampled at the GL's positions and the silhouettes compared.
+TEST_F(Scratch, CaptureAntialiasesAndComparesTheSilhouettes) {
+    const std::string report_path = (dir_ / "report.json").string();
+    Result r = run("capture " + source("configs/tutorial.json") +
+                   " --time 0.5 --size 64x48 --antialias 4 --reference --out " + dir_.string() +
+                   " --report " + report_path);
+    ASSERT_EQ(r.status, 0) << r.output;
+    std::ifstream in(report_path);
+    std::string report((std::istreambuf_iterator<char>(in)), {});
+    EXPECT_CONTAINS(report, "\"antialias\": 4");
+    EXPECT_CONTAINS(r.output, "(0 silhouette and ");
+    Result one = run("capture " + source("configs/tutorial.json") +
+                     " --time 0.5 --size 64x48 --reference --out " + (dir_ / "one").string());
+    ASSERT_EQ(one.status, 0) << one.output;
+    EXPECT_EQ(one.output.find("(0 silhouette and "), std::string::npos) << one.output;
+    Result bad = run("capture " + source("configs/tutorial.json") + " --antialias 3 --out " +
+                     (dir_ / "bad").string());
+    EXPECT_EQ(bad.status, 2) << bad.output;
+    EXPECT_CONTAINS(bad.output, "--antialias: expected 1, 2, 4 or 8 samples per pixel, got \"3\"");
+}
+
 // A light pass that computes 1/0 and inf - inf: the 8-bit frame shows white and
 // black, the float render Inf and NaN. (A light's power can no longer overflow:
 // the loader refuses it, so a custom program is the way to get there.)
@@ -271,8 +293,8 @@ TEST_F(Scratch, CaptureReportHasEveryKeyOfEachFrameAndLight) {
     nlohmann::json report = nlohmann::json::parse(in);
     EXPECT_EQ(keys_of(report),
               (std::set<std::string>{"scene", "renderer", "gl_version", "gl_context", "size",
-                                     "quality", "economy", "attenuation_size", "texture_filtering",
-                                     "frames", "programs", "frames_total"}));
+                                     "quality", "economy", "antialias", "attenuation_size",
+                                     "texture_filtering", "frames", "programs", "frames_total"}));
     ASSERT_EQ(report["frames"].size(), 1u);
     const nlohmann::json& frame = report["frames"][0];
     std::set<std::string> frame_keys = keys_of(frame);
