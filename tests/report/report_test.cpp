@@ -203,12 +203,16 @@ TEST(Report, BenchRowJsonIsNullWithoutComparedFrames) {
     EXPECT_EQ(j["wall_ms"], 10.0);
     EXPECT_EQ(j["black_mismatch_pixels"], 0);
     EXPECT_EQ(j["shadow_boundary_pixels"], 1);
-    EXPECT_EQ(j.size(), 22u);
+    EXPECT_EQ(j["antialias"], 1);
+    EXPECT_EQ(j.size(), 23u);
 
     report::BenchRow none = row("precise", 0, 10, 0.01);
     none.errors.clear();
     none.error_times.clear();
     EXPECT_EQ(none.label(), "precise");
+    none.antialias = 4;
+    EXPECT_EQ(none.label(), "precise aa4");
+    EXPECT_EQ(report::bench_row_json(none)["antialias"], 4);
     j = report::bench_row_json(none);
     EXPECT_TRUE(j["attenuation_size"].is_null());
     EXPECT_TRUE(j["valid"].is_null());
