@@ -13,7 +13,7 @@ namespace lanterne::app {
 
 // The table; false when a comparison is invalid (named on stderr).
 bool print_rows(const std::vector<Setting>& settings) {
-    say(stdout, "%-12s %11s %9s %9s %9s %8s %8s %8s %9s\n", "tier", "attenuation", "gpu ms",
+    say(stdout, "%-9s %11s %9s %9s %9s %8s %8s %8s %9s\n", "tier", "attenuation", "gpu ms",
         "wall ms", "rmse", "psnr dB", "max", "p99", "shadow px");
     bool all_valid = true;
     for (const Setting& s : settings) {
@@ -21,16 +21,20 @@ bool print_rows(const std::vector<Setting>& settings) {
         ErrorReport e = row.pooled();
         std::string size = row.attenuation_size ? std::to_string(row.attenuation_size) : "analytic";
         double gpu = report::median(row.gpu_ms), wall = report::median(row.wall_ms);
-        // "tutorial aa4": a multisampled row (its samples as the GL gave them).
-        const std::string tier =
-            row.antialias > 1 ? row.tier + " aa" + std::to_string(row.antialias) : row.tier;
-        if (row.measured())
-            say(stdout, "%-12s %11s %9.2f %9.2f %9.5f %8.2f %8.4f %8.4f %9zu\n", tier.c_str(),
-                size.c_str(), gpu, wall, e.rmse, e.psnr, e.max_abs, e.p99,
-                e.shadow_boundary_pixels);
+        // The tier and attenuation columns; "tutorial aa4" (a multisampled row, its
+        // samples as the GL gave them) takes three of the attenuation column's blanks.
+        char head[64];
+        if (row.antialias > 1)
+            std::snprintf(head, sizeof head, "%-12s %8s",
+                          (row.tier + " aa" + std::to_string(row.antialias)).c_str(), size.c_str());
         else
-            say(stdout, "%-12s %11s %9.2f %9.2f %9s %8s %8s %8s %9s\n", tier.c_str(), size.c_str(),
-                gpu, wall, "-", "-", "-", row.errors.empty() ? "-" : "invalid", "-");
+            std::snprintf(head, sizeof head, "%-9s %11s", row.tier.c_str(), size.c_str());
+        if (row.measured())
+            say(stdout, "%s %9.2f %9.2f %9.5f %8.2f %8.4f %8.4f %9zu\n", head, gpu, wall, e.rmse,
+                e.psnr, e.max_abs, e.p99, e.shadow_boundary_pixels);
+        else
+            say(stdout, "%s %9.2f %9.2f %9s %8s %8s %8s %9s\n", head, gpu, wall, "-", "-", "-",
+                row.errors.empty() ? "-" : "invalid", "-");
         if (!row.errors.empty() && !e.valid()) {
             say(stderr, "lanterne bench: %s: invalid comparison with the reference %s\n",
                 row.label().c_str(), e.invalid_reason.c_str());

@@ -171,6 +171,8 @@ TEST_F(Scratch, BenchPrintsEveryTierWithTimeAndError) {
     for (const char* row :
          {"fast ", "tutorial           16", "tutorial          128", "precise      analytic"})
         EXPECT_CONTAINS(r.output, row);
+    // Issue 21: multisampling's row among the tiers, its columns where theirs are.
+    EXPECT_CONTAINS(r.output, "\ntutorial aa4       64 ");
     std::ifstream in(json);
     std::string text((std::istreambuf_iterator<char>(in)), {});
     EXPECT_CONTAINS(r.output, "black     ");
