@@ -46,7 +46,12 @@ bool may_have_changed_since(const FileIdentity& identity,
     const std::int64_t started_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
                                         (read_started - margin).time_since_epoch())
                                         .count();
-    return identity.mtime_ns >= started_ns;
+    // The ctime, not the mtime: every write, rename or touch sets it to the clock, and
+    // nothing sets it back or ahead. An mtime is whatever the file was given: dated in
+    // the future (a zip made in another time zone) it would always look newer than the
+    // read, and the player loaded every such scene twice; set back (cp -p, tar) after
+    // the read began, it would look older.
+    return identity.ctime_ns >= started_ns;
 }
 
 namespace {

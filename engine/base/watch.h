@@ -41,9 +41,10 @@ struct FileIdentity {
 FileIdentity identify(const std::string& path);
 
 // Whether a file snapshotted only after it was read may hold a version the read
-// did not see: it is missing, or its mtime is not older than `read_started`
-// (less a margin for the coarse clock the kernel stamps files with). A file older
-// than the read that just saw it needs no second read.
+// did not see: it is missing, or its ctime (its last change, data or metadata, as
+// the kernel's clock stamped it: an mtime dated ahead or set back does not count)
+// is not older than `read_started` (less a margin for the coarse clock the kernel
+// stamps files with). A file unchanged since before the read needs no second read.
 bool may_have_changed_since(const FileIdentity& identity,
                             std::chrono::system_clock::time_point read_started);
 

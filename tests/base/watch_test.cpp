@@ -151,19 +151,27 @@ INSTANTIATE_TEST_SUITE_P(Modes, WatchTest,
                              return info.param == FileWatcher::Mode::Notify ? "Notify" : "Poll";
                          });
 
-TEST(Watch, OnlyFilesNotOlderThanTheirReadNeedASecondRead) {
+TEST(Watch, OnlyFilesChangedSinceTheirReadBeganNeedASecondRead) {
     test::TempDir dir;
+    const auto before = std::chrono::system_clock::now();
     const std::string file = dir.write("a.obj", "v 0 0 0\n");
-    const auto read_started = std::chrono::system_clock::now();
-    const auto at = [&](std::chrono::system_clock::duration offset) {
+    // A read that began a second from now, after every change below: no second read.
+    const auto later = std::chrono::system_clock::now() + std::chrono::seconds(1);
+    const auto dated = [&](std::chrono::system_clock::duration offset) {
         fs::last_write_time(file, fs::file_time_type::clock::now() + offset);
-        return may_have_changed_since(identify(file), read_started);
+        return identify(file);
     };
-    EXPECT_FALSE(at(-std::chrono::hours(1)));
-    EXPECT_TRUE(at(std::chrono::seconds(1))) << "written after the read began";
-    EXPECT_TRUE(at(std::chrono::hours(24))) << "dated in the future";
+    EXPECT_FALSE(may_have_changed_since(identify(file), later));
+    EXPECT_TRUE(may_have_changed_since(identify(file), before)) << "written after the read began";
+    // Dated a day ahead (a zip from another time zone): its mtime says nothing of
+    // when it changed. Before the fix the player read such a scene twice at start.
+    EXPECT_FALSE(may_have_changed_since(dated(std::chrono::hours(24)), later))
+        << "dated in the future, unchanged since the read";
+    // Given an old date after the read began (cp -p, tar): changed all the same.
+    EXPECT_TRUE(may_have_changed_since(dated(-std::chrono::hours(1)), before))
+        << "dated back after the read began";
     fs::remove(file);
-    EXPECT_TRUE(may_have_changed_since(identify(file), read_started)) << "missing";
+    EXPECT_TRUE(may_have_changed_since(identify(file), later)) << "missing";
 }
 
 TEST(Watch, LinuxGetsInotify) {
