@@ -21,7 +21,7 @@ endforeach()
 
 add_executable(unit_tests ${UNIT_SOURCES})
 target_include_directories(unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(unit_tests PRIVATE lanterne_frontend lanterne_io lanterne_gl
+target_link_libraries(unit_tests PRIVATE lanterne_frontend lanterne_backend lanterne_io lanterne_gl
   lanterne_content lanterne_report GTest::gtest_main)
 target_compile_definitions(unit_tests PRIVATE
   LANTERNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -33,10 +33,11 @@ lanterne_discover_tests(unit_tests unit)
 # `check`, `reference` and argument errors need no GL (label cli); the commands
 # that render need a context and are labelled gl with the other GL tests
 # (headless: with DISPLAY unset, through EGL, and the GLX fallback under X).
-foreach(kind check confine messages outputs render_gl headless_gl outputs_gl)
+foreach(kind check confine messages outputs render_gl headless_gl outputs_gl play_gl)
   add_executable(cli_${kind}_tests ${CMAKE_CURRENT_SOURCE_DIR}/programs/${kind}_test.cpp)
   target_include_directories(cli_${kind}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(cli_${kind}_tests PRIVATE GTest::gtest_main Threads::Threads)
+  target_link_libraries(cli_${kind}_tests PRIVATE GTest::gtest_main Threads::Threads
+    PkgConfig::STB)
   add_dependencies(cli_${kind}_tests lanterne)
   target_compile_definitions(cli_${kind}_tests PRIVATE
     LANTERNE_BINARY="$<TARGET_FILE:lanterne>"
@@ -50,6 +51,7 @@ lanterne_discover_tests(cli_outputs_tests cli)
 lanterne_discover_tests(cli_render_gl_tests gl)
 lanterne_discover_tests(cli_headless_gl_tests gl)
 lanterne_discover_tests(cli_outputs_gl_tests gl)
+lanterne_discover_tests(cli_play_gl_tests gl)
 
 # GL tests: need an OpenGL context (a display or Xvfb). Golden images live in
 # tests/golden; failures write actual and diff images to the build tree.

@@ -29,6 +29,29 @@ void draw_text_overlay(const std::vector<std::string>& lines, int width, int hei
 // marker); returns the height the lines took, in pixels.
 float draw_text_at(const std::vector<std::string>& lines, float x, float y, int width, int height,
                    glm::vec3 color = glm::vec3(1.0f));
+// Text laid out to fit a window, for the player's overlay: a block of lines in one colour.
+struct TextBlock {
+    std::vector<std::string> lines;
+    glm::vec3 color{1.0f};
+};
+// `lines` word-wrapped to `columns` glyphs: a line breaks at its last space that
+// fits, a word longer than a line is broken where the line ends, and a broken line
+// goes on indented as it began plus two. Context-free (the tests call it).
+std::vector<std::string> wrap_lines(const std::vector<std::string>& lines, std::size_t columns);
+// The blocks wrapped to a `width` x `height` pixel window from the overlay's margin:
+// at the overlay's scale (2) when they fit its height, else at 1; lines that fit
+// neither are cut, the last one saying how many (the terminal has them all).
+// `columns` and `rows`: the glyphs a line and the lines the window holds at `scale`.
+struct TextLayout {
+    std::vector<TextBlock> blocks;
+    float scale = 2.0f;
+    std::size_t columns = 0, rows = 0;
+};
+TextLayout layout_text(const std::vector<TextBlock>& blocks, int width, int height);
+// The blocks as layout_text lays them out, top-left, on a dark translucent backdrop
+// (one box around each block) so that they read over any frame.
+void draw_text_panel(const std::vector<TextBlock>& blocks, int width, int height);
+
 // The text's quads alone, in the state the caller set (fixed function, no depth
 // test, no culling): the back end's debug overlay.
 void draw_text_quads(const std::vector<std::string>& lines, float x, float y, int width, int height,

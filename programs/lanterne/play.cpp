@@ -39,8 +39,7 @@ extern "C" void request_stop(int) {
 const CommandSpec& play_spec() {
     static const CommandSpec spec{
         "play",
-        "[SCENE] [--size WxH] [--confine DIR] [--max-image-pixels N]\n"
-        "       [--max-total-image-pixels N]",
+        "[SCENE]",
         std::string("Plays a scene in a window (default: configs/tutorial.json).\n"
                     "The scene reloads when any file it is made of changes on disk;\n"
                     "a broken scene opens with its errors shown, and loads once fixed.\n\n") +
@@ -167,6 +166,7 @@ void play_loop(GLFWwindow* w, Player& player, double quit_after, int screenshots
             glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
             glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
         }
+        update_warnings(player, c, now);
         draw_overlay(player, c, timing, scene_time, fb_width, fb_height);
         if (c.want_screenshot || screenshots > 0) {
             save_screenshot(fb_width, fb_height);

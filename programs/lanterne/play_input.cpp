@@ -21,6 +21,7 @@ void on_key(GLFWwindow* window, int key, int, int action, int) {
     if (action != GLFW_PRESS)
         return;
     auto* c = static_cast<Controls*>(glfwGetWindowUserPointer(window));
+    c->key_pressed = true;
     RenderToggles& t = c->toggles;
     switch (key) {
     case GLFW_KEY_ESCAPE:

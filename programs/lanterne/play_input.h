@@ -23,6 +23,7 @@ struct Controls {
     bool paused = false, show_help = false, want_screenshot = false, want_reload = false;
     bool show_status = true;
     bool want_camera_printed = false;
+    bool key_pressed = false;              // any key since the loop last looked: hides the warnings
     double cursor_x = 0.0, cursor_y = 0.0; // at the last frame
 };
 

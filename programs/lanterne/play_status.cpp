@@ -11,11 +11,28 @@
 
 namespace lanterne::app {
 
+void update_warnings(Player& player, Controls& c, double now) {
+    if (c.key_pressed)
+        player.warnings_until = 0.0;
+    c.key_pressed = false;
+    if (player.warnings_new)
+        player.warnings_until = now + kWarningsShownSeconds;
+    player.warnings_new = false;
+    if (now >= player.warnings_until)
+        player.warnings_until = 0.0;
+}
+
 void draw_overlay(const Player& player, const Controls& c, const FrameTiming& timing,
                   double scene_time, int width, int height) {
-    float y = 12.0f;
+    std::vector<TextBlock> blocks;
     if (!player.error.empty())
-        y += draw_text_at(player.error, 12.0f, y, width, height, glm::vec3(1.0f, 0.35f, 0.3f));
+        blocks.push_back({player.error, glm::vec3(1.0f, 0.35f, 0.3f)});
+    if (player.warnings_until > 0.0 && !player.warnings.empty()) {
+        std::vector<std::string> lines = {std::to_string(player.warnings.size()) +
+                                          " warning(s) in the last load (any key hides them):"};
+        lines.insert(lines.end(), player.warnings.begin(), player.warnings.end());
+        blocks.push_back({lines, glm::vec3(1.0f, 0.8f, 0.3f)});
+    }
     std::vector<std::string> lines;
     if (c.show_status && player.renderer) {
         report::PlayerStatus status;
@@ -40,7 +57,8 @@ void draw_overlay(const Player& player, const Controls& c, const FrameTiming& ti
             start = end == std::string::npos ? help.size() : end + 1;
         }
     }
-    draw_text_at(lines, 12.0f, y, width, height);
+    blocks.push_back({lines, glm::vec3(1.0f)});
+    draw_text_panel(blocks, width, height);
 }
 
 void show_title(GLFWwindow* w, const Player& player, const Controls& c, const FrameTiming& timing,

@@ -17,7 +17,13 @@ struct FrameTiming {
     FrameStats stats;
 };
 
-// The last failed load's errors (red), the status and the keys when asked for.
+// How long a load's new warnings stay on screen unless a key is pressed.
+constexpr double kWarningsShownSeconds = 10.0;
+// Shows a load's new warnings from `now`, hides them after kWarningsShownSeconds or
+// at a key press.
+void update_warnings(Player& player, Controls& c, double now);
+// The last failed load's errors (red), the last load's warnings while shown (amber),
+// the status and the keys when asked for: wrapped to the window, on a backdrop.
 void draw_overlay(const Player& player, const Controls& c, const FrameTiming& timing,
                   double scene_time, int width, int height);
 void show_title(GLFWwindow* w, const Player& player, const Controls& c, const FrameTiming& timing,

@@ -62,6 +62,11 @@ bool Player::reload() {
     renderer = std::move(next_renderer);
     error.clear();
     warned.clear();
+    std::vector<std::string> said;
+    for (const Diagnostic& d : diag.warnings())
+        said.push_back(d.to_string());
+    warnings_new = said != warnings && !said.empty();
+    warnings = std::move(said);
     const WorldBox bounds = world_bounds(*scene).scene;
     const double radius = bounds.empty() ? 0.0 : glm::length(bounds.max - bounds.min) * 0.5;
     scene_radius = radius > 0.0 && std::isfinite(radius) ? radius : 4.0;

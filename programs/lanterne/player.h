@@ -29,6 +29,12 @@ struct Player {
     // since: loading once more sees it (and has every file snapshotted first).
     bool load_again = false;
     std::vector<std::string> error; // the last failed load, shown until one succeeds
+    // The last good load's warnings, one line each. A load whose warnings differ from
+    // the last one's sets warnings_new: the loop then shows them for a while
+    // (warnings_until, in glfwGetTime seconds) or until a key is pressed.
+    std::vector<std::string> warnings;
+    bool warnings_new = false;
+    double warnings_until = 0.0;
     // Half the diagonal of the scene's world bounds: flying speed follows the scene's
     // size, whatever its unit.
     double scene_radius = 4.0;
