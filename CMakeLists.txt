@@ -113,7 +113,18 @@ lanterne_module(content USES io scene geometry base)
 list(JOIN LANTERNE_MODULES "\n" LANTERNE_MODULE_LINES)
 file(WRITE ${CMAKE_BINARY_DIR}/layout/modules.txt "${LANTERNE_MODULE_LINES}\n")
 
+# The version, from the commit the binary is built from: the script runs at every
+# build and rewrites version.cpp only when `git describe` changes.
+set(LANTERNE_VERSION_CPP ${CMAKE_BINARY_DIR}/generated/version.cpp)
+add_custom_target(lanterne_version
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${LANTERNE_VERSION_CPP}
+    -P ${PROJECT_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${LANTERNE_VERSION_CPP}
+  COMMENT "Lanterne version from git describe"
+  VERBATIM)
+
 add_executable(lanterne
+  ${LANTERNE_VERSION_CPP}
   programs/lanterne/args.cpp
   programs/lanterne/bench.cpp
   programs/lanterne/bench_scale.cpp
@@ -140,6 +151,8 @@ add_executable(lanterne
   programs/lanterne/schema.cpp
   programs/lanterne/screenshot.cpp
 )
+add_dependencies(lanterne lanterne_version)
+target_include_directories(lanterne PRIVATE ${PROJECT_SOURCE_DIR}/programs/lanterne)
 target_link_libraries(lanterne PRIVATE lanterne_renderer lanterne_io lanterne_report lanterne_content
   glfw PkgConfig::STB)
 # The binary finds its default scene and content in the working directory (the

@@ -6,6 +6,7 @@
 #include "options.h"
 #include "progress.h"
 #include "say.h"
+#include "version.h"
 
 #include "backend/backend.h"
 #include "base/files.h"
@@ -39,7 +40,11 @@ const char* texture_filtering_text(const Capture& c) {
 }
 
 nlohmann::json report_header(const Capture& c) {
-    return {{"scene", c.scene.file},
+    return {{"lanterne_version", version()},
+            {"scene", c.scene.file},
+            // null without --script: the frames are --time's (or time 0)
+            {"script", c.args.has("--script") ? nlohmann::json(c.args.value("--script", ""))
+                                              : nlohmann::json(nullptr)},
             {"renderer", gl::renderer_string()},
             {"gl_version", gl::version_string()},
             {"gl_context", c.context.kind},
@@ -100,7 +105,30 @@ int compare_frame(Capture& c, Renderer& renderer, const FrameView& view,
         c.comparisons_valid = false;
     }
     report::add_comparison(entry, e, reference.seconds, heat_map.string());
+    if (c.keep_reference) {
+        const fs::path kept = c.out_dir / (name + "_reference.png");
+        const std::vector<std::uint8_t> rgba = to_rgba8(reference);
+        if (!write_png_atomic(kept.string(), view.width, view.height, 4, rgba.data(), &error)) {
+            capture_error(error);
+            return exit_failure;
+        }
+        entry["reference_image"] = kept.string();
+    }
     return exit_ok;
+}
+
+nlohmann::json vector_json(const glm::dvec3& v) {
+    return {v.x, v.y, v.z};
+}
+
+// The camera the frame was rendered with, after the script and the scene's motion.
+nlohmann::json camera_entry(const CameraState& camera) {
+    return {{"position", vector_json(camera.position)},
+            {"target", vector_json(camera.target)},
+            {"up", vector_json(camera.up)},
+            {"fov_y_deg", camera.fov_y_deg},
+            {"near", camera.near},
+            {"far", camera.far}};
 }
 
 // Renders, writes and reports one frame (and its comparison with --reference).
@@ -140,6 +168,7 @@ int capture_frame(Capture& c, Renderer& renderer, const gl::RenderTarget& target
     nlohmann::json entry = report::captured_frame_json(captured, c.report_lights);
     // Its place in the whole list, the same in a part (--frames) as in one run.
     entry["index"] = index;
+    entry["camera"] = camera_entry(view.camera);
     if (c.with_reference)
         if (int status = compare_frame(c, renderer, view, pixels, frame.name, entry);
             status != exit_ok)

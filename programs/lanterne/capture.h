@@ -21,6 +21,7 @@ struct Capture : Prologue {
     // load_options are the scene's and the script's.
     CaptureScript script;
     bool with_reference = false;
+    bool keep_reference = false; // --keep-reference: NAME_reference.png beside the heat map
     std::filesystem::path out_dir;
     bool comparisons_valid = true;
     // The frames of the whole list, and the index in it of script.frames[0].

@@ -1,6 +1,7 @@
 #include "args.h"
 #include "commands.h"
 #include "say.h"
+#include "version.h"
 
 #include "base/diagnostics.h"
 
@@ -26,7 +27,8 @@ commands:
   schema scene|capture
                      print the JSON Schema of scene files or capture scripts
 
-`lanterne COMMAND --help` describes each. Exit status: 0 ok, 1 failure,
+`lanterne COMMAND --help` describes each; `lanterne --version` prints the
+version (the commit it was built from). Exit status: 0 ok, 1 failure,
 2 bad input, 3 missing OpenGL capability.
 )";
 
@@ -59,6 +61,10 @@ int main(int argc, char** argv) {
             return run_merge_reports(rest);
         if (command == "schema")
             return run_schema(rest);
+        if (command == "--version") {
+            say(stdout, "lanterne %s\n", version());
+            return exit_ok;
+        }
         if (command == "--help" || command == "-h" || command == "help") {
             say_text(stdout, overview);
             return exit_ok;
