@@ -22,13 +22,47 @@ std::vector<std::string> Args::all(const std::string& option) const {
     return found == values.end() ? std::vector<std::string>{} : found->second;
 }
 
+std::string value_name(const OptionSpec& option) {
+    const std::string& help = option.help;
+    std::size_t end = help.find_first_of(": ,(\n");
+    std::string word = help.substr(0, end);
+    bool upper = false, plain = !word.empty();
+    for (char c : word) {
+        upper = upper || (c >= 'A' && c <= 'Z');
+        plain = plain && ((c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == 'x' ||
+                          c == '-' || c == '.' || c == '_' || c == '|');
+    }
+    return upper && plain ? word : "VALUE";
+}
+
+std::string usage_line(const CommandSpec& spec) {
+    const std::size_t width = 80, indent = 7; // under "usage: "
+    std::string out = "lanterne " + spec.name;
+    if (!spec.usage.empty())
+        out += " " + spec.usage;
+    std::size_t column = indent + out.size();
+    for (const OptionSpec& o : spec.options) {
+        std::string word = "[" + o.name + (o.takes_value ? " " + value_name(o) : "") + "]" +
+                           (o.repeatable ? "..." : "");
+        if (column + 1 + word.size() > width) {
+            out += "\n" + std::string(indent, ' ');
+            column = indent;
+        } else {
+            out += " ";
+            ++column;
+        }
+        out += word;
+        column += word.size();
+    }
+    return out;
+}
+
 std::string help_text(const CommandSpec& spec) {
-    std::string out =
-        "usage: lanterne " + spec.name + " " + spec.usage + "\n\n" + spec.summary + "\n";
+    std::string out = "usage: " + usage_line(spec) + "\n\n" + spec.summary + "\n";
     if (!spec.options.empty()) {
         out += "\noptions:\n";
         for (const OptionSpec& o : spec.options) {
-            std::string left = "  " + o.name + (o.takes_value ? " VALUE" : "");
+            std::string left = "  " + o.name + (o.takes_value ? " " + value_name(o) : "");
             left.resize(std::max<std::size_t>(left.size() + 2, 26), ' ');
             out += left + o.help + "\n";
         }
@@ -102,7 +136,7 @@ std::optional<Args> parse_args(const CommandSpec& spec, const std::vector<std::s
     if (!errors.empty()) {
         for (const std::string& e : errors)
             say(stderr, "lanterne %s: %s\n", spec.name.c_str(), e.c_str());
-        say(stderr, "usage: lanterne %s %s (see --help)\n", spec.name.c_str(), spec.usage.c_str());
+        say_text(stderr, "usage: " + usage_line(spec) + " (see --help)\n");
         return std::nullopt;
     }
     return args;

@@ -20,7 +20,9 @@ struct OptionSpec {
 
 struct CommandSpec {
     std::string name;
-    std::string usage; // "SCENE [--size WxH]"
+    // The positional arguments alone ("SCENE", "[SCENE]"): the usage line adds every
+    // option of `options` (usage_line), so that it cannot leave one out.
+    std::string usage;
     std::string summary;
     int min_positional = 0, max_positional = 1;
     std::vector<OptionSpec> options;
@@ -42,6 +44,12 @@ struct Args {
 std::optional<Args> parse_args(const CommandSpec& spec, const std::vector<std::string>& argv,
                                int* exit_status);
 std::string help_text(const CommandSpec& spec);
+// "lanterne NAME ARGS [--opt VALUE]...", every option of the table, wrapped at 80
+// columns; what help_text and the argument errors print after "usage: ".
+std::string usage_line(const CommandSpec& spec);
+// The placeholder of an option's value: the help's first word when it is one
+// ("WxH", "N", "DIR:", "A-B"), else VALUE.
+std::string value_name(const OptionSpec& option);
 
 bool parse_size(const std::string& text, int* width, int* height);
 // --size WxH into width and height, which keep their defaults when it is absent;

@@ -16,10 +16,7 @@ namespace fs = std::filesystem;
 const CommandSpec& capture_spec() {
     static const CommandSpec spec{
         "capture",
-        "SCENE [--script CAPTURE.json] [--time T]... [--frames A-B] [--size WxH] [--out DIR]\n"
-        "       [--report FILE] [--expect DIR [--max-diff N] [--max-fraction F]] [--confine DIR] "
-        "[--max-image-pixels N]\n"
-        "       [--max-total-image-pixels N]",
+        "SCENE",
         "Renders the scene off-screen (a framebuffer object) at the given scene times and\n"
         "writes one PNG per frame, each written atomically. Without --script or --time,\n"
         "renders time 0. The report (JSON) gives per frame its index, file, time, gpu_ms,\n"
@@ -37,8 +34,8 @@ const CommandSpec& capture_spec() {
         {{"--script", true, false, "capture script: {\"size\": [w, h], \"frames\": [...]}"},
          {"--time", true, true, "a scene time in seconds (repeatable)"},
          {"--frames", true, false,
-          "A-B: only frames A to B (from 0, both included) of the script's, then the\n"
-          "                          --time values' list"},
+          "A-B or N: only frames A to B (from 0, both included), or frame N alone, of the\n"
+          "                          script's, then the --time values' list"},
          {"--size", true, false, "WxH (default: the script's, else 640x480)"},
          {"--out", true, false, "output directory (default: out)"},
          {"--report", true, false, "write the JSON report to FILE"},
@@ -62,6 +59,8 @@ const CommandSpec& capture_spec() {
           "the reference does);\n"
           "                          exits 1 when a comparison is invalid (NaN or Inf in either "
           "image)"},
+         {"--keep-reference", false, false,
+          "with --reference: also write the reference image NAME_reference.png"},
          disable_option(),
          {"--expect", true, false,
           "folder of expected images: compare each frame, differences in OUT/diff/"},
@@ -113,12 +112,16 @@ int read_frames(const Args& args, Capture& c) {
     c.frames_total = c.script.frames.size();
     if (args.has("--frames")) {
         const std::string range = args.value("--frames", "");
+        // "A-B", or "N" for the one frame N (as "N-N").
         const std::size_t dash = range.find('-', 1);
+        const std::string first_text = range.substr(0, dash);
+        const std::string last_text =
+            dash == std::string::npos ? first_text : range.substr(dash + 1);
         const double last = double(c.frames_total - 1);
         int first = 0, last_frame = 0;
-        if (dash == std::string::npos || !parse_whole(range.substr(0, dash), 0, last, &first) ||
-            !parse_whole(range.substr(dash + 1), first, last, &last_frame)) {
-            capture_error("--frames: expected A-B with 0 <= A <= B <= " +
+        if (!parse_whole(first_text, 0, last, &first) ||
+            !parse_whole(last_text, first, last, &last_frame)) {
+            capture_error("--frames: expected N or A-B with 0 <= A <= B <= " +
                           std::to_string(c.frames_total - 1) + " (frames counted from 0 of the " +
                           std::to_string(c.frames_total) + " in the list), got \"" + range + "\"");
             return exit_bad_input;
@@ -131,19 +134,26 @@ int read_frames(const Args& args, Capture& c) {
                                                                               : exit_bad_input;
 }
 
-// Frame "a" has its heat map in a_error.png: a frame named "a_error" would be
+// Frame "a" has its heat map in a_error.png (and its reference image in
+// a_reference.png with --keep-reference): a frame named "a_error" would be
 // overwritten by it (or overwrite it). Refused before anything is rendered, so
 // that the person renames the frame rather than finding one output missing.
-int check_heat_map_names(const CaptureScript& script) {
+int check_heat_map_names(const CaptureScript& script, bool keep_reference) {
     std::set<std::string> names;
     for (const CaptureFrame& frame : script.frames)
         names.insert(frame.name);
     for (const CaptureFrame& frame : script.frames)
-        if (names.count(frame.name + "_error")) {
-            capture_error("--reference: frame \"" + frame.name +
-                          "_error\" has the name of frame \"" + frame.name + "\"'s heat map " +
-                          frame.name + "_error.png: rename one of the two frames");
-            return exit_bad_input;
+        for (const char* suffix : {"_error", "_reference"}) {
+            if (!keep_reference && std::string(suffix) == "_reference")
+                continue;
+            const std::string what =
+                std::string(suffix) == "_error" ? "heat map " : "reference image ";
+            if (names.count(frame.name + suffix)) {
+                capture_error("--reference: frame \"" + frame.name + suffix +
+                              "\" has the name of frame \"" + frame.name + "\"'s " + what +
+                              frame.name + suffix + ".png: rename one of the two frames");
+                return exit_bad_input;
+            }
         }
     return exit_ok;
 }
@@ -189,6 +199,9 @@ bool outputs_clear(Capture& c) {
         if (c.with_reference)
             files.output((out / (frame.name + "_error.png")).string(),
                          "the heat map of frame " + quoted);
+        if (c.keep_reference)
+            files.output((out / (frame.name + "_reference.png")).string(),
+                         "the reference image of frame " + quoted);
         if (!c.expect_dir.empty())
             files.output((out / "diff" / (frame.name + "_diff.png")).string(),
                          "the difference image of frame " + quoted);
@@ -210,6 +223,11 @@ int prepare(Capture& c) {
         return c.status;
     c.settings.economy = !args.has("--no-economy");
     c.with_reference = args.has("--reference");
+    c.keep_reference = args.has("--keep-reference");
+    if (c.keep_reference && !c.with_reference) {
+        capture_error("--keep-reference goes with --reference");
+        return exit_bad_input;
+    }
     if (args.has("--expect")) {
         c.expect_dir = args.value("--expect", "");
         if (!fs::is_directory(c.expect_dir)) {
@@ -226,7 +244,7 @@ int prepare(Capture& c) {
         c.settings.mipmaps = false; // so the error measures the lighting, not filtering
     if (int status = read_frames(args, c); status != exit_ok)
         return status;
-    if (c.with_reference && check_heat_map_names(c.script) != exit_ok)
+    if (c.with_reference && check_heat_map_names(c.script, c.keep_reference) != exit_ok)
         return exit_bad_input;
     return outputs_clear(c) ? exit_ok : c.status;
 }

@@ -48,8 +48,7 @@ void print_world_bounds(const Scene& scene) {
 int run_check(const std::vector<std::string>& argv) {
     const CommandSpec spec{
         "check",
-        "SCENE [--confine DIR] [--max-image-pixels N]\n"
-        "       [--max-total-image-pixels N]",
+        "SCENE",
         "Validates a scene and every asset it names (meshes, MTL files, images,\n"
         "custom programs' files) without opening a window. Lists every error.\n"
         "Each image is decoded and freed before the next: the check holds one.\n"

@@ -20,8 +20,7 @@ namespace {
 const CommandSpec& compare_spec() {
     static const CommandSpec spec{
         "compare",
-        "EXPECTED ACTUAL [--max-diff N] [--max-fraction F] [--diff-dir DIR] [--json FILE]\n"
-        "       [--max-image-pixels N]",
+        "EXPECTED ACTUAL",
         "Compares two PNGs, or two capture folders image by image (each PNG of either\n"
         "folder by name; one missing on either side fails). Prints per image the largest\n"
         "and the mean channel difference in levels of 255 and the share of pixels beyond\n"

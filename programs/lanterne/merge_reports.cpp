@@ -17,7 +17,7 @@ namespace {
 const CommandSpec& merge_spec() {
     static const CommandSpec spec{
         "merge-reports",
-        "REPORT.json... --out FILE.json [--without-timing]",
+        "REPORT.json...",
         "Joins the reports of a capture spread over runs (capture --frames A-B) into the\n"
         "report of the whole: the frames in order, checked to cover the whole list once,\n"
         "from runs of the same scene, settings and renderer. The result depends only on\n"

@@ -19,9 +19,7 @@ namespace {
 const CommandSpec& reference_spec() {
     static const CommandSpec spec{
         "reference",
-        "SCENE [--time T] [--size WxH] --out FILE.png [--pfm FILE.pfm] [--threads N] "
-        "[--disable PARTS] [--confine DIR] [--max-image-pixels N]\n"
-        "       [--max-total-image-pixels N]",
+        "SCENE",
         "Renders the scene at one time on the CPU by ray casting, computing the lighting\n"
         "equation of the GPU programs in double precision: exact tangent frames, light\n"
         "and eye vectors at every pixel, exact normalization, analytic attenuation and\n"
@@ -51,10 +49,8 @@ struct ReferenceRequest {
 // The options besides the scene; false after printing what is wrong.
 bool request_from_args(const Args& args, ReferenceRequest* r) {
     if (!args.has("--out")) {
-        say(stderr,
-            "lanterne reference: --out FILE.png is required\n"
-            "usage: lanterne reference %s (see --help)\n",
-            reference_spec().usage.c_str());
+        say_text(stderr, "lanterne reference: --out FILE.png is required\nusage: " +
+                             usage_line(reference_spec()) + " (see --help)\n");
         return false;
     }
     r->out = args.value("--out", "");

@@ -337,6 +337,68 @@ TEST(Command, HelpOnEveryCommand) {
     EXPECT_EQ(run("--help").status, 0);
 }
 
+// `lanterne --version`: one line, the `git describe --always --dirty` of the tree it
+// was built from (this one, when it is a checkout).
+TEST(Command, VersionIsTheCommitItWasBuiltFrom) {
+    Result r = run("--version");
+    ASSERT_EQ(r.status, 0) << r.output;
+    ASSERT_EQ(r.output.rfind("lanterne ", 0), 0u) << r.output;
+    ASSERT_EQ(r.output.back(), '\n') << r.output;
+    const std::string version = r.output.substr(9, r.output.size() - 10);
+    EXPECT_FALSE(version.empty());
+    EXPECT_EQ(version.find_first_not_of("0123456789abcdefghijklmnopqrstuvwxyz"
+                                        "ABCDEFGHIJKLMNOPQRSTUVWXYZ._+-"),
+              std::string::npos)
+        << r.output;
+    Result head = run_command("git -C " + source("") + " rev-parse --short=7 HEAD");
+    if (head.status == 0)
+        EXPECT_NE(version.find(head.output.substr(0, 7)), std::string::npos)
+            << version << " is not HEAD " << head.output;
+}
+
+// Built from a folder that is no git checkout (a tarball), the version is "unknown".
+TEST_F(Scratch, VersionOutsideACheckoutIsUnknown) {
+    const std::string out = (dir_ / "version.cpp").string();
+    Result r = run_command("cmake -DSOURCE_DIR=" + dir_.string() + " -DOUT=" + out + " -P " +
+                           source("cmake/version.cmake"));
+    ASSERT_EQ(r.status, 0) << r.output;
+    std::ifstream in(out);
+    const std::string text((std::istreambuf_iterator<char>(in)), {});
+    EXPECT_CONTAINS(text, "return \"unknown\";");
+}
+
+// The usage line of every command names every option of its table (the "options:"
+// list that help prints from the same table that parses), --help aside.
+TEST(Command, UsageLineListsEveryOption) {
+    for (const char* command :
+         {"play", "capture", "check", "bench", "reference", "compare", "merge-reports", "schema"}) {
+        Result r = run(std::string(command) + " --help");
+        ASSERT_EQ(r.status, 0) << command;
+        const std::string& out = r.output;
+        const std::size_t usage_end = out.find("\n\n");
+        ASSERT_EQ(out.rfind("usage: lanterne " + std::string(command), 0), 0u) << out;
+        const std::string usage = out.substr(0, usage_end);
+        std::size_t listed = 0;
+        for (std::size_t at = out.find("\n  --"); at != std::string::npos;
+             at = out.find("\n  --", at + 1)) {
+            const std::size_t start = at + 3, end = out.find_first_of(" \n", start);
+            const std::string option = out.substr(start, end - start);
+            if (option == "--help")
+                continue;
+            ++listed;
+            const bool named = usage.find("[" + option + "]") != std::string::npos ||
+                               usage.find("[" + option + " ") != std::string::npos;
+            EXPECT_TRUE(named) << command << ": " << option << " missing from\n" << usage;
+        }
+        if (std::string(command) != "schema")
+            EXPECT_GT(listed, 0u) << command;
+        for (std::size_t line = 0, next; line < usage.size(); line = next + 1) {
+            next = std::min(usage.find('\n', line), usage.size());
+            EXPECT_LE(next - line, 80u) << command << ": a usage line over 80 columns";
+        }
+    }
+}
+
 TEST(Command, UnknownOptionSuggestsTheClosest) {
     Result r = run("capture " + source("configs/tutorial.json") + " --sise 64x64");
     EXPECT_EQ(r.status, 2);
