@@ -3,6 +3,7 @@
 #include "base/files.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -310,6 +311,77 @@ std::vector<bool> pareto_front(const std::vector<double>& time, const std::vecto
 
 } // namespace
 
+bool is_software_renderer(const std::string& renderer) {
+    std::string lower;
+    for (char c : renderer)
+        lower += char(std::tolower(static_cast<unsigned char>(c)));
+    for (const char* name :
+         {"llvmpipe", "softpipe", "swrast", "swiftshader", "software rasterizer"})
+        if (lower.find(name) != std::string::npos)
+            return true;
+    return false;
+}
+
+namespace {
+
+bool boxes_meet(const ChartLabel& a, const ChartLabel& b) {
+    return a.x < b.x + b.width && b.x < a.x + a.width && a.y < b.y + b.height &&
+           b.y < a.y + a.height;
+}
+
+// The first placed box that `box` meets, or null.
+const ChartLabel* first_met(const ChartLabel& box, const std::vector<ChartLabel>& labels,
+                            const std::vector<bool>& placed) {
+    for (std::size_t j = 0; j < labels.size(); ++j)
+        if (placed[j] && boxes_meet(box, labels[j]))
+            return &labels[j];
+    return nullptr;
+}
+
+} // namespace
+
+std::vector<ChartLabel> layout_chart_labels(const std::vector<std::pair<double, double>>& points,
+                                            const std::vector<std::string>& texts, double top,
+                                            double bottom) {
+    std::vector<ChartLabel> labels(points.size());
+    std::vector<std::size_t> order(points.size());
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        ChartLabel& l = labels[i];
+        l.point_x = points[i].first;
+        l.point_y = points[i].second;
+        l.width = kChartLabelCharWidth * double(i < texts.size() ? texts[i].size() : 0) + 4.0;
+        l.height = kChartLabelHeight;
+        l.x = l.point_x + 8.0;
+        l.y = l.point_y - l.height / 2;
+        order[i] = i;
+    }
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+        return labels[a].point_y < labels[b].point_y;
+    });
+    std::vector<bool> placed(points.size(), false);
+    for (std::size_t i : order) {
+        ChartLabel& l = labels[i];
+        l.y = std::max(l.y, top);
+        // Each step moves past one placed box, which it then no longer meets: at most
+        // one step per box (the bound keeps a wrong step from looping).
+        const ChartLabel* met = first_met(l, labels, placed);
+        for (std::size_t step = 0; met && step < labels.size(); ++step) {
+            l.y = met->y + met->height + 1.0;
+            met = first_met(l, labels, placed);
+        }
+        if (l.y + l.height > bottom) {
+            l.y = bottom - l.height;
+            met = first_met(l, labels, placed);
+            for (std::size_t step = 0; met && step < labels.size(); ++step) {
+                l.y = met->y - l.height - 1.0;
+                met = first_met(l, labels, placed);
+            }
+        }
+        placed[i] = true;
+    }
+    return labels;
+}
+
 std::string bench_chart_svg(const std::vector<const BenchRow*>& rows, const std::string& title) {
     if (rows.empty())
         return {};
@@ -371,13 +443,24 @@ std::string bench_chart_svg(const std::vector<const BenchRow*>& rows, const std:
     for (std::size_t i : order)
         s << x(time[i]) << "," << y(error[i]) << " ";
     s << "\"/>\n";
+    std::vector<std::pair<double, double>> points;
+    std::vector<std::string> texts;
     for (std::size_t i = 0; i < rows.size(); ++i) {
-        s << "<circle cx=\"" << x(time[i]) << "\" cy=\"" << y(error[i]) << "\" r=\"5\" fill=\""
-          << (front[i] ? "#d33" : "#777")
-          << "\"/>\n"
-          // Alternate labels above and below: settings of similar cost sit close.
-          << "<text x=\"" << x(time[i]) + 8 << "\" y=\"" << y(error[i]) + (i % 2 ? 16 : -8) << "\">"
-          << xml_escape(rows[i]->label()) << "</text>\n";
+        points.emplace_back(x(time[i]), y(error[i]));
+        texts.push_back(rows[i]->label());
+    }
+    // Settings of similar cost and error sit close: labels are laid out not to overlap,
+    // a label moved off its point joined to it by a leader line.
+    const std::vector<ChartLabel> labels = layout_chart_labels(points, texts, top, H - bottom);
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+        const ChartLabel& l = labels[i];
+        s << "<circle cx=\"" << l.point_x << "\" cy=\"" << l.point_y << "\" r=\"5\" fill=\""
+          << (front[i] ? "#d33" : "#777") << "\"/>\n";
+        if (std::abs(l.y + l.height / 2 - l.point_y) > l.height / 2)
+            s << "<line class=\"leader\" x1=\"" << l.point_x + 5 << "\" y1=\"" << l.point_y
+              << "\" x2=\"" << l.x << "\" y2=\"" << l.y + l.height / 2 << "\" stroke=\"#999\"/>\n";
+        s << "<text class=\"label\" x=\"" << l.x + 2 << "\" y=\"" << l.y + l.height - 3.5 << "\">"
+          << xml_escape(texts[i]) << "</text>\n";
     }
     s << "<text x=\"" << W - right << "\" y=\"" << top - 8
       << "\" text-anchor=\"end\" fill=\"#d33\">red: Pareto front (nothing both faster and "

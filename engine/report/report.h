@@ -106,6 +106,28 @@ nlohmann::json bench_row_json(const BenchRow& row);
 // Error against time of the rows with a valid comparison, their Pareto front
 // drawn; text escaped, so any scene name gives a valid document.
 std::string bench_chart_svg(const std::vector<const BenchRow*>& rows, const std::string& title);
+// Whether a GL_RENDERER string names a software rasterizer (Mesa's llvmpipe,
+// softpipe and swrast, whose classic driver says "Software Rasterizer", Google's
+// SwiftShader), any case: there a timer query times
+// the CPU's rasterizing, and its milliseconds compare with no GPU's.
+bool is_software_renderer(const std::string& renderer);
+
+// A label of the chart: the point it names and its box (top left, width, height in
+// SVG units; 12 px sans-serif text, kChartLabelCharWidth a character).
+struct ChartLabel {
+    double point_x = 0, point_y = 0;
+    double x = 0, y = 0, width = 0, height = 0;
+};
+// Wider than the average character of a 12 px sans-serif font (about 6.6 px), so that
+// a box holds its text whatever the viewer's font.
+constexpr double kChartLabelCharWidth = 7.0, kChartLabelHeight = 15.0;
+// Boxes for `texts` beside their `points` (x, y), no two overlapping: each to the
+// right of its point and centred on it, then, in order of the points from the top,
+// nudged down past the boxes already placed (up from `bottom` when it would pass it).
+// bench_chart_svg draws a leader line to a label moved off its point.
+std::vector<ChartLabel> layout_chart_labels(const std::vector<std::pair<double, double>>& points,
+                                            const std::vector<std::string>& texts, double top,
+                                            double bottom);
 // Text safe inside SVG/XML elements and attribute values.
 std::string xml_escape(const std::string& text);
 

@@ -22,7 +22,7 @@ namespace {
 const CommandSpec& bench_spec() {
     static const CommandSpec spec{
         "bench",
-        "[SCENE] [--size WxH] [--frames N] [--json FILE] [--chart FILE.svg] | --scale [...]",
+        "[SCENE]",
         "Renders each quality tier (and each attenuation texture size of the tutorial tier)\n"
         "over N frames of the scene's first 10 seconds, off-screen, and prints a table of\n"
         "median GPU and wall milliseconds per frame with the error against the reference\n"
@@ -265,9 +265,10 @@ int run_bench(const std::vector<std::string>& argv) {
 
     say(stdout,
         "scene     %s\nrenderer  %s (%s), %s\nsize      %dx%d; %d timed frames per "
-        "setting, interleaved; error over %d frames (reference: %.1f s on the CPU)\n\n",
+        "setting, interleaved; error over %d frames (reference: %.1f s on the CPU)\n",
         scene.file.c_str(), gl::renderer_string().c_str(), gl::version_string().c_str(),
         b.context.kind.c_str(), b.width, b.height, b.frames, b.error_frames, reference_seconds);
+    print_notes(scene);
     bool all_valid = b.modes ? print_mode_rows(settings) : print_rows(settings);
     print_summary(b, settings);
     if ((status = write_outputs(b, settings)) != exit_ok)

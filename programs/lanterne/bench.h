@@ -38,6 +38,9 @@ struct Setting {
 bool print_rows(const std::vector<Setting>& settings);
 // The --modes table; false when a comparison is invalid (named on stderr).
 bool print_mode_rows(const std::vector<Setting>& settings);
+// The lines above the table: the space the error is measured in, and on a software
+// rasterizer that its gpu ms are no GPU's.
+void print_notes(const Scene& scene);
 // The lines under the table: black mismatches, the work of a frame, the legend.
 void print_summary(const Bench& b, const std::vector<Setting>& settings);
 // --json and --chart.

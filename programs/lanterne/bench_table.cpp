@@ -11,6 +11,29 @@
 
 namespace lanterne::app {
 
+namespace {
+
+// The values the error is measured on: those of the output, as report::compare_frame
+// and the reference take them (ErrorReport::space).
+const char* error_space(const Scene& scene) {
+    return scene.color.output == ColorEncoding::Srgb ? "srgb" : "linear";
+}
+
+} // namespace
+
+void print_notes(const Scene& scene) {
+    say(stdout, "error     on [0,1] %s values of the output (the scene's \"output\": %s)\n",
+        scene.color.output == ColorEncoding::Srgb ? "sRGB-encoded" : "linear RGB",
+        error_space(scene));
+    if (report::is_software_renderer(gl::renderer_string()))
+        say(stdout,
+            "gpu ms    not a GPU's: %s is a software rasterizer, its timer query times the\n"
+            "          CPU drawing; compare wall ms of rows of this run, and no figure with a "
+            "GPU's\n",
+            gl::renderer_string());
+    say(stdout, "\n");
+}
+
 // The table; false when a comparison is invalid (named on stderr).
 bool print_rows(const std::vector<Setting>& settings) {
     say(stdout, "%-9s %11s %9s %9s %9s %8s %8s %8s %9s\n", "tier", "attenuation", "gpu ms",
@@ -125,14 +148,16 @@ void print_summary(const Bench& b, const std::vector<Setting>& settings) {
             "\nx naive: the median over frames of the row's wall time over that of the naive\n"
             "row without mipmaps (the tutorial's pipeline: a full pass per light, bilinear\n"
             "filtering) in the same frame. middle half: the first to third quartile.\n"
-            "Errors on [0,1] per channel, silhouette and shadow-boundary pixels excluded;\n"
+            "Errors on [0,1] per channel of the output values (see error above), silhouette\n"
+            "and shadow-boundary pixels excluded;\n"
             "each row compared with its own filtering: the reference samples bilinearly\n"
             "without mipmaps, so with them the error adds the filtering's difference where\n"
             "textures are minified.\n");
     else
         say(stdout,
             "\nattenuation: the 3D texture's side, or computed in the program (precise).\n"
-            "Errors on [0,1] per channel, silhouette and shadow-boundary pixels excluded\n"
+            "Errors on [0,1] per channel of the output values (see error above), silhouette\n"
+            "and shadow-boundary pixels excluded\n"
             "(shadow px: the shadow-boundary pixels, summed over the compared frames); frames\n"
             "compared without mipmaps since the reference samples bilinearly without them.\n");
 }
@@ -157,6 +182,8 @@ int write_outputs(const Bench& b, const std::vector<Setting>& settings) {
             {"size", {b.width, b.height}},
             {"frames", b.frames},
             {"error_frames", b.error_frames},
+            {"error_space", error_space(scene)},
+            {"software_renderer", report::is_software_renderer(gl::renderer_string())},
             {"texture_filtering",
              b.modes ? "each row timed and compared with its own filtering"
                      : "timed as played (--mipmaps auto); error measured without mipmaps, as "

@@ -162,6 +162,65 @@ TEST_F(Scratch, BenchPrintsEveryTierWithTimeAndError) {
     EXPECT_CONTAINS(drawing, "Pareto front");
 }
 
+// The table says what its error is measured on (the output's values: linear RGB, or
+// sRGB-encoded for "output": "srgb"), and on a software rasterizer that gpu ms is no
+// GPU's time (Xvfb's Mesa is llvmpipe, so there the note is expected).
+TEST_F(Scratch, BenchSaysTheErrorSpaceAndASoftwareRenderer) {
+    const std::string json = (dir_ / "bench.json").string();
+    Result r = run("bench " + source("configs/gold.json") +
+                   " --size 32x24 --frames 1 --warmup 0 --error-frames 1 --json " + json);
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_CONTAINS(r.output, "error     on [0,1] linear RGB values of the output");
+    nlohmann::json report = nlohmann::json::parse(std::ifstream(json));
+    EXPECT_EQ(report["error_space"], "linear");
+    const std::string renderer = report["renderer"];
+    const bool software = renderer.find("llvmpipe") != std::string::npos ||
+                          renderer.find("softpipe") != std::string::npos;
+    EXPECT_EQ(report["software_renderer"], software) << renderer;
+    EXPECT_EQ(r.output.find("is a software rasterizer") != std::string::npos, software) << r.output;
+    const std::string scene = write("srgb.json", R"({"color": {"output": "srgb"},
+        "objects": [{"mesh": ")" + source("content/models/cube.obj") +
+                                                     R"("}]})");
+    r = run("bench " + scene + " --size 32x24 --frames 1 --warmup 0 --error-frames 1");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_CONTAINS(r.output, "error     on [0,1] sRGB-encoded values of the output");
+}
+
+nlohmann::json read_json(const fs::path& path);
+
+// --keep-reference keeps the reference image beside the frame; the report names the
+// version, the script and each frame's camera as rendered.
+TEST_F(Scratch, CaptureKeepsTheReferenceAndReportsCameraScriptAndVersion) {
+    const std::string script = write("script.json", R"({"size": [32, 24], "frames": [
+        {"time": 0, "name": "a"},
+        {"time": 0, "name": "b", "camera": {"position": [0, 3, 4], "target": [0, 0, 0],
+                                            "fov_y_deg": 50, "near": 0.5, "far": 40}}]})");
+    const std::string report_path = (dir_ / "r.json").string();
+    Result r = run("capture " + source("configs/gold.json") + " --script " + script +
+                   " --reference --keep-reference --out " + (dir_ / "out").string() + " --report " +
+                   report_path);
+    ASSERT_EQ(r.status, 0) << r.output;
+    for (const char* name : {"a", "b"}) {
+        EXPECT_TRUE(fs::exists(dir_ / "out" / (std::string(name) + "_reference.png"))) << name;
+        EXPECT_TRUE(fs::exists(dir_ / "out" / (std::string(name) + "_error.png"))) << name;
+    }
+    nlohmann::json report = read_json(report_path);
+    EXPECT_EQ(report["script"], script);
+    const std::string version = report["lanterne_version"];
+    EXPECT_FALSE(version.empty());
+    EXPECT_CONTAINS(run("--version").output, version);
+    ASSERT_EQ(report["frames"].size(), 2u);
+    const nlohmann::json& camera = report["frames"][1]["camera"];
+    EXPECT_EQ(camera["position"], nlohmann::json({0.0, 3.0, 4.0})) << camera;
+    EXPECT_EQ(camera["target"], nlohmann::json({0.0, 0.0, 0.0})) << camera;
+    EXPECT_EQ(camera["fov_y_deg"], 50.0) << camera;
+    EXPECT_EQ(camera["near"], 0.5) << camera;
+    EXPECT_EQ(camera["far"], 40.0) << camera;
+    for (const char* key : {"position", "target", "up", "fov_y_deg", "near", "far"})
+        EXPECT_TRUE(report["frames"][0]["camera"].contains(key)) << key;
+    EXPECT_EQ(report["frames"][0]["reference_image"], (dir_ / "out" / "a_reference.png").string());
+}
+
 TEST_F(Scratch, BenchModesTimesTheEconomyAndTheNaivePipelineInEachMipmapSetting) {
     std::string json = (dir_ / "bench.json").string();
     Result r = run("bench " + source("configs/quad.json") +
@@ -709,11 +768,27 @@ TEST_F(Scratch, ShardsRunInParallelMergeIntoTheSingleRun) {
 }
 
 TEST_F(Scratch, FramesOutsideTheListAreBadInput) {
-    Result r = run("capture" + gold_times(3) + " --frames 1-3 --out " + dir_.string());
-    EXPECT_EQ(r.status, 2) << r.output;
-    EXPECT_CONTAINS(r.output, "--frames: expected A-B with 0 <= A <= B <= 2");
-    r = run("capture" + gold_times(3) + " --frames 2 --out " + dir_.string());
-    EXPECT_EQ(r.status, 2) << r.output;
+    for (const char* range : {"1-3", "3", "3-3", "2-1", "-1", "1-", "x"}) {
+        Result r =
+            run("capture" + gold_times(3) + " --frames " + range + " --out " + dir_.string());
+        EXPECT_EQ(r.status, 2) << range << ": " << r.output;
+        EXPECT_CONTAINS(r.output, "--frames: expected N or A-B with 0 <= A <= B <= 2");
+    }
+}
+
+// --frames N is the one frame N, as N-N: its name and index those of the whole list.
+TEST_F(Scratch, FramesTakesASingleFrame) {
+    for (const char* range : {"0", "2", "2-2"}) {
+        const fs::path out = dir_ / (std::string("single") + range);
+        Result r = run("capture" + gold_times(3) + " --size 16x16 --frames " + range + " --out " +
+                       out.string() + " --report " + (out / "r.json").string());
+        ASSERT_EQ(r.status, 0) << range << ": " << r.output;
+        const int index = range[0] - '0';
+        nlohmann::json report = read_json(out / "r.json");
+        ASSERT_EQ(report["frames"].size(), 1u) << range;
+        EXPECT_EQ(report["frames"][0]["index"], index) << range;
+        EXPECT_TRUE(fs::exists(out / ("frame_000" + std::to_string(index) + ".png"))) << range;
+    }
 }
 
 TEST_F(Scratch, CaptureExpectComparesWithGoldenImages) {

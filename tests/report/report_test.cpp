@@ -238,5 +238,74 @@ TEST(Report, ChartEscapesTheTitle) {
     EXPECT_EQ(svg.find("fill=\"#777\""), std::string::npos);
 }
 
+// The box of the label `text` as the SVG draws it: its <text x y> (the baseline),
+// kChartLabelCharWidth a character, kChartLabelHeight tall.
+report::ChartLabel drawn_label(const std::string& svg, const std::string& text) {
+    const std::size_t end = svg.find(">" + text + "</text>");
+    EXPECT_NE(end, std::string::npos) << text;
+    const std::size_t start = svg.rfind("<text", end);
+    const std::size_t at_x = svg.find(" x=\"", start) + 4, at_y = svg.find(" y=\"", start) + 4;
+    report::ChartLabel box;
+    box.x = std::stod(svg.substr(at_x));
+    box.y = std::stod(svg.substr(at_y)) - report::kChartLabelHeight + 3.5;
+    box.width = report::kChartLabelCharWidth * double(text.size());
+    box.height = report::kChartLabelHeight;
+    return box;
+}
+
+bool overlap(const report::ChartLabel& a, const report::ChartLabel& b) {
+    return a.x < b.x + b.width && b.x < a.x + a.width && a.y < b.y + b.height &&
+           b.y < a.y + a.height;
+}
+
+TEST(Report, SoftwareRenderersAreKnownByName) {
+    for (const char* name : {"llvmpipe (LLVM 15.0.6, 256 bits)", "softpipe", "Software Rasterizer",
+                             "Mesa X11 swrast", "Google SwiftShader", "LLVMPIPE"})
+        EXPECT_TRUE(report::is_software_renderer(name)) << name;
+    for (const char* name : {"NVIDIA GeForce RTX 3060/PCIe/SSE2", "AMD Radeon RX 6600 (radeonsi)",
+                             "Mesa Intel(R) UHD Graphics 620 (KBL GT2)", ""})
+        EXPECT_FALSE(report::is_software_renderer(name)) << name;
+}
+
+// Settings of nearly the same cost and error (the attenuation sizes of one tier, as
+// bench measures them): their labels, as drawn, overlap none of the others.
+TEST(Report, ChartLabelsOfClosePointsDoNotOverlap) {
+    std::vector<report::BenchRow> rows = {
+        row("tutorial", 16, 10.00, 0.0200), row("tutorial", 32, 10.02, 0.0199),
+        row("tutorial", 64, 10.04, 0.0198), row("tutorial", 128, 10.01, 0.0201),
+        row("fast", 16, 10.03, 0.0202),     row("precise", 0, 30.0, 0.0050)};
+    std::vector<const report::BenchRow*> plotted;
+    for (const report::BenchRow& r : rows)
+        plotted.push_back(&r);
+    const std::string svg = report::bench_chart_svg(plotted, "close");
+    std::vector<report::ChartLabel> boxes;
+    for (const report::BenchRow& r : rows)
+        boxes.push_back(drawn_label(svg, r.label()));
+    for (std::size_t i = 0; i < boxes.size(); ++i)
+        for (std::size_t j = i + 1; j < boxes.size(); ++j)
+            EXPECT_FALSE(overlap(boxes[i], boxes[j]))
+                << rows[i].label() << " at y " << boxes[i].y << " and " << rows[j].label()
+                << " at y " << boxes[j].y;
+    // Labels moved off their points are joined to them.
+    EXPECT_NE(svg.find("class=\"leader\""), std::string::npos);
+}
+
+// The layout itself: 20 points on one spot, the boxes stacked without overlap inside
+// the plot's height; a lone point keeps its label centred on it.
+TEST(Report, ChartLabelLayoutStacksBoxesInsideThePlot) {
+    std::vector<std::pair<double, double>> points(20, {100.0, 200.0});
+    std::vector<std::string> texts(20, "tutorial 64");
+    const auto labels = report::layout_chart_labels(points, texts, 50.0, 400.0);
+    for (std::size_t i = 0; i < labels.size(); ++i) {
+        EXPECT_GE(labels[i].y, 50.0);
+        EXPECT_LE(labels[i].y + labels[i].height, 400.0);
+        for (std::size_t j = i + 1; j < labels.size(); ++j)
+            EXPECT_FALSE(overlap(labels[i], labels[j])) << i << " and " << j;
+    }
+    const auto lone = report::layout_chart_labels({{100.0, 200.0}}, {"precise"}, 50.0, 400.0);
+    EXPECT_DOUBLE_EQ(lone[0].y + lone[0].height / 2, 200.0);
+    EXPECT_DOUBLE_EQ(lone[0].x, 108.0);
+}
+
 } // namespace
 } // namespace lanterne
