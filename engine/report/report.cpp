@@ -382,6 +382,29 @@ std::vector<ChartLabel> layout_chart_labels(const std::vector<std::pair<double, 
     return labels;
 }
 
+namespace {
+
+// The rows' points (red on the front) and their labels. Settings of similar cost and
+// error sit close: labels are laid out not to overlap, a label moved off its point
+// joined to it by a leader line.
+void draw_points(std::ostringstream& s, const std::vector<std::pair<double, double>>& points,
+                 const std::vector<std::string>& texts, const std::vector<bool>& front, double top,
+                 double bottom) {
+    const std::vector<ChartLabel> labels = layout_chart_labels(points, texts, top, bottom);
+    for (std::size_t i = 0; i < labels.size(); ++i) {
+        const ChartLabel& l = labels[i];
+        s << "<circle cx=\"" << l.point_x << "\" cy=\"" << l.point_y << "\" r=\"5\" fill=\""
+          << (front[i] ? "#d33" : "#777") << "\"/>\n";
+        if (std::abs(l.y + l.height / 2 - l.point_y) > l.height / 2)
+            s << "<line class=\"leader\" x1=\"" << l.point_x + 5 << "\" y1=\"" << l.point_y
+              << "\" x2=\"" << l.x << "\" y2=\"" << l.y + l.height / 2 << "\" stroke=\"#999\"/>\n";
+        s << "<text class=\"label\" x=\"" << l.x + 2 << "\" y=\"" << l.y + l.height - 3.5 << "\">"
+          << xml_escape(texts[i]) << "</text>\n";
+    }
+}
+
+} // namespace
+
 std::string bench_chart_svg(const std::vector<const BenchRow*>& rows, const std::string& title) {
     if (rows.empty())
         return {};
@@ -449,19 +472,7 @@ std::string bench_chart_svg(const std::vector<const BenchRow*>& rows, const std:
         points.emplace_back(x(time[i]), y(error[i]));
         texts.push_back(rows[i]->label());
     }
-    // Settings of similar cost and error sit close: labels are laid out not to overlap,
-    // a label moved off its point joined to it by a leader line.
-    const std::vector<ChartLabel> labels = layout_chart_labels(points, texts, top, H - bottom);
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-        const ChartLabel& l = labels[i];
-        s << "<circle cx=\"" << l.point_x << "\" cy=\"" << l.point_y << "\" r=\"5\" fill=\""
-          << (front[i] ? "#d33" : "#777") << "\"/>\n";
-        if (std::abs(l.y + l.height / 2 - l.point_y) > l.height / 2)
-            s << "<line class=\"leader\" x1=\"" << l.point_x + 5 << "\" y1=\"" << l.point_y
-              << "\" x2=\"" << l.x << "\" y2=\"" << l.y + l.height / 2 << "\" stroke=\"#999\"/>\n";
-        s << "<text class=\"label\" x=\"" << l.x + 2 << "\" y=\"" << l.y + l.height - 3.5 << "\">"
-          << xml_escape(texts[i]) << "</text>\n";
-    }
+    draw_points(s, points, texts, front, top, H - bottom);
     s << "<text x=\"" << W - right << "\" y=\"" << top - 8
       << "\" text-anchor=\"end\" fill=\"#d33\">red: Pareto front (nothing both faster and "
          "closer)</text>\n"

@@ -143,7 +143,7 @@ TEST(ConfineHelp, EveryCommandThatLoadsASceneOffersIt) {
     for (const char* command : {"check", "capture", "reference", "bench", "play"}) {
         Result r = run(std::string(command) + " --help");
         EXPECT_EQ(r.status, 0) << r.output;
-        EXPECT_CONTAINS(r.output, "--confine VALUE");
+        EXPECT_CONTAINS(r.output, "--confine DIR");
     }
 }
 
