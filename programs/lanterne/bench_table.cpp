@@ -27,10 +27,9 @@ void print_notes(const Scene& scene) {
         error_space(scene));
     if (report::is_software_renderer(gl::renderer_string()))
         say(stdout,
-            "gpu ms    not a GPU's: %s is a software rasterizer, its timer query times the\n"
-            "          CPU drawing; compare wall ms of rows of this run, and no figure with a "
-            "GPU's\n",
-            gl::renderer_string());
+            "gpu ms    meaningless here: the renderer is a software rasterizer, whose timer\n"
+            "          query times the CPU drawing; compare wall ms of rows of this run, and\n"
+            "          no figure with a GPU's\n");
     say(stdout, "\n");
 }
 

@@ -177,7 +177,8 @@ TEST_F(Scratch, BenchSaysTheErrorSpaceAndASoftwareRenderer) {
     const bool software = renderer.find("llvmpipe") != std::string::npos ||
                           renderer.find("softpipe") != std::string::npos;
     EXPECT_EQ(report["software_renderer"], software) << renderer;
-    EXPECT_EQ(r.output.find("is a software rasterizer") != std::string::npos, software) << r.output;
+    EXPECT_EQ(r.output.find("the renderer is a software rasterizer") != std::string::npos, software)
+        << r.output;
     const std::string scene = write("srgb.json", R"({"color": {"output": "srgb"},
         "objects": [{"mesh": ")" + source("content/models/cube.obj") +
                                                      R"("}]})");
@@ -328,19 +329,35 @@ TEST_F(Scratch, CaptureReportHasEveryKeyOfEachFrameAndLight) {
     ASSERT_EQ(r.status, 0) << r.output;
     std::ifstream in(report_path);
     nlohmann::json report = nlohmann::json::parse(in);
-    EXPECT_EQ(keys_of(report),
-              (std::set<std::string>{"scene", "renderer", "gl_version", "gl_context", "size",
-                                     "quality", "economy", "attenuation_size", "texture_filtering",
-                                     "frames", "programs", "frames_total"}));
+    EXPECT_EQ(
+        keys_of(report),
+        (std::set<std::string>{"scene", "renderer", "gl_version", "gl_context", "size", "quality",
+                               "economy", "attenuation_size", "texture_filtering", "frames",
+                               "programs", "frames_total", "lanterne_version", "script"}));
     ASSERT_EQ(report["frames"].size(), 1u);
     const nlohmann::json& frame = report["frames"][0];
     std::set<std::string> frame_keys = keys_of(frame);
     EXPECT_EQ(frame_keys.erase("shadow_overflows"), 1u); // deep shadows (issue 19)
-    EXPECT_EQ(frame_keys, (std::set<std::string>{
-                              "index", "file", "name", "time", "gpu_ms", "cpu_ms", "passes",
-                              "draws", "triangles", "fragments_shaded", "fragments_useful",
-                              "lights", "error", "nan_count", "inf_count", "reference_nan_count",
-                              "reference_inf_count", "reference_seconds", "heat_map"}));
+    EXPECT_EQ(frame_keys, (std::set<std::string>{"index",
+                                                 "file",
+                                                 "name",
+                                                 "time",
+                                                 "gpu_ms",
+                                                 "cpu_ms",
+                                                 "passes",
+                                                 "draws",
+                                                 "triangles",
+                                                 "fragments_shaded",
+                                                 "fragments_useful",
+                                                 "lights",
+                                                 "error",
+                                                 "nan_count",
+                                                 "inf_count",
+                                                 "reference_nan_count",
+                                                 "reference_inf_count",
+                                                 "reference_seconds",
+                                                 "heat_map",
+                                                 "camera"}));
     EXPECT_EQ(frame["name"], "frame_0000");
     EXPECT_EQ(frame["time"], 0.5);
     EXPECT_EQ(frame["passes"], 3);
