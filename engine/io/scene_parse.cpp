@@ -99,48 +99,58 @@ void read_camera_fov(Reader& r, const Json& value, const std::string& pointer, C
 
 // The depth terms of the projection matrix. Within kLength they always fit; this
 // states the requirement where the projection is built from them.
-void check_depth_terms(Reader& r, const std::string& pointer, bool far_given,
-                       const Camera& camera) {
-    const double depth = camera.near - camera.far;
-    const double a = (camera.far + camera.near) / depth;
-    const double b = 2.0 * camera.far * camera.near / depth;
+void check_depth_terms(Reader& r, const std::string& pointer, bool far_given, double near,
+                       double far) {
+    const double depth = near - far;
+    const double a = (far + near) / depth;
+    const double b = 2.0 * far * near / depth;
     if (normal_float(a) && normal_float(b))
         return;
-    std::string message = "with near " + format_number(camera.near) + " and far " +
-                          format_number(camera.far) + ", the projection's depth terms ";
+    std::string message = "with near " + format_number(near) + " and far " + format_number(far) +
+                          ", the projection's depth terms ";
     message += "(far + near) / (near - far) = " + short_number(a);
     message += " and 2 * far * near / (near - far) = " + short_number(b);
     message += " must be non-zero normal single-precision numbers";
     r.error(child(pointer, far_given ? "far" : "near"), message);
 }
 
+// "near" and "far", each optional: one not given is fitted to the scene's bounds at
+// every frame (fit_depth_range), so only planes both given are checked together. A
+// capture frame's camera starts from the scene's, and may give either.
 void read_camera_depth_range(Reader& r, const Json& value, const std::string& pointer,
                              Camera& camera) {
     const key_table::Table& keys = key_table::camera_table();
     bool near_ok = true, far_ok = true;
-    if (Reader::find(value, "near"))
-        near_ok = key_table::read(r, value, pointer, keys, "near", camera.near);
+    bool near_read = false;
+    if (Reader::find(value, "near")) {
+        double near = camera_default_near;
+        near_ok = key_table::read(r, value, pointer, keys, "near", near);
+        if (near_ok) {
+            camera.near = near;
+            near_read = true;
+        }
+    }
     const Json* far_json = Reader::find(value, "far");
     if (far_json) {
-        double far = camera.far;
+        double far = camera_default_far;
         far_ok = key_table::read(r, value, pointer, keys, "far", far);
         if (far_ok) {
-            if (near_ok && !(far > camera.near)) {
+            if (near_ok && camera.near && !(far > *camera.near)) {
                 r.wrong(child(pointer, "far"),
-                        "must be greater than near (" + format_number(camera.near) + ")",
+                        "must be greater than near (" + format_number(*camera.near) + ")",
                         *far_json);
                 far_ok = false;
             } else {
                 camera.far = far;
             }
         }
-    } else if (near_ok && !(camera.far > camera.near)) {
-        r.error(child(pointer, "near"), "must be less than far (" + format_number(camera.far) +
-                                            "), got " + format_number(camera.near));
+    } else if (near_read && camera.far && !(*camera.far > *camera.near)) {
+        r.error(child(pointer, "near"), "must be less than far (" + format_number(*camera.far) +
+                                            "), got " + format_number(*camera.near));
         near_ok = false;
     }
-    if (near_ok && far_ok)
-        check_depth_terms(r, pointer, far_json != nullptr, camera);
+    if (near_ok && far_ok && camera.near && camera.far)
+        check_depth_terms(r, pointer, far_json != nullptr, *camera.near, *camera.far);
 }
 
 // A camera that gives no "up" and looks straight up or down gets the up spots and

@@ -170,9 +170,12 @@ SceneBounds world_bounds(const Scene& scene) {
 }
 
 void apply_default_view(Scene& scene, bool camera_given, Diagnostics& diag) {
+    const WorldBox box = world_bounds(scene).scene;
+    // The planes the camera does not give are fitted to them at every frame.
+    scene.camera.bounds_min = box.min;
+    scene.camera.bounds_max = box.max;
     if (camera_given && !scene.lights.empty())
         return;
-    const WorldBox box = world_bounds(scene).scene;
     if (box.empty())
         return; // nothing to see: the default camera, and nothing to light
     if (!camera_given) {

@@ -15,6 +15,8 @@
 
 #include <glm/glm.hpp>
 
+#include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,13 +34,21 @@ struct Provenance {
     std::string pointer; // "/objects/2/mesh"
 };
 
+// The clip planes of a camera that gives none and has no bounds to fit them to.
+constexpr double camera_default_near = 0.05, camera_default_far = 100.0;
+
 struct Camera {
     glm::dvec3 position{0.0, 1.6, 4.0};
     glm::dvec3 target{0.0, 1.0, 0.0};
     glm::dvec3 up{0.0, 1.0, 0.0};
     double fov_y_deg = 60.0;
-    double near = 0.05;
-    double far = 100.0;
+    // The clip planes as the scene gives them. Not given, each is fitted at every
+    // frame to `bounds` from where the camera is then (camera_at: fit_depth_range);
+    // without bounds (a scene built in code) it is camera_default_near / _far.
+    std::optional<double> near, far;
+    // The scene's world bounds (objects do not move), set by phase 2 for the planes
+    // not given; empty (min above max) until then.
+    glm::dvec3 bounds_min{HUGE_VAL}, bounds_max{-HUGE_VAL};
     Motion motion; // camera "animation": orbit (center defaults to target) or path
 };
 

@@ -119,9 +119,44 @@ CameraState camera_at(const Camera& camera, double time) {
     if (glm::length(glm::cross(forward / length, up)) < 1e-6)
         state.up = std::abs(forward.z) < 0.9 * length ? glm::dvec3(0, 0, -1) : glm::dvec3(0, 1, 0);
     state.fov_y_deg = camera.fov_y_deg;
-    state.near = camera.near;
-    state.far = camera.far;
+    fit_depth_range(camera, state);
     return state;
+}
+
+void fit_depth_range(const Camera& camera, CameraState& state) {
+    double near = camera_default_near, far = camera_default_far;
+    const glm::dvec3 offset = state.target - state.position;
+    const double length = glm::length(offset);
+    const bool bounded = camera.bounds_min.x <= camera.bounds_max.x &&
+                         camera.bounds_min.y <= camera.bounds_max.y &&
+                         camera.bounds_min.z <= camera.bounds_max.z;
+    if (bounded && length > 0.0 && std::isfinite(length)) {
+        const glm::dvec3 forward = offset / length;
+        double nearest = HUGE_VAL, farthest = -HUGE_VAL;
+        for (int k = 0; k < 8; ++k) {
+            const glm::dvec3 corner(k & 1 ? camera.bounds_max.x : camera.bounds_min.x,
+                                    k & 2 ? camera.bounds_max.y : camera.bounds_min.y,
+                                    k & 4 ? camera.bounds_max.z : camera.bounds_min.z);
+            const double depth = glm::dot(corner - state.position, forward);
+            nearest = std::min(nearest, depth);
+            farthest = std::max(farthest, depth);
+        }
+        if (farthest > 0.0 && std::isfinite(farthest)) {
+            far = fitted_far_margin * farthest;
+            near = std::max(0.5 * nearest, far / fitted_depth_ratio);
+        }
+    }
+    if (camera.far)
+        far = *camera.far;
+    if (camera.near)
+        near = *camera.near;
+    // One plane given: the other fitted around it, within the ratio.
+    if (camera.near && !camera.far)
+        far = std::max(far, 2.0 * near);
+    if (camera.far && !camera.near)
+        near = std::clamp(near, far / fitted_depth_ratio, 0.5 * far);
+    state.near = near;
+    state.far = far;
 }
 
 glm::dmat4 object_transform(const Object& object) {

@@ -48,7 +48,20 @@ glm::dvec4 homogeneous_position(const LightState& light);
 glm::dvec4 shadow_position(const Scene& scene, const std::vector<glm::dmat4>& models,
                            const LightState& light);
 LightState light_at(const Light& light, double time);
+// The camera at `time`: its motion, and its clip planes (fit_depth_range).
 CameraState camera_at(const Camera& camera, double time);
+// The clip planes of `state` (a camera_at result, or the player's fly camera moved
+// from one): those `camera` gives, and for each it does not give, one fitted to
+// camera.bounds from state's position and view direction, so that the planes hold
+// the whole box: far 1.1 times the depth of its farthest corner, near half that of
+// its nearest (camera_default_* without bounds or with the box wholly behind the
+// eye). far / near stays at most fitted_depth_ratio: a camera inside the box, or
+// with a corner at its side, gets near = far / fitted_depth_ratio, never 0.
+constexpr double fitted_far_margin = 1.1; // room for rounding, not for flying back
+// Below reversed_depth_min_ratio (frontend/plan.h, 16384): a fitted range never needs
+// reversed depth, and 24 bits keep 1/1600 of the distance at the far plane.
+constexpr double fitted_depth_ratio = 10000.0;
+void fit_depth_range(const Camera& camera, CameraState& state);
 // The object's model matrix: translate * rotate(Z) * rotate(Y) * rotate(X) * scale.
 glm::dmat4 object_transform(const Object& object);
 

@@ -149,6 +149,8 @@ void play_loop(GLFWwindow* w, Player& player, double quit_after, int screenshots
             CameraState camera =
                 c.fly.steer(read_fly_input(w, c), camera_at(player.scene->camera, scene_time),
                             c.speed_radii * player.scene_radius, dt);
+            // Planes the scene does not give follow the bounds from where the user flies.
+            fit_depth_range(player.scene->camera, camera);
             if (player.scene->default_light) {
                 // The default light is a headlight: it goes where the user flies too.
                 Light& headlight = player.scene->lights.front();
