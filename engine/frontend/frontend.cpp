@@ -104,6 +104,8 @@ const char* skip_reason_text(SkipReason reason) {
         return "off screen";
     case SkipReason::ReachesNothing:
         return "reaches nothing visible";
+    case SkipReason::ReachesNoObject:
+        return "reaches no object";
     }
     return nullptr;
 }
@@ -523,6 +525,16 @@ void plan_ambient(const Scene& scene, const CullData& cull, const RenderSettings
     }
 }
 
+// Whether a point light's or spot's sphere touches some object's box; a directional
+// light reaches everything.
+bool reaches_any_object(const LightState& light, const CullData& cull) {
+    if (light.type == LightType::Directional)
+        return true;
+    return std::any_of(cull.objects.begin(), cull.objects.end(), [&](const auto& o) {
+        return sphere_touches_box(light.position, light.radius, o.min, o.max);
+    });
+}
+
 // The economy's verdict on a light before its interactions: dark, outside the view or
 // off screen, and otherwise its scissor.
 void cull_light(const LightReach& reach, const std::vector<glm::dvec4>& frustum, double near,
@@ -718,7 +730,9 @@ FramePlan plan_frame(const Scene& scene, const CullData& cull, const RenderSetti
         const LightReach reach(light, toggles);
         const glm::dvec3 shine = light.color * light.intensity;
         pass.dark = std::max({shine.r, shine.g, shine.b}) <= 0.0;
-        if (economy)
+        if (economy && !pass.dark && !reaches_any_object(light, cull))
+            pass.skip = SkipReason::ReachesNoObject;
+        else if (economy)
             cull_light(reach, frustum, view.camera.near, plan, pass);
         if (pass.skip == SkipReason::None) {
             // Last to first: see LightPass.

@@ -98,9 +98,12 @@ struct FrameView {
 };
 
 // Why the front end leaves a light out of the frame (only with the economy on).
-enum class SkipReason { None, Dark, OutsideView, OffScreen, ReachesNothing };
+// ReachesNoObject: a point light or spot whose radius touches no object's box at all
+// (in view or not), the scene's mistake that the load warns of (scene/view_check.h).
+enum class SkipReason { None, Dark, OutsideView, OffScreen, ReachesNothing, ReachesNoObject };
 // The capture report's "skip_reason": "dark", "outside the view", "off screen",
-// "reaches nothing visible"; null for None, so a pointer tells whether it was skipped.
+// "reaches nothing visible", "reaches no object"; null for None, so a pointer tells
+// whether it was skipped.
 const char* skip_reason_text(SkipReason reason);
 
 // A caster whose own shadow volume may hold more layers over one pixel than a batch

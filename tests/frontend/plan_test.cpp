@@ -82,11 +82,14 @@ TEST(Plan, SkipReasonsHaveTheReportText) {
     EXPECT_STREQ(skip_reason_text(SkipReason::OutsideView), "outside the view");
     EXPECT_STREQ(skip_reason_text(SkipReason::OffScreen), "off screen");
     EXPECT_STREQ(skip_reason_text(SkipReason::ReachesNothing), "reaches nothing visible");
+    EXPECT_STREQ(skip_reason_text(SkipReason::ReachesNoObject), "reaches no object");
 }
 
 TEST(Plan, LightBehindTheCameraIsOutsideTheView) {
     Scene scene = quad_scene();
     add_quad(scene, {0.0, 0.0, 0.0});
+    // Behind the camera too, and lit by it: the light reaches an object, out of view.
+    add_quad(scene, {0.0, 0.0, 21.0});
     add_light(scene, {0.0, 0.0, 20.0}, 2.0); // the camera is at z = 5, looking at -Z
     FramePlan p = plan(scene);
     ASSERT_EQ(p.lights.size(), 1u);
@@ -97,6 +100,25 @@ TEST(Plan, LightBehindTheCameraIsOutsideTheView) {
     ASSERT_EQ(p.ambient.size(), 1u);
     EXPECT_EQ(p.ambient[0].range.first, 0u);
     EXPECT_EQ(p.ambient[0].range.count, 6u);
+}
+
+// Issue 21: a light whose radius touches no object at all is the scene's mistake, not
+// the view's: the report says so, in view or not.
+TEST(Plan, LightWhoseRadiusTouchesNoObjectReachesNoObject) {
+    Scene scene = quad_scene();
+    add_quad(scene, {0.0, 0.0, 0.0});
+    add_light(scene, {0.0, 0.0, -30.0}, 5.0); // in view, 30 behind the quad
+    add_light(scene, {0.0, 0.0, 40.0}, 5.0);  // behind the camera
+    add_light(scene, {0.0, 0.0, -4.9}, 5.0);  // 4.9 from the quad: reaches it, from behind
+    FramePlan p = plan(scene);
+    ASSERT_EQ(p.lights.size(), 3u);
+    EXPECT_EQ(p.lights[0].skip, SkipReason::ReachesNoObject);
+    EXPECT_EQ(p.lights[1].skip, SkipReason::ReachesNoObject);
+    EXPECT_EQ(p.lights[2].skip, SkipReason::ReachesNothing);
+    // Without the economy nothing is skipped.
+    RenderSettings naive;
+    naive.economy = false;
+    EXPECT_EQ(plan(scene, naive).lights[0].skip, SkipReason::None);
 }
 
 TEST(Plan, LightTouchingOneObjectOfTwoDrawsOnlyThatOne) {
