@@ -33,7 +33,7 @@ lanterne_discover_tests(unit_tests unit)
 # `check`, `reference` and argument errors need no GL (label cli); the commands
 # that render need a context and are labelled gl with the other GL tests
 # (headless: with DISPLAY unset, through EGL, and the GLX fallback under X).
-foreach(kind check confine messages outputs render_gl headless_gl outputs_gl)
+foreach(kind check confine messages outputs view render_gl headless_gl outputs_gl)
   add_executable(cli_${kind}_tests ${CMAKE_CURRENT_SOURCE_DIR}/programs/${kind}_test.cpp)
   target_include_directories(cli_${kind}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(cli_${kind}_tests PRIVATE GTest::gtest_main Threads::Threads)
@@ -47,6 +47,7 @@ lanterne_discover_tests(cli_check_tests cli)
 lanterne_discover_tests(cli_confine_tests cli)
 lanterne_discover_tests(cli_messages_tests cli)
 lanterne_discover_tests(cli_outputs_tests cli)
+lanterne_discover_tests(cli_view_tests cli)
 lanterne_discover_tests(cli_render_gl_tests gl)
 lanterne_discover_tests(cli_headless_gl_tests gl)
 lanterne_discover_tests(cli_outputs_gl_tests gl)

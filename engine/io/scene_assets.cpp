@@ -10,6 +10,7 @@
 #include "scene/framing.h"
 #include "scene/precision.h"
 #include "scene/scene.h"
+#include "scene/view_check.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -576,6 +577,7 @@ void load_scene_assets(Scene& scene, Diagnostics& diag, LoadRecord& record,
     // Framed only once the meshes are in; a failed load has nothing worth framing.
     if (diag.empty()) {
         apply_default_view(scene, record.camera_given, diag);
+        warn_of_view(scene, diag);
         warn_float_precision(scene, diag);
     }
 }

@@ -1,0 +1,83 @@
+// Scenes that pass `check` and would render black (issue 21): what `check` says of
+// them. Each warning is matched as a person reads it, with its file and JSON path.
+#include "support/cli.h"
+
+#include <string>
+
+namespace lanterne::cli_test {
+namespace {
+
+// "warning: FILE: PATH: MESSAGE" for a scene under tests/data/view.
+std::string warning(const std::string& scene, const std::string& path, const std::string& message) {
+    return "warning: " + data("view/" + scene) + ": " + path + ": " + message;
+}
+
+TEST(View, ALargeModelWithoutNearAndFarIsHeldByPlanesFromItsBounds) {
+    // A box 560 across seen from 800: with the old 0.05 to 100 it was clipped whole.
+    Result r = run("check " + data("view/big_box.json"));
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_CONTAINS(r.output, ": ok: 1 objects");
+    EXPECT_EQ(r.output.find("warning"), std::string::npos) << r.output;
+}
+
+TEST(View, AFarPlaneThatCutsTheSceneIsNamedWithTheValueThatHoldsIt) {
+    Result r = run("check " + data("view/far_cuts.json"));
+    EXPECT_EQ(r.status, 0) << r.output;
+    // The box's farthest corner is 1080 deep; 1.01 times that, rounded up.
+    EXPECT_CONTAINS(r.output, warning("far_cuts.json", "/camera/far",
+                                      "far 100 cuts the scene at t = 0; far 1100 would hold it"));
+    EXPECT_CONTAINS(r.output, warning("far_cuts.json", "/objects/0",
+                                      "object \"box\" lies wholly beyond the far plane at t = 0 "
+                                      "(far 100; far 1100 would reach it): it is not drawn"));
+    EXPECT_CONTAINS(r.output, warning("far_cuts.json", "/camera",
+                                      "NOTHING IN VIEW: no object lies in the view at t = 0"));
+}
+
+TEST(View, EachObjectWhollyOutsideTheViewIsNamedWithItsSide) {
+    Result r = run("check " + data("view/outside.json"));
+    EXPECT_EQ(r.status, 0) << r.output;
+    const std::string file = "outside.json";
+    EXPECT_CONTAINS(r.output, warning(file, "/objects/1",
+                                      "object \"behind\" lies wholly behind the camera at t = 0: "
+                                      "it is not drawn"));
+    EXPECT_CONTAINS(r.output, warning(file, "/objects/2",
+                                      "object \"too_near\" lies wholly in front of the near plane "
+                                      "at t = 0 (near 1): it is not drawn"));
+    EXPECT_CONTAINS(r.output, warning(file, "/objects/3",
+                                      "object \"too_far\" lies wholly beyond the far plane at t = "
+                                      "0 (far 50; far 113 would reach it): it is not drawn"));
+    for (const char* side : {"left", "right"})
+        EXPECT_CONTAINS(r.output, "\"" + std::string(side) + "\" lies wholly " + side +
+                                      " of the view at t = 0 (at a 4:3 aspect): it is not drawn");
+    for (const char* side : {"below", "above"})
+        EXPECT_CONTAINS(r.output, "\"" + std::string(side) + "\" lies wholly " + side +
+                                      " the view at t = 0 (at a 4:3 aspect): it is not drawn");
+    EXPECT_CONTAINS(r.output, warning(file, "/camera/far", "far 50 cuts the scene at t = 0"));
+    // The object in view, and the light that reaches it, draw no warning.
+    EXPECT_EQ(r.output.find("\"seen\""), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("/lights"), std::string::npos) << r.output;
+}
+
+TEST(View, ALightWhoseRadiusReachesNoObjectSaysHowFarTheNearestIs) {
+    // The default radius 5, 180 above a box 193 across.
+    Result r = run("check " + data("view/lamp.json"));
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_CONTAINS(r.output, warning("lamp.json", "/lights/2/radius",
+                                      "light \"lamp\" reaches no object: the nearest, \"spider\", "
+                                      "is 180 away; radius 185 would reach it"));
+    // "key" reaches it; "fill" is dark but its radius reaches: neither is named.
+    EXPECT_EQ(r.output.find("\"key\""), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("\"fill\""), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("NO LIGHT"), std::string::npos) << r.output;
+}
+
+TEST(View, NoLightReachingAnythingVisibleIsSaidLoudly) {
+    Result r = run("check " + data("view/unlit.json"));
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_CONTAINS(r.output, warning("unlit.json", "/lights",
+                                      "NO LIGHT: no light reaches any visible object: the frame "
+                                      "will be black (ambient is 0)"));
+}
+
+} // namespace
+} // namespace lanterne::cli_test
