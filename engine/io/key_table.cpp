@@ -102,10 +102,10 @@ std::vector<Key> view_keys() {
         ranged("fov_y_deg", Shape::Number, {0.0, 180.0, true}, "60",
                "vertical field of view in degrees, in (0, 180), with 1/tan(fov_y_deg/2) below "
                "1e18 (at least 1.2e-16)"),
-        number("near", Check::Positive, kLength, "fitted",
+        number("near", Check::Positive, kLength, "",
                "near clip plane, 0 < near < far, at least 1e-18; not given: half the depth of "
                "the scene bounds' nearest corner at each frame, at least far / 10000"),
-        number("far", Check::Any, kCoordinate, "fitted",
+        number("far", Check::Any, kCoordinate, "",
                "far clip plane, greater than near, at most 1e18; not given: 1.1 times the "
                "depth of the scene bounds' farthest corner at each frame"),
     };

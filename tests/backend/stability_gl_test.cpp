@@ -44,6 +44,10 @@ Scene mirrored_through_x(Scene scene) {
     scene.camera.position.x = -scene.camera.position.x;
     scene.camera.target.x = -scene.camera.target.x;
     scene.camera.up.x = -scene.camera.up.x;
+    // The bounds the planes not given are fitted to, mirrored as the objects are.
+    const double min_x = scene.camera.bounds_min.x;
+    scene.camera.bounds_min.x = -scene.camera.bounds_max.x;
+    scene.camera.bounds_max.x = -min_x;
     return scene;
 }
 
@@ -60,8 +64,12 @@ Scene scaled(Scene scene, double factor) {
     }
     scene.camera.position *= factor;
     scene.camera.target *= factor;
-    scene.camera.near *= factor;
-    scene.camera.far *= factor;
+    if (scene.camera.near)
+        *scene.camera.near *= factor;
+    if (scene.camera.far)
+        *scene.camera.far *= factor;
+    scene.camera.bounds_min *= factor;
+    scene.camera.bounds_max *= factor;
     return scene;
 }
 
@@ -72,6 +80,8 @@ Scene translated(Scene scene, const glm::dvec3& offset) {
         l.position += offset;
     scene.camera.position += offset;
     scene.camera.target += offset;
+    scene.camera.bounds_min += offset;
+    scene.camera.bounds_max += offset;
     return scene;
 }
 

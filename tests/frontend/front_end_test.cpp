@@ -239,6 +239,10 @@ TEST(FrontEnd, VolumeTrianglesEdgeOnToTheEyeAreLeftOut) {
     auto volume_at = [&](const glm::dvec3& eye, std::size_t* triangles) {
         Scene s = scene;
         s.camera.position = eye;
+        // The planes this case was written for: the near plane crosses the volume. (Fitted
+        // to the bounds, near would be far / 10000 with the eye inside them.)
+        s.camera.near = camera_default_near;
+        s.camera.far = camera_default_far;
         const FramePlan plan = FrontEnd(s, settings_of(s)).plan(view_of(s));
         EXPECT_EQ(plan.lights.at(0).shadow_volumes.size(), 1u);
         const ShadowVolumeDraw& v = plan.lights[0].shadow_volumes.at(0);

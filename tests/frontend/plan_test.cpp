@@ -96,8 +96,8 @@ TEST(Plan, LightBehindTheCameraIsOutsideTheView) {
     EXPECT_EQ(p.lights[0].skip, SkipReason::OutsideView);
     EXPECT_TRUE(p.lights[0].interactions.empty());
     EXPECT_FALSE(p.lights[0].dark);
-    // The ambient pass draws the object anyway.
-    ASSERT_EQ(p.ambient.size(), 1u);
+    // The ambient pass draws the objects anyway.
+    ASSERT_EQ(p.ambient.size(), 2u);
     EXPECT_EQ(p.ambient[0].range.first, 0u);
     EXPECT_EQ(p.ambient[0].range.count, 6u);
 }

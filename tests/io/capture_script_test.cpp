@@ -81,8 +81,8 @@ TEST(CaptureScript, ParsesFramesAndCameraOverrides) {
     // Keys not given keep the scene camera's; the scene camera's motion is dropped.
     expect_vec(f.camera.target, {0, 1, 0});
     expect_vec(f.camera.up, {0, 1, 0});
-    EXPECT_DOUBLE_EQ(f.camera.near, 0.2);
-    EXPECT_DOUBLE_EQ(f.camera.far, 80.0);
+    EXPECT_DOUBLE_EQ(f.camera.near.value_or(-1.0), 0.2);
+    EXPECT_DOUBLE_EQ(f.camera.far.value_or(-1.0), 80.0);
     EXPECT_FALSE(f.camera.motion.orbit.has_value());
     EXPECT_FALSE(f.camera.motion.path.has_value());
 
@@ -114,8 +114,8 @@ TEST(CaptureScript, Defaults) {
     expect_vec(c.target, {1, 1, 1});
     expect_vec(c.up, {0, 0, 1});
     EXPECT_DOUBLE_EQ(c.fov_y_deg, 90.0);
-    EXPECT_DOUBLE_EQ(c.near, 1.0);
-    EXPECT_DOUBLE_EQ(c.far, 2.0);
+    EXPECT_DOUBLE_EQ(c.near.value_or(-1.0), 1.0);
+    EXPECT_DOUBLE_EQ(c.far.value_or(-1.0), 2.0);
 
     // An integral float is an integer.
     Parsed floats = parse_text(R"({"size": [640.0, 360], "frames": [{"name": "a.b-c_D9"}]})");

@@ -115,8 +115,8 @@ TEST(SceneParse, FullSceneParsesEveryValue) {
     expect_vec(s.camera.target, {0, 0.5, 0});
     expect_vec(s.camera.up, {0, 1, 0});
     EXPECT_DOUBLE_EQ(s.camera.fov_y_deg, 45.0);
-    EXPECT_DOUBLE_EQ(s.camera.near, 0.1);
-    EXPECT_DOUBLE_EQ(s.camera.far, 50.0);
+    EXPECT_DOUBLE_EQ(s.camera.near.value_or(-1.0), 0.1);
+    EXPECT_DOUBLE_EQ(s.camera.far.value_or(-1.0), 50.0);
     ASSERT_TRUE(s.camera.motion.orbit.has_value());
     EXPECT_FALSE(s.camera.motion.path.has_value());
     const Orbit& co = *s.camera.motion.orbit;
@@ -256,8 +256,9 @@ TEST(SceneParse, DefaultsApplied) {
     expect_vec(s.camera.target, {0, 1, 0});
     expect_vec(s.camera.up, {0, 1, 0});
     EXPECT_DOUBLE_EQ(s.camera.fov_y_deg, 60.0);
-    EXPECT_DOUBLE_EQ(s.camera.near, 0.05);
-    EXPECT_DOUBLE_EQ(s.camera.far, 100.0);
+    // Not given: fitted to the bounds at each frame (tests/scene/fitted_depth_test.cpp).
+    EXPECT_FALSE(s.camera.near.has_value());
+    EXPECT_FALSE(s.camera.far.has_value());
     EXPECT_FALSE(s.camera.motion.orbit || s.camera.motion.path);
     expect_vec(s.ambient, glm::vec3(0.08f, 0.08f, 0.1f));
     EXPECT_TRUE(s.materials.empty());
@@ -682,7 +683,9 @@ TEST(SceneParse, OutOfRangeValues) {
          "/camera/far: must be greater than near (1), got 1"},
         {R"({"camera": {"near": 0.5, "far": 0.25}})",
          "/camera/far: must be greater than near (0.5), got 0.25"},
-        {R"({"camera": {"near": 200}})", "/camera/near: must be less than far (100), got 200"},
+        // A near alone is no error: far is fitted beyond it (scene/state.h).
+        {R"({"camera": {"near": 200, "far": 100}})",
+         "/camera/far: must be greater than near (200), got 100"},
         {R"({"camera": {"up": [0, 0, 0]}})", "/camera/up: must be a non-zero vector, got [0,0,0]"},
         {R"({"camera": {"position": [0, 1, 0]}})", "/camera: position and target must differ"},
         {R"({"ambient": [0, 0, -1]})", "/ambient/2: must be a non-negative number, got -1"},
