@@ -115,6 +115,7 @@ file(WRITE ${CMAKE_BINARY_DIR}/layout/modules.txt "${LANTERNE_MODULE_LINES}\n")
 
 add_executable(lanterne
   programs/lanterne/args.cpp
+  programs/lanterne/background_option.cpp
   programs/lanterne/bench.cpp
   programs/lanterne/bench_scale.cpp
   programs/lanterne/bench_table.cpp

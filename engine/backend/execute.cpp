@@ -218,7 +218,8 @@ void BackEnd::begin_frame(const FramePlan& plan, const Target& target) {
     }
     // Whatever the GL holds: code outside the back end changes it between frames.
     state_.force(ambient_state(plan));
-    glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
+    const glm::vec3& background = plan.exposed_background;
+    glClearColor(background.r, background.g, background.b, 1.0f);
     // The far plane: the ambient pass's depth test drops what lies beyond it (the
     // projection's own far plane is at infinity, for the shadow volumes).
     glClearDepth(plan.depth.clear);

@@ -114,6 +114,9 @@ void FrontEnd::resolve_output(FramePlan& plan, const FrameView& view,
     plan.surface = toggles.surface_view;
     plan.exposure = float(exposure_scale(scene_->color.exposure_ev));
     plan.exposed_ambient = scene_->ambient * plan.exposure;
+    plan.exposed_background = toggles.surface_view == SurfaceView::Lit
+                                  ? scene_->background * plan.exposure
+                                  : glm::vec3(0.0f);
     // Reversed depth needs a float depth buffer, which only the back end's own
     // targets have (a window's framebuffer cannot get one): the float one, or a copy
     // of the target blitted into it at the end.

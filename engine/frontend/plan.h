@@ -298,6 +298,10 @@ struct FramePlan {
     // 2^ev scales the result exactly, with no instruction in the programs.
     float exposure = 1.0f;
     glm::vec3 exposed_ambient{0.0f};
+    // The color buffer's clear value: the scene's background times the exposure (a
+    // linear value in the sum, which the float resolve tone-maps and encodes, and
+    // GL_FRAMEBUFFER_SRGB encodes in DirectSrgb); black in the debug views.
+    glm::vec3 exposed_background{0.0f};
     DepthPlan depth;
     Accumulation accumulation = Accumulation::Direct;
     Resolve resolve = Resolve::None;

@@ -8,6 +8,7 @@
 #include "scene/scene.h"
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,8 @@ struct LoadOptions {
     // before the next, so that a check holds one image at a time, never the sum. The
     // textures then keep their size but no pixels.
     bool keep_images = true;
+    // --background: replaces the scene's "background" (linear RGB).
+    std::optional<glm::vec3> background;
 };
 
 // What a load knows beside the scene, which stays the data the renderer and the
@@ -38,6 +41,8 @@ struct LoadRecord {
     LoadOptions options; // phase 2 reads through the same confinement and limits
     // False when the JSON has no "camera": phase 2 then frames the scene's bounds.
     bool camera_given = true;
+    // False when the JSON has no "background": a framed scene then gets grey.
+    bool background_given = false;
     // Phase 2: every MTL file the meshes' mtllib lines name, found or not, once each.
     std::vector<std::string> material_libraries;
     // Phase 2: how MTL files were read where that is a choice or a loss, not a problem

@@ -385,6 +385,11 @@ const Table& scene_table() {
                 "[0.08, 0.08, 0.1]",
                 "ambient light color (a number v means [v, v, v]); the ambient pass draws "
                 "ambient * diffuse + emissive"),
+         vector("background", Shape::NumberOrVector, 3, Check::NonNegative, kSingleColor,
+                "[0, 0, 0]",
+                "linear RGB of the pixels no object covers (a number v means [v, v, v]), "
+                "exposed, tone-mapped and encoded as the lit ones; a scene without \"camera\" "
+                "defaults to grey [0.18, 0.18, 0.18]"),
          nested("materials", Shape::MapOf, material_table(), "name -> material"),
          nested("objects", Shape::ArrayOf, object_table(), "the objects to draw"),
          nested("lights", Shape::ArrayOf, light_table(),

@@ -577,6 +577,10 @@ void load_scene_assets(Scene& scene, Diagnostics& diag, LoadRecord& record,
     // Framed only once the meshes are in; a failed load has nothing worth framing.
     if (diag.empty()) {
         apply_default_view(scene, record.camera_given, diag);
+        if (record.options.background)
+            scene.background = *record.options.background;
+        else if (!record.camera_given && !record.background_given)
+            scene.background = glm::vec3(framed_background);
         warn_of_view(scene, diag);
         warn_float_precision(scene, diag);
     }

@@ -361,6 +361,11 @@ class SceneParser {
         else
             record_.camera_given = false;
         key_table::read(r_, document, "", key_table::scene_table(), "ambient", scene_.ambient);
+        if (Reader::find(document, "background")) {
+            record_.background_given = true;
+            key_table::read(r_, document, "", key_table::scene_table(), "background",
+                            scene_.background);
+        }
         if (const Json* v = Reader::find(document, "materials"))
             materials(*v, "/materials");
         if (const Json* v = Reader::find(document, "objects"))

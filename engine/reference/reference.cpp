@@ -500,7 +500,11 @@ ReferenceImage empty_image(const Scene& scene, int width, int height) {
     image.height = std::max(height, 0);
     image.encoding = scene.color.output;
     const std::size_t pixels = static_cast<std::size_t>(image.width) * image.height;
-    image.rgb.assign(pixels * 3, 0.0);
+    image.rgb.resize(pixels * 3);
+    // A miss shows the background, through the color pipeline as a lit pixel's sum.
+    for (std::size_t i = 0; i < pixels; ++i)
+        for (int c = 0; c < 3; ++c)
+            image.rgb[3 * i + std::size_t(c)] = display_value(scene.color, scene.background[c]);
     image.object.assign(pixels, -1);
     image.triangle.assign(pixels, -1);
     image.depth.assign(pixels, 0.0);

@@ -187,6 +187,10 @@ struct ColorPipeline {
     ToneCurve tone = ToneCurve::Clamp;
 };
 
+// A framed scene's background: photographic middle grey (18% reflectance, linear), on
+// which a black material and a white one both stand out.
+constexpr float framed_background = 0.18f;
+
 struct Scene {
     std::string file; // the scene file as named by the user
     std::string directory;
@@ -196,6 +200,11 @@ struct Scene {
     bool default_light = false;
     ColorPipeline color;
     glm::vec3 ambient{0.08f, 0.08f, 0.1f};
+    // Top-level "background" (or --background): the linear RGB of pixels no object
+    // covers, in the frame's sum, so that exposure, tone curve and output encoding treat
+    // it as a lit pixel (the reference too). Black unless given; a framed scene (no
+    // "camera") that gives none gets framed_background.
+    glm::vec3 background{0.0f};
     Quality quality = Quality::Tutorial;
     int attenuation_size = 0; // 0: the tier's default (fast 16, tutorial 64)
     std::vector<Material> materials;

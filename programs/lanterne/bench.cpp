@@ -55,6 +55,7 @@ const CommandSpec& bench_spec() {
          reversed_depth_option(),
          disable_option(),
          confine_option(),
+         background_option(),
          max_image_pixels_option(),
          max_total_image_pixels_option(),
          quiet_option()}};

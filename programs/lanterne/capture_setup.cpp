@@ -19,7 +19,7 @@ const CommandSpec& capture_spec() {
         "SCENE [--script CAPTURE.json] [--time T]... [--frames A-B] [--size WxH] [--out DIR]\n"
         "       [--report FILE] [--expect DIR [--max-diff N] [--max-fraction F]] [--confine DIR] "
         "[--max-image-pixels N]\n"
-        "       [--max-total-image-pixels N]",
+        "       [--max-total-image-pixels N] [--background C]",
         "Renders the scene off-screen (a framebuffer object) at the given scene times and\n"
         "writes one PNG per frame, each written atomically. Without --script or --time,\n"
         "renders time 0. The report (JSON) gives per frame its index, file, time, gpu_ms,\n"
@@ -68,6 +68,7 @@ const CommandSpec& capture_spec() {
          max_diff_option(),
          max_fraction_option(),
          confine_option(),
+         background_option(),
          max_image_pixels_option(),
          max_total_image_pixels_option(),
          quiet_option()}};

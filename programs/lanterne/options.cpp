@@ -236,7 +236,8 @@ bool load_options_from_args(const Args& args, const char* command, LoadOptions* 
     if (!read_pixel_limit(args, command, "--max-total-image-pixels", INT_MAX,
                           &options->max_total_image_pixels) ||
         !read_pixel_limit(args, command, "--max-image-pixels", kMaxImagePixelsFlag,
-                          &options->max_image_pixels))
+                          &options->max_image_pixels) ||
+        !background_from_args(args, command, options))
         return false;
     if (!args.has("--confine"))
         return true;

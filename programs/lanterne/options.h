@@ -53,4 +53,12 @@ const OptionSpec& max_total_image_pixels_option();
 // printing what is wrong with them (a folder that does not exist, a bad number).
 bool load_options_from_args(const Args& args, const char* command, LoadOptions* options);
 
+// --background R,G,B (linear, >= 0) or #rrggbb (sRGB-encoded), on play, capture,
+// reference and bench: LoadOptions::background, applied by the load.
+const OptionSpec& background_option();
+// False on anything else.
+bool parse_background(const std::string& text, glm::vec3* color);
+// --background into `options` when given; false after saying what is wrong.
+bool background_from_args(const Args& args, const char* command, LoadOptions* options);
+
 } // namespace lanterne::app

@@ -57,6 +57,7 @@ const CommandSpec& play_spec() {
          {"--screenshots", true, false,
           "save the first N frames as screenshots, as F12 does (for scripted checks)"},
          confine_option(),
+         background_option(),
          max_image_pixels_option(),
          max_total_image_pixels_option()}};
     return spec;

@@ -21,7 +21,7 @@ const CommandSpec& reference_spec() {
         "reference",
         "SCENE [--time T] [--size WxH] --out FILE.png [--pfm FILE.pfm] [--threads N] "
         "[--disable PARTS] [--confine DIR] [--max-image-pixels N]\n"
-        "       [--max-total-image-pixels N]",
+        "       [--max-total-image-pixels N] [--background C]",
         "Renders the scene at one time on the CPU by ray casting, computing the lighting\n"
         "equation of the GPU programs in double precision: exact tangent frames, light\n"
         "and eye vectors at every pixel, exact normalization, analytic attenuation and\n"
@@ -36,6 +36,7 @@ const CommandSpec& reference_spec() {
          {"--threads", true, false, "worker threads (default 0: one per hardware thread)"},
          disable_option(),
          confine_option(),
+         background_option(),
          max_image_pixels_option(),
          max_total_image_pixels_option()}};
     return spec;

@@ -2,7 +2,11 @@
 // them. Each warning is matched as a person reads it, with its file and JSON path.
 #include "support/cli.h"
 
+#include <cstring>
+#include <fstream>
+#include <iterator>
 #include <string>
+#include <vector>
 
 namespace lanterne::cli_test {
 namespace {
@@ -77,6 +81,64 @@ TEST(View, NoLightReachingAnythingVisibleIsSaidLoudly) {
     EXPECT_CONTAINS(r.output, warning("unlit.json", "/lights",
                                       "NO LIGHT: no light reaches any visible object: the frame "
                                       "will be black (ambient is 0)"));
+}
+
+// The first pixel of a PFM that `lanterne reference --pfm` wrote (its bottom-left).
+std::vector<float> first_pixel(const fs::path& pfm) {
+    std::ifstream in(pfm, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    // "PF\nW H\n-1.0\n", then little-endian floats.
+    std::size_t start = 0;
+    for (int line = 0; line < 3; ++line)
+        start = bytes.find('\n', start) + 1;
+    std::vector<float> rgb(3, -1.0f);
+    if (bytes.size() >= start + 12)
+        std::memcpy(rgb.data(), bytes.data() + start, 12);
+    return rgb;
+}
+
+class Background : public Scratch {
+  protected:
+    // The reference's first pixel (the background: the box sits in the middle).
+    std::vector<float> corner(const std::string& scene, const std::string& options) {
+        const fs::path pfm = dir_ / "frame.pfm";
+        fs::remove(pfm);
+        Result r = run("reference " + scene + " --size 16x12 --out " +
+                       (dir_ / "frame.png").string() + " --pfm " + pfm.string() + " " + options);
+        EXPECT_EQ(r.status, 0) << r.output;
+        return first_pixel(pfm);
+    }
+};
+
+TEST_F(Background, TheScenesKeyTheOptionAndTheFramedGreyShowWhereNoObjectIs) {
+    const std::string scene = data("view/background.json"); // "background": [0.3, 0.5, 0.7]
+    EXPECT_EQ(corner(scene, ""), (std::vector<float>{0.3f, 0.5f, 0.7f}));
+    EXPECT_EQ(corner(scene, "--background 0.25,0.5,1"), (std::vector<float>{0.25f, 0.5f, 1.0f}));
+    // #rrggbb is sRGB-encoded: 0x80 is linear 0.2158.
+    const std::vector<float> hex = corner(scene, "--background '#808080'");
+    for (float c : hex)
+        EXPECT_NEAR(c, 0.2158, 1e-4);
+    // A one-line scene, framed: grey, not black, so that a black model shows.
+    fs::copy_file(data("view/box.obj"), dir_ / "box.obj");
+    const std::string bare = write("bare.json", R"({"objects": [{"mesh": "box.obj"}]})");
+    EXPECT_EQ(corner(bare, ""), (std::vector<float>{0.18f, 0.18f, 0.18f}));
+    // The default of a scene with a camera stays black.
+    EXPECT_EQ(corner(data("view/lamp.json"), ""), (std::vector<float>{0.0f, 0.0f, 0.0f}));
+}
+
+TEST_F(Background, AWrongValueIsRefusedWithTheFormsItTakes) {
+    for (const char* wrong : {"red", "1,2", "1,2,3,4", "0,-1,0", "#12345", "#gg0000", "1,2,"}) {
+        Result r = run("reference " + data("view/background.json") + " --out " +
+                       (dir_ / "x.png").string() + " --background '" + wrong + "'");
+        EXPECT_EQ(r.status, 2) << wrong << "\n" << r.output;
+        EXPECT_CONTAINS(r.output, "lanterne reference: --background: expected R,G,B");
+    }
+}
+
+TEST(BackgroundKey, IsAKeyOfTheSchemaWithASuggestion) {
+    Result r = run("check " + data("view/background_typo.json"));
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_CONTAINS(r.output, "did you mean \"background\"");
 }
 
 } // namespace
