@@ -141,20 +141,27 @@ void fit_depth_range(const Camera& camera, CameraState& state) {
             nearest = std::min(nearest, depth);
             farthest = std::max(farthest, depth);
         }
-        if (farthest > 0.0 && std::isfinite(farthest)) {
-            far = fitted_far_margin * farthest;
-            near = std::max(0.5 * nearest, far / fitted_depth_ratio);
+        const double fitted_far = fitted_far_margin * farthest;
+        const double fitted_near = std::max(0.5 * nearest, fitted_far / fitted_depth_ratio);
+        // The defaults hold the box when it ends before 100 and starts beyond 0.1 (or
+        // around the eye, where no near would hold all of it): kept, so that the
+        // scenes they suited render as before.
+        const bool defaults_hold =
+            fitted_far <= camera_default_far && (nearest <= 0.0 || fitted_near >= near);
+        if (farthest > 0.0 && std::isfinite(farthest) && !defaults_hold) {
+            far = fitted_far;
+            near = fitted_near;
         }
     }
+    // One plane given: the other fitted around it.
+    if (camera.far && !camera.near)
+        near = std::min(near, 0.5 * *camera.far);
+    if (camera.near && !camera.far)
+        far = std::max(far, 2.0 * *camera.near);
     if (camera.far)
         far = *camera.far;
     if (camera.near)
         near = *camera.near;
-    // One plane given: the other fitted around it, within the ratio.
-    if (camera.near && !camera.far)
-        far = std::max(far, 2.0 * near);
-    if (camera.far && !camera.near)
-        near = std::clamp(near, far / fitted_depth_ratio, 0.5 * far);
     state.near = near;
     state.far = far;
 }

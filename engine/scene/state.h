@@ -51,12 +51,16 @@ LightState light_at(const Light& light, double time);
 // The camera at `time`: its motion, and its clip planes (fit_depth_range).
 CameraState camera_at(const Camera& camera, double time);
 // The clip planes of `state` (a camera_at result, or the player's fly camera moved
-// from one): those `camera` gives, and for each it does not give, one fitted to
-// camera.bounds from state's position and view direction, so that the planes hold
-// the whole box: far 1.1 times the depth of its farthest corner, near half that of
-// its nearest (camera_default_* without bounds or with the box wholly behind the
-// eye). far / near stays at most fitted_depth_ratio: a camera inside the box, or
-// with a corner at its side, gets near = far / fitted_depth_ratio, never 0.
+// from one): those `camera` gives, and for each it does not give, one from
+// camera.bounds seen from state's position and view direction. Where the defaults
+// (camera_default_near, _far: 0.05 and 100) hold the whole box they are kept, as
+// before; elsewhere (a model 560 across seen from 800, a 1 mm part seen from 1 cm)
+// the planes are fitted to it: far 1.1 times the depth of its farthest corner, near
+// half that of its nearest, far / near at most fitted_depth_ratio (a camera inside a
+// box larger than the defaults hold gets near = far / fitted_depth_ratio, never 0).
+// No bounds (a scene built in code) or a box wholly behind the eye: the defaults. One
+// plane given: the other as above, but near at most half a given far and far at
+// least twice a given near.
 constexpr double fitted_far_margin = 1.1; // room for rounding, not for flying back
 // Below reversed_depth_min_ratio (frontend/plan.h, 16384): a fitted range never needs
 // reversed depth, and 24 bits keep 1/1600 of the distance at the far plane.

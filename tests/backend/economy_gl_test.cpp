@@ -37,7 +37,9 @@ Scene floor_with_light(glm::dvec3 position, double radius) {
 TEST(Counters, ALightOutOfViewIsSkipped) {
     FrameStats stats = counted(floor_with_light({100.0, 0.5, 0.0}, 2.0), 0.0, true);
     ASSERT_EQ(stats.lights.size(), 1u);
-    EXPECT_STREQ(stats.lights[0].skipped, "outside the view");
+    // 95 from the floor, its only object, with a radius of 2: before "outside the view"
+    // is asked, the light reaches no object (issue 21; plan_test covers the others).
+    EXPECT_STREQ(stats.lights[0].skipped, "reaches no object");
     EXPECT_EQ(stats.lights[0].draws, 0);
     EXPECT_EQ(stats.lights[0].fragments_shaded, 0u);
     EXPECT_EQ(stats.lights[0].fragments_useful, 0u);
@@ -45,9 +47,9 @@ TEST(Counters, ALightOutOfViewIsSkipped) {
 }
 
 TEST(Counters, ALightThatReachesNothingCostsNoDraws) {
-    // In view, but 5 m above the floor with a 2 m radius.
+    // In view, but 5 m above the floor with a 2 m radius: it reaches no object.
     FrameStats stats = counted(floor_with_light({0.0, 5.0, 0.0}, 2.0), 0.0, true);
-    EXPECT_STREQ(stats.lights[0].skipped, "reaches nothing visible");
+    EXPECT_STREQ(stats.lights[0].skipped, "reaches no object");
     EXPECT_EQ(stats.lights[0].draws, 0);
     EXPECT_EQ(stats.lights[0].fragments_shaded, 0u);
     EXPECT_EQ(stats.lights[0].fragments_useful, 0u);

@@ -54,6 +54,8 @@ Scene mirrored_through_x(Scene scene) {
 // Every length multiplied by `factor`: positions, object scales, light radii,
 // the camera and its clip planes.
 Scene scaled(Scene scene, double factor) {
+    // The planes the unscaled scene draws with (given or chosen from its bounds), scaled.
+    const CameraState planes = camera_at(scene.camera, 0.0);
     for (Object& o : scene.objects) {
         o.position *= factor;
         o.scale *= factor;
@@ -64,10 +66,8 @@ Scene scaled(Scene scene, double factor) {
     }
     scene.camera.position *= factor;
     scene.camera.target *= factor;
-    if (scene.camera.near)
-        *scene.camera.near *= factor;
-    if (scene.camera.far)
-        *scene.camera.far *= factor;
+    scene.camera.near = planes.near * factor;
+    scene.camera.far = planes.far * factor;
     scene.camera.bounds_min *= factor;
     scene.camera.bounds_max *= factor;
     return scene;

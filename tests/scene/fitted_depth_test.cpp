@@ -100,6 +100,22 @@ TEST(FittedDepth, GivenPlanesAreKeptAndTheOtherIsFittedAroundThem) {
     EXPECT_GT(near_only.far, near_only.near);
 }
 
+TEST(FittedDepth, ASceneTheDefaultsHoldKeepsThem) {
+    // The box scaled 1 (2 across) seen from 6: 0.05 to 100 hold it, and the scenes
+    // written for them render as before.
+    TempDir dir;
+    dir.write("box.obj", cube_obj);
+    Diagnostics diag;
+    const Scene scene = load_scene(
+        dir.write("scene.json", R"({"camera": {"position": [0, 0, 6], "target": [0, 0, 0]},
+                                    "objects": [{"mesh": "box.obj"}]})"),
+        diag);
+    ASSERT_TRUE(diag.empty()) << diag.to_string();
+    const CameraState camera = camera_at(scene.camera, 0.0);
+    EXPECT_EQ(camera.near, camera_default_near);
+    EXPECT_EQ(camera.far, camera_default_far);
+}
+
 TEST(FittedDepth, ASceneBuiltInCodeWithoutBoundsKeepsTheOldDefaults) {
     const CameraState camera = camera_at(Camera{}, 0.0);
     EXPECT_EQ(camera.near, camera_default_near);
