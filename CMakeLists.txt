@@ -126,6 +126,7 @@ add_custom_target(lanterne_version
 add_executable(lanterne
   ${LANTERNE_VERSION_CPP}
   programs/lanterne/args.cpp
+  programs/lanterne/background_option.cpp
   programs/lanterne/bench.cpp
   programs/lanterne/bench_scale.cpp
   programs/lanterne/bench_table.cpp

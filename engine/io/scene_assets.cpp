@@ -11,6 +11,7 @@
 #include "scene/framing.h"
 #include "scene/precision.h"
 #include "scene/scene.h"
+#include "scene/view_check.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -583,6 +584,11 @@ void load_scene_assets(Scene& scene, Diagnostics& diag, LoadRecord& record,
     // Framed only once the meshes are in; a failed load has nothing worth framing.
     if (diag.empty()) {
         apply_default_view(scene, record.camera_given, diag);
+        if (record.options.background)
+            scene.background = *record.options.background;
+        else if (!record.camera_given && !record.background_given)
+            scene.background = glm::vec3(framed_background);
+        warn_of_view(scene, diag);
         warn_float_precision(scene, diag);
     }
 }

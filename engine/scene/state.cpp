@@ -119,9 +119,51 @@ CameraState camera_at(const Camera& camera, double time) {
     if (glm::length(glm::cross(forward / length, up)) < 1e-6)
         state.up = std::abs(forward.z) < 0.9 * length ? glm::dvec3(0, 0, -1) : glm::dvec3(0, 1, 0);
     state.fov_y_deg = camera.fov_y_deg;
-    state.near = camera.near;
-    state.far = camera.far;
+    fit_depth_range(camera, state);
     return state;
+}
+
+void fit_depth_range(const Camera& camera, CameraState& state) {
+    double near = camera_default_near, far = camera_default_far;
+    const glm::dvec3 offset = state.target - state.position;
+    const double length = glm::length(offset);
+    const bool bounded = camera.bounds_min.x <= camera.bounds_max.x &&
+                         camera.bounds_min.y <= camera.bounds_max.y &&
+                         camera.bounds_min.z <= camera.bounds_max.z;
+    if (bounded && length > 0.0 && std::isfinite(length)) {
+        const glm::dvec3 forward = offset / length;
+        double nearest = HUGE_VAL, farthest = -HUGE_VAL;
+        for (int k = 0; k < 8; ++k) {
+            const glm::dvec3 corner(k & 1 ? camera.bounds_max.x : camera.bounds_min.x,
+                                    k & 2 ? camera.bounds_max.y : camera.bounds_min.y,
+                                    k & 4 ? camera.bounds_max.z : camera.bounds_min.z);
+            const double depth = glm::dot(corner - state.position, forward);
+            nearest = std::min(nearest, depth);
+            farthest = std::max(farthest, depth);
+        }
+        const double fitted_far = fitted_far_margin * farthest;
+        const double fitted_near = std::max(0.5 * nearest, fitted_far / fitted_depth_ratio);
+        // The defaults hold the box when it ends before 100 and starts beyond 0.1 (or
+        // around the eye, where no near would hold all of it): kept, so that the
+        // scenes they suited render as before.
+        const bool defaults_hold =
+            fitted_far <= camera_default_far && (nearest <= 0.0 || fitted_near >= near);
+        if (farthest > 0.0 && std::isfinite(farthest) && !defaults_hold) {
+            far = fitted_far;
+            near = fitted_near;
+        }
+    }
+    // One plane given: the other fitted around it.
+    if (camera.far && !camera.near)
+        near = std::min(near, 0.5 * *camera.far);
+    if (camera.near && !camera.far)
+        far = std::max(far, 2.0 * *camera.near);
+    if (camera.far)
+        far = *camera.far;
+    if (camera.near)
+        near = *camera.near;
+    state.near = near;
+    state.far = far;
 }
 
 glm::dmat4 object_transform(const Object& object) {

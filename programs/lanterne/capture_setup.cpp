@@ -68,6 +68,7 @@ const CommandSpec& capture_spec() {
          max_diff_option(),
          max_fraction_option(),
          confine_option(),
+         background_option(),
          max_image_pixels_option(),
          max_total_image_pixels_option(),
          quiet_option()}};

@@ -35,6 +35,7 @@ const CommandSpec& reference_spec() {
          disable_option(),
          antialias_option(),
          confine_option(),
+         background_option(),
          max_image_pixels_option(),
          max_total_image_pixels_option()}};
     return spec;

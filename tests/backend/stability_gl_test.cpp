@@ -44,12 +44,18 @@ Scene mirrored_through_x(Scene scene) {
     scene.camera.position.x = -scene.camera.position.x;
     scene.camera.target.x = -scene.camera.target.x;
     scene.camera.up.x = -scene.camera.up.x;
+    // The bounds the planes not given are fitted to, mirrored as the objects are.
+    const double min_x = scene.camera.bounds_min.x;
+    scene.camera.bounds_min.x = -scene.camera.bounds_max.x;
+    scene.camera.bounds_max.x = -min_x;
     return scene;
 }
 
 // Every length multiplied by `factor`: positions, object scales, light radii,
 // the camera and its clip planes.
 Scene scaled(Scene scene, double factor) {
+    // The planes the unscaled scene draws with (given or chosen from its bounds), scaled.
+    const CameraState planes = camera_at(scene.camera, 0.0);
     for (Object& o : scene.objects) {
         o.position *= factor;
         o.scale *= factor;
@@ -60,8 +66,10 @@ Scene scaled(Scene scene, double factor) {
     }
     scene.camera.position *= factor;
     scene.camera.target *= factor;
-    scene.camera.near *= factor;
-    scene.camera.far *= factor;
+    scene.camera.near = planes.near * factor;
+    scene.camera.far = planes.far * factor;
+    scene.camera.bounds_min *= factor;
+    scene.camera.bounds_max *= factor;
     return scene;
 }
 
@@ -72,6 +80,8 @@ Scene translated(Scene scene, const glm::dvec3& offset) {
         l.position += offset;
     scene.camera.position += offset;
     scene.camera.target += offset;
+    scene.camera.bounds_min += offset;
+    scene.camera.bounds_max += offset;
     return scene;
 }
 
