@@ -46,9 +46,8 @@ const CommandSpec& bench_spec() {
           "                          setting and without it (naive: as --no-economy) with and\n"
           "                          without mipmaps, each row compared with its own filtering"},
          {"--scale", false, false,
-          "instead: the generated hall, frame time against the number of lights,\n"
-          "                          with and without the economy, and with the scissor\n"
-          "                          alone (no light volumes)"},
+          "instead: the generated hall, ms per frame against the number of lights, with\n"
+          "                          and without the economy, and with the scissor alone"},
          {"--objects", true, false, "with --scale: objects on the hall's grid (default 1000)"},
          {"--relief", true, false, "with --scale: triangles of the relief mesh (default 1000000)"},
          {"--lights", true, false, "with --scale: light counts (default 1,4,16,64,256)"},

@@ -593,13 +593,13 @@ TEST(ObjColors, ANonFiniteColourIsRefusedWithItsVertexAndLine) {
             << diag.to_string();
         EXPECT_FALSE(diag.contains("coordinate")) << diag.to_string();
     }
-    // A position's own message is unchanged.
+    // A position's is the position's, at its line.
     const std::string obj =
         dir.write("p.obj", "v 0 nan 0 1 1 1\nv 1 0 0 1 1 1\nv 0 1 0 1 1 1\nf 1 2 3\n");
     ObjModel model;
     Diagnostics diag;
     EXPECT_FALSE(load_obj(obj, "s", "", model, diag));
-    EXPECT_TRUE(diag.contains("coordinate that is not a finite number at line 1 (nan)"))
+    EXPECT_TRUE(diag.contains("p.obj:1: a coordinate is not a finite number (nan)"))
         << diag.to_string();
     EXPECT_FALSE(diag.contains("colour")) << diag.to_string();
 }

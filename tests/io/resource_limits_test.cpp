@@ -1,6 +1,6 @@
 // A written limit for every resource a file may ask for (issue 11): objects, lights,
 // capture frames, triangles per mesh and per scene, each an error naming the file and
-// the JSON path, and each constant the value the README's Limits table states.
+// the JSON path, and each constant the value docs/limits.md's table states.
 #include "base/files.h"
 #include "io/image_file.h"
 #include "io/io.h"
@@ -133,12 +133,12 @@ TEST(ResourceLimits, MoreTrianglesInTheSceneThanItsLimitIsAnErrorAtTheMeshThatPa
     EXPECT_TRUE(at.empty()) << at.to_string();
 }
 
-TEST(ResourceLimits, TheConstantsAreWhatTheReadmeSays) {
-    std::ifstream in(std::string(LANTERNE_SOURCE_DIR) + "/README.md");
+TEST(ResourceLimits, TheConstantsAreWhatTheDocsSay) {
+    std::ifstream in(std::string(LANTERNE_SOURCE_DIR) + "/docs/limits.md");
     std::stringstream buffer;
     buffer << in.rdbuf();
     const std::string readme = buffer.str();
-    const std::size_t limits = readme.find("### Limits");
+    const std::size_t limits = readme.find("## Limits");
     ASSERT_NE(limits, std::string::npos);
     const std::string table = readme.substr(limits, readme.find("\n## ", limits) - limits);
     struct Row {

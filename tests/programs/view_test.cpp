@@ -5,11 +5,20 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <regex>
 #include <string>
 #include <vector>
 
 namespace lanterne::cli_test {
 namespace {
+
+// The output with each scene file's line:column taken out, so the warnings below read
+// as "FILE: PATH: MESSAGE"; that they carry their place is tested once, below, and for
+// every message in errors_test.cpp.
+std::string unplaced(const std::string& output) {
+    static const std::regex place(R"((\.json):[0-9]+:[0-9]+: )");
+    return std::regex_replace(output, place, "$1: ");
+}
 
 // "warning: FILE: PATH: MESSAGE" for a scene under tests/data/view.
 std::string warning(const std::string& scene, const std::string& path, const std::string& message) {
@@ -19,6 +28,7 @@ std::string warning(const std::string& scene, const std::string& path, const std
 TEST(View, ALargeModelWithoutNearAndFarIsHeldByPlanesFromItsBounds) {
     // A box 560 across seen from 800: with the old 0.05 to 100 it was clipped whole.
     Result r = run("check " + data("view/big_box.json"));
+    r.output = unplaced(r.output);
     EXPECT_EQ(r.status, 0) << r.output;
     EXPECT_CONTAINS(r.output, ": ok: 1 objects");
     EXPECT_EQ(r.output.find("warning"), std::string::npos) << r.output;
@@ -26,6 +36,9 @@ TEST(View, ALargeModelWithoutNearAndFarIsHeldByPlanesFromItsBounds) {
 
 TEST(View, AFarPlaneThatCutsTheSceneIsNamedWithTheValueThatHoldsIt) {
     Result r = run("check " + data("view/far_cuts.json"));
+    // At the place of the value to change: "far" on line 2, column 68.
+    EXPECT_CONTAINS(r.output, data("view/far_cuts.json") + ":2:68: /camera/far: far 100 cuts");
+    r.output = unplaced(r.output);
     EXPECT_EQ(r.status, 0) << r.output;
     // The box's farthest corner is 1080 deep; 1.01 times that, rounded up.
     EXPECT_CONTAINS(r.output, warning("far_cuts.json", "/camera/far",
@@ -39,6 +52,7 @@ TEST(View, AFarPlaneThatCutsTheSceneIsNamedWithTheValueThatHoldsIt) {
 
 TEST(View, EachObjectWhollyOutsideTheViewIsNamedWithItsSide) {
     Result r = run("check " + data("view/outside.json"));
+    r.output = unplaced(r.output);
     EXPECT_EQ(r.status, 0) << r.output;
     const std::string file = "outside.json";
     EXPECT_CONTAINS(r.output, warning(file, "/objects/1",
@@ -65,6 +79,7 @@ TEST(View, EachObjectWhollyOutsideTheViewIsNamedWithItsSide) {
 TEST(View, ALightWhoseRadiusReachesNoObjectSaysHowFarTheNearestIs) {
     // The default radius 5, 180 above a box 193 across.
     Result r = run("check " + data("view/lamp.json"));
+    r.output = unplaced(r.output);
     EXPECT_EQ(r.status, 0) << r.output;
     EXPECT_CONTAINS(r.output, warning("lamp.json", "/lights/2/radius",
                                       "light \"lamp\" reaches no object: the nearest, \"spider\", "
@@ -77,6 +92,7 @@ TEST(View, ALightWhoseRadiusReachesNoObjectSaysHowFarTheNearestIs) {
 
 TEST(View, NoLightReachingAnythingVisibleIsSaidLoudly) {
     Result r = run("check " + data("view/unlit.json"));
+    r.output = unplaced(r.output);
     EXPECT_EQ(r.status, 0) << r.output;
     EXPECT_CONTAINS(r.output, warning("unlit.json", "/lights",
                                       "NO LIGHT: no light reaches any visible object: the frame "
@@ -105,6 +121,7 @@ class Background : public Scratch {
         fs::remove(pfm);
         Result r = run("reference " + scene + " --size 16x12 --out " +
                        (dir_ / "frame.png").string() + " --pfm " + pfm.string() + " " + options);
+        r.output = unplaced(r.output);
         EXPECT_EQ(r.status, 0) << r.output;
         return first_pixel(pfm);
     }
@@ -130,6 +147,7 @@ TEST_F(Background, AWrongValueIsRefusedWithTheFormsItTakes) {
     for (const char* wrong : {"red", "1,2", "1,2,3,4", "0,-1,0", "#12345", "#gg0000", "1,2,"}) {
         Result r = run("reference " + data("view/background.json") + " --out " +
                        (dir_ / "x.png").string() + " --background '" + wrong + "'");
+        r.output = unplaced(r.output);
         EXPECT_EQ(r.status, 2) << wrong << "\n" << r.output;
         EXPECT_CONTAINS(r.output, "lanterne reference: --background: expected R,G,B");
     }
@@ -137,6 +155,7 @@ TEST_F(Background, AWrongValueIsRefusedWithTheFormsItTakes) {
 
 TEST(BackgroundKey, IsAKeyOfTheSchemaWithASuggestion) {
     Result r = run("check " + data("view/background_typo.json"));
+    r.output = unplaced(r.output);
     EXPECT_EQ(r.status, 2) << r.output;
     EXPECT_CONTAINS(r.output, "did you mean \"background\"");
 }

@@ -41,8 +41,9 @@ void expect_planes_hold_the_box(const CameraState& camera) {
     for (int k = 0; k < 8; ++k) {
         const glm::dvec3 corner(k & 1 ? 280 : -280, k & 2 ? 280 : -280, k & 4 ? 280 : -280);
         const double depth = -(view * glm::dvec4(corner, 1.0)).z;
-        if (depth > 0.0)
+        if (depth > 0.0) {
             EXPECT_GT(depth, camera.near) << "corner " << k;
+        }
         EXPECT_LT(depth, camera.far) << "corner " << k;
     }
     EXPECT_GT(camera.near, 0.0);
