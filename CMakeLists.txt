@@ -129,6 +129,7 @@ add_executable(lanterne
   programs/lanterne/background_option.cpp
   programs/lanterne/bench.cpp
   programs/lanterne/bench_scale.cpp
+  programs/lanterne/bench_settings.cpp
   programs/lanterne/bench_table.cpp
   programs/lanterne/capture.cpp
   programs/lanterne/capture_setup.cpp

@@ -35,6 +35,12 @@ struct Setting {
     Renderer& compared() { return comparable ? *comparable : *timed; }
 };
 
+// Every tier and every attenuation size of the tutorial tier, then the antialiased
+// rows; false when a renderer could not be built.
+bool build_settings(const Scene& scene, const Bench& b, std::vector<Setting>& settings);
+// --modes: the scene's own tier with the economy in each --mipmaps setting and
+// without it (naive), with and without mipmaps; the last is the tutorial's pipeline.
+bool build_mode_settings(const Scene& scene, const Bench& b, std::vector<Setting>& settings);
 // The table; false when a comparison is invalid (named on stderr).
 bool print_rows(const std::vector<Setting>& settings);
 // The --modes table; false when a comparison is invalid (named on stderr).

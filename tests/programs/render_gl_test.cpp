@@ -173,6 +173,8 @@ TEST_F(Scratch, BenchPrintsEveryTierWithTimeAndError) {
         EXPECT_CONTAINS(r.output, row);
     // Issue 21: multisampling's row among the tiers, its columns where theirs are.
     EXPECT_CONTAINS(r.output, "\ntutorial aa4       64 ");
+    // One row a sample count: llvmpipe gives 4 samples for 2, and that row came twice.
+    EXPECT_EQ(r.output.find("\ntutorial aa4"), r.output.rfind("\ntutorial aa4")) << r.output;
     std::ifstream in(json);
     std::string text((std::istreambuf_iterator<char>(in)), {});
     EXPECT_CONTAINS(r.output, "black     ");
