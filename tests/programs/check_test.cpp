@@ -359,9 +359,10 @@ TEST(Command, VersionIsTheCommitItWasBuiltFrom) {
               std::string::npos)
         << r.output;
     Result head = run_command("git -C " + source("") + " rev-parse --short=7 HEAD");
-    if (head.status == 0)
+    if (head.status == 0) {
         EXPECT_NE(version.find(head.output.substr(0, 7)), std::string::npos)
             << version << " is not HEAD " << head.output;
+    }
 }
 
 // Built from a folder that is no git checkout (a tarball), the version is "unknown".
@@ -398,8 +399,9 @@ TEST(Command, UsageLineListsEveryOption) {
                                usage.find("[" + option + " ") != std::string::npos;
             EXPECT_TRUE(named) << command << ": " << option << " missing from\n" << usage;
         }
-        if (std::string(command) != "schema")
+        if (std::string(command) != "schema") {
             EXPECT_GT(listed, 0u) << command;
+        }
         for (std::size_t line = 0, next; line < usage.size(); line = next + 1) {
             next = std::min(usage.find('\n', line), usage.size());
             EXPECT_LE(next - line, 80u) << command << ": a usage line over 80 columns";
