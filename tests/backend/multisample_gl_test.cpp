@@ -11,6 +11,7 @@
 #include "scene/builder.h"
 #include "scene/color.h"
 #include "scene/state.h"
+#include "support/quad_mesh.h"
 
 #include <cmath>
 #include <cstdio>
@@ -201,27 +202,13 @@ Scene white_quad_srgb() {
     scene.ambient = {1.0f, 1.0f, 1.0f};
     scene.color.output = ColorEncoding::Srgb;
     SceneBuilder builder(scene);
-    Mesh mesh;
-    const glm::vec2 corners[4] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
-    for (const glm::vec2& c : corners) {
-        Vertex v;
-        v.position = glm::vec3(c, 0.0f);
-        v.normal = {0.0f, 0.0f, 1.0f};
-        v.uv = (c + 1.0f) * 0.5f;
-        v.tangent = {1.0f, 0.0f, 0.0f, 1.0f};
-        mesh.vertices.push_back(v);
-    }
-    mesh.indices = {0, 1, 2, 0, 2, 3};
-    mesh.submeshes.push_back({0, 6, -1});
-    mesh.bounds_min = {-1.0f, -1.0f, 0.0f};
-    mesh.bounds_max = {1.0f, 1.0f, 0.0f};
     Material m;
     m.name = "white";
     m.diffuse.kind = Slot::Kind::Constant;
     m.diffuse.constant = {1.0f, 1.0f, 1.0f};
     Object object;
     object.name = "quad";
-    object.mesh = builder.add_mesh("quad", mesh);
+    object.mesh = builder.add_mesh("quad", test::quad_mesh());
     object.material = builder.add_material(m);
     builder.add_object(object);
     builder.finish();

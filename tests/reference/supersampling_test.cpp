@@ -5,6 +5,7 @@
 #include "reference/reference.h"
 #include "scene/builder.h"
 #include "scene/color.h"
+#include "support/quad_mesh.h"
 
 #include <gtest/gtest.h>
 
@@ -15,25 +16,6 @@
 using namespace lanterne;
 
 namespace {
-
-// A quad in z = 0 spanning [-1, 1]^2, facing +Z.
-Mesh quad() {
-    Mesh mesh;
-    const glm::vec2 corners[4] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
-    for (const glm::vec2& c : corners) {
-        Vertex v;
-        v.position = glm::vec3(c, 0.0f);
-        v.normal = {0.0f, 0.0f, 1.0f};
-        v.uv = (c + 1.0f) * 0.5f;
-        v.tangent = {1.0f, 0.0f, 0.0f, 1.0f};
-        mesh.vertices.push_back(v);
-    }
-    mesh.indices = {0, 1, 2, 0, 2, 3};
-    mesh.submeshes.push_back({0, 6, -1});
-    mesh.bounds_min = {-1.0f, -1.0f, 0.0f};
-    mesh.bounds_max = {1.0f, 1.0f, 0.0f};
-    return mesh;
-}
 
 // The quad lit by the ambient alone (0.5 on a white material), seen from z = 2 with
 // 90 degrees of view: in a 5x5 image its right edge is at x = 0.75 of column 3.
@@ -48,7 +30,7 @@ Scene ambient_quad(ColorEncoding output) {
     m.diffuse.constant = {1.0f, 1.0f, 1.0f};
     Object object;
     object.name = "quad";
-    object.mesh = builder.add_mesh("quad", quad());
+    object.mesh = builder.add_mesh("quad", test::quad_mesh());
     object.material = builder.add_material(m);
     builder.add_object(object);
     builder.finish();
