@@ -76,10 +76,10 @@ std::vector<bool> warn_of_objects(const Scene& scene, const CameraState& camera,
 // A point light or spot whose radius reaches no object's box, at t = 0; for the
 // others, whether it reaches a visible one.
 bool warn_of_light(const Scene& scene, std::size_t l, const SceneBounds& bounds,
-                   const std::vector<bool>& visible, Diagnostics& diag) {
+                   const std::vector<bool>& visible, bool anything_visible, Diagnostics& diag) {
     const Light& light = scene.lights[l];
     if (light.type == LightType::Directional)
-        return shines(light) && std::find(visible.begin(), visible.end(), true) != visible.end();
+        return shines(light) && anything_visible;
     const LightState state = light_at(light, 0.0);
     double nearest = HUGE_VAL;
     std::size_t nearest_object = 0;
@@ -194,10 +194,10 @@ void warn_of_view(const Scene& scene, Diagnostics& diag) {
                          "far " + number(camera.far) + " cuts the scene at t = 0; far " +
                              number(round_up_3(1.01 * farthest)) + " would hold it");
     }
+    const bool anything_visible = std::find(visible.begin(), visible.end(), true) != visible.end();
     bool lit = false;
     for (std::size_t l = 0; l < scene.lights.size(); ++l)
-        lit = warn_of_light(scene, l, bounds, visible, diag) || lit;
-    const bool anything_visible = std::find(visible.begin(), visible.end(), true) != visible.end();
+        lit = warn_of_light(scene, l, bounds, visible, anything_visible, diag) || lit;
     if (!anything_visible)
         diag.warning(scene.file, "/camera",
                      "NOTHING IN VIEW: no object lies in the view at t = 0: the frame will show "
