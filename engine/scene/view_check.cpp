@@ -73,26 +73,108 @@ std::vector<bool> warn_of_objects(const Scene& scene, const CameraState& camera,
     return visible;
 }
 
+// Object boxes in a hierarchy of median splits, so that each light finds its nearest
+// box in about log(objects) visits rather than visiting every box: the view check
+// runs at every load, and a scene may hold a million lights and a million objects.
+class BoxTree {
+  public:
+    // The non-empty boxes, only those marked in `only` when it is given.
+    BoxTree(const std::vector<WorldBox>& boxes, const std::vector<bool>* only) : boxes_(boxes) {
+        for (std::size_t i = 0; i < boxes.size(); ++i)
+            if (!boxes[i].empty() && (!only || (*only)[i]))
+                order_.push_back(i);
+        if (!order_.empty()) {
+            nodes_.resize(1);
+            build(0, 0, order_.size());
+        }
+    }
+
+    // The nearest box to `p` and its distance (the first in the scene's order on a
+    // tie, as a scan would find); HUGE_VAL when there is none. Counts boxes measured.
+    std::pair<double, std::size_t> nearest(const glm::dvec3& p, std::size_t& visits) const {
+        std::pair<double, std::size_t> best{HUGE_VAL, 0};
+        std::vector<std::size_t> stack;
+        if (!nodes_.empty())
+            stack.push_back(0);
+        while (!stack.empty()) {
+            const Node& node = nodes_[stack.back()];
+            stack.pop_back();
+            if (distance_to_box(p, node.box.min, node.box.max) > best.first)
+                continue; // equal may still hold an earlier box of the same distance
+            if (node.left == 0) {
+                for (std::size_t k = node.first; k < node.first + node.count; ++k) {
+                    const std::size_t i = order_[k];
+                    const double d = distance_to_box(p, boxes_[i].min, boxes_[i].max);
+                    ++visits;
+                    if (d < best.first || (d == best.first && i < best.second))
+                        best = {d, i};
+                }
+                continue;
+            }
+            const bool left_first =
+                distance_to_box(p, nodes_[node.left].box.min, nodes_[node.left].box.max) <=
+                distance_to_box(p, nodes_[node.left + 1].box.min, nodes_[node.left + 1].box.max);
+            stack.push_back(left_first ? node.left + 1 : node.left);
+            stack.push_back(left_first ? node.left : node.left + 1);
+        }
+        return best;
+    }
+
+  private:
+    struct Node {
+        WorldBox box;
+        std::size_t first = 0, count = 0;
+        std::size_t left = 0; // its children are left and left + 1; 0: a leaf
+    };
+    static constexpr std::size_t kLeafBoxes = 4;
+
+    // The node at `slot` over order_[first, first + count), and its subtree.
+    void build(std::size_t slot, std::size_t first, std::size_t count) {
+        WorldBox box;
+        for (std::size_t k = first; k < first + count; ++k)
+            box.grow(boxes_[order_[k]]);
+        nodes_[slot] = {box, first, count, 0};
+        if (count <= kLeafBoxes)
+            return;
+        const glm::dvec3 extent = box.max - box.min;
+        const int axis = extent.x >= extent.y && extent.x >= extent.z ? 0
+                         : extent.y >= extent.z                       ? 1
+                                                                      : 2;
+        const auto begin = order_.begin() + std::ptrdiff_t(first);
+        std::nth_element(begin, begin + std::ptrdiff_t(count / 2), begin + std::ptrdiff_t(count),
+                         [&](std::size_t a, std::size_t b) {
+                             return boxes_[a].min[axis] + boxes_[a].max[axis] <
+                                    boxes_[b].min[axis] + boxes_[b].max[axis];
+                         });
+        const std::size_t left = nodes_.size(); // children side by side: one index names both
+        nodes_.resize(left + 2);
+        nodes_[slot].left = left;
+        build(left, first, count / 2);
+        build(left + 1, first + count / 2, count - count / 2);
+    }
+
+    const std::vector<WorldBox>& boxes_;
+    std::vector<std::size_t> order_;
+    std::vector<Node> nodes_;
+};
+
 // A point light or spot whose radius reaches no object's box, at t = 0; for the
 // others, whether it reaches a visible one.
-bool warn_of_light(const Scene& scene, std::size_t l, const SceneBounds& bounds,
-                   const std::vector<bool>& visible, bool anything_visible, Diagnostics& diag) {
+// The object boxes a light is measured against: all of them, and those in view.
+struct ObjectBoxes {
+    BoxTree all, visible;
+    bool anything_visible = false;
+    std::size_t visits = 0; // boxes measured, for the test of its growth
+};
+
+bool warn_of_light(const Scene& scene, std::size_t l, ObjectBoxes& boxes, Diagnostics& diag) {
     const Light& light = scene.lights[l];
     if (light.type == LightType::Directional)
-        return shines(light) && anything_visible;
+        return shines(light) && boxes.anything_visible;
     const LightState state = light_at(light, 0.0);
-    double nearest = HUGE_VAL;
-    std::size_t nearest_object = 0;
-    bool reaches_visible = false;
-    for (std::size_t i = 0; i < bounds.objects.size(); ++i) {
-        const double d =
-            distance_to_box(state.position, bounds.objects[i].min, bounds.objects[i].max);
-        if (d < nearest) {
-            nearest = d;
-            nearest_object = i;
-        }
-        reaches_visible = reaches_visible || (visible[i] && d < state.radius);
-    }
+    const auto [nearest, nearest_object] = boxes.all.nearest(state.position, boxes.visits);
+    const bool reaches_visible =
+        boxes.visible.nearest(state.position, boxes.visits).first < state.radius;
     if (std::isfinite(nearest) && !(nearest < state.radius) && !scene.default_light) {
         const bool moves = light.motion.orbit || light.motion.path;
         diag.warning(
@@ -181,10 +263,10 @@ double round_up_3(double value) {
     return std::ceil(value / step) * step;
 }
 
-void warn_of_view(const Scene& scene, Diagnostics& diag) {
+std::size_t warn_of_view(const Scene& scene, Diagnostics& diag) {
     const SceneBounds bounds = world_bounds(scene);
     if (bounds.scene.empty())
-        return; // nothing to draw: nothing to see or light
+        return 0; // nothing to draw: nothing to see or light
     const CameraState camera = camera_at(scene.camera, 0.0);
     const std::vector<bool> visible = warn_of_objects(scene, camera, bounds, diag);
     if (scene.camera.far) {
@@ -195,9 +277,11 @@ void warn_of_view(const Scene& scene, Diagnostics& diag) {
                              number(round_up_3(1.01 * farthest)) + " would hold it");
     }
     const bool anything_visible = std::find(visible.begin(), visible.end(), true) != visible.end();
+    ObjectBoxes boxes{BoxTree(bounds.objects, nullptr), BoxTree(bounds.objects, &visible),
+                      anything_visible};
     bool lit = false;
     for (std::size_t l = 0; l < scene.lights.size(); ++l)
-        lit = warn_of_light(scene, l, bounds, visible, anything_visible, diag) || lit;
+        lit = warn_of_light(scene, l, boxes, diag) || lit;
     if (!anything_visible)
         diag.warning(scene.file, "/camera",
                      "NOTHING IN VIEW: no object lies in the view at t = 0: the frame will show "
@@ -208,6 +292,7 @@ void warn_of_view(const Scene& scene, Diagnostics& diag) {
                      std::string("NO LIGHT: no light reaches any visible object: the frame will ") +
                          (dark ? "be black (ambient is 0)" : "be lit by ambient only"));
     }
+    return boxes.visits;
 }
 
 } // namespace lanterne

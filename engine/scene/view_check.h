@@ -11,6 +11,7 @@
 
 #include <glm/glm.hpp>
 
+#include <cstddef>
 #include <string>
 
 namespace lanterne {
@@ -38,6 +39,8 @@ double round_up_3(double value);
 //   /lights/N/radius light "lamp" reaches no object: the nearest, "spider", is 180
 //                    away; radius 185 would reach it
 //   /lights          no light reaches any visible object: ...
-void warn_of_view(const Scene& scene, Diagnostics& diag);
+// Returns the object boxes the lights were measured against (a nearest-box search
+// each, about log(objects) boxes a light), the work its test of growth counts.
+std::size_t warn_of_view(const Scene& scene, Diagnostics& diag);
 
 } // namespace lanterne
