@@ -571,6 +571,17 @@ void cull_light(const LightReach& reach, const std::vector<glm::dvec4>& frustum,
     }
 }
 
+// Whether the box reaches nearer to the eye or farther from it than the sphere does.
+bool past_sphere_depth(const glm::dmat4& view, const glm::dvec3& min, const glm::dvec3& max,
+                       const glm::dvec3& center, double radius) {
+    const glm::dvec3 axis(view[0][2], view[1][2], view[2][2]); // the view's depth row
+    const double box_depth = glm::dot(axis, 0.5 * (min + max));
+    const double box_extent = glm::dot(glm::abs(axis), 0.5 * (max - min));
+    const double sphere_depth = glm::dot(axis, center);
+    return box_depth - box_extent < sphere_depth - radius ||
+           box_depth + box_extent > sphere_depth + radius;
+}
+
 // The light on the ambient draw's surface: its program and the clusters it reaches
 // and faces (with the economy); no ranges when it reaches none.
 Interaction interaction_of(const Scene& scene, const CullData& cull, const RenderSettings& settings,
@@ -616,6 +627,9 @@ Interaction interaction_of(const Scene& scene, const CullData& cull, const Rende
                     continue;
             }
         }
+        interaction.past_sphere_depth =
+            interaction.past_sphere_depth ||
+            past_sphere_depth(plan.view, cluster.min, cluster.max, light.position, reach.reach);
         if (!interaction.ranges.empty() &&
             interaction.ranges.back().first + interaction.ranges.back().count ==
                 cluster.range.first)
@@ -628,14 +642,22 @@ Interaction interaction_of(const Scene& scene, const CullData& cull, const Rende
 
 // Point lights only: a spot lights its pyramid, which reaches past the sphere of its
 // radius at the corners, and a directional light reaches everything.
-void plan_light_volume(const RenderSettings& settings, const LightReach& reach, LightPass& pass) {
+// Auto also leaves the volume out where every cluster the pass draws lies within the
+// sphere's depth from the eye: then what the scissor holds outside the sphere is only
+// the corners around its disc (at most 21% of a plane seen face-on), which on llvmpipe
+// the volume's stencil clear and two draws cost more than they save (the tutorial's
+// quad under its lamp: 16% of the frame; 64 small lamps over it: the frame 2.8 times).
+// Surfaces that reach in front of or behind the sphere (a floor seen at a grazing
+// angle, a wall behind the light) are where it pays.
+void plan_light_volume(const RenderSettings& settings, const LightReach& reach,
+                       bool draws_past_depth, LightPass& pass) {
     if (pass.skip != SkipReason::None || !settings.economy || reach.spot ||
         !std::isfinite(reach.reach))
         return;
     using LV = RenderSettings::LightVolumes;
-    pass.light_volume =
-        settings.light_volumes == LV::On ||
-        (settings.light_volumes == LV::Auto && pass.scissor.area() >= light_volume_min_area);
+    pass.light_volume = settings.light_volumes == LV::On ||
+                        (settings.light_volumes == LV::Auto && draws_past_depth &&
+                         pass.scissor.area() >= light_volume_min_area);
     // The radius itself. Linear filtering of the attenuation texture lights a little
     // past it (up to a texel's diagonal beyond the last texel inside, 5% of the radius
     // at 64^3), light the exact equation and the reference do not have: the volume cuts
@@ -738,6 +760,7 @@ FramePlan plan_frame(const Scene& scene, const CullData& cull, const RenderSetti
             pass.skip = SkipReason::ReachesNoObject;
         else if (economy)
             cull_light(reach, frustum, view.camera.near, plan, pass);
+        bool draws_past_depth = false;
         if (pass.skip == SkipReason::None) {
             // Last to first: see LightPass.
             for (auto it = plan.ambient.rbegin(); it != plan.ambient.rend(); ++it) {
@@ -746,13 +769,15 @@ FramePlan plan_frame(const Scene& scene, const CullData& cull, const RenderSetti
                     continue;
                 Interaction interaction = interaction_of(scene, cull, settings, toggles,
                                                          engine_textures, plan, reach, light, *it);
-                if (!interaction.ranges.empty())
-                    pass.interactions.push_back(std::move(interaction));
+                if (interaction.ranges.empty())
+                    continue;
+                draws_past_depth = draws_past_depth || interaction.past_sphere_depth;
+                pass.interactions.push_back(std::move(interaction));
             }
             if (economy && pass.interactions.empty())
                 pass.skip = SkipReason::ReachesNothing;
         }
-        plan_light_volume(settings, reach, pass);
+        plan_light_volume(settings, reach, draws_past_depth, pass);
         if (pass.skip == SkipReason::None && toggles.shadows && scene.lights[l].shadows)
             plan_shadow_volumes(scene, cull, plan, frustum, near_corners, economy, reach.reach,
                                 pass);

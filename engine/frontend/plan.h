@@ -110,6 +110,9 @@ struct Interaction {
     bool mirrored = false;   // as AmbientDraw::mirrored
     bool toward_eye = false; // as AmbientDraw::toward_eye
     bool minified = true;    // as AmbientDraw::minified, over `ranges`
+    // Some cluster of `ranges` reaches nearer the eye or farther than the light's
+    // sphere, so a light volume may save fragments (plan_light_volume).
+    bool past_sphere_depth = false;
     ProgramId vertex_program = no_program, fragment_program = no_program;
 };
 

@@ -332,9 +332,12 @@ TEST(LightVolumePlanning, TheMeshHoldsTheSphereAndFacesOut) {
 }
 
 TEST(LightVolumePlanning, AutoLeavesSmallLightsToTheScissor) {
-    // A big light in front of a 4 m quad and a small one near its corner.
+    // A big light in front of an 8 m quad and a small one near its corner, and a floor
+    // under the big light that reaches past its sphere in depth, so that its volume can
+    // save fragments (see AutoLeavesSurfacesWithinTheSpheresDepthToTheScissor).
     Scene scene = quad_scene();
     add_quad(scene, {0, 0, 0}, glm::dvec3(4.0));
+    add_quad(scene, {0, -1, 1}, glm::dvec3(3.0)).rotation_deg = {-90.0, 0.0, 0.0};
     add_light(scene, {0, 0, 1}, 2.0);
     add_light(scene, {1.5, 1.0, 0.1}, 0.2);
     RenderSettings settings;
@@ -366,6 +369,31 @@ TEST(LightVolumePlanning, AutoLeavesSmallLightsToTheScissor) {
     for (const LightPass& pass :
          plan_frame(scene, build_cull_data(scene), settings, view, no_attenuation).lights)
         EXPECT_FALSE(pass.light_volume);
+}
+
+// A light volume only saves the fragments of drawn surfaces outside the sphere. Where
+// every drawn cluster lies within the sphere's depth from the eye (a quad seen face-on
+// under its lamps, configs/quad_64_lights.json), that is only the scissor's corners
+// around the sphere's disc, which on llvmpipe cost less than the volume's pass (the
+// 64 lamps' frame: 2.8 times faster without): auto leaves it to the scissor, and
+// uses the volume once the same quad is turned to reach in front of or behind it.
+TEST(LightVolumePlanning, AutoLeavesSurfacesWithinTheSpheresDepthToTheScissor) {
+    Scene scene = quad_scene();
+    add_quad(scene, {0, 0, 0}, glm::dvec3(2.0)); // 4 m
+    add_light(scene, {0, 0, 0.5}, 1.5);
+    RenderSettings settings;
+    FrameView view{camera_at(scene.camera, 0.0), 256, 192, 0.0};
+    auto volume_at = [&](double tilt_deg) {
+        scene.objects[0].rotation_deg = {tilt_deg, 0.0, 0.0};
+        const FramePlan plan = plan_frame(scene, build_cull_data(scene), settings, view, {});
+        EXPECT_GE(plan.lights.at(0).scissor.area(), light_volume_min_area);
+        return plan.lights.at(0).light_volume;
+    };
+    EXPECT_FALSE(volume_at(0.0));   // face-on: depth 0 against the sphere's +-1.5
+    EXPECT_FALSE(volume_at(-20.0)); // reaches +-0.68 m in depth (2 m * sin 20)
+    EXPECT_TRUE(volume_at(-60.0));  // +-1.73 m: past the sphere in front and behind
+    settings.light_volumes = RenderSettings::LightVolumes::On;
+    EXPECT_TRUE(volume_at(0.0)); // "on" forces it
 }
 
 // Reversed depth only where 24 bits cannot separate the camera's depths (far / near
