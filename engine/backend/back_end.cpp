@@ -2,6 +2,7 @@
 
 #include "backend/backend.h"
 #include "base/text.h"
+#include "scene/color.h"
 #include "scene/image.h"
 #include "scene/state.h"
 #include "shaders/bindings.h"
@@ -115,9 +116,7 @@ std::vector<std::string> missing_gl_capabilities() {
         {"GL_MAX_TEXTURE_IMAGE_UNITS_ARB", integer(GL_MAX_TEXTURE_IMAGE_UNITS_ARB),
          unit_scratch + 1},
         {"GL_MAX_TEXTURE_COORDS_ARB", integer(GL_MAX_TEXTURE_COORDS_ARB),
-         std::max({texcoord_normal, texcoord_color, interpolant_halfway, interpolant_spot,
-                   interpolant_color}) +
-             1},
+         std::max({texcoord_normal, texcoord_color, interpolant_spot, interpolant_color}) + 1},
     };
     for (const Limit& l : limits)
         if (l.value < l.needed)
@@ -317,6 +316,23 @@ int texture_side_limit(int max_texture_size) {
     return max_texture_size > 0 ? std::min<int>(max_texture_size, device_max) : int(device_max);
 }
 
+namespace {
+
+// 8-bit texels as 16-bit ones, the same values; sRGB color decoded to linear here
+// (as GL_SRGB8_ALPHA8 decodes before filtering), its alpha kept linear.
+std::vector<std::uint16_t> widened_texels(const std::vector<std::uint8_t>& rgba, bool srgb) {
+    std::uint16_t decoded[256];
+    for (int v = 0; v < 256; ++v)
+        decoded[v] = static_cast<std::uint16_t>(
+            std::lround((srgb ? srgb_to_linear(v / 255.0) : v / 255.0) * 65535.0));
+    std::vector<std::uint16_t> wide(rgba.size());
+    for (std::size_t i = 0; i < rgba.size(); ++i)
+        wide[i] = i % 4 == 3 ? static_cast<std::uint16_t>(rgba[i] * 257) : decoded[rgba[i]];
+    return wide;
+}
+
+} // namespace
+
 void BackEnd::upload_textures(Diagnostics& diag) {
     textures_.clear();
     // Limits of the device: a texture beyond GL_MAX_TEXTURE_SIZE is not stored at
@@ -348,17 +364,26 @@ void BackEnd::upload_textures(Diagnostics& diag) {
                 std::copy_n(image.rgba.begin() + y * row, row,
                             flipped.begin() + (image.height - 1 - y) * row);
             glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-            // sRGB color data is decoded by the texture unit, before filtering,
-            // so texels are blended (and mipmaps averaged) in linear.
-            const GLint format = t.srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8;
-            glTexImage2D(GL_TEXTURE_2D, 0, format, image.width, image.height, 0, GL_RGBA,
-                         GL_UNSIGNED_BYTE, flipped.data());
-            if (settings_.mipmaps)
+            if (settings_.quality == Quality::Precise) {
+                // 16 bits a channel: llvmpipe filters 8-bit texels in 8-bit fixed
+                // point (weights and result rounded to 1/256), which cost the
+                // precise tier 3.7 dB on the tutorial scene (docs/quality.md).
+                const std::vector<std::uint16_t> wide = widened_texels(flipped, t.srgb);
+                glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA16, image.width, image.height, 0, GL_RGBA,
+                             GL_UNSIGNED_SHORT, wide.data());
+            } else {
+                // sRGB color data is decoded by the texture unit, before filtering,
+                // so texels are blended (and mipmaps averaged) in linear.
+                const GLint format = t.srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8;
+                glTexImage2D(GL_TEXTURE_2D, 0, format, image.width, image.height, 0, GL_RGBA,
+                             GL_UNSIGNED_BYTE, flipped.data());
+            }
+            if (samples_mipmaps(settings_))
                 glGenerateMipmap(GL_TEXTURE_2D);
         }
-        const GLint min_filter = image.empty()       ? GL_NEAREST
-                                 : settings_.mipmaps ? GL_LINEAR_MIPMAP_LINEAR
-                                                     : GL_LINEAR;
+        const GLint min_filter = image.empty()                ? GL_NEAREST
+                                 : samples_mipmaps(settings_) ? GL_LINEAR_MIPMAP_LINEAR
+                                                              : GL_LINEAR;
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, min_filter);
         min_filters_.push_back(min_filter);
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
@@ -447,8 +472,8 @@ GLuint BackEnd::swatch(glm::vec3 color) const {
 
 bool BackEnd::needs_attenuation_texture() const {
     // Custom programs and the naive path sample it whatever the tier; the
-    // precise tier's own programs compute attenuation instead.
-    if (settings_.quality != Quality::Precise || !settings_.economy)
+    // fast and precise tiers' own programs compute attenuation instead.
+    if (!computes_attenuation(settings_.quality) || !settings_.economy)
         return true;
     return std::any_of(scene_->materials.begin(), scene_->materials.end(),
                        [](const Material& m) { return m.has_program; });

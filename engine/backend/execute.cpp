@@ -746,7 +746,7 @@ void BackEnd::bind_material_textures(const MaterialParams& m, TextureBinding pol
 
 // Trilinear for a draw whose textures may be minified, else bilinear.
 void BackEnd::set_min_filters(const MaterialParams& m, bool minified) {
-    if (!settings_.mipmaps)
+    if (!samples_mipmaps(settings_))
         return;
     const GLint wanted = minified ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR;
     bool changed = false;

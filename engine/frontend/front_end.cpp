@@ -98,7 +98,7 @@ FrontEnd::FrontEnd(const Scene& scene, const RenderSettings& settings)
 
 FramePlan FrontEnd::plan(const FrameView& view, const RenderToggles& toggles) const {
     FramePlan plan = plan_frame(*scene_, cull_, settings_, view, toggles);
-    if (settings_.mipmaps && settings_.mipmaps_where_minified)
+    if (samples_mipmaps(settings_) && settings_.mipmaps_where_minified)
         mark_magnified_draws(plan, cull_, density_);
     resolve_output(plan, view, toggles);
     resolve_draws(plan, toggles);

@@ -118,16 +118,19 @@ RenderSettings settings_of(const Scene& scene) {
     return settings;
 }
 
+bool samples_mipmaps(const RenderSettings& settings) {
+    return settings.mipmaps && (settings.quality != Quality::Fast || settings.mipmaps_chosen);
+}
+
 int attenuation_texture_size(const RenderSettings& settings) {
     if (settings.attenuation_size > 0)
         return std::clamp(settings.attenuation_size, attenuation_size_min, attenuation_size_max);
     switch (settings.quality) {
-    case Quality::Fast:
-        return 16;
     case Quality::Tutorial:
         return 64;
+    case Quality::Fast:
     case Quality::Precise:
-        return 64; // only custom programs read it
+        return 64; // only custom programs and the naive path read it
     }
     return 64;
 }

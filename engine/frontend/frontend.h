@@ -37,11 +37,14 @@ struct RenderToggles {
 
 // How the renderer computes the frame; fixed for a renderer's lifetime.
 struct RenderSettings {
-    Quality quality = Quality::Tutorial;
+    Quality quality = Quality::Fast;
     int attenuation_size = 0; // attenuation_size_min..max per side; 0: the tier's default
     // Off for comparisons with the reference, which samples without mipmaps, so
     // the error measures the lighting and not a filtering mismatch.
     bool mipmaps = true;
+    // Whether `mipmaps` was chosen (--mipmaps) rather than left to the tier: the fast
+    // tier samples without mipmaps unless it was (samples_mipmaps).
+    bool mipmaps_chosen = false;
     // With mipmaps: a draw whose textures the front end proves magnified all
     // over the screen (texture_filtering.h) samples bilinearly, as trilinear
     // filtering samples it there anyway; on llvmpipe that saves the level of
@@ -80,6 +83,10 @@ struct RenderSettings {
 };
 // The scene's own settings ("quality", "attenuation_size").
 RenderSettings settings_of(const Scene& scene);
+// Whether the frame's textures have mipmaps: the fast tier samples bilinearly
+// without them unless `mipmaps_chosen`, the filtering the tutorial drew with and, on
+// llvmpipe, most of what a frame's lookups cost (docs/quality.md: Quality tiers).
+bool samples_mipmaps(const RenderSettings& settings);
 // The attenuation texture's size a tier uses, or 0 when it needs none.
 int attenuation_texture_size(const RenderSettings& settings);
 

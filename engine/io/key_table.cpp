@@ -394,7 +394,7 @@ const Table& scene_table() {
          nested("objects", Shape::ArrayOf, object_table(), "the objects to draw"),
          nested("lights", Shape::ArrayOf, light_table(),
                 "point, spot and directional lights; none: a default light at the camera"),
-         choice("quality", quality_names(), "\"tutorial\"", "the quality tier"),
+         choice("quality", quality_names(), "\"fast\"", "the quality tier"),
          ranged("attenuation_size", Shape::Integer,
                 {double(attenuation_size_min), double(attenuation_size_max), false}, "",
                 "side of the 3D attenuation texture, 16 to 128 (default: the tier's)"),

@@ -246,7 +246,7 @@ bool write_json(const std::string& path, const nlohmann::json& json, std::string
 struct PlayerStatus {
     double fps = 0.0, frame_ms = 0.0;
     int passes = 0, draws = 0;
-    Quality quality = Quality::Tutorial;
+    Quality quality = Quality::Fast;
     RenderToggles toggles;
     bool paused = false;
     double time_scale = 1.0, scene_time = 0.0;

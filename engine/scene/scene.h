@@ -157,13 +157,22 @@ struct Light {
 };
 
 // How exactly the pipeline computes the equation, and what that costs.
-//   fast:     light and eye vectors normalized per vertex, the normal map not
-//             renormalized, a coarse (16^3) attenuation texture;
-//   tutorial: the tutorial's method: per-fragment normalization, attenuation
-//             from a 3D texture, 8-bit accumulation in the framebuffer;
-//   precise:  per-fragment normalization, attenuation computed analytically,
-//             accumulation in a 32-bit float target resolved to 8 bits once.
+// Every tier normalizes its vectors per fragment. They differ in what costs time
+// (docs/quality.md: Quality tiers, with the measurements):
+//   fast (default): attenuation computed in the program, textures sampled
+//             bilinearly without mipmaps unless --mipmaps says otherwise, 8-bit
+//             accumulation in the framebuffer;
+//   tutorial: the tutorial's method: attenuation from a 3D texture, mipmaps,
+//             8-bit accumulation in the framebuffer;
+//   precise:  attenuation computed in the program, mipmaps, textures filtered from
+//             16 bits a channel, accumulation in a 32-bit float target resolved to
+//             8 bits once.
 enum class Quality { Fast, Tutorial, Precise };
+// Whether the tier's own programs compute a point light's 1 - (d/r)^2 rather than
+// read it from the 3D attenuation texture (which custom programs read in every tier).
+inline bool computes_attenuation(Quality quality) {
+    return quality != Quality::Tutorial;
+}
 const std::vector<std::string>& quality_names(); // "fast", "tutorial", "precise"
 const char* quality_name(Quality quality);
 bool parse_quality(const std::string& name, Quality* quality);
@@ -212,8 +221,8 @@ struct Scene {
     // it as a lit pixel (the reference too). Black unless given; a framed scene (no
     // "camera") that gives none gets framed_background.
     glm::vec3 background{0.0f};
-    Quality quality = Quality::Tutorial;
-    int attenuation_size = 0; // 0: the tier's default (fast 16, tutorial 64)
+    Quality quality = Quality::Fast;
+    int attenuation_size = 0; // 0: the tier's default (64)
     int antialias = 1;        // samples per pixel: valid_antialias
     std::vector<Material> materials;
     std::vector<Object> objects;

@@ -93,10 +93,11 @@ std::string AmbientFeatures::describe() const {
 // Outputs, the interpolants of bindings.h: uv, vertex-to-eye and vertex-to-light
 // in tangent space, the attenuation texture coordinate 0.5 + (light - p) * 0.5 / r.
 // The vectors are built in world space so the radius stays in world units on a
-// scaled object; the tangent frame is normalized per vertex. The tutorial and
-// precise tiers leave the vectors unnormalized, so they interpolate linearly and
-// the fragment program normalizes them exactly; the fast tier normalizes them
-// here and also passes the half vector (interpolant_halfway).
+// scaled object; the tangent frame is normalized per vertex. The vectors are left
+// unnormalized, so they interpolate linearly and the fragment program normalizes
+// them exactly, in every tier: normalized here, they shorten between vertices and
+// dimmed a room of big triangles to 16 dB (the old fast tier), for the DP3, RSQ and
+// MUL per vector that cost nothing measurable per fragment.
 //
 // Guards, each named after the stiff case that needs it:
 // - far from the origin: every position is camera-relative (the CPU subtracts
@@ -182,16 +183,6 @@ std::string light_vertex_program(Quality quality, LightType type, bool vertex_co
          "DP3 eyeTs.x, toEye, t;\n"
          "DP3 eyeTs.y, toEye, b;\n"
          "DP3 eyeTs.z, toEye, n;\n";
-    if (quality == Quality::Fast) {
-        normalize(p, "lightTs", "lightTs");
-        normalize(p, "eyeTs", "eyeTs");
-        p << "ADD t.xyz, lightTs, eyeTs;\n";
-        normalize(p, "t", "t");
-        p << "MOV " << out(interpolant_halfway)
-          << ".xyz, t;\n"
-             "MOV "
-          << out(interpolant_halfway) << ".w, 1;\n";
-    }
     p << "MOV " << out(interpolant_light)
       << ".xyz, lightTs;\n"
          "MOV "
@@ -213,7 +204,6 @@ std::string light_vertex_program(Quality quality, LightType type, bool vertex_co
 std::string light_fragment_program(const LightFeatures& f) {
     using namespace binding;
     std::ostringstream p;
-    const bool fast = f.quality == Quality::Fast;
     p << "!!ARBfp1.0\n"
       << (f.quality == Quality::Precise ? "OPTION ARB_precision_hint_nicest;\n"
                                         : "OPTION ARB_precision_hint_fastest;\n")
@@ -222,16 +212,9 @@ std::string light_fragment_program(const LightFeatures& f) {
       << "PARAM material = " << local(fp_material) << ";\n"
       << "TEMP uv, toEye, toLight, n, halfway, len, terms, color, sample;\n";
     bool needs_eye = f.height != Source::None || f.gloss != Source::None;
-    if (fast) {
-        // Normalized per vertex; interpolation shortens them a little.
-        p << "MOV toLight, " << in(interpolant_light) << ";\n";
-        if (needs_eye)
-            p << "MOV toEye, " << in(interpolant_eye) << ";\n";
-    } else {
-        normalize(p, "toLight", in(interpolant_light));
-        if (needs_eye)
-            normalize(p, "toEye", in(interpolant_eye));
-    }
+    normalize(p, "toLight", in(interpolant_light));
+    if (needs_eye)
+        normalize(p, "toEye", in(interpolant_eye));
 
     if (f.height == Source::Texture) {
         p << "TEX sample, " << in(interpolant_uv) << ", " << texture(unit_height) << ", 2D;\n"
@@ -245,13 +228,9 @@ std::string light_fragment_program(const LightFeatures& f) {
     }
 
     if (f.normal == Source::Texture) {
-        p << "TEX sample, uv, " << texture(unit_normal) << ", 2D;\n";
-        if (fast) {
-            p << "MAD n.xyz, sample, 2, -1;\n";
-        } else {
-            p << "MAD sample.xyz, sample, 2, -1;\n";
-            normalize(p, "n", "sample");
-        }
+        p << "TEX sample, uv, " << texture(unit_normal) << ", 2D;\n"
+          << "MAD sample.xyz, sample, 2, -1;\n";
+        normalize(p, "n", "sample");
     } else if (f.normal == Source::Constant) {
         p << "MOV n, " << local(fp_normal) << ";\n";
     } else {
@@ -276,14 +255,9 @@ std::string light_fragment_program(const LightFeatures& f) {
     p << "MUL color.xyz, color, terms.x;\n";
 
     if (f.gloss != Source::None) {
-        if (fast) {
-            p << "MOV halfway, " << in(interpolant_halfway) << ";\n";
-        } else {
-            p << "ADD halfway.xyz, toLight, toEye;\n";
-            normalize(p, "halfway", "halfway");
-        }
-        // Saturated: N.H above 1 (the fast tier's normal map is not renormalized,
-        // and rounding elsewhere) raised to a power of 1e30 would be Inf.
+        p << "ADD halfway.xyz, toLight, toEye;\n";
+        normalize(p, "halfway", "halfway");
+        // Saturated: N.H above 1 by rounding, raised to a power of 1e30, would be Inf.
         p << "DP3_SAT terms.y, n, halfway;\n"
              "POW terms.y, terms.y, material.x;\n"
              "MUL terms.y, terms.y, terms.w;\n";
@@ -315,7 +289,7 @@ std::string light_fragment_program(const LightFeatures& f) {
                  "MUL color.xyz, color, inside.y;\n";
     } else if (f.light == LightType::Directional) {
         // No falloff: the light is as strong everywhere.
-    } else if (f.attenuation && f.quality == Quality::Precise) {
+    } else if (f.attenuation && computes_attenuation(f.quality)) {
         // (attenuation interpolant - 0.5) * 2 is the light vector in radius units: 1 - (d/r)^2.
         p << "SUB sample.xyz, " << in(interpolant_attenuation)
           << ", 0.5;\n"

@@ -28,9 +28,9 @@ struct LightFeatures {
     // Spot: the projected image, the pyramid's mask and the falloff along the axis in
     // place of the radial attenuation; directional: a constant light vector, no falloff.
     LightType light = LightType::Point;
-    // fast: vectors normalized per vertex, the normal map not renormalized;
-    // precise: attenuation computed analytically instead of read from the texture.
-    Quality quality = Quality::Tutorial;
+    // fast and precise: attenuation computed instead of read from the texture
+    // (computes_attenuation); precise: ARB_precision_hint_nicest.
+    Quality quality = Quality::Fast;
     // The mesh's vertex colours multiply the diffuse colour (interpolant_color, which
     // the light vertex program of the same flag writes). Off: the programs as before.
     bool vertex_colors = false;

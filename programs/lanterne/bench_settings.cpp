@@ -26,7 +26,7 @@ bool build_settings(const Scene& scene, const Bench& b, std::vector<Setting>& se
         s.comparable = build_renderer(scene, comparable);
         s.row.tier = quality_name(quality);
         s.row.attenuation_size =
-            quality == Quality::Precise ? 0 : attenuation_texture_size(s.settings);
+            computes_attenuation(quality) ? 0 : attenuation_texture_size(s.settings);
         s.row.antialias = s.timed ? s.timed->settings().antialias : samples;
         settings.push_back(std::move(s));
         return bool(settings.back().timed && settings.back().comparable);
@@ -35,19 +35,20 @@ bool build_settings(const Scene& scene, const Bench& b, std::vector<Setting>& se
     for (int size : {16, 32, 64, 128})
         built = add(Quality::Tutorial, size) && built;
     built = add(Quality::Precise, 0) && built;
-    // Antialiasing's cost and error: the tutorial tier multisampled (--antialias N:
+    // Antialiasing's cost and error: the default tier multisampled (--antialias N:
     // that count alone), timed among the tiers' frames.
     for (int samples : b.antialias)
         if (samples > 1 && gl::supported_samples(samples) < samples)
             say(stderr, "lanterne bench: no aa%d row: GL_MAX_SAMPLES is %d\n", samples,
                 gl::max_samples());
         else if (samples > 1)
-            built = add(Quality::Tutorial, 0, samples) && built;
+            built = add(Quality::Fast, 0, samples) && built;
     return built;
 }
 
-// --modes: the scene's own tier, with the economy in each --mipmaps setting and
-// without it (naive) with and without mipmaps; the last is the tutorial's pipeline.
+// --modes: the scene's own tier, with the economy in each --mipmaps setting, and the
+// tutorial tier without it (naive) with and without mipmaps; the last is the
+// tutorial's pipeline.
 bool build_mode_settings(const Scene& scene, const Bench& b, std::vector<Setting>& settings) {
     const struct {
         bool economy;
@@ -60,11 +61,15 @@ bool build_mode_settings(const Scene& scene, const Bench& b, std::vector<Setting
         s.settings.light_volumes = b.light_volumes;
         s.settings.reversed_depth = b.reversed_depth;
         s.settings.economy = mode.economy;
+        if (!mode.economy) { // the tutorial's pipeline, whatever the scene's tier
+            s.settings.quality = Quality::Tutorial;
+            s.settings.attenuation_size = 0;
+        }
         parse_mipmaps(mode.mipmaps, &s.settings);
         s.timed = build_renderer(scene, s.settings);
         s.row.tier = quality_name(s.settings.quality);
         s.row.attenuation_size =
-            s.settings.quality == Quality::Precise ? 0 : attenuation_texture_size(s.settings);
+            computes_attenuation(s.settings.quality) ? 0 : attenuation_texture_size(s.settings);
         s.row.mode = mode.economy ? "economy" : "naive";
         s.row.mipmaps = mode.mipmaps;
         built = bool(s.timed) && built;

@@ -33,6 +33,8 @@ const char* texture_filtering_text(const Capture& c) {
                "lighting and not filtering";
     if (!c.settings.mipmaps)
         return "bilinear without mipmaps (--mipmaps off)";
+    if (!samples_mipmaps(c.settings))
+        return "bilinear without mipmaps (the fast tier's; --mipmaps auto or on for mipmaps)";
     return c.settings.mipmaps_where_minified
                ? "trilinear where a texture may be minified, bilinear where it is magnified all "
                  "over (--mipmaps auto)"
@@ -54,7 +56,7 @@ nlohmann::json report_header(const Capture& c) {
             {"economy", c.settings.economy},
             {"antialias", c.settings.antialias},
             // null where the tier computes attenuation in its program
-            {"attenuation_size", c.settings.quality == Quality::Precise
+            {"attenuation_size", computes_attenuation(c.settings.quality)
                                      ? nlohmann::json(nullptr)
                                      : nlohmann::json(attenuation_texture_size(c.settings))},
             {"texture_filtering", texture_filtering_text(c)}};

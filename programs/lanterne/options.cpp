@@ -153,11 +153,12 @@ bool parse_mipmaps(const std::string& name, RenderSettings* settings) {
         return false;
     settings->mipmaps = name != "off";
     settings->mipmaps_where_minified = name == "auto";
+    settings->mipmaps_chosen = true;
     return true;
 }
 
 const char* mipmaps_name(const RenderSettings& settings) {
-    return !settings.mipmaps ? "off" : settings.mipmaps_where_minified ? "auto" : "on";
+    return !samples_mipmaps(settings) ? "off" : settings.mipmaps_where_minified ? "auto" : "on";
 }
 
 bool settings_from_args(const Args& args, const Scene& scene, RenderSettings* settings,

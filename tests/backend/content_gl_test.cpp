@@ -130,10 +130,12 @@ TEST(VertexColors, ScenesWithoutThemPayNothing) {
         GTEST_SKIP() << "counts taken on llvmpipe, this is " << renderer;
     struct Expected {
         std::string scene;
-        int instructions[3]; // fast, tutorial, precise, as before issue 21
+        // fast, tutorial, precise, as before issue 21 (fast as since issue 22: the
+        // tutorial's programs with precise's computed attenuation)
+        int instructions[3];
     };
-    const Expected expected[] = {{source_path("configs/gold.json"), {104, 102, 106}},
-                                 {content("knot.json"), {88, 83, 85}}};
+    const Expected expected[] = {{source_path("configs/gold.json"), {106, 102, 106}},
+                                 {content("knot.json"), {85, 83, 85}}};
     for (const Expected& e : expected)
         for (int t = 0; t < 3; ++t) {
             SCOPED_TRACE(e.scene + " " + quality_name(kTiers[t]));

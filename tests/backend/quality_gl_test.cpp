@@ -41,22 +41,27 @@ struct Bound {
 // Measured fast / tutorial / precise in the comments: the bounds leave ~3 dB for
 // other drivers' rounding; an error in the equation costs 10 dB or more (below).
 const Bound bounds[] = {
-    {"tutorial.json", 2.5, 30.0, 49.0, 50.5},       // 33.42 / 51.89 / 53.81
-    {"gold.json", 1.0, 41.0, 54.5, 58.5},           // 43.84 / 57.57 / 61.50
-    {"emissive.json", 1.0, 41.0, 55.0, 56.5},       // 43.90 / 57.96 / 59.70
-    {"mtl.json", 1.0, 40.5, 53.5, 57.5},            // 43.68 / 56.58 / 60.83
-    {"normal_dx.json", 1.0, 38.0, 51.5, 53.0},      // 40.96 / 54.35 / 55.98
-    {"height_only.json", 1.0, 34.0, 55.5, 57.5},    // 36.98 / 58.63 / 60.70
-    {"orbit_camera.json", 3.0, 30.5, 49.5, 51.5},   // 33.82 / 52.47 / 54.61
-    {"nonormals.json", 1.0, 49.0, 62.0, 62.0},      // 51.96 / 65.39 / 65.23
-    {"custom_program.json", 2.5, 38.0, 49.0, 50.0}, // 40.89 / 51.89 / 53.14: the custom
+    {"tutorial.json", 2.5, 49.0, 48.5, 55.5},       // 52.35 / 51.89 / 56.81; precise
+                                                    // 53.81 with 8-bit texels, so its
+                                                    // bound is 1.3 dB under
+    {"gold.json", 1.0, 54.5, 54.5, 58.5},           // 57.74 / 57.57 / 61.50
+    {"emissive.json", 1.0, 55.0, 55.0, 57.5},       // 58.08 / 57.96 / 60.83
+    {"mtl.json", 1.0, 54.5, 53.5, 58.0},            // 57.91 / 56.58 / 61.36
+    {"normal_dx.json", 1.0, 51.5, 51.0, 58.5},      // 54.91 / 54.34 / 61.53
+    {"height_only.json", 1.0, 55.5, 55.5, 58.0},    // 58.78 / 58.63 / 61.45
+    {"orbit_camera.json", 3.0, 50.0, 49.0, 55.0},   // 53.30 / 52.47 / 58.37
+    {"nonormals.json", 1.0, 62.5, 62.5, 62.0},      // 65.70 / 65.56 / 65.43
+    {"custom_program.json", 2.5, 48.5, 48.5, 52.5}, // 51.89 / 51.89 / 55.57: the custom
                                                     // program keeps its own texture
                                                     // attenuation in every tier
-    {"doorway.json", 2.0, 32.5, 52.0, 54.0},        // 35.70 / 55.08 / 56.96 with shadows,
+    {"doorway.json", 2.0, 52.5, 52.0, 55.5},        // 55.78 / 55.20 / 58.81 with shadows,
                                                     // against the shadow rays
-    {"spot.json", 4.0, 47.5, 52.5, 54.5},           // 50.38 / 55.35 / 57.36: a projected
+    {"spot.json", 4.0, 52.0, 52.0, 55.5},           // 55.35 / 55.35 / 58.82: a projected
                                                     // spot and a directional light, both
                                                     // shadowed
+    // Big triangles (each wall two): vectors normalized per vertex and interpolated
+    // across them dimmed the room to 16.57 dB in the fast tier before issue 22.
+    {"big_room.json", 2.5, 48.0, 47.5, 56.0}, // 51.05 / 50.86 / 58.99
 };
 
 void PrintTo(const Bound& b, std::ostream* out) {
@@ -81,9 +86,11 @@ TEST_P(Tiers, EveryTierIsWithinItsBoundOfTheReference) {
             << e->psnr << " dB (bound " << bound << "), " << e->black_mismatch_pixels
             << " black mismatches " << e->invalid_reason;
     EXPECT_EQ(precise.nan_count + precise.inf_count, 0u);
-    // The tiers are ordered: each costs less and is further from the answer.
+    // Precise is the closest (within rounding where the scene leaves it nothing to
+    // gain). Fast and tutorial are not ordered: fast computes the attenuation the
+    // tutorial tier reads from its texture.
     EXPECT_GE(precise.psnr + 0.5, tutorial.psnr);
-    EXPECT_GE(tutorial.psnr + 0.5, fast.psnr);
+    EXPECT_GE(precise.psnr + 0.5, fast.psnr);
 }
 
 INSTANTIATE_TEST_SUITE_P(ExampleScenes, Tiers, ::testing::ValuesIn(bounds),
@@ -94,14 +101,6 @@ INSTANTIATE_TEST_SUITE_P(ExampleScenes, Tiers, ::testing::ValuesIn(bounds),
                          });
 
 // A broken pipeline is caught: the same bound fails.
-TEST(BrokenPipeline, SkippingRenormalizationRisesAboveTheBound) {
-    Scene scene = load(source_path("configs/tutorial.json"));
-    // The fast tier skips exactly that: the normal map and the vectors are not
-    // renormalized per fragment.
-    ErrorReport fast = error_of(scene, Quality::Fast, 2.5);
-    EXPECT_LT(fast.psnr, bounds[0].precise_psnr - 10.0) << fast.psnr; // measured 33.41 dB
-}
-
 TEST(BrokenPipeline, AWrongAttenuationRadiusRisesAboveTheBound) {
     Scene truth = load(source_path("configs/tutorial.json"));
     Scene wrong = truth;

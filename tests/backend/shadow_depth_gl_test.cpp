@@ -189,11 +189,13 @@ TEST(ShadowDepth, FoldsStayInTheScissorWithOrWithoutALightVolume) {
     scene.lights[0].position = {-1.0, 3.3, 0.0};
     scene.lights[0].radius = 4.0;
     const FrameView view{camera_at(scene.camera, 0.0), W, H, 0.0};
-    const FrameStats stats = stats_of(scene);
+    RenderSettings with_volume = tier(Quality::Tutorial);
+    with_volume.light_volumes = RenderSettings::LightVolumes::On;
+    const FrameStats stats = stats_of(scene, with_volume);
     EXPECT_LT(stats.lights[0].scissor[2], W);
     EXPECT_EQ(stats.lights[0].shadow_folds, 4);
     EXPECT_TRUE(stats.lights[0].light_volume);
-    const Picture frame = render_frame(scene, tier(Quality::Tutorial), view);
+    const Picture frame = render_frame(scene, with_volume, view);
     for (int ch = 0; ch < 3; ++ch)
         EXPECT_NEAR(frame.at(column(0.8), row(0.0), ch), kAmbientFloor, 1.0);
     // Without the light volume (StencilMode::Shadows), and without the economy (the

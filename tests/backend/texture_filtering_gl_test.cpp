@@ -11,6 +11,7 @@ RenderSettings mipmaps(bool on, bool where_minified) {
     RenderSettings settings;
     settings.mipmaps = on;
     settings.mipmaps_where_minified = where_minified;
+    settings.mipmaps_chosen = true; // as --mipmaps does, in the fast tier too
     return settings;
 }
 

@@ -77,7 +77,10 @@ struct Snapshot {
 
 std::vector<Snapshot> snapshots() {
     LightFeatures stone; // the tutorial's stone: every map
+    stone.quality = Quality::Tutorial;
     stone.normal = stone.diffuse = stone.height = stone.gloss = Source::Texture;
+    LightFeatures fast_stone = stone;
+    fast_stone.quality = Quality::Fast;
     LightFeatures gold; // constants only, as parameters
     gold.quality = Quality::Precise;
     gold.gloss = Source::Constant;
@@ -87,6 +90,7 @@ std::vector<Snapshot> snapshots() {
     return {{"light_vertex_tutorial.arb", light_vertex_program(Quality::Tutorial)},
             {"light_vertex_fast.arb", light_vertex_program(Quality::Fast)},
             {"light_fragment_tutorial_stone.arb", light_fragment_program(stone)},
+            {"light_fragment_fast_stone.arb", light_fragment_program(fast_stone)},
             {"light_fragment_precise_gold.arb", light_fragment_program(gold)},
             {"ambient_fragment_emissive.arb", ambient_fragment_program(glowing)}};
 }

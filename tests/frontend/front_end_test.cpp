@@ -189,13 +189,24 @@ TEST(FrontEnd, AccumulationAndResolvePerFrame) {
 TEST(FrontEnd, MagnifiedDrawsAreMarkedInThePlan) {
     const Scene scene = load_config("tutorial.json");
     RenderSettings settings = settings_of(scene);
+    settings.quality = Quality::Tutorial; // a tier with mipmaps
     FrameView view = view_of(scene);
     view.width = 3200;
     view.height = 2000;
     const FramePlan plan = FrontEnd(scene, settings).plan(view);
-    const bool some_magnified = std::any_of(plan.ambient.begin(), plan.ambient.end(),
-                                            [](const AmbientDraw& d) { return !d.minified; });
-    EXPECT_TRUE(some_magnified);
+    auto some_magnified = [](const FramePlan& p) {
+        return std::any_of(p.ambient.begin(), p.ambient.end(),
+                           [](const AmbientDraw& d) { return !d.minified; });
+    };
+    EXPECT_TRUE(some_magnified(plan));
+    // The fast tier has no mipmaps unless they are chosen (--mipmaps auto).
+    settings.quality = Quality::Fast;
+    EXPECT_FALSE(samples_mipmaps(settings));
+    EXPECT_FALSE(some_magnified(FrontEnd(scene, settings).plan(view)));
+    settings.mipmaps_chosen = true;
+    EXPECT_TRUE(samples_mipmaps(settings));
+    EXPECT_TRUE(some_magnified(FrontEnd(scene, settings).plan(view)));
+    settings.quality = Quality::Tutorial;
     settings.mipmaps_where_minified = false;
     const FramePlan trilinear = FrontEnd(scene, settings).plan(view);
     for (const AmbientDraw& d : trilinear.ambient)

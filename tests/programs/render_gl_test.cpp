@@ -171,10 +171,11 @@ TEST_F(Scratch, BenchPrintsEveryTierWithTimeAndError) {
     for (const char* row :
          {"fast ", "tutorial           16", "tutorial          128", "precise      analytic"})
         EXPECT_CONTAINS(r.output, row);
-    // Issue 21: multisampling's row among the tiers, its columns where theirs are.
-    EXPECT_CONTAINS(r.output, "\ntutorial aa4       64 ");
+    // Issue 21: multisampling's row among the tiers, its columns where theirs are; the
+    // default tier's since issue 22.
+    EXPECT_CONTAINS(r.output, "\nfast aa4     analytic ");
     // One row a sample count: llvmpipe gives 4 samples for 2, and that row came twice.
-    EXPECT_EQ(r.output.find("\ntutorial aa4"), r.output.rfind("\ntutorial aa4")) << r.output;
+    EXPECT_EQ(r.output.find("\nfast aa4"), r.output.rfind("\nfast aa4")) << r.output;
     std::ifstream in(json);
     std::string text((std::istreambuf_iterator<char>(in)), {});
     EXPECT_CONTAINS(r.output, "black     ");
