@@ -21,6 +21,16 @@ double median(std::vector<double> v) {
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+double quantile(std::vector<double> v, double q) {
+    if (v.empty())
+        return 0.0;
+    std::sort(v.begin(), v.end());
+    const double at = std::clamp(q, 0.0, 1.0) * double(v.size() - 1);
+    const std::size_t below = std::size_t(at);
+    const std::size_t above = std::min(below + 1, v.size() - 1);
+    return v[below] + (at - double(below)) * (v[above] - v[below]);
+}
+
 std::string shaded_per_useful(const FrameStats& w) {
     char text[32];
     if (w.fragments_useful == 0)
@@ -247,7 +257,8 @@ json bench_row_json(const BenchRow& row) {
     auto figure = [&](double v) { return measured ? json(v) : json(nullptr); };
     json out = work_json(row.work);
     out.update(
-        {{"tier", row.tier},
+        {{"label", row.label()},
+         {"tier", row.tier},
          {"attenuation_size", row.attenuation_size ? json(row.attenuation_size) : json(nullptr)},
          {"antialias", row.antialias},
          {"gpu_ms", median(row.gpu_ms)},
@@ -300,18 +311,72 @@ std::string xml_escape(const std::string& text) {
 
 namespace {
 
-// Points no other row beats on both time and error.
-std::vector<bool> pareto_front(const std::vector<double>& time, const std::vector<double>& error) {
-    std::vector<bool> front(time.size(), true);
-    for (std::size_t i = 0; i < time.size(); ++i)
-        for (std::size_t j = 0; j < time.size(); ++j)
-            if (j != i && time[j] <= time[i] && error[j] <= error[i] &&
-                (time[j] < time[i] || error[j] < error[i]))
-                front[i] = false;
-    return front;
+// `b` dominates `a`: no slower, no farther from the reference, and one of them strictly.
+bool dominates(double time_b, double psnr_b, double time_a, double psnr_a) {
+    return time_b <= time_a && psnr_b >= psnr_a && (time_b < time_a || psnr_b > psnr_a);
 }
 
 } // namespace
+
+std::vector<ParetoMark> pareto_marks(const std::vector<const BenchRow*>& rows) {
+    const std::size_t n = rows.size();
+    std::vector<ParetoMark> marks(n);
+    std::vector<double> time(n), psnr(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        marks[i].compared = rows[i]->measured();
+        time[i] = median(rows[i]->wall_ms);
+        psnr[i] = marks[i].compared ? rows[i]->pooled().psnr : 0.0;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+        ParetoMark& m = marks[i];
+        for (std::size_t j = 0; j < n && m.compared; ++j) {
+            if (j == i || !marks[j].compared || !dominates(time[j], psnr[j], time[i], psnr[i]))
+                continue;
+            // The fastest dominator, then the closest to the reference, then the first.
+            if (!m.dominated || time[j] < time[m.by] ||
+                (time[j] == time[m.by] && psnr[j] > psnr[m.by]))
+                m.by = j;
+            m.dominated = true;
+        }
+        if (!m.dominated)
+            continue;
+        m.time_ratio = time[i] > 0.0 ? time[m.by] / time[i] : 1.0;
+        m.psnr_gain = psnr[m.by] - psnr[i];
+        m.within_noise = time[m.by] >= quantile(rows[i]->wall_ms, 0.25) &&
+                         time[m.by] <= quantile(rows[i]->wall_ms, 0.75);
+    }
+    return marks;
+}
+
+std::vector<ParetoMark> pareto_marks(const std::vector<BenchRow>& rows) {
+    std::vector<const BenchRow*> pointers;
+    for (const BenchRow& r : rows)
+        pointers.push_back(&r);
+    return pareto_marks(pointers);
+}
+
+std::string pareto_text(const ParetoMark& mark, const std::vector<const BenchRow*>& rows) {
+    if (!mark.compared)
+        return "-";
+    if (!mark.dominated)
+        return "front";
+    char figures[96];
+    std::snprintf(figures, sizeof figures, " (%.2fx the time%s, %+.2f dB)", mark.time_ratio,
+                  mark.within_noise ? ", within noise" : "", mark.psnr_gain);
+    return "dominated by " + rows[mark.by]->label() + figures;
+}
+
+json pareto_json(const ParetoMark& mark, const std::vector<const BenchRow*>& rows) {
+    if (!mark.compared)
+        return {{"pareto", nullptr}, {"dominated_by", nullptr}};
+    if (!mark.dominated)
+        return {{"pareto", "front"}, {"dominated_by", nullptr}};
+    return {{"pareto", "dominated"},
+            {"dominated_by", rows[mark.by]->label()},
+            {"dominated_by_time_ratio", mark.time_ratio},
+            {"dominated_by_psnr_gain_db", mark.psnr_gain},
+            {"within_noise", mark.within_noise}};
+}
 
 bool is_software_renderer(const std::string& renderer) {
     std::string lower;
@@ -386,23 +451,51 @@ std::vector<ChartLabel> layout_chart_labels(const std::vector<std::pair<double, 
 
 namespace {
 
-// The rows' points (red on the front) and their labels. Settings of similar cost and
-// error sit close: labels are laid out not to overlap, a label moved off its point
-// joined to it by a leader line.
+// The rows' points, filled on the front and hollow (their labels grey) off it. Settings
+// of similar cost and error sit close: labels are laid out not to overlap, a label
+// moved off its point joined to it by a leader line.
 void draw_points(std::ostringstream& s, const std::vector<std::pair<double, double>>& points,
-                 const std::vector<std::string>& texts, const std::vector<bool>& front, double top,
-                 double bottom) {
+                 const std::vector<std::string>& texts, const std::vector<ParetoMark>& marks,
+                 double top, double bottom) {
     const std::vector<ChartLabel> labels = layout_chart_labels(points, texts, top, bottom);
     for (std::size_t i = 0; i < labels.size(); ++i) {
         const ChartLabel& l = labels[i];
-        s << "<circle cx=\"" << l.point_x << "\" cy=\"" << l.point_y << "\" r=\"5\" fill=\""
-          << (front[i] ? "#d33" : "#777") << "\"/>\n";
+        const bool front = marks[i].front();
+        s << "<circle class=\"" << (front ? "front" : "dominated") << "\" cx=\"" << l.point_x
+          << "\" cy=\"" << l.point_y << "\" r=\"5\" "
+          << (front ? "fill=\"#d33\"" : "fill=\"white\" stroke=\"#777\" stroke-width=\"1.5\"")
+          << "/>\n";
         if (std::abs(l.y + l.height / 2 - l.point_y) > l.height / 2)
             s << "<line class=\"leader\" x1=\"" << l.point_x + 5 << "\" y1=\"" << l.point_y
               << "\" x2=\"" << l.x << "\" y2=\"" << l.y + l.height / 2 << "\" stroke=\"#999\"/>\n";
-        s << "<text class=\"label\" x=\"" << l.x + 2 << "\" y=\"" << l.y + l.height - 3.5 << "\">"
-          << xml_escape(texts[i]) << "</text>\n";
+        s << "<text class=\"label\" x=\"" << l.x + 2 << "\" y=\"" << l.y + l.height - 3.5 << "\""
+          << (front ? "" : " fill=\"#999\"") << ">" << xml_escape(texts[i]) << "</text>\n";
     }
+}
+
+// The front as a step line in order of time: from each front point across to the next
+// one's time, then down to its error, so that every point above and right of the line
+// is dominated.
+void draw_front(std::ostringstream& s, const std::vector<std::pair<double, double>>& points,
+                const std::vector<ParetoMark>& marks) {
+    std::vector<std::size_t> order;
+    for (std::size_t i = 0; i < points.size(); ++i)
+        if (marks[i].front())
+            order.push_back(i);
+    // x grows with time (front points of one time are of one error too).
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+        return points[a].first != points[b].first ? points[a].first < points[b].first
+                                                  : points[a].second < points[b].second;
+    });
+    s << "<polyline class=\"front\" fill=\"none\" stroke=\"#d33\" stroke-width=\"2\" "
+         "points=\"";
+    for (std::size_t k = 0; k < order.size(); ++k) {
+        const auto& p = points[order[k]];
+        if (k > 0)
+            s << p.first << "," << points[order[k - 1]].second << " ";
+        s << p.first << "," << p.second << " ";
+    }
+    s << "\"/>\n";
 }
 
 } // namespace
@@ -415,7 +508,6 @@ std::string bench_chart_svg(const std::vector<const BenchRow*>& rows, const std:
         time.push_back(median(r->wall_ms));
         error.push_back(r->pooled().rmse);
     }
-    std::vector<bool> front = pareto_front(time, error);
     const double W = 720, H = 460, left = 80, right = 30, top = 50, bottom = 60;
     // Time spans the rows' range (differences are what matter), error starts at 0.
     double t_lo = *std::min_element(time.begin(), time.end());
@@ -456,28 +548,18 @@ std::string bench_chart_svg(const std::vector<const BenchRow*>& rows, const std:
       << "<text x=\"18\" y=\"" << (top + H - bottom) / 2
       << "\" text-anchor=\"middle\" transform=\"rotate(-90 18 " << (top + H - bottom) / 2
       << ")\">RMSE against the reference</text>\n";
-    // The Pareto front, joined in order of time.
-    std::vector<std::size_t> order;
-    for (std::size_t i = 0; i < rows.size(); ++i)
-        if (front[i])
-            order.push_back(i);
-    std::sort(order.begin(), order.end(),
-              [&](std::size_t a, std::size_t b) { return time[a] < time[b]; });
-    s << "<polyline fill=\"none\" stroke=\"#d33\" stroke-width=\"2\" stroke-dasharray=\"6 4\" "
-         "points=\"";
-    for (std::size_t i : order)
-        s << x(time[i]) << "," << y(error[i]) << " ";
-    s << "\"/>\n";
     std::vector<std::pair<double, double>> points;
     std::vector<std::string> texts;
     for (std::size_t i = 0; i < rows.size(); ++i) {
         points.emplace_back(x(time[i]), y(error[i]));
         texts.push_back(rows[i]->label());
     }
-    draw_points(s, points, texts, front, top, H - bottom);
-    s << "<text x=\"" << W - right << "\" y=\"" << top - 8
-      << "\" text-anchor=\"end\" fill=\"#d33\">red: Pareto front (nothing both faster and "
-         "closer)</text>\n"
+    const std::vector<ParetoMark> marks = pareto_marks(rows);
+    draw_front(s, points, marks);
+    draw_points(s, points, texts, marks, top, H - bottom);
+    s << "<text class=\"legend\" x=\"" << W - right << "\" y=\"" << top - 8
+      << "\" text-anchor=\"end\" font-size=\"11\">filled: Pareto front (no row both faster "
+         "and closer to the reference); hollow: dominated</text>\n"
       << "</svg>\n";
     return s.str();
 }

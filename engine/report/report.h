@@ -20,6 +20,9 @@ namespace lanterne::report {
 // ---- statistics ----
 
 double median(std::vector<double> values);
+// The `q` quantile of `values` (0.25: the first quartile), interpolated between the
+// two nearest; 0 for none.
+double quantile(std::vector<double> values, double q);
 // "12.34" shaded per useful fragment, "inf" when none was useful but some shaded,
 // "-" when none was shaded.
 std::string shaded_per_useful(const FrameStats& work);
@@ -103,9 +106,44 @@ struct BenchRow {
     // Error figures exist: frames were compared and every comparison is valid.
     bool measured() const;
 };
+// The row's figures, "label" first (as the table and pareto_json's "dominated_by"
+// name it).
 nlohmann::json bench_row_json(const BenchRow& row);
-// Error against time of the rows with a valid comparison, their Pareto front
-// drawn; text escaped, so any scene name gives a valid document.
+
+// Where a bench row stands on the Pareto front of error (pooled PSNR) against time
+// (median wall ms). Row B dominates row A when B's median wall ms <= A's and B's PSNR
+// >= A's, one of them strictly: two rows of equal ms and equal PSNR dominate neither
+// the other. A row without a valid comparison (no frames compared, or one invalid)
+// takes no part: neither dominated nor dominating. Of several dominators, "the"
+// dominator is the fastest (the lowest median wall ms), then the closer to the
+// reference (the higher PSNR), then the first in the rows' order.
+// Wall times are noisy (5-15% between runs on a shared machine) and the error is
+// not (the same frames, rendered the same): a dominated row says by how much, and
+// `within_noise` when the dominator's median lies inside the row's middle half (its
+// first to third quartile of wall ms), so that "dominated" there rests on the error
+// alone and the time may as well be equal.
+struct ParetoMark {
+    bool compared = false; // a valid comparison: the row takes part
+    bool dominated = false;
+    std::size_t by = 0;        // the dominator's index, when dominated
+    double time_ratio = 0.0;   // the dominator's median wall ms over the row's
+    double psnr_gain = 0.0;    // the dominator's PSNR less the row's, dB
+    bool within_noise = false; // the dominator's median inside the row's middle half
+    bool front() const { return compared && !dominated; }
+};
+std::vector<ParetoMark> pareto_marks(const std::vector<const BenchRow*>& rows);
+std::vector<ParetoMark> pareto_marks(const std::vector<BenchRow>& rows);
+// The table's pareto column: "front", "dominated by fast (0.65x the time, +1.20 dB)",
+// "(0.97x the time, within noise, +1.20 dB)" when so, "-" for a row not compared.
+std::string pareto_text(const ParetoMark& mark, const std::vector<const BenchRow*>& rows);
+// The row's JSON keys: "pareto" ("front", "dominated", null when not compared),
+// "dominated_by" (the dominator's label or null), and for a dominated row
+// "dominated_by_time_ratio", "dominated_by_psnr_gain_db" and "within_noise".
+nlohmann::json pareto_json(const ParetoMark& mark, const std::vector<const BenchRow*>& rows);
+// Error against time of the rows with a valid comparison, text escaped, so any scene
+// name gives a valid document. The Pareto front (pareto_marks) filled and joined by
+// a step line in order of time, the line bounding what the front dominates; the
+// dominated rows hollow, their labels grey.
 std::string bench_chart_svg(const std::vector<const BenchRow*>& rows, const std::string& title);
 // Whether a GL_RENDERER string names a software rasterizer (Mesa's llvmpipe,
 // softpipe and swrast, whose classic driver says "Software Rasterizer", Google's

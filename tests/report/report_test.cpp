@@ -8,6 +8,7 @@
 #include <cmath>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -204,7 +205,8 @@ TEST(Report, BenchRowJsonIsNullWithoutComparedFrames) {
     EXPECT_EQ(j["black_mismatch_pixels"], 0);
     EXPECT_EQ(j["shadow_boundary_pixels"], 1);
     EXPECT_EQ(j["antialias"], 1);
-    EXPECT_EQ(j.size(), 23u);
+    EXPECT_EQ(j["label"], "tutorial 64");
+    EXPECT_EQ(j.size(), 24u);
 
     report::BenchRow none = row("precise", 0, 10, 0.01);
     none.errors.clear();
@@ -219,6 +221,130 @@ TEST(Report, BenchRowJsonIsNullWithoutComparedFrames) {
     EXPECT_TRUE(j["rmse"].is_null());
     EXPECT_TRUE(j["black_mismatch_pixels"].is_null());
     EXPECT_TRUE(j["invalid_reason"].is_null());
+}
+
+// A row of several frames: its wall ms `walls` (the median and quartiles from them).
+report::BenchRow timed_row(const std::string& tier, int size, std::vector<double> walls,
+                           double rmse) {
+    report::BenchRow r = row(tier, size, 0, rmse);
+    r.wall_ms = std::move(walls);
+    return r;
+}
+
+// Issue 22: the Pareto front of bench's rows, PSNR against median wall ms. A simple
+// front: fast and cheap, precise and close, the tutorial between them; the tutorial
+// 16 both slower and farther than the tutorial 64.
+TEST(Pareto, ASimpleFrontAndTheRowsItDominates) {
+    std::vector<report::BenchRow> rows = {row("fast", 0, 5, 0.04), row("tutorial", 16, 11, 0.03),
+                                          row("tutorial", 64, 10, 0.02),
+                                          row("precise", 0, 30, 0.005)};
+    const std::vector<report::ParetoMark> marks = report::pareto_marks(rows);
+    ASSERT_EQ(marks.size(), 4u);
+    EXPECT_TRUE(marks[0].front());
+    EXPECT_TRUE(marks[2].front());
+    EXPECT_TRUE(marks[3].front());
+    ASSERT_TRUE(marks[1].dominated);
+    EXPECT_EQ(marks[1].by, 2u);
+    EXPECT_DOUBLE_EQ(marks[1].time_ratio, 10.0 / 11.0);
+    // -20 log10(0.02) + 20 log10(0.03): 3.52 dB.
+    EXPECT_NEAR(marks[1].psnr_gain, 20 * std::log10(1.5), 1e-9);
+    std::vector<const report::BenchRow*> pointers;
+    for (const report::BenchRow& r : rows)
+        pointers.push_back(&r);
+    EXPECT_EQ(report::pareto_text(marks[0], pointers), "front");
+    EXPECT_EQ(report::pareto_text(marks[1], pointers),
+              "dominated by tutorial 64 (0.91x the time, +3.52 dB)");
+    nlohmann::json j = report::pareto_json(marks[1], pointers);
+    EXPECT_EQ(j["pareto"], "dominated");
+    EXPECT_EQ(j["dominated_by"], "tutorial 64");
+    EXPECT_EQ(j["within_noise"], false);
+    j = report::pareto_json(marks[3], pointers);
+    EXPECT_EQ(j["pareto"], "front");
+    EXPECT_TRUE(j["dominated_by"].is_null());
+}
+
+// Equal ms and equal PSNR: neither dominates the other, both stay on the front. Equal
+// ms and a better PSNR, or equal PSNR and fewer ms, is enough to dominate.
+TEST(Pareto, EqualPointsDominateNeitherTheOther) {
+    std::vector<report::BenchRow> rows = {row("tutorial", 32, 10, 0.02),
+                                          row("tutorial", 64, 10, 0.02)};
+    std::vector<report::ParetoMark> marks = report::pareto_marks(rows);
+    EXPECT_TRUE(marks[0].front());
+    EXPECT_TRUE(marks[1].front());
+    rows = {row("tutorial", 32, 10, 0.02), row("tutorial", 64, 10, 0.019)};
+    marks = report::pareto_marks(rows);
+    EXPECT_TRUE(marks[0].dominated);
+    EXPECT_EQ(marks[0].by, 1u);
+    EXPECT_TRUE(marks[1].front());
+    rows = {row("tutorial", 32, 10, 0.02), row("tutorial", 64, 9.5, 0.02)};
+    marks = report::pareto_marks(rows);
+    EXPECT_TRUE(marks[0].dominated);
+    EXPECT_DOUBLE_EQ(marks[0].psnr_gain, 0.0);
+    EXPECT_TRUE(marks[1].front());
+}
+
+// A row without a valid comparison is neither dominated nor dominating, whatever its
+// time: an invalid frame (NaN) or no frames compared (--error-frames 0).
+TEST(Pareto, RowsWithoutAValidComparisonTakeNoPart) {
+    std::vector<report::BenchRow> rows = {row("fast", 0, 1, 0.001), row("tutorial", 64, 10, 0.02),
+                                          row("precise", 0, 50, 0.5)};
+    rows[0].errors[0].invalid_reason = "NaN in the frame";
+    rows[2].errors.clear();
+    rows[2].error_times.clear();
+    const std::vector<report::ParetoMark> marks = report::pareto_marks(rows);
+    EXPECT_FALSE(marks[0].compared);
+    EXPECT_FALSE(marks[0].dominated);
+    EXPECT_TRUE(marks[1].front()) << "dominated by an invalid row";
+    EXPECT_FALSE(marks[2].compared);
+    EXPECT_FALSE(marks[2].dominated);
+    EXPECT_FALSE(marks[2].front());
+    std::vector<const report::BenchRow*> pointers = {&rows[0], &rows[1], &rows[2]};
+    EXPECT_EQ(report::pareto_text(marks[0], pointers), "-");
+    EXPECT_TRUE(report::pareto_json(marks[2], pointers)["pareto"].is_null());
+}
+
+// Two rows dominate the tutorial 16: the named one is the fastest of them (not the
+// closest to the reference), and of two equally fast the closer.
+TEST(Pareto, OfTwoDominatorsTheFastestIsNamed) {
+    std::vector<report::BenchRow> rows = {
+        row("tutorial", 16, 20, 0.03), row("precise", 0, 19, 0.01), row("tutorial", 64, 12, 0.025)};
+    std::vector<report::ParetoMark> marks = report::pareto_marks(rows);
+    ASSERT_TRUE(marks[0].dominated);
+    EXPECT_EQ(marks[0].by, 2u);
+    EXPECT_TRUE(marks[1].front());
+    EXPECT_TRUE(marks[2].front());
+    rows = {row("tutorial", 16, 20, 0.03), row("tutorial", 32, 12, 0.028),
+            row("tutorial", 64, 12, 0.025)};
+    marks = report::pareto_marks(rows);
+    EXPECT_EQ(marks[0].by, 2u);
+    EXPECT_TRUE(marks[1].dominated);
+    EXPECT_EQ(marks[1].by, 2u);
+}
+
+// Wall times are noisy: a dominator whose median lies within the row's first to third
+// quartile is said to be "within noise"; one below the first quartile is not.
+TEST(Pareto, ADominatorInsideTheRowsMiddleHalfIsWithinNoise) {
+    std::vector<report::BenchRow> rows = {
+        timed_row("economy", 0, {9.0, 9.5, 10.0, 10.5, 11.0}, 0.02), // quartiles 9.5, 10.5
+        timed_row("naive", 0, {9.4, 9.6, 9.8, 10.0, 10.2}, 0.01)};   // median 9.8
+    std::vector<report::ParetoMark> marks = report::pareto_marks(rows);
+    ASSERT_TRUE(marks[0].dominated);
+    EXPECT_TRUE(marks[0].within_noise);
+    std::vector<const report::BenchRow*> pointers = {&rows[0], &rows[1]};
+    EXPECT_EQ(report::pareto_text(marks[0], pointers),
+              "dominated by naive (0.98x the time, within noise, +6.02 dB)");
+    EXPECT_EQ(report::pareto_json(marks[0], pointers)["within_noise"], true);
+    rows[1].wall_ms = {9.0, 9.2, 9.4, 9.6, 9.8}; // median 9.4, under the row's 9.5
+    marks = report::pareto_marks(rows);
+    ASSERT_TRUE(marks[0].dominated);
+    EXPECT_FALSE(marks[0].within_noise);
+}
+
+TEST(Report, Quantile) {
+    EXPECT_DOUBLE_EQ(report::quantile({4, 1, 3, 2, 5}, 0.25), 2.0);
+    EXPECT_DOUBLE_EQ(report::quantile({1, 2}, 0.75), 1.75);
+    EXPECT_DOUBLE_EQ(report::quantile({7}, 0.25), 7.0);
+    EXPECT_DOUBLE_EQ(report::quantile({}, 0.5), 0.0);
 }
 
 TEST(Report, XmlEscape) {
@@ -239,7 +365,55 @@ TEST(Report, ChartEscapesTheTitle) {
     EXPECT_NE(svg.find("Pareto front"), std::string::npos);
     EXPECT_EQ(svg.rfind("</svg>\n"), svg.size() - 7);
     // Both rows are on the front: neither is both faster and closer.
-    EXPECT_EQ(svg.find("fill=\"#777\""), std::string::npos);
+    EXPECT_EQ(svg.find("class=\"dominated\""), std::string::npos);
+    EXPECT_EQ(svg.find("fill=\"#999\">"), std::string::npos);
+}
+
+// Issue 22: front points filled and joined by a step line in order of time, dominated
+// points hollow with their labels grey, and a legend saying which is which.
+TEST(Report, ChartFillsTheFrontAndDrawsTheDominatedHollow) {
+    report::BenchRow fast = row("fast", 0, 10, 0.04), slow = row("tutorial", 16, 20, 0.03),
+                     mid = row("tutorial", 64, 15, 0.02), precise = row("precise", 0, 30, 0.01);
+    const std::string svg = report::bench_chart_svg({&precise, &slow, &fast, &mid}, "front");
+    EXPECT_NE(svg.find("filled: Pareto front (no row both faster and closer to the reference); "
+                       "hollow: dominated"),
+              std::string::npos);
+    // Three filled circles and one hollow, the hollow one's label grey.
+    std::size_t filled = 0, hollow = 0;
+    for (std::size_t at = svg.find("<circle"); at != std::string::npos;
+         at = svg.find("<circle", at + 1)) {
+        const std::string circle = svg.substr(at, svg.find("/>", at) - at);
+        const bool front = circle.find("class=\"front\"") != std::string::npos;
+        filled += front && circle.find("fill=\"#d33\"") != std::string::npos;
+        hollow += !front && circle.find("fill=\"white\"") != std::string::npos &&
+                  circle.find("stroke=") != std::string::npos;
+    }
+    EXPECT_EQ(filled, 3u) << svg;
+    EXPECT_EQ(hollow, 1u) << svg;
+    EXPECT_NE(svg.find("fill=\"#999\">tutorial 16</text>"), std::string::npos) << svg;
+    EXPECT_NE(svg.find(">tutorial 64</text>"), std::string::npos);
+    EXPECT_EQ(svg.find("fill=\"#999\">tutorial 64</text>"), std::string::npos);
+    // The step line: three front points, two steps of two vertices each after the first,
+    // x never decreasing and y (error down the page) never decreasing either.
+    const std::size_t line = svg.find("<polyline class=\"front\"");
+    ASSERT_NE(line, std::string::npos) << svg;
+    const std::size_t from = svg.find("points=\"", line) + 8;
+    std::istringstream in(svg.substr(from, svg.find('"', from) - from));
+    std::vector<std::pair<double, double>> vertices;
+    double vx = 0, vy = 0;
+    char comma = 0;
+    while (in >> vx >> comma >> vy)
+        vertices.emplace_back(vx, vy);
+    ASSERT_EQ(vertices.size(), 5u) << svg;
+    for (std::size_t k = 1; k < vertices.size(); ++k) {
+        EXPECT_GE(vertices[k].first, vertices[k - 1].first) << k;
+        EXPECT_GE(vertices[k].second, vertices[k - 1].second) << k;
+        // A step moves along one axis at a time: across, then down.
+        EXPECT_TRUE(vertices[k].first == vertices[k - 1].first ||
+                    vertices[k].second == vertices[k - 1].second)
+            << k;
+    }
+    EXPECT_EQ(vertices[1].second, vertices[0].second) << "across first, then down";
 }
 
 // The box of the label `text` as the SVG draws it: its <text x y> (the baseline),
