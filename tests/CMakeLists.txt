@@ -33,7 +33,8 @@ lanterne_discover_tests(unit_tests unit)
 # `check`, `reference` and argument errors need no GL (label cli); the commands
 # that render need a context and are labelled gl with the other GL tests
 # (headless: with DISPLAY unset, through EGL, and the GLX fallback under X).
-foreach(kind check confine messages outputs errors view render_gl headless_gl outputs_gl play_gl)
+foreach(kind check confine messages outputs errors view render_gl headless_gl outputs_gl play_gl
+  bench_gl)
   add_executable(cli_${kind}_tests ${CMAKE_CURRENT_SOURCE_DIR}/programs/${kind}_test.cpp)
   target_include_directories(cli_${kind}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(cli_${kind}_tests PRIVATE GTest::gtest_main Threads::Threads
@@ -54,6 +55,7 @@ lanterne_discover_tests(cli_render_gl_tests gl)
 lanterne_discover_tests(cli_headless_gl_tests gl)
 lanterne_discover_tests(cli_outputs_gl_tests gl)
 lanterne_discover_tests(cli_play_gl_tests gl)
+lanterne_discover_tests(cli_bench_gl_tests gl)
 
 # GL tests: need an OpenGL context (a display or Xvfb). Golden images live in
 # tests/golden; failures write actual and diff images to the build tree.

@@ -19,6 +19,14 @@ const char* error_space(const Scene& scene) {
     return scene.color.output == ColorEncoding::Srgb ? "srgb" : "linear";
 }
 
+// The rows, in the table's order, as the report's functions take them.
+std::vector<const report::BenchRow*> rows_of(const std::vector<Setting>& settings) {
+    std::vector<const report::BenchRow*> rows;
+    for (const Setting& s : settings)
+        rows.push_back(&s.row);
+    return rows;
+}
+
 } // namespace
 
 void print_notes(const Scene& scene) {
@@ -35,11 +43,14 @@ void print_notes(const Scene& scene) {
 
 // The table; false when a comparison is invalid (named on stderr).
 bool print_rows(const std::vector<Setting>& settings) {
-    say(stdout, "%-9s %11s %9s %9s %9s %8s %8s %8s %9s\n", "tier", "attenuation", "gpu ms",
-        "wall ms", "rmse", "psnr dB", "max", "p99", "shadow px");
+    say(stdout, "%-9s %11s %9s %9s %9s %8s %8s %8s %9s  %s\n", "tier", "attenuation", "gpu ms",
+        "wall ms", "rmse", "psnr dB", "max", "p99", "shadow px", "pareto");
+    const std::vector<const report::BenchRow*> rows = rows_of(settings);
+    const std::vector<report::ParetoMark> marks = report::pareto_marks(rows);
     bool all_valid = true;
-    for (const Setting& s : settings) {
-        const report::BenchRow& row = s.row;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+        const report::BenchRow& row = *rows[i];
+        const std::string pareto = report::pareto_text(marks[i], rows);
         ErrorReport e = row.pooled();
         std::string size = row.attenuation_size ? std::to_string(row.attenuation_size) : "analytic";
         double gpu = report::median(row.gpu_ms), wall = report::median(row.wall_ms);
@@ -52,11 +63,11 @@ bool print_rows(const std::vector<Setting>& settings) {
         else
             std::snprintf(head, sizeof head, "%-9s %11s", row.tier.c_str(), size.c_str());
         if (row.measured())
-            say(stdout, "%s %9.2f %9.2f %9.5f %8.2f %8.4f %8.4f %9zu\n", head, gpu, wall, e.rmse,
-                e.psnr, e.max_abs, e.p99, e.shadow_boundary_pixels);
+            say(stdout, "%s %9.2f %9.2f %9.5f %8.2f %8.4f %8.4f %9zu  %s\n", head, gpu, wall,
+                e.rmse, e.psnr, e.max_abs, e.p99, e.shadow_boundary_pixels, pareto.c_str());
         else
-            say(stdout, "%s %9.2f %9.2f %9s %8s %8s %8s %9s\n", head, gpu, wall, "-", "-", "-",
-                row.errors.empty() ? "-" : "invalid", "-");
+            say(stdout, "%s %9.2f %9.2f %9s %8s %8s %8s %9s  %s\n", head, gpu, wall, "-", "-", "-",
+                row.errors.empty() ? "-" : "invalid", "-", pareto.c_str());
         if (!row.errors.empty() && !e.valid()) {
             say(stderr, "lanterne bench: %s: invalid comparison with the reference %s\n",
                 row.label().c_str(), e.invalid_reason.c_str());
@@ -67,17 +78,6 @@ bool print_rows(const std::vector<Setting>& settings) {
 }
 
 namespace {
-
-// The `q` quantile of `values` (0.25: the first quartile), interpolated.
-double quantile(std::vector<double> values, double q) {
-    if (values.empty())
-        return 0.0;
-    std::sort(values.begin(), values.end());
-    const double at = q * double(values.size() - 1);
-    const std::size_t below = std::size_t(at);
-    const std::size_t above = std::min(below + 1, values.size() - 1);
-    return values[below] + (at - double(below)) * (values[above] - values[below]);
-}
 
 // Each row's wall time over the tutorial's (naive, no mipmaps) in the same frame:
 // frames are interleaved, so the ratio of each frame cancels the machine's drift.
@@ -100,22 +100,27 @@ const report::BenchRow& naive_row(const std::vector<Setting>& settings) {
 
 // The --modes table; false when a comparison is invalid (named on stderr).
 bool print_mode_rows(const std::vector<Setting>& settings) {
-    say(stdout, "%-8s %7s %9s %15s %8s %9s %8s %8s %8s\n", "mode", "mipmaps", "wall ms",
-        "middle half ms", "x naive", "rmse", "psnr dB", "max", "p99");
+    say(stdout, "%-8s %7s %9s %15s %8s %9s %8s %8s %8s  %s\n", "mode", "mipmaps", "wall ms",
+        "middle half ms", "x naive", "rmse", "psnr dB", "max", "p99", "pareto");
     const report::BenchRow& naive = naive_row(settings);
+    const std::vector<const report::BenchRow*> rows = rows_of(settings);
+    const std::vector<report::ParetoMark> marks = report::pareto_marks(rows);
     bool all_valid = true;
-    for (const Setting& s : settings) {
-        const report::BenchRow& row = s.row;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+        const report::BenchRow& row = *rows[i];
+        const std::string pareto = report::pareto_text(marks[i], rows);
         ErrorReport e = row.pooled();
         char spread[32];
-        std::snprintf(spread, sizeof spread, "%.2f-%.2f", quantile(row.wall_ms, 0.25),
-                      quantile(row.wall_ms, 0.75));
+        std::snprintf(spread, sizeof spread, "%.2f-%.2f", report::quantile(row.wall_ms, 0.25),
+                      report::quantile(row.wall_ms, 0.75));
         say(stdout, "%-8s %7s %9.2f %15s %8.3f ", row.mode.c_str(), row.mipmaps.c_str(),
             report::median(row.wall_ms), spread, median_ratio_to(row, naive));
         if (row.measured())
-            say(stdout, "%9.5f %8.2f %8.4f %8.4f\n", e.rmse, e.psnr, e.max_abs, e.p99);
+            say(stdout, "%9.5f %8.2f %8.4f %8.4f  %s\n", e.rmse, e.psnr, e.max_abs, e.p99,
+                pareto.c_str());
         else
-            say(stdout, "%9s %8s %8s %8s\n", "-", "-", "-", row.errors.empty() ? "-" : "invalid");
+            say(stdout, "%9s %8s %8s %8s  %s\n", "-", "-", "-",
+                row.errors.empty() ? "-" : "invalid", pareto.c_str());
         if (!row.errors.empty() && !e.valid()) {
             say(stderr, "lanterne bench: %s: invalid comparison with the reference %s\n",
                 row.label().c_str(), e.invalid_reason.c_str());
@@ -124,6 +129,55 @@ bool print_mode_rows(const std::vector<Setting>& settings) {
     }
     return all_valid;
 }
+
+namespace {
+
+// The dominated rows of `with` that a row without it dominates, one a line
+// ("  economy, mipmaps on: by naive, mipmaps off"), after `head`; nothing when none.
+template <class With>
+void print_dominated_by_without(const std::vector<const report::BenchRow*>& rows,
+                                const std::vector<report::ParetoMark>& marks, With with,
+                                const char* head, const char* why) {
+    bool any = false;
+    for (std::size_t i = 0; i < rows.size(); ++i)
+        if (marks[i].dominated && with(*rows[i]) && !with(*rows[marks[i].by])) {
+            if (!any)
+                say_text(stdout, std::string(head) + "\n");
+            any = true;
+            say(stdout, "  %s: by %s\n", rows[i]->label(), rows[marks[i].by]->label());
+        }
+    if (any)
+        say_text(stdout, why);
+}
+
+// How to read the pareto column, and the rows dominated on an error figure that
+// cannot see what they are for: mipmaps (--modes) and multisampling.
+void print_pareto_notes(const std::vector<Setting>& settings) {
+    const std::vector<const report::BenchRow*> rows = rows_of(settings);
+    const std::vector<report::ParetoMark> marks = report::pareto_marks(rows);
+    if (std::none_of(marks.begin(), marks.end(), [](const auto& m) { return m.compared; }))
+        return;
+    say(stdout,
+        "\npareto: a row is dominated when another is no slower (median wall ms) and no\n"
+        "farther from the reference (PSNR), one of them strictly; named is the fastest such\n"
+        "row, its time over this row's and its PSNR less this row's. \"within noise\": its\n"
+        "median lies between this row's first and third quartile of wall ms, so the times\n"
+        "may be equal. front: no row dominates it. Rows not compared take no part.\n");
+    print_dominated_by_without(
+        rows, marks,
+        [](const report::BenchRow& r) { return !r.mode.empty() && r.mipmaps != "off"; },
+        "Dominated by the error figure only, rows with mipmaps by a row without:",
+        "The reference samples bilinearly without mipmaps and cannot see what they are for\n"
+        "(the shimmer of minified textures in motion): with them a row's error only gains\n"
+        "the filtering's difference, so rows with and without are not comparable in error.\n");
+    print_dominated_by_without(
+        rows, marks, [](const report::BenchRow& r) { return r.antialias > 1; },
+        "Dominated by the error figure only, multisampled rows by a row without:",
+        "An aaN row's error counts its silhouettes, which rows without multisampling leave\n"
+        "out (their stairs are not measured), so the two are not comparable at the edges.\n");
+}
+
+} // namespace
 
 void print_summary(const Bench& b, const std::vector<Setting>& settings) {
     if (b.error_frames > 0) {
@@ -168,6 +222,7 @@ void print_summary(const Bench& b, const std::vector<Setting>& settings) {
             "compared without mipmaps since the reference samples bilinearly without them.\n"
             "aaN: the tier multisampled, N samples per pixel as the GL gave them, compared with\n"
             "its silhouettes against the reference supersampled at the GL's sample positions.\n");
+    print_pareto_notes(settings);
 }
 
 // --json and --chart.
@@ -177,10 +232,13 @@ int write_outputs(const Bench& b, const std::vector<Setting>& settings) {
     std::string error;
     if (args.has("--json")) {
         nlohmann::json rows = nlohmann::json::array();
-        for (const Setting& s : settings) {
-            rows.push_back(report::bench_row_json(s.row));
+        const std::vector<const report::BenchRow*> benched = rows_of(settings);
+        const std::vector<report::ParetoMark> marks = report::pareto_marks(benched);
+        for (std::size_t i = 0; i < benched.size(); ++i) {
+            rows.push_back(report::bench_row_json(*benched[i]));
+            rows.back().update(report::pareto_json(marks[i], benched));
             if (b.modes)
-                rows.back()["wall_vs_naive"] = median_ratio_to(s.row, naive_row(settings));
+                rows.back()["wall_vs_naive"] = median_ratio_to(*benched[i], naive_row(settings));
         }
         nlohmann::json report = {
             {"scene", scene.file},
