@@ -215,7 +215,7 @@ void print_summary(const Bench& b, const std::vector<Setting>& settings) {
             "textures are minified.\n");
     else
         say(stdout,
-            "\nattenuation: the 3D texture's side, or computed in the program (precise).\n"
+            "\nattenuation: the 3D texture's side, or computed in the program (fast, precise).\n"
             "Errors on [0,1] per channel of the output values (see error above), silhouette\n"
             "and shadow-boundary pixels excluded\n"
             "(shadow px: the shadow-boundary pixels, summed over the compared frames); frames\n"
