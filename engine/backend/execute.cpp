@@ -245,6 +245,10 @@ void BackEnd::begin_frame(const FramePlan& plan, const Target& target) {
     }
     // Whatever the GL holds: code outside the back end changes it between frames.
     state_.force(ambient_state(plan));
+    // Custom programs get the light's color times its intensity as vertex.color
+    // (the tutorial's binding), which may exceed 1: a compatibility context clamps
+    // vertex colors to [0, 1] by default, and a light of intensity 1.56 lit as 1.
+    glClampColor(GL_CLAMP_VERTEX_COLOR, GL_FALSE);
     const glm::vec3& background = plan.exposed_background;
     glClearColor(background.r, background.g, background.b, 1.0f);
     // The far plane: the ambient pass's depth test drops what lies beyond it (the

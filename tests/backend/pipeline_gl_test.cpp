@@ -184,6 +184,21 @@ TEST(CustomPrograms, TutorialBindingMatchesTheEngine) {
     EXPECT_LT(d.fraction_over, 0.002);
 }
 
+TEST(CustomPrograms, ALightBrighterThanOneIsNotClamped) {
+    // vertex.color carries the light's color times its intensity; a compatibility
+    // context clamps vertex colors to [0, 1] unless told not to, and the custom
+    // program's lights stopped at 1 (configs/custom_program.json at t = 0, where the
+    // blue light's 1.2: 33.2 dB against the reference, 56.6 once unclamped).
+    Scene engine = load(source_path("configs/tutorial.json"));
+    Scene custom = load(source_path("configs/custom_program.json"));
+    for (Scene* scene : {&engine, &custom})
+        for (Light& light : scene->lights)
+            light.intensity *= 3.0;
+    Difference d = compare(render(engine, 2.5, W, H), render(custom, 2.5, W, H));
+    EXPECT_LT(d.mean, 0.5);
+    EXPECT_LT(d.fraction_over, 0.002);
+}
+
 TEST(CustomPrograms, CompileErrorNamesFileLineAndText) {
     Scene scene = load(data_path("gl/broken_program.json"));
     Diagnostics diag;
