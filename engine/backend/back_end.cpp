@@ -116,7 +116,9 @@ std::vector<std::string> missing_gl_capabilities() {
         {"GL_MAX_TEXTURE_IMAGE_UNITS_ARB", integer(GL_MAX_TEXTURE_IMAGE_UNITS_ARB),
          unit_scratch + 1},
         {"GL_MAX_TEXTURE_COORDS_ARB", integer(GL_MAX_TEXTURE_COORDS_ARB),
-         std::max({texcoord_normal, texcoord_color, interpolant_spot, interpolant_color}) + 1},
+         std::max({texcoord_normal, texcoord_color, interpolant_normal, interpolant_spot,
+                   interpolant_color}) +
+             1},
     };
     for (const Limit& l : limits)
         if (l.value < l.needed)

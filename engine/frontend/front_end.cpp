@@ -181,9 +181,8 @@ void FrontEnd::resolve_light(FramePlan& plan, LightPass& pass, int& guard_mark) 
             interaction.fragment_program = programs_.custom_fragment(own->material);
         } else {
             const LightFeatures& features = std::get<LightFeatures>(interaction.program);
-            interaction.vertex_program = features.vertex_colors
-                                             ? programs_.light_vertex(light.type, true)
-                                             : pass.vertex_program;
+            interaction.vertex_program = programs_.light_vertex(light.type, features.vertex_colors,
+                                                                features.tangent_space());
             interaction.fragment_program = programs_.light_fragment(features);
         }
     }

@@ -85,11 +85,8 @@ ProgramSet::ProgramSet(const Scene& scene, const RenderSettings& settings) {
 // The variants with every part on, in the order programs() has always listed them.
 void ProgramSet::add_lit_variants(const Scene& scene, const RenderSettings& settings) {
     const std::set<LightType> types = light_types(scene);
-    const char* tier = quality_name(settings.quality);
-    const char* vertex_names[] = {"light vertex", "spot light vertex", "directional light vertex"};
     for (LightType type : types)
-        light_vertices_[type] = add(Stage::Vertex, vertex_names[std::size_t(type)], tier,
-                                    light_vertex_program(settings.quality, type), true);
+        add_light_vertex(type, false, true, settings, true);
     std::set<bool> shadowed; // directional or not
     for (const Light& light : scene.lights)
         if (light.shadows)
@@ -120,15 +117,11 @@ void ProgramSet::add_lit_variants(const Scene& scene, const RenderSettings& sett
                 lit.insert(colored(light_variant(m, type, all, settings)));
         ambient.insert(colored(ambient_features(m, all, settings)));
     }
-    if (!colored_ones.empty())
-        for (LightType type : types)
-            colored_light_vertices_[type] =
-                add(Stage::Vertex, vertex_names[std::size_t(type)],
-                    std::string(tier) + " vertex-colors",
-                    light_vertex_program(settings.quality, type, true), true);
-    for (const LightFeatures& f : lit)
+    for (const LightFeatures& f : lit) {
+        add_light_vertex(f.light, f.vertex_colors, f.tangent_space(), settings, true);
         light_fragments_[f] =
             add(Stage::Fragment, "light fragment", f.describe(), light_fragment_program(f), true);
+    }
     ambient_vertex_ = add(Stage::Vertex, "ambient vertex", "", ambient_vertex_program(), true);
     if (!colored_ones.empty())
         colored_ambient_vertex_ = add(Stage::Vertex, "ambient vertex", "vertex-colors",
@@ -188,9 +181,11 @@ void ProgramSet::add_toggled_variants(const Material& m, const std::set<LightTyp
     for (LightType type : types) {
         LightFeatures f = light_variant(m, type, toggles, settings);
         f.vertex_colors = colors;
-        if (!m.has_program && !light_fragments_.count(f))
-            light_fragments_[f] = add(Stage::Fragment, "light fragment", f.describe(),
-                                      light_fragment_program(f), false);
+        if (m.has_program || light_fragments_.count(f))
+            continue;
+        add_light_vertex(type, colors, f.tangent_space(), settings, false);
+        light_fragments_[f] =
+            add(Stage::Fragment, "light fragment", f.describe(), light_fragment_program(f), false);
     }
     AmbientFeatures a = ambient_features(m, toggles, settings);
     a.vertex_colors = colors;
@@ -199,8 +194,25 @@ void ProgramSet::add_toggled_variants(const Material& m, const std::set<LightTyp
                                     ambient_fragment_program(a), false);
 }
 
-ProgramId ProgramSet::light_vertex(LightType type, bool vertex_colors) const {
-    return find(vertex_colors ? colored_light_vertices_ : light_vertices_, type);
+// Once per kind; `reported` as the first that asks for it.
+void ProgramSet::add_light_vertex(LightType type, bool colors, bool tangent_space,
+                                  const RenderSettings& settings, bool reported) {
+    const auto key = std::make_tuple(type, colors, tangent_space);
+    if (light_vertices_.count(key))
+        return;
+    const char* names[] = {"light vertex", "spot light vertex", "directional light vertex"};
+    std::string features = quality_name(settings.quality);
+    if (!tangent_space)
+        features += " world-space";
+    if (colors)
+        features += " vertex-colors";
+    light_vertices_[key] =
+        add(Stage::Vertex, names[std::size_t(type)], features,
+            light_vertex_program(settings.quality, type, colors, tangent_space), reported);
+}
+
+ProgramId ProgramSet::light_vertex(LightType type, bool vertex_colors, bool tangent_space) const {
+    return find(light_vertices_, std::make_tuple(type, vertex_colors, tangent_space));
 }
 ProgramId ProgramSet::light_fragment(const LightFeatures& features) const {
     return find(light_fragments_, features);

@@ -12,6 +12,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace lanterne {
@@ -38,7 +39,9 @@ class ProgramSet {
     // The id of each kind of variant, no_program when the list lacks it.
     // `vertex_colors`: the variant that hands a mesh's colours on (no_program when
     // no mesh of the scene has any).
-    ProgramId light_vertex(LightType type, bool vertex_colors = false) const;
+    // `tangent_space`: as LightFeatures::tangent_space() of the fragment variant.
+    ProgramId light_vertex(LightType type, bool vertex_colors = false,
+                           bool tangent_space = true) const;
     ProgramId light_fragment(const LightFeatures& features) const;
     ProgramId ambient_vertex(bool vertex_colors = false) const {
         return vertex_colors ? colored_ambient_vertex_ : ambient_vertex_;
@@ -65,10 +68,13 @@ class ProgramSet {
     void add_toggled_variants(const Material& m, const std::set<LightType>& types,
                               const RenderToggles& toggles, const RenderSettings& settings,
                               bool colors);
+    void add_light_vertex(LightType type, bool colors, bool tangent_space,
+                          const RenderSettings& settings, bool reported);
 
     std::vector<ProgramVariant> variants_;
-    std::map<LightType, ProgramId> light_vertices_, colored_light_vertices_, shadow_vertices_,
-        useful_fragments_;
+    // By light type, vertex colours and tangent space.
+    std::map<std::tuple<LightType, bool, bool>, ProgramId> light_vertices_;
+    std::map<LightType, ProgramId> shadow_vertices_, useful_fragments_;
     std::map<LightFeatures, ProgramId> light_fragments_;
     std::map<AmbientFeatures, ProgramId> ambient_fragments_;
     std::map<int, ProgramId> custom_vertices_, custom_fragments_;

@@ -402,6 +402,12 @@ struct Shader {
     // parallax shifts.
     struct LitInputs {
         glm::dvec3 v_ts{0.0}, normal_ts{0.0, 0.0, 1.0};
+        // Without a normal map or parallax the GPU lights in world space
+        // (LightFeatures::tangent_space): the same equation, with the unit eye vector
+        // and the interpolated normal, where a frame that is not orthonormal at the
+        // hit (the tangents of a mesh without UVs twist) would bend it.
+        bool world = false;
+        glm::dvec3 v_world{0.0};
         glm::dvec3 diffuse{1.0}, gloss{0.0};
         bool specular = false;
     };
@@ -412,6 +418,9 @@ struct Shader {
         const glm::dvec3 to_eye = camera.position - s.p;
         in.v_ts = normalize_or_zero(
             {glm::dot(to_eye, s.t), glm::dot(to_eye, s.b), glm::dot(to_eye, s.n)});
+        in.world = !(options.normal_maps && m.normal.present()) &&
+                   !(options.parallax && m.height.present());
+        in.v_world = normalize_or_zero(to_eye);
         glm::dvec2 uv_shifted = s.uv;
         if (options.parallax && m.height.present()) {
             double h =
@@ -440,17 +449,22 @@ struct Shader {
         const glm::dvec3 &p = surface.p, &t = surface.t, &b = surface.b, &n = surface.n;
         const bool directional = s.type == LightType::Directional;
         const glm::dvec3 to_light = directional ? -s.direction : s.position - p;
-        const glm::dvec3 l_ts = normalize_or_zero(
-            {glm::dot(to_light, t), glm::dot(to_light, b), glm::dot(to_light, n)});
-        // A light behind the surface, by the interpolated normal (l_ts.z) or
-        // the bumped one, lights none of it: the GPU programs' gate.
-        const double ndl = glm::dot(in.normal_ts, l_ts);
-        if (!(ndl > 0.0 && l_ts.z > 0.0))
+        // In world space the normal is n and the vectors are the unit ones, else their
+        // coordinates in the frame.
+        const glm::dvec3 normal = in.world ? n : in.normal_ts;
+        const glm::dvec3 l = in.world
+                                 ? normalize_or_zero(to_light)
+                                 : normalize_or_zero({glm::dot(to_light, t), glm::dot(to_light, b),
+                                                      glm::dot(to_light, n)});
+        // A light behind the surface, by the interpolated normal (l.z in the frame)
+        // or the bumped one, lights none of it: the GPU programs' gate.
+        const double ndl = glm::dot(normal, l);
+        if (!(ndl > 0.0 && (in.world || l.z > 0.0)))
             return glm::dvec3(0.0);
         glm::dvec3 term = ndl * in.diffuse;
         if (in.specular) {
-            glm::dvec3 halfway = normalize_or_zero(l_ts + in.v_ts);
-            double ndh = std::max(glm::dot(in.normal_ts, halfway), 0.0);
+            glm::dvec3 halfway = normalize_or_zero(l + (in.world ? in.v_world : in.v_ts));
+            double ndh = std::max(glm::dot(normal, halfway), 0.0);
             term += std::pow(ndh, double(surface.material->specular_power)) * in.gloss;
         }
         glm::dvec3 att(1.0);

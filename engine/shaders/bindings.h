@@ -32,6 +32,7 @@ constexpr int interpolant_uv = 0;          // UV times uv_scale
 constexpr int interpolant_eye = 1;         // vertex to eye, tangent space
 constexpr int interpolant_light = 2;       // vertex to light, tangent space
 constexpr int interpolant_attenuation = 3; // 0.5 + (light - p) * 0.5 / r
+constexpr int interpolant_normal = 4;      // world-space variants: the vertex normal
 // Spots: (s, t, depth / radius, q), the image at (s / q, t / q), inside the pyramid
 // where 0 <= s, t <= q.
 constexpr int interpolant_spot = 5;

@@ -68,6 +68,21 @@ void normalize(std::ostringstream& p, const std::string& dst, const std::string&
       << "MUL " << dst << ".xyz, " << src << ", len.x;\n";
 }
 
+// t and b of the light vertex program: the tangent frame's other two axes in world
+// space, unit length, signed as the scaled UVs (negative uv_scale mirrors them).
+void tangent_and_bitangent(std::ostringstream& p) {
+    for (const char* axis : {"t", "b"}) {
+        const int attribute =
+            axis[0] == 't' ? binding::texcoord_tangent : binding::texcoord_bitangent;
+        for (int row = 0; row < 3; ++row)
+            p << "DP3 " << axis << "."
+              << "xyz"[row] << ", direction[" << row << "], " << texcoord(attribute) << ";\n";
+        normalize(p, axis, axis);
+    }
+    p << "MUL t.xyz, t, uvScale.z;\n"
+         "MUL b.xyz, b, uvScale.w;\n";
+}
+
 } // namespace
 
 std::string LightFeatures::describe() const {
@@ -112,7 +127,8 @@ std::string AmbientFeatures::describe() const {
 //   vectors' squared length far above the guard (1e-30), where in radii it fell
 //   under it and the light went black;
 // - negative uv_scale: mirroring a texture axis mirrors the tangent frame.
-std::string light_vertex_program(Quality quality, LightType type, bool vertex_colors) {
+std::string light_vertex_program(Quality quality, LightType type, bool vertex_colors,
+                                 bool tangent_space) {
     using namespace binding;
     const bool directional = type == LightType::Directional;
     std::ostringstream p;
@@ -122,7 +138,7 @@ std::string light_vertex_program(Quality quality, LightType type, bool vertex_co
       << (type == LightType::Spot ? " spot"
           : directional           ? " directional"
                                   : "")
-      << "\n"
+      << (tangent_space ? "" : " world-space") << "\n"
       << "PARAM model[3] = { program.env[" << vp_model_row << ".." << vp_model_row + 2 << "] };\n"
       << "PARAM direction[3] = { program.env[" << vp_direction_row << ".." << vp_direction_row + 2
       << "] };\n"
@@ -135,21 +151,12 @@ std::string light_vertex_program(Quality quality, LightType type, bool vertex_co
       << "DP4 world.x, model[0], vertex.position;\n"
          "DP4 world.y, model[1], vertex.position;\n"
          "DP4 world.z, model[2], vertex.position;\n"
-      << "DP3 t.x, direction[0], " << texcoord(texcoord_tangent) << ";\n"
-      << "DP3 t.y, direction[1], " << texcoord(texcoord_tangent) << ";\n"
-      << "DP3 t.z, direction[2], " << texcoord(texcoord_tangent) << ";\n"
-      << "DP3 b.x, direction[0], " << texcoord(texcoord_bitangent) << ";\n"
-      << "DP3 b.y, direction[1], " << texcoord(texcoord_bitangent) << ";\n"
-      << "DP3 b.z, direction[2], " << texcoord(texcoord_bitangent) << ";\n"
       << "DP3 n.x, normalToWorld[0], " << texcoord(texcoord_normal) << ";\n"
       << "DP3 n.y, normalToWorld[1], " << texcoord(texcoord_normal) << ";\n"
       << "DP3 n.z, normalToWorld[2], " << texcoord(texcoord_normal) << ";\n";
-    normalize(p, "t", "t");
-    normalize(p, "b", "b");
     normalize(p, "n", "n");
-    // negative uv_scale: the tangent and bitangent follow the scaled UVs.
-    p << "MUL t.xyz, t, uvScale.z;\n"
-         "MUL b.xyz, b, uvScale.w;\n";
+    if (tangent_space)
+        tangent_and_bitangent(p);
     if (directional) {
         // The direction toward the light is the same everywhere, already a unit
         // vector; the attenuation interpolant at 0.5 is "no distance" for the
@@ -176,13 +183,23 @@ std::string light_vertex_program(Quality quality, LightType type, bool vertex_co
             p << "DP4 " << out(interpolant_spot) << "."
               << "xyzw"[row] << ", spot[" << row << "], world;\n";
     }
-    p << "MUL toEye.xyz, world, -vectorScale.y;\n"
-         "DP3 lightTs.x, toLight, t;\n"
-         "DP3 lightTs.y, toLight, b;\n"
-         "DP3 lightTs.z, toLight, n;\n"
-         "DP3 eyeTs.x, toEye, t;\n"
-         "DP3 eyeTs.y, toEye, b;\n"
-         "DP3 eyeTs.z, toEye, n;\n";
+    p << "MUL toEye.xyz, world, -vectorScale.y;\n";
+    if (!tangent_space) {
+        // No frame: the vectors as they are, and the normal beside them.
+        p << "MOV lightTs.xyz, toLight;\n"
+             "MOV eyeTs.xyz, toEye;\n"
+             "MOV "
+          << out(interpolant_normal)
+          << ".xyz, n;\n"
+             "MOV "
+          << out(interpolant_normal) << ".w, 1;\n";
+    } else
+        p << "DP3 lightTs.x, toLight, t;\n"
+             "DP3 lightTs.y, toLight, b;\n"
+             "DP3 lightTs.z, toLight, n;\n"
+             "DP3 eyeTs.x, toEye, t;\n"
+             "DP3 eyeTs.y, toEye, b;\n"
+             "DP3 eyeTs.z, toEye, n;\n";
     p << "MOV " << out(interpolant_light)
       << ".xyz, lightTs;\n"
          "MOV "
@@ -233,19 +250,24 @@ std::string light_fragment_program(const LightFeatures& f) {
         normalize(p, "n", "sample");
     } else if (f.normal == Source::Constant) {
         p << "MOV n, " << local(fp_normal) << ";\n";
-    } else {
+    } else if (f.tangent_space()) {
         p << "MOV n, {0, 0, 1, 0};\n";
+    } else {
+        normalize(p, "n", in(interpolant_normal));
     }
 
     // Specular through a surface: a light behind the surface, by its geometric
     // (interpolated vertex) normal or by the bumped normal, lights none of it,
     // neither diffuse nor specular. The reference applies the same gate, and it
     // is what lets the economy drop the faces a light is behind without a trace.
-    p << "DP3 terms.x, n, toLight;\n"
-         "SLT terms.z, 0, toLight.z;\n"
-         "SLT terms.w, 0, terms.x;\n"
-         "MUL terms.w, terms.w, terms.z;\n"
-         "MUL terms.x, terms.x, terms.w;\n";
+    p << "DP3 terms.x, n, toLight;\n";
+    if (f.tangent_space()) // in world space the two normals are one
+        p << "SLT terms.z, 0, toLight.z;\n"
+             "SLT terms.w, 0, terms.x;\n"
+             "MUL terms.w, terms.w, terms.z;\n";
+    else
+        p << "SLT terms.w, 0, terms.x;\n";
+    p << "MUL terms.x, terms.x, terms.w;\n";
     if (f.diffuse == Source::Texture)
         p << "TEX color, uv, " << texture(unit_diffuse) << ", 2D;\n";
     else

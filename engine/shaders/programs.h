@@ -43,6 +43,11 @@ struct LightFeatures {
     bool operator==(const LightFeatures& o) const { return key() == o.key(); }
     // "normal=texture diffuse=texture height=texture gloss=constant attenuation"
     std::string describe() const;
+    // Whether the variant lights in tangent space: only a normal map (or constant
+    // normal) and parallax need the frame. Without them the vectors and the normal
+    // are handed over in world space, so a frame that twists across a triangle (the
+    // tangents of a mesh without UVs turn about its poles) cannot bend the lighting.
+    bool tangent_space() const { return normal != Source::None || height != Source::None; }
 };
 
 struct AmbientFeatures {
@@ -58,8 +63,10 @@ struct AmbientFeatures {
 };
 
 // `vertex_colors`: also hands the mesh's colour (texcoord_color) to interpolant_color.
+// `tangent_space` false: the light and eye vectors in world space and the normal in
+// interpolant_normal, for the variants whose LightFeatures::tangent_space() is false.
 std::string light_vertex_program(Quality quality, LightType light = LightType::Point,
-                                 bool vertex_colors = false);
+                                 bool vertex_colors = false, bool tangent_space = true);
 std::string light_fragment_program(const LightFeatures& features);
 std::string ambient_vertex_program(bool vertex_colors = false);
 std::string ambient_fragment_program(const AmbientFeatures& features);

@@ -101,7 +101,10 @@ TEST(VertexColors, EveryTierMatchesTheReference) {
 // 49.79; the same knot with good UVs gives 33.84 / 49.6 in fast / tutorial: the fast
 // tier's figure is its per-vertex lighting of an 8-sided tube, not the frames.
 TEST(BrokenUVs, TheKnotShadesLikeItsNormalsInEveryTier) {
-    expect_within_bounds({"knot.json", {30.0, 46.5, 46.5}});
+    // 33.3 / 49.1 / 49.2 dB before issue 22 (tangents derived from the normals twist
+    // across the tube's triangles, and lighting in that frame bent the shading), 63.39
+    // / 62.52 / 66.60 lit in world space.
+    expect_within_bounds({"knot.json", {60.0, 59.5, 63.5}});
 }
 
 // What each scene's reported programs cost, summed: a scene without vertex colours pays
@@ -130,12 +133,14 @@ TEST(VertexColors, ScenesWithoutThemPayNothing) {
         GTEST_SKIP() << "counts taken on llvmpipe, this is " << renderer;
     struct Expected {
         std::string scene;
-        // fast, tutorial, precise, as before issue 21 (fast as since issue 22: the
-        // tutorial's programs with precise's computed attenuation)
+        // fast, tutorial, precise, as before issue 21, but for issue 22: fast is the
+        // tutorial's programs with precise's computed attenuation, and materials
+        // without a normal map or parallax light in world space (a vertex program
+        // of their own beside the tangent-space one)
         int instructions[3];
     };
-    const Expected expected[] = {{source_path("configs/gold.json"), {106, 102, 106}},
-                                 {content("knot.json"), {85, 83, 85}}};
+    const Expected expected[] = {{source_path("configs/gold.json"), {133, 129, 133}},
+                                 {content("knot.json"), {111, 109, 111}}};
     for (const Expected& e : expected)
         for (int t = 0; t < 3; ++t) {
             SCOPED_TRACE(e.scene + " " + quality_name(kTiers[t]));

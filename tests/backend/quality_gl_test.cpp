@@ -50,7 +50,7 @@ const Bound bounds[] = {
     {"normal_dx.json", 1.0, 51.5, 51.0, 58.5},      // 54.91 / 54.34 / 61.53
     {"height_only.json", 1.0, 55.5, 55.5, 58.0},    // 58.78 / 58.63 / 61.45
     {"orbit_camera.json", 3.0, 50.0, 49.0, 55.0},   // 53.30 / 52.47 / 58.37
-    {"nonormals.json", 1.0, 62.5, 62.5, 62.0},      // 65.70 / 65.56 / 65.43
+    {"nonormals.json", 1.0, 68.0, 68.0, 68.5},      // 71.28 / 71.29 / 71.49
     {"custom_program.json", 2.5, 48.5, 48.5, 52.5}, // 51.89 / 51.89 / 55.57: the custom
                                                     // program keeps its own texture
                                                     // attenuation in every tier

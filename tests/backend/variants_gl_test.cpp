@@ -89,6 +89,8 @@ std::vector<Snapshot> snapshots() {
     glowing.emissive = Source::Texture;
     return {{"light_vertex_tutorial.arb", light_vertex_program(Quality::Tutorial)},
             {"light_vertex_fast.arb", light_vertex_program(Quality::Fast)},
+            {"light_vertex_world.arb",
+             light_vertex_program(Quality::Fast, LightType::Point, false, false)},
             {"light_fragment_tutorial_stone.arb", light_fragment_program(stone)},
             {"light_fragment_fast_stone.arb", light_fragment_program(fast_stone)},
             {"light_fragment_precise_gold.arb", light_fragment_program(gold)},
