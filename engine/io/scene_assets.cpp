@@ -33,6 +33,20 @@ using json_reader::child;
 
 namespace {
 
+// framed_background moved to the nearest grey the scene's 8-bit output holds
+// exactly (with its exposure and the clamp curve): 0.18 itself rounds, by 0.34 of
+// a level in sRGB, on every background pixel, which held a framed model's error
+// against the reference near 57.3 dB whatever the tier. Other curves keep 0.18.
+double framed_background_of(const ColorPipeline& color) {
+    if (color.tone != ToneCurve::Clamp)
+        return framed_background;
+    const double scale = exposure_scale(color.exposure_ev);
+    const bool srgb = color.output == ColorEncoding::Srgb;
+    const double shown = framed_background * scale;
+    const double level = std::round((srgb ? linear_to_srgb(shown) : shown) * 255.0) / 255.0;
+    return (srgb ? srgb_to_linear(level) : level) / scale;
+}
+
 Slot texture_slot(int texture) {
     Slot slot;
     slot.kind = Slot::Kind::Texture;
@@ -587,7 +601,7 @@ void load_scene_assets(Scene& scene, Diagnostics& diag, LoadRecord& record,
         if (record.options.background)
             scene.background = *record.options.background;
         else if (!record.camera_given && !record.background_given)
-            scene.background = glm::vec3(framed_background);
+            scene.background = glm::vec3(float(framed_background_of(scene.color)));
         warn_of_view(scene, diag);
         warn_float_precision(scene, diag);
     }

@@ -135,10 +135,18 @@ TEST_F(Background, TheScenesKeyTheOptionAndTheFramedGreyShowWhereNoObjectIs) {
     const std::vector<float> hex = corner(scene, "--background '#808080'");
     for (float c : hex)
         EXPECT_NEAR(c, 0.2158, 1e-4);
-    // A one-line scene, framed: grey, not black, so that a black model shows.
+    // A one-line scene, framed: grey, not black, so that a black model shows; the
+    // grey nearest 0.18 that the 8-bit output holds exactly (linear 46/255, sRGB
+    // 118/255), so that its pixels add no rounding to the error against the
+    // reference (0.34 of a level on every one for 0.18 in sRGB).
     fs::copy_file(data("view/box.obj"), dir_ / "box.obj");
     const std::string bare = write("bare.json", R"({"objects": [{"mesh": "box.obj"}]})");
-    EXPECT_EQ(corner(bare, ""), (std::vector<float>{0.18f, 0.18f, 0.18f}));
+    for (float c : corner(bare, ""))
+        EXPECT_FLOAT_EQ(c, 46.0f / 255.0f);
+    const std::string srgb =
+        write("srgb.json", R"({"color": {"output": "srgb"}, "objects": [{"mesh": "box.obj"}]})");
+    for (float c : corner(srgb, "")) // the float image holds the encoded output
+        EXPECT_NEAR(c, 118.0 / 255.0, 1e-6);
     // The default of a scene with a camera stays black.
     EXPECT_EQ(corner(data("view/lamp.json"), ""), (std::vector<float>{0.0f, 0.0f, 0.0f}));
 }
