@@ -21,10 +21,10 @@ namespace {
 
 constexpr int W = 128, H = 96;
 const Quality kTiers[] = {Quality::Fast, Quality::Tutorial, Quality::Precise};
-// The fast tier normalizes the light vector per vertex, which on floor.json's
-// four vertices 7 m away is far from the value under the lamp (its documented
-// error on large triangles): exact values are checked in the other two.
-const Quality kExactTiers[] = {Quality::Tutorial, Quality::Precise};
+// Every tier normalizes per fragment since issue 22, so the exact values are checked
+// in all three (the fast tier's per-vertex vectors were far from them on floor.json's
+// four vertices 7 m away).
+const Quality kExactTiers[] = {Quality::Fast, Quality::Tutorial, Quality::Precise};
 
 RenderSettings settings_for(Quality quality) {
     RenderSettings settings;
@@ -223,16 +223,17 @@ void PrintTo(const Bound& b, std::ostream* out) {
          << b.exposure_ev;
 }
 
-// Measured fast / tutorial / precise in the comments.
+// Measured fast / tutorial / precise in the comments; fast since issue 22 (per
+// fragment): 52.11 / 60.37 / 58.45 / 48.73 / 61.61, its bounds about 3 dB under.
 // The 8-bit tiers with a tone curve sum in the float target, so tutorial and
 // precise then differ only by the attenuation texture.
 const Bound bounds[] = {
-    {"tutorial.json", 2.5, ToneCurve::Clamp, 0.0, 1.0, 34.9, 49.2, 50.0},  // 37.96 / 52.18 / 53.04
-    {"gold.json", 1.0, ToneCurve::Clamp, 0.0, 1.0, 39.5, 57.4, 58.5},      // 42.51 / 60.40 / 61.54
-    {"emissive.json", 1.0, ToneCurve::Clamp, -1.0, 1.0, 44.1, 55.4, 57.4}, // 47.11 / 58.41 / 60.37
-    {"tutorial.json", 2.5, ToneCurve::Reinhard, 0.0, 3.0, 34.7, 45.7,
+    {"tutorial.json", 2.5, ToneCurve::Clamp, 0.0, 1.0, 49.0, 49.2, 50.0},  // 37.96 / 52.18 / 53.04
+    {"gold.json", 1.0, ToneCurve::Clamp, 0.0, 1.0, 57.0, 57.4, 58.5},      // 42.51 / 60.40 / 61.54
+    {"emissive.json", 1.0, ToneCurve::Clamp, -1.0, 1.0, 55.0, 55.4, 57.4}, // 47.11 / 58.41 / 60.37
+    {"tutorial.json", 2.5, ToneCurve::Reinhard, 0.0, 3.0, 45.5, 45.7,
      45.7},                                                          // 37.72 / 48.70 / 48.72
-    {"gold.json", 1.0, ToneCurve::Aces, 1.0, 2.0, 39.0, 56.6, 58.3}, // 41.99 / 59.62 / 61.26
+    {"gold.json", 1.0, ToneCurve::Aces, 1.0, 2.0, 58.5, 56.6, 58.3}, // 41.99 / 59.62 / 61.26
 };
 
 class SrgbTiers : public ::testing::TestWithParam<Bound> {};

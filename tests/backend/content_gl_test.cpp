@@ -93,7 +93,7 @@ void expect_within_bounds(const Bounds& b) {
 // and a reference without them in the light term (a planted fault): 16.73 / 17.35 /
 // 17.36 dB.
 TEST(VertexColors, EveryTierMatchesTheReference) {
-    expect_within_bounds({"colored_lit.json", {34.0, 61.0, 64.0}});
+    expect_within_bounds({"colored_lit.json", {63.0, 61.0, 64.0}}); // fast 66.42 since issue 22
 }
 
 // The knot with broken UVs (every vt 0 or 0.1). Before: 35.56 / 34.51 / 34.51 dB,

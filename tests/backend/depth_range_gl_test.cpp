@@ -90,6 +90,9 @@ struct Case {
 
 using LV = RenderSettings::LightVolumes;
 
+// Fast bounds: about 3 dB under the fast tier's figures since issue 22, when it
+// became per-fragment (the first figure of the comments below, where there is one, is
+// the per-vertex tier's before it, whose bounds were loose by design).
 const Case cases[] = {
     // Before: 18.64 / 33.54 / 33.55 dB, two lines of false shadow across the lit floor
     // (the volume drawn with depth clamping, which turns near clipping off: its vertex
@@ -100,18 +103,18 @@ const Case cases[] = {
      on_vertex,
      [] { return off_the_caster(on_vertex()); },
      LV::Auto,
-     {15.5, 55.5, 57.0}},
+     {55.0, 55.5, 57.0}},
     // Before: 19.36 / 31.04 / 31.04 dB; with near clipping alone 19.53 / 51.77 / 52.00,
     // two pixels counted by the slivers of the faces edge-on to the eye.
     // Measured: 19.53 / 59.16 / 60.61; base 19.62 / 59.24 / 60.66.
-    {"on_an_edge", on_edge, [] { return off_the_caster(on_edge()); }, LV::Auto, {16.5, 56.0, 57.5}},
+    {"on_an_edge", on_edge, [] { return off_the_caster(on_edge()); }, LV::Auto, {55.5, 56.0, 57.5}},
     // Before: 17.46 / 38.02 / 38.03 dB. Measured: 17.49 / 58.14 / 60.07; base 17.52 /
     // 58.14 / 60.07.
     {"on_a_face",
      on_a_face,
      [] { return off_the_caster(on_a_face()); },
      LV::Auto,
-     {14.5, 55.0, 57.0}},
+     {54.5, 55.0, 57.0}},
     // Before (and with near clipping alone): 18.62 / 31.33 / 31.33 dB, the box's faces
     // beside the eye, caps seen almost edge-on, pushed behind the floor by the slope
     // term of the caps' polygon offset. Measured: 18.75 / 58.58 / 60.23; base (1e-3
@@ -120,7 +123,7 @@ const Case cases[] = {
      [] { return inside_the_caster(on_vertex()); },
      [] { return off_the_caster(on_vertex()); },
      LV::Auto,
-     {15.5, 55.5, 57.0}},
+     {55.0, 55.5, 57.0}},
     // Before: 20.65 / 21.03 / 21.03 dB, the back wall missing (light volumes marking
     // through the 24-bit depth) and the shadows in streaks. Measured: 31.44 / 53.48 /
     // 55.99, its base's to the hundredth.
@@ -128,32 +131,32 @@ const Case cases[] = {
      [] { return deep_range(); },
      [] { return clean_range(deep_range()); },
      LV::Auto,
-     {28.5, 50.5, 53.0}},
+     {51.0, 50.5, 53.0}},
     // Before: 28.04 / 30.64 / 30.64 dB (the streaks alone). Measured: 31.43 / 53.48 /
     // 55.99, as its base.
     {"deep_range_light_volumes_off",
      [] { return deep_range(); },
      [] { return clean_range(deep_range()); },
      LV::Off,
-     {28.5, 50.5, 53.0}},
+     {51.0, 50.5, 53.0}},
     // Before: 20.65 / 21.03 / 21.03 dB. Measured: 31.44 / 53.48 / 55.99, as its base.
     {"deep_range_light_volumes_on",
      [] { return deep_range(); },
      [] { return clean_range(deep_range()); },
      LV::On,
-     {28.5, 50.5, 53.0}},
+     {51.0, 50.5, 53.0}},
     // Before: 21.03 / 21.44 / 21.44 dB. Measured: 31.44 / 53.37 / 55.92, as its base.
     {"deep_range_unshadowed",
      [] { return deep_range(false); },
      [] { return clean_range(deep_range(false)); },
      LV::Auto,
-     {28.5, 50.5, 53.0}},
+     {51.0, 50.5, 53.0}},
     // Before: 30.87 / 39.20 / 39.27 dB. Measured: 31.43 / 53.37 / 55.92, as its base.
     {"deep_range_unshadowed_light_volumes_off",
      [] { return deep_range(false); },
      [] { return clean_range(deep_range(false)); },
      LV::Off,
-     {28.5, 50.5, 53.0}},
+     {51.0, 50.5, 53.0}},
 };
 
 void PrintTo(const Case& c, std::ostream* out) {

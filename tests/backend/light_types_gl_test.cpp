@@ -117,9 +117,10 @@ TEST_P(LightTypesGpu, UsefulFragmentsAreWhatTheLightReaches) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Tiers, LightTypesGpu,
-                         // The fast tier normalizes per vertex: on a floor of two
-                         // triangles it is far from the reference by design.
-                         ::testing::Values(Quality::Tutorial, Quality::Precise),
+                         // Every tier: the fast one normalizes per fragment since
+                         // issue 22 (per vertex, on a floor of two triangles, it was
+                         // far from the reference and left out).
+                         ::testing::Values(Quality::Fast, Quality::Tutorial, Quality::Precise),
                          [](const ::testing::TestParamInfo<Quality>& info) {
                              return std::string(quality_name(info.param));
                          });

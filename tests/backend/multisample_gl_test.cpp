@@ -156,7 +156,8 @@ TEST(MultisampleGl, ShadowsAndLightVolumesPerSampleMatchTheSupersampledReference
     // 29.69 / 59.94 / 61.81 (fast lights per vertex: 29.30 at one sample); sRGB:
     // 27.53 / 60.62 / 62.38. Constant materials: the shading point and the
     // resolve's space are the next tests'; this one holds the stencil passes.
-    const double bounds[2][3] = {{26.5, 56.9, 58.8}, {24.5, 57.5, 59.3}};
+    // Fast since issue 22 (per fragment): 59.70 linear, 62.18 sRGB at 4 samples.
+    const double bounds[2][3] = {{56.5, 56.9, 58.8}, {59.0, 57.5, 59.3}};
     for (int t = 0; t < 6; ++t) {
         const bool srgb = t >= 3;
         const Quality q = tiers[t % 3];

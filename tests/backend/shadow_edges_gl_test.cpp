@@ -66,7 +66,8 @@ Case file_case(const char* name, const char* file, glm::dvec3 outward, double fa
 const Case cases[] = {
     // Before: 19.50 dB in every tier, the quarter of the floor that holds the shadow
     // lit and the rest shadowed. Measured: 57.84 / 59.18 / 61.18 (base 37.38 / 59.19 /
-    // 61.18: the fast tier lights the box's faces per vertex, worse 1e-4 m off them).
+    // 61.18: the fast tier lit the box's faces per vertex before issue 22, worse 1e-4 m
+    // off them; now 59.00).
     file_case("on_vertex", "on_vertex.json", {1, 1, 1}, 54.5, 56.0, 58.0),
     // Before: 21.76 dB in every tier. Measured: 58.98 / 60.15 / 61.58.
     file_case("on_edge", "on_edge.json", {1, 1, 0}, 55.5, 57.0, 58.5),
@@ -79,8 +80,8 @@ const Case cases[] = {
     // pixels out. Measured: 57.84 / 59.18 / 61.18, 400 left out.
     file_case("sheet_on_vertex", "sheet_on_vertex.json", {0, 1, 0}, 54.5, 56.0, 58.0),
     // Before: 21.50 dB in every tier. Measured: 43.57 / 59.18 / 61.25 (base 39.09 in
-    // the fast tier: the stretched box's faces lit per vertex).
-    {"turned_box_vertex", turned_box, turned_box_outward, {40.5, 56.0, 58.0}},
+    // the fast tier: the stretched box's faces lit per vertex; 59.10 since issue 22).
+    {"turned_box_vertex", turned_box, turned_box_outward, {56.0, 56.0, 58.0}},
 };
 
 // The same scene with its light (and a spot's target, so that its axis stays) moved
@@ -158,13 +159,7 @@ TEST_P(LightOnCaster, OnTheSurfaceCastsWhatJustOutsideCasts) {
         std::vector<bool> keep(std::size_t(W) * H);
         for (std::size_t i = 0; i < keep.size(); ++i)
             keep[i] = !on_reference.shadow_boundary[i] && !off_reference.shadow_boundary[i] &&
-                      !spot_edge[i] &&
-                      // The fast tier lights per vertex: the caster's vertex at the light
-                      // has no direction to it, one 1e-4 m off has the whole of one, and
-                      // the faces around it, lit edge-on, differ by up to 69 levels. An
-                      // error of the tier's lighting (the base scene has it against the
-                      // reference), not of shadows: the fast tier compares the floor.
-                      (q != Quality::Fast || on_reference.object[i] == 0);
+                      !spot_edge[i];
         const Picture a = render_frame(on, tier(q), view), b = render_frame(off, tier(q), view);
         // Two levels: the move changes the light's vectors by 1e-4 m, a hundredth of a
         // level, which float rounding may carry across a level boundary.

@@ -132,26 +132,29 @@ struct Case {
     double bound[3];
 };
 
+// Fast bounds: about 3 dB under the fast tier's figures since issue 22, when it
+// became per-fragment (the first figure of the comments below, where there is one, is
+// the per-vertex tier's before it, whose bounds were loose by design).
 const Case cases[] = {
     // Before: 11.35 / 17.00 / 17.00 dB, the mirrored objects inside out.
     // Measured: 12.85 / 52.70 / 54.76. Fast is the floor's two 10 m triangles
     // lit per vertex, as on every big floor (see the README's tiers).
-    {"mirrored", [] { return load(stability("mirrored.json")); }, {10.0, 49.5, 51.5}},
+    {"mirrored", [] { return load(stability("mirrored.json")); }, {50.0, 49.5, 51.5}},
     // Before: 18.91 / 50.24 / 50.36 dB against the gated reference: a highlight
     // on the top of the floor from a light under it. Measured: 18.91 / 58.66 / 60.43.
-    {"specular_below", [] { return load(stability("specular_below.json")); }, {16.0, 55.5, 57.0}},
+    {"specular_below", [] { return load(stability("specular_below.json")); }, {57.0, 55.5, 57.0}},
     // Before: 17.43 / 16.00 / 15.95 dB: the duplicates lit twice.
     // Measured: 16.22 / 54.84 / 58.52.
-    {"coplanar", [] { return load(stability("coplanar.json")); }, {13.0, 51.5, 55.5}},
+    {"coplanar", [] { return load(stability("coplanar.json")); }, {52.5, 51.5, 55.5}},
     // Before: 12.35 dB in every tier: the 32768-wide texture sampled black.
     // Measured: 16.49 / 52.98 / 54.17 (downscaled to 16384 on llvmpipe).
-    {"wide_texture", [] { return load(stability("wide_texture.json")); }, {13.5, 50.0, 51.0}},
+    {"wide_texture", [] { return load(stability("wide_texture.json")); }, {50.0, 50.0, 51.0}},
     // Before: 40.15 / 35.60 / 35.57 dB: a band along the seam.
     // Measured: 45.75 / 63.23 / 64.59.
-    {"mirrored_uv_seam", [] { return load(stability("seam.json")); }, {42.5, 60.0, 61.5}},
+    {"mirrored_uv_seam", [] { return load(stability("seam.json")); }, {61.0, 60.0, 61.5}},
     // Before: 20.02 / 25.01 / 25.00 dB: bevels lit from the wrong side.
     // Measured: 20.52 / 57.60 / 59.31.
-    {"negative_uv_scale", [] { return load(stability("uv_negative.json")); }, {17.5, 54.5, 56.0}},
+    {"negative_uv_scale", [] { return load(stability("uv_negative.json")); }, {55.0, 54.5, 56.0}},
     // Before: 29.82 / 29.82 / 41.05 dB: the half-float sum stalls. Measured:
     // 29.82 / 29.82 / 62.51; the 8-bit tiers round each light's 1/1024 to
     // nothing, which is what they are (the README says so).
@@ -161,17 +164,17 @@ const Case cases[] = {
     // absolute normalization floor). Measured: 31.43 / 53.37 / 55.92 at all four.
     {"scaled_1e-16",
      [] { return scaled(load(stability("room.json")), 1e-16); },
-     {28.5, 50.5, 53.0}},
+     {51.0, 50.5, 53.0}},
     {"scaled_1e-12",
      [] { return scaled(load(stability("room.json")), 1e-12); },
-     {28.5, 50.5, 53.0}},
-    {"scaled_1e12", [] { return scaled(load(stability("room.json")), 1e12); }, {28.5, 50.5, 53.0}},
-    {"scaled_1e16", [] { return scaled(load(stability("room.json")), 1e16); }, {28.5, 50.5, 53.0}},
+     {51.0, 50.5, 53.0}},
+    {"scaled_1e12", [] { return scaled(load(stability("room.json")), 1e12); }, {51.0, 50.5, 53.0}},
+    {"scaled_1e16", [] { return scaled(load(stability("room.json")), 1e16); }, {51.0, 50.5, 53.0}},
     // Before: 26.76 / 27.18 / 27.17 dB, float world space 1e7 m out.
     // Measured: 31.43 / 53.37 / 55.92.
     {"translated_1e7",
      [] { return translated(load(stability("room.json")), glm::dvec3(1e7)); },
-     {28.5, 50.5, 53.0}},
+     {51.0, 50.5, 53.0}},
 };
 
 void PrintTo(const Case& c, std::ostream* out) {

@@ -87,7 +87,8 @@ Scene with_gold_normal(Scene scene, const glm::vec3& normal) {
 }
 
 // A 2 m decal (its own vertices, a 3x3 grid) lying in the plane of a 20 m white
-// floor (20x20 cells, so that the fast tier's per-vertex vectors hold), listed
+// floor (20x20 cells, so that the fast tier's per-vertex vectors held before issue
+// 22), listed
 // after it, lit from above and seen at a slant; `offset`: its material asks for
 // Doom 3's polygonOffset.
 Scene decal_scene(bool offset) {
@@ -142,55 +143,58 @@ struct Case {
     double bound[3];
 };
 
+// Fast bounds: about 3 dB under the fast tier's figures since issue 22, when it
+// became per-fragment (the first figure of the comments below, where there is one, is
+// the per-vertex tier's before it, whose bounds were loose by design).
 const Case cases[] = {
     // The bases: the room as the stability tests know it, lit by a spot, by a sun.
-    {"room", [] { return room(); }, {28.5, 50.5, 53.0}},            // 31.44 / 53.37 / 55.92
-    {"spot_room", [] { return spot_room(8); }, {40.5, 54.0, 55.0}}, // 43.76 / 57.15 / 57.96
-    {"sun_room", [] { return sun_room(100); }, {40.5, 50.5, 51.5}}, // 43.64 / 53.34 / 54.33
+    {"room", [] { return room(); }, {51.0, 50.5, 53.0}},            // 31.44 / 53.37 / 55.92
+    {"spot_room", [] { return spot_room(8); }, {54.0, 54.0, 55.0}}, // 43.76 / 57.15 / 57.96
+    {"sun_room", [] { return sun_room(100); }, {50.0, 50.5, 51.5}}, // 43.64 / 53.34 / 54.33
     // Before: 7.96 / 8.12 / 8.12 dB, nearly black. Measured: 30.38 / 50.42 / 51.71 (the
     // attenuation is 1 everywhere, as at radius 1e3).
-    {"point_radius_1e16", [] { return with_radius(room(), 1e16); }, {27.5, 47.5, 48.5}},
+    {"point_radius_1e16", [] { return with_radius(room(), 1e16); }, {47.0, 47.5, 48.5}},
     // Before: 18.81 / 18.86 / 18.86 dB. Measured: 43.20 / 56.50 / 57.15.
-    {"spot_radius_1e16", [] { return spot_room(1e16); }, {40.0, 53.5, 54.0}},
+    {"spot_radius_1e16", [] { return spot_room(1e16); }, {53.5, 53.5, 54.0}},
     // Before: 24.93 / 24.91 / 24.91 dB, no highlights or parallax. Measured: 43.64 / 53.34 / 54.33,
     // as sun_room.
-    {"sun_far_1e16", [] { return sun_room(1e16); }, {40.5, 50.5, 51.5}},
+    {"sun_far_1e16", [] { return sun_room(1e16); }, {50.0, 50.5, 51.5}},
     // Tone curves fed 1e20: every lit pixel is white. Their base is the same curve at
     // 1e3, already saturated, where any error of N.L is magnified a thousand times:
     // 24.80 / 26.84 / 46.82.
     {"aces_1e3_linear",
      [] { return toned(room(), ToneCurve::Aces, ColorEncoding::Linear, 1e3); },
-     {22.0, 24.0, 44.0}},
+     {43.5, 24.0, 44.0}},
     // Before: 1.50 / 1.49 / 1.50 dB, the lit frame black, 31,274 black
     // mismatches and no NaN counted. Measured: 24.94 / 25.81 / 41.14.
     {"aces_1e20_linear",
      [] { return toned(room(), ToneCurve::Aces, ColorEncoding::Linear, 1e20); },
-     {22.0, 23.0, 38.0}},
+     {38.0, 23.0, 38.0}},
     // Before: 8.11 / 8.20 / 8.24 dB, 695 black mismatches. Measured: 26.63 / 27.50 / 42.83.
     {"aces_1e20_srgb",
      [] { return toned(room(), ToneCurve::Aces, ColorEncoding::Srgb, 1e20); },
-     {23.5, 24.5, 40.0}},
+     {39.5, 24.5, 40.0}},
     // Before: 24.65 / 23.31 / 26.65 dB, black where
     // 1 + x passed 8.5e37 (a sum of lights beyond the loader's 1e30 each). Measured: 25.00 / 25.86
     // / 41.20.
     {"reinhard_1e38_linear",
      [] { return toned(room(), ToneCurve::Reinhard, ColorEncoding::Linear, 1e38); },
-     {22.0, 23.0, 38.0}},
+     {38.0, 23.0, 38.0}},
     // Before: Inf in 27 pixels of the fast tier / 54.13 / 57.00 dB. Measured: 39.24 / 54.13
     // / 57.00.
-    {"specular_power_1e30", [] { return with_specular_power(room(), 1e30f); }, {36.0, 51.0, 54.0}},
+    {"specular_power_1e30", [] { return with_specular_power(room(), 1e30f); }, {51.5, 51.0, 54.0}},
     // The gold sphere's constant normal (1, 1, 1), and the same times 3e38. Before:
     // 28.97 / 32.40 / 32.41 dB, the normal zero. Measured: 31.51 / 53.34 / 55.81 for both.
     // A decal in its surface's plane, with "polygon_offset". Before (no such key), it
     // fought the floor pixel by pixel, in the reference too (double rounding picked
     // one or the other): 22.46 / 22.26 / 22.27 dB. Measured: 43.03 / 54.78 / 60.30.
-    {"decal", [] { return decal_scene(true); }, {40.0, 51.5, 57.0}},
+    {"decal", [] { return decal_scene(true); }, {56.0, 51.5, 57.0}},
     {"constant_normal_1",
      [] { return with_gold_normal(room(), glm::vec3(1.0f)); },
-     {28.5, 50.5, 53.0}},
+     {50.5, 50.5, 53.0}},
     {"constant_normal_3e38",
      [] { return with_gold_normal(room(), glm::vec3(3e38f)); },
-     {28.5, 50.5, 53.0}},
+     {50.5, 50.5, 53.0}},
 };
 
 void PrintTo(const Case& c, std::ostream* out) {
