@@ -125,14 +125,11 @@ bool samples_mipmaps(const RenderSettings& settings) {
 int attenuation_texture_size(const RenderSettings& settings) {
     if (settings.attenuation_size > 0)
         return std::clamp(settings.attenuation_size, attenuation_size_min, attenuation_size_max);
-    switch (settings.quality) {
-    case Quality::Tutorial:
-        return 64;
-    case Quality::Fast:
-    case Quality::Precise:
-        return 64; // only custom programs and the naive path read it
-    }
-    return 64;
+    return 64; // every tier's default: 32 is within 1 dB of it, 16 is not
+}
+
+int tier_attenuation_size(const RenderSettings& settings) {
+    return computes_attenuation(settings.quality) ? 0 : attenuation_texture_size(settings);
 }
 
 bool sphere_touches_box(const glm::dvec3& center, double radius, const glm::dvec3& min,

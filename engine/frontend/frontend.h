@@ -87,8 +87,12 @@ RenderSettings settings_of(const Scene& scene);
 // without them unless `mipmaps_chosen`, the filtering the tutorial drew with and, on
 // llvmpipe, most of what a frame's lookups cost (docs/quality.md: Quality tiers).
 bool samples_mipmaps(const RenderSettings& settings);
-// The attenuation texture's size a tier uses, or 0 when it needs none.
+// The attenuation texture's side, where one is made (the tutorial tier's programs, the
+// naive path and custom programs read it: BackEnd::needs_attenuation_texture).
 int attenuation_texture_size(const RenderSettings& settings);
+// The side reports name for the tier's own programs: 0 where they compute the
+// attenuation instead (computes_attenuation: fast and precise).
+int tier_attenuation_size(const RenderSettings& settings);
 
 // What a plan must know of the framebuffer it is for: whether it stores sRGB
 // (GL_FRAMEBUFFER_SRGB encodes writes there) and whether it stores floats.

@@ -25,8 +25,7 @@ bool build_settings(const Scene& scene, const Bench& b, std::vector<Setting>& se
         comparable.mipmaps = false;
         s.comparable = build_renderer(scene, comparable);
         s.row.tier = quality_name(quality);
-        s.row.attenuation_size =
-            computes_attenuation(quality) ? 0 : attenuation_texture_size(s.settings);
+        s.row.attenuation_size = tier_attenuation_size(s.settings);
         s.row.antialias = s.timed ? s.timed->settings().antialias : samples;
         settings.push_back(std::move(s));
         return bool(settings.back().timed && settings.back().comparable);
@@ -68,8 +67,7 @@ bool build_mode_settings(const Scene& scene, const Bench& b, std::vector<Setting
         parse_mipmaps(mode.mipmaps, &s.settings);
         s.timed = build_renderer(scene, s.settings);
         s.row.tier = quality_name(s.settings.quality);
-        s.row.attenuation_size =
-            computes_attenuation(s.settings.quality) ? 0 : attenuation_texture_size(s.settings);
+        s.row.attenuation_size = tier_attenuation_size(s.settings);
         s.row.mode = mode.economy ? "economy" : "naive";
         s.row.mipmaps = mode.mipmaps;
         built = bool(s.timed) && built;

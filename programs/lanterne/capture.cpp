@@ -41,6 +41,12 @@ const char* texture_filtering_text(const Capture& c) {
                : "trilinear with mipmaps (--mipmaps on)";
 }
 
+// null where the tier computes attenuation in its program
+nlohmann::json attenuation_size_json(const RenderSettings& settings) {
+    const int side = tier_attenuation_size(settings);
+    return side ? nlohmann::json(side) : nlohmann::json(nullptr);
+}
+
 nlohmann::json report_header(const Capture& c) {
     return {{"lanterne_version", version()},
             {"scene", c.scene.file},
@@ -55,10 +61,7 @@ nlohmann::json report_header(const Capture& c) {
             {"quality", quality_name(c.settings.quality)},
             {"economy", c.settings.economy},
             {"antialias", c.settings.antialias},
-            // null where the tier computes attenuation in its program
-            {"attenuation_size", computes_attenuation(c.settings.quality)
-                                     ? nlohmann::json(nullptr)
-                                     : nlohmann::json(attenuation_texture_size(c.settings))},
+            {"attenuation_size", attenuation_size_json(c.settings)},
             {"texture_filtering", texture_filtering_text(c)}};
 }
 
