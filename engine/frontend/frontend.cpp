@@ -571,6 +571,13 @@ void cull_light(const LightReach& reach, const std::vector<glm::dvec4>& frustum,
     }
 }
 
+// Whether plan_light_volume's "auto" rule decides the light's volume, by whether a
+// drawn cluster reaches past the sphere's depth (point lights with the economy).
+bool volume_by_depth(const RenderSettings& settings, const LightReach& reach) {
+    return settings.economy && settings.light_volumes == RenderSettings::LightVolumes::Auto &&
+           !reach.spot && std::isfinite(reach.reach);
+}
+
 // Whether the box reaches nearer to the eye or farther from it than the sphere does.
 bool past_sphere_depth(const glm::dmat4& view, const glm::dvec3& min, const glm::dvec3& max,
                        const glm::dvec3& center, double radius) {
@@ -611,6 +618,7 @@ Interaction interaction_of(const Scene& scene, const CullData& cull, const Rende
         interaction.textures = engine_textures;
     }
     const bool economy = settings.economy;
+    const bool by_depth = volume_by_depth(settings, reach); // else nobody asks
     for (const Cluster& cluster :
          cull.objects[std::size_t(d.object)].submeshes[std::size_t(d.submesh)]) {
         if (economy && settings.cull_clusters) {
@@ -629,7 +637,8 @@ Interaction interaction_of(const Scene& scene, const CullData& cull, const Rende
         }
         interaction.past_sphere_depth =
             interaction.past_sphere_depth ||
-            past_sphere_depth(plan.view, cluster.min, cluster.max, light.position, reach.reach);
+            (by_depth &&
+             past_sphere_depth(plan.view, cluster.min, cluster.max, light.position, reach.reach));
         if (!interaction.ranges.empty() &&
             interaction.ranges.back().first + interaction.ranges.back().count ==
                 cluster.range.first)
@@ -655,9 +664,9 @@ void plan_light_volume(const RenderSettings& settings, const LightReach& reach,
         !std::isfinite(reach.reach))
         return;
     using LV = RenderSettings::LightVolumes;
-    pass.light_volume = settings.light_volumes == LV::On ||
-                        (settings.light_volumes == LV::Auto && draws_past_depth &&
-                         pass.scissor.area() >= light_volume_min_area);
+    pass.light_volume =
+        settings.light_volumes == LV::On || (volume_by_depth(settings, reach) && draws_past_depth &&
+                                             pass.scissor.area() >= light_volume_min_area);
     // The radius itself. Linear filtering of the attenuation texture lights a little
     // past it (up to a texel's diagonal beyond the last texel inside, 5% of the radius
     // at 64^3), light the exact equation and the reference do not have: the volume cuts
