@@ -89,6 +89,20 @@ std::size_t count(const std::string& text, const std::string& what) {
     return n;
 }
 
+// The note lines ("\n  A: by B\n") bench prints for each row dominated by a row
+// without `with`, where the row itself has it.
+template <class With>
+std::vector<std::string> dominated_by_rows_without(const nlohmann::json& rows, With with) {
+    std::vector<std::string> lines;
+    for (const nlohmann::json& row : rows)
+        if (row["pareto"] == "dominated" && with(row))
+            for (const nlohmann::json& other : rows)
+                if (other["label"] == row["dominated_by"] && !with(other))
+                    lines.push_back("\n  " + row["label"].get<std::string>() + ": by " +
+                                    other["label"].get<std::string>() + "\n");
+    return lines;
+}
+
 std::size_t front_rows(const nlohmann::json& rows) {
     std::size_t n = 0;
     for (const nlohmann::json& row : rows)
@@ -112,18 +126,13 @@ TEST_F(Scratch, BenchMarksTheParetoFrontOfTheTiersInTableJsonAndChart) {
     // Tier rows are all compared without mipmaps: no note on them. A multisampled row
     // dominated by one without gets its own note, naming the pair.
     EXPECT_EQ(r.output.find("rows with mipmaps by a row without"), std::string::npos);
-    bool aa_dominated = false;
-    for (const nlohmann::json& row : rows)
-        if (row["antialias"] > 1 && row["pareto"] == "dominated")
-            for (const nlohmann::json& other : rows)
-                if (other["label"] == row["dominated_by"] && other["antialias"] == 1) {
-                    aa_dominated = true;
-                    EXPECT_CONTAINS(r.output, "\n  " + row["label"].get<std::string>() + ": by " +
-                                                  other["label"].get<std::string>() + "\n");
-                }
+    const std::vector<std::string> aa_pairs = dominated_by_rows_without(
+        rows, [](const nlohmann::json& row) { return row["antialias"] > 1; });
     EXPECT_EQ(r.output.find("multisampled rows by a row without") != std::string::npos,
-              aa_dominated)
+              !aa_pairs.empty())
         << r.output;
+    for (const std::string& pair : aa_pairs)
+        EXPECT_CONTAINS(r.output, pair);
     std::ifstream in(chart);
     const std::string svg((std::istreambuf_iterator<char>(in)), {});
     EXPECT_EQ(count(svg, "<circle class=\"front\""), front_rows(rows)) << svg;
@@ -142,13 +151,8 @@ TEST_F(Scratch, BenchModesMarksTheParetoFrontAndSaysWhenMipmapsLoseOnErrorAlone)
     const nlohmann::json& rows = report["rows"];
     ASSERT_EQ(rows.size(), 5u);
     expect_consistent_marks(rows, table_lines(r.output, "mode     mipmaps"));
-    std::vector<std::string> pairs;
-    for (const nlohmann::json& row : rows)
-        if (row["pareto"] == "dominated" && row["mipmaps"] != "off")
-            for (const nlohmann::json& other : rows)
-                if (other["label"] == row["dominated_by"] && other["mipmaps"] == "off")
-                    pairs.push_back("\n  " + row["label"].get<std::string>() + ": by " +
-                                    other["label"].get<std::string>() + "\n");
+    const std::vector<std::string> pairs = dominated_by_rows_without(
+        rows, [](const nlohmann::json& row) { return row["mipmaps"] != "off"; });
     const bool note =
         r.output.find("Dominated by the error figure only, rows with mipmaps") != std::string::npos;
     EXPECT_EQ(note, !pairs.empty()) << r.output;
