@@ -8,10 +8,9 @@
 #include "gl/gl.h"
 #include "reference/reference.h"
 #include "renderer/renderer.h"
-#include "scene/builder.h"
 #include "scene/color.h"
 #include "scene/state.h"
-#include "support/quad_mesh.h"
+#include "support/quad_scene.h"
 
 #include <cmath>
 #include <cstdio>
@@ -199,25 +198,7 @@ TEST(MultisampleGl, TexturedSurfacesAreShadedAtThePixelCenterAsTheGlShadesThem) 
 // A white quad lit by an ambient of 1 on black, sRGB output: in a 5x5 frame from
 // z = 2 with 90 degrees of view its right edge crosses column 3 at x = 0.75.
 Scene white_quad_srgb() {
-    Scene scene;
-    scene.ambient = {1.0f, 1.0f, 1.0f};
-    scene.color.output = ColorEncoding::Srgb;
-    SceneBuilder builder(scene);
-    Material m;
-    m.name = "white";
-    m.diffuse.kind = Slot::Kind::Constant;
-    m.diffuse.constant = {1.0f, 1.0f, 1.0f};
-    Object object;
-    object.name = "quad";
-    object.mesh = builder.add_mesh("quad", test::quad_mesh());
-    object.material = builder.add_material(m);
-    builder.add_object(object);
-    builder.finish();
-    scene.lights.clear();
-    scene.camera.position = {0.0, 0.0, 2.0};
-    scene.camera.target = {0.0, 0.0, 0.0};
-    scene.camera.fov_y_deg = 90.0;
-    return scene;
+    return test::ambient_quad_scene(1.0f, ColorEncoding::Srgb);
 }
 
 // The resolve averages linear values, as the reference: an edge pixel 3/4 covered

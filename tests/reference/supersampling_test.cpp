@@ -3,9 +3,8 @@
 // samples' displayable linear values before the output encoding, as a GL resolve.
 #include "geometry/camera.h"
 #include "reference/reference.h"
-#include "scene/builder.h"
 #include "scene/color.h"
-#include "support/quad_mesh.h"
+#include "support/quad_scene.h"
 
 #include <gtest/gtest.h>
 
@@ -20,22 +19,7 @@ namespace {
 // The quad lit by the ambient alone (0.5 on a white material), seen from z = 2 with
 // 90 degrees of view: in a 5x5 image its right edge is at x = 0.75 of column 3.
 Scene ambient_quad(ColorEncoding output) {
-    Scene scene;
-    scene.ambient = {0.5f, 0.5f, 0.5f};
-    scene.color.output = output;
-    SceneBuilder builder(scene);
-    Material m;
-    m.name = "white";
-    m.diffuse.kind = Slot::Kind::Constant;
-    m.diffuse.constant = {1.0f, 1.0f, 1.0f};
-    Object object;
-    object.name = "quad";
-    object.mesh = builder.add_mesh("quad", test::quad_mesh());
-    object.material = builder.add_material(m);
-    builder.add_object(object);
-    builder.finish();
-    scene.lights.clear(); // the ambient alone
-    return scene;
+    return test::ambient_quad_scene(0.5f, output);
 }
 
 CameraState front_camera() {

@@ -5,6 +5,7 @@
 #include "io/io.h"
 #include "scene/scene.h"
 #include "scene/state.h"
+#include "support/cube_obj.h"
 #include "support/temp_file.h"
 
 #include <gtest/gtest.h>
@@ -15,13 +16,8 @@
 namespace lanterne {
 namespace {
 
+using test::cube_obj; // scaled 280 by the scenes: 560 across
 using test::TempDir;
-
-// A cube from -1 to 1, scaled 280 by the scenes: 560 across.
-const char* cube_obj = "v -1 -1 -1\nv 1 -1 -1\nv -1 1 -1\nv 1 1 -1\n"
-                       "v -1 -1 1\nv 1 -1 1\nv -1 1 1\nv 1 1 1\n"
-                       "f 1 3 4\nf 1 4 2\nf 5 6 8\nf 5 8 7\nf 1 5 7\nf 1 7 3\n"
-                       "f 2 4 8\nf 2 8 6\nf 3 7 8\nf 3 8 4\nf 1 2 6\nf 1 6 5\n";
 
 Scene load_box(TempDir& dir, const std::string& camera) {
     dir.write("box.obj", cube_obj);

@@ -3,6 +3,7 @@
 // of many lights and many objects, and names the same nearest object a scan would.
 #include "io/io.h"
 #include "scene/view_check.h"
+#include "support/cube_obj.h"
 #include "support/temp_file.h"
 
 #include <gtest/gtest.h>
@@ -12,12 +13,8 @@
 namespace lanterne {
 namespace {
 
+using test::cube_obj;
 using test::TempDir;
-
-const char* cube_obj = "v -1 -1 -1\nv 1 -1 -1\nv -1 1 -1\nv 1 1 -1\n"
-                       "v -1 -1 1\nv 1 -1 1\nv -1 1 1\nv 1 1 1\n"
-                       "f 1 3 4\nf 1 4 2\nf 5 6 8\nf 5 8 7\nf 1 5 7\nf 1 7 3\n"
-                       "f 2 4 8\nf 2 8 6\nf 3 7 8\nf 3 8 4\nf 1 2 6\nf 1 6 5\n";
 
 // n unit cubes 10 apart on a line along -Z in front of the camera, and a light 3 to the
 // side of each: radius 1 (reaching nothing; its nearest cube, 2 away) or 5, alternately.
