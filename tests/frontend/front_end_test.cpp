@@ -95,6 +95,11 @@ TEST(FrontEnd, TheLoadTimeListHasEveryVariantAnyPlanNames) {
                         if (f) {
                             EXPECT_EQ(variants[std::size_t(interaction.fragment_program)].source,
                                       light_fragment_program(*f));
+                            // Its vertex program hands over what it reads: world-space
+                            // vectors and the normal where it lights without a frame.
+                            EXPECT_EQ(variants[std::size_t(interaction.vertex_program)].source,
+                                      light_vertex_program(f->quality, f->light, f->vertex_colors,
+                                                           f->tangent_space()));
                         }
                     }
             }
